@@ -1,0 +1,129 @@
+"""Input validation at the public boundary: one place that turns user values into arrays.
+
+Every public entry point converts and checks its arguments with these helpers, so that a bad
+value always raises :class:`~contactmech.errors.InputError` naming the argument (``field``),
+where it came from (``where``) and the value, and kernels downstream only ever see finite
+float64 arrays of the documented shapes (design principle 3, after scipy's
+``_clean_inputs``).
+
+Magnitudes beyond :data:`MAX_MAGNITUDE` are refused as well: no physical position, size, mass
+or speed is that large, and squaring such a number overflows float64 (1e308² = inf), which
+would end in NaN far from the input that caused it.
+
+>>> finite_float("0.5", "mu", low=0.0)
+0.5
+>>> vector([1, 2], "normal", dim=2).tolist()
+[1.0, 2.0]
+>>> try:
+...     finite_float(float("nan"), "mu", where="contact 0")
+... except InputError as exc:
+...     print(exc)
+contact 0: field 'mu': must be a finite number (got nan)
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+
+from contactmech.errors import InputError
+
+__all__ = [
+    "MAX_MAGNITUDE",
+    "finite_array",
+    "finite_float",
+    "nonnegative_float",
+    "positive_float",
+    "positive_int",
+    "vector",
+]
+
+MAX_MAGNITUDE = 1e150
+"""Largest accepted absolute value of any user number (its square stays finite in float64)."""
+
+
+def finite_float(
+    value: Any,
+    field: str,
+    where: str = "",
+    *,
+    low: float | None = None,
+    high: float | None = None,
+    strict: bool = False,
+) -> float:
+    """``value`` as a finite float within ``[low, high]`` (``(low, high]`` when ``strict``).
+
+    Booleans are refused (``True`` is not a coefficient of friction).
+    """
+    if isinstance(value, bool | np.bool_):
+        raise InputError(field, value, "must be a number, not a boolean", where)
+    try:
+        x = float(value)
+    except (TypeError, ValueError):
+        raise InputError(field, value, "must be a number", where) from None
+    if not math.isfinite(x):
+        raise InputError(field, value, "must be a finite number", where)
+    if abs(x) > MAX_MAGNITUDE:
+        raise InputError(field, value, f"is beyond the accepted magnitude {MAX_MAGNITUDE:g}", where)
+    if low is not None and (x < low or (strict and x == low)):
+        raise InputError(field, value, f"must be {'>' if strict else '>='} {low:g}", where)
+    if high is not None and x > high:
+        raise InputError(field, value, f"must be <= {high:g}", where)
+    return x
+
+
+def positive_float(value: Any, field: str, where: str = "") -> float:
+    """``value`` as a finite float ``> 0``."""
+    return finite_float(value, field, where, low=0.0, strict=True)
+
+
+def nonnegative_float(value: Any, field: str, where: str = "") -> float:
+    """``value`` as a finite float ``>= 0``."""
+    return finite_float(value, field, where, low=0.0)
+
+
+def positive_int(value: Any, field: str, where: str = "", *, low: int = 1) -> int:
+    """``value`` as an ``int >= low`` (integral floats such as ``8.0`` are accepted)."""
+    if isinstance(value, bool | np.bool_):
+        raise InputError(field, value, "must be an integer, not a boolean", where)
+    try:
+        x = float(value)
+    except (TypeError, ValueError):
+        raise InputError(field, value, "must be an integer", where) from None
+    if not math.isfinite(x) or x != int(x):
+        raise InputError(field, value, "must be an integer", where)
+    if x < low:
+        raise InputError(field, value, f"must be >= {low}", where)
+    return int(x)
+
+
+def finite_array(
+    value: Any, field: str, where: str = "", *, shape: Sequence[int | None] | None = None
+) -> np.ndarray:
+    """``value`` as a finite float64 array; ``shape`` entries that are ``None`` are free.
+
+    >>> finite_array([[0, 1], [2, 3]], "points", shape=(None, 2)).shape
+    (2, 2)
+    """
+    try:
+        a = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise InputError(field, value, "must be an array of numbers", where) from None
+    if shape is not None:
+        ok = a.ndim == len(shape) and all(s is None or s == n for s, n in zip(shape, a.shape))
+        if not ok:
+            want = "(" + ", ".join("N" if s is None else str(s) for s in shape) + ")"
+            raise InputError(field, value, f"must have shape {want}, has shape {a.shape}", where)
+    if not np.all(np.isfinite(a)):
+        raise InputError(field, value, "must contain only finite numbers", where)
+    if a.size and float(np.max(np.abs(a))) > MAX_MAGNITUDE:
+        raise InputError(field, value, f"has entries beyond the magnitude {MAX_MAGNITUDE:g}", where)
+    return a
+
+
+def vector(value: Any, field: str, dim: int, where: str = "") -> np.ndarray:
+    """``value`` as a finite float64 vector of length ``dim``."""
+    return finite_array(value, field, where, shape=(dim,))
