@@ -1,0 +1,51 @@
+"""The row every benchmark produces, so that one runner can print and record them all.
+
+Each ``benchmarks/bench_*.py`` module exposes ``workloads(quick: bool) -> list[Workload]``.
+A workload measures contactmech and, in the same run, the peer a user would pick instead
+(a bare scipy/HiGHS loop, quantecon, pymunk, ...), and says whether their answers agree.
+``ratio`` is always contactmech's speed over the peer's (> 1: contactmech is faster),
+whatever the unit.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+
+class PeerMissing(Exception):
+    """Raised by a peer measurement when the peer package is not installed."""
+
+
+@dataclass(frozen=True)
+class Measurement:
+    """One side of a workload: ``value`` in ``unit`` (per call, per step, ...)."""
+
+    value: float
+    answer: object = None  # what was computed, for the agreement check
+
+
+@dataclass(frozen=True)
+class Workload:
+    """A named benchmark with contactmech's side and an optional peer's side.
+
+    ``unit`` is a time per item (``"us/call"``, ``"ms/grasp"``) when ``higher_is_better`` is
+    False, or a rate (``"steps/s"``, ``"grasps/s"``) when it is True. ``agree`` compares the
+    two answers (``None``: not applicable). ``target`` is the ratio the issue asks for.
+    """
+
+    group: str
+    name: str
+    unit: str
+    ours: Callable[[], Measurement]
+    peer_name: str = ""
+    peer: Callable[[], Measurement] | None = None
+    higher_is_better: bool = False
+    agree: Callable[[object, object], bool] | None = None
+    target: float | None = None
+    note: str = ""
+
+
+def speed_ratio(ours: float, peer: float, higher_is_better: bool) -> float:
+    """contactmech's speed over the peer's: > 1 means contactmech is faster."""
+    return ours / peer if higher_is_better else peer / ours
