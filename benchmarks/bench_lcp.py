@@ -20,8 +20,8 @@ import argparse
 import numpy as np
 from scipy.linalg import solve_triangular
 from scipy.optimize import lsq_linear
-from timing import best_time
 
+from benchmarks.timing import best_time
 from contactmech import lcp
 
 

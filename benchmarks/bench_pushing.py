@@ -19,8 +19,8 @@ import math
 import time
 
 import numpy as np
-from timing import best_time
 
+from benchmarks.timing import best_time
 from contactmech.pushing import box_support, limit_surface, limit_surface_wrench, push_twist
 from contactmech.pushing.trajectory import simulate_push
 

@@ -1,4 +1,4 @@
-"""Timing helper shared by the benchmark scripts (imported as ``from timing import best_time``)."""
+"""Timing helper shared by the benchmark scripts (``from benchmarks.timing import best_time``)."""
 
 from __future__ import annotations
 
