@@ -9,13 +9,17 @@ Conventions
   :func:`contactmech.spatial.spatial_tangents` unless the contact gives its own ``tangent``.
 * Contact-frame force components, in this order (the columns of the contact Jacobian):
 
-  ===============  ===========  ==================================
-  model            planar       spatial
-  ===============  ===========  ==================================
-  ``frictionless``  ``(f_n,)``   ``(f_n,)``
-  ``hard``          ``(f_n, f_t)``  ``(f_n, f_t1, f_t2)``
-  ``soft``          --           ``(f_n, f_t1, f_t2, tau_n)``
-  ===============  ===========  ==================================
+  =================  ==============  ==============================
+  model              planar          spatial
+  =================  ==============  ==============================
+  ``frictionless``   ``(f_n,)``      ``(f_n,)``
+  ``hard``           ``(f_n, f_t)``  ``(f_n, f_t1, f_t2)``
+  ``soft``           --              ``(f_n, f_t1, f_t2, tau_n)``
+  ``soft_elliptic``  --              ``(f_n, f_t1, f_t2, tau_n)``
+  =================  ==============  ==============================
+
+  Each model's components, parameters and cones are one object of
+  :mod:`contactmech.cone_models`.
 
   (the notes print the tangent column first; see the errata -- we keep the normal first.)
 
@@ -37,16 +41,16 @@ array([[-1.,  0.],
 
 from __future__ import annotations
 
-import enum
-import math
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
+from contactmech.cone_models import ContactModel, cone_model
 from contactmech.errors import InputError
 from contactmech.spatial import cross2, perp, spatial_tangents
 from contactmech.tolerances import DEFAULT_TOLERANCES
+from contactmech.validation import finite_array, vector
 
 __all__ = [
     "Contact",
@@ -58,38 +62,13 @@ __all__ = [
 ]
 
 
-class ContactModel(enum.Enum):
-    """Point-contact friction models (notes §2.2.3)."""
-
-    FRICTIONLESS = "frictionless"
-    HARD = "hard"
-    SOFT = "soft"
-
-    @classmethod
-    def parse(cls, value: ContactModel | str, where: str = "") -> ContactModel:
-        """Accept an enum member or its name (``"hard"``), else raise :class:`InputError`."""
-        if isinstance(value, ContactModel):
-            return value
-        try:
-            return cls(str(value).lower())
-        except ValueError:
-            names = ", ".join(m.value for m in cls)
-            raise InputError(
-                "model", value, f"unknown contact model (use {names})", where
-            ) from None
-
-
 def force_components(model: ContactModel, dim: int) -> int:
     """Number of contact-frame force components of ``model`` in ``dim`` dimensions.
 
     >>> force_components(ContactModel.SOFT, 3), force_components(ContactModel.HARD, 2)
     (4, 2)
     """
-    if model is ContactModel.FRICTIONLESS:
-        return 1
-    if model is ContactModel.HARD:
-        return dim
-    return 4
+    return cone_model(model).components(dim)
 
 
 def contact_frame(normal: np.ndarray, tangent: np.ndarray | None = None) -> np.ndarray:
@@ -121,15 +100,15 @@ def jacobian_from_frame(r: np.ndarray, frame: np.ndarray, model: ContactModel) -
     :func:`force_components`.
     """
     dim = r.shape[0]
-    k = force_components(model, dim)
-    axes = frame[:, : min(k, dim)]
+    spec = cone_model(model)
+    axes = frame[:, : 1 + spec.tangential(dim)]
     if dim == 2:
         return np.vstack([axes, cross2(r, axes.T)[None, :]]) + 0.0
-    top = np.hstack([axes, np.zeros((3, k - axes.shape[1]))])
     moments = np.cross(r, axes.T).T
-    if model is ContactModel.SOFT:
+    if spec.torsional:  # a unit torsional moment about n: wrench (0, n)
+        axes = np.hstack([axes, np.zeros((3, 1))])
         moments = np.hstack([moments, frame[:, :1]])
-    return np.vstack([top, moments]) + 0.0
+    return np.vstack([axes, moments]) + 0.0
 
 
 def planar_jacobian(point: np.ndarray, normal: np.ndarray, center: np.ndarray) -> np.ndarray:
@@ -147,15 +126,13 @@ def planar_jacobian(point: np.ndarray, normal: np.ndarray, center: np.ndarray) -
     return jacobian_from_frame(r, contact_frame(np.asarray(normal, dtype=float)), ContactModel.HARD)
 
 
-def _vector(value: Any, name: str, where: str) -> np.ndarray:
-    try:
-        arr = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
-        raise InputError(name, value, "must be a vector of numbers", where) from None
+def _vector(value: Any, name: str, where: str, dim: int | None = None) -> np.ndarray:
+    """A finite vector of 2 or 3 entries (``dim`` of them if given), via the validators."""
+    if dim is not None:
+        return vector(value, name, dim, where).copy()
+    arr = finite_array(value, name, where, shape=(None,)).copy()
     if arr.shape not in ((2,), (3,)):
         raise InputError(name, value, "must have 2 (planar) or 3 (spatial) entries", where)
-    if not np.all(np.isfinite(arr)):
-        raise InputError(name, value, "must be finite", where)
     return arr
 
 
@@ -173,10 +150,12 @@ class Contact:
     mu:
         Coulomb coefficient, ``>= 0`` (ignored for ``frictionless``).
     model:
-        ``"frictionless"``, ``"hard"`` (default) or ``"soft"`` (spatial only).
+        ``"frictionless"``, ``"hard"`` (default), ``"soft"`` or ``"soft_elliptic"`` (both
+        spatial only).
     torsion:
         Soft contacts: torsional capacity is ``torsion * f_n`` (a length, like MuJoCo's
-        torsional coefficient); must be ``> 0`` for ``soft`` and is ignored otherwise.
+        torsional coefficient); must be ``> 0`` for ``soft`` and ``soft_elliptic``, and
+        ``0`` (not given) for the others: a torsion on a hard contact is an error.
     tangent:
         Spatial only, optional: the first tangent ``t1`` (projected orthogonal to ``n`` and
         normalised). Rotating it with the grasp makes polyhedral cones rotate too.
@@ -189,6 +168,10 @@ class Contact:
     Traceback (most recent call last):
     ...
     contactmech.errors.InputError: field 'normal': must be nonzero (got [0, 0])
+    >>> Contact(point=[0, 0, 1], normal=[0, 0, -1], mu=0.5, torsion=0.01)  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    contactmech.errors.InputError: field 'torsion': is only for soft and ... contacts: ...
     """
 
     point: np.ndarray
@@ -203,34 +186,18 @@ class Contact:
     def __post_init__(self) -> None:
         where = self.where
         point = _vector(self.point, "point", where)
-        normal = _vector(self.normal, "normal", where)
-        if normal.shape != point.shape:
-            raise InputError(
-                "normal", self.normal, f"must have {point.shape[0]} entries like 'point'", where
-            )
+        normal = _vector(self.normal, "normal", where, dim=point.shape[0])
         length = float(np.linalg.norm(normal))
         if length <= DEFAULT_TOLERANCES.zero_length:
             raise InputError("normal", self.normal, "must be nonzero", where)
         normal = normal / length
         model = ContactModel.parse(self.model, where)
-        mu = _scalar(self.mu, "mu", where)
-        if mu < 0:
-            raise InputError("mu", self.mu, "must be >= 0", where)
-        torsion = _scalar(self.torsion, "torsion", where)
-        if torsion < 0:
-            raise InputError("torsion", self.torsion, "must be >= 0", where)
-        if model is ContactModel.SOFT:
-            if point.shape == (2,):
-                raise InputError(
-                    "model", "soft", "soft contacts are spatial only (use 3-D vectors)", where
-                )
-            if torsion <= 0:
-                raise InputError("torsion", self.torsion, "must be > 0 for a soft contact", where)
+        mu, torsion = cone_model(model).validate(self.mu, self.torsion, point.shape[0], where)
         tangent = None
         if self.tangent is not None:
             if point.shape == (2,):
                 raise InputError("tangent", self.tangent, "is for spatial contacts only", where)
-            t = _vector(self.tangent, "tangent", where)
+            t = _vector(self.tangent, "tangent", where, dim=3)
             t = t - normal * float(t @ normal)
             t_len = float(np.linalg.norm(t))
             if t_len <= 1e-9 * max(1.0, float(np.linalg.norm(self.tangent))):
@@ -290,14 +257,3 @@ class Contact:
             where=self.where,
         )
 
-
-def _scalar(value: Any, name: str, where: str) -> float:
-    if isinstance(value, bool):
-        raise InputError(name, value, "must be a number", where)
-    try:
-        x = float(value)
-    except (TypeError, ValueError):
-        raise InputError(name, value, "must be a number", where) from None
-    if not math.isfinite(x):
-        raise InputError(name, value, "must be finite", where)
-    return x

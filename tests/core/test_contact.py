@@ -141,7 +141,7 @@ def test_spatial_tangent_given_by_the_contact_is_projected_and_used():
     ],
 )
 def test_jacobian_shapes(point, normal, model, shape):
-    c = Contact(point, normal, mu=0.5, model=model, torsion=0.1)
+    c = Contact(point, normal, mu=0.5, model=model, torsion=0.1 if model == "soft" else 0.0)
     assert c.jacobian().shape == shape
     assert c.num_components == shape[1]
 
@@ -189,7 +189,7 @@ def contacts_forces_twists(draw):
     if np.linalg.norm(normal) < 1e-2:
         normal = np.eye(dim)[0]
     center = np.array(draw(st.lists(FINITE, min_size=dim, max_size=dim)))
-    c = Contact(point, normal, mu=0.5, model=model, torsion=0.2)
+    c = Contact(point, normal, mu=0.5, model=model, torsion=0.2 if model == "soft" else 0.0)
     f = np.array(draw(st.lists(FINITE, min_size=c.num_components, max_size=c.num_components)))
     w_dim = 3 if dim == 2 else 6
     v = np.array(draw(st.lists(FINITE, min_size=w_dim, max_size=w_dim)))

@@ -50,6 +50,8 @@ def disk(angles, mu, model="hard") -> Grasp:
 
 
 def sphere_points(points, mu, model="hard", torsion=0.05) -> Grasp:
+    """Contacts at ``points`` with normals through the origin; ``torsion`` for soft ones."""
+    torsion = torsion if model in ("soft", "soft_elliptic") else 0.0
     return Grasp(
         [Contact(p, -np.asarray(p, float), mu=mu, model=model, torsion=torsion) for p in points]
     )

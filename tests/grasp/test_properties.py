@@ -49,7 +49,7 @@ def random_grasp(rng: np.random.Generator, dim: int, n: int, models=("hard",)) -
                 normal,
                 mu=float(rng.uniform(0.05, 1.2)),
                 model=model,
-                torsion=float(rng.uniform(0.02, 0.3)),
+                torsion=float(rng.uniform(0.02, 0.3)) * (model in ("soft", "soft_elliptic")),
                 tangent=tangent,
             )
         )

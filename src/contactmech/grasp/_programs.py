@@ -12,8 +12,8 @@
 * :func:`max_conic_margin` -- the same as LP2 with the exact cones, a second-order-cone
   program solved by Clarabel.
 
-Each returns ``(d, x, status, iterations, message)`` with status one of ``"optimal"``,
-``"failed"``.
+Each returns a :class:`ProgramAnswer` (optimum ``d``, primal point ``x``, ``optimal``,
+``iterations``, solver ``message``).
 """
 
 from __future__ import annotations
@@ -24,6 +24,8 @@ import clarabel
 import numpy as np
 import scipy.sparse as sp
 from scipy.optimize import linprog
+
+from contactmech.cone_models import ConicBlock
 
 __all__ = [
     "ConicContact",
@@ -109,94 +111,63 @@ def max_structural_force(
 
 @dataclass(frozen=True)
 class ConicContact:
-    """What the conic program needs of a contact: model code, columns and coefficients.
+    """What the conic program needs of a contact: the index ``start`` of its ``f_n`` in
+    ``f`` and its model's exact cone as a :class:`~contactmech.cone_models.ConicBlock`."""
 
-    ``kind``: 0 frictionless, 1 hard, 2 soft; ``start``: index of its ``f_n`` in ``f``;
-    ``tangential``: number of tangent components (0, 1 or 2).
-    """
-
-    kind: int
     start: int
-    tangential: int
-    mu: float
-    torsion: float
+    block: ConicBlock
+
+
+def _lift(m: np.ndarray, aux: int, place: tuple[int, int, int, int]) -> np.ndarray:
+    """Rows ``m`` on one contact's ``z = (g, a)`` as rows on ``x``.
+
+    ``place``: index of the contact's ``f_n``, of its first auxiliary variable, of ``d``,
+    and the length of ``x``; ``g = f - d e_n``.
+    """
+    start, first_aux, di, nvar = place
+    size = m.shape[1] - aux
+    rows = np.zeros((m.shape[0], nvar))
+    rows[:, start : start + size] = m[:, :size]
+    rows[:, di] = -m[:, 0]
+    rows[:, first_aux : first_aux + aux] = m[:, size:]
+    return rows
 
 
 def max_conic_margin(G: np.ndarray, contacts: list[ConicContact], total: float) -> ProgramAnswer:
     """``max d  s.t.  G f = 0,  f_i - d e_n in K_i (exact cones),  sum f_n <= N``.
 
-    Soft cones ``|f_t|/mu + |tau|/torsion <= f_n`` are written with one extra variable
-    ``u_i`` per contact: ``|f_t| <= mu u_i`` and ``|tau| <= torsion (f_n - d - u_i)``.
-    Variables ``x = (f, d, u)``; returns ``x`` as well.
+    Each contact's cone ``K_i`` comes from its model as conic rows on ``z_i = (g_i, a_i)``,
+    ``g_i = f_i - d e_n`` and ``a_i`` the model's auxiliary variables (the linear soft cone
+    needs one). Variables ``x = (f, d, a_1, ..., a_N)``; returns ``x`` as well.
+    Clarabel form: ``b - A x`` in the product cone; a row ``m . z_i`` becomes ``-m`` in ``A``.
     """
     w, k = G.shape
-    soft = [c for c in contacts if c.kind == 2 and c.mu > 0]
-    nvar = k + 1 + len(soft)
+    nvar = k + 1 + sum(c.block.aux for c in contacts)
     di = k
     zero_rows: list[np.ndarray] = [np.hstack([G, np.zeros((w, nvar - k))])]
-    nonneg: list[np.ndarray] = []
-    nonneg_b: list[float] = []
+    r = np.zeros(nvar)
+    r[di] = 1.0  # d >= 0
+    nonneg: list[np.ndarray] = [r[None, :]]
     socs: list[np.ndarray] = []
-
-    def row() -> np.ndarray:
-        return np.zeros(nvar)
-
-    r = row()
-    r[di] = -1.0  # d >= 0
-    nonneg.append(r)
-    nonneg_b.append(0.0)
-    r = row()
+    slot = k + 1
     for c in contacts:
-        r[c.start] = 1.0  # sum f_n <= N
-    nonneg.append(r)
-    nonneg_b.append(total)
-    soft_slot = k + 1
+        place = (c.start, slot, di, nvar)
+        slot += c.block.aux
+        zero_rows.append(_lift(c.block.zero, c.block.aux, place))
+        nonneg.append(_lift(c.block.nonneg, c.block.aux, place))
+        socs += [_lift(m, c.block.aux, place) for m in c.block.socs]
+    total_row = np.zeros(nvar)
     for c in contacts:
-        n_i, t_i = c.start, c.start + 1
-        if c.kind == 0 or c.mu == 0.0:
-            for j in range(c.tangential):  # no tangential force at all
-                r = row()
-                r[t_i + j] = 1.0
-                zero_rows.append(r[None, :])
-        if c.kind == 0 or (c.kind == 1 and c.mu == 0.0):
-            r = row()
-            r[n_i], r[di] = -1.0, 1.0  # f_n - d >= 0
-            nonneg.append(r)
-            nonneg_b.append(0.0)
-        elif c.kind == 1:
-            block = np.zeros((1 + c.tangential, nvar))
-            block[0, n_i], block[0, di] = -c.mu, c.mu  # mu (f_n - d) >= |f_t|
-            for j in range(c.tangential):
-                block[1 + j, t_i + j] = -1.0
-            socs.append(block)
-        else:
-            tau_i = c.start + 3
-            free = row()
-            free[n_i], free[di] = -1.0, 1.0  # f_n - d - u (u = 0 when mu = 0)
-            if c.mu > 0:
-                u = soft_slot
-                soft_slot += 1
-                free[u] = 1.0
-                r = row()
-                r[u] = -1.0  # u >= 0
-                nonneg.append(r)
-                nonneg_b.append(0.0)
-                block = np.zeros((3, nvar))
-                block[0, u] = -c.mu  # mu u >= |f_t|
-                block[1, t_i], block[2, t_i + 1] = -1.0, -1.0
-                socs.append(block)
-            for sign in (1.0, -1.0):  # torsion (f_n - d - u) -+ tau >= 0
-                r = c.torsion * free
-                r[tau_i] = sign
-                nonneg.append(r)
-                nonneg_b.append(0.0)
+        total_row[c.start] = -1.0  # N - sum f_n >= 0
+    nonneg_rows = np.vstack([*nonneg, total_row[None, :]])
+    nonneg_b = np.zeros(nonneg_rows.shape[0])
+    nonneg_b[-1] = total
     a_zero = np.vstack(zero_rows)
-    blocks = [a_zero, np.array(nonneg), *socs]
-    A = np.vstack(blocks)
+    A = -np.vstack([a_zero, nonneg_rows, *socs])
     b = np.concatenate(
-        [np.zeros(a_zero.shape[0]), np.array(nonneg_b)] + [np.zeros(s.shape[0]) for s in socs]
+        [np.zeros(a_zero.shape[0]), nonneg_b] + [np.zeros(s.shape[0]) for s in socs]
     )
-    cones = [clarabel.ZeroConeT(a_zero.shape[0]), clarabel.NonnegativeConeT(len(nonneg))]
+    cones = [clarabel.ZeroConeT(a_zero.shape[0]), clarabel.NonnegativeConeT(len(nonneg_b))]
     cones += [clarabel.SecondOrderConeT(s.shape[0]) for s in socs]
     q = np.zeros(nvar)
     q[di] = -1.0

@@ -19,7 +19,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from contactmech.contact import Contact, ContactModel
+from contactmech.cone_models import cone_model
+from contactmech.contact import Contact
 from contactmech.errors import InputError
 from contactmech.tolerances import DEFAULT_TOLERANCES, Tolerances
 
@@ -32,8 +33,8 @@ def _contact_margins(c1: Contact, c2: Contact) -> tuple[float, float] | None:
         raise InputError("point", c2.point.tolist(), "both contacts must be planar or both spatial")
     chord = c2.point - c1.point
     length = float(np.linalg.norm(chord))
-    scale = max(1.0, float(np.linalg.norm(c1.point)), float(np.linalg.norm(c2.point)))
-    if length <= DEFAULT_TOLERANCES.zero_length * scale:
+    scale = max(float(np.linalg.norm(c1.point)), float(np.linalg.norm(c2.point)))
+    if length == 0.0 or length <= DEFAULT_TOLERANCES.zero_length * scale:  # relative: any unit
         return None
     u = chord / length
     margins = []
@@ -45,7 +46,7 @@ def _contact_margins(c1: Contact, c2: Contact) -> tuple[float, float] | None:
 
 
 def _mu(contact: Contact) -> float:
-    return 0.0 if contact.model is ContactModel.FRICTIONLESS else contact.mu
+    return contact.mu if cone_model(contact.model).friction else 0.0
 
 
 def antipodal_margin(c1: Contact, c2: Contact) -> float:
@@ -61,17 +62,18 @@ def antipodal_margin(c1: Contact, c2: Contact) -> float:
 def is_antipodal(c1: Contact, c2: Contact, tolerances: Tolerances = DEFAULT_TOLERANCES) -> bool:
     """True iff the segment between the contacts lies strictly inside both friction cones.
 
-    A contact with friction needs the line strictly inside its cone (margin above
-    ``tolerances.cone``); a frictionless one (or ``mu = 0``) needs it along its normal, within
-    ``tolerances.cone``. Coincident points are never antipodal.
+    Each contact needs the line strictly inside its cone (margin above ``tolerances.cone``);
+    a contact with ``mu <= tolerances.friction`` (or frictionless) has a cone without
+    interior, so the pair is not antipodal. Coincident points are never antipodal.
+
+    >>> from contactmech import Contact
+    >>> is_antipodal(Contact([-1, 0], [1, 0], mu=1.0), Contact([1, 0], [-1, 0], mu=0.0))
+    False
     """
     margins = _contact_margins(c1, c2)
     if margins is None:
         return False
     for contact, margin in zip((c1, c2), margins):
-        if _mu(contact) == 0.0:
-            if margin < -tolerances.cone:
-                return False
-        elif margin <= tolerances.cone:
+        if _mu(contact) <= tolerances.friction or margin <= tolerances.cone:
             return False
     return True

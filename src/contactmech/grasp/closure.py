@@ -25,7 +25,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from contactmech.contact import Contact, ContactModel
+from contactmech.cone_models import cone_model
+from contactmech.contact import Contact
 from contactmech.errors import InputError
 from contactmech.friction import cone_generators, in_cone
 from contactmech.grasp._programs import (
@@ -36,7 +37,7 @@ from contactmech.grasp._programs import (
     max_structural_force,
 )
 from contactmech.grasp.matrix import AnalysisMatrices, analysis_matrices, matrix_rank
-from contactmech.grasp.model import Grasp
+from contactmech.grasp.model import Grasp, cone_edges
 from contactmech.tolerances import DEFAULT_TOLERANCES, Tolerances
 
 __all__ = ["ClosureResult", "ClosureStatus", "force_closure", "form_closure"]
@@ -267,7 +268,7 @@ def force_closure(
     if exact:
         result = _exact_closure(grasp, am, rank, need, tolerances)
     else:
-        n_edges = grasp.friction_edges if edges is None else _check_edges(edges)
+        n_edges = grasp.friction_edges if edges is None else cone_edges(edges)
         gens = [
             cone_generators(c.model, float(am.mu[i]), float(am.torsion[i]), c.dim, n_edges)
             for i, c in enumerate(grasp.contacts)
@@ -280,12 +281,6 @@ def force_closure(
     if finger_jacobians is None or not result.closed:
         return result
     return _apply_lp3(grasp, am, result, finger_jacobians, tolerances)
-
-
-def _check_edges(edges: int) -> int:
-    if isinstance(edges, bool) or not isinstance(edges, (int, np.integer)) or edges < 3:
-        raise InputError("edges", edges, "must be an integer >= 3")
-    return int(edges)
 
 
 def _bounds(grasp: Grasp) -> np.ndarray:
@@ -306,15 +301,11 @@ def _exact_closure(
     grasp: Grasp, am: AnalysisMatrices, rank: int, need: int, tol: Tolerances
 ) -> ClosureResult:
     """The SOCP ``max d  s.t.  G f = 0,  f_i - d e_n in K_i,  sum f_n <= N`` and its re-check."""
-    kinds = {ContactModel.FRICTIONLESS: 0, ContactModel.HARD: 1, ContactModel.SOFT: 2}
     starts = _bounds(grasp)[:-1]
     spec = [
         ConicContact(
-            kind=kinds[c.model],
             start=int(starts[i]),
-            tangential=min(c.num_components, c.dim) - 1,
-            mu=float(am.mu[i]),
-            torsion=float(am.torsion[i]),
+            block=cone_model(c.model).conic_block(float(am.mu[i]), float(am.torsion[i]), c.dim),
         )
         for i, c in enumerate(grasp.contacts)
     ]
@@ -336,8 +327,14 @@ def _exact_closure(
     d = answer.d
     residual = _relative_residual(am.G, f)
     inside = all(
-        in_cone(_shifted_block(f, c, int(starts[i]), 0.5 * d), c.model, s.mu, s.torsion, tol=1e-7)
-        for i, (c, s) in enumerate(zip(grasp.contacts, spec))
+        in_cone(
+            _shifted_block(f, c, int(starts[i]), 0.5 * d),
+            c.model,
+            float(am.mu[i]),
+            float(am.torsion[i]),
+            tol=1e-7,
+        )
+        for i, c in enumerate(grasp.contacts)
     )
     consistent = residual <= 1e-7 and inside
     if d > tol.conic and not consistent:

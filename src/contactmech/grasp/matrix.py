@@ -12,7 +12,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from contactmech.contact import ContactModel
+from contactmech.cone_models import cone_model
+from contactmech.contact import jacobian_from_frame
 from contactmech.grasp.model import Grasp
 from contactmech.tolerances import DEFAULT_TOLERANCES, Tolerances
 
@@ -88,35 +89,47 @@ def analysis_matrices(grasp: Grasp, tol: Tolerances = DEFAULT_TOLERANCES) -> Ana
     """Normalised matrices on which closure verdicts are decided.
 
     Closure does not depend on the reference point (moving it multiplies ``G`` on the left
-    by an invertible matrix), nor on units: the matrices are taken about the centroid of the
-    contacts, torque rows are divided by the largest distance from it, and a soft contact's
-    torsional moment is measured in units of ``torsion`` (its column times ``torsion``). This
-    keeps rank tests and programs well conditioned for any size and any reference point.
-    Coefficients at or below ``tol.friction`` (``torsion`` relative to the length) count as 0.
+    by an invertible matrix), nor on units. So positions are normalised first: with ``c``
+    the centroid of the contacts and ``L`` the largest distance from it (the characteristic
+    length; 1 when the contacts coincide to rounding, ``L <= zero_length * max|p|``), the
+    Jacobians are taken at ``(p - c) / L`` about the origin, which is ``G`` about ``c`` with
+    its torque rows divided by ``L``. A soft contact's torsional moment is measured in units
+    of ``torsion`` (its column ``(0, n) / L`` times ``torsion``). This keeps rank tests and
+    programs well conditioned for any size (tested from 1e-12 m to 1e9 m) and any reference
+    point. Coefficients at or below ``tol.friction`` (``torsion`` relative to ``L``) count
+    as 0.
     """
     points = grasp.points
     centroid = points.mean(axis=0)
-    spread = float(np.linalg.norm(points - centroid, axis=1).max())
-    size = max(1.0, float(np.abs(points).max()))
-    length = spread if spread > tol.zero_length * size else 1.0
-    jacobians = [c.jacobian(centroid) for c in grasp.contacts]
-    G = scale_torque_rows(np.hstack(jacobians), length)
+    offsets = points - centroid
+    spread = float(np.linalg.norm(offsets, axis=1).max())
+    size = float(np.abs(points).max())
+    length = spread if spread > 0.0 and spread > tol.zero_length * size else 1.0
+    offsets = offsets / length
+    jacobians = []
+    torque_only: list[bool] = []  # the torsion columns (0, n)
     scale: list[float] = []
     mask: list[bool] = []
     mus, torsions = [], []
-    for c in grasp.contacts:
-        mu = c.mu if c.model is not ContactModel.FRICTIONLESS and c.mu > tol.friction else 0.0
-        has_torsion = c.model is ContactModel.SOFT and c.torsion > tol.friction * length
+    for c, r in zip(grasp.contacts, offsets):
+        spec = cone_model(c.model)
+        jacobians.append(jacobian_from_frame(r, c.frame(), c.model))
+        mu = c.mu if spec.friction and c.mu > tol.friction else 0.0
+        has_torsion = spec.torsional and c.torsion > tol.friction * length
         mus.append(mu)
         torsions.append(1.0 if has_torsion else 0.0)
-        tangential = min(c.num_components, c.dim) - 1
+        tangential = spec.tangential(c.dim)
         scale += [1.0] * (1 + tangential)
         mask += [True] + [mu > 0] * tangential
-        if c.model is ContactModel.SOFT:
+        torque_only += [False] * (1 + tangential)
+        if spec.torsional:
             scale.append(c.torsion)
             mask.append(has_torsion)
+            torque_only.append(True)
     column_scale = np.array(scale)
-    G = G * column_scale[None, :]
+    G = np.hstack(jacobians)
+    # torsion columns (0, n): torque rows divided by L, variable tau / torsion
+    G = G * np.where(torque_only, column_scale / length, 1.0)[None, :]
     normal_columns = np.cumsum([0] + [c.num_components for c in grasp.contacts])[:-1]
     return AnalysisMatrices(
         G=G,

@@ -12,8 +12,16 @@ import numpy as np
 from contactmech.contact import Contact
 from contactmech.errors import InputError
 from contactmech.friction import DEFAULT_EDGES
+from contactmech.validation import positive_int, vector
 
-__all__ = ["Grasp"]
+__all__ = ["Grasp", "cone_edges"]
+
+
+def cone_edges(value: Any, field: str = "edges", where: str = "") -> int:
+    """A number of polyhedral-cone edges: an ``int >= 3`` (not a float such as ``4.0``)."""
+    if not isinstance(value, int | np.integer):
+        raise InputError(field, value, "must be an integer >= 3", where)
+    return positive_int(value, field, where, low=3)
 
 
 @dataclass(frozen=True, eq=False)
@@ -61,12 +69,8 @@ class Grasp:
                     "and spatial contacts)",
                     where,
                 )
-        center = np.zeros(dim) if self.center is None else np.asarray(self.center, dtype=float)
-        if center.shape != (dim,) or not np.all(np.isfinite(center)):
-            raise InputError("center", self.center, f"must be {dim} finite numbers", where)
-        edges = self.friction_edges
-        if isinstance(edges, bool) or not isinstance(edges, (int, np.integer)) or edges < 3:
-            raise InputError("friction_edges", edges, "must be an integer >= 3", where)
+        center = np.zeros(dim) if self.center is None else vector(self.center, "center", dim, where).copy()
+        edges = cone_edges(self.friction_edges, "friction_edges", where)
         center.setflags(write=False)
         object.__setattr__(self, "contacts", contacts)
         object.__setattr__(self, "center", center)

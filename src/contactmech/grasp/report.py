@@ -58,19 +58,24 @@ class GraspReport:
 def analyze_grasp(grasp: Grasp, tolerances: Tolerances = DEFAULT_TOLERANCES) -> GraspReport:
     """Run every test on ``grasp``.
 
-    ``rank_G`` is the rank of the whole grasp matrix ``G`` (all force components, whatever
-    ``mu``; computed on the normalised matrices of
-    :func:`~contactmech.grasp.matrix.analysis_matrices`); the force-closure verdict itself
-    uses only the components the contacts can transmit.
+    ``rank_G`` is the rank the force-closure test used: that of ``G`` restricted to the
+    components the contacts can transmit (no tangential columns when ``mu = 0``, no torsion
+    column without torsion), on the normalised matrices of
+    :func:`~contactmech.grasp.matrix.analysis_matrices`. ``rank_Gn`` is that of ``G_n``,
+    as used by form closure.
 
     >>> from contactmech import Contact
     >>> pinch = Grasp([Contact([-1, 0], [1, 0], mu=0.5), Contact([1, 0], [-1, 0], mu=0.5)])
     >>> r = analyze_grasp(pinch)
     >>> r.rank_G, r.rank_Gn, r.form_closure.closed, r.force_closure.closed, r.antipodal
     (3, 1, False, True, True)
+    >>> ice = Grasp([Contact([-1, 0], [1, 0], mu=1.0), Contact([1, 0], [-1, 0], mu=0.0)])
+    >>> r = analyze_grasp(ice)
+    >>> r.rank_G, r.force_closure.rank, r.force_closure.closed, r.antipodal
+    (2, 2, False, False)
     """
     am = analysis_matrices(grasp, tolerances)
-    rank_g = matrix_rank(am.G, tolerances.rank)
+    rank_g = matrix_rank(am.G[:, am.transmitted], tolerances.rank)
     rank_gn = matrix_rank(am.Gn, tolerances.rank)
     antipodal = None
     if grasp.num_contacts == 2:
