@@ -133,14 +133,18 @@ class ConeModel(abc.ABC):
         if self.torsional and torsion_value <= 0.0:
             raise InputError("torsion", torsion, f"must be > 0 for a {name} contact", where)
         if not self.torsional and torsion_value != 0.0:
-            soft = " and ".join(m.value for m, c in CONE_MODELS.items() if c.torsional)
-            raise InputError(
-                "torsion",
-                torsion,
-                f"is only for {soft} contacts: a {name} contact has no torsional friction",
-                where,
-            )
+            raise self.torsion_error(torsion, where)
         return mu_value, torsion_value
+
+    def torsion_error(self, torsion: Any, where: str = "") -> InputError:
+        """The error for a ``torsion`` given to a model without torsional friction."""
+        soft = " and ".join(m.value for m, c in CONE_MODELS.items() if c.torsional)
+        return InputError(
+            "torsion",
+            torsion,
+            f"is only for {soft} contacts: a {self.model.value} contact has none",
+            where,
+        )
 
     @abc.abstractmethod
     def generators(self, mu: float, torsion: float, dim: int, edges: int) -> np.ndarray:
@@ -386,4 +390,3 @@ def cone_model(model: ContactModel | str) -> ConeModel:
     True
     """
     return CONE_MODELS[ContactModel.parse(model)]
-

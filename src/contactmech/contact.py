@@ -256,4 +256,3 @@ class Contact:
             tangent=tangent,
             where=self.where,
         )
-

@@ -39,11 +39,9 @@ class Tolerances:
         Friction coefficients at or below this (and torsion lengths at or below this times
         the grasp's size) count as zero: no solver can tell such a cone from a ray.
     zero_length:
-        Vectors shorter than this (absolute, in the user's length unit) are "zero", e.g. a
-        zero contact normal.
-    unit_length:
-        How far a normal's length may be from 1 before it is reported as normalised
-        (informational: nonzero normals are always normalised).
+        Directions shorter than this (absolute) are "zero", e.g. a zero contact normal.
+        Between points it is relative to their coordinates: contacts closer than
+        ``zero_length * max|p|`` coincide to rounding (any unit of length).
     cone:
         Slack of the exact friction-cone membership test, relative to the normal force.
     lcp:
@@ -57,7 +55,6 @@ class Tolerances:
     conic: float = 1e-7
     friction: float = 1e-9
     zero_length: float = 1e-12
-    unit_length: float = 1e-6
     cone: float = 1e-12
     lcp: float = 1e-9
     contact_distance: float = 1e-4

@@ -136,6 +136,8 @@ BAD = [
     ("bad_unknown_key.yaml", ["g-key", "contact 1", "'friction'", "unknown key"]),
     ("bad_missing_mu.yaml", ["g-nomu", "contact 1", "'mu'", "required"]),
     ("bad_soft_without_torsion.yaml", ["g-soft", "contact 1", "'torsion'"]),
+    # issue 13 §2: torsion means nothing on a hard contact
+    ("bad_torsion_on_hard.yaml", ["g-torsion", "contact 1", "'torsion'", "hard"]),
     ("bad_contacts_not_list.yaml", ["g-notlist", "'contacts'", "list"]),
     ("bad_malformed.yaml", ["bad_malformed.yaml", "malformed YAML", "line"]),
     ("does_not_exist.yaml", ["does_not_exist.yaml", "no such file"]),
@@ -265,3 +267,23 @@ def test_figure_layout():
             assert "force closure: yes" in fig._suptitle.get_text()
         finally:
             plt.close(fig)
+
+
+def test_soft_elliptic_contacts_from_a_file(run_cli, tmp_path):
+    """The elliptic soft finger is one more model name in grasp files (issue 9 §2)."""
+    path = tmp_path / "elliptic.yaml"
+    path.write_text(
+        "grasps:\n"
+        "  - name: e\n"
+        "    contacts:\n"
+        "      - {point: [-1, 0, 0], normal: [1, 0, 0], mu: 0.5, model: soft_elliptic,"
+        " torsion: 0.05}\n"
+        "      - {point: [1, 0, 0], normal: [-1, 0, 0], mu: 0.5, model: soft_elliptic,"
+        " torsion: 0.05}\n"
+    )
+    status, out, err = run_cli("grasp", path, "--json", "--plot", tmp_path)
+    assert status == 0, err
+    g = json.loads(out)["grasps"][0]
+    assert g["rank_G"] == 6 and g["force_closure"]["closed"] is True
+    assert g["force_closure_exact"]["d_star"] == pytest.approx(1.0, abs=1e-6)
+    assert len(list(tmp_path.glob("*.png"))) == 1

@@ -10,11 +10,7 @@ from hypothesis import strategies as st
 
 from contactmech import Contact, Grasp, InputError, analyze_grasp, force_closure, is_antipodal
 from contactmech.grasp.antipodal import antipodal_margin
-
-
-def rot2(angle: float) -> np.ndarray:
-    c, s = np.cos(angle), np.sin(angle)
-    return np.array([[c, -s], [s, c]])
+from contactmech.spatial import rot2
 
 
 def chord_pair(gamma: float, mu1: float, mu2: float | None = None, model="hard"):

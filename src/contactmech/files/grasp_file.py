@@ -11,10 +11,10 @@
           - {point: [1, 0], normal: [-1, 0], mu: 0.5, model: hard}
 
 Contact keys: ``point``, ``normal`` (into the object; normalised), ``mu`` (required unless
-``model: frictionless``), ``model`` (``hard`` by default, ``frictionless``, ``soft``),
-``torsion`` (required for ``soft``), ``tangent`` (optional, spatial: first tangent of the
-contact frame). Unknown keys are errors; every error names the file, the grasp, the contact
-index and the field.
+``model: frictionless``), ``model`` (``hard`` by default, ``frictionless``, ``soft``,
+``soft_elliptic``), ``torsion`` (required for ``soft`` and ``soft_elliptic``, an error for the
+others), ``tangent`` (optional, spatial: first tangent of the contact frame). Unknown keys
+are errors; every error names the file, the grasp, the contact index and the field.
 """
 
 from __future__ import annotations
@@ -23,7 +23,8 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
-from contactmech.contact import Contact, ContactModel
+from contactmech.cone_models import ContactModel, cone_model
+from contactmech.contact import Contact
 from contactmech.errors import InputError
 from contactmech.files._schema import (
     check_keys,
@@ -101,16 +102,17 @@ def _contact(entry: Any, index: int, grasp_where: str) -> Contact:
     where = f"{grasp_where}, contact {index}"
     check_keys(entry, CONTACT_KEYS, where, required=("point", "normal"))
     model = ContactModel(get_choice(entry, "model", where, [m.value for m in ContactModel], "hard"))
+    spec = cone_model(model)
     point = get_vector(entry, "point", where)
     normal = get_vector(entry, "normal", where, dims=(point.shape[0],))
-    if model is ContactModel.FRICTIONLESS:
-        mu = get_float(entry, "mu", where, default=0.0, minimum=0.0)
+    # what each parameter means, and whether it is required, is the model's (cone_models)
+    mu = get_float(entry, "mu", where, default=None if spec.friction else 0.0)
+    if spec.torsional:
+        torsion = get_float(entry, "torsion", where)
+    elif "torsion" in entry:  # whatever its value: the key means nothing here
+        raise spec.torsion_error(entry["torsion"], where)
     else:
-        mu = get_float(entry, "mu", where, minimum=0.0)
-    if model is ContactModel.SOFT:
-        torsion = get_float(entry, "torsion", where, strictly_positive=True)
-    else:
-        torsion = get_float(entry, "torsion", where, default=0.0, minimum=0.0)
+        torsion = 0.0
     tangent = None
     if entry.get("tangent") is not None:
         tangent = get_vector(entry, "tangent", where, dims=(3,))

@@ -164,9 +164,7 @@ def max_conic_margin(G: np.ndarray, contacts: list[ConicContact], total: float) 
     nonneg_b[-1] = total
     a_zero = np.vstack(zero_rows)
     A = -np.vstack([a_zero, nonneg_rows, *socs])
-    b = np.concatenate(
-        [np.zeros(a_zero.shape[0]), nonneg_b] + [np.zeros(s.shape[0]) for s in socs]
-    )
+    b = np.concatenate([np.zeros(a_zero.shape[0]), nonneg_b] + [np.zeros(s.shape[0]) for s in socs])
     cones = [clarabel.ZeroConeT(a_zero.shape[0]), clarabel.NonnegativeConeT(len(nonneg_b))]
     cones += [clarabel.SecondOrderConeT(s.shape[0]) for s in socs]
     q = np.zeros(nvar)

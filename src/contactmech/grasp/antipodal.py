@@ -32,11 +32,12 @@ def _contact_margins(c1: Contact, c2: Contact) -> tuple[float, float] | None:
     if c1.dim != c2.dim:
         raise InputError("point", c2.point.tolist(), "both contacts must be planar or both spatial")
     chord = c2.point - c1.point
-    length = float(np.linalg.norm(chord))
-    scale = max(float(np.linalg.norm(c1.point)), float(np.linalg.norm(c2.point)))
-    if length == 0.0 or length <= DEFAULT_TOLERANCES.zero_length * scale:  # relative: any unit
+    top = float(np.abs(chord).max())
+    scale = float(np.abs(np.concatenate([c1.point, c2.point])).max())
+    if top == 0.0 or top <= DEFAULT_TOLERANCES.zero_length * scale:  # relative: any unit
         return None
-    u = chord / length
+    u = chord / top
+    u = u / np.linalg.norm(u)
     margins = []
     for contact, direction in ((c1, u), (c2, -u)):
         cos_a = float(direction @ contact.normal)

@@ -102,7 +102,7 @@ def analysis_matrices(grasp: Grasp, tol: Tolerances = DEFAULT_TOLERANCES) -> Ana
     points = grasp.points
     centroid = points.mean(axis=0)
     offsets = points - centroid
-    spread = float(np.linalg.norm(offsets, axis=1).max())
+    spread = _largest_norm(offsets)
     size = float(np.abs(points).max())
     length = spread if spread > 0.0 and spread > tol.zero_length * size else 1.0
     offsets = offsets / length
@@ -140,6 +140,14 @@ def analysis_matrices(grasp: Grasp, tol: Tolerances = DEFAULT_TOLERANCES) -> Ana
         torsion=np.array(torsions),
         length=length,
     )
+
+
+def _largest_norm(rows: np.ndarray) -> float:
+    """``max_i |rows_i|`` without under- or overflow (rows scaled by their largest entry)."""
+    top = float(np.abs(rows).max())
+    if top == 0.0:
+        return 0.0
+    return top * float(np.linalg.norm(rows / top, axis=1).max())
 
 
 def scale_torque_rows(matrix: np.ndarray, length: float) -> np.ndarray:

@@ -69,7 +69,11 @@ class Grasp:
                     "and spatial contacts)",
                     where,
                 )
-        center = np.zeros(dim) if self.center is None else vector(self.center, "center", dim, where).copy()
+        center = (
+            np.zeros(dim)
+            if self.center is None
+            else vector(self.center, "center", dim, where).copy()
+        )
         edges = cone_edges(self.friction_edges, "friction_edges", where)
         center.setflags(write=False)
         object.__setattr__(self, "contacts", contacts)

@@ -13,7 +13,8 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from contactmech.contact import ContactModel
+from contactmech.cone_models import cone_model
+from contactmech.contact import Contact
 from contactmech.friction import wrench_cone
 from contactmech.grasp.model import Grasp
 from contactmech.grasp.report import GraspReport
@@ -26,6 +27,11 @@ __all__ = ["plot_grasp"]
 
 _CONE_COLOR = "tab:orange"
 _NORMAL_COLOR = "tab:blue"
+
+
+def _has_friction(c: Contact) -> bool:
+    """Whether the contact's model has tangential friction and ``mu > 0`` (a cone to draw)."""
+    return cone_model(c.model).friction and c.mu > 0
 
 
 def _verdict(report: GraspReport | None) -> str:
@@ -80,7 +86,7 @@ def _planar_contacts(ax: Any, grasp: Grasp) -> None:
         n = c.normal
         t = perp(n)
         p = c.point
-        if c.model is not ContactModel.FRICTIONLESS and c.mu > 0:
+        if _has_friction(c):
             e1 = n + c.mu * t
             e2 = n - c.mu * t
             e1, e2 = e1 / np.linalg.norm(e1), e2 / np.linalg.norm(e2)
@@ -124,7 +130,7 @@ def _spatial_contacts(ax: Any, grasp: Grasp) -> None:
         n, t1, t2 = frame[:, 0], frame[:, 1], frame[:, 2]
         p = c.point
         ax.quiver(*p, *(length * n), color=_NORMAL_COLOR)
-        if c.model is not ContactModel.FRICTIONLESS and c.mu > 0:
+        if _has_friction(c):
             rim = p + length * (
                 n[None, :] + c.mu * (np.cos(angles)[:, None] * t1 + np.sin(angles)[:, None] * t2)
             ) / np.hypot(1, c.mu)
