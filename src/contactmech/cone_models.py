@@ -18,8 +18,10 @@ Models:
 * ``soft``: ``|f_t| / mu + |tau_n| / torsion <= f_n``, the notes' linear coupling of
   tangential and torsional friction.
 * ``soft_elliptic``: ``f_t^2 / mu^2 + tau_n^2 / torsion^2 <= f_n^2``, the elliptic
-  approximation of the soft-finger limit surface (Howe & Cutkosky 1996; Prattichizzo &
-  Trinkle 2016, §28.3.2, eq. 28.18 with ``e_n = torsion``). It contains the linear cone.
+  approximation of the soft-finger limit surface (Howe & Cutkosky 1996, "Practical
+  force-motion models for sliding manipulation"; the soft-finger model of Prattichizzo &
+  Trinkle's "Grasping" chapter, Springer Handbook of Robotics, with eccentricity
+  ``torsion``). It contains the linear cone.
 
 ``torsion`` is a length (torsional capacity ``torsion * f_n``, as MuJoCo's torsional
 coefficient). A degenerate coefficient (``mu = 0`` or ``torsion = 0``) removes the matching

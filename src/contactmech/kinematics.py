@@ -30,15 +30,13 @@ import numpy as np
 from scipy.linalg import block_diag
 
 from contactmech.errors import InputError
+from contactmech.validation import finite_array, vector
 
 __all__ = ["PlanarFinger", "hand_jacobian", "joint_torques"]
 
 
 def _angles(theta: Any, n: int) -> np.ndarray:
-    arr = np.asarray(theta, dtype=float)
-    if arr.shape != (n,) or not np.all(np.isfinite(arr)):
-        raise InputError("theta", theta, f"must be {n} finite joint angles")
-    return arr
+    return vector(theta, "theta", n)
 
 
 @dataclass(frozen=True, eq=False)
@@ -52,14 +50,12 @@ class PlanarFinger:
     base: np.ndarray | None = None
 
     def __post_init__(self) -> None:
-        lengths = np.asarray(self.lengths, dtype=float)
-        if lengths.ndim != 1 or lengths.size == 0 or not np.all(np.isfinite(lengths)):
-            raise InputError("lengths", self.lengths, "must be a non-empty list of finite numbers")
+        lengths = finite_array(self.lengths, "lengths", shape=(None,)).copy()
+        if lengths.size == 0:
+            raise InputError("lengths", self.lengths, "must be a non-empty list of numbers")
         if np.any(lengths <= 0):
             raise InputError("lengths", self.lengths, "must all be > 0")
-        base = np.zeros(2) if self.base is None else np.asarray(self.base, dtype=float)
-        if base.shape != (2,) or not np.all(np.isfinite(base)):
-            raise InputError("base", self.base, "must be 2 finite numbers")
+        base = np.zeros(2) if self.base is None else vector(self.base, "base", 2).copy()
         object.__setattr__(self, "lengths", lengths)
         object.__setattr__(self, "base", base)
 
@@ -102,7 +98,5 @@ def joint_torques(
     fingers: Sequence[PlanarFinger], thetas: Sequence[Any], forces: Any
 ) -> np.ndarray:
     """Joint torques ``tau = J_f f`` for world-frame tip forces ``forces`` ``(F, 2)``."""
-    f = np.asarray(forces, dtype=float)
-    if f.shape != (len(fingers), 2) or not np.all(np.isfinite(f)):
-        raise InputError("forces", forces, f"must be finite, shape ({len(fingers)}, 2)")
+    f = finite_array(forces, "forces", shape=(len(fingers), 2))
     return hand_jacobian(fingers, thetas).T @ f.reshape(-1)

@@ -1,7 +1,8 @@
 """The cone-model table (issue 9 §2) and the elliptic soft finger it makes easy to add.
 
 References: the elliptic soft-finger cone ``f_t^2 / mu^2 + tau_n^2 / torsion^2 <= f_n^2``
-(Howe & Cutkosky 1996; Prattichizzo & Trinkle, Springer Handbook of Robotics 2016, §28.3.2);
+(Howe & Cutkosky 1996; the soft-finger model of Prattichizzo & Trinkle, "Grasping", Springer
+Handbook of Robotics);
 the linear soft cone of the notes, which it contains (the diamond ``|x| + |y| <= 1`` lies in
 the disc ``x^2 + y^2 <= 1``).
 """

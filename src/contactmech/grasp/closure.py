@@ -6,12 +6,15 @@ strictly compressive normal forces in the null space of ``G_n`` (``d* > 0``).
 Force closure: ``rank(G) = 3 / 6`` **and** LP2 finds an internal force strictly inside the
 (polyhedral) friction cones; with finger Jacobians also LP3 finds no structural internal force
 (``N(G) ∩ N(J_f)`` holds no compressive force). ``exact=True`` replaces LP2 by a
-second-order-cone program over the true circular cones (Clarabel), so grasps between the
-inscribed pyramid and the Coulomb cone are classified correctly.
+second-order-cone program over the exact cones (Clarabel; each contact model gives its
+conic block, see :mod:`contactmech.cone_models`), so grasps between the inscribed pyramid
+and the exact cone are classified correctly.
 
-Both rank tests and programs run on grasp matrices whose torque rows are divided by the
-grasp's characteristic length, so verdicts do not depend on the unit of length. Columns that
-a contact cannot transmit (tangential ones when ``mu = 0``) are left out of the rank test.
+Both rank tests and programs run on grasp matrices built from positions normalised by the
+grasp's characteristic length about the contacts' centroid
+(:func:`~contactmech.grasp.matrix.analysis_matrices`), so verdicts and ``d*`` do not depend
+on the unit of length (tested from 1e-12 m to 1e9 m). Columns that a contact cannot transmit
+(tangential ones when ``mu = 0``) are left out of the rank test; ``rank`` reports that rank.
 
 References: Murray, Li & Sastry (1994), §5.4; Prattichizzo & Trinkle (2016), §28.4.
 """
@@ -39,6 +42,7 @@ from contactmech.grasp._programs import (
 from contactmech.grasp.matrix import AnalysisMatrices, analysis_matrices, matrix_rank
 from contactmech.grasp.model import Grasp, cone_edges
 from contactmech.tolerances import DEFAULT_TOLERANCES, Tolerances
+from contactmech.validation import finite_array
 
 __all__ = ["ClosureResult", "ClosureStatus", "force_closure", "form_closure"]
 
@@ -379,10 +383,10 @@ def _torque_map(grasp: Grasp, finger_jacobians: Sequence[np.ndarray] | np.ndarra
     to_world = [c.jacobian(c.point) for c in grasp.contacts]  # (3 or 6, k_i)
     allowed = (d,) if d == 2 else (d, 6)
     if isinstance(finger_jacobians, np.ndarray) and finger_jacobians.ndim == 2:
-        hand = np.asarray(finger_jacobians, dtype=float)
+        hand = finite_array(finger_jacobians, "finger_jacobians", shape=(None, None))
         per, extra = divmod(hand.shape[1], grasp.num_contacts)
-        if extra or per not in allowed or not np.all(np.isfinite(hand)):
-            raise InputError("finger_jacobians", hand.shape, f"must be finite with N*{d} columns")
+        if extra or per not in allowed:
+            raise InputError("finger_jacobians", hand.shape, f"must have N*{d} columns")
         mats = [hand[:, i * per : (i + 1) * per] for i in range(grasp.num_contacts)]
         return np.hstack([m @ w[:per, :] for m, w in zip(mats, to_world)])
     given = list(finger_jacobians)
@@ -394,11 +398,9 @@ def _torque_map(grasp: Grasp, finger_jacobians: Sequence[np.ndarray] | np.ndarra
     rows = []
     start = 0
     for i, (m, c, w) in enumerate(zip(given, grasp.contacts, to_world)):
-        arr = np.asarray(m, dtype=float)
-        if arr.ndim != 2 or arr.shape[1] not in allowed or not np.all(np.isfinite(arr)):
-            raise InputError(
-                f"finger_jacobians[{i}]", arr.shape, f"must be finite, shape (n_joints, {d})"
-            )
+        arr = finite_array(m, f"finger_jacobians[{i}]", shape=(None, None))
+        if arr.shape[1] not in allowed:
+            raise InputError(f"finger_jacobians[{i}]", arr.shape, f"must be (n_joints, {d})")
         block = np.zeros((arr.shape[0], total))
         block[:, start : start + c.num_components] = arr @ w[: arr.shape[1], :]
         rows.append(block)

@@ -91,7 +91,8 @@ def analysis_matrices(grasp: Grasp, tol: Tolerances = DEFAULT_TOLERANCES) -> Ana
     Closure does not depend on the reference point (moving it multiplies ``G`` on the left
     by an invertible matrix), nor on units. So positions are normalised first: with ``c``
     the centroid of the contacts and ``L`` the largest distance from it (the characteristic
-    length; 1 when the contacts coincide to rounding, ``L <= zero_length * max|p|``), the
+    length; when the contacts coincide to rounding, ``L <= zero_length * max|p|``, the lever
+    arms are 0 and ``L = 1``), the
     Jacobians are taken at ``(p - c) / L`` about the origin, which is ``G`` about ``c`` with
     its torque rows divided by ``L``. A soft contact's torsional moment is measured in units
     of ``torsion`` (its column ``(0, n) / L`` times ``torsion``). This keeps rank tests and
@@ -104,8 +105,12 @@ def analysis_matrices(grasp: Grasp, tol: Tolerances = DEFAULT_TOLERANCES) -> Ana
     offsets = points - centroid
     spread = _largest_norm(offsets)
     size = float(np.abs(points).max())
-    length = spread if spread > 0.0 and spread > tol.zero_length * size else 1.0
-    offsets = offsets / length
+    if spread > 0.0 and spread > tol.zero_length * size:
+        length = spread
+        offsets = offsets / length
+    else:  # the contacts coincide to rounding: no lever arms
+        length = 1.0
+        offsets = np.zeros_like(offsets)
     jacobians = []
     torque_only: list[bool] = []  # the torsion columns (0, n)
     scale: list[float] = []
