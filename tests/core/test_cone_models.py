@@ -180,7 +180,12 @@ def test_soft_conic_block_with_its_auxiliary_variable(values, mu, torsion):
     margin = f[0] - np.hypot(f[1], f[2]) / mu - abs(f[3]) / torsion
     assume(abs(margin) > 1e-2 and f[0] > 1e-2)
     block = spec.conic_block(mu, torsion, 3)
-    found = any(
-        _in_conic_block(block, np.append(f, u)) for u in np.linspace(0.0, max(f[0], 0.0), 2001)
+    u = np.linspace(0.0, max(f[0], 0.0), 2001)
+    z = np.vstack([np.repeat(f[:, None], u.size, axis=1), u[None, :]])  # (5, grid)
+    ok = np.all(block.nonneg @ z >= -1e-12, axis=0) & np.all(
+        np.abs(block.zero @ z) <= 1e-12, axis=0
     )
-    assert found == spec.contains(f, mu, torsion, 0.0)
+    for soc in block.socs:
+        v = soc @ z
+        ok &= v[0] >= np.linalg.norm(v[1:], axis=0) - 1e-12
+    assert bool(ok.any()) == spec.contains(f, mu, torsion, 0.0)

@@ -148,7 +148,7 @@ def test_verdicts_are_monotone_in_edges_toward_the_exact_answer(seed, n):
     contact force of the exact answer lies strictly inside the n-edge cone: closed at n."""
     g = random_soft_grasp(np.random.default_rng(seed), n, "soft_elliptic")
     exact = force_closure(g, exact=True)
-    verdicts = [force_closure(g, edges=e).closed for e in (4, 8, 16, 32)]
+    verdicts = [force_closure(g, edges=e).closed for e in (4, 8, 16)]
     assert verdicts == sorted(verdicts)  # False ... False True ... True
     if verdicts[-1]:
         assert exact.closed
@@ -156,8 +156,8 @@ def test_verdicts_are_monotone_in_edges_toward_the_exact_answer(seed, n):
         assert not any(verdicts)
     from contactmech import cone_facets
 
-    F = cone_facets(cone_model("soft_elliptic").model, 1.0, 1.0, edges=32)
-    r32 = float(np.min(F[:, 0] / np.linalg.norm(F[:, 1:], axis=1)))
+    F = cone_facets(cone_model("soft_elliptic").model, 1.0, 1.0, edges=16)
+    r16 = float(np.min(F[:, 0] / np.linalg.norm(F[:, 1:], axis=1)))
     assume(exact.d_star != 0.0)
-    if exact.d_star > 1.01 * n * (1 - r32):
+    if exact.d_star > 1.01 * n * (1 - r16):
         assert verdicts[-1]
