@@ -290,6 +290,8 @@ class Soft(ConeModel):
         tau = abs(float(f[3]))
         if mu == 0.0:
             return ft <= slack and tau <= torsion * fn + slack
+        if torsion == 0.0:  # no torsional capacity: the hard cone
+            return tau <= slack and ft <= mu * fn + slack
         return ft / mu + tau / torsion <= fn + slack * (1.0 / mu + 1.0 / torsion)
 
     def conic_block(self, mu: float, torsion: float, dim: int) -> ConicBlock:
@@ -322,6 +324,10 @@ class SoftElliptic(ConeModel):
     edges it is the linear soft cone's bipyramid; doubling ``edges`` keeps every generator,
     so the approximations are nested and grow toward the exact cone. The exact cone is one
     second-order cone ``(min(mu, T) f_n, (T / s) f_t, (mu / s) tau)`` with ``s = max(mu, T)``.
+
+    >>> S = SoftElliptic().generators(0.5, 0.1, 3, 8)
+    >>> S.shape, bool(np.allclose((S[1] ** 2 + S[2] ** 2) / 0.5**2 + S[3] ** 2 / 0.1**2, 1.0))
+    ((4, 26), True)
     """
 
     model = ContactModel.SOFT_ELLIPTIC

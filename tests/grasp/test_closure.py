@@ -604,3 +604,28 @@ def test_soft_fingers_rank_test_is_scale_free(scale):
     g = sphere_points([[-scale, 0, 0], [scale, 0, 0]], 0.5, model="soft", torsion=0.05 * scale)
     r = force_closure(g)
     assert r.rank == 6 and r.closed
+
+
+@pytest.mark.parametrize("model", ["soft", "soft_elliptic"])
+def test_exact_test_with_one_negligible_torsion_among_soft_fingers(model):
+    """Antipodal soft fingers on the unit sphere plus a third soft finger whose torsion
+    (1e-13) counts as none: its cone is then the hard cone, so the exact d* equals that of
+    the same grasp with a hard third finger. The conic program used to leave that contact's
+    normal force without its margin (d* = 1.5, SOLVER_FAILED by the re-check)."""
+
+    def grasp(third: Contact) -> Grasp:
+        return Grasp(
+            [
+                Contact([-1, 0, 0], [1, 0, 0], mu=0.5, model="soft", torsion=0.05),
+                Contact([1, 0, 0], [-1, 0, 0], mu=0.5, model="soft", torsion=0.05),
+                third,
+            ]
+        )
+
+    hard = force_closure(grasp(Contact([0, 1, 0], [0, -1, 0.3], mu=0.5)), exact=True)
+    soft = force_closure(
+        grasp(Contact([0, 1, 0], [0, -1, 0.3], mu=0.5, model=model, torsion=1e-13)), exact=True
+    )
+    assert hard.status is ClosureStatus.CLOSED
+    assert soft.status is ClosureStatus.CLOSED, soft.message
+    assert soft.d_star == pytest.approx(hard.d_star, abs=1e-6)
