@@ -161,3 +161,52 @@ def test_verdicts_are_monotone_in_edges_toward_the_exact_answer(seed, n):
     assume(exact.d_star != 0.0)
     if exact.d_star > 1.01 * n * (1 - r16):
         assert verdicts[-1]
+
+
+def mixed_grasp(rng: np.random.Generator, n: int) -> Grasp:
+    """Contacts of every spatial model, spread as in random_soft_grasp."""
+    g = random_soft_grasp(rng, n, "soft_elliptic")
+    models = rng.choice(["frictionless", "hard", "soft", "soft_elliptic"], size=n)
+    return g.with_contacts(
+        [
+            Contact(
+                c.point,
+                c.normal,
+                mu=c.mu,
+                model=str(m),
+                torsion=c.torsion if cone_model(str(m)).torsional else 0.0,
+                tangent=c.tangent,
+            )
+            for c, m in zip(g.contacts, models)
+        ]
+    )
+
+
+@settings(max_examples=30, deadline=None)
+@given(SEEDS, st.integers(2, 4))
+def test_inscribed_cones_never_close_what_the_exact_cones_do_not(seed, n):
+    """Every polyhedral cone is inscribed in its exact cone, for every model."""
+    g = mixed_grasp(np.random.default_rng(seed), n)
+    lp, exact = force_closure(g), force_closure(g, exact=True)
+    assert lp.rank == exact.rank
+    if lp.closed and lp.d_star > 1e-6:
+        assert exact.closed
+
+
+@settings(max_examples=20, deadline=None)
+@given(SEEDS, st.integers(2, 3), st.booleans())
+def test_elliptic_verdicts_are_invariant_under_rigid_motion(seed, n, exact):
+    """Moving the whole grasp (tangents included, so the polyhedral cones move with it)
+    changes no verdict and no d*."""
+    rng = np.random.default_rng(seed)
+    g = random_soft_grasp(rng, n, "soft_elliptic")
+    q, _ = np.linalg.qr(rng.normal(size=(3, 3)))
+    if np.linalg.det(q) < 0:
+        q[:, 0] = -q[:, 0]
+    shift = rng.normal(size=3)
+    assert g.center is not None
+    moved = g.with_contacts([c.moved(q, shift) for c in g.contacts], center=q @ g.center + shift)
+    a, b = force_closure(g, exact=exact), force_closure(moved, exact=exact)
+    assume(a.d_star == 0.0 or a.d_star > 1e-6)
+    assert (a.closed, a.rank) == (b.closed, b.rank)
+    assert b.d_star == pytest.approx(a.d_star, abs=1e-6 if exact else 1e-8)
