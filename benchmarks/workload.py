@@ -1,8 +1,9 @@
 """The row every benchmark produces, so that one runner can print and record them all.
 
-Each ``benchmarks/bench_*.py`` module exposes ``workloads(quick: bool) -> list[Workload]``.
-A workload measures contactmech and, in the same run, the peer a user would pick instead
-(a bare scipy/HiGHS loop, quantecon, pymunk, ...), and says whether their answers agree.
+Each ``benchmarks/bench_*.py`` module exposes ``workloads(quick: bool) -> list[Workload]``
+(and optionally ``fidelity(quick: bool) -> list[FidelityCheck]``). A workload measures
+contactmech and, in the same run, the peer a user would pick instead (a bare scipy/HiGHS
+loop, quantecon, pymunk, ...), and says whether their answers agree.
 ``ratio`` is always contactmech's speed over the peer's (> 1: contactmech is faster),
 whatever the unit.
 """
@@ -49,3 +50,19 @@ class Workload:
 def speed_ratio(ours: float, peer: float, higher_is_better: bool) -> float:
     """contactmech's speed over the peer's: > 1 means contactmech is faster."""
     return ours / peer if higher_is_better else peer / ours
+
+
+@dataclass(frozen=True)
+class FidelityCheck:
+    """One engine on one physical scenario: what a result is worth, beside how fast it comes.
+
+    ``measure()`` runs ``engine`` on ``scenario`` and returns named metrics (e.g. ``{"creep
+    [m]": 3e-19}``); it raises :class:`PeerMissing` when the engine is not installed. The
+    runner prints one row per (scenario, metric) and one column per engine.
+    """
+
+    scenario: str
+    engine: str
+    measure: Callable[[], dict[str, float]]
+    group: str = "fidelity"
+    note: str = ""
