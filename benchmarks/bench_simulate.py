@@ -76,6 +76,13 @@ class ContactmechSim:
         self.twist = np.array([b.twist for b in scene.bodies])
 
     def run(self, steps: int) -> None:
+        # Trajectories keep every state: chunks bound the memory of long fast runs (48 MB).
+        chunk = max(1000, 1_000_000 // len(self.bodies))
+        while steps > 0:
+            self._simulate(min(steps, chunk))
+            steps -= chunk
+
+    def _simulate(self, steps: int) -> None:
         bodies = tuple(
             replace(b, position=p[:2], angle=p[2], velocity=v[:2], angular_velocity=v[2])
             for b, p, v in zip(self.bodies, self.pose, self.twist)
@@ -196,8 +203,8 @@ def workloads(quick: bool) -> list[Workload]:
             unit="steps/s",
             ours=pile,
             higher_is_better=True,
-            note="pile of 100 circles: hex-packed at rest, one island of 281 contacts (an LCP "
-            "of 1,124 unknowns) per step; issue 7 asks for 10x the pure-Python step",
+            note="pile of 100 circles: hex-packed at rest, one island of about 280 contacts "
+            "(an LCP of about 1,100 unknowns) per step; issue 7 asks for 10x the pure-Python step",
         )
     )
     return rows

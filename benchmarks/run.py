@@ -149,7 +149,7 @@ def run(
         try:
             metrics = {k: float(v) for k, v in c.measure().items()}
         except PeerMissing as exc:
-            report.notes.append(f"{c.engine} not run on '{c.scenario}': {exc}")
+            _note(report.notes, f"{c.engine} skipped: {exc}")
             metrics = "not installed"
         except Exception as exc:
             report.notes.append(f"{c.engine} on '{c.scenario}' raised {_brief(exc)}")
@@ -170,7 +170,7 @@ def _run_workload(w: Workload, notes: list[str]) -> SpeedRow:
         try:
             theirs = w.peer()
         except PeerMissing as exc:
-            notes.append(f"'{w.name}': peer skipped, {exc}")
+            _note(notes, f"{w.peer_name or 'peer'} skipped: {exc}")
             peer_value = "not installed"
         except Exception as exc:
             notes.append(f"'{w.name}': peer {w.peer_name} raised {_brief(exc)}")
@@ -188,8 +188,8 @@ def _run_workload(w: Workload, notes: list[str]) -> SpeedRow:
     target = "" if w.target is None else f"≥ {w.target:g}×"
     if met is not None:
         target += " met" if met else " not met"
-    if w.note and w.note not in notes:
-        notes.append(w.note)
+    if w.note:
+        _note(notes, w.note)
     return SpeedRow(
         w.group,
         w.name,
@@ -201,6 +201,11 @@ def _run_workload(w: Workload, notes: list[str]) -> SpeedRow:
         agree,
         error=peer_value.startswith("error") or agree.startswith("error"),
     )
+
+
+def _note(notes: list[str], text: str) -> None:
+    if text not in notes:
+        notes.append(text)
 
 
 def _error_row(group: str, name: str, exc: BaseException, peer: str = "") -> SpeedRow:
