@@ -246,6 +246,10 @@ def machine() -> dict[str, str]:
         "OS": platform.platform(),
         "Python": platform.python_version(),
     }
+    if hasattr(os, "getloadavg"):
+        info["load average (1, 5, 15 min) at the end"] = ", ".join(
+            f"{x:.2f}" for x in os.getloadavg()
+        )
     for dist in ("contactmech", "numpy", "scipy", "numba"):
         info[dist] = _version(dist)
     commit = _git_commit()
@@ -270,19 +274,22 @@ def _version(dist: str) -> str:
         return "not installed"
 
 
-def _git_commit() -> str:
+def _git(*args: str) -> str | None:
     try:
         out = subprocess.run(
-            ["git", "rev-parse", "--short", "HEAD"],
-            cwd=HERE,
-            capture_output=True,
-            text=True,
-            timeout=5,
-            check=False,
+            ["git", *args], cwd=HERE, capture_output=True, text=True, timeout=5, check=False
         )
     except (OSError, subprocess.SubprocessError):
+        return None
+    return out.stdout.strip() if out.returncode == 0 else None
+
+
+def _git_commit() -> str:
+    """The short commit of the tree measured, marked when it has uncommitted changes."""
+    commit = _git("rev-parse", "--short", "HEAD")
+    if not commit:
         return ""
-    return out.stdout.strip() if out.returncode == 0 else ""
+    return commit + (" + uncommitted changes" if _git("status", "--porcelain", "-uno") else "")
 
 
 SPEED_HEADER = ["workload", "contactmech", "peer", "peer, same run", "ratio", "target", "agree"]
