@@ -23,11 +23,15 @@ from contactmech.files.push_file import PushProblem, load_push
 from contactmech.files.scene_file import load_scene
 from contactmech.friction import cone_facets, cone_generators, in_cone, wrench_cone
 from contactmech.grasp import (
+    BATCH_STATUSES,
+    BatchClosureResult,
     ClosureResult,
     ClosureStatus,
     Grasp,
     force_closure,
+    force_closure_batch,
     form_closure,
+    form_closure_batch,
     grasp_matrix,
     is_antipodal,
     normal_grasp_matrix,
@@ -48,7 +52,9 @@ from contactmech.tolerances import DEFAULT_TOLERANCES, Tolerances
 __version__ = "0.1.0"
 
 __all__ = [
+    "BATCH_STATUSES",
     "DEFAULT_TOLERANCES",
+    "BatchClosureResult",
     "ClosureResult",
     "ClosureStatus",
     "Contact",
@@ -71,7 +77,9 @@ __all__ = [
     "cone_facets",
     "cone_generators",
     "force_closure",
+    "force_closure_batch",
     "form_closure",
+    "form_closure_batch",
     "grasp_matrix",
     "hand_jacobian",
     "in_cone",
