@@ -360,7 +360,7 @@ def _center(center: Any, batch: int, dim: int) -> np.ndarray | None:
     return cen
 
 
-def _first(bad: np.ndarray) -> tuple[int, ...]:
+def _first(bad: Any) -> tuple[int, ...]:
     """Index of the first ``True`` of ``bad`` (row-major)."""
     return tuple(int(i) for i in np.unravel_index(int(np.argmax(bad)), bad.shape))
 
@@ -379,7 +379,7 @@ def _checked_chunk(
     with np.errstate(invalid="ignore", over="ignore"):
         bad = ~np.isfinite(chunk) | (np.abs(chunk) > MAX_MAGNITUDE)
     if bad.any():
-        index = _first(bad.any(axis=2))
+        index = _first(np.any(bad, axis=2))
         raise InputError(
             _label(name, index, start),
             chunk[index],

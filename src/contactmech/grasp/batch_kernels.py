@@ -34,6 +34,8 @@ the tests compare the compiled one with.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from numba import njit
 
@@ -64,8 +66,14 @@ def _singular_values(a: np.ndarray, rows: int, cols: int, out: np.ndarray) -> No
     """Singular values of ``a[:rows, :cols]`` into ``out[:rows]`` (one-sided Jacobi on rows).
 
     Overwrites ``a``. Rows are rotated pairwise until mutually orthogonal; their norms are
-    then the singular values (Demmel & Veselić 1992 for the accuracy).
+    then the singular values (Demmel & Veselić 1992 for the accuracy). Rows shorter than
+    ``1e-16 |A|_F`` are left alone (their value is below any rank tolerance).
     """
+    frobenius = 0.0  # invariant under the rotations
+    for p in range(rows):
+        for k in range(cols):
+            frobenius += a[p, k] * a[p, k]
+    negligible = 1e-32 * frobenius  # rows below 1e-16 |A|_F are zero for any rank test
     for _sweep in range(_JACOBI_SWEEPS):
         rotated = False
         for p in range(rows - 1):
@@ -77,11 +85,13 @@ def _singular_values(a: np.ndarray, rows: int, cols: int, out: np.ndarray) -> No
                     alpha += a[p, k] * a[p, k]
                     beta += a[q, k] * a[q, k]
                     gamma += a[p, k] * a[q, k]
-                if gamma == 0.0 or abs(gamma) <= 1e-15 * np.sqrt(alpha * beta):
+                if alpha <= negligible or beta <= negligible:
+                    continue
+                if abs(gamma) <= 1e-15 * np.sqrt(alpha) * np.sqrt(beta):
                     continue
                 rotated = True
                 zeta = (beta - alpha) / (2.0 * gamma)
-                t = (1.0 if zeta >= 0.0 else -1.0) / (abs(zeta) + np.sqrt(1.0 + zeta * zeta))
+                t = (1.0 if zeta >= 0.0 else -1.0) / (abs(zeta) + math.hypot(1.0, zeta))
                 c = 1.0 / np.sqrt(1.0 + t * t)
                 s = c * t
                 for k in range(cols):
