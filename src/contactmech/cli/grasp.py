@@ -1,4 +1,9 @@
-"""``contactmech grasp FILE [--json] [--plot DIR]``: analyse every grasp of a grasp file."""
+"""``contactmech grasp FILE [--json] [--plot DIR]``: analyse every grasp of a grasp file.
+
+``contactmech grasp --batch FILE.npz [--out VERDICTS.npz]``: force closure of a batch of
+grasps given as arrays (:mod:`contactmech.files.batch_file`); writes the verdicts, or without
+``--out`` prints how many grasps ended with each status.
+"""
 
 from __future__ import annotations
 
@@ -8,7 +13,9 @@ from pathlib import Path
 from typing import Any
 
 from contactmech.cli._common import dump_json, use_agg_backend
+from contactmech.errors import InputError
 from contactmech.files.grasp_file import load_grasps
+from contactmech.grasp.batch import BatchClosureResult, force_closure_batch
 from contactmech.grasp.report import GraspReport, analyze_grasp
 
 __all__ = ["register", "run", "run_demo"]
@@ -18,15 +25,31 @@ def register(subparsers: Any) -> None:
     parser = subparsers.add_parser(
         "grasp",
         help="form closure, force closure and antipodal tests of the grasps in a file",
-        description="Analyse every grasp of a grasp file (YAML or JSON).",
+        description="Analyse every grasp of a grasp file (YAML or JSON), or decide force "
+        "closure of a batch of grasps given as arrays (--batch FILE.npz).",
     )
-    parser.add_argument("file", help="grasp file (.yaml, .yml or .json)")
+    parser.add_argument("file", nargs="?", help="grasp file (.yaml, .yml or .json)")
     parser.add_argument("--json", action="store_true", help="print the results as JSON")
     parser.add_argument("--plot", metavar="DIR", help="write one PNG per grasp into DIR")
+    parser.add_argument(
+        "--batch",
+        metavar="FILE.npz",
+        help="arrays points, normals, mu (optional: torsion, center, model): force closure "
+        "of every grasp, a count summary unless --out is given",
+    )
+    parser.add_argument(
+        "--out", metavar="VERDICTS.npz", help="with --batch: write closed, d_star, rank, status"
+    )
     parser.set_defaults(run=run)
 
 
 def run(args: argparse.Namespace) -> int:
+    if args.batch is not None:
+        return run_batch(args)
+    if args.out is not None:
+        raise InputError("--out", args.out, "is for --batch only")
+    if args.file is None:
+        raise InputError("FILE", None, "give a grasp file, or --batch FILE.npz")
     reports = [analyze_grasp(g) for g in load_grasps(args.file)]
     if args.json:
         dump_json({"grasps": [r.to_dict() for r in reports]})
@@ -37,6 +60,44 @@ def run(args: argparse.Namespace) -> int:
         if not args.json:
             print(f"wrote {len(paths)} figure(s) to {args.plot}")
     return 0
+
+
+def run_batch(args: argparse.Namespace) -> int:
+    """``--batch``: read the arrays, decide every grasp, write or summarise the verdicts."""
+    from contactmech.files.batch_file import load_grasp_batch, save_verdicts
+
+    for flag, given in (("FILE", args.file), ("--json", args.json), ("--plot", args.plot)):
+        if given:
+            raise InputError(flag, given, "cannot be combined with --batch")
+    batch = load_grasp_batch(args.batch)
+    try:
+        result = force_closure_batch(
+            batch.points,
+            batch.normals,
+            batch.mu,
+            model=batch.model,
+            torsion=batch.torsion,
+            center=batch.center,
+        )
+    except InputError as exc:  # name the file as well as the array and index
+        raise InputError(exc.field, exc.value, exc.reason, batch.source) from None
+    if args.out is None:
+        print(format_counts(result))
+    else:
+        path = save_verdicts(args.out, result)
+        print(f"wrote {len(result)} verdicts to {path}")
+    return 0
+
+
+def format_counts(result: BatchClosureResult) -> str:
+    """``B grasps: X closed, Y not closed`` and one line per status."""
+    counts = result.counts()
+    total = len(result)
+    closed = int(result.closed.sum())
+    lines = [f"{total} grasps: {closed} closed, {total - closed} not closed"]
+    width = max(len(s.value) for s in counts)
+    lines += [f"  {s.value.ljust(width)}  {n}" for s, n in counts.items()]
+    return "\n".join(lines)
 
 
 def _yes(flag: bool | None) -> str:
