@@ -240,6 +240,21 @@ def test_empty_batch_and_float32_input():
     np.testing.assert_array_equal(as32.d_star, ref.d_star)
 
 
+def test_read_only_and_strided_input_use_the_one_compiled_signature():
+    rng = np.random.default_rng(6)
+    p, nrm, mu, _ = random_arrays(rng, 20, 3, 3)
+    ref = cm.force_closure_batch(p, nrm, mu)
+    for arr in (p, nrm, mu):
+        arr.setflags(write=False)
+    frozen = cm.force_closure_batch(p, nrm, mu)
+    strided = cm.force_closure_batch(
+        np.asfortranarray(p), np.asfortranarray(nrm), np.asfortranarray(mu)
+    )
+    np.testing.assert_array_equal(frozen.d_star, ref.d_star)
+    np.testing.assert_array_equal(strided.d_star, ref.d_star)
+    assert len(batch_kernels.closure_kernel.signatures) == 1
+
+
 def good(batch=20, n=3, dim=3):
     p, nrm, mu, tor = random_arrays(np.random.default_rng(0), batch, n, dim)
     return p, nrm, mu, tor

@@ -371,11 +371,18 @@ def _label(name: str, index: tuple[int, ...], start: int) -> str:
     return f"{name}[{', '.join(str(i) for i in (index[0] + start, *index[1:]))}]"
 
 
+def _float_rows(arr: np.ndarray, start: int, stop: int) -> np.ndarray:
+    """Rows ``start:stop`` as a writable C-contiguous float64 array (a view when possible):
+    the one array type the kernel is compiled for (numba types read-only arrays apart)."""
+    chunk = np.ascontiguousarray(arr[start:stop], dtype=np.float64)
+    return chunk if chunk.flags.writeable else chunk.copy()
+
+
 def _checked_chunk(
     arr: np.ndarray, name: str, start: int, stop: int, tol: Tolerances, nonzero: bool
 ) -> np.ndarray:
     """Rows ``start:stop`` of a ``(B, N, d)`` array as float64, finite, bounded (nonzero)."""
-    chunk = np.ascontiguousarray(arr[start:stop], dtype=np.float64)
+    chunk = _float_rows(arr, start, stop)
     with np.errstate(invalid="ignore", over="ignore"):
         bad = ~np.isfinite(chunk) | (np.abs(chunk) > MAX_MAGNITUDE)
     if bad.any():
@@ -399,7 +406,7 @@ def _coefficient_chunk(
     """Rows ``start:stop`` of a coefficient as a ``(rows, N)`` float64 array, checked."""
     if not isinstance(value, np.ndarray):
         return np.full((stop - start, n), float(value))
-    chunk = np.ascontiguousarray(value[start:stop], dtype=np.float64)
+    chunk = _float_rows(value, start, stop)
     with np.errstate(invalid="ignore"):
         bad = ~np.isfinite(chunk) | (chunk > MAX_MAGNITUDE)
     if bad.any():
