@@ -143,6 +143,21 @@ def test_degenerate_grasps_agree_with_part_one(dim, model):
         assert_same(form, reference(p, nrm, mu, test="form"))
 
 
+@pytest.mark.parametrize(("dim", "model"), [(2, "hard"), (3, "hard"), (3, "soft")])
+def test_lattice_grasps_agree_with_part_one(dim, model):
+    """Points on the integer lattice, axis-aligned normals, mu in {0, 0.5, 1, 1e3}: highly
+    degenerate LPs (many ties in every ratio test), the case that makes a simplex cycle."""
+    rng = np.random.default_rng(dim)
+    batch, n = 120, int(rng.integers(3, 7))
+    axes = np.vstack([np.eye(dim), -np.eye(dim)])
+    p = rng.integers(-1, 2, size=(batch, n, dim)).astype(float)
+    nrm = axes[rng.integers(0, 2 * dim, size=(batch, n))]
+    mu = rng.choice([0.0, 0.5, 1.0, 1e3], size=(batch, n))
+    torsion = rng.choice([0.5, 1.0, 1e-12], size=(batch, n)) if model == "soft" else None
+    result = cm.force_closure_batch(p, nrm, mu, model=model, torsion=torsion)
+    assert_same(result, reference(p, nrm, mu, model, torsion), min_closed=0.02)
+
+
 def test_pinch_closed_form():
     """Two opposed hard fingers, mu = 0.5: d* = 0.5 (generator weights 0.5 each, total N = 2;
     the value part 1 documents); tilt the line of the fingers beyond atan(mu) and it opens."""
