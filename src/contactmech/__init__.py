@@ -23,6 +23,7 @@ from contactmech.files.push_file import PushProblem, load_push
 from contactmech.files.scene_file import load_scene
 from contactmech.friction import cone_facets, cone_generators, in_cone, wrench_cone
 from contactmech.grasp import (
+    BATCH_METHODS,
     BATCH_STATUSES,
     BatchClosureResult,
     ClosureResult,
@@ -52,6 +53,7 @@ from contactmech.tolerances import DEFAULT_TOLERANCES, Tolerances
 __version__ = "0.1.0"
 
 __all__ = [
+    "BATCH_METHODS",
     "BATCH_STATUSES",
     "DEFAULT_TOLERANCES",
     "BatchClosureResult",

@@ -158,6 +158,21 @@ def test_lattice_grasps_agree_with_part_one(dim, model):
     assert_same(result, reference(p, nrm, mu, model, torsion), min_closed=0.02)
 
 
+def test_unverified_simplex_answers_fall_back_to_part_one():
+    """Cones a million times wider than long (mu = 1e6) defeat the simplex's re-check on
+    some grasps; those get part 1's answer (method "lp"), so every verdict still matches."""
+    rng = np.random.default_rng(0)
+    p, nrm, _, _ = random_arrays(rng, 50, 4, 3, spread=0.5)
+    mu = np.full((50, 4), 1e6)
+    result = cm.force_closure_batch(p, nrm, mu)
+    methods = [cm.BATCH_METHODS[k] for k in result.method]
+    assert "lp" in methods and "simplex" in methods
+    ref = reference(p, nrm, mu)
+    solved = ref[3] != cm.BATCH_STATUSES.index(cm.ClosureStatus.SOLVER_FAILED)
+    np.testing.assert_array_equal(result.closed[solved], ref[0][solved])
+    np.testing.assert_allclose(result.d_star[solved], ref[1][solved], rtol=0, atol=D_TOL)
+
+
 def test_pinch_closed_form():
     """Two opposed hard fingers, mu = 0.5: d* = 0.5 (generator weights 0.5 each, total N = 2;
     the value part 1 documents); tilt the line of the fingers beyond atan(mu) and it opens."""

@@ -2,6 +2,7 @@
 
 from contactmech.grasp.antipodal import antipodal_margin, is_antipodal
 from contactmech.grasp.batch import (
+    BATCH_METHODS,
     BATCH_STATUSES,
     BatchClosureResult,
     force_closure_batch,
@@ -12,6 +13,7 @@ from contactmech.grasp.matrix import grasp_matrix, normal_grasp_matrix
 from contactmech.grasp.model import Grasp
 
 __all__ = [
+    "BATCH_METHODS",
     "BATCH_STATUSES",
     "BatchClosureResult",
     "ClosureResult",

@@ -7,16 +7,19 @@ contacts each, given as arrays ``(B, N, d)``, with the verdicts of
 arms about the contacts' centroid divided by the characteristic length), the same rank test,
 the same LP (LP2 in generator form, LP1 for form closure) with the same meaning of ``d*`` and
 the same tolerances. The LP is solved by a small dense simplex compiled with numba
-(:mod:`contactmech.grasp.batch_kernels`) instead of one HiGHS call per grasp.
+(:mod:`contactmech.grasp.batch_kernels`) instead of one HiGHS call per grasp. The rare grasp
+whose simplex answer fails its re-check (badly scaled cones, e.g. ``mu`` of 1e6) is handed to
+part 1 itself, so it gets part 1's verdict too (``method`` code 2).
 
-Grasps stream through in chunks of :data:`CHUNK` grasps: besides the results (23 bytes per
+Grasps stream through in chunks of :data:`CHUNK` grasps: besides the results (24 bytes per
 grasp) the working memory does not grow with ``B``. A progress bar appears on stderr when a
 batch runs longer than about a second (only on a terminal; ``progress=False`` turns it off,
 ``progress=True`` shows it from the start).
 
 Status codes (``BatchClosureResult.status``) map to :class:`ClosureStatus` through
 :data:`BATCH_STATUSES`: ``0`` closed, ``1`` rank deficient, ``2`` no internal force,
-``3`` solver failed.
+``3`` solver failed. ``BatchClosureResult.method`` codes are those of :data:`BATCH_METHODS`:
+``0`` the rank test decided, ``1`` the compiled simplex, ``2`` part 1's HiGHS path.
 
 >>> import numpy as np
 >>> points = np.array([[[-1.0, 0.0], [1.0, 0.0]], [[-1.0, 0.0], [1.0, 1.5]]])
@@ -37,14 +40,16 @@ from typing import Any
 
 import numpy as np
 
-from contactmech.contact import ContactModel
+from contactmech.contact import Contact, ContactModel
 from contactmech.errors import InputError
 from contactmech.friction import DEFAULT_EDGES, cone_generators
-from contactmech.grasp.closure import ClosureStatus
+from contactmech.grasp.closure import ClosureResult, ClosureStatus, force_closure, form_closure
+from contactmech.grasp.model import Grasp
 from contactmech.tolerances import DEFAULT_TOLERANCES, Tolerances
 from contactmech.validation import MAX_MAGNITUDE, finite_float, positive_int
 
 __all__ = [
+    "BATCH_METHODS",
     "BATCH_STATUSES",
     "CHUNK",
     "BatchClosureResult",
@@ -59,6 +64,10 @@ BATCH_STATUSES: tuple[ClosureStatus, ...] = (
     ClosureStatus.NO_INTERNAL_FORCE,
     ClosureStatus.SOLVER_FAILED,
 )
+
+#: Method code ``i`` of a batch result means ``BATCH_METHODS[i]`` (part 1's ``method`` names,
+#: with the compiled simplex as ``"simplex"``).
+BATCH_METHODS: tuple[str, ...] = ("rank", "simplex", "lp")
 
 #: Grasps per chunk: each chunk is converted, checked and decided on its own.
 CHUNK = 16384
@@ -82,8 +91,11 @@ class BatchClosureResult:
         ``(B,)`` int8: rank of the transmitted columns of ``G`` (force) or of ``G_n`` (form).
     status:
         ``(B,)`` int8 codes, ``BATCH_STATUSES[code]`` is the :class:`ClosureStatus`.
+    method:
+        ``(B,)`` int8: what decided, ``BATCH_METHODS[code]``: the rank test, the compiled
+        simplex, or (for grasps whose simplex answer failed its re-check) part 1's LP.
     iterations:
-        ``(B,)`` int32: simplex pivots (0 when the rank test decided).
+        ``(B,)`` int32: simplex pivots or HiGHS iterations (0 when the rank test decided).
     residual:
         ``(B,)`` float64: ``|W p|_inf / max(1, |W|_max |p|_max)`` of the LP answer, re-checked.
     test:
@@ -98,6 +110,7 @@ class BatchClosureResult:
     d_star: np.ndarray
     rank: np.ndarray
     status: np.ndarray
+    method: np.ndarray
     iterations: np.ndarray
     residual: np.ndarray
     test: str
@@ -186,8 +199,7 @@ def force_closure_batch(
         )
     else:
         tor_in = 0.0
-    gens = _generator_templates(kind, dim, n_edges)
-    return _run(pts, nrm, mu_in, tor_in, center, kind, gens, "force", progress, tolerances)
+    return _run(pts, nrm, mu_in, tor_in, center, kind, n_edges, "force", progress, tolerances)
 
 
 def form_closure_batch(
@@ -212,8 +224,7 @@ def form_closure_batch(
     where = "form_closure_batch"
     pts, nrm = _geometry(points, normals, where)
     kind = ContactModel.FRICTIONLESS
-    gens = _generator_templates(kind, pts.shape[2], DEFAULT_EDGES)
-    return _run(pts, nrm, 0.0, 0.0, center, kind, gens, "form", progress, tolerances)
+    return _run(pts, nrm, 0.0, 0.0, center, kind, DEFAULT_EDGES, "form", progress, tolerances)
 
 
 def _run(
@@ -223,7 +234,7 @@ def _run(
     tor: float | np.ndarray,
     center: Any,
     kind: ContactModel,
-    gens: tuple[np.ndarray, np.ndarray, np.ndarray],
+    edges: int,
     test: str,
     progress: bool | None,
     tol: Tolerances,
@@ -236,10 +247,12 @@ def _run(
     d_star = np.zeros(batch)
     rank = np.zeros(batch, dtype=np.int8)
     status = np.zeros(batch, dtype=np.int8)
+    method = np.zeros(batch, dtype=np.int8)
     iterations = np.zeros(batch, dtype=np.int32)
     residual = np.zeros(batch)
     meter = _Meter(batch, f"{test} closure", progress)
-    base, dmu, dtor = gens
+    base, dmu, dtor = _generator_templates(kind, dim, edges)
+    failed_code = BATCH_STATUSES.index(ClosureStatus.SOLVER_FAILED)
     for start in range(0, batch, CHUNK):
         stop = min(start + CHUNK, batch)
         p = _checked_chunk(pts, "points", start, stop, tol, nonzero=False)
@@ -267,16 +280,25 @@ def _run(
             iterations[start:stop],
             residual[start:stop],
         )
+        method[start:stop] = np.where(rank[start:stop] < (3 if dim == 2 else 6), 0, 1)
+        for k in np.flatnonzero(status[start:stop] == failed_code):
+            r = _part_one(p[k], q[k], mu_c[k], tor_c[k], kind, edges, test, tol)
+            b = start + int(k)
+            d_star[b], rank[b], residual[b] = r.d_star, r.rank, r.residual
+            status[b] = BATCH_STATUSES.index(r.status)
+            method[b] = BATCH_METHODS.index(r.method)
+            iterations[b] = r.iterations
         meter.update(stop - start)
     meter.close()
     closed = status == 0
-    for arr in (closed, d_star, rank, status, iterations, residual):
+    for arr in (closed, d_star, rank, status, method, iterations, residual):
         arr.setflags(write=False)
     return BatchClosureResult(
         closed=closed,
         d_star=d_star,
         rank=rank,
         status=status,
+        method=method,
         iterations=iterations,
         residual=residual,
         test=test,
@@ -284,6 +306,25 @@ def _run(
         tolerance=tol.closure,
         rank_tolerance=tol.rank,
     )
+
+
+def _part_one(
+    points: np.ndarray,
+    normals: np.ndarray,
+    mu: np.ndarray,
+    torsion: np.ndarray,
+    kind: ContactModel,
+    edges: int,
+    test: str,
+    tol: Tolerances,
+) -> ClosureResult:
+    """Part 1's verdict on one grasp (``(N, d)`` arrays): the fallback of the simplex."""
+    contacts = [
+        Contact(points[i], normals[i], mu=float(mu[i]), model=kind, torsion=float(torsion[i]))
+        for i in range(points.shape[0])
+    ]
+    grasp = Grasp(tuple(contacts), friction_edges=edges)
+    return force_closure(grasp, tolerances=tol) if test == "force" else form_closure(grasp, tol)
 
 
 def _generator_templates(
