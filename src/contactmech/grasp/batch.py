@@ -253,43 +253,45 @@ def _run(
     meter = _Meter(batch, f"{test} closure", progress)
     base, dmu, dtor = _generator_templates(kind, dim, edges)
     failed_code = BATCH_STATUSES.index(ClosureStatus.SOLVER_FAILED)
-    for start in range(0, batch, CHUNK):
-        stop = min(start + CHUNK, batch)
-        p = _checked_chunk(pts, "points", start, stop, tol, nonzero=False)
-        q = _checked_chunk(nrm, "normals", start, stop, tol, nonzero=True)
-        mu_c = _coefficient_chunk(mu, "mu", start, stop, n, strict=False)
-        tor_c = _coefficient_chunk(tor, "torsion", start, stop, n, strict=True)
-        if cen is not None and cen.ndim == 2:
-            _checked_chunk(cen[:, None, :], "center", start, stop, tol, nonzero=False)
-        closure_kernel(
-            p,
-            q,
-            mu_c,
-            tor_c,
-            base,
-            dmu,
-            dtor,
-            _MODEL_CODES[kind],
-            float(tol.closure),
-            float(tol.rank),
-            float(tol.friction),
-            float(tol.zero_length),
-            d_star[start:stop],
-            rank[start:stop],
-            status[start:stop],
-            iterations[start:stop],
-            residual[start:stop],
-        )
-        method[start:stop] = np.where(rank[start:stop] < (3 if dim == 2 else 6), 0, 1)
-        for k in np.flatnonzero(status[start:stop] == failed_code):
-            r = _part_one(p[k], q[k], mu_c[k], tor_c[k], kind, edges, test, tol)
-            b = start + int(k)
-            d_star[b], rank[b], residual[b] = r.d_star, r.rank, r.residual
-            status[b] = BATCH_STATUSES.index(r.status)
-            method[b] = BATCH_METHODS.index(r.method)
-            iterations[b] = r.iterations
-        meter.update(stop - start)
-    meter.close()
+    try:
+        for start in range(0, batch, CHUNK):
+            stop = min(start + CHUNK, batch)
+            p = _checked_chunk(pts, "points", start, stop, tol, nonzero=False)
+            q = _checked_chunk(nrm, "normals", start, stop, tol, nonzero=True)
+            mu_c = _coefficient_chunk(mu, "mu", start, stop, n, strict=False)
+            tor_c = _coefficient_chunk(tor, "torsion", start, stop, n, strict=True)
+            if cen is not None and cen.ndim == 2:
+                _checked_chunk(cen[:, None, :], "center", start, stop, tol, nonzero=False)
+            closure_kernel(
+                p,
+                q,
+                mu_c,
+                tor_c,
+                base,
+                dmu,
+                dtor,
+                _MODEL_CODES[kind],
+                float(tol.closure),
+                float(tol.rank),
+                float(tol.friction),
+                float(tol.zero_length),
+                d_star[start:stop],
+                rank[start:stop],
+                status[start:stop],
+                iterations[start:stop],
+                residual[start:stop],
+            )
+            method[start:stop] = np.where(rank[start:stop] < (3 if dim == 2 else 6), 0, 1)
+            for k in np.flatnonzero(status[start:stop] == failed_code):
+                r = _part_one(p[k], q[k], mu_c[k], tor_c[k], kind, edges, test, tol)
+                b = start + int(k)
+                d_star[b], rank[b], residual[b] = r.d_star, r.rank, r.residual
+                status[b] = BATCH_STATUSES.index(r.status)
+                method[b] = BATCH_METHODS.index(r.method)
+                iterations[b] = r.iterations
+            meter.update(stop - start)
+    finally:
+        meter.close()
     closed = status == 0
     for arr in (closed, d_star, rank, status, method, iterations, residual):
         arr.setflags(write=False)
