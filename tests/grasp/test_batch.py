@@ -358,6 +358,12 @@ def test_soft_contacts_are_spatial_only():
         cm.force_closure_batch(p, nrm, mu, model="soft", torsion=tor)
 
 
+def test_models_without_a_batch_kernel_are_input_errors():
+    p, nrm, mu, tor = good()
+    with pytest.raises(cm.InputError, match="soft_elliptic"):
+        cm.force_closure_batch(p, nrm, mu, model="soft_elliptic", torsion=tor)
+
+
 def test_model_enum_and_center_accepted():
     p, nrm, mu, _ = good()
     by_name = cm.force_closure_batch(p, nrm, mu, model="hard")

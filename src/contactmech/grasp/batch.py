@@ -181,6 +181,11 @@ def force_closure_batch(
     """
     where = "force_closure_batch"
     kind = ContactModel.parse(model, where)
+    if kind not in _MODEL_CODES:
+        supported = ", ".join(m.value for m in _MODEL_CODES)
+        raise InputError(
+            "model", kind.value, f"the batch path supports {supported}; use force_closure", where
+        )
     pts, nrm = _geometry(points, normals, where)
     batch, n, dim = pts.shape
     if kind is ContactModel.SOFT and dim == 2:
