@@ -2,8 +2,21 @@
 
 Each subcommand lives in its own module of this package and exposes
 ``register(subparsers) -> None``, which adds its parser and sets ``run=...`` as a default;
-``run(args) -> int`` returns the exit status. Errors a user caused
-(:class:`~contactmech.errors.ContactMechError`) become one line on stderr and exit status 2.
+``run(args) -> int`` returns the exit status. Errors a user caused become one line on stderr
+and exit status 2:
+
+- a :class:`~contactmech.errors.ContactMechError` (bad file, bad value, unwritable output);
+- an :class:`OSError` left over from writing an output (no permission, full disk), named by
+  its path;
+- as a last line of defence, arithmetic that overflows or turns invalid on the given values:
+  every ``RuntimeWarning`` (numpy's overflow / invalid-value warnings) is raised as an error
+  while a command runs, so that no warning and no NaN result reaches a user, and it and any
+  :class:`ArithmeticError` (Python's float overflow, division by zero) are reported as a
+  "numerical failure". That message means a check naming the offending field is missing
+  upstream: ``tests/cli/test_fuzz.py`` with ``CONTACTMECH_FUZZ_STRICT=1`` finds such cases.
+
+Anything else is a bug: one line, exit status 1, and ``CONTACTMECH_DEBUG=1`` shows the
+traceback.
 """
 
 from __future__ import annotations
@@ -12,6 +25,7 @@ import argparse
 import importlib
 import os
 import sys
+import warnings
 from collections.abc import Sequence
 
 from contactmech.errors import ContactMechError
@@ -47,30 +61,57 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``contactmech`` script; returns the exit status."""
     parser = build_parser()
     args = parser.parse_args(argv)
+
+    def fail(message: str, status: int = 2) -> int:
+        print(f"contactmech {args.command}: {message}", file=sys.stderr)
+        return status
+
     try:
-        status = args.run(args)
+        with warnings.catch_warnings():
+            warnings.simplefilter("error", RuntimeWarning)
+            status = args.run(args)
     except ContactMechError as exc:
-        print(f"contactmech {args.command}: error: {_one_line(str(exc))}", file=sys.stderr)
-        return 2
+        return fail(f"error: {_one_line(str(exc))}")
     except KeyboardInterrupt:
-        print(f"contactmech {args.command}: interrupted", file=sys.stderr)
-        return 130
+        return fail("interrupted", 130)
     except BrokenPipeError:  # e.g. `contactmech push FILE --json | head`: the reader is gone
         # point stdout at /dev/null so that the interpreter's final flush stays quiet
         devnull = os.open(os.devnull, os.O_WRONLY)
         os.dup2(devnull, sys.stdout.fileno())
         return 141  # what a shell reports for a process ended by SIGPIPE
+    except OSError as exc:  # reading is checked by the file readers: this is an output
+        if os.environ.get("CONTACTMECH_DEBUG"):
+            raise
+        return fail(f"error: {_one_line(_os_error(exc))}")
+    except (RuntimeWarning, ArithmeticError) as exc:  # overflow, float division by zero
+        if os.environ.get("CONTACTMECH_DEBUG"):
+            raise
+        detail = exc.args[-1] if isinstance(exc, OverflowError) and exc.args else exc
+        return fail(
+            f"error: {NUMERICAL_FAILURE} ({_one_line(str(detail))}); "
+            "the input's values are probably too large or too small"
+        )
     except Exception as exc:  # the last line of defence: never show a user a traceback
         if os.environ.get("CONTACTMECH_DEBUG"):
             raise
-        print(
-            f"contactmech {args.command}: internal error ({type(exc).__name__}: "
-            f"{_one_line(str(exc))}); "
+        return fail(
+            f"internal error ({type(exc).__name__}: {_one_line(str(exc))}); "
             "set CONTACTMECH_DEBUG=1 for a traceback and please report it",
-            file=sys.stderr,
+            1,
         )
-        return 1
     return int(status or 0)
+
+
+#: Start of the message of an arithmetic failure caught by :func:`main`.
+NUMERICAL_FAILURE = "numerical failure"
+
+
+def _os_error(exc: OSError) -> str:
+    """``cannot write PATH (reason)`` for an OS error while writing an output."""
+    reason = exc.strerror or str(exc)
+    if exc.filename is None:
+        return f"cannot write output ({reason})"
+    return f"cannot write {exc.filename} ({reason})"
 
 
 if __name__ == "__main__":  # pragma: no cover

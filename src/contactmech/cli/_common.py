@@ -1,4 +1,11 @@
-"""Small helpers shared by the subcommands: JSON output, figures, progress on a terminal."""
+"""Small helpers shared by the subcommands: JSON output, output files, progress on a terminal.
+
+Every file a command writes is first passed through :func:`ensure_parent` (or a folder
+through :func:`ensure_folder`), which refuses a path that is a directory and turns an
+OS error creating the parent folder into one :class:`OutputError` naming the path. Whatever
+OS error still happens while writing (permission, full disk) is mapped to one line and exit
+status 2 by the dispatcher, :func:`contactmech.cli.main`.
+"""
 
 from __future__ import annotations
 
@@ -10,7 +17,22 @@ from typing import Any, TextIO
 
 import numpy as np
 
-__all__ = ["Progress", "dump_json", "ensure_parent", "jsonable", "use_agg_backend"]
+from contactmech.errors import ContactMechError
+
+__all__ = [
+    "OutputError",
+    "Progress",
+    "dump_json",
+    "ensure_folder",
+    "ensure_parent",
+    "jsonable",
+    "use_agg_backend",
+    "write_text",
+]
+
+
+class OutputError(ContactMechError):
+    """An output file or folder cannot be written (the message names the path)."""
 
 
 def jsonable(value: Any) -> Any:
@@ -48,9 +70,40 @@ def use_agg_backend() -> None:
 
 
 def ensure_parent(path: str | Path) -> Path:
-    """Create the parent folder of ``path`` if needed and return it as a Path."""
+    """Create the parent folder of the output file ``path`` if needed; return it as a Path.
+
+    Raises :class:`OutputError` naming the path when it is a directory or its folder cannot
+    be created (a file in the way, no permission).
+    """
     p = Path(path)
-    p.parent.mkdir(parents=True, exist_ok=True)
+    if p.is_dir():
+        raise OutputError(f"cannot write {p}: is a directory, not a file")
+    ensure_folder(p.parent)
+    return p
+
+
+def ensure_folder(path: str | Path) -> Path:
+    """Create the output folder ``path`` (and its parents) if needed; return it as a Path.
+
+    Raises :class:`OutputError` naming the folder when it cannot be created.
+    """
+    p = Path(path)
+    try:
+        p.mkdir(parents=True, exist_ok=True)
+    except FileExistsError:
+        raise OutputError(f"cannot write into {p}: it is a file, not a folder") from None
+    except OSError as exc:
+        raise OutputError(f"cannot create folder {p} ({exc.strerror or exc})") from None
+    return p
+
+
+def write_text(path: str | Path, text: str) -> Path:
+    """Write ``text`` (UTF-8) to the output file ``path``; :class:`OutputError` on failure."""
+    p = ensure_parent(path)
+    try:
+        p.write_text(text, encoding="utf-8")
+    except OSError as exc:
+        raise OutputError(f"cannot write {p} ({exc.strerror or exc})") from None
     return p
 
 

@@ -10,10 +10,9 @@ from __future__ import annotations
 import argparse
 import importlib
 import json
-from pathlib import Path
 from typing import Any
 
-from contactmech.cli._common import jsonable, use_agg_backend
+from contactmech.cli._common import ensure_folder, jsonable, use_agg_backend, write_text
 
 __all__ = ["DEMO_SECTIONS", "register", "run"]
 
@@ -25,24 +24,28 @@ def register(subparsers: Any) -> None:
     parser = subparsers.add_parser(
         "demo",
         help="analyse the shipped examples and write a small report folder",
-        description=__doc__.splitlines()[0] if __doc__ else None,
+        description="Analyse the example grasps, run the example push and simulation and "
+        "solve the example LCPs shipped with contactmech; print a summary table for each and "
+        "write summary.json and the figures into the report folder.",
     )
     parser.add_argument(
-        "--out", default="contactmech-demo", help="report folder (default: ./contactmech-demo/)"
+        "--out",
+        metavar="DIR",
+        default="contactmech-demo",
+        help="report folder (default: ./contactmech-demo/)",
     )
     parser.set_defaults(run=run)
 
 
 def run(args: argparse.Namespace) -> int:
     use_agg_backend()
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
+    out = ensure_folder(args.out)
     summary: dict[str, Any] = {}
     for key, module_name in DEMO_SECTIONS:
         module = importlib.import_module(f"contactmech.cli.{module_name}")
         summary[key] = module.run_demo(out)
         print()
-    (out / "summary.json").write_text(json.dumps(jsonable(summary), indent=2) + "\n")
+    write_text(out / "summary.json", json.dumps(jsonable(summary), indent=2) + "\n")
     figures = sorted(p.name for p in out.glob("*.png")) + sorted(p.name for p in out.glob("*.gif"))
     print(f"Report written to {out}/: summary.json and {len(figures)} figure(s)")
     return 0

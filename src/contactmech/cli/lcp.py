@@ -23,7 +23,7 @@ import numpy as np
 
 from contactmech.cli._common import dump_json, use_agg_backend
 from contactmech.errors import InputError
-from contactmech.files._schema import check_keys, read_document
+from contactmech.files._schema import check_keys, get_array, read_document
 from contactmech.lcp import LCPMethod, LCPProblem, LCPResult, murty_problem, read_siconos, solve
 
 __all__ = ["format_result", "load_problem", "register", "run", "run_demo"]
@@ -67,8 +67,8 @@ def load_problem(path: str | Path) -> LCPProblem:
     data = read_document(p)  # raises FileFormatError for other extensions
     where = str(p)
     check_keys(data, ("name", "M", "q", "comment"), where, required=("M", "q"))
-    M = _numbers(data["M"], "M", where, ndim=2)
-    q = _numbers(data["q"], "q", where, ndim=1)
+    M = get_array(data["M"], "M", where, ndim=2)
+    q = get_array(data["q"], "q", where, ndim=1)
     if M.shape[0] != M.shape[1] or M.shape[0] == 0:
         raise InputError(
             "M", data["M"], f"must be a non-empty square matrix (got {M.shape})", where
@@ -78,20 +78,6 @@ def load_problem(path: str | Path) -> LCPProblem:
     name = data.get("name", p.stem)
     comment = data.get("comment", "")
     return LCPProblem(str(name), M, q, str(comment))
-
-
-def _numbers(value: Any, key: str, where: str, ndim: int) -> np.ndarray:
-    shape = "a list of lists of numbers (rows)" if ndim == 2 else "a list of numbers"
-    try:
-        arr = np.asarray(value)
-    except (TypeError, ValueError):
-        raise InputError(key, value, f"must be {shape}", where) from None
-    if arr.ndim != ndim or arr.dtype.kind not in "iuf":
-        raise InputError(key, value, f"must be {shape}", where)
-    arr = arr.astype(float)
-    if not np.isfinite(arr).all():
-        raise InputError(key, value, "must be finite (no NaN or Inf)", where)
-    return arr
 
 
 def format_result(problem: LCPProblem, result: LCPResult) -> str:

@@ -22,6 +22,7 @@ import numpy as np
 
 from contactmech.errors import FileFormatError
 from contactmech.lcp.problem import LCPProblem
+from contactmech.validation import MAX_MAGNITUDE
 
 __all__ = ["read_siconos"]
 
@@ -32,15 +33,13 @@ def read_siconos(path: str | Path) -> LCPProblem:
     """Read a dense Siconos LCP ``.dat`` file into an :class:`LCPProblem` named by its stem.
 
     Raises :class:`~contactmech.errors.FileFormatError` naming the file, the line and what is
-    wrong (missing file, bad header, non-numeric or non-finite entry, too few numbers).
+    wrong (missing or non-UTF-8 file, bad header, non-numeric, non-finite, huge or tiny entry
+    (outside the magnitudes of :mod:`contactmech.files._schema`), too few numbers).
     """
+    from contactmech.files._schema import MIN_MAGNITUDE, read_text  # the shared file reader
+
     p = Path(path)
-    try:
-        text = p.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise FileFormatError(f"{p}: no such file") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise FileFormatError(f"{p}: cannot read file ({exc})") from None
+    text = read_text(p)
     tokens = [(no, tok) for no, line in enumerate(text.splitlines(), 1) for tok in line.split()]
     pos = 0
 
@@ -85,6 +84,11 @@ def read_siconos(path: str | Path) -> LCPProblem:
             ) from None
         if not np.isfinite(values[k]):
             raise FileFormatError(f"{p}: line {no}: entry of {what} is not finite ({tok!r})")
+        if not MIN_MAGNITUDE <= abs(values[k]) <= MAX_MAGNITUDE and values[k] != 0.0:
+            raise FileFormatError(
+                f"{p}: line {no}: entry of {what} is outside the accepted magnitudes "
+                f"{MIN_MAGNITUDE:g} to {MAX_MAGNITUDE:g} ({tok!r})"
+            )
     pos += needed
     M = values[: n * n].reshape((n, n), order="F")
     q = values[n * n :].copy()
