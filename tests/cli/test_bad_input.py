@@ -468,6 +468,53 @@ OTHERS = [
         ),
         id="push-mu-ground-1e100",
     ),
+    pytest.param(
+        "push",
+        "p.yaml",
+        _replace(PUSH, "mu_ground: 0.3", "mu_ground: 3.5e-148"),
+        [],
+        None,
+        marks=pytest.mark.xfail(
+            strict=True,
+            reason="pushing/limit_surface.py unit_twist: a load of 3.4e-147 N overflows in "
+            "np.linalg.norm",
+        ),
+        id="push-mu-ground-3.5e-148",
+    ),
+    pytest.param(
+        "grasp",
+        "g.yaml",
+        "grasps:\n  - name: soft\n    contacts:\n"
+        "      - {point: [-1, 0, 0], normal: [1, 0, 0], mu: 0.5, model: soft, torsion: 0.05}\n"
+        "      - {point: [1, 0, 0], normal: [-1, 0, 0], mu: 0.5, model: soft, torsion: 5e-77}\n",
+        [],
+        None,
+        marks=pytest.mark.xfail(
+            strict=True,
+            reason="friction.py in_cone (from grasp/closure.py _exact_closure): a soft contact "
+            "with torsion 5e-77 divides by zero",
+        ),
+        id="grasp-soft-torsion-5e-77",
+    ),
+    pytest.param(
+        "simulate",
+        "s.yaml",
+        _replace(
+            SCENE,
+            "position: [0, 0.05]}\n",
+            "position: [0, 0.05]}\n  - {name: disk, shape: {type: circle, radius: 1.7e16}, "
+            "mass: 0.5, position: [-0.3, -0.05]}\n",
+        ),
+        [],
+        None,
+        marks=pytest.mark.xfail(
+            strict=True,
+            reason="dynamics: penetration recovery flings a disk 1.7e16 m in radius that "
+            "overlaps the box at 3e18 m/s, then collision.py _point_polygon divides 0/0 "
+            "(issue 13 §1)",
+        ),
+        id="scene-overlapping-disk-1.7e16",
+    ),
 ]
 
 

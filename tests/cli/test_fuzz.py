@@ -392,7 +392,9 @@ def broken_dat(draw: st.DrawFn) -> bytes:
             break
     raw = " ".join(tokens).encode()
     if draw(st.booleans()) and raw:
-        raw = raw[: draw(st.integers(0, len(raw) - 1))] + draw(st.sampled_from([b"", b"\xff"]))
+        raw = raw[: draw(st.integers(0, len(raw) - 1))] + draw(
+            st.sampled_from([b"", b"", b"", b"\xff"])
+        )
     return raw
 
 
