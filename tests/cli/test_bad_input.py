@@ -313,6 +313,25 @@ def test_other_exceptions_are_internal_errors(monkeypatch: pytest.MonkeyPatch) -
     assert status == 1 and "internal error (KeyError" in err and len(err.splitlines()) == 1
 
 
+@pytest.mark.parametrize(
+    ("argv", "needle"),
+    [
+        (["simulate", "s.yaml", "--duration", "abc"], "invalid float value: 'abc'"),
+        (["grasp"], "the following arguments are required: file"),
+        (["push", "p.yaml", "--colour"], "unrecognized arguments: --colour"),
+        (["nosuchcommand"], "invalid choice: 'nosuchcommand'"),
+    ],
+)
+def test_command_line_errors_are_one_line(
+    argv: list[str], needle: str, capsys: pytest.CaptureFixture[str]
+) -> None:
+    with pytest.raises(SystemExit) as stop:
+        cli.main(argv)
+    err = capsys.readouterr().err
+    assert stop.value.code == 2 and len(err.splitlines()) == 1, err
+    assert err.startswith("contactmech") and ": error: " in err and needle in err, err
+
+
 # --- help ------------------------------------------------------------------------------------
 
 

@@ -465,13 +465,19 @@ def test_grasp_files(folder: Path, case: tuple[str, bytes, Any], as_json: bool) 
 
 
 @profile("simulate")
-@given(case=broken_file(SCENE_DOCS), as_json=st.booleans())
-def test_scene_files(folder: Path, case: tuple[str, bytes, Any], as_json: bool) -> None:
+@given(
+    case=broken_file(SCENE_DOCS),
+    options=st.sampled_from(
+        [[], ["--json"], ["--csv", "{folder}/run.csv"], ["--explain", "0.002"], ["--explain", "0"]]
+    ),
+)
+def test_scene_files(folder: Path, case: tuple[str, bytes, Any], options: list[str]) -> None:
     suffix, raw, doc = case
     timestep = _number(doc.get("timestep", 0.001)) if isinstance(doc, dict) else None
     assume(timestep is None or not 0 < timestep < MIN_TIMESTEP)
     path = _write(folder, "scene", suffix, raw)
-    check_contract(["simulate", path, "--duration", SIM_DURATION, *(["--json"] if as_json else [])])
+    extra = [o.format(folder=folder) for o in options]
+    check_contract(["simulate", path, "--duration", SIM_DURATION, *extra])
 
 
 def _push_steps(doc: Any) -> float:

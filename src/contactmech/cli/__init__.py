@@ -5,6 +5,7 @@ Each subcommand lives in its own module of this package and exposes
 ``run(args) -> int`` returns the exit status. Errors a user caused become one line on stderr
 and exit status 2:
 
+- a bad command line (argparse's usage error, printed on one line; argparse exits);
 - a :class:`~contactmech.errors.ContactMechError` (bad file, bad value, unwritable output);
 - an :class:`OSError` left over from writing an output (no permission, full disk), named by
   its path;
@@ -27,6 +28,7 @@ import os
 import sys
 import warnings
 from collections.abc import Sequence
+from typing import NoReturn
 
 from contactmech.errors import ContactMechError
 
@@ -36,11 +38,18 @@ __all__ = ["build_parser", "main"]
 SUBCOMMANDS = ("demo", "grasp", "push", "simulate", "lcp")
 
 
+class _Parser(argparse.ArgumentParser):
+    """An argument parser whose usage errors are one line too (subcommand parsers inherit it)."""
+
+    def error(self, message: str) -> NoReturn:
+        self.exit(2, f"{self.prog}: error: {_one_line(message)} (see {self.prog} --help)\n")
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser with every subcommand registered."""
     from contactmech import __version__
 
-    parser = argparse.ArgumentParser(
+    parser = _Parser(
         prog="contactmech",
         description="Mechanics of robotic manipulation: grasps, pushing, contact dynamics.",
     )
