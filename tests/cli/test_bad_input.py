@@ -317,7 +317,7 @@ def test_other_exceptions_are_internal_errors(monkeypatch: pytest.MonkeyPatch) -
     ("argv", "needle"),
     [
         (["simulate", "s.yaml", "--duration", "abc"], "invalid float value: 'abc'"),
-        (["grasp"], "the following arguments are required: file"),
+        (["push"], "the following arguments are required: file"),
         (["push", "p.yaml", "--colour"], "unrecognized arguments: --colour"),
         (["nosuchcommand"], "invalid choice: 'nosuchcommand'"),
     ],
@@ -508,11 +508,6 @@ OTHERS = [
         "      - {point: [1, 0, 0], normal: [-1, 0, 0], mu: 0.5, model: soft, torsion: 5e-77}\n",
         [],
         None,
-        marks=pytest.mark.xfail(
-            strict=True,
-            reason="friction.py in_cone (from grasp/closure.py _exact_closure): a soft contact "
-            "with torsion 5e-77 divides by zero",
-        ),
         id="grasp-soft-torsion-5e-77",
     ),
     pytest.param(
