@@ -1,94 +1,163 @@
-"""Pushing timings side by side, as ratios: ``python benchmarks/bench_pushing.py [--quick]``.
+"""Pushing timings side by side, as ratios: ``PYTHONPATH=src:. python -m benchmarks.bench_pushing``.
 
-Compares, in the same run:
+No outside library computes exact limit surfaces, so the "peer" of each workload is
+contactmech's own Python reference path (``LimitSurface.with_compiled(False)``: the code of
+part 3), measured in the same run on the same inputs; ``ratio`` is the compiled path's speed
+over the reference's (issue 7 §4 asks for at least 10x on exact-surface trajectories). Rows:
 
-1. the exact limit-surface wrench of a polygon from the closed-form polar moments (what
-   ``limit_surface_wrench`` computes) against a midpoint-grid quadrature of the notes'
-   integral, at the grid size that reaches 1e-6 accuracy and at 1e-4, over random twists;
-2. one point push (``push_twist``) with the ellipsoid (closed form) against the exact surface
-   (numerical inverse map), motion cone included;
-3. trajectory steps per second for the ellipsoid and the exact surface.
+1. exact-surface trajectory steps per second, a sticking push and a push that slides
+   (point pusher on a 9 x 6 cm box), and a sticking push of a disk;
+2. one point push (``push_twist``: mode, twist, motion cone) on the exact surface;
+3. for context, the ellipsoid trajectory against the exact one (both compiled).
 
-Every method is checked against the others before it is timed.
+Every pair is checked to agree (trajectory poses to 1e-9) before its ratio is reported.
+``--quick`` runs shorter trajectories.
 """
 
 from __future__ import annotations
 
 import argparse
-import math
 import time
+from collections.abc import Callable
 
 import numpy as np
 
 from benchmarks.timing import best_time
-from contactmech.pushing import box_support, limit_surface, limit_surface_wrench, push_twist
-from contactmech.pushing.trajectory import simulate_push
+from benchmarks.workload import Measurement, Workload, speed_ratio
+from contactmech.pushing import (
+    LimitSurface,
+    box_support,
+    disk_support,
+    limit_surface,
+    push_twist,
+    simulate_push,
+)
+
+A, B = 0.09, 0.06
+BOX = box_support(A, B)
+DISK = disk_support(0.05)
+STICK = ([-A / 2, 0.01], [0.05, 0.01])  # contact, pusher velocity: sticks throughout
+SLIDE = ([-A / 2, 0.01], [0.05, 0.04])  # sticks, then slides to the left
 
 
-def grid_wrench(a: float, b: float, n: int, twist: np.ndarray) -> np.ndarray:
-    """Normalised wrench of a uniform ``a x b`` rectangle on an ``n x n`` midpoint grid."""
-    xs = ((np.arange(n) + 0.5) / n - 0.5) * a
-    ys = ((np.arange(n) + 0.5) / n - 0.5) * b
-    x, y = (g.ravel() for g in np.meshgrid(xs, ys))
-    vx, vy = twist[0] - twist[2] * y, twist[1] + twist[2] * x
-    speed = np.hypot(vx, vy)
-    ux, uy = vx / speed, vy / speed
-    return np.array([ux.mean(), uy.mean(), (x * uy - y * ux).mean()])
+def _surface(shape: object, model: str, compiled: bool) -> LimitSurface:
+    return limit_surface(shape, 0.35, 10.0, model).with_compiled(compiled)  # type: ignore[arg-type]
+
+
+def _trajectory_rate(
+    shape: object, model: str, compiled: bool, push: tuple[list[float], list[float]], steps: int
+) -> Callable[[], Measurement]:
+    def measure() -> Measurement:
+        ls = _surface(shape, model, compiled)
+        point, velocity = push
+        simulate_push(ls, shape, [point], 0.3, velocity, 0.02, 0.01)  # warm-up (compilation)
+        start = time.perf_counter()
+        tr = simulate_push(ls, shape, [point], 0.3, velocity, steps * 0.01, 0.01)
+        return Measurement(tr.steps / (time.perf_counter() - start), tr.poses)
+
+    return measure
+
+
+def _poses_agree(ours: object, peer: object) -> bool:
+    a, b = np.asarray(ours), np.asarray(peer)
+    return a.shape == b.shape and bool(np.abs(a - b).max() <= 1e-9)
+
+
+def _one_push(compiled: bool, budget: float) -> Callable[[], Measurement]:
+    def measure() -> Measurement:
+        ls = _surface(BOX, "exact", compiled)
+        point, velocity = SLIDE
+        res = push_twist(ls, point, [1.0, 0.0], 0.3, velocity)
+        seconds = best_time(lambda: push_twist(ls, point, [1.0, 0.0], 0.3, velocity), budget)
+        return Measurement(seconds * 1e6, (res.mode, res.twist))
+
+    return measure
+
+
+def _push_agrees(ours: object, peer: object) -> bool:
+    (m1, t1), (m2, t2) = ours, peer  # type: ignore[misc]
+    return bool(m1 == m2 and np.abs(np.asarray(t1) - np.asarray(t2)).max() <= 1e-9)
+
+
+def workloads(quick: bool) -> list[Workload]:
+    """The pushing rows of the benchmark table (part 4 §4)."""
+    steps = 30 if quick else 100
+    budget = 0.1 if quick else 0.3
+    rows = []
+    for label, shape, push in (
+        ("box, sticking", BOX, STICK),
+        ("box, sliding", BOX, SLIDE),
+        ("disk, sticking", DISK, ([-0.05, 0.0], [0.05, 0.01])),
+    ):
+        rows.append(
+            Workload(
+                group="pushing",
+                name=f"exact-surface trajectory, {label}",
+                unit="steps/s",
+                ours=_trajectory_rate(shape, "exact", True, push, steps),
+                peer_name="reference path (part 3)",
+                peer=_trajectory_rate(shape, "exact", False, push, steps),
+                higher_is_better=True,
+                agree=_poses_agree,
+                target=10.0,
+            )
+        )
+    rows.append(
+        Workload(
+            group="pushing",
+            name="one exact-surface push with motion cone",
+            unit="us/call",
+            ours=_one_push(True, budget),
+            peer_name="reference path (part 3)",
+            peer=_one_push(False, budget),
+            agree=_push_agrees,
+            target=10.0,
+        )
+    )
+    rows.append(
+        Workload(
+            group="pushing",
+            name="trajectory, exact vs ellipsoid (box, sticking)",
+            unit="steps/s",
+            ours=_trajectory_rate(BOX, "exact", True, STICK, steps),
+            peer_name="ellipsoid surface, compiled path",
+            peer=_trajectory_rate(BOX, "ellipsoid", True, STICK, steps),
+            higher_is_better=True,
+            note="context: the exact surface's cost over the closed-form ellipsoid",
+        )
+    )
+    return rows
+
+
+def check_agreement(quick: bool) -> float:
+    """Largest pose difference between the compiled and reference exact trajectories."""
+    steps = 10 if quick else 40
+    worst = 0.0
+    for shape, push in ((BOX, STICK), (BOX, SLIDE), (DISK, ([-0.05, 0.0], [0.05, 0.01]))):
+        fast = _trajectory_rate(shape, "exact", True, push, steps)().answer
+        slow = _trajectory_rate(shape, "exact", False, push, steps)().answer
+        worst = max(worst, float(np.abs(np.asarray(fast) - np.asarray(slow)).max()))
+    return worst
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--quick", action="store_true", help="fewer twists, shorter runs")
+    parser.add_argument("--quick", action="store_true", help="shorter runs")
     args = parser.parse_args()
-    budget = 0.1 if args.quick else 0.3
-    rng = np.random.default_rng(1)
-    a, b = 0.09, 0.06
-    ls = limit_surface(box_support(a, b), 0.35, 10.0, "exact")
-    twists = rng.normal(size=(5 if args.quick else 20, 3)) * np.array([1.0, 1.0, 1.0 / ls.c])
-
-    print("1. exact limit-surface wrench of a rectangle, per twist")
-    exact = [limit_surface_wrench(ls, v) / ls.f_max for v in twists]
-    sizes = {}
-    for target in (1e-4, 1e-6):
-        n = 8
-        while max(np.abs(grid_wrench(a, b, n, v) - e).max() for v, e in zip(twists, exact)) > (
-            target
-        ):
-            n = int(n * 1.5)
-        sizes[target] = n
-    t_closed = best_time(lambda: [limit_surface_wrench(ls, v) for v in twists], budget) / len(
-        twists
-    )
-    print(f"   closed form (polar moments)     {t_closed * 1e6:9.1f} us")
-    for target, n in sizes.items():
-        t_grid = best_time(lambda n=n: [grid_wrench(a, b, n, v) for v in twists], budget)
-        t_grid /= len(twists)
+    print(f"{'workload':<50} {'ours':>12} {'peer':>12} {'unit':<8} {'ratio':>7}  agree")
+    for w in workloads(args.quick):
+        ours = w.ours()
+        peer = w.peer() if w.peer is not None else None
+        if peer is None:
+            print(f"{w.name:<50} {ours.value:>12.1f} {'-':>12} {w.unit:<8}")
+            continue
+        ratio = speed_ratio(ours.value, peer.value, w.higher_is_better)
+        agree = "-" if w.agree is None else str(w.agree(ours.answer, peer.answer))
         print(
-            f"   grid {n:5d} x {n:<5d} (err {target:.0e})  {t_grid * 1e6:9.1f} us"
-            f"   ratio grid / closed form = {t_grid / t_closed:6.1f}"
+            f"{w.name:<50} {ours.value:>12.1f} {peer.value:>12.1f} {w.unit:<8} "
+            f"{ratio:>6.1f}x  {agree}"
         )
-
-    print("2. one point push (mode, twist, motion cone), per call")
-    point, normal, vel = [-a / 2, 0.01], [1.0, 0.0], [0.05, 0.01]
-    ell = ls.with_model(ls.model.ELLIPSOID)
-    r_e, r_x = push_twist(ell, point, normal, 0.3, vel), push_twist(ls, point, normal, 0.3, vel)
-    assert r_e.mode == r_x.mode, (r_e.mode, r_x.mode)
-    t_e = best_time(lambda: push_twist(ell, point, normal, 0.3, vel), budget)
-    t_x = best_time(lambda: push_twist(ls, point, normal, 0.3, vel), budget)
-    print(f"   ellipsoid {t_e * 1e6:9.1f} us   exact {t_x * 1e6:9.1f} us   ratio {t_x / t_e:6.1f}")
-    cos = float(r_e.twist @ r_x.twist) / float(
-        np.linalg.norm(r_e.twist) * np.linalg.norm(r_x.twist)
-    )
-    print(f"   angle between the two twists: {math.degrees(math.acos(min(1.0, cos))):.2f} deg")
-
-    print("3. trajectory, steps per second")
-    shape = box_support(a, b)
-    steps = 20 if args.quick else 100
-    for surface in (ell, ls):
-        t0 = time.perf_counter()
-        tr = simulate_push(surface, shape, [point], 0.3, vel, steps * 0.01, 0.01)
-        rate = tr.steps / (time.perf_counter() - t0)
-        print(f"   {surface.model.value:<9} {rate:9.0f} steps/s  ({tr.status.value})")
+    print(f"largest pose difference, compiled vs reference: {check_agreement(args.quick):.2e} m")
 
 
 if __name__ == "__main__":

@@ -50,6 +50,41 @@ class Tolerances:
         Residual below which an LCP answer is accepted, relative to ``max(1, |q|_inf)``.
     contact_distance:
         Signed distance (m) below which two bodies are taken to be in contact.
+    push_normality:
+        Planar pushing: largest angle (rad, scaled wrench coordinates) between ``W(v)`` and
+        an applied wrench for ``v`` to count as its limit-surface normal.
+    push_edge:
+        Pushing: angle (rad) by which a pusher velocity may lie outside a motion-cone edge
+        and still stick.
+    push_stick_check:
+        Pushing: angle (rad) by which a re-checked contact force may leave the friction cone
+        (sticking) or its edge (sliding). Angles rather than ratios ``f_t / f_n``, which
+        lose their relative accuracy as ``μ`` grows.
+    push_mode_ratio:
+        Pushing: relative friction-ratio slack of the mode decision without a motion cone (as
+        tight as ``push_edge``, so that both routes put the stick/slide boundary at the same
+        place).
+    push_residual:
+        Pushing: largest re-checked contact-velocity mismatch, relative to the pusher speed
+        (and moment mismatch, relative to ``tau_max``), of an answer reported as solved.
+    push_kink:
+        Pushing: speed, relative to the twist, below which a support point counts as the
+        rotation centre (a kink of the dissipation).
+    push_separation:
+        Pushing: normal approach speed, relative to the pusher speed, at or below which the
+        pusher does not move into the slider (it separates).
+    push_cone:
+        Pushing: relative NNLS residual below which a wrench is inside a composite wrench
+        cone (stable pushing).
+    push_contact:
+        Pushing trajectories: distance from the slider boundary, relative to the slider's
+        size, that still counts as touching.
+    push_far_pole:
+        Exact limit surface: pole distance from the centroid, in region sizes, beyond which
+        the far-field quadrature replaces the closed-form polar moments.
+    push_disk_rim:
+        Exact limit surface of a disk: relative distance to the rim below which a pole is
+        put on the rim.
     """
 
     rank: float = 1e-9
@@ -61,6 +96,17 @@ class Tolerances:
     cone: float = 1e-12
     lcp: float = 1e-9
     contact_distance: float = 1e-4
+    push_normality: float = 1e-7
+    push_edge: float = 1e-9
+    push_stick_check: float = 1e-6
+    push_mode_ratio: float = 1e-9
+    push_residual: float = 1e-6
+    push_kink: float = 1e-9
+    push_separation: float = 1e-12
+    push_cone: float = 1e-9
+    push_contact: float = 1e-3
+    push_far_pole: float = 3.0
+    push_disk_rim: float = 1e-9
 
 
 DEFAULT_TOLERANCES = Tolerances()

@@ -36,6 +36,7 @@ from contactmech.pushing.motion_cone import (
     ContactMode,
     ForcePushResult,
     MotionCone,
+    PushMode,
     PushResult,
     force_push,
     motion_cone,
@@ -60,8 +61,10 @@ from contactmech.pushing.support import (
 )
 from contactmech.pushing.trajectory import (
     PusherFrame,
+    PushStep,
     PushTrajectory,
     TrajectoryStatus,
+    push_step,
     simulate_push,
 )
 
@@ -73,7 +76,9 @@ __all__ = [
     "LimitSurfaceDistance",
     "LimitSurfaceModel",
     "MotionCone",
+    "PushMode",
     "PushResult",
+    "PushStep",
     "PushTrajectory",
     "PusherFrame",
     "SolveStatus",
@@ -96,6 +101,7 @@ __all__ = [
     "motion_cone",
     "point_support",
     "polygon_support",
+    "push_step",
     "push_twist",
     "simulate_push",
     "stable_pushing",

@@ -47,14 +47,24 @@ from typing import Any
 import numpy as np
 from scipy import optimize
 
+from contactmech.constants import STANDARD_GRAVITY
 from contactmech.errors import InputError
+from contactmech.pushing.exact_surface import (
+    _point_velocities,
+    exact_dissipation,
+    exact_load_compiled,
+    exact_wrench,
+    min_dissipation_compiled,
+    region_arrays,
+)
 from contactmech.pushing.support import (  # box_support: used by the doctests
-    FAR_POLE,
     SupportKind,
     SupportRegion,
     box_support,  # noqa: F401
 )
-from contactmech.spatial import cross2, perp
+from contactmech.spatial import cross2
+from contactmech.tolerances import DEFAULT_TOLERANCES, Tolerances
+from contactmech.validation import positive_float, vector
 
 __all__ = [
     "GRAVITY",
@@ -72,10 +82,10 @@ __all__ = [
     "unit_twist",
 ]
 
-#: Standard gravity (m/s²) used to turn a mass into a normal force.
-GRAVITY = 9.81
+#: Standard gravity (m/s²) used to turn a mass into a normal force (an alias kept for old code).
+GRAVITY = STANDARD_GRAVITY
 #: Angle (rad) between ``W(v)`` and the requested wrench accepted by :func:`twist_from_wrench`.
-NORMALITY_TOLERANCE = 1e-7
+NORMALITY_TOLERANCE = DEFAULT_TOLERANCES.push_normality
 
 
 class LimitSurfaceModel(enum.Enum):
@@ -93,68 +103,6 @@ class SolveStatus(enum.Enum):
     DEGENERATE = "degenerate"
 
 
-# ------------------------------------------------------------------------ kernels
-
-
-def _far_pole(region: SupportRegion, speed: float, omega: float) -> bool:
-    """True when the rotation centre is at least ``FAR_POLE`` sizes from the centroid."""
-    if omega == 0.0:
-        return True
-    pole_offset = math.hypot(*region.centroid)  # |x0 - centroid| >= |x0| - |centroid|
-    return speed >= (FAR_POLE * region.size + pole_offset) * abs(omega)
-
-
-def _point_velocities(nodes: np.ndarray, twist: np.ndarray) -> np.ndarray:
-    vx, vy, w = twist
-    return np.column_stack([vx - w * nodes[:, 1], vy + w * nodes[:, 0]])
-
-
-def exact_wrench(region: SupportRegion, twist: np.ndarray) -> np.ndarray:
-    """Normalised exact applied wrench ``E[(v̂(x), x × v̂(x))]`` (``μ f_n = 1``), ``(3,)``.
-
-    ``twist``: ``(3,)`` about the region's frame origin. Zero twist gives zeros. Weighted
-    points are an exact finite sum (a point at the rotation centre contributes nothing);
-    regions use the closed-form polar moments about the rotation centre, or the far-field
-    rule when that centre is far away (pure translation included).
-
-    >>> exact_wrench(box_support(1.0, 1.0), np.array([0.0, 0.0, 2.0])).round(10)
-    array([0.        , 0.        , 0.38259786])
-    """
-    v = np.array([float(t) for t in twist])
-    speed = math.hypot(v[0], v[1])
-    if speed == 0.0 and v[2] == 0.0:
-        return np.zeros(3)
-    if region.kind is SupportKind.POINTS or _far_pole(region, speed, v[2]):
-        nodes, weights = region.quadrature
-        vel = _point_velocities(nodes, v)
-        mag = np.hypot(vel[:, 0], vel[:, 1])
-        unit = np.zeros_like(vel)
-        hit = mag > 1e-13 * (speed + abs(v[2]) * region.size)
-        unit[hit] = vel[hit] / mag[hit, None]
-        force = weights @ unit
-        tau = float(weights @ cross2(nodes, unit))
-        return np.array([force[0], force[1], tau]) + 0.0
-    pole = np.array([-v[1] / v[2], v[0] / v[2]])
-    m_rhat, m_r = region.polar_moments(pole)
-    s = math.copysign(1.0, v[2])
-    force = s * perp(m_rhat)
-    tau = float(cross2(pole, force)) + s * m_r
-    return np.array([force[0], force[1], tau]) + 0.0
-
-
-def exact_dissipation(region: SupportRegion, twist: np.ndarray) -> float:
-    """Normalised power dissipation ``E|v(x)|`` (``μ f_n = 1``); ``twist`` ``(3,)``."""
-    v = np.array([float(t) for t in twist])
-    speed = math.hypot(v[0], v[1])
-    if speed == 0.0 and v[2] == 0.0:
-        return 0.0
-    if region.kind is SupportKind.POINTS or _far_pole(region, speed, v[2]):
-        nodes, weights = region.quadrature
-        vel = _point_velocities(nodes, v)
-        return float(weights @ np.hypot(vel[:, 0], vel[:, 1]))
-    return abs(v[2]) * region.polar_moments(np.array([-v[1] / v[2], v[0] / v[2]]))[1]
-
-
 # -------------------------------------------------------------------- the surface
 
 
@@ -165,6 +113,8 @@ class LimitSurface:
     ``region`` is shifted so that its centre of friction is the origin; ``center`` ``(2,)`` is
     that centre in the slider frame. ``f_max = μ f_n``, ``tau_max = μ f_n c`` with
     ``c = E|x|`` (Lynch et al. 1992, errata §2.3). Build with :func:`limit_surface`.
+    ``compiled``: the exact surface is evaluated by the compiled kernels (default) or by the
+    Python reference functions (``with_compiled(False)``: same answers to 1e-9, slower).
     """
 
     region: SupportRegion
@@ -173,6 +123,7 @@ class LimitSurface:
     normal_force: float
     model: LimitSurfaceModel
     c: float
+    compiled: bool = True
 
     @property
     def f_max(self) -> float:
@@ -191,7 +142,15 @@ class LimitSurface:
 
     def with_model(self, model: LimitSurfaceModel) -> LimitSurface:
         """The same support with the other model."""
-        return LimitSurface(self.region, self.center, self.mu, self.normal_force, model, self.c)
+        return LimitSurface(
+            self.region, self.center, self.mu, self.normal_force, model, self.c, self.compiled
+        )
+
+    def with_compiled(self, compiled: bool) -> LimitSurface:
+        """The same surface on the compiled kernels (True) or the Python reference (False)."""
+        return LimitSurface(
+            self.region, self.center, self.mu, self.normal_force, self.model, self.c, compiled
+        )
 
 
 def limit_surface(
@@ -206,9 +165,8 @@ def limit_surface(
             model = LimitSurfaceModel(model)
         except ValueError:
             raise InputError("limit_surface", model, "must be ellipsoid or exact") from None
-    for name, value in (("mu", mu), ("normal_force", normal_force)):
-        if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
-            raise InputError(name, value, "must be a finite number > 0")
+    mu = positive_float(mu, "mu")
+    normal_force = positive_float(normal_force, "normal_force")
     center = region.centroid
     shifted = region.shifted(-center)
     c = shifted.mean_distance(np.zeros(2))
@@ -256,6 +214,9 @@ def limit_surface_wrench(ls: LimitSurface, twist: Any) -> np.ndarray:
         lam = np.array([ls.f_max**2, ls.f_max**2, ls.tau_max**2])
         d = math.sqrt(float(lam @ (v * v)))
         return lam * v / d if d > 0 else np.zeros(3)
+    if ls.compiled:
+        load = exact_load_compiled(region_arrays(ls.region), v[0], v[1], v[2])
+        return ls.f_max * np.array(load[:3])
     return ls.f_max * exact_wrench(ls.region, v)
 
 
@@ -265,6 +226,8 @@ def dissipation(ls: LimitSurface, twist: Any) -> float:
     if ls.model is LimitSurfaceModel.ELLIPSOID:
         lam = np.array([ls.f_max**2, ls.f_max**2, ls.tau_max**2])
         return math.sqrt(float(lam @ (v * v)))
+    if ls.compiled:
+        return ls.f_max * float(exact_load_compiled(region_arrays(ls.region), v[0], v[1], v[2])[3])
     return ls.f_max * exact_dissipation(ls.region, v)
 
 
@@ -294,12 +257,14 @@ class TwistResult:
 
 
 def _angle(a: np.ndarray, b: np.ndarray) -> float:
-    na, nb = float(np.linalg.norm(a)), float(np.linalg.norm(b))
+    """Angle (rad) between two 3-vectors, ``atan2(|a × b|, a · b)`` (π if either is zero)."""
+    ax, ay, az = (float(x) for x in a)
+    bx, by, bz = (float(x) for x in b)
+    na, nb = math.sqrt(ax * ax + ay * ay + az * az), math.sqrt(bx * bx + by * by + bz * bz)
     if na == 0 or nb == 0:
         return math.pi
-    cos = float(a @ b) / (na * nb)
-    sin = float(np.linalg.norm(np.cross(a, b))) / (na * nb)
-    return math.atan2(sin, cos)
+    cx, cy, cz = ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx
+    return math.atan2(math.sqrt(cx * cx + cy * cy + cz * cz), ax * bx + ay * by + az * bz)
 
 
 def _orthonormal_complement(a: np.ndarray) -> np.ndarray:
@@ -307,7 +272,62 @@ def _orthonormal_complement(a: np.ndarray) -> np.ndarray:
     return q[:, 1:3]
 
 
-def twist_from_wrench(ls: LimitSurface, wrench: Any) -> TwistResult:
+def _exact_inverse_reference(
+    ls: LimitSurface, a: np.ndarray, basis: np.ndarray, cvec: np.ndarray, angle_tol: float
+) -> tuple[np.ndarray, int]:
+    """Reference minimiser of ``D`` on the plane ``a · u = 1``: BFGS, then Newton polishing."""
+
+    def fun(y: np.ndarray) -> tuple[float, np.ndarray]:
+        v = (a + basis @ y) * cvec
+        return exact_dissipation(ls.region, v), basis.T @ _grad_u(ls, v)
+
+    sol = optimize.minimize(
+        fun, np.zeros(2), jac=True, method="BFGS", options={"gtol": 1e-10, "maxiter": 200}
+    )
+    y = sol.x
+    iterations = int(sol.nit)
+    for _ in range(6):  # Newton polishing with a central-difference Hessian
+        if _angle(_grad_u(ls, (a + basis @ y) * cvec), a) <= angle_tol:
+            break
+        g = fun(y)[1]
+        h = 1e-6 * (1.0 + float(np.linalg.norm(y)))
+        hess = np.column_stack(
+            [(fun(y + h * e)[1] - fun(y - h * e)[1]) / (2 * h) for e in np.eye(2)]
+        )
+        try:
+            y = y - np.linalg.solve(0.5 * (hess + hess.T), g)
+        except np.linalg.LinAlgError:
+            break
+        iterations += 1
+    return y, iterations
+
+
+def _exact_inverse(
+    ls: LimitSurface, sw: np.ndarray, tolerances: Tolerances
+) -> tuple[np.ndarray, int]:
+    """Twist ``(3,)`` minimising ``D`` on the plane ``(S w) · u = 1`` and the iterations.
+
+    Compiled damped Newton (:func:`~contactmech.pushing.exact_surface.min_dissipation_compiled`)
+    to a normality angle 100 times tighter than the reference's (so that both land within
+    1e-9 of the optimum), falling back to the reference when it does not converge.
+    """
+    a = sw / float(np.linalg.norm(sw))
+    cvec = np.array([1.0, 1.0, 1.0 / ls.c])
+    angle_tol = 0.01 * tolerances.push_normality
+    if ls.compiled:
+        v0, v1, v2, iterations, ok = min_dissipation_compiled(
+            region_arrays(ls.region, tolerances), a, cvec, 0.01 * angle_tol, 60
+        )
+        if ok:
+            return np.array([v0, v1, v2]), int(iterations)
+    basis = _orthonormal_complement(a)
+    y, iterations = _exact_inverse_reference(ls, a, basis, cvec, angle_tol)
+    return (a + basis @ y) * cvec, iterations
+
+
+def twist_from_wrench(
+    ls: LimitSurface, wrench: Any, tolerances: Tolerances = DEFAULT_TOLERANCES
+) -> TwistResult:
     """Twist direction ``v`` with ``W(v) ∥ w`` for an applied wrench ``w`` ``(3,)``.
 
     Ellipsoid: ``v ∝ Λ⁻¹ w`` (closed form). Exact: minimise ``D(v)`` on the plane
@@ -321,9 +341,8 @@ def twist_from_wrench(ls: LimitSurface, wrench: Any) -> TwistResult:
     >>> r.twist.round(4) + 0.0, round(r.load_factor, 6)  # ω = 1/c, load τ/τ_max
     (array([0.    , 0.    , 2.6137]), 1.306855)
     """
-    w = np.asarray(wrench, dtype=float)
-    if w.shape != (3,) or not np.all(np.isfinite(w)):
-        raise InputError("wrench", wrench, "must be 3 finite numbers (f_x, f_y, tau)")
+    w = vector(wrench, "wrench", 3)
+    normality = tolerances.push_normality
     sw = w * ls.scale  # (f_x, f_y, τ/c): dual of u = (v_x, v_y, c ω)
     norm_sw = float(np.linalg.norm(sw))
     if norm_sw <= 1e-300:
@@ -336,44 +355,18 @@ def twist_from_wrench(ls: LimitSurface, wrench: Any) -> TwistResult:
         iterations = 0
         message = "closed form (ellipsoid normal)"
     else:
-        a = sw / norm_sw
-        basis = _orthonormal_complement(a)
-        cvec = np.array([1.0, 1.0, 1.0 / ls.c])
-
-        def fun(y: np.ndarray) -> tuple[float, np.ndarray]:
-            u = a + basis @ y
-            v = u * cvec
-            return exact_dissipation(ls.region, v), basis.T @ _grad_u(ls, v)
-
-        sol = optimize.minimize(
-            fun, np.zeros(2), jac=True, method="BFGS", options={"gtol": 1e-10, "maxiter": 200}
-        )
-        y = sol.x
-        iterations = int(sol.nit)
-        for _ in range(6):  # Newton polishing with a central-difference Hessian
-            if _angle(_grad_u(ls, (a + basis @ y) * cvec), a) <= 0.01 * NORMALITY_TOLERANCE:
-                break
-            g = fun(y)[1]
-            h = 1e-6 * (1.0 + float(np.linalg.norm(y)))
-            hess = np.column_stack(
-                [(fun(y + h * e)[1] - fun(y - h * e)[1]) / (2 * h) for e in np.eye(2)]
-            )
-            try:
-                y = y - np.linalg.solve(0.5 * (hess + hess.T), g)
-            except np.linalg.LinAlgError:
-                break
-            iterations += 1
-        v = unit_twist(ls, (a + basis @ y) * cvec)
+        v_raw, iterations = _exact_inverse(ls, sw, tolerances)
+        v = unit_twist(ls, v_raw)
         message = "minimum dissipation on the wrench's dual plane"
     big_w = limit_surface_wrench(ls, v)
     residual = _angle(big_w * ls.scale, sw)
     load = norm_sw / float(np.linalg.norm(big_w * ls.scale))
-    if residual > NORMALITY_TOLERANCE and ls.model is LimitSurfaceModel.EXACT:
+    if residual > normality and ls.model is LimitSurfaceModel.EXACT:
         facet = _facet_twist(ls, w)
         if facet is not None:  # w is on a flat facet: rotation about a support point
             v, load, residual = unit_twist(ls, facet[0]), facet[1], 0.0
             big_w, message = w / load, "rotation about a support point (a facet of the surface)"
-    status = SolveStatus.SOLVED if residual <= NORMALITY_TOLERANCE else SolveStatus.NOT_CONVERGED
+    status = SolveStatus.SOLVED if residual <= normality else SolveStatus.NOT_CONVERGED
     if status is not SolveStatus.SOLVED:
         message = f"normality not reached: angle {residual:.2e} rad"
     return TwistResult(v, big_w, load, status, message, iterations, residual)
@@ -414,7 +407,7 @@ def _facet_twist(ls: LimitSurface, w: np.ndarray) -> tuple[np.ndarray, float] | 
 
 
 def _grad_u(ls: LimitSurface, v: np.ndarray) -> np.ndarray:
-    # d/du D(S u) with v = u * (1, 1, 1/c): the wrench scaled by (1, 1, 1/c)
+    # d/du D(S u) with v = u * (1, 1, 1/c): the wrench scaled by (1, 1, 1/c) (reference path)
     return exact_wrench(ls.region, v) * np.array([1.0, 1.0, 1.0 / ls.c])
 
 

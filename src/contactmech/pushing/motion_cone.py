@@ -3,9 +3,12 @@
 Frames and signs
 ----------------
 Everything is in the slider frame; twists are about the centre of friction ``ls.center``.
-A contact at ``point`` has the inward normal ``n`` (into the slider) and the tangent
-``t = z × n = (-n_y, n_x)``. The friction cone of a pusher with coefficient ``μ_p`` has the
-*left* edge ``f_l ∝ n + μ_p t`` and the *right* edge ``f_r ∝ n - μ_p t``.
+A pusher contact is a :class:`~contactmech.contact.Contact` at ``point`` with the inward
+normal ``n`` (into the slider), its frame ``(n, t)``, ``t = z × n = (-n_y, n_x)``, and its
+contact Jacobian ``J`` about the centre of friction: an edge force ``f_c`` (contact frame)
+applies the wrench ``J f_c`` and a slider twist ``v`` moves the contact point with ``Jᵀ v``
+(contact frame). The friction cone's generators ``(1, ±μ_p)`` (normalised) are the *left*
+edge ``f_l ∝ n + μ_p t`` and the *right* edge ``f_r ∝ n - μ_p t``.
 
 Modes: ``sliding_left`` means the pusher slides over the slider towards ``+t`` (the pusher
 velocity lies on the ``+t`` side of the motion cone), so the friction it feels points to
@@ -13,17 +16,19 @@ velocity lies on the ``+t`` side of the motion cone), so the friction it feels p
 with ``-t`` and ``f_r``; ``separating`` when the pusher does not move into the slider
 (``v_p · n <= 0``).
 
-Position control (Mason 1986; Lynch, Salisbury & Mason 1992; errata §2.3):
+Position control (Mason 1986; Lynch, Salisbury & Mason 1992; errata §2.3), in three stages:
 
-1. edge twists ``v_l, v_r`` = limit-surface normals of the edge wrenches ``(f, r × f)``;
-2. motion cone = the contact-point velocities ``v_c = (v_x - ω r_y, v_y + ω r_x)`` of the edge
-   twists;
-3. ``v_p`` inside the cone: sticking, ``v_c = v_p``; the twist is, for the ellipsoid,
+1. *decide* the mode: edge twists ``v_l, v_r`` = limit-surface normals of the edge wrenches
+   ``J f_{l,r}``, motion cone = their contact-point velocities; ``v_p`` inside the cone
+   sticks (or, without the cone, the friction ratio of the sticking hypothesis decides);
+2. *compute* the twist: sticking ``Jᵀ v = v_p``; for the ellipsoid
    ``v_x = ((c²+x²) v_px + x y v_py)/(c²+x²+y²)``, ``v_y = (x y v_px + (c²+y²) v_py)/(…)``,
-   ``ω = (x v_y - y v_x)/c²`` with ``(x, y) = r``; for the exact surface it minimises the
-   dissipation over the twists with contact velocity ``v_p`` (a 1-D convex problem whose
-   optimality condition says the wrench passes through the contact);
-4. outside: sliding, ``v = κ v_edge`` with ``κ = (v_p · n)/(v_c,edge · n)``.
+   ``ω = (x v_y - y v_x)/c²`` with ``(x, y) = r``; for the exact surface the twist minimising
+   the dissipation among those with contact velocity ``v_p`` (a 1-D convex problem whose
+   optimality condition says the wrench passes through the contact); sliding
+   ``v = κ v_edge`` with ``κ = (v_p · n)/(v_c,edge · n)``;
+3. *re-check*: the contact force must be inside (sticking) or on the edge (sliding) of the
+   friction cone and the contact velocity must match.
 """
 
 from __future__ import annotations
@@ -34,9 +39,14 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
+from numba import njit
 from scipy import optimize
 
+from contactmech.contact import Contact, ContactModel, planar_jacobian
 from contactmech.errors import InputError
+from contactmech.friction import cone_generators
+from contactmech.pushing.exact_surface import exact_load_compiled, region_arrays
+from contactmech.pushing.kinks import contact_wrench
 from contactmech.pushing.limit_surface import (
     LimitSurface,
     LimitSurfaceModel,
@@ -44,32 +54,32 @@ from contactmech.pushing.limit_surface import (
     limit_surface_wrench,
     twist_from_wrench,
 )
-from contactmech.pushing.support import SupportKind
-from contactmech.spatial import cross2, perp
+from contactmech.tolerances import DEFAULT_TOLERANCES, Tolerances
+from contactmech.validation import nonnegative_float, vector
 
 __all__ = [
     "ContactMode",
     "ForcePushResult",
     "MotionCone",
+    "PushMode",
     "PushResult",
     "contact_point_velocity",
     "force_push",
+    "friction_edges",
     "motion_cone",
     "push_twist",
+    "pusher_contact",
 ]
 
-#: Angle (rad) by which a pusher velocity may lie outside a motion-cone edge and still stick.
-EDGE_TOLERANCE = 1e-9
-#: Angle (rad) by which the re-checked contact force may leave the friction cone (sticking) or
-#: its edge (sliding); angles rather than ratios ``f_t / f_n``, which lose their relative
-#: accuracy as ``μ`` grows (``f_n ~ 1/μ``).
-STICK_CHECK = 1e-6
-#: Relative friction-ratio slack of the mode decision with ``with_cone=False`` (as tight as
-#: :data:`EDGE_TOLERANCE`, so that both routes put the stick/slide boundary at the same place).
-MODE_RATIO_TOLERANCE = 1e-9
+#: Aliases of the pushing entries of :class:`~contactmech.tolerances.Tolerances`.
+EDGE_TOLERANCE = DEFAULT_TOLERANCES.push_edge
+STICK_CHECK = DEFAULT_TOLERANCES.push_stick_check
+MODE_RATIO_TOLERANCE = DEFAULT_TOLERANCES.push_mode_ratio
+KINK_TOLERANCE = DEFAULT_TOLERANCES.push_kink
+_IDENTITY_NORMAL = np.array([1.0, 0.0])  # contact frame = slider frame
 
 
-class ContactMode(enum.Enum):
+class PushMode(enum.Enum):
     """Mode of a pusher contact (see the module docstring for left/right)."""
 
     STICKING = "sticking"
@@ -78,32 +88,40 @@ class ContactMode(enum.Enum):
     SEPARATING = "separating"
 
 
+#: The old name of :class:`PushMode` (the point mass has its own ``ContactMode``).
+ContactMode = PushMode
+
+
+def pusher_contact(point: Any, normal: Any, mu: Any, where: str = "") -> Contact:
+    """Validated planar hard :class:`~contactmech.contact.Contact` of a pusher (``(2,)`` each)."""
+    mu = nonnegative_float(mu, "mu", where)
+    p = vector(point, "point", 2, where)
+    n = vector(normal, "normal", 2, where)
+    return Contact(point=p, normal=n, mu=mu, where=where)
+
+
+def friction_edges(mu: float) -> np.ndarray:
+    """Unit friction-cone edges in the contact frame, columns (left, right): ``(2, 2)``.
+
+    The core's planar generators ``(1, ±μ)`` divided by ``√(1+μ²)``.
+
+    >>> friction_edges(0.0)
+    array([[1., 1.],
+           [0., 0.]])
+    """
+    return cone_generators(ContactModel.HARD, mu, dim=2) / math.sqrt(1.0 + mu * mu) + 0.0
+
+
 def contact_point_velocity(twist: np.ndarray, r: np.ndarray) -> np.ndarray:
     """Velocity ``(v_x - ω r_y, v_y + ω r_x)`` of the body point ``r`` ``(2,)`` for ``twist``.
+
+    ``Jᵀ v`` of a contact at ``r`` whose frame is the slider frame.
 
     >>> contact_point_velocity(np.array([1.0, 0.0, 2.0]), np.array([0.0, 1.0]))
     array([-1.,  0.])
     """
-    return np.array([twist[0] - twist[2] * r[1], twist[1] + twist[2] * r[0]])
-
-
-def _frame(normal: Any, where: str = "") -> tuple[np.ndarray, np.ndarray]:
-    n = np.asarray(normal, dtype=float)
-    if n.shape != (2,) or not np.all(np.isfinite(n)) or float(np.hypot(*n)) == 0:
-        raise InputError("normal", normal, "must be a finite nonzero 2-vector", where)
-    n = n / float(np.hypot(*n))
-    return n, perp(n)
-
-
-def _vec2(value: Any, name: str) -> np.ndarray:
-    v = np.asarray(value, dtype=float)
-    if v.shape != (2,) or not np.all(np.isfinite(v)):
-        raise InputError(name, value, "must be 2 finite numbers")
-    return v
-
-
-def _edge_wrench(r: np.ndarray, f: np.ndarray) -> np.ndarray:
-    return np.array([f[0], f[1], float(cross2(r, f))])
+    jac = planar_jacobian(np.asarray(r, dtype=float), _IDENTITY_NORMAL, np.zeros(2))
+    return jac.T @ np.asarray(twist, dtype=float)
 
 
 @dataclass(frozen=True)
@@ -124,7 +142,30 @@ class MotionCone:
     residual: float
 
 
-def motion_cone(ls: LimitSurface, point: Any, normal: Any, mu: float) -> MotionCone:
+def _cone(
+    ls: LimitSurface, jac: np.ndarray, frame: np.ndarray, mu: float, tolerances: Tolerances
+) -> MotionCone:
+    edges = friction_edges(mu)
+    twists, velocities, worst, iterations = [], [], 0.0, 0
+    status = SolveStatus.SOLVED
+    for k in range(2):
+        res = twist_from_wrench(ls, jac @ edges[:, k], tolerances)
+        if res.status is not SolveStatus.SOLVED:
+            status = res.status
+        worst = max(worst, res.residual)
+        iterations += res.iterations
+        vc = frame @ (jac.T @ res.twist)
+        twists.append(res.twist)
+        velocities.append(vc / float(np.hypot(*vc)))
+    message = "edges from the limit-surface normals of the friction-cone edges"
+    return MotionCone(
+        np.array(twists), np.array(velocities), (frame @ edges).T, status, message, iterations, worst
+    )
+
+
+def motion_cone(
+    ls: LimitSurface, point: Any, normal: Any, mu: Any, tolerances: Tolerances = DEFAULT_TOLERANCES
+) -> MotionCone:
     """Motion cone of a pusher at ``point`` (slider frame) with inward ``normal`` and ``mu``.
 
     >>> from contactmech.pushing.limit_surface import limit_surface
@@ -134,26 +175,8 @@ def motion_cone(ls: LimitSurface, point: Any, normal: Any, mu: float) -> MotionC
     array([[ 0.7762,  0.6305],
            [ 0.7762, -0.6305]])
     """
-    if not (math.isfinite(mu) and mu >= 0):
-        raise InputError("mu", mu, "must be a finite number >= 0")
-    r = _vec2(point, "point") - ls.center
-    n, t = _frame(normal)
-    forces = np.array([n + mu * t, n - mu * t]) / math.sqrt(1.0 + mu * mu)
-    twists, velocities, worst, iterations = [], [], 0.0, 0
-    status = SolveStatus.SOLVED
-    for f in forces:
-        res = twist_from_wrench(ls, _edge_wrench(r, f))
-        if res.status is not SolveStatus.SOLVED:
-            status = res.status
-        worst = max(worst, res.residual)
-        iterations += res.iterations
-        vc = contact_point_velocity(res.twist, r)
-        twists.append(res.twist)
-        velocities.append(vc / float(np.hypot(*vc)))
-    message = "edges from the limit-surface normals of the friction-cone edges"
-    return MotionCone(
-        np.array(twists), np.array(velocities), forces, status, message, iterations, worst
-    )
+    contact = pusher_contact(point, normal, mu)
+    return _cone(ls, contact.jacobian(ls.center), contact.frame(), contact.mu, tolerances)
 
 
 @dataclass(frozen=True)
@@ -168,7 +191,7 @@ class PushResult:
     (None when not asked for).
     """
 
-    mode: ContactMode
+    mode: PushMode
     twist: np.ndarray
     contact_velocity: np.ndarray
     slip: np.ndarray
@@ -181,7 +204,77 @@ class PushResult:
     residual: float
 
 
+@njit(cache=True)
+def _sticking_omega_compiled(
+    reg: tuple,  # type: ignore[type-arg]
+    x: float,
+    y: float,
+    vpx: float,
+    vpy: float,
+    span: float,
+) -> tuple[float, int, bool]:
+    """Compiled root of ``g(ω) = W(base + ω u) · u`` (``u = (y, -x, 1)``; Brent's method).
+
+    Same bracket expansion and tolerances as the reference (``xtol = 1e-14 span``,
+    ``rtol = 1e-13``). Returns ``(ω, evaluations, bracketed)``.
+    """
+
+    def g(om: float) -> float:
+        load = exact_load_compiled(reg, vpx + om * y, vpy - om * x, om)
+        return load[0] * y - load[1] * x + load[2]
+
+    lo, hi, count = -span, span, 0
+    f_lo = g(lo)
+    while f_lo > 0 and count < 60:
+        lo, count = 4 * lo, count + 1
+        f_lo = g(lo)
+    f_hi = g(hi)
+    while f_hi < 0 and count < 120:
+        hi, count = 4 * hi, count + 1
+        f_hi = g(hi)
+    if f_lo * f_hi > 0:
+        return 0.0, count, False
+    xtol, rtol = 1e-14 * span, 1e-13
+    a, fa, b, fb = lo, f_lo, hi, f_hi
+    if fa == 0.0:
+        return a, count, True
+    c, fc, d, e = a, fa, b - a, b - a
+    for it in range(200):
+        if fb * fc > 0:
+            c, fc, d, e = a, fa, b - a, b - a
+        if abs(fc) < abs(fb):
+            a, b, c = b, c, b
+            fa, fb, fc = fb, fc, fb
+        delta = 0.5 * (xtol + rtol * abs(b))
+        m = 0.5 * (c - b)
+        if fb == 0.0 or abs(m) <= delta:
+            return b, count + it, True
+        if abs(e) >= delta and abs(fa) > abs(fb):
+            s = fb / fa
+            if a == c:  # secant
+                p, q = 2.0 * m * s, 1.0 - s
+            else:  # inverse quadratic interpolation
+                q, r = fa / fc, fb / fc
+                p = s * (2.0 * m * q * (q - r) - (b - a) * (r - 1.0))
+                q = (q - 1.0) * (r - 1.0) * (s - 1.0)
+            if p > 0:
+                q = -q
+            else:
+                p = -p
+            if 2.0 * p < min(3.0 * m * q - abs(delta * q), abs(e * q)):
+                e, d = d, p / q
+            else:
+                d, e = m, m
+        else:
+            d, e = m, m
+        a, fa = b, fb
+        b = b + (d if abs(d) > delta else math.copysign(delta, m))
+        fb = g(b)
+    return b, count + 200, True
+
+
 def _sticking_twist(ls: LimitSurface, r: np.ndarray, vp: np.ndarray) -> tuple[np.ndarray, int]:
+    """Slider twist whose contact point at ``r`` moves with ``vp`` (sticking), iterations."""
     x, y = float(r[0]), float(r[1])
     if ls.model is LimitSurfaceModel.ELLIPSOID:
         c2 = ls.c**2
@@ -191,11 +284,19 @@ def _sticking_twist(ls: LimitSurface, r: np.ndarray, vp: np.ndarray) -> tuple[np
         return np.array([vx, vy, (x * vy - y * vx) / c2]), 0
     base = np.array([vp[0], vp[1], 0.0])
     u = np.array([y, -x, 1.0])  # rotation about the contact: zero contact velocity
+    span = float(np.hypot(*vp)) / ls.c
+    if ls.compiled:
+        omega, count, ok = _sticking_omega_compiled(
+            region_arrays(ls.region), x, y, float(vp[0]), float(vp[1]), span
+        )
+        if ok:
+            return base + omega * u, int(count)
+
+    reference = ls.with_compiled(False)
 
     def g(omega: float) -> float:  # d/dω D(base + ω u) = W · u = τ - r × f
-        return float(limit_surface_wrench(ls, base + omega * u) @ u)
+        return float(limit_surface_wrench(reference, base + omega * u) @ u)
 
-    span = float(np.hypot(*vp)) / ls.c
     lo, hi, count = -span, span, 0
     while g(lo) > 0 and count < 60:
         lo, count = 4 * lo, count + 1
@@ -205,91 +306,105 @@ def _sticking_twist(ls: LimitSurface, r: np.ndarray, vp: np.ndarray) -> tuple[np
     return base + omega * u, int(info.iterations) + count
 
 
-#: Speed below which a support point counts as the rotation centre (relative to the twist).
-KINK_TOLERANCE = 1e-9
+def _decide(
+    ls: LimitSurface,
+    r: np.ndarray,
+    frame: np.ndarray,
+    mu: float,
+    vp: np.ndarray,
+    cone: MotionCone | None,
+    tolerances: Tolerances,
+) -> tuple[PushMode, np.ndarray | None, int]:
+    """Stage 1: the mode of a pusher moving into the slider, and the sticking twist if known."""
+    n, t = frame[:, 0], frame[:, 1]
+    if cone is not None:
+        ang = math.atan2(float(vp @ t), float(vp @ n))
+        ang_l = math.atan2(float(cone.velocities[0] @ t), float(cone.velocities[0] @ n))
+        ang_r = math.atan2(float(cone.velocities[1] @ t), float(cone.velocities[1] @ n))
+        if ang > ang_l + tolerances.push_edge:
+            return PushMode.SLIDING_LEFT, None, 0
+        if ang < ang_r - tolerances.push_edge:
+            return PushMode.SLIDING_RIGHT, None, 0
+        return PushMode.STICKING, None, 0
+    # decide from the friction ratio of the sticking hypothesis (same boundaries)
+    twist, its = _sticking_twist(ls, r, vp)
+    w = contact_wrench(ls, twist, r, n, t, mu, tolerances=tolerances)
+    fn, ft = float(w[:2] @ n), float(w[:2] @ t)
+    if fn > 0 and abs(ft) <= mu * fn * (1 + tolerances.push_mode_ratio):
+        return PushMode.STICKING, twist, its
+    return (PushMode.SLIDING_LEFT if ft > 0 else PushMode.SLIDING_RIGHT), None, its
 
 
-def _contact_wrench(
+def _compute(
+    ls: LimitSurface,
+    jac: np.ndarray,
+    mu: float,
+    vp_c: np.ndarray,
+    mode: PushMode,
+    cone: MotionCone | None,
+    tolerances: Tolerances,
+) -> tuple[np.ndarray, SolveStatus, int]:
+    """Stage 2, sliding: ``v = κ v_edge``, ``κ = (v_p · n)/(v_c,edge · n)``; status, iterations."""
+    edge = 0 if mode is PushMode.SLIDING_LEFT else 1
+    if cone is not None:
+        edge_twist, status, iterations = cone.twists[edge], SolveStatus.SOLVED, 0
+    else:
+        res = twist_from_wrench(ls, jac @ friction_edges(mu)[:, edge], tolerances)
+        edge_twist, status, iterations = res.twist, res.status, res.iterations
+    return edge_twist * float(vp_c[0]) / float(jac[:, 0] @ edge_twist), status, iterations
+
+
+def _recheck(
     ls: LimitSurface,
     twist: np.ndarray,
     r: np.ndarray,
-    n: np.ndarray,
-    t: np.ndarray,
+    jac: np.ndarray,
+    frame: np.ndarray,
     mu: float,
-    edge: np.ndarray | None = None,
-) -> np.ndarray:
-    """Applied wrench of a push: ``W(v)``, or at a kink of ``D`` the element through the contact.
-
-    When support points (exact surface) sit at the rotation centre ``p``, ``D`` is not smooth:
-    ``∂D(v) = {W₀ + a (u, p × u) : |u| <= 1}`` with ``W₀`` the load of the other points and
-    ``a = f_max Σ w_k``. A force through the contact (``τ = r × f``) needs
-    ``a (p - r) × u = r × W₀_f - W₀_τ``: ``u = u₀ + λ d̂`` (``d = p - r``, ``u₀ ⟂ d``),
-    ``|λ| <= √(1 - |u₀|²)``. Sticking (``edge`` None): the middle of the ``λ`` whose force is
-    inside the friction cone (the force is not unique there), or the nearest end; sliding: the
-    ``λ`` whose force is along the friction-cone ``edge`` ``(2,)``. ``twist`` ``(3,)`` → ``(3,)``;
-    ``W(v)`` unchanged when there is no kink or no such element.
-    """
-    region = ls.region
-    wrench = limit_surface_wrench(ls, twist)
-    if ls.model is not LimitSurfaceModel.EXACT or region.kind is not SupportKind.POINTS:
-        return wrench
-    x = region.vertices
-    vel = np.column_stack([twist[0] - twist[2] * x[:, 1], twist[1] + twist[2] * x[:, 0]])
-    mag = np.hypot(vel[:, 0], vel[:, 1])
-    scale = float(np.hypot(twist[0], twist[1])) + abs(float(twist[2])) * region.size
-    at = mag <= KINK_TOLERANCE * scale
-    if not np.any(at):
-        return wrench
-    share = float(region.weights[at].sum())
-    d = region.weights[at] @ x[at] / share - r
-    dist = float(np.hypot(*d))
-    unit = vel[~at] / mag[~at, None]
-    f0 = ls.f_max * (region.weights[~at] @ unit)
-    tau0 = ls.f_max * float(region.weights[~at] @ cross2(x[~at], unit))
-    a = ls.f_max * share
-    if dist == 0.0:
-        return wrench
-    u0 = (float(cross2(r, f0)) - tau0) / (a * dist * dist) * perp(d)
-    if float(u0 @ u0) > 1.0:
-        return wrench
-    half = math.sqrt(1.0 - float(u0 @ u0))
-    d_hat, base = d / dist, f0 + a * u0  # f(λ) = base + λ a d̂
-    if edge is not None:  # f(λ) × edge = 0
-        cross = a * float(cross2(d_hat, edge))
-        lam = -float(cross2(base, edge)) / cross if cross != 0 else math.inf
-        if abs(lam) > half:
-            return wrench
+    vp: np.ndarray,
+    mode: PushMode,
+    tolerances: Tolerances,
+) -> tuple[np.ndarray, np.ndarray, float, bool, float]:
+    """Stage 3: contact velocity, force, friction ratio, verdict and residual of a push."""
+    n, t = frame[:, 0], frame[:, 1]
+    vc = frame @ (jac.T @ twist)
+    edge = None
+    if mode is not PushMode.STICKING:
+        edge = frame @ friction_edges(mu)[:, 0 if mode is PushMode.SLIDING_LEFT else 1]
+    wrench = contact_wrench(ls, twist, r, n, t, mu, edge, tolerances)
+    # the wrench is a force through the contact: f = W_f, moment check τ = r × f
+    force = wrench[:2]
+    fn, ft = float(force @ n), float(force @ t)
+    ratio = ft / fn if fn > 0 else math.inf
+    moment_error = abs(wrench[2] - (r[0] * force[1] - r[1] * force[0])) / max(ls.tau_max, 1e-300)
+    force_angle = math.atan2(abs(ft), fn)  # from the normal; > π/2 pulls
+    speed = float(np.hypot(*vp))
+    if mode is PushMode.STICKING:
+        residual = max(float(np.hypot(*(vc - vp))) / speed, moment_error)
+        ok = force_angle <= math.atan(mu) + tolerances.push_stick_check
     else:
-        lo, hi = -half, half
-        for side in (1.0, -1.0):  # f(λ) · (μ n - side t) >= 0
-            g0, g1 = float(base @ (mu * n - side * t)), a * float(d_hat @ (mu * n - side * t))
-            if g1 != 0:
-                lo, hi = (max(lo, -g0 / g1), hi) if g1 > 0 else (lo, min(hi, -g0 / g1))
-            elif g0 < 0:
-                lo, hi = math.inf, -math.inf
-        lam = 0.5 * (lo + hi) if lo <= hi else float(np.clip(lo if lo > -half else hi, -half, half))
-    f = base + lam * a * d_hat
-    return np.array([f[0], f[1], float(cross2(r, f))])
+        residual = max(abs(float((vc - vp) @ n)) / speed, moment_error)
+        ok = abs(force_angle - math.atan(mu)) <= tolerances.push_stick_check
+    return vc, force, ratio, ok and residual < tolerances.push_residual, residual
 
 
 def push_twist(
     ls: LimitSurface,
     point: Any,
     normal: Any,
-    mu: float,
+    mu: Any,
     pusher_velocity: Any,
     with_cone: bool = True,
+    tolerances: Tolerances = DEFAULT_TOLERANCES,
 ) -> PushResult:
     """Slider twist for a point pusher moving at ``pusher_velocity`` (slider frame).
 
-    ``point``, ``normal`` (inward), ``pusher_velocity``: ``(2,)``; ``mu >= 0``. Steps in the
+    ``point``, ``normal`` (inward), ``pusher_velocity``: ``(2,)``; ``mu >= 0``. Stages in the
     module docstring. ``with_cone=False`` skips the motion cone (``cone`` is None) and decides
     the mode from the friction ratio of the sticking hypothesis -- the same boundaries, since
-    the map from wrenches to contact velocities is monotone. The answer is re-checked: the
-    contact force must be inside (sticking) or on the edge (sliding) of the friction cone and
-    the contact velocity must match. When the rotation centre sits on a support point (a kink
-    of the exact surface) the force is the element of the subdifferential through the contact
-    (:func:`_contact_wrench`).
+    the map from wrenches to contact velocities is monotone. When the rotation centre sits on
+    a support point (a kink of the exact surface) the force is the element of the
+    subdifferential through the contact (:func:`~contactmech.pushing.kinks.contact_wrench`).
 
     >>> from contactmech.pushing.limit_surface import limit_surface
     >>> from contactmech.pushing.support import box_support
@@ -298,81 +413,71 @@ def push_twist(
     >>> res.mode.value, res.twist.round(5)
     ('sticking', array([ 0.04446, -0.01246, -0.27696]))
     """
-    vp = _vec2(pusher_velocity, "pusher_velocity")
-    cone = motion_cone(ls, point, normal, mu) if with_cone else None
-    r = _vec2(point, "point") - ls.center
-    n, t = _frame(normal)
+    contact = pusher_contact(point, normal, mu)
+    vp = vector(pusher_velocity, "pusher_velocity", 2)
+    return push_contact_twist(ls, contact, vp, with_cone, tolerances)
+
+
+def push_contact_twist(
+    ls: LimitSurface,
+    contact: Contact,
+    vp: np.ndarray,
+    with_cone: bool = True,
+    tolerances: Tolerances = DEFAULT_TOLERANCES,
+) -> PushResult:
+    """:func:`push_twist` for a validated pusher ``contact`` and velocity ``vp`` ``(2,)``."""
+    r = contact.point - ls.center
+    return point_push(ls, r, contact.jacobian(ls.center), contact.mu, vp, with_cone, tolerances)
+
+
+def point_push(
+    ls: LimitSurface,
+    r: np.ndarray,
+    jac: np.ndarray,
+    mu: float,
+    vp: np.ndarray,
+    with_cone: bool = True,
+    tolerances: Tolerances = DEFAULT_TOLERANCES,
+) -> PushResult:
+    """The three stages for a contact at ``r`` ``(2,)`` (about the centre of friction).
+
+    ``jac``: the contact's Jacobian ``(3, 2)`` about the centre of friction (its top rows are
+    the contact frame ``(n, t)``); inputs are taken as validated.
+    """
+    frame = jac[:2]
+    cone = _cone(ls, jac, frame, mu, tolerances) if with_cone else None
     speed = float(np.hypot(*vp))
-    zero2 = np.zeros(2)
-    status0 = cone.status if cone is not None else SolveStatus.SOLVED
+    vp_c = frame.T @ vp
+    status = cone.status if cone is not None else SolveStatus.SOLVED
     iterations = cone.iterations if cone is not None else 0
-    if speed == 0 or float(vp @ n) <= 1e-12 * speed:
+    if speed == 0 or float(vp_c[0]) <= tolerances.push_separation * speed:
+        zero2 = np.zeros(2)
         return PushResult(
-            ContactMode.SEPARATING,
+            PushMode.SEPARATING,
             np.zeros(3),
             zero2,
             vp.copy(),
             zero2,
             0.0,
             cone,
-            status0,
+            status,
             "pusher does not move into the slider",
             iterations,
             cone.residual if cone is not None else 0.0,
         )
-    twist = None
-    if cone is not None:
-        ang = math.atan2(float(vp @ t), float(vp @ n))
-        ang_l = math.atan2(float(cone.velocities[0] @ t), float(cone.velocities[0] @ n))
-        ang_r = math.atan2(float(cone.velocities[1] @ t), float(cone.velocities[1] @ n))
-        if ang > ang_l + EDGE_TOLERANCE:
-            mode = ContactMode.SLIDING_LEFT
-        elif ang < ang_r - EDGE_TOLERANCE:
-            mode = ContactMode.SLIDING_RIGHT
-        else:
-            mode = ContactMode.STICKING
-    else:  # decide from the friction ratio of the sticking hypothesis (same boundaries)
-        twist, its = _sticking_twist(ls, r, vp)
-        iterations += its
-        w = _contact_wrench(ls, twist, r, n, t, mu)
-        fn, ft = float(w[:2] @ n), float(w[:2] @ t)
-        if fn > 0 and abs(ft) <= mu * fn * (1 + MODE_RATIO_TOLERANCE):
-            mode = ContactMode.STICKING
-        else:
-            mode = ContactMode.SLIDING_LEFT if ft > 0 else ContactMode.SLIDING_RIGHT
-    if mode is ContactMode.STICKING:
+    mode, twist, its = _decide(ls, r, frame, mu, vp, cone, tolerances)
+    iterations += its
+    if mode is PushMode.STICKING:
         if twist is None:
             twist, its = _sticking_twist(ls, r, vp)
             iterations += its
     else:
-        edge = 0 if mode is ContactMode.SLIDING_LEFT else 1
-        if cone is not None:
-            edge_twist = cone.twists[edge]
-        else:
-            f = (n + (mu if edge == 0 else -mu) * t) / math.sqrt(1.0 + mu * mu)
-            res = twist_from_wrench(ls, _edge_wrench(r, f))
-            edge_twist, status0 = res.twist, res.status
-            iterations += res.iterations
-        vc_edge = contact_point_velocity(edge_twist, r)
-        twist = edge_twist * float(vp @ n) / float(vc_edge @ n)
-    vc = contact_point_velocity(twist, r)
-    if mode is ContactMode.STICKING:
-        wrench = _contact_wrench(ls, twist, r, n, t, mu)
-    else:
-        wrench = _contact_wrench(ls, twist, r, n, t, mu, n + (1 if edge == 0 else -1) * mu * t)
-    # the wrench is a force through the contact: f = W_f, moment check τ = r × f
-    force = wrench[:2]
-    fn, ft = float(force @ n), float(force @ t)
-    ratio = ft / fn if fn > 0 else math.inf
-    moment_error = abs(wrench[2] - float(cross2(r, force))) / max(ls.tau_max, 1e-300)
-    force_angle = math.atan2(abs(ft), fn)  # from the normal; > π/2 pulls
-    if mode is ContactMode.STICKING:
-        residual = max(float(np.hypot(*(vc - vp))) / speed, moment_error)
-        ok = force_angle <= math.atan(mu) + STICK_CHECK
-    else:
-        residual = max(abs(float((vc - vp) @ n)) / speed, moment_error)
-        ok = abs(force_angle - math.atan(mu)) <= STICK_CHECK
-    status = status0 if ok and residual < 1e-6 else SolveStatus.NOT_CONVERGED
+        twist, edge_status, its = _compute(ls, jac, mu, vp_c, mode, cone, tolerances)
+        iterations += its
+        if cone is None:
+            status = edge_status
+    vc, force, ratio, ok, residual = _recheck(ls, twist, r, jac, frame, mu, vp, mode, tolerances)
+    status = status if ok else SolveStatus.NOT_CONVERGED
     message = (
         "re-checked"
         if status is SolveStatus.SOLVED
@@ -401,7 +506,9 @@ class ForcePushResult:
     residual: float
 
 
-def force_push(ls: LimitSurface, point: Any, force: Any) -> ForcePushResult:
+def force_push(
+    ls: LimitSurface, point: Any, force: Any, tolerances: Tolerances = DEFAULT_TOLERANCES
+) -> ForcePushResult:
     """Twist direction produced by ``force`` ``(2,)`` (N) at ``point`` (notes' three steps).
 
     1. ``w = J_c f = (f, r × f)``; 2. the support balances it, ``-w`` on the surface; 3. the
@@ -414,9 +521,10 @@ def force_push(ls: LimitSurface, point: Any, force: Any) -> ForcePushResult:
     >>> r.twist.round(12) + 0.0, r.moves
     (array([1., 0., 0.]), True)
     """
-    r = _vec2(point, "point") - ls.center
-    f = _vec2(force, "force")
-    res = twist_from_wrench(ls, _edge_wrench(r, f))
+    p = vector(point, "point", 2)
+    f = vector(force, "force", 2)
+    jac = planar_jacobian(p, _IDENTITY_NORMAL, ls.center)  # contact frame = slider frame
+    res = twist_from_wrench(ls, jac @ f, tolerances)
     return ForcePushResult(
         res.twist,
         res.wrench,

@@ -30,6 +30,7 @@ from typing import Any
 import numpy as np
 from scipy import optimize
 
+from contactmech.contact import Contact
 from contactmech.errors import InputError
 from contactmech.pushing.limit_surface import (
     LimitSurface,
@@ -38,11 +39,19 @@ from contactmech.pushing.limit_surface import (
     twist_from_wrench,
 )
 from contactmech.pushing.motion_cone import (
-    ContactMode,
+    PushMode,
     contact_point_velocity,
-    push_twist,
+    friction_edges,
+    push_contact_twist,
 )
-from contactmech.spatial import cross2, perp
+from contactmech.tolerances import DEFAULT_TOLERANCES, Tolerances
+from contactmech.validation import (
+    finite_array,
+    nonnegative_float,
+    positive_float,
+    positive_int,
+    vector,
+)
 
 __all__ = [
     "StablePushResult",
@@ -53,27 +62,31 @@ __all__ = [
 ]
 
 #: Relative NNLS residual below which a wrench counts as inside the composite cone.
-CONE_TOLERANCE = 1e-9
+CONE_TOLERANCE = DEFAULT_TOLERANCES.push_cone
 
 
-def _contacts(points: Any, normals: Any) -> tuple[np.ndarray, np.ndarray]:
-    p = np.asarray(points, dtype=float)
-    n = np.asarray(normals, dtype=float)
-    if p.ndim != 2 or p.shape[1] != 2 or p.shape != n.shape or not len(p):
+def _contacts(points: Any, normals: Any, mu: Any) -> list[Contact]:
+    """Validated pusher contacts (planar, hard) from ``(N, 2)`` points and normals."""
+    mu = nonnegative_float(mu, "mu")
+    p = finite_array(points, "points", shape=(None, 2))
+    n = finite_array(normals, "normals", shape=(None, 2))
+    if p.shape != n.shape or not len(p):
         raise InputError("points", points, "points and normals must be (N, 2) arrays, N >= 1")
-    if not (np.all(np.isfinite(p)) and np.all(np.isfinite(n))):
-        raise InputError("points", points, "must be finite")
-    length = np.hypot(n[:, 0], n[:, 1])
-    if np.any(length == 0):
-        raise InputError("normals", normals, "must be nonzero")
-    return p, n / length[:, None]
+    return [Contact(point=pj, normal=nj, mu=mu, where=f"contact {j}") for j, (pj, nj) in
+            enumerate(zip(p, n))]
 
 
-def composite_wrench_cone(ls: LimitSurface, points: Any, normals: Any, mu: float) -> np.ndarray:
+def _generators(ls: LimitSurface, contacts: list[Contact]) -> np.ndarray:
+    """Rows ``J_j f`` for the unit friction edges ``f`` of every contact: ``(2N, 3)``."""
+    rows = [c.jacobian(ls.center) @ friction_edges(c.mu) for c in contacts]
+    return np.hstack(rows).T + 0.0
+
+
+def composite_wrench_cone(ls: LimitSurface, points: Any, normals: Any, mu: Any) -> np.ndarray:
     """Generators ``(2N, 3)`` of the composite wrench cone about the centre of friction.
 
-    Rows ``(left_0, right_0, left_1, right_1, ...)``: unit edge forces ``(n ± μ t)/√(1+μ²)``
-    with their moments ``r × f``.
+    Rows ``(left_0, right_0, left_1, right_1, ...)``: the contact Jacobians times the unit
+    friction-cone edges ``(n ± μ t)/√(1+μ²)``, i.e. the forces with their moments ``r × f``.
 
     >>> from contactmech.pushing.limit_surface import limit_surface
     >>> from contactmech.pushing.support import box_support
@@ -82,20 +95,13 @@ def composite_wrench_cone(ls: LimitSurface, points: Any, normals: Any, mu: float
     array([[1., 0., 0.],
            [1., 0., 0.]])
     """
-    p, n = _contacts(points, normals)
-    rows = []
-    for pj, nj in zip(p - ls.center, n):
-        tj = perp(nj)
-        for sign in (1.0, -1.0):
-            f = (nj + sign * mu * tj) / math.sqrt(1.0 + mu * mu)
-            rows.append([f[0], f[1], float(cross2(pj, f))])
-    return np.array(rows) + 0.0
+    return _generators(ls, _contacts(points, normals, mu))
 
 
-def _in_cone(gens: np.ndarray, w: np.ndarray) -> tuple[bool, np.ndarray, float]:
+def _in_cone(gens: np.ndarray, w: np.ndarray, tol: float) -> tuple[bool, np.ndarray, float]:
     weights, res = optimize.nnls(gens.T, w)
     rel = float(res) / max(float(np.linalg.norm(w)), 1e-300)
-    return rel <= CONE_TOLERANCE, weights, rel
+    return rel <= tol, weights, rel
 
 
 @dataclass(frozen=True)
@@ -111,7 +117,7 @@ class StablePushResult:
 
     stable: bool
     twist: np.ndarray
-    modes: tuple[ContactMode, ...]
+    modes: tuple[PushMode, ...]
     forces: np.ndarray
     wrench_cone: np.ndarray
     motion_cone: np.ndarray
@@ -131,9 +137,10 @@ def stable_pushing(
     ls: LimitSurface,
     points: Any,
     normals: Any,
-    mu: float,
+    mu: Any,
     pusher_twist: Any,
     with_cone: bool = True,
+    tolerances: Tolerances = DEFAULT_TOLERANCES,
 ) -> StablePushResult:
     """Is the rigid pusher motion ``pusher_twist`` ``(3,)`` (about the CoF) a stable push?
 
@@ -150,27 +157,42 @@ def stable_pushing(
     >>> stable_pushing(ls, pts, nrm, 0.3, [0.05, 0.03, 0.0]).mode
     'sliding_left'
     """
-    p, n = _contacts(points, normals)
-    vp = np.asarray(pusher_twist, dtype=float)
-    if vp.shape != (3,) or not np.all(np.isfinite(vp)):
-        raise InputError("pusher_twist", pusher_twist, "must be 3 finite numbers")
-    if not (math.isfinite(mu) and mu >= 0):
-        raise InputError("mu", mu, "must be a finite number >= 0")
-    gens = composite_wrench_cone(ls, p, n, mu)
-    edge_twists = (
-        np.array([twist_from_wrench(ls, g).twist for g in gens]) if with_cone else np.zeros((0, 3))
-    )
-    r = p - ls.center
-    approach = np.array([float(contact_point_velocity(vp, rj) @ nj) for rj, nj in zip(r, n)])
+    contacts = _contacts(points, normals, mu)
+    vp = vector(pusher_twist, "pusher_twist", 3)
     scale = float(np.linalg.norm(vp * np.array([1.0, 1.0, ls.c])))
     if scale == 0:
         raise InputError("pusher_twist", pusher_twist, "must be nonzero")
+    return stable_contacts_push(ls, contacts, vp, with_cone, tolerances)
+
+
+def stable_contacts_push(
+    ls: LimitSurface,
+    contacts: list[Contact],
+    vp: np.ndarray,
+    with_cone: bool = True,
+    tolerances: Tolerances = DEFAULT_TOLERANCES,
+) -> StablePushResult:
+    """:func:`stable_pushing` for validated pusher ``contacts`` and a nonzero twist ``vp``."""
+    p = np.array([c.point for c in contacts])
+    n = np.array([c.normal for c in contacts])
+    mu = contacts[0].mu
+    scale = float(np.linalg.norm(vp * np.array([1.0, 1.0, ls.c])))
+    gens = _generators(ls, contacts)
+    edge_twists = (
+        np.array([twist_from_wrench(ls, g, tolerances).twist for g in gens])
+        if with_cone
+        else np.zeros((0, 3))
+    )
+    r = p - ls.center
+    # normal approach speeds J_nᵀ (v_p) of the pusher's points
+    approach = np.array([float(c.jacobian(ls.center)[:, 0] @ vp) for c in contacts])
+    separation = tolerances.push_separation
     common = (gens, edge_twists)
     # sticking means no relative motion at any contact, so the membership test applies
     # whatever the pusher's normal speed at each contact (a corner pusher may recede from
     # one edge and still hold it by friction); only a pusher leaving every contact separates
-    if np.any(approach > 1e-12 * scale):
-        inside, weights, rel = _in_cone(gens, limit_surface_wrench(ls, vp))
+    if np.any(approach > separation * scale):
+        inside, weights, rel = _in_cone(gens, limit_surface_wrench(ls, vp), tolerances.push_cone)
         if inside:
             forces = np.array(
                 [
@@ -181,7 +203,7 @@ def stable_pushing(
             return StablePushResult(
                 True,
                 vp.copy(),
-                tuple([ContactMode.STICKING] * len(p)),
+                tuple([PushMode.STICKING] * len(p)),
                 forces,
                 *common,
                 SolveStatus.SOLVED,
@@ -191,12 +213,12 @@ def stable_pushing(
             )
     else:
         rel = math.nan
-    found = _unstable_motion(ls, r, n, mu, vp, approach, scale)
+    found = _unstable_motion(ls, contacts, vp, approach, scale, tolerances)
     if found is None:
         return StablePushResult(
             False,
             np.zeros(3),
-            tuple([ContactMode.SEPARATING] * len(p)),
+            tuple([PushMode.SEPARATING] * len(p)),
             np.zeros((len(p), 2)),
             *common,
             SolveStatus.NOT_CONVERGED,
@@ -220,73 +242,61 @@ def stable_pushing(
 
 def _unstable_motion(
     ls: LimitSurface,
-    r: np.ndarray,
-    n: np.ndarray,
-    mu: float,
+    contacts: list[Contact],
     vp: np.ndarray,
     approach: np.ndarray,
     scale: float,
-) -> tuple[np.ndarray, tuple[ContactMode, ...], np.ndarray, str] | None:
-    k = len(r)
-    if np.all(approach <= 1e-12 * scale):
+    tolerances: Tolerances,
+) -> tuple[np.ndarray, tuple[PushMode, ...], np.ndarray, str] | None:
+    k = len(contacts)
+    separation = tolerances.push_separation
+    if np.all(approach <= separation * scale):
         return (
             np.zeros(3),
-            tuple([ContactMode.SEPARATING] * k),
+            tuple([PushMode.SEPARATING] * k),
             np.zeros((k, 2)),
             "pusher moves away from every contact",
         )
-    tol = 1e-9 * scale
+    tol = tolerances.push_edge * scale
+    normal_rows = [c.jacobian(ls.center)[:, 0] for c in contacts]  # J_nᵀ: normal speeds
     # one contact alone, the others separating
-    for j in range(k):
-        if approach[j] <= 1e-12 * scale:
+    for j, contact in enumerate(contacts):
+        if approach[j] <= separation * scale:
             continue
-        res = push_twist(
-            ls, r[j] + ls.center, n[j], mu, contact_point_velocity(vp, r[j]), with_cone=False
-        )
+        vp_j = contact_point_velocity(vp, contact.point - ls.center)
+        res = push_contact_twist(ls, contact, vp_j, with_cone=False, tolerances=tolerances)
         ok = all(
-            float(
-                (contact_point_velocity(res.twist, r[i]) - contact_point_velocity(vp, r[i])) @ n[i]
-            )
-            >= -tol
-            for i in range(k)
-            if i != j
+            float(normal_rows[i] @ (res.twist - vp)) >= -tol for i in range(k) if i != j
         )
         if ok and res.status is SolveStatus.SOLVED:
-            modes = [ContactMode.SEPARATING] * k
+            modes = [PushMode.SEPARATING] * k
             modes[j] = res.mode
             forces = np.zeros((k, 2))
             forces[j] = res.force
             return res.twist, tuple(modes), forces, f"contact {j} alone ({res.mode.value})"
     if k == 2:
-        return _both_sliding(ls, r, n, mu, vp, scale)
+        return _both_sliding(ls, contacts, vp, scale, tolerances)
     return None
 
 
 def _both_sliding(
-    ls: LimitSurface, r: np.ndarray, n: np.ndarray, mu: float, vp: np.ndarray, scale: float
-) -> tuple[np.ndarray, tuple[ContactMode, ...], np.ndarray, str] | None:
-    rows = np.array([[nj[0], nj[1], float(cross2(rj, nj))] for rj, nj in zip(r, n)])
+    ls: LimitSurface, contacts: list[Contact], vp: np.ndarray, scale: float, tolerances: Tolerances
+) -> tuple[np.ndarray, tuple[PushMode, ...], np.ndarray, str] | None:
+    jacs = [c.jacobian(ls.center) for c in contacts]  # columns (n, t): Jᵀ v = (v_n, v_t)
+    rows = np.array([jac[:, 0] for jac in jacs])
     z = np.linalg.svd(rows)[2][-1]  # relative twists keeping both normal velocities
     z = z / float(np.linalg.norm(z * np.array([1.0, 1.0, ls.c])))
-    t = np.array([perp(nj) for nj in n])
-    drift = np.array([float(contact_point_velocity(z, rj) @ tj) for rj, tj in zip(r, t)])
+    drift = np.array([float(jac[:, 1] @ z) for jac in jacs])
     for sign in (1.0, -1.0):  # object twist vp + a z, a = sign * scale * tan(phi)
         # pusher slip at contact j: (vp - v)(p_j)·t_j = -a drift_j
         slips = -sign * drift
-        if np.any(np.abs(slips) <= 1e-12):
+        if np.any(np.abs(slips) <= tolerances.push_separation):
             continue
-        modes = tuple(
-            ContactMode.SLIDING_LEFT if s > 0 else ContactMode.SLIDING_RIGHT for s in slips
-        )
+        modes = tuple(PushMode.SLIDING_LEFT if s > 0 else PushMode.SLIDING_RIGHT for s in slips)
         gens = np.array(
             [
-                [
-                    *(nj + (1.0 if m is ContactMode.SLIDING_LEFT else -1.0) * mu * tj),
-                    float(
-                        cross2(rj, nj + (1.0 if m is ContactMode.SLIDING_LEFT else -1.0) * mu * tj)
-                    ),
-                ]
-                for rj, nj, tj, m in zip(r, n, t, modes)
+                jac @ friction_edges(c.mu)[:, 0 if m is PushMode.SLIDING_LEFT else 1]
+                for jac, c, m in zip(jacs, contacts, modes)
             ]
         )
         normal = np.cross(gens[0], gens[1])
@@ -303,7 +313,7 @@ def _both_sliding(
                 v = vp + sign * scale * math.tan(phi) * z
                 w = limit_surface_wrench(ls, v)
                 lam, *_ = np.linalg.lstsq(gens.T, w, rcond=None)
-                if np.all(lam >= -1e-9 * float(np.abs(lam).max())):
+                if np.all(lam >= -tolerances.push_edge * float(np.abs(lam).max())):
                     forces = lam[:, None] * gens[:, :2]
                     return v, modes, forces, "both contacts sliding"
     return None
@@ -324,9 +334,10 @@ def stable_translation_range(
     ls: LimitSurface,
     points: Any,
     normals: Any,
-    mu: float,
+    mu: Any,
     samples: int = 181,
     resolution: float = 1e-7,
+    tolerances: Tolerances = DEFAULT_TOLERANCES,
 ) -> StableSet:
     """Stable pusher translation directions: sample ``β``, then bisect each boundary.
 
@@ -340,15 +351,18 @@ def stable_translation_range(
     >>> [round(b, 5) for b in s.intervals[0]], round(math.atan(0.3), 5)
     ([-0.29146, 0.29146], 0.29146)
     """
-    p, n = _contacts(points, normals)
-    gens = composite_wrench_cone(ls, p, n, mu)
-    r = p - ls.center
+    contacts = _contacts(points, normals, mu)
+    samples = positive_int(samples, "samples", low=2)
+    resolution = positive_float(resolution, "resolution")
+    gens = _generators(ls, contacts)
+    n = np.array([c.normal for c in contacts])
+    normal_rows = [c.jacobian(ls.center)[:, 0] for c in contacts]
 
     def ok(beta: float) -> bool:
         v = np.array([math.cos(beta), math.sin(beta), 0.0])
-        if all(float(contact_point_velocity(v, rj) @ nj) <= 0 for rj, nj in zip(r, n)):
+        if all(float(row @ v) <= 0 for row in normal_rows):
             return False
-        return _in_cone(gens, limit_surface_wrench(ls, v))[0]
+        return _in_cone(gens, limit_surface_wrench(ls, v), tolerances.push_cone)[0]
 
     # sample a full turn centred on the mean inward normal, so that a stable interval around
     # it is never cut at the ends of the range (pushing straight back is never stable)

@@ -6,23 +6,7 @@ disk with uniform pressure, or a finite set of support points with given weights
 that a quantity ``E[g] = (1/A) ∫ g(x) dA`` (or ``Σ w_i g(x_i)`` with ``Σ w_i = 1``) multiplied
 by ``μ f_n`` gives the frictional load of the support.
 
-Closed forms used (derived here; sources named in the tests):
-
-* Triangle with a vertex at the pole ``x0`` and opposite edge on a line at distance ``d``,
-  parametrised by the signed arc length ``s`` from the foot of the perpendicular. In polar
-  coordinates about ``x0`` (``r_max = d / cos ψ``, ``tan ψ = s / d``)::
-
-      ∫ r dA  = [ (d/6) (s √(d²+s²) + d² asinh(s/d)) ]_{s_A}^{s_B}
-      ∫ r̂ dA  = [ (d/2) (d asinh(s/d) n̂ + √(d²+s²) ê) ]_{s_A}^{s_B}
-
-  with ``n̂`` the unit vector from ``x0`` to the foot and ``ê`` the edge direction. Summing over
-  the edges of a polygon, each triangle signed by the orientation of ``(A - x0, B - x0)``,
-  gives the integral over any simple polygon about any pole, exactly (no kink problem: the
-  pole is a vertex of every triangle).
-* Disk about a pole at distance ``D`` from its centre: one-dimensional integrals over the
-  polar angle about the pole, smooth after the substitutions in :func:`disk_polar_moments`,
-  evaluated with a trapezoid (periodic, ``D < R``) or Gauss–Legendre (``D >= R``) rule whose
-  order grows as the pole nears the rim.
+The polar moments of polygons and disks are in :mod:`~contactmech.pushing.moments`.
 
 >>> box = box_support(0.09, 0.09)
 >>> round(box.mean_distance() / 0.09, 10)
@@ -38,8 +22,14 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
+from numba import njit
 
 from contactmech.errors import InputError
+from contactmech.pushing.moments import (
+    disk_polar_moments,
+    gauss_legendre,
+    polygon_polar_moments,
+)
 from contactmech.spatial import cross2, perp
 from contactmech.tolerances import DEFAULT_TOLERANCES
 
@@ -47,6 +37,7 @@ __all__ = [
     "SupportKind",
     "SupportRegion",
     "boundary_projection",
+    "polygon_projection_compiled",
     "box_support",
     "c_disk",
     "c_rectangle",
@@ -59,14 +50,6 @@ __all__ = [
     "polygon_polar_moments",
     "polygon_support",
 ]
-
-#: Rule order cap of the disk quadrature (poles within ~1e-9 R of the rim are put on it).
-DISK_MAX_NODES = 400_000
-#: Gauss–Legendre order cap of the disk quadrature for poles outside the disk.
-DISK_MAX_GAUSS = 1024
-#: Relative distance to the rim below which a disk's pole is treated as lying on the rim.
-DISK_RIM_TOLERANCE = 1e-9
-
 
 class SupportKind(enum.Enum):
     """Geometry of a support region."""
@@ -94,126 +77,11 @@ def polygon_area_centroid(vertices: np.ndarray) -> tuple[float, np.ndarray]:
     return area, centroid
 
 
-def polygon_polar_moments(
-    vertices: np.ndarray, pole: np.ndarray, ccw: bool = False
-) -> tuple[np.ndarray, float]:
-    """Exact ``(∫ r̂ dA, ∫ r dA)`` over a simple polygon about ``pole`` (r = x - pole).
-
-    ``vertices``: ``(N, 2)`` in either orientation (the result is for the enclosed region);
-    ``pole``: ``(2,)``; ``ccw=True`` skips the orientation check (vertices known to be
-    counter-clockwise). Returns ``((2,), float)``, not normalised. Equations in the module
-    docstring (signed triangle fan about the pole).
-
-    >>> m, r = polygon_polar_moments(np.array([[0.0, 0], [1, 0], [1, 1], [0, 1]]), np.zeros(2))
-    >>> round(r, 12)  # ∫ over the unit square of |x| about a corner = (√2 + asinh 1)/3
-    0.765195716
-    """
-    p = np.asarray(vertices, dtype=float) - np.asarray(pole, dtype=float)
-    q = np.roll(p, -1, axis=0)
-    orient = np.sign(cross2(p, q))
-    edge = q - p
-    length = np.hypot(edge[:, 0], edge[:, 1])
-    ok = length > 0
-    e = np.zeros_like(edge)
-    e[ok] = edge[ok] / length[ok, None]
-    s_a = np.einsum("ij,ij->i", p, e)
-    s_b = np.einsum("ij,ij->i", q, e)
-    foot = p - s_a[:, None] * e
-    d = np.hypot(foot[:, 0], foot[:, 1])
-    scale = max(float(np.abs(p).max()), 1e-300)
-    live = ok & (d > 1e-14 * scale) & (orient != 0)
-    m_rhat = np.zeros(2)
-    m_r = 0.0
-    if np.any(live):
-        dl, ul, fl, el = d[live], foot[live], e[live], orient[live]
-
-        def prim(s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-            root = np.sqrt(dl * dl + s * s)
-            ash = np.arcsinh(s / dl)
-            pr = dl / 6.0 * (s * root + dl * dl * ash)
-            pv = 0.5 * dl[:, None] * (ul * ash[:, None] + root[:, None] * fl)
-            return pr, pv
-
-        r_b, v_b = prim(s_b[live])
-        r_a, v_a = prim(s_a[live])
-        m_r = float((el * (r_b - r_a)).sum())
-        m_rhat = ((v_b - v_a) * el[:, None]).sum(axis=0)
-    sign = 1.0 if ccw or polygon_area_centroid(np.asarray(vertices, dtype=float))[0] > 0 else -1.0
-    return sign * m_rhat + 0.0, sign * m_r
-
-
-@functools.lru_cache(maxsize=32)
-def _gauss_legendre(n: int) -> tuple[np.ndarray, np.ndarray]:
-    x, w = np.polynomial.legendre.leggauss(n)
-    x.setflags(write=False)
-    w.setflags(write=False)
-    return x, w
-
-
-def disk_polar_moments(
-    center: np.ndarray, radius: float, pole: np.ndarray
-) -> tuple[np.ndarray, float]:
-    """``(∫ r̂ dA, ∫ r dA)`` over a disk about ``pole`` (not normalised).
-
-    With ``D = |center - pole|``, ``ê`` towards the centre and ``ψ`` the angle from ``ê``:
-
-    * ``D < R``: ``r`` runs from 0 to ``r₂ = D cos ψ + √(R² - D² sin²ψ)``;
-      ``∫ r̂ dA = ∫ r̂ r₂²/2 dψ``, ``∫ r dA = ∫ r₂³/3 dψ`` over a period (trapezoid rule,
-      exponentially convergent; nodes ``~ 36 / acosh(R/D)``).
-    * ``D >= R``: with ``sin ψ = (R/D) sin u`` and ``h = R cos u``:
-      ``∫ r̂ dA = ∫ r̂ 2R² cos²u du`` and
-      ``∫ r dA = ∫ (2R² cos²u / 3)(3 D cos ψ + h² / (D cos ψ)) du`` on ``[-π/2, π/2]``
-      (Gauss–Legendre).
-
-    >>> m, r = disk_polar_moments(np.zeros(2), 1.0, np.zeros(2))
-    >>> round(r / math.pi, 12)  # 2πR³/3
-    0.666666666667
-    """
-    c = np.asarray(center, dtype=float)
-    x0 = np.asarray(pole, dtype=float)
-    big_r = float(radius)
-    delta = c - x0
-    dist = float(np.hypot(delta[0], delta[1]))
-    if dist <= 1e-15 * big_r:
-        return np.zeros(2), 2.0 * math.pi * big_r**3 / 3.0
-    e = delta / dist
-    f = perp(e)
-    ratio = dist / big_r
-    if ratio < 1.0 - DISK_RIM_TOLERANCE:
-        n = int(min(DISK_MAX_NODES, 16 + math.ceil(36.0 / math.acosh(1.0 / ratio))))
-        psi = np.linspace(-math.pi, math.pi, n, endpoint=False)
-        r2 = dist * np.cos(psi) + np.sqrt(big_r**2 - (dist * np.sin(psi)) ** 2)
-        wq = 2.0 * math.pi / n
-        a_e = float((np.cos(psi) * r2**2).sum()) * wq / 2.0
-        a_f = float((np.sin(psi) * r2**2).sum()) * wq / 2.0
-        m_r = float((r2**3).sum()) * wq / 3.0
-        return a_e * e + a_f * f + 0.0, m_r
-    dist = max(dist, big_r)
-    ratio = dist / big_r
-    gap = math.acosh(ratio) if ratio > 1.0 + DISK_RIM_TOLERANCE else math.inf
-    n = 64 if gap > 1.0 else 32 * (2 + math.ceil(2.0 / math.sqrt(gap)) // 32)
-    n = int(min(n, DISK_MAX_GAUSS))
-    nodes, weights = _gauss_legendre(n)
-    u = nodes * (math.pi / 2.0)
-    wg = weights * (math.pi / 2.0)
-    sin_psi = np.sin(u) / ratio
-    cos_psi = np.sqrt(np.maximum(1.0 - sin_psi**2, 0.0))
-    cos_u = np.cos(u)
-    weight = 2.0 * big_r**2 * cos_u**2
-    a_e = float((wg * weight * cos_psi).sum())
-    a_f = float((wg * weight * sin_psi).sum())
-    h = big_r * cos_u
-    a_cos = dist * cos_psi
-    safe = np.where(a_cos > 0, a_cos, 1.0)
-    m_r = float((wg * weight / 3.0 * (3.0 * a_cos + np.where(a_cos > 0, h * h / safe, 0.0))).sum())
-    return a_e * e + a_f * f + 0.0, m_r
-
-
 #: Gauss–Legendre order per direction of the far-field rule (machine precision for poles
 #: at least :data:`FAR_POLE` sizes from the centroid; checked in the tests).
 FAR_FIELD_ORDER = 12
 #: Pole distance from the centroid, in region sizes, beyond which the far-field rule is used.
-FAR_POLE = 3.0
+FAR_POLE = DEFAULT_TOLERANCES.push_far_pole
 
 
 def far_field_quadrature(region: SupportRegion) -> tuple[np.ndarray, np.ndarray]:
@@ -232,7 +100,7 @@ def far_field_quadrature(region: SupportRegion) -> tuple[np.ndarray, np.ndarray]
     >>> round(float(w @ (nodes[:, 0] ** 2)), 14)  # E[x²] of the square [-1, 1]²
     0.33333333333333
     """
-    x, w = _gauss_legendre(FAR_FIELD_ORDER)
+    x, w = gauss_legendre(FAR_FIELD_ORDER)
     x, w = 0.5 * (x + 1.0), 0.5 * w
     if region.kind is SupportKind.POINTS:
         return region.vertices, region.weights
@@ -520,3 +388,33 @@ def boundary_projection(region: SupportRegion, point: Any) -> tuple[np.ndarray, 
         xs = a[:, 0] + (x[1] - y0) * e[:, 0] / np.where(straddle, e[:, 1], 1.0)
     inside = int(np.count_nonzero(straddle & (xs > x[0]))) % 2 == 1
     return closest[i] + 0.0, inward + 0.0, -float(dist[i]) if inside else float(dist[i])
+
+
+@njit(cache=True)
+def polygon_projection_compiled(
+    vertices: np.ndarray, x: float, y: float
+) -> tuple[float, float, float, float, float]:
+    """Compiled :func:`boundary_projection` for a counter-clockwise polygon ``(N, 2)``.
+
+    Returns ``(q_x, q_y, n_x, n_y, signed distance)``; same closest edge (the first in
+    counter-clockwise order on ties) and the same crossing-number sign test.
+    """
+    n = vertices.shape[0]
+    best, bi, qx, qy = math.inf, 0, 0.0, 0.0
+    crossings = 0
+    for i in range(n):
+        ax, ay = vertices[i, 0], vertices[i, 1]
+        j = (i + 1) % n
+        ex, ey = vertices[j, 0] - ax, vertices[j, 1] - ay
+        lam = min(max(((x - ax) * ex + (y - ay) * ey) / (ex * ex + ey * ey), 0.0), 1.0)
+        cx, cy = ax + lam * ex, ay + lam * ey
+        dist = math.hypot(x - cx, y - cy)
+        if dist < best:
+            best, bi, qx, qy = dist, i, cx, cy
+        if (ay > y) != (vertices[j, 1] > y) and ax + (y - ay) * ex / ey > x:
+            crossings += 1
+    j = (bi + 1) % n
+    ex, ey = vertices[j, 0] - vertices[bi, 0], vertices[j, 1] - vertices[bi, 1]
+    length = math.hypot(ex, ey)
+    signed = -best if crossings % 2 == 1 else best
+    return qx + 0.0, qy + 0.0, -ey / length + 0.0, ex / length + 0.0, signed

@@ -9,7 +9,7 @@ waypoints); it is sampled at the middle of each step.
 
 One step of length ``h`` (notes §2.3.2, step 6, with exact integration of the step's twist):
 
-1. pusher points in the slider frame ``s_j``; those within :data:`CONTACT_TOLERANCE` of the
+1. pusher points in the slider frame ``s_j``; those within ``Tolerances.push_contact`` of the
    boundary (or inside it, then projected onto it) touch, with the boundary's inward normal;
 2. slider twist at the centre of friction from :func:`~contactmech.pushing.motion_cone.push_twist`
    (one contact) or :func:`~contactmech.pushing.stable.stable_pushing` (two);
@@ -19,6 +19,9 @@ One step of length ``h`` (notes §2.3.2, step 6, with exact integration of the s
 4. pusher points move relative to the slider with the slip velocity, ``s_j += h (v_s - v(s_j))``
    (zero while sticking; along the edge while sliding);
 5. when no point touches any more the contact has ended and the simulation stops.
+
+:func:`push_step` is one such step (like :func:`contactmech.dynamics.stewart_trinkle.step`);
+:func:`simulate_push` is the loop around it.
 
 The trajectory is the pose ``(t, x, y, θ)`` of the slider frame in the world; the slider starts
 at ``pose0`` (default the origin).
@@ -34,25 +37,39 @@ from typing import Any
 
 import numpy as np
 
+from contactmech.contact import Contact, planar_jacobian
 from contactmech.errors import InputError
 from contactmech.pushing.limit_surface import LimitSurface, SolveStatus
-from contactmech.pushing.motion_cone import contact_point_velocity, push_twist
-from contactmech.pushing.stable import stable_pushing
-from contactmech.pushing.support import SupportRegion, boundary_projection
+from contactmech.pushing.motion_cone import (
+    contact_point_velocity,
+    point_push,
+    pusher_contact,
+)
+from contactmech.pushing.stable import stable_contacts_push
+from contactmech.pushing.support import (
+    SupportKind,
+    SupportRegion,
+    boundary_projection,
+    polygon_projection_compiled,
+)
 from contactmech.spatial import perp, rot2
+from contactmech.tolerances import DEFAULT_TOLERANCES, Tolerances
+from contactmech.validation import finite_array, nonnegative_float, positive_float, vector
 
 __all__ = [
     "CONTACT_TOLERANCE",
+    "PushStep",
     "PushTrajectory",
     "PusherFrame",
     "TrajectoryStatus",
     "path_velocity",
+    "push_step",
     "se2_step",
     "simulate_push",
 ]
 
 #: Distance from the slider boundary, relative to the slider's size, that still counts as touching.
-CONTACT_TOLERANCE = 1e-3
+CONTACT_TOLERANCE = DEFAULT_TOLERANCES.push_contact
 
 
 class PusherFrame(enum.Enum):
@@ -141,23 +158,103 @@ def path_velocity(times: Any, points: Any) -> Callable[[float], np.ndarray]:
     return velocity
 
 
+@dataclass(frozen=True)
+class PushStep:
+    """One quasi-static step of :func:`push_step`.
+
+    ``pose``: slider pose ``(3,)`` after the step (world); ``points``: pusher points ``(k, 2)``
+    after the step (slider frame); ``twist``: slider twist ``(3,)`` at the centre of friction
+    during the step; ``mode``: the contact mode (``+``-joined for two contacts);
+    ``touching``: False when no pusher point touched the slider (nothing moved);
+    ``solved``: the contact solve re-checked its answer.
+    """
+
+    pose: np.ndarray
+    points: np.ndarray
+    twist: np.ndarray
+    mode: str
+    touching: bool
+    solved: bool
+
+
+def _touching(
+    shape: SupportRegion, points: np.ndarray, tol: float, compiled: bool
+) -> tuple[np.ndarray, list[int], list[np.ndarray]]:
+    """Pusher points snapped onto the boundary, the touching ones and their inward normals."""
+    pts = points.copy()
+    touching, normals = [], []
+    for j, sj in enumerate(pts):
+        if compiled and shape.kind is SupportKind.POLYGON:
+            qx, qy, nx, ny, dist = polygon_projection_compiled(shape.vertices, sj[0], sj[1])
+            q, nrm = np.array([qx, qy]), np.array([nx, ny])
+        else:
+            q, nrm, dist = boundary_projection(shape, sj)
+        if dist <= tol:
+            pts[j] = q
+            touching.append(j)
+            normals.append(nrm)
+    return pts, touching, normals
+
+
+def push_step(
+    ls: LimitSurface,
+    shape: SupportRegion,
+    points: np.ndarray,
+    mu: float,
+    pose: np.ndarray,
+    pusher_velocity: np.ndarray,
+    h: float,
+    tolerances: Tolerances = DEFAULT_TOLERANCES,
+) -> PushStep:
+    """One step of length ``h`` of a pusher translating at ``pusher_velocity`` (slider frame).
+
+    Steps 1--4 of the module docstring. ``points``: pusher points ``(k, 2)`` (slider frame),
+    ``pose``: ``(3,)``, ``pusher_velocity``: ``(2,)``; inputs are taken as validated (see
+    :func:`simulate_push`).
+    """
+    tol = tolerances.push_contact * shape.size
+    pts, touching, normals = _touching(shape, points, tol, ls.compiled)
+    if not touching:
+        return PushStep(pose, pts, np.zeros(3), "", False, True)
+    if len(touching) == 1:  # the contact Jacobian J about the centre of friction
+        point = pts[touching[0]]
+        jac = planar_jacobian(point, normals[0], ls.center)
+        res = point_push(ls, point - ls.center, jac, mu, pusher_velocity, False, tolerances)
+        twist, mode, ok = res.twist, res.mode.value, res.status is SolveStatus.SOLVED
+    else:
+        contacts = [Contact(point=pts[j], normal=n, mu=mu) for j, n in zip(touching, normals)]
+        pusher_twist = np.array([pusher_velocity[0], pusher_velocity[1], 0.0])
+        res2 = stable_contacts_push(ls, contacts, pusher_twist, False, tolerances)
+        twist, mode, ok = res2.twist, res2.mode, res2.status is SolveStatus.SOLVED
+    if not ok:
+        return PushStep(pose, pts, twist, mode, True, False)
+    origin = twist[:2] - twist[2] * perp(ls.center)
+    new_pose = se2_step(pose, np.array([origin[0], origin[1], twist[2]]), h)
+    for j in range(len(pts)):  # the pusher slides over the slider with the slip velocity
+        slip = pusher_velocity - contact_point_velocity(twist, pts[j] - ls.center)
+        pts[j] = pts[j] + h * slip
+    return PushStep(new_pose, pts, twist, mode, True, True)
+
+
 def simulate_push(
     ls: LimitSurface,
     shape: SupportRegion,
     contacts: Any,
-    mu: float,
+    mu: Any,
     velocity: Any,
-    duration: float,
-    timestep: float,
+    duration: Any,
+    timestep: Any,
     frame: PusherFrame = PusherFrame.WORLD,
     pose0: Any = (0.0, 0.0, 0.0),
     on_step: Callable[[int], None] | None = None,
+    tolerances: Tolerances = DEFAULT_TOLERANCES,
 ) -> PushTrajectory:
     """Simulate a translating pusher (one or two points ``contacts`` ``(k, 2)``, slider frame).
 
     ``velocity``: ``(2,)`` (slider frame at the start) or a callable ``t -> (2,)`` (world);
     ``shape``: the slider's outline (polygon or disk) whose boundary the contacts lie on;
-    ``on_step(i)`` is called after step ``i`` (e.g. a progress bar).
+    ``on_step(i)`` is called after step ``i`` (e.g. a progress bar). The loop around
+    :func:`push_step`.
 
     >>> from contactmech.pushing.limit_surface import limit_surface
     >>> from contactmech.pushing.support import box_support
@@ -167,22 +264,21 @@ def simulate_push(
     >>> tr.poses[-1].round(12) + 0.0, tr.modes[0]
     (array([0.05, 0.  , 0.  ]), 'sticking')
     """
-    pts = np.asarray(contacts, dtype=float).reshape(-1, 2).copy()
+    pts = finite_array(contacts, "contacts").reshape(-1, 2).copy()
     if len(pts) not in (1, 2):
         raise InputError("contacts", contacts, "must be one or two points")
-    if not (math.isfinite(duration) and duration >= 0):
-        raise InputError("duration", duration, "must be >= 0")
-    if not (math.isfinite(timestep) and timestep > 0):
-        raise InputError("timestep", timestep, "must be > 0")
-    pose = np.asarray(pose0, dtype=float).copy()
+    mu = pusher_contact([0.0, 0.0], [1.0, 0.0], mu).mu
+    duration = nonnegative_float(duration, "duration")
+    timestep = positive_float(timestep, "timestep")
+    pose = vector(pose0, "pose0", 3).copy()
+    frame = PusherFrame(frame)
     if callable(velocity):
         profile: Callable[[float], np.ndarray] = lambda t: np.asarray(velocity(t), float)  # noqa: E731
         frame = PusherFrame.WORLD
     else:
-        v0 = np.asarray(velocity, dtype=float)
+        v0 = vector(velocity, "velocity", 2)
         v_world = rot2(float(pose[2])) @ v0
         profile = lambda t: v_world  # noqa: E731
-    tol = CONTACT_TOLERANCE * shape.size
     n_steps = math.ceil(duration / timestep - 1e-9)
     times, poses, pushers, modes, twists = [0.0], [pose.copy()], [], [], []
 
@@ -195,48 +291,24 @@ def simulate_push(
         t = step * timestep
         h = min(timestep, duration - t)
         if frame is PusherFrame.SLIDER:
-            v_s = np.asarray(velocity, dtype=float)
+            v_s = v0
         else:
             v_s = rot2(float(pose[2])).T @ profile(t + 0.5 * h)
-        touching, normals = [], []
-        for j, sj in enumerate(pts):
-            q, nrm, dist = boundary_projection(shape, sj)
-            if dist <= tol:
-                pts[j] = q
-                touching.append(j)
-                normals.append(nrm)
-        if not touching:
+        result = push_step(ls, shape, pts, mu, pose, v_s, h, tolerances)
+        pts = result.points
+        if not result.touching:
             status = TrajectoryStatus.SEPARATED
             message = f"contact ended at t = {t:.6g} s"
             break
-        if len(touching) == 1:
-            res = push_twist(ls, pts[touching[0]], normals[0], mu, v_s, with_cone=False)
-            twist, mode, ok = res.twist, res.mode.value, res.status is SolveStatus.SOLVED
-        else:
-            res2 = stable_pushing(
-                ls,
-                pts[touching],
-                np.array(normals),
-                mu,
-                np.array([v_s[0], v_s[1], 0.0]),
-                with_cone=False,
-            )
-            twist, mode, ok = res2.twist, res2.mode, res2.status is SolveStatus.SOLVED
-        if not ok:
+        if not result.solved:
             status, message = TrajectoryStatus.FAILED, f"step {step}: contact solve failed"
             break
-        origin = twist[:2] - twist[2] * perp(ls.center)
-        body = np.array([origin[0], origin[1], twist[2]])
-        pose = se2_step(pose, body, h)
-        for j in range(len(pts)):
-            r = pts[j] - ls.center
-            slip = v_s - contact_point_velocity(twist, r)
-            pts[j] = pts[j] + h * slip
+        pose = result.pose
         times.append(t + h)
         poses.append(pose.copy())
         pushers.append(world(pts, pose))
-        modes.append(mode)
-        twists.append(twist)
+        modes.append(result.mode)
+        twists.append(result.twist)
         if on_step is not None:
             on_step(step)
     return PushTrajectory(
