@@ -4,7 +4,7 @@
 slider:
   shape: {type: box, size: [0.09, 0.09]}   # or {type: circle, radius: R}
                                            # or {type: polygon, vertices: [[x, y], ...]}
-  mass: 1.053                              # kg, > 0 (normal force m g, g = 9.81)
+  mass: 1.053                              # kg, > 0 (normal force m g, g = STANDARD_GRAVITY)
   mu_ground: 0.35                          # table friction, > 0
   pressure: uniform                        # or {points: [[x, y], ...], weights: [...]}:
                                            # weighted support points (slider frame)
@@ -13,6 +13,9 @@ pusher:
   mu: 0.3                                  # pusher friction, >= 0
   contacts: [[-0.045, 0.02]]               # one or two points on the boundary, slider frame
   velocity: [0.05, 0.0]                    # pusher translation, slider frame at the start
+  # force: [2.0, 0.5]                      # or force control (N, slider frame, one contact,
+                                           # no velocity, path or duration): reports the
+                                           # mode and the slider's unit twist direction
   frame: world                             # optional: keep the velocity constant in the
                                            # world (default) or in the slider frame
   path: [[0, 0, 0], [1, 0.05, 0], [2, 0.05, 0.05]]  # optional: pusher waypoints [t, x, y]
@@ -38,6 +41,8 @@ from typing import Any
 
 import numpy as np
 
+from contactmech.constants import STANDARD_GRAVITY
+from contactmech.contact import Contact
 from contactmech.errors import InputError
 from contactmech.files._schema import (
     check_keys,
@@ -48,11 +53,11 @@ from contactmech.files._schema import (
     read_document,
 )
 from contactmech.pushing.limit_surface import (
-    GRAVITY,
     LimitSurface,
     LimitSurfaceModel,
     limit_surface,
 )
+from contactmech.pushing.report import PushSetup
 from contactmech.pushing.support import (
     SupportKind,
     SupportRegion,
@@ -69,7 +74,7 @@ __all__ = ["PushProblem", "load_push", "parse_push"]
 
 DEFAULT_TIMESTEP = 0.01
 #: Most trajectory steps a push file may ask for, so that a typo in the timestep does not
-#: hang (1e5 steps take about 12 s with the ellipsoid and 70 s with the exact surface).
+#: hang (1e5 steps take about 10 s, with either limit surface).
 MAX_STEPS = 100_000
 
 
@@ -80,8 +85,10 @@ class PushProblem:
     ``shape``: the slider outline (and its support under uniform pressure; ``ls.region``
     is the support actually used, e.g. weighted support points); ``contacts`` and
     ``normals``: ``(k, 2)`` (snapped onto the boundary; normals point into the slider);
-    ``velocity``: ``(2,)``; ``duration``: None when no trajectory is asked for; ``path``:
-    pusher waypoints ``(K, 3)`` rows ``(t, x, y)`` (world), or None.
+    ``velocity``: ``(2,)`` (None under force control); ``duration``: None when no trajectory
+    is asked for; ``path``: pusher waypoints ``(K, 3)`` rows ``(t, x, y)`` (world), or None;
+    ``force``: the pusher force ``(2,)`` (N, slider frame) under force control, else None.
+    :attr:`setup` is the :class:`~contactmech.pushing.PushSetup` to analyse.
     """
 
     source: str
@@ -93,11 +100,32 @@ class PushProblem:
     mu_pusher: float
     contacts: np.ndarray
     normals: np.ndarray
-    velocity: np.ndarray
+    velocity: np.ndarray | None
     frame: PusherFrame
     duration: float | None
     timestep: float
     path: np.ndarray | None = None
+    force: np.ndarray | None = None
+
+    @property
+    def setup(self) -> PushSetup:
+        """The :class:`~contactmech.pushing.PushSetup` of this file."""
+        contacts = tuple(
+            Contact(point=p, normal=n, mu=self.mu_pusher, where=f"{self.source}, contact {i}")
+            for i, (p, n) in enumerate(zip(self.contacts, self.normals))
+        )
+        return PushSetup(
+            self.shape,
+            self.ls,
+            contacts,
+            velocity=self.velocity,
+            force=self.force,
+            frame=self.frame,
+            duration=self.duration,
+            timestep=self.timestep,
+            path=self.path,
+            name=self.source,
+        )
 
 
 def _shape(data: Any, where: str) -> tuple[str, SupportRegion]:
@@ -194,6 +222,21 @@ def _contact(
     return q, normal
 
 
+def _force(pusher: Any, top: Any, contacts: int, where: str) -> np.ndarray | None:
+    """``force: [fx, fy]`` (N, slider frame): force control, one contact, no motion keys."""
+    if pusher.get("force") is None:
+        return None
+    force = get_vector(pusher, "force", where, dims=(2,))
+    for key, holder in (("velocity", pusher), ("path", pusher), ("duration", top)):
+        if holder.get(key) is not None:
+            raise InputError(
+                key, holder[key], "is for position control: a push file gives force or it", where
+            )
+    if contacts != 1:
+        raise InputError("force", pusher["force"], "force control takes one contact", where)
+    return force
+
+
 def parse_push(data: Any, source: str = "push file") -> PushProblem:
     """Validate a push document (a mapping) and build its :class:`PushProblem`."""
     top = check_keys(
@@ -217,7 +260,7 @@ def parse_push(data: Any, source: str = "push file") -> PushProblem:
         get_choice(top, "limit_surface", source, ("ellipsoid", "exact"), default="ellipsoid")
     )
     try:
-        ls = limit_surface(support, mu_ground, mass * GRAVITY, model)
+        ls = limit_surface(support, mu_ground, mass * STANDARD_GRAVITY, model)
     except InputError as exc:  # name the file's field: the load comes from the mass
         field = {"normal_force": "mass", "support": "pressure"}.get(exc.field, exc.field)
         value = mass if field == "mass" else exc.value
@@ -225,7 +268,7 @@ def parse_push(data: Any, source: str = "push file") -> PushProblem:
     where = f"{source}: pusher"
     pusher = check_keys(
         get_mapping(top, "pusher", source),
-        ("mu", "contacts", "velocity", "frame", "path"),
+        ("mu", "contacts", "velocity", "force", "frame", "path"),
         where,
         required=("mu", "contacts"),
     )
@@ -243,9 +286,11 @@ def parse_push(data: Any, source: str = "push file") -> PushProblem:
         raise InputError("contacts", raw, "the two contacts coincide", where)
     frame = PusherFrame(get_choice(pusher, "frame", where, ("world", "slider"), default="world"))
     path = _path(pusher, frame, where)
-    if path is None or pusher.get("velocity") is not None:
+    force = _force(pusher, top, len(pts), where)
+    velocity: np.ndarray | None = None
+    if force is None and (path is None or pusher.get("velocity") is not None):
         velocity = get_vector(pusher, "velocity", where, dims=(2,))
-    else:  # the first leg of the path (world = slider frame at the start)
+    elif force is None and path is not None:  # the first leg (world = slider frame at t = 0)
         velocity = (path[1, 1:] - path[0, 1:]) / (path[1, 0] - path[0, 0])
     duration = None if path is None else float(path[-1, 0])
     if top.get("duration") is not None:
@@ -270,6 +315,7 @@ def parse_push(data: Any, source: str = "push file") -> PushProblem:
         duration,
         timestep,
         path,
+        force,
     )
 
 

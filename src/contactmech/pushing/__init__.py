@@ -9,16 +9,23 @@ Modules, in the order the data flows:
   contact mode and slider twist;
 * :mod:`~contactmech.pushing.stable` — two-point and line pushers: composite wrench cone and
   stable pushing (Lynch & Mason 1996);
-* :mod:`~contactmech.pushing.trajectory` — a pusher moving a slider over time.
+* :mod:`~contactmech.pushing.trajectory` — a pusher moving a slider over time;
+* :mod:`~contactmech.pushing.report` — the domain layer: a :class:`PushSetup` in, every
+  answer out as a :class:`PushReport` (:func:`analyze_push`).
+
+Below them, :mod:`~contactmech.pushing.moments` (polar moments of polygons and disks) and
+:mod:`~contactmech.pushing.exact_surface` (the exact surface's kernels) each pair a Python
+reference with a compiled twin; ``LimitSurface.with_compiled(False)`` runs the references.
 
 >>> from contactmech.pushing import box_support, limit_surface, push_twist
->>> ls = limit_surface(box_support(0.09, 0.09), mu=0.35, normal_force=1.053 * 9.81)
+>>> ls = limit_surface(box_support(0.09, 0.09), mu=0.35, normal_force=1.053 * STANDARD_GRAVITY)
 >>> push_twist(ls, [-0.045, 0.02], [1.0, 0.0], 0.3, [0.05, 0.0]).mode.value
 'sticking'
 """
 
 from __future__ import annotations
 
+from contactmech.constants import STANDARD_GRAVITY  # noqa: F401 (doctest)
 from contactmech.pushing.limit_surface import (
     GRAVITY,
     LimitSurface,
@@ -42,6 +49,7 @@ from contactmech.pushing.motion_cone import (
     motion_cone,
     push_twist,
 )
+from contactmech.pushing.report import PushReport, PushSetup, analyze_push
 from contactmech.pushing.stable import (
     StablePushResult,
     StableSet,
@@ -77,7 +85,9 @@ __all__ = [
     "LimitSurfaceModel",
     "MotionCone",
     "PushMode",
+    "PushReport",
     "PushResult",
+    "PushSetup",
     "PushStep",
     "PushTrajectory",
     "PusherFrame",
@@ -87,6 +97,7 @@ __all__ = [
     "SupportRegion",
     "TrajectoryStatus",
     "TwistResult",
+    "analyze_push",
     "box_support",
     "c_disk",
     "c_rectangle",

@@ -113,14 +113,14 @@ def exact_dissipation(
     return abs(v[2]) * region.polar_moments(np.array([-v[1] / v[2], v[0] / v[2]]))[1]
 
 
-def region_arrays(region: SupportRegion, tolerances: Tolerances = DEFAULT_TOLERANCES) -> tuple:  # type: ignore[type-arg]
+def region_arrays(region: SupportRegion, tolerances: Tolerances = DEFAULT_TOLERANCES) -> tuple:
     """The region as the tuple the compiled kernels take (computed once per region).
 
     ``(kind, vertices (N, 2), weights (N,), radius, nodes (M, 2), node_weights (M,),
     |centroid|, size, area, far_pole, disk_rim, gauss_nodes (31, 1024), gauss_weights)``.
     """
     key = ("_region_arrays", tolerances.push_far_pole, tolerances.push_disk_rim)
-    cache: dict[Any, tuple] = region.__dict__.setdefault("_kernel_cache", {})  # type: ignore[type-arg]
+    cache: dict[Any, tuple] = region.__dict__.setdefault("_kernel_cache", {})
     if key not in cache:
         nodes, weights = region.quadrature
         # the disk's Gauss rules are built once, and only for disks
@@ -145,7 +145,7 @@ def region_arrays(region: SupportRegion, tolerances: Tolerances = DEFAULT_TOLERA
 
 @njit(cache=True)
 def exact_load_compiled(
-    reg: tuple,  # type: ignore[type-arg]
+    reg: tuple,
     vx: float,
     vy: float,
     om: float,
@@ -197,7 +197,7 @@ def _angle3(a: np.ndarray, b: np.ndarray) -> float:
 
 
 @njit(cache=True)
-def _plane_point(reg: tuple, a: np.ndarray, basis: np.ndarray, cvec: np.ndarray, y: np.ndarray):  # type: ignore[no-untyped-def,type-arg]
+def _plane_point(reg: tuple, a: np.ndarray, basis: np.ndarray, cvec: np.ndarray, y: np.ndarray):
     """``D`` and the scaled gradient ``(3,)`` at ``u = a + B y``, ``v = u * cvec``."""
     v = (a + basis @ y) * cvec
     fx, fy, tau, dis = exact_load_compiled(reg, v[0], v[1], v[2])
@@ -206,7 +206,7 @@ def _plane_point(reg: tuple, a: np.ndarray, basis: np.ndarray, cvec: np.ndarray,
 
 @njit(cache=True)
 def min_dissipation_compiled(
-    reg: tuple,  # type: ignore[type-arg]
+    reg: tuple,
     a: np.ndarray,
     cvec: np.ndarray,
     angle_tol: float,
@@ -225,7 +225,9 @@ def min_dissipation_compiled(
     e[k] = 1.0
     b1 = e - (e @ a) * a
     b1 /= math.sqrt(b1 @ b1)
-    b2 = np.array([a[1] * b1[2] - a[2] * b1[1], a[2] * b1[0] - a[0] * b1[2], a[0] * b1[1] - a[1] * b1[0]])
+    b2 = np.array(
+        [a[1] * b1[2] - a[2] * b1[1], a[2] * b1[0] - a[0] * b1[2], a[0] * b1[1] - a[1] * b1[0]]
+    )
     basis = np.empty((3, 2))
     basis[:, 0] = b1
     basis[:, 1] = b2
@@ -235,7 +237,9 @@ def min_dissipation_compiled(
 
 
 @njit(cache=True)
-def _newton(reg: tuple, a: np.ndarray, basis: np.ndarray, cvec: np.ndarray, angle_tol: float, max_iter: int):  # type: ignore[no-untyped-def,type-arg]
+def _newton(
+    reg: tuple, a: np.ndarray, basis: np.ndarray, cvec: np.ndarray, angle_tol: float, max_iter: int
+):
     y = np.zeros(2)
     d0, g3 = _plane_point(reg, a, basis, cvec, y)
     for it in range(max_iter):

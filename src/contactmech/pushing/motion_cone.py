@@ -43,7 +43,6 @@ from numba import njit
 from scipy import optimize
 
 from contactmech.contact import Contact, ContactModel, planar_jacobian
-from contactmech.errors import InputError
 from contactmech.friction import cone_generators
 from contactmech.pushing.exact_surface import exact_load_compiled, region_arrays
 from contactmech.pushing.kinks import contact_wrench
@@ -159,7 +158,13 @@ def _cone(
         velocities.append(vc / float(np.hypot(*vc)))
     message = "edges from the limit-surface normals of the friction-cone edges"
     return MotionCone(
-        np.array(twists), np.array(velocities), (frame @ edges).T, status, message, iterations, worst
+        np.array(twists),
+        np.array(velocities),
+        (frame @ edges).T,
+        status,
+        message,
+        iterations,
+        worst,
     )
 
 
@@ -206,7 +211,7 @@ class PushResult:
 
 @njit(cache=True)
 def _sticking_omega_compiled(
-    reg: tuple,  # type: ignore[type-arg]
+    reg: tuple,
     x: float,
     y: float,
     vpx: float,

@@ -72,8 +72,10 @@ def _contacts(points: Any, normals: Any, mu: Any) -> list[Contact]:
     n = finite_array(normals, "normals", shape=(None, 2))
     if p.shape != n.shape or not len(p):
         raise InputError("points", points, "points and normals must be (N, 2) arrays, N >= 1")
-    return [Contact(point=pj, normal=nj, mu=mu, where=f"contact {j}") for j, (pj, nj) in
-            enumerate(zip(p, n))]
+    return [
+        Contact(point=pj, normal=nj, mu=mu, where=f"contact {j}")
+        for j, (pj, nj) in enumerate(zip(p, n))
+    ]
 
 
 def _generators(ls: LimitSurface, contacts: list[Contact]) -> np.ndarray:
@@ -174,8 +176,6 @@ def stable_contacts_push(
 ) -> StablePushResult:
     """:func:`stable_pushing` for validated pusher ``contacts`` and a nonzero twist ``vp``."""
     p = np.array([c.point for c in contacts])
-    n = np.array([c.normal for c in contacts])
-    mu = contacts[0].mu
     scale = float(np.linalg.norm(vp * np.array([1.0, 1.0, ls.c])))
     gens = _generators(ls, contacts)
     edge_twists = (
@@ -183,7 +183,7 @@ def stable_contacts_push(
         if with_cone
         else np.zeros((0, 3))
     )
-    r = p - ls.center
+    p - ls.center
     # normal approach speeds J_nᵀ (v_p) of the pusher's points
     approach = np.array([float(c.jacobian(ls.center)[:, 0] @ vp) for c in contacts])
     separation = tolerances.push_separation
@@ -265,9 +265,7 @@ def _unstable_motion(
             continue
         vp_j = contact_point_velocity(vp, contact.point - ls.center)
         res = push_contact_twist(ls, contact, vp_j, with_cone=False, tolerances=tolerances)
-        ok = all(
-            float(normal_rows[i] @ (res.twist - vp)) >= -tol for i in range(k) if i != j
-        )
+        ok = all(float(normal_rows[i] @ (res.twist - vp)) >= -tol for i in range(k) if i != j)
         if ok and res.status is SolveStatus.SOLVED:
             modes = [PushMode.SEPARATING] * k
             modes[j] = res.mode

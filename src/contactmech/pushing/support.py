@@ -37,7 +37,6 @@ __all__ = [
     "SupportKind",
     "SupportRegion",
     "boundary_projection",
-    "polygon_projection_compiled",
     "box_support",
     "c_disk",
     "c_rectangle",
@@ -48,8 +47,10 @@ __all__ = [
     "point_support",
     "polygon_area_centroid",
     "polygon_polar_moments",
+    "polygon_projection_compiled",
     "polygon_support",
 ]
+
 
 class SupportKind(enum.Enum):
     """Geometry of a support region."""

@@ -1,7 +1,9 @@
 """Figures of planar pushing: slider, pusher, friction and motion cones, paths, limit surfaces.
 
-Call :func:`contactmech.cli._common.use_agg_backend` (or choose a backend) before importing
-this module in scripts that write files only.
+:func:`plot_push_report` and :func:`write_push_figures` draw a
+:class:`~contactmech.pushing.PushReport`. Call
+:func:`contactmech.cli._common.use_agg_backend` (or choose a backend) before importing this
+module in scripts that write files only.
 """
 
 from __future__ import annotations
@@ -20,11 +22,19 @@ from contactmech.pushing.limit_surface import (
     limit_surface_wrench,
     twist_from_wrench,
 )
+from contactmech.pushing.motion_cone import friction_edges
+from contactmech.pushing.report import PushReport
 from contactmech.pushing.support import SupportKind, SupportRegion
 from contactmech.pushing.trajectory import PushTrajectory
 from contactmech.spatial import rot2
 
-__all__ = ["animate_push", "plot_limit_surface", "plot_push"]
+__all__ = [
+    "animate_push",
+    "plot_limit_surface",
+    "plot_push",
+    "plot_push_report",
+    "write_push_figures",
+]
 
 
 def _outline(shape: SupportRegion) -> np.ndarray:
@@ -59,12 +69,15 @@ def plot_push(
     trajectory: PushTrajectory | None = None,
     path: str | Path | None = None,
     stable_directions: list[tuple[float, float]] | None = None,
+    arrow_label: str = "pusher velocity",
 ) -> Figure:
     """Slider with the pusher, friction cone(s) and motion cone(s); path with snapshots.
 
     ``motion_cones``: per contact, ``(2, 2)`` unit contact-point velocities (left, right).
     ``stable_directions``: intervals ``(β_min, β_max)`` (rad, slider frame) of pusher
     translations that push stably (two contacts), drawn as wedges at the pushers' midpoint.
+    ``velocity`` ``(2,)`` is drawn as an arrow labelled ``arrow_label`` (a force under force
+    control).
     """
     ncols = 2 if trajectory is not None and len(trajectory.times) > 1 else 1
     fig, axes = plt.subplots(1, ncols, figsize=(6.5 * ncols, 5.5), squeeze=False)
@@ -75,8 +88,8 @@ def plot_push(
     ax.plot(*ls.center, "k+", ms=10, label="centre of friction")
     size = shape.size
     for j, (p, n) in enumerate(zip(contacts, normals)):
-        t = np.array([-n[1], n[0]])
-        fdirs = np.array([n + mu * t, n - mu * t]) / math.sqrt(1 + mu * mu)
+        frame = np.column_stack([n, [-n[1], n[0]]])  # contact frame (n, t)
+        fdirs = (frame @ friction_edges(mu)).T
         _cone(ax, p, fdirs, 0.6 * size, "tab:orange", "friction cone" if j == 0 else "")
         if j < len(motion_cones):
             _cone(ax, p, motion_cones[j], 0.9 * size, "tab:blue", "motion cone" if j == 0 else "")
@@ -90,7 +103,7 @@ def plot_push(
         xytext=base,
         arrowprops={"arrowstyle": "->", "color": "tab:red", "lw": 2},
     )
-    ax.plot([], [], color="tab:red", label="pusher velocity")
+    ax.plot([], [], color="tab:red", label=arrow_label)
     for k, (lo, hi) in enumerate(stable_directions or []):
         arc = np.linspace(lo, hi, 40)
         wedge = np.vstack([base, base + 0.7 * size * np.column_stack([np.cos(arc), np.sin(arc)])])
@@ -141,6 +154,39 @@ def plot_push(
     if path is not None:
         fig.savefig(path, dpi=110)
     return fig
+
+
+def plot_push_report(report: PushReport, title: str, path: str | Path | None = None) -> Figure:
+    """:func:`plot_push` of everything a :class:`~contactmech.pushing.PushReport` found."""
+    setup = report.setup
+    force_control = setup.force is not None
+    arrow = setup.force if force_control else setup.velocity
+    assert arrow is not None
+    return plot_push(
+        setup.slider,
+        setup.limit_surface,
+        setup.points,
+        setup.normals,
+        setup.mu,
+        arrow,
+        list(report.motion_cones),
+        title,
+        report.trajectory,
+        path,
+        stable_directions=list(report.stable_set.intervals) if report.stable_set else [],
+        arrow_label="pusher force" if force_control else "pusher velocity",
+    )
+
+
+def write_push_figures(report: PushReport, title: str, path: str | Path) -> list[str]:
+    """The push figure at ``path`` and the limit surface at ``<stem>_limit_surface.png``."""
+    path = Path(path)
+    fig = plot_push_report(report, title, path)
+    plt.close(fig)
+    ls_path = path.with_name(f"{path.stem}_limit_surface.png")
+    fig = plot_limit_surface(report.setup.limit_surface, ls_path, wrench_cone=report.wrench_cone)
+    plt.close(fig)
+    return [str(path), str(ls_path)]
 
 
 def plot_limit_surface(
