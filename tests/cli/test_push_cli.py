@@ -298,3 +298,43 @@ def test_demo_section_summary(tmp_path, capsys):
     for entry in summary.values():
         assert all((tmp_path / f).is_file() for f in entry["figures"])
     assert "push_square.yaml" in capsys.readouterr().out
+
+
+def _force_doc(force) -> dict:
+    """push_disk.yaml with the velocity replaced by a pusher force (issue 8 §5)."""
+    doc = yaml.safe_load((EXAMPLES / "push_disk.yaml").read_text())
+    del doc["pusher"]["velocity"]
+    doc["pusher"]["force"] = force
+    return doc
+
+
+def test_force_control_reports_twist_and_mode(run_cli, tmp_path):
+    """A 3 N force through the disk's centre (μ m g = 0.4 · 0.5 · 9.81 = 1.962 N): it sticks
+    and the disk translates, unit twist (1, 0, 0), load factor 3 / 1.962 (symmetry)."""
+    status, out, err = run_cli("push", _write(tmp_path, _force_doc([3.0, 0.0])), "--json")
+    assert status == 0 and err == ""
+    data = json.loads(out)
+    assert data["mode"] == "sticking" and data["moves"] is True
+    assert data["twist"] == pytest.approx([1.0, 0.0, 0.0], abs=1e-9)
+    assert data["load_factor"] == pytest.approx(3.0 / (0.4 * 0.5 * 9.81), rel=1e-9)
+    assert data["applied_force"] == data["contact_force"] == [3.0, 0.0]
+    assert np.array(data["motion_cone"]).shape == (2, 2) and data["trajectory"] == []
+
+
+def test_force_control_text_and_plot(run_cli, tmp_path):
+    path = _write(tmp_path, _force_doc([2.0, 1.5]))  # outside the cone (μ = 0.5): slides
+    status, out, err = run_cli("push", path, "--plot", tmp_path / "f.png")
+    assert status == 0, err
+    assert "mode=sliding_left" in out and "force control" in out
+    assert (tmp_path / "f.png").is_file() and (tmp_path / "f_limit_surface.png").is_file()
+
+
+@pytest.mark.parametrize(
+    ("extra", "needle"),
+    [({"velocity": [0.04, 0.0]}, "'velocity'"), ({"force": [1.0]}, "'force'")],
+)
+def test_bad_force_files_exit_2(run_cli, tmp_path, extra, needle):
+    doc = _force_doc([3.0, 0.0])
+    doc["pusher"].update(extra)
+    status, out, err = run_cli("push", _write(tmp_path, doc), "--json")
+    _one_error_line(status, out, err, [needle])
