@@ -10,7 +10,8 @@ over the reference's (issue 7 §4 asks for at least 10x on exact-surface traject
 2. one point push (``push_twist``: mode, twist, motion cone) on the exact surface;
 3. for context, the ellipsoid trajectory against the exact one (both compiled).
 
-Every pair is checked to agree (trajectory poses to 1e-9) before its ratio is reported.
+Every pair is checked to agree (trajectory poses to 1e-9) before its ratio is reported; rates
+are the best of three runs.
 ``--quick`` runs shorter trajectories.
 """
 
@@ -38,6 +39,7 @@ BOX = box_support(A, B)
 DISK = disk_support(0.05)
 STICK = ([-A / 2, 0.01], [0.05, 0.01])  # contact, pusher velocity: sticks throughout
 SLIDE = ([-A / 2, 0.01], [0.05, 0.04])  # sticks, then slides to the left
+REPEATS = 3
 
 
 def _surface(shape: object, model: str, compiled: bool) -> LimitSurface:
@@ -51,9 +53,12 @@ def _trajectory_rate(
         ls = _surface(shape, model, compiled)
         point, velocity = push
         simulate_push(ls, shape, [point], 0.3, velocity, 0.02, 0.01)  # warm-up (compilation)
-        start = time.perf_counter()
-        tr = simulate_push(ls, shape, [point], 0.3, velocity, steps * 0.01, 0.01)
-        return Measurement(tr.steps / (time.perf_counter() - start), tr.poses)
+        best = 0.0
+        for _ in range(REPEATS):  # best of a few: the machine may be shared
+            start = time.perf_counter()
+            tr = simulate_push(ls, shape, [point], 0.3, velocity, steps * 0.01, 0.01)
+            best = max(best, tr.steps / (time.perf_counter() - start))
+        return Measurement(best, tr.poses)
 
     return measure
 

@@ -185,94 +185,108 @@ def exact_load_compiled(
 
 
 @njit(cache=True)
-def _angle3(a: np.ndarray, b: np.ndarray) -> float:
-    na = math.sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2])
-    nb = math.sqrt(b[0] * b[0] + b[1] * b[1] + b[2] * b[2])
-    if na == 0.0 or nb == 0.0:
+def _angle3(ax: float, ay: float, az: float, bx: float, by: float, bz: float) -> float:
+    """Angle (rad) between two 3-vectors, ``atan2(|a × b|, a · b)`` (π if either is zero)."""
+    if (ax == 0.0 and ay == 0.0 and az == 0.0) or (bx == 0.0 and by == 0.0 and bz == 0.0):
         return math.pi
-    cx = a[1] * b[2] - a[2] * b[1]
-    cy = a[2] * b[0] - a[0] * b[2]
-    cz = a[0] * b[1] - a[1] * b[0]
-    return math.atan2(math.sqrt(cx * cx + cy * cy + cz * cz) / (na * nb), (a @ b) / (na * nb))
+    cx, cy, cz = ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx
+    return math.atan2(math.sqrt(cx * cx + cy * cy + cz * cz), ax * bx + ay * by + az * bz)
 
 
 @njit(cache=True)
-def _plane_point(reg: tuple, a: np.ndarray, basis: np.ndarray, cvec: np.ndarray, y: np.ndarray):
-    """``D`` and the scaled gradient ``(3,)`` at ``u = a + B y``, ``v = u * cvec``."""
-    v = (a + basis @ y) * cvec
-    fx, fy, tau, dis = exact_load_compiled(reg, v[0], v[1], v[2])
-    return dis, np.array([fx * cvec[0], fy * cvec[1], tau * cvec[2]])
+def _plane_point(
+    reg: tuple,
+    a: tuple[float, float, float],
+    b1: tuple[float, float, float],
+    b2: tuple[float, float, float],
+    c: float,
+    y0: float,
+    y1: float,
+) -> tuple[float, float, float, float]:
+    """``D``, and the gradient ``(g_0, g_1)`` in ``y`` and its angle from ``a``, at ``u = a + B y``.
+
+    ``v = u * (1, 1, 1/c)``; the scaled gradient in ``u`` is ``W * (1, 1, 1/c)``.
+    """
+    u0 = a[0] + b1[0] * y0 + b2[0] * y1
+    u1 = a[1] + b1[1] * y0 + b2[1] * y1
+    u2 = a[2] + b1[2] * y0 + b2[2] * y1
+    fx, fy, tau, dis = exact_load_compiled(reg, u0, u1, u2 / c)
+    tz = tau / c
+    g0 = b1[0] * fx + b1[1] * fy + b1[2] * tz
+    g1 = b2[0] * fx + b2[1] * fy + b2[2] * tz
+    return dis, g0, g1, _angle3(fx, fy, tz, a[0], a[1], a[2])
 
 
 @njit(cache=True)
 def min_dissipation_compiled(
     reg: tuple,
-    a: np.ndarray,
-    cvec: np.ndarray,
+    ax: float,
+    ay: float,
+    az: float,
+    c: float,
     angle_tol: float,
     max_iter: int,
 ) -> tuple[float, float, float, int, bool]:
-    """Minimise ``D((a + B y) * cvec)`` over ``y`` ``(2,)``: damped Newton, numerical Hessian.
+    """Minimise ``D((a + B y) * (1, 1, 1/c))`` over ``y`` ``(2,)``: damped Newton.
 
-    ``a``: unit normal ``(3,)`` of the plane (scaled coordinates ``u``), ``B`` ``(3, 2)`` an
-    orthonormal complement of it (built here), ``cvec``: ``(1, 1, 1/c)``. Stops when the
-    scaled gradient is within ``angle_tol`` of ``a`` (the optimality condition ``W ∥ w``).
-    Returns the twist ``v = (a + B y) * cvec`` as three numbers, the iterations and whether it
-    converged; the caller falls back to the reference solver when it did not.
+    ``a = (ax, ay, az)``: unit normal of the plane ``a · u = 1`` in scaled coordinates
+    ``u = (v_x, v_y, c ω)``; ``B`` an orthonormal complement of it (built here); the Hessian
+    by central differences of the gradient, a backtracking (Armijo) line search, gradient
+    steps where the Hessian is not positive definite. Stops when the scaled gradient is
+    within ``angle_tol`` of ``a`` (the optimality condition ``W ∥ w``). Returns the twist
+    ``v`` as three numbers, the iterations and whether it converged; the caller falls back to
+    the reference solver when it did not.
     """
-    k = np.argmin(np.abs(a))  # the axis least aligned with a completes a basis
-    e = np.zeros(3)
-    e[k] = 1.0
-    b1 = e - (e @ a) * a
-    b1 /= math.sqrt(b1 @ b1)
-    b2 = np.array(
-        [a[1] * b1[2] - a[2] * b1[1], a[2] * b1[0] - a[0] * b1[2], a[0] * b1[1] - a[1] * b1[0]]
-    )
-    basis = np.empty((3, 2))
-    basis[:, 0] = b1
-    basis[:, 1] = b2
-    y, it, ok = _newton(reg, a, basis, cvec, angle_tol, max_iter)
-    v = (a + basis @ y) * cvec
-    return v[0], v[1], v[2], it, ok
-
-
-@njit(cache=True)
-def _newton(
-    reg: tuple, a: np.ndarray, basis: np.ndarray, cvec: np.ndarray, angle_tol: float, max_iter: int
-):
-    y = np.zeros(2)
-    d0, g3 = _plane_point(reg, a, basis, cvec, y)
+    # the axis least aligned with a, made orthogonal to it, then a × b1
+    if abs(ax) <= abs(ay) and abs(ax) <= abs(az):
+        ex, ey, ez = 1.0, 0.0, 0.0
+    elif abs(ay) <= abs(az):
+        ex, ey, ez = 0.0, 1.0, 0.0
+    else:
+        ex, ey, ez = 0.0, 0.0, 1.0
+    dot = ex * ax + ey * ay + ez * az
+    bx, by, bz = ex - dot * ax, ey - dot * ay, ez - dot * az
+    norm = math.sqrt(bx * bx + by * by + bz * bz)
+    a = (ax, ay, az)
+    b1 = (bx / norm, by / norm, bz / norm)
+    b2 = (ay * b1[2] - az * b1[1], az * b1[0] - ax * b1[2], ax * b1[1] - ay * b1[0])
+    y0 = y1 = 0.0
+    d0, g0, g1, angle = _plane_point(reg, a, b1, b2, c, y0, y1)
+    iterations, converged = max_iter, False
     for it in range(max_iter):
-        if _angle3(g3, a) <= angle_tol:
-            return y, it, True
-        g = basis.T @ g3
-        h = 1e-6 * (1.0 + math.sqrt(y @ y))
-        hess = np.empty((2, 2))
-        for j in range(2):
-            e = np.zeros(2)
-            e[j] = h
-            gp = basis.T @ _plane_point(reg, a, basis, cvec, y + e)[1]
-            gm = basis.T @ _plane_point(reg, a, basis, cvec, y - e)[1]
-            hess[:, j] = (gp - gm) / (2.0 * h)
-        h00, h11, h01 = hess[0, 0], hess[1, 1], 0.5 * (hess[0, 1] + hess[1, 0])
+        if angle <= angle_tol:
+            iterations, converged = it, True
+            break
+        h = 1e-6 * (1.0 + math.hypot(y0, y1))
+        _, p00, p01, _ = _plane_point(reg, a, b1, b2, c, y0 + h, y1)
+        _, m00, m01, _ = _plane_point(reg, a, b1, b2, c, y0 - h, y1)
+        _, p10, p11, _ = _plane_point(reg, a, b1, b2, c, y0, y1 + h)
+        _, m10, m11, _ = _plane_point(reg, a, b1, b2, c, y0, y1 - h)
+        h00, h11 = (p00 - m00) / (2 * h), (p11 - m11) / (2 * h)
+        h01 = 0.5 * ((p01 - m01) + (p10 - m10)) / (2 * h)
         det = h00 * h11 - h01 * h01
         if h00 > 0.0 and det > 0.0:
-            step = np.array([-(h11 * g[0] - h01 * g[1]) / det, -(h00 * g[1] - h01 * g[0]) / det])
+            s0, s1 = -(h11 * g0 - h01 * g1) / det, -(h00 * g1 - h01 * g0) / det
         else:
-            step = -g
-        slope = g @ step
-        t = 1.0
-        accepted = False
+            s0, s1 = -g0, -g1
+        slope = g0 * s0 + g1 * s1
+        t, accepted = 1.0, False
         for _ in range(40):
-            d1, g1 = _plane_point(reg, a, basis, cvec, y + t * step)
-            if d1 <= d0 + 1e-4 * t * slope or t * math.sqrt(step @ step) < 1e-15 * (
-                1.0 + math.sqrt(y @ y)
+            d1, n0, n1, n_angle = _plane_point(reg, a, b1, b2, c, y0 + t * s0, y1 + t * s1)
+            if d1 <= d0 + 1e-4 * t * slope or t * math.hypot(s0, s1) < 1e-15 * (
+                1.0 + math.hypot(y0, y1)
             ):
                 accepted = True
                 break
             t *= 0.5
         if not accepted:
-            return y, it, False
-        y = y + t * step
-        d0, g3 = d1, g1
-    return y, max_iter, _angle3(g3, a) <= angle_tol
+            iterations = it
+            break
+        y0, y1 = y0 + t * s0, y1 + t * s1
+        d0, g0, g1, angle = d1, n0, n1, n_angle
+    else:
+        converged = angle <= angle_tol
+    u0 = a[0] + b1[0] * y0 + b2[0] * y1
+    u1 = a[1] + b1[1] * y0 + b2[1] * y1
+    u2 = a[2] + b1[2] * y0 + b2[2] * y1
+    return u0, u1, u2 / c, iterations, converged

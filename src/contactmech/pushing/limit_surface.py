@@ -315,8 +315,10 @@ def _exact_inverse(
     cvec = np.array([1.0, 1.0, 1.0 / ls.c])
     angle_tol = 0.01 * tolerances.push_normality
     if ls.compiled:
+        ax, ay, az = (float(x) for x in a)
+        reg = region_arrays(ls.region, tolerances)
         v0, v1, v2, iterations, ok = min_dissipation_compiled(
-            region_arrays(ls.region, tolerances), a, cvec, 0.01 * angle_tol, 60
+            reg, ax, ay, az, ls.c, 0.01 * angle_tol, 60
         )
         if ok:
             return np.array([v0, v1, v2]), int(iterations)

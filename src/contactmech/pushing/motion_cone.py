@@ -319,25 +319,26 @@ def _decide(
     vp: np.ndarray,
     cone: MotionCone | None,
     tolerances: Tolerances,
-) -> tuple[PushMode, np.ndarray | None, int]:
-    """Stage 1: the mode of a pusher moving into the slider, and the sticking twist if known."""
+) -> tuple[PushMode, np.ndarray | None, np.ndarray | None, int]:
+    """Stage 1: the mode of a pusher moving into the slider; the sticking twist and its
+    contact wrench when the friction ratio decided (else None), iterations."""
     n, t = frame[:, 0], frame[:, 1]
     if cone is not None:
         ang = math.atan2(float(vp @ t), float(vp @ n))
         ang_l = math.atan2(float(cone.velocities[0] @ t), float(cone.velocities[0] @ n))
         ang_r = math.atan2(float(cone.velocities[1] @ t), float(cone.velocities[1] @ n))
         if ang > ang_l + tolerances.push_edge:
-            return PushMode.SLIDING_LEFT, None, 0
+            return PushMode.SLIDING_LEFT, None, None, 0
         if ang < ang_r - tolerances.push_edge:
-            return PushMode.SLIDING_RIGHT, None, 0
-        return PushMode.STICKING, None, 0
+            return PushMode.SLIDING_RIGHT, None, None, 0
+        return PushMode.STICKING, None, None, 0
     # decide from the friction ratio of the sticking hypothesis (same boundaries)
     twist, its = _sticking_twist(ls, r, vp)
     w = contact_wrench(ls, twist, r, n, t, mu, tolerances=tolerances)
     fn, ft = float(w[:2] @ n), float(w[:2] @ t)
     if fn > 0 and abs(ft) <= mu * fn * (1 + tolerances.push_mode_ratio):
-        return PushMode.STICKING, twist, its
-    return (PushMode.SLIDING_LEFT if ft > 0 else PushMode.SLIDING_RIGHT), None, its
+        return PushMode.STICKING, twist, w, its
+    return (PushMode.SLIDING_LEFT if ft > 0 else PushMode.SLIDING_RIGHT), None, None, its
 
 
 def _compute(
@@ -369,14 +370,19 @@ def _recheck(
     vp: np.ndarray,
     mode: PushMode,
     tolerances: Tolerances,
+    wrench: np.ndarray | None = None,
 ) -> tuple[np.ndarray, np.ndarray, float, bool, float]:
-    """Stage 3: contact velocity, force, friction ratio, verdict and residual of a push."""
+    """Stage 3: contact velocity, force, friction ratio, verdict and residual of a push.
+
+    ``wrench``: the contact wrench of ``twist`` when stage 1 already computed it.
+    """
     n, t = frame[:, 0], frame[:, 1]
     vc = frame @ (jac.T @ twist)
-    edge = None
-    if mode is not PushMode.STICKING:
-        edge = frame @ friction_edges(mu)[:, 0 if mode is PushMode.SLIDING_LEFT else 1]
-    wrench = contact_wrench(ls, twist, r, n, t, mu, edge, tolerances)
+    if wrench is None:
+        edge = None
+        if mode is not PushMode.STICKING:
+            edge = frame @ friction_edges(mu)[:, 0 if mode is PushMode.SLIDING_LEFT else 1]
+        wrench = contact_wrench(ls, twist, r, n, t, mu, edge, tolerances)
     # the wrench is a force through the contact: f = W_f, moment check τ = r × f
     force = wrench[:2]
     fn, ft = float(force @ n), float(force @ t)
@@ -470,7 +476,7 @@ def point_push(
             iterations,
             cone.residual if cone is not None else 0.0,
         )
-    mode, twist, its = _decide(ls, r, frame, mu, vp, cone, tolerances)
+    mode, twist, wrench, its = _decide(ls, r, frame, mu, vp, cone, tolerances)
     iterations += its
     if mode is PushMode.STICKING:
         if twist is None:
@@ -481,7 +487,9 @@ def point_push(
         iterations += its
         if cone is None:
             status = edge_status
-    vc, force, ratio, ok, residual = _recheck(ls, twist, r, jac, frame, mu, vp, mode, tolerances)
+    vc, force, ratio, ok, residual = _recheck(
+        ls, twist, r, jac, frame, mu, vp, mode, tolerances, wrench
+    )
     status = status if ok else SolveStatus.NOT_CONVERGED
     message = (
         "re-checked"

@@ -32,6 +32,7 @@ from contactmech.pushing.moments import (
 )
 from contactmech.spatial import cross2, perp
 from contactmech.tolerances import DEFAULT_TOLERANCES
+from contactmech.validation import finite_array, positive_float
 
 __all__ = [
     "SupportKind",
@@ -238,14 +239,9 @@ class SupportRegion:
 
 
 def _points(value: Any, name: str, minimum: int) -> np.ndarray:
-    try:
-        arr = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
-        raise InputError(name, value, "must be an (N, 2) array of numbers") from None
-    if arr.ndim != 2 or arr.shape[1] != 2 or arr.shape[0] < minimum:
+    arr = finite_array(value, name, shape=(None, 2))
+    if arr.shape[0] < minimum:
         raise InputError(name, value, f"must be an (N, 2) array with N >= {minimum}")
-    if not np.all(np.isfinite(arr)):
-        raise InputError(name, value, "must be finite")
     return arr
 
 
@@ -323,18 +319,19 @@ def polygon_support(vertices: Any) -> SupportRegion:
 
 def box_support(width: float, height: float) -> SupportRegion:
     """Uniform ``width x height`` rectangle centred at the origin (axes along x, y)."""
-    if not (math.isfinite(width) and math.isfinite(height)) or width <= 0 or height <= 0:
-        raise InputError("size", [width, height], "must be two positive numbers")
+    try:
+        width, height = positive_float(width, "size"), positive_float(height, "size")
+    except InputError:
+        raise InputError("size", [width, height], "must be two positive numbers") from None
     a, b = width / 2.0, height / 2.0
     return polygon_support([[-a, -b], [a, -b], [a, b], [-a, b]])
 
 
 def disk_support(radius: float, center: Any = (0.0, 0.0)) -> SupportRegion:
     """Uniform disk of ``radius`` about ``center`` ``(2,)``."""
-    if not math.isfinite(radius) or radius <= 0:
-        raise InputError("radius", radius, "must be > 0")
+    radius = positive_float(radius, "radius")
     c = _points([center], "center", 1)
-    return SupportRegion(SupportKind.DISK, c, np.zeros(0), float(radius))
+    return SupportRegion(SupportKind.DISK, c, np.zeros(0), radius)
 
 
 def point_support(points: Any, weights: Any = None) -> SupportRegion:

@@ -221,17 +221,20 @@ def push_step(
         jac = planar_jacobian(point, normals[0], ls.center)
         res = point_push(ls, point - ls.center, jac, mu, pusher_velocity, False, tolerances)
         twist, mode, ok = res.twist, res.mode.value, res.status is SolveStatus.SOLVED
+        slips = [res.slip]  # pusher velocity minus the slider point's (Jᵀ v in the slider frame)
     else:
         contacts = [Contact(point=pts[j], normal=n, mu=mu) for j, n in zip(touching, normals)]
         pusher_twist = np.array([pusher_velocity[0], pusher_velocity[1], 0.0])
         res2 = stable_contacts_push(ls, contacts, pusher_twist, False, tolerances)
         twist, mode, ok = res2.twist, res2.mode, res2.status is SolveStatus.SOLVED
+        slips = [pusher_velocity - contact_point_velocity(twist, p - ls.center) for p in pts]
     if not ok:
         return PushStep(pose, pts, twist, mode, True, False)
     origin = twist[:2] - twist[2] * perp(ls.center)
     new_pose = se2_step(pose, np.array([origin[0], origin[1], twist[2]]), h)
-    for j in range(len(pts)):  # the pusher slides over the slider with the slip velocity
-        slip = pusher_velocity - contact_point_velocity(twist, pts[j] - ls.center)
+    if len(slips) != len(pts):  # one of two pusher points touches
+        slips = [pusher_velocity - contact_point_velocity(twist, p - ls.center) for p in pts]
+    for j, slip in enumerate(slips):  # the pusher slides over the slider with the slip
         pts[j] = pts[j] + h * slip
     return PushStep(new_pose, pts, twist, mode, True, True)
 
