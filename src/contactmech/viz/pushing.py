@@ -16,6 +16,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.figure import Figure
 
+from contactmech.contact import contact_frame
 from contactmech.pushing.limit_surface import (
     LimitSurface,
     LimitSurfaceModel,
@@ -88,8 +89,7 @@ def plot_push(
     ax.plot(*ls.center, "k+", ms=10, label="centre of friction")
     size = shape.size
     for j, (p, n) in enumerate(zip(contacts, normals)):
-        frame = np.column_stack([n, [-n[1], n[0]]])  # contact frame (n, t)
-        fdirs = (frame @ friction_edges(mu)).T
+        fdirs = (contact_frame(np.asarray(n, dtype=float)) @ friction_edges(mu)).T
         _cone(ax, p, fdirs, 0.6 * size, "tab:orange", "friction cone" if j == 0 else "")
         if j < len(motion_cones):
             _cone(ax, p, motion_cones[j], 0.9 * size, "tab:blue", "motion cone" if j == 0 else "")
