@@ -163,13 +163,14 @@ def exact_load_compiled(
         for k in range(nodes.shape[0]):
             x, y = nodes[k, 0], nodes[k, 1]
             ux, uy = vx - om * y, vy + om * x
-            mag = math.hypot(ux, uy)
-            dis += qweights[k] * mag
+            mag = math.sqrt(ux * ux + uy * uy)  # user speeds are far below sqrt(max float)
+            wk = qweights[k]
+            dis += wk * mag
             if mag > tiny:
-                ux, uy = ux / mag, uy / mag
-                fx += qweights[k] * ux
-                fy += qweights[k] * uy
-                tau += qweights[k] * (x * uy - y * ux)
+                scale = wk / mag
+                fx += scale * ux
+                fy += scale * uy
+                tau += scale * (x * uy - y * ux)
         return fx + 0.0, fy + 0.0, tau + 0.0, dis
     px, py = -vy / om, vx / om
     if kind == 0:
