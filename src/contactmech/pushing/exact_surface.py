@@ -163,7 +163,7 @@ def exact_load_compiled(
         for k in range(nodes.shape[0]):
             x, y = nodes[k, 0], nodes[k, 1]
             ux, uy = vx - om * y, vy + om * x
-            mag = math.sqrt(ux * ux + uy * uy)  # user speeds are far below sqrt(max float)
+            mag = math.hypot(ux, uy)  # not sqrt(ux² + uy²): tiny speeds would underflow
             wk = qweights[k]
             dis += wk * mag
             if mag > tiny:
