@@ -17,14 +17,12 @@ True
 from __future__ import annotations
 
 import math
-from typing import Any
 
 import numpy as np
 from numba import njit
 
 from contactmech.pushing.moments import (
     disk_polar_moments_compiled,
-    gauss_table,
     polygon_polar_moments_compiled,
 )
 from contactmech.pushing.support import SupportKind, SupportRegion
@@ -41,8 +39,6 @@ __all__ = [
 
 #: Relative speed below which a quadrature node counts as the rotation centre (``v̂ = 0``).
 _NODE_AT_POLE = 1e-13
-_NO_TABLE = (np.zeros((1, 1)), np.zeros((1, 1)))
-_KIND_CODE = {SupportKind.POLYGON: 0, SupportKind.DISK: 1, SupportKind.POINTS: 2}
 
 
 def _far_pole(region: SupportRegion, speed: float, omega: float, far: float) -> bool:
@@ -114,33 +110,15 @@ def exact_dissipation(
 
 
 def region_arrays(region: SupportRegion, tolerances: Tolerances = DEFAULT_TOLERANCES) -> tuple:
-    """The region as the tuple the compiled kernels take (computed once per region).
+    """The region and its thresholds as the tuple the compiled kernels take.
 
     ``(kind, vertices (N, 2), weights (N,), radius, nodes (M, 2), node_weights (M,),
-    |centroid|, size, area, far_pole, disk_rim, gauss_nodes (31, 1024), gauss_weights)``.
+    |centroid|, size, area, far_pole, disk_rim, gauss_nodes (31, 1024), gauss_weights)``:
+    :attr:`~contactmech.pushing.support.SupportRegion.kernel_geometry` (computed once per
+    region) with the two thresholds of ``tolerances`` in the middle.
     """
-    key = ("_region_arrays", tolerances.push_far_pole, tolerances.push_disk_rim)
-    cache: dict[Any, tuple] = region.__dict__.setdefault("_kernel_cache", {})
-    if key not in cache:
-        nodes, weights = region.quadrature
-        # the disk's Gauss rules are built once, and only for disks
-        g_nodes, g_weights = gauss_table() if region.kind is SupportKind.DISK else _NO_TABLE
-        cache[key] = (
-            _KIND_CODE[region.kind],
-            np.array(region.vertices, dtype=float),
-            np.array(region.weights, dtype=float),
-            float(region.radius),
-            np.array(nodes, dtype=float),
-            np.array(weights, dtype=float),
-            float(math.hypot(*region.centroid)),
-            float(region.size),
-            float(region.area),
-            float(tolerances.push_far_pole),
-            float(tolerances.push_disk_rim),
-            g_nodes,
-            g_weights,
-        )
-    return cache[key]
+    geometry = region.kernel_geometry
+    return (*geometry[:9], tolerances.push_far_pole, tolerances.push_disk_rim, *geometry[9:])
 
 
 @njit(cache=True)

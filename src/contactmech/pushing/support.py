@@ -28,6 +28,7 @@ from contactmech.errors import InputError
 from contactmech.pushing.moments import (
     disk_polar_moments,
     gauss_legendre,
+    gauss_table,
     polygon_polar_moments,
 )
 from contactmech.spatial import cross2, perp
@@ -236,6 +237,31 @@ class SupportRegion:
     def quadrature(self) -> tuple[np.ndarray, np.ndarray]:
         """Far-field rule ``(nodes (M, 2), weights (M,))`` of :func:`far_field_quadrature`."""
         return far_field_quadrature(self)
+
+    @functools.cached_property
+    def kernel_geometry(self) -> tuple[Any, ...]:
+        """The region as plain numbers and arrays for the compiled kernels (computed once).
+
+        ``(kind code 0/1/2 = polygon/disk/points, vertices (N, 2), weights (N,), radius,
+        far-field nodes (M, 2), node weights (M,), |centroid|, size, area, gauss_nodes,
+        gauss_weights)``; the Gauss table (:func:`~contactmech.pushing.moments.gauss_table`)
+        only for disks, a ``(1, 1)`` placeholder otherwise.
+        """
+        nodes, weights = self.quadrature
+        table = gauss_table() if self.kind is SupportKind.DISK else (np.zeros((1, 1)),) * 2
+        code = {SupportKind.POLYGON: 0, SupportKind.DISK: 1, SupportKind.POINTS: 2}[self.kind]
+        return (
+            code,
+            np.array(self.vertices, dtype=float),
+            np.array(self.weights, dtype=float),
+            float(self.radius),
+            np.array(nodes, dtype=float),
+            np.array(weights, dtype=float),
+            float(math.hypot(*self.centroid)),
+            float(self.size),
+            float(self.area),
+            *table,
+        )
 
 
 def _points(value: Any, name: str, minimum: int) -> np.ndarray:
