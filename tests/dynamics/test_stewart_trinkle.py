@@ -132,16 +132,16 @@ def test_islands_split_unrelated_bodies() -> None:
     assert sorted(len(i.contacts) for i in islands) == [1, 3]
 
 
-def test_failed_lcp_is_counted_reported_and_stops_the_island(monkeypatch) -> None:
+def test_failed_lcp_is_counted_reported_and_stops_the_island() -> None:
     """A solver failure is never ignored: counted, with a message, and the safe fallback
-    (the island's bodies stop: no energy or penetration is added)."""
+    (the island's bodies stop: no energy or penetration is added). The failing solver is
+    injected as the scene's ``lcp_method`` (a callable ``(M, q) -> LCPResult``)."""
     import types
 
-    import contactmech.dynamics.stewart_trinkle as st_module
     from contactmech.dynamics.simulate import Scene, simulate
     from contactmech.lcp import LCPStatus
 
-    def failing(a, q, method="auto"):
+    def failing(a, q):
         return types.SimpleNamespace(
             success=False,
             status=LCPStatus.RAY_TERMINATION,
@@ -149,12 +149,39 @@ def test_failed_lcp_is_counted_reported_and_stops_the_island(monkeypatch) -> Non
             iterations=3,
         )
 
-    monkeypatch.setattr(st_module, "solve", failing)
     ground = StaticGeometry.halfplane([0, 0], [0, 1], mu=MU)
     box = Body("box", Shape.box(0.2, 0.1), 1.0, position=[0, 0.05], velocity=[1, 0])
     free = Body("free", Shape.circle(0.1), 1.0, position=[5, 5])
-    traj = simulate(Scene((box, free), (ground,), timestep=H, duration=0.05))
+    traj = simulate(Scene((box, free), (ground,), timestep=H, duration=0.05, lcp_method=failing))
     assert traj.lcp_failures == 5
     assert "ray_termination: no blocking variable" in traj.messages[0]
     assert np.all(traj.twists[1:, 0] == 0.0)  # the contact island is stopped
     assert traj.twists[-1, 1, 1] == pytest.approx(-G * 0.05)  # the free body is unaffected
+
+
+@pytest.mark.parametrize(
+    "method, reason",
+    [("lemkee", "must be one of"), ("pgs", "symmetric"), (3, "must be one of")],
+)
+def test_lcp_method_is_checked_when_the_scene_is_built(method, reason: str) -> None:
+    """Issue 9 §3 / 13 §1: a misspelt method, or PGS (which needs a symmetric matrix; the
+    Stewart-Trinkle matrix is not), is refused by Scene, not at the first contact step."""
+    from contactmech.dynamics.simulate import Scene
+    from contactmech.errors import InputError
+
+    box = Body("box", Shape.box(0.2, 0.1), 1.0)
+    with pytest.raises(InputError, match=f"lcp_method.*{reason}"):
+        Scene((box,), lcp_method=method)
+
+
+def test_scene_holds_its_step_settings() -> None:
+    """The scene's keywords fill one StepSettings; its fields read through the scene."""
+    from contactmech.dynamics.simulate import Scene
+    from contactmech.lcp import LCPMethod
+
+    box = Body("box", Shape.box(0.2, 0.1), 1.0)
+    scene = Scene((box,), timestep=0.01, gravity=(0, -1), lcp_method="lemke")
+    assert scene.settings == StepSettings(0.01, (0.0, -1.0), lcp_method=LCPMethod.LEMKE)
+    assert scene.timestep == 0.01 and scene.gravity == (0.0, -1.0)
+    same = Scene((box,), duration=2.0, settings=scene.settings)
+    assert same.settings is scene.settings and same.duration == 2.0

@@ -30,16 +30,20 @@ from typing import Any
 
 import numpy as np
 
+from contactmech.constants import STANDARD_GRAVITY
 from contactmech.dynamics.bodies import Body, StaticGeometry
 from contactmech.dynamics.detection import detect_contacts
-from contactmech.dynamics.stewart_trinkle import (
+from contactmech.dynamics.settings import (
     BAUMGARTE,
     RESTITUTION_THRESHOLD,
+    LCPSolver,
     StepSettings,
-    step,
 )
+from contactmech.dynamics.stewart_trinkle import step
 from contactmech.errors import InputError
+from contactmech.lcp import LCPMethod
 from contactmech.tolerances import DEFAULT_TOLERANCES
+from contactmech.validation import nonnegative_float
 
 __all__ = ["Scene", "Trajectory", "energy", "simulate"]
 
@@ -47,68 +51,84 @@ __all__ = ["Scene", "Trajectory", "energy", "simulate"]
 MAX_MESSAGES = 20
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, init=False)
 class Scene:
-    """A planar scene: ``bodies``, ``static`` geometry, ``timestep`` h (s), ``duration`` (s),
-    ``gravity`` (m/s^2), the restitution threshold (m/s) and the contact distance (m)."""
+    """A planar scene: ``bodies``, ``static`` geometry, ``duration`` (s) and the step
+    ``settings`` (:class:`StepSettings`).
+
+    Built as ``Scene(bodies, static, timestep=..., duration=..., gravity=...,
+    restitution_threshold=..., contact_distance=..., lcp_method=..., baumgarte=...)``, whose
+    keywords fill the settings, or ``Scene(bodies, static, duration=..., settings=s)``.
+    The settings' fields read as attributes of the scene (``scene.timestep``, ...). Every
+    value is validated here (``lcp_method="lemkee"`` raises :class:`InputError`).
+    """
 
     bodies: tuple[Body, ...]
-    static: tuple[StaticGeometry, ...] = ()
-    timestep: float = 0.001
-    duration: float = 1.0
-    gravity: tuple[float, float] = (0.0, -9.81)
-    restitution_threshold: float = RESTITUTION_THRESHOLD
-    contact_distance: float = DEFAULT_TOLERANCES.contact_distance
-    lcp_method: str = "auto"
-    baumgarte: float = BAUMGARTE
+    static: tuple[StaticGeometry, ...]
+    duration: float
+    settings: StepSettings
 
-    def __post_init__(self) -> None:
-        object.__setattr__(self, "bodies", tuple(self.bodies))
-        object.__setattr__(self, "static", tuple(self.static))
-        _check(self.timestep > 0, "timestep", self.timestep, "must be > 0")
-        _check(self.duration >= 0, "duration", self.duration, "must be >= 0")
-        g = tuple(float(x) for x in self.gravity)
-        _check(
-            len(g) == 2 and all(map(math.isfinite, g)),
-            "gravity",
-            self.gravity,
-            "must be 2 finite numbers",
-        )
-        object.__setattr__(self, "gravity", g)
-        _check(
-            self.restitution_threshold >= 0,
-            "restitution_threshold",
-            self.restitution_threshold,
-            "must be >= 0",
-        )
-        _check(
-            self.contact_distance >= 0, "contact_distance", self.contact_distance, "must be >= 0"
-        )
-        _check(0 <= self.baumgarte <= 1, "baumgarte", self.baumgarte, "must be in [0, 1]")
+    def __init__(
+        self,
+        bodies: Sequence[Body],
+        static: Sequence[StaticGeometry] = (),
+        timestep: float = 0.001,
+        duration: float = 1.0,
+        gravity: Any = (0.0, -STANDARD_GRAVITY),
+        restitution_threshold: float = RESTITUTION_THRESHOLD,
+        contact_distance: float = DEFAULT_TOLERANCES.contact_distance,
+        lcp_method: LCPMethod | str | LCPSolver = LCPMethod.AUTO,
+        baumgarte: float = BAUMGARTE,
+        *,
+        settings: StepSettings | None = None,
+    ) -> None:
+        set_ = object.__setattr__
+        set_(self, "bodies", tuple(bodies))
+        set_(self, "static", tuple(static))
+        set_(self, "duration", nonnegative_float(duration, "duration", "scene"))
+        if settings is None:
+            settings = StepSettings(
+                timestep, gravity, contact_distance, restitution_threshold, baumgarte, lcp_method
+            )
+        set_(self, "settings", settings)
         names = [b.name for b in self.bodies]
         for name in names:
-            _check(names.count(name) == 1, "name", name, "body names must be unique")
+            if names.count(name) != 1:
+                raise InputError("name", name, "body names must be unique", where="scene")
 
     @property
-    def settings(self) -> StepSettings:
-        """The :class:`StepSettings` of this scene."""
-        return StepSettings(
-            self.timestep,
-            self.gravity,
-            self.contact_distance,
-            self.restitution_threshold,
-            self.baumgarte,
-            self.lcp_method,
-        )
+    def timestep(self) -> float:
+        """``h`` (s)."""
+        return self.settings.timestep
+
+    @property
+    def gravity(self) -> tuple[float, float]:
+        """Gravity ``(2,)`` (m/s^2)."""
+        return self.settings.gravity
+
+    @property
+    def restitution_threshold(self) -> float:
+        """Approach speed (m/s) above which restitution applies."""
+        return self.settings.restitution_threshold
+
+    @property
+    def contact_distance(self) -> float:
+        """Signed distance (m) below which two surfaces are in contact."""
+        return self.settings.contact_distance
+
+    @property
+    def lcp_method(self) -> LCPMethod | str | LCPSolver:
+        """The LCP method (an :class:`~contactmech.lcp.LCPMethod` or a callable)."""
+        return self.settings.lcp_method
+
+    @property
+    def baumgarte(self) -> float:
+        """Fraction of a penetration removed per step."""
+        return self.settings.baumgarte
 
     @property
     def names(self) -> tuple[str, ...]:
         return tuple(b.name for b in self.bodies)
-
-
-def _check(ok: bool, key: str, value: Any, reason: str) -> None:
-    if not ok:
-        raise InputError(key, value, reason, where="scene")
 
 
 @dataclass(frozen=True, eq=False)

@@ -53,7 +53,12 @@ from contactmech.contact import planar_jacobian
 from contactmech.dynamics.bodies import Body, StaticGeometry
 from contactmech.dynamics.detection import ContactSet, detect_contacts
 from contactmech.dynamics.point_mass import ContactMode
-from contactmech.lcp import solve
+from contactmech.dynamics.settings import (
+    BAUMGARTE,
+    RESTITUTION_THRESHOLD,
+    StepSettings,
+    solve_lcp,
+)
 from contactmech.spatial import cross2, rot2
 from contactmech.tolerances import DEFAULT_TOLERANCES
 
@@ -61,6 +66,7 @@ __all__ = [
     "BAUMGARTE",
     "RESTITUTION_THRESHOLD",
     "Island",
+    "IslandSolution",
     "StepResult",
     "StepSettings",
     "apply_impulses",
@@ -68,29 +74,14 @@ __all__ = [
     "contact_islands",
     "contact_rows",
     "external_wrenches",
+    "free_velocity",
+    "integrate",
     "lcp_matrices",
     "step",
 ]
 
-#: Fraction of a penetration removed per step by the normal-row bias (dimensionless).
-BAUMGARTE = 0.2
 #: Relative slack of the energy guard (kinetic energy may not grow by more than this).
 ENERGY_SLACK = 1e-12
-#: Approach speed (m/s) above which a contact counts as an impact and restitution applies.
-RESTITUTION_THRESHOLD = 0.05
-
-
-@dataclass(frozen=True)
-class StepSettings:
-    """Parameters of a step: ``timestep`` h (s), ``gravity`` (m/s^2, ``(2,)``), the contact
-    distance (m), restitution threshold (m/s), Baumgarte fraction and LCP method."""
-
-    timestep: float
-    gravity: tuple[float, float] = (0.0, -9.81)
-    contact_distance: float = DEFAULT_TOLERANCES.contact_distance
-    restitution_threshold: float = RESTITUTION_THRESHOLD
-    baumgarte: float = BAUMGARTE
-    lcp_method: str = "auto"
 
 
 @dataclass(frozen=True, eq=False)
@@ -99,6 +90,28 @@ class Island:
 
     bodies: np.ndarray
     contacts: np.ndarray
+
+
+@dataclass(frozen=True, eq=False)
+class IslandSolution:
+    """The velocity-level answer of one island (stage 3 of :func:`step`).
+
+    ``island``; ``twists (b, 3)`` after the contact impulses (zero after a failure);
+    ``impulses (k, 2)`` net ``(c_n, f_t)``; ``sliding (k,)``; ``normal_rows (k, 3 b)`` the
+    rows ``J_n`` of the island's contacts; ``failure`` the solver's message ("" if solved);
+    ``lcp_size`` and ``iterations`` of the LCPs solved; ``energy_guard`` whether the island
+    was solved again without restitution.
+    """
+
+    island: Island
+    twists: np.ndarray
+    impulses: np.ndarray
+    sliding: np.ndarray
+    normal_rows: np.ndarray
+    failure: str = ""
+    lcp_size: int = 0
+    iterations: int = 0
+    energy_guard: bool = False
 
 
 @dataclass(frozen=True, eq=False)
@@ -269,11 +282,131 @@ def contact_islands(n_bodies: int, contacts: ContactSet) -> list[Island]:
     return islands
 
 
-def _solve(a: np.ndarray, q: np.ndarray, method: str) -> tuple[np.ndarray | None, str, int]:
-    result = solve(a, q, method=method)
+def free_velocity(
+    bodies: Sequence[Body], settings: StepSettings, poses: np.ndarray, twists: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """Inverse masses ``W (B, 3)`` and the free velocity ``v* = v + h W f_e`` ``(B, 3)``."""
+    inv_mass = np.array([[1 / b.mass, 1 / b.mass, 1 / b.inertia] for b in bodies]).reshape(-1, 3)
+    gravity = np.asarray(settings.gravity, dtype=float)
+    f_e = external_wrenches(bodies, poses, gravity)
+    return inv_mass, twists + settings.timestep * inv_mass * f_e
+
+
+def detect(
+    bodies: Sequence[Body],
+    statics: Sequence[StaticGeometry],
+    settings: StepSettings,
+    poses: np.ndarray,
+    twists: np.ndarray,
+    v_star: np.ndarray,
+) -> ContactSet:
+    """Contacts at ``poses`` with a speculative margin per body: how far it can move in
+    this step, ``h (max(|v|, |v*|) + max(|omega|, |omega*|) r)`` (``r`` its bounding radius)."""
+    radii = np.array([b.shape.radius for b in bodies])
+    speed = np.maximum(np.hypot(twists[:, 0], twists[:, 1]), np.hypot(v_star[:, 0], v_star[:, 1]))
+    spin = np.maximum(np.abs(twists[:, 2]), np.abs(v_star[:, 2]))
+    margins = settings.timestep * (speed + spin * radii)
+    return detect_contacts(bodies, statics, poses, margins, settings.contact_distance)
+
+
+def _solve_island(
+    island: Island,
+    contacts: ContactSet,
+    poses: np.ndarray,
+    twists: np.ndarray,
+    v_star: np.ndarray,
+    inv_mass: np.ndarray,
+    settings: StepSettings,
+) -> IslandSolution:
+    """Build and solve one island's LCP (with the energy guard); on failure stop its bodies."""
+    n_bodies = len(poses)
+    slots = -np.ones(n_bodies, dtype=int)
+    slots[island.bodies] = np.arange(len(island.bodies))
+    sub = _subset(contacts, island.contacts)
+    jn, jt = contact_rows(sub, poses, slots, 3 * len(island.bodies))
+    w = inv_mass[island.bodies].ravel()
+    vn = jn @ twists[island.bodies].ravel()
+    vs = v_star[island.bodies].ravel()
+    k = len(sub)
+    size = 4 * k
+    z, failure, iterations, scale = _island_lcp(w, vs, jn, jt, vn, sub, settings, True)
+    guarded = False
+    if z is not None and np.any(sub.restitution > 0.0):
+        # Energy guard: Newton restitution with friction can add energy (Kane and
+        # Levinson); if these impulses would, the island is solved again inelastically.
+        v_try, _ = apply_impulses(w, vs, jn, jt, z)
+        if _kinetic(w, v_try) > _kinetic(w, vs) * (1.0 + ENERGY_SLACK) + ENERGY_SLACK:
+            guarded = True
+            z, failure, its, scale = _island_lcp(w, vs, jn, jt, vn, sub, settings, False)
+            iterations += its
+    if z is None:
+        return IslandSolution(
+            island,
+            np.zeros((len(island.bodies), 3)),
+            np.zeros((k, 2)),
+            np.zeros(k, dtype=bool),
+            jn,
+            f"LCP of {size} unknowns failed ({failure}); island stopped",
+            size,
+            iterations,
+            guarded,
+        )
+    v_island, impulses = apply_impulses(w, vs, jn, jt, z)
+    sliding = z[3 * k :] > DEFAULT_TOLERANCES.lcp * scale
+    return IslandSolution(
+        island, v_island.reshape(-1, 3), impulses, sliding, jn, "", size, iterations, guarded
+    )
+
+
+def _island_lcp(
+    w: np.ndarray,
+    vs: np.ndarray,
+    jn: np.ndarray,
+    jt: np.ndarray,
+    vn: np.ndarray,
+    sub: ContactSet,
+    settings: StepSettings,
+    restitution: bool,
+) -> tuple[np.ndarray | None, str, int, float]:
+    """Solve the island's LCP: ``(z or None, failure message, iterations, max(1, |q|_inf))``."""
+    e = sub.restitution if restitution else np.zeros_like(sub.restitution)
+    bias = contact_bias(
+        sub.phi, vn, e, settings.timestep, settings.restitution_threshold, settings.baumgarte
+    )
+    a, q = lcp_matrices(w, vs, jn, jt, bias, sub.mu)
+    result = solve_lcp(settings, a, q)
+    scale = max(1.0, float(np.abs(q).max()))
     if not result.success:
-        return None, f"{result.status.value}: {result.message}", int(result.iterations)
-    return np.asarray(result.z, dtype=float), "", int(result.iterations)
+        return None, f"{result.status.value}: {result.message}", int(result.iterations), scale
+    return np.asarray(result.z, dtype=float), "", int(result.iterations), scale
+
+
+def gather(
+    v_star: np.ndarray, n_contacts: int, solutions: Sequence[IslandSolution]
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Scatter the islands' answers: twists ``(B, 3)`` (``v*`` for bodies without contacts),
+    impulses ``(K, 2)`` and sliding flags ``(K,)``."""
+    twists = v_star.copy()
+    impulses = np.zeros((n_contacts, 2))
+    sliding = np.zeros(n_contacts, dtype=bool)
+    for s in solutions:
+        twists[s.island.bodies] = s.twists
+        impulses[s.island.contacts] = s.impulses
+        sliding[s.island.contacts] = s.sliding
+    return twists, impulses, sliding
+
+
+def integrate(poses: np.ndarray, twists: np.ndarray, h: float) -> np.ndarray:
+    """Semi-implicit Euler: ``q+ = q + h v+`` ``(B, 3)`` (errata §2.4)."""
+    return poses + h * twists
+
+
+def contact_modes(impulses: np.ndarray, sliding: np.ndarray) -> tuple[ContactMode, ...]:
+    """Separating (no normal impulse), sliding (``lambda > 0``) or sticking, per contact."""
+    return tuple(
+        ContactMode.SEPARATING if cn <= 0.0 else ContactMode.SLIDING if s else ContactMode.STICKING
+        for cn, s in zip(impulses[:, 0].tolist(), sliding.tolist(), strict=True)
+    )
 
 
 def step(
@@ -284,82 +417,28 @@ def step(
     twists: np.ndarray,
 ) -> StepResult:
     """Advance ``poses, twists (B, 3)`` by one Stewart–Trinkle step (module docstring)."""
-    h = settings.timestep
-    gravity = np.asarray(settings.gravity, dtype=float)
-    inv_mass = np.array([[1 / b.mass, 1 / b.mass, 1 / b.inertia] for b in bodies]).reshape(-1, 3)
-    radii = np.array([b.shape.radius for b in bodies])
-    v_star = twists + h * inv_mass * external_wrenches(bodies, poses, gravity)
-
-    # 1. detect contacts (speculative margin: how far each body can move in this step)
-    speed = np.maximum(np.hypot(twists[:, 0], twists[:, 1]), np.hypot(v_star[:, 0], v_star[:, 1]))
-    spin = np.maximum(np.abs(twists[:, 2]), np.abs(v_star[:, 2]))
-    margins = h * (speed + spin * radii)
-    contacts = detect_contacts(bodies, statics, poses, margins, settings.contact_distance)
-
-    v_new = v_star.copy()
-    impulses = np.zeros((len(contacts), 2))
-    sliding = np.zeros(len(contacts), dtype=bool)
-    failures: list[str] = []
-    size = iterations = guarded = 0
+    inv_mass, v_star = free_velocity(bodies, settings, poses, twists)
+    contacts = detect(bodies, statics, settings, poses, twists, v_star)
     islands = contact_islands(len(bodies), contacts)
-    for island in islands:
-        # 2. build the island's LCP
-        slots = -np.ones(len(bodies), dtype=int)
-        slots[island.bodies] = np.arange(len(island.bodies))
-        sub = _subset(contacts, island.contacts)
-        jn, jt = contact_rows(sub, poses, slots, 3 * len(island.bodies))
-        w = inv_mass[island.bodies].ravel()
-        v0 = twists[island.bodies].ravel()
-        vs = v_star[island.bodies].ravel()
-        restitution = sub.restitution
-        for attempt in range(2):
-            bias = contact_bias(
-                sub.phi, jn @ v0, restitution, h, settings.restitution_threshold, settings.baumgarte
-            )
-            a, q = lcp_matrices(w, vs, jn, jt, bias, sub.mu)
-            size = max(size, len(q))
-            # 3. solve it
-            z, message, its = _solve(a, q, settings.lcp_method)
-            iterations += its
-            if z is None or attempt == 1 or not np.any(restitution > 0.0):
-                break
-            # Energy guard: Newton restitution with friction can add energy (Kane and
-            # Levinson); if these impulses would, the island is solved again inelastically.
-            v_try, _ = apply_impulses(w, vs, jn, jt, z)
-            if _kinetic(w, v_try) <= _kinetic(w, vs) * (1.0 + ENERGY_SLACK) + ENERGY_SLACK:
-                break
-            restitution = np.zeros_like(restitution)
-            guarded += 1
-        if z is None:
-            failures.append(f"LCP of {len(q)} unknowns failed ({message}); island stopped")
-            v_new[island.bodies] = 0.0
-            continue
-        v_island, imp = apply_impulses(w, vs, jn, jt, z)
-        v_new[island.bodies] = v_island.reshape(-1, 3)
-        impulses[island.contacts] = imp
-        k = len(sub)
-        sliding[island.contacts] = z[3 * k :] > DEFAULT_TOLERANCES.lcp * max(
-            1.0, float(np.abs(q).max())
-        )
-
-    # 4. integrate (semi-implicit Euler)
-    new_poses = poses + h * v_new
-    modes = tuple(
-        ContactMode.SEPARATING if cn <= 0.0 else ContactMode.SLIDING if s else ContactMode.STICKING
-        for cn, s in zip(impulses[:, 0].tolist(), sliding.tolist(), strict=True)
-    )
+    solutions = [
+        _solve_island(island, contacts, poses, twists, v_star, inv_mass, settings)
+        for island in islands
+    ]
+    v_new, impulses, sliding = gather(v_star, len(contacts), solutions)
+    new_poses = integrate(poses, v_new, settings.timestep)
+    failures = tuple(s.failure for s in solutions if s.failure)
     return StepResult(
-        new_poses,
-        v_new,
-        contacts,
-        impulses,
-        modes,
-        len(failures),
-        tuple(failures),
-        len(islands),
-        size,
-        iterations,
-        guarded,
+        poses=new_poses,
+        twists=v_new,
+        contacts=contacts,
+        impulses=impulses,
+        modes=contact_modes(impulses, sliding),
+        lcp_failures=len(failures),
+        messages=failures,
+        islands=len(islands),
+        lcp_size=max((s.lcp_size for s in solutions), default=0),
+        lcp_iterations=sum(s.iterations for s in solutions),
+        energy_guards=sum(s.energy_guard for s in solutions),
     )
 
 

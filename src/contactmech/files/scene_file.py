@@ -8,7 +8,7 @@ Format (SI units, radians; optional keys show their defaults)::
     restitution_threshold: 0.05     # m/s: restitution only at impacts faster than this
     contact_distance: 0.0001        # m: "in contact" below this signed distance
     baumgarte: 0.2                  # fraction of a penetration removed per step
-    lcp_method: auto                # auto | lemke | pgs | enumerate
+    lcp_method: auto                # auto | lemke | enumerate (pgs cannot solve these LCPs)
     description: free text
     static:                         # immovable geometry, world coordinates
       - {type: halfplane, point: [0, 0], normal: [0, 1], mu: 0.5, restitution: 0.0}
@@ -92,7 +92,6 @@ _STATIC_KEYS = {
     "halfplane": ("type", "point", "normal", "mu", "restitution"),
     "polygon": ("type", "vertices", "mu", "restitution"),
 }
-_METHODS = ("auto", "lemke", "pgs", "enumerate")
 
 
 def load_scene(path: str | Path) -> Scene:
@@ -118,6 +117,20 @@ def scene_from_dict(data: Mapping[str, Any], where: str = "scene") -> Scene:
     desc = data.get("description", "")
     if not isinstance(desc, str):
         raise InputError("description", desc, "must be text", where)
+    method = data.get("lcp_method", "auto")
+    if not isinstance(method, str):
+        raise InputError("lcp_method", method, "must be a method name", where)
+    try:
+        return _scene(data, bodies, static_raw, method, where)
+    except InputError as exc:  # the scene's own checks: name the file
+        if exc.where and exc.where != "scene":
+            raise
+        raise InputError(exc.field, exc.value, exc.reason, where) from None
+
+
+def _scene(
+    data: Mapping[str, Any], bodies: list[Body], static_raw: list[Any], method: str, where: str
+) -> Scene:
     return Scene(
         bodies=tuple(bodies),
         static=tuple(_static(item, i, where) for i, item in enumerate(static_raw)),
@@ -135,7 +148,7 @@ def scene_from_dict(data: Mapping[str, Any], where: str = "scene") -> Scene:
             minimum=0.0,
         ),
         baumgarte=_fraction(data, "baumgarte", where, BAUMGARTE),
-        lcp_method=get_choice(data, "lcp_method", where, _METHODS, "auto"),
+        lcp_method=method,
     )
 
 

@@ -1,0 +1,110 @@
+"""Step settings and the choice of LCP solver, validated once when a scene is built.
+
+:class:`StepSettings` holds what one Stewart–Trinkle step needs besides the bodies: the
+timestep ``h`` (s), gravity (m/s^2), the contact distance (m), the restitution threshold
+(m/s), the Baumgarte fraction and the LCP method. The method is either an
+:class:`~contactmech.lcp.LCPMethod` (or its name) or a callable ``(M, q) -> LCPResult``, so
+that tests and users can plug in their own solver.
+
+Methods are checked against the LCPs the step builds: the Stewart–Trinkle matrix is not
+symmetric (its friction rows hold ``diag(mu)`` and ``-E^T`` where the columns hold ``E``), so
+``pgs``, which needs a symmetric positive semi-definite (or diagonally dominant) matrix, is
+refused here instead of failing on every contact step. ``enumerate`` applies to islands of at
+most four contacts (``n = 4 K <= 16``); larger islands fail and are counted.
+
+>>> StepSettings(0.01).lcp_method
+<LCPMethod.AUTO: 'auto'>
+>>> try:
+...     StepSettings(0.01, lcp_method="lemkee")
+... except InputError as exc:
+...     print(exc)
+scene: field 'lcp_method': must be one of auto, lemke, pgs, enumerate (got 'lemkee')
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from contactmech.constants import STANDARD_GRAVITY
+from contactmech.errors import InputError
+from contactmech.lcp import LCPMethod, LCPResult, solve
+from contactmech.tolerances import DEFAULT_TOLERANCES
+from contactmech.validation import finite_float, nonnegative_float, positive_float, vector
+
+__all__ = [
+    "BAUMGARTE",
+    "RESTITUTION_THRESHOLD",
+    "LCPSolver",
+    "StepSettings",
+    "solve_lcp",
+]
+
+#: Fraction of a penetration removed per step (dimensionless).
+BAUMGARTE = 0.2
+#: Approach speed (m/s) above which a contact counts as an impact and restitution applies.
+RESTITUTION_THRESHOLD = 0.05
+
+#: A user-supplied LCP solver: ``(M (n, n), q (n,)) -> LCPResult``.
+LCPSolver = Callable[[np.ndarray, np.ndarray], LCPResult]
+
+_WHERE = "scene"
+
+
+@dataclass(frozen=True)
+class StepSettings:
+    """Parameters of a step: ``timestep`` h (s), ``gravity`` (m/s^2, ``(2,)``), the contact
+    distance (m), restitution threshold (m/s), Baumgarte fraction and LCP method.
+
+    Every field is validated here (an :class:`~contactmech.errors.InputError` names it);
+    ``lcp_method`` becomes an :class:`~contactmech.lcp.LCPMethod` unless it is a callable.
+    """
+
+    timestep: float
+    gravity: tuple[float, float] = (0.0, -STANDARD_GRAVITY)
+    contact_distance: float = DEFAULT_TOLERANCES.contact_distance
+    restitution_threshold: float = RESTITUTION_THRESHOLD
+    baumgarte: float = BAUMGARTE
+    lcp_method: LCPMethod | str | LCPSolver = LCPMethod.AUTO
+
+    def __post_init__(self) -> None:
+        set_ = object.__setattr__
+        set_(self, "timestep", positive_float(self.timestep, "timestep", _WHERE))
+        g = vector(self.gravity, "gravity", 2, _WHERE)
+        set_(self, "gravity", (float(g[0]), float(g[1])))
+        for key in ("contact_distance", "restitution_threshold"):
+            set_(self, key, nonnegative_float(getattr(self, key), key, _WHERE))
+        set_(self, "baumgarte", finite_float(self.baumgarte, "baumgarte", _WHERE, low=0, high=1))
+        set_(self, "lcp_method", _lcp_method(self.lcp_method))
+
+
+def _lcp_method(method: Any) -> LCPMethod | LCPSolver:
+    if callable(method) and not isinstance(method, LCPMethod):
+        return method
+    try:
+        kind = method if isinstance(method, LCPMethod) else LCPMethod(method)
+    except ValueError:
+        names = ", ".join(m.value for m in LCPMethod)
+        raise InputError("lcp_method", method, f"must be one of {names}", _WHERE) from None
+    if kind is LCPMethod.PGS:
+        raise InputError(
+            "lcp_method",
+            method,
+            "cannot solve the Stewart-Trinkle LCP (pgs needs a symmetric matrix; this one is "
+            "not symmetric): use auto or lemke",
+            _WHERE,
+        )
+    return kind
+
+
+def solve_lcp(settings: StepSettings, M: np.ndarray, q: np.ndarray) -> LCPResult:
+    """Solve ``LCP(M, q)`` with the settings' method (an enum or a callable)."""
+    method = settings.lcp_method
+    if isinstance(method, LCPMethod):
+        return solve(M, q, method=method)
+    if callable(method):
+        return method(M, q)
+    raise AssertionError(f"unvalidated LCP method {method!r}")
