@@ -111,3 +111,16 @@ def test_broad_phase_prunes_a_hundred_bodies() -> None:
     boxes = aabbs(rng.uniform(0, 20, (100, 2)), np.full(100, 0.2), np.zeros(100))
     pairs = sweep_and_prune(boxes)
     assert pairs == brute_force_pairs(boxes) and len(pairs) < 100
+
+
+def test_place_dispatches_on_the_shape_type() -> None:
+    """Issue 9 §3: place() looks the shape type up in PLACE (boxes as polygons) instead of
+    treating every non-circle as a polygon; a type with no row is refused, not misdrawn."""
+    from contactmech.dynamics.bodies import ShapeType
+    from contactmech.dynamics.collision import PLACE
+    from contactmech.errors import InputError
+
+    assert set(PLACE) == {ShapeType.CIRCLE, ShapeType.BOX, ShapeType.POLYGON}
+    assert place(Shape.box(0.2, 0.1), np.zeros(3)).type is ShapeType.POLYGON
+    with pytest.raises(InputError, match="shape"):
+        place(Shape(ShapeType.HALFPLANE, 1.0), np.zeros(3))

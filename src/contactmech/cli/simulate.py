@@ -20,12 +20,21 @@ from typing import Any
 import numpy as np
 
 from contactmech.cli._common import Progress, dump_json, ensure_parent, use_agg_backend
-from contactmech.dynamics.explain import explain_step, format_explanation
+from contactmech.dynamics.explain import explain_step
 from contactmech.dynamics.simulate import Scene, Trajectory, simulate
 from contactmech.errors import InputError
 from contactmech.files.scene_file import load_scene
 
-__all__ = ["DEMO_SCENE", "csv_header", "register", "run", "run_demo", "summary", "write_csv"]
+__all__ = [
+    "DEMO_SCENE",
+    "csv_header",
+    "format_explanation",
+    "register",
+    "run",
+    "run_demo",
+    "summary",
+    "write_csv",
+]
 
 #: The shipped scene that ``contactmech demo`` simulates.
 DEMO_SCENE = "scene_slide_bounce.yaml"
@@ -86,6 +95,24 @@ def write_csv(traj: Trajectory, path: str | Path) -> Path:
     header = ",".join(csv_header(traj.names))
     np.savetxt(p, table, delimiter=",", header=header, comments="", fmt="%.12g")
     return p
+
+
+def format_explanation(rows: list[dict[str, Any]]) -> str:
+    """A text table of :func:`explain_step` rows."""
+    if not rows:
+        return "no contacts: free flight (v+ = v + h M^-1 f_e)"
+    lines = [
+        f"{'a':<10} {'b':<10} {'point (m)':>20} {'normal':>16} {'phi (m)':>10} "
+        f"{'mode':<10} {'c_n (N s)':>10} {'c_t (N s)':>10}"
+    ]
+    for r in rows:
+        point = f"({r['point'][0]:.4f}, {r['point'][1]:.4f})"
+        normal = f"({r['normal'][0]:.3f}, {r['normal'][1]:.3f})"
+        lines.append(
+            f"{r['a']:<10} {r['b']:<10} {point:>20} {normal:>16} {r['phi']:>10.2e} "
+            f"{r['mode']:<10} {r['normal_impulse']:>10.5f} {r['friction_impulse']:>10.5f}"
+        )
+    return "\n".join(lines)
 
 
 def _table(traj: Trajectory) -> str:

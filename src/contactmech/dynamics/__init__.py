@@ -5,7 +5,8 @@
 - :mod:`.collision`, :mod:`.broadphase`, :mod:`.detection`: contact detection.
 - :mod:`.stewart_trinkle`: the velocity-level LCP and the time step (Algorithm 1).
 - :mod:`.simulate`: :class:`Scene`, :class:`Trajectory`, :func:`simulate`, energy.
-- :mod:`.explain`: a readable account of one step (contacts, modes, impulses).
+- :mod:`.settings`: :class:`StepSettings` and the choice of LCP solver.
+- :mod:`.explain`: one step as data (contacts, modes, impulses).
 """
 
 from __future__ import annotations

@@ -163,8 +163,8 @@ class Shape:
 
     @property
     def is_polygon(self) -> bool:
-        """True for boxes and polygons (they share the polygon collision routines)."""
-        return self.type in (ShapeType.BOX, ShapeType.POLYGON)
+        """True for shapes with vertices (boxes and polygons)."""
+        return len(self.vertices) > 0
 
 
 @dataclass(frozen=True, eq=False)

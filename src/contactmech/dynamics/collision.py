@@ -39,10 +39,12 @@ from dataclasses import dataclass
 import numpy as np
 
 from contactmech.dynamics.bodies import Shape, ShapeType, StaticGeometry
+from contactmech.errors import InputError
 from contactmech.spatial import rot2
 
 __all__ = [
     "NARROW_PHASE",
+    "PLACE",
     "Placed",
     "collide",
     "place",
@@ -71,12 +73,13 @@ class Placed:
     normals: np.ndarray
 
 
-def place(shape: Shape, pose: np.ndarray) -> Placed:
-    """World geometry of a body ``shape`` at ``pose`` ``(x, y, theta)``."""
+def _place_circle(shape: Shape, pose: np.ndarray) -> Placed:
+    empty = np.zeros((0, 2))
+    return Placed(ShapeType.CIRCLE, np.asarray(pose[:2], dtype=float), shape.radius, empty, empty)
+
+
+def _place_polygon(shape: Shape, pose: np.ndarray) -> Placed:
     center = np.asarray(pose[:2], dtype=float)
-    if shape.type is ShapeType.CIRCLE:
-        empty = np.zeros((0, 2))
-        return Placed(ShapeType.CIRCLE, center, shape.radius, empty, empty)
     rot = rot2(float(pose[2]))
     return Placed(
         ShapeType.POLYGON,
@@ -85,6 +88,26 @@ def place(shape: Shape, pose: np.ndarray) -> Placed:
         shape.vertices @ rot.T + center,
         shape.normals @ rot.T,
     )
+
+
+Place = Callable[[Shape, np.ndarray], Placed]
+
+#: How each body shape type is put into the world; the placed type keys :data:`NARROW_PHASE`
+#: (a box is placed as a polygon). A new shape type adds one row here and its collide rows.
+PLACE: dict[ShapeType, Place] = {
+    ShapeType.CIRCLE: _place_circle,
+    ShapeType.BOX: _place_polygon,
+    ShapeType.POLYGON: _place_polygon,
+}
+
+
+def place(shape: Shape, pose: np.ndarray) -> Placed:
+    """World geometry of a body ``shape`` at ``pose`` ``(x, y, theta)`` (via :data:`PLACE`)."""
+    try:
+        placer = PLACE[shape.type]
+    except KeyError:
+        raise InputError("shape", shape.type.value, "cannot be a body's shape") from None
+    return placer(shape, pose)
 
 
 def place_static(geometry: StaticGeometry) -> Placed:

@@ -1,4 +1,7 @@
-"""A readable account of one time step: its contacts, their modes and impulses.
+"""An account of one time step as data: its contacts, their modes and impulses.
+
+The rows are plain dicts (JSON-able); the text table is the CLI's job
+(:func:`contactmech.cli.simulate.format_explanation`).
 
 >>> from contactmech.dynamics.bodies import Body, Shape, StaticGeometry
 >>> from contactmech.dynamics.simulate import Scene
@@ -21,7 +24,7 @@ import numpy as np
 from contactmech.dynamics.simulate import Scene
 from contactmech.dynamics.stewart_trinkle import step
 
-__all__ = ["explain_step", "format_explanation"]
+__all__ = ["explain_step"]
 
 
 def explain_step(
@@ -56,21 +59,3 @@ def explain_step(
             }
         )
     return rows
-
-
-def format_explanation(rows: list[dict[str, Any]]) -> str:
-    """A text table of :func:`explain_step` rows."""
-    if not rows:
-        return "no contacts: free flight (v+ = v + h M^-1 f_e)"
-    lines = [
-        f"{'a':<10} {'b':<10} {'point (m)':>20} {'normal':>16} {'phi (m)':>10} "
-        f"{'mode':<10} {'c_n (N s)':>10} {'c_t (N s)':>10}"
-    ]
-    for r in rows:
-        point = f"({r['point'][0]:.4f}, {r['point'][1]:.4f})"
-        normal = f"({r['normal'][0]:.3f}, {r['normal'][1]:.3f})"
-        lines.append(
-            f"{r['a']:<10} {r['b']:<10} {point:>20} {normal:>16} {r['phi']:>10.2e} "
-            f"{r['mode']:<10} {r['normal_impulse']:>10.5f} {r['friction_impulse']:>10.5f}"
-        )
-    return "\n".join(lines)

@@ -37,7 +37,7 @@ file, the body and the field.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import Any
 
@@ -83,11 +83,6 @@ _BODY = (
     "force_point",
     "torque",
 )
-_SHAPE_KEYS = {
-    "circle": ("type", "radius"),
-    "box": ("type", "size"),
-    "polygon": ("type", "vertices"),
-}
 _STATIC_KEYS = {
     "halfplane": ("type", "point", "normal", "mu", "restitution"),
     "polygon": ("type", "vertices", "mu", "restitution"),
@@ -194,18 +189,35 @@ def _body(item: Any, index: int, where: str) -> Body:
     )
 
 
-def _shape(data: Mapping[str, Any], where: str) -> Shape:
-    kind = get_choice(data, "type", where, tuple(_SHAPE_KEYS), default="")
-    check_keys(data, _SHAPE_KEYS[kind], where, required=_SHAPE_KEYS[kind])
-    if kind == "circle":
-        return Shape.circle(get_float(data, "radius", where, strictly_positive=True), where)
-    if kind == "box":
-        size = get_vector(data, "size", where, dims=(2,))
-        for x in size:
-            if not x > 0:
-                raise InputError("size", data["size"], "entries must be > 0", where)
-        return Shape.box(float(size[0]), float(size[1]), where)
+def _circle(data: Mapping[str, Any], where: str) -> Shape:
+    return Shape.circle(get_float(data, "radius", where, strictly_positive=True), where)
+
+
+def _box(data: Mapping[str, Any], where: str) -> Shape:
+    size = get_vector(data, "size", where, dims=(2,))
+    for x in size:
+        if not x > 0:
+            raise InputError("size", data["size"], "entries must be > 0", where)
+    return Shape.box(float(size[0]), float(size[1]), where)
+
+
+def _polygon(data: Mapping[str, Any], where: str) -> Shape:
     return Shape.polygon(_points(data, "vertices", where), where)
+
+
+#: Body shapes of the file: ``type`` -> (its keys, all required; its reader).
+_SHAPES: dict[str, tuple[tuple[str, ...], Callable[[Mapping[str, Any], str], Shape]]] = {
+    "circle": (("type", "radius"), _circle),
+    "box": (("type", "size"), _box),
+    "polygon": (("type", "vertices"), _polygon),
+}
+
+
+def _shape(data: Mapping[str, Any], where: str) -> Shape:
+    kind = get_choice(data, "type", where, tuple(_SHAPES), default="")
+    keys, reader = _SHAPES[kind]
+    check_keys(data, keys, where, required=keys)
+    return reader(data, where)
 
 
 def _static(item: Any, index: int, where: str) -> StaticGeometry:

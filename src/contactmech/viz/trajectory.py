@@ -7,6 +7,7 @@ writes a GIF with matplotlib's ``PillowWriter``. Equal aspect, metres on both ax
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -66,18 +67,27 @@ def _draw_static(ax: Axes, scene: Scene, limits: tuple[float, float, float, floa
             )
 
 
+def _circle_outline(body: Body, pose: np.ndarray, **style: Any) -> Any:
+    return Circle(tuple(pose[:2]), body.shape.radius, fill=False, **style)
+
+
+def _polygon_outline(body: Body, pose: np.ndarray, **style: Any) -> Any:
+    return Polygon(body.world_vertices(pose), closed=True, fill=False, **style)
+
+
+#: How each body shape type is drawn (a new shape type adds one row).
+OUTLINES: dict[ShapeType, Callable[..., Any]] = {
+    ShapeType.CIRCLE: _circle_outline,
+    ShapeType.BOX: _polygon_outline,
+    ShapeType.POLYGON: _polygon_outline,
+}
+
+
 def _body_patches(body: Body, pose: np.ndarray, color: Any, alpha: float) -> list[Any]:
     """Outline of ``body`` at ``pose`` plus a line showing its orientation."""
     center = pose[:2]
     heading = rot2(float(pose[2])) @ np.array([body.shape.radius, 0.0])
-    if body.shape.type is ShapeType.CIRCLE:
-        outline: Any = Circle(
-            tuple(center), body.shape.radius, fill=False, color=color, alpha=alpha, lw=1.2
-        )
-    else:
-        outline = Polygon(
-            body.world_vertices(pose), closed=True, fill=False, color=color, alpha=alpha, lw=1.2
-        )
+    outline = OUTLINES[body.shape.type](body, pose, color=color, alpha=alpha, lw=1.2)
     return [outline, (center, center + 0.8 * heading)]
 
 
@@ -153,11 +163,10 @@ def animate_trajectory(
     def draw(k: int) -> list[Any]:
         for i, (body, outline, heading) in enumerate(artists):
             pose = traj.poses[k, i]
-            if isinstance(outline, Circle):
-                outline.set_center(tuple(pose[:2]))
-            else:
-                outline.set_xy(body.world_vertices(pose))
-            _, line = _body_patches(body, pose, None, 1.0)
+            outline.remove()
+            outline, line = _body_patches(body, pose, f"C{i % 10}", 1.0)
+            ax.add_patch(outline)
+            artists[i] = (body, outline, heading)
             heading.set_data(*np.array(line).T)
         title.set_text(f"t = {traj.times[k]:.3f} s")
         return []
