@@ -104,13 +104,15 @@ def test_contact_rows_are_planar_jacobians_of_both_bodies() -> None:
 
 
 def test_bias_rules() -> None:
-    """Gap phi/h, Baumgarte fraction of a penetration, restitution only at impacts."""
+    """Gap phi/h; a penetration gets b = 0 (issue 13 §1: no velocity push out of it; it was
+    the Baumgarte -0.2 phi / h = -0.02 before); restitution only at impacts, -e u also
+    inside a penetration."""
     h = 0.01
-    phi = np.array([0.002, -0.001, 0.0, 0.0, 0.05])
-    vn = np.array([-1.0, 0.0, -2.0, -0.01, -2.0])
-    e = np.array([0.0, 0.5, 0.5, 0.5, 0.5])
-    b = contact_bias(phi, vn, e, h, threshold=0.05, baumgarte=0.2)
-    assert b == pytest.approx([0.2, -0.02, -1.0, 0.0, 5.0])
+    phi = np.array([0.002, -0.001, 0.0, 0.0, 0.05, -0.001])
+    vn = np.array([-1.0, 0.0, -2.0, -0.01, -2.0, -2.0])
+    e = np.array([0.0, 0.5, 0.5, 0.5, 0.5, 0.5])
+    b = contact_bias(phi, vn, e, h, threshold=0.05)
+    assert b == pytest.approx([0.2, 0.0, -1.0, 0.0, 5.0, -1.0])
     # (slow approach 0.01 < threshold: no restitution; far gap 0.05 > u h: not an impact yet)
 
 

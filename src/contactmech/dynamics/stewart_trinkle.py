@@ -1,8 +1,18 @@
 """Stewart–Trinkle time stepping: the velocity-level LCP with impulses (notes §2.4.2, errata).
 
-One step of length ``h`` (Algorithm 1 of the notes): **detect** contacts at ``q``; **build**
-the LCP of each island; **solve** it; **integrate** ``q+ = q + h v+`` (semi-implicit Euler,
-as the errata require; the printed ``q + h v`` lets bodies sink).
+One step of length ``h`` (Algorithm 1 of the notes), each stage one function of this module,
+called in order by :func:`step`:
+
+1. :func:`free_velocity`: ``v* = v + h W f_e``;
+2. :func:`detect`: contacts at ``q`` with a speculative margin;
+3. :func:`contact_islands`, then ``_solve_island`` per island: build its LCP, solve it
+   (energy guard, failure fallback) -> :class:`IslandSolution`; :func:`gather` scatters the
+   answers into ``v+``;
+4. :func:`integrate`: ``q+ = q + h v+`` (semi-implicit Euler, as the errata require; the
+   printed ``q + h v`` lets bodies sink);
+5. :func:`~contactmech.dynamics.stabilization.stabilize_positions`: contacts that started the
+   step penetrating are pushed out at the position level (Cline and Pai 2003), adding no
+   kinetic energy.
 
 LCP of one island with ``K`` contacts (errata §2.4; impulses as unknowns). With ``W = M^-1``
 (``M = diag(m, m, I)`` per body), free velocity ``v* = v + h W f_e``, normal rows ``J_n
@@ -23,13 +33,14 @@ Normal-row bias ``b`` (per contact, signed distance ``phi``, pre-step normal vel
 
 * resting or slow contacts: ``b = phi / h`` for ``phi >= 0`` (the gap may close in this step
   but not be crossed: no penetration, and a body resting at ``phi = 0`` gets exactly ``v+_n =
-  0``, so it cannot creep), and ``b = beta_B phi / h`` for ``phi < 0`` (a Baumgarte-like
-  fraction ``beta_B =`` :data:`BAUMGARTE` of the penetration is removed per step: the
-  anti-drift term);
+  0``, so it cannot creep), and ``b = 0`` for ``phi < 0``: the velocity rows only stop the
+  approach and never push bodies out of a penetration (a Baumgarte term ``beta phi / h``
+  here would turn penetration into kinetic energy: a box started 1 cm inside the floor
+  jumped 0.2 m); the position stage removes penetrations instead;
 * impacts (restitution ``e > 0``, ``u`` above the restitution threshold and ``phi <= u h``, so
   the gap closes within the step): ``b = -e u`` (Newton's law ``v+_n >= e u``; the errata's
-  ``eps J_n v`` term), or the Baumgarte term if that is larger. Restitution is applied only
-  at impacts, never to resting contacts (which would jitter).
+  ``eps J_n v`` term), also when ``phi < 0``. Restitution is applied only at impacts, never
+  to resting contacts (which would jitter).
 
 Energy guard: Newton's restitution law combined with Coulomb friction can *add* kinetic
 energy (Kane and Levinson's example; Stronge, *Impact Mechanics*, §5). When an island's
@@ -38,8 +49,10 @@ solved again with ``e = 0``; with a bias ``b >= 0`` the impulses are provably di
 (``c^T J v+ = -c_n b - mu lambda c_n <= 0``). Such re-solves are counted.
 
 Islands: bodies connected through body-body contacts share one LCP; static geometry does not
-connect. A failed LCP (``success`` false) is counted and reported in the step result; the
-fallback stops the island's bodies (``v+ = 0``), which adds neither energy nor penetration.
+connect. A failed LCP (``success`` false) is counted and its message kept in the step result
+(:func:`~contactmech.dynamics.simulate.simulate` totals them; the CLI warns and ``--strict``
+exits 1); the fallback stops the island's bodies for that step (``v+ = 0``, positions still
+post-stabilised), which adds neither energy nor penetration; the next step starts afresh.
 """
 
 from __future__ import annotations
@@ -59,6 +72,7 @@ from contactmech.dynamics.settings import (
     StepSettings,
     solve_lcp,
 )
+from contactmech.dynamics.stabilization import stabilize_positions
 from contactmech.spatial import cross2, rot2
 from contactmech.tolerances import DEFAULT_TOLERANCES
 
@@ -122,7 +136,9 @@ class StepResult:
     ``impulses (K, 2)`` net contact impulses ``(c_n, beta_+ - beta_-)`` in N s along
     ``(n, t)``; ``modes`` per contact; ``lcp_failures`` and their ``messages``; ``islands``;
     ``lcp_size`` the largest LCP solved; ``lcp_iterations`` summed over islands;
-    ``energy_guards`` islands re-solved without restitution by the energy guard.
+    ``energy_guards`` islands re-solved without restitution by the energy guard;
+    ``correction (B, 3)`` the pose change of the position post-stabilisation (included in
+    ``poses``; :mod:`.stabilization`).
     """
 
     poses: np.ndarray
@@ -136,6 +152,7 @@ class StepResult:
     lcp_size: int = 0
     lcp_iterations: int = 0
     energy_guards: int = 0
+    correction: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
 
 
 def external_wrenches(bodies: Sequence[Body], poses: np.ndarray, gravity: np.ndarray) -> np.ndarray:
@@ -180,21 +197,20 @@ def contact_bias(
     restitution: np.ndarray,
     h: float,
     threshold: float = RESTITUTION_THRESHOLD,
-    baumgarte: float = BAUMGARTE,
 ) -> np.ndarray:
     """Normal-row bias ``b (K,)`` from gaps, pre-step normal velocities and restitution.
 
-    See the module docstring. All arguments ``(K,)`` except the scalars.
+    ``b = max(phi, 0) / h``, or ``-e u`` at an impact (module docstring). All arguments
+    ``(K,)`` except the scalars. A penetration (``phi < 0``) gets ``b = 0``: the velocity
+    rows never push bodies apart; :mod:`.stabilization` removes it at the position level.
 
     >>> contact_bias(np.array([0.001, -0.001, 0.0]), np.array([0.0, 0.0, -2.0]),
     ...              np.array([0.0, 0.0, 0.5]), h=0.01).round(12).tolist()
-    [0.1, -0.02, -1.0]
+    [0.1, 0.0, -1.0]
     """
     approach = -normal_velocity
-    gap = np.where(phi >= 0.0, phi, baumgarte * phi) / h
     impact = (restitution > 0.0) & (approach > threshold) & (phi <= approach * h)
-    bounce = np.minimum(-restitution * approach, np.minimum(gap, 0.0))
-    return np.where(impact, bounce, gap)
+    return np.where(impact, -restitution * approach, np.maximum(phi, 0.0) / h) + 0.0
 
 
 def lcp_matrices(
@@ -370,9 +386,7 @@ def _island_lcp(
 ) -> tuple[np.ndarray | None, str, int, float]:
     """Solve the island's LCP: ``(z or None, failure message, iterations, max(1, |q|_inf))``."""
     e = sub.restitution if restitution else np.zeros_like(sub.restitution)
-    bias = contact_bias(
-        sub.phi, vn, e, settings.timestep, settings.restitution_threshold, settings.baumgarte
-    )
+    bias = contact_bias(sub.phi, vn, e, settings.timestep, settings.restitution_threshold)
     a, q = lcp_matrices(w, vs, jn, jt, bias, sub.mu)
     result = solve_lcp(settings, a, q)
     scale = max(1.0, float(np.abs(q).max()))
@@ -425,8 +439,10 @@ def step(
         for island in islands
     ]
     v_new, impulses, sliding = gather(v_star, len(contacts), solutions)
-    new_poses = integrate(poses, v_new, settings.timestep)
-    failures = tuple(s.failure for s in solutions if s.failure)
+    rows = [(s.island.bodies, s.island.contacts, s.normal_rows) for s in solutions]
+    correction, failed = stabilize_positions(v_new, inv_mass, contacts, rows, settings)
+    new_poses = integrate(poses, v_new, settings.timestep) + correction
+    failures = tuple(s.failure for s in solutions if s.failure) + failed
     return StepResult(
         poses=new_poses,
         twists=v_new,
@@ -439,6 +455,7 @@ def step(
         lcp_size=max((s.lcp_size for s in solutions), default=0),
         lcp_iterations=sum(s.iterations for s in solutions),
         energy_guards=sum(s.energy_guard for s in solutions),
+        correction=correction,
     )
 
 
