@@ -169,3 +169,104 @@ def test_explain_a_step(main, tmp_path: Path, capsys: pytest.CaptureFixture[str]
     assert [r["mode"] for r in box_rows] == ["sliding", "sliding"]
     assert sum(r["normal_impulse"] for r in box_rows) == pytest.approx(9.81 * 0.01)
     assert main(["simulate", str(write(tmp_path, GOOD)), "--explain", "5"]) == 2
+
+
+def test_overlap_at_start_is_one_warning_line(
+    main, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Issue 13 §1: overlapping bodies at t = 0 give one stderr line naming them and the
+    depth, and the JSON lists them."""
+    text = GOOD.replace("position: [1, 0.5]", "position: [0, 0.08]")
+    assert main(["simulate", str(write(tmp_path, text)), "--json"]) == 0
+    out, err = capsys.readouterr()
+    assert err.count("\n") == 1 and "warning: bodies overlap at t = 0: 'box' and 'tri' by" in err
+    assert json.loads(out)["initial_overlaps"][0]["a"] == "box"
+
+
+def test_pgs_is_refused_when_the_scene_is_read(
+    main, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Issue 13 §1: pgs failed on every contact step (2,549 silent failures, exit 0)."""
+    path = write(tmp_path, "lcp_method: pgs\n" + GOOD)
+    assert main(["simulate", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "lcp_method" in err and "symmetric" in err
+
+
+STACK = """
+timestep: 0.01
+duration: 0.05
+lcp_method: enumerate
+static:
+  - {type: halfplane, point: [0, 0], normal: [0, 1]}
+bodies:
+  - {name: a, shape: {type: box, size: [0.2, 0.1]}, mass: 1, position: [0, 0.05]}
+  - {name: b, shape: {type: box, size: [0.2, 0.1]}, mass: 1, position: [0, 0.15]}
+  - {name: c, shape: {type: box, size: [0.2, 0.1]}, mass: 1, position: [0, 0.25]}
+"""
+
+
+def test_lcp_failures_warn_once_and_strict_exits_1(
+    main, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Enumeration takes at most 16 unknowns; the 3-box stack's island has 6 contacts (24):
+    every step fails, loudly: one warning line with the count; --strict exits 1."""
+    path = write(tmp_path, STACK)
+    assert main(["simulate", str(path)]) == 0
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1
+    assert "warning: the LCP failed 5 times on 5 of 5 steps" in err and "16 unknowns" in err
+    assert main(["simulate", str(path), "--strict"]) == 1
+    capsys.readouterr()
+    assert main(["simulate", str(path), "--strict", "--json"]) == 1
+    assert json.loads(capsys.readouterr().out)["lcp_failed_steps"] == 5
+    assert main(["simulate", str(write(tmp_path, GOOD)), "--strict"]) == 0
+
+
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (["--max-steps", "10"], "needs 20 steps of 0.01 s, above max_steps = 10"),
+        (["--max-steps", "0"], "'--max-steps': must be >= 1"),
+        (["--duration", "1e9"], "needs 1e+11 steps"),
+    ],
+)
+def test_step_limit_is_one_line_up_front(
+    main, tmp_path: Path, capsys: pytest.CaptureFixture[str], args: list[str], message: str
+) -> None:
+    """Issue 13 §1: timestep 1e-6 and duration 100 ran silently for minutes."""
+    assert main(["simulate", str(write(tmp_path, GOOD)), *args]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and message in err
+
+
+def test_huge_duration_in_the_file_is_one_line(
+    main, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    path = write(tmp_path, GOOD.replace("duration: 0.2", "duration: 1e308"))
+    assert main(["simulate", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "duration" in err
+
+
+def test_progress_bar_only_after_a_while_and_only_on_a_terminal(monkeypatch) -> None:
+    """The bar appears once a run has taken PROGRESS_AFTER seconds, on a terminal only."""
+    import io
+
+    import contactmech.cli.simulate as sim_cli
+
+    class Tty(io.StringIO):
+        def isatty(self) -> bool:
+            return True
+
+    clock = iter(float(t) for t in range(10**6))
+    monkeypatch.setattr(sim_cli.time, "monotonic", lambda: next(clock))
+    for stream, shown in ((Tty(), True), (io.StringIO(), False)):
+        monkeypatch.setattr(sim_cli.sys, "stderr", stream)
+        progress = sim_cli._LateProgress(1000)
+        for i in range(1000):
+            progress.update(i)
+        progress.close()
+        text = stream.getvalue()
+        assert ("simulate 1,000 steps" in text and "100%" in text) is shown
+        assert shown or text == ""

@@ -7,12 +7,19 @@ stepping, with a progress bar on a terminal. Prints a table of the final states 
 ``--csv`` writes one row per step ``t, <name>.x, <name>.y, <name>.theta, <name>.vx,
 <name>.vy, <name>.omega``; ``--plot`` draws the paths with body snapshots; ``--animate``
 writes a GIF. A bad scene is one line on stderr and exit status 2.
+
+Runs longer than :data:`PROGRESS_AFTER` seconds show a progress bar (stderr, terminals only).
+More than ``--max-steps`` steps (default 10^6) are refused before the run, naming the count.
+Warnings (one line each on stderr): bodies overlapping at ``t = 0`` (names and depth), and at
+the end of the run the number of LCP failures, if any; ``--strict`` then exits with status 1.
 """
 
 from __future__ import annotations
 
 import argparse
 import sys
+import time
+import warnings
 from importlib import resources
 from pathlib import Path
 from typing import Any
@@ -21,7 +28,14 @@ import numpy as np
 
 from contactmech.cli._common import Progress, dump_json, ensure_parent, use_agg_backend
 from contactmech.dynamics.explain import explain_step
-from contactmech.dynamics.simulate import Scene, Trajectory, simulate
+from contactmech.dynamics.simulate import (
+    MAX_STEPS,
+    OverlapWarning,
+    Scene,
+    Trajectory,
+    simulate,
+    step_count,
+)
 from contactmech.errors import InputError
 from contactmech.files.scene_file import load_scene
 
@@ -41,6 +55,9 @@ DEMO_SCENE = "scene_slide_bounce.yaml"
 
 _FIELDS = ("x", "y", "theta", "vx", "vy", "omega")
 
+#: The progress bar appears once a run has taken this long (s).
+PROGRESS_AFTER = 1.5
+
 
 def register(subparsers: Any) -> None:
     parser = subparsers.add_parser(
@@ -56,6 +73,18 @@ def register(subparsers: Any) -> None:
     parser.add_argument("--csv", metavar="FILE", help="write the states, one row per step")
     parser.add_argument("--plot", metavar="FILE.png", help="plot paths and body snapshots")
     parser.add_argument("--animate", metavar="FILE.gif", help="write an animated GIF")
+    parser.add_argument(
+        "--max-steps",
+        type=int,
+        default=MAX_STEPS,
+        metavar="N",
+        help=f"refuse runs of more than N steps (default {MAX_STEPS:,})",
+    )
+    parser.add_argument(
+        "--strict",
+        action="store_true",
+        help="exit with status 1 if the LCP of any step failed",
+    )
     parser.add_argument(
         "--explain",
         metavar="T",
@@ -74,6 +103,10 @@ def summary(scene: Scene, traj: Trajectory) -> dict[str, Any]:
         "steps": traj.steps,
         "lcp_failures": traj.lcp_failures,
         "lcp_failure_messages": list(traj.messages),
+        "lcp_failed_steps": traj.failed_steps,
+        "initial_overlaps": [
+            {"a": a, "b": b, "depth": depth} for a, b, depth in traj.initial_overlaps
+        ],
         "max_penetration": traj.max_penetration,
         "max_lcp_size": traj.max_lcp_size,
         "max_contacts": int(traj.contact_counts.max(initial=0)),
@@ -133,13 +166,58 @@ def _table(traj: Trajectory) -> str:
     return "\n".join(lines)
 
 
-def _run_scene(scene: Scene, duration: float | None) -> Trajectory:
+class _LateProgress:
+    """A :class:`Progress` bar that appears only once a run has taken :data:`PROGRESS_AFTER`
+    seconds (short runs print nothing; the bar itself shows only on a terminal)."""
+
+    def __init__(self, total: int) -> None:
+        self.total = total
+        self.count = 0
+        self.start = time.monotonic()
+        self.bar: Progress | None = None
+
+    def update(self, _i: int) -> None:
+        self.count += 1
+        if self.bar is not None:
+            self.bar.update()
+        elif self.count % 64 == 0 and time.monotonic() - self.start > PROGRESS_AFTER:
+            # stderr passed explicitly: Progress's default is bound when _common is imported
+            label = f"simulate {self.total:,} steps"
+            self.bar = Progress(self.total, label, stream=sys.stderr)
+            self.bar.update(self.count)
+
+    def close(self) -> None:
+        if self.bar is not None:
+            self.bar.__exit__()
+
+
+def _run_scene(scene: Scene, duration: float | None, max_steps: int = MAX_STEPS) -> Trajectory:
     total = scene.duration if duration is None else duration
     if not (np.isfinite(total) and total >= 0):
         raise InputError("--duration", duration, "must be finite and >= 0")
-    # stderr passed explicitly: Progress's default is bound when _common is imported
-    with Progress(round(total / scene.timestep), "simulate", stream=sys.stderr) as bar:
-        return simulate(scene, total, on_step=lambda _i: bar.update())
+    progress = _LateProgress(step_count(scene, total, max_steps))
+    try:
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always", OverlapWarning)
+            traj = simulate(scene, total, on_step=progress.update, max_steps=max_steps)
+    finally:
+        progress.close()
+    for w in caught:
+        if issubclass(w.category, OverlapWarning):
+            _warn(str(w.message))
+        else:  # not ours: hand it back to the warnings machinery
+            warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
+    if traj.lcp_failures:
+        first = next((m for m in traj.messages if m.startswith("t = ")), "")
+        _warn(
+            f"the LCP failed {traj.lcp_failures} times on {traj.failed_steps} of "
+            f"{traj.steps} steps (each failed island was stopped for its step); first: {first}"
+        )
+    return traj
+
+
+def _warn(message: str) -> None:
+    print(f"contactmech simulate: warning: {message}", file=sys.stderr)
 
 
 def run(args: argparse.Namespace) -> int:
@@ -147,8 +225,10 @@ def run(args: argparse.Namespace) -> int:
         target = getattr(args, option)
         if target is not None and Path(target).suffix.lower() != suffix:
             raise InputError(f"--{option}", target, f"must end with {suffix}")
+    if args.max_steps < 1:
+        raise InputError("--max-steps", args.max_steps, "must be >= 1")
     scene = load_scene(args.scene)
-    traj = _run_scene(scene, args.duration)
+    traj = _run_scene(scene, args.duration, args.max_steps)
     if args.csv:
         write_csv(traj, args.csv)
     if args.plot or args.animate:
@@ -174,7 +254,7 @@ def run(args: argparse.Namespace) -> int:
         if rows is not None:
             print(f"\nStep at t = {traj.times[i]:.6g} s:")
             print(format_explanation(rows))
-    return 0
+    return 1 if args.strict and traj.lcp_failures else 0
 
 
 def run_demo(out_dir: Path) -> dict[str, Any]:

@@ -31,7 +31,8 @@ import numpy as np
 
 from contactmech.constants import STANDARD_GRAVITY
 from contactmech.errors import InputError
-from contactmech.lcp import LCPMethod, LCPResult, solve
+from contactmech.lcp import LCPMethod, LCPResult, LCPStatus, solve
+from contactmech.lcp.enumeration import ENUMERATION_MAX_N
 from contactmech.tolerances import DEFAULT_TOLERANCES
 from contactmech.validation import finite_float, nonnegative_float, positive_float, vector
 
@@ -39,6 +40,7 @@ __all__ = [
     "BAUMGARTE",
     "RESTITUTION_THRESHOLD",
     "LCPSolver",
+    "RefusedLCP",
     "StepSettings",
     "solve_lcp",
 ]
@@ -100,9 +102,29 @@ def _lcp_method(method: Any) -> LCPMethod | LCPSolver:
     return kind
 
 
-def solve_lcp(settings: StepSettings, M: np.ndarray, q: np.ndarray) -> LCPResult:
-    """Solve ``LCP(M, q)`` with the settings' method (an enum or a callable)."""
+@dataclass(frozen=True)
+class RefusedLCP:
+    """An LCP the chosen method cannot take (enumeration beyond its size), as a failure
+    with the fields of :class:`~contactmech.lcp.LCPResult` that the step reads."""
+
+    message: str
+    z: np.ndarray
+    success: bool = False
+    status: LCPStatus = LCPStatus.UNSUITABLE
+    iterations: int = 0
+
+
+def solve_lcp(settings: StepSettings, M: np.ndarray, q: np.ndarray) -> LCPResult | RefusedLCP:
+    """Solve ``LCP(M, q)`` with the settings' method (an enum or a callable).
+
+    ``enumerate`` on more than ``ENUMERATION_MAX_N`` unknowns is a counted failure (the
+    step goes on), not an error that would end the run.
+    """
     method = settings.lcp_method
+    n = len(q)
+    if method is LCPMethod.ENUMERATE and n > ENUMERATION_MAX_N:
+        reason = f"enumerate takes at most {ENUMERATION_MAX_N} unknowns, this LCP has {n}"
+        return RefusedLCP(reason, np.zeros(n))
     if isinstance(method, LCPMethod):
         return solve(M, q, method=method)
     if callable(method):

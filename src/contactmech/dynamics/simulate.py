@@ -24,8 +24,9 @@ early.)
 from __future__ import annotations
 
 import math
+import warnings
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -43,12 +44,32 @@ from contactmech.dynamics.stewart_trinkle import step
 from contactmech.errors import InputError
 from contactmech.lcp import LCPMethod
 from contactmech.tolerances import DEFAULT_TOLERANCES
-from contactmech.validation import nonnegative_float
+from contactmech.validation import nonnegative_float, positive_int
 
-__all__ = ["Scene", "Trajectory", "energy", "simulate"]
+__all__ = [
+    "MAX_STEPS",
+    "OverlapWarning",
+    "Scene",
+    "Trajectory",
+    "energy",
+    "initial_overlaps",
+    "simulate",
+    "step_count",
+]
 
 #: At most this many LCP failure messages are kept in a trajectory (all are counted).
 MAX_MESSAGES = 20
+#: Default cap on the steps of one run (``simulate(max_steps=...)``, ``--max-steps``): a
+#: million steps of a small scene take minutes in this pure-Python step and the trajectory of
+#: ten bodies holds about 0.5 GB.
+MAX_STEPS = 1_000_000
+#: Overlaps at ``t = 0`` deeper than this (m) are reported (float rounding of a stack built
+#: edge to edge is far below it).
+OVERLAP_DEPTH = 1e-9
+
+
+class OverlapWarning(UserWarning):
+    """Bodies overlap at the start of a simulation (they will be pushed apart)."""
 
 
 @dataclass(frozen=True, eq=False, init=False)
@@ -138,7 +159,10 @@ class Trajectory:
     ``times (T,)``; ``poses (T, B, 3)`` ``(x, y, theta)``; ``twists (T, B, 3)``; ``energy
     (T,)`` (J); ``contact_counts (steps,)`` and ``penetration (steps,)`` (m, deepest contact
     at the start of each step); counters ``steps``, ``lcp_failures``, ``max_penetration``,
-    ``max_lcp_size``; ``messages`` of the first LCP failures.
+    ``max_lcp_size``; ``messages``: the overlap warning (if any) and the first LCP failures;
+    ``correction_energy (steps,)`` (J) the potential energy the position correction added
+    in each step (:mod:`.stabilization`); ``failed_steps`` the number of steps with an LCP
+    failure; ``initial_overlaps`` ``(a, b, depth)`` of :func:`initial_overlaps`.
     """
 
     names: tuple[str, ...]
@@ -153,6 +177,9 @@ class Trajectory:
     max_penetration: float
     max_lcp_size: int
     messages: tuple[str, ...] = ()
+    correction_energy: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    failed_steps: int = 0
+    initial_overlaps: tuple[tuple[str, str, float], ...] = ()
 
     def final_state(self) -> list[dict[str, Any]]:
         """The last pose and twist of every body, as JSON-able dicts."""
@@ -181,19 +208,81 @@ def energy(
     return (kinetic - m * (poses[..., :2] @ g)).sum(axis=-1)
 
 
+def step_count(scene: Scene, duration: float | None = None, max_steps: int = MAX_STEPS) -> int:
+    """``round(duration / timestep)``, refused up front (with the count) above ``max_steps``.
+
+    >>> from contactmech.dynamics.bodies import Body, Shape
+    >>> scene = Scene((Body("b", Shape.circle(0.1), 1.0),), timestep=0.001, duration=2.0)
+    >>> step_count(scene)
+    2000
+    >>> try:
+    ...     step_count(scene, 1e9)
+    ... except InputError as exc:
+    ...     print(exc.reason[:55])
+    needs 1e+12 steps of 0.001 s, above max_steps = 1000000
+    """
+    total = scene.duration if duration is None else duration
+    total = nonnegative_float(total, "duration", "scene")
+    limit = positive_int(max_steps, "max_steps", "scene")
+    ratio = total / scene.timestep
+    if not ratio <= limit + 0.5:
+        shown = f"{ratio:.6g}" if math.isfinite(ratio) else "more than 1e+308"
+        raise InputError(
+            "duration",
+            total,
+            f"needs {shown} steps of {scene.timestep:g} s, above max_steps = {limit} "
+            "(raise the limit with --max-steps or max_steps=)",
+            "scene",
+        )
+    return round(ratio)
+
+
+def initial_overlaps(scene: Scene) -> list[tuple[str, str, float]]:
+    """Pairs that overlap at ``t = 0`` deeper than :data:`OVERLAP_DEPTH`: ``(a, b, depth)``
+    (``b`` is ``static i`` for static geometry), deepest first."""
+    contacts = detect_contacts(
+        scene.bodies,
+        scene.static,
+        np.array([b.pose for b in scene.bodies]),
+        np.zeros(len(scene.bodies)),
+        0.0,
+    )
+    deepest: dict[tuple[str, str], float] = {}
+    for k in np.flatnonzero(contacts.phi < -OVERLAP_DEPTH).tolist():
+        a = scene.names[int(contacts.body_a[k])]
+        j = int(contacts.body_b[k])
+        b = scene.names[j] if j >= 0 else f"static {int(contacts.static[k])}"
+        deepest[(a, b)] = max(deepest.get((a, b), 0.0), -float(contacts.phi[k]))
+    return sorted(((a, b, d) for (a, b), d in deepest.items()), key=lambda r: -r[2])
+
+
+def overlap_message(overlaps: Sequence[tuple[str, str, float]]) -> str:
+    """One line naming the overlapping pairs and their depths."""
+    pairs = ", ".join(f"'{a}' and {_other(b)} by {d:.3g} m" for a, b, d in overlaps)
+    return (
+        f"bodies overlap at t = 0: {pairs}; they are pushed apart at the position level "
+        "(no kinetic energy is added)"
+    )
+
+
+def _other(name: str) -> str:
+    return name if name.startswith("static ") else f"'{name}'"
+
+
 def simulate(
     scene: Scene,
     duration: float | None = None,
     on_step: Callable[[int], None] | None = None,
+    max_steps: int = MAX_STEPS,
 ) -> Trajectory:
     """Run ``scene`` for ``duration`` (default ``scene.duration``) seconds.
 
-    ``on_step(i)`` is called after each step (e.g. a progress bar).
+    ``on_step(i)`` is called after each step (e.g. a progress bar). More than ``max_steps``
+    steps (default :data:`MAX_STEPS`) are refused before the run starts
+    (:func:`step_count`). Bodies overlapping at ``t = 0`` give one :class:`OverlapWarning`
+    (also the first entry of ``messages``).
     """
-    total = scene.duration if duration is None else float(duration)
-    if not (math.isfinite(total) and total >= 0):
-        raise InputError("duration", duration, "must be finite and >= 0")
-    n_steps = round(total / scene.timestep)
+    n_steps = step_count(scene, duration, max_steps)
     n_bodies = len(scene.bodies)
     poses = np.zeros((n_steps + 1, n_bodies, 3))
     twists = np.zeros((n_steps + 1, n_bodies, 3))
@@ -201,8 +290,15 @@ def simulate(
     twists[0] = [b.twist for b in scene.bodies]
     counts = np.zeros(n_steps, dtype=int)
     penetration = np.zeros(n_steps)
-    failures = size = 0
+    lifted = np.zeros(n_steps)
+    failures = failed_steps = size = 0
     messages: list[str] = []
+    overlaps = initial_overlaps(scene) if n_bodies else []
+    if overlaps:
+        messages.append(overlap_message(overlaps))
+        warnings.warn(messages[0], OverlapWarning, stacklevel=2)
+    masses = np.array([b.mass for b in scene.bodies])
+    gravity = np.asarray(scene.gravity, dtype=float)
     settings = scene.settings
     for i in range(n_steps):
         result = step(scene.bodies, scene.static, settings, poses[i], twists[i])
@@ -211,7 +307,9 @@ def simulate(
         counts[i] = len(result.contacts)
         if len(result.contacts):
             penetration[i] = max(0.0, -float(result.contacts.phi.min()))
+            lifted[i] = -float(masses @ (result.correction[:, :2] @ gravity))
         failures += result.lcp_failures
+        failed_steps += result.lcp_failures > 0
         size = max(size, result.lcp_size)
         if result.messages and len(messages) < MAX_MESSAGES:
             messages.extend(f"t = {(i + 1) * scene.timestep:.6g} s: {m}" for m in result.messages)
@@ -234,4 +332,7 @@ def simulate(
         max_penetration=max(deepest, float(penetration.max(initial=0.0))),
         max_lcp_size=size,
         messages=tuple(messages[:MAX_MESSAGES]),
+        correction_energy=lifted,
+        failed_steps=failed_steps,
+        initial_overlaps=tuple(overlaps),
     )

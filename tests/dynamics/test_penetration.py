@@ -1,0 +1,143 @@
+"""Penetration recovery without energy (issue 13 §1) and the fidelity it must keep (issue 7 §3).
+
+The velocity rows of a penetrating contact get no Baumgarte push (``b = 0``); penetration is
+removed by position post-stabilisation (Cline and Pai, ICRA 2003; dynamics.stabilization),
+which moves poses and leaves velocities alone. Energy bound used here, per step ``k``::
+
+    E_(k+1) - E_k <= C_k + h |g| sum_i m_i |dv_i| + 1e-9
+
+where ``C_k = -sum_i m_i g . dp_i`` is the potential energy the correction added
+(``Trajectory.correction_energy``) and the second term the semi-implicit integrator's
+allowance for restitution impulses (test_validation.py). The correction itself is bounded by
+lifting every body by at most the summed initial overlap depths ``D``:
+``sum_k C_k <= |g| D sum_i m_i`` (plus the tiny penetrations of the run, ``<= 1e-6 m``).
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from contactmech.constants import STANDARD_GRAVITY as G
+from contactmech.dynamics.bodies import Body, Shape, StaticGeometry
+from contactmech.dynamics.simulate import OverlapWarning, Scene, simulate
+
+FLOOR = StaticGeometry.halfplane([0.0, 0.0], [0.0, 1.0], mu=0.5)
+
+
+def quiet(scene: Scene, **kw):
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", OverlapWarning)
+        return simulate(scene, **kw)
+
+
+def test_box_started_inside_the_floor_does_not_jump() -> None:
+    """Issue 13 §1: a 0.1 m box 1 cm into the floor reached y = 0.245 m at 2 m/s under a
+    velocity-level Baumgarte term. Now it rises to rest (y = 0.05) and never moves faster
+    than rounding; its energy gain is exactly the lift m g d = 0.0981 J."""
+    box = Body("box", Shape.box(0.2, 0.1), 1.0, position=[0.0, 0.04])
+    with pytest.warns(OverlapWarning, match=r"'box' and static 0 by 0.01 m"):
+        traj = simulate(Scene((box,), (FLOOR,), timestep=0.001, duration=1.0))
+    assert traj.poses[:, 0, 1].max() <= 0.05 + 1e-12
+    assert traj.poses[-1, 0, 1] == pytest.approx(0.05, abs=1e-9)
+    assert np.abs(traj.twists[:, 0]).max() < 1e-12
+    assert traj.energy.max() <= traj.energy[0] + 1.0 * G * 0.01 + 1e-9
+    assert traj.correction_energy.sum() == pytest.approx(G * 0.01, rel=1e-6)
+    assert "'box' and static 0 by 0.01 m" in traj.messages[0]
+    assert traj.initial_overlaps == (("box", "static 0", pytest.approx(0.01)),)
+
+
+def test_coincident_boxes_separate_without_flying_apart() -> None:
+    """Issue 13 §1: two boxes created at the same place flew apart at 20 m/s. Now the upper
+    one is lifted by its height (0.1 m) at the position level and both stay at rest."""
+    a = Body("a", Shape.box(0.2, 0.1), 1.0, position=[0.0, 0.05])
+    b = Body("b", Shape.box(0.2, 0.1), 1.0, position=[0.0, 0.05])
+    with pytest.warns(OverlapWarning, match=r"'a' and 'b' by 0.1 m"):
+        traj = simulate(Scene((a, b), (FLOOR,), timestep=0.001, duration=1.0))
+    assert np.abs(traj.twists[:, :, :2]).max() < 1e-6
+    assert sorted(traj.poses[-1, :, 1]) == pytest.approx([0.05, 0.15], abs=1e-9)
+    assert traj.lcp_failures == 0
+    assert traj.energy.max() <= traj.energy[0] + 2.0 * G * 0.1 + 1e-9
+
+
+def test_no_overlap_no_warning() -> None:
+    box = Body("box", Shape.box(0.2, 0.1), 1.0, position=[0.0, 0.05])
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", OverlapWarning)
+        traj = simulate(Scene((box,), (FLOOR,), timestep=0.01, duration=0.1))
+    assert traj.messages == () and traj.initial_overlaps == ()
+    assert np.all(traj.correction_energy == 0.0)
+
+
+@st.composite
+def overlapping_drops(draw: st.DrawFn) -> Scene:
+    """1-3 boxes or circles placed so that they may overlap each other and the floor."""
+    bodies = []
+    for i in range(draw(st.integers(1, 3))):
+        if draw(st.booleans()):
+            shape = Shape.circle(draw(st.floats(0.03, 0.1)))
+        else:
+            shape = Shape.box(draw(st.floats(0.05, 0.3)), draw(st.floats(0.05, 0.3)))
+        bodies.append(
+            Body(
+                f"b{i}",
+                shape,
+                draw(st.floats(0.2, 3.0)),
+                position=[draw(st.floats(-0.1, 0.1)), draw(st.floats(0.0, 0.3))],
+                angle=draw(st.floats(-3, 3)),
+                velocity=[draw(st.floats(-1, 1)), draw(st.floats(-1, 1))],
+                mu=draw(st.floats(0, 1)),
+                restitution=draw(st.sampled_from([0.0, 0.5, 1.0])),
+            )
+        )
+    return Scene(tuple(bodies), (FLOOR,), timestep=0.01, duration=0.6)
+
+
+@settings(max_examples=15, deadline=None)
+@given(overlapping_drops())
+def test_energy_bounded_from_overlapping_starts(scene: Scene) -> None:
+    """The module docstring's bound, on every step and in total, from overlapping starts."""
+    traj = quiet(scene)
+    masses = np.array([b.mass for b in scene.bodies])
+    dv = np.linalg.norm(np.diff(traj.twists[:, :, :2], axis=0), axis=2)
+    allowance = scene.timestep * G * (dv * masses).sum(axis=1)
+    d_energy = np.diff(traj.energy)
+    assert np.all(d_energy <= traj.correction_energy + allowance + 1e-9)
+    depth = sum(d for _, _, d in traj.initial_overlaps)
+    assert traj.correction_energy.sum() <= G * masses.sum() * (depth + 1e-6) + 1e-9
+    assert np.all(np.abs(traj.twists[:, :, :2]) < 10.0)  # nothing is launched
+    assert traj.lcp_failures == 0
+
+
+def test_resting_stack_of_ten_neither_sinks_nor_drifts() -> None:
+    """Issue 7 §3 fidelity: ten 0.2 m boxes (mu = 0.5) stacked on the floor for 10 s sink
+    <= 1e-6 m and drift <= 1e-9 m (pymunk drifts 0.3 mm in 2 s). Run here at h = 10 ms
+    (1,000 steps of the pure-Python step); benchmarks/soak_simulate.py runs h = 1 ms."""
+    bodies = tuple(
+        Body(f"b{i}", Shape.box(0.2, 0.2), 1.0, position=[0.0, 0.1 + 0.2 * i], mu=0.5)
+        for i in range(10)
+    )
+    traj = simulate(Scene(bodies, (FLOOR,), timestep=0.01, duration=10.0))
+    sink = (traj.poses[0, :, 1] - traj.poses[:, :, 1]).max()
+    drift = np.abs(traj.poses[:, :, 0] - traj.poses[0, :, 0]).max()
+    assert sink <= 1e-6 and drift <= 1e-9
+    assert traj.lcp_failures == 0
+
+
+def test_block_on_incline_tan_04_mu_05_sticks() -> None:
+    """Issue 7 §3: tan(theta) = 0.4 < mu = 0.5, h = 1 ms, 2 s: moves < 1e-9 m (MuJoCo
+    creeps 7 mm, PyBullet 0.14 mm in the same test)."""
+    theta, mu = math.atan(0.4), 0.5
+    normal = [-math.sin(theta), math.cos(theta)]
+    incline = StaticGeometry.halfplane([0.0, 0.0], normal, mu=mu)
+    block = Body(
+        "block", Shape.box(0.2, 0.1), 1.0, position=0.05 * np.array(normal), angle=theta, mu=mu
+    )
+    traj = simulate(Scene((block,), (incline,), timestep=0.001, duration=2.0))
+    assert np.abs(traj.poses[:, 0] - traj.poses[0, 0]).max() < 1e-9
+    assert traj.lcp_failures == 0
