@@ -1,0 +1,394 @@
+"""Lemke's method compiled with numba: the same path as :func:`~contactmech.lcp.lemke.lemke_kernel`.
+
+:func:`lemke_compiled` follows exactly the pivots of the pure-numpy reference
+:func:`contactmech.lcp.lemke.lemke_kernel` (Lemke 1965; Cottle, Pang & Stone 1992, §4.4 and
+§4.9 for the lexicographic rule): the same entering variables, the same ratio-test thresholds
+and tie tolerances, the same lexicographic keys, hence the same pivot counts and the same
+answers (the arithmetic of each pivot is the reference's, operation for operation).
+
+What differs is the storage. The reference keeps the full tableau ``B^{-1} [I, -M, -d, q]``
+(``n x (2n + 2)``). Here only the ``n + 1`` nonbasic columns and the right-hand side are kept
+(the condensed or "exchange" tableau of Tucker; Cottle-Pang-Stone §4.1): a basic column is a
+unit vector, and a pivot exchanges the labels of one row and one column. A pivot therefore
+costs ``n (n + 2)`` multiply-adds instead of ``n (2n + 2)``. The lexicographic test reads the
+rows of ``B^{-1}`` (the columns of the ``w`` variables): a nonbasic ``w_j`` has its column in
+the condensed tableau, a basic one is the unit vector of its row.
+
+Warm start: given a guess of which ``z_i`` are basic (``warm_basis``), the complementary
+basic solution ``M_BB z_B = -q_B``, ``z_N = 0`` is computed (one LU solve with partial
+pivoting) and returned at once, with ``pivots = 0``, if ``z_B >= 0`` and
+``w_N = (M z + q)_N >= 0`` within :data:`WARM_START_TOL` (relative, scaled as in
+:mod:`contactmech.lcp.certificate`); otherwise Lemke's method runs from the start.
+
+Variables are numbered as in the reference: ``w_i`` is ``i``, ``z_i`` is ``n + i`` and the
+artificial ``z0`` is ``2n``.
+
+>>> import numpy as np
+>>> M = np.array([[2.0, 1.0], [1.0, 2.0]]); q = np.array([-5.0, -6.0])
+>>> z, code, pivots, basis = lemke_compiled(M, q, np.ones(2), 100, np.zeros(2, np.bool_))
+>>> np.round(z * 3, 12).tolist(), int(code), int(pivots), basis.tolist()
+([4.0, 7.0], 0, 3, [True, True])
+>>> z, code, pivots, basis = lemke_compiled(M, q, np.ones(2), 100, basis)
+>>> int(pivots)  # the basis of the answer solves it again without pivoting
+0
+"""
+
+from __future__ import annotations
+
+import numba
+import numpy as np
+
+from contactmech.lcp.lemke import LEMKE_PIVOT_TOL, LEMKE_TIE_TOL
+from contactmech.lcp.result import CODE_ITERATION_LIMIT, CODE_RAY, CODE_SOLVED
+
+__all__ = ["WARM_START_TOL", "lemke_compiled", "warm_start"]
+
+WARM_START_TOL = 1e-12
+"""Relative tolerance of the warm-start check: ``z_B >= -tol s_z`` and ``w_N >= -tol s_w``
+with ``s_z = max(1, |z|_inf)``, ``s_w = max(1, |q|_inf, |M|_inf |z|_inf)``."""
+
+_SINGULAR_TOL = 1e-13
+"""An LU pivot below this times the largest entry of ``M_BB`` makes the warm basis singular."""
+
+
+@numba.njit(cache=True)
+def _lu_solve(A: np.ndarray, b: np.ndarray) -> bool:
+    """Solve ``A x = b`` in place (``b`` becomes ``x``) by LU with partial pivoting.
+
+    ``A`` ``(m, m)`` is overwritten. Returns False (and leaves garbage) if ``A`` is singular
+    to working precision.
+    """
+    m = b.shape[0]
+    scale = 0.0
+    for i in range(m):
+        for j in range(m):
+            a = abs(A[i, j])
+            if a > scale:
+                scale = a
+    if scale == 0.0:
+        return False
+    for k in range(m):
+        p = k
+        big = abs(A[k, k])
+        for i in range(k + 1, m):
+            a = abs(A[i, k])
+            if a > big:
+                big = a
+                p = i
+        if big <= _SINGULAR_TOL * scale:
+            return False
+        if p != k:
+            for j in range(m):
+                A[k, j], A[p, j] = A[p, j], A[k, j]
+            b[k], b[p] = b[p], b[k]
+        inv = 1.0 / A[k, k]
+        for i in range(k + 1, m):
+            f = A[i, k] * inv
+            if f != 0.0:
+                for j in range(k + 1, m):
+                    A[i, j] -= f * A[k, j]
+                b[i] -= f * b[k]
+    for k in range(m - 1, -1, -1):
+        s = b[k]
+        for j in range(k + 1, m):
+            s -= A[k, j] * b[j]
+        b[k] = s / A[k, k]
+    return True
+
+
+@numba.njit(cache=True)
+def warm_start(M: np.ndarray, q: np.ndarray, warm_basis: np.ndarray, z: np.ndarray) -> bool:
+    """Try the complementary basis ``warm_basis`` (``(n,)`` bool, True: ``z_i`` basic).
+
+    Writes ``z`` (``(n,)``) and returns True if ``M_BB z_B = -q_B`` is solvable with
+    ``z_B >= 0`` and ``w_N >= 0`` within :data:`WARM_START_TOL`; slightly negative entries
+    of ``z_B`` are then set to 0. Returns False (``z`` undefined) otherwise.
+    """
+    n = q.shape[0]
+    idx = np.empty(n, np.int64)
+    m = 0
+    for i in range(n):
+        if warm_basis[i]:
+            idx[m] = i
+            m += 1
+    A = np.empty((m, m))
+    b = np.empty(m)
+    for a in range(m):
+        ia = idx[a]
+        b[a] = -q[ia]
+        for c in range(m):
+            A[a, c] = M[ia, idx[c]]
+    if not _lu_solve(A, b):
+        return False
+    z_norm = 0.0
+    for a in range(m):
+        if abs(b[a]) > z_norm:
+            z_norm = abs(b[a])
+    if not z_norm < np.inf:  # NaN or overflow
+        return False
+    s_z = max(1.0, z_norm)
+    for a in range(m):
+        if b[a] < -WARM_START_TOL * s_z:
+            return False
+    q_norm = 0.0
+    m_norm = 0.0
+    for i in range(n):
+        q_norm = max(q_norm, abs(q[i]))
+        row = 0.0
+        for j in range(n):
+            row += abs(M[i, j])
+        m_norm = max(m_norm, row)
+    s_w = max(1.0, q_norm, m_norm * z_norm)
+    for i in range(n):
+        z[i] = 0.0
+    for a in range(m):
+        z[idx[a]] = max(0.0, b[a])
+    for i in range(n):
+        if not warm_basis[i]:
+            w = q[i]
+            for a in range(m):
+                w += M[i, idx[a]] * z[idx[a]]
+            if w < -WARM_START_TOL * s_w:
+                return False
+    return True
+
+
+@numba.njit(cache=True)
+def _binv(T: np.ndarray, colpos: np.ndarray, rowpos: np.ndarray, i: int, j: int) -> float:
+    """Entry ``(i, j)`` of ``B^{-1}`` (the tableau column of ``w_j``, row ``i``)."""
+    c = colpos[j]
+    if c >= 0:
+        return T[i, c]
+    return 1.0 if rowpos[j] == i else 0.0
+
+
+@numba.njit(cache=True)
+def _lex_leaving_row(
+    T: np.ndarray,
+    col: np.ndarray,
+    cand: np.ndarray,
+    ncand: int,
+    colpos: np.ndarray,
+    rowpos: np.ndarray,
+    key: np.ndarray,
+) -> int:
+    """The reference's ``_leaving_row``: lexicographic minimum ratio over ``cand[:ncand]``.
+
+    Keys in order: the right-hand side over ``col``, then ``B^{-1}[i, j] / col_i`` for
+    ``j = 0..n-1``; each key keeps the rows within the tie tolerance of its minimum. The
+    candidates are filtered in place (order kept), ``key`` is scratch space.
+    """
+    n = T.shape[0]
+    rhs = T.shape[1] - 1
+    for key_col in range(-1, n):
+        best = np.inf
+        for a in range(ncand):
+            i = cand[a]
+            if key_col < 0:
+                k = T[i, rhs] / col[i]
+            else:
+                k = _binv(T, colpos, rowpos, i, key_col) / col[i]
+            key[a] = k
+            if k < best:
+                best = k
+        bound = best + LEMKE_TIE_TOL * max(1.0, abs(best))
+        kept = 0
+        for a in range(ncand):
+            if key[a] <= bound:
+                cand[kept] = cand[a]
+                kept += 1
+        ncand = kept
+        if ncand == 1:
+            break
+    return cand[0]
+
+
+@numba.njit(cache=True)
+def _pivot(T: np.ndarray, r: int, c: int) -> None:
+    """Exchange pivot of the condensed tableau on row ``r``, column ``c`` (in place).
+
+    The same arithmetic as the reference's full-tableau pivot: row ``r`` divided by the
+    pivot ``p``, the other rows minus their entry of column ``c`` times the new row ``r``;
+    column ``c`` then holds the leaving variable's column (``1/p`` in row ``r``).
+    """
+    n, width = T.shape
+    p = T[r, c]
+    inv = 1.0 / p
+    for j in range(width):
+        if j != c:
+            T[r, j] = T[r, j] / p
+    T[r, c] = inv
+    for i in range(n):
+        if i == r:
+            continue
+        f = T[i, c]
+        if f == 0.0:
+            continue
+        for j in range(width):
+            if j != c:
+                T[i, j] -= f * T[r, j]
+        T[i, c] = 0.0 - f * inv
+
+
+@numba.njit(cache=True)
+def _exchange(
+    rowlabel: np.ndarray,
+    collabel: np.ndarray,
+    rowpos: np.ndarray,
+    colpos: np.ndarray,
+    r: int,
+    c: int,
+) -> int:
+    """Swap the labels of row ``r`` and column ``c``; return the variable that left."""
+    leaving = rowlabel[r]
+    entering = collabel[c]
+    rowlabel[r] = entering
+    collabel[c] = leaving
+    rowpos[entering] = r
+    colpos[entering] = -1
+    rowpos[leaving] = -1
+    colpos[leaving] = c
+    return leaving
+
+
+@numba.njit(cache=True)
+def _lemke_pivoting(
+    M: np.ndarray, q: np.ndarray, d: np.ndarray, max_pivots: int, z: np.ndarray, basis: np.ndarray
+) -> tuple[int, int]:
+    """Lemke's path from the start (``min q < 0`` assumed); fills ``z`` and ``basis``."""
+    n = q.shape[0]
+    width = n + 2
+    rhs = n + 1
+    artificial = 2 * n
+    T = np.empty((n, width))
+    for i in range(n):
+        for j in range(n):
+            T[i, j] = -M[i, j]
+        T[i, n] = -d[i]
+        T[i, rhs] = q[i]
+    rowlabel = np.arange(n)  # w_i basic in row i
+    collabel = np.empty(n + 1, np.int64)
+    rowpos = np.full(2 * n + 1, -1, np.int64)
+    colpos = np.full(2 * n + 1, -1, np.int64)
+    for i in range(n):
+        rowpos[i] = i
+        collabel[i] = n + i
+        colpos[n + i] = i
+    collabel[n] = artificial
+    colpos[artificial] = n
+    cand = np.empty(n, np.int64)
+    key = np.empty(n)
+    col = np.empty(n)
+
+    # first pivot: z0 enters; the lexicographically smallest [q_i, e_i] / d_i leaves
+    for i in range(n):
+        cand[i] = i
+    z0_row = _lex_leaving_row(T, d, cand, n, colpos, rowpos, key)
+    _pivot(T, z0_row, n)
+    leaving = _exchange(rowlabel, collabel, rowpos, colpos, z0_row, n)
+    pivots = 1
+    entering = leaving + n
+    code = CODE_ITERATION_LIMIT
+    while pivots < max_pivots:
+        c = colpos[entering]
+        big = 0.0
+        for i in range(n):
+            col[i] = T[i, c]
+            a = abs(col[i])
+            if a > big:
+                big = a
+        threshold = LEMKE_PIVOT_TOL * max(1.0, big)
+        ncand = 0
+        best = np.inf
+        for i in range(n):
+            if col[i] > threshold:
+                cand[ncand] = i
+                ncand += 1
+                ratio = T[i, rhs] / col[i]
+                if ratio < best:
+                    best = ratio
+        if ncand == 0:
+            code = CODE_RAY
+            break
+        bound = best + LEMKE_TIE_TOL * max(1.0, abs(best))
+        r = -1
+        if col[z0_row] > threshold and T[z0_row, rhs] / col[z0_row] <= bound:
+            r = z0_row  # z0 leaves if it ties in the first key
+        else:
+            kept = 0
+            for a in range(ncand):
+                i = cand[a]
+                if T[i, rhs] / col[i] <= bound:
+                    cand[kept] = i
+                    kept += 1
+            if kept == 1:
+                r = cand[0]
+            else:  # a tie: the lexicographic keys decide
+                r = _lex_leaving_row(T, col, cand, kept, colpos, rowpos, key)
+        _pivot(T, r, c)
+        leaving = _exchange(rowlabel, collabel, rowpos, colpos, r, c)
+        pivots += 1
+        if leaving == artificial:
+            code = CODE_SOLVED
+            break
+        entering = leaving + n if leaving < n else leaving - n
+    for i in range(n):
+        z[i] = 0.0
+        basis[i] = False
+    for r in range(n):
+        b = rowlabel[r]
+        if n <= b < 2 * n:
+            z[b - n] = T[r, rhs]
+            basis[b - n] = True
+    return code, pivots
+
+
+@numba.njit(cache=True)
+def lemke_compiled(
+    M: np.ndarray, q: np.ndarray, d: np.ndarray, max_pivots: int, warm_basis: np.ndarray
+) -> tuple[np.ndarray, int, int, np.ndarray]:
+    """Solve ``LCP(M, q)`` by Lemke's method, optionally warm-started; compiled.
+
+    Parameters
+    ----------
+    M:
+        ``(n, n)`` float64, C-contiguous.
+    q:
+        ``(n,)`` float64.
+    d:
+        ``(n,)`` float64 covering vector, every entry ``> 0``.
+    max_pivots:
+        Pivot limit (the first pivot, on ``z0``, counts).
+    warm_basis:
+        ``(n,)`` bool: True where ``z_i`` is guessed basic; all False: no guess.
+
+    Returns
+    -------
+    z:
+        ``(n,)`` the answer (a solution when ``code == CODE_SOLVED``).
+    code:
+        ``CODE_SOLVED``, ``CODE_RAY`` or ``CODE_ITERATION_LIMIT`` (:mod:`.result`).
+    pivots:
+        Pivots made (0 for ``q >= 0`` and for an accepted warm start).
+    basis:
+        ``(n,)`` bool, which ``z_i`` are basic in the final basis (for the next warm start).
+    """
+    n = q.shape[0]
+    z = np.zeros(n)
+    basis = np.zeros(n, np.bool_)
+    q_min = np.inf
+    for i in range(n):
+        q_min = min(q_min, q[i])
+    if n == 0 or q_min >= 0.0:
+        return z, CODE_SOLVED, 0, basis
+    guessed = False
+    for i in range(n):
+        if warm_basis[i]:
+            guessed = True
+            break
+    if guessed and warm_start(M, q, warm_basis, z):
+        for i in range(n):
+            basis[i] = warm_basis[i]
+        return z, CODE_SOLVED, 0, basis
+    code, pivots = _lemke_pivoting(M, q, d, max_pivots, z, basis)
+    return z, code, pivots, basis
