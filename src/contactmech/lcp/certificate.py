@@ -20,7 +20,10 @@ depend on the units of ``z`` or ``w``. Siconos measures the error of an LCP answ
 natural map instead (:func:`projection_error`).
 
 These are pure functions on float arrays (``M`` of shape ``(n, n)``, ``q``, ``z`` and ``w``
-of shape ``(n,)``), so that the solver kernels can call them once compiled.
+of shape ``(n,)``). :func:`certificate_compiled` is their numba twin, called by the compiled
+solvers so that the re-check costs no Python calls; it computes the same numbers (``w`` summed
+row by row in index order, as numpy's product is for small ``n``; equal to ``1e-15`` relative
+in general).
 
 >>> import numpy as np
 >>> M = np.array([[2.0, 1.0], [1.0, 2.0]]); q = np.array([-5.0, -6.0])
@@ -34,9 +37,12 @@ True
 
 from __future__ import annotations
 
+import math
+
+import numba
 import numpy as np
 
-__all__ = ["lcp_residual", "projection_error", "residuals"]
+__all__ = ["certificate_compiled", "lcp_residual", "projection_error", "residuals"]
 
 
 def residuals(M: np.ndarray, q: np.ndarray, z: np.ndarray, w: np.ndarray) -> tuple[float, float]:
@@ -73,3 +79,51 @@ def projection_error(q: np.ndarray, z: np.ndarray, w: np.ndarray) -> float:
         return 0.0
     m = np.minimum(z, w)
     return float(np.sqrt(m @ m) / max(1.0, float(np.sqrt(q @ q))))
+
+
+@numba.njit(cache=True)
+def certificate_compiled(
+    M: np.ndarray, q: np.ndarray, z: np.ndarray, w: np.ndarray
+) -> tuple[float, float, float]:
+    """``(r, rho, projection_error)`` of a finite ``z``; writes ``w = M z + q`` into ``w``.
+
+    Compiled, one pass over ``M``; ``z`` and ``w`` ``(n,)``. The same quantities as
+    :func:`residuals` and :func:`projection_error`.
+    """
+    n = q.shape[0]
+    if n == 0:
+        return 0.0, 0.0, 0.0
+    z_min = np.inf
+    w_min = np.inf
+    gap = 0.0
+    z_norm = 0.0
+    q_norm = 0.0
+    m_norm = 0.0
+    mm = 0.0
+    qq = 0.0
+    for i in range(n):
+        s = 0.0
+        row = 0.0
+        for j in range(n):
+            s += M[i, j] * z[j]
+            row += abs(M[i, j])
+        wi = s + q[i]
+        w[i] = wi
+        zi = z[i]
+        z_min = min(z_min, zi)
+        w_min = min(w_min, wi)
+        gap += zi * wi
+        z_norm = max(z_norm, abs(zi))
+        q_norm = max(q_norm, abs(q[i]))
+        m_norm = max(m_norm, row)
+        m = min(zi, wi)
+        mm += m * m
+        qq += q[i] * q[i]
+    neg_z = max(0.0, -z_min)
+    neg_w = max(0.0, -w_min)
+    gap = abs(gap)
+    s_z = max(1.0, z_norm)
+    s_w = max(1.0, max(q_norm, m_norm * z_norm))
+    r = max(neg_z, max(neg_w, gap))
+    rho = max(neg_z / s_z, max(neg_w / s_w, gap / (s_z * s_w)))
+    return r, rho, math.sqrt(mm) / max(1.0, math.sqrt(qq))

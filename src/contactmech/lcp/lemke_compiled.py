@@ -35,13 +35,27 @@ artificial ``z0`` is ``2n``.
 
 from __future__ import annotations
 
+import math
+
 import numba
 import numpy as np
 
+from contactmech.lcp.certificate import certificate_compiled
 from contactmech.lcp.lemke import LEMKE_PIVOT_TOL, LEMKE_TIE_TOL
 from contactmech.lcp.result import CODE_ITERATION_LIMIT, CODE_RAY, CODE_SOLVED
 
-__all__ = ["WARM_START_TOL", "lemke_compiled", "warm_start"]
+__all__ = [
+    "FLAG_M_NOT_FINITE",
+    "FLAG_Q_NOT_FINITE",
+    "FLAG_TRIVIAL",
+    "FLAG_WARM",
+    "FLAG_WARM_REJECTED",
+    "FLAG_Z_NOT_FINITE",
+    "WARM_START_TOL",
+    "lemke_certified",
+    "lemke_compiled",
+    "warm_start",
+]
 
 WARM_START_TOL = 1e-12
 """Relative tolerance of the warm-start check: ``z_B >= -tol s_z`` and ``w_N >= -tol s_w``
@@ -204,29 +218,31 @@ def _lex_leaving_row(
 
 
 @numba.njit(cache=True)
-def _pivot(T: np.ndarray, r: int, c: int) -> None:
+def _pivot(T: np.ndarray, r: int, c: int, row: np.ndarray) -> None:
     """Exchange pivot of the condensed tableau on row ``r``, column ``c`` (in place).
 
     The same arithmetic as the reference's full-tableau pivot: row ``r`` divided by the
     pivot ``p``, the other rows minus their entry of column ``c`` times the new row ``r``;
-    column ``c`` then holds the leaving variable's column (``1/p`` in row ``r``).
+    column ``c`` then holds the leaving variable's column (``1/p`` in row ``r``). ``row``
+    (``(n + 2,)`` scratch) gets a copy of the new row ``r``: reading it from ``T`` while
+    writing other rows of ``T`` would keep the compiler from vectorising the update.
     """
     n, width = T.shape
     p = T[r, c]
     inv = 1.0 / p
     for j in range(width):
-        if j != c:
-            T[r, j] = T[r, j] / p
-    T[r, c] = inv
+        row[j] = T[r, j] / p
+    row[c] = inv
+    for j in range(width):
+        T[r, j] = row[j]
     for i in range(n):
         if i == r:
             continue
         f = T[i, c]
         if f == 0.0:
             continue
-        for j in range(width):
-            if j != c:
-                T[i, j] -= f * T[r, j]
+        for j in range(width):  # column c is overwritten below: no branch in this loop
+            T[i, j] -= f * row[j]
         T[i, c] = 0.0 - f * inv
 
 
@@ -279,12 +295,13 @@ def _lemke_pivoting(
     cand = np.empty(n, np.int64)
     key = np.empty(n)
     col = np.empty(n)
+    row = np.empty(width)
 
     # first pivot: z0 enters; the lexicographically smallest [q_i, e_i] / d_i leaves
     for i in range(n):
         cand[i] = i
     z0_row = _lex_leaving_row(T, d, cand, n, colpos, rowpos, key)
-    _pivot(T, z0_row, n)
+    _pivot(T, z0_row, n, row)
     leaving = _exchange(rowlabel, collabel, rowpos, colpos, z0_row, n)
     pivots = 1
     entering = leaving + n
@@ -325,7 +342,7 @@ def _lemke_pivoting(
                 r = cand[0]
             else:  # a tie: the lexicographic keys decide
                 r = _lex_leaving_row(T, col, cand, kept, colpos, rowpos, key)
-        _pivot(T, r, c)
+        _pivot(T, r, c, row)
         leaving = _exchange(rowlabel, collabel, rowpos, colpos, r, c)
         pivots += 1
         if leaving == artificial:
@@ -392,3 +409,70 @@ def lemke_compiled(
         return z, CODE_SOLVED, 0, basis
     code, pivots = _lemke_pivoting(M, q, d, max_pivots, z, basis)
     return z, code, pivots, basis
+
+
+FLAG_M_NOT_FINITE = 1
+""":func:`lemke_certified` flag: ``M`` has a NaN or an infinity (nothing was solved)."""
+FLAG_Q_NOT_FINITE = 2
+"""``q`` has a NaN or an infinity (nothing was solved)."""
+FLAG_TRIVIAL = 4
+"""``q >= 0`` (or ``n = 0``): ``z = 0`` without pivoting."""
+FLAG_WARM = 8
+"""The warm basis was given and accepted (no pivots)."""
+FLAG_WARM_REJECTED = 16
+"""A warm basis was given, failed its check, and Lemke's method ran from the start."""
+FLAG_Z_NOT_FINITE = 32
+"""The final iterate was not finite and was replaced by zeros."""
+
+
+@numba.njit(cache=True)
+def lemke_certified(
+    M: np.ndarray,
+    q: np.ndarray,
+    d: np.ndarray,
+    max_pivots: int,
+    warm_basis: np.ndarray,
+    z: np.ndarray,
+    w: np.ndarray,
+    basis: np.ndarray,
+) -> tuple[int, int, float, float, float, int]:
+    """Input check, :func:`lemke_compiled` and the certificate, in one compiled call.
+
+    ``d`` may be empty (the covering vector ``e``) and ``warm_basis`` empty (no guess). The
+    answer is written into ``z``, ``w = M z + q`` and ``basis`` (``(n,)`` each, float, float,
+    bool: output arrays given by the caller, since returning new arrays to Python costs a
+    microsecond each). Returns ``(code, pivots, r, rho, projection_error, flags)`` with the
+    certificate of :func:`contactmech.lcp.certificate.certificate_compiled` and ``flags`` a
+    sum of the ``FLAG_*`` constants of this module.
+    """
+    n = q.shape[0]
+    flags = 0
+    for i in range(n):
+        for j in range(n):
+            if not math.isfinite(M[i, j]):
+                flags |= FLAG_M_NOT_FINITE
+        if not math.isfinite(q[i]):
+            flags |= FLAG_Q_NOT_FINITE
+    if flags != 0:
+        return CODE_SOLVED, 0, 0.0, 0.0, 0.0, flags
+    if d.shape[0] == 0:
+        d = np.ones(n)
+    guessed = warm_basis.shape[0] != 0
+    if not guessed:
+        warm_basis = np.zeros(n, np.bool_)
+    q_min = np.inf
+    for i in range(n):
+        q_min = min(q_min, q[i])
+    z_out, code, pivots, basis_out = lemke_compiled(M, q, d, max_pivots, warm_basis)
+    if n == 0 or q_min >= 0.0:
+        flags |= FLAG_TRIVIAL
+    elif guessed:
+        flags |= FLAG_WARM if pivots == 0 else FLAG_WARM_REJECTED
+    for i in range(n):
+        if not math.isfinite(z_out[i]):
+            flags |= FLAG_Z_NOT_FINITE
+    for i in range(n):
+        z[i] = 0.0 if flags & FLAG_Z_NOT_FINITE else z_out[i]
+        basis[i] = basis_out[i]
+    r, rho, proj = certificate_compiled(M, q, z, w)
+    return code, pivots, r, rho, proj, flags

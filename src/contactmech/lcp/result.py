@@ -27,6 +27,7 @@ __all__ = [
     "STATUS_OF_CODE",
     "LCPResult",
     "LCPStatus",
+    "new_result",
 ]
 
 
@@ -99,6 +100,10 @@ class LCPResult:
     method:
         The method that produced this answer: ``"lemke"``, ``"pgs"``, ``"enumerate"``, or
         ``"trivial"`` when ``q >= 0`` (or ``n = 0``) made ``z = 0`` the answer.
+    basis:
+        ``(n,)`` bool, which ``z_i`` are basic in the final complementary basis: Lemke's
+        final basis, or ``z > 0`` for the other methods. Pass it as ``solve(..., basis=)``
+        of the next, similar LCP (the next time step) to try that basis first.
     """
 
     z: np.ndarray
@@ -112,6 +117,7 @@ class LCPResult:
     projection_error: float
     tolerance: float
     method: str
+    basis: np.ndarray
 
     def as_dict(self) -> dict[str, Any]:
         """A JSON-able summary (lists and plain numbers)."""
@@ -128,4 +134,46 @@ class LCPResult:
             "projection_error": self.projection_error,
             "tolerance": self.tolerance,
             "iterations": self.iterations,
+            "basis": self.basis.tolist(),
         }
+
+
+_new = object.__new__
+
+
+def new_result(
+    z: np.ndarray,
+    w: np.ndarray,
+    success: bool,
+    status: LCPStatus,
+    message: str,
+    iterations: int,
+    residual: float,
+    relative_residual: float,
+    projection_error: float,
+    tolerance: float,
+    method: str,
+    basis: np.ndarray,
+) -> LCPResult:
+    """The :class:`LCPResult` of these fields, built without the dataclass ``__init__``.
+
+    A frozen dataclass sets each field through ``object.__setattr__``; filling the instance
+    dictionary at once gives the same (equal, still frozen) object about three times faster,
+    which matters for the many small LCPs of a simulation.
+    """
+    result = _new(LCPResult)
+    result.__dict__.update(
+        z=z,
+        w=w,
+        success=success,
+        status=status,
+        message=message,
+        iterations=iterations,
+        residual=residual,
+        relative_residual=relative_residual,
+        projection_error=projection_error,
+        tolerance=tolerance,
+        method=method,
+        basis=basis,
+    )
+    return result

@@ -12,6 +12,19 @@ contacts needs no special case).
 (True, 'solved', 'lemke', 3)
 >>> (r.z * 3).round(12).tolist()
 [4.0, 7.0]
+
+Speed: Lemke's method (``lemke``, and the first attempt of ``auto``) runs compiled
+(:func:`~contactmech.lcp.lemke_compiled.lemke_certified`: the finiteness check of ``M`` and
+``q``, the pivoting and the certificate in one call), and a float64 C-contiguous ``M`` and
+``q`` are used as they are, so a call costs a few microseconds beyond the pivots.
+
+Warm start: ``solve(M, q, basis=previous.basis)`` first tries the complementary basis of an
+earlier answer (one linear solve and a feasibility check, see
+:mod:`contactmech.lcp.lemke_compiled`); if it solves this LCP no pivot is made.
+
+>>> r2 = solve([[2, 1], [1, 2]], [-4, -6], basis=r.basis)
+>>> r2.iterations, r2.message
+(0, "auto: Lemke's method (warm start from the given basis) solved the LCP (0 pivots)")
 """
 
 from __future__ import annotations
@@ -25,11 +38,26 @@ from typing import Any
 import numpy as np
 
 from contactmech.errors import InputError
-from contactmech.lcp.certificate import projection_error, residuals
+from contactmech.lcp.certificate import certificate_compiled
 from contactmech.lcp.enumeration import ENUMERATION_MAX_N, enumerate_kernel
-from contactmech.lcp.lemke import default_max_pivots, lemke_kernel
+from contactmech.lcp.lemke import default_max_pivots
+from contactmech.lcp.lemke_compiled import (
+    FLAG_M_NOT_FINITE,
+    FLAG_Q_NOT_FINITE,
+    FLAG_TRIVIAL,
+    FLAG_WARM,
+    FLAG_WARM_REJECTED,
+    FLAG_Z_NOT_FINITE,
+    lemke_certified,
+)
 from contactmech.lcp.pgs import PGS_DEFAULT_MAX_ITERATIONS, pgs_kernel
-from contactmech.lcp.result import CODE_SOLVED, STATUS_OF_CODE, LCPResult, LCPStatus
+from contactmech.lcp.result import (
+    CODE_SOLVED,
+    STATUS_OF_CODE,
+    LCPResult,
+    LCPStatus,
+    new_result,
+)
 from contactmech.tolerances import DEFAULT_TOLERANCES
 
 __all__ = ["AUTO_ENUMERATION_MAX_N", "LCPMethod", "solve"]
@@ -59,7 +87,9 @@ class _Options:
     z0: np.ndarray | None
 
 
-def solve(M: Any, q: Any, method: str | LCPMethod = "auto", **options: Any) -> LCPResult:
+def solve(
+    M: Any, q: Any, method: str | LCPMethod = "auto", basis: Any = None, **options: Any
+) -> LCPResult:
     """Solve ``LCP(M, q)``: find ``z >= 0`` with ``w = M z + q >= 0`` and ``z . w = 0``.
 
     Parameters
@@ -75,6 +105,11 @@ def solve(M: Any, q: Any, method: str | LCPMethod = "auto", **options: Any) -> L
         ``"auto"``: ``z = 0`` if ``q >= 0``; else Lemke with covering vector ``e``, then with
         two other covering vectors, then PGS if ``M`` is symmetric PSD, then enumeration if
         ``n <= 10``; the ``message`` lists every attempt.
+    basis:
+        ``(n,)`` bool array (lemke, auto): a guess of which ``z_i`` are basic, usually the
+        ``basis`` of the answer to a similar LCP (the previous time step). The complementary
+        basic solution ``M_BB z_B = -q_B``, ``z_N = 0`` is tried first and returned, without
+        pivoting, if ``z_B >= 0`` and ``w_N >= 0``; otherwise Lemke's method runs as usual.
     **options:
         ``tol`` (all methods; relative certificate tolerance, default
         ``DEFAULT_TOLERANCES.lcp``), ``covering`` (lemke, auto: covering vector ``d > 0``,
@@ -91,26 +126,41 @@ def solve(M: Any, q: Any, method: str | LCPMethod = "auto", **options: Any) -> L
     Raises
     ------
     InputError
-        Naming ``M``, ``q``, ``method`` or the option that is invalid (shapes, NaN/Inf,
-        unknown method or option, enumeration with ``n > 16``).
+        Naming ``M``, ``q``, ``method``, ``basis`` or the option that is invalid (shapes,
+        NaN/Inf, unknown method or option, enumeration with ``n > 16``).
     """
-    Mv, qv = _validate_problem(M, q)
-    kind = _parse_method(method)
+    Mv, qv, checked = _validate_problem(M, q)
+    try:
+        kind = _KINDS[method]
+    except (KeyError, TypeError):
+        kind = _parse_method(method)
     spec = _METHODS[kind]
-    for name, value in options.items():
-        if name not in spec.options:
-            allowed = ", ".join(sorted(spec.options))
-            raise InputError(
-                name,
-                value,
-                f"is not an option of method '{kind.value}' (options: {allowed})",
-                _WHERE,
-            )
-    opts = _parse_options(options, qv.shape[0])
-    return spec.run(Mv, qv, opts)
+    if options:
+        for name, value in options.items():
+            if name not in spec.options:
+                allowed = ", ".join(sorted(spec.options))
+                raise InputError(
+                    name,
+                    value,
+                    f"is not an option of method '{kind.value}' (options: {allowed})",
+                    _WHERE,
+                )
+        opts = _parse_options(options, qv.shape[0])
+    else:
+        opts = _DEFAULT_OPTIONS
+    warm = _NO_GUESS if basis is None else _validate_basis(basis, qv.shape[0], kind)
+    if not checked and kind is not LCPMethod.LEMKE and kind is not LCPMethod.AUTO:
+        _check_finite(Mv, M, "M")  # Lemke's compiled call checks this itself
+        _check_finite(qv, q, "q")
+    return spec.run(Mv, qv, opts, warm, (M, q))
 
 
 # ---------------------------------------------------------------- validation
+
+
+def _check_finite(arr: np.ndarray, value: Any, field: str) -> None:
+    if not np.isfinite(arr).all():
+        raise InputError(field, value, "must be finite (no NaN or Inf)", _WHERE)
 
 
 def _as_float_array(value: Any, field: str) -> np.ndarray:
@@ -121,26 +171,68 @@ def _as_float_array(value: Any, field: str) -> np.ndarray:
     if raw.dtype.kind not in "fiu":
         raise InputError(field, value, "must be an array of real numbers", _WHERE)
     arr = np.ascontiguousarray(raw, dtype=np.float64)
-    if not np.isfinite(arr).all():
-        raise InputError(field, value, "must be finite (no NaN or Inf)", _WHERE)
+    _check_finite(arr, value, field)
     return arr
 
 
-def _validate_problem(M: Any, q: Any) -> tuple[np.ndarray, np.ndarray]:
+def _validate_problem(M: Any, q: Any) -> tuple[np.ndarray, np.ndarray, bool]:
+    """``(M, q, finite_checked)`` as float64 C-contiguous writeable arrays.
+
+    Arrays that already are so are used as they are (their finiteness is then checked
+    later, by the compiled Lemke call or by :func:`_check_finite`): this keeps a call cheap.
+    """
+    if (
+        type(M) is np.ndarray
+        and type(q) is np.ndarray
+        and M.dtype is _FLOAT
+        and q.dtype is _FLOAT
+        and M.ndim == 2
+        and q.ndim == 1
+        and M.shape[0] == M.shape[1] == q.shape[0]
+        and M.flags.c_contiguous
+        and q.flags.c_contiguous
+        and M.flags.writeable
+        and q.flags.writeable
+    ):
+        return M, q, False
     Mv = _as_float_array(M, "M")
     qv = _as_float_array(q, "q")
     if qv.ndim != 1:
         raise InputError("q", q, f"must be a vector of shape (n,), has shape {qv.shape}", _WHERE)
     n = qv.shape[0]
     if Mv.size == 0 and n == 0:
-        return np.zeros((0, 0)), qv
+        return np.zeros((0, 0)), np.array(qv), True
     if Mv.ndim != 2 or Mv.shape[0] != Mv.shape[1]:
         raise InputError("M", M, f"must be a square matrix, has shape {Mv.shape}", _WHERE)
     if Mv.shape[0] != n:
         raise InputError(
             "q", q, f"must have {Mv.shape[0]} entries to match M {Mv.shape}, has {n}", _WHERE
         )
-    return Mv, qv
+    # one array type for the compiled kernels (a read-only array would compile another)
+    if not Mv.flags.writeable:
+        Mv = Mv.copy()
+    if not qv.flags.writeable:
+        qv = qv.copy()
+    return Mv, qv, True
+
+
+def _validate_basis(basis: Any, n: int, kind: LCPMethod) -> np.ndarray:
+    if kind is not LCPMethod.LEMKE and kind is not LCPMethod.AUTO:
+        raise InputError(
+            "basis", basis, f"is a warm start of methods lemke and auto, not '{kind.value}'", _WHERE
+        )
+    arr = basis if type(basis) is np.ndarray else np.asarray(basis)
+    if arr.dtype != np.bool_ or arr.shape != (n,):
+        raise InputError(
+            "basis",
+            basis,
+            f"must be a boolean array of shape ({n},) (which z_i are basic), "
+            f"has dtype {arr.dtype} and shape {arr.shape}",
+            _WHERE,
+        )
+    if not (arr.flags.c_contiguous and arr.flags.writeable):
+        arr = arr.copy()
+    return arr
 
 
 def _parse_method(method: Any) -> LCPMethod:
@@ -183,7 +275,7 @@ def _vector(options: dict[str, Any], name: str, n: int, positive: bool) -> np.nd
         raise InputError(name, value, f"must have shape ({n},), has shape {v.shape}", _WHERE)
     if positive and not np.all(v > 0.0):
         raise InputError(name, value, "must have every entry > 0", _WHERE)
-    return v
+    return v if v.flags.writeable else v.copy()
 
 
 def _parse_options(options: dict[str, Any], n: int) -> _Options:
@@ -196,6 +288,12 @@ def _parse_options(options: dict[str, Any], n: int) -> _Options:
         z0=_vector(options, "z0", n, positive=False),
     )
 
+
+_FLOAT = np.dtype(np.float64)
+_KINDS: dict[Any, LCPMethod] = {**{m.value: m for m in LCPMethod}, **{m: m for m in LCPMethod}}
+_DEFAULT_OPTIONS = _parse_options({}, 0)
+_NO_GUESS = np.zeros(0, dtype=np.bool_)
+_NO_COVERING = np.zeros(0)
 
 # ---------------------------------------------------------------- result assembly
 
@@ -215,6 +313,44 @@ _OUTCOME = {
     LCPStatus.DIVERGED: "diverged (M does not suit PGS)",
 }
 
+_NOT_FINITE = "; the iterate was not finite and was replaced by zeros"
+
+
+def _result(
+    z: np.ndarray,
+    w: np.ndarray,
+    basis: np.ndarray,
+    code: int,
+    iterations: int,
+    certificate: tuple[float, float, float],
+    replaced: bool,
+    method: str,
+    label: str,
+    tol: float,
+    success_prefix: str = "",
+) -> LCPResult:
+    """Assemble the frozen result from the kernel's answer and its certificate.
+
+    ``certificate`` is ``(r, rho, projection_error)``; ``success_prefix`` starts the message
+    of a successful answer (``auto``'s ``"auto: "``).
+    """
+    r, rho, proj = certificate
+    status = STATUS_OF_CODE[code]
+    message = f"{label} {_OUTCOME[status]} ({iterations} {_UNIT[method][iterations != 1]})"
+    if replaced:
+        status = LCPStatus.FAILED_CHECK if code == CODE_SOLVED else status
+        message += _NOT_FINITE
+    if status is LCPStatus.SOLVED and not rho <= tol:
+        status = LCPStatus.FAILED_CHECK
+        message += f"; but the certificate failed: relative residual {rho:.3g} > {tol:.3g}"
+    success = status is LCPStatus.SOLVED
+    if success and success_prefix:
+        message = success_prefix + message
+    z.setflags(write=False)
+    w.setflags(write=False)
+    basis.setflags(write=False)
+    return new_result(z, w, success, status, message, iterations, r, rho, proj, tol, method, basis)
+
 
 def _finish(
     M: np.ndarray,
@@ -226,53 +362,63 @@ def _finish(
     label: str,
     tol: float,
 ) -> LCPResult:
-    """Re-check the kernel's answer and assemble the frozen result."""
-    status = STATUS_OF_CODE[code]
-    unit = _UNIT[method][0 if iterations == 1 else 1]
-    message = f"{label} {_OUTCOME[status]} ({iterations} {unit})"
-    if not np.isfinite(z).all():
-        z = np.zeros_like(q)
-        status = LCPStatus.FAILED_CHECK if code == CODE_SOLVED else status
-        message += "; the iterate was not finite and was replaced by zeros"
-    w = M @ z + q
-    r, rho = residuals(M, q, z, w)
-    if status is LCPStatus.SOLVED and not rho <= tol:
-        status = LCPStatus.FAILED_CHECK
-        message += f"; but the certificate failed: relative residual {rho:.3g} > {tol:.3g}"
-    z = z.copy()
-    z.setflags(write=False)
-    w.setflags(write=False)
-    return LCPResult(
-        z=z,
-        w=w,
-        success=status is LCPStatus.SOLVED,
-        status=status,
-        message=message,
-        iterations=int(iterations),
-        residual=r,
-        relative_residual=rho,
-        projection_error=projection_error(q, z, w),
-        tolerance=tol,
-        method=method,
-    )
+    """Re-check a (non-Lemke) kernel's answer and assemble the result; basis ``z > 0``."""
+    replaced = not np.isfinite(z).all()
+    z = np.zeros_like(q) if replaced else z.copy()
+    w = np.empty(q.shape[0])
+    cert = certificate_compiled(M, q, z, w)
+    return _result(z, w, z > 0.0, code, int(iterations), cert, replaced, method, label, tol)
 
 
 # ---------------------------------------------------------------- methods
 
 
-def _lemke(M: np.ndarray, q: np.ndarray, o: _Options, d: np.ndarray, label: str) -> LCPResult:
-    limit = o.max_pivots if o.max_pivots is not None else default_max_pivots(q.shape[0])
-    z, code, pivots = lemke_kernel(M, q, d, limit)
-    return _finish(M, q, z, code, pivots, "lemke", f"Lemke's method ({label})", o.tol)
+def _lemke(
+    M: np.ndarray,
+    q: np.ndarray,
+    o: _Options,
+    d: np.ndarray,
+    label: str,
+    warm: np.ndarray,
+    given: tuple[Any, Any],
+    auto: bool = False,
+) -> LCPResult:
+    """One compiled Lemke solve (``auto``: the first attempt of method ``auto``)."""
+    n = q.shape[0]
+    limit = o.max_pivots if o.max_pivots is not None else default_max_pivots(n)
+    z, w, basis = np.empty(n), np.empty(n), np.empty(n, dtype=np.bool_)
+    code, pivots, r, rho, proj, flags = lemke_certified(M, q, d, limit, warm, z, w, basis)
+    if flags & (FLAG_M_NOT_FINITE | FLAG_Q_NOT_FINITE):
+        field, value = ("M", given[0]) if flags & FLAG_M_NOT_FINITE else ("q", given[1])
+        raise InputError(field, value, "must be finite (no NaN or Inf)", _WHERE)
+    method = "lemke"
+    prefix = "auto: " if auto else ""
+    if flags & FLAG_TRIVIAL and auto:
+        method, label, prefix = "trivial", "z = 0", ""
+    elif flags & FLAG_WARM:
+        label = "Lemke's method (warm start from the given basis)"
+    elif flags & FLAG_WARM_REJECTED:
+        label = label[:-1] + ", after the given basis failed its check)"
+    replaced = bool(flags & FLAG_Z_NOT_FINITE)
+    result = _result(
+        z, w, basis, code, pivots, (r, rho, proj), replaced, method, label, o.tol, prefix
+    )
+    if method == "trivial":
+        return dataclasses.replace(result, message="q >= 0, so z = 0 solves the LCP")
+    return result
 
 
-def _run_lemke(M: np.ndarray, q: np.ndarray, o: _Options) -> LCPResult:
+def _run_lemke(
+    M: np.ndarray, q: np.ndarray, o: _Options, warm: np.ndarray, given: tuple[Any, Any]
+) -> LCPResult:
     if o.covering is None:
-        return _lemke(M, q, o, np.ones(q.shape[0]), "covering vector e")
-    return _lemke(M, q, o, o.covering, "given covering vector")
+        return _lemke(M, q, o, _NO_COVERING, "Lemke's method (covering vector e)", warm, given)
+    return _lemke(M, q, o, o.covering, "Lemke's method (given covering vector)", warm, given)
 
 
-def _run_pgs(M: np.ndarray, q: np.ndarray, o: _Options) -> LCPResult:
+def _run_pgs(
+    M: np.ndarray, q: np.ndarray, o: _Options, warm: np.ndarray, given: tuple[Any, Any]
+) -> LCPResult:
     n = q.shape[0]
     start = np.zeros(n) if o.z0 is None else o.z0
     limit = o.max_iterations if o.max_iterations is not None else PGS_DEFAULT_MAX_ITERATIONS
@@ -280,7 +426,9 @@ def _run_pgs(M: np.ndarray, q: np.ndarray, o: _Options) -> LCPResult:
     return _finish(M, q, z, code, sweeps, "pgs", f"PGS (omega = {o.omega:g})", o.tol)
 
 
-def _run_enumerate(M: np.ndarray, q: np.ndarray, o: _Options) -> LCPResult:
+def _run_enumerate(
+    M: np.ndarray, q: np.ndarray, o: _Options, warm: np.ndarray, given: tuple[Any, Any]
+) -> LCPResult:
     n = q.shape[0]
     if n > ENUMERATION_MAX_N:
         raise InputError(
@@ -291,11 +439,6 @@ def _run_enumerate(M: np.ndarray, q: np.ndarray, o: _Options) -> LCPResult:
         )
     z, code, tried = enumerate_kernel(M, q, o.tol)
     return _finish(M, q, z, code, tried, "enumerate", "enumeration", o.tol)
-
-
-def _trivial(M: np.ndarray, q: np.ndarray, o: _Options) -> LCPResult:
-    result = _finish(M, q, np.zeros(q.shape[0]), CODE_SOLVED, 0, "trivial", "z = 0", o.tol)
-    return dataclasses.replace(result, message="q >= 0, so z = 0 solves the LCP")
 
 
 def _alternative_coverings(n: int) -> list[tuple[str, np.ndarray]]:
@@ -312,24 +455,26 @@ def _looks_symmetric_psd(M: np.ndarray, tol: float) -> bool:
     return bool(np.min(np.linalg.eigvalsh(0.5 * (M + M.T))) >= -tol * scale)
 
 
-def _run_auto(M: np.ndarray, q: np.ndarray, o: _Options) -> LCPResult:
+def _run_auto(
+    M: np.ndarray, q: np.ndarray, o: _Options, warm: np.ndarray, given: tuple[Any, Any]
+) -> LCPResult:
     n = q.shape[0]
-    if n == 0 or float(np.min(q)) >= 0.0:
-        return _trivial(M, q, o)
-    first = _run_lemke(M, q, o)
-    if first.success:
-        return dataclasses.replace(first, message=f"auto: {first.message}")
+    d = _NO_COVERING if o.covering is None else o.covering
+    which = "covering vector e" if o.covering is None else "given covering vector"
+    first = _lemke(M, q, o, d, f"Lemke's method ({which})", warm, given, auto=True)
+    if first.success:  # also q >= 0 (method "trivial")
+        return first
     attempts = [first]
-    for label, d in _alternative_coverings(n):
-        attempts.append(_lemke(M, q, o, d, label))
+    for label, cover in _alternative_coverings(n):
+        attempts.append(_lemke(M, q, o, cover, f"Lemke's method ({label})", _NO_GUESS, given))
         if attempts[-1].success:
             return _summarise(attempts, attempts[-1])
     if _looks_symmetric_psd(M, o.tol):
-        attempts.append(_run_pgs(M, q, o))
+        attempts.append(_run_pgs(M, q, o, warm, given))
         if attempts[-1].success:
             return _summarise(attempts, attempts[-1])
     if n <= AUTO_ENUMERATION_MAX_N:
-        attempts.append(_run_enumerate(M, q, o))
+        attempts.append(_run_enumerate(M, q, o, warm, given))
         if attempts[-1].success or attempts[-1].status is LCPStatus.NO_SOLUTION_FOUND:
             return _summarise(attempts, attempts[-1])
     return _summarise(attempts, attempts[0])
@@ -341,9 +486,12 @@ def _summarise(attempts: list[LCPResult], chosen: LCPResult) -> LCPResult:
     return dataclasses.replace(chosen, message=f"auto tried: {tried}")
 
 
+_Runner = Callable[[np.ndarray, np.ndarray, _Options, np.ndarray, tuple[Any, Any]], LCPResult]
+
+
 @dataclass(frozen=True)
 class _MethodSpec:
-    run: Callable[[np.ndarray, np.ndarray, _Options], LCPResult]
+    run: _Runner
     options: frozenset[str]
 
 
