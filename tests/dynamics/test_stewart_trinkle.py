@@ -187,3 +187,30 @@ def test_scene_holds_its_step_settings() -> None:
     assert scene.timestep == 0.01 and scene.gravity == (0.0, -1.0)
     same = Scene((box,), duration=2.0, settings=scene.settings)
     assert same.settings is scene.settings and same.duration == 2.0
+
+
+def test_warm_start_keeps_the_answer_and_saves_pivots() -> None:
+    """Each island's LCP starts from the previous step's basis (keyed by its contacts):
+    the trajectory is the cold one (to 1e-12) and the pivots drop."""
+    ground = StaticGeometry.halfplane([0, 0], [0, 1], mu=MU)
+    bodies = [
+        Body(f"b{i}", Shape.box(0.2, 0.2), 1.0, position=[0.0, 0.1 + 0.2 * i]) for i in range(3)
+    ] + [Body("slider", Shape.box(0.2, 0.1), 1.0, position=[1.0, 0.05], velocity=[1.0, 0.0])]
+    settings = StepSettings(H, (0.0, -G))
+    poses = np.array([b.pose for b in bodies])
+    twists = np.array([b.twist for b in bodies])
+    cold = (poses, twists)
+    warm = (poses, twists)
+    bases: dict = {}
+    pivots = {"cold": 0, "warm": 0}
+    for _ in range(20):
+        c = step(bodies, [ground], settings, *cold)
+        w = step(bodies, [ground], settings, *warm, warm_start=bases)
+        bases = dict(w.bases)
+        pivots["cold"] += c.lcp_iterations
+        pivots["warm"] += w.lcp_iterations
+        cold, warm = (c.poses, c.twists), (w.poses, w.twists)
+        assert w.poses == pytest.approx(c.poses, abs=1e-12)
+        assert w.twists == pytest.approx(c.twists, abs=1e-12)
+    assert len(bases) == 2  # the stack and the slider
+    assert pivots["warm"] < pivots["cold"] / 2

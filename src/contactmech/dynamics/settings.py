@@ -54,6 +54,7 @@ RESTITUTION_THRESHOLD = 0.05
 LCPSolver = Callable[[np.ndarray, np.ndarray], LCPResult]
 
 _WHERE = "scene"
+_WARM_METHODS = (LCPMethod.AUTO, LCPMethod.LEMKE)
 
 
 @dataclass(frozen=True)
@@ -114,11 +115,16 @@ class RefusedLCP:
     iterations: int = 0
 
 
-def solve_lcp(settings: StepSettings, M: np.ndarray, q: np.ndarray) -> LCPResult | RefusedLCP:
+def solve_lcp(
+    settings: StepSettings, M: np.ndarray, q: np.ndarray, basis: np.ndarray | None = None
+) -> LCPResult | RefusedLCP:
     """Solve ``LCP(M, q)`` with the settings' method (an enum or a callable).
 
-    ``enumerate`` on more than ``ENUMERATION_MAX_N`` unknowns is a counted failure (the
-    step goes on), not an error that would end the run.
+    ``basis (n,)`` (bool) is a warm start for ``auto`` and ``lemke`` (the final basis of the
+    same island's LCP in the previous step; a wrong guess costs one failed check and then
+    Lemke pivots from scratch); other methods ignore it. ``enumerate`` on more than
+    ``ENUMERATION_MAX_N`` unknowns is a counted failure (the step goes on), not an error
+    that would end the run.
     """
     method = settings.lcp_method
     n = len(q)
@@ -126,7 +132,8 @@ def solve_lcp(settings: StepSettings, M: np.ndarray, q: np.ndarray) -> LCPResult
         reason = f"enumerate takes at most {ENUMERATION_MAX_N} unknowns, this LCP has {n}"
         return RefusedLCP(reason, np.zeros(n))
     if isinstance(method, LCPMethod):
-        return solve(M, q, method=method)
+        warm = basis is not None and len(basis) == n and method in _WARM_METHODS
+        return solve(M, q, method=method, basis=basis if warm else None)
     if callable(method):
         return method(M, q)
     raise AssertionError(f"unvalidated LCP method {method!r}")

@@ -25,7 +25,7 @@ from __future__ import annotations
 
 import math
 import warnings
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -40,7 +40,7 @@ from contactmech.dynamics.settings import (
     LCPSolver,
     StepSettings,
 )
-from contactmech.dynamics.stewart_trinkle import step
+from contactmech.dynamics.stewart_trinkle import IslandKey, step
 from contactmech.errors import InputError
 from contactmech.lcp import LCPMethod
 from contactmech.tolerances import DEFAULT_TOLERANCES
@@ -300,8 +300,10 @@ def simulate(
     masses = np.array([b.mass for b in scene.bodies])
     gravity = np.asarray(scene.gravity, dtype=float)
     settings = scene.settings
+    bases: Mapping[IslandKey, np.ndarray] = {}
     for i in range(n_steps):
-        result = step(scene.bodies, scene.static, settings, poses[i], twists[i])
+        result = step(scene.bodies, scene.static, settings, poses[i], twists[i], bases)
+        bases = result.bases
         poses[i + 1] = result.poses
         twists[i + 1] = result.twists
         counts[i] = len(result.contacts)

@@ -57,7 +57,7 @@ post-stabilised), which adds neither energy nor penetration; the next step start
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -90,6 +90,7 @@ __all__ = [
     "external_wrenches",
     "free_velocity",
     "integrate",
+    "island_key",
     "lcp_matrices",
     "step",
 ]
@@ -114,7 +115,8 @@ class IslandSolution:
     ``impulses (k, 2)`` net ``(c_n, f_t)``; ``sliding (k,)``; ``normal_rows (k, 3 b)`` the
     rows ``J_n`` of the island's contacts; ``failure`` the solver's message ("" if solved);
     ``lcp_size`` and ``iterations`` of the LCPs solved; ``energy_guard`` whether the island
-    was solved again without restitution.
+    was solved again without restitution; ``basis`` the final complementary basis of its
+    LCP (the warm start of the next step), or None.
     """
 
     island: Island
@@ -126,6 +128,7 @@ class IslandSolution:
     lcp_size: int = 0
     iterations: int = 0
     energy_guard: bool = False
+    basis: np.ndarray | None = None
 
 
 @dataclass(frozen=True, eq=False)
@@ -138,7 +141,8 @@ class StepResult:
     ``lcp_size`` the largest LCP solved; ``lcp_iterations`` summed over islands;
     ``energy_guards`` islands re-solved without restitution by the energy guard;
     ``correction (B, 3)`` the pose change of the position post-stabilisation (included in
-    ``poses``; :mod:`.stabilization`).
+    ``poses``; :mod:`.stabilization`); ``bases`` the final LCP basis of each island keyed
+    by :func:`island_key`, to pass as ``warm_start`` to the next step.
     """
 
     poses: np.ndarray
@@ -153,6 +157,7 @@ class StepResult:
     lcp_iterations: int = 0
     energy_guards: int = 0
     correction: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
+    bases: Mapping[IslandKey, np.ndarray] = field(default_factory=dict)
 
 
 def external_wrenches(bodies: Sequence[Body], poses: np.ndarray, gravity: np.ndarray) -> np.ndarray:
@@ -325,6 +330,27 @@ def detect(
     return detect_contacts(bodies, statics, poses, margins, settings.contact_distance)
 
 
+#: Identifies an island's LCP across steps: ``(body_a, body_b, static)`` of each contact.
+IslandKey = tuple[tuple[int, int, int], ...]
+
+
+def island_key(contacts: ContactSet, island: Island) -> IslandKey:
+    """The warm-start key of an island: its contacts' body pairs (and static index), in order.
+
+    Two steps with the same key have LCPs of the same size and meaning, so the basis of one
+    is a good first guess for the other (a resting or sliding contact keeps its mode).
+    """
+    idx = island.contacts
+    return tuple(
+        zip(
+            contacts.body_a[idx].tolist(),
+            contacts.body_b[idx].tolist(),
+            contacts.static[idx].tolist(),
+            strict=True,
+        )
+    )
+
+
 def _solve_island(
     island: Island,
     contacts: ContactSet,
@@ -333,8 +359,11 @@ def _solve_island(
     v_star: np.ndarray,
     inv_mass: np.ndarray,
     settings: StepSettings,
+    guess: np.ndarray | None = None,
 ) -> IslandSolution:
-    """Build and solve one island's LCP (with the energy guard); on failure stop its bodies."""
+    """Build and solve one island's LCP (with the energy guard); on failure stop its bodies.
+
+    ``guess`` is a warm-start basis ``(4 k,)`` for the LCP (or None)."""
     n_bodies = len(poses)
     slots = -np.ones(n_bodies, dtype=int)
     slots[island.bodies] = np.arange(len(island.bodies))
@@ -345,7 +374,9 @@ def _solve_island(
     vs = v_star[island.bodies].ravel()
     k = len(sub)
     size = 4 * k
-    z, failure, iterations, scale = _island_lcp(w, vs, jn, jt, vn, sub, settings, True)
+    z, failure, iterations, scale, basis = _island_lcp(
+        w, vs, jn, jt, vn, sub, settings, True, guess
+    )
     guarded = False
     if z is not None and np.any(sub.restitution > 0.0):
         # Energy guard: Newton restitution with friction can add energy (Kane and
@@ -353,7 +384,9 @@ def _solve_island(
         v_try, _ = apply_impulses(w, vs, jn, jt, z)
         if _kinetic(w, v_try) > _kinetic(w, vs) * (1.0 + ENERGY_SLACK) + ENERGY_SLACK:
             guarded = True
-            z, failure, its, scale = _island_lcp(w, vs, jn, jt, vn, sub, settings, False)
+            z, failure, its, scale, basis = _island_lcp(
+                w, vs, jn, jt, vn, sub, settings, False, guess
+            )
             iterations += its
     if z is None:
         return IslandSolution(
@@ -370,7 +403,16 @@ def _solve_island(
     v_island, impulses = apply_impulses(w, vs, jn, jt, z)
     sliding = z[3 * k :] > DEFAULT_TOLERANCES.lcp * scale
     return IslandSolution(
-        island, v_island.reshape(-1, 3), impulses, sliding, jn, "", size, iterations, guarded
+        island,
+        v_island.reshape(-1, 3),
+        impulses,
+        sliding,
+        jn,
+        "",
+        size,
+        iterations,
+        guarded,
+        basis,
     )
 
 
@@ -383,16 +425,20 @@ def _island_lcp(
     sub: ContactSet,
     settings: StepSettings,
     restitution: bool,
-) -> tuple[np.ndarray | None, str, int, float]:
-    """Solve the island's LCP: ``(z or None, failure message, iterations, max(1, |q|_inf))``."""
+    guess: np.ndarray | None,
+) -> tuple[np.ndarray | None, str, int, float, np.ndarray | None]:
+    """Solve the island's LCP: ``(z or None, failure message, iterations, max(1, |q|_inf),
+    final basis or None)``."""
     e = sub.restitution if restitution else np.zeros_like(sub.restitution)
     bias = contact_bias(sub.phi, vn, e, settings.timestep, settings.restitution_threshold)
     a, q = lcp_matrices(w, vs, jn, jt, bias, sub.mu)
-    result = solve_lcp(settings, a, q)
+    result = solve_lcp(settings, a, q, guess)
     scale = max(1.0, float(np.abs(q).max()))
+    iterations = int(result.iterations)
     if not result.success:
-        return None, f"{result.status.value}: {result.message}", int(result.iterations), scale
-    return np.asarray(result.z, dtype=float), "", int(result.iterations), scale
+        return None, f"{result.status.value}: {result.message}", iterations, scale, None
+    basis = getattr(result, "basis", None)
+    return np.asarray(result.z, dtype=float), "", iterations, scale, basis
 
 
 def gather(
@@ -429,14 +475,21 @@ def step(
     settings: StepSettings,
     poses: np.ndarray,
     twists: np.ndarray,
+    warm_start: Mapping[IslandKey, np.ndarray] | None = None,
 ) -> StepResult:
-    """Advance ``poses, twists (B, 3)`` by one Stewart–Trinkle step (module docstring)."""
+    """Advance ``poses, twists (B, 3)`` by one Stewart–Trinkle step (module docstring).
+
+    ``warm_start``: the ``bases`` of the previous step's result (optional; it changes the
+    pivots, not the answer).
+    """
+    warm = {} if warm_start is None else warm_start
     inv_mass, v_star = free_velocity(bodies, settings, poses, twists)
     contacts = detect(bodies, statics, settings, poses, twists, v_star)
     islands = contact_islands(len(bodies), contacts)
+    keys = [island_key(contacts, island) for island in islands]
     solutions = [
-        _solve_island(island, contacts, poses, twists, v_star, inv_mass, settings)
-        for island in islands
+        _solve_island(island, contacts, poses, twists, v_star, inv_mass, settings, warm.get(key))
+        for island, key in zip(islands, keys, strict=True)
     ]
     v_new, impulses, sliding = gather(v_star, len(contacts), solutions)
     rows = [(s.island.bodies, s.island.contacts, s.normal_rows) for s in solutions]
@@ -456,6 +509,7 @@ def step(
         lcp_iterations=sum(s.iterations for s in solutions),
         energy_guards=sum(s.energy_guard for s in solutions),
         correction=correction,
+        bases={key: s.basis for key, s in zip(keys, solutions, strict=True) if s.basis is not None},
     )
 
 
