@@ -8,9 +8,13 @@ which moves poses and leaves velocities alone. Energy bound used here, per step 
 
 where ``C_k = -sum_i m_i g . dp_i`` is the potential energy the correction added
 (``Trajectory.correction_energy``) and the second term the semi-implicit integrator's
-allowance for restitution impulses (test_validation.py). The correction itself is bounded by
-lifting every body by at most the summed initial overlap depths ``D``:
-``sum_k C_k <= |g| D sum_i m_i`` (plus the tiny penetrations of the run, ``<= 1e-6 m``).
+allowance for restitution impulses (test_validation.py). The correction of a step lifts no
+body by more than the deepest penetration ``d_k`` at its start (it removes the fraction
+beta = 0.2 of each predicted penetration; a chain of ``n`` bodies adds up at most ``n beta``
+of it), so ``C_k <= |g| d_k sum_i m_i``; from an initial overlap of depth ``d`` alone the
+total is the lift ``m |g| d`` (checked exactly below). Penetrations that arise during a run
+come from the first-order rotation of a spinning corner (``r (omega h)^2 / 2``, 0.3 mm for a
+box spinning at 7 rad/s at h = 10 ms) and are recovered the same way.
 """
 
 from __future__ import annotations
@@ -98,7 +102,7 @@ def overlapping_drops(draw: st.DrawFn) -> Scene:
     return Scene(tuple(bodies), (FLOOR,), timestep=0.01, duration=0.6)
 
 
-@settings(max_examples=15, deadline=None)
+@settings(max_examples=20, deadline=None)
 @given(overlapping_drops())
 def test_energy_bounded_from_overlapping_starts(scene: Scene) -> None:
     """The module docstring's bound, on every step and in total, from overlapping starts."""
@@ -108,8 +112,7 @@ def test_energy_bounded_from_overlapping_starts(scene: Scene) -> None:
     allowance = scene.timestep * G * (dv * masses).sum(axis=1)
     d_energy = np.diff(traj.energy)
     assert np.all(d_energy <= traj.correction_energy + allowance + 1e-9)
-    depth = sum(d for _, _, d in traj.initial_overlaps)
-    assert traj.correction_energy.sum() <= G * masses.sum() * (depth + 1e-6) + 1e-9
+    assert np.all(traj.correction_energy <= G * masses.sum() * traj.penetration + 1e-12)
     assert np.all(np.abs(traj.twists[:, :, :2]) < 10.0)  # nothing is launched
     assert traj.lcp_failures == 0
 

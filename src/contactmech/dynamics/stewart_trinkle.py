@@ -24,6 +24,8 @@ the ``2K x K`` block of ones, unknowns ``z = (c_n, beta, lambda)``::
     | diag(mu)     -Eᵀ        0 |       | 0          |
 
 then ``v+ = v* + W (J_nᵀ c_n + Dᵀ beta)``. ``lambda`` is the sliding speed of each contact.
+When every entry of the right-hand side is ``>= -ROUNDING_SLACK max(1, |q|_inf)`` the
+answer is ``z = 0`` (no solver call; the island's bodies fly free this step).
 The contact rows come from :func:`contactmech.contact.planar_jacobian` (columns ``(n, t)``):
 body ``a`` of a contact gets ``J(p, n, c_a)``, body ``b`` gets ``J(p, -n, c_b)``, so
 ``J_n v`` is the relative normal velocity (``> 0`` separating).
@@ -97,6 +99,11 @@ __all__ = [
 
 #: Relative slack of the energy guard (kinetic energy may not grow by more than this).
 ENERGY_SLACK = 1e-12
+#: An island LCP with ``q >= -ROUNDING_SLACK max(1, |q|_inf)`` is solved by ``z = 0`` without
+#: calling the solver: such ``q`` differ from ``q >= 0`` by rounding only (``-1e-17`` where
+#: a contact neither approaches nor slides), and on these degenerate problems Lemke's method
+#: can end on a secondary ray although ``z = 0`` solves them.
+ROUNDING_SLACK = 64 * float(np.finfo(float).eps)
 
 
 @dataclass(frozen=True, eq=False)
@@ -432,8 +439,10 @@ def _island_lcp(
     e = sub.restitution if restitution else np.zeros_like(sub.restitution)
     bias = contact_bias(sub.phi, vn, e, settings.timestep, settings.restitution_threshold)
     a, q = lcp_matrices(w, vs, jn, jt, bias, sub.mu)
-    result = solve_lcp(settings, a, q, guess)
     scale = max(1.0, float(np.abs(q).max()))
+    if np.all(q >= -ROUNDING_SLACK * scale):  # z = 0 solves it up to the rounding of q
+        return np.zeros(len(q)), "", 0, scale, np.zeros(len(q), dtype=bool)
+    result = solve_lcp(settings, a, q, guess)
     iterations = int(result.iterations)
     if not result.success:
         return None, f"{result.status.value}: {result.message}", iterations, scale, None

@@ -7,7 +7,7 @@ Format (SI units, radians; optional keys show their defaults)::
     gravity: [0, -9.81]             # m/s^2
     restitution_threshold: 0.05     # m/s: restitution only at impacts faster than this
     contact_distance: 0.0001        # m: "in contact" below this signed distance
-    baumgarte: 0.2                  # fraction of a penetration removed per step
+    baumgarte: 0.2                  # fraction of a penetration removed per step (positions)
     lcp_method: auto                # auto | lemke | enumerate (pgs cannot solve these LCPs)
     description: free text
     static:                         # immovable geometry, world coordinates
@@ -30,7 +30,8 @@ Format (SI units, radians; optional keys show their defaults)::
 
 Two surfaces in contact use ``mu = sqrt(mu_a mu_b)`` (so a body on geometry with the same
 ``mu`` sees exactly that ``mu``) and ``restitution = max(e_a, e_b)``. Bodies may overlap at
-the start (they are pushed apart). Every error (unknown key, NaN, negative mass, unknown
+the start: they are pushed apart at the position level, without gaining speed, and the run
+warns once naming them and the depth. Every error (unknown key, NaN, negative mass, unknown
 shape, non-convex polygon, ...) is one :class:`~contactmech.errors.InputError` naming the
 file, the body and the field.
 """
