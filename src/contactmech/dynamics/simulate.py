@@ -7,8 +7,15 @@ counters ``steps``, ``lcp_failures`` (never silently ignored: each one is counte
 message kept) and ``max_penetration``.
 
 Energy: ``E = sum_i (m_i |v_i|^2 / 2 + I_i omega_i^2 / 2 - m_i g . p_i)`` (kinetic plus
-gravitational potential). Without applied forces it never increases: free flight under
-semi-implicit Euler loses ``m |g|^2 h^2 / 2`` per step, and contact impulses dissipate.
+gravitational potential). Without applied forces and restitution it never increases except
+by the position correction: free flight under semi-implicit Euler loses ``m |g|^2 h^2 / 2``
+per step, contact impulses dissipate, and the correction of a penetration adds only the
+potential energy of the lift, ``Trajectory.correction_energy`` (``m |g| d`` to lift a body
+out of an initial overlap of depth ``d``; :mod:`.stabilization`).
+
+Safeguards: runs of more than ``max_steps`` (:data:`MAX_STEPS`, 10^6) steps are refused
+before they start, naming the step count; bodies that overlap at ``t = 0`` give one
+:class:`OverlapWarning` naming them and the depth (also the first of ``messages``).
 
 >>> from contactmech.dynamics.bodies import Body, Shape, StaticGeometry
 >>> ground = StaticGeometry.halfplane([0, 0], [0, 1], mu=0.5)
