@@ -214,3 +214,36 @@ def test_warm_start_keeps_the_answer_and_saves_pivots() -> None:
         assert w.twists == pytest.approx(c.twists, abs=1e-12)
     assert len(bases) == 2  # the stack and the slider
     assert pivots["warm"] < pivots["cold"] / 2
+
+
+def test_contact_rows_equal_planar_jacobian_columns() -> None:
+    """The vectorised rows are exactly planar_jacobian's columns for both bodies
+    (J(p, n, c_a) for body a, J(p, -n, c_b) for body b), on random contacts."""
+    from contactmech.contact import planar_jacobian
+
+    rng = np.random.default_rng(7)
+    k, n_bodies = 12, 4
+    angle = rng.uniform(-np.pi, np.pi, k)
+    a = rng.integers(0, n_bodies, k)
+    b = np.where(rng.random(k) < 0.5, -1, (a + 1 + rng.integers(0, n_bodies - 1, k)) % n_bodies)
+    cs = ContactSet(
+        a,
+        b,
+        np.where(b < 0, 0, -1),
+        rng.normal(size=(k, 2)),
+        np.column_stack([np.cos(angle), np.sin(angle)]),
+        np.zeros(k),
+        np.ones(k),
+        np.zeros(k),
+    )
+    poses = rng.normal(size=(n_bodies, 3))
+    slots = np.array([2, 0, 3, 1])
+    jn, jt = contact_rows(cs, poses, slots, 3 * n_bodies)
+    for c in range(k):
+        expect_n, expect_t = np.zeros(3 * n_bodies), np.zeros(3 * n_bodies)
+        for body, normal in ((a[c], cs.normal[c]), (b[c], -cs.normal[c])):
+            if body >= 0:
+                j = planar_jacobian(cs.point[c], normal, poses[body, :2])
+                expect_n[3 * slots[body] : 3 * slots[body] + 3] = j[:, 0]
+                expect_t[3 * slots[body] : 3 * slots[body] + 3] = j[:, 1]
+        assert np.array_equal(jn[c], expect_n) and np.array_equal(jt[c], expect_t)

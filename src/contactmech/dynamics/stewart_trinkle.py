@@ -64,7 +64,6 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from contactmech.contact import planar_jacobian
 from contactmech.dynamics.bodies import Body, StaticGeometry
 from contactmech.dynamics.detection import ContactSet, detect_contacts
 from contactmech.dynamics.point_mass import ContactMode
@@ -186,21 +185,26 @@ def contact_rows(
     """Normal and tangent rows ``J_n, J_t`` ``(K, n_dof)`` of the contacts.
 
     ``slots (B,)`` gives each body's position in the island's velocity vector (``-1`` if
-    absent); body ``i`` occupies entries ``3 slot .. 3 slot + 2``.
+    absent); body ``i`` occupies entries ``3 slot .. 3 slot + 2``. Body ``a`` of a contact
+    gets the columns of :func:`~contactmech.contact.planar_jacobian` ``(p, n, c_a)``:
+    ``(n, r_a x n)`` and ``(t, r_a x t)`` with ``t = (-n_y, n_x)``, ``r_a = p - c_a``; body
+    ``b`` gets those of ``(p, -n, c_b)``, i.e. ``(-n, r_b x -n)`` and ``(-t, r_b x -t)``.
     """
     k = len(contacts)
     jn = np.zeros((k, n_dof))
     jt = np.zeros((k, n_dof))
-    for c in range(k):
-        p, n = contacts.point[c], contacts.normal[c]
-        for body, normal in ((contacts.body_a[c], n), (contacts.body_b[c], -n)):
-            if body < 0:
-                continue
-            j = planar_jacobian(p, normal, poses[body, :2])
-            s = 3 * int(slots[body])
-            jn[c, s : s + 3] = j[:, 0]
-            jt[c, s : s + 3] = j[:, 1]
-    return jn, jt
+    n = contacts.normal
+    t = np.column_stack([-n[:, 1], n[:, 0]])
+    rows = np.arange(k)
+    for bodies, sign in ((contacts.body_a, 1.0), (contacts.body_b, -1.0)):
+        has = bodies >= 0
+        r = contacts.point[has] - poses[bodies[has], :2]
+        col = 3 * slots[bodies[has]]
+        for out, axis in ((jn, sign * n[has]), (jt, sign * t[has])):
+            out[rows[has], col] = axis[:, 0]
+            out[rows[has], col + 1] = axis[:, 1]
+            out[rows[has], col + 2] = cross2(r, axis)
+    return jn + 0.0, jt + 0.0
 
 
 def contact_bias(
