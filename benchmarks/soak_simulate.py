@@ -129,7 +129,7 @@ def soak(scene: Scene, steps: int, chunk: int = 10_000, verbose: bool = False) -
         report.lcp_failures += traj.lcp_failures
         report.failed_steps += traj.failed_steps
         if traj.lcp_failures and not report.first_failure:
-            report.first_failure = next((m for m in traj.messages if m.startswith("t =")), "")
+            report.first_failure = traj.failure_messages[0] if traj.failure_messages else ""
         report.max_penetration = max(report.max_penetration, float(traj.penetration.max()))
         excess = energy_excess(current, traj)
         report.max_energy_excess = max(report.max_energy_excess, float(excess.max(initial=-1)))

@@ -16,7 +16,8 @@ from __future__ import annotations
 
 from contactmech import lcp
 from contactmech.contact import Contact, ContactModel
-from contactmech.dynamics.simulate import Scene, Trajectory, simulate
+from contactmech.dynamics.settings import StepSettings
+from contactmech.dynamics.simulate import OverlapWarning, Scene, Trajectory, simulate
 from contactmech.errors import ContactMechError, FileFormatError, InputError
 from contactmech.files.grasp_file import load_grasps
 from contactmech.files.push_file import PushProblem, load_push
@@ -61,9 +62,11 @@ __all__ = [
     "LCPResult",
     "LCPStatus",
     "LimitSurface",
+    "OverlapWarning",
     "PlanarFinger",
     "PushProblem",
     "Scene",
+    "StepSettings",
     "Tolerances",
     "Trajectory",
     "__version__",

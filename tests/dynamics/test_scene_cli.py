@@ -180,7 +180,9 @@ def test_overlap_at_start_is_one_warning_line(
     assert main(["simulate", str(write(tmp_path, text)), "--json"]) == 0
     out, err = capsys.readouterr()
     assert err.count("\n") == 1 and "warning: bodies overlap at t = 0: 'box' and 'tri' by" in err
-    assert json.loads(out)["initial_overlaps"][0]["a"] == "box"
+    report = json.loads(out)
+    assert report["initial_overlaps"][0]["a"] == "box"
+    assert report["lcp_failure_messages"] == []
 
 
 def test_pgs_is_refused_when_the_scene_is_read(

@@ -102,7 +102,7 @@ def summary(scene: Scene, traj: Trajectory) -> dict[str, Any]:
         "timestep": scene.timestep,
         "steps": traj.steps,
         "lcp_failures": traj.lcp_failures,
-        "lcp_failure_messages": list(traj.messages),
+        "lcp_failure_messages": list(traj.failure_messages),
         "lcp_failed_steps": traj.failed_steps,
         "initial_overlaps": [
             {"a": a, "b": b, "depth": depth} for a, b, depth in traj.initial_overlaps
@@ -208,7 +208,7 @@ def _run_scene(scene: Scene, duration: float | None, max_steps: int = MAX_STEPS)
         else:  # not ours: hand it back to the warnings machinery
             warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
     if traj.lcp_failures:
-        first = next((m for m in traj.messages if m.startswith("t = ")), "")
+        first = traj.failure_messages[0] if traj.failure_messages else ""
         _warn(
             f"the LCP failed {traj.lcp_failures} times on {traj.failed_steps} of "
             f"{traj.steps} steps (each failed island was stopped for its step); first: {first}"

@@ -4,6 +4,7 @@
 - :mod:`.bodies`: shapes, mass properties, bodies, static geometry, material combination.
 - :mod:`.collision`, :mod:`.broadphase`, :mod:`.detection`: contact detection.
 - :mod:`.stewart_trinkle`: the velocity-level LCP and the time step (Algorithm 1).
+- :mod:`.stabilization`: position post-stabilisation of penetrations (no energy added).
 - :mod:`.simulate`: :class:`Scene`, :class:`Trajectory`, :func:`simulate`, energy.
 - :mod:`.settings`: :class:`StepSettings` and the choice of LCP solver.
 - :mod:`.explain`: one step as data (contacts, modes, impulses).
@@ -13,12 +14,23 @@ from __future__ import annotations
 
 from contactmech.dynamics.bodies import Body, Shape, ShapeType, StaticGeometry
 from contactmech.dynamics.point_mass import ContactMode, PointMassResult, point_mass
-from contactmech.dynamics.simulate import Scene, Trajectory, energy, simulate
+from contactmech.dynamics.settings import LCPSolver
+from contactmech.dynamics.simulate import (
+    MAX_STEPS,
+    OverlapWarning,
+    Scene,
+    Trajectory,
+    energy,
+    simulate,
+)
 from contactmech.dynamics.stewart_trinkle import StepResult, StepSettings, step
 
 __all__ = [
+    "MAX_STEPS",
     "Body",
     "ContactMode",
+    "LCPSolver",
+    "OverlapWarning",
     "PointMassResult",
     "Scene",
     "Shape",

@@ -188,6 +188,11 @@ class Trajectory:
     failed_steps: int = 0
     initial_overlaps: tuple[tuple[str, str, float], ...] = ()
 
+    @property
+    def failure_messages(self) -> tuple[str, ...]:
+        """The LCP failure messages of ``messages`` (without the overlap warning)."""
+        return self.messages[1:] if self.initial_overlaps else self.messages
+
     def final_state(self) -> list[dict[str, Any]]:
         """The last pose and twist of every body, as JSON-able dicts."""
         return [
