@@ -102,3 +102,18 @@ def test_material_combination() -> None:
     assert combine_friction(0.25, 1.0) == pytest.approx(0.5)
     assert combine_friction(0.0, 0.8) == 0.0
     assert combine_restitution(0.0, 0.6) == 0.6
+
+
+@pytest.mark.parametrize(
+    "make",
+    [
+        lambda: Body("x", Shape.circle(1.0), 1.0, position=[1e200, 0.0]),
+        lambda: Body("x", Shape.box(1e300, 1.0), 1.0),
+        lambda: Body("x", Shape.circle(1.0), 1e160),
+        lambda: Shape.polygon([[0, 0], [1e200, 0], [0, 1]]),
+    ],
+)
+def test_values_beyond_physical_ranges_are_refused(make) -> None:
+    """Issue 13 §2: sizes and positions near 1e308 overflowed to NaN angles; now refused."""
+    with pytest.raises(InputError, match="beyond the accepted magnitude"):
+        make()

@@ -42,6 +42,7 @@ import numpy as np
 from contactmech.errors import InputError
 from contactmech.spatial import cross2, perp, rot2
 from contactmech.tolerances import DEFAULT_TOLERANCES
+from contactmech.validation import MAX_MAGNITUDE
 
 __all__ = [
     "Body",
@@ -92,6 +93,10 @@ def _convex_ccw(vertices: Any, where: str) -> np.ndarray:
         raise InputError("vertices", vertices, "must be at least 3 points [x, y]", where)
     if not np.all(np.isfinite(p)):
         raise InputError("vertices", vertices, "must be finite", where)
+    if float(np.abs(p).max()) > MAX_MAGNITUDE:
+        raise InputError(
+            "vertices", vertices, f"is beyond the accepted magnitude {MAX_MAGNITUDE:g}", where
+        )
     scale = float(np.abs(p).max())
     area2 = float(cross2(p, np.roll(p, -1, axis=0)).sum())
     if abs(area2) <= DEFAULT_TOLERANCES.zero_length * max(scale, 1.0) ** 2:
@@ -290,6 +295,8 @@ def _finite(value: Any, key: str, where: str) -> float:
         raise InputError(key, value, "must be a number", where) from None
     if not math.isfinite(x):
         raise InputError(key, value, "must be finite", where)
+    if abs(x) > MAX_MAGNITUDE:
+        raise InputError(key, value, f"is beyond the accepted magnitude {MAX_MAGNITUDE:g}", where)
     return x
 
 
@@ -316,5 +323,7 @@ def _vec2(value: Any, key: str, where: str) -> np.ndarray:
         raise InputError(key, value, "must have 2 entries", where)
     if not np.all(np.isfinite(arr)):
         raise InputError(key, value, "must be finite", where)
+    if float(np.abs(arr).max()) > MAX_MAGNITUDE:
+        raise InputError(key, value, f"is beyond the accepted magnitude {MAX_MAGNITUDE:g}", where)
     arr.setflags(write=False)
     return arr
