@@ -7,8 +7,15 @@ counters ``steps``, ``lcp_failures`` (never silently ignored: each one is counte
 message kept) and ``max_penetration``.
 
 Energy: ``E = sum_i (m_i |v_i|^2 / 2 + I_i omega_i^2 / 2 - m_i g . p_i)`` (kinetic plus
-gravitational potential). Without applied forces it never increases: free flight under
-semi-implicit Euler loses ``m |g|^2 h^2 / 2`` per step, and contact impulses dissipate.
+gravitational potential). Without applied forces and restitution it never increases except
+by the position correction: free flight under semi-implicit Euler loses ``m |g|^2 h^2 / 2``
+per step, contact impulses dissipate, and the correction of a penetration adds only the
+potential energy of the lift, ``Trajectory.correction_energy`` (``m |g| d`` to lift a body
+out of an initial overlap of depth ``d``; :mod:`.stabilization`).
+
+Safeguards: runs of more than ``max_steps`` (:data:`MAX_STEPS`, 10^6) steps are refused
+before they start, naming the step count; bodies that overlap at ``t = 0`` give one
+:class:`OverlapWarning` naming them and the depth (also the first of ``messages``).
 
 >>> from contactmech.dynamics.bodies import Body, Shape, StaticGeometry
 >>> ground = StaticGeometry.halfplane([0, 0], [0, 1], mu=0.5)
@@ -24,91 +31,132 @@ early.)
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+import warnings
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
+from contactmech.constants import STANDARD_GRAVITY
 from contactmech.dynamics.bodies import Body, StaticGeometry
 from contactmech.dynamics.detection import detect_contacts
-from contactmech.dynamics.stewart_trinkle import (
+from contactmech.dynamics.settings import (
     BAUMGARTE,
     RESTITUTION_THRESHOLD,
+    LCPSolver,
     StepSettings,
-    step,
 )
+from contactmech.dynamics.stewart_trinkle import IslandKey, step
 from contactmech.errors import InputError
+from contactmech.lcp import LCPMethod
 from contactmech.tolerances import DEFAULT_TOLERANCES
+from contactmech.validation import nonnegative_float, positive_int
 
-__all__ = ["Scene", "Trajectory", "energy", "simulate"]
+__all__ = [
+    "MAX_STEPS",
+    "OverlapWarning",
+    "Scene",
+    "Trajectory",
+    "energy",
+    "initial_overlaps",
+    "simulate",
+    "step_count",
+]
 
 #: At most this many LCP failure messages are kept in a trajectory (all are counted).
 MAX_MESSAGES = 20
+#: Default cap on the steps of one run (``simulate(max_steps=...)``, ``--max-steps``): a
+#: million steps of a small scene take minutes in this pure-Python step and the trajectory of
+#: ten bodies holds about 0.5 GB.
+MAX_STEPS = 1_000_000
+#: Overlaps at ``t = 0`` deeper than this (m) are reported (float rounding of a stack built
+#: edge to edge is far below it).
+OVERLAP_DEPTH = 1e-9
 
 
-@dataclass(frozen=True, eq=False)
+class OverlapWarning(UserWarning):
+    """Bodies overlap at the start of a simulation (they will be pushed apart)."""
+
+
+@dataclass(frozen=True, eq=False, init=False)
 class Scene:
-    """A planar scene: ``bodies``, ``static`` geometry, ``timestep`` h (s), ``duration`` (s),
-    ``gravity`` (m/s^2), the restitution threshold (m/s) and the contact distance (m)."""
+    """A planar scene: ``bodies``, ``static`` geometry, ``duration`` (s) and the step
+    ``settings`` (:class:`StepSettings`).
+
+    Built as ``Scene(bodies, static, timestep=..., duration=..., gravity=...,
+    restitution_threshold=..., contact_distance=..., lcp_method=..., baumgarte=...)``, whose
+    keywords fill the settings, or ``Scene(bodies, static, duration=..., settings=s)``.
+    The settings' fields read as attributes of the scene (``scene.timestep``, ...). Every
+    value is validated here (``lcp_method="lemkee"`` raises :class:`InputError`).
+    """
 
     bodies: tuple[Body, ...]
-    static: tuple[StaticGeometry, ...] = ()
-    timestep: float = 0.001
-    duration: float = 1.0
-    gravity: tuple[float, float] = (0.0, -9.81)
-    restitution_threshold: float = RESTITUTION_THRESHOLD
-    contact_distance: float = DEFAULT_TOLERANCES.contact_distance
-    lcp_method: str = "auto"
-    baumgarte: float = BAUMGARTE
+    static: tuple[StaticGeometry, ...]
+    duration: float
+    settings: StepSettings
 
-    def __post_init__(self) -> None:
-        object.__setattr__(self, "bodies", tuple(self.bodies))
-        object.__setattr__(self, "static", tuple(self.static))
-        _check(self.timestep > 0, "timestep", self.timestep, "must be > 0")
-        _check(self.duration >= 0, "duration", self.duration, "must be >= 0")
-        g = tuple(float(x) for x in self.gravity)
-        _check(
-            len(g) == 2 and all(map(math.isfinite, g)),
-            "gravity",
-            self.gravity,
-            "must be 2 finite numbers",
-        )
-        object.__setattr__(self, "gravity", g)
-        _check(
-            self.restitution_threshold >= 0,
-            "restitution_threshold",
-            self.restitution_threshold,
-            "must be >= 0",
-        )
-        _check(
-            self.contact_distance >= 0, "contact_distance", self.contact_distance, "must be >= 0"
-        )
-        _check(0 <= self.baumgarte <= 1, "baumgarte", self.baumgarte, "must be in [0, 1]")
+    def __init__(
+        self,
+        bodies: Sequence[Body],
+        static: Sequence[StaticGeometry] = (),
+        timestep: float = 0.001,
+        duration: float = 1.0,
+        gravity: Any = (0.0, -STANDARD_GRAVITY),
+        restitution_threshold: float = RESTITUTION_THRESHOLD,
+        contact_distance: float = DEFAULT_TOLERANCES.contact_distance,
+        lcp_method: LCPMethod | str | LCPSolver = LCPMethod.AUTO,
+        baumgarte: float = BAUMGARTE,
+        *,
+        settings: StepSettings | None = None,
+    ) -> None:
+        set_ = object.__setattr__
+        set_(self, "bodies", tuple(bodies))
+        set_(self, "static", tuple(static))
+        set_(self, "duration", nonnegative_float(duration, "duration", "scene"))
+        if settings is None:
+            settings = StepSettings(
+                timestep, gravity, contact_distance, restitution_threshold, baumgarte, lcp_method
+            )
+        set_(self, "settings", settings)
         names = [b.name for b in self.bodies]
         for name in names:
-            _check(names.count(name) == 1, "name", name, "body names must be unique")
+            if names.count(name) != 1:
+                raise InputError("name", name, "body names must be unique", where="scene")
 
     @property
-    def settings(self) -> StepSettings:
-        """The :class:`StepSettings` of this scene."""
-        return StepSettings(
-            self.timestep,
-            self.gravity,
-            self.contact_distance,
-            self.restitution_threshold,
-            self.baumgarte,
-            self.lcp_method,
-        )
+    def timestep(self) -> float:
+        """``h`` (s)."""
+        return self.settings.timestep
+
+    @property
+    def gravity(self) -> tuple[float, float]:
+        """Gravity ``(2,)`` (m/s^2)."""
+        return self.settings.gravity
+
+    @property
+    def restitution_threshold(self) -> float:
+        """Approach speed (m/s) above which restitution applies."""
+        return self.settings.restitution_threshold
+
+    @property
+    def contact_distance(self) -> float:
+        """Signed distance (m) below which two surfaces are in contact."""
+        return self.settings.contact_distance
+
+    @property
+    def lcp_method(self) -> LCPMethod | str | LCPSolver:
+        """The LCP method (an :class:`~contactmech.lcp.LCPMethod` or a callable)."""
+        return self.settings.lcp_method
+
+    @property
+    def baumgarte(self) -> float:
+        """Fraction of a penetration removed per step."""
+        return self.settings.baumgarte
 
     @property
     def names(self) -> tuple[str, ...]:
         return tuple(b.name for b in self.bodies)
-
-
-def _check(ok: bool, key: str, value: Any, reason: str) -> None:
-    if not ok:
-        raise InputError(key, value, reason, where="scene")
 
 
 @dataclass(frozen=True, eq=False)
@@ -118,7 +166,10 @@ class Trajectory:
     ``times (T,)``; ``poses (T, B, 3)`` ``(x, y, theta)``; ``twists (T, B, 3)``; ``energy
     (T,)`` (J); ``contact_counts (steps,)`` and ``penetration (steps,)`` (m, deepest contact
     at the start of each step); counters ``steps``, ``lcp_failures``, ``max_penetration``,
-    ``max_lcp_size``; ``messages`` of the first LCP failures.
+    ``max_lcp_size``; ``messages``: the overlap warning (if any) and the first LCP failures;
+    ``correction_energy (steps,)`` (J) the potential energy the position correction added
+    in each step (:mod:`.stabilization`); ``failed_steps`` the number of steps with an LCP
+    failure; ``initial_overlaps`` ``(a, b, depth)`` of :func:`initial_overlaps`.
     """
 
     names: tuple[str, ...]
@@ -133,6 +184,14 @@ class Trajectory:
     max_penetration: float
     max_lcp_size: int
     messages: tuple[str, ...] = ()
+    correction_energy: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    failed_steps: int = 0
+    initial_overlaps: tuple[tuple[str, str, float], ...] = ()
+
+    @property
+    def failure_messages(self) -> tuple[str, ...]:
+        """The LCP failure messages of ``messages`` (without the overlap warning)."""
+        return self.messages[1:] if self.initial_overlaps else self.messages
 
     def final_state(self) -> list[dict[str, Any]]:
         """The last pose and twist of every body, as JSON-able dicts."""
@@ -161,19 +220,81 @@ def energy(
     return (kinetic - m * (poses[..., :2] @ g)).sum(axis=-1)
 
 
+def step_count(scene: Scene, duration: float | None = None, max_steps: int = MAX_STEPS) -> int:
+    """``round(duration / timestep)``, refused up front (with the count) above ``max_steps``.
+
+    >>> from contactmech.dynamics.bodies import Body, Shape
+    >>> scene = Scene((Body("b", Shape.circle(0.1), 1.0),), timestep=0.001, duration=2.0)
+    >>> step_count(scene)
+    2000
+    >>> try:
+    ...     step_count(scene, 1e9)
+    ... except InputError as exc:
+    ...     print(exc.reason[:55])
+    needs 1e+12 steps of 0.001 s, above max_steps = 1000000
+    """
+    total = scene.duration if duration is None else duration
+    total = nonnegative_float(total, "duration", "scene")
+    limit = positive_int(max_steps, "max_steps", "scene")
+    ratio = total / scene.timestep
+    if not ratio <= limit + 0.5:
+        shown = f"{ratio:.6g}" if math.isfinite(ratio) else "more than 1e+308"
+        raise InputError(
+            "duration",
+            total,
+            f"needs {shown} steps of {scene.timestep:g} s, above max_steps = {limit} "
+            "(raise the limit with --max-steps or max_steps=)",
+            "scene",
+        )
+    return round(ratio)
+
+
+def initial_overlaps(scene: Scene) -> list[tuple[str, str, float]]:
+    """Pairs that overlap at ``t = 0`` deeper than :data:`OVERLAP_DEPTH`: ``(a, b, depth)``
+    (``b`` is ``static i`` for static geometry), deepest first."""
+    contacts = detect_contacts(
+        scene.bodies,
+        scene.static,
+        np.array([b.pose for b in scene.bodies]),
+        np.zeros(len(scene.bodies)),
+        0.0,
+    )
+    deepest: dict[tuple[str, str], float] = {}
+    for k in np.flatnonzero(contacts.phi < -OVERLAP_DEPTH).tolist():
+        a = scene.names[int(contacts.body_a[k])]
+        j = int(contacts.body_b[k])
+        b = scene.names[j] if j >= 0 else f"static {int(contacts.static[k])}"
+        deepest[(a, b)] = max(deepest.get((a, b), 0.0), -float(contacts.phi[k]))
+    return sorted(((a, b, d) for (a, b), d in deepest.items()), key=lambda r: -r[2])
+
+
+def overlap_message(overlaps: Sequence[tuple[str, str, float]]) -> str:
+    """One line naming the overlapping pairs and their depths."""
+    pairs = ", ".join(f"'{a}' and {_other(b)} by {d:.3g} m" for a, b, d in overlaps)
+    return (
+        f"bodies overlap at t = 0: {pairs}; they are pushed apart at the position level "
+        "(no kinetic energy is added)"
+    )
+
+
+def _other(name: str) -> str:
+    return name if name.startswith("static ") else f"'{name}'"
+
+
 def simulate(
     scene: Scene,
     duration: float | None = None,
     on_step: Callable[[int], None] | None = None,
+    max_steps: int = MAX_STEPS,
 ) -> Trajectory:
     """Run ``scene`` for ``duration`` (default ``scene.duration``) seconds.
 
-    ``on_step(i)`` is called after each step (e.g. a progress bar).
+    ``on_step(i)`` is called after each step (e.g. a progress bar). More than ``max_steps``
+    steps (default :data:`MAX_STEPS`) are refused before the run starts
+    (:func:`step_count`). Bodies overlapping at ``t = 0`` give one :class:`OverlapWarning`
+    (also the first entry of ``messages``).
     """
-    total = scene.duration if duration is None else float(duration)
-    if not (math.isfinite(total) and total >= 0):
-        raise InputError("duration", duration, "must be finite and >= 0")
-    n_steps = round(total / scene.timestep)
+    n_steps = step_count(scene, duration, max_steps)
     n_bodies = len(scene.bodies)
     poses = np.zeros((n_steps + 1, n_bodies, 3))
     twists = np.zeros((n_steps + 1, n_bodies, 3))
@@ -181,17 +302,28 @@ def simulate(
     twists[0] = [b.twist for b in scene.bodies]
     counts = np.zeros(n_steps, dtype=int)
     penetration = np.zeros(n_steps)
-    failures = size = 0
+    lifted = np.zeros(n_steps)
+    failures = failed_steps = size = 0
     messages: list[str] = []
+    overlaps = initial_overlaps(scene) if n_bodies else []
+    if overlaps:
+        messages.append(overlap_message(overlaps))
+        warnings.warn(messages[0], OverlapWarning, stacklevel=2)
+    masses = np.array([b.mass for b in scene.bodies])
+    gravity = np.asarray(scene.gravity, dtype=float)
     settings = scene.settings
+    bases: Mapping[IslandKey, np.ndarray] = {}
     for i in range(n_steps):
-        result = step(scene.bodies, scene.static, settings, poses[i], twists[i])
+        result = step(scene.bodies, scene.static, settings, poses[i], twists[i], bases)
+        bases = result.bases
         poses[i + 1] = result.poses
         twists[i + 1] = result.twists
         counts[i] = len(result.contacts)
         if len(result.contacts):
             penetration[i] = max(0.0, -float(result.contacts.phi.min()))
+            lifted[i] = -float(masses @ (result.correction[:, :2] @ gravity))
         failures += result.lcp_failures
+        failed_steps += result.lcp_failures > 0
         size = max(size, result.lcp_size)
         if result.messages and len(messages) < MAX_MESSAGES:
             messages.extend(f"t = {(i + 1) * scene.timestep:.6g} s: {m}" for m in result.messages)
@@ -214,4 +346,7 @@ def simulate(
         max_penetration=max(deepest, float(penetration.max(initial=0.0))),
         max_lcp_size=size,
         messages=tuple(messages[:MAX_MESSAGES]),
+        correction_energy=lifted,
+        failed_steps=failed_steps,
+        initial_overlaps=tuple(overlaps),
     )

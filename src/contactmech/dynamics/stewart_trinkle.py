@@ -1,8 +1,18 @@
 """Stewart–Trinkle time stepping: the velocity-level LCP with impulses (notes §2.4.2, errata).
 
-One step of length ``h`` (Algorithm 1 of the notes): **detect** contacts at ``q``; **build**
-the LCP of each island; **solve** it; **integrate** ``q+ = q + h v+`` (semi-implicit Euler,
-as the errata require; the printed ``q + h v`` lets bodies sink).
+One step of length ``h`` (Algorithm 1 of the notes), each stage one function of this module,
+called in order by :func:`step`:
+
+1. :func:`free_velocity`: ``v* = v + h W f_e``;
+2. :func:`detect`: contacts at ``q`` with a speculative margin;
+3. :func:`contact_islands`, then ``_solve_island`` per island: build its LCP, solve it
+   (energy guard, failure fallback) -> :class:`IslandSolution`; :func:`gather` scatters the
+   answers into ``v+``;
+4. :func:`integrate`: ``q+ = q + h v+`` (semi-implicit Euler, as the errata require; the
+   printed ``q + h v`` lets bodies sink);
+5. :func:`~contactmech.dynamics.stabilization.stabilize_positions`: contacts that started the
+   step penetrating are pushed out at the position level (Cline and Pai 2003), adding no
+   kinetic energy.
 
 LCP of one island with ``K`` contacts (errata §2.4; impulses as unknowns). With ``W = M^-1``
 (``M = diag(m, m, I)`` per body), free velocity ``v* = v + h W f_e``, normal rows ``J_n
@@ -14,6 +24,8 @@ the ``2K x K`` block of ones, unknowns ``z = (c_n, beta, lambda)``::
     | diag(mu)     -Eᵀ        0 |       | 0          |
 
 then ``v+ = v* + W (J_nᵀ c_n + Dᵀ beta)``. ``lambda`` is the sliding speed of each contact.
+When every entry of the right-hand side is ``>= -ROUNDING_SLACK max(1, |q|_inf)`` the
+answer is ``z = 0`` (no solver call; the island's bodies fly free this step).
 The contact rows come from :func:`contactmech.contact.planar_jacobian` (columns ``(n, t)``):
 body ``a`` of a contact gets ``J(p, n, c_a)``, body ``b`` gets ``J(p, -n, c_b)``, so
 ``J_n v`` is the relative normal velocity (``> 0`` separating).
@@ -23,13 +35,14 @@ Normal-row bias ``b`` (per contact, signed distance ``phi``, pre-step normal vel
 
 * resting or slow contacts: ``b = phi / h`` for ``phi >= 0`` (the gap may close in this step
   but not be crossed: no penetration, and a body resting at ``phi = 0`` gets exactly ``v+_n =
-  0``, so it cannot creep), and ``b = beta_B phi / h`` for ``phi < 0`` (a Baumgarte-like
-  fraction ``beta_B =`` :data:`BAUMGARTE` of the penetration is removed per step: the
-  anti-drift term);
+  0``, so it cannot creep), and ``b = 0`` for ``phi < 0``: the velocity rows only stop the
+  approach and never push bodies out of a penetration (a Baumgarte term ``beta phi / h``
+  here would turn penetration into kinetic energy: a box started 1 cm inside the floor
+  jumped 0.2 m); the position stage removes penetrations instead;
 * impacts (restitution ``e > 0``, ``u`` above the restitution threshold and ``phi <= u h``, so
   the gap closes within the step): ``b = -e u`` (Newton's law ``v+_n >= e u``; the errata's
-  ``eps J_n v`` term), or the Baumgarte term if that is larger. Restitution is applied only
-  at impacts, never to resting contacts (which would jitter).
+  ``eps J_n v`` term), also when ``phi < 0``. Restitution is applied only at impacts, never
+  to resting contacts (which would jitter).
 
 Energy guard: Newton's restitution law combined with Coulomb friction can *add* kinetic
 energy (Kane and Levinson's example; Stronge, *Impact Mechanics*, §5). When an island's
@@ -38,22 +51,29 @@ solved again with ``e = 0``; with a bias ``b >= 0`` the impulses are provably di
 (``c^T J v+ = -c_n b - mu lambda c_n <= 0``). Such re-solves are counted.
 
 Islands: bodies connected through body-body contacts share one LCP; static geometry does not
-connect. A failed LCP (``success`` false) is counted and reported in the step result; the
-fallback stops the island's bodies (``v+ = 0``), which adds neither energy nor penetration.
+connect. A failed LCP (``success`` false) is counted and its message kept in the step result
+(:func:`~contactmech.dynamics.simulate.simulate` totals them; the CLI warns and ``--strict``
+exits 1); the fallback stops the island's bodies for that step (``v+ = 0``, positions still
+post-stabilised), which adds neither energy nor penetration; the next step starts afresh.
 """
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from contactmech.contact import planar_jacobian
 from contactmech.dynamics.bodies import Body, StaticGeometry
 from contactmech.dynamics.detection import ContactSet, detect_contacts
 from contactmech.dynamics.point_mass import ContactMode
-from contactmech.lcp import solve
+from contactmech.dynamics.settings import (
+    BAUMGARTE,
+    RESTITUTION_THRESHOLD,
+    StepSettings,
+    solve_lcp,
+)
+from contactmech.dynamics.stabilization import stabilize_positions
 from contactmech.spatial import cross2, rot2
 from contactmech.tolerances import DEFAULT_TOLERANCES
 
@@ -61,6 +81,7 @@ __all__ = [
     "BAUMGARTE",
     "RESTITUTION_THRESHOLD",
     "Island",
+    "IslandSolution",
     "StepResult",
     "StepSettings",
     "apply_impulses",
@@ -68,29 +89,20 @@ __all__ = [
     "contact_islands",
     "contact_rows",
     "external_wrenches",
+    "free_velocity",
+    "integrate",
+    "island_key",
     "lcp_matrices",
     "step",
 ]
 
-#: Fraction of a penetration removed per step by the normal-row bias (dimensionless).
-BAUMGARTE = 0.2
 #: Relative slack of the energy guard (kinetic energy may not grow by more than this).
 ENERGY_SLACK = 1e-12
-#: Approach speed (m/s) above which a contact counts as an impact and restitution applies.
-RESTITUTION_THRESHOLD = 0.05
-
-
-@dataclass(frozen=True)
-class StepSettings:
-    """Parameters of a step: ``timestep`` h (s), ``gravity`` (m/s^2, ``(2,)``), the contact
-    distance (m), restitution threshold (m/s), Baumgarte fraction and LCP method."""
-
-    timestep: float
-    gravity: tuple[float, float] = (0.0, -9.81)
-    contact_distance: float = DEFAULT_TOLERANCES.contact_distance
-    restitution_threshold: float = RESTITUTION_THRESHOLD
-    baumgarte: float = BAUMGARTE
-    lcp_method: str = "auto"
+#: An island LCP with ``q >= -ROUNDING_SLACK max(1, |q|_inf)`` is solved by ``z = 0`` without
+#: calling the solver: such ``q`` differ from ``q >= 0`` by rounding only (``-1e-17`` where
+#: a contact neither approaches nor slides), and on these degenerate problems Lemke's method
+#: can end on a secondary ray although ``z = 0`` solves them.
+ROUNDING_SLACK = 64 * float(np.finfo(float).eps)
 
 
 @dataclass(frozen=True, eq=False)
@@ -102,6 +114,30 @@ class Island:
 
 
 @dataclass(frozen=True, eq=False)
+class IslandSolution:
+    """The velocity-level answer of one island (stage 3 of :func:`step`).
+
+    ``island``; ``twists (b, 3)`` after the contact impulses (zero after a failure);
+    ``impulses (k, 2)`` net ``(c_n, f_t)``; ``sliding (k,)``; ``normal_rows (k, 3 b)`` the
+    rows ``J_n`` of the island's contacts; ``failure`` the solver's message ("" if solved);
+    ``lcp_size`` and ``iterations`` of the LCPs solved; ``energy_guard`` whether the island
+    was solved again without restitution; ``basis`` the final complementary basis of its
+    LCP (the warm start of the next step), or None.
+    """
+
+    island: Island
+    twists: np.ndarray
+    impulses: np.ndarray
+    sliding: np.ndarray
+    normal_rows: np.ndarray
+    failure: str = ""
+    lcp_size: int = 0
+    iterations: int = 0
+    energy_guard: bool = False
+    basis: np.ndarray | None = None
+
+
+@dataclass(frozen=True, eq=False)
 class StepResult:
     """Outcome of one step.
 
@@ -109,7 +145,10 @@ class StepResult:
     ``impulses (K, 2)`` net contact impulses ``(c_n, beta_+ - beta_-)`` in N s along
     ``(n, t)``; ``modes`` per contact; ``lcp_failures`` and their ``messages``; ``islands``;
     ``lcp_size`` the largest LCP solved; ``lcp_iterations`` summed over islands;
-    ``energy_guards`` islands re-solved without restitution by the energy guard.
+    ``energy_guards`` islands re-solved without restitution by the energy guard;
+    ``correction (B, 3)`` the pose change of the position post-stabilisation (included in
+    ``poses``; :mod:`.stabilization`); ``bases`` the final LCP basis of each island keyed
+    by :func:`island_key`, to pass as ``warm_start`` to the next step.
     """
 
     poses: np.ndarray
@@ -123,6 +162,8 @@ class StepResult:
     lcp_size: int = 0
     lcp_iterations: int = 0
     energy_guards: int = 0
+    correction: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
+    bases: Mapping[IslandKey, np.ndarray] = field(default_factory=dict)
 
 
 def external_wrenches(bodies: Sequence[Body], poses: np.ndarray, gravity: np.ndarray) -> np.ndarray:
@@ -144,21 +185,26 @@ def contact_rows(
     """Normal and tangent rows ``J_n, J_t`` ``(K, n_dof)`` of the contacts.
 
     ``slots (B,)`` gives each body's position in the island's velocity vector (``-1`` if
-    absent); body ``i`` occupies entries ``3 slot .. 3 slot + 2``.
+    absent); body ``i`` occupies entries ``3 slot .. 3 slot + 2``. Body ``a`` of a contact
+    gets the columns of :func:`~contactmech.contact.planar_jacobian` ``(p, n, c_a)``:
+    ``(n, r_a x n)`` and ``(t, r_a x t)`` with ``t = (-n_y, n_x)``, ``r_a = p - c_a``; body
+    ``b`` gets those of ``(p, -n, c_b)``, i.e. ``(-n, r_b x -n)`` and ``(-t, r_b x -t)``.
     """
     k = len(contacts)
     jn = np.zeros((k, n_dof))
     jt = np.zeros((k, n_dof))
-    for c in range(k):
-        p, n = contacts.point[c], contacts.normal[c]
-        for body, normal in ((contacts.body_a[c], n), (contacts.body_b[c], -n)):
-            if body < 0:
-                continue
-            j = planar_jacobian(p, normal, poses[body, :2])
-            s = 3 * int(slots[body])
-            jn[c, s : s + 3] = j[:, 0]
-            jt[c, s : s + 3] = j[:, 1]
-    return jn, jt
+    n = contacts.normal
+    t = np.column_stack([-n[:, 1], n[:, 0]])
+    rows = np.arange(k)
+    for bodies, sign in ((contacts.body_a, 1.0), (contacts.body_b, -1.0)):
+        has = bodies >= 0
+        r = contacts.point[has] - poses[bodies[has], :2]
+        col = 3 * slots[bodies[has]]
+        for out, axis in ((jn, sign * n[has]), (jt, sign * t[has])):
+            out[rows[has], col] = axis[:, 0]
+            out[rows[has], col + 1] = axis[:, 1]
+            out[rows[has], col + 2] = cross2(r, axis)
+    return jn + 0.0, jt + 0.0
 
 
 def contact_bias(
@@ -167,21 +213,20 @@ def contact_bias(
     restitution: np.ndarray,
     h: float,
     threshold: float = RESTITUTION_THRESHOLD,
-    baumgarte: float = BAUMGARTE,
 ) -> np.ndarray:
     """Normal-row bias ``b (K,)`` from gaps, pre-step normal velocities and restitution.
 
-    See the module docstring. All arguments ``(K,)`` except the scalars.
+    ``b = max(phi, 0) / h``, or ``-e u`` at an impact (module docstring). All arguments
+    ``(K,)`` except the scalars. A penetration (``phi < 0``) gets ``b = 0``: the velocity
+    rows never push bodies apart; :mod:`.stabilization` removes it at the position level.
 
     >>> contact_bias(np.array([0.001, -0.001, 0.0]), np.array([0.0, 0.0, -2.0]),
     ...              np.array([0.0, 0.0, 0.5]), h=0.01).round(12).tolist()
-    [0.1, -0.02, -1.0]
+    [0.1, 0.0, -1.0]
     """
     approach = -normal_velocity
-    gap = np.where(phi >= 0.0, phi, baumgarte * phi) / h
     impact = (restitution > 0.0) & (approach > threshold) & (phi <= approach * h)
-    bounce = np.minimum(-restitution * approach, np.minimum(gap, 0.0))
-    return np.where(impact, bounce, gap)
+    return np.where(impact, -restitution * approach, np.maximum(phi, 0.0) / h) + 0.0
 
 
 def lcp_matrices(
@@ -269,11 +314,172 @@ def contact_islands(n_bodies: int, contacts: ContactSet) -> list[Island]:
     return islands
 
 
-def _solve(a: np.ndarray, q: np.ndarray, method: str) -> tuple[np.ndarray | None, str, int]:
-    result = solve(a, q, method=method)
+def free_velocity(
+    bodies: Sequence[Body], settings: StepSettings, poses: np.ndarray, twists: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """Inverse masses ``W (B, 3)`` and the free velocity ``v* = v + h W f_e`` ``(B, 3)``."""
+    inv_mass = np.array([[1 / b.mass, 1 / b.mass, 1 / b.inertia] for b in bodies]).reshape(-1, 3)
+    gravity = np.asarray(settings.gravity, dtype=float)
+    f_e = external_wrenches(bodies, poses, gravity)
+    return inv_mass, twists + settings.timestep * inv_mass * f_e
+
+
+def detect(
+    bodies: Sequence[Body],
+    statics: Sequence[StaticGeometry],
+    settings: StepSettings,
+    poses: np.ndarray,
+    twists: np.ndarray,
+    v_star: np.ndarray,
+) -> ContactSet:
+    """Contacts at ``poses`` with a speculative margin per body: how far it can move in
+    this step, ``h (max(|v|, |v*|) + max(|omega|, |omega*|) r)`` (``r`` its bounding radius)."""
+    radii = np.array([b.shape.radius for b in bodies])
+    speed = np.maximum(np.hypot(twists[:, 0], twists[:, 1]), np.hypot(v_star[:, 0], v_star[:, 1]))
+    spin = np.maximum(np.abs(twists[:, 2]), np.abs(v_star[:, 2]))
+    margins = settings.timestep * (speed + spin * radii)
+    return detect_contacts(bodies, statics, poses, margins, settings.contact_distance)
+
+
+#: Identifies an island's LCP across steps: ``(body_a, body_b, static)`` of each contact.
+IslandKey = tuple[tuple[int, int, int], ...]
+
+
+def island_key(contacts: ContactSet, island: Island) -> IslandKey:
+    """The warm-start key of an island: its contacts' body pairs (and static index), in order.
+
+    Two steps with the same key have LCPs of the same size and meaning, so the basis of one
+    is a good first guess for the other (a resting or sliding contact keeps its mode).
+    """
+    idx = island.contacts
+    return tuple(
+        zip(
+            contacts.body_a[idx].tolist(),
+            contacts.body_b[idx].tolist(),
+            contacts.static[idx].tolist(),
+            strict=True,
+        )
+    )
+
+
+def _solve_island(
+    island: Island,
+    contacts: ContactSet,
+    poses: np.ndarray,
+    twists: np.ndarray,
+    v_star: np.ndarray,
+    inv_mass: np.ndarray,
+    settings: StepSettings,
+    guess: np.ndarray | None = None,
+) -> IslandSolution:
+    """Build and solve one island's LCP (with the energy guard); on failure stop its bodies.
+
+    ``guess`` is a warm-start basis ``(4 k,)`` for the LCP (or None)."""
+    n_bodies = len(poses)
+    slots = -np.ones(n_bodies, dtype=int)
+    slots[island.bodies] = np.arange(len(island.bodies))
+    sub = _subset(contacts, island.contacts)
+    jn, jt = contact_rows(sub, poses, slots, 3 * len(island.bodies))
+    w = inv_mass[island.bodies].ravel()
+    vn = jn @ twists[island.bodies].ravel()
+    vs = v_star[island.bodies].ravel()
+    k = len(sub)
+    size = 4 * k
+    z, failure, iterations, scale, basis = _island_lcp(
+        w, vs, jn, jt, vn, sub, settings, True, guess
+    )
+    guarded = False
+    if z is not None and np.any(sub.restitution > 0.0):
+        # Energy guard: Newton restitution with friction can add energy (Kane and
+        # Levinson); if these impulses would, the island is solved again inelastically.
+        v_try, _ = apply_impulses(w, vs, jn, jt, z)
+        if _kinetic(w, v_try) > _kinetic(w, vs) * (1.0 + ENERGY_SLACK) + ENERGY_SLACK:
+            guarded = True
+            z, failure, its, scale, basis = _island_lcp(
+                w, vs, jn, jt, vn, sub, settings, False, guess
+            )
+            iterations += its
+    if z is None:
+        return IslandSolution(
+            island,
+            np.zeros((len(island.bodies), 3)),
+            np.zeros((k, 2)),
+            np.zeros(k, dtype=bool),
+            jn,
+            f"LCP of {size} unknowns failed ({failure}); island stopped",
+            size,
+            iterations,
+            guarded,
+        )
+    v_island, impulses = apply_impulses(w, vs, jn, jt, z)
+    sliding = z[3 * k :] > DEFAULT_TOLERANCES.lcp * scale
+    return IslandSolution(
+        island,
+        v_island.reshape(-1, 3),
+        impulses,
+        sliding,
+        jn,
+        "",
+        size,
+        iterations,
+        guarded,
+        basis,
+    )
+
+
+def _island_lcp(
+    w: np.ndarray,
+    vs: np.ndarray,
+    jn: np.ndarray,
+    jt: np.ndarray,
+    vn: np.ndarray,
+    sub: ContactSet,
+    settings: StepSettings,
+    restitution: bool,
+    guess: np.ndarray | None,
+) -> tuple[np.ndarray | None, str, int, float, np.ndarray | None]:
+    """Solve the island's LCP: ``(z or None, failure message, iterations, max(1, |q|_inf),
+    final basis or None)``."""
+    e = sub.restitution if restitution else np.zeros_like(sub.restitution)
+    bias = contact_bias(sub.phi, vn, e, settings.timestep, settings.restitution_threshold)
+    a, q = lcp_matrices(w, vs, jn, jt, bias, sub.mu)
+    scale = max(1.0, float(np.abs(q).max()))
+    if np.all(q >= -ROUNDING_SLACK * scale):  # z = 0 solves it up to the rounding of q
+        return np.zeros(len(q)), "", 0, scale, np.zeros(len(q), dtype=bool)
+    result = solve_lcp(settings, a, q, guess)
+    iterations = int(result.iterations)
     if not result.success:
-        return None, f"{result.status.value}: {result.message}", int(result.iterations)
-    return np.asarray(result.z, dtype=float), "", int(result.iterations)
+        return None, f"{result.status.value}: {result.message}", iterations, scale, None
+    basis = getattr(result, "basis", None)
+    return np.asarray(result.z, dtype=float), "", iterations, scale, basis
+
+
+def gather(
+    v_star: np.ndarray, n_contacts: int, solutions: Sequence[IslandSolution]
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Scatter the islands' answers: twists ``(B, 3)`` (``v*`` for bodies without contacts),
+    impulses ``(K, 2)`` and sliding flags ``(K,)``."""
+    twists = v_star.copy()
+    impulses = np.zeros((n_contacts, 2))
+    sliding = np.zeros(n_contacts, dtype=bool)
+    for s in solutions:
+        twists[s.island.bodies] = s.twists
+        impulses[s.island.contacts] = s.impulses
+        sliding[s.island.contacts] = s.sliding
+    return twists, impulses, sliding
+
+
+def integrate(poses: np.ndarray, twists: np.ndarray, h: float) -> np.ndarray:
+    """Semi-implicit Euler: ``q+ = q + h v+`` ``(B, 3)`` (errata §2.4)."""
+    return poses + h * twists
+
+
+def contact_modes(impulses: np.ndarray, sliding: np.ndarray) -> tuple[ContactMode, ...]:
+    """Separating (no normal impulse), sliding (``lambda > 0``) or sticking, per contact."""
+    return tuple(
+        ContactMode.SEPARATING if cn <= 0.0 else ContactMode.SLIDING if s else ContactMode.STICKING
+        for cn, s in zip(impulses[:, 0].tolist(), sliding.tolist(), strict=True)
+    )
 
 
 def step(
@@ -282,84 +488,41 @@ def step(
     settings: StepSettings,
     poses: np.ndarray,
     twists: np.ndarray,
+    warm_start: Mapping[IslandKey, np.ndarray] | None = None,
 ) -> StepResult:
-    """Advance ``poses, twists (B, 3)`` by one Stewart–Trinkle step (module docstring)."""
-    h = settings.timestep
-    gravity = np.asarray(settings.gravity, dtype=float)
-    inv_mass = np.array([[1 / b.mass, 1 / b.mass, 1 / b.inertia] for b in bodies]).reshape(-1, 3)
-    radii = np.array([b.shape.radius for b in bodies])
-    v_star = twists + h * inv_mass * external_wrenches(bodies, poses, gravity)
+    """Advance ``poses, twists (B, 3)`` by one Stewart–Trinkle step (module docstring).
 
-    # 1. detect contacts (speculative margin: how far each body can move in this step)
-    speed = np.maximum(np.hypot(twists[:, 0], twists[:, 1]), np.hypot(v_star[:, 0], v_star[:, 1]))
-    spin = np.maximum(np.abs(twists[:, 2]), np.abs(v_star[:, 2]))
-    margins = h * (speed + spin * radii)
-    contacts = detect_contacts(bodies, statics, poses, margins, settings.contact_distance)
-
-    v_new = v_star.copy()
-    impulses = np.zeros((len(contacts), 2))
-    sliding = np.zeros(len(contacts), dtype=bool)
-    failures: list[str] = []
-    size = iterations = guarded = 0
+    ``warm_start``: the ``bases`` of the previous step's result (optional; it changes the
+    pivots, not the answer).
+    """
+    warm = {} if warm_start is None else warm_start
+    inv_mass, v_star = free_velocity(bodies, settings, poses, twists)
+    contacts = detect(bodies, statics, settings, poses, twists, v_star)
     islands = contact_islands(len(bodies), contacts)
-    for island in islands:
-        # 2. build the island's LCP
-        slots = -np.ones(len(bodies), dtype=int)
-        slots[island.bodies] = np.arange(len(island.bodies))
-        sub = _subset(contacts, island.contacts)
-        jn, jt = contact_rows(sub, poses, slots, 3 * len(island.bodies))
-        w = inv_mass[island.bodies].ravel()
-        v0 = twists[island.bodies].ravel()
-        vs = v_star[island.bodies].ravel()
-        restitution = sub.restitution
-        for attempt in range(2):
-            bias = contact_bias(
-                sub.phi, jn @ v0, restitution, h, settings.restitution_threshold, settings.baumgarte
-            )
-            a, q = lcp_matrices(w, vs, jn, jt, bias, sub.mu)
-            size = max(size, len(q))
-            # 3. solve it
-            z, message, its = _solve(a, q, settings.lcp_method)
-            iterations += its
-            if z is None or attempt == 1 or not np.any(restitution > 0.0):
-                break
-            # Energy guard: Newton restitution with friction can add energy (Kane and
-            # Levinson); if these impulses would, the island is solved again inelastically.
-            v_try, _ = apply_impulses(w, vs, jn, jt, z)
-            if _kinetic(w, v_try) <= _kinetic(w, vs) * (1.0 + ENERGY_SLACK) + ENERGY_SLACK:
-                break
-            restitution = np.zeros_like(restitution)
-            guarded += 1
-        if z is None:
-            failures.append(f"LCP of {len(q)} unknowns failed ({message}); island stopped")
-            v_new[island.bodies] = 0.0
-            continue
-        v_island, imp = apply_impulses(w, vs, jn, jt, z)
-        v_new[island.bodies] = v_island.reshape(-1, 3)
-        impulses[island.contacts] = imp
-        k = len(sub)
-        sliding[island.contacts] = z[3 * k :] > DEFAULT_TOLERANCES.lcp * max(
-            1.0, float(np.abs(q).max())
-        )
-
-    # 4. integrate (semi-implicit Euler)
-    new_poses = poses + h * v_new
-    modes = tuple(
-        ContactMode.SEPARATING if cn <= 0.0 else ContactMode.SLIDING if s else ContactMode.STICKING
-        for cn, s in zip(impulses[:, 0].tolist(), sliding.tolist(), strict=True)
-    )
+    keys = [island_key(contacts, island) for island in islands]
+    solutions = [
+        _solve_island(island, contacts, poses, twists, v_star, inv_mass, settings, warm.get(key))
+        for island, key in zip(islands, keys, strict=True)
+    ]
+    v_new, impulses, sliding = gather(v_star, len(contacts), solutions)
+    rows = [(s.island.bodies, s.island.contacts, s.normal_rows) for s in solutions]
+    correction, failed = stabilize_positions(v_new, inv_mass, contacts, rows, settings)
+    new_poses = integrate(poses, v_new, settings.timestep) + correction
+    failures = tuple(s.failure for s in solutions if s.failure) + failed
     return StepResult(
-        new_poses,
-        v_new,
-        contacts,
-        impulses,
-        modes,
-        len(failures),
-        tuple(failures),
-        len(islands),
-        size,
-        iterations,
-        guarded,
+        poses=new_poses,
+        twists=v_new,
+        contacts=contacts,
+        impulses=impulses,
+        modes=contact_modes(impulses, sliding),
+        lcp_failures=len(failures),
+        messages=failures,
+        islands=len(islands),
+        lcp_size=max((s.lcp_size for s in solutions), default=0),
+        lcp_iterations=sum(s.iterations for s in solutions),
+        energy_guards=sum(s.energy_guard for s in solutions),
+        correction=correction,
+        bases={key: s.basis for key, s in zip(keys, solutions, strict=True) if s.basis is not None},
     )
 
 
