@@ -377,11 +377,6 @@ OTHERS = [
         SCENE,
         ["--duration", "1e200"],
         "'--duration'",
-        marks=pytest.mark.xfail(
-            strict=True,
-            reason="cli/simulate.py + dynamics: --duration 1e200 allocates 1e203 samples: "
-            "ValueError 'Maximum allowed dimension exceeded' (exit 1); needs the step cap of §1",
-        ),
         id="simulate-option-duration-1e200",
     ),
     pytest.param(
@@ -390,11 +385,6 @@ OTHERS = [
         SCENE,
         ["--duration", "1e308"],
         "'--duration'",
-        marks=pytest.mark.xfail(
-            strict=True,
-            reason="cli/simulate.py: round(1e308 / timestep) overflows (OverflowError, only "
-            "caught as a numerical failure)",
-        ),
         id="simulate-option-duration-1e308",
     ),
     pytest.param(
@@ -403,11 +393,6 @@ OTHERS = [
         _replace(SCENE, "duration: 0.004", "duration: 1e100"),
         [],
         "'duration'",
-        marks=pytest.mark.xfail(
-            strict=True,
-            reason="files/scene_file.py + dynamics: duration 1e100 (1e103 steps) is ValueError "
-            "'Maximum allowed dimension exceeded' (exit 1); needs the step cap of §1",
-        ),
         id="scene-duration-1e100",
     ),
     pytest.param(

@@ -38,6 +38,7 @@ from contactmech.dynamics.simulate import (
 )
 from contactmech.errors import InputError
 from contactmech.files.scene_file import load_scene
+from contactmech.validation import nonnegative_float
 
 __all__ = [
     "DEMO_SCENE",
@@ -192,9 +193,7 @@ class _LateProgress:
 
 
 def _run_scene(scene: Scene, duration: float | None, max_steps: int = MAX_STEPS) -> Trajectory:
-    total = scene.duration if duration is None else duration
-    if not (np.isfinite(total) and total >= 0):
-        raise InputError("--duration", duration, "must be finite and >= 0")
+    total = scene.duration if duration is None else nonnegative_float(duration, "--duration")
     progress = _LateProgress(step_count(scene, total, max_steps))
     try:
         with warnings.catch_warnings(record=True) as caught:
