@@ -182,3 +182,28 @@ def test_p_matrix_claims_are_true(name: str, problem: tuple[np.ndarray, np.ndarr
         np.testing.assert_allclose(r.z, oracle.z, atol=1e-6 * scale)
     elif suite.general:
         pytest.fail(f"{name} failed on a P-matrix: {r.message}")
+    else:
+        # PGS need not converge on a non-symmetric P-matrix, but its failure must be honest
+        # (a failing status whose certificate really fails), and where PSOR provably
+        # converges (row diagonal dominance with off-diagonal sums <= diag / 2, a contraction
+        # by at least 2 per sweep; Cottle-Pang-Stone 1992 §5.2) it must not fail at all.
+        assert r.status in (LCPStatus.ITERATION_LIMIT, LCPStatus.DIVERGED), r.message
+        assert r.relative_residual > r.tolerance
+        off = np.abs(M).sum(axis=1) - np.abs(np.diag(M))
+        assert not np.all(off <= 0.5 * np.diag(M)), f"PGS failed on a dominant M: {r.message}"
+
+
+def test_pgs_solves_diagonally_dominant_p_matrices() -> None:
+    # The dominant case of the property above, drawn often enough to exercise it.
+    rng = np.random.default_rng(5)
+    for _ in range(50):
+        n = int(rng.integers(1, 7))
+        d = rng.uniform(0.5, 3.0, n)
+        B = rng.uniform(-1.0, 1.0, (n, n))
+        S = B - B.T  # skew: M = D + S is a P-matrix; scaled below to be dominant as well
+        M = np.diag(d) + S * 0.5 * float(np.min(d / np.maximum(np.abs(S).sum(axis=1), 1e-9)))
+        q = rng.uniform(-3.0, 3.0, n)
+        r = SUITES["pgs"].solve(M, q)
+        assert r.success, r.message
+        oracle = lcp.solve(M, q, "enumerate")
+        np.testing.assert_allclose(r.z, oracle.z, atol=1e-8 * max(1.0, np.abs(oracle.z).max()))

@@ -276,26 +276,31 @@ def _lemke_pivoting(
     width = n + 2
     rhs = n + 1
     artificial = 2 * n
-    T = np.empty((n, width))
+    work = np.empty(n * width + 2 * n + width)  # one allocation: T, key, col, row
+    T = work[: n * width].reshape((n, width))
+    key = work[n * width : n * width + n]
+    col = work[n * width + n : n * width + 2 * n]
+    row = work[n * width + 2 * n :]
+    labels = np.empty(6 * n + 3, np.int64)  # one allocation for the bookkeeping
+    rowlabel = labels[:n]
+    collabel = labels[n : 2 * n + 1]
+    rowpos = labels[2 * n + 1 : 4 * n + 2]
+    colpos = labels[4 * n + 2 :]
+    cand = np.empty(n, np.int64)
     for i in range(n):
         for j in range(n):
             T[i, j] = -M[i, j]
         T[i, n] = -d[i]
         T[i, rhs] = q[i]
-    rowlabel = np.arange(n)  # w_i basic in row i
-    collabel = np.empty(n + 1, np.int64)
-    rowpos = np.full(2 * n + 1, -1, np.int64)
-    colpos = np.full(2 * n + 1, -1, np.int64)
+    rowpos[:] = -1
+    colpos[:] = -1
     for i in range(n):
+        rowlabel[i] = i  # w_i basic in row i
         rowpos[i] = i
         collabel[i] = n + i
         colpos[n + i] = i
     collabel[n] = artificial
     colpos[artificial] = n
-    cand = np.empty(n, np.int64)
-    key = np.empty(n)
-    col = np.empty(n)
-    row = np.empty(width)
 
     # first pivot: z0 enters; the lexicographically smallest [q_i, e_i] / d_i leaves
     for i in range(n):
@@ -391,24 +396,41 @@ def lemke_compiled(
         ``(n,)`` bool, which ``z_i`` are basic in the final basis (for the next warm start).
     """
     n = q.shape[0]
-    z = np.zeros(n)
-    basis = np.zeros(n, np.bool_)
+    z = np.empty(n)
+    basis = np.empty(n, np.bool_)
+    code, pivots = _lemke_into(M, q, d, max_pivots, warm_basis, z, basis)
+    return z, code, pivots, basis
+
+
+@numba.njit(cache=True)
+def _lemke_into(
+    M: np.ndarray,
+    q: np.ndarray,
+    d: np.ndarray,
+    max_pivots: int,
+    warm_basis: np.ndarray,
+    z: np.ndarray,
+    basis: np.ndarray,
+) -> tuple[int, int]:
+    """:func:`lemke_compiled` writing into ``z`` and ``basis``; ``warm_basis`` may be empty."""
+    n = q.shape[0]
     q_min = np.inf
     for i in range(n):
         q_min = min(q_min, q[i])
+        z[i] = 0.0
+        basis[i] = False
     if n == 0 or q_min >= 0.0:
-        return z, CODE_SOLVED, 0, basis
+        return CODE_SOLVED, 0
     guessed = False
-    for i in range(n):
+    for i in range(warm_basis.shape[0]):
         if warm_basis[i]:
             guessed = True
             break
     if guessed and warm_start(M, q, warm_basis, z):
         for i in range(n):
             basis[i] = warm_basis[i]
-        return z, CODE_SOLVED, 0, basis
-    code, pivots = _lemke_pivoting(M, q, d, max_pivots, z, basis)
-    return z, code, pivots, basis
+        return CODE_SOLVED, 0
+    return _lemke_pivoting(M, q, d, max_pivots, z, basis)
 
 
 FLAG_M_NOT_FINITE = 1
@@ -457,22 +479,18 @@ def lemke_certified(
         return CODE_SOLVED, 0, 0.0, 0.0, 0.0, flags
     if d.shape[0] == 0:
         d = np.ones(n)
-    guessed = warm_basis.shape[0] != 0
-    if not guessed:
-        warm_basis = np.zeros(n, np.bool_)
+    code, pivots = _lemke_into(M, q, d, max_pivots, warm_basis, z, basis)
     q_min = np.inf
     for i in range(n):
         q_min = min(q_min, q[i])
-    z_out, code, pivots, basis_out = lemke_compiled(M, q, d, max_pivots, warm_basis)
     if n == 0 or q_min >= 0.0:
         flags |= FLAG_TRIVIAL
-    elif guessed:
+    elif warm_basis.shape[0] != 0 and warm_basis.any():
         flags |= FLAG_WARM if pivots == 0 else FLAG_WARM_REJECTED
     for i in range(n):
-        if not math.isfinite(z_out[i]):
+        if not math.isfinite(z[i]):
             flags |= FLAG_Z_NOT_FINITE
-    for i in range(n):
-        z[i] = 0.0 if flags & FLAG_Z_NOT_FINITE else z_out[i]
-        basis[i] = basis_out[i]
+    if flags & FLAG_Z_NOT_FINITE:
+        z[:] = 0.0
     r, rho, proj = certificate_compiled(M, q, z, w)
     return code, pivots, r, rho, proj, flags

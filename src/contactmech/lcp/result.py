@@ -163,17 +163,19 @@ def new_result(
     """
     result = _new(LCPResult)
     result.__dict__.update(
-        z=z,
-        w=w,
-        success=success,
-        status=status,
-        message=message,
-        iterations=iterations,
-        residual=residual,
-        relative_residual=relative_residual,
-        projection_error=projection_error,
-        tolerance=tolerance,
-        method=method,
-        basis=basis,
+        {
+            "z": z,
+            "w": w,
+            "success": success,
+            "status": status,
+            "message": message,
+            "iterations": iterations,
+            "residual": residual,
+            "relative_residual": relative_residual,
+            "projection_error": projection_error,
+            "tolerance": tolerance,
+            "method": method,
+            "basis": basis,
+        }
     )
     return result

@@ -131,10 +131,10 @@ def solve(
     """
     Mv, qv, checked = _validate_problem(M, q)
     try:
-        kind = _KINDS[method]
+        kind, spec = _SPEC_OF[method]
     except (KeyError, TypeError):
         kind = _parse_method(method)
-    spec = _METHODS[kind]
+        spec = _METHODS[kind]
     if options:
         for name, value in options.items():
             if name not in spec.options:
@@ -149,10 +149,15 @@ def solve(
     else:
         opts = _DEFAULT_OPTIONS
     warm = _NO_GUESS if basis is None else _validate_basis(basis, qv.shape[0], kind)
-    if not checked and kind is not LCPMethod.LEMKE and kind is not LCPMethod.AUTO:
+    if not checked and not spec.lemke_first:
         _check_finite(Mv, M, "M")  # Lemke's compiled call checks this itself
         _check_finite(qv, q, "q")
     return spec.run(Mv, qv, opts, warm, (M, q))
+
+
+# Module constants for the hot path (an Enum member lookup or hash is a Python-level call).
+_SOLVED = LCPStatus.SOLVED
+_FAILED_CHECK = LCPStatus.FAILED_CHECK
 
 
 # ---------------------------------------------------------------- validation
@@ -189,10 +194,8 @@ def _validate_problem(M: Any, q: Any) -> tuple[np.ndarray, np.ndarray, bool]:
         and M.ndim == 2
         and q.ndim == 1
         and M.shape[0] == M.shape[1] == q.shape[0]
-        and M.flags.c_contiguous
-        and q.flags.c_contiguous
-        and M.flags.writeable
-        and q.flags.writeable
+        and M.flags.carray  # C-contiguous, aligned and writeable
+        and q.flags.carray
     ):
         return M, q, False
     Mv = _as_float_array(M, "M")
@@ -217,7 +220,7 @@ def _validate_problem(M: Any, q: Any) -> tuple[np.ndarray, np.ndarray, bool]:
 
 
 def _validate_basis(basis: Any, n: int, kind: LCPMethod) -> np.ndarray:
-    if kind is not LCPMethod.LEMKE and kind is not LCPMethod.AUTO:
+    if not _METHODS[kind].lemke_first:
         raise InputError(
             "basis", basis, f"is a warm start of methods lemke and auto, not '{kind.value}'", _WHERE
         )
@@ -290,7 +293,6 @@ def _parse_options(options: dict[str, Any], n: int) -> _Options:
 
 
 _FLOAT = np.dtype(np.float64)
-_KINDS: dict[Any, LCPMethod] = {**{m.value: m for m in LCPMethod}, **{m: m for m in LCPMethod}}
 _DEFAULT_OPTIONS = _parse_options({}, 0)
 _NO_GUESS = np.zeros(0, dtype=np.bool_)
 _NO_COVERING = np.zeros(0)
@@ -313,6 +315,8 @@ _OUTCOME = {
     LCPStatus.DIVERGED: "diverged (M does not suit PGS)",
 }
 
+_OUTCOME_OF_CODE = tuple(_OUTCOME[status] for status in STATUS_OF_CODE)
+
 _NOT_FINITE = "; the iterate was not finite and was replaced by zeros"
 
 
@@ -322,7 +326,9 @@ def _result(
     basis: np.ndarray,
     code: int,
     iterations: int,
-    certificate: tuple[float, float, float],
+    r: float,
+    rho: float,
+    proj: float,
     replaced: bool,
     method: str,
     label: str,
@@ -331,19 +337,18 @@ def _result(
 ) -> LCPResult:
     """Assemble the frozen result from the kernel's answer and its certificate.
 
-    ``certificate`` is ``(r, rho, projection_error)``; ``success_prefix`` starts the message
-    of a successful answer (``auto``'s ``"auto: "``).
+    ``r, rho, proj`` are the certificate (residual, relative residual, projection error);
+    ``success_prefix`` starts the message of a successful answer (``auto``'s ``"auto: "``).
     """
-    r, rho, proj = certificate
     status = STATUS_OF_CODE[code]
-    message = f"{label} {_OUTCOME[status]} ({iterations} {_UNIT[method][iterations != 1]})"
+    message = f"{label} {_OUTCOME_OF_CODE[code]} ({iterations} {_UNIT[method][iterations != 1]})"
     if replaced:
-        status = LCPStatus.FAILED_CHECK if code == CODE_SOLVED else status
+        status = _FAILED_CHECK if code == CODE_SOLVED else status
         message += _NOT_FINITE
-    if status is LCPStatus.SOLVED and not rho <= tol:
-        status = LCPStatus.FAILED_CHECK
+    if status is _SOLVED and not rho <= tol:
+        status = _FAILED_CHECK
         message += f"; but the certificate failed: relative residual {rho:.3g} > {tol:.3g}"
-    success = status is LCPStatus.SOLVED
+    success = status is _SOLVED
     if success and success_prefix:
         message = success_prefix + message
     z.setflags(write=False)
@@ -366,8 +371,9 @@ def _finish(
     replaced = not np.isfinite(z).all()
     z = np.zeros_like(q) if replaced else z.copy()
     w = np.empty(q.shape[0])
-    cert = certificate_compiled(M, q, z, w)
-    return _result(z, w, z > 0.0, code, int(iterations), cert, replaced, method, label, tol)
+    r, rho, proj = certificate_compiled(M, q, z, w)
+    basis = z > 0.0
+    return _result(z, w, basis, code, int(iterations), r, rho, proj, replaced, method, label, tol)
 
 
 # ---------------------------------------------------------------- methods
@@ -388,20 +394,21 @@ def _lemke(
     limit = o.max_pivots if o.max_pivots is not None else default_max_pivots(n)
     z, w, basis = np.empty(n), np.empty(n), np.empty(n, dtype=np.bool_)
     code, pivots, r, rho, proj, flags = lemke_certified(M, q, d, limit, warm, z, w, basis)
-    if flags & (FLAG_M_NOT_FINITE | FLAG_Q_NOT_FINITE):
-        field, value = ("M", given[0]) if flags & FLAG_M_NOT_FINITE else ("q", given[1])
-        raise InputError(field, value, "must be finite (no NaN or Inf)", _WHERE)
     method = "lemke"
     prefix = "auto: " if auto else ""
-    if flags & FLAG_TRIVIAL and auto:
-        method, label, prefix = "trivial", "z = 0", ""
-    elif flags & FLAG_WARM:
-        label = "Lemke's method (warm start from the given basis)"
-    elif flags & FLAG_WARM_REJECTED:
-        label = label[:-1] + ", after the given basis failed its check)"
+    if flags:
+        if flags & (FLAG_M_NOT_FINITE | FLAG_Q_NOT_FINITE):
+            field, value = ("M", given[0]) if flags & FLAG_M_NOT_FINITE else ("q", given[1])
+            raise InputError(field, value, "must be finite (no NaN or Inf)", _WHERE)
+        if flags & FLAG_TRIVIAL and auto:
+            method, label, prefix = "trivial", "z = 0", ""
+        elif flags & FLAG_WARM:
+            label = "Lemke's method (warm start from the given basis)"
+        elif flags & FLAG_WARM_REJECTED:
+            label = label[:-1] + ", after the given basis failed its check)"
     replaced = bool(flags & FLAG_Z_NOT_FINITE)
     result = _result(
-        z, w, basis, code, pivots, (r, rho, proj), replaced, method, label, o.tol, prefix
+        z, w, basis, code, pivots, r, rho, proj, replaced, method, label, o.tol, prefix
     )
     if method == "trivial":
         return dataclasses.replace(result, message="q >= 0, so z = 0 solves the LCP")
@@ -493,13 +500,19 @@ _Runner = Callable[[np.ndarray, np.ndarray, _Options, np.ndarray, tuple[Any, Any
 class _MethodSpec:
     run: _Runner
     options: frozenset[str]
+    lemke_first: bool = False
+    """Lemke's compiled call comes first (it checks that ``M`` and ``q`` are finite)."""
 
 
 _METHODS: dict[LCPMethod, _MethodSpec] = {
-    LCPMethod.LEMKE: _MethodSpec(_run_lemke, frozenset({"tol", "covering", "max_pivots"})),
+    LCPMethod.LEMKE: _MethodSpec(_run_lemke, frozenset({"tol", "covering", "max_pivots"}), True),
     LCPMethod.PGS: _MethodSpec(_run_pgs, frozenset({"tol", "omega", "max_iterations", "z0"})),
     LCPMethod.ENUMERATE: _MethodSpec(_run_enumerate, frozenset({"tol"})),
     LCPMethod.AUTO: _MethodSpec(
-        _run_auto, frozenset({"tol", "covering", "max_pivots", "omega", "max_iterations"})
+        _run_auto, frozenset({"tol", "covering", "max_pivots", "omega", "max_iterations"}), True
     ),
+}
+
+_SPEC_OF: dict[Any, tuple[LCPMethod, _MethodSpec]] = {
+    key: (kind, spec) for kind, spec in _METHODS.items() for key in (kind.value, kind)
 }
