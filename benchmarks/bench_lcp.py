@@ -277,7 +277,7 @@ def workloads(quick: bool) -> list[Workload]:
         return _solved_counts(quick)
 
     def peer_count() -> Measurement:
-        ours, peer, fails = counts()
+        _, peer, fails = counts()
         return Measurement(float(peer), fails)
 
     rows.append(
@@ -289,8 +289,7 @@ def workloads(quick: bool) -> list[Workload]:
             peer_name="quantecon lcp_lemke",
             peer=peer_count,
             higher_is_better=True,
-            note="includes the seed of tests/lcp/test_lcp_stewart_trinkle.py "
-            "that quantecon fails",
+            note="includes the seed of tests/lcp/test_lcp_stewart_trinkle.py that quantecon fails",
         )
     )
     return rows

@@ -57,7 +57,8 @@ def _is_solution(M: np.ndarray, q: np.ndarray, z: np.ndarray) -> bool:
     w = M @ z + q
     scale = max(1.0, float(np.abs(q).max()), float(np.abs(M).sum(axis=1).max() * np.abs(z).max()))
     zs = max(1.0, float(np.abs(z).max()))
-    return bool(z.min() >= -1e-9 * zs and w.min() >= -1e-9 * scale and abs(z @ w) <= 1e-9 * zs * scale)
+    tol = 1e-9
+    return bool(z.min() >= -tol * zs and w.min() >= -tol * scale and abs(z @ w) <= tol * zs * scale)
 
 
 def test_random_32_variable_problem_that_quantecon_fails_is_solved() -> None:
