@@ -16,7 +16,7 @@ Rows (issue 7 §2):
    :mod:`contactmech.lcp.certificate`, relative residual <= 1e-9), including the seed on
    which quantecon ray-terminates.
 
-Both sides are timed per call on the same arrays: ``lcp.solve(M, q)`` (method ``auto``:
+Both sides are timed per call (CPU time of the calling thread) on the same arrays: ``lcp.solve(M, q)`` (method ``auto``:
 validation, compiled Lemke and the certificate re-check included) and
 ``quantecon.optimize.lcp_lemke(M, q)`` (no validation, no re-check). The two are timed in
 alternation, several rounds, best round each, so that a change of machine load hits both.
@@ -110,10 +110,12 @@ def _certified(M: np.ndarray, q: np.ndarray, z: np.ndarray, success: bool) -> bo
 
 
 def _loop_time(fn: Callable[[], object], number: int) -> float:
-    start = time.perf_counter()
+    """CPU seconds per call of this thread (other processes on a loaded machine do not
+    count; both sides are single-threaded numba code)."""
+    start = time.thread_time()
     for _ in range(number):
         fn()
-    return (time.perf_counter() - start) / number
+    return (time.thread_time() - start) / number
 
 
 def _interleaved(ours: Callable[[], object], peer: Callable[[], object] | None, budget: float):  # type: ignore[no-untyped-def]

@@ -93,29 +93,51 @@ def certificate_compiled(
     n = q.shape[0]
     if n == 0:
         return 0.0, 0.0, 0.0
-    z_min = np.inf
-    w_min = np.inf
-    gap = 0.0
-    z_norm = 0.0
-    q_norm = 0.0
+    # w = M z + q and the row sums of |M|, four rows at a time (independent sums keep the
+    # processor busy; each row is still summed in index order)
     m_norm = 0.0
-    mm = 0.0
-    qq = 0.0
-    for i in range(n):
+    i = 0
+    while i + 4 <= n:
+        s0 = s1 = s2 = s3 = 0.0
+        a0 = a1 = a2 = a3 = 0.0
+        for j in range(n):
+            zj = z[j]
+            m0, m1, m2, m3 = M[i, j], M[i + 1, j], M[i + 2, j], M[i + 3, j]
+            s0 += m0 * zj
+            s1 += m1 * zj
+            s2 += m2 * zj
+            s3 += m3 * zj
+            a0 += abs(m0)
+            a1 += abs(m1)
+            a2 += abs(m2)
+            a3 += abs(m3)
+        w[i], w[i + 1], w[i + 2], w[i + 3] = s0 + q[i], s1 + q[i + 1], s2 + q[i + 2], s3 + q[i + 3]
+        m_norm = max(m_norm, max(max(a0, a1), max(a2, a3)))
+        i += 4
+    while i < n:
         s = 0.0
         row = 0.0
         for j in range(n):
             s += M[i, j] * z[j]
             row += abs(M[i, j])
-        wi = s + q[i]
-        w[i] = wi
+        w[i] = s + q[i]
+        m_norm = max(m_norm, row)
+        i += 1
+    z_min = np.inf
+    w_min = np.inf
+    gap = 0.0
+    z_norm = 0.0
+    q_norm = 0.0
+    mm = 0.0
+    qq = 0.0
+    for i in range(n):
         zi = z[i]
+        wi = w[i]
         z_min = min(z_min, zi)
         w_min = min(w_min, wi)
         gap += zi * wi
         z_norm = max(z_norm, abs(zi))
         q_norm = max(q_norm, abs(q[i]))
-        m_norm = max(m_norm, row)
         m = min(zi, wi)
         mm += m * m
         qq += q[i] * q[i]

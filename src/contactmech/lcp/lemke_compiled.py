@@ -454,25 +454,29 @@ def lemke_certified(
     d: np.ndarray,
     max_pivots: int,
     warm_basis: np.ndarray,
-    z: np.ndarray,
-    w: np.ndarray,
+    zw: np.ndarray,
     basis: np.ndarray,
 ) -> tuple[int, int, float, float, float, int]:
     """Input check, :func:`lemke_compiled` and the certificate, in one compiled call.
 
     ``d`` may be empty (the covering vector ``e``) and ``warm_basis`` empty (no guess). The
-    answer is written into ``z``, ``w = M z + q`` and ``basis`` (``(n,)`` each, float, float,
-    bool: output arrays given by the caller, since returning new arrays to Python costs a
-    microsecond each). Returns ``(code, pivots, r, rho, projection_error, flags)`` with the
-    certificate of :func:`contactmech.lcp.certificate.certificate_compiled` and ``flags`` a
-    sum of the ``FLAG_*`` constants of this module.
+    answer is written into ``zw`` (``(2n,)`` float: ``z`` then ``w = M z + q``) and ``basis``
+    (``(n,)`` bool), output arrays given by the caller (returning new arrays to Python costs
+    more than allocating them there). Returns ``(code, pivots, r, rho, projection_error,
+    flags)``: the certificate of :func:`contactmech.lcp.certificate.certificate_compiled`,
+    and ``flags`` a sum of the ``FLAG_*`` constants of this module.
     """
     n = q.shape[0]
+    z = zw[:n]
+    w = zw[n:]
     flags = 0
+    bad = False  # x - x is 0 for a finite x, NaN otherwise: a branch-free, vectorisable test
     for i in range(n):
         for j in range(n):
-            if not math.isfinite(M[i, j]):
-                flags |= FLAG_M_NOT_FINITE
+            bad |= M[i, j] - M[i, j] != 0.0
+    if bad:
+        flags |= FLAG_M_NOT_FINITE
+    for i in range(n):
         if not math.isfinite(q[i]):
             flags |= FLAG_Q_NOT_FINITE
     if flags != 0:

@@ -351,8 +351,9 @@ def _result(
     success = status is _SOLVED
     if success and success_prefix:
         message = success_prefix + message
-    z.setflags(write=False)
-    w.setflags(write=False)
+    if z.flags.writeable:
+        z.setflags(write=False)
+        w.setflags(write=False)
     basis.setflags(write=False)
     return new_result(z, w, success, status, message, iterations, r, rho, proj, tol, method, basis)
 
@@ -379,6 +380,10 @@ def _finish(
 # ---------------------------------------------------------------- methods
 
 
+_LABEL_E = "Lemke's method (covering vector e)"
+_LABEL_GIVEN = "Lemke's method (given covering vector)"
+
+
 def _lemke(
     M: np.ndarray,
     q: np.ndarray,
@@ -392,8 +397,14 @@ def _lemke(
     """One compiled Lemke solve (``auto``: the first attempt of method ``auto``)."""
     n = q.shape[0]
     limit = o.max_pivots if o.max_pivots is not None else default_max_pivots(n)
-    z, w, basis = np.empty(n), np.empty(n), np.empty(n, dtype=np.bool_)
-    code, pivots, r, rho, proj, flags = lemke_certified(M, q, d, limit, warm, z, w, basis)
+    zw, basis = np.empty(2 * n), np.empty(n, dtype=np.bool_)
+    code, pivots, r, rho, proj, flags = lemke_certified(M, q, d, limit, warm, zw, basis)
+    zw.setflags(write=False)  # z and w, its views, are read-only too
+    z, w = zw[:n], zw[n:]
+    if not flags and code == CODE_SOLVED and rho <= o.tol:  # the common case (>= 2 pivots)
+        basis.setflags(write=False)
+        message = f"{'auto: ' if auto else ''}{label} solved the LCP ({pivots} pivots)"
+        return new_result(z, w, True, _SOLVED, message, pivots, r, rho, proj, o.tol, "lemke", basis)
     method = "lemke"
     prefix = "auto: " if auto else ""
     if flags:
@@ -419,8 +430,8 @@ def _run_lemke(
     M: np.ndarray, q: np.ndarray, o: _Options, warm: np.ndarray, given: tuple[Any, Any]
 ) -> LCPResult:
     if o.covering is None:
-        return _lemke(M, q, o, _NO_COVERING, "Lemke's method (covering vector e)", warm, given)
-    return _lemke(M, q, o, o.covering, "Lemke's method (given covering vector)", warm, given)
+        return _lemke(M, q, o, _NO_COVERING, _LABEL_E, warm, given)
+    return _lemke(M, q, o, o.covering, _LABEL_GIVEN, warm, given)
 
 
 def _run_pgs(
@@ -466,9 +477,10 @@ def _run_auto(
     M: np.ndarray, q: np.ndarray, o: _Options, warm: np.ndarray, given: tuple[Any, Any]
 ) -> LCPResult:
     n = q.shape[0]
-    d = _NO_COVERING if o.covering is None else o.covering
-    which = "covering vector e" if o.covering is None else "given covering vector"
-    first = _lemke(M, q, o, d, f"Lemke's method ({which})", warm, given, auto=True)
+    if o.covering is None:
+        first = _lemke(M, q, o, _NO_COVERING, _LABEL_E, warm, given, auto=True)
+    else:
+        first = _lemke(M, q, o, o.covering, _LABEL_GIVEN, warm, given, auto=True)
     if first.success:  # also q >= 0 (method "trivial")
         return first
     attempts = [first]
