@@ -20,6 +20,10 @@ pivoting) and returned at once, with ``pivots = 0``, if ``z_B >= 0`` and
 ``w_N = (M z + q)_N >= 0`` within :data:`WARM_START_TOL` (relative, scaled as in
 :mod:`contactmech.lcp.certificate`); otherwise Lemke's method runs from the start.
 
+The small helpers are inlined into their callers (``inline="always"``): a call between
+compiled functions passes every array with reference counting, which costs more than a
+pivot of a small tableau, and fewer separately compiled functions compile faster.
+
 Variables are numbered as in the reference: ``w_i`` is ``i``, ``z_i`` is ``n + i`` and the
 artificial ``z0`` is ``2n``.
 
@@ -167,7 +171,7 @@ def warm_start(M: np.ndarray, q: np.ndarray, warm_basis: np.ndarray, z: np.ndarr
     return True
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def _binv(T: np.ndarray, colpos: np.ndarray, rowpos: np.ndarray, i: int, j: int) -> float:
     """Entry ``(i, j)`` of ``B^{-1}`` (the tableau column of ``w_j``, row ``i``)."""
     c = colpos[j]
@@ -176,7 +180,7 @@ def _binv(T: np.ndarray, colpos: np.ndarray, rowpos: np.ndarray, i: int, j: int)
     return 1.0 if rowpos[j] == i else 0.0
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def _lex_leaving_row(
     T: np.ndarray,
     col: np.ndarray,
@@ -217,7 +221,7 @@ def _lex_leaving_row(
     return cand[0]
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def _pivot(T: np.ndarray, r: int, c: int, row: np.ndarray) -> None:
     """Exchange pivot of the condensed tableau on row ``r``, column ``c`` (in place).
 
@@ -246,7 +250,7 @@ def _pivot(T: np.ndarray, r: int, c: int, row: np.ndarray) -> None:
         T[i, c] = 0.0 - f * inv
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def _exchange(
     rowlabel: np.ndarray,
     collabel: np.ndarray,
@@ -402,7 +406,7 @@ def lemke_compiled(
     return z, code, pivots, basis
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def _lemke_into(
     M: np.ndarray,
     q: np.ndarray,
@@ -489,8 +493,11 @@ def lemke_certified(
         q_min = min(q_min, q[i])
     if n == 0 or q_min >= 0.0:
         flags |= FLAG_TRIVIAL
-    elif warm_basis.shape[0] != 0 and warm_basis.any():
-        flags |= FLAG_WARM if pivots == 0 else FLAG_WARM_REJECTED
+    else:
+        for i in range(warm_basis.shape[0]):
+            if warm_basis[i]:  # a guess was given
+                flags |= FLAG_WARM if pivots == 0 else FLAG_WARM_REJECTED
+                break
     for i in range(n):
         if not math.isfinite(z[i]):
             flags |= FLAG_Z_NOT_FINITE
