@@ -172,130 +172,80 @@ def warm_start(M: np.ndarray, q: np.ndarray, warm_basis: np.ndarray, z: np.ndarr
 
 
 @numba.njit(cache=True, inline="always")
-def _binv(T: np.ndarray, colpos: np.ndarray, rowpos: np.ndarray, i: int, j: int) -> float:
-    """Entry ``(i, j)`` of ``B^{-1}`` (the tableau column of ``w_j``, row ``i``)."""
-    c = colpos[j]
-    if c >= 0:
-        return T[i, c]
-    return 1.0 if rowpos[j] == i else 0.0
+def _catch_up(
+    C: np.ndarray,
+    slot: int,
+    current: np.ndarray,
+    recorded: int,
+    M: np.ndarray,
+    var: int,
+    eta_row: np.ndarray,
+    eta_pivot: np.ndarray,
+    eta_factor: np.ndarray,
+) -> None:
+    """Bring column ``slot`` of ``C`` up to date with the ``recorded`` pivots.
 
-
-@numba.njit(cache=True, inline="always")
-def _lex_leaving_row(
-    T: np.ndarray,
-    col: np.ndarray,
-    cand: np.ndarray,
-    ncand: int,
-    colpos: np.ndarray,
-    rowpos: np.ndarray,
-    key: np.ndarray,
-) -> int:
-    """The reference's ``_leaving_row``: lexicographic minimum ratio over ``cand[:ncand]``.
-
-    Keys in order: the right-hand side over ``col``, then ``B^{-1}[i, j] / col_i`` for
-    ``j = 0..n-1``; each key keeps the rows within the tie tolerance of its minimum. The
-    candidates are filtered in place (order kept), ``key`` is scratch space.
+    A ``z_j`` column never read yet (``current = -1``) starts as ``-M[:, j]`` (the column of
+    the initial tableau; ``w`` and ``z0`` columns start filled). Each missed pivot ``t`` then
+    does what the reference's pivot does to this column: row ``r`` divided by the pivot,
+    every other row ``i`` minus ``f_i`` times it (``f``: the entering column before the
+    pivot, ``f_r = 0``).
     """
-    n = T.shape[0]
-    rhs = T.shape[1] - 1
-    for key_col in range(-1, n):
-        best = np.inf
-        for a in range(ncand):
-            i = cand[a]
-            if key_col < 0:
-                k = T[i, rhs] / col[i]
-            else:
-                k = _binv(T, colpos, rowpos, i, key_col) / col[i]
-            key[a] = k
-            if k < best:
-                best = k
-        bound = best + LEMKE_TIE_TOL * max(1.0, abs(best))
-        kept = 0
-        for a in range(ncand):
-            if key[a] <= bound:
-                cand[kept] = cand[a]
-                kept += 1
-        ncand = kept
-        if ncand == 1:
-            break
-    return cand[0]
-
-
-@numba.njit(cache=True, inline="always")
-def _pivot(T: np.ndarray, r: int, c: int, row: np.ndarray) -> None:
-    """Exchange pivot of the condensed tableau on row ``r``, column ``c`` (in place).
-
-    The same arithmetic as the reference's full-tableau pivot: row ``r`` divided by the
-    pivot ``p``, the other rows minus their entry of column ``c`` times the new row ``r``;
-    column ``c`` then holds the leaving variable's column (``1/p`` in row ``r``). ``row``
-    (``(n + 2,)`` scratch) gets a copy of the new row ``r``: reading it from ``T`` while
-    writing other rows of ``T`` would keep the compiler from vectorising the update.
-    """
-    n, width = T.shape
-    p = T[r, c]
-    inv = 1.0 / p
-    for j in range(width):
-        row[j] = T[r, j] / p
-    row[c] = inv
-    for j in range(width):
-        T[r, j] = row[j]
-    for i in range(n):
-        if i == r:
-            continue
-        f = T[i, c]
-        if f == 0.0:
-            continue
-        for j in range(width):  # column c is overwritten below: no branch in this loop
-            T[i, j] -= f * row[j]
-        T[i, c] = 0.0 - f * inv
-
-
-@numba.njit(cache=True, inline="always")
-def _exchange(
-    rowlabel: np.ndarray,
-    collabel: np.ndarray,
-    rowpos: np.ndarray,
-    colpos: np.ndarray,
-    r: int,
-    c: int,
-) -> int:
-    """Swap the labels of row ``r`` and column ``c``; return the variable that left."""
-    leaving = rowlabel[r]
-    entering = collabel[c]
-    rowlabel[r] = entering
-    collabel[c] = leaving
-    rowpos[entering] = r
-    colpos[entering] = -1
-    rowpos[leaving] = -1
-    colpos[leaving] = c
-    return leaving
+    n = C.shape[1]
+    x = C[slot]
+    start = current[slot]
+    if start < 0:
+        j = var - n
+        for i in range(n):
+            x[i] = -M[i, j]
+        start = 0
+    for t in range(start, recorded):
+        r = eta_row[t]
+        xr = x[r] / eta_pivot[t]
+        x[r] = xr
+        if xr != 0.0:
+            f = eta_factor[t]
+            for i in range(n):
+                x[i] -= f[i] * xr
+    current[slot] = recorded
 
 
 @numba.njit(cache=True)
 def _lemke_pivoting(
     M: np.ndarray, q: np.ndarray, d: np.ndarray, max_pivots: int, z: np.ndarray, basis: np.ndarray
 ) -> tuple[int, int]:
-    """Lemke's path from the start (``min q < 0`` assumed); fills ``z`` and ``basis``."""
+    """Lemke's path from the start (``min q < 0`` assumed); fills ``z`` and ``basis``.
+
+    Storage: the ``n + 1`` nonbasic columns of the condensed tableau, column-major in
+    ``C`` (slot ``c`` holds the variable ``collabel[c]``), and the right-hand side ``rhs``.
+    A pivot needs only ``rhs`` and the entering column, so the other columns are updated
+    lazily: each pivot is recorded (row, pivot, entering column) and a column catches up on
+    the pivots it missed when it is next read (:func:`_catch_up`). Every entry still goes
+    through the reference's operations in the reference's order, so the values are the
+    same; the work drops from ``n (n + 2)`` per pivot to ``n`` per pivot a read column
+    missed. After ``n + 2`` recorded pivots every column catches up and the record restarts.
+    """
     n = q.shape[0]
-    width = n + 2
-    rhs = n + 1
     artificial = 2 * n
-    work = np.empty(n * width + 2 * n + width)  # one allocation: T, key, col, row
-    T = work[: n * width].reshape((n, width))
-    key = work[n * width : n * width + n]
-    col = work[n * width + n : n * width + 2 * n]
-    row = work[n * width + 2 * n :]
-    labels = np.empty(6 * n + 3, np.int64)  # one allocation for the bookkeeping
+    cap = n + 2
+    C = np.empty((n + 1, n))
+    for i in range(n):
+        C[n, i] = -d[i]
+    rhs = q.copy()
+    current = np.full(n + 1, -1, np.int64)  # recorded pivots each slot has had (-1: none)
+    current[n] = 0
+    eta_row = np.empty(cap, np.int64)
+    eta_pivot = np.empty(cap)
+    eta_factor = np.empty((cap, n))
+    recorded = 0
+    labels = np.empty(7 * n + 3, np.int64)  # one allocation for the bookkeeping
     rowlabel = labels[:n]
     collabel = labels[n : 2 * n + 1]
     rowpos = labels[2 * n + 1 : 4 * n + 2]
-    colpos = labels[4 * n + 2 :]
-    cand = np.empty(n, np.int64)
-    for i in range(n):
-        for j in range(n):
-            T[i, j] = -M[i, j]
-        T[i, n] = -d[i]
-        T[i, rhs] = q[i]
+    colpos = labels[4 * n + 2 : 6 * n + 3]
+    cand = labels[6 * n + 3 :]
+    key = np.empty(n)
+    col = np.empty(n)
     rowpos[:] = -1
     colpos[:] = -1
     for i in range(n):
@@ -306,53 +256,119 @@ def _lemke_pivoting(
     collabel[n] = artificial
     colpos[artificial] = n
 
-    # first pivot: z0 enters; the lexicographically smallest [q_i, e_i] / d_i leaves
-    for i in range(n):
-        cand[i] = i
-    z0_row = _lex_leaving_row(T, d, cand, n, colpos, rowpos, key)
-    _pivot(T, z0_row, n, row)
-    leaving = _exchange(rowlabel, collabel, rowpos, colpos, z0_row, n)
-    pivots = 1
-    entering = leaving + n
+    pivots = 0
+    entering = artificial
     code = CODE_ITERATION_LIMIT
     while pivots < max_pivots:
         c = colpos[entering]
-        big = 0.0
-        for i in range(n):
-            col[i] = T[i, c]
-            a = abs(col[i])
-            if a > big:
-                big = a
-        threshold = LEMKE_PIVOT_TOL * max(1.0, big)
-        ncand = 0
-        best = np.inf
-        for i in range(n):
-            if col[i] > threshold:
-                cand[ncand] = i
-                ncand += 1
-                ratio = T[i, rhs] / col[i]
-                if ratio < best:
-                    best = ratio
-        if ncand == 0:
-            code = CODE_RAY
-            break
-        bound = best + LEMKE_TIE_TOL * max(1.0, abs(best))
+        _catch_up(C, c, current, recorded, M, entering, eta_row, eta_pivot, eta_factor)
+        x = C[c]
         r = -1
-        if col[z0_row] > threshold and T[z0_row, rhs] / col[z0_row] <= bound:
-            r = z0_row  # z0 leaves if it ties in the first key
+        if pivots == 0:
+            # z0 enters; the lexicographically smallest [q_i, e_i] / d_i leaves (every row is
+            # a candidate, the keys divide by d): then every w_i = q_i + d_i z0 >= 0
+            ncand = n
+            for i in range(n):
+                cand[i] = i
+                col[i] = d[i]
         else:
-            kept = 0
-            for a in range(ncand):
-                i = cand[a]
-                if T[i, rhs] / col[i] <= bound:
-                    cand[kept] = i
-                    kept += 1
-            if kept == 1:
-                r = cand[0]
-            else:  # a tie: the lexicographic keys decide
-                r = _lex_leaving_row(T, col, cand, kept, colpos, rowpos, key)
-        _pivot(T, r, c, row)
-        leaving = _exchange(rowlabel, collabel, rowpos, colpos, r, c)
+            big = 0.0
+            for i in range(n):
+                col[i] = x[i]
+                big = max(big, abs(x[i]))
+            threshold = LEMKE_PIVOT_TOL * max(1.0, big)
+            ncand = 0
+            best = np.inf
+            for i in range(n):
+                if col[i] > threshold:
+                    cand[ncand] = i
+                    ncand += 1
+                    ratio = rhs[i] / col[i]
+                    if ratio < best:
+                        best = ratio
+            if ncand == 0:
+                code = CODE_RAY
+                break
+            bound = best + LEMKE_TIE_TOL * max(1.0, abs(best))
+            z0_row = rowpos[artificial]
+            if col[z0_row] > threshold and rhs[z0_row] / col[z0_row] <= bound:
+                r = z0_row  # z0 leaves if it ties in the first key
+            else:
+                kept = 0
+                for a in range(ncand):
+                    i = cand[a]
+                    if rhs[i] / col[i] <= bound:
+                        cand[kept] = i
+                        kept += 1
+                ncand = kept
+                if ncand == 1:
+                    r = cand[0]
+        if r < 0:
+            # a tie (or the first pivot): the reference's lexicographic test. Keys rhs / col,
+            # then the rows of B^-1 (the columns of w_0..w_{n-1}) over col; each key keeps
+            # the rows within the tie tolerance of its minimum.
+            for key_col in range(-1, n):
+                w_slot = -1
+                if key_col >= 0:
+                    w_slot = colpos[key_col]
+                    if w_slot >= 0:  # nonbasic w: its column, brought up to date
+                        _catch_up(
+                            C, w_slot, current, recorded, M, key_col, eta_row, eta_pivot, eta_factor
+                        )
+                best = np.inf
+                for a in range(ncand):
+                    i = cand[a]
+                    if key_col < 0:
+                        k = rhs[i] / col[i]
+                    elif w_slot >= 0:
+                        k = C[w_slot, i] / col[i]
+                    else:  # basic w: a unit column
+                        k = (1.0 if rowpos[key_col] == i else 0.0) / col[i]
+                    key[a] = k
+                    if k < best:
+                        best = k
+                bound = best + LEMKE_TIE_TOL * max(1.0, abs(best))
+                kept = 0
+                for a in range(ncand):
+                    if key[a] <= bound:
+                        cand[kept] = cand[a]
+                        kept += 1
+                ncand = kept
+                if ncand == 1:
+                    break
+            r = cand[0]
+        # the pivot on (r, c): record it, update rhs, and give slot c the leaving column
+        p = x[r]
+        inv = 1.0 / p
+        f = eta_factor[recorded]
+        for i in range(n):
+            f[i] = x[i]
+        f[r] = 0.0
+        eta_row[recorded] = r
+        eta_pivot[recorded] = p
+        rr = rhs[r] / p
+        rhs[r] = rr
+        for i in range(n):
+            rhs[i] -= f[i] * rr
+        for i in range(n):
+            x[i] = 0.0 - f[i] * inv
+        x[r] = inv
+        recorded += 1
+        current[c] = recorded
+        if recorded == cap:  # every column catches up; the record restarts
+            for slot in range(n + 1):
+                _catch_up(
+                    C, slot, current, recorded, M, collabel[slot], eta_row, eta_pivot, eta_factor
+                )
+                current[slot] = 0
+            recorded = 0
+        leaving = rowlabel[r]
+        rowlabel[r] = entering
+        collabel[c] = leaving
+        rowpos[entering] = r
+        colpos[entering] = -1
+        rowpos[leaving] = -1
+        colpos[leaving] = c
         pivots += 1
         if leaving == artificial:
             code = CODE_SOLVED
@@ -364,7 +380,7 @@ def _lemke_pivoting(
     for r in range(n):
         b = rowlabel[r]
         if n <= b < 2 * n:
-            z[b - n] = T[r, rhs]
+            z[b - n] = rhs[r]
             basis[b - n] = True
     return code, pivots
 
