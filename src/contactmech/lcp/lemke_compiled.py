@@ -228,24 +228,30 @@ def _lemke_pivoting(
     n = q.shape[0]
     artificial = 2 * n
     cap = n + 2
-    C = np.empty((n + 1, n))
-    for i in range(n):
-        C[n, i] = -d[i]
-    rhs = q.copy()
-    current = np.full(n + 1, -1, np.int64)  # recorded pivots each slot has had (-1: none)
-    current[n] = 0
-    eta_row = np.empty(cap, np.int64)
-    eta_pivot = np.empty(cap)
-    eta_factor = np.empty((cap, n))
-    recorded = 0
-    labels = np.empty(7 * n + 3, np.int64)  # one allocation for the bookkeeping
+    # two allocations for all the work space (allocating is a good part of a small solve)
+    work = np.empty((n + 1) * n + cap * n + cap + 3 * n)
+    C = work[: (n + 1) * n].reshape((n + 1, n))
+    at = (n + 1) * n
+    eta_factor = work[at : at + cap * n].reshape((cap, n))
+    at += cap * n
+    eta_pivot = work[at : at + cap]
+    rhs = work[at + cap : at + cap + n]
+    key = work[at + cap + n : at + cap + 2 * n]
+    col = work[at + cap + 2 * n :]
+    labels = np.empty(8 * n + 4 + cap, np.int64)
     rowlabel = labels[:n]
     collabel = labels[n : 2 * n + 1]
     rowpos = labels[2 * n + 1 : 4 * n + 2]
     colpos = labels[4 * n + 2 : 6 * n + 3]
-    cand = labels[6 * n + 3 :]
-    key = np.empty(n)
-    col = np.empty(n)
+    cand = labels[6 * n + 3 : 7 * n + 3]
+    current = labels[7 * n + 3 : 8 * n + 4]  # recorded pivots each slot has had (-1: none)
+    eta_row = labels[8 * n + 4 :]
+    for i in range(n):
+        C[n, i] = -d[i]
+        rhs[i] = q[i]
+    current[:] = -1
+    current[n] = 0
+    recorded = 0
     rowpos[:] = -1
     colpos[:] = -1
     for i in range(n):
