@@ -6,13 +6,19 @@
 and tie tolerances, the same lexicographic keys, hence the same pivot counts and the same
 answers (the arithmetic of each pivot is the reference's, operation for operation).
 
-What differs is the storage. The reference keeps the full tableau ``B^{-1} [I, -M, -d, q]``
-(``n x (2n + 2)``). Here only the ``n + 1`` nonbasic columns and the right-hand side are kept
-(the condensed or "exchange" tableau of Tucker; Cottle-Pang-Stone §4.1): a basic column is a
-unit vector, and a pivot exchanges the labels of one row and one column. A pivot therefore
-costs ``n (n + 2)`` multiply-adds instead of ``n (2n + 2)``. The lexicographic test reads the
-rows of ``B^{-1}`` (the columns of the ``w`` variables): a nonbasic ``w_j`` has its column in
-the condensed tableau, a basic one is the unit vector of its row.
+What differs is the storage and the order of the work. The reference keeps the full
+tableau ``B^{-1} [I, -M, -d, q]`` (``n x (2n + 2)``) and updates all of it at every pivot.
+Here only the ``n + 1`` nonbasic columns and the right-hand side are kept (the condensed or
+"exchange" tableau of Tucker; Cottle-Pang-Stone §4.1: a basic column is a unit vector, and a
+pivot exchanges the labels of one row and one column), and a column is updated only when it
+is read: a pivot needs just the entering column and the right-hand side, so each pivot is
+recorded and a column, when it enters (or when the lexicographic test reads a column of
+``B^{-1}``), catches up on the pivots it missed, entry by entry with the reference's
+operations in the reference's order. On a random P-matrix of size 40 that is about a
+quarter of the reference's multiply-adds; on the sparse Stewart-Trinkle LCPs of stacks, far
+less. The lexicographic test reads the rows of ``B^{-1}`` (the columns of the ``w``
+variables): a nonbasic ``w_j`` has its column in the condensed tableau, a basic one is the
+unit vector of its row.
 
 Warm start: given a guess of which ``z_i`` are basic (``warm_basis``), the complementary
 basic solution ``M_BB z_B = -q_B``, ``z_N = 0`` is computed (one LU solve with partial
@@ -21,8 +27,8 @@ pivoting) and returned at once, with ``pivots = 0``, if ``z_B >= 0`` and
 :mod:`contactmech.lcp.certificate`); otherwise Lemke's method runs from the start.
 
 The small helpers are inlined into their callers (``inline="always"``): a call between
-compiled functions passes every array with reference counting, which costs more than a
-pivot of a small tableau, and fewer separately compiled functions compile faster.
+compiled functions passes every array with reference counting, which costs more than the
+catch-up of a short column.
 
 Variables are numbered as in the reference: ``w_i`` is ``i``, ``z_i`` is ``n + i`` and the
 artificial ``z0`` is ``2n``.
