@@ -16,10 +16,11 @@ Rows (issue 7 §2):
    :mod:`contactmech.lcp.certificate`, relative residual <= 1e-9), including the seed on
    which quantecon ray-terminates.
 
-Both sides are timed per call (CPU time of the calling thread) on the same arrays: ``lcp.solve(M, q)`` (method ``auto``:
+Both sides are timed per call on the same arrays: ``lcp.solve(M, q)`` (method ``auto``:
 validation, compiled Lemke and the certificate re-check included) and
-``quantecon.optimize.lcp_lemke(M, q)`` (no validation, no re-check). The two are timed in
-alternation, several rounds, best round each, so that a change of machine load hits both.
+``quantecon.optimize.lcp_lemke(M, q)`` (no validation, no re-check). The clock is the CPU
+time of the calling thread (both sides are single-threaded), so other processes on a loaded
+machine count for neither; the two are timed in alternation, several rounds, best round each.
 Answers agree when both are certified solutions and, for P-matrices, equal.
 """
 
