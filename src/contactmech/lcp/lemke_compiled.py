@@ -414,7 +414,7 @@ def lemke_compiled(
     max_pivots:
         Pivot limit (the first pivot, on ``z0``, counts).
     warm_basis:
-        ``(n,)`` bool: True where ``z_i`` is guessed basic; all False: no guess.
+        ``(n,)`` bool: True where ``z_i`` is guessed basic; all False (or empty): no guess.
 
     Returns
     -------
@@ -515,7 +515,11 @@ def lemke_certified(
         return CODE_SOLVED, 0, 0.0, 0.0, 0.0, flags
     if d.shape[0] == 0:
         d = np.ones(n)
-    code, pivots = _lemke_into(M, q, d, max_pivots, warm_basis, z, basis)
+    # through the public kernel, so that its compiled code is shared with other callers
+    z_out, code, pivots, basis_out = lemke_compiled(M, q, d, max_pivots, warm_basis)
+    for i in range(n):  # (a loop: slice assignment would compile numba's string formatting)
+        z[i] = z_out[i]
+        basis[i] = basis_out[i]
     q_min = np.inf
     for i in range(n):
         q_min = min(q_min, q[i])
