@@ -205,14 +205,28 @@ def _catch_up(
         for i in range(n):
             x[i] = -M[i, j]
         start = 0
-    for t in range(start, recorded):
+    t = start
+    while t + 1 < recorded:
+        # two pivots in one pass over x, each entry still updated first by pivot t, then
+        # by pivot t + 1: entry r2 of pivot t + 1 is needed first, so it is done ahead
+        r1 = eta_row[t]
+        r2 = eta_row[t + 1]
+        f1 = eta_factor[t]
+        f2 = eta_factor[t + 1]
+        xr1 = x[r1] / eta_pivot[t]
+        xr2 = (xr1 if r2 == r1 else x[r2] - f1[r2] * xr1) / eta_pivot[t + 1]
+        x[r1] = xr1  # f1[r1] = 0: the pass below keeps it, then applies pivot t + 1
+        for i in range(n):
+            x[i] = (x[i] - f1[i] * xr1) - f2[i] * xr2
+        x[r2] = xr2  # f2[r2] = 0: the pass left the value before the division
+        t += 2
+    if t < recorded:
         r = eta_row[t]
         xr = x[r] / eta_pivot[t]
         x[r] = xr
-        if xr != 0.0:
-            f = eta_factor[t]
-            for i in range(n):
-                x[i] -= f[i] * xr
+        f = eta_factor[t]
+        for i in range(n):
+            x[i] -= f[i] * xr
     current[slot] = recorded
 
 
