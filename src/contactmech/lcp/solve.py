@@ -129,6 +129,16 @@ def solve(
         Naming ``M``, ``q``, ``method``, ``basis`` or the option that is invalid (shapes,
         NaN/Inf, unknown method or option, enumeration with ``n > 16``).
     """
+    if not options and basis is None and _plain(M, q):
+        # the common call (the time stepper's): no options, float64 C-contiguous arrays
+        plain_name = type(method) is str
+        if method is _AUTO or (plain_name and method == "auto"):
+            first = _lemke(M, q, _DEFAULT_OPTIONS, _NO_COVERING, _LABEL_E, _NO_GUESS, (M, q), True)
+            if first.success:
+                return first
+            return _run_auto(M, q, _DEFAULT_OPTIONS, _NO_GUESS, (M, q), first)
+        if method is _LEMKE or (plain_name and method == "lemke"):
+            return _lemke(M, q, _DEFAULT_OPTIONS, _NO_COVERING, _LABEL_E, _NO_GUESS, (M, q))
     Mv, qv, checked = _validate_problem(M, q)
     try:
         kind, spec = _SPEC_OF[method]
@@ -158,6 +168,8 @@ def solve(
 # Module constants for the hot path (an Enum member lookup or hash is a Python-level call).
 _SOLVED = LCPStatus.SOLVED
 _FAILED_CHECK = LCPStatus.FAILED_CHECK
+_AUTO = LCPMethod.AUTO
+_LEMKE = LCPMethod.LEMKE
 
 
 # ---------------------------------------------------------------- validation
@@ -180,13 +192,13 @@ def _as_float_array(value: Any, field: str) -> np.ndarray:
     return arr
 
 
-def _validate_problem(M: Any, q: Any) -> tuple[np.ndarray, np.ndarray, bool]:
-    """``(M, q, finite_checked)`` as float64 C-contiguous writeable arrays.
+def _plain(M: Any, q: Any) -> bool:
+    """``M`` ``(n, n)`` and ``q`` ``(n,)`` are float64 C-contiguous writeable arrays.
 
-    Arrays that already are so are used as they are (their finiteness is then checked
-    later, by the compiled Lemke call or by :func:`_check_finite`): this keeps a call cheap.
+    Such arrays are used as they are (their finiteness is then checked later, by the
+    compiled Lemke call or by :func:`_check_finite`): this keeps a call cheap.
     """
-    if (
+    return (
         type(M) is np.ndarray
         and type(q) is np.ndarray
         and M.dtype is _FLOAT
@@ -196,7 +208,12 @@ def _validate_problem(M: Any, q: Any) -> tuple[np.ndarray, np.ndarray, bool]:
         and M.shape[0] == M.shape[1] == q.shape[0]
         and M.flags.carray  # C-contiguous, aligned and writeable
         and q.flags.carray
-    ):
+    )
+
+
+def _validate_problem(M: Any, q: Any) -> tuple[np.ndarray, np.ndarray, bool]:
+    """``(M, q, finite_checked)`` as float64 C-contiguous writeable arrays (see :func:`_plain`)."""
+    if _plain(M, q):
         return M, q, False
     Mv = _as_float_array(M, "M")
     qv = _as_float_array(q, "q")
@@ -474,15 +491,22 @@ def _looks_symmetric_psd(M: np.ndarray, tol: float) -> bool:
 
 
 def _run_auto(
-    M: np.ndarray, q: np.ndarray, o: _Options, warm: np.ndarray, given: tuple[Any, Any]
+    M: np.ndarray,
+    q: np.ndarray,
+    o: _Options,
+    warm: np.ndarray,
+    given: tuple[Any, Any],
+    first: LCPResult | None = None,
 ) -> LCPResult:
+    """``auto``: Lemke (``first``, if already run), other coverings, PGS, enumeration."""
     n = q.shape[0]
-    if o.covering is None:
-        first = _lemke(M, q, o, _NO_COVERING, _LABEL_E, warm, given, auto=True)
-    else:
-        first = _lemke(M, q, o, o.covering, _LABEL_GIVEN, warm, given, auto=True)
-    if first.success:  # also q >= 0 (method "trivial")
-        return first
+    if first is None:
+        if o.covering is None:
+            first = _lemke(M, q, o, _NO_COVERING, _LABEL_E, warm, given, auto=True)
+        else:
+            first = _lemke(M, q, o, o.covering, _LABEL_GIVEN, warm, given, auto=True)
+        if first.success:  # also q >= 0 (method "trivial")
+            return first
     attempts = [first]
     for label, cover in _alternative_coverings(n):
         attempts.append(_lemke(M, q, o, cover, f"Lemke's method ({label})", _NO_GUESS, given))
