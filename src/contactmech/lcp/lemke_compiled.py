@@ -177,7 +177,7 @@ def warm_start(M: np.ndarray, q: np.ndarray, warm_basis: np.ndarray, z: np.ndarr
     return True
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True)
 def _catch_up(
     C: np.ndarray,
     slot: int,
