@@ -26,9 +26,10 @@ pivoting) and returned at once, with ``pivots = 0``, if ``z_B >= 0`` and
 ``w_N = (M z + q)_N >= 0`` within :data:`WARM_START_TOL` (relative, scaled as in
 :mod:`contactmech.lcp.certificate`); otherwise Lemke's method runs from the start.
 
-The small helpers are inlined into their callers (``inline="always"``): a call between
-compiled functions passes every array with reference counting, which costs more than the
-catch-up of a short column.
+Compile time (numba compiles every function on first use, then caches it) is kept down by
+few functions and no string-formatting code paths (an array slice assignment compiles
+numba's string formatting for its error message); :func:`lemke_certified` goes through
+:func:`lemke_compiled`, so ``solve`` and the compiled simulator share one compiled kernel.
 
 Variables are numbered as in the reference: ``w_i`` is ``i``, ``z_i`` is ``n + i`` and the
 artificial ``z0`` is ``2n``.
@@ -442,31 +443,13 @@ def lemke_compiled(
         ``(n,)`` bool, which ``z_i`` are basic in the final basis (for the next warm start).
     """
     n = q.shape[0]
-    z = np.empty(n)
-    basis = np.empty(n, np.bool_)
-    code, pivots = _lemke_into(M, q, d, max_pivots, warm_basis, z, basis)
-    return z, code, pivots, basis
-
-
-@numba.njit(cache=True, inline="always")
-def _lemke_into(
-    M: np.ndarray,
-    q: np.ndarray,
-    d: np.ndarray,
-    max_pivots: int,
-    warm_basis: np.ndarray,
-    z: np.ndarray,
-    basis: np.ndarray,
-) -> tuple[int, int]:
-    """:func:`lemke_compiled` writing into ``z`` and ``basis``; ``warm_basis`` may be empty."""
-    n = q.shape[0]
+    z = np.zeros(n)
+    basis = np.zeros(n, np.bool_)
     q_min = np.inf
     for i in range(n):
         q_min = min(q_min, q[i])
-        z[i] = 0.0
-        basis[i] = False
     if n == 0 or q_min >= 0.0:
-        return CODE_SOLVED, 0
+        return z, CODE_SOLVED, 0, basis
     guessed = False
     for i in range(warm_basis.shape[0]):
         if warm_basis[i]:
@@ -475,8 +458,9 @@ def _lemke_into(
     if guessed and warm_start(M, q, warm_basis, z):
         for i in range(n):
             basis[i] = warm_basis[i]
-        return CODE_SOLVED, 0
-    return _lemke_pivoting(M, q, d, max_pivots, z, basis)
+        return z, CODE_SOLVED, 0, basis
+    code, pivots = _lemke_pivoting(M, q, d, max_pivots, z, basis)
+    return z, code, pivots, basis
 
 
 FLAG_M_NOT_FINITE = 1
