@@ -129,12 +129,22 @@ def solve(
         Naming ``M``, ``q``, ``method``, ``basis`` or the option that is invalid (shapes,
         NaN/Inf, unknown method or option, enumeration with ``n > 16``).
     """
+    if not options and basis is None and _plain(M, q):
+        # the common call (the time stepper's): no options, float64 C-contiguous arrays
+        plain_name = type(method) is str
+        if method is _AUTO or (plain_name and method == "auto"):
+            first = _lemke(M, q, _DEFAULT_OPTIONS, _NO_COVERING, _LABEL_E, _NO_GUESS, (M, q), True)
+            if first.success:
+                return first
+            return _run_auto(M, q, _DEFAULT_OPTIONS, _NO_GUESS, (M, q), first)
+        if method is _LEMKE or (plain_name and method == "lemke"):
+            return _lemke(M, q, _DEFAULT_OPTIONS, _NO_COVERING, _LABEL_E, _NO_GUESS, (M, q))
     Mv, qv, checked = _validate_problem(M, q)
     try:
-        kind = _KINDS[method]
+        kind, spec = _SPEC_OF[method]
     except (KeyError, TypeError):
         kind = _parse_method(method)
-    spec = _METHODS[kind]
+        spec = _METHODS[kind]
     if options:
         for name, value in options.items():
             if name not in spec.options:
@@ -149,10 +159,17 @@ def solve(
     else:
         opts = _DEFAULT_OPTIONS
     warm = _NO_GUESS if basis is None else _validate_basis(basis, qv.shape[0], kind)
-    if not checked and kind is not LCPMethod.LEMKE and kind is not LCPMethod.AUTO:
+    if not checked and not spec.lemke_first:
         _check_finite(Mv, M, "M")  # Lemke's compiled call checks this itself
         _check_finite(qv, q, "q")
     return spec.run(Mv, qv, opts, warm, (M, q))
+
+
+# Module constants for the hot path (an Enum member lookup or hash is a Python-level call).
+_SOLVED = LCPStatus.SOLVED
+_FAILED_CHECK = LCPStatus.FAILED_CHECK
+_AUTO = LCPMethod.AUTO
+_LEMKE = LCPMethod.LEMKE
 
 
 # ---------------------------------------------------------------- validation
@@ -175,13 +192,13 @@ def _as_float_array(value: Any, field: str) -> np.ndarray:
     return arr
 
 
-def _validate_problem(M: Any, q: Any) -> tuple[np.ndarray, np.ndarray, bool]:
-    """``(M, q, finite_checked)`` as float64 C-contiguous writeable arrays.
+def _plain(M: Any, q: Any) -> bool:
+    """``M`` ``(n, n)`` and ``q`` ``(n,)`` are float64 C-contiguous writeable arrays.
 
-    Arrays that already are so are used as they are (their finiteness is then checked
-    later, by the compiled Lemke call or by :func:`_check_finite`): this keeps a call cheap.
+    Such arrays are used as they are (their finiteness is then checked later, by the
+    compiled Lemke call or by :func:`_check_finite`): this keeps a call cheap.
     """
-    if (
+    return (
         type(M) is np.ndarray
         and type(q) is np.ndarray
         and M.dtype is _FLOAT
@@ -189,11 +206,14 @@ def _validate_problem(M: Any, q: Any) -> tuple[np.ndarray, np.ndarray, bool]:
         and M.ndim == 2
         and q.ndim == 1
         and M.shape[0] == M.shape[1] == q.shape[0]
-        and M.flags.c_contiguous
-        and q.flags.c_contiguous
-        and M.flags.writeable
-        and q.flags.writeable
-    ):
+        and M.flags.carray  # C-contiguous, aligned and writeable
+        and q.flags.carray
+    )
+
+
+def _validate_problem(M: Any, q: Any) -> tuple[np.ndarray, np.ndarray, bool]:
+    """``(M, q, finite_checked)`` as float64 C-contiguous writeable arrays (see :func:`_plain`)."""
+    if _plain(M, q):
         return M, q, False
     Mv = _as_float_array(M, "M")
     qv = _as_float_array(q, "q")
@@ -217,7 +237,7 @@ def _validate_problem(M: Any, q: Any) -> tuple[np.ndarray, np.ndarray, bool]:
 
 
 def _validate_basis(basis: Any, n: int, kind: LCPMethod) -> np.ndarray:
-    if kind is not LCPMethod.LEMKE and kind is not LCPMethod.AUTO:
+    if not _METHODS[kind].lemke_first:
         raise InputError(
             "basis", basis, f"is a warm start of methods lemke and auto, not '{kind.value}'", _WHERE
         )
@@ -290,7 +310,6 @@ def _parse_options(options: dict[str, Any], n: int) -> _Options:
 
 
 _FLOAT = np.dtype(np.float64)
-_KINDS: dict[Any, LCPMethod] = {**{m.value: m for m in LCPMethod}, **{m: m for m in LCPMethod}}
 _DEFAULT_OPTIONS = _parse_options({}, 0)
 _NO_GUESS = np.zeros(0, dtype=np.bool_)
 _NO_COVERING = np.zeros(0)
@@ -313,6 +332,8 @@ _OUTCOME = {
     LCPStatus.DIVERGED: "diverged (M does not suit PGS)",
 }
 
+_OUTCOME_OF_CODE = tuple(_OUTCOME[status] for status in STATUS_OF_CODE)
+
 _NOT_FINITE = "; the iterate was not finite and was replaced by zeros"
 
 
@@ -322,7 +343,9 @@ def _result(
     basis: np.ndarray,
     code: int,
     iterations: int,
-    certificate: tuple[float, float, float],
+    r: float,
+    rho: float,
+    proj: float,
     replaced: bool,
     method: str,
     label: str,
@@ -331,23 +354,23 @@ def _result(
 ) -> LCPResult:
     """Assemble the frozen result from the kernel's answer and its certificate.
 
-    ``certificate`` is ``(r, rho, projection_error)``; ``success_prefix`` starts the message
-    of a successful answer (``auto``'s ``"auto: "``).
+    ``r, rho, proj`` are the certificate (residual, relative residual, projection error);
+    ``success_prefix`` starts the message of a successful answer (``auto``'s ``"auto: "``).
     """
-    r, rho, proj = certificate
     status = STATUS_OF_CODE[code]
-    message = f"{label} {_OUTCOME[status]} ({iterations} {_UNIT[method][iterations != 1]})"
+    message = f"{label} {_OUTCOME_OF_CODE[code]} ({iterations} {_UNIT[method][iterations != 1]})"
     if replaced:
-        status = LCPStatus.FAILED_CHECK if code == CODE_SOLVED else status
+        status = _FAILED_CHECK if code == CODE_SOLVED else status
         message += _NOT_FINITE
-    if status is LCPStatus.SOLVED and not rho <= tol:
-        status = LCPStatus.FAILED_CHECK
+    if status is _SOLVED and not rho <= tol:
+        status = _FAILED_CHECK
         message += f"; but the certificate failed: relative residual {rho:.3g} > {tol:.3g}"
-    success = status is LCPStatus.SOLVED
+    success = status is _SOLVED
     if success and success_prefix:
         message = success_prefix + message
-    z.setflags(write=False)
-    w.setflags(write=False)
+    if z.flags.writeable:
+        z.setflags(write=False)
+        w.setflags(write=False)
     basis.setflags(write=False)
     return new_result(z, w, success, status, message, iterations, r, rho, proj, tol, method, basis)
 
@@ -366,11 +389,16 @@ def _finish(
     replaced = not np.isfinite(z).all()
     z = np.zeros_like(q) if replaced else z.copy()
     w = np.empty(q.shape[0])
-    cert = certificate_compiled(M, q, z, w)
-    return _result(z, w, z > 0.0, code, int(iterations), cert, replaced, method, label, tol)
+    r, rho, proj = certificate_compiled(M, q, z, w)
+    basis = z > 0.0
+    return _result(z, w, basis, code, int(iterations), r, rho, proj, replaced, method, label, tol)
 
 
 # ---------------------------------------------------------------- methods
+
+
+_LABEL_E = "Lemke's method (covering vector e)"
+_LABEL_GIVEN = "Lemke's method (given covering vector)"
 
 
 def _lemke(
@@ -386,22 +414,29 @@ def _lemke(
     """One compiled Lemke solve (``auto``: the first attempt of method ``auto``)."""
     n = q.shape[0]
     limit = o.max_pivots if o.max_pivots is not None else default_max_pivots(n)
-    z, w, basis = np.empty(n), np.empty(n), np.empty(n, dtype=np.bool_)
-    code, pivots, r, rho, proj, flags = lemke_certified(M, q, d, limit, warm, z, w, basis)
-    if flags & (FLAG_M_NOT_FINITE | FLAG_Q_NOT_FINITE):
-        field, value = ("M", given[0]) if flags & FLAG_M_NOT_FINITE else ("q", given[1])
-        raise InputError(field, value, "must be finite (no NaN or Inf)", _WHERE)
+    zw, basis = np.empty(2 * n), np.empty(n, dtype=np.bool_)
+    code, pivots, r, rho, proj, flags = lemke_certified(M, q, d, limit, warm, zw, basis)
+    zw.setflags(write=False)  # z and w, its views, are read-only too
+    z, w = zw[:n], zw[n:]
+    if not flags and code == CODE_SOLVED and rho <= o.tol:  # the common case (>= 2 pivots)
+        basis.setflags(write=False)
+        message = f"{'auto: ' if auto else ''}{label} solved the LCP ({pivots} pivots)"
+        return new_result(z, w, True, _SOLVED, message, pivots, r, rho, proj, o.tol, "lemke", basis)
     method = "lemke"
     prefix = "auto: " if auto else ""
-    if flags & FLAG_TRIVIAL and auto:
-        method, label, prefix = "trivial", "z = 0", ""
-    elif flags & FLAG_WARM:
-        label = "Lemke's method (warm start from the given basis)"
-    elif flags & FLAG_WARM_REJECTED:
-        label = label[:-1] + ", after the given basis failed its check)"
+    if flags:
+        if flags & (FLAG_M_NOT_FINITE | FLAG_Q_NOT_FINITE):
+            field, value = ("M", given[0]) if flags & FLAG_M_NOT_FINITE else ("q", given[1])
+            raise InputError(field, value, "must be finite (no NaN or Inf)", _WHERE)
+        if flags & FLAG_TRIVIAL and auto:
+            method, label, prefix = "trivial", "z = 0", ""
+        elif flags & FLAG_WARM:
+            label = "Lemke's method (warm start from the given basis)"
+        elif flags & FLAG_WARM_REJECTED:
+            label = label[:-1] + ", after the given basis failed its check)"
     replaced = bool(flags & FLAG_Z_NOT_FINITE)
     result = _result(
-        z, w, basis, code, pivots, (r, rho, proj), replaced, method, label, o.tol, prefix
+        z, w, basis, code, pivots, r, rho, proj, replaced, method, label, o.tol, prefix
     )
     if method == "trivial":
         return dataclasses.replace(result, message="q >= 0, so z = 0 solves the LCP")
@@ -412,8 +447,8 @@ def _run_lemke(
     M: np.ndarray, q: np.ndarray, o: _Options, warm: np.ndarray, given: tuple[Any, Any]
 ) -> LCPResult:
     if o.covering is None:
-        return _lemke(M, q, o, _NO_COVERING, "Lemke's method (covering vector e)", warm, given)
-    return _lemke(M, q, o, o.covering, "Lemke's method (given covering vector)", warm, given)
+        return _lemke(M, q, o, _NO_COVERING, _LABEL_E, warm, given)
+    return _lemke(M, q, o, o.covering, _LABEL_GIVEN, warm, given)
 
 
 def _run_pgs(
@@ -456,14 +491,22 @@ def _looks_symmetric_psd(M: np.ndarray, tol: float) -> bool:
 
 
 def _run_auto(
-    M: np.ndarray, q: np.ndarray, o: _Options, warm: np.ndarray, given: tuple[Any, Any]
+    M: np.ndarray,
+    q: np.ndarray,
+    o: _Options,
+    warm: np.ndarray,
+    given: tuple[Any, Any],
+    first: LCPResult | None = None,
 ) -> LCPResult:
+    """``auto``: Lemke (``first``, if already run), other coverings, PGS, enumeration."""
     n = q.shape[0]
-    d = _NO_COVERING if o.covering is None else o.covering
-    which = "covering vector e" if o.covering is None else "given covering vector"
-    first = _lemke(M, q, o, d, f"Lemke's method ({which})", warm, given, auto=True)
-    if first.success:  # also q >= 0 (method "trivial")
-        return first
+    if first is None:
+        if o.covering is None:
+            first = _lemke(M, q, o, _NO_COVERING, _LABEL_E, warm, given, auto=True)
+        else:
+            first = _lemke(M, q, o, o.covering, _LABEL_GIVEN, warm, given, auto=True)
+        if first.success:  # also q >= 0 (method "trivial")
+            return first
     attempts = [first]
     for label, cover in _alternative_coverings(n):
         attempts.append(_lemke(M, q, o, cover, f"Lemke's method ({label})", _NO_GUESS, given))
@@ -493,13 +536,19 @@ _Runner = Callable[[np.ndarray, np.ndarray, _Options, np.ndarray, tuple[Any, Any
 class _MethodSpec:
     run: _Runner
     options: frozenset[str]
+    lemke_first: bool = False
+    """Lemke's compiled call comes first (it checks that ``M`` and ``q`` are finite)."""
 
 
 _METHODS: dict[LCPMethod, _MethodSpec] = {
-    LCPMethod.LEMKE: _MethodSpec(_run_lemke, frozenset({"tol", "covering", "max_pivots"})),
+    LCPMethod.LEMKE: _MethodSpec(_run_lemke, frozenset({"tol", "covering", "max_pivots"}), True),
     LCPMethod.PGS: _MethodSpec(_run_pgs, frozenset({"tol", "omega", "max_iterations", "z0"})),
     LCPMethod.ENUMERATE: _MethodSpec(_run_enumerate, frozenset({"tol"})),
     LCPMethod.AUTO: _MethodSpec(
-        _run_auto, frozenset({"tol", "covering", "max_pivots", "omega", "max_iterations"})
+        _run_auto, frozenset({"tol", "covering", "max_pivots", "omega", "max_iterations"}), True
     ),
+}
+
+_SPEC_OF: dict[Any, tuple[LCPMethod, _MethodSpec]] = {
+    key: (kind, spec) for kind, spec in _METHODS.items() for key in (kind.value, kind)
 }
