@@ -1,0 +1,59 @@
+site_name: contactmech
+site_description: Mechanics of robotic manipulation — contacts, friction cones, grasp analysis, planar pushing and contact dynamics
+docs_dir: docs
+site_dir: site
+strict: true
+exclude_docs: |
+  _ext/
+
+theme:
+  name: material
+  features:
+    - navigation.sections
+    - content.code.copy
+
+markdown_extensions:
+  - admonition
+  - tables
+  - toc:
+      permalink: true
+  - pymdownx.superfences
+  - pymdownx.highlight
+  - pymdownx.inlinehilite
+
+plugins:
+  - search
+  - mkdocstrings:
+      default_handler: python
+      handlers:
+        python:
+          paths: [src]
+          options:
+            extensions:
+              - docs/_ext/rst_markup.py:RstMarkup
+            show_if_no_docstring: true
+            docstring_style: numpy
+            show_source: false
+            show_root_heading: true
+            show_root_full_path: true
+            members_order: source
+            filters: ["!^_"]
+            show_signature_annotations: true
+            separate_signature: true
+            heading_level: 2
+
+nav:
+  - Home: index.md
+  - Getting started: getting-started.md
+  - File formats: file-formats.md
+  - Notes to code: notes-map.md
+  - Errata: errata.md
+  - API reference:
+      - Core: api/core.md
+      - grasp: api/grasp.md
+      - pushing: api/pushing.md
+      - lcp: api/lcp.md
+      - dynamics: api/dynamics.md
+      - files: api/files.md
+      - viz: api/viz.md
+      - cli: api/cli.md
