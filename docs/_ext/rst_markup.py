@@ -222,44 +222,55 @@ class RstMarkup(griffe.Extension):
         return j
 
     def _table(self, lines: list[str], i: int, obj: griffe.Object, out: list[str]) -> int:
-        """Turn the simple table whose top border is line ``i`` into Markdown; 0 if none."""
+        """Turn the simple table whose top border is line ``i`` into Markdown; 0 if none.
+
+        Two forms: ``border, header, border, rows, border`` and the headerless
+        ``border, rows, border`` (the second border followed by a blank line or the end). A
+        row whose first cell is empty continues the row above.
+        """
         border = lines[i]
         spans = [(m.start(), m.end()) for m in re.finditer(r"=+", border)]
-        rows: list[list[str]] = []
-        borders = 1
+        groups: list[list[list[str]]] = [[]]
         j = i + 1
-        header_rows = 0
-        while j < len(lines) and borders < 3:
+        while j < len(lines):
             line = lines[j]
             if TABLE_BORDER.match(line):
-                borders += 1
-                if borders == 2:
-                    header_rows = len(rows)
-            elif line.strip():
-                cells = []
-                for k, (start, end) in enumerate(spans):
-                    stop = spans[k + 1][0] if k + 1 < len(spans) else len(line)
-                    cells.append(line[start:stop].strip())
-                if rows and not cells[0] and borders == 2:
-                    rows[-1] = [f"{a} {b}".strip() for a, b in zip(rows[-1], cells)]
-                else:
-                    rows.append(cells)
+                j += 1
+                nxt = lines[j] if j < len(lines) else ""
+                if len(groups) == 2 or not nxt.strip():
+                    break
+                groups.append([])
+                continue
+            if not line.strip():
+                return 0
+            cells = []
+            for k, (start, _end) in enumerate(spans):
+                stop = spans[k + 1][0] if k + 1 < len(spans) else len(line)
+                cells.append(line[start:stop].strip())
+            rows = groups[-1]
+            if rows and not cells[0]:
+                rows[-1] = [f"{a} {b}".strip() for a, b in zip(rows[-1], cells)]
+            else:
+                rows.append(cells)
             j += 1
-        if borders < 3 or header_rows == 0:
-            if borders == 2 and header_rows == 0:
-                return 0
-            if borders < 2:
-                return 0
+        else:
+            return 0
+        if len(groups) == 2:
+            header, body = groups
+        else:
+            header, body = [[""] * len(spans)], groups[0]
+        if not body or len(header) != 1:
+            return 0
         indent = border[: len(border) - len(border.lstrip())]
 
         def fmt(cells: list[str]) -> str:
-            body = " | ".join(self._inline(c, obj).replace("|", "\\|") for c in cells)
-            return f"{indent}| {body} |"
+            text = " | ".join(self._inline(c, obj).replace("|", "\\|") for c in cells)
+            return f"{indent}| {text} |"
 
         out.append("")
-        out.append(fmt(rows[0]))
+        out.append(fmt(header[0]))
         out.append(indent + "|" + "|".join(" --- " for _ in spans) + "|")
-        out.extend(fmt(r) for r in rows[1:])
+        out.extend(fmt(r) for r in body)
         out.append("")
         return j
 
