@@ -84,7 +84,9 @@ class RstMarkup(griffe.Extension):
 
     def _resolve(self, target: str, obj: griffe.Object) -> griffe.Object | None:
         if target.startswith("."):
-            package = obj.module.path if obj.module.is_init_module else obj.module.path.rsplit(".", 1)[0]
+            package = (
+                obj.module.path if obj.module.is_init_module else obj.module.path.rsplit(".", 1)[0]
+            )
             return self._lookup(package + target)
         scope: griffe.Object | None = obj
         while scope is not None:
@@ -165,7 +167,9 @@ class RstMarkup(griffe.Extension):
                         section = "examples"
                         out.extend(lines[i:j])
                     else:
-                        out.extend([indent + "```pycon", *[indent + b for b in block], indent + "```"])
+                        out.extend(
+                            [indent + "```pycon", *[indent + b for b in block], indent + "```"]
+                        )
                 i = j
                 continue
             # prose after an item section ends it
