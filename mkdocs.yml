@@ -17,6 +17,7 @@ markdown_extensions:
   - tables
   - toc:
       permalink: true
+      toc_depth: 3
   - pymdownx.superfences
   - pymdownx.highlight
   - pymdownx.inlinehilite
