@@ -9,7 +9,8 @@ extension rewrites those constructs (the source files are not touched):
   Sphinx would (the object's own scope, its module, its package, then absolute). A role whose
   target does not exist (a renamed function, a typo) is logged as a warning, so
   ``mkdocs build --strict`` fails on a stale reference; a role naming a Python builtin
-  (``OSError``) or a private object that has no page becomes plain code;
+  (``OSError``), an object of another package (``numpy.linalg.lstsq``) or a private object
+  that has no page becomes plain code;
 * ``>>>`` examples become fenced ``pycon`` blocks (after a numpy item section such as
   ``Parameters``, an ``Examples`` heading is inserted so that the section ends there);
   prose that follows an item section gets a ``Notes`` heading for the same reason;
@@ -20,6 +21,7 @@ extension rewrites those constructs (the source files are not touched):
 from __future__ import annotations
 
 import builtins
+import importlib.util
 import re
 from typing import Any
 
@@ -48,6 +50,17 @@ ITEM_SECTIONS = {
     "receives",
 }
 ITEM_HEADER = re.compile(r"^[\w*]+(\s*,\s*[\w*]+)*\s*:|^[\w.\[\], |]+$")
+
+
+def _external(target: str) -> bool:
+    """True for a dotted name in another installed package (``numpy.linalg.lstsq``)."""
+    head = target.split(".", 1)[0]
+    if head == "contactmech" or "." not in target:
+        return False
+    try:
+        return importlib.util.find_spec(head) is not None
+    except (ImportError, ValueError):
+        return False
 
 
 def _is_dash(line: str) -> bool:
@@ -115,7 +128,7 @@ class RstMarkup(griffe.Extension):
             label = target.rsplit(".", 1)[-1] if text.startswith("~") else target.lstrip(".")
         found = self._resolve(target, obj)
         if found is None:
-            if hasattr(builtins, target):
+            if hasattr(builtins, target) or _external(target):
                 return f"`{label}`"
             logger.warning(
                 "%s: stale reference %s (no object of that name)", obj.path, match.group(0)
