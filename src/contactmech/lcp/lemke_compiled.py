@@ -272,7 +272,7 @@ def _lemke_pivoting(
         rhs[i] = q[i]
     current[:] = -1
     current[n] = 0
-    recorded = current[n]  # 0, typed as a run-time integer (a literal 0 would compile twice)
+    recorded = int(current[n])  # 0, typed as a run-time integer (a literal 0 would compile twice)
     rowpos[:] = -1
     colpos[:] = -1
     for i in range(n):
