@@ -157,8 +157,9 @@ ax.legend(loc="lower left", fontsize=8)
 ax3 = fig.add_subplot(1, 2, 2, projection="3d")
 gens = cm.cone_generators(cm.ContactModel.HARD, mu, dim=3, edges=8)  # (f_n, f_t1, f_t2)
 phi = np.linspace(0, 2 * np.pi, 100)
-ax3.plot(mu * np.cos(phi), mu * np.sin(phi), np.ones_like(phi), color="tab:orange",
-         label="Coulomb cone")
+ax3.plot(
+    mu * np.cos(phi), mu * np.sin(phi), np.ones_like(phi), color="tab:orange", label="Coulomb cone"
+)
 ring = np.vstack([gens[1:].T, gens[1:, :1].T])
 ax3.plot(ring[:, 0], ring[:, 1], np.ones(len(ring)), color="tab:purple", label="8-edge pyramid")
 for g in gens.T:

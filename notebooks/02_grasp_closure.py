@@ -53,8 +53,12 @@ pinch = cm.Grasp(
 G = cm.grasp_matrix(pinch)
 print("G (columns f_n1, f_t1, f_n2, f_t2):\n", G)
 print("G_n:\n", cm.normal_grasp_matrix(pinch))
-print("rank G =", np.linalg.matrix_rank(G), " rank G_n =",
-      np.linalg.matrix_rank(cm.normal_grasp_matrix(pinch)))
+print(
+    "rank G =",
+    np.linalg.matrix_rank(G),
+    " rank G_n =",
+    np.linalg.matrix_rank(cm.normal_grasp_matrix(pinch)),
+)
 squeeze = np.array([1.0, 0.0, 1.0, 0.0])  # equal and opposite normal forces
 print("G @ squeeze =", G @ squeeze, "(an internal force)")
 
@@ -139,8 +143,10 @@ mu = 0.3
 
 
 def offset_pinch(h: float, mu: float = mu) -> cm.Grasp:
-    return cm.Grasp([cm.Contact([-1.0, 0.0], [1.0, 0.0], mu=mu),
-                     cm.Contact([1.0, h], [-1.0, 0.0], mu=mu)], name=f"offset pinch h={h:.3g}")
+    return cm.Grasp(
+        [cm.Contact([-1.0, 0.0], [1.0, 0.0], mu=mu), cm.Contact([1.0, h], [-1.0, 0.0], mu=mu)],
+        name=f"offset pinch h={h:.3g}",
+    )
 
 
 hs = np.linspace(0.0, 1.0, 41)
@@ -191,16 +197,22 @@ offset = 2 * tilt * np.array([np.cos(np.pi / ng), np.sin(np.pi / ng), 0.0])
 def spatial_pinch(model: str) -> cm.Grasp:
     extra = {"torsion": 0.05} if model == "soft" else {}
     return cm.Grasp(
-        [cm.Contact(p1, [0, 0, 1], mu=mu3, model=model, tangent=[1, 0, 0], **extra),
-         cm.Contact(p2 + offset, [0, 0, -1], mu=mu3, model=model, tangent=[1, 0, 0], **extra)],
-        friction_edges=ng, name=f"tilted spatial pinch ({model})")
+        [
+            cm.Contact(p1, [0, 0, 1], mu=mu3, model=model, tangent=[1, 0, 0], **extra),
+            cm.Contact(p2 + offset, [0, 0, -1], mu=mu3, model=model, tangent=[1, 0, 0], **extra),
+        ],
+        friction_edges=ng,
+        name=f"tilted spatial pinch ({model})",
+    )
 
 
 for model in ("hard", "soft"):
     g3 = spatial_pinch(model)
     lp, socp = cm.force_closure(g3), cm.force_closure(g3, exact=True)
-    print(f"{model}: rank G = {lp.rank}, pyramid (LP2) {lp.closed}, exact (SOCP) {socp.closed},"
-          f" antipodal {cm.is_antipodal(*g3.contacts)}")
+    print(
+        f"{model}: rank G = {lp.rank}, pyramid (LP2) {lp.closed}, exact (SOCP) {socp.closed},"
+        f" antipodal {cm.is_antipodal(*g3.contacts)}"
+    )
 assert not cm.force_closure(spatial_pinch("soft")).closed
 assert cm.force_closure(spatial_pinch("soft"), exact=True).closed
 
@@ -221,6 +233,7 @@ assert cm.force_closure(spatial_pinch("soft"), exact=True).closed
 # Force closure needs rank, LP2 $d^* > 0$ **and** LP3 $d^* = 0$ (the notes word the last
 # condition the other way round; errata).
 
+
 # %%
 def one_link_pinch():
     left = cm.PlanarFinger([1.0], base=[-2.0, 0.0])
@@ -230,8 +243,10 @@ def one_link_pinch():
 
 fingers, thetas = one_link_pinch()
 tips = [f.tip(t) for f, t in zip(fingers, thetas)]
-grasp = cm.Grasp([cm.Contact(tips[0], [1.0, 0.0], mu=0.5),
-                  cm.Contact(tips[1], [-1.0, 0.0], mu=0.5)], name="one-link fingers")
+grasp = cm.Grasp(
+    [cm.Contact(tips[0], [1.0, 0.0], mu=0.5), cm.Contact(tips[1], [-1.0, 0.0], mu=0.5)],
+    name="one-link fingers",
+)
 maps = [f.torque_map(t) for f, t in zip(fingers, thetas)]
 r3 = cm.force_closure(grasp, finger_jacobians=maps)
 print(r3.closed, r3.status.value, "LP3 d* =", r3.lp3_d_star)
@@ -259,16 +274,23 @@ points = np.stack([np.cos(angles), np.sin(angles)], axis=-1)  # (B, 2, 2)
 normals = -points
 batch = cm.force_closure_batch(points, normals, mu=mu, progress=False)
 frac = batch.closed.mean()
-print(f"{B} grasps: force closure in {frac:.4f} of them; 2 atan(mu)/pi = "
-      f"{2 * np.arctan(mu) / np.pi:.4f}")
+print(
+    f"{B} grasps: force closure in {frac:.4f} of them; 2 atan(mu)/pi = "
+    f"{2 * np.arctan(mu) / np.pi:.4f}"
+)
 print({s.value: n for s, n in batch.counts().items()})
 
 delta = np.abs(np.angle(np.exp(1j * (angles[:, 1] - angles[:, 0]))))  # central angle
 fig, ax = plt.subplots(figsize=(6, 3.5))
 ax.plot(np.degrees(delta), batch.d_star, ".", ms=1, label="force_closure_batch $d^*$")
 dd = np.linspace(0, np.pi, 200)
-ax.plot(np.degrees(dd), np.clip(0.5 * (1 - np.tan((np.pi - dd) / 2) / mu), 0, None), "r-",
-        lw=1, label=r"$\frac{1}{2}(1 - \tan a / \mu)$")
+ax.plot(
+    np.degrees(dd),
+    np.clip(0.5 * (1 - np.tan((np.pi - dd) / 2) / mu), 0, None),
+    "r-",
+    lw=1,
+    label=r"$\frac{1}{2}(1 - \tan a / \mu)$",
+)
 ax.set_xlabel("central angle between the fingers (deg)")
 ax.set_ylabel("$d^*$")
 ax.legend(fontsize=8)
@@ -315,8 +337,10 @@ def two_link_angles(dx: float, dy: float) -> list[float]:
     return [t1, t2]
 
 
-two = [cm.PlanarFinger([1.0, 1.0], base=[-1.5, -1.0]), cm.PlanarFinger([1.0, 1.0],
-       base=[1.5, -1.0])]
+two = [
+    cm.PlanarFinger([1.0, 1.0], base=[-1.5, -1.0]),
+    cm.PlanarFinger([1.0, 1.0], base=[1.5, -1.0]),
+]
 th = [two_link_angles(0.5, 1.0), two_link_angles(-0.5, 1.0)]
 assert np.allclose(two[0].tip(th[0]), tips[0]) and np.allclose(two[1].tip(th[1]), tips[1])
 r_two = cm.force_closure(grasp, finger_jacobians=[f.torque_map(t) for f, t in zip(two, th)])
