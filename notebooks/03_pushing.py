@@ -142,7 +142,8 @@ assert np.allclose(res.twist, lynch)
 # %% [markdown]
 # `PushSetup` collects the slider, its limit surface, the pusher and its velocity;
 # `analyze_push` answers every question of §2.3 at once and can simulate the push. Here are a
-# sticking push and a sliding one, both for two seconds.
+# sticking push and a sliding one, both for two seconds. A sliding pusher drifts along the
+# edge and may slide off it: the trajectory then stops and says so.
 
 
 # %%

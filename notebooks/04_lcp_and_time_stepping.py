@@ -73,7 +73,8 @@ print(
 def draw_cones(ax, M, title):
     for k, basis in enumerate(itertools.product((0, 1), repeat=2)):
         cols = [np.eye(2)[:, i] if b == 0 else -M[:, i] for i, b in enumerate(basis)]
-        tri = np.array([[0, 0], 3 * cols[0], 3 * cols[0] + 3 * cols[1], 3 * cols[1]])
+        far = [20 * col / np.linalg.norm(col) for col in cols]  # the axes clip the cone
+        tri = np.array([[0, 0], far[0], far[1]])
         name = ", ".join(("w" if b == 0 else "z") + str(i + 1) for i, b in enumerate(basis))
         ax.fill(tri[:, 0], tri[:, 1], alpha=0.3, color=f"C{k}", label=name)
     ax.set_xlim(-3, 3)
@@ -88,7 +89,7 @@ def draw_cones(ax, M, title):
 M_bad = np.array([[-1.0, 0.0], [0.0, 1.0]])
 fig, axes = plt.subplots(1, 2, figsize=(10, 4.5))
 draw_cones(axes[0], M, "P-matrix: the cones tile the plane")
-draw_cones(axes[1], M_bad, "M = diag(-1, 1): the half-plane $q_1 < 0$ is missed")
+draw_cones(axes[1], M_bad, "M = diag(-1, 1): $q_1 > 0$ covered twice, $q_1 < 0$ missed")
 axes[0].plot(*q, "k*", ms=10)
 axes[1].plot(-1, 1, "k*", ms=10)
 fig.tight_layout()
@@ -265,7 +266,10 @@ for mu_i in (0.5, 0.2):
     )
     assert abs(dist - 0.5 * a * 0.25) < 0.01 * 0.5 * g * 0.25
 
-fig = plot_trajectory(sc, tr, title="a box sliding down a 20° incline, mu = 0.2")
+fig = plot_trajectory(
+    sc, tr, title=f"a box sliding down a {np.degrees(alpha):.0f}° incline, mu = {mu_i}"
+)
+fig  # noqa: B018 -- display it (the figure is made without pyplot)
 
 # %% [markdown]
 # ## Exercises

@@ -4,7 +4,8 @@ Each notebook is a jupytext percent-format ``.py`` file. It is converted with ju
 executed with nbclient in a fresh Python kernel that imports the same ``contactmech`` as this
 test (the kernel inherits ``PYTHONPATH`` with this package's parent directory prepended), with
 matplotlib on the non-interactive Agg backend. A cell that raises -- including the exercise
-solutions, whose answers are checked with asserts against closed forms -- fails the test.
+solutions, whose answers are checked with asserts against closed forms -- fails the test, and
+so does a warning printed by any cell (no RuntimeWarning may reach a user).
 The notebooks' own asserts name their sources (the course notes and the closed forms derived
 in the notebook).
 """
@@ -68,6 +69,16 @@ def test_notebook_runs(path: Path) -> None:
         if out.get("output_type") == "error"
     ]
     assert not errors
+    warnings = [
+        out["text"]
+        for cell in nb.cells
+        if cell.cell_type == "code"
+        for out in cell.get("outputs", [])
+        if out.get("output_type") == "stream"
+        and out.get("name") == "stderr"
+        and "Warning" in out["text"]
+    ]
+    assert not warnings, f"{path.name} printed warnings: {warnings}"
     text = "".join(
         out.get("text", "")
         for cell in solutions
