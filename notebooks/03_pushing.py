@@ -108,10 +108,12 @@ fig = plot_limit_surface(exact, n=12)
 # ## One pusher: motion cone and contact modes
 #
 # A point pusher at $\boldsymbol x_c$ with inward normal $\boldsymbol n$ and friction $\mu_p$
-# can apply any force in its friction cone. The wrenches of the cone's two edges
-# $\boldsymbol f_{l,r} \propto \boldsymbol n \pm \mu_p \boldsymbol t$ are points on the limit
-# surface's rays; the surface normals there are the slider twists $\boldsymbol v_l$,
-# $\boldsymbol v_r$, and their contact-point velocities span the **motion cone**. If the
+# can apply any force in its friction cone. The wrenches $\mathbf J\boldsymbol f_l$,
+# $\mathbf J\boldsymbol f_r$ of the cone's two edges $\boldsymbol f_{l,r} \propto
+# \boldsymbol n \pm \mu_p \boldsymbol t$ point along two rays in wrench space; the
+# limit-surface normals where these rays cross the surface are the slider twists
+# $\boldsymbol v_l$, $\boldsymbol v_r$, and their contact-point velocities span the
+# **motion cone**. If the
 # pusher's velocity $\boldsymbol v_p$ lies inside it the contact **sticks**; for the ellipsoid
 # the twist is then (Lynch et al. 1992, with the errata's reading)
 #
