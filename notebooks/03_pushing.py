@@ -105,6 +105,32 @@ fig.tight_layout()
 fig = plot_limit_surface(exact, n=12)
 
 # %% [markdown]
+# ## Force control
+#
+# If the pusher applies a known force $\boldsymbol f$ at $\boldsymbol x_c$, its wrench is
+# $\boldsymbol w = \mathbf J_c\boldsymbol f = (\boldsymbol f,\ \boldsymbol x_c \times
+# \boldsymbol f)$ (notes §2.3.2, force control). The slider stays put while $\boldsymbol w$
+# is inside the limit surface; once it reaches the surface, the slider moves along the
+# surface normal there. For the ellipsoid, with $\Lambda = \operatorname{diag}(f_{\max}^2,
+# f_{\max}^2, \tau_{\max}^2)$, the normal is $\hat{\boldsymbol v} \propto
+# \Lambda^{-1}\boldsymbol w$ and the **load factor** (1 on the surface) is
+# $\sqrt{\boldsymbol w^T\Lambda^{-1}\boldsymbol w}$.
+
+# %%
+point_f, force = np.array([-side / 2, 0.02]), np.array([4.0, 0.5])
+rep_f = cm.analyze_push(
+    cm.PushSetup(box, ls, (cm.Contact(point_f, [1.0, 0.0], mu=mu_pusher),), force=force)
+)
+w = np.array([force[0], force[1], point_f[0] * force[1] - point_f[1] * force[0]])
+lam = np.array([ls.f_max**2, ls.f_max**2, ls.tau_max**2])
+direction = w / lam
+direction /= np.linalg.norm(direction * [1.0, 1.0, ls.c])  # unit in (v_x, v_y, c omega)
+print(f"mode {rep_f.mode}, moves {rep_f.push.moves}, load factor {rep_f.push.load_factor:.5f}")
+print("twist direction:", rep_f.twist, "  Lambda^-1 w, normalised:", direction)
+assert np.isclose(rep_f.push.load_factor, np.sqrt(w @ (w / lam)))
+assert np.allclose(rep_f.twist, direction)
+
+# %% [markdown]
 # ## One pusher: motion cone and contact modes
 #
 # A point pusher at $\boldsymbol x_c$ with inward normal $\boldsymbol n$ and friction $\mu_p$
