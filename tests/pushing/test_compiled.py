@@ -14,7 +14,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from contactmech.pushing import (
@@ -114,6 +114,8 @@ def test_compiled_gauss_legendre_matches_numpy(n):
     st.floats(-1, 1),
     st.sampled_from([0.0, 1e-3, 0.1, 1.0, 10.0, 100.0, -30.0]),
 )
+@example("box", 0.0, 5e-324, 0.0)  # a subnormal twist: 1 / |v| overflowed to inf (found once)
+@example("disk", 1e-310, 0.0, 0.0)
 def test_exact_load_matches_the_reference(name, vx, vy, omega):
     """Near poles (closed forms), far poles and translations (far-field rule), points."""
     region = REGIONS[name].shifted(-REGIONS[name].centroid)

@@ -130,9 +130,13 @@ def exact_load_compiled(
 ) -> tuple[float, float, float, float]:
     """Compiled :func:`exact_wrench` and :func:`exact_dissipation`: ``(f_x, f_y, τ, D)``."""
     kind, verts, pweights, radius, nodes, qweights, offset, size, area, far, rim, gn, gw = reg
-    speed = math.hypot(vx, vy)
-    if speed == 0.0 and om == 0.0:
+    # W(v) depends on the direction of v only and D(v) is homogeneous of degree 1: scale v to
+    # order one first, so subnormal or huge twists neither underflow nor overflow below.
+    unit = max(abs(vx), abs(vy), abs(om) * size)
+    if unit == 0.0:
         return 0.0, 0.0, 0.0, 0.0
+    vx, vy, om = vx / unit, vy / unit, om / unit
+    speed = math.hypot(vx, vy)
     if kind == 2 or om == 0.0 or speed >= (far * size + offset) * abs(om):
         if kind == 2:
             nodes, qweights = verts, pweights
@@ -149,7 +153,7 @@ def exact_load_compiled(
                 fx += scale * ux
                 fy += scale * uy
                 tau += scale * (x * uy - y * ux)
-        return fx + 0.0, fy + 0.0, tau + 0.0, dis
+        return fx + 0.0, fy + 0.0, tau + 0.0, dis * unit
     px, py = -vy / om, vx / om
     if kind == 0:
         mx, my, m_r = polygon_polar_moments_compiled(verts, px, py)
@@ -160,7 +164,7 @@ def exact_load_compiled(
     s = 1.0 if om > 0 else -1.0
     fx, fy = -s * my / area, s * mx / area
     tau = px * fy - py * fx + s * m_r / area
-    return fx + 0.0, fy + 0.0, tau + 0.0, abs(om) * m_r / area
+    return fx + 0.0, fy + 0.0, tau + 0.0, abs(om) * m_r / area * unit
 
 
 @njit(cache=True)
