@@ -1,14 +1,23 @@
 """Figures of grasps: contacts with friction cones and normals, and the wrench cone.
 
-Planar grasps get two panels: the object's contacts with their friction cones (wedges of
-half-angle ``atan(mu)``) and normals, and the wrench-cone generators in ``(f_x, f_y, tau)``
-space (3-D axes, torque divided by the characteristic length) with the origin marked: the
-grasp is force closure when the origin lies strictly inside their convex hull. Spatial grasps
-get the contacts with their cones in 3-D and the generators' force and torque parts.
+Planar grasps get two panels: the contacts with their friction cones (wedges of half-angle
+``atan(mu)``) and normals, and the wrench-cone generators in ``(f_x, f_y, tau / L)`` space
+(3-D axes). Spatial grasps get the contacts with their cones in 3-D and the force and torque
+parts of the generators. ``L`` is the grasp's torque scale,
+:meth:`~contactmech.grasp.Grasp.characteristic_length`: the scale the closure tests divide
+torques by, so the picture and the verdict use the same units.
+
+Generators are drawn as they are (unit normal force, torque over ``L``), never rescaled one
+by one, so a torsional generator of 0.01 looks as small as it is. The shaded hull is the hull
+of the generators alone: the grasp is force closure when the origin lies strictly inside it,
+and :func:`origin_margin` says by how much (the distance from the origin to the nearest
+facet of that hull in the full wrench space, negative when the origin is outside). Nothing
+is drawn for the object itself: a grasp file gives only the contacts.
 """
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -23,7 +32,7 @@ from contactmech.spatial import perp
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
-__all__ = ["plot_grasp"]
+__all__ = ["HullMargin", "label_offsets", "origin_margin", "plot_grasp", "scaled_generators"]
 
 _CONE_COLOR = "tab:orange"
 _NORMAL_COLOR = "tab:blue"
@@ -32,6 +41,83 @@ _NORMAL_COLOR = "tab:blue"
 def _has_friction(c: Contact) -> bool:
     """Whether the contact's model has tangential friction and ``mu > 0`` (a cone to draw)."""
     return cone_model(c.model).friction and c.mu > 0
+
+
+def scaled_generators(grasp: Grasp) -> np.ndarray:
+    """Wrench-cone generators of every contact with torque rows divided by ``L``: ``(m, 3|6)``.
+
+    One row per generator (unit normal force), ``L = grasp.characteristic_length()``.
+    """
+    length = grasp.characteristic_length()
+    gens = np.hstack([wrench_cone(c, grasp.center, grasp.friction_edges) for c in grasp.contacts])
+    rows = 2 if grasp.dim == 2 else 3
+    gens[rows:] /= length
+    return gens.T.copy()
+
+
+@dataclass(frozen=True)
+class HullMargin:
+    """Where the origin lies relative to the hull of the scaled generators.
+
+    ``inside``: strictly inside; ``margin``: distance from the origin to the nearest facet
+    (negative: outside by at least that much; 0 when the hull is flat); ``rank``: the
+    dimension the generators span; ``dim``: that of the wrench space.
+    """
+
+    inside: bool
+    margin: float
+    rank: int
+    dim: int
+
+    def describe(self) -> str:
+        if self.rank < self.dim:
+            return f"hull of generators is flat (rank {self.rank} < {self.dim}): origin not inside"
+        if self.inside:
+            return f"origin strictly inside the hull of generators (margin {self.margin:.3g})"
+        return f"origin outside the hull of generators (by {-self.margin:.3g})"
+
+
+def origin_margin(generators: np.ndarray, tol: float = 1e-9) -> HullMargin:
+    """Signed distance from the origin to the boundary of ``conv(generators)`` (``(m, k)``).
+
+    Uses the facets ``a . x + b <= 0`` (unit ``a``) of the convex hull: the margin is
+    ``min(-b)``, the distance to the nearest facet plane when the origin is inside.
+
+    >>> square = np.array([[1.0, 1.0], [1.0, -1.0], [-1.0, 1.0], [-1.0, -1.0]])
+    >>> origin_margin(square).margin
+    1.0
+    >>> origin_margin(square + 2.0).inside
+    False
+    """
+    from scipy.spatial import ConvexHull, QhullError
+
+    pts = np.asarray(generators, dtype=float)
+    dim = pts.shape[1]
+    scale = max(float(np.abs(pts).max(initial=0.0)), 1e-300)
+    rank = int(np.linalg.matrix_rank(pts - pts.mean(axis=0), tol=tol * scale)) if len(pts) else 0
+    if rank < dim or len(pts) <= dim:
+        return HullMargin(False, 0.0, min(rank, dim), dim)
+    try:
+        hull = ConvexHull(pts)
+    except QhullError:
+        return HullMargin(False, 0.0, rank, dim)
+    margin = float(np.min(-hull.equations[:, -1]))
+    return HullMargin(margin > tol * scale, margin, rank, dim)
+
+
+def label_offsets(points: np.ndarray, decimals: int = 9) -> list[int]:
+    """For each point, how many earlier points coincide with it (to stack their labels).
+
+    >>> label_offsets(np.array([[2.0, 0.0], [0.0, 1.0], [0.0, 1.0], [2.0, 0.0]]))
+    [0, 0, 1, 1]
+    """
+    seen: dict[tuple[float, ...], int] = {}
+    out = []
+    for p in np.round(np.asarray(points, dtype=float), decimals):
+        key = tuple(float(v) for v in p)
+        out.append(seen.get(key, 0))
+        seen[key] = out[-1] + 1
+    return out
 
 
 def _verdict(report: GraspReport | None) -> str:
@@ -51,17 +137,23 @@ def plot_grasp(grasp: Grasp, report: GraspReport | None = None) -> Figure:
     """A figure of ``grasp`` (and its verdicts, if a report is given)."""
     import matplotlib.pyplot as plt
 
+    gens = scaled_generators(grasp)
+    margin = origin_margin(gens)
+    length = grasp.characteristic_length()
     if grasp.dim == 2:
-        fig = plt.figure(figsize=(11, 5))
+        fig = plt.figure(figsize=(11, 5.4))
         _planar_contacts(fig.add_subplot(1, 2, 1), grasp)
-        _wrench_space(fig.add_subplot(1, 2, 2, projection="3d"), grasp, part="planar")
+        _wrench_space(fig.add_subplot(1, 2, 2, projection="3d"), gens, "planar", margin, length)
+        fig.subplots_adjust(left=0.07, right=0.95, bottom=0.09, top=0.80, wspace=0.15)
     else:
-        fig = plt.figure(figsize=(15, 5))
+        fig = plt.figure(figsize=(15, 5.4))
         _spatial_contacts(fig.add_subplot(1, 3, 1, projection="3d"), grasp)
-        _wrench_space(fig.add_subplot(1, 3, 2, projection="3d"), grasp, part="force")
-        _wrench_space(fig.add_subplot(1, 3, 3, projection="3d"), grasp, part="torque")
-    fig.suptitle(f"{grasp.name}\n{_verdict(report)}", fontsize=11)
-    fig.tight_layout()
+        for k, part in ((2, "force"), (3, "torque")):
+            ax = fig.add_subplot(1, 3, k, projection="3d")
+            _wrench_space(ax, gens, part, margin, length)
+        fig.subplots_adjust(left=0.02, right=0.97, bottom=0.06, top=0.80, wspace=0.12)
+    lines = [grasp.name, _verdict(report), margin.describe()]
+    fig.suptitle("\n".join(line for line in lines if line), fontsize=11, y=0.98)
     return fig
 
 
@@ -70,18 +162,7 @@ def _planar_contacts(ax: Any, grasp: Grasp) -> None:
 
     length = 0.35 * grasp.characteristic_length()
     pts = grasp.points
-    if len(pts) >= 3:
-        from scipy.spatial import ConvexHull, QhullError
-
-        try:
-            hull = ConvexHull(pts)
-            ax.add_patch(
-                Polygon(
-                    pts[hull.vertices], closed=True, fc="0.92", ec="0.6", label="hull of contacts"
-                )
-            )
-        except QhullError:
-            pass
+    stacked = label_offsets(pts)
     for i, c in enumerate(grasp.contacts):
         n = c.normal
         t = perp(n)
@@ -106,25 +187,25 @@ def _planar_contacts(ax: Any, grasp: Grasp) -> None:
             arrowprops={"arrowstyle": "->", "color": _NORMAL_COLOR, "lw": 1.6},
         )
         ax.plot(*p, "ko", ms=5)
-        ax.annotate(f"C{i + 1}", p, textcoords="offset points", xytext=(6, 6))
+        ax.annotate(f"C{i + 1}", p, textcoords="offset points", xytext=(6, 6 + 13 * stacked[i]))
     assert grasp.center is not None
     ax.plot(*grasp.center, "k+", ms=12, mew=2, label="reference point")
     ax.plot([], [], color=_NORMAL_COLOR, label="normal (into object)")
     ax.set_aspect("equal")
-    ax.autoscale_view()
     span = np.vstack([pts, pts + length * grasp.normals, grasp.center[None, :]])
     lo, hi = span.min(axis=0) - length, span.max(axis=0) + length
     ax.set_xlim(lo[0], hi[0])
     ax.set_ylim(lo[1], hi[1])
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
-    ax.set_title("contacts, normals and friction cones")
+    ax.set_title("contacts, normals and friction cones", fontsize=10)
     ax.legend(loc="best", fontsize=8)
 
 
 def _spatial_contacts(ax: Any, grasp: Grasp) -> None:
     length = 0.35 * grasp.characteristic_length()
     angles = np.linspace(0, 2 * np.pi, 25)
+    stacked = label_offsets(grasp.points)
     for i, c in enumerate(grasp.contacts):
         frame = c.frame()
         n, t1, t2 = frame[:, 0], frame[:, 1], frame[:, 2]
@@ -138,62 +219,78 @@ def _spatial_contacts(ax: Any, grasp: Grasp) -> None:
             for q in rim[::4]:
                 ax.plot(*np.vstack([p, q]).T, color=_CONE_COLOR, lw=0.6, alpha=0.7)
         ax.scatter(*p, color="k", s=12)
-        ax.text(*p, f" C{i + 1}")
+        ax.text(*(p + 0.3 * length * stacked[i] * t1), f" C{i + 1}")
     span = np.vstack([grasp.points, grasp.points + length * grasp.normals])
     mid = 0.5 * (span.min(axis=0) + span.max(axis=0))
     half = 0.5 * float(np.max(span.max(axis=0) - span.min(axis=0))) + 0.5 * length
     ax.set_xlim(mid[0] - half, mid[0] + half)
     ax.set_ylim(mid[1] - half, mid[1] + half)
     ax.set_zlim(mid[2] - half, mid[2] + half)
-    ax.set_xlabel("x [m]")
-    ax.set_ylabel("y [m]")
-    ax.set_zlabel("z [m]")
+    _tidy_3d(ax, ("x [m]", "y [m]", "z [m]"))
+    ax.set_title("contacts, normals and friction cones", fontsize=10)
+
+
+def _tidy_3d(ax: Any, labels: tuple[str, str, str]) -> None:
+    """Few, small ticks and labels clear of them (3-D axes crowd their tick labels)."""
+    for axis, label in zip((ax.xaxis, ax.yaxis, ax.zaxis), labels):
+        axis.set_major_locator(_locator())
+        axis.set_tick_params(labelsize=7, pad=1)
+        axis.set_label_text(label, fontsize=8)
+        axis.labelpad = 4
     ax.set_box_aspect((1, 1, 1))
-    ax.set_title("contacts, normals and friction cones")
 
 
-def _wrench_space(ax: Any, grasp: Grasp, part: str) -> None:
+def _locator() -> Any:
+    from matplotlib.ticker import MaxNLocator
+
+    return MaxNLocator(nbins=4)
+
+
+def _wrench_space(ax: Any, gens: np.ndarray, part: str, margin: HullMargin, length: float) -> None:
+    """Generators (rows of ``gens``, torque over ``L``) from the origin, and their hull."""
     from mpl_toolkits.mplot3d.art3d import Poly3DCollection
     from scipy.spatial import ConvexHull, QhullError
 
-    length = grasp.characteristic_length()
-    gens = np.hstack([wrench_cone(c, grasp.center, grasp.friction_edges) for c in grasp.contacts])
+    scale = f"τ / L, L = {length:.3g} m"
     if part == "planar":
-        vecs = gens.copy()
-        vecs[2] /= length
-        labels = ("f_x", "f_y", "tau / L")
+        vecs, labels = gens, ("f_x [N]", "f_y [N]", f"{scale} [N]")
+        title = "wrench-cone generators and their hull"
     elif part == "force":
-        vecs = gens[:3]
-        labels = ("f_x", "f_y", "f_z")
+        vecs, labels = gens[:, :3], ("f_x [N]", "f_y [N]", "f_z [N]")
+        title = "generators: force part"
     else:
-        vecs = gens[3:] / length
-        labels = ("tau_x / L", "tau_y / L", "tau_z / L")
-    norms = np.linalg.norm(vecs, axis=0)
-    keep = norms > 1e-12
-    tips = (vecs[:, keep] / norms[keep]).T
-    for tip in tips:
+        vecs = gens[:, 3:]
+        labels = ("τ_x / L [N]", "τ_y / L [N]", "τ_z / L [N]")
+        title = f"generators: torque part ({scale})"
+    for tip in vecs:
         ax.plot([0, tip[0]], [0, tip[1]], [0, tip[2]], color=_CONE_COLOR, lw=1)
-    if len(tips) >= 4:
+    ax.scatter(*vecs.T, color=_CONE_COLOR, s=8)
+    if len(vecs) >= 4:
         try:
-            hull = ConvexHull(np.vstack([tips, np.zeros((1, 3))]) if part != "planar" else tips)
+            hull = ConvexHull(vecs)
             faces = [hull.points[s] for s in hull.simplices]
             ax.add_collection3d(
                 Poly3DCollection(faces, alpha=0.18, fc=_CONE_COLOR, ec="0.5", lw=0.3)
             )
-        except QhullError:
+        except QhullError:  # flat: the rays show it
             pass
-    ax.scatter([0], [0], [0], color="crimson", s=60, marker="*", label="origin")
-    ax.set_xlim(-1, 1)
-    ax.set_ylim(-1, 1)
-    ax.set_zlim(-1, 1)
-    ax.set_xlabel(labels[0])
-    ax.set_ylabel(labels[1])
-    ax.set_zlabel(labels[2])
-    ax.set_box_aspect((1, 1, 1))
-    title = {
-        "planar": "wrench-cone generators (unit length)",
-        "force": "generators: force part",
-        "torque": "generators: torque part",
-    }[part]
-    ax.set_title(title)
-    ax.legend(loc="upper left", fontsize=8)
+    if part == "planar":
+        style = (
+            ("green", "*", "origin: strictly inside")
+            if margin.inside
+            else (
+                "crimson",
+                "X",
+                "origin: not strictly inside",
+            )
+        )
+    else:  # a projection: the 6-D verdict is in the figure title
+        style = ("0.2", "*", "origin (verdict: 6-D hull, see title)")
+    ax.scatter([0], [0], [0], color=style[0], s=70, marker=style[1], label=style[2])
+    limit = 1.1 * max(float(np.abs(gens).max(initial=0.0)), 1e-12)
+    ax.set_xlim(-limit, limit)
+    ax.set_ylim(-limit, limit)
+    ax.set_zlim(-limit, limit)
+    _tidy_3d(ax, labels)
+    ax.set_title(title, fontsize=10)
+    ax.legend(loc="upper left", fontsize=7)
