@@ -15,6 +15,7 @@ from typing import Any
 import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.figure import Figure
+from matplotlib.ticker import MaxNLocator
 
 from contactmech.contact import contact_frame
 from contactmech.pushing.limit_surface import (
@@ -266,13 +267,23 @@ def plot_limit_surface(
 
 
 def animate_push(
-    shape: SupportRegion, trajectory: PushTrajectory, path: str | Path, fps: int = 20
+    shape: SupportRegion,
+    trajectory: PushTrajectory,
+    path: str | Path,
+    fps: int = 20,
+    dpi: int = 100,
 ) -> None:
-    """Write a GIF of the slider and pusher over the trajectory (at most ~40 frames)."""
-    from matplotlib.animation import FuncAnimation, PillowWriter
+    """Write a GIF of the slider and pusher over the trajectory (at most ~40 frames).
+
+    The frame is ``4.8 x 4.2`` inches at ``dpi`` (480 x 420 pixels by default), laid out so
+    that the axis labels stay inside it; matplotlib draws the axes once and Pillow the
+    frames (:func:`contactmech.viz.animate.write_gif`).
+    """
+    from contactmech.viz.animate import Painter, write_gif
 
     out = _outline(shape)
-    fig, ax = plt.subplots(figsize=(4, 4))
+    fig = Figure(figsize=(4.8, 4.2))
+    ax = fig.add_subplot(1, 1, 1)
     every = max(1, math.ceil(len(trajectory.times) / 40))
     frames = list(range(0, len(trajectory.times), every))
     allpts = np.vstack(
@@ -284,17 +295,17 @@ def animate_push(
     ax.set_aspect("equal")
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
-    (body,) = ax.plot([], [], color="0.2")
-    (pusher,) = ax.plot([], [], "o", color="tab:red")
-    label = ax.set_title("")
+    ax.set_title(" ")
+    ax.grid(True, alpha=0.3)
+    ax.xaxis.set_major_locator(MaxNLocator(nbins=5))
+    fig.tight_layout()
 
-    def draw(i: int) -> tuple[Any, ...]:
-        o = _placed(out, trajectory.poses[i])
-        body.set_data(o[:, 0], o[:, 1])
-        pusher.set_data(trajectory.pusher[i, :, 0], trajectory.pusher[i, :, 1])
-        label.set_text(f"t = {trajectory.times[i]:.2f} s")
-        return body, pusher, label
+    def frame(i: int) -> Any:
+        def paint(p: Painter) -> None:
+            p.polygon(_placed(out, trajectory.poses[i]), "0.2")
+            p.dots(trajectory.pusher[i], "tab:red", size=4)
+            p.text((8, 4), f"t = {trajectory.times[i]:.2f} s")
 
-    anim = FuncAnimation(fig, draw, frames=frames, blit=False)
-    anim.save(str(path), writer=PillowWriter(fps=fps), dpi=60)
-    plt.close(fig)
+        return paint
+
+    write_gif(fig, ax, [frame(i) for i in frames], path, fps=fps, dpi=dpi)
