@@ -126,12 +126,14 @@ def run(args: argparse.Namespace) -> int:
         write_csv(traj, args.csv)
     if args.plot or args.animate:
         use_agg_backend()
-        from contactmech.viz.trajectory import animate_trajectory, plot_trajectory
+        from contactmech.viz.animate import animate_scene
+        from contactmech.viz.trajectory_panels import plot_trajectory_panels
 
         if args.plot:
-            plot_trajectory(scene, traj, ensure_parent(args.plot), title=Path(args.scene).name)
+            title = Path(args.scene).name
+            plot_trajectory_panels(scene, traj, ensure_parent(args.plot), title=title)
         if args.animate:
-            animate_trajectory(scene, traj, ensure_parent(args.animate))
+            animate_scene(scene, traj, ensure_parent(args.animate))
     report = summary(scene, traj)
     rows = None
     if args.explain is not None:
@@ -153,7 +155,7 @@ def run(args: argparse.Namespace) -> int:
 def run_demo(out_dir: Path) -> dict[str, Any]:
     """Simulate the shipped box-and-ball scene, print its table, write ``simulation.png``."""
     use_agg_backend()
-    from contactmech.viz.trajectory import plot_trajectory
+    from contactmech.viz.trajectory_panels import plot_trajectory_panels
 
     source = resources.files("contactmech") / "examples" / DEMO_SCENE
     with resources.as_file(source) as path:
@@ -162,5 +164,5 @@ def run_demo(out_dir: Path) -> dict[str, Any]:
     print(f"Simulation (examples/{DEMO_SCENE}): a box slides to rest, a ball bounces")
     print(_table(traj))
     figure = out_dir / "simulation.png"
-    plot_trajectory(scene, traj, figure, title=f"examples/{DEMO_SCENE}")
+    plot_trajectory_panels(scene, traj, figure, title=f"examples/{DEMO_SCENE}")
     return {"scene": DEMO_SCENE, **summary(scene, traj), "figures": [figure.name]}
