@@ -8,33 +8,30 @@ and Murty's example (2^n Lemke pivots).
 
 from __future__ import annotations
 
-import contextlib
-import io
-import json
 import math
+import re
 from pathlib import Path
 
 import pytest
 
 from contactmech import cli
+from contactmech.cli import demo as demo_module
 from contactmech.cli.demo import DEMO_SECTIONS
+from contactmech.cli.report import SECTIONS, ReportContext, Section, write_report
 
 
 @pytest.fixture(scope="module")
-def demo(tmp_path_factory):
-    """Run the demo once; return (status, stdout, stderr, folder, summary)."""
-    folder = tmp_path_factory.mktemp("demo")
-    out, err = io.StringIO(), io.StringIO()
-    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
-        status = cli.main(["demo", "--out", str(folder)])
-    summary = json.loads((folder / "summary.json").read_text())
-    return status, out.getvalue(), err.getvalue(), folder, summary
+def demo(demo_run):
+    """The session's demo run (tests/cli/conftest.py) as (status, stdout, stderr, folder,
+    summary)."""
+    r = demo_run
+    return r.status, r.stdout, r.stderr, r.folder, r.summary
 
 
 def test_demo_runs_every_section(demo):
     status, out, err, _, summary = demo
     assert status == 0, err
-    assert set(summary) == {name for name, _ in DEMO_SECTIONS}
+    assert set(summary) == {name for name, _ in DEMO_SECTIONS} | {"report"}
     assert "pinch" in out and "push_square.yaml" in out and "Murty" in out
     assert "Traceback" not in err
 
@@ -99,3 +96,108 @@ def test_demo_lcp_section(demo):
     assert all(p["status"] == "solved" for p in lcp["problems"])
     assert (folder / lcp["figure"]).is_file()
     assert math.isfinite(lcp["problems"][0]["residual"])
+
+
+# ----------------------------------------------------------------------------- the report
+
+
+def test_demo_prints_the_report_path_last(demo):
+    _, out, _, folder, _ = demo
+    last = out.strip().splitlines()[-1]
+    assert last == f"Report: {folder / 'index.html'}"
+    assert (folder / "index.html").is_file()
+
+
+def test_report_has_one_section_per_capability(demo):
+    _, _, _, folder, summary = demo
+    page = (folder / "index.html").read_text(encoding="utf-8")
+    keys = ["contacts", "grasp", "pushing", "lcp", "dynamics", "batch"]
+    assert list(summary["report"]) == keys
+    for key in keys:
+        assert f'<section id="{key}">' in page
+    assert page.count('<p class="notes">Notes: §2.') == len(keys)  # each names the notes
+    assert "<script" not in page and "http://" not in page and "https://" not in page
+
+
+def test_report_links_only_figures_it_wrote(demo):
+    _, _, _, folder, _ = demo
+    page = (folder / "index.html").read_text(encoding="utf-8")
+    sources = set(re.findall(r'<img src="([^"]+)"', page))
+    written = {p.name for p in folder.iterdir() if p.suffix in (".png", ".gif")}
+    assert sources == written
+    assert "simulation.gif" in sources and "push_square.gif" in sources
+
+
+def test_report_numbers_match_closed_forms(demo):
+    """The page's numbers, from summary.json: closed forms named in each section."""
+    summary = demo[4]
+    report = summary["report"]
+    assert report["contacts"]["inscribed_ratio"] == pytest.approx(math.cos(math.pi / 6))
+    assert report["contacts"]["spatial_frame_det"] == pytest.approx(1.0)
+    lp3 = report["grasp"]["lp3"]
+    assert [c["closed"] for c in lp3] == [True, False]  # tests/grasp/test_closure.py
+    assert lp3[1]["lp3_d_star"] == pytest.approx(1.0, abs=1e-8)
+    assert report["grasp"]["mu_threshold_disk_chord"] == pytest.approx(0.2679491924)
+    margins = report["grasp"]["hull_margins"]
+    assert margins["disk-chord-above"] > 0 > margins["disk-chord-below"]
+    assert margins["sphere-hard-antipodal"] is None  # rank 5: a flat hull
+    assert report["pushing"]["sliding"]["mode"].startswith("sliding")
+    assert report["lcp"]["no_solution"] == {"status": "no_solution_found", "success": False}
+    assert report["lcp"]["murty_exact_2n"] is True
+    dyn = report["dynamics"]
+    assert dyn["box_slide"]["simulated"] == pytest.approx(dyn["box_slide"]["predicted"], abs=2e-3)
+    # e^(2k) h0 with h0 = 0.5 m, e = 0.6 (the scene's description); the time step adds a little
+    assert dyn["ball_apexes"]["predicted"] == pytest.approx([0.18, 0.0648, 0.023328])
+    for got, want in zip(dyn["ball_apexes"]["simulated"], dyn["ball_apexes"]["predicted"]):
+        assert got == pytest.approx(want, abs=3e-3)
+    assert dyn["incline_stick_displacement"] < 1e-6
+    slide = dyn["incline_slide_acceleration"]
+    g, th, mu = 9.81, math.radians(20.0), math.sqrt(0.2 * 0.5)
+    assert slide["predicted"] == pytest.approx(g * (math.sin(th) - mu * math.cos(th)), rel=1e-6)
+    assert slide["simulated"] == pytest.approx(slide["predicted"], rel=0.02)
+    assert dyn["stack_drift"] < 1e-6
+    batch = report["batch"]
+    assert batch["fractions"]["2"][0] == 0.0 and batch["fractions"]["3"][0] == 0.0
+    sigma = 0.5 / math.sqrt(batch["batch"])
+    for got, mu_ in zip(batch["fractions"]["2"], batch["mus"]):
+        assert got == pytest.approx(2 * math.atan(mu_) / math.pi, abs=5 * sigma)
+    assert batch["grasps_per_second"] > 0
+
+
+def test_sections_list_is_extensible(tmp_path):
+    """A later part adds a section by appending one builder; the page shows it, escaped."""
+
+    def extra(ctx: ReportContext) -> Section:
+        return Section("extra", "Extra <section>", "§2.9", (f"out = {ctx.out.name}",))
+
+    page, numbers = write_report(ReportContext(tmp_path, {}), [extra])
+    html = page.read_text(encoding="utf-8")
+    assert "Extra &lt;section&gt;" in html and f"out = {tmp_path.name}" in html
+    assert set(numbers) == {"extra"} and numbers["extra"]["seconds"] >= 0
+    assert extra not in SECTIONS
+
+
+def test_open_without_a_browser_is_not_an_error(monkeypatch, tmp_path, capsys):
+    import webbrowser
+
+    def none(*args, **kwargs):
+        raise webbrowser.Error("could not locate runnable browser")
+
+    monkeypatch.setattr(webbrowser, "get", none)
+    assert demo_module.open_in_browser(tmp_path / "index.html") is False
+    assert "no web browser found" in capsys.readouterr().err
+
+
+def test_open_uses_the_default_browser(monkeypatch, tmp_path):
+    import webbrowser
+
+    opened = []
+    monkeypatch.setattr(webbrowser, "get", lambda *a: object())
+    monkeypatch.setattr(webbrowser, "open", lambda url: opened.append(url) or True)
+    assert demo_module.open_in_browser(tmp_path / "index.html") is True
+    assert opened == [(tmp_path / "index.html").resolve().as_uri()]
+
+
+def test_demo_accepts_open(monkeypatch):
+    args = cli.build_parser().parse_args(["demo", "--out", "x", "--open"])
+    assert args.open is True and args.out == "x"

@@ -1,8 +1,11 @@
-"""``contactmech demo [--out DIR]``: the main job, a small report of every capability.
+"""``contactmech demo [--out DIR] [--open]``: the main job, a report of every capability.
 
-It analyses the example grasps, runs the example push and the example simulation shipped
-with the package, prints a summary table for each on stdout, and writes into ``--out``
-(default ``./contactmech-demo/``) a ``summary.json`` and the figures.
+It analyses the example grasps, runs the example pushes and simulation and solves the
+example LCPs shipped with the package, printing a summary table for each on stdout, then
+builds the report's sections (:mod:`contactmech.cli.report`), and writes into ``--out``
+(default ``./contactmech-demo/``) the figures, ``summary.json`` (the tables' numbers, and
+under ``"report"`` every number of the page) and ``index.html``, whose path it prints last.
+``--open`` opens the page in the default web browser, if there is one.
 """
 
 from __future__ import annotations
@@ -10,11 +13,15 @@ from __future__ import annotations
 import argparse
 import importlib
 import json
+import sys
+import time
+import webbrowser
+from pathlib import Path
 from typing import Any
 
 from contactmech.cli._common import ensure_folder, jsonable, use_agg_backend, write_text
 
-__all__ = ["DEMO_SECTIONS", "register", "run"]
+__all__ = ["DEMO_SECTIONS", "open_in_browser", "register", "run"]
 
 #: (summary key, CLI module providing ``run_demo(out_dir) -> dict``), in report order.
 DEMO_SECTIONS = (("grasp", "grasp"), ("push", "push"), ("simulate", "simulate"), ("lcp", "lcp"))
@@ -23,10 +30,10 @@ DEMO_SECTIONS = (("grasp", "grasp"), ("push", "push"), ("simulate", "simulate"),
 def register(subparsers: Any) -> None:
     parser = subparsers.add_parser(
         "demo",
-        help="analyse the shipped examples and write a small report folder",
-        description="Analyse the example grasps, run the example push and simulation and "
+        help="analyse the shipped examples and write an HTML report folder",
+        description="Analyse the example grasps, run the example pushes and simulations and "
         "solve the example LCPs shipped with contactmech; print a summary table for each and "
-        "write summary.json and the figures into the report folder.",
+        "write index.html, summary.json and the figures into the report folder.",
     )
     parser.add_argument(
         "--out",
@@ -34,10 +41,28 @@ def register(subparsers: Any) -> None:
         default="contactmech-demo",
         help="report folder (default: ./contactmech-demo/)",
     )
+    parser.add_argument(
+        "--open", action="store_true", help="open index.html in the default web browser"
+    )
     parser.set_defaults(run=run)
 
 
+def open_in_browser(page: Path) -> bool:
+    """Open ``page`` in the default browser; False (and a note on stderr) if there is none."""
+    try:
+        webbrowser.get()
+        opened = webbrowser.open(page.resolve().as_uri())
+    except webbrowser.Error:
+        opened = False
+    if not opened:
+        print(f"no web browser found: open {page} yourself", file=sys.stderr)
+    return opened
+
+
 def run(args: argparse.Namespace) -> int:
+    from contactmech.cli.report import ReportContext, write_report
+
+    started = time.perf_counter()
     use_agg_backend()
     out = ensure_folder(args.out)
     summary: dict[str, Any] = {}
@@ -45,7 +70,15 @@ def run(args: argparse.Namespace) -> int:
         module = importlib.import_module(f"contactmech.cli.{module_name}")
         summary[key] = module.run_demo(out)
         print()
+    page, numbers = write_report(ReportContext(out, summary, started))
+    summary["report"] = numbers
     write_text(out / "summary.json", json.dumps(jsonable(summary), indent=2) + "\n")
     figures = sorted(p.name for p in out.glob("*.png")) + sorted(p.name for p in out.glob("*.gif"))
-    print(f"Report written to {out}/: summary.json and {len(figures)} figure(s)")
+    print(
+        f"Wrote summary.json and {len(figures)} figure(s) into {out}/ "
+        f"in {time.perf_counter() - started:.1f} s"
+    )
+    if args.open:
+        open_in_browser(page)
+    print(f"Report: {page}")
     return 0

@@ -32,7 +32,14 @@ from contactmech.spatial import perp
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
-__all__ = ["HullMargin", "label_offsets", "origin_margin", "plot_grasp", "scaled_generators"]
+__all__ = [
+    "HullMargin",
+    "label_offsets",
+    "origin_margin",
+    "plot_finger_grasps",
+    "plot_grasp",
+    "scaled_generators",
+]
 
 _CONE_COLOR = "tab:orange"
 _NORMAL_COLOR = "tab:blue"
@@ -294,3 +301,41 @@ def _wrench_space(ax: Any, gens: np.ndarray, part: str, margin: HullMargin, leng
     _tidy_3d(ax, labels)
     ax.set_title(title, fontsize=10)
     ax.legend(loc="upper left", fontsize=7)
+
+
+def plot_finger_grasps(
+    cases: list[tuple[str, Grasp, list[Any], list[Any]]],
+) -> Figure:
+    """One panel per ``(title, grasp, fingers, joint angles)``: links, joints and contacts.
+
+    ``fingers`` are :class:`~contactmech.kinematics.PlanarFinger` s; each finger's chain is
+    drawn from its base through its joints to its tip (which should touch a contact).
+    """
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, len(cases), figsize=(5.2 * len(cases), 4.2), squeeze=False)
+    for ax, (title, grasp, fingers, thetas) in zip(axes[0], cases):
+        length = 0.35 * grasp.characteristic_length()
+        for finger, theta in zip(fingers, thetas):
+            phi = np.cumsum(np.asarray(theta, dtype=float))
+            steps = finger.lengths[:, None] * np.column_stack([np.cos(phi), np.sin(phi)])
+            chain = finger.base + np.vstack([np.zeros(2), np.cumsum(steps, axis=0)])
+            ax.plot(*chain.T, "-", color="0.35", lw=4, solid_capstyle="round")
+            ax.plot(*chain[:-1].T, "o", mfc="white", mec="0.2", ms=8)
+        for i, c in enumerate(grasp.contacts):
+            ax.annotate(
+                "",
+                xy=c.point + length * c.normal,
+                xytext=c.point,
+                arrowprops={"arrowstyle": "->", "color": _NORMAL_COLOR, "lw": 1.6},
+            )
+            ax.plot(*c.point, "ko", ms=5)
+            ax.annotate(f"C{i + 1}", c.point, textcoords="offset points", xytext=(4, 6))
+        ax.set_aspect("equal")
+        ax.margins(0.15)
+        ax.grid(True, alpha=0.3)
+        ax.set_xlabel("x [m]")
+        ax.set_ylabel("y [m]")
+        ax.set_title(title, fontsize=9)
+    fig.tight_layout()
+    return fig
