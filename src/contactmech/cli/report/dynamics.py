@@ -14,10 +14,12 @@ from contactmech.dynamics.bodies import combine_friction
 from contactmech.dynamics.simulate import Scene, Trajectory, simulate
 from contactmech.files.scene_file import load_scene
 
-__all__ = ["SLIDING_MU", "apex_heights", "dynamics_section"]
+__all__ = ["INCLINE_TIME", "SLIDING_MU", "apex_heights", "dynamics_section"]
 
 #: The block's friction in the sliding variant of ``scene_incline.yaml``.
 SLIDING_MU = 0.2
+#: Seconds of the incline runs (enough to tell sticking from sliding).
+INCLINE_TIME = 0.6
 
 
 def _scene(name: str) -> Scene:
@@ -62,7 +64,7 @@ def dynamics_section(ctx: ReportContext) -> Section:
     predicted = [e ** (2 * k) * drop for k in range(1, len(apexes) + 1)]
 
     incline = _scene("scene_incline.yaml")
-    ti = simulate(incline)
+    ti = simulate(incline, INCLINE_TIME)
     ground = incline.static[0]
     slope = math.atan2(-ground.normal[0], ground.normal[1])
     block = incline.names.index("block")
@@ -70,7 +72,7 @@ def dynamics_section(ctx: ReportContext) -> Section:
     _panels(incline, ti, out / "incline_stick.png", "examples/scene_incline.yaml")
     slider = dataclasses.replace(incline.bodies[block], mu=SLIDING_MU)
     sliding = dataclasses.replace(incline, bodies=(slider,))
-    ts = simulate(sliding)
+    ts = simulate(sliding, INCLINE_TIME)
     mu_pair = combine_friction(SLIDING_MU, ground.mu)
     a_pred = g * (math.sin(slope) - mu_pair * math.cos(slope))
     s = float(np.hypot(*(ts.poses[-1, 0, :2] - ts.poses[0, 0, :2])))
