@@ -313,13 +313,15 @@ def plot_finger_grasps(
     """
     import matplotlib.pyplot as plt
 
-    fig, axes = plt.subplots(1, len(cases), figsize=(5.2 * len(cases), 4.2), squeeze=False)
+    fig, axes = plt.subplots(1, len(cases), figsize=(5.2 * len(cases), 3.6), squeeze=False)
+    seen: list[np.ndarray] = []
     for ax, (title, grasp, fingers, thetas) in zip(axes[0], cases):
         length = 0.35 * grasp.characteristic_length()
         for finger, theta in zip(fingers, thetas):
             phi = np.cumsum(np.asarray(theta, dtype=float))
             steps = finger.lengths[:, None] * np.column_stack([np.cos(phi), np.sin(phi)])
             chain = finger.base + np.vstack([np.zeros(2), np.cumsum(steps, axis=0)])
+            seen.append(chain)
             ax.plot(*chain.T, "-", color="0.35", lw=4, solid_capstyle="round")
             ax.plot(*chain[:-1].T, "o", mfc="white", mec="0.2", ms=8)
         for i, c in enumerate(grasp.contacts):
@@ -331,11 +333,16 @@ def plot_finger_grasps(
             )
             ax.plot(*c.point, "ko", ms=5)
             ax.annotate(f"C{i + 1}", c.point, textcoords="offset points", xytext=(4, 6))
-        ax.set_aspect("equal")
-        ax.margins(0.15)
+        seen.append(grasp.points)
         ax.grid(True, alpha=0.3)
         ax.set_xlabel("x [m]")
         ax.set_ylabel("y [m]")
         ax.set_title(title, fontsize=9)
+    span = np.vstack(seen)
+    lo, hi = span.min(axis=0) - 0.5, span.max(axis=0) + 0.5
+    for ax in axes[0]:  # one frame for all panels (a flat chain must not squash its axes)
+        ax.set_xlim(lo[0], hi[0])
+        ax.set_ylim(lo[1], hi[1])
+        ax.set_aspect("equal")
     fig.tight_layout()
     return fig

@@ -74,9 +74,10 @@ def push_section(ctx: ReportContext) -> Section:
         f"{square['mode']}); after {setup.duration:g} s the slider is at x = {final[0]:.4f} m, "
         f"y = {final[1]:.4f} m, θ = {math.degrees(final[2]):.2f}° (figure and animation).",
         f"Pushing at {SLIDING_VELOCITY} m/s, outside the motion cone, the finger slides "
-        f"along the edge (mode: {sliding.mode}) and the slider moves as the nearest edge of "
-        f"the motion cone commands: twist {_twist(sliding.twist)} (v_x, v_y in m/s, ω in "
-        "rad/s) at the centre of friction.",
+        f"along the edge (mode: {sliding.mode}): the contact force is on an edge of the "
+        "friction cone, so the slider's contact point moves along the matching edge of the "
+        f"motion cone, with twist {_twist(sliding.twist)} (v_x, v_y in m/s, ω in rad/s) at the "
+        "centre of friction.",
         f"A flat two-point pusher moving the square straight ahead is a stable push "
         f"(stable: {line['stable']}): every contact sticks for every wrench in the composite "
         "cone; the green wedge in its figure is the set of stable pusher translations. The "
