@@ -63,8 +63,9 @@ class PipeBrowser:
         ]
 
         def wire_fds() -> None:  # the protocol's fixed descriptors: 3 in, 4 out
-            os.dup2(to_browser_r, 3)
-            os.dup2(from_browser_w, 4)
+            read_end, write_end = os.dup(to_browser_r), os.dup(from_browser_w)  # either may be 3
+            os.dup2(read_end, 3)
+            os.dup2(write_end, 4)
 
         self.process = subprocess.Popen(
             args,
