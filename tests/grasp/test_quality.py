@@ -16,11 +16,11 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from contactmech import Contact, Grasp, InputError, Tolerances
+from contactmech.contact import ContactModel
+from contactmech.grasp.batch import _generator_templates
 from contactmech.grasp.quality import (
-    BATCH_QUALITY_STATUSES,
     QualityStatus,
     ferrari_canny,
-    ferrari_canny_batch,
     ferrari_canny_from_wrenches,
     grasp_quality,
     isotropy,
@@ -28,7 +28,8 @@ from contactmech.grasp.quality import (
     primitive_wrenches,
     wrench_ellipsoid_volume,
 )
-from contactmech.grasp.quality_kernels import planar_l1_kernel
+from contactmech.grasp.quality_batch import BATCH_QUALITY_STATUSES, ferrari_canny_batch
+from contactmech.grasp.quality_kernels import batch_wrenches, planar_l1_kernel, planar_wrenches
 from contactmech.spatial import rot2
 
 SEEDS = st.integers(0, 2**32 - 1)
@@ -211,7 +212,9 @@ def test_degenerate_grasps_give_zero_with_a_status() -> None:
     r = ferrari_canny(same)
     assert (r.epsilon, r.status) == (0.0, QualityStatus.RANK_DEFICIENT) and "span" in r.message
     two = Grasp([Contact([-1, 0], [1, 0]), Contact([1, 0], [-1, 0])], name="frictionless?")
-    two = two.with_contacts([Contact(c.point, c.normal, model="frictionless") for c in two.contacts])
+    two = two.with_contacts(
+        [Contact(c.point, c.normal, model="frictionless") for c in two.contacts]
+    )
     assert ferrari_canny(two).status is QualityStatus.RANK_DEFICIENT
     assert ferrari_canny(two, norm="Linf").status is QualityStatus.RANK_DEFICIENT
     flat = ferrari_canny_from_wrenches([[1, 0, 0], [0, 1, 0], [0, 0, 1]])
@@ -298,7 +301,8 @@ def test_rigid_motion_invariance(seed: int, dim: int, model: str) -> None:
     if model == "soft" and dim == 2:
         model = "hard"
     rng = np.random.default_rng(seed)
-    g = random_grasp(rng, dim, 4 if dim == 2 else 5, model)
+    n = 4 if dim == 2 else (7 if model == "frictionless" else 5)  # enough to close often
+    g = random_grasp(rng, dim, n, model)
     if dim == 2:
         R = rot2(float(rng.uniform(-np.pi, np.pi)))
     else:
@@ -337,8 +341,10 @@ def test_planar_batch_equals_per_grasp(seed: int, n: int, normalization: str) ->
     grasps = [random_grasp(rng, 2, n) for _ in range(20)]
     batch_matches(grasps, edge_normalization=normalization)
     batch_matches(grasps, norm="Linf")
-    fl = [g.with_contacts([Contact(c.point, c.normal, model="frictionless") for c in g.contacts])
-          for g in grasps]
+    fl = [
+        g.with_contacts([Contact(c.point, c.normal, model="frictionless") for c in g.contacts])
+        for g in grasps
+    ]
     batch_matches(fl, model="frictionless")
 
 
@@ -386,4 +392,22 @@ def test_batch_degenerate_grasps() -> None:
     assert r.epsilon[0] == 0.0 and len(r) == 2
     assert r.method.tolist() == [0, 0]
     assert ferrari_canny_batch(pts, nrm, 0.5, norm="Linf").method.tolist() == [1, 1]
-    assert rot2(0.0).shape == (2, 2)
+
+
+@pytest.mark.parametrize("model", ["hard", "frictionless"])
+@pytest.mark.parametrize("force", [False, True])
+def test_compiled_planar_wrenches_match_numpy(model: str, force: bool) -> None:
+    """The compiled planar builder against the numpy one (itself checked against the
+    per-grasp ``primitive_wrenches`` through the batch tests), on its one shape (b, N, 2)."""
+    rng = np.random.default_rng(7)
+    p = rng.normal(size=(5, 4, 2))
+    q = rng.normal(size=(5, 4, 2))
+    q /= np.linalg.norm(q, axis=2, keepdims=True)
+    mu = rng.uniform(0, 1, size=(5, 4)) * (model == "hard")
+    c, lam = rng.normal(size=(5, 2)), rng.uniform(0.5, 2, size=5)
+    kind = ContactModel(model)
+    gens = _generator_templates(kind, 2, 8)
+    ref = batch_wrenches(p, q, mu, np.zeros_like(mu), c, lam, gens, kind, force)
+    out = np.empty_like(ref)
+    planar_wrenches(p, q, mu, c, lam, model == "hard", force, out)
+    assert np.allclose(out, ref, rtol=0, atol=1e-14)

@@ -11,20 +11,43 @@ from contactmech.grasp.batch import (
 from contactmech.grasp.closure import ClosureResult, ClosureStatus, force_closure, form_closure
 from contactmech.grasp.matrix import grasp_matrix, normal_grasp_matrix
 from contactmech.grasp.model import Grasp
+from contactmech.grasp.quality import (
+    FerrariCannyResult,
+    GraspQuality,
+    QualityStatus,
+    ferrari_canny,
+    ferrari_canny_from_wrenches,
+    grasp_quality,
+    isotropy,
+    min_singular_value,
+    wrench_ellipsoid_volume,
+)
+from contactmech.grasp.quality_batch import BatchQualityResult, ferrari_canny_batch
 
 __all__ = [
     "BATCH_METHODS",
     "BATCH_STATUSES",
     "BatchClosureResult",
+    "BatchQualityResult",
     "ClosureResult",
     "ClosureStatus",
+    "FerrariCannyResult",
     "Grasp",
+    "GraspQuality",
+    "QualityStatus",
     "antipodal_margin",
+    "ferrari_canny",
+    "ferrari_canny_batch",
+    "ferrari_canny_from_wrenches",
     "force_closure",
     "force_closure_batch",
     "form_closure",
     "form_closure_batch",
     "grasp_matrix",
+    "grasp_quality",
     "is_antipodal",
+    "isotropy",
+    "min_singular_value",
     "normal_grasp_matrix",
+    "wrench_ellipsoid_volume",
 ]

@@ -28,7 +28,7 @@ from numba import njit
 from contactmech.cone_models import ContactModel, cone_model
 from contactmech.spatial import perp, spatial_tangents
 
-__all__ = ["batch_wrenches", "planar_l1_kernel"]
+__all__ = ["batch_wrenches", "planar_l1_kernel", "planar_wrenches"]
 
 #: Status codes of the kernel (indices into ``quality.BATCH_QUALITY_STATUSES``).
 INSIDE, ORIGIN_OUTSIDE, RANK_DEFICIENT, FLAT = 0, 1, 2, 3
@@ -52,7 +52,7 @@ def batch_wrenches(
     ``(base, dmu, dtor)`` (``(k, m)`` each) of the registry's generators.
     """
     base, dmu, dtor = generators
-    b, n, dim = points.shape
+    b, dim = points.shape[0], points.shape[2]
     spec = cone_model(kind)
     nf = 1 + spec.tangential(dim)
     S = base + mu[:, :, None, None] * dmu + torsion[:, :, None, None] * dtor  # (b, N, k, m)
@@ -76,6 +76,44 @@ def batch_wrenches(
 
 
 @njit(cache=True)
+def planar_wrenches(
+    points: np.ndarray,
+    normals: np.ndarray,
+    mu: np.ndarray,
+    center: np.ndarray,
+    lam: np.ndarray,
+    hard: bool,
+    force_normalized: bool,
+    out: np.ndarray,
+) -> None:
+    """Compiled :func:`batch_wrenches` for planar hard or frictionless contacts.
+
+    ``points``, ``normals`` (unit) ``(b, N, 2)``; ``mu`` ``(b, N)`` effective; ``center``
+    ``(b, 2)``; ``lam`` ``(b,)``; ``out`` ``(b, N m, 3)`` with ``m = 2`` (hard: edges
+    ``n + mu t`` then ``n - mu t``, ``t = perp(n)``) or 1 (frictionless).
+    """
+    b, n = points.shape[0], points.shape[1]
+    m = 2 if hard else 1
+    for g in range(b):
+        for i in range(n):
+            nx, ny = normals[g, i, 0], normals[g, i, 1]
+            rx = points[g, i, 0] - center[g, 0]
+            ry = points[g, i, 1] - center[g, 1]
+            for e in range(m):
+                s = (mu[g, i] if e == 0 else -mu[g, i]) if hard else 0.0
+                fx = nx - s * ny  # n + s t with t = (-n_y, n_x)
+                fy = ny + s * nx
+                if force_normalized:
+                    length = np.sqrt(1.0 + s * s)
+                    fx /= length
+                    fy /= length
+                k = i * m + e
+                out[g, k, 0] = fx
+                out[g, k, 1] = fy
+                out[g, k, 2] = lam[g] * (rx * fy - ry * fx)
+
+
+@njit(cache=True)
 def planar_l1_kernel(
     W: np.ndarray,
     rank_tol: float,
@@ -93,9 +131,10 @@ def planar_l1_kernel(
     """
     b, K = W.shape[0], W.shape[1]
     for g in range(b):
+        P = W[g]
         s = 0.0
         for k in range(K):
-            s = max(s, np.sqrt(W[g, k, 0] ** 2 + W[g, k, 1] ** 2 + W[g, k, 2] ** 2))
+            s = max(s, np.sqrt(P[k, 0] ** 2 + P[k, 1] ** 2 + P[k, 2] ** 2))
         area_tol = rank_tol * s * s
         side_tol = rank_tol * s
         best = np.inf
@@ -105,13 +144,13 @@ def planar_l1_kernel(
         plane_offset = 0.0
         for i in range(K):
             for j in range(i + 1, K):
-                ax = W[g, j, 0] - W[g, i, 0]
-                ay = W[g, j, 1] - W[g, i, 1]
-                az = W[g, j, 2] - W[g, i, 2]
+                ax = P[j, 0] - P[i, 0]
+                ay = P[j, 1] - P[i, 1]
+                az = P[j, 2] - P[i, 2]
                 for k in range(j + 1, K):
-                    cx = W[g, k, 0] - W[g, i, 0]
-                    cy = W[g, k, 1] - W[g, i, 1]
-                    cz = W[g, k, 2] - W[g, i, 2]
+                    cx = P[k, 0] - P[i, 0]
+                    cy = P[k, 1] - P[i, 1]
+                    cz = P[k, 2] - P[i, 2]
                     nx = ay * cz - az * cy
                     ny = az * cx - ax * cz
                     nz = ax * cy - ay * cx
@@ -122,26 +161,27 @@ def planar_l1_kernel(
                     nx /= norm
                     ny /= norm
                     nz /= norm
-                    off = nx * W[g, i, 0] + ny * W[g, i, 1] + nz * W[g, i, 2]
+                    off = nx * P[i, 0] + ny * P[i, 1] + nz * P[i, 2]
                     lo = np.inf
                     hi = -np.inf
-                    top = -np.inf
-                    bottom = np.inf
-                    for m in range(K):
-                        d = nx * W[g, m, 0] + ny * W[g, m, 1] + nz * W[g, m, 2]
-                        top = max(top, d)
-                        bottom = min(bottom, d)
-                        lo = min(lo, d - off)
-                        hi = max(hi, d - off)
+                    for m in range(K):  # sides of the plane; stop once both are seen
+                        d = nx * P[m, 0] + ny * P[m, 1] + nz * P[m, 2] - off
+                        lo = min(lo, d)
+                        hi = max(hi, d)
+                        if hi > side_tol and lo < -side_tol:
+                            break
                     if hi <= side_tol and lo < -side_tol:  # all below: outward +n
-                        support, sx, sy, sz = top, nx, ny, nz
+                        sx, sy, sz = nx, ny, nz
                     elif lo >= -side_tol and hi > side_tol:  # all above: outward -n
-                        support, sx, sy, sz = -bottom, -nx, -ny, -nz
+                        sx, sy, sz = -nx, -ny, -nz
                     elif hi <= side_tol and lo >= -side_tol:  # every point on this plane
                         plane_offset = abs(off)
                         continue
                     else:
                         continue
+                    support = -np.inf  # max_m u . w_m, not just the plane's offset
+                    for m in range(K):
+                        support = max(support, sx * P[m, 0] + sy * P[m, 1] + sz * P[m, 2])
                     facets += 1
                     if support < best:
                         best, bx, by, bz = support, sx, sy, sz
