@@ -411,3 +411,20 @@ def test_compiled_planar_wrenches_match_numpy(model: str, force: bool) -> None:
     out = np.empty_like(ref)
     planar_wrenches(p, q, mu, c, lam, model == "hard", force, out)
     assert np.allclose(out, ref, rtol=0, atol=1e-14)
+
+
+def test_soft_contacts_add_torsion() -> None:
+    """Three soft fingers on a sphere's equator: their generators contain the hard ring, so
+    eps_soft >= eps_hard; the elliptic model's rings (8 edges: polar angles pi/4, pi/2,
+    3 pi/4) contain the linear soft generators, so eps_elliptic >= eps_soft (nested hulls)."""
+    angles = 2 * np.pi * np.arange(3) / 3
+    pts = np.column_stack([np.cos(angles), np.sin(angles), np.zeros(3)])
+
+    def grasp(model: str) -> Grasp:
+        torsion = 0.2 if model != "hard" else 0.0
+        return Grasp([Contact(p, -p, mu=0.5, model=model, torsion=torsion) for p in pts])
+
+    hard, soft, ell = (ferrari_canny(grasp(m)) for m in ("hard", "soft", "soft_elliptic"))
+    assert hard.status is soft.status is ell.status is QualityStatus.INSIDE
+    assert soft.epsilon >= hard.epsilon - 1e-12 and ell.epsilon >= soft.epsilon - 1e-12
+    assert soft.epsilon > hard.epsilon  # torsion about the normals helps some direction
