@@ -130,7 +130,9 @@ def ferrari_canny_batch(
         raise InputError("mu", mu, f"is required for {kind.value} contacts", where)
     mu_in = _b._coefficients(0.0 if mu is None else mu, "mu", batch, n, where, strict=False)
     if (torsion is None) == (kind is ContactModel.SOFT):
-        raise InputError("torsion", torsion, "is required for soft contacts, and only for them")
+        raise InputError(
+            "torsion", torsion, "is required for soft contacts, and only for them", where
+        )
     soft = kind is ContactModel.SOFT
     tor_in = _b._coefficients(torsion if soft else 0.0, "torsion", batch, n, where, strict=soft)
     lam_given = None if torque_scale is None else positive_float(torque_scale, "torque_scale")
