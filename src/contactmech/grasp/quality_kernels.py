@@ -130,11 +130,17 @@ def planar_l1_kernel(
     ``eps_tol s`` counts as 0.
     """
     b, K = W.shape[0], W.shape[1]
+    x = np.empty(K)
+    y = np.empty(K)
+    z = np.empty(K)
     for g in range(b):
-        P = W[g]
-        s = 0.0
+        s2 = 0.0
         for k in range(K):
-            s = max(s, np.sqrt(P[k, 0] ** 2 + P[k, 1] ** 2 + P[k, 2] ** 2))
+            x[k] = W[g, k, 0]
+            y[k] = W[g, k, 1]
+            z[k] = W[g, k, 2]
+            s2 = max(s2, x[k] * x[k] + y[k] * y[k] + z[k] * z[k])
+        s = np.sqrt(s2)
         area_tol = rank_tol * s * s
         side_tol = rank_tol * s
         best = np.inf
@@ -144,13 +150,13 @@ def planar_l1_kernel(
         plane_offset = 0.0
         for i in range(K):
             for j in range(i + 1, K):
-                ax = P[j, 0] - P[i, 0]
-                ay = P[j, 1] - P[i, 1]
-                az = P[j, 2] - P[i, 2]
+                ax = x[j] - x[i]
+                ay = y[j] - y[i]
+                az = z[j] - z[i]
                 for k in range(j + 1, K):
-                    cx = P[k, 0] - P[i, 0]
-                    cy = P[k, 1] - P[i, 1]
-                    cz = P[k, 2] - P[i, 2]
+                    cx = x[k] - x[i]
+                    cy = y[k] - y[i]
+                    cz = z[k] - z[i]
                     nx = ay * cz - az * cy
                     ny = az * cx - ax * cz
                     nz = ax * cy - ay * cx
@@ -158,33 +164,41 @@ def planar_l1_kernel(
                     if norm <= area_tol:
                         continue
                     nondegenerate = True
-                    nx /= norm
-                    ny /= norm
-                    nz /= norm
-                    off = nx * P[i, 0] + ny * P[i, 1] + nz * P[i, 2]
-                    lo = np.inf
-                    hi = -np.inf
-                    for m in range(K):  # sides of the plane; stop once both are seen
-                        d = nx * P[m, 0] + ny * P[m, 1] + nz * P[m, 2] - off
-                        lo = min(lo, d)
-                        hi = max(hi, d)
-                        if hi > side_tol and lo < -side_tol:
-                            break
-                    if hi <= side_tol and lo < -side_tol:  # all below: outward +n
-                        sx, sy, sz = nx, ny, nz
-                    elif lo >= -side_tol and hi > side_tol:  # all above: outward -n
-                        sx, sy, sz = -nx, -ny, -nz
-                    elif hi <= side_tol and lo >= -side_tol:  # every point on this plane
-                        plane_offset = abs(off)
-                        continue
-                    else:
-                        continue
-                    support = -np.inf  # max_m u . w_m, not just the plane's offset
+                    off = nx * x[i] + ny * y[i] + nz * z[i]
+                    t = side_tol * norm  # side_tol for the unit normal
+                    above = False
+                    below = False
                     for m in range(K):
-                        support = max(support, sx * P[m, 0] + sy * P[m, 1] + sz * P[m, 2])
+                        d = nx * x[m] + ny * y[m] + nz * z[m] - off
+                        if d > t:
+                            above = True
+                            if below:
+                                break
+                        elif d < -t:
+                            below = True
+                            if above:
+                                break
+                    if above and below:
+                        continue
+                    inv = 1.0 / norm
+                    if not above and not below:
+                        plane_offset = abs(off) * inv
+                        continue
+                    sg = inv if below else -inv  # outward: away from the points
+                    sx = nx * sg
+                    sy = ny * sg
+                    sz = nz * sg
+                    support = -np.inf
+                    for m in range(K):
+                        v = sx * x[m] + sy * y[m] + sz * z[m]
+                        if v > support:
+                            support = v
                     facets += 1
                     if support < best:
-                        best, bx, by, bz = support, sx, sy, sz
+                        best = support
+                        bx = sx
+                        by = sy
+                        bz = sz
         facet_normal[g, 0] = bx
         facet_normal[g, 1] = by
         facet_normal[g, 2] = bz
