@@ -27,7 +27,7 @@ from contactmech.errors import InputError
 from contactmech.lcp import LCPStatus
 from contactmech.lcp.certificate import certificate_compiled, projection_error, residuals
 from contactmech.lcp.lemke_compiled import lemke_compiled, warm_start
-from contactmech.lcp.result import CODE_RAY, CODE_SOLVED, LCPResult, new_result
+from contactmech.lcp.result import CODE_RAY, CODE_SOLVED, LCPAlgorithm, LCPResult, new_result
 
 DATA = Path(__file__).resolve().parent.parent / "data" / "lcp"
 NO_GUESS = np.zeros(0, dtype=np.bool_)
@@ -286,9 +286,21 @@ def test_new_result_equals_the_dataclass_constructor() -> None:
     z = np.array([1.0, 0.0])
     w = np.array([0.0, 2.0])
     basis = np.array([True, False])
-    args = (z, w, True, LCPStatus.SOLVED, "m", 3, 0.0, 0.0, 0.0, 1e-9, "lemke", basis)
-    fast = new_result(*args)
-    slow = LCPResult(*args)
+    fields = {
+        "z": z,
+        "w": w,
+        "status": LCPStatus.SOLVED,
+        "message": "m",
+        "iterations": 3,
+        "residual": 0.0,
+        "relative_residual": 0.0,
+        "projection_error": 0.0,
+        "tolerance": 1e-9,
+        "method": LCPAlgorithm.LEMKE,
+        "basis": basis,
+    }
+    fast = new_result(*fields.values())
+    slow = LCPResult(**fields)
     assert type(fast) is LCPResult and vars(fast).keys() == vars(slow).keys()
     assert fast.as_dict() == slow.as_dict()
     with pytest.raises(AttributeError):

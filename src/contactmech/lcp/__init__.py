@@ -25,11 +25,12 @@ from contactmech.lcp.lemke import lemke_kernel
 from contactmech.lcp.lemke_compiled import lemke_compiled
 from contactmech.lcp.pgs import pgs_kernel
 from contactmech.lcp.problem import LCPProblem, murty_problem
-from contactmech.lcp.result import LCPResult, LCPStatus
+from contactmech.lcp.result import LCPAlgorithm, LCPResult, LCPStatus
 from contactmech.lcp.siconos import read_siconos
 from contactmech.lcp.solve import LCPMethod, solve
 
 __all__ = [
+    "LCPAlgorithm",
     "LCPMethod",
     "LCPProblem",
     "LCPResult",

@@ -7,6 +7,8 @@ integer code; :data:`STATUS_OF_CODE` turns a code into the :class:`LCPStatus` se
 'solved'
 >>> STATUS_OF_CODE[CODE_RAY]
 <LCPStatus.RAY_TERMINATION: 'ray_termination'>
+>>> LCPStatus.SOLVED.success, LCPAlgorithm.LEMKE == "lemke"
+(True, True)
 """
 
 from __future__ import annotations
@@ -17,6 +19,8 @@ from typing import Any
 
 import numpy as np
 
+from contactmech.result import SolverResult, TextEnum
+
 __all__ = [
     "CODE_DIVERGED",
     "CODE_ITERATION_LIMIT",
@@ -25,6 +29,7 @@ __all__ = [
     "CODE_SOLVED",
     "CODE_UNSUITABLE",
     "STATUS_OF_CODE",
+    "LCPAlgorithm",
     "LCPResult",
     "LCPStatus",
     "new_result",
@@ -49,6 +54,25 @@ class LCPStatus(Enum):
     DIVERGED = "diverged"
     """The iterates grew without bound (PGS on a matrix it does not suit)."""
 
+    @property
+    def success(self) -> bool:
+        """Only :attr:`SOLVED` counts as success (the certificate passed)."""
+        return self is LCPStatus.SOLVED
+
+
+class LCPAlgorithm(TextEnum):
+    """The algorithm that produced an :class:`LCPResult` (``LCPResult.method``).
+
+    :class:`~contactmech.lcp.LCPMethod` is what is asked of ``solve`` (``auto`` included);
+    this is what answered. Equal to its old string name (``result.method == "lemke"``).
+    """
+
+    LEMKE = "lemke"
+    PGS = "pgs"
+    ENUMERATE = "enumerate"
+    TRIVIAL = "trivial"
+    """``q >= 0`` (or ``n = 0``) made ``z = 0`` the answer."""
+
 
 # Integer codes returned by the kernels (compilable: plain module-level ints).
 CODE_SOLVED = 0
@@ -69,8 +93,8 @@ STATUS_OF_CODE: tuple[LCPStatus, ...] = (
 """Kernel code -> status (index = code)."""
 
 
-@dataclass(frozen=True)
-class LCPResult:
+@dataclass(frozen=True, kw_only=True)
+class LCPResult(SolverResult):
     """The outcome of :func:`contactmech.lcp.solve` for ``LCP(M, q)`` of size ``n``.
 
     Attributes
@@ -80,7 +104,8 @@ class LCPResult:
     w:
         ``(n,)`` ``M z + q``, recomputed from ``z``.
     success:
-        True only if ``status`` is :attr:`LCPStatus.SOLVED` (the certificate passed).
+        True only if ``status`` is :attr:`LCPStatus.SOLVED` (the certificate passed); a
+        property derived from ``status``.
     status:
         How the solve ended.
     message:
@@ -98,8 +123,9 @@ class LCPResult:
     tolerance:
         The relative tolerance the certificate was checked with.
     method:
-        The method that produced this answer: ``"lemke"``, ``"pgs"``, ``"enumerate"``, or
-        ``"trivial"`` when ``q >= 0`` (or ``n = 0``) made ``z = 0`` the answer.
+        The :class:`LCPAlgorithm` that produced this answer: ``"lemke"``, ``"pgs"``,
+        ``"enumerate"``, or ``"trivial"`` when ``q >= 0`` (or ``n = 0``) made ``z = 0`` the
+        answer (equal to those strings).
     basis:
         ``(n,)`` bool, which ``z_i`` are basic in the final complementary basis: Lemke's
         final basis, or ``z > 0`` for the other methods. Pass it as ``solve(..., basis=)``
@@ -108,7 +134,6 @@ class LCPResult:
 
     z: np.ndarray
     w: np.ndarray
-    success: bool
     status: LCPStatus
     message: str
     iterations: int
@@ -116,7 +141,7 @@ class LCPResult:
     relative_residual: float
     projection_error: float
     tolerance: float
-    method: str
+    method: LCPAlgorithm
     basis: np.ndarray
 
     def as_dict(self) -> dict[str, Any]:
@@ -124,7 +149,7 @@ class LCPResult:
         return {
             "success": self.success,
             "status": self.status.value,
-            "method": self.method,
+            "method": self.method.value,
             "message": self.message,
             "n": int(self.z.shape[0]),
             "z": self.z.tolist(),
@@ -144,7 +169,6 @@ _new = object.__new__
 def new_result(
     z: np.ndarray,
     w: np.ndarray,
-    success: bool,
     status: LCPStatus,
     message: str,
     iterations: int,
@@ -152,21 +176,21 @@ def new_result(
     relative_residual: float,
     projection_error: float,
     tolerance: float,
-    method: str,
+    method: LCPAlgorithm,
     basis: np.ndarray,
 ) -> LCPResult:
     """The :class:`LCPResult` of these fields, built without the dataclass ``__init__``.
 
     A frozen dataclass sets each field through ``object.__setattr__``; filling the instance
     dictionary at once gives the same (equal, still frozen) object about three times faster,
-    which matters for the many small LCPs of a simulation.
+    which matters for the many small LCPs of a simulation. (``success`` is derived from
+    ``status``.)
     """
     result = _new(LCPResult)
     result.__dict__.update(
         {
             "z": z,
             "w": w,
-            "success": success,
             "status": status,
             "message": message,
             "iterations": iterations,

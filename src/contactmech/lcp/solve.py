@@ -8,7 +8,7 @@ whose residual exceeds the tolerance is reported as ``failed_check``, never as a
 contacts needs no special case).
 
 >>> r = solve([[2, 1], [1, 2]], [-5, -6])
->>> r.success, r.status.value, r.method, r.iterations
+>>> r.success, r.status.value, r.method.value, r.iterations
 (True, 'solved', 'lemke', 3)
 >>> (r.z * 3).round(12).tolist()
 [4.0, 7.0]
@@ -54,6 +54,7 @@ from contactmech.lcp.pgs import PGS_DEFAULT_MAX_ITERATIONS, pgs_kernel
 from contactmech.lcp.result import (
     CODE_SOLVED,
     STATUS_OF_CODE,
+    LCPAlgorithm,
     LCPResult,
     LCPStatus,
     new_result,
@@ -134,7 +135,7 @@ def solve(
         plain_name = type(method) is str
         if method is _AUTO or (plain_name and method == "auto"):
             first = _lemke(M, q, _DEFAULT_OPTIONS, _NO_COVERING, _LABEL_E, _NO_GUESS, (M, q), True)
-            if first.success:
+            if first.status is _SOLVED:  # (= first.success, without two property calls)
                 return first
             return _run_auto(M, q, _DEFAULT_OPTIONS, _NO_GUESS, (M, q), first)
         if method is _LEMKE or (plain_name and method == "lemke"):
@@ -316,11 +317,13 @@ _NO_COVERING = np.zeros(0)
 
 # ---------------------------------------------------------------- result assembly
 
+_A_LEMKE = LCPAlgorithm.LEMKE
+_A_TRIVIAL = LCPAlgorithm.TRIVIAL
 _UNIT = {
-    "lemke": ("pivot", "pivots"),
-    "pgs": ("sweep", "sweeps"),
-    "enumerate": ("basis tried", "bases tried"),
-    "trivial": ("step", "steps"),
+    _A_LEMKE: ("pivot", "pivots"),
+    LCPAlgorithm.PGS: ("sweep", "sweeps"),
+    LCPAlgorithm.ENUMERATE: ("basis tried", "bases tried"),
+    _A_TRIVIAL: ("step", "steps"),
 }
 
 _OUTCOME = {
@@ -347,7 +350,7 @@ def _result(
     rho: float,
     proj: float,
     replaced: bool,
-    method: str,
+    method: LCPAlgorithm,
     label: str,
     tol: float,
     success_prefix: str = "",
@@ -365,14 +368,13 @@ def _result(
     if status is _SOLVED and not rho <= tol:
         status = _FAILED_CHECK
         message += f"; but the certificate failed: relative residual {rho:.3g} > {tol:.3g}"
-    success = status is _SOLVED
-    if success and success_prefix:
+    if status is _SOLVED and success_prefix:
         message = success_prefix + message
     if z.flags.writeable:
         z.setflags(write=False)
         w.setflags(write=False)
     basis.setflags(write=False)
-    return new_result(z, w, success, status, message, iterations, r, rho, proj, tol, method, basis)
+    return new_result(z, w, status, message, iterations, r, rho, proj, tol, method, basis)
 
 
 def _finish(
@@ -381,7 +383,7 @@ def _finish(
     z: np.ndarray,
     code: int,
     iterations: int,
-    method: str,
+    method: LCPAlgorithm,
     label: str,
     tol: float,
 ) -> LCPResult:
@@ -421,15 +423,15 @@ def _lemke(
     if not flags and code == CODE_SOLVED and rho <= o.tol:  # the common case (>= 2 pivots)
         basis.setflags(write=False)
         message = f"{'auto: ' if auto else ''}{label} solved the LCP ({pivots} pivots)"
-        return new_result(z, w, True, _SOLVED, message, pivots, r, rho, proj, o.tol, "lemke", basis)
-    method = "lemke"
+        return new_result(z, w, _SOLVED, message, pivots, r, rho, proj, o.tol, _A_LEMKE, basis)
+    method = _A_LEMKE
     prefix = "auto: " if auto else ""
     if flags:
         if flags & (FLAG_M_NOT_FINITE | FLAG_Q_NOT_FINITE):
             field, value = ("M", given[0]) if flags & FLAG_M_NOT_FINITE else ("q", given[1])
             raise InputError(field, value, "must be finite (no NaN or Inf)", _WHERE)
         if flags & FLAG_TRIVIAL and auto:
-            method, label, prefix = "trivial", "z = 0", ""
+            method, label, prefix = _A_TRIVIAL, "z = 0", ""
         elif flags & FLAG_WARM:
             label = "Lemke's method (warm start from the given basis)"
         elif flags & FLAG_WARM_REJECTED:
@@ -438,7 +440,7 @@ def _lemke(
     result = _result(
         z, w, basis, code, pivots, r, rho, proj, replaced, method, label, o.tol, prefix
     )
-    if method == "trivial":
+    if method is _A_TRIVIAL:
         return dataclasses.replace(result, message="q >= 0, so z = 0 solves the LCP")
     return result
 
@@ -458,7 +460,7 @@ def _run_pgs(
     start = np.zeros(n) if o.z0 is None else o.z0
     limit = o.max_iterations if o.max_iterations is not None else PGS_DEFAULT_MAX_ITERATIONS
     z, code, sweeps = pgs_kernel(M, q, start, o.omega, o.tol, limit)
-    return _finish(M, q, z, code, sweeps, "pgs", f"PGS (omega = {o.omega:g})", o.tol)
+    return _finish(M, q, z, code, sweeps, LCPAlgorithm.PGS, f"PGS (omega = {o.omega:g})", o.tol)
 
 
 def _run_enumerate(
@@ -473,7 +475,7 @@ def _run_enumerate(
             _WHERE,
         )
     z, code, tried = enumerate_kernel(M, q, o.tol)
-    return _finish(M, q, z, code, tried, "enumerate", "enumeration", o.tol)
+    return _finish(M, q, z, code, tried, LCPAlgorithm.ENUMERATE, "enumeration", o.tol)
 
 
 def _alternative_coverings(n: int) -> list[tuple[str, np.ndarray]]:
