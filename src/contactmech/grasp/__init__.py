@@ -8,7 +8,13 @@ from contactmech.grasp.batch import (
     force_closure_batch,
     form_closure_batch,
 )
-from contactmech.grasp.closure import ClosureResult, ClosureStatus, force_closure, form_closure
+from contactmech.grasp.closure import (
+    ClosureMethod,
+    ClosureResult,
+    ClosureStatus,
+    force_closure,
+    form_closure,
+)
 from contactmech.grasp.matrix import grasp_matrix, normal_grasp_matrix
 from contactmech.grasp.model import Grasp
 
@@ -16,6 +22,7 @@ __all__ = [
     "BATCH_METHODS",
     "BATCH_STATUSES",
     "BatchClosureResult",
+    "ClosureMethod",
     "ClosureResult",
     "ClosureStatus",
     "Grasp",

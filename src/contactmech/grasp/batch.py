@@ -43,7 +43,13 @@ import numpy as np
 from contactmech.contact import Contact, ContactModel
 from contactmech.errors import InputError
 from contactmech.friction import DEFAULT_EDGES, cone_generators
-from contactmech.grasp.closure import ClosureResult, ClosureStatus, force_closure, form_closure
+from contactmech.grasp.closure import (
+    ClosureMethod,
+    ClosureResult,
+    ClosureStatus,
+    force_closure,
+    form_closure,
+)
 from contactmech.grasp.model import Grasp
 from contactmech.tolerances import DEFAULT_TOLERANCES, Tolerances
 from contactmech.validation import MAX_MAGNITUDE, finite_float, positive_int
@@ -67,7 +73,11 @@ BATCH_STATUSES: tuple[ClosureStatus, ...] = (
 
 #: Method code ``i`` of a batch result means ``BATCH_METHODS[i]`` (part 1's ``method`` names,
 #: with the compiled simplex as ``"simplex"``).
-BATCH_METHODS: tuple[str, ...] = ("rank", "simplex", "lp")
+BATCH_METHODS: tuple[ClosureMethod, ...] = (
+    ClosureMethod.RANK,
+    ClosureMethod.SIMPLEX,
+    ClosureMethod.LP,
+)
 
 #: Grasps per chunk: each chunk is converted, checked and decided on its own.
 CHUNK = 16384
@@ -76,7 +86,7 @@ _MODEL_CODES = {ContactModel.FRICTIONLESS: 0, ContactModel.HARD: 1, ContactModel
 _SHOW_AFTER = 1.0  # seconds before an automatic progress bar appears
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, kw_only=True)
 class BatchClosureResult:
     """Verdicts of a batch of closure tests; every array has length ``B`` (read-only).
 
@@ -120,6 +130,16 @@ class BatchClosureResult:
 
     def __len__(self) -> int:
         return int(self.closed.shape[0])
+
+    @property
+    def success(self) -> np.ndarray:
+        """``(B,)`` bool: the verdict was decided and re-checked (``ClosureStatus.success``).
+
+        The batch form of the core of :mod:`contactmech.result`: its ``status`` and
+        ``method`` are code arrays (:data:`BATCH_STATUSES`, :data:`BATCH_METHODS`).
+        """
+        ok = np.array([s.success for s in BATCH_STATUSES])
+        return ok[self.status.astype(np.intp)]
 
     def statuses(self) -> list[ClosureStatus]:
         """The status of every grasp as a :class:`ClosureStatus` (a list of ``B``)."""

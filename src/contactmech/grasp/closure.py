@@ -41,10 +41,11 @@ from contactmech.grasp._programs import (
 )
 from contactmech.grasp.matrix import AnalysisMatrices, analysis_matrices, matrix_rank
 from contactmech.grasp.model import Grasp, cone_edges
+from contactmech.result import SolverResult, TextEnum
 from contactmech.tolerances import DEFAULT_TOLERANCES, Tolerances
 from contactmech.validation import finite_array
 
-__all__ = ["ClosureResult", "ClosureStatus", "force_closure", "form_closure"]
+__all__ = ["ClosureMethod", "ClosureResult", "ClosureStatus", "force_closure", "form_closure"]
 
 
 class ClosureStatus(enum.Enum):
@@ -56,9 +57,29 @@ class ClosureStatus(enum.Enum):
     STRUCTURAL_FORCE = "structural_internal_force"
     SOLVER_FAILED = "solver_failed"
 
+    @property
+    def success(self) -> bool:
+        """Every status but :attr:`SOLVER_FAILED` is a re-checked verdict (closed or not)."""
+        return self is not ClosureStatus.SOLVER_FAILED
 
-@dataclass(frozen=True)
-class ClosureResult:
+
+class ClosureMethod(TextEnum):
+    """What decided a closure test (equal to part 1's names: ``method == "lp"``)."""
+
+    RANK = "rank"
+    """The rank test (``rank(G) <`` the wrench dimension)."""
+    LP = "lp"
+    """LP1 (form) or LP2 (force), solved by HiGHS."""
+    LP3 = "lp3"
+    """LP3 (with finger Jacobians)."""
+    SOCP = "socp"
+    """The exact second-order-cone test."""
+    SIMPLEX = "simplex"
+    """The compiled simplex of the batch test (:mod:`contactmech.grasp.batch`)."""
+
+
+@dataclass(frozen=True, kw_only=True)
+class ClosureResult(SolverResult):
     """Outcome of a closure test.
 
     Attributes
@@ -72,8 +93,12 @@ class ClosureResult:
         Rank of ``G_n`` (form) or ``G`` (force), and the rank needed (3 or 6).
     status, message:
         What decided, in words.
+    success:
+        The verdict was decided and re-checked (``status`` is not ``SOLVER_FAILED``); a
+        property derived from ``status``.
     method:
-        ``"rank"``, ``"lp"`` (LP1/LP2), ``"lp3"`` (finger Jacobians) or ``"socp"`` (exact).
+        A :class:`ClosureMethod`: ``"rank"``, ``"lp"`` (LP1/LP2), ``"lp3"`` (finger
+        Jacobians) or ``"socp"`` (exact).
     tolerance, rank_tolerance:
         The thresholds used: ``d*`` counts as positive when ``> tolerance``.
     forces:
@@ -91,7 +116,7 @@ class ClosureResult:
     required_rank: int
     status: ClosureStatus
     message: str
-    method: str
+    method: ClosureMethod
     tolerance: float
     rank_tolerance: float
     forces: np.ndarray | None = None
@@ -113,7 +138,7 @@ def _rank_failure(rank: int, need: int, what: str, tol: Tolerances) -> ClosureRe
         required_rank=need,
         status=ClosureStatus.RANK_DEFICIENT,
         message=f"rank({what}) = {rank} < {need}: some wrenches cannot be resisted",
-        method="rank",
+        method=ClosureMethod.RANK,
         tolerance=tol.closure,
         rank_tolerance=tol.rank,
     )
@@ -126,8 +151,8 @@ def form_closure(grasp: Grasp, tolerances: Tolerances = DEFAULT_TOLERANCES) -> C
     >>> square = Grasp([Contact([1, 0.5], [-1, 0]), Contact([-1, -0.5], [1, 0]),
     ...                 Contact([-0.5, -1], [0, 1]), Contact([0.5, 1], [0, -1])])
     >>> r = form_closure(square)
-    >>> r.closed, r.rank, r.method
-    (True, 3, 'lp')
+    >>> r.closed, r.rank, r.method.value, r.success
+    (True, 3, 'lp', True)
     """
     gn = analysis_matrices(grasp, tolerances).Gn
     need = grasp.wrench_dim
@@ -145,7 +170,7 @@ def _result(
     need: int,
     status: ClosureStatus,
     message: str,
-    method: str,
+    method: ClosureMethod,
     tolerance: float,
     tol: Tolerances,
     forces: np.ndarray | None = None,
@@ -197,7 +222,7 @@ def _judge_lp(
             need,
             ClosureStatus.SOLVER_FAILED,
             f"{name} failed: {answer.message}",
-            "lp",
+            ClosureMethod.LP,
             tol.closure,
             tol,
             iterations=answer.iterations,
@@ -220,7 +245,7 @@ def _judge_lp(
         need,
         status,
         message,
-        "lp",
+        ClosureMethod.LP,
         tol.closure,
         tol,
         weights if forces is None else forces,
@@ -261,7 +286,7 @@ def force_closure(
     >>> from contactmech import Contact
     >>> pinch = Grasp([Contact([-1, 0], [1, 0], mu=0.5), Contact([1, 0], [-1, 0], mu=0.5)])
     >>> r = force_closure(pinch)
-    >>> r.closed, round(r.d_star, 9), r.method
+    >>> r.closed, round(r.d_star, 9), r.method.value
     (True, 0.5, 'lp')
     """
     am = analysis_matrices(grasp, tolerances)
@@ -322,7 +347,7 @@ def _exact_closure(
             need,
             ClosureStatus.SOLVER_FAILED,
             f"exact test failed: {answer.message}",
-            "socp",
+            ClosureMethod.SOCP,
             tol.conic,
             tol,
             iterations=answer.iterations,
@@ -357,7 +382,7 @@ def _exact_closure(
         need,
         status,
         message,
-        "socp",
+        ClosureMethod.SOCP,
         tol.conic,
         tol,
         f * am.column_scale,
@@ -437,7 +462,7 @@ def _apply_lp3(
             result.required_rank,
             status,
             message,
-            "lp3",
+            ClosureMethod.LP3,
             tol.closure,
             tol,
             answer.x * am.column_scale if answer.optimal else None,

@@ -17,7 +17,7 @@ from contactmech.tolerances import DEFAULT_TOLERANCES, Tolerances
 __all__ = ["GraspReport", "analyze_grasp"]
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class GraspReport:
     """Form closure, force closure (polyhedral and exact), ranks and the antipodal test."""
 
@@ -36,7 +36,7 @@ class GraspReport:
             return {
                 "closed": r.closed,
                 "d_star": r.d_star,
-                "method": r.method,
+                "method": r.method.value,
                 "status": r.status.value,
                 "message": r.message,
                 "tolerance": r.tolerance,
