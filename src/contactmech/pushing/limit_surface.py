@@ -62,6 +62,7 @@ from contactmech.pushing.support import (  # box_support: used by the doctests
     SupportRegion,
     box_support,  # noqa: F401
 )
+from contactmech.result import SolverResult
 from contactmech.spatial import cross2
 from contactmech.tolerances import DEFAULT_TOLERANCES, Tolerances
 from contactmech.validation import positive_float, vector
@@ -101,6 +102,11 @@ class SolveStatus(enum.Enum):
     SOLVED = "solved"
     NOT_CONVERGED = "not_converged"
     DEGENERATE = "degenerate"
+
+    @property
+    def success(self) -> bool:
+        """Only :attr:`SOLVED` counts as success (the answer re-checked)."""
+        return self is SolveStatus.SOLVED
 
 
 # -------------------------------------------------------------------- the surface
@@ -231,15 +237,16 @@ def dissipation(ls: LimitSurface, twist: Any) -> float:
     return ls.f_max * exact_dissipation(ls.region, v)
 
 
-@dataclass(frozen=True)
-class TwistResult:
+@dataclass(frozen=True, kw_only=True)
+class TwistResult(SolverResult):
     """Twist direction of an applied wrench (the limit-surface normal).
 
     ``twist``: unit twist (``|(v_x, v_y, c ω)| = 1``) about the centre of friction;
     ``wrench``: the point ``W(twist)`` of the surface in the direction of the applied wrench;
     ``load_factor``: ``|w| / |W|`` (``< 1`` inside the surface: the slider does not move);
     ``residual``: angle (rad) between ``W(twist)`` and the applied wrench, re-checked
-    (``wrench * load_factor`` is the applied wrench itself).
+    (``wrench * load_factor`` is the applied wrench itself); ``tolerance``: the normality
+    angle (rad) accepted; ``method``: the surface's model; ``success`` (from ``status``).
     """
 
     twist: np.ndarray
@@ -249,6 +256,8 @@ class TwistResult:
     message: str
     iterations: int
     residual: float
+    tolerance: float
+    method: LimitSurfaceModel
 
     @property
     def moves(self) -> bool:
@@ -349,7 +358,15 @@ def twist_from_wrench(
     norm_sw = float(np.linalg.norm(sw))
     if norm_sw <= 1e-300:
         return TwistResult(
-            np.zeros(3), np.zeros(3), 0.0, SolveStatus.DEGENERATE, "zero wrench: no motion", 0, 0.0
+            twist=np.zeros(3),
+            wrench=np.zeros(3),
+            load_factor=0.0,
+            status=SolveStatus.DEGENERATE,
+            message="zero wrench: no motion",
+            iterations=0,
+            residual=0.0,
+            tolerance=normality,
+            method=ls.model,
         )
     if ls.model is LimitSurfaceModel.ELLIPSOID:
         lam = np.array([ls.f_max**2, ls.f_max**2, ls.tau_max**2])
@@ -371,7 +388,17 @@ def twist_from_wrench(
     status = SolveStatus.SOLVED if residual <= normality else SolveStatus.NOT_CONVERGED
     if status is not SolveStatus.SOLVED:
         message = f"normality not reached: angle {residual:.2e} rad"
-    return TwistResult(v, big_w, load, status, message, iterations, residual)
+    return TwistResult(
+        twist=v,
+        wrench=big_w,
+        load_factor=load,
+        status=status,
+        message=message,
+        iterations=iterations,
+        residual=residual,
+        tolerance=normality,
+        method=ls.model,
+    )
 
 
 def _facet_twist(ls: LimitSurface, w: np.ndarray) -> tuple[np.ndarray, float] | None:

@@ -53,6 +53,7 @@ from contactmech.pushing.limit_surface import (
     limit_surface_wrench,
     twist_from_wrench,
 )
+from contactmech.result import SolverResult
 from contactmech.tolerances import DEFAULT_TOLERANCES, Tolerances
 from contactmech.validation import nonnegative_float, vector
 
@@ -184,8 +185,8 @@ def motion_cone(
     return _cone(ls, contact.jacobian(ls.center), contact.frame(), contact.mu, tolerances)
 
 
-@dataclass(frozen=True)
-class PushResult:
+@dataclass(frozen=True, kw_only=True)
+class PushResult(SolverResult):
     """Outcome of a position-controlled point push.
 
     ``twist``: slider body twist ``(3,)`` at the centre of friction (m/s, rad/s) for the
@@ -193,7 +194,9 @@ class PushResult:
     ``slip``: pusher velocity minus it; ``force``: the contact force ``(2,)`` (N) that
     balances the limit-surface wrench (zero when separating); ``friction_ratio``:
     ``f_t / f_n`` of that force (re-checked against ``μ``); ``cone``: the motion cone
-    (None when not asked for).
+    (None when not asked for); ``residual`` the re-check, accepted up to ``tolerance``
+    (``Tolerances.push_residual``); ``method`` the limit-surface model; ``success`` (from
+    ``status``).
     """
 
     mode: PushMode
@@ -207,6 +210,8 @@ class PushResult:
     message: str
     iterations: int
     residual: float
+    tolerance: float
+    method: LimitSurfaceModel
 
 
 @njit(cache=True)
@@ -464,17 +469,19 @@ def point_push(
     if speed == 0 or float(vp_c[0]) <= tolerances.push_separation * speed:
         zero2 = np.zeros(2)
         return PushResult(
-            PushMode.SEPARATING,
-            np.zeros(3),
-            zero2,
-            vp.copy(),
-            zero2,
-            0.0,
-            cone,
-            status,
-            "pusher does not move into the slider",
-            iterations,
-            cone.residual if cone is not None else 0.0,
+            mode=PushMode.SEPARATING,
+            twist=np.zeros(3),
+            contact_velocity=zero2,
+            slip=vp.copy(),
+            force=zero2,
+            friction_ratio=0.0,
+            cone=cone,
+            status=status,
+            message="pusher does not move into the slider",
+            iterations=iterations,
+            residual=cone.residual if cone is not None else 0.0,
+            tolerance=tolerances.push_residual,
+            method=ls.model,
         )
     mode, twist, wrench, its = _decide(ls, r, frame, mu, vp, cone, tolerances)
     iterations += its
@@ -497,16 +504,29 @@ def point_push(
         else (f"check failed: friction ratio {ratio:.6g} vs mu {mu:g}, residual {residual:.2e}")
     )
     return PushResult(
-        mode, twist + 0.0, vc, vp - vc, force, ratio, cone, status, message, iterations, residual
+        mode=mode,
+        twist=twist + 0.0,
+        contact_velocity=vc,
+        slip=vp - vc,
+        force=force,
+        friction_ratio=ratio,
+        cone=cone,
+        status=status,
+        message=message,
+        iterations=iterations,
+        residual=residual,
+        tolerance=tolerances.push_residual,
+        method=ls.model,
     )
 
 
-@dataclass(frozen=True)
-class ForcePushResult:
+@dataclass(frozen=True, kw_only=True)
+class ForcePushResult(SolverResult):
     """Force control: unit twist direction ``(3,)``, whether the slider moves, load factor.
 
     ``load_factor >= 1`` means the applied wrench reaches the limit surface (quasi-static
-    sliding along ``twist``); below 1 the slider stays put (``moves`` is False).
+    sliding along ``twist``); below 1 the slider stays put (``moves`` is False). ``status``
+    ... ``method`` are those of the :class:`~contactmech.pushing.TwistResult` it came from.
     """
 
     twist: np.ndarray
@@ -517,6 +537,8 @@ class ForcePushResult:
     message: str
     iterations: int
     residual: float
+    tolerance: float
+    method: LimitSurfaceModel
 
 
 def force_push(
@@ -539,12 +561,14 @@ def force_push(
     jac = planar_jacobian(p, _IDENTITY_NORMAL, ls.center)  # contact frame = slider frame
     res = twist_from_wrench(ls, jac @ f, tolerances)
     return ForcePushResult(
-        res.twist,
-        res.wrench,
-        res.moves,
-        res.load_factor,
-        res.status,
-        res.message,
-        res.iterations,
-        res.residual,
+        twist=res.twist,
+        wrench=res.wrench,
+        moves=res.moves,
+        load_factor=res.load_factor,
+        status=res.status,
+        message=res.message,
+        iterations=res.iterations,
+        residual=res.residual,
+        tolerance=res.tolerance,
+        method=res.method,
     )

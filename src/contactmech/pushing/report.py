@@ -138,7 +138,7 @@ class PushSetup:
         return np.array([c.normal for c in self.contacts])
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, kw_only=True)
 class PushReport:
     """What :func:`analyze_push` found.
 

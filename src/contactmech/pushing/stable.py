@@ -34,6 +34,7 @@ from contactmech.contact import Contact
 from contactmech.errors import InputError
 from contactmech.pushing.limit_surface import (
     LimitSurface,
+    LimitSurfaceModel,
     SolveStatus,
     limit_surface_wrench,
     twist_from_wrench,
@@ -44,6 +45,7 @@ from contactmech.pushing.motion_cone import (
     friction_edges,
     push_contact_twist,
 )
+from contactmech.result import SolverResult
 from contactmech.tolerances import DEFAULT_TOLERANCES, Tolerances
 from contactmech.validation import (
     finite_array,
@@ -106,15 +108,17 @@ def _in_cone(gens: np.ndarray, w: np.ndarray, tol: float) -> tuple[bool, np.ndar
     return rel <= tol, weights, rel
 
 
-@dataclass(frozen=True)
-class StablePushResult:
+@dataclass(frozen=True, kw_only=True)
+class StablePushResult(SolverResult):
     """Two-point (line) push: stability verdict and the slider's motion.
 
     ``stable``: every contact sticks with the slider moving with the pusher; ``twist``: slider
     twist ``(3,)`` at the centre of friction (slider frame); ``modes``: per-contact modes;
     ``forces``: contact forces ``(N, 2)`` (N) when stable, else the forces of the mode found;
     ``wrench_cone``: ``(2N, 3)`` generators; ``motion_cone``: ``(2N, 3)`` unit twists (their
-    limit-surface normals); ``residual``: relative NNLS residual of the membership test.
+    limit-surface normals); ``residual``: relative NNLS residual of the membership test,
+    accepted up to ``tolerance`` (``Tolerances.push_cone``); ``method``: the limit-surface
+    model; ``success`` (from ``status``).
     """
 
     stable: bool
@@ -127,6 +131,8 @@ class StablePushResult:
     message: str
     iterations: int
     residual: float
+    tolerance: float
+    method: LimitSurfaceModel
 
     @property
     def mode(self) -> str:
@@ -187,7 +193,6 @@ def stable_contacts_push(
     # normal approach speeds J_nᵀ (v_p) of the pusher's points
     approach = np.array([float(c.jacobian(ls.center)[:, 0] @ vp) for c in contacts])
     separation = tolerances.push_separation
-    common = (gens, edge_twists)
     # sticking means no relative motion at any contact, so the membership test applies
     # whatever the pusher's normal speed at each contact (a corner pusher may recede from
     # one edge and still hold it by friction); only a pusher leaving every contact separates
@@ -201,42 +206,51 @@ def stable_contacts_push(
                 ]
             )
             return StablePushResult(
-                True,
-                vp.copy(),
-                tuple([PushMode.STICKING] * len(p)),
-                forces,
-                *common,
-                SolveStatus.SOLVED,
-                "stable: the limit-surface wrench is in the composite cone",
-                0,
-                rel,
+                stable=True,
+                twist=vp.copy(),
+                modes=tuple([PushMode.STICKING] * len(p)),
+                forces=forces,
+                wrench_cone=gens,
+                motion_cone=edge_twists,
+                tolerance=tolerances.push_cone,
+                method=ls.model,
+                status=SolveStatus.SOLVED,
+                message="stable: the limit-surface wrench is in the composite cone",
+                iterations=0,
+                residual=rel,
             )
     else:
         rel = math.nan
     found = _unstable_motion(ls, contacts, vp, approach, scale, tolerances)
     if found is None:
         return StablePushResult(
-            False,
-            np.zeros(3),
-            tuple([PushMode.SEPARATING] * len(p)),
-            np.zeros((len(p), 2)),
-            *common,
-            SolveStatus.NOT_CONVERGED,
-            "not stable; no consistent contact mode found",
-            0,
-            rel if math.isfinite(rel) else 1.0,
+            stable=False,
+            twist=np.zeros(3),
+            modes=tuple([PushMode.SEPARATING] * len(p)),
+            forces=np.zeros((len(p), 2)),
+            wrench_cone=gens,
+            motion_cone=edge_twists,
+            tolerance=tolerances.push_cone,
+            method=ls.model,
+            status=SolveStatus.NOT_CONVERGED,
+            message="not stable; no consistent contact mode found",
+            iterations=0,
+            residual=rel if math.isfinite(rel) else 1.0,
         )
     twist, modes, forces, message = found
     return StablePushResult(
-        False,
-        twist,
-        modes,
-        forces,
-        *common,
-        SolveStatus.SOLVED,
-        message,
-        0,
-        rel if math.isfinite(rel) else 0.0,
+        stable=False,
+        twist=twist,
+        modes=modes,
+        forces=forces,
+        wrench_cone=gens,
+        motion_cone=edge_twists,
+        tolerance=tolerances.push_cone,
+        method=ls.model,
+        status=SolveStatus.SOLVED,
+        message=message,
+        iterations=0,
+        residual=rel if math.isfinite(rel) else 0.0,
     )
 
 

@@ -39,7 +39,7 @@ import numpy as np
 
 from contactmech.contact import Contact, planar_jacobian
 from contactmech.errors import InputError
-from contactmech.pushing.limit_surface import LimitSurface, SolveStatus
+from contactmech.pushing.limit_surface import LimitSurface, LimitSurfaceModel, SolveStatus
 from contactmech.pushing.motion_cone import (
     contact_point_velocity,
     point_push,
@@ -52,6 +52,7 @@ from contactmech.pushing.support import (
     boundary_projection,
     polygon_projection_compiled,
 )
+from contactmech.result import NOT_APPLICABLE, SolverResult
 from contactmech.spatial import perp, rot2
 from contactmech.tolerances import DEFAULT_TOLERANCES, Tolerances
 from contactmech.validation import finite_array, nonnegative_float, positive_float, vector
@@ -86,14 +87,21 @@ class TrajectoryStatus(enum.Enum):
     SEPARATED = "separated"
     FAILED = "failed"
 
+    @property
+    def success(self) -> bool:
+        """Completed, or ended early because contact ended (a correct outcome); not failed."""
+        return self is not TrajectoryStatus.FAILED
 
-@dataclass(frozen=True)
-class PushTrajectory:
+
+@dataclass(frozen=True, kw_only=True)
+class PushTrajectory(SolverResult):
     """A simulated push.
 
     ``times``: ``(T,)``; ``poses``: ``(T, 3)`` slider pose ``(x, y, θ)`` in the world;
     ``pusher``: ``(T, k, 2)`` pusher points in the world; ``modes``: the contact mode of each
-    step (``T - 1`` strings); ``twists``: ``(T - 1, 3)`` body twists at the centre of friction.
+    step (``T - 1`` strings); ``twists``: ``(T - 1, 3)`` body twists at the centre of friction;
+    ``method``: the limit-surface model; ``iterations`` is ``steps``; a trajectory has no
+    residual or tolerance of its own (NaN, see :mod:`contactmech.result`).
     """
 
     times: np.ndarray
@@ -104,6 +112,22 @@ class PushTrajectory:
     status: TrajectoryStatus
     message: str
     steps: int
+    method: LimitSurfaceModel
+
+    @property
+    def iterations(self) -> int:
+        """The quasi-static steps taken (``steps``)."""
+        return self.steps
+
+    @property
+    def residual(self) -> float:
+        """NaN: each step re-checks its own contact solve (see ``status``)."""
+        return NOT_APPLICABLE
+
+    @property
+    def tolerance(self) -> float:
+        """NaN: no threshold of the trajectory's own."""
+        return NOT_APPLICABLE
 
     def rows(self) -> list[list[float]]:
         """``[[t, x, y, θ], ...]`` (the JSON form)."""
@@ -158,7 +182,7 @@ def path_velocity(times: Any, points: Any) -> Callable[[float], np.ndarray]:
     return velocity
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class PushStep:
     """One quasi-static step of :func:`push_step`.
 
@@ -215,7 +239,9 @@ def push_step(
     tol = tolerances.push_contact * shape.size
     pts, touching, normals = _touching(shape, points, tol, ls.compiled)
     if not touching:
-        return PushStep(pose, pts, np.zeros(3), "", False, True)
+        return PushStep(
+            pose=pose, points=pts, twist=np.zeros(3), mode="", touching=False, solved=True
+        )
     if len(touching) == 1:  # the contact Jacobian J about the centre of friction
         point = pts[touching[0]]
         jac = planar_jacobian(point, normals[0], ls.center)
@@ -229,14 +255,14 @@ def push_step(
         twist, mode, ok = res2.twist, res2.mode, res2.status is SolveStatus.SOLVED
         slips = [pusher_velocity - contact_point_velocity(twist, p - ls.center) for p in pts]
     if not ok:
-        return PushStep(pose, pts, twist, mode, True, False)
+        return PushStep(pose=pose, points=pts, twist=twist, mode=mode, touching=True, solved=False)
     origin = twist[:2] - twist[2] * perp(ls.center)
     new_pose = se2_step(pose, np.array([origin[0], origin[1], twist[2]]), h)
     if len(slips) != len(pts):  # one of two pusher points touches
         slips = [pusher_velocity - contact_point_velocity(twist, p - ls.center) for p in pts]
     for j, slip in enumerate(slips):  # the pusher slides over the slider with the slip
         pts[j] = pts[j] + h * slip
-    return PushStep(new_pose, pts, twist, mode, True, True)
+    return PushStep(pose=new_pose, points=pts, twist=twist, mode=mode, touching=True, solved=True)
 
 
 def simulate_push(
@@ -315,12 +341,13 @@ def simulate_push(
         if on_step is not None:
             on_step(step)
     return PushTrajectory(
-        np.array(times),
-        np.array(poses),
-        np.array(pushers),
-        tuple(modes),
-        np.array(twists).reshape(-1, 3),
-        status,
-        message,
-        len(modes),
+        times=np.array(times),
+        poses=np.array(poses),
+        pusher=np.array(pushers),
+        modes=tuple(modes),
+        twists=np.array(twists).reshape(-1, 3),
+        status=status,
+        message=message,
+        steps=len(modes),
+        method=ls.model,
     )
