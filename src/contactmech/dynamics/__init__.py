@@ -13,7 +13,12 @@
 from __future__ import annotations
 
 from contactmech.dynamics.bodies import Body, Shape, ShapeType, StaticGeometry
-from contactmech.dynamics.point_mass import ContactMode, PointMassResult, point_mass
+from contactmech.dynamics.point_mass import (
+    ContactMode,
+    PointMassResult,
+    PointMassStatus,
+    point_mass,
+)
 from contactmech.dynamics.settings import LCPSolver
 from contactmech.dynamics.simulate import (
     MAX_STEPS,
@@ -23,7 +28,13 @@ from contactmech.dynamics.simulate import (
     energy,
     simulate,
 )
-from contactmech.dynamics.stewart_trinkle import StepResult, StepSettings, step
+from contactmech.dynamics.stewart_trinkle import (
+    StepMethod,
+    StepResult,
+    StepSettings,
+    StepStatus,
+    step,
+)
 
 __all__ = [
     "MAX_STEPS",
@@ -32,12 +43,15 @@ __all__ = [
     "LCPSolver",
     "OverlapWarning",
     "PointMassResult",
+    "PointMassStatus",
     "Scene",
     "Shape",
     "ShapeType",
     "StaticGeometry",
+    "StepMethod",
     "StepResult",
     "StepSettings",
+    "StepStatus",
     "Trajectory",
     "energy",
     "point_mass",

@@ -26,8 +26,9 @@ from typing import Any
 import numpy as np
 
 from contactmech.errors import InputError
+from contactmech.result import NOT_APPLICABLE, ClosedForm, SolverResult
 
-__all__ = ["REST_SPEED", "ContactMode", "PointMassResult", "point_mass"]
+__all__ = ["REST_SPEED", "ContactMode", "PointMassResult", "PointMassStatus", "point_mass"]
 
 #: A tangential speed at or below this (m/s) counts as "at rest" for the point mass.
 REST_SPEED = 1e-12
@@ -41,14 +42,60 @@ class ContactMode(enum.Enum):
     SLIDING = "sliding"
 
 
-@dataclass(frozen=True)
-class PointMassResult:
-    """Mode, acceleration ``(a_x, a_y)`` (m/s^2), friction ``f_t`` and normal ``f_n`` (N)."""
+class PointMassStatus(enum.Enum):
+    """How :func:`point_mass` ended: its case analysis always gives an answer."""
+
+    SOLVED = "solved"
+
+    @property
+    def success(self) -> bool:
+        """Always True (bad input raises ``InputError`` instead)."""
+        return True
+
+
+@dataclass(frozen=True, kw_only=True)
+class PointMassResult(SolverResult):
+    """Mode, acceleration ``(a_x, a_y)`` (m/s^2), friction ``f_t`` and normal ``f_n`` (N).
+
+    The core of :mod:`contactmech.result` of a closed form: ``status`` is always
+    ``SOLVED``, ``message`` names the mode, ``iterations`` is 0, ``residual`` and
+    ``tolerance`` are NaN (nothing iterative to re-check), ``method`` is ``closed_form``.
+    """
 
     mode: ContactMode
     acceleration: np.ndarray
     friction_force: float
     normal_force: float
+
+    @property
+    def status(self) -> PointMassStatus:
+        """Always :attr:`PointMassStatus.SOLVED`."""
+        return PointMassStatus.SOLVED
+
+    @property
+    def message(self) -> str:
+        """The contact mode, in words."""
+        return f"closed form: {self.mode.value}"
+
+    @property
+    def iterations(self) -> int:
+        """0: a closed form."""
+        return 0
+
+    @property
+    def residual(self) -> float:
+        """NaN: a closed form has no re-check."""
+        return NOT_APPLICABLE
+
+    @property
+    def tolerance(self) -> float:
+        """NaN: no threshold decides the answer (``REST_SPEED`` only tells rest from motion)."""
+        return NOT_APPLICABLE
+
+    @property
+    def method(self) -> ClosedForm:
+        """:attr:`ClosedForm.CLOSED_FORM`."""
+        return ClosedForm.CLOSED_FORM
 
 
 def point_mass(
@@ -74,14 +121,29 @@ def point_mass(
     fx, fy = float(f[0]), float(f[1])
     fn = m * g - fy
     if vy > 0 or fn <= 0:
-        return PointMassResult(ContactMode.SEPARATING, np.array([fx / m, fy / m - g]), 0.0, 0.0)
+        return PointMassResult(
+            mode=ContactMode.SEPARATING,
+            acceleration=np.array([fx / m, fy / m - g]),
+            friction_force=0.0,
+            normal_force=0.0,
+        )
     if abs(vx) > REST_SPEED:
         ft = -mu_ * fn * math.copysign(1.0, vx)
     elif abs(fx) <= mu_ * fn:
-        return PointMassResult(ContactMode.STICKING, np.zeros(2), -fx + 0.0, fn)
+        return PointMassResult(
+            mode=ContactMode.STICKING,
+            acceleration=np.zeros(2),
+            friction_force=-fx + 0.0,
+            normal_force=fn,
+        )
     else:
         ft = -mu_ * fn * math.copysign(1.0, fx)
-    return PointMassResult(ContactMode.SLIDING, np.array([(fx + ft) / m, 0.0]), ft, fn)
+    return PointMassResult(
+        mode=ContactMode.SLIDING,
+        acceleration=np.array([(fx + ft) / m, 0.0]),
+        friction_force=ft,
+        normal_force=fn,
+    )
 
 
 def _scalar(value: Any, name: str) -> float:

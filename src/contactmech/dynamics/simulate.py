@@ -47,9 +47,10 @@ from contactmech.dynamics.settings import (
     LCPSolver,
     StepSettings,
 )
-from contactmech.dynamics.stewart_trinkle import IslandKey, step
+from contactmech.dynamics.stewart_trinkle import IslandKey, StepMethod, StepStatus, step
 from contactmech.errors import InputError
 from contactmech.lcp import LCPMethod
+from contactmech.result import NOT_APPLICABLE, SolverResult
 from contactmech.tolerances import DEFAULT_TOLERANCES
 from contactmech.validation import nonnegative_float, positive_int
 
@@ -159,8 +160,8 @@ class Scene:
         return tuple(b.name for b in self.bodies)
 
 
-@dataclass(frozen=True, eq=False)
-class Trajectory:
+@dataclass(frozen=True, eq=False, kw_only=True)
+class Trajectory(SolverResult):
     """States of a simulation, ``T = steps + 1`` samples of ``B`` bodies.
 
     ``times (T,)``; ``poses (T, B, 3)`` ``(x, y, theta)``; ``twists (T, B, 3)``; ``energy
@@ -169,7 +170,9 @@ class Trajectory:
     ``max_lcp_size``; ``messages``: the overlap warning (if any) and the first LCP failures;
     ``correction_energy (steps,)`` (J) the potential energy the position correction added
     in each step (:mod:`.stabilization`); ``failed_steps`` the number of steps with an LCP
-    failure; ``initial_overlaps`` ``(a, b, depth)`` of :func:`initial_overlaps`.
+    failure; ``initial_overlaps`` ``(a, b, depth)`` of :func:`initial_overlaps`. The core
+    of :mod:`contactmech.result` (``status`` from ``lcp_failures``, ``message``,
+    ``iterations`` = ``steps``, ``residual``/``tolerance`` NaN, ``method``) is derived.
     """
 
     names: tuple[str, ...]
@@ -187,6 +190,36 @@ class Trajectory:
     correction_energy: np.ndarray = field(default_factory=lambda: np.zeros(0))
     failed_steps: int = 0
     initial_overlaps: tuple[tuple[str, str, float], ...] = ()
+
+    @property
+    def status(self) -> StepStatus:
+        """``SOLVED`` without LCP failures, else ``LCP_FAILED``."""
+        return StepStatus.SOLVED if self.lcp_failures == 0 else StepStatus.LCP_FAILED
+
+    @property
+    def message(self) -> str:
+        """``messages`` (overlap warning, first LCP failures) joined by ``; ``."""
+        return "; ".join(self.messages)
+
+    @property
+    def iterations(self) -> int:
+        """The time steps taken (``steps``)."""
+        return self.steps
+
+    @property
+    def residual(self) -> float:
+        """NaN: every LCP re-checks its own certificate (failures are counted instead)."""
+        return NOT_APPLICABLE
+
+    @property
+    def tolerance(self) -> float:
+        """NaN: no threshold of the simulation's own."""
+        return NOT_APPLICABLE
+
+    @property
+    def method(self) -> StepMethod:
+        """:attr:`StepMethod.STEWART_TRINKLE`."""
+        return StepMethod.STEWART_TRINKLE
 
     @property
     def failure_messages(self) -> tuple[str, ...]:

@@ -59,6 +59,7 @@ post-stabilised), which adds neither energy nor penetration; the next step start
 
 from __future__ import annotations
 
+import enum
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 
@@ -74,6 +75,7 @@ from contactmech.dynamics.settings import (
     solve_lcp,
 )
 from contactmech.dynamics.stabilization import stabilize_positions
+from contactmech.result import NOT_APPLICABLE, SolverResult, TextEnum
 from contactmech.spatial import cross2, rot2
 from contactmech.tolerances import DEFAULT_TOLERANCES
 
@@ -82,8 +84,10 @@ __all__ = [
     "RESTITUTION_THRESHOLD",
     "Island",
     "IslandSolution",
+    "StepMethod",
     "StepResult",
     "StepSettings",
+    "StepStatus",
     "apply_impulses",
     "contact_bias",
     "contact_islands",
@@ -137,8 +141,29 @@ class IslandSolution:
     basis: np.ndarray | None = None
 
 
-@dataclass(frozen=True, eq=False)
-class StepResult:
+class StepStatus(enum.Enum):
+    """How a time step (or a simulation, :class:`~contactmech.dynamics.Trajectory`) ended."""
+
+    SOLVED = "solved"
+    """Every island's LCP was solved and re-checked."""
+    LCP_FAILED = "lcp_failed"
+    """Some LCP failed; its island took the safe fallback (``messages`` say which)."""
+
+    @property
+    def success(self) -> bool:
+        """Only :attr:`SOLVED` counts as success."""
+        return self is StepStatus.SOLVED
+
+
+class StepMethod(TextEnum):
+    """The ``method`` of a step or a simulation."""
+
+    STEWART_TRINKLE = "stewart_trinkle"
+    """The velocity-level LCP time step of Stewart & Trinkle (1996)."""
+
+
+@dataclass(frozen=True, eq=False, kw_only=True)
+class StepResult(SolverResult):
     """Outcome of one step.
 
     ``poses``/``twists`` ``(B, 3)`` after the step; ``contacts`` detected at the start;
@@ -148,7 +173,9 @@ class StepResult:
     ``energy_guards`` islands re-solved without restitution by the energy guard;
     ``correction (B, 3)`` the pose change of the position post-stabilisation (included in
     ``poses``; :mod:`.stabilization`); ``bases`` the final LCP basis of each island keyed
-    by :func:`island_key`, to pass as ``warm_start`` to the next step.
+    by :func:`island_key`, to pass as ``warm_start`` to the next step. The core of
+    :mod:`contactmech.result` (``status``, ``message``, ``iterations`` = ``lcp_iterations``,
+    ``residual``/``tolerance`` NaN, ``method``) is derived from these fields.
     """
 
     poses: np.ndarray
@@ -164,6 +191,36 @@ class StepResult:
     energy_guards: int = 0
     correction: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
     bases: Mapping[IslandKey, np.ndarray] = field(default_factory=dict)
+
+    @property
+    def status(self) -> StepStatus:
+        """``SOLVED`` without LCP failures, else ``LCP_FAILED``."""
+        return StepStatus.SOLVED if self.lcp_failures == 0 else StepStatus.LCP_FAILED
+
+    @property
+    def message(self) -> str:
+        """The LCP failure messages joined by ``; `` (``""`` without failures)."""
+        return "; ".join(self.messages)
+
+    @property
+    def iterations(self) -> int:
+        """The LCP iterations summed over islands (``lcp_iterations``)."""
+        return self.lcp_iterations
+
+    @property
+    def residual(self) -> float:
+        """NaN: every LCP re-checks its own certificate (failures are counted instead)."""
+        return NOT_APPLICABLE
+
+    @property
+    def tolerance(self) -> float:
+        """NaN: no threshold of the step's own."""
+        return NOT_APPLICABLE
+
+    @property
+    def method(self) -> StepMethod:
+        """:attr:`StepMethod.STEWART_TRINKLE`."""
+        return StepMethod.STEWART_TRINKLE
 
 
 def external_wrenches(bodies: Sequence[Body], poses: np.ndarray, gravity: np.ndarray) -> np.ndarray:

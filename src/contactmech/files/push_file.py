@@ -78,7 +78,7 @@ DEFAULT_TIMESTEP = 0.01
 MAX_STEPS = 100_000
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, kw_only=True)
 class PushProblem:
     """A validated push file.
 
@@ -301,21 +301,21 @@ def parse_push(data: Any, source: str = "push file") -> PushProblem:
             "timestep", timestep, f"gives more than {MAX_STEPS} steps over {duration:g} s", source
         )
     return PushProblem(
-        source,
-        shape_type,
-        shape,
-        mass,
-        mu_ground,
-        ls,
-        mu_p,
-        np.array(pts),
-        np.array(nrms),
-        velocity,
-        frame,
-        duration,
-        timestep,
-        path,
-        force,
+        source=source,
+        shape_type=shape_type,
+        shape=shape,
+        mass=mass,
+        mu_ground=mu_ground,
+        ls=ls,
+        mu_pusher=mu_p,
+        contacts=np.array(pts),
+        normals=np.array(nrms),
+        velocity=velocity,
+        frame=frame,
+        duration=duration,
+        timestep=timestep,
+        path=path,
+        force=force,
     )
 
 
