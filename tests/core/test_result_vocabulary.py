@@ -1,0 +1,232 @@
+"""Every solver result speaks one vocabulary (issue 9 §4, :mod:`contactmech.result`).
+
+Each result is a frozen, keyword-only dataclass with ``success`` (bool, from ``status``),
+``status`` (an enum whose members say whether they count as success), ``message`` (str),
+``iterations`` (int), ``residual`` and ``tolerance`` (float) and ``method`` (an enum).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import enum
+import math
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+import pytest
+
+from contactmech import Contact, lcp
+from contactmech.dynamics import (
+    Body,
+    PointMassResult,
+    PointMassStatus,
+    Shape,
+    StaticGeometry,
+    StepResult,
+    StepSettings,
+    StepStatus,
+    Trajectory,
+    point_mass,
+    step,
+)
+from contactmech.dynamics.simulate import Scene, simulate
+from contactmech.files.push_file import PushProblem
+from contactmech.grasp import (
+    BATCH_STATUSES,
+    BatchClosureResult,
+    ClosureMethod,
+    ClosureResult,
+    ClosureStatus,
+    Grasp,
+    force_closure,
+    force_closure_batch,
+    form_closure,
+)
+from contactmech.grasp.report import GraspReport
+from contactmech.lcp import LCPAlgorithm, LCPResult, LCPStatus
+from contactmech.pushing import (
+    ForcePushResult,
+    PushReport,
+    PushResult,
+    PushTrajectory,
+    SolveStatus,
+    StablePushResult,
+    TrajectoryStatus,
+    TwistResult,
+    box_support,
+    force_push,
+    limit_surface,
+    push_twist,
+    simulate_push,
+    stable_pushing,
+    twist_from_wrench,
+)
+from contactmech.pushing.trajectory import PushStep
+from contactmech.result import ResultStatus, SolverResult, TextEnum
+
+_SQUARE = Grasp(
+    [
+        Contact([1, 0.5], [-1, 0]),
+        Contact([-1, -0.5], [1, 0]),
+        Contact([-0.5, -1], [0, 1]),
+        Contact([0.5, 1], [0, -1]),
+    ]
+)
+_LS = limit_surface(box_support(0.09, 0.09), 0.35, 10.33)
+_LS_EXACT = limit_surface(box_support(0.09, 0.09), 0.35, 10.33, "exact")
+
+
+def _step() -> StepResult:
+    ground = StaticGeometry.halfplane([0, 0], [0, 1], mu=0.5)
+    puck = Body("p", Shape.circle(0.01), 1.0, position=[0, 0.01], velocity=[1, 0], mu=0.5)
+    return step(
+        [puck],
+        [ground],
+        StepSettings(0.01, (0.0, -9.81)),
+        np.array([puck.pose]),
+        np.array([puck.twist]),
+    )
+
+
+def _trajectory() -> Trajectory:
+    ground = StaticGeometry.halfplane([0, 0], [0, 1], mu=0.5)
+    box = Body("box", Shape.box(0.2, 0.1), 1.0, position=[0, 0.05], velocity=[1, 0])
+    return simulate(Scene((box,), (ground,), timestep=0.01, duration=0.03))
+
+
+# One producer per solver result: (class, a call of its solver).
+SOLVERS: dict[str, tuple[type, Callable[[], Any]]] = {
+    "lcp": (LCPResult, lambda: lcp.solve([[2.0, 1.0], [1.0, 2.0]], [-5.0, -6.0])),
+    "lcp_trivial": (LCPResult, lambda: lcp.solve([[2.0, 1.0], [1.0, 2.0]], [1.0, 1.0])),
+    "lcp_pgs": (LCPResult, lambda: lcp.solve([[2.0, 1.0], [1.0, 2.0]], [-5.0, -6.0], "pgs")),
+    "form_closure": (ClosureResult, lambda: form_closure(_SQUARE)),
+    "force_closure_exact": (ClosureResult, lambda: force_closure(_SQUARE, exact=True)),
+    "twist": (TwistResult, lambda: twist_from_wrench(_LS_EXACT, [1.0, 0.5, 0.01])),
+    "point_push": (
+        PushResult,
+        lambda: push_twist(_LS, [-0.045, 0.0], [1.0, 0.0], 0.3, [0.05, 0.01]),
+    ),
+    "force_push": (ForcePushResult, lambda: force_push(_LS, [-0.045, 0.0], [6.0, 0.0])),
+    "stable_push": (
+        StablePushResult,
+        lambda: stable_pushing(
+            _LS, [[-0.045, -0.02], [-0.045, 0.02]], [[1.0, 0.0], [1.0, 0.0]], 0.3, [0.05, 0, 0]
+        ),
+    ),
+    "push_trajectory": (
+        PushTrajectory,
+        lambda: simulate_push(
+            _LS, box_support(0.09, 0.09), [[-0.045, 0.0]], 0.3, [0.05, 0.0], 0.05, 0.01
+        ),
+    ),
+    "point_mass": (PointMassResult, lambda: point_mass([1.0, 0.0], 1.0, 0.5, 0.0)),
+    "step": (StepResult, _step),
+    "simulation": (Trajectory, _trajectory),
+}
+
+# Every frozen result or report record: keyword-only.
+KEYWORD_ONLY = sorted(
+    {cls for cls, _ in SOLVERS.values()}
+    | {BatchClosureResult, GraspReport, PushReport, PushProblem, PushStep},
+    key=lambda cls: cls.__name__,
+)
+
+
+@pytest.mark.parametrize("name", sorted(SOLVERS))
+def test_every_solver_result_has_the_core(name: str) -> None:
+    cls, solve = SOLVERS[name]
+    r = solve()
+    assert type(r) is cls and isinstance(r, SolverResult)
+    assert type(r.success) is bool and r.success is r.status.success
+    assert isinstance(r.status, enum.Enum) and isinstance(r.status, ResultStatus)
+    assert isinstance(r.method, enum.Enum)
+    assert isinstance(r.message, str)
+    assert type(r.iterations) is int and r.iterations >= 0
+    assert isinstance(r.residual, float) and isinstance(r.tolerance, float)
+    # the module's rule: a missing residual/tolerance is NaN, a present one is >= 0
+    assert math.isnan(r.residual) or r.residual >= 0.0
+    assert math.isnan(r.tolerance) or r.tolerance >= 0.0
+    assert r.success  # each example is a solved case
+
+
+@pytest.mark.parametrize("cls", KEYWORD_ONLY, ids=lambda cls: cls.__name__)
+def test_results_are_frozen_keyword_only_dataclasses(cls: type) -> None:
+    assert dataclasses.is_dataclass(cls)
+    params = cls.__dataclass_params__  # type: ignore[attr-defined]
+    assert params.frozen
+    assert all(f.kw_only for f in dataclasses.fields(cls))
+    n = len([f for f in dataclasses.fields(cls) if f.init])
+    with pytest.raises(TypeError):
+        cls(*([None] * n))
+
+
+@pytest.mark.parametrize("name", sorted(SOLVERS))
+def test_results_cannot_be_changed(name: str) -> None:
+    r = SOLVERS[name][1]()
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        r.message = "changed"  # type: ignore[misc]
+    with pytest.raises(AttributeError):
+        r.success = not r.success  # type: ignore[misc]
+
+
+STATUS_ENUMS = [
+    LCPStatus,
+    ClosureStatus,
+    SolveStatus,
+    TrajectoryStatus,
+    PointMassStatus,
+    StepStatus,
+]
+
+
+@pytest.mark.parametrize("enum_cls", STATUS_ENUMS, ids=lambda e: e.__name__)
+def test_every_status_says_whether_it_is_success(enum_cls: type[enum.Enum]) -> None:
+    flags = {member: member.success for member in enum_cls}  # type: ignore[attr-defined]
+    assert all(type(flag) is bool for flag in flags.values())
+    assert any(flags.values())  # some outcome is a success
+    if len(flags) > 1:
+        assert not all(flags.values())  # and some is not
+
+
+def test_success_follows_the_status_vocabulary() -> None:
+    """The flags chosen per family (module docstring of contactmech.result)."""
+    assert [s for s in LCPStatus if s.success] == [LCPStatus.SOLVED]
+    assert [s for s in SolveStatus if s.success] == [SolveStatus.SOLVED]
+    assert [s for s in ClosureStatus if not s.success] == [ClosureStatus.SOLVER_FAILED]
+    assert [s for s in TrajectoryStatus if not s.success] == [TrajectoryStatus.FAILED]
+    assert [s for s in StepStatus if s.success] == [StepStatus.SOLVED]
+
+
+def test_failures_report_success_false() -> None:
+    # M = -I, q = (-1, -1): w = -z - 1 >= 0 needs z <= -1 < 0, so the LCP has no solution
+    # and Lemke's method must end on a secondary ray
+    r = lcp.solve([[-1.0, 0.0], [0.0, -1.0]], [-1.0, -1.0], "lemke")
+    assert r.status is LCPStatus.RAY_TERMINATION and r.success is False
+    # a zero wrench is degenerate: no twist, and no success
+    t = twist_from_wrench(_LS, [0.0, 0.0, 0.0])
+    assert t.status is SolveStatus.DEGENERATE and t.success is False
+
+
+def test_a_not_closed_grasp_is_still_a_successful_answer() -> None:
+    pinch = Grasp([Contact([-1, 0], [1, 0]), Contact([1, 0], [-1, 0])])  # frictionless
+    r = force_closure(pinch)
+    assert not r.closed and r.method == "rank" and r.success
+
+
+def test_string_methods_stay_equal_to_their_old_names() -> None:
+    r = lcp.solve([[2.0, 1.0], [1.0, 2.0]], [-5.0, -6.0])
+    assert r.method is LCPAlgorithm.LEMKE and r.method == "lemke"
+    assert f"{r.method}" == "lemke" and f"{r.method:8s}" == "lemke   "
+    assert r.as_dict()["method"] == "lemke" and type(r.as_dict()["method"]) is str
+    c = form_closure(_SQUARE)
+    assert c.method is ClosureMethod.LP and c.method == "lp" and str(c.method) == "lp"
+    assert issubclass(ClosureMethod, TextEnum) and issubclass(LCPAlgorithm, str)
+
+
+def test_batch_success_is_the_status_flag_per_grasp() -> None:
+    p = np.array([[[1, 0.5], [-1, -0.5], [-0.5, -1], [0.5, 1]]] * 2, dtype=float)
+    n = np.array([[[-1, 0], [1, 0], [0, 1], [0, -1]]] * 2, dtype=float)
+    batch = force_closure_batch(p, n, 0.0)
+    expected = [BATCH_STATUSES[int(code)].success for code in batch.status]
+    assert batch.success.dtype == bool and batch.success.tolist() == expected
