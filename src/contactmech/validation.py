@@ -18,7 +18,7 @@ would end in NaN far from the input that caused it.
 ...     finite_float(float("nan"), "mu", where="contact 0")
 ... except InputError as exc:
 ...     print(exc)
-contact 0: field 'mu': must be a finite number (got nan)
+contact 0: field 'mu': must be finite (not NaN or infinite) (got nan)
 """
 
 from __future__ import annotations
@@ -65,7 +65,7 @@ def finite_float(
     except (TypeError, ValueError):
         raise InputError(field, value, "must be a number", where) from None
     if not math.isfinite(x):
-        raise InputError(field, value, "must be a finite number", where)
+        raise InputError(field, value, "must be finite (not NaN or infinite)", where)
     if abs(x) > MAX_MAGNITUDE:
         raise InputError(field, value, f"is beyond the accepted magnitude {MAX_MAGNITUDE:g}", where)
     if low is not None and (x < low or (strict and x == low)):
@@ -117,13 +117,32 @@ def finite_array(
         if not ok:
             want = "(" + ", ".join("N" if s is None else str(s) for s in shape) + ")"
             raise InputError(field, value, f"must have shape {want}, has shape {a.shape}", where)
+    return _finite_entries(a, value, field, where)
+
+
+def _finite_entries(a: np.ndarray, value: Any, field: str, where: str) -> np.ndarray:
+    """``a`` (the float64 array of ``value``) if every entry is finite and not too large."""
     if not np.all(np.isfinite(a)):
-        raise InputError(field, value, "must contain only finite numbers", where)
+        raise InputError(field, value, "must be finite (no NaN or infinite entries)", where)
     if a.size and float(np.max(np.abs(a))) > MAX_MAGNITUDE:
-        raise InputError(field, value, f"has entries beyond the magnitude {MAX_MAGNITUDE:g}", where)
+        reason = f"has entries beyond the accepted magnitude {MAX_MAGNITUDE:g}"
+        raise InputError(field, value, reason, where)
     return a
 
 
 def vector(value: Any, field: str, dim: int, where: str = "") -> np.ndarray:
-    """``value`` as a finite float64 vector of length ``dim``."""
-    return finite_array(value, field, where, shape=(dim,))
+    """``value`` as a finite float64 vector of length ``dim``.
+
+    >>> try:
+    ...     vector([1, 2, 3], "point", 2)
+    ... except InputError as error:
+    ...     print(error)
+    field 'point': must have 2 entries, has shape (3,) (got [1, 2, 3])
+    """
+    try:
+        a = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise InputError(field, value, "must be an array of numbers", where) from None
+    if a.shape != (dim,):
+        raise InputError(field, value, f"must have {dim} entries, has shape {a.shape}", where)
+    return _finite_entries(a, value, field, where)

@@ -42,7 +42,13 @@ import numpy as np
 from contactmech.errors import InputError
 from contactmech.spatial import cross2, perp, rot2
 from contactmech.tolerances import DEFAULT_TOLERANCES
-from contactmech.validation import MAX_MAGNITUDE
+from contactmech.validation import (
+    MAX_MAGNITUDE,
+    finite_float,
+    nonnegative_float,
+    positive_float,
+    vector,
+)
 
 __all__ = [
     "Body",
@@ -139,14 +145,14 @@ class Shape:
     @classmethod
     def circle(cls, radius: float, where: str = "") -> Shape:
         """A disk of ``radius > 0``; ``I/m = r^2 / 2``."""
-        r = _positive(radius, "radius", where)
+        r = positive_float(radius, "radius", where)
         return cls(ShapeType.CIRCLE, r, area_moment=r * r / 2.0)
 
     @classmethod
     def box(cls, width: float, height: float, where: str = "") -> Shape:
         """A ``width x height`` rectangle; ``I/m = (w^2 + h^2) / 12``."""
-        w = _positive(width, "size", where)
-        h = _positive(height, "size", where)
+        w = positive_float(width, "size", where)
+        h = positive_float(height, "size", where)
         v = np.array([[-w / 2, -h / 2], [w / 2, -h / 2], [w / 2, h / 2], [-w / 2, h / 2]])
         return cls._from_ccw(ShapeType.BOX, v)
 
@@ -199,13 +205,13 @@ class Body:
     def __post_init__(self) -> None:
         where = f"body '{self.name}'"
         set_ = object.__setattr__
-        set_(self, "mass", _positive(self.mass, "mass", where))
+        set_(self, "mass", positive_float(self.mass, "mass", where))
         for key in ("position", "velocity", "force", "force_point"):
             set_(self, key, _vec2(getattr(self, key), key, where))
         for key in ("angle", "angular_velocity", "torque"):
-            set_(self, key, _finite(getattr(self, key), key, where))
-        set_(self, "mu", _nonneg(self.mu, "mu", where))
-        e = _nonneg(self.restitution, "restitution", where)
+            set_(self, key, finite_float(getattr(self, key), key, where))
+        set_(self, "mu", nonnegative_float(self.mu, "mu", where))
+        e = nonnegative_float(self.restitution, "restitution", where)
         if e > 1.0:
             raise InputError("restitution", self.restitution, "must be <= 1", where)
         set_(self, "restitution", e)
@@ -280,50 +286,14 @@ def combine_restitution(e_a: float, e_b: float) -> float:
 
 
 def _material(mu: Any, restitution: Any, where: str) -> tuple[float, float]:
-    e = _nonneg(restitution, "restitution", where)
+    e = nonnegative_float(restitution, "restitution", where)
     if e > 1.0:
         raise InputError("restitution", restitution, "must be <= 1", where)
-    return _nonneg(mu, "mu", where), e
-
-
-def _finite(value: Any, key: str, where: str) -> float:
-    if isinstance(value, bool):
-        raise InputError(key, value, "must be a number", where)
-    try:
-        x = float(value)
-    except (TypeError, ValueError):
-        raise InputError(key, value, "must be a number", where) from None
-    if not math.isfinite(x):
-        raise InputError(key, value, "must be finite", where)
-    if abs(x) > MAX_MAGNITUDE:
-        raise InputError(key, value, f"is beyond the accepted magnitude {MAX_MAGNITUDE:g}", where)
-    return x
-
-
-def _positive(value: Any, key: str, where: str) -> float:
-    x = _finite(value, key, where)
-    if not x > 0:
-        raise InputError(key, value, "must be > 0", where)
-    return x
-
-
-def _nonneg(value: Any, key: str, where: str) -> float:
-    x = _finite(value, key, where)
-    if x < 0:
-        raise InputError(key, value, "must be >= 0", where)
-    return x
+    return nonnegative_float(mu, "mu", where), e
 
 
 def _vec2(value: Any, key: str, where: str) -> np.ndarray:
-    try:
-        arr = np.array(value, dtype=float)
-    except (TypeError, ValueError):
-        raise InputError(key, value, "must be a vector [x, y]", where) from None
-    if arr.shape != (2,):
-        raise InputError(key, value, "must have 2 entries", where)
-    if not np.all(np.isfinite(arr)):
-        raise InputError(key, value, "must be finite", where)
-    if float(np.abs(arr).max()) > MAX_MAGNITUDE:
-        raise InputError(key, value, f"is beyond the accepted magnitude {MAX_MAGNITUDE:g}", where)
+    """A read-only finite ``(2,)`` vector (:func:`contactmech.validation.vector`)."""
+    arr = vector(value, key, 2, where).copy()  # a copy: the caller's array stays writeable
     arr.setflags(write=False)
     return arr
