@@ -16,6 +16,7 @@ from typing import Any
 import numpy as np
 import pytest
 
+import contactmech as cm
 from contactmech import Contact, lcp
 from contactmech.dynamics import (
     Body,
@@ -43,6 +44,8 @@ from contactmech.grasp import (
     force_closure_batch,
     form_closure,
 )
+from contactmech.grasp.quality import FerrariCannyResult, GraspQuality
+from contactmech.grasp.quality_batch import BatchQualityResult
 from contactmech.grasp.report import GraspReport
 from contactmech.lcp import LCPAlgorithm, LCPResult, LCPStatus
 from contactmech.pushing import (
@@ -123,12 +126,18 @@ SOLVERS: dict[str, tuple[type, Callable[[], Any]]] = {
     "point_mass": (PointMassResult, lambda: point_mass([1.0, 0.0], 1.0, 0.5, 0.0)),
     "step": (StepResult, _step),
     "simulation": (Trajectory, _trajectory),
+    "ferrari_canny": (FerrariCannyResult, lambda: cm.ferrari_canny(_SQUARE)),
+    "ferrari_canny_flat": (
+        FerrariCannyResult,
+        lambda: cm.ferrari_canny_from_wrenches([[1.0, 0.0, 0.0], [-1.0, 0.0, 0.0]]),
+    ),
 }
 
 # Every frozen result or report record: keyword-only.
 KEYWORD_ONLY = sorted(
     {cls for cls, _ in SOLVERS.values()}
-    | {BatchClosureResult, GraspReport, PushReport, PushProblem, PushStep},
+    | {BatchClosureResult, GraspReport, PushReport, PushProblem, PushStep}
+    | {BatchQualityResult, GraspQuality},
     key=lambda cls: cls.__name__,
 )
 

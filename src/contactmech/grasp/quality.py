@@ -63,6 +63,7 @@ from contactmech.friction import DEFAULT_EDGES
 from contactmech.grasp.closure import force_closure
 from contactmech.grasp.matrix import grasp_matrix, matrix_rank
 from contactmech.grasp.model import Grasp, cone_edges
+from contactmech.result import SolverResult, TextEnum
 from contactmech.tolerances import DEFAULT_TOLERANCES, Tolerances
 from contactmech.validation import finite_array, positive_float
 
@@ -71,6 +72,7 @@ __all__ = [
     "NORMS",
     "FerrariCannyResult",
     "GraspQuality",
+    "QualityMethod",
     "QualityStatus",
     "ferrari_canny",
     "ferrari_canny_from_wrenches",
@@ -90,7 +92,8 @@ _RECHECK = 1e-8  # relative mismatch of the support re-check that downgrades an 
 
 
 class QualityStatus(enum.Enum):
-    """Why ``epsilon`` has its value."""
+    """Why ``epsilon`` has its value; every member but ``HULL_FAILED`` is a trustworthy
+    answer (``success``), a zero epsilon included."""
 
     INSIDE = "inside"  # the origin is strictly inside: epsilon > 0
     ORIGIN_OUTSIDE = "origin_outside"  # the origin is on or outside the boundary
@@ -98,9 +101,21 @@ class QualityStatus(enum.Enum):
     FLAT = "flat_wrench_set"  # full span but the L1 hull is flat (misses the origin)
     HULL_FAILED = "hull_failed"  # Qhull's answer failed its re-check
 
+    @property
+    def success(self) -> bool:
+        """False only when the hull's answer failed its re-check."""
+        return self is not QualityStatus.HULL_FAILED
 
-@dataclass(frozen=True, eq=False)
-class FerrariCannyResult:
+
+class QualityMethod(TextEnum):
+    """What decided epsilon: the rank test alone, or the convex hull (Qhull)."""
+
+    RANK = "rank"
+    HULL = "qhull"
+
+
+@dataclass(frozen=True, eq=False, kw_only=True)
+class FerrariCannyResult(SolverResult):
     """The Ferrari-Canny epsilon of a grasp and what decided it.
 
     Attributes
@@ -149,6 +164,15 @@ class FerrariCannyResult:
     iterations: int
     residual: float
     tolerance: float
+
+    @property
+    def method(self) -> QualityMethod:
+        """``HULL`` when a hull was built and decided, ``RANK`` when the rank test did."""
+        return (
+            QualityMethod.RANK
+            if self.status is QualityStatus.RANK_DEFICIENT
+            else (QualityMethod.HULL)
+        )
 
 
 def _choice(value: Any, field: str, options: tuple[str, ...]) -> str:
@@ -480,7 +504,7 @@ def isotropy(grasp: Grasp, torque_scale: float | None = None) -> float:
     return float(s.min() / s.max())
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, kw_only=True)
 class GraspQuality:
     """Every metric of one grasp (:func:`grasp_quality`); ``epsilon`` is
     ``ferrari_canny.epsilon``, ``d_star`` and ``force_closure`` part 1's LP2 answer."""

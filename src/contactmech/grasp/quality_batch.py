@@ -52,7 +52,7 @@ BATCH_QUALITY_METHODS: tuple[str, ...] = ("closed_form", "qhull")
 _BATCH_MODELS = (ContactModel.FRICTIONLESS, ContactModel.HARD, ContactModel.SOFT)
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, kw_only=True)
 class BatchQualityResult:
     """Ferrari-Canny epsilon of ``B`` grasps; arrays are read-only.
 
@@ -73,6 +73,12 @@ class BatchQualityResult:
 
     def __len__(self) -> int:
         return int(self.epsilon.shape[0])
+
+    @property
+    def success(self) -> np.ndarray:
+        """``(B,)`` bool: ``QualityStatus.success`` of each grasp's status code."""
+        ok = np.array([s.success for s in BATCH_QUALITY_STATUSES])
+        return ok[self.status.astype(np.intp)]
 
     def statuses(self) -> list[QualityStatus]:
         """The status of every grasp as a :class:`QualityStatus`."""
@@ -178,4 +184,13 @@ def ferrari_canny_batch(
     method = np.full(batch, 0 if closed_form else 1, dtype=np.int8)
     for arr in (eps, status, normal, lam, method):
         arr.setflags(write=False)
-    return BatchQualityResult(eps, status, normal, lam, method, which, n_edges, normalization)
+    return BatchQualityResult(
+        epsilon=eps,
+        status=status,
+        facet_normal=normal,
+        torque_scale=lam,
+        method=method,
+        norm=which,
+        edges=n_edges,
+        edge_normalization=normalization,
+    )
