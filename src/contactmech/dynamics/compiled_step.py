@@ -1,0 +1,612 @@
+"""The compiled Stewart–Trinkle step: the whole loop over steps in one numba call.
+
+The same step as :func:`~contactmech.dynamics.stewart_trinkle.step`, stage by stage, over
+the packed arrays of :mod:`.compiled_collision`:
+
+1. **free velocity** ``v* = v + h W f_e`` (gravity, applied forces and torques);
+2. **detect** contacts with each body's speculative margin (:func:`.detect_kernel`);
+3. **islands** (union-find over body-body contacts; static geometry does not connect);
+4. **solve** each island's velocity LCP (:func:`.assemble_kernel`, :func:`.solve_kernel`),
+   warm-started from the complementary basis its contacts had in the previous step (a
+   contact is the same when it comes from the same pair, in the same place of the pair's
+   list), with the energy guard (re-solve with ``e = 0`` if the kinetic energy would grow)
+   and the failure fallback (the island's bodies stop);
+5. **integrate** ``q+ = q + h v+``;
+6. **position post-stabilisation** (when ``post_beta > 0``): per island, for the contacts
+   that penetrated at the start of the step, ``phi' = phi + h J_n v+`` and the frictionless
+   LCP ``J_n W J_nᵀ p + beta min(phi', 0) >= 0 ⊥ p >= 0`` moves the poses by
+   ``W J_nᵀ p`` (velocities untouched).
+
+Nothing in the loop calls Python; buffers are allocated once and regrown when a step needs
+more room. :func:`run_kernel` advances a preallocated trajectory from step ``start`` to
+``stop`` and carries its warm-start state in arrays, so a caller may run it in chunks.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable
+
+import numpy as np
+from numba import njit
+
+from contactmech.dynamics.compiled_collision import (
+    detect_contacts_compiled,
+    detect_kernel,
+    pack_geometry,
+    place_kernel,
+)
+from contactmech.dynamics.compiled_lcp import assemble_kernel, solve_kernel
+from contactmech.dynamics.simulate import MAX_MESSAGES, Scene, Trajectory, energy
+from contactmech.errors import InputError
+from contactmech.lcp.result import STATUS_OF_CODE, LCPStatus
+from contactmech.tolerances import DEFAULT_TOLERANCES
+
+__all__ = [
+    "P_BAUMGARTE",
+    "P_CONTACT_DISTANCE",
+    "P_GX",
+    "P_GY",
+    "P_H",
+    "P_POST_BETA",
+    "P_THRESHOLD",
+    "S_FAILURES",
+    "S_GUARDS",
+    "S_LEMKE",
+    "S_LOGGED",
+    "S_MAX_SIZE",
+    "S_PIVOTS",
+    "S_WARM",
+    "run_kernel",
+    "simulate_compiled",
+    "supports_compiled",
+]
+
+# indices into the float parameter vector
+P_H, P_GX, P_GY, P_CONTACT_DISTANCE, P_THRESHOLD, P_BAUMGARTE, P_POST_BETA, P_TOL = range(8)
+# indices into the integer statistics vector
+S_FAILURES, S_MAX_SIZE, S_GUARDS, S_PIVOTS, S_LOGGED, S_WARM, S_LEMKE = range(7)
+
+#: Fraction of a penetration removed per step by the position post-stabilisation.
+POST_BETA = 0.0
+
+_STATUS = [status.value for status in STATUS_OF_CODE] + [LCPStatus.FAILED_CHECK.value]
+
+#: Relative slack of the energy guard (as ``stewart_trinkle.ENERGY_SLACK``).
+ENERGY_SLACK = 1e-12
+
+
+@njit(cache=True)
+def _root(parent: np.ndarray, i: int) -> int:
+    while parent[i] != i:
+        parent[i] = parent[parent[i]]
+        i = parent[i]
+    return i
+
+
+@njit(cache=True)
+def _jacobians(ci: np.ndarray, cf: np.ndarray, k: int, poses: np.ndarray, jac: np.ndarray) -> None:
+    """Rows ``(J_n, J_t)`` of body ``a`` and body ``b`` per contact (``planar_jacobian``:
+    columns ``(n, t)``, ``t = perp(n)``; body ``b`` sees ``-n``)."""
+    for c in range(k):
+        px, py, nx, ny = cf[c, 0], cf[c, 1], cf[c, 2], cf[c, 3]
+        for e in range(2):
+            body = ci[c, e]
+            o = 6 * e
+            if body < 0:
+                for u in range(6):
+                    jac[c, o + u] = 0.0
+                continue
+            mx, my = (nx, ny) if e == 0 else (-nx, -ny)
+            tx, ty = -my + 0.0, mx + 0.0
+            rx = px - poses[body, 0]
+            ry = py - poses[body, 1]
+            jac[c, o + 0] = mx + 0.0
+            jac[c, o + 1] = my + 0.0
+            jac[c, o + 2] = (rx * my - ry * mx) + 0.0
+            jac[c, o + 3] = tx
+            jac[c, o + 4] = ty
+            jac[c, o + 5] = (rx * ty - ry * tx) + 0.0
+
+
+@njit(cache=True)
+def _bias(
+    phi: float, vn: float, e: float, h: float, threshold: float, baumgarte: float
+) -> float:
+    """Normal-row bias of :func:`~.stewart_trinkle.contact_bias` for one contact."""
+    approach = -vn
+    gap = phi / h if phi >= 0.0 else (baumgarte * phi) / h
+    if e > 0.0 and approach > threshold and phi <= approach * h:
+        return min(-e * approach, min(gap, 0.0))
+    return gap
+
+
+@njit(cache=True)
+def _grow1(a: np.ndarray, need: int) -> np.ndarray:
+    if need <= a.shape[0]:
+        return a
+    b = np.zeros(max(need, 2 * a.shape[0]), dtype=a.dtype)
+    b[: a.shape[0]] = a
+    return b
+
+
+@njit(cache=True)
+def _grow2(a: np.ndarray, need: int) -> np.ndarray:
+    if need <= a.shape[0]:
+        return a
+    b = np.zeros((max(need, 2 * a.shape[0]), a.shape[1]), dtype=a.dtype)
+    b[: a.shape[0]] = a
+    return b
+
+
+@njit(cache=True)
+def _impulse_velocity(
+    jac: np.ndarray, slot: np.ndarray, w: np.ndarray, vs: np.ndarray, z: np.ndarray, out: np.ndarray
+) -> None:
+    """``v+ = v* + W (J_nᵀ c_n + J_tᵀ (beta_+ - beta_-))`` for one island into ``out``."""
+    k = jac.shape[0]
+    nb = vs.shape[0]
+    an = np.zeros((nb, 3))
+    at = np.zeros((nb, 3))
+    for c in range(k):
+        cn = z[c]
+        ft = z[k + 2 * c] - z[k + 2 * c + 1]
+        for e in range(2):
+            s = slot[c, e]
+            if s < 0:
+                continue
+            for d in range(3):
+                an[s, d] += jac[c, 6 * e + d] * cn
+                at[s, d] += jac[c, 6 * e + 3 + d] * ft
+    for s in range(nb):
+        for d in range(3):
+            out[s, d] = vs[s, d] + w[s, d] * (an[s, d] + at[s, d])
+
+
+@njit(cache=True)
+def _kinetic(w: np.ndarray, v: np.ndarray) -> float:
+    total = 0.0
+    for s in range(v.shape[0]):
+        for d in range(3):
+            total += v[s, d] * v[s, d] / w[s, d]
+    return 0.5 * total
+
+
+@njit(cache=True)
+def _log_failure(log: np.ndarray, stats: np.ndarray, step: int, n: int, code: int, its: int) -> None:
+    stats[S_FAILURES] += 1
+    m = stats[S_LOGGED]
+    if m < log.shape[0]:
+        log[m, 0] = step
+        log[m, 1] = n
+        log[m, 2] = code
+        log[m, 3] = its
+        stats[S_LOGGED] = m + 1
+
+
+@njit(cache=True)
+def _post_stabilise(
+    jac: np.ndarray,
+    slot: np.ndarray,
+    w: np.ndarray,
+    v_new: np.ndarray,
+    phi: np.ndarray,
+    A: np.ndarray,
+    h: float,
+    beta: float,
+    tol: float,
+    dq: np.ndarray,
+) -> bool:
+    """Position correction ``dq (nb, 3)`` of one island (module docstring, stage 6);
+    ``A`` is the island's LCP (its top-left block is ``J_n W J_nᵀ``). Returns False if the
+    correction LCP failed (then ``dq`` stays zero)."""
+    k = jac.shape[0]
+    pen = np.flatnonzero(phi < 0.0)
+    m = pen.shape[0]
+    dq[:, :] = 0.0
+    if m == 0:
+        return True
+    q = np.empty(m)
+    for r in range(m):
+        c = pen[r]
+        vn = 0.0
+        for e in range(2):
+            s = slot[c, e]
+            if s < 0:
+                continue
+            for d in range(3):
+                vn += jac[c, 6 * e + d] * v_new[s, d]
+        q[r] = beta * min(phi[c] + h * vn, 0.0)
+    if q.min() >= 0.0:
+        return True
+    N = np.empty((m, m))
+    for r in range(m):
+        for u in range(m):
+            N[r, u] = A[pen[r], pen[u]]
+    p = np.zeros(m)
+    basis = np.zeros(m, dtype=np.bool_)
+    guess = np.ones(m, dtype=np.bool_)
+    code, _, _ = solve_kernel(N, q, guess, p, basis, tol)
+    if code != 0:
+        return False
+    for r in range(m):
+        c = pen[r]
+        for e in range(2):
+            s = slot[c, e]
+            if s < 0:
+                continue
+            for d in range(3):
+                dq[s, d] += w[s, d] * jac[c, 6 * e + d] * p[r]
+    return True
+
+
+@njit(cache=True)
+def run_kernel(
+    body_i: np.ndarray,
+    body_f: np.ndarray,
+    verts: np.ndarray,
+    static_i: np.ndarray,
+    static_f: np.ndarray,
+    static_verts: np.ndarray,
+    params: np.ndarray,
+    poses: np.ndarray,
+    twists: np.ndarray,
+    counts: np.ndarray,
+    penetration: np.ndarray,
+    start: int,
+    stop: int,
+    ci: np.ndarray,
+    cf: np.ndarray,
+    prev_key: np.ndarray,
+    prev_mask: np.ndarray,
+    prev_count: np.ndarray,
+    stats: np.ndarray,
+    log: np.ndarray,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Steps ``start .. stop - 1`` of a trajectory ``poses, twists (T, B, 3)`` (row
+    ``start`` given), with ``counts, penetration (T - 1,)``.
+
+    ``params``: ``P_*`` entries (timestep, gravity, contact distance, restitution threshold,
+    velocity-bias Baumgarte fraction, post-stabilisation beta, LCP tolerance). ``ci, cf``:
+    contact buffers; ``prev_key, prev_mask, prev_count (1,)``: the previous step's contact
+    keys and complementary bases (4 bits: ``c_n, beta_+, beta_-, lambda`` basic); ``stats``:
+    ``S_*`` counters; ``log (L, 4)``: the first LCP failures ``(step, n, code, pivots)``.
+    Returns the (possibly regrown) ``ci, cf, prev_key, prev_mask``.
+    """
+    n_bodies = poses.shape[1]
+    h = params[P_H]
+    gx, gy = params[P_GX], params[P_GY]
+    cdist = params[P_CONTACT_DISTANCE]
+    threshold = params[P_THRESHOLD]
+    baumgarte = params[P_BAUMGARTE]
+    post_beta = params[P_POST_BETA]
+    tol = params[P_TOL]
+    inv = np.empty((n_bodies, 3))
+    for i in range(n_bodies):
+        inv[i, 0] = 1.0 / body_f[i, 1]
+        inv[i, 1] = 1.0 / body_f[i, 1]
+        inv[i, 2] = 1.0 / body_f[i, 2]
+    v_star = np.empty((n_bodies, 3))
+    v_new = np.empty((n_bodies, 3))
+    margins = np.empty(n_bodies)
+    world = np.zeros_like(verts)
+    parent = np.empty(n_bodies, dtype=np.int64)
+    island_of_root = np.empty(n_bodies, dtype=np.int64)
+    body_island = np.empty(n_bodies, dtype=np.int64)
+    slot_of = np.full(n_bodies, -1, dtype=np.int64)
+    dq_all = np.zeros((n_bodies, 3))
+    moved = np.zeros(n_bodies, dtype=np.bool_)
+    jac = np.zeros((16, 12))
+    cisl = np.zeros(16, dtype=np.int64)
+    corder = np.zeros(16, dtype=np.int64)
+    mask = np.zeros(16, dtype=np.int64)
+    bstart = np.zeros(n_bodies + 1, dtype=np.int64)
+    border = np.zeros(n_bodies, dtype=np.int64)
+    abuf = np.zeros(64)
+    for it in range(start, stop):
+        pose = poses[it]
+        twist = twists[it]
+        # 1. free velocity
+        for i in range(n_bodies):
+            c = math.cos(pose[i, 2])
+            s = math.sin(pose[i, 2])
+            fx, fy = body_f[i, 5], body_f[i, 6]
+            ax = c * body_f[i, 7] + -s * body_f[i, 8]
+            ay = s * body_f[i, 7] + c * body_f[i, 8]
+            m = body_f[i, 1]
+            wx = m * gx + fx
+            wy = m * gy + fy
+            wz = body_f[i, 9] + (ax * fy - ay * fx)
+            v_star[i, 0] = twist[i, 0] + h * inv[i, 0] * wx
+            v_star[i, 1] = twist[i, 1] + h * inv[i, 1] * wy
+            v_star[i, 2] = twist[i, 2] + h * inv[i, 2] * wz
+            speed = max(math.hypot(twist[i, 0], twist[i, 1]), math.hypot(v_star[i, 0], v_star[i, 1]))
+            spin = max(abs(twist[i, 2]), abs(v_star[i, 2]))
+            margins[i] = h * (speed + spin * body_f[i, 0])
+        # 2. detect
+        place_kernel(pose, body_i, verts, world)
+        k, ci, cf = detect_kernel(
+            pose, margins, cdist, body_i, body_f, world, static_i, static_f, static_verts, ci, cf
+        )
+        counts[it] = k
+        deepest = 0.0
+        for c in range(k):
+            deepest = max(deepest, -cf[c, 4])
+        penetration[it] = deepest
+        jac = _grow2(jac, k)
+        cisl = _grow1(cisl, k)
+        corder = _grow1(corder, k)
+        mask = _grow1(mask, k)
+        _jacobians(ci, cf, k, pose, jac)
+        # warm start: each contact's basis of the previous step (same pair key and rank)
+        u = 0
+        first = 0
+        for c in range(k):
+            key = ci[c, 3]
+            if c == 0 or key != ci[c - 1, 3]:
+                first = c
+            while u < prev_count[0] and prev_key[u] < key:
+                u += 1
+            cand = u + (c - first)
+            mask[c] = prev_mask[cand] if cand < prev_count[0] and prev_key[cand] == key else 0
+        # 3. islands
+        for i in range(n_bodies):
+            parent[i] = i
+            island_of_root[i] = -1
+            body_island[i] = -1
+        for c in range(k):
+            b = ci[c, 1]
+            if b >= 0:
+                ra = _root(parent, ci[c, 0])
+                rb = _root(parent, b)
+                if ra != rb:
+                    parent[max(ra, rb)] = min(ra, rb)
+        n_isl = 0
+        for c in range(k):
+            r = _root(parent, ci[c, 0])
+            if island_of_root[r] < 0:
+                island_of_root[r] = n_isl
+                n_isl += 1
+            cisl[c] = island_of_root[r]
+        cstart = np.zeros(n_isl + 1, dtype=np.int64)
+        for c in range(k):
+            cstart[cisl[c] + 1] += 1
+        for g in range(n_isl):
+            cstart[g + 1] += cstart[g]
+        fill = cstart[:n_isl].copy()
+        for c in range(k):
+            corder[fill[cisl[c]]] = c
+            fill[cisl[c]] += 1
+            body_island[ci[c, 0]] = cisl[c]
+            if ci[c, 1] >= 0:
+                body_island[ci[c, 1]] = cisl[c]
+        bstart[: n_isl + 1] = 0
+        for i in range(n_bodies):
+            if body_island[i] >= 0:
+                bstart[body_island[i] + 1] += 1
+        for g in range(n_isl):
+            bstart[g + 1] += bstart[g]
+        bfill = bstart[:n_isl].copy()
+        for i in range(n_bodies):
+            g = body_island[i]
+            if g >= 0:
+                border[bfill[g]] = i
+                bfill[g] += 1
+        for i in range(n_bodies):
+            v_new[i, 0] = v_star[i, 0]
+            v_new[i, 1] = v_star[i, 1]
+            v_new[i, 2] = v_star[i, 2]
+        # 4. solve each island
+        for g in range(n_isl):
+            nb = bstart[g + 1] - bstart[g]
+            kk = cstart[g + 1] - cstart[g]
+            n = 4 * kk
+            for s in range(nb):
+                slot_of[border[bstart[g] + s]] = s
+            w = np.empty((nb, 3))
+            vs = np.empty((nb, 3))
+            v0 = np.empty((nb, 3))
+            for s in range(nb):
+                i = border[bstart[g] + s]
+                for d in range(3):
+                    w[s, d] = inv[i, d]
+                    vs[s, d] = v_star[i, d]
+                    v0[s, d] = twist[i, d]
+            jac_i = np.empty((kk, 12))
+            slot = np.empty((kk, 2), dtype=np.int64)
+            phi = np.empty(kk)
+            mu = np.empty(kk)
+            rest = np.empty(kk)
+            bias = np.empty(kk)
+            guess = np.zeros(n, dtype=np.bool_)
+            any_e = False
+            for r in range(kk):
+                c = corder[cstart[g] + r]
+                for u2 in range(12):
+                    jac_i[r, u2] = jac[c, u2]
+                slot[r, 0] = slot_of[ci[c, 0]]
+                slot[r, 1] = slot_of[ci[c, 1]] if ci[c, 1] >= 0 else -1
+                phi[r] = cf[c, 4]
+                mu[r] = cf[c, 5]
+                rest[r] = cf[c, 6]
+                any_e = any_e or rest[r] > 0.0
+                bits = mask[c]
+                guess[r] = (bits & 1) != 0
+                guess[kk + 2 * r] = (bits & 2) != 0
+                guess[kk + 2 * r + 1] = (bits & 4) != 0
+                guess[3 * kk + r] = (bits & 8) != 0
+            vn0 = np.empty(kk)
+            for r in range(kk):
+                acc = 0.0
+                for e in range(2):
+                    s = slot[r, e]
+                    if s < 0:
+                        continue
+                    for d in range(3):
+                        acc += jac_i[r, 6 * e + d] * v0[s, d]
+                vn0[r] = acc
+                bias[r] = _bias(phi[r], acc, rest[r], h, threshold, baumgarte)
+            abuf = _grow1(abuf, n * n)
+            A = abuf[: n * n].reshape((n, n))
+            q = np.empty(n)
+            assemble_kernel(jac_i, slot, w, vs, bias, mu, A, q)
+            stats[S_MAX_SIZE] = max(stats[S_MAX_SIZE], n)
+            z = np.zeros(n)
+            basis = np.zeros(n, dtype=np.bool_)
+            v_isl = np.empty((nb, 3))
+            code, its, warm = solve_kernel(A, q, guess, z, basis, tol)
+            stats[S_PIVOTS] += its
+            stats[S_WARM] += 1 if warm else 0
+            stats[S_LEMKE] += 1 if its > 0 else 0
+            if code == 0 and any_e:
+                # energy guard (Kane and Levinson): re-solve inelastically if energy grows
+                _impulse_velocity(jac_i, slot, w, vs, z, v_isl)
+                if _kinetic(w, v_isl) > _kinetic(w, vs) * (1.0 + ENERGY_SLACK) + ENERGY_SLACK:
+                    stats[S_GUARDS] += 1
+                    for r in range(kk):
+                        q[r] -= bias[r]
+                        bias[r] = _bias(phi[r], vn0[r], 0.0, h, threshold, baumgarte)
+                        q[r] += bias[r]
+                    code, its, warm = solve_kernel(A, q, guess, z, basis, tol)
+                    stats[S_PIVOTS] += its
+            if code != 0:
+                _log_failure(log, stats, it, n, code, its)
+                for s in range(nb):
+                    i = border[bstart[g] + s]
+                    v_new[i, 0] = 0.0
+                    v_new[i, 1] = 0.0
+                    v_new[i, 2] = 0.0
+                for r in range(kk):
+                    mask[corder[cstart[g] + r]] = 0
+            else:
+                _impulse_velocity(jac_i, slot, w, vs, z, v_isl)
+                for s in range(nb):
+                    i = border[bstart[g] + s]
+                    for d in range(3):
+                        v_new[i, d] = v_isl[s, d]
+                for r in range(kk):
+                    mask[corder[cstart[g] + r]] = (
+                        (1 if basis[r] else 0)
+                        | (2 if basis[kk + 2 * r] else 0)
+                        | (4 if basis[kk + 2 * r + 1] else 0)
+                        | (8 if basis[3 * kk + r] else 0)
+                    )
+                # 6. post-stabilisation of the penetrations (applied after integration)
+                if post_beta > 0.0:
+                    dq = np.zeros((nb, 3))
+                    if _post_stabilise(jac_i, slot, w, v_isl, phi, A, h, post_beta, tol, dq):
+                        for s in range(nb):
+                            i = border[bstart[g] + s]
+                            moved[i] = True
+                            for d in range(3):
+                                dq_all[i, d] = dq[s, d]
+            for s in range(nb):
+                slot_of[border[bstart[g] + s]] = -1
+        # 5. integrate (semi-implicit Euler), then the position corrections
+        for i in range(n_bodies):
+            for d in range(3):
+                twists[it + 1, i, d] = v_new[i, d]
+                poses[it + 1, i, d] = pose[i, d] + h * v_new[i, d]
+                if moved[i]:
+                    poses[it + 1, i, d] += dq_all[i, d]
+            moved[i] = False
+        # remember this step's contacts and bases for the next warm start
+        prev_key = _grow1(prev_key, k)
+        prev_mask = _grow1(prev_mask, k)
+        for c in range(k):
+            prev_key[c] = ci[c, 3]
+            prev_mask[c] = mask[c]
+        prev_count[0] = k
+    return ci, cf, prev_key, prev_mask
+
+
+def _params(scene: Scene, post_beta: float, velocity_baumgarte: float) -> np.ndarray:
+    p = np.zeros(8)
+    p[P_H] = scene.timestep
+    p[P_GX], p[P_GY] = scene.gravity
+    p[P_CONTACT_DISTANCE] = scene.contact_distance
+    p[P_THRESHOLD] = scene.restitution_threshold
+    p[P_BAUMGARTE] = velocity_baumgarte
+    p[P_POST_BETA] = post_beta
+    p[P_TOL] = DEFAULT_TOLERANCES.lcp
+    return p
+
+
+def supports_compiled(scene: Scene) -> bool:
+    """Whether the compiled step covers ``scene``: every shape of part 2 (circles, boxes,
+    convex polygons; static half-planes and convex polygons) with the ``auto`` LCP method."""
+    return scene.lcp_method == "auto"
+
+
+def simulate_compiled(
+    scene: Scene,
+    duration: float | None = None,
+    on_step: Callable[[int], None] | None = None,
+    chunk: int = 0,
+) -> Trajectory:
+    """:func:`~contactmech.dynamics.simulate.simulate` through :func:`run_kernel`.
+
+    ``on_step(i)`` is called after the last step ``i`` of every chunk of steps (``chunk``
+    steps each; by default about 0.25 s of work per chunk when ``on_step`` is given, else
+    one chunk for the whole run).
+    """
+    total = scene.duration if duration is None else float(duration)
+    if not (math.isfinite(total) and total >= 0):
+        raise InputError("duration", duration, "must be finite and >= 0")
+    n_steps = round(total / scene.timestep)
+    n_bodies = len(scene.bodies)
+    g = pack_geometry(scene.bodies, scene.static)
+    poses = np.zeros((n_steps + 1, n_bodies, 3))
+    twists = np.zeros((n_steps + 1, n_bodies, 3))
+    poses[0] = [b.pose for b in scene.bodies]
+    twists[0] = [b.twist for b in scene.bodies]
+    counts = np.zeros(n_steps, dtype=np.int64)
+    penetration = np.zeros(n_steps)
+    params = _params(scene, POST_BETA, scene.baumgarte)
+    ci = np.zeros((16, 4), dtype=np.int64)
+    cf = np.zeros((16, 7))
+    prev_key = np.zeros(16, dtype=np.int64)
+    prev_mask = np.zeros(16, dtype=np.int64)
+    prev_count = np.zeros(1, dtype=np.int64)
+    stats = np.zeros(8, dtype=np.int64)
+    log = np.zeros((MAX_MESSAGES, 4), dtype=np.int64)
+    done = 0
+    size = chunk if chunk > 0 else (256 if on_step is not None else n_steps)
+    while done < n_steps:
+        stop = min(n_steps, done + size)
+        t0 = time.perf_counter()
+        ci, cf, prev_key, prev_mask = run_kernel(
+            g.body_i, g.body_f, g.verts, g.static_i, g.static_f, g.static_verts, params,
+            poses, twists, counts, penetration, done, stop,
+            ci, cf, prev_key, prev_mask, prev_count, stats, log,
+        )  # fmt: skip
+        elapsed = time.perf_counter() - t0
+        done = stop
+        if on_step is not None:
+            on_step(done - 1)
+            if chunk <= 0:
+                size = max(1, min(100_000, int(size * 0.25 / max(elapsed, 1e-6))))
+    final = detect_contacts_compiled(
+        scene.bodies, scene.static, poses[-1], np.zeros(n_bodies), scene.contact_distance, g
+    )
+    deepest = max(0.0, -float(final.phi.min())) if len(final) else 0.0
+    messages = tuple(
+        f"t = {(int(s) + 1) * scene.timestep:.6g} s: LCP of {int(n)} unknowns failed "
+        f"({_STATUS[int(code)]}: compiled Lemke, {int(its)} pivots); island stopped"
+        for s, n, code, its in log[: int(stats[S_LOGGED])]
+    )
+    return Trajectory(
+        names=scene.names,
+        times=np.arange(n_steps + 1) * scene.timestep,
+        poses=poses,
+        twists=twists,
+        energy=energy(scene.bodies, scene.gravity, poses, twists),
+        contact_counts=counts,
+        penetration=penetration,
+        steps=n_steps,
+        lcp_failures=int(stats[S_FAILURES]),
+        max_penetration=max(deepest, float(penetration.max(initial=0.0))),
+        max_lcp_size=int(stats[S_MAX_SIZE]),
+        messages=messages[:MAX_MESSAGES],
+    )
