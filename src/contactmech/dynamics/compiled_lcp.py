@@ -1,13 +1,13 @@
 """Compiled LCP pieces of the compiled step: the island's Stewart–Trinkle matrix, the
-warm-started solve and the certificate.
+warm-started solve.
 
 :func:`assemble_kernel` builds the LCP of :func:`~.stewart_trinkle.lcp_matrices` from the
 contacts' Jacobian rows without forming ``J`` (each contact row touches at most two bodies,
 so ``J W Jᵀ`` is summed over the bodies two contacts share). :func:`solve_kernel` solves
 ``LCP(A, q)`` in the order of the reference's ``auto`` method: ``z = 0`` when ``q >= 0``;
-else the complementary basis guessed from the previous step (one solve of the principal
-subsystem ``A_BB z_B = -q_B``, then ``z_B >= 0`` and ``w_N >= 0`` are checked: the
-warm start); else Lemke's method with the covering vector ``e``, then with a ramp. Every
+else :func:`~contactmech.lcp.lemke_compiled.lemke_compiled` with the complementary basis
+guessed from the previous step as its warm start (one solve of ``A_BB z_B = -q_B``, kept
+if ``z_B >= 0`` and ``w_N >= 0``) and the covering vector ``e``, then with a ramp. Every
 answer passes the certificate of :mod:`contactmech.lcp.certificate` (relative residual
 ``<= tol``) or the solve reports failure.
 
@@ -23,109 +23,14 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from contactmech.dynamics._lemke_stub import lemke_compiled
+from contactmech.lcp.certificate import certificate_compiled
+from contactmech.lcp.lemke_compiled import lemke_compiled
+from contactmech.lcp.result import CODE_RAY, CODE_SOLVED
 
-__all__ = ["assemble_kernel", "residual_kernel", "solve_kernel"]
+__all__ = ["CODE_FAILED_CHECK", "assemble_kernel", "solve_kernel"]
 
-#: Warm-start acceptance: ``z_B`` and ``w_N`` may be negative by this much relative to the
-#: problem's scale (rounding only; anything larger means the guessed basis is wrong).
-WARM_TOL = 1e-12
-
-
-@njit(cache=True)
-def residual_kernel(A: np.ndarray, q: np.ndarray, z: np.ndarray) -> float:
-    """Relative residual ``rho`` of :func:`contactmech.lcp.certificate.residuals`."""
-    n = q.shape[0]
-    if n == 0:
-        return 0.0
-    neg_z = 0.0
-    neg_w = 0.0
-    gap = 0.0
-    z_norm = 0.0
-    q_norm = 0.0
-    row_max = 0.0
-    for i in range(n):
-        w = q[i]
-        row = 0.0
-        for j in range(n):
-            w += A[i, j] * z[j]
-            row += abs(A[i, j])
-        row_max = max(row_max, row)
-        neg_z = max(neg_z, -z[i])
-        neg_w = max(neg_w, -w)
-        gap += z[i] * w
-        z_norm = max(z_norm, abs(z[i]))
-        q_norm = max(q_norm, abs(q[i]))
-    s_z = max(1.0, z_norm)
-    s_w = max(1.0, q_norm, row_max * z_norm)
-    return max(neg_z / s_z, neg_w / s_w, abs(gap) / (s_z * s_w))
-
-
-@njit(cache=True)
-def _basis_solve(A: np.ndarray, q: np.ndarray, guess: np.ndarray, z: np.ndarray) -> bool:
-    """Try the complementary basis ``guess`` (``True``: ``z_i`` basic); on success ``z``
-    holds the answer. Gaussian elimination with partial pivoting on ``A_BB``."""
-    n = q.shape[0]
-    idx = np.flatnonzero(guess)
-    m = idx.shape[0]
-    scale = 1.0
-    for i in range(n):
-        scale = max(scale, abs(q[i]))
-    S = np.empty((m, m + 1))
-    big = 0.0
-    for r in range(m):
-        for c in range(m):
-            S[r, c] = A[idx[r], idx[c]]
-            big = max(big, abs(S[r, c]))
-        S[r, m] = -q[idx[r]]
-    if m > 0 and big == 0.0:
-        return False
-    for c in range(m):
-        p = c
-        for r in range(c + 1, m):
-            if abs(S[r, c]) > abs(S[p, c]):
-                p = r
-        if abs(S[p, c]) <= 1e-13 * big:
-            return False
-        if p != c:
-            for u in range(c, m + 1):
-                S[c, u], S[p, u] = S[p, u], S[c, u]
-        inv = 1.0 / S[c, c]
-        for r in range(c + 1, m):
-            f = S[r, c] * inv
-            if f != 0.0:
-                for u in range(c + 1, m + 1):
-                    S[r, u] -= f * S[c, u]
-    for i in range(n):
-        z[i] = 0.0
-    for c in range(m - 1, -1, -1):
-        acc = S[c, m]
-        for u in range(c + 1, m):
-            acc -= S[c, u] * z[idx[u]]
-        z[idx[c]] = acc / S[c, c]
-    z_norm = 1.0
-    for c in range(m):
-        z_norm = max(z_norm, abs(z[idx[c]]))
-    for c in range(m):
-        if z[idx[c]] < -WARM_TOL * z_norm:
-            return False
-    row_scale = 0.0
-    for i in range(n):
-        if guess[i]:
-            continue
-        w = q[i]
-        row = 0.0
-        for c in range(m):
-            w += A[i, idx[c]] * z[idx[c]]
-            row += abs(A[i, idx[c]])
-        row_scale = max(row_scale, row)
-        if w < -WARM_TOL * max(scale, row * z_norm):
-            return False
-    for c in range(m):
-        if z[idx[c]] < 0.0:
-            z[idx[c]] = 0.0
-    return True
-
+#: Code of an answer that Lemke's method called solved but that failed the certificate.
+CODE_FAILED_CHECK = 6
 
 @njit(cache=True)
 def solve_kernel(
@@ -134,32 +39,32 @@ def solve_kernel(
     """Solve ``LCP(A (n, n), q (n,))`` into ``z (n,)``; ``guess (n,)`` bool warm basis.
 
     ``basis (n,)`` receives the final complementary basis (``z_i`` basic). Returns ``(code,
-    pivots, warm)``: ``code`` 0 solved (certificate passed), 1 ray, 2 iteration limit,
-    ``warm`` whether the guessed basis was the answer.
+    pivots, warm)``: ``code`` a ``CODE_*`` of :mod:`contactmech.lcp.result` (``CODE_SOLVED``
+    only when the certificate passed, :data:`CODE_FAILED_CHECK` when it did not), ``warm``
+    whether the guessed basis was the answer.
     """
     n = q.shape[0]
     if n == 0 or q.min() >= 0.0:
         z[:] = 0.0
         basis[:] = False
-        return 0, 0, False
-    if guess.any() and _basis_solve(A, q, guess, z):
-        if residual_kernel(A, q, z) <= tol:
-            basis[:] = guess
-            return 0, 0, True
+        return CODE_SOLVED, 0, False
     limit = max(10_000, 100 * n)  # contactmech.lcp.lemke.default_max_pivots
+    w = np.empty(n)
     pivots = 0
-    code = 1
+    code = CODE_RAY
+    warm = False
     for attempt in range(2):
         d = np.ones(n) if attempt == 0 else np.arange(1.0, n + 1.0) / n
         zz, code, its, bb = lemke_compiled(A, q, d, limit, guess)
+        warm = attempt == 0 and its == 0
         pivots += its
-        if code == 0 and residual_kernel(A, q, zz) > tol:
-            code = 6  # failed the certificate
+        if code == CODE_SOLVED and certificate_compiled(A, q, zz, w)[1] > tol:
+            code = CODE_FAILED_CHECK
         z[:] = zz
         basis[:] = bb
-        if code == 0:
+        if code == CODE_SOLVED:
             break
-    return code, pivots, False
+    return code, pivots, warm
 
 
 @njit(cache=True)

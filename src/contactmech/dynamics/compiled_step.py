@@ -551,6 +551,16 @@ def simulate_compiled(
     steps each; by default about 0.25 s of work per chunk when ``on_step`` is given, else
     one chunk for the whole run).
     """
+    return run_compiled(scene, duration, on_step, chunk)[0]
+
+
+def run_compiled(
+    scene: Scene,
+    duration: float | None = None,
+    on_step: Callable[[int], None] | None = None,
+    chunk: int = 0,
+) -> tuple[Trajectory, np.ndarray]:
+    """:func:`simulate_compiled` and the kernel's ``S_*`` counters ``(8,)``."""
     total = scene.duration if duration is None else float(duration)
     if not (math.isfinite(total) and total >= 0):
         raise InputError("duration", duration, "must be finite and >= 0")
@@ -596,7 +606,7 @@ def simulate_compiled(
         f"({_STATUS[int(code)]}: compiled Lemke, {int(its)} pivots); island stopped"
         for s, n, code, its in log[: int(stats[S_LOGGED])]
     )
-    return Trajectory(
+    traj = Trajectory(
         names=scene.names,
         times=np.arange(n_steps + 1) * scene.timestep,
         poses=poses,
@@ -610,3 +620,4 @@ def simulate_compiled(
         max_lcp_size=int(stats[S_MAX_SIZE]),
         messages=messages[:MAX_MESSAGES],
     )
+    return traj, stats
