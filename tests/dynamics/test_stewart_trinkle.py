@@ -104,13 +104,15 @@ def test_contact_rows_are_planar_jacobians_of_both_bodies() -> None:
 
 
 def test_bias_rules() -> None:
-    """Gap phi/h, Baumgarte fraction of a penetration, restitution only at impacts."""
+    """Gap phi/h; a penetration gets b = 0 (issue 13 §1: no velocity push out of it; it was
+    the Baumgarte -0.2 phi / h = -0.02 before); restitution only at impacts, -e u also
+    inside a penetration."""
     h = 0.01
-    phi = np.array([0.002, -0.001, 0.0, 0.0, 0.05])
-    vn = np.array([-1.0, 0.0, -2.0, -0.01, -2.0])
-    e = np.array([0.0, 0.5, 0.5, 0.5, 0.5])
-    b = contact_bias(phi, vn, e, h, threshold=0.05, baumgarte=0.2)
-    assert b == pytest.approx([0.2, -0.02, -1.0, 0.0, 5.0])
+    phi = np.array([0.002, -0.001, 0.0, 0.0, 0.05, -0.001])
+    vn = np.array([-1.0, 0.0, -2.0, -0.01, -2.0, -2.0])
+    e = np.array([0.0, 0.5, 0.5, 0.5, 0.5, 0.5])
+    b = contact_bias(phi, vn, e, h, threshold=0.05)
+    assert b == pytest.approx([0.2, 0.0, -1.0, 0.0, 5.0, -1.0])
     # (slow approach 0.01 < threshold: no restitution; far gap 0.05 > u h: not an impact yet)
 
 
@@ -132,16 +134,16 @@ def test_islands_split_unrelated_bodies() -> None:
     assert sorted(len(i.contacts) for i in islands) == [1, 3]
 
 
-def test_failed_lcp_is_counted_reported_and_stops_the_island(monkeypatch) -> None:
+def test_failed_lcp_is_counted_reported_and_stops_the_island() -> None:
     """A solver failure is never ignored: counted, with a message, and the safe fallback
-    (the island's bodies stop: no energy or penetration is added)."""
+    (the island's bodies stop: no energy or penetration is added). The failing solver is
+    injected as the scene's ``lcp_method`` (a callable ``(M, q) -> LCPResult``)."""
     import types
 
-    import contactmech.dynamics.stewart_trinkle as st_module
     from contactmech.dynamics.simulate import Scene, simulate
     from contactmech.lcp import LCPStatus
 
-    def failing(a, q, method="auto"):
+    def failing(a, q):
         return types.SimpleNamespace(
             success=False,
             status=LCPStatus.RAY_TERMINATION,
@@ -149,12 +151,66 @@ def test_failed_lcp_is_counted_reported_and_stops_the_island(monkeypatch) -> Non
             iterations=3,
         )
 
-    monkeypatch.setattr(st_module, "solve", failing)
     ground = StaticGeometry.halfplane([0, 0], [0, 1], mu=MU)
     box = Body("box", Shape.box(0.2, 0.1), 1.0, position=[0, 0.05], velocity=[1, 0])
     free = Body("free", Shape.circle(0.1), 1.0, position=[5, 5])
-    traj = simulate(Scene((box, free), (ground,), timestep=H, duration=0.05))
+    traj = simulate(Scene((box, free), (ground,), timestep=H, duration=0.05, lcp_method=failing))
     assert traj.lcp_failures == 5
     assert "ray_termination: no blocking variable" in traj.messages[0]
     assert np.all(traj.twists[1:, 0] == 0.0)  # the contact island is stopped
     assert traj.twists[-1, 1, 1] == pytest.approx(-G * 0.05)  # the free body is unaffected
+
+
+@pytest.mark.parametrize(
+    "method, reason",
+    [("lemkee", "must be one of"), ("pgs", "symmetric"), (3, "must be one of")],
+)
+def test_lcp_method_is_checked_when_the_scene_is_built(method, reason: str) -> None:
+    """Issue 9 §3 / 13 §1: a misspelt method, or PGS (which needs a symmetric matrix; the
+    Stewart-Trinkle matrix is not), is refused by Scene, not at the first contact step."""
+    from contactmech.dynamics.simulate import Scene
+    from contactmech.errors import InputError
+
+    box = Body("box", Shape.box(0.2, 0.1), 1.0)
+    with pytest.raises(InputError, match=f"lcp_method.*{reason}"):
+        Scene((box,), lcp_method=method)
+
+
+def test_scene_holds_its_step_settings() -> None:
+    """The scene's keywords fill one StepSettings; its fields read through the scene."""
+    from contactmech.dynamics.simulate import Scene
+    from contactmech.lcp import LCPMethod
+
+    box = Body("box", Shape.box(0.2, 0.1), 1.0)
+    scene = Scene((box,), timestep=0.01, gravity=(0, -1), lcp_method="lemke")
+    assert scene.settings == StepSettings(0.01, (0.0, -1.0), lcp_method=LCPMethod.LEMKE)
+    assert scene.timestep == 0.01 and scene.gravity == (0.0, -1.0)
+    same = Scene((box,), duration=2.0, settings=scene.settings)
+    assert same.settings is scene.settings and same.duration == 2.0
+
+
+def test_warm_start_keeps_the_answer_and_saves_pivots() -> None:
+    """Each island's LCP starts from the previous step's basis (keyed by its contacts):
+    the trajectory is the cold one (to 1e-12) and the pivots drop."""
+    ground = StaticGeometry.halfplane([0, 0], [0, 1], mu=MU)
+    bodies = [
+        Body(f"b{i}", Shape.box(0.2, 0.2), 1.0, position=[0.0, 0.1 + 0.2 * i]) for i in range(3)
+    ] + [Body("slider", Shape.box(0.2, 0.1), 1.0, position=[1.0, 0.05], velocity=[1.0, 0.0])]
+    settings = StepSettings(H, (0.0, -G))
+    poses = np.array([b.pose for b in bodies])
+    twists = np.array([b.twist for b in bodies])
+    cold = (poses, twists)
+    warm = (poses, twists)
+    bases: dict = {}
+    pivots = {"cold": 0, "warm": 0}
+    for _ in range(20):
+        c = step(bodies, [ground], settings, *cold)
+        w = step(bodies, [ground], settings, *warm, warm_start=bases)
+        bases = dict(w.bases)
+        pivots["cold"] += c.lcp_iterations
+        pivots["warm"] += w.lcp_iterations
+        cold, warm = (c.poses, c.twists), (w.poses, w.twists)
+        assert w.poses == pytest.approx(c.poses, abs=1e-12)
+        assert w.twists == pytest.approx(c.twists, abs=1e-12)
+    assert len(bases) == 2  # the stack and the slider
+    assert pivots["warm"] < pivots["cold"] / 2

@@ -8,7 +8,7 @@ Format (SI units, radians; optional keys show their defaults)::
     restitution_threshold: 0.05     # m/s: restitution only at impacts faster than this
     contact_distance: 0.0001        # m: "in contact" below this signed distance
     baumgarte: 0.2                  # fraction of a penetration removed per step
-    lcp_method: auto                # auto | lemke | pgs | enumerate
+    lcp_method: auto                # auto | lemke | enumerate (pgs cannot solve these LCPs)
     description: free text
     static:                         # immovable geometry, world coordinates
       - {type: halfplane, point: [0, 0], normal: [0, 1], mu: 0.5, restitution: 0.0}
@@ -37,7 +37,7 @@ file, the body and the field.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import Any
 
@@ -83,16 +83,10 @@ _BODY = (
     "force_point",
     "torque",
 )
-_SHAPE_KEYS = {
-    "circle": ("type", "radius"),
-    "box": ("type", "size"),
-    "polygon": ("type", "vertices"),
-}
 _STATIC_KEYS = {
     "halfplane": ("type", "point", "normal", "mu", "restitution"),
     "polygon": ("type", "vertices", "mu", "restitution"),
 }
-_METHODS = ("auto", "lemke", "pgs", "enumerate")
 
 
 def load_scene(path: str | Path) -> Scene:
@@ -118,6 +112,20 @@ def scene_from_dict(data: Mapping[str, Any], where: str = "scene") -> Scene:
     desc = data.get("description", "")
     if not isinstance(desc, str):
         raise InputError("description", desc, "must be text", where)
+    method = data.get("lcp_method", "auto")
+    if not isinstance(method, str):
+        raise InputError("lcp_method", method, "must be a method name", where)
+    try:
+        return _scene(data, bodies, static_raw, method, where)
+    except InputError as exc:  # the scene's own checks: name the file
+        if exc.where and exc.where != "scene":
+            raise
+        raise InputError(exc.field, exc.value, exc.reason, where) from None
+
+
+def _scene(
+    data: Mapping[str, Any], bodies: list[Body], static_raw: list[Any], method: str, where: str
+) -> Scene:
     return Scene(
         bodies=tuple(bodies),
         static=tuple(_static(item, i, where) for i, item in enumerate(static_raw)),
@@ -135,7 +143,7 @@ def scene_from_dict(data: Mapping[str, Any], where: str = "scene") -> Scene:
             minimum=0.0,
         ),
         baumgarte=_fraction(data, "baumgarte", where, BAUMGARTE),
-        lcp_method=get_choice(data, "lcp_method", where, _METHODS, "auto"),
+        lcp_method=method,
     )
 
 
@@ -181,18 +189,35 @@ def _body(item: Any, index: int, where: str) -> Body:
     )
 
 
-def _shape(data: Mapping[str, Any], where: str) -> Shape:
-    kind = get_choice(data, "type", where, tuple(_SHAPE_KEYS), default="")
-    check_keys(data, _SHAPE_KEYS[kind], where, required=_SHAPE_KEYS[kind])
-    if kind == "circle":
-        return Shape.circle(get_float(data, "radius", where, strictly_positive=True), where)
-    if kind == "box":
-        size = get_vector(data, "size", where, dims=(2,))
-        for x in size:
-            if not x > 0:
-                raise InputError("size", data["size"], "entries must be > 0", where)
-        return Shape.box(float(size[0]), float(size[1]), where)
+def _circle(data: Mapping[str, Any], where: str) -> Shape:
+    return Shape.circle(get_float(data, "radius", where, strictly_positive=True), where)
+
+
+def _box(data: Mapping[str, Any], where: str) -> Shape:
+    size = get_vector(data, "size", where, dims=(2,))
+    for x in size:
+        if not x > 0:
+            raise InputError("size", data["size"], "entries must be > 0", where)
+    return Shape.box(float(size[0]), float(size[1]), where)
+
+
+def _polygon(data: Mapping[str, Any], where: str) -> Shape:
     return Shape.polygon(_points(data, "vertices", where), where)
+
+
+#: Body shapes of the file: ``type`` -> (its keys, all required; its reader).
+_SHAPES: dict[str, tuple[tuple[str, ...], Callable[[Mapping[str, Any], str], Shape]]] = {
+    "circle": (("type", "radius"), _circle),
+    "box": (("type", "size"), _box),
+    "polygon": (("type", "vertices"), _polygon),
+}
+
+
+def _shape(data: Mapping[str, Any], where: str) -> Shape:
+    kind = get_choice(data, "type", where, tuple(_SHAPES), default="")
+    keys, reader = _SHAPES[kind]
+    check_keys(data, keys, where, required=keys)
+    return reader(data, where)
 
 
 def _static(item: Any, index: int, where: str) -> StaticGeometry:
