@@ -303,7 +303,22 @@ def _collide(ci, cf, k, a, b, s, key, kind_a, ca, ra, pa, kind_b, cb, rb, pb, nb
             phi = sd - ra
             if phi < margin:
                 h = (ra + sd) / 2.0
-                _put(ci, cf, k, a, b, s, key, ca[0] - nb[0] * h, ca[1] - nb[1] * h, nb[0], nb[1], phi, mu, e)
+                _put(
+                    ci,
+                    cf,
+                    k,
+                    a,
+                    b,
+                    s,
+                    key,
+                    ca[0] - nb[0] * h,
+                    ca[1] - nb[1] * h,
+                    nb[0],
+                    nb[1],
+                    phi,
+                    mu,
+                    e,
+                )
                 k += 1
             return k, ci, cf
         ci, cf = _grow(ci, cf, k + pa.shape[0])
@@ -311,7 +326,22 @@ def _collide(ci, cf, k, a, b, s, key, kind_a, ca, ra, pa, kind_b, cb, rb, pb, nb
             sd = (pa[r, 0] - cb[0]) * nb[0] + (pa[r, 1] - cb[1]) * nb[1]
             if sd < margin:
                 h = sd / 2.0
-                _put(ci, cf, k, a, b, s, key, pa[r, 0] - h * nb[0], pa[r, 1] - h * nb[1], nb[0], nb[1], sd, mu, e)
+                _put(
+                    ci,
+                    cf,
+                    k,
+                    a,
+                    b,
+                    s,
+                    key,
+                    pa[r, 0] - h * nb[0],
+                    pa[r, 1] - h * nb[1],
+                    nb[0],
+                    nb[1],
+                    sd,
+                    mu,
+                    e,
+                )
                 k += 1
         return k, ci, cf
     if kind_a == KIND_CIRCLE and kind_b == KIND_CIRCLE:

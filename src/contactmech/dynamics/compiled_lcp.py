@@ -32,6 +32,7 @@ __all__ = ["CODE_FAILED_CHECK", "assemble_kernel", "solve_kernel"]
 #: Code of an answer that Lemke's method called solved but that failed the certificate.
 CODE_FAILED_CHECK = 6
 
+
 @njit(cache=True)
 def solve_kernel(
     A: np.ndarray, q: np.ndarray, guess: np.ndarray, z: np.ndarray, basis: np.ndarray, tol: float

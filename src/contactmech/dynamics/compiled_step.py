@@ -12,7 +12,7 @@ the packed arrays of :mod:`.compiled_collision`:
    list), with the energy guard (re-solve with ``e = 0`` if the kinetic energy would grow)
    and the failure fallback (the island's bodies stop);
 5. **integrate** ``q+ = q + h v+``;
-6. **position post-stabilisation** (when ``post_beta > 0``): per island, for the contacts
+6. **position post-stabilisation**: per island, for the contacts
    that penetrated at the start of the step, ``phi' = phi + h J_n v+`` and the frictionless
    LCP ``J_n W J_nᵀ p + beta min(phi', 0) >= 0 ⊥ p >= 0`` moves the poses by
    ``W J_nᵀ p`` (velocities untouched).
@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import math
 import time
+import warnings
 from collections.abc import Callable
 
 import numpy as np
@@ -37,20 +38,31 @@ from contactmech.dynamics.compiled_collision import (
     pack_geometry,
     place_kernel,
 )
-from contactmech.dynamics.compiled_lcp import assemble_kernel, solve_kernel
-from contactmech.dynamics.simulate import MAX_MESSAGES, Scene, Trajectory, energy
-from contactmech.errors import InputError
-from contactmech.lcp.result import STATUS_OF_CODE, LCPStatus
+from contactmech.dynamics.compiled_lcp import CODE_FAILED_CHECK, assemble_kernel, solve_kernel
+from contactmech.dynamics.simulate import (
+    MAX_MESSAGES,
+    MAX_STEPS,
+    OverlapWarning,
+    Scene,
+    Trajectory,
+    energy,
+    initial_overlaps,
+    overlap_message,
+    step_count,
+)
+from contactmech.lcp import LCPMethod
+from contactmech.lcp.result import CODE_SOLVED, STATUS_OF_CODE, LCPStatus
 from contactmech.tolerances import DEFAULT_TOLERANCES
 
 __all__ = [
-    "P_BAUMGARTE",
+    "P_BETA",
     "P_CONTACT_DISTANCE",
     "P_GX",
     "P_GY",
     "P_H",
-    "P_POST_BETA",
     "P_THRESHOLD",
+    "ROUNDING_SLACK",
+    "S_FAILED_STEPS",
     "S_FAILURES",
     "S_GUARDS",
     "S_LEMKE",
@@ -64,14 +76,16 @@ __all__ = [
 ]
 
 # indices into the float parameter vector
-P_H, P_GX, P_GY, P_CONTACT_DISTANCE, P_THRESHOLD, P_BAUMGARTE, P_POST_BETA, P_TOL = range(8)
+P_H, P_GX, P_GY, P_CONTACT_DISTANCE, P_THRESHOLD, P_BETA, P_TOL = range(7)
 # indices into the integer statistics vector
-S_FAILURES, S_MAX_SIZE, S_GUARDS, S_PIVOTS, S_LOGGED, S_WARM, S_LEMKE = range(7)
+S_FAILURES, S_MAX_SIZE, S_GUARDS, S_PIVOTS, S_LOGGED, S_WARM, S_LEMKE, S_FAILED_STEPS = range(8)
 
-#: Fraction of a penetration removed per step by the position post-stabilisation.
-POST_BETA = 0.0
+#: ``q >= -ROUNDING_SLACK max(1, |q|_inf)`` counts as ``q >= 0`` (``z = 0``), as in
+#: the reference step (rounding of ``q`` where a contact neither approaches nor slides).
+ROUNDING_SLACK = 64 * float(np.finfo(np.float64).eps)
 
-_STATUS = [status.value for status in STATUS_OF_CODE] + [LCPStatus.FAILED_CHECK.value]
+_STATUS = [status.value for status in STATUS_OF_CODE]
+_STATUS += [LCPStatus.FAILED_CHECK.value] * (CODE_FAILED_CHECK + 1 - len(_STATUS))
 
 #: Relative slack of the energy guard (as ``stewart_trinkle.ENERGY_SLACK``).
 ENERGY_SLACK = 1e-12
@@ -111,15 +125,13 @@ def _jacobians(ci: np.ndarray, cf: np.ndarray, k: int, poses: np.ndarray, jac: n
 
 
 @njit(cache=True)
-def _bias(
-    phi: float, vn: float, e: float, h: float, threshold: float, baumgarte: float
-) -> float:
-    """Normal-row bias of :func:`~.stewart_trinkle.contact_bias` for one contact."""
+def _bias(phi: float, vn: float, e: float, h: float, threshold: float) -> float:
+    """Normal-row bias of :func:`~.stewart_trinkle.contact_bias` for one contact:
+    ``-e u`` at an impact, else ``max(phi, 0) / h``."""
     approach = -vn
-    gap = phi / h if phi >= 0.0 else (baumgarte * phi) / h
     if e > 0.0 and approach > threshold and phi <= approach * h:
-        return min(-e * approach, min(gap, 0.0))
-    return gap
+        return -e * approach + 0.0
+    return max(phi, 0.0) / h + 0.0
 
 
 @njit(cache=True)
@@ -165,6 +177,36 @@ def _impulse_velocity(
 
 
 @njit(cache=True)
+def _island_solve(
+    A: np.ndarray,
+    q: np.ndarray,
+    guess: np.ndarray,
+    z: np.ndarray,
+    basis: np.ndarray,
+    tol: float,
+    stats: np.ndarray,
+) -> tuple[int, int]:
+    """The island's LCP: ``z = 0`` when ``q`` is nonnegative up to rounding
+    (``q >= -ROUNDING_SLACK max(1, |q|_inf)``, as the reference step), else
+    :func:`.solve_kernel`. Returns ``(code, pivots)``."""
+    n = q.shape[0]
+    scale = 1.0
+    low = np.inf
+    for i in range(n):
+        scale = max(scale, abs(q[i]))
+        low = min(low, q[i])
+    if low >= -ROUNDING_SLACK * scale:
+        z[:] = 0.0
+        basis[:] = False
+        return CODE_SOLVED, 0
+    code, its, warm = solve_kernel(A, q, guess, z, basis, tol)
+    stats[S_PIVOTS] += its
+    stats[S_WARM] += 1 if warm else 0
+    stats[S_LEMKE] += 1 if its > 0 else 0
+    return code, its
+
+
+@njit(cache=True)
 def _kinetic(w: np.ndarray, v: np.ndarray) -> float:
     total = 0.0
     for s in range(v.shape[0]):
@@ -174,7 +216,11 @@ def _kinetic(w: np.ndarray, v: np.ndarray) -> float:
 
 
 @njit(cache=True)
-def _log_failure(log: np.ndarray, stats: np.ndarray, step: int, n: int, code: int, its: int) -> None:
+def _log_failure(
+    log: np.ndarray, stats: np.ndarray, step: int, n: int, code: int, its: int, kind: int
+) -> None:
+    """Count a failed LCP and keep ``(step, n, code, pivots, kind)`` of the first ones
+    (``kind`` 0: velocity LCP, 1: position correction)."""
     stats[S_FAILURES] += 1
     m = stats[S_LOGGED]
     if m < log.shape[0]:
@@ -182,6 +228,7 @@ def _log_failure(log: np.ndarray, stats: np.ndarray, step: int, n: int, code: in
         log[m, 1] = n
         log[m, 2] = code
         log[m, 3] = its
+        log[m, 4] = kind
         stats[S_LOGGED] = m + 1
 
 
@@ -197,17 +244,18 @@ def _post_stabilise(
     beta: float,
     tol: float,
     dq: np.ndarray,
-) -> bool:
-    """Position correction ``dq (nb, 3)`` of one island (module docstring, stage 6);
-    ``A`` is the island's LCP (its top-left block is ``J_n W J_nᵀ``). Returns False if the
-    correction LCP failed (then ``dq`` stays zero)."""
-    k = jac.shape[0]
+) -> tuple[int, int, int]:
+    """Position correction ``dq (nb, 3)`` of one island (stage 6 of the module docstring;
+    :func:`~.stabilization.stabilize_positions`). ``A`` is the island's LCP (its top-left
+    block is ``J_n W J_nᵀ``). Returns ``(code, pivots, p)`` of the correction LCP of ``p``
+    unknowns (``code`` 0 also when nothing needed correcting; on failure ``dq`` is zero)."""
+    dq[:, :] = 0.0
     pen = np.flatnonzero(phi < 0.0)
     m = pen.shape[0]
-    dq[:, :] = 0.0
     if m == 0:
-        return True
+        return CODE_SOLVED, 0, 0
     q = np.empty(m)
+    needed = False
     for r in range(m):
         c = pen[r]
         vn = 0.0
@@ -217,19 +265,21 @@ def _post_stabilise(
                 continue
             for d in range(3):
                 vn += jac[c, 6 * e + d] * v_new[s, d]
-        q[r] = beta * min(phi[c] + h * vn, 0.0)
-    if q.min() >= 0.0:
-        return True
+        predicted = phi[c] + h * vn
+        needed = needed or predicted < 0.0
+        q[r] = beta * min(predicted, 0.0) + 0.0
+    if not needed:
+        return CODE_SOLVED, 0, 0
     N = np.empty((m, m))
     for r in range(m):
         for u in range(m):
             N[r, u] = A[pen[r], pen[u]]
     p = np.zeros(m)
     basis = np.zeros(m, dtype=np.bool_)
-    guess = np.ones(m, dtype=np.bool_)
-    code, _, _ = solve_kernel(N, q, guess, p, basis, tol)
-    if code != 0:
-        return False
+    code, its, _ = solve_kernel(N, q, np.zeros(m, dtype=np.bool_), p, basis, tol)
+    if code != CODE_SOLVED:
+        return code, its, m
+    an = np.zeros((w.shape[0], 3))
     for r in range(m):
         c = pen[r]
         for e in range(2):
@@ -237,8 +287,11 @@ def _post_stabilise(
             if s < 0:
                 continue
             for d in range(3):
-                dq[s, d] += w[s, d] * jac[c, 6 * e + d] * p[r]
-    return True
+                an[s, d] += jac[c, 6 * e + d] * p[r]
+    for s in range(w.shape[0]):
+        for d in range(3):
+            dq[s, d] = w[s, d] * an[s, d]
+    return CODE_SOLVED, its, m
 
 
 @njit(cache=True)
@@ -254,6 +307,7 @@ def run_kernel(
     twists: np.ndarray,
     counts: np.ndarray,
     penetration: np.ndarray,
+    lifted: np.ndarray,
     start: int,
     stop: int,
     ci: np.ndarray,
@@ -265,13 +319,15 @@ def run_kernel(
     log: np.ndarray,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Steps ``start .. stop - 1`` of a trajectory ``poses, twists (T, B, 3)`` (row
-    ``start`` given), with ``counts, penetration (T - 1,)``.
+    ``start`` given), with ``counts, penetration, lifted (T - 1,)`` (contacts, deepest
+    penetration and potential energy added by the position correction per step).
 
     ``params``: ``P_*`` entries (timestep, gravity, contact distance, restitution threshold,
-    velocity-bias Baumgarte fraction, post-stabilisation beta, LCP tolerance). ``ci, cf``:
+    the post-stabilisation fraction beta, the LCP tolerance). ``ci, cf``:
     contact buffers; ``prev_key, prev_mask, prev_count (1,)``: the previous step's contact
     keys and complementary bases (4 bits: ``c_n, beta_+, beta_-, lambda`` basic); ``stats``:
-    ``S_*`` counters; ``log (L, 4)``: the first LCP failures ``(step, n, code, pivots)``.
+    ``S_*`` counters; ``log (L, 5)``: the first LCP failures ``(step, n, code, pivots,
+    kind)``.
     Returns the (possibly regrown) ``ci, cf, prev_key, prev_mask``.
     """
     n_bodies = poses.shape[1]
@@ -279,8 +335,7 @@ def run_kernel(
     gx, gy = params[P_GX], params[P_GY]
     cdist = params[P_CONTACT_DISTANCE]
     threshold = params[P_THRESHOLD]
-    baumgarte = params[P_BAUMGARTE]
-    post_beta = params[P_POST_BETA]
+    beta = params[P_BETA]
     tol = params[P_TOL]
     inv = np.empty((n_bodies, 3))
     for i in range(n_bodies):
@@ -321,7 +376,9 @@ def run_kernel(
             v_star[i, 0] = twist[i, 0] + h * inv[i, 0] * wx
             v_star[i, 1] = twist[i, 1] + h * inv[i, 1] * wy
             v_star[i, 2] = twist[i, 2] + h * inv[i, 2] * wz
-            speed = max(math.hypot(twist[i, 0], twist[i, 1]), math.hypot(v_star[i, 0], v_star[i, 1]))
+            speed = max(
+                math.hypot(twist[i, 0], twist[i, 1]), math.hypot(v_star[i, 0], v_star[i, 1])
+            )
             spin = max(abs(twist[i, 2]), abs(v_star[i, 2]))
             margins[i] = h * (speed + spin * body_f[i, 0])
         # 2. detect
@@ -351,6 +408,7 @@ def run_kernel(
             cand = u + (c - first)
             mask[c] = prev_mask[cand] if cand < prev_count[0] and prev_key[cand] == key else 0
         # 3. islands
+        failed_step = False
         for i in range(n_bodies):
             parent[i] = i
             island_of_root[i] = -1
@@ -446,7 +504,7 @@ def run_kernel(
                     for d in range(3):
                         acc += jac_i[r, 6 * e + d] * v0[s, d]
                 vn0[r] = acc
-                bias[r] = _bias(phi[r], acc, rest[r], h, threshold, baumgarte)
+                bias[r] = _bias(phi[r], acc, rest[r], h, threshold)
             abuf = _grow1(abuf, n * n)
             A = abuf[: n * n].reshape((n, n))
             q = np.empty(n)
@@ -455,36 +513,26 @@ def run_kernel(
             z = np.zeros(n)
             basis = np.zeros(n, dtype=np.bool_)
             v_isl = np.empty((nb, 3))
-            code, its, warm = solve_kernel(A, q, guess, z, basis, tol)
-            stats[S_PIVOTS] += its
-            stats[S_WARM] += 1 if warm else 0
-            stats[S_LEMKE] += 1 if its > 0 else 0
-            if code == 0 and any_e:
+            code, its = _island_solve(A, q, guess, z, basis, tol, stats)
+            if code == CODE_SOLVED and any_e:
                 # energy guard (Kane and Levinson): re-solve inelastically if energy grows
                 _impulse_velocity(jac_i, slot, w, vs, z, v_isl)
                 if _kinetic(w, v_isl) > _kinetic(w, vs) * (1.0 + ENERGY_SLACK) + ENERGY_SLACK:
                     stats[S_GUARDS] += 1
                     for r in range(kk):
                         q[r] -= bias[r]
-                        bias[r] = _bias(phi[r], vn0[r], 0.0, h, threshold, baumgarte)
+                        bias[r] = _bias(phi[r], vn0[r], 0.0, h, threshold)
                         q[r] += bias[r]
-                    code, its, warm = solve_kernel(A, q, guess, z, basis, tol)
-                    stats[S_PIVOTS] += its
-            if code != 0:
-                _log_failure(log, stats, it, n, code, its)
-                for s in range(nb):
-                    i = border[bstart[g] + s]
-                    v_new[i, 0] = 0.0
-                    v_new[i, 1] = 0.0
-                    v_new[i, 2] = 0.0
+                    code, its2 = _island_solve(A, q, guess, z, basis, tol, stats)
+                    its += its2
+            if code != CODE_SOLVED:
+                _log_failure(log, stats, it, n, code, its, 0)
+                failed_step = True
+                v_isl[:, :] = 0.0
                 for r in range(kk):
                     mask[corder[cstart[g] + r]] = 0
             else:
                 _impulse_velocity(jac_i, slot, w, vs, z, v_isl)
-                for s in range(nb):
-                    i = border[bstart[g] + s]
-                    for d in range(3):
-                        v_new[i, d] = v_isl[s, d]
                 for r in range(kk):
                     mask[corder[cstart[g] + r]] = (
                         (1 if basis[r] else 0)
@@ -492,25 +540,39 @@ def run_kernel(
                         | (4 if basis[kk + 2 * r + 1] else 0)
                         | (8 if basis[3 * kk + r] else 0)
                     )
-                # 6. post-stabilisation of the penetrations (applied after integration)
-                if post_beta > 0.0:
-                    dq = np.zeros((nb, 3))
-                    if _post_stabilise(jac_i, slot, w, v_isl, phi, A, h, post_beta, tol, dq):
-                        for s in range(nb):
-                            i = border[bstart[g] + s]
-                            moved[i] = True
-                            for d in range(3):
-                                dq_all[i, d] = dq[s, d]
+            for s in range(nb):
+                i = border[bstart[g] + s]
+                for d in range(3):
+                    v_new[i, d] = v_isl[s, d]
+            # 6. post-stabilisation of the penetrations (added after the integration)
+            dq = np.zeros((nb, 3))
+            code, its, m = _post_stabilise(jac_i, slot, w, v_isl, phi, A, h, beta, tol, dq)
+            stats[S_PIVOTS] += its
+            if code != CODE_SOLVED:
+                _log_failure(log, stats, it, m, code, its, 1)
+                failed_step = True
+            elif m > 0:
+                for s in range(nb):
+                    i = border[bstart[g] + s]
+                    moved[i] = True
+                    for d in range(3):
+                        dq_all[i, d] = dq[s, d]
             for s in range(nb):
                 slot_of[border[bstart[g] + s]] = -1
         # 5. integrate (semi-implicit Euler), then the position corrections
+        energy_added = 0.0
         for i in range(n_bodies):
             for d in range(3):
                 twists[it + 1, i, d] = v_new[i, d]
                 poses[it + 1, i, d] = pose[i, d] + h * v_new[i, d]
                 if moved[i]:
                     poses[it + 1, i, d] += dq_all[i, d]
+            if moved[i]:
+                energy_added += body_f[i, 1] * (dq_all[i, 0] * gx + dq_all[i, 1] * gy)
             moved[i] = False
+        lifted[it] = -energy_added + 0.0
+        if failed_step:
+            stats[S_FAILED_STEPS] += 1
         # remember this step's contacts and bases for the next warm start
         prev_key = _grow1(prev_key, k)
         prev_mask = _grow1(prev_mask, k)
@@ -521,51 +583,56 @@ def run_kernel(
     return ci, cf, prev_key, prev_mask
 
 
-def _params(scene: Scene, post_beta: float, velocity_baumgarte: float) -> np.ndarray:
-    p = np.zeros(8)
+def _params(scene: Scene) -> np.ndarray:
+    p = np.zeros(7)
     p[P_H] = scene.timestep
     p[P_GX], p[P_GY] = scene.gravity
     p[P_CONTACT_DISTANCE] = scene.contact_distance
     p[P_THRESHOLD] = scene.restitution_threshold
-    p[P_BAUMGARTE] = velocity_baumgarte
-    p[P_POST_BETA] = post_beta
+    p[P_BETA] = scene.baumgarte
     p[P_TOL] = DEFAULT_TOLERANCES.lcp
     return p
 
 
 def supports_compiled(scene: Scene) -> bool:
-    """Whether the compiled step covers ``scene``: every shape of part 2 (circles, boxes,
-    convex polygons; static half-planes and convex polygons) with the ``auto`` LCP method."""
-    return scene.lcp_method == "auto"
+    """Whether the compiled step covers ``scene``: it takes every shape and static geometry
+    of part 2; the LCP method must be ``auto`` (other methods and callables run the
+    reference step)."""
+    return scene.lcp_method is LCPMethod.AUTO
 
 
 def simulate_compiled(
     scene: Scene,
     duration: float | None = None,
     on_step: Callable[[int], None] | None = None,
+    max_steps: int = MAX_STEPS,
     chunk: int = 0,
 ) -> Trajectory:
-    """:func:`~contactmech.dynamics.simulate.simulate` through :func:`run_kernel`.
+    """:func:`~contactmech.dynamics.simulate.simulate` through :func:`run_kernel` (the same
+    arguments, checks, warnings and :class:`Trajectory`).
 
-    ``on_step(i)`` is called after the last step ``i`` of every chunk of steps (``chunk``
-    steps each; by default about 0.25 s of work per chunk when ``on_step`` is given, else
-    one chunk for the whole run).
+    ``on_step(i)`` is called after the last step ``i`` of every chunk of steps: ``chunk``
+    steps each, or, by default when ``on_step`` is given, as many as take about 0.25 s
+    (without ``on_step`` the whole run is one compiled call).
     """
-    return run_compiled(scene, duration, on_step, chunk)[0]
+    return run_compiled(scene, duration, on_step, max_steps, chunk)[0]
 
 
 def run_compiled(
     scene: Scene,
     duration: float | None = None,
     on_step: Callable[[int], None] | None = None,
+    max_steps: int = MAX_STEPS,
     chunk: int = 0,
 ) -> tuple[Trajectory, np.ndarray]:
     """:func:`simulate_compiled` and the kernel's ``S_*`` counters ``(8,)``."""
-    total = scene.duration if duration is None else float(duration)
-    if not (math.isfinite(total) and total >= 0):
-        raise InputError("duration", duration, "must be finite and >= 0")
-    n_steps = round(total / scene.timestep)
+    n_steps = step_count(scene, duration, max_steps)
     n_bodies = len(scene.bodies)
+    messages: list[str] = []
+    overlaps = initial_overlaps(scene) if n_bodies else []
+    if overlaps:
+        messages.append(overlap_message(overlaps))
+        warnings.warn(messages[0], OverlapWarning, stacklevel=3)
     g = pack_geometry(scene.bodies, scene.static)
     poses = np.zeros((n_steps + 1, n_bodies, 3))
     twists = np.zeros((n_steps + 1, n_bodies, 3))
@@ -573,14 +640,15 @@ def run_compiled(
     twists[0] = [b.twist for b in scene.bodies]
     counts = np.zeros(n_steps, dtype=np.int64)
     penetration = np.zeros(n_steps)
-    params = _params(scene, POST_BETA, scene.baumgarte)
+    lifted = np.zeros(n_steps)
+    params = _params(scene)
     ci = np.zeros((16, 4), dtype=np.int64)
     cf = np.zeros((16, 7))
     prev_key = np.zeros(16, dtype=np.int64)
     prev_mask = np.zeros(16, dtype=np.int64)
     prev_count = np.zeros(1, dtype=np.int64)
     stats = np.zeros(8, dtype=np.int64)
-    log = np.zeros((MAX_MESSAGES, 4), dtype=np.int64)
+    log = np.zeros((MAX_MESSAGES, 5), dtype=np.int64)
     done = 0
     size = chunk if chunk > 0 else (256 if on_step is not None else n_steps)
     while done < n_steps:
@@ -588,7 +656,7 @@ def run_compiled(
         t0 = time.perf_counter()
         ci, cf, prev_key, prev_mask = run_kernel(
             g.body_i, g.body_f, g.verts, g.static_i, g.static_f, g.static_verts, params,
-            poses, twists, counts, penetration, done, stop,
+            poses, twists, counts, penetration, lifted, done, stop,
             ci, cf, prev_key, prev_mask, prev_count, stats, log,
         )  # fmt: skip
         elapsed = time.perf_counter() - t0
@@ -601,11 +669,7 @@ def run_compiled(
         scene.bodies, scene.static, poses[-1], np.zeros(n_bodies), scene.contact_distance, g
     )
     deepest = max(0.0, -float(final.phi.min())) if len(final) else 0.0
-    messages = tuple(
-        f"t = {(int(s) + 1) * scene.timestep:.6g} s: LCP of {int(n)} unknowns failed "
-        f"({_STATUS[int(code)]}: compiled Lemke, {int(its)} pivots); island stopped"
-        for s, n, code, its in log[: int(stats[S_LOGGED])]
-    )
+    messages.extend(_failure_message(row, scene.timestep) for row in log[: int(stats[S_LOGGED])])
     traj = Trajectory(
         names=scene.names,
         times=np.arange(n_steps + 1) * scene.timestep,
@@ -618,6 +682,21 @@ def run_compiled(
         lcp_failures=int(stats[S_FAILURES]),
         max_penetration=max(deepest, float(penetration.max(initial=0.0))),
         max_lcp_size=int(stats[S_MAX_SIZE]),
-        messages=messages[:MAX_MESSAGES],
+        messages=tuple(messages[:MAX_MESSAGES]),
+        correction_energy=lifted,
+        failed_steps=int(stats[S_FAILED_STEPS]),
+        initial_overlaps=tuple(overlaps),
     )
     return traj, stats
+
+
+def _failure_message(row: np.ndarray, h: float) -> str:
+    """The reference step's wording for a failed LCP logged by the kernel."""
+    step, n, code, pivots, kind = (int(x) for x in row)
+    status = _STATUS[code] if code < len(_STATUS) else "failed"
+    why = f"{status}: compiled Lemke's method ({pivots} pivots)"
+    if kind == 0:
+        text = f"LCP of {n} unknowns failed ({why}); island stopped"
+    else:
+        text = f"position-correction LCP of {n} unknowns failed ({why}); island not corrected"
+    return f"t = {(step + 1) * h:.6g} s: {text}"
