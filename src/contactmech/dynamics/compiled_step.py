@@ -7,9 +7,8 @@ the packed arrays of :mod:`.compiled_collision`:
 2. **detect** contacts with each body's speculative margin (:func:`.detect_kernel`);
 3. **islands** (union-find over body-body contacts; static geometry does not connect);
 4. **solve** each island's velocity LCP (:func:`.assemble_kernel`, :func:`.solve_kernel`),
-   warm-started from the complementary basis its contacts had in the previous step (a
-   contact is the same when it comes from the same pair, in the same place of the pair's
-   list), with the energy guard (re-solve with ``e = 0`` if the kinetic energy would grow)
+   warm-started from the complementary basis the same island had in the previous step (same
+   contacts in the same order, as the reference step's ``island_key``), with the energy guard (re-solve with ``e = 0`` if the kinetic energy would grow)
    and the failure fallback (the island's bodies stop);
 5. **integrate** ``q+ = q + h v+``;
 6. **position post-stabilisation**: per island, for the contacts
@@ -177,6 +176,45 @@ def _impulse_velocity(
 
 
 @njit(cache=True)
+def _find_island(
+    prev_trip: np.ndarray,
+    prev_isl: np.ndarray,
+    n_prev: int,
+    hint: int,
+    ci: np.ndarray,
+    order: np.ndarray,
+    kk: int,
+) -> int:
+    """Row in ``prev_trip`` where the previous step's copy of this island starts, or -1.
+
+    An island is the same as in the previous step when its contacts have the same
+    ``(body_a, body_b, static)`` in the same order (the reference step's ``island_key``);
+    its final basis, 4 bits per contact (``c_n, beta_+, beta_-, lambda`` basic) in column 3
+    of ``prev_trip``, is then the warm start. ``prev_isl (I, 2)``: first row and contact count
+    per previous island (count -1: its LCP failed, no basis). Island ``hint`` is tried first.
+    """
+    for u in range(-1, n_prev):
+        g = hint if u < 0 else u
+        if g >= n_prev or (u >= 0 and g == hint) or prev_isl[g, 1] != kk:
+            continue
+        start = prev_isl[g, 0]
+        same = True
+        for r in range(kk):
+            c = order[r]
+            row = start + r
+            if (
+                prev_trip[row, 0] != ci[c, 0]
+                or prev_trip[row, 1] != ci[c, 1]
+                or prev_trip[row, 2] != ci[c, 2]
+            ):
+                same = False
+                break
+        if same:
+            return start
+    return -1
+
+
+@njit(cache=True)
 def _island_solve(
     A: np.ndarray,
     q: np.ndarray,
@@ -312,8 +350,8 @@ def run_kernel(
     stop: int,
     ci: np.ndarray,
     cf: np.ndarray,
-    prev_key: np.ndarray,
-    prev_mask: np.ndarray,
+    prev_trip: np.ndarray,
+    prev_isl: np.ndarray,
     prev_count: np.ndarray,
     stats: np.ndarray,
     log: np.ndarray,
@@ -324,11 +362,11 @@ def run_kernel(
 
     ``params``: ``P_*`` entries (timestep, gravity, contact distance, restitution threshold,
     the post-stabilisation fraction beta, the LCP tolerance). ``ci, cf``:
-    contact buffers; ``prev_key, prev_mask, prev_count (1,)``: the previous step's contact
-    keys and complementary bases (4 bits: ``c_n, beta_+, beta_-, lambda`` basic); ``stats``:
+    contact buffers; ``prev_trip (C, 4)``, ``prev_isl (I, 2)``, ``prev_count (2,)``: the
+    previous step's warm-start state (:func:`_find_island`); ``stats``:
     ``S_*`` counters; ``log (L, 5)``: the first LCP failures ``(step, n, code, pivots,
     kind)``.
-    Returns the (possibly regrown) ``ci, cf, prev_key, prev_mask``.
+    Returns the (possibly regrown) ``ci, cf, prev_trip, prev_isl``.
     """
     n_bodies = poses.shape[1]
     h = params[P_H]
@@ -355,7 +393,8 @@ def run_kernel(
     jac = np.zeros((16, 12))
     cisl = np.zeros(16, dtype=np.int64)
     corder = np.zeros(16, dtype=np.int64)
-    mask = np.zeros(16, dtype=np.int64)
+    cur_trip = np.zeros_like(prev_trip)
+    cur_isl = np.zeros_like(prev_isl)
     bstart = np.zeros(n_bodies + 1, dtype=np.int64)
     border = np.zeros(n_bodies, dtype=np.int64)
     abuf = np.zeros(64)
@@ -394,19 +433,8 @@ def run_kernel(
         jac = _grow2(jac, k)
         cisl = _grow1(cisl, k)
         corder = _grow1(corder, k)
-        mask = _grow1(mask, k)
+        cur_trip = _grow2(cur_trip, k)
         _jacobians(ci, cf, k, pose, jac)
-        # warm start: each contact's basis of the previous step (same pair key and rank)
-        u = 0
-        first = 0
-        for c in range(k):
-            key = ci[c, 3]
-            if c == 0 or key != ci[c - 1, 3]:
-                first = c
-            while u < prev_count[0] and prev_key[u] < key:
-                u += 1
-            cand = u + (c - first)
-            mask[c] = prev_mask[cand] if cand < prev_count[0] and prev_key[cand] == key else 0
         # 3. islands
         failed_step = False
         for i in range(n_bodies):
@@ -439,6 +467,7 @@ def run_kernel(
             body_island[ci[c, 0]] = cisl[c]
             if ci[c, 1] >= 0:
                 body_island[ci[c, 1]] = cisl[c]
+        cur_isl = _grow2(cur_isl, n_isl)
         bstart[: n_isl + 1] = 0
         for i in range(n_bodies):
             if body_island[i] >= 0:
@@ -479,6 +508,7 @@ def run_kernel(
             bias = np.empty(kk)
             guess = np.zeros(n, dtype=np.bool_)
             any_e = False
+            src = _find_island(prev_trip, prev_isl, prev_count[1], g, ci, corder[cstart[g] :], kk)
             for r in range(kk):
                 c = corder[cstart[g] + r]
                 for u2 in range(12):
@@ -489,7 +519,10 @@ def run_kernel(
                 mu[r] = cf[c, 5]
                 rest[r] = cf[c, 6]
                 any_e = any_e or rest[r] > 0.0
-                bits = mask[c]
+                bits = prev_trip[src + r, 3] if src >= 0 else 0
+                cur_trip[cstart[g] + r, 0] = ci[c, 0]
+                cur_trip[cstart[g] + r, 1] = ci[c, 1]
+                cur_trip[cstart[g] + r, 2] = ci[c, 2]
                 guess[r] = (bits & 1) != 0
                 guess[kk + 2 * r] = (bits & 2) != 0
                 guess[kk + 2 * r + 1] = (bits & 4) != 0
@@ -529,12 +562,14 @@ def run_kernel(
                 _log_failure(log, stats, it, n, code, its, 0)
                 failed_step = True
                 v_isl[:, :] = 0.0
-                for r in range(kk):
-                    mask[corder[cstart[g] + r]] = 0
+                cur_isl[g, 0] = cstart[g]
+                cur_isl[g, 1] = -1  # no basis to reuse
             else:
                 _impulse_velocity(jac_i, slot, w, vs, z, v_isl)
+                cur_isl[g, 0] = cstart[g]
+                cur_isl[g, 1] = kk
                 for r in range(kk):
-                    mask[corder[cstart[g] + r]] = (
+                    cur_trip[cstart[g] + r, 3] = (
                         (1 if basis[r] else 0)
                         | (2 if basis[kk + 2 * r] else 0)
                         | (4 if basis[kk + 2 * r + 1] else 0)
@@ -573,14 +608,12 @@ def run_kernel(
         lifted[it] = -energy_added + 0.0
         if failed_step:
             stats[S_FAILED_STEPS] += 1
-        # remember this step's contacts and bases for the next warm start
-        prev_key = _grow1(prev_key, k)
-        prev_mask = _grow1(prev_mask, k)
-        for c in range(k):
-            prev_key[c] = ci[c, 3]
-            prev_mask[c] = mask[c]
+        # remember this step's islands and bases for the next warm start
+        prev_trip, cur_trip = cur_trip, prev_trip
+        prev_isl, cur_isl = cur_isl, prev_isl
         prev_count[0] = k
-    return ci, cf, prev_key, prev_mask
+        prev_count[1] = n_isl
+    return ci, cf, prev_trip, prev_isl
 
 
 def _params(scene: Scene) -> np.ndarray:
@@ -644,9 +677,9 @@ def run_compiled(
     params = _params(scene)
     ci = np.zeros((16, 4), dtype=np.int64)
     cf = np.zeros((16, 7))
-    prev_key = np.zeros(16, dtype=np.int64)
-    prev_mask = np.zeros(16, dtype=np.int64)
-    prev_count = np.zeros(1, dtype=np.int64)
+    prev_trip = np.zeros((16, 4), dtype=np.int64)
+    prev_isl = np.zeros((16, 2), dtype=np.int64)
+    prev_count = np.zeros(2, dtype=np.int64)
     stats = np.zeros(8, dtype=np.int64)
     log = np.zeros((MAX_MESSAGES, 5), dtype=np.int64)
     done = 0
@@ -654,10 +687,10 @@ def run_compiled(
     while done < n_steps:
         stop = min(n_steps, done + size)
         t0 = time.perf_counter()
-        ci, cf, prev_key, prev_mask = run_kernel(
+        ci, cf, prev_trip, prev_isl = run_kernel(
             g.body_i, g.body_f, g.verts, g.static_i, g.static_f, g.static_verts, params,
             poses, twists, counts, penetration, lifted, done, stop,
-            ci, cf, prev_key, prev_mask, prev_count, stats, log,
+            ci, cf, prev_trip, prev_isl, prev_count, stats, log,
         )  # fmt: skip
         elapsed = time.perf_counter() - t0
         done = stop
