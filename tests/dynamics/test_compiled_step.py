@@ -20,8 +20,9 @@ import pytest
 
 from contactmech.constants import STANDARD_GRAVITY as G
 from contactmech.dynamics.bodies import Body, Shape, StaticGeometry
-from contactmech.dynamics.compiled_step import run_compiled, simulate_compiled
+from contactmech.dynamics.compiled_step import run_compiled, simulate_compiled, supports_compiled
 from contactmech.dynamics.simulate import OverlapWarning, Scene, Trajectory, simulate
+from contactmech.errors import InputError
 from contactmech.files.scene_file import load_scene
 
 EXAMPLES = sorted((Path(__file__).parents[2] / "src/contactmech/examples").glob("scene_*.yaml"))
@@ -32,7 +33,7 @@ FLOOR = StaticGeometry.halfplane([0.0, 0.0], [0.0, 1.0], mu=0.5)
 def both(scene: Scene) -> tuple[Trajectory, Trajectory]:
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", OverlapWarning)
-        return simulate_compiled(scene), simulate(scene)
+        return simulate_compiled(scene), simulate(scene, engine="reference")
 
 
 def assert_agree(fast: Trajectory, ref: Trajectory, tol: float = 1e-9) -> None:
@@ -145,7 +146,7 @@ def test_chunked_runs_equal_one_call() -> None:
     parts = simulate_compiled(scene, on_step=seen.append, chunk=37)
     np.testing.assert_array_equal(parts.poses, whole.poses)
     np.testing.assert_array_equal(parts.twists, whole.twists)
-    assert seen[-1] == whole.steps - 1 and len(seen) == math.ceil(whole.steps / 37)
+    assert seen == list(range(whole.steps))
 
 
 def incline(tan_theta: float, duration: float) -> Scene:
@@ -161,6 +162,23 @@ def incline(tan_theta: float, duration: float) -> Scene:
     )
     ground = StaticGeometry.halfplane([0, 0], normal, mu=0.5)
     return Scene((block,), (ground,), timestep=0.001, duration=duration)
+
+
+def test_simulate_dispatches_on_the_engine() -> None:
+    """``simulate`` runs the compiled step by default, the reference on request or when the
+    scene's LCP method is not ``auto``; a bad engine is an InputError naming it."""
+    scene = load_scene(EXAMPLES[0])
+    auto = simulate(scene, 0.1)
+    np.testing.assert_array_equal(auto.poses, simulate_compiled(scene, 0.1).poses)
+    lemke = Scene(scene.bodies, scene.static, timestep=scene.timestep, lcp_method="lemke")
+    assert not supports_compiled(lemke)
+    np.testing.assert_array_equal(
+        simulate(lemke, 0.1).poses, simulate(lemke, 0.1, engine="reference").poses
+    )
+    with pytest.raises(InputError, match="engine"):
+        simulate(scene, 0.1, engine="fast")
+    with pytest.raises(InputError, match="engine"):
+        simulate(lemke, 0.1, engine="compiled")
 
 
 def test_incline_sticks() -> None:

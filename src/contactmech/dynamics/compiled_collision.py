@@ -163,18 +163,31 @@ def _grow(ci: np.ndarray, cf: np.ndarray, need: int) -> tuple[np.ndarray, np.nda
 
 
 @njit(cache=True)
-def _put(ci, cf, k, a, b, s, key, px, py, nx, ny, phi, mu, e):  # type: ignore[no-untyped-def]
-    ci[k, 0] = a
-    ci[k, 1] = b
-    ci[k, 2] = s
-    ci[k, 3] = key
+def _put(
+    ci: np.ndarray,
+    cf: np.ndarray,
+    k: int,
+    ids: tuple[int, int, int, int],
+    px: float,
+    py: float,
+    nx: float,
+    ny: float,
+    phi: float,
+    mat: tuple[float, float],
+) -> None:
+    """Write contact ``k``: ``ids = (body_a, body_b, static, pair key)``, point, normal,
+    ``phi`` and ``mat = (mu, e)``."""
+    ci[k, 0] = ids[0]
+    ci[k, 1] = ids[1]
+    ci[k, 2] = ids[2]
+    ci[k, 3] = ids[3]
     cf[k, 0] = px
     cf[k, 1] = py
     cf[k, 2] = nx + 0.0
     cf[k, 3] = ny + 0.0
     cf[k, 4] = phi
-    cf[k, 5] = mu
-    cf[k, 6] = e
+    cf[k, 5] = mat[0]
+    cf[k, 6] = mat[1]
 
 
 @njit(cache=True)
@@ -227,7 +240,18 @@ def _max_separation(p: np.ndarray, q: np.ndarray) -> tuple[float, int]:
 
 
 @njit(cache=True)
-def _polygon_polygon(ci, cf, k, a, b, s, key, pa, pb, ra, rb, margin, mu, e):  # type: ignore[no-untyped-def]
+def _polygon_polygon(
+    ci: np.ndarray,
+    cf: np.ndarray,
+    k: int,
+    ids: tuple[int, int, int, int],
+    pa: np.ndarray,
+    pb: np.ndarray,
+    ra: float,
+    rb: float,
+    margin: float,
+    mat: tuple[float, float],
+) -> int:
     """Separating axes and reference-face clipping (:func:`~.collision.polygon_polygon`);
     writes up to two contacts from row ``k`` (the caller made room); returns the new count."""
     sep_a, face_a = _max_separation(pa, pb)
@@ -286,13 +310,29 @@ def _polygon_polygon(ci, cf, k, a, b, s, key, pa, pb, ra, rb, margin, mu, e):  #
         sd = nx * (x - r1x) + ny * (y - r1y)
         if sd < margin:
             h = sd / 2.0
-            _put(ci, cf, k, a, b, s, key, x - nx * h, y - ny * h, sign * nx, sign * ny, sd, mu, e)
+            _put(ci, cf, k, ids, x - nx * h, y - ny * h, sign * nx, sign * ny, sd, mat)
             k += 1
     return k
 
 
 @njit(cache=True)
-def _collide(ci, cf, k, a, b, s, key, kind_a, ca, ra, pa, kind_b, cb, rb, pb, nb, margin, mu, e):  # type: ignore[no-untyped-def]
+def _collide(
+    ci: np.ndarray,
+    cf: np.ndarray,
+    k: int,
+    ids: tuple[int, int, int, int],
+    kind_a: int,
+    ca: np.ndarray,
+    ra: float,
+    pa: np.ndarray,
+    kind_b: int,
+    cb: np.ndarray,
+    rb: float,
+    pb: np.ndarray,
+    nb: np.ndarray,
+    margin: float,
+    mat: tuple[float, float],
+) -> tuple[int, np.ndarray, np.ndarray]:
     """Dispatch on ``(kind_a, kind_b)`` as :data:`~.collision.NARROW_PHASE`; body ``a`` gets
     the normals. ``c*`` centres ``(2,)``, ``p*`` placed vertices ``(N, 4)``, ``nb`` the
     half-plane normal. Returns ``(count, ci, cf)`` (the buffers may have grown)."""
@@ -303,22 +343,7 @@ def _collide(ci, cf, k, a, b, s, key, kind_a, ca, ra, pa, kind_b, cb, rb, pb, nb
             phi = sd - ra
             if phi < margin:
                 h = (ra + sd) / 2.0
-                _put(
-                    ci,
-                    cf,
-                    k,
-                    a,
-                    b,
-                    s,
-                    key,
-                    ca[0] - nb[0] * h,
-                    ca[1] - nb[1] * h,
-                    nb[0],
-                    nb[1],
-                    phi,
-                    mu,
-                    e,
-                )
+                _put(ci, cf, k, ids, ca[0] - nb[0] * h, ca[1] - nb[1] * h, nb[0], nb[1], phi, mat)
                 k += 1
             return k, ci, cf
         ci, cf = _grow(ci, cf, k + pa.shape[0])
@@ -330,17 +355,13 @@ def _collide(ci, cf, k, a, b, s, key, kind_a, ca, ra, pa, kind_b, cb, rb, pb, nb
                     ci,
                     cf,
                     k,
-                    a,
-                    b,
-                    s,
-                    key,
+                    ids,
                     pa[r, 0] - h * nb[0],
                     pa[r, 1] - h * nb[1],
                     nb[0],
                     nb[1],
                     sd,
-                    mu,
-                    e,
+                    mat,
                 )
                 k += 1
         return k, ci, cf
@@ -351,7 +372,7 @@ def _collide(ci, cf, k, a, b, s, key, kind_a, ca, ra, pa, kind_b, cb, rb, pb, nb
         phi = dist - ra - rb
         if phi < margin:
             h = rb + phi / 2.0
-            _put(ci, cf, k, a, b, s, key, cb[0] + nx * h, cb[1] + ny * h, nx, ny, phi, mu, e)
+            _put(ci, cf, k, ids, cb[0] + nx * h, cb[1] + ny * h, nx, ny, phi, mat)
             k += 1
         return k, ci, cf
     if kind_a == KIND_CIRCLE:  # circle a, polygon b
@@ -359,7 +380,7 @@ def _collide(ci, cf, k, a, b, s, key, kind_a, ca, ra, pa, kind_b, cb, rb, pb, nb
         phi = dist - ra
         if phi < margin:
             h = ra + phi / 2.0
-            _put(ci, cf, k, a, b, s, key, ca[0] - nx * h, ca[1] - ny * h, nx, ny, phi, mu, e)
+            _put(ci, cf, k, ids, ca[0] - nx * h, ca[1] - ny * h, nx, ny, phi, mat)
             k += 1
         return k, ci, cf
     if kind_b == KIND_CIRCLE:  # polygon a, circle b: normal flipped
@@ -367,10 +388,10 @@ def _collide(ci, cf, k, a, b, s, key, kind_a, ca, ra, pa, kind_b, cb, rb, pb, nb
         phi = dist - rb
         if phi < margin:
             h = rb + phi / 2.0
-            _put(ci, cf, k, a, b, s, key, cb[0] - nx * h, cb[1] - ny * h, -nx, -ny, phi, mu, e)
+            _put(ci, cf, k, ids, cb[0] - nx * h, cb[1] - ny * h, -nx, -ny, phi, mat)
             k += 1
         return k, ci, cf
-    k = _polygon_polygon(ci, cf, k, a, b, s, key, pa, pb, ra, rb, margin, mu, e)
+    k = _polygon_polygon(ci, cf, k, ids, pa, pb, ra, rb, margin, mat)
     return k, ci, cf
 
 
@@ -441,10 +462,7 @@ def detect_kernel(
             ci,
             cf,
             k,
-            i,
-            j,
-            -1,
-            code,
+            (i, j, -1, code),
             body_i[i, 0],
             poses[i, :2],
             radii[i],
@@ -455,8 +473,7 @@ def detect_kernel(
             pj,
             none,
             contact_distance + margins[i] + margins[j],
-            _friction(body_f[i, 3], body_f[j, 3]),
-            max(body_f[i, 4], body_f[j, 4]),
+            (_friction(body_f[i, 3], body_f[j, 3]), max(body_f[i, 4], body_f[j, 4])),
         )
     base = n * n
     for s in range(static_i.shape[0]):
@@ -482,10 +499,7 @@ def detect_kernel(
                 ci,
                 cf,
                 k,
-                i,
-                -1,
-                s,
-                base + s * n + i,
+                (i, -1, s, base + s * n + i),
                 body_i[i, 0],
                 poses[i, :2],
                 radii[i],
@@ -496,8 +510,7 @@ def detect_kernel(
                 pv,
                 sn,
                 contact_distance + margins[i],
-                _friction(body_f[i, 3], static_f[s, 4]),
-                max(body_f[i, 4], static_f[s, 5]),
+                (_friction(body_f[i, 3], static_f[s, 4]), max(body_f[i, 4], static_f[s, 5])),
             )
     return k, ci, cf
 

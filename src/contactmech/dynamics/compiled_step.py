@@ -8,11 +8,12 @@ the packed arrays of :mod:`.compiled_collision`:
 3. **islands** (union-find over body-body contacts; static geometry does not connect);
 4. **solve** each island's velocity LCP (:func:`.assemble_kernel`, :func:`.solve_kernel`),
    warm-started from the complementary basis the same island had in the previous step (same
-   contacts in the same order, as the reference step's ``island_key``), with the energy guard (re-solve with ``e = 0`` if the kinetic energy would grow)
-   and the failure fallback (the island's bodies stop);
+   contacts in the same order, as the reference step's ``island_key``), with the energy
+   guard (re-solve with ``e = 0`` if the kinetic energy would grow) and the failure
+   fallback (the island's bodies stop);
 5. **integrate** ``q+ = q + h v+``;
-6. **position post-stabilisation**: per island, for the contacts
-   that penetrated at the start of the step, ``phi' = phi + h J_n v+`` and the frictionless
+6. **position post-stabilisation**: per island, for the contacts that penetrated at the
+   start of the step, ``phi' = phi + h J_n v+`` and the frictionless
    LCP ``J_n W J_nᵀ p + beta min(phi', 0) >= 0 ⊥ p >= 0`` moves the poses by
    ``W J_nᵀ p`` (velocities untouched).
 
@@ -644,9 +645,9 @@ def simulate_compiled(
     """:func:`~contactmech.dynamics.simulate.simulate` through :func:`run_kernel` (the same
     arguments, checks, warnings and :class:`Trajectory`).
 
-    ``on_step(i)`` is called after the last step ``i`` of every chunk of steps: ``chunk``
-    steps each, or, by default when ``on_step`` is given, as many as take about 0.25 s
-    (without ``on_step`` the whole run is one compiled call).
+    With ``on_step`` the run goes in chunks (``chunk`` steps each, or by default as many as
+    take about 0.25 s) and ``on_step(i)`` is called for each step ``i`` of a chunk once the
+    chunk is done; without it the whole run is one compiled call.
     """
     return run_compiled(scene, duration, on_step, max_steps, chunk)[0]
 
@@ -693,11 +694,12 @@ def run_compiled(
             ci, cf, prev_trip, prev_isl, prev_count, stats, log,
         )  # fmt: skip
         elapsed = time.perf_counter() - t0
-        done = stop
         if on_step is not None:
-            on_step(done - 1)
+            for i in range(done, stop):
+                on_step(i)
             if chunk <= 0:
                 size = max(1, min(100_000, int(size * 0.25 / max(elapsed, 1e-6))))
+        done = stop
     final = detect_contacts_compiled(
         scene.bodies, scene.static, poses[-1], np.zeros(n_bodies), scene.contact_distance, g
     )

@@ -269,19 +269,40 @@ def _other(name: str) -> str:
     return name if name.startswith("static ") else f"'{name}'"
 
 
+#: ``simulate(engine=...)``: ``auto`` (compiled when the scene allows it), ``compiled``,
+#: ``reference`` (the pure-Python step of :mod:`.stewart_trinkle`).
+ENGINES = ("auto", "compiled", "reference")
+
+
 def simulate(
     scene: Scene,
     duration: float | None = None,
     on_step: Callable[[int], None] | None = None,
     max_steps: int = MAX_STEPS,
+    engine: str = "auto",
 ) -> Trajectory:
     """Run ``scene`` for ``duration`` (default ``scene.duration``) seconds.
+
+    ``engine``: ``auto`` runs the compiled step of :mod:`.compiled_step` (the loop over
+    steps in numba; same trajectory to rounding) when it supports the scene (LCP method
+    ``auto``), else this module's reference loop; ``compiled`` or ``reference`` force one.
 
     ``on_step(i)`` is called after each step (e.g. a progress bar). More than ``max_steps``
     steps (default :data:`MAX_STEPS`) are refused before the run starts
     (:func:`step_count`). Bodies overlapping at ``t = 0`` give one :class:`OverlapWarning`
     (also the first entry of ``messages``).
     """
+    if engine not in ENGINES:
+        raise InputError("engine", engine, f"must be one of {', '.join(ENGINES)}", "simulate")
+    if engine != "reference":
+        from contactmech.dynamics.compiled_step import simulate_compiled, supports_compiled
+
+        if supports_compiled(scene):
+            return simulate_compiled(scene, duration, on_step, max_steps)
+        if engine == "compiled":
+            raise InputError(
+                "engine", engine, "the compiled step needs lcp_method 'auto'", "simulate"
+            )
     n_steps = step_count(scene, duration, max_steps)
     n_bodies = len(scene.bodies)
     poses = np.zeros((n_steps + 1, n_bodies, 3))
