@@ -401,18 +401,54 @@ def _friction(mu_a: float, mu_b: float) -> float:
 
 
 @njit(cache=True)
+def _argsort(keys: np.ndarray) -> np.ndarray:
+    """Stable ascending order of ``keys (n,)`` (bottom-up merge sort; a few loops compile
+    much faster than numba's ``np.argsort``)."""
+    n = keys.shape[0]
+    a = np.arange(n)
+    b = np.empty(n, dtype=np.int64)
+    width = 1
+    while width < n:
+        for lo in range(0, n, 2 * width):
+            mid = min(lo + width, n)
+            hi = min(lo + 2 * width, n)
+            i, j, k = lo, mid, lo
+            while i < mid and j < hi:
+                if keys[a[j]] < keys[a[i]]:
+                    b[k] = a[j]
+                    j += 1
+                else:
+                    b[k] = a[i]
+                    i += 1
+                k += 1
+            while i < mid:
+                b[k] = a[i]
+                i += 1
+                k += 1
+            while j < hi:
+                b[k] = a[j]
+                j += 1
+                k += 1
+        a, b = b, a
+        width *= 2
+    return a
+
+
+@njit(cache=True)
 def _body_pairs(poses: np.ndarray, radii: np.ndarray, margins: np.ndarray) -> np.ndarray:
     """Sorted codes ``i * B + j`` (``i < j``) of overlapping bounding boxes (sort and sweep)."""
     n = poses.shape[0]
     lo = np.empty((n, 2))
     hi = np.empty((n, 2))
+    xmin = np.empty(n)
     for i in range(n):
         g = radii[i] + margins[i]
+        xmin[i] = poses[i, 0] - g
         lo[i, 0] = poses[i, 0] - g
         lo[i, 1] = poses[i, 1] - g
         hi[i, 0] = poses[i, 0] + g
         hi[i, 1] = poses[i, 1] + g
-    order = np.argsort(lo[:, 0], kind="mergesort")
+    order = _argsort(xmin)
     codes = np.empty(max(4 * n, 16), dtype=np.int64)
     m = 0
     for u in range(n):
@@ -428,7 +464,14 @@ def _body_pairs(poses: np.ndarray, radii: np.ndarray, margins: np.ndarray) -> np
                     codes = bigger
                 codes[m] = min(i, j) * n + max(i, j)
                 m += 1
-    return np.sort(codes[:m])
+    keys = np.empty(m)
+    for u in range(m):
+        keys[u] = codes[u]  # codes < B^2 are exact in float64
+    rank = _argsort(keys)
+    pairs = np.empty(m, dtype=np.int64)
+    for u in range(m):
+        pairs[u] = codes[rank[u]]
+    return pairs
 
 
 @njit(cache=True)
