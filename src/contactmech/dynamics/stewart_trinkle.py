@@ -24,6 +24,8 @@ the ``2K x K`` block of ones, unknowns ``z = (c_n, beta, lambda)``::
     | diag(mu)     -Eᵀ        0 |       | 0          |
 
 then ``v+ = v* + W (J_nᵀ c_n + Dᵀ beta)``. ``lambda`` is the sliding speed of each contact.
+When every entry of the right-hand side is ``>= -ROUNDING_SLACK max(1, |q|_inf)`` the
+answer is ``z = 0`` (no solver call; the island's bodies fly free this step).
 The contact rows come from :func:`contactmech.contact.planar_jacobian` (columns ``(n, t)``):
 body ``a`` of a contact gets ``J(p, n, c_a)``, body ``b`` gets ``J(p, -n, c_b)``, so
 ``J_n v`` is the relative normal velocity (``> 0`` separating).
@@ -62,7 +64,6 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from contactmech.contact import planar_jacobian
 from contactmech.dynamics.bodies import Body, StaticGeometry
 from contactmech.dynamics.detection import ContactSet, detect_contacts
 from contactmech.dynamics.point_mass import ContactMode
@@ -97,6 +98,11 @@ __all__ = [
 
 #: Relative slack of the energy guard (kinetic energy may not grow by more than this).
 ENERGY_SLACK = 1e-12
+#: An island LCP with ``q >= -ROUNDING_SLACK max(1, |q|_inf)`` is solved by ``z = 0`` without
+#: calling the solver: such ``q`` differ from ``q >= 0`` by rounding only (``-1e-17`` where
+#: a contact neither approaches nor slides), and on these degenerate problems Lemke's method
+#: can end on a secondary ray although ``z = 0`` solves them.
+ROUNDING_SLACK = 64 * float(np.finfo(float).eps)
 
 
 @dataclass(frozen=True, eq=False)
@@ -179,21 +185,26 @@ def contact_rows(
     """Normal and tangent rows ``J_n, J_t`` ``(K, n_dof)`` of the contacts.
 
     ``slots (B,)`` gives each body's position in the island's velocity vector (``-1`` if
-    absent); body ``i`` occupies entries ``3 slot .. 3 slot + 2``.
+    absent); body ``i`` occupies entries ``3 slot .. 3 slot + 2``. Body ``a`` of a contact
+    gets the columns of :func:`~contactmech.contact.planar_jacobian` ``(p, n, c_a)``:
+    ``(n, r_a x n)`` and ``(t, r_a x t)`` with ``t = (-n_y, n_x)``, ``r_a = p - c_a``; body
+    ``b`` gets those of ``(p, -n, c_b)``, i.e. ``(-n, r_b x -n)`` and ``(-t, r_b x -t)``.
     """
     k = len(contacts)
     jn = np.zeros((k, n_dof))
     jt = np.zeros((k, n_dof))
-    for c in range(k):
-        p, n = contacts.point[c], contacts.normal[c]
-        for body, normal in ((contacts.body_a[c], n), (contacts.body_b[c], -n)):
-            if body < 0:
-                continue
-            j = planar_jacobian(p, normal, poses[body, :2])
-            s = 3 * int(slots[body])
-            jn[c, s : s + 3] = j[:, 0]
-            jt[c, s : s + 3] = j[:, 1]
-    return jn, jt
+    n = contacts.normal
+    t = np.column_stack([-n[:, 1], n[:, 0]])
+    rows = np.arange(k)
+    for bodies, sign in ((contacts.body_a, 1.0), (contacts.body_b, -1.0)):
+        has = bodies >= 0
+        r = contacts.point[has] - poses[bodies[has], :2]
+        col = 3 * slots[bodies[has]]
+        for out, axis in ((jn, sign * n[has]), (jt, sign * t[has])):
+            out[rows[has], col] = axis[:, 0]
+            out[rows[has], col + 1] = axis[:, 1]
+            out[rows[has], col + 2] = cross2(r, axis)
+    return jn + 0.0, jt + 0.0
 
 
 def contact_bias(
@@ -432,8 +443,10 @@ def _island_lcp(
     e = sub.restitution if restitution else np.zeros_like(sub.restitution)
     bias = contact_bias(sub.phi, vn, e, settings.timestep, settings.restitution_threshold)
     a, q = lcp_matrices(w, vs, jn, jt, bias, sub.mu)
-    result = solve_lcp(settings, a, q, guess)
     scale = max(1.0, float(np.abs(q).max()))
+    if np.all(q >= -ROUNDING_SLACK * scale):  # z = 0 solves it up to the rounding of q
+        return np.zeros(len(q)), "", 0, scale, np.zeros(len(q), dtype=bool)
+    result = solve_lcp(settings, a, q, guess)
     iterations = int(result.iterations)
     if not result.success:
         return None, f"{result.status.value}: {result.message}", iterations, scale, None
