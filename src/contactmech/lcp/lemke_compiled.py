@@ -20,6 +20,10 @@ pivoting) and returned at once, with ``pivots = 0``, if ``z_B >= 0`` and
 ``w_N = (M z + q)_N >= 0`` within :data:`WARM_START_TOL` (relative, scaled as in
 :mod:`contactmech.lcp.certificate`); otherwise Lemke's method runs from the start.
 
+The small helpers are inlined into their callers (``inline="always"``): a call between
+compiled functions passes every array with reference counting, which costs more than a
+pivot of a small tableau, and fewer separately compiled functions compile faster.
+
 Variables are numbered as in the reference: ``w_i`` is ``i``, ``z_i`` is ``n + i`` and the
 artificial ``z0`` is ``2n``.
 
@@ -167,7 +171,7 @@ def warm_start(M: np.ndarray, q: np.ndarray, warm_basis: np.ndarray, z: np.ndarr
     return True
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def _binv(T: np.ndarray, colpos: np.ndarray, rowpos: np.ndarray, i: int, j: int) -> float:
     """Entry ``(i, j)`` of ``B^{-1}`` (the tableau column of ``w_j``, row ``i``)."""
     c = colpos[j]
@@ -176,7 +180,7 @@ def _binv(T: np.ndarray, colpos: np.ndarray, rowpos: np.ndarray, i: int, j: int)
     return 1.0 if rowpos[j] == i else 0.0
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def _lex_leaving_row(
     T: np.ndarray,
     col: np.ndarray,
@@ -217,7 +221,7 @@ def _lex_leaving_row(
     return cand[0]
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def _pivot(T: np.ndarray, r: int, c: int, row: np.ndarray) -> None:
     """Exchange pivot of the condensed tableau on row ``r``, column ``c`` (in place).
 
@@ -246,7 +250,7 @@ def _pivot(T: np.ndarray, r: int, c: int, row: np.ndarray) -> None:
         T[i, c] = 0.0 - f * inv
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def _exchange(
     rowlabel: np.ndarray,
     collabel: np.ndarray,
@@ -276,26 +280,31 @@ def _lemke_pivoting(
     width = n + 2
     rhs = n + 1
     artificial = 2 * n
-    T = np.empty((n, width))
+    work = np.empty(n * width + 2 * n + width)  # one allocation: T, key, col, row
+    T = work[: n * width].reshape((n, width))
+    key = work[n * width : n * width + n]
+    col = work[n * width + n : n * width + 2 * n]
+    row = work[n * width + 2 * n :]
+    labels = np.empty(6 * n + 3, np.int64)  # one allocation for the bookkeeping
+    rowlabel = labels[:n]
+    collabel = labels[n : 2 * n + 1]
+    rowpos = labels[2 * n + 1 : 4 * n + 2]
+    colpos = labels[4 * n + 2 :]
+    cand = np.empty(n, np.int64)
     for i in range(n):
         for j in range(n):
             T[i, j] = -M[i, j]
         T[i, n] = -d[i]
         T[i, rhs] = q[i]
-    rowlabel = np.arange(n)  # w_i basic in row i
-    collabel = np.empty(n + 1, np.int64)
-    rowpos = np.full(2 * n + 1, -1, np.int64)
-    colpos = np.full(2 * n + 1, -1, np.int64)
+    rowpos[:] = -1
+    colpos[:] = -1
     for i in range(n):
+        rowlabel[i] = i  # w_i basic in row i
         rowpos[i] = i
         collabel[i] = n + i
         colpos[n + i] = i
     collabel[n] = artificial
     colpos[artificial] = n
-    cand = np.empty(n, np.int64)
-    key = np.empty(n)
-    col = np.empty(n)
-    row = np.empty(width)
 
     # first pivot: z0 enters; the lexicographically smallest [q_i, e_i] / d_i leaves
     for i in range(n):
@@ -391,24 +400,41 @@ def lemke_compiled(
         ``(n,)`` bool, which ``z_i`` are basic in the final basis (for the next warm start).
     """
     n = q.shape[0]
-    z = np.zeros(n)
-    basis = np.zeros(n, np.bool_)
+    z = np.empty(n)
+    basis = np.empty(n, np.bool_)
+    code, pivots = _lemke_into(M, q, d, max_pivots, warm_basis, z, basis)
+    return z, code, pivots, basis
+
+
+@numba.njit(cache=True, inline="always")
+def _lemke_into(
+    M: np.ndarray,
+    q: np.ndarray,
+    d: np.ndarray,
+    max_pivots: int,
+    warm_basis: np.ndarray,
+    z: np.ndarray,
+    basis: np.ndarray,
+) -> tuple[int, int]:
+    """:func:`lemke_compiled` writing into ``z`` and ``basis``; ``warm_basis`` may be empty."""
+    n = q.shape[0]
     q_min = np.inf
     for i in range(n):
         q_min = min(q_min, q[i])
+        z[i] = 0.0
+        basis[i] = False
     if n == 0 or q_min >= 0.0:
-        return z, CODE_SOLVED, 0, basis
+        return CODE_SOLVED, 0
     guessed = False
-    for i in range(n):
+    for i in range(warm_basis.shape[0]):
         if warm_basis[i]:
             guessed = True
             break
     if guessed and warm_start(M, q, warm_basis, z):
         for i in range(n):
             basis[i] = warm_basis[i]
-        return z, CODE_SOLVED, 0, basis
-    code, pivots = _lemke_pivoting(M, q, d, max_pivots, z, basis)
-    return z, code, pivots, basis
+        return CODE_SOLVED, 0
+    return _lemke_pivoting(M, q, d, max_pivots, z, basis)
 
 
 FLAG_M_NOT_FINITE = 1
@@ -432,47 +458,50 @@ def lemke_certified(
     d: np.ndarray,
     max_pivots: int,
     warm_basis: np.ndarray,
-    z: np.ndarray,
-    w: np.ndarray,
+    zw: np.ndarray,
     basis: np.ndarray,
 ) -> tuple[int, int, float, float, float, int]:
     """Input check, :func:`lemke_compiled` and the certificate, in one compiled call.
 
     ``d`` may be empty (the covering vector ``e``) and ``warm_basis`` empty (no guess). The
-    answer is written into ``z``, ``w = M z + q`` and ``basis`` (``(n,)`` each, float, float,
-    bool: output arrays given by the caller, since returning new arrays to Python costs a
-    microsecond each). Returns ``(code, pivots, r, rho, projection_error, flags)`` with the
-    certificate of :func:`contactmech.lcp.certificate.certificate_compiled` and ``flags`` a
-    sum of the ``FLAG_*`` constants of this module.
+    answer is written into ``zw`` (``(2n,)`` float: ``z`` then ``w = M z + q``) and ``basis``
+    (``(n,)`` bool), output arrays given by the caller (returning new arrays to Python costs
+    more than allocating them there). Returns ``(code, pivots, r, rho, projection_error,
+    flags)``: the certificate of :func:`contactmech.lcp.certificate.certificate_compiled`,
+    and ``flags`` a sum of the ``FLAG_*`` constants of this module.
     """
     n = q.shape[0]
+    z = zw[:n]
+    w = zw[n:]
     flags = 0
+    bad = False  # x - x is 0 for a finite x, NaN otherwise: a branch-free, vectorisable test
     for i in range(n):
         for j in range(n):
-            if not math.isfinite(M[i, j]):
-                flags |= FLAG_M_NOT_FINITE
+            bad |= M[i, j] - M[i, j] != 0.0
+    if bad:
+        flags |= FLAG_M_NOT_FINITE
+    for i in range(n):
         if not math.isfinite(q[i]):
             flags |= FLAG_Q_NOT_FINITE
     if flags != 0:
         return CODE_SOLVED, 0, 0.0, 0.0, 0.0, flags
     if d.shape[0] == 0:
         d = np.ones(n)
-    guessed = warm_basis.shape[0] != 0
-    if not guessed:
-        warm_basis = np.zeros(n, np.bool_)
+    code, pivots = _lemke_into(M, q, d, max_pivots, warm_basis, z, basis)
     q_min = np.inf
     for i in range(n):
         q_min = min(q_min, q[i])
-    z_out, code, pivots, basis_out = lemke_compiled(M, q, d, max_pivots, warm_basis)
     if n == 0 or q_min >= 0.0:
         flags |= FLAG_TRIVIAL
-    elif guessed:
-        flags |= FLAG_WARM if pivots == 0 else FLAG_WARM_REJECTED
+    else:
+        for i in range(warm_basis.shape[0]):
+            if warm_basis[i]:  # a guess was given
+                flags |= FLAG_WARM if pivots == 0 else FLAG_WARM_REJECTED
+                break
     for i in range(n):
-        if not math.isfinite(z_out[i]):
+        if not math.isfinite(z[i]):
             flags |= FLAG_Z_NOT_FINITE
-    for i in range(n):
-        z[i] = 0.0 if flags & FLAG_Z_NOT_FINITE else z_out[i]
-        basis[i] = basis_out[i]
+    if flags & FLAG_Z_NOT_FINITE:
+        z[:] = 0.0
     r, rho, proj = certificate_compiled(M, q, z, w)
     return code, pivots, r, rho, proj, flags
