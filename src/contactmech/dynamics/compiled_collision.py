@@ -405,7 +405,9 @@ def _argsort(keys: np.ndarray) -> np.ndarray:
     """Stable ascending order of ``keys (n,)`` (bottom-up merge sort; a few loops compile
     much faster than numba's ``np.argsort``)."""
     n = keys.shape[0]
-    a = np.arange(n)
+    a = np.empty(n, dtype=np.int64)
+    for i in range(n):
+        a[i] = i
     b = np.empty(n, dtype=np.int64)
     width = 1
     while width < n:
@@ -496,38 +498,30 @@ def detect_kernel(
     radii = body_f[:, 0]
     none = np.zeros(2)
     codes = _body_pairs(poses, radii, margins)
-    for code in codes:
-        i = code // n
-        j = code - i * n
-        pi = world[body_i[i, 1] : body_i[i, 1] + body_i[i, 2]]
-        pj = world[body_i[j, 1] : body_i[j, 1] + body_i[j, 2]]
-        k, ci, cf = _collide(
-            ci,
-            cf,
-            k,
-            (i, j, -1, code),
-            body_i[i, 0],
-            poses[i, :2],
-            radii[i],
-            pi,
-            body_i[j, 0],
-            poses[j, :2],
-            radii[j],
-            pj,
-            none,
-            contact_distance + margins[i] + margins[j],
-            (_friction(body_f[i, 3], body_f[j, 3]), max(body_f[i, 4], body_f[j, 4])),
-        )
-    base = n * n
-    for s in range(static_i.shape[0]):
-        kind = static_i[s, 0]
-        sp = static_f[s, 0:2]
-        sn = static_f[s, 2:4]
-        pv = static_verts[static_i[s, 1] : static_i[s, 1] + static_i[s, 2]]
-        for i in range(n):
+    m = codes.shape[0]
+    # one loop (one narrow-phase call site, less to compile): the body pairs in order, then
+    # each static geometry s against the bodies near it
+    for u in range(m + static_i.shape[0] * n):
+        if u < m:
+            i = codes[u] // n
+            j = codes[u] - i * n
+            ids = (i, j, -1, codes[u])
+            kind_b = body_i[j, 0]
+            cb = poses[j, :2]
+            rb = radii[j]
+            pb = world[body_i[j, 1] : body_i[j, 1] + body_i[j, 2]]
+            nb = none
+            margin = contact_distance + margins[i] + margins[j]
+            mat = (_friction(body_f[i, 3], body_f[j, 3]), max(body_f[i, 4], body_f[j, 4]))
+        else:
+            s = (u - m) // n
+            i = (u - m) - s * n
+            kind_b = static_i[s, 0]
+            cb = static_f[s, 0:2]
+            nb = static_f[s, 2:4]
             g = radii[i] + margins[i]
-            if kind == KIND_HALFPLANE:
-                reach = (poses[i, 0] - sp[0]) * sn[0] + (poses[i, 1] - sp[1]) * sn[1]
+            if kind_b == KIND_HALFPLANE:
+                reach = (poses[i, 0] - cb[0]) * nb[0] + (poses[i, 1] - cb[1]) * nb[1]
                 if not reach - radii[i] - margins[i] < contact_distance:
                     continue
             elif not (
@@ -537,24 +531,16 @@ def detect_kernel(
                 and static_f[s, 7] <= poses[i, 1] + g
             ):
                 continue
-            pi = world[body_i[i, 1] : body_i[i, 1] + body_i[i, 2]]
-            k, ci, cf = _collide(
-                ci,
-                cf,
-                k,
-                (i, -1, s, base + s * n + i),
-                body_i[i, 0],
-                poses[i, :2],
-                radii[i],
-                pi,
-                kind,
-                sp,
-                static_f[s, 10],
-                pv,
-                sn,
-                contact_distance + margins[i],
-                (_friction(body_f[i, 3], static_f[s, 4]), max(body_f[i, 4], static_f[s, 5])),
-            )
+            ids = (i, -1, s, n * n + s * n + i)
+            rb = static_f[s, 10]
+            pb = static_verts[static_i[s, 1] : static_i[s, 1] + static_i[s, 2]]
+            margin = contact_distance + margins[i]
+            mat = (_friction(body_f[i, 3], static_f[s, 4]), max(body_f[i, 4], static_f[s, 5]))
+        pa = world[body_i[i, 1] : body_i[i, 1] + body_i[i, 2]]
+        k, ci, cf = _collide(
+            ci, cf, k, ids, body_i[i, 0], poses[i, :2], radii[i], pa,
+            kind_b, cb, rb, pb, nb, margin, mat,
+        )  # fmt: skip
     return k, ci, cf
 
 

@@ -45,7 +45,10 @@ def solve_kernel(
     whether the guessed basis was the answer.
     """
     n = q.shape[0]
-    if n == 0 or q.min() >= 0.0:
+    low = np.inf
+    for i in range(n):
+        low = min(low, q[i])
+    if low >= 0.0:
         z[:] = 0.0
         basis[:] = False
         return CODE_SOLVED, 0, False
@@ -55,7 +58,9 @@ def solve_kernel(
     code = CODE_RAY
     warm = False
     for attempt in range(2):
-        d = np.ones(n) if attempt == 0 else np.arange(1.0, n + 1.0) / n
+        d = np.empty(n)
+        for i in range(n):
+            d[i] = 1.0 if attempt == 0 else (i + 1.0) / n  # e, then a ramp
         zz, code, its, bb = lemke_compiled(A, q, d, limit, guess)
         warm = attempt == 0 and its == 0
         pivots += its

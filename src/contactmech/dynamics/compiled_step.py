@@ -135,19 +135,21 @@ def _bias(phi: float, vn: float, e: float, h: float, threshold: float) -> float:
 
 
 @njit(cache=True)
-def _grow1(a: np.ndarray, need: int) -> np.ndarray:
-    if need <= a.shape[0]:
+def _grow_int(a: np.ndarray, rows: int) -> np.ndarray:
+    """``a (R, C)`` int64, or a copy with at least ``rows`` rows (contents kept)."""
+    if rows <= a.shape[0]:
         return a
-    b = np.zeros(max(need, 2 * a.shape[0]), dtype=a.dtype)
+    b = np.zeros((max(rows, 2 * a.shape[0]), a.shape[1]), dtype=np.int64)
     b[: a.shape[0]] = a
     return b
 
 
 @njit(cache=True)
-def _grow2(a: np.ndarray, need: int) -> np.ndarray:
-    if need <= a.shape[0]:
+def _grow_float(a: np.ndarray, rows: int) -> np.ndarray:
+    """``a (R, C)`` float64, or a copy with at least ``rows`` rows (contents kept)."""
+    if rows <= a.shape[0]:
         return a
-    b = np.zeros((max(need, 2 * a.shape[0]), a.shape[1]), dtype=a.dtype)
+    b = np.zeros((max(rows, 2 * a.shape[0]), a.shape[1]))
     b[: a.shape[0]] = a
     return b
 
@@ -289,8 +291,12 @@ def _post_stabilise(
     block is ``J_n W J_nᵀ``). Returns ``(code, pivots, p)`` of the correction LCP of ``p``
     unknowns (``code`` 0 also when nothing needed correcting; on failure ``dq`` is zero)."""
     dq[:, :] = 0.0
-    pen = np.flatnonzero(phi < 0.0)
-    m = pen.shape[0]
+    pen = np.empty(phi.shape[0], dtype=np.int64)
+    m = 0
+    for c in range(phi.shape[0]):
+        if phi[c] < 0.0:
+            pen[m] = c
+            m += 1
     if m == 0:
         return CODE_SOLVED, 0, 0
     q = np.empty(m)
@@ -384,21 +390,20 @@ def run_kernel(
     v_star = np.empty((n_bodies, 3))
     v_new = np.empty((n_bodies, 3))
     margins = np.empty(n_bodies)
-    world = np.zeros_like(verts)
+    world = np.zeros((verts.shape[0], 4))
     parent = np.empty(n_bodies, dtype=np.int64)
     island_of_root = np.empty(n_bodies, dtype=np.int64)
     body_island = np.empty(n_bodies, dtype=np.int64)
-    slot_of = np.full(n_bodies, -1, dtype=np.int64)
+    slot_of = -np.ones(n_bodies, dtype=np.int64)
     dq_all = np.zeros((n_bodies, 3))
     moved = np.zeros(n_bodies, dtype=np.bool_)
     jac = np.zeros((16, 12))
-    cisl = np.zeros(16, dtype=np.int64)
-    corder = np.zeros(16, dtype=np.int64)
-    cur_trip = np.zeros_like(prev_trip)
-    cur_isl = np.zeros_like(prev_isl)
+    order = np.zeros((16, 2), dtype=np.int64)  # per contact: island, place in island order
+    cur_trip = np.zeros((prev_trip.shape[0], 4), dtype=np.int64)
+    cur_isl = np.zeros((prev_isl.shape[0], 2), dtype=np.int64)
     bstart = np.zeros(n_bodies + 1, dtype=np.int64)
     border = np.zeros(n_bodies, dtype=np.int64)
-    abuf = np.zeros(64)
+    abuf = np.zeros((64, 1))
     for it in range(start, stop):
         pose = poses[it]
         twist = twists[it]
@@ -431,10 +436,9 @@ def run_kernel(
         for c in range(k):
             deepest = max(deepest, -cf[c, 4])
         penetration[it] = deepest
-        jac = _grow2(jac, k)
-        cisl = _grow1(cisl, k)
-        corder = _grow1(corder, k)
-        cur_trip = _grow2(cur_trip, k)
+        jac = _grow_float(jac, k)
+        order = _grow_int(order, k)
+        cur_trip = _grow_int(cur_trip, k)
         _jacobians(ci, cf, k, pose, jac)
         # 3. islands
         failed_step = False
@@ -455,27 +459,29 @@ def run_kernel(
             if island_of_root[r] < 0:
                 island_of_root[r] = n_isl
                 n_isl += 1
-            cisl[c] = island_of_root[r]
+            order[c, 0] = island_of_root[r]
         cstart = np.zeros(n_isl + 1, dtype=np.int64)
         for c in range(k):
-            cstart[cisl[c] + 1] += 1
+            cstart[order[c, 0] + 1] += 1
         for g in range(n_isl):
             cstart[g + 1] += cstart[g]
-        fill = cstart[:n_isl].copy()
+        fill = np.empty(n_isl, dtype=np.int64)
+        fill[:] = cstart[:n_isl]
         for c in range(k):
-            corder[fill[cisl[c]]] = c
-            fill[cisl[c]] += 1
-            body_island[ci[c, 0]] = cisl[c]
+            order[fill[order[c, 0]], 1] = c
+            fill[order[c, 0]] += 1
+            body_island[ci[c, 0]] = order[c, 0]
             if ci[c, 1] >= 0:
-                body_island[ci[c, 1]] = cisl[c]
-        cur_isl = _grow2(cur_isl, n_isl)
+                body_island[ci[c, 1]] = order[c, 0]
+        cur_isl = _grow_int(cur_isl, n_isl)
         bstart[: n_isl + 1] = 0
         for i in range(n_bodies):
             if body_island[i] >= 0:
                 bstart[body_island[i] + 1] += 1
         for g in range(n_isl):
             bstart[g + 1] += bstart[g]
-        bfill = bstart[:n_isl].copy()
+        bfill = np.empty(n_isl, dtype=np.int64)
+        bfill[:] = bstart[:n_isl]
         for i in range(n_bodies):
             g = body_island[i]
             if g >= 0:
@@ -509,9 +515,9 @@ def run_kernel(
             bias = np.empty(kk)
             guess = np.zeros(n, dtype=np.bool_)
             any_e = False
-            src = _find_island(prev_trip, prev_isl, prev_count[1], g, ci, corder[cstart[g] :], kk)
+            src = _find_island(prev_trip, prev_isl, prev_count[1], g, ci, order[cstart[g] :, 1], kk)
             for r in range(kk):
-                c = corder[cstart[g] + r]
+                c = order[cstart[g] + r, 1]
                 for u2 in range(12):
                     jac_i[r, u2] = jac[c, u2]
                 slot[r, 0] = slot_of[ci[c, 0]]
@@ -539,7 +545,7 @@ def run_kernel(
                         acc += jac_i[r, 6 * e + d] * v0[s, d]
                 vn0[r] = acc
                 bias[r] = _bias(phi[r], acc, rest[r], h, threshold)
-            abuf = _grow1(abuf, n * n)
+            abuf = _grow_float(abuf, n * n)
             A = abuf[: n * n].reshape((n, n))
             q = np.empty(n)
             assemble_kernel(jac_i, slot, w, vs, bias, mu, A, q)
