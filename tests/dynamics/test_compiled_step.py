@@ -228,3 +228,35 @@ def test_bounce_apexes_follow_e_to_the_2k() -> None:
         apex = traj.poses[bounce[k - 1] + 1 : bounce[k] + 1, 0, 1].max() - r
         expected = height * e ** (2 * k)
         assert abs(apex - expected) <= (1 + e) * (-vy[bounce[k - 1]]) * h + k * G * h * h
+
+
+def test_failed_lcps_are_counted_and_stop_the_island(monkeypatch) -> None:
+    """A failing solve (here: a certificate tolerance no answer can meet) is counted, its
+    message kept, and the island's bodies stop for the step, as in the reference step;
+    the body without contacts flies on."""
+    import contactmech.dynamics.compiled_step as cs
+
+    params = cs._params
+
+    def failing(scene: Scene) -> np.ndarray:
+        p = params(scene)
+        p[cs.P_TOL] = -1.0
+        return p
+
+    monkeypatch.setattr(cs, "_params", failing)
+    box = Body("box", Shape.box(0.2, 0.1), 1.0, position=[0, 0.05], velocity=[1, 0])
+    free = Body("free", Shape.circle(0.1), 1.0, position=[5, 5])
+    traj = simulate_compiled(Scene((box, free), (FLOOR,), timestep=0.01, duration=0.05))
+    assert traj.lcp_failures == 5 and traj.failed_steps == 5
+    assert traj.messages[0].startswith("t = 0.01 s: LCP of 8 unknowns failed (failed_check")
+    assert traj.messages[0].endswith("island stopped")
+    assert np.all(traj.twists[1:, 0] == 0.0)
+    assert traj.twists[-1, 1, 1] == pytest.approx(-G * 0.05)
+
+
+def test_empty_and_zero_length_runs() -> None:
+    """No steps: the reference's one-sample trajectory; no bodies: steps of nothing."""
+    scene = load_scene(EXAMPLES[0])
+    assert_agree(simulate_compiled(scene, 0.0), simulate(scene, 0.0, engine="reference"))
+    empty = simulate_compiled(Scene((), (FLOOR,), duration=0.01))
+    assert empty.poses.shape == (11, 0, 3) and empty.lcp_failures == 0

@@ -676,8 +676,8 @@ def run_compiled(
     g = pack_geometry(scene.bodies, scene.static)
     poses = np.zeros((n_steps + 1, n_bodies, 3))
     twists = np.zeros((n_steps + 1, n_bodies, 3))
-    poses[0] = [b.pose for b in scene.bodies]
-    twists[0] = [b.twist for b in scene.bodies]
+    poses[0] = np.array([b.pose for b in scene.bodies]).reshape(n_bodies, 3)
+    twists[0] = np.array([b.twist for b in scene.bodies]).reshape(n_bodies, 3)
     counts = np.zeros(n_steps, dtype=np.int64)
     penetration = np.zeros(n_steps)
     lifted = np.zeros(n_steps)
