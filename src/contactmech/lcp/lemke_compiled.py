@@ -6,13 +6,19 @@
 and tie tolerances, the same lexicographic keys, hence the same pivot counts and the same
 answers (the arithmetic of each pivot is the reference's, operation for operation).
 
-What differs is the storage. The reference keeps the full tableau ``B^{-1} [I, -M, -d, q]``
-(``n x (2n + 2)``). Here only the ``n + 1`` nonbasic columns and the right-hand side are kept
-(the condensed or "exchange" tableau of Tucker; Cottle-Pang-Stone §4.1): a basic column is a
-unit vector, and a pivot exchanges the labels of one row and one column. A pivot therefore
-costs ``n (n + 2)`` multiply-adds instead of ``n (2n + 2)``. The lexicographic test reads the
-rows of ``B^{-1}`` (the columns of the ``w`` variables): a nonbasic ``w_j`` has its column in
-the condensed tableau, a basic one is the unit vector of its row.
+What differs is the storage and the order of the work. The reference keeps the full
+tableau ``B^{-1} [I, -M, -d, q]`` (``n x (2n + 2)``) and updates all of it at every pivot.
+Here only the ``n + 1`` nonbasic columns and the right-hand side are kept (the condensed or
+"exchange" tableau of Tucker; Cottle-Pang-Stone §4.1: a basic column is a unit vector, and a
+pivot exchanges the labels of one row and one column), and a column is updated only when it
+is read: a pivot needs just the entering column and the right-hand side, so each pivot is
+recorded and a column, when it enters (or when the lexicographic test reads a column of
+``B^{-1}``), catches up on the pivots it missed, entry by entry with the reference's
+operations in the reference's order. On a random P-matrix of size 40 that is about a
+quarter of the reference's multiply-adds; on the sparse Stewart-Trinkle LCPs of stacks, far
+less. The lexicographic test reads the rows of ``B^{-1}`` (the columns of the ``w``
+variables): a nonbasic ``w_j`` has its column in the condensed tableau, a basic one is the
+unit vector of its row.
 
 Warm start: given a guess of which ``z_i`` are basic (``warm_basis``), the complementary
 basic solution ``M_BB z_B = -q_B``, ``z_N = 0`` is computed (one LU solve with partial
@@ -21,8 +27,8 @@ pivoting) and returned at once, with ``pivots = 0``, if ``z_B >= 0`` and
 :mod:`contactmech.lcp.certificate`); otherwise Lemke's method runs from the start.
 
 The small helpers are inlined into their callers (``inline="always"``): a call between
-compiled functions passes every array with reference counting, which costs more than a
-pivot of a small tableau, and fewer separately compiled functions compile faster.
+compiled functions passes every array with reference counting, which costs more than the
+catch-up of a short column.
 
 Variables are numbered as in the reference: ``w_i`` is ``i``, ``z_i`` is ``n + i`` and the
 artificial ``z0`` is ``2n``.
@@ -172,130 +178,100 @@ def warm_start(M: np.ndarray, q: np.ndarray, warm_basis: np.ndarray, z: np.ndarr
 
 
 @numba.njit(cache=True, inline="always")
-def _binv(T: np.ndarray, colpos: np.ndarray, rowpos: np.ndarray, i: int, j: int) -> float:
-    """Entry ``(i, j)`` of ``B^{-1}`` (the tableau column of ``w_j``, row ``i``)."""
-    c = colpos[j]
-    if c >= 0:
-        return T[i, c]
-    return 1.0 if rowpos[j] == i else 0.0
+def _catch_up(
+    C: np.ndarray,
+    slot: int,
+    current: np.ndarray,
+    recorded: int,
+    M: np.ndarray,
+    var: int,
+    eta_row: np.ndarray,
+    eta_pivot: np.ndarray,
+    eta_factor: np.ndarray,
+) -> None:
+    """Bring column ``slot`` of ``C`` up to date with the ``recorded`` pivots.
 
-
-@numba.njit(cache=True, inline="always")
-def _lex_leaving_row(
-    T: np.ndarray,
-    col: np.ndarray,
-    cand: np.ndarray,
-    ncand: int,
-    colpos: np.ndarray,
-    rowpos: np.ndarray,
-    key: np.ndarray,
-) -> int:
-    """The reference's ``_leaving_row``: lexicographic minimum ratio over ``cand[:ncand]``.
-
-    Keys in order: the right-hand side over ``col``, then ``B^{-1}[i, j] / col_i`` for
-    ``j = 0..n-1``; each key keeps the rows within the tie tolerance of its minimum. The
-    candidates are filtered in place (order kept), ``key`` is scratch space.
+    A ``z_j`` column never read yet (``current = -1``) starts as ``-M[:, j]`` (the column of
+    the initial tableau; ``w`` and ``z0`` columns start filled). Each missed pivot ``t`` then
+    does what the reference's pivot does to this column: row ``r`` divided by the pivot,
+    every other row ``i`` minus ``f_i`` times it (``f``: the entering column before the
+    pivot, ``f_r = 0``).
     """
-    n = T.shape[0]
-    rhs = T.shape[1] - 1
-    for key_col in range(-1, n):
-        best = np.inf
-        for a in range(ncand):
-            i = cand[a]
-            if key_col < 0:
-                k = T[i, rhs] / col[i]
-            else:
-                k = _binv(T, colpos, rowpos, i, key_col) / col[i]
-            key[a] = k
-            if k < best:
-                best = k
-        bound = best + LEMKE_TIE_TOL * max(1.0, abs(best))
-        kept = 0
-        for a in range(ncand):
-            if key[a] <= bound:
-                cand[kept] = cand[a]
-                kept += 1
-        ncand = kept
-        if ncand == 1:
-            break
-    return cand[0]
-
-
-@numba.njit(cache=True, inline="always")
-def _pivot(T: np.ndarray, r: int, c: int, row: np.ndarray) -> None:
-    """Exchange pivot of the condensed tableau on row ``r``, column ``c`` (in place).
-
-    The same arithmetic as the reference's full-tableau pivot: row ``r`` divided by the
-    pivot ``p``, the other rows minus their entry of column ``c`` times the new row ``r``;
-    column ``c`` then holds the leaving variable's column (``1/p`` in row ``r``). ``row``
-    (``(n + 2,)`` scratch) gets a copy of the new row ``r``: reading it from ``T`` while
-    writing other rows of ``T`` would keep the compiler from vectorising the update.
-    """
-    n, width = T.shape
-    p = T[r, c]
-    inv = 1.0 / p
-    for j in range(width):
-        row[j] = T[r, j] / p
-    row[c] = inv
-    for j in range(width):
-        T[r, j] = row[j]
-    for i in range(n):
-        if i == r:
-            continue
-        f = T[i, c]
-        if f == 0.0:
-            continue
-        for j in range(width):  # column c is overwritten below: no branch in this loop
-            T[i, j] -= f * row[j]
-        T[i, c] = 0.0 - f * inv
-
-
-@numba.njit(cache=True, inline="always")
-def _exchange(
-    rowlabel: np.ndarray,
-    collabel: np.ndarray,
-    rowpos: np.ndarray,
-    colpos: np.ndarray,
-    r: int,
-    c: int,
-) -> int:
-    """Swap the labels of row ``r`` and column ``c``; return the variable that left."""
-    leaving = rowlabel[r]
-    entering = collabel[c]
-    rowlabel[r] = entering
-    collabel[c] = leaving
-    rowpos[entering] = r
-    colpos[entering] = -1
-    rowpos[leaving] = -1
-    colpos[leaving] = c
-    return leaving
+    n = C.shape[1]
+    x = C[slot]
+    start = current[slot]
+    if start < 0:
+        j = var - n
+        for i in range(n):
+            x[i] = -M[i, j]
+        start = 0
+    t = start
+    while t + 1 < recorded:
+        # two pivots in one pass over x, each entry still updated first by pivot t, then
+        # by pivot t + 1: entry r2 of pivot t + 1 is needed first, so it is done ahead
+        r1 = eta_row[t]
+        r2 = eta_row[t + 1]
+        f1 = eta_factor[t]
+        f2 = eta_factor[t + 1]
+        xr1 = x[r1] / eta_pivot[t]
+        xr2 = (xr1 if r2 == r1 else x[r2] - f1[r2] * xr1) / eta_pivot[t + 1]
+        x[r1] = xr1  # f1[r1] = 0: the pass below keeps it, then applies pivot t + 1
+        for i in range(n):
+            x[i] = (x[i] - f1[i] * xr1) - f2[i] * xr2
+        x[r2] = xr2  # f2[r2] = 0: the pass left the value before the division
+        t += 2
+    if t < recorded:
+        r = eta_row[t]
+        xr = x[r] / eta_pivot[t]
+        x[r] = xr
+        f = eta_factor[t]
+        for i in range(n):
+            x[i] -= f[i] * xr
+    current[slot] = recorded
 
 
 @numba.njit(cache=True)
 def _lemke_pivoting(
     M: np.ndarray, q: np.ndarray, d: np.ndarray, max_pivots: int, z: np.ndarray, basis: np.ndarray
 ) -> tuple[int, int]:
-    """Lemke's path from the start (``min q < 0`` assumed); fills ``z`` and ``basis``."""
+    """Lemke's path from the start (``min q < 0`` assumed); fills ``z`` and ``basis``.
+
+    Storage: the ``n + 1`` nonbasic columns of the condensed tableau, column-major in
+    ``C`` (slot ``c`` holds the variable ``collabel[c]``), and the right-hand side ``rhs``.
+    A pivot needs only ``rhs`` and the entering column, so the other columns are updated
+    lazily: each pivot is recorded (row, pivot, entering column) and a column catches up on
+    the pivots it missed when it is next read (:func:`_catch_up`). Every entry still goes
+    through the reference's operations in the reference's order, so the values are the
+    same; the work drops from ``n (n + 2)`` per pivot to ``n`` per pivot a read column
+    missed. After ``n + 2`` recorded pivots every column catches up and the record restarts.
+    """
     n = q.shape[0]
-    width = n + 2
-    rhs = n + 1
     artificial = 2 * n
-    work = np.empty(n * width + 2 * n + width)  # one allocation: T, key, col, row
-    T = work[: n * width].reshape((n, width))
-    key = work[n * width : n * width + n]
-    col = work[n * width + n : n * width + 2 * n]
-    row = work[n * width + 2 * n :]
-    labels = np.empty(6 * n + 3, np.int64)  # one allocation for the bookkeeping
+    cap = n + 2
+    # two allocations for all the work space (allocating is a good part of a small solve)
+    work = np.empty((n + 1) * n + cap * n + cap + 3 * n)
+    C = work[: (n + 1) * n].reshape((n + 1, n))
+    at = (n + 1) * n
+    eta_factor = work[at : at + cap * n].reshape((cap, n))
+    at += cap * n
+    eta_pivot = work[at : at + cap]
+    rhs = work[at + cap : at + cap + n]
+    key = work[at + cap + n : at + cap + 2 * n]
+    col = work[at + cap + 2 * n :]
+    labels = np.empty(8 * n + 4 + cap, np.int64)
     rowlabel = labels[:n]
     collabel = labels[n : 2 * n + 1]
     rowpos = labels[2 * n + 1 : 4 * n + 2]
-    colpos = labels[4 * n + 2 :]
-    cand = np.empty(n, np.int64)
+    colpos = labels[4 * n + 2 : 6 * n + 3]
+    cand = labels[6 * n + 3 : 7 * n + 3]
+    current = labels[7 * n + 3 : 8 * n + 4]  # recorded pivots each slot has had (-1: none)
+    eta_row = labels[8 * n + 4 :]
     for i in range(n):
-        for j in range(n):
-            T[i, j] = -M[i, j]
-        T[i, n] = -d[i]
-        T[i, rhs] = q[i]
+        C[n, i] = -d[i]
+        rhs[i] = q[i]
+    current[:] = -1
+    current[n] = 0
+    recorded = 0
     rowpos[:] = -1
     colpos[:] = -1
     for i in range(n):
@@ -306,53 +282,119 @@ def _lemke_pivoting(
     collabel[n] = artificial
     colpos[artificial] = n
 
-    # first pivot: z0 enters; the lexicographically smallest [q_i, e_i] / d_i leaves
-    for i in range(n):
-        cand[i] = i
-    z0_row = _lex_leaving_row(T, d, cand, n, colpos, rowpos, key)
-    _pivot(T, z0_row, n, row)
-    leaving = _exchange(rowlabel, collabel, rowpos, colpos, z0_row, n)
-    pivots = 1
-    entering = leaving + n
+    pivots = 0
+    entering = artificial
     code = CODE_ITERATION_LIMIT
     while pivots < max_pivots:
         c = colpos[entering]
-        big = 0.0
-        for i in range(n):
-            col[i] = T[i, c]
-            a = abs(col[i])
-            if a > big:
-                big = a
-        threshold = LEMKE_PIVOT_TOL * max(1.0, big)
-        ncand = 0
-        best = np.inf
-        for i in range(n):
-            if col[i] > threshold:
-                cand[ncand] = i
-                ncand += 1
-                ratio = T[i, rhs] / col[i]
-                if ratio < best:
-                    best = ratio
-        if ncand == 0:
-            code = CODE_RAY
-            break
-        bound = best + LEMKE_TIE_TOL * max(1.0, abs(best))
+        _catch_up(C, c, current, recorded, M, entering, eta_row, eta_pivot, eta_factor)
+        x = C[c]
         r = -1
-        if col[z0_row] > threshold and T[z0_row, rhs] / col[z0_row] <= bound:
-            r = z0_row  # z0 leaves if it ties in the first key
+        if pivots == 0:
+            # z0 enters; the lexicographically smallest [q_i, e_i] / d_i leaves (every row is
+            # a candidate, the keys divide by d): then every w_i = q_i + d_i z0 >= 0
+            ncand = n
+            for i in range(n):
+                cand[i] = i
+                col[i] = d[i]
         else:
-            kept = 0
-            for a in range(ncand):
-                i = cand[a]
-                if T[i, rhs] / col[i] <= bound:
-                    cand[kept] = i
-                    kept += 1
-            if kept == 1:
-                r = cand[0]
-            else:  # a tie: the lexicographic keys decide
-                r = _lex_leaving_row(T, col, cand, kept, colpos, rowpos, key)
-        _pivot(T, r, c, row)
-        leaving = _exchange(rowlabel, collabel, rowpos, colpos, r, c)
+            big = 0.0
+            for i in range(n):
+                col[i] = x[i]
+                big = max(big, abs(x[i]))
+            threshold = LEMKE_PIVOT_TOL * max(1.0, big)
+            ncand = 0
+            best = np.inf
+            for i in range(n):
+                if col[i] > threshold:
+                    cand[ncand] = i
+                    ncand += 1
+                    ratio = rhs[i] / col[i]
+                    if ratio < best:
+                        best = ratio
+            if ncand == 0:
+                code = CODE_RAY
+                break
+            bound = best + LEMKE_TIE_TOL * max(1.0, abs(best))
+            z0_row = rowpos[artificial]
+            if col[z0_row] > threshold and rhs[z0_row] / col[z0_row] <= bound:
+                r = z0_row  # z0 leaves if it ties in the first key
+            else:
+                kept = 0
+                for a in range(ncand):
+                    i = cand[a]
+                    if rhs[i] / col[i] <= bound:
+                        cand[kept] = i
+                        kept += 1
+                ncand = kept
+                if ncand == 1:
+                    r = cand[0]
+        if r < 0:
+            # a tie (or the first pivot): the reference's lexicographic test. Keys rhs / col,
+            # then the rows of B^-1 (the columns of w_0..w_{n-1}) over col; each key keeps
+            # the rows within the tie tolerance of its minimum.
+            for key_col in range(-1, n):
+                w_slot = -1
+                if key_col >= 0:
+                    w_slot = colpos[key_col]
+                    if w_slot >= 0:  # nonbasic w: its column, brought up to date
+                        _catch_up(
+                            C, w_slot, current, recorded, M, key_col, eta_row, eta_pivot, eta_factor
+                        )
+                best = np.inf
+                for a in range(ncand):
+                    i = cand[a]
+                    if key_col < 0:
+                        k = rhs[i] / col[i]
+                    elif w_slot >= 0:
+                        k = C[w_slot, i] / col[i]
+                    else:  # basic w: a unit column
+                        k = (1.0 if rowpos[key_col] == i else 0.0) / col[i]
+                    key[a] = k
+                    if k < best:
+                        best = k
+                bound = best + LEMKE_TIE_TOL * max(1.0, abs(best))
+                kept = 0
+                for a in range(ncand):
+                    if key[a] <= bound:
+                        cand[kept] = cand[a]
+                        kept += 1
+                ncand = kept
+                if ncand == 1:
+                    break
+            r = cand[0]
+        # the pivot on (r, c): record it, update rhs, and give slot c the leaving column
+        p = x[r]
+        inv = 1.0 / p
+        f = eta_factor[recorded]
+        for i in range(n):
+            f[i] = x[i]
+        f[r] = 0.0
+        eta_row[recorded] = r
+        eta_pivot[recorded] = p
+        rr = rhs[r] / p
+        rhs[r] = rr
+        for i in range(n):
+            rhs[i] -= f[i] * rr
+        for i in range(n):
+            x[i] = 0.0 - f[i] * inv
+        x[r] = inv
+        recorded += 1
+        current[c] = recorded
+        if recorded == cap:  # every column catches up; the record restarts
+            for slot in range(n + 1):
+                _catch_up(
+                    C, slot, current, recorded, M, collabel[slot], eta_row, eta_pivot, eta_factor
+                )
+                current[slot] = 0
+            recorded = 0
+        leaving = rowlabel[r]
+        rowlabel[r] = entering
+        collabel[c] = leaving
+        rowpos[entering] = r
+        colpos[entering] = -1
+        rowpos[leaving] = -1
+        colpos[leaving] = c
         pivots += 1
         if leaving == artificial:
             code = CODE_SOLVED
@@ -364,7 +406,7 @@ def _lemke_pivoting(
     for r in range(n):
         b = rowlabel[r]
         if n <= b < 2 * n:
-            z[b - n] = T[r, rhs]
+            z[b - n] = rhs[r]
             basis[b - n] = True
     return code, pivots
 
@@ -386,7 +428,7 @@ def lemke_compiled(
     max_pivots:
         Pivot limit (the first pivot, on ``z0``, counts).
     warm_basis:
-        ``(n,)`` bool: True where ``z_i`` is guessed basic; all False: no guess.
+        ``(n,)`` bool: True where ``z_i`` is guessed basic; all False (or empty): no guess.
 
     Returns
     -------
@@ -487,7 +529,11 @@ def lemke_certified(
         return CODE_SOLVED, 0, 0.0, 0.0, 0.0, flags
     if d.shape[0] == 0:
         d = np.ones(n)
-    code, pivots = _lemke_into(M, q, d, max_pivots, warm_basis, z, basis)
+    # through the public kernel, so that its compiled code is shared with other callers
+    z_out, code, pivots, basis_out = lemke_compiled(M, q, d, max_pivots, warm_basis)
+    for i in range(n):  # (a loop: slice assignment would compile numba's string formatting)
+        z[i] = z_out[i]
+        basis[i] = basis_out[i]
     q_min = np.inf
     for i in range(n):
         q_min = min(q_min, q[i])
