@@ -404,6 +404,18 @@ def run_kernel(
     bstart = np.zeros(n_bodies + 1, dtype=np.int64)
     border = np.zeros(n_bodies, dtype=np.int64)
     abuf = np.zeros((64, 1))
+    # per-island work arrays, sized once (bodies) or regrown with the contact count; the
+    # island uses views of their first rows, so the loop allocates almost nothing
+    wb = np.empty((n_bodies, 3))
+    vsb = np.empty((n_bodies, 3))
+    v0b = np.empty((n_bodies, 3))
+    vib = np.empty((n_bodies, 3))
+    dqb = np.empty((n_bodies, 3))
+    jbuf = np.zeros((16, 12))
+    sbuf = np.zeros((16, 2), dtype=np.int64)
+    cbuf = np.zeros((6, 16))
+    lbuf = np.zeros((2, 64))
+    bbuf = np.zeros((2, 64), dtype=np.bool_)
     for it in range(start, stop):
         pose = poses[it]
         twist = twists[it]
@@ -437,6 +449,13 @@ def run_kernel(
             deepest = max(deepest, -cf[c, 4])
         penetration[it] = deepest
         jac = _grow_float(jac, k)
+        jbuf = _grow_float(jbuf, k)
+        sbuf = _grow_int(sbuf, k)
+        if cbuf.shape[1] < k:
+            cbuf = np.zeros((6, 2 * k))
+        if lbuf.shape[1] < 4 * k:
+            lbuf = np.zeros((2, 8 * k))
+            bbuf = np.zeros((2, 8 * k), dtype=np.bool_)
         order = _grow_int(order, k)
         cur_trip = _grow_int(cur_trip, k)
         _jacobians(ci, cf, k, pose, jac)
@@ -498,22 +517,23 @@ def run_kernel(
             n = 4 * kk
             for s in range(nb):
                 slot_of[border[bstart[g] + s]] = s
-            w = np.empty((nb, 3))
-            vs = np.empty((nb, 3))
-            v0 = np.empty((nb, 3))
+            w = wb[:nb]
+            vs = vsb[:nb]
+            v0 = v0b[:nb]
             for s in range(nb):
                 i = border[bstart[g] + s]
                 for d in range(3):
                     w[s, d] = inv[i, d]
                     vs[s, d] = v_star[i, d]
                     v0[s, d] = twist[i, d]
-            jac_i = np.empty((kk, 12))
-            slot = np.empty((kk, 2), dtype=np.int64)
-            phi = np.empty(kk)
-            mu = np.empty(kk)
-            rest = np.empty(kk)
-            bias = np.empty(kk)
-            guess = np.zeros(n, dtype=np.bool_)
+            jac_i = jbuf[:kk]
+            slot = sbuf[:kk]
+            phi = cbuf[0, :kk]
+            mu = cbuf[1, :kk]
+            rest = cbuf[2, :kk]
+            bias = cbuf[3, :kk]
+            vn0 = cbuf[4, :kk]
+            guess = bbuf[0, :n]
             any_e = False
             src = _find_island(prev_trip, prev_isl, prev_count[1], g, ci, order[cstart[g] :, 1], kk)
             for r in range(kk):
@@ -534,7 +554,6 @@ def run_kernel(
                 guess[kk + 2 * r] = (bits & 2) != 0
                 guess[kk + 2 * r + 1] = (bits & 4) != 0
                 guess[3 * kk + r] = (bits & 8) != 0
-            vn0 = np.empty(kk)
             for r in range(kk):
                 acc = 0.0
                 for e in range(2):
@@ -547,12 +566,12 @@ def run_kernel(
                 bias[r] = _bias(phi[r], acc, rest[r], h, threshold)
             abuf = _grow_float(abuf, n * n)
             A = abuf[: n * n].reshape((n, n))
-            q = np.empty(n)
+            q = lbuf[0, :n]
             assemble_kernel(jac_i, slot, w, vs, bias, mu, A, q)
             stats[S_MAX_SIZE] = max(stats[S_MAX_SIZE], n)
-            z = np.zeros(n)
-            basis = np.zeros(n, dtype=np.bool_)
-            v_isl = np.empty((nb, 3))
+            z = lbuf[1, :n]
+            basis = bbuf[1, :n]
+            v_isl = vib[:nb]
             code, its = _island_solve(A, q, guess, z, basis, tol, stats)
             if code == CODE_SOLVED and any_e:
                 # energy guard (Kane and Levinson): re-solve inelastically if energy grows
@@ -587,7 +606,7 @@ def run_kernel(
                 for d in range(3):
                     v_new[i, d] = v_isl[s, d]
             # 6. post-stabilisation of the penetrations (added after the integration)
-            dq = np.zeros((nb, 3))
+            dq = dqb[:nb]
             code, its, m = _post_stabilise(jac_i, slot, w, v_isl, phi, A, h, beta, tol, dq)
             stats[S_PIVOTS] += its
             if code != CODE_SOLVED:
@@ -690,7 +709,7 @@ def run_compiled(
     stats = np.zeros(8, dtype=np.int64)
     log = np.zeros((MAX_MESSAGES, 5), dtype=np.int64)
     done = 0
-    size = chunk if chunk > 0 else (256 if on_step is not None else n_steps)
+    size = chunk if chunk > 0 else (8 if on_step is not None else n_steps)
     while done < n_steps:
         stop = min(n_steps, done + size)
         t0 = time.perf_counter()
