@@ -20,7 +20,12 @@ import pytest
 
 from contactmech.constants import STANDARD_GRAVITY as G
 from contactmech.dynamics.bodies import Body, Shape, StaticGeometry
-from contactmech.dynamics.compiled_step import run_compiled, simulate_compiled, supports_compiled
+from contactmech.dynamics.compiled_simulate import (
+    run_compiled,
+    simulate_compiled,
+    supports_compiled,
+)
+from contactmech.dynamics.compiled_step import P_TOL, S_WARM
 from contactmech.dynamics.simulate import OverlapWarning, Scene, Trajectory, simulate
 from contactmech.errors import InputError
 from contactmech.files.scene_file import load_scene
@@ -212,7 +217,7 @@ def test_ten_box_stack_neither_drifts_nor_sinks_in_ten_seconds() -> None:
     sink = (traj.poses[0, :, 1] - traj.poses[:, :, 1]).max()
     assert drift <= 1e-9 and sink <= 1e-6
     assert traj.lcp_failures == 0
-    assert stats[5] >= traj.steps - 10  # warm starts: all but the first few steps
+    assert stats[S_WARM] >= traj.steps - 10  # warm starts: all but the first few steps
 
 
 def test_bounce_apexes_follow_e_to_the_2k() -> None:
@@ -234,13 +239,13 @@ def test_failed_lcps_are_counted_and_stop_the_island(monkeypatch) -> None:
     """A failing solve (here: a certificate tolerance no answer can meet) is counted, its
     message kept, and the island's bodies stop for the step, as in the reference step;
     the body without contacts flies on."""
-    import contactmech.dynamics.compiled_step as cs
+    import contactmech.dynamics.compiled_simulate as cs
 
     params = cs._params
 
     def failing(scene: Scene) -> np.ndarray:
         p = params(scene)
-        p[cs.P_TOL] = -1.0
+        p[P_TOL] = -1.0
         return p
 
     monkeypatch.setattr(cs, "_params", failing)

@@ -1,5 +1,5 @@
-"""Compiled LCP pieces of the compiled step: the island's Stewart–Trinkle matrix, the
-warm-started solve.
+"""Compiled island pieces of the compiled step: the island's Stewart–Trinkle matrix, the
+warm-started solve, the impulses, and the position post-stabilisation.
 
 :func:`assemble_kernel` builds the LCP of :func:`~.stewart_trinkle.lcp_matrices` from the
 contacts' Jacobian rows without forming ``J`` (each contact row touches at most two bodies,
@@ -9,7 +9,9 @@ else :func:`~contactmech.lcp.lemke_compiled.lemke_compiled` with the complementa
 guessed from the previous step as its warm start (one solve of ``A_BB z_B = -q_B``, kept
 if ``z_B >= 0`` and ``w_N >= 0``) and the covering vector ``e``, then with a ramp. Every
 answer passes the certificate of :mod:`contactmech.lcp.certificate` (relative residual
-``<= tol``) or the solve reports failure.
+``<= tol``) or the solve reports failure. :func:`impulse_velocity` is
+:func:`~.stewart_trinkle.apply_impulses`, :func:`post_stabilise` is
+:func:`~.stabilization.stabilize_positions` for one island.
 
 >>> A = np.array([[2.0, 1.0], [1.0, 2.0]]); q = np.array([-5.0, -6.0])
 >>> z = np.zeros(2); basis = np.zeros(2, dtype=np.bool_)
@@ -27,7 +29,14 @@ from contactmech.lcp.certificate import certificate_compiled
 from contactmech.lcp.lemke_compiled import lemke_compiled
 from contactmech.lcp.result import CODE_RAY, CODE_SOLVED
 
-__all__ = ["CODE_FAILED_CHECK", "assemble_kernel", "solve_kernel"]
+__all__ = [
+    "CODE_FAILED_CHECK",
+    "assemble_kernel",
+    "impulse_velocity",
+    "kinetic",
+    "post_stabilise",
+    "solve_kernel",
+]
 
 #: Code of an answer that Lemke's method called solved but that failed the certificate.
 CODE_FAILED_CHECK = 6
@@ -147,3 +156,103 @@ def assemble_kernel(
         q[b1] = vt
         q[b1 + 1] = -vt
         q[3 * k + c] = 0.0
+
+
+@njit(cache=True)
+def impulse_velocity(
+    jac: np.ndarray, slot: np.ndarray, w: np.ndarray, vs: np.ndarray, z: np.ndarray, out: np.ndarray
+) -> None:
+    """``v+ = v* + W (J_nᵀ c_n + J_tᵀ (beta_+ - beta_-))`` for one island into ``out``."""
+    k = jac.shape[0]
+    nb = vs.shape[0]
+    an = np.zeros((nb, 3))
+    at = np.zeros((nb, 3))
+    for c in range(k):
+        cn = z[c]
+        ft = z[k + 2 * c] - z[k + 2 * c + 1]
+        for e in range(2):
+            s = slot[c, e]
+            if s < 0:
+                continue
+            for d in range(3):
+                an[s, d] += jac[c, 6 * e + d] * cn
+                at[s, d] += jac[c, 6 * e + 3 + d] * ft
+    for s in range(nb):
+        for d in range(3):
+            out[s, d] = vs[s, d] + w[s, d] * (an[s, d] + at[s, d])
+
+
+@njit(cache=True)
+def kinetic(w: np.ndarray, v: np.ndarray) -> float:
+    """Kinetic energy ``v^T M v / 2`` of ``v (nb, 3)`` with ``M = 1 / w`` elementwise."""
+    total = 0.0
+    for s in range(v.shape[0]):
+        for d in range(3):
+            total += v[s, d] * v[s, d] / w[s, d]
+    return 0.5 * total
+
+
+@njit(cache=True)
+def post_stabilise(
+    jac: np.ndarray,
+    slot: np.ndarray,
+    w: np.ndarray,
+    v_new: np.ndarray,
+    phi: np.ndarray,
+    A: np.ndarray,
+    h: float,
+    beta: float,
+    tol: float,
+    dq: np.ndarray,
+) -> tuple[int, int, int]:
+    """Position correction ``dq (nb, 3)`` of one island (stage 6 of the module docstring;
+    :func:`~.stabilization.stabilize_positions`). ``A`` is the island's LCP (its top-left
+    block is ``J_n W J_nᵀ``). Returns ``(code, pivots, p)`` of the correction LCP of ``p``
+    unknowns (``code`` 0 also when nothing needed correcting; on failure ``dq`` is zero)."""
+    dq[:, :] = 0.0
+    pen = np.empty(phi.shape[0], dtype=np.int64)
+    m = 0
+    for c in range(phi.shape[0]):
+        if phi[c] < 0.0:
+            pen[m] = c
+            m += 1
+    if m == 0:
+        return CODE_SOLVED, 0, 0
+    q = np.empty(m)
+    needed = False
+    for r in range(m):
+        c = pen[r]
+        vn = 0.0
+        for e in range(2):
+            s = slot[c, e]
+            if s < 0:
+                continue
+            for d in range(3):
+                vn += jac[c, 6 * e + d] * v_new[s, d]
+        predicted = phi[c] + h * vn
+        needed = needed or predicted < 0.0
+        q[r] = beta * min(predicted, 0.0) + 0.0
+    if not needed:
+        return CODE_SOLVED, 0, 0
+    N = np.empty((m, m))
+    for r in range(m):
+        for u in range(m):
+            N[r, u] = A[pen[r], pen[u]]
+    p = np.zeros(m)
+    basis = np.zeros(m, dtype=np.bool_)
+    code, its, _ = solve_kernel(N, q, np.zeros(m, dtype=np.bool_), p, basis, tol)
+    if code != CODE_SOLVED:
+        return code, its, m
+    an = np.zeros((w.shape[0], 3))
+    for r in range(m):
+        c = pen[r]
+        for e in range(2):
+            s = slot[c, e]
+            if s < 0:
+                continue
+            for d in range(3):
+                an[s, d] += jac[c, 6 * e + d] * p[r]
+    for s in range(w.shape[0]):
+        for d in range(3):
+            dq[s, d] = w[s, d] * an[s, d]
+    return CODE_SOLVED, its, m

@@ -25,34 +25,19 @@ more room. :func:`run_kernel` advances a preallocated trajectory from step ``sta
 from __future__ import annotations
 
 import math
-import time
-import warnings
-from collections.abc import Callable
 
 import numpy as np
 from numba import njit
 
-from contactmech.dynamics.compiled_collision import (
-    detect_contacts_compiled,
-    detect_kernel,
-    pack_geometry,
-    place_kernel,
+from contactmech.dynamics.compiled_collision import detect_kernel, place_kernel
+from contactmech.dynamics.compiled_lcp import (
+    assemble_kernel,
+    impulse_velocity,
+    kinetic,
+    post_stabilise,
+    solve_kernel,
 )
-from contactmech.dynamics.compiled_lcp import CODE_FAILED_CHECK, assemble_kernel, solve_kernel
-from contactmech.dynamics.simulate import (
-    MAX_MESSAGES,
-    MAX_STEPS,
-    OverlapWarning,
-    Scene,
-    Trajectory,
-    energy,
-    initial_overlaps,
-    overlap_message,
-    step_count,
-)
-from contactmech.lcp import LCPMethod
-from contactmech.lcp.result import CODE_SOLVED, STATUS_OF_CODE, LCPStatus
-from contactmech.tolerances import DEFAULT_TOLERANCES
+from contactmech.lcp.result import CODE_SOLVED
 
 __all__ = [
     "P_BETA",
@@ -71,8 +56,6 @@ __all__ = [
     "S_PIVOTS",
     "S_WARM",
     "run_kernel",
-    "simulate_compiled",
-    "supports_compiled",
 ]
 
 # indices into the float parameter vector
@@ -84,8 +67,6 @@ S_FAILURES, S_MAX_SIZE, S_GUARDS, S_PIVOTS, S_LOGGED, S_WARM, S_LEMKE, S_FAILED_
 #: the reference step (rounding of ``q`` where a contact neither approaches nor slides).
 ROUNDING_SLACK = 64 * float(np.finfo(np.float64).eps)
 
-_STATUS = [status.value for status in STATUS_OF_CODE]
-_STATUS += [LCPStatus.FAILED_CHECK.value] * (CODE_FAILED_CHECK + 1 - len(_STATUS))
 
 #: Relative slack of the energy guard (as ``stewart_trinkle.ENERGY_SLACK``).
 ENERGY_SLACK = 1e-12
@@ -152,30 +133,6 @@ def _grow_float(a: np.ndarray, rows: int) -> np.ndarray:
     b = np.zeros((max(rows, 2 * a.shape[0]), a.shape[1]))
     b[: a.shape[0]] = a
     return b
-
-
-@njit(cache=True)
-def _impulse_velocity(
-    jac: np.ndarray, slot: np.ndarray, w: np.ndarray, vs: np.ndarray, z: np.ndarray, out: np.ndarray
-) -> None:
-    """``v+ = v* + W (J_nᵀ c_n + J_tᵀ (beta_+ - beta_-))`` for one island into ``out``."""
-    k = jac.shape[0]
-    nb = vs.shape[0]
-    an = np.zeros((nb, 3))
-    at = np.zeros((nb, 3))
-    for c in range(k):
-        cn = z[c]
-        ft = z[k + 2 * c] - z[k + 2 * c + 1]
-        for e in range(2):
-            s = slot[c, e]
-            if s < 0:
-                continue
-            for d in range(3):
-                an[s, d] += jac[c, 6 * e + d] * cn
-                at[s, d] += jac[c, 6 * e + 3 + d] * ft
-    for s in range(nb):
-        for d in range(3):
-            out[s, d] = vs[s, d] + w[s, d] * (an[s, d] + at[s, d])
 
 
 @njit(cache=True)
@@ -248,15 +205,6 @@ def _island_solve(
 
 
 @njit(cache=True)
-def _kinetic(w: np.ndarray, v: np.ndarray) -> float:
-    total = 0.0
-    for s in range(v.shape[0]):
-        for d in range(3):
-            total += v[s, d] * v[s, d] / w[s, d]
-    return 0.5 * total
-
-
-@njit(cache=True)
 def _log_failure(
     log: np.ndarray, stats: np.ndarray, step: int, n: int, code: int, its: int, kind: int
 ) -> None:
@@ -271,72 +219,6 @@ def _log_failure(
         log[m, 3] = its
         log[m, 4] = kind
         stats[S_LOGGED] = m + 1
-
-
-@njit(cache=True)
-def _post_stabilise(
-    jac: np.ndarray,
-    slot: np.ndarray,
-    w: np.ndarray,
-    v_new: np.ndarray,
-    phi: np.ndarray,
-    A: np.ndarray,
-    h: float,
-    beta: float,
-    tol: float,
-    dq: np.ndarray,
-) -> tuple[int, int, int]:
-    """Position correction ``dq (nb, 3)`` of one island (stage 6 of the module docstring;
-    :func:`~.stabilization.stabilize_positions`). ``A`` is the island's LCP (its top-left
-    block is ``J_n W J_nᵀ``). Returns ``(code, pivots, p)`` of the correction LCP of ``p``
-    unknowns (``code`` 0 also when nothing needed correcting; on failure ``dq`` is zero)."""
-    dq[:, :] = 0.0
-    pen = np.empty(phi.shape[0], dtype=np.int64)
-    m = 0
-    for c in range(phi.shape[0]):
-        if phi[c] < 0.0:
-            pen[m] = c
-            m += 1
-    if m == 0:
-        return CODE_SOLVED, 0, 0
-    q = np.empty(m)
-    needed = False
-    for r in range(m):
-        c = pen[r]
-        vn = 0.0
-        for e in range(2):
-            s = slot[c, e]
-            if s < 0:
-                continue
-            for d in range(3):
-                vn += jac[c, 6 * e + d] * v_new[s, d]
-        predicted = phi[c] + h * vn
-        needed = needed or predicted < 0.0
-        q[r] = beta * min(predicted, 0.0) + 0.0
-    if not needed:
-        return CODE_SOLVED, 0, 0
-    N = np.empty((m, m))
-    for r in range(m):
-        for u in range(m):
-            N[r, u] = A[pen[r], pen[u]]
-    p = np.zeros(m)
-    basis = np.zeros(m, dtype=np.bool_)
-    code, its, _ = solve_kernel(N, q, np.zeros(m, dtype=np.bool_), p, basis, tol)
-    if code != CODE_SOLVED:
-        return code, its, m
-    an = np.zeros((w.shape[0], 3))
-    for r in range(m):
-        c = pen[r]
-        for e in range(2):
-            s = slot[c, e]
-            if s < 0:
-                continue
-            for d in range(3):
-                an[s, d] += jac[c, 6 * e + d] * p[r]
-    for s in range(w.shape[0]):
-        for d in range(3):
-            dq[s, d] = w[s, d] * an[s, d]
-    return CODE_SOLVED, its, m
 
 
 @njit(cache=True)
@@ -575,8 +457,8 @@ def run_kernel(
             code, its = _island_solve(A, q, guess, z, basis, tol, stats)
             if code == CODE_SOLVED and any_e:
                 # energy guard (Kane and Levinson): re-solve inelastically if energy grows
-                _impulse_velocity(jac_i, slot, w, vs, z, v_isl)
-                if _kinetic(w, v_isl) > _kinetic(w, vs) * (1.0 + ENERGY_SLACK) + ENERGY_SLACK:
+                impulse_velocity(jac_i, slot, w, vs, z, v_isl)
+                if kinetic(w, v_isl) > kinetic(w, vs) * (1.0 + ENERGY_SLACK) + ENERGY_SLACK:
                     stats[S_GUARDS] += 1
                     for r in range(kk):
                         q[r] -= bias[r]
@@ -591,7 +473,7 @@ def run_kernel(
                 cur_isl[g, 0] = cstart[g]
                 cur_isl[g, 1] = -1  # no basis to reuse
             else:
-                _impulse_velocity(jac_i, slot, w, vs, z, v_isl)
+                impulse_velocity(jac_i, slot, w, vs, z, v_isl)
                 cur_isl[g, 0] = cstart[g]
                 cur_isl[g, 1] = kk
                 for r in range(kk):
@@ -607,7 +489,7 @@ def run_kernel(
                     v_new[i, d] = v_isl[s, d]
             # 6. post-stabilisation of the penetrations (added after the integration)
             dq = dqb[:nb]
-            code, its, m = _post_stabilise(jac_i, slot, w, v_isl, phi, A, h, beta, tol, dq)
+            code, its, m = post_stabilise(jac_i, slot, w, v_isl, phi, A, h, beta, tol, dq)
             stats[S_PIVOTS] += its
             if code != CODE_SOLVED:
                 _log_failure(log, stats, it, m, code, its, 1)
@@ -640,123 +522,3 @@ def run_kernel(
         prev_count[0] = k
         prev_count[1] = n_isl
     return ci, cf, prev_trip, prev_isl
-
-
-def _params(scene: Scene) -> np.ndarray:
-    p = np.zeros(7)
-    p[P_H] = scene.timestep
-    p[P_GX], p[P_GY] = scene.gravity
-    p[P_CONTACT_DISTANCE] = scene.contact_distance
-    p[P_THRESHOLD] = scene.restitution_threshold
-    p[P_BETA] = scene.baumgarte
-    p[P_TOL] = DEFAULT_TOLERANCES.lcp
-    return p
-
-
-def supports_compiled(scene: Scene) -> bool:
-    """Whether the compiled step covers ``scene``: it takes every shape and static geometry
-    of part 2; the LCP method must be ``auto`` (other methods and callables run the
-    reference step)."""
-    return scene.lcp_method is LCPMethod.AUTO
-
-
-def simulate_compiled(
-    scene: Scene,
-    duration: float | None = None,
-    on_step: Callable[[int], None] | None = None,
-    max_steps: int = MAX_STEPS,
-    chunk: int = 0,
-) -> Trajectory:
-    """:func:`~contactmech.dynamics.simulate.simulate` through :func:`run_kernel` (the same
-    arguments, checks, warnings and :class:`Trajectory`).
-
-    With ``on_step`` the run goes in chunks (``chunk`` steps each, or by default as many as
-    take about 0.25 s) and ``on_step(i)`` is called for each step ``i`` of a chunk once the
-    chunk is done; without it the whole run is one compiled call.
-    """
-    return run_compiled(scene, duration, on_step, max_steps, chunk)[0]
-
-
-def run_compiled(
-    scene: Scene,
-    duration: float | None = None,
-    on_step: Callable[[int], None] | None = None,
-    max_steps: int = MAX_STEPS,
-    chunk: int = 0,
-) -> tuple[Trajectory, np.ndarray]:
-    """:func:`simulate_compiled` and the kernel's ``S_*`` counters ``(8,)``."""
-    n_steps = step_count(scene, duration, max_steps)
-    n_bodies = len(scene.bodies)
-    messages: list[str] = []
-    overlaps = initial_overlaps(scene) if n_bodies else []
-    if overlaps:
-        messages.append(overlap_message(overlaps))
-        warnings.warn(messages[0], OverlapWarning, stacklevel=3)
-    g = pack_geometry(scene.bodies, scene.static)
-    poses = np.zeros((n_steps + 1, n_bodies, 3))
-    twists = np.zeros((n_steps + 1, n_bodies, 3))
-    poses[0] = np.array([b.pose for b in scene.bodies]).reshape(n_bodies, 3)
-    twists[0] = np.array([b.twist for b in scene.bodies]).reshape(n_bodies, 3)
-    counts = np.zeros(n_steps, dtype=np.int64)
-    penetration = np.zeros(n_steps)
-    lifted = np.zeros(n_steps)
-    params = _params(scene)
-    ci = np.zeros((16, 4), dtype=np.int64)
-    cf = np.zeros((16, 7))
-    prev_trip = np.zeros((16, 4), dtype=np.int64)
-    prev_isl = np.zeros((16, 2), dtype=np.int64)
-    prev_count = np.zeros(2, dtype=np.int64)
-    stats = np.zeros(8, dtype=np.int64)
-    log = np.zeros((MAX_MESSAGES, 5), dtype=np.int64)
-    done = 0
-    size = chunk if chunk > 0 else (8 if on_step is not None else n_steps)
-    while done < n_steps:
-        stop = min(n_steps, done + size)
-        t0 = time.perf_counter()
-        ci, cf, prev_trip, prev_isl = run_kernel(
-            g.body_i, g.body_f, g.verts, g.static_i, g.static_f, g.static_verts, params,
-            poses, twists, counts, penetration, lifted, done, stop,
-            ci, cf, prev_trip, prev_isl, prev_count, stats, log,
-        )  # fmt: skip
-        elapsed = time.perf_counter() - t0
-        if on_step is not None:
-            for i in range(done, stop):
-                on_step(i)
-            if chunk <= 0:
-                size = max(1, min(100_000, int(size * 0.25 / max(elapsed, 1e-6))))
-        done = stop
-    final = detect_contacts_compiled(
-        scene.bodies, scene.static, poses[-1], np.zeros(n_bodies), scene.contact_distance, g
-    )
-    deepest = max(0.0, -float(final.phi.min())) if len(final) else 0.0
-    messages.extend(_failure_message(row, scene.timestep) for row in log[: int(stats[S_LOGGED])])
-    traj = Trajectory(
-        names=scene.names,
-        times=np.arange(n_steps + 1) * scene.timestep,
-        poses=poses,
-        twists=twists,
-        energy=energy(scene.bodies, scene.gravity, poses, twists),
-        contact_counts=counts,
-        penetration=penetration,
-        steps=n_steps,
-        lcp_failures=int(stats[S_FAILURES]),
-        max_penetration=max(deepest, float(penetration.max(initial=0.0))),
-        max_lcp_size=int(stats[S_MAX_SIZE]),
-        messages=tuple(messages[:MAX_MESSAGES]),
-        correction_energy=lifted,
-        failed_steps=int(stats[S_FAILED_STEPS]),
-        initial_overlaps=tuple(overlaps),
-    )
-    return traj, stats
-
-
-def _failure_message(row: np.ndarray, h: float) -> str:
-    """The reference step's wording for a failed LCP logged by the kernel."""
-    step, n, code, pivots, kind = (int(x) for x in row)
-    status = _STATUS[code] if code < len(_STATUS) else "failed"
-    why = f"{status}: compiled Lemke's method ({pivots} pivots)"
-    if kind == 0:
-        text = f"LCP of {n} unknowns failed ({why}); island stopped"
-    else:
-        text = f"position-correction LCP of {n} unknowns failed ({why}); island not corrected"
-    return f"t = {(step + 1) * h:.6g} s: {text}"

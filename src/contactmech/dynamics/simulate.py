@@ -307,7 +307,7 @@ def simulate(
     if engine not in ENGINES:
         raise InputError("engine", engine, f"must be one of {', '.join(ENGINES)}", "simulate")
     if engine != "reference":
-        from contactmech.dynamics.compiled_step import simulate_compiled, supports_compiled
+        from contactmech.dynamics.compiled_simulate import simulate_compiled, supports_compiled
 
         if supports_compiled(scene):
             return simulate_compiled(scene, duration, on_step, max_steps)

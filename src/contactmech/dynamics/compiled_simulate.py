@@ -1,0 +1,179 @@
+"""``simulate`` through the compiled step: the Python side of :mod:`.compiled_step`.
+
+:func:`simulate_compiled` takes the arguments of :func:`~.simulate.simulate`, makes the same
+checks (step cap, overlap warning), packs the scene once (:func:`.pack_geometry`), runs
+:func:`.run_kernel` over preallocated arrays (in chunks only when a progress callback is
+given) and returns the same :class:`~.simulate.Trajectory` as the reference loop.
+:func:`supports_compiled` says which scenes it takes; ``simulate(engine="auto")`` uses it.
+
+>>> from contactmech.dynamics.bodies import Body, Shape, StaticGeometry
+>>> ground = StaticGeometry.halfplane([0, 0], [0, 1], mu=0.5)
+>>> box = Body("box", Shape.box(0.2, 0.1), mass=1.0, position=[0, 0.05], velocity=[1, 0])
+>>> traj = simulate_compiled(Scene((box,), (ground,), timestep=0.01, duration=0.5))
+>>> traj.steps, traj.lcp_failures, round(float(traj.poses[-1, 0, 0]), 3)
+(50, 0, 0.097)
+"""
+
+from __future__ import annotations
+
+import time
+import warnings
+from collections.abc import Callable
+
+import numpy as np
+
+from contactmech.dynamics.compiled_collision import detect_contacts_compiled, pack_geometry
+from contactmech.dynamics.compiled_lcp import CODE_FAILED_CHECK
+from contactmech.dynamics.compiled_step import (
+    P_BETA,
+    P_CONTACT_DISTANCE,
+    P_GX,
+    P_GY,
+    P_H,
+    P_THRESHOLD,
+    P_TOL,
+    S_FAILED_STEPS,
+    S_FAILURES,
+    S_LOGGED,
+    S_MAX_SIZE,
+    run_kernel,
+)
+from contactmech.dynamics.simulate import (
+    MAX_MESSAGES,
+    MAX_STEPS,
+    OverlapWarning,
+    Scene,
+    Trajectory,
+    energy,
+    initial_overlaps,
+    overlap_message,
+    step_count,
+)
+from contactmech.lcp import LCPMethod
+from contactmech.lcp.result import STATUS_OF_CODE, LCPStatus
+from contactmech.tolerances import DEFAULT_TOLERANCES
+
+__all__ = ["run_compiled", "simulate_compiled", "supports_compiled"]
+
+_STATUS = [status.value for status in STATUS_OF_CODE]
+_STATUS += [LCPStatus.FAILED_CHECK.value] * (CODE_FAILED_CHECK + 1 - len(_STATUS))
+
+
+def _params(scene: Scene) -> np.ndarray:
+    p = np.zeros(7)
+    p[P_H] = scene.timestep
+    p[P_GX], p[P_GY] = scene.gravity
+    p[P_CONTACT_DISTANCE] = scene.contact_distance
+    p[P_THRESHOLD] = scene.restitution_threshold
+    p[P_BETA] = scene.baumgarte
+    p[P_TOL] = DEFAULT_TOLERANCES.lcp
+    return p
+
+
+def supports_compiled(scene: Scene) -> bool:
+    """Whether the compiled step covers ``scene``: it takes every shape and static geometry
+    of part 2; the LCP method must be ``auto`` (other methods and callables run the
+    reference step)."""
+    return scene.lcp_method is LCPMethod.AUTO
+
+
+def simulate_compiled(
+    scene: Scene,
+    duration: float | None = None,
+    on_step: Callable[[int], None] | None = None,
+    max_steps: int = MAX_STEPS,
+    chunk: int = 0,
+) -> Trajectory:
+    """:func:`~contactmech.dynamics.simulate.simulate` through :func:`run_kernel` (the same
+    arguments, checks, warnings and :class:`Trajectory`).
+
+    With ``on_step`` the run goes in chunks (``chunk`` steps each, or by default as many as
+    take about 0.25 s) and ``on_step(i)`` is called for each step ``i`` of a chunk once the
+    chunk is done; without it the whole run is one compiled call.
+    """
+    return run_compiled(scene, duration, on_step, max_steps, chunk)[0]
+
+
+def run_compiled(
+    scene: Scene,
+    duration: float | None = None,
+    on_step: Callable[[int], None] | None = None,
+    max_steps: int = MAX_STEPS,
+    chunk: int = 0,
+) -> tuple[Trajectory, np.ndarray]:
+    """:func:`simulate_compiled` and the kernel's ``S_*`` counters ``(8,)``."""
+    n_steps = step_count(scene, duration, max_steps)
+    n_bodies = len(scene.bodies)
+    messages: list[str] = []
+    overlaps = initial_overlaps(scene) if n_bodies else []
+    if overlaps:
+        messages.append(overlap_message(overlaps))
+        warnings.warn(messages[0], OverlapWarning, stacklevel=3)
+    g = pack_geometry(scene.bodies, scene.static)
+    poses = np.zeros((n_steps + 1, n_bodies, 3))
+    twists = np.zeros((n_steps + 1, n_bodies, 3))
+    poses[0] = np.array([b.pose for b in scene.bodies]).reshape(n_bodies, 3)
+    twists[0] = np.array([b.twist for b in scene.bodies]).reshape(n_bodies, 3)
+    counts = np.zeros(n_steps, dtype=np.int64)
+    penetration = np.zeros(n_steps)
+    lifted = np.zeros(n_steps)
+    params = _params(scene)
+    ci = np.zeros((16, 4), dtype=np.int64)
+    cf = np.zeros((16, 7))
+    prev_trip = np.zeros((16, 4), dtype=np.int64)
+    prev_isl = np.zeros((16, 2), dtype=np.int64)
+    prev_count = np.zeros(2, dtype=np.int64)
+    stats = np.zeros(8, dtype=np.int64)
+    log = np.zeros((MAX_MESSAGES, 5), dtype=np.int64)
+    done = 0
+    size = chunk if chunk > 0 else (8 if on_step is not None else n_steps)
+    while done < n_steps:
+        stop = min(n_steps, done + size)
+        t0 = time.perf_counter()
+        ci, cf, prev_trip, prev_isl = run_kernel(
+            g.body_i, g.body_f, g.verts, g.static_i, g.static_f, g.static_verts, params,
+            poses, twists, counts, penetration, lifted, done, stop,
+            ci, cf, prev_trip, prev_isl, prev_count, stats, log,
+        )  # fmt: skip
+        elapsed = time.perf_counter() - t0
+        if on_step is not None:
+            for i in range(done, stop):
+                on_step(i)
+            if chunk <= 0:
+                size = max(1, min(100_000, int(size * 0.25 / max(elapsed, 1e-6))))
+        done = stop
+    final = detect_contacts_compiled(
+        scene.bodies, scene.static, poses[-1], np.zeros(n_bodies), scene.contact_distance, g
+    )
+    deepest = max(0.0, -float(final.phi.min())) if len(final) else 0.0
+    messages.extend(_failure_message(row, scene.timestep) for row in log[: int(stats[S_LOGGED])])
+    traj = Trajectory(
+        names=scene.names,
+        times=np.arange(n_steps + 1) * scene.timestep,
+        poses=poses,
+        twists=twists,
+        energy=energy(scene.bodies, scene.gravity, poses, twists),
+        contact_counts=counts,
+        penetration=penetration,
+        steps=n_steps,
+        lcp_failures=int(stats[S_FAILURES]),
+        max_penetration=max(deepest, float(penetration.max(initial=0.0))),
+        max_lcp_size=int(stats[S_MAX_SIZE]),
+        messages=tuple(messages[:MAX_MESSAGES]),
+        correction_energy=lifted,
+        failed_steps=int(stats[S_FAILED_STEPS]),
+        initial_overlaps=tuple(overlaps),
+    )
+    return traj, stats
+
+
+def _failure_message(row: np.ndarray, h: float) -> str:
+    """The reference step's wording for a failed LCP logged by the kernel."""
+    step, n, code, pivots, kind = (int(x) for x in row)
+    status = _STATUS[code] if code < len(_STATUS) else "failed"
+    why = f"{status}: compiled Lemke's method ({pivots} pivots)"
+    if kind == 0:
+        text = f"LCP of {n} unknowns failed ({why}); island stopped"
+    else:
+        text = f"position-correction LCP of {n} unknowns failed ({why}); island not corrected"
+    return f"t = {(step + 1) * h:.6g} s: {text}"
