@@ -26,8 +26,10 @@ import numpy as np
 from numba import njit
 
 from contactmech.lcp.certificate import certificate_compiled
-from contactmech.lcp.lemke_compiled import lemke_compiled
+from contactmech.lcp.lemke_compiled import _lu_solve, lemke_compiled
+from contactmech.lcp.pgs import PGS_DEFAULT_MAX_ITERATIONS, PGS_DIVERGENCE_LIMIT
 from contactmech.lcp.result import CODE_RAY, CODE_SOLVED
+from contactmech.lcp.solve import AUTO_ENUMERATION_MAX_N
 
 __all__ = [
     "CODE_FAILED_CHECK",
@@ -40,18 +42,92 @@ __all__ = [
 
 #: Code of an answer that Lemke's method called solved but that failed the certificate.
 CODE_FAILED_CHECK = 6
+#: The third covering vector of ``auto`` (``contactmech.lcp.solve._alternative_coverings``:
+#: ``default_rng(20240611).uniform(0.1, 1, n)``, whose first ``n`` draws are these).
+_RANDOM_COVER = np.random.default_rng(20240611).uniform(0.1, 1.0, 4096)
+
+
+@njit(cache=True)
+def _enumerate(A: np.ndarray, q: np.ndarray, z: np.ndarray, basis: np.ndarray, tol: float) -> bool:
+    """Every complementary basis in increasing bitmask order (as
+    :func:`~contactmech.lcp.enumeration.enumerate_kernel`); the first whose ``z`` passes the
+    certificate is kept in ``z`` and ``basis``. For ``n <= AUTO_ENUMERATION_MAX_N``."""
+    n = q.shape[0]
+    w = np.empty(n)
+    for mask in range(1 << n):
+        m = 0
+        for i in range(n):
+            basis[i] = (mask >> i) & 1 == 1
+            m += 1 if basis[i] else 0
+        idx = np.empty(m, dtype=np.int64)
+        m = 0
+        for i in range(n):
+            if basis[i]:
+                idx[m] = i
+                m += 1
+        S = np.empty((m, m))
+        b = np.empty(m)
+        for r in range(m):
+            b[r] = -q[idx[r]]
+            for c in range(m):
+                S[r, c] = A[idx[r], idx[c]]
+        if m > 0 and not _lu_solve(S, b):
+            continue
+        z[:] = 0.0
+        huge = False
+        for r in range(m):
+            huge = huge or not abs(b[r]) < 1e100
+            z[idx[r]] = b[r]
+        if not huge and certificate_compiled(A, q, z, w)[1] <= tol:
+            return True
+    z[:] = 0.0
+    basis[:] = False
+    return False
+
+
+@njit(cache=True)
+def _pgs(A: np.ndarray, q: np.ndarray, z: np.ndarray, tol: float) -> bool:
+    """Projected Gauss-Seidel from ``z = 0`` (:func:`~contactmech.lcp.pgs.pgs_kernel` with
+    ``omega = 1`` and its sweep limit), for the symmetric PSD correction LCP."""
+    n = q.shape[0]
+    w = np.empty(n)
+    z[:] = 0.0
+    for i in range(n):
+        if not A[i, i] > 0.0:
+            return False
+    for _ in range(PGS_DEFAULT_MAX_ITERATIONS):
+        for i in range(n):
+            acc = q[i]
+            for j in range(n):
+                acc += A[i, j] * z[j]
+            zi = z[i] - acc / A[i, i]
+            if zi > PGS_DIVERGENCE_LIMIT:
+                return False
+            z[i] = zi if zi > 0.0 else 0.0
+        if certificate_compiled(A, q, z, w)[1] <= tol:
+            return True
+    return False
 
 
 @njit(cache=True)
 def solve_kernel(
-    A: np.ndarray, q: np.ndarray, guess: np.ndarray, z: np.ndarray, basis: np.ndarray, tol: float
+    A: np.ndarray,
+    q: np.ndarray,
+    guess: np.ndarray,
+    z: np.ndarray,
+    basis: np.ndarray,
+    tol: float,
+    symmetric: bool = False,
 ) -> tuple[int, int, bool]:
     """Solve ``LCP(A (n, n), q (n,))`` into ``z (n,)``; ``guess (n,)`` bool warm basis.
 
     ``basis (n,)`` receives the final complementary basis (``z_i`` basic). Returns ``(code,
     pivots, warm)``: ``code`` a ``CODE_*`` of :mod:`contactmech.lcp.result` (``CODE_SOLVED``
     only when the certificate passed, :data:`CODE_FAILED_CHECK` when it did not), ``warm``
-    whether the guessed basis was the answer.
+    whether the guessed basis was the answer. The attempts of ``lcp.solve``'s ``auto``:
+    Lemke with ``e`` (warm-started), with a ramp, with the fixed pseudo-random covering
+    vector, then PGS if ``symmetric`` (the caller's word that ``A`` is symmetric PSD, as the
+    correction LCP is), then enumeration for ``n <= AUTO_ENUMERATION_MAX_N``.
     """
     n = q.shape[0]
     low = np.inf
@@ -65,21 +141,43 @@ def solve_kernel(
     w = np.empty(n)
     pivots = 0
     code = CODE_RAY
+    first = CODE_RAY
     warm = False
-    for attempt in range(2):
+    no_guess = np.zeros(n, dtype=np.bool_)
+    for attempt in range(3):
+        if attempt == 2 and n > _RANDOM_COVER.shape[0]:
+            break
         d = np.empty(n)
         for i in range(n):
-            d[i] = 1.0 if attempt == 0 else (i + 1.0) / n  # e, then a ramp
-        zz, code, its, bb = lemke_compiled(A, q, d, limit, guess)
+            d[i] = 1.0 if attempt == 0 else (i + 1.0) / n if attempt == 1 else _RANDOM_COVER[i]
+        zz, code, its, bb = lemke_compiled(A, q, d, limit, guess if attempt == 0 else no_guess)
         warm = attempt == 0 and its == 0
         pivots += its
         if code == CODE_SOLVED and certificate_compiled(A, q, zz, w)[1] > tol:
             code = CODE_FAILED_CHECK
-        z[:] = zz
-        basis[:] = bb
+        if attempt == 0:
+            first = code
+            z[:] = zz
+            basis[:] = bb
         if code == CODE_SOLVED:
-            break
-    return code, pivots, warm
+            z[:] = zz
+            basis[:] = bb
+            return code, pivots, warm
+    if symmetric:
+        zz = np.zeros(n)
+        if _pgs(A, q, zz, tol):
+            z[:] = zz
+            for i in range(n):
+                basis[i] = zz[i] > 0.0
+            return CODE_SOLVED, pivots, False
+    if n <= AUTO_ENUMERATION_MAX_N:
+        zz = np.zeros(n)
+        bb = np.zeros(n, dtype=np.bool_)
+        if _enumerate(A, q, zz, bb, tol):
+            z[:] = zz
+            basis[:] = bb
+            return CODE_SOLVED, pivots, False
+    return first, pivots, False
 
 
 @njit(cache=True)
@@ -240,7 +338,7 @@ def post_stabilise(
             N[r, u] = A[pen[r], pen[u]]
     p = np.zeros(m)
     basis = np.zeros(m, dtype=np.bool_)
-    code, its, _ = solve_kernel(N, q, np.zeros(m, dtype=np.bool_), p, basis, tol)
+    code, its, _ = solve_kernel(N, q, np.zeros(m, dtype=np.bool_), p, basis, tol, True)
     if code != CODE_SOLVED:
         return code, its, m
     an = np.zeros((w.shape[0], 3))
