@@ -85,7 +85,7 @@ def test_demo_simulate_section(demo):
     distance = h * (n * v0 - mu * g * h * n * (n + 1) / 2)
     box = next(b for b in sim["bodies"] if b["name"] == "box")
     assert box["position"][0] == pytest.approx(distance, abs=1e-9)
-    assert box["velocity"][0] == 0.0
+    assert abs(box["velocity"][0]) <= 1e-15  # stopped (to rounding: 1.3e-18 compiled, 0 ref)
     assert sim["lcp_failures"] == 0
     assert sim["max_penetration"] < 1e-6
     for fig in sim["figures"]:
