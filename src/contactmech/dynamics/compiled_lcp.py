@@ -1,0 +1,356 @@
+"""Compiled island pieces of the compiled step: the island's Stewart–Trinkle matrix, the
+warm-started solve, the impulses, and the position post-stabilisation.
+
+:func:`assemble_kernel` builds the LCP of :func:`~.stewart_trinkle.lcp_matrices` from the
+contacts' Jacobian rows without forming ``J`` (each contact row touches at most two bodies,
+so ``J W Jᵀ`` is summed over the bodies two contacts share). :func:`solve_kernel` solves
+``LCP(A, q)`` in the order of the reference's ``auto`` method: ``z = 0`` when ``q >= 0``;
+else :func:`~contactmech.lcp.lemke_compiled.lemke_compiled` with the complementary basis
+guessed from the previous step as its warm start (one solve of ``A_BB z_B = -q_B``, kept
+if ``z_B >= 0`` and ``w_N >= 0``) and the covering vector ``e``, then with a ramp. Every
+answer passes the certificate of :mod:`contactmech.lcp.certificate` (relative residual
+``<= tol``) or the solve reports failure. :func:`impulse_velocity` is
+:func:`~.stewart_trinkle.apply_impulses`, :func:`post_stabilise` is
+:func:`~.stabilization.stabilize_positions` for one island.
+
+>>> A = np.array([[2.0, 1.0], [1.0, 2.0]]); q = np.array([-5.0, -6.0])
+>>> z = np.zeros(2); basis = np.zeros(2, dtype=np.bool_)
+>>> code, pivots, warm = solve_kernel(A, q, np.ones(2, dtype=np.bool_), z, basis, 1e-9)
+>>> code, pivots, bool(warm), (z * 3).round(12).tolist(), basis.tolist()
+(0, 0, True, [4.0, 7.0], [True, True])
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+from contactmech.lcp.certificate import certificate_compiled
+from contactmech.lcp.lemke_compiled import _lu_solve, lemke_compiled
+from contactmech.lcp.pgs import PGS_DEFAULT_MAX_ITERATIONS, PGS_DIVERGENCE_LIMIT
+from contactmech.lcp.result import CODE_RAY, CODE_SOLVED
+from contactmech.lcp.solve import AUTO_ENUMERATION_MAX_N
+
+__all__ = [
+    "CODE_FAILED_CHECK",
+    "assemble_kernel",
+    "impulse_velocity",
+    "kinetic",
+    "post_stabilise",
+    "solve_kernel",
+]
+
+#: Code of an answer that Lemke's method called solved but that failed the certificate.
+CODE_FAILED_CHECK = 6
+#: The third covering vector of ``auto`` (``contactmech.lcp.solve._alternative_coverings``:
+#: ``default_rng(20240611).uniform(0.1, 1, n)``, whose first ``n`` draws are these).
+_RANDOM_COVER = np.random.default_rng(20240611).uniform(0.1, 1.0, 4096)
+
+
+@njit(cache=True)
+def _enumerate(A: np.ndarray, q: np.ndarray, z: np.ndarray, basis: np.ndarray, tol: float) -> bool:
+    """Every complementary basis in increasing bitmask order (as
+    :func:`~contactmech.lcp.enumeration.enumerate_kernel`); the first whose ``z`` passes the
+    certificate is kept in ``z`` and ``basis``. For ``n <= AUTO_ENUMERATION_MAX_N``."""
+    n = q.shape[0]
+    w = np.empty(n)
+    for mask in range(1 << n):
+        m = 0
+        for i in range(n):
+            basis[i] = (mask >> i) & 1 == 1
+            m += 1 if basis[i] else 0
+        idx = np.empty(m, dtype=np.int64)
+        m = 0
+        for i in range(n):
+            if basis[i]:
+                idx[m] = i
+                m += 1
+        S = np.empty((m, m))
+        b = np.empty(m)
+        for r in range(m):
+            b[r] = -q[idx[r]]
+            for c in range(m):
+                S[r, c] = A[idx[r], idx[c]]
+        if m > 0 and not _lu_solve(S, b):
+            continue
+        z[:] = 0.0
+        huge = False
+        for r in range(m):
+            huge = huge or not abs(b[r]) < 1e100
+            z[idx[r]] = b[r]
+        if not huge and certificate_compiled(A, q, z, w)[1] <= tol:
+            return True
+    z[:] = 0.0
+    basis[:] = False
+    return False
+
+
+@njit(cache=True)
+def _pgs(A: np.ndarray, q: np.ndarray, z: np.ndarray, tol: float) -> bool:
+    """Projected Gauss-Seidel from ``z = 0`` (:func:`~contactmech.lcp.pgs.pgs_kernel` with
+    ``omega = 1`` and its sweep limit), for the symmetric PSD correction LCP."""
+    n = q.shape[0]
+    w = np.empty(n)
+    z[:] = 0.0
+    for i in range(n):
+        if not A[i, i] > 0.0:
+            return False
+    for _ in range(PGS_DEFAULT_MAX_ITERATIONS):
+        for i in range(n):
+            acc = q[i]
+            for j in range(n):
+                acc += A[i, j] * z[j]
+            zi = z[i] - acc / A[i, i]
+            if zi > PGS_DIVERGENCE_LIMIT:
+                return False
+            z[i] = zi if zi > 0.0 else 0.0
+        if certificate_compiled(A, q, z, w)[1] <= tol:
+            return True
+    return False
+
+
+@njit(cache=True)
+def solve_kernel(
+    A: np.ndarray,
+    q: np.ndarray,
+    guess: np.ndarray,
+    z: np.ndarray,
+    basis: np.ndarray,
+    tol: float,
+    symmetric: bool = False,
+) -> tuple[int, int, bool]:
+    """Solve ``LCP(A (n, n), q (n,))`` into ``z (n,)``; ``guess (n,)`` bool warm basis.
+
+    ``basis (n,)`` receives the final complementary basis (``z_i`` basic). Returns ``(code,
+    pivots, warm)``: ``code`` a ``CODE_*`` of :mod:`contactmech.lcp.result` (``CODE_SOLVED``
+    only when the certificate passed, :data:`CODE_FAILED_CHECK` when it did not), ``warm``
+    whether the guessed basis was the answer. The attempts of ``lcp.solve``'s ``auto``:
+    Lemke with ``e`` (warm-started), with a ramp, with the fixed pseudo-random covering
+    vector, then PGS if ``symmetric`` (the caller's word that ``A`` is symmetric PSD, as the
+    correction LCP is), then enumeration for ``n <= AUTO_ENUMERATION_MAX_N``.
+    """
+    n = q.shape[0]
+    low = np.inf
+    for i in range(n):
+        low = min(low, q[i])
+    if low >= 0.0:
+        z[:] = 0.0
+        basis[:] = False
+        return CODE_SOLVED, 0, False
+    limit = max(10_000, 100 * n)  # contactmech.lcp.lemke.default_max_pivots
+    w = np.empty(n)
+    pivots = 0
+    code = CODE_RAY
+    first = CODE_RAY
+    warm = False
+    no_guess = np.zeros(n, dtype=np.bool_)
+    for attempt in range(3):
+        if attempt == 2 and n > _RANDOM_COVER.shape[0]:
+            break
+        d = np.empty(n)
+        for i in range(n):
+            d[i] = 1.0 if attempt == 0 else (i + 1.0) / n if attempt == 1 else _RANDOM_COVER[i]
+        zz, code, its, bb = lemke_compiled(A, q, d, limit, guess if attempt == 0 else no_guess)
+        warm = attempt == 0 and its == 0
+        pivots += its
+        if code == CODE_SOLVED and certificate_compiled(A, q, zz, w)[1] > tol:
+            code = CODE_FAILED_CHECK
+        if attempt == 0:
+            first = code
+            z[:] = zz
+            basis[:] = bb
+        if code == CODE_SOLVED:
+            z[:] = zz
+            basis[:] = bb
+            return code, pivots, warm
+    if symmetric:
+        zz = np.zeros(n)
+        if _pgs(A, q, zz, tol):
+            z[:] = zz
+            for i in range(n):
+                basis[i] = zz[i] > 0.0
+            return CODE_SOLVED, pivots, False
+    if n <= AUTO_ENUMERATION_MAX_N:
+        zz = np.zeros(n)
+        bb = np.zeros(n, dtype=np.bool_)
+        if _enumerate(A, q, zz, bb, tol):
+            z[:] = zz
+            basis[:] = bb
+            return CODE_SOLVED, pivots, False
+    return first, pivots, False
+
+
+@njit(cache=True)
+def assemble_kernel(
+    jac: np.ndarray,
+    slot: np.ndarray,
+    w: np.ndarray,
+    v_star: np.ndarray,
+    bias: np.ndarray,
+    mu: np.ndarray,
+    A: np.ndarray,
+    q: np.ndarray,
+) -> None:
+    """The Stewart–Trinkle LCP ``A (4K, 4K)``, ``q (4K,)`` of one island (the matrix of
+    :func:`~.stewart_trinkle.lcp_matrices`, unknowns ``(c_n, beta interleaved, lambda)``).
+
+    ``jac (K, 12)``: per contact ``(J_n, J_t)`` rows of body ``a`` then body ``b`` (3 each,
+    zeros if ``b`` is static); ``slot (K, 2)`` the bodies' positions in the island (``-1``:
+    static); ``w (nb, 3)`` inverse masses; ``v_star (nb, 3)``; ``bias, mu (K,)``.
+    """
+    k = jac.shape[0]
+    A[:, :] = 0.0
+    for c1 in range(k):
+        for c2 in range(k):
+            nn = 0.0
+            nt = 0.0
+            tn = 0.0
+            tt = 0.0
+            for e1 in range(2):
+                s1 = slot[c1, e1]
+                if s1 < 0:
+                    continue
+                for e2 in range(2):
+                    if slot[c2, e2] != s1:
+                        continue
+                    o1 = 6 * e1
+                    o2 = 6 * e2
+                    for d in range(3):
+                        wd = w[s1, d]
+                        n1 = jac[c1, o1 + d] * wd
+                        t1 = jac[c1, o1 + 3 + d] * wd
+                        nn += n1 * jac[c2, o2 + d]
+                        nt += n1 * jac[c2, o2 + 3 + d]
+                        tn += t1 * jac[c2, o2 + d]
+                        tt += t1 * jac[c2, o2 + 3 + d]
+            b1 = k + 2 * c1
+            b2 = k + 2 * c2
+            A[c1, c2] = nn
+            A[c1, b2] = nt
+            A[c1, b2 + 1] = -nt
+            A[b1, c2] = tn
+            A[b1 + 1, c2] = -tn
+            A[b1, b2] = tt
+            A[b1, b2 + 1] = -tt
+            A[b1 + 1, b2] = -tt
+            A[b1 + 1, b2 + 1] = tt
+    for c in range(k):
+        b1 = k + 2 * c
+        A[b1, 3 * k + c] = 1.0
+        A[b1 + 1, 3 * k + c] = 1.0
+        A[3 * k + c, c] = mu[c]
+        A[3 * k + c, b1] = -1.0
+        A[3 * k + c, b1 + 1] = -1.0
+        vn = 0.0
+        vt = 0.0
+        for e in range(2):
+            s = slot[c, e]
+            if s < 0:
+                continue
+            for d in range(3):
+                vn += jac[c, 6 * e + d] * v_star[s, d]
+                vt += jac[c, 6 * e + 3 + d] * v_star[s, d]
+        q[c] = vn + bias[c]
+        q[b1] = vt
+        q[b1 + 1] = -vt
+        q[3 * k + c] = 0.0
+
+
+@njit(cache=True)
+def impulse_velocity(
+    jac: np.ndarray, slot: np.ndarray, w: np.ndarray, vs: np.ndarray, z: np.ndarray, out: np.ndarray
+) -> None:
+    """``v+ = v* + W (J_nᵀ c_n + J_tᵀ (beta_+ - beta_-))`` for one island into ``out``."""
+    k = jac.shape[0]
+    nb = vs.shape[0]
+    an = np.zeros((nb, 3))
+    at = np.zeros((nb, 3))
+    for c in range(k):
+        cn = z[c]
+        ft = z[k + 2 * c] - z[k + 2 * c + 1]
+        for e in range(2):
+            s = slot[c, e]
+            if s < 0:
+                continue
+            for d in range(3):
+                an[s, d] += jac[c, 6 * e + d] * cn
+                at[s, d] += jac[c, 6 * e + 3 + d] * ft
+    for s in range(nb):
+        for d in range(3):
+            out[s, d] = vs[s, d] + w[s, d] * (an[s, d] + at[s, d])
+
+
+@njit(cache=True)
+def kinetic(w: np.ndarray, v: np.ndarray) -> float:
+    """Kinetic energy ``v^T M v / 2`` of ``v (nb, 3)`` with ``M = 1 / w`` elementwise."""
+    total = 0.0
+    for s in range(v.shape[0]):
+        for d in range(3):
+            total += v[s, d] * v[s, d] / w[s, d]
+    return 0.5 * total
+
+
+@njit(cache=True)
+def post_stabilise(
+    jac: np.ndarray,
+    slot: np.ndarray,
+    w: np.ndarray,
+    v_new: np.ndarray,
+    phi: np.ndarray,
+    A: np.ndarray,
+    h: float,
+    beta: float,
+    tol: float,
+    dq: np.ndarray,
+) -> tuple[int, int, int]:
+    """Position correction ``dq (nb, 3)`` of one island (stage 6 of the module docstring;
+    :func:`~.stabilization.stabilize_positions`). ``A`` is the island's LCP (its top-left
+    block is ``J_n W J_nᵀ``). Returns ``(code, pivots, p)`` of the correction LCP of ``p``
+    unknowns (``code`` 0 also when nothing needed correcting; on failure ``dq`` is zero)."""
+    dq[:, :] = 0.0
+    pen = np.empty(phi.shape[0], dtype=np.int64)
+    m = 0
+    for c in range(phi.shape[0]):
+        if phi[c] < 0.0:
+            pen[m] = c
+            m += 1
+    if m == 0:
+        return CODE_SOLVED, 0, 0
+    q = np.empty(m)
+    needed = False
+    for r in range(m):
+        c = pen[r]
+        vn = 0.0
+        for e in range(2):
+            s = slot[c, e]
+            if s < 0:
+                continue
+            for d in range(3):
+                vn += jac[c, 6 * e + d] * v_new[s, d]
+        predicted = phi[c] + h * vn
+        needed = needed or predicted < 0.0
+        q[r] = beta * min(predicted, 0.0) + 0.0
+    if not needed:
+        return CODE_SOLVED, 0, 0
+    N = np.empty((m, m))
+    for r in range(m):
+        for u in range(m):
+            N[r, u] = A[pen[r], pen[u]]
+    p = np.zeros(m)
+    basis = np.zeros(m, dtype=np.bool_)
+    code, its, _ = solve_kernel(N, q, np.zeros(m, dtype=np.bool_), p, basis, tol, True)
+    if code != CODE_SOLVED:
+        return code, its, m
+    an = np.zeros((w.shape[0], 3))
+    for r in range(m):
+        c = pen[r]
+        for e in range(2):
+            s = slot[c, e]
+            if s < 0:
+                continue
+            for d in range(3):
+                an[s, d] += jac[c, 6 * e + d] * p[r]
+    for s in range(w.shape[0]):
+        for d in range(3):
+            dq[s, d] = w[s, d] * an[s, d]
+    return CODE_SOLVED, its, m
