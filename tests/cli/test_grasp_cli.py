@@ -178,17 +178,6 @@ def test_two_contacts_at_one_point_are_analysed(run_cli):
     assert g["antipodal"] is False and g["force_closure"]["closed"] is False
 
 
-def test_load_grasps_normalises_and_defaults():
-    grasps = load_grasps(DATA / "several.yml")
-    hard = grasps[2]
-    assert hard.contacts[0].normal.tolist() == [1.0, 0.0, 0.0]
-    assert hard.contacts[0].normal_length == 2.0
-    assert hard.friction_edges == 8 and hard.center.tolist() == [0.0, 0.0, 0.0]
-    soft = grasps[3]
-    assert soft.friction_edges == 4
-    assert soft.contacts[0].frame()[:, 1].tolist() == [0.0, 1.0, 0.0]
-
-
 @pytest.mark.parametrize(
     ("text", "needles"),
     [

@@ -19,7 +19,7 @@ import pytest
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
-from contactmech import Contact, Grasp, force_closure, load_grasps
+from contactmech import Contact, Grasp, force_closure
 from contactmech.cone_models import cone_model
 
 SEEDS = st.integers(0, 2**32 - 1)
@@ -71,28 +71,6 @@ def test_polyhedral_threshold_is_mu_cos_pi_over_edges(edges):
         g = chord_grasp(tan_gamma, mu, edges)
         assert force_closure(g).closed is lp_closed, tan_gamma
         assert force_closure(g, exact=True).closed is exact_closed, tan_gamma
-
-
-def test_grasp_file_name():
-    g = load_grasps_text(
-        "grasps:\n  - name: e\n    contacts:\n"
-        "      - {point: [-1, 0, 0], normal: [1, 0, 0], mu: 0.5, model: soft_elliptic,"
-        " torsion: 0.05}\n"
-        "      - {point: [1, 0, 0], normal: [-1, 0, 0], mu: 0.5, model: soft_elliptic,"
-        " torsion: 0.05}\n"
-    )
-    assert [c.model.value for c in g.contacts] == ["soft_elliptic"] * 2
-    assert force_closure(g).closed and force_closure(g, exact=True).closed
-
-
-def load_grasps_text(text: str) -> Grasp:
-    import tempfile
-    from pathlib import Path
-
-    with tempfile.TemporaryDirectory() as tmp:
-        path = Path(tmp) / "g.yaml"
-        path.write_text(text)
-        return load_grasps(path)[0]
 
 
 def random_soft_grasp(rng: np.random.Generator, n: int, model: str) -> Grasp:

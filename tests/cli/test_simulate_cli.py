@@ -1,39 +1,20 @@
-"""Scene files and ``contactmech simulate`` (issue 3 §3)."""
+"""``contactmech simulate`` on scene files (issue 3 §3).
+
+The reader itself is tested in tests/files/test_scene_file.py.
+"""
 
 from __future__ import annotations
 
 import csv
 import json
-from importlib import resources
 from pathlib import Path
 
 import pytest
 
 import contactmech.cli as cli
-from contactmech.dynamics.bodies import ShapeType
-from contactmech.files.scene_file import load_scene
 
-GOOD = """
-timestep: 0.01
-duration: 0.2
-gravity: [0, -9.81]
-static:
-  - {type: halfplane, point: [0, 0], normal: [0, 1], mu: 0.5}
-bodies:
-  - name: box
-    shape: {type: box, size: [0.2, 0.1]}
-    mass: 1.0
-    position: [0, 0.05]
-    angle: 0.0
-    velocity: [1.0, 0.0]
-    angular_velocity: 0.0
-    mu: 0.5
-    restitution: 0.0
-  - name: tri
-    shape: {type: polygon, vertices: [[0, 0], [0.2, 0], [0, 0.2]]}
-    mass: 0.5
-    position: [1, 0.5]
-"""
+DATA = Path(__file__).resolve().parents[1] / "data" / "scenes"
+GOOD = (DATA / "good.yaml").read_text()
 
 
 @pytest.fixture
@@ -47,24 +28,6 @@ def write(tmp_path: Path, text: str, name: str = "scene.yaml") -> Path:
     path = tmp_path / name
     path.write_text(text)
     return path
-
-
-def test_load_scene_reads_every_field(tmp_path: Path) -> None:
-    scene = load_scene(write(tmp_path, GOOD))
-    assert scene.timestep == 0.01 and scene.duration == 0.2 and scene.gravity == (0.0, -9.81)
-    box, tri = scene.bodies
-    assert box.shape.type is ShapeType.BOX and box.velocity.tolist() == [1.0, 0.0]
-    assert tri.shape.type is ShapeType.POLYGON and tri.mu == 0.5  # default
-    assert scene.static[0].type is ShapeType.HALFPLANE
-
-
-def test_shipped_examples_load() -> None:
-    folder = resources.files("contactmech") / "examples"
-    names = [p.name for p in folder.iterdir() if p.name.startswith("scene_")]
-    assert len(names) >= 3
-    for name in names:
-        with resources.as_file(folder / name) as path:
-            assert load_scene(path).bodies
 
 
 def test_json_output(main, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
