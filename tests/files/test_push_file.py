@@ -239,3 +239,48 @@ def test_json_push_file_with_nan(tmp_path: Path):
     with pytest.raises(InputError) as info:
         load_push(path)
     assert info.value.field == "mu_ground"
+
+
+# Moved from test_edge_cases.py (edge cases found in review), issue 9 §5.
+
+
+def test_a_contact_on_a_vertex_in_the_middle_of_an_edge_gets_the_edge_normal():
+    doc = {
+        "slider": {
+            "shape": {"type": "polygon", "vertices": [[0, 0], [0.5, 0], [1, 0], [1, 1], [0, 1]]},
+            "mass": 1.0,
+            "mu_ground": 0.35,
+        },
+        "pusher": {"mu": 0.3, "contacts": [[0.5, 0.0]], "velocity": [0.0, 0.05]},
+    }
+    assert parse_push(doc).normals.tolist() == [[0.0, 1.0]]
+
+
+def _square_doc(**slider):
+    base = {"shape": {"type": "box", "size": [0.09, 0.09]}, "mass": 1.0, "mu_ground": 0.35}
+    return {
+        "slider": {**base, **slider},
+        "pusher": {"mu": 0.3, "contacts": [[-0.045, 0.0]], "velocity": [0.05, 0.0]},
+    }
+
+
+@pytest.mark.parametrize(
+    ("slider", "field"),
+    [
+        ({"mass": 1e-300}, "mass"),
+        ({"pressure": {"points": [[0.0, 0.0]]}}, "pressure"),
+        ({"shape": {"type": "box", "size": [1e-200, 1e-200]}}, "size"),
+    ],
+)
+def test_degenerate_sliders_name_the_field_and_the_section(slider, field):
+    with pytest.raises(InputError) as err:
+        parse_push(_square_doc(**slider), source="f.yaml")
+    assert err.value.field == field
+    assert str(err.value).startswith("f.yaml: slider")
+
+
+def test_a_timestep_typo_is_refused_before_it_runs():
+    doc = {**_square_doc(), "duration": 1.0, "timestep": 1e-6}
+    with pytest.raises(InputError) as err:
+        parse_push(doc)
+    assert err.value.field == "timestep"

@@ -266,3 +266,11 @@ def test_force_push_off_centre_ellipsoid_closed_form():
     assert load < 1 and not res.moves
     big = force_push(ls, r, 10 * f)
     assert big.moves and big.load_factor == pytest.approx(10 * load, rel=1e-12)
+
+
+# Moved from test_edge_cases.py (edge cases found in review), issue 9 §5.
+
+
+def test_a_vertex_in_the_middle_of_an_edge_is_not_a_corner():
+    shape = polygon_support([[0, 0], [0.5, 0], [1, 0], [1, 1], [0, 1]])
+    assert shape.vertices.tolist() == [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]]

@@ -478,3 +478,18 @@ def test_exact_vs_ellipsoid_on_a_disk_quantified():
             worst[mu] = max(worst.get(mu, 0.0), ang)
     assert 0.14 < worst[0.2] < 0.16
     assert 0.05 < worst[0.5] < 0.1 and 0.05 < worst[1.0] < 0.1
+
+
+# Moved from test_edge_cases.py (edge cases found in review), issue 9 §5.
+REVIEW_SQUARE = limit_surface(box_support(0.09, 0.09), 0.35, 10.33)
+
+
+@pytest.mark.parametrize("mu", [1e3, 1e4, 1e6])
+def test_huge_pusher_friction_is_rechecked_by_angle(mu):
+    """μ → ∞ is a pusher that cannot slip: every push into the box sticks or slides on an
+    edge whose check is an angle, not a ratio f_t / f_n that loses accuracy like μ."""
+    ls = REVIEW_SQUARE.with_model(REVIEW_SQUARE.model.EXACT)
+    for ang in np.linspace(-1.5, 1.5, 7):
+        vp = 0.05 * np.array([math.cos(ang), math.sin(ang)])
+        res = push_twist(ls, [-0.045, -0.022], [1.0, 0.0], mu, vp, with_cone=False)
+        assert res.status.value == "solved", res.message

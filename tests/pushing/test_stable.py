@@ -196,3 +196,33 @@ def test_stability_verdict_matches_the_formula(d, mu, beta, model):
     check_consistent(ls, flat(d), NORMALS, mu, vp, res)
     if res.stable:
         assert res.twist == pytest.approx(vp, abs=1e-15)
+
+
+# Moved from test_edge_cases.py (edge cases found in review), issue 9 §5.
+REVIEW_SQUARE = limit_surface(box_support(0.09, 0.09), 0.35, 10.33)
+
+
+def test_corner_pusher_receding_from_one_edge_can_still_push_stably():
+    """Stable pushing is W(v_p) in the composite cone (Lynch & Mason 1996), whatever the
+    pusher's normal speed at each contact: a V pusher on two edges of a square moving slightly
+    away from the bottom edge holds it by friction. Checked by an independent NNLS."""
+    from scipy.optimize import nnls
+
+    pts, nrm, mu = [[-0.045, 0.0326], [-0.0188, -0.045]], [[1.0, 0.0], [0.0, 1.0]], 1.3
+    vp = np.array([0.9911, -0.1331, 0.0])
+    gens = composite_wrench_cone(REVIEW_SQUARE, pts, nrm, mu)
+    weights, residual = nnls(gens.T, limit_surface_wrench(REVIEW_SQUARE, vp))
+    assert residual < 1e-12 and weights[2:].sum() > 0  # the bottom contact carries load
+    res = stable_pushing(REVIEW_SQUARE, pts, nrm, mu, vp)
+    assert res.stable and res.mode == "sticking"
+    balance = res.forces.sum(axis=0) - limit_surface_wrench(REVIEW_SQUARE, vp)[:2]
+    assert np.abs(balance).max() < 1e-9
+
+
+def test_stable_interval_around_the_back_of_the_slider_is_one_interval():
+    """A flat pusher on the +x face pushing towards -x: |β - π| <= atan(min(μ, d/l)) with
+    d/l = 0.02/0.045 > μ = 0.3, one interval across ±π, and the CLI's cone edges match."""
+    pts, nrm = [[0.045, -0.02], [0.045, 0.02]], [[-1.0, 0.0], [-1.0, 0.0]]
+    [(lo, hi)] = stable_translation_range(REVIEW_SQUARE, pts, nrm, 0.3).intervals
+    assert lo == pytest.approx(math.pi - math.atan(0.3), abs=2e-7)
+    assert hi == pytest.approx(math.pi + math.atan(0.3), abs=2e-7)
