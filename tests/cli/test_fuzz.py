@@ -75,6 +75,7 @@ settings.register_profile(
 settings.register_profile(
     "fuzz-long",
     max_examples=LONG_EXAMPLES,
+    derandomize=False,  # random even when tests/conftest.py loaded the derandomised "ci"
     deadline=None,
     suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much],
 )
