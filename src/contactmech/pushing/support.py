@@ -350,7 +350,10 @@ def box_support(width: float, height: float) -> SupportRegion:
     except InputError:
         raise InputError("size", [width, height], "must be two positive numbers") from None
     a, b = width / 2.0, height / 2.0
-    return polygon_support([[-a, -b], [a, -b], [a, b], [-a, b]])
+    try:
+        return polygon_support([[-a, -b], [a, -b], [a, b], [-a, b]])
+    except InputError:  # only a zero area can fail: say so about the box's own field
+        raise InputError("size", [width, height], "box has zero area") from None
 
 
 def disk_support(radius: float, center: Any = (0.0, 0.0)) -> SupportRegion:
