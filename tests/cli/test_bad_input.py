@@ -400,12 +400,7 @@ OTHERS = [
         "s.yaml",
         _replace(SCENE, "size: [0.2, 0.1]", "size: [2e120, 0.1]"),
         [],
-        "'size'",
-        marks=pytest.mark.xfail(
-            strict=True,
-            reason="dynamics/bodies.py polygon_mass_properties: the second moment of a box "
-            "2e120 m long overflows",
-        ),
+        "'size'",  # fixed: Shape.box applies the polygon's relative zero-area test
         id="scene-box-2e120",
     ),
     pytest.param(

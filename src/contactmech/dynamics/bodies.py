@@ -149,7 +149,9 @@ class Shape:
         h = _positive(height, "size", where)
         # polygon()'s zero-area test on these vertices (twice the area against max |vertex|)
         if 2.0 * w * h <= DEFAULT_TOLERANCES.zero_length * max(w / 2, h / 2, 1.0) ** 2:
-            raise InputError("size", [width, height], "box has zero area", where)
+            raise InputError(
+                "size", [width, height], "box has zero area relative to its size", where
+            )
         v = np.array([[-w / 2, -h / 2], [w / 2, -h / 2], [w / 2, h / 2], [-w / 2, h / 2]])
         return cls._from_ccw(ShapeType.BOX, v)
 

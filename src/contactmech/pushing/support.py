@@ -353,7 +353,9 @@ def box_support(width: float, height: float) -> SupportRegion:
     try:
         return polygon_support([[-a, -b], [a, -b], [a, b], [-a, b]])
     except InputError:  # only a zero area can fail: say so about the box's own field
-        raise InputError("size", [width, height], "box has zero area") from None
+        raise InputError(
+            "size", [width, height], "box has zero area relative to its size"
+        ) from None
 
 
 def disk_support(radius: float, center: Any = (0.0, 0.0)) -> SupportRegion:
