@@ -29,11 +29,14 @@ True
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+import math
+from collections.abc import Iterable
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from contactmech.cone_models import ContactModel, cone_model
+from contactmech.errors import InputError
 from contactmech.tolerances import DEFAULT_TOLERANCES
 
 if TYPE_CHECKING:
@@ -41,15 +44,88 @@ if TYPE_CHECKING:
 
 __all__ = [
     "DEFAULT_EDGES",
+    "MAX_EDGES",
+    "MAX_GENERATORS",
+    "check_edges",
     "cone_facets",
     "cone_generators",
     "contact_cone_generators",
+    "generator_count",
     "in_cone",
     "wrench_cone",
 ]
 
 #: Default number of edges of a 3-D polyhedral friction cone.
 DEFAULT_EDGES = 8
+#: Largest number of edges of a 3-D polyhedral cone. A 1024-gon inscribed in the circular
+#: cone reaches ``cos(pi / 1024) = 1 - 4.7e-6`` of its radius; more edges buy nothing and
+#: make the grasp LPs (one column per generator) take minutes and gigabytes.
+MAX_EDGES = 1024
+#: Largest number of generators of one contact's polyhedral cone: hard and linear soft
+#: cones stay below it up to :data:`MAX_EDGES`; the soft elliptic cone, whose count grows
+#: like ``edges² / 2``, exceeds it from 47 edges.
+MAX_GENERATORS = MAX_EDGES + 2
+
+
+def generator_count(model: ContactModel, dim: int, edges: int) -> int:
+    """Number of generators (columns) of :func:`cone_generators`, without building them.
+
+    >>> [generator_count(m, 3, 8) for m in ContactModel]
+    [1, 8, 10, 26]
+    """
+    if model is ContactModel.FRICTIONLESS:
+        return 1
+    if dim == 2:
+        return 2
+    if model is ContactModel.HARD:
+        return edges
+    if model is ContactModel.SOFT:
+        return edges + 2
+    return 2 + edges * (max(2, math.ceil(edges / 2)) - 1)
+
+
+def check_edges(
+    edges: Any,
+    models: Iterable[ContactModel] = (ContactModel.HARD,),
+    dim: int = 3,
+    field: str = "edges",
+    where: str = "",
+) -> int:
+    """``edges`` as an int in ``[3, MAX_EDGES]`` whose cones for ``models`` in ``dim``-D have
+    at most :data:`MAX_GENERATORS` generators each; :class:`InputError` naming ``field``.
+
+    >>> check_edges(16)
+    16
+    >>> check_edges(10**15)  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    contactmech.errors.InputError: field 'edges': must be <= 1024 (polyhedral cone edges) ...
+    """
+    if isinstance(edges, bool) or not isinstance(edges, int | np.integer):
+        raise InputError(field, edges, "must be an integer >= 3", where)
+    if edges < 3:
+        raise InputError(field, edges, "must be >= 3", where)
+    if edges > MAX_EDGES:
+        raise InputError(field, edges, f"must be <= {MAX_EDGES} (polyhedral cone edges)", where)
+    for model in models:
+        count = generator_count(model, dim, int(edges))
+        if count > MAX_GENERATORS:
+            raise InputError(
+                field,
+                edges,
+                f"gives {count} generators per {model.value} cone, more than "
+                f"{MAX_GENERATORS}; use at most {_largest_edges(model, dim)} edges",
+                where,
+            )
+    return int(edges)
+
+
+def _largest_edges(model: ContactModel, dim: int) -> int:
+    """The largest ``edges`` whose cone has at most :data:`MAX_GENERATORS` generators."""
+    n = MAX_EDGES
+    while n > 3 and generator_count(model, dim, n) > MAX_GENERATORS:
+        n -= 1
+    return n
 
 
 def cone_generators(
@@ -63,14 +139,17 @@ def cone_generators(
 
     ``k`` is the number of force components (1, ``dim`` or 4); ``m`` is 1 (frictionless),
     2 (planar hard), ``edges`` (spatial hard), ``edges + 2`` (soft) or
-    ``2 + edges (max(2, ceil(edges / 2)) - 1)`` (soft elliptic). Every generator has normal
-    component 1, so generator weights add up to the normal force.
+    ``2 + edges (max(2, ceil(edges / 2)) - 1)`` (soft elliptic; :func:`generator_count`).
+    Every generator has normal component 1, so generator weights add up to the normal force.
+    ``edges`` is checked by :func:`check_edges` (at most :data:`MAX_EDGES`, and
+    :data:`MAX_GENERATORS` generators) before anything is allocated.
 
     >>> cone_generators(ContactModel.HARD, 1.0, edges=4).round(12) + 0.0
     array([[ 1.,  1.,  1.,  1.],
            [ 1.,  0., -1.,  0.],
            [ 0.,  1.,  0., -1.]])
     """
+    check_edges(edges, (model,), dim)
     return cone_model(model).generators(mu, torsion, dim, edges)
 
 
@@ -93,6 +172,7 @@ def cone_facets(
     array([[ 0.707107,  0.707107],
            [ 0.707107, -0.707107]])
     """
+    check_edges(edges, (model,), dim)
     return cone_model(model).facets(mu, torsion, dim, edges)
 
 

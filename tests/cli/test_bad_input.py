@@ -364,12 +364,18 @@ OTHERS = [
         "      - {point: [-0.5, -0.866, 0], normal: [0.5, 0.866, 0], mu: 0.3}\n",
         [],
         "'friction_edges'",
-        marks=pytest.mark.xfail(
-            strict=True,
-            reason="files/grasp_file.py: friction_edges has no upper bound; 1e15 edges end in "
-            "MemoryError (exit 1), 1e8 edges hang",
-        ),
-        id="grasp-friction-edges-1e15",
+        id="grasp-friction-edges-1e15",  # fixed: at most friction.MAX_EDGES (1024)
+    ),
+    pytest.param(
+        "grasp",
+        "g.yaml",
+        "grasps:\n  - name: spatial\n    friction_edges: 256\n    contacts:\n"
+        "      - {point: [1, 0, 0], normal: [-1, 0, 0], mu: 0.3, model: soft_elliptic, "
+        "torsion: 0.05}\n"
+        "      - {point: [-1, 0, 0], normal: [1, 0, 0], mu: 0.3}\n",
+        [],
+        "'friction_edges'",
+        id="grasp-soft-elliptic-256-edges",  # was a 70 GiB MemoryError: 32,514 generators
     ),
     pytest.param(
         "simulate",
@@ -453,12 +459,8 @@ OTHERS = [
         "slider: {shape: {type: circle, radius: 5e135}, mass: 0.5, mu_ground: 0.4}\n"
         "pusher: {mu: 0.5, contacts: [[-5e135, 0]], velocity: [0.04, 0.02]}\n",
         [],
-        "'radius'",
-        marks=pytest.mark.xfail(
-            strict=True,
-            reason="pushing/support.py disk_polar_moments: radius**3 overflows (OverflowError)",
-        ),
-        id="push-disk-radius-5e135",
+        None,
+        id="push-disk-radius-5e135",  # fixed: moments in units of the region's size
     ),
     pytest.param(
         "push",
@@ -467,12 +469,28 @@ OTHERS = [
             "[-0.05, 0.0]", "[-5e139, 0.0]"
         ),
         [],
-        "'size'",
-        marks=pytest.mark.xfail(
-            strict=True,
-            reason="pushing/support.py: the moments of a box 1e140 m wide overflow",
+        None,
+        id="push-box-1e140",  # fixed: moments in units of the region's size
+    ),
+    pytest.param(
+        "push",
+        "p.yaml",
+        _replace(PUSH, "size: [0.1, 0.1]", "size: [1e-100, 1e-100]").replace(
+            "[-0.05, 0.0]", "[-5e-101, 0.0]"
         ),
-        id="push-box-1e140",
+        [],
+        None,
+        id="push-box-1e-100",  # was refused as "zero area" (an absolute area threshold)
+    ),
+    pytest.param(
+        "push",
+        "p.yaml",
+        _replace(PUSH, "size: [0.1, 0.1]", "size: [1e100, 1e-100]").replace(
+            "[-0.05, 0.0]", "[-5e99, 0.0]"
+        ),
+        [],
+        "'size'",
+        id="push-box-sliver",  # area 1 but aspect 1e200: refused as a sliver, not "zero area"
     ),
     pytest.param(
         "push",
@@ -480,12 +498,15 @@ OTHERS = [
         _replace(PUSH, "mu_ground: 0.3", "mu_ground: 1e100"),
         [],
         None,
-        marks=pytest.mark.xfail(
-            strict=True,
-            reason="pushing/limit_surface.py twist_from_wrench: a load of 1e100 N makes "
-            "norm(big_w * ls.scale) zero (ZeroDivisionError); same with mass: 1e140",
-        ),
-        id="push-mu-ground-1e100",
+        id="push-mu-ground-1e100",  # fixed: twist_from_wrench works in S w, no f_max²
+    ),
+    pytest.param(
+        "push",
+        "p.yaml",
+        _replace(PUSH, "mass: 1.0", "mass: 1e140"),
+        [],
+        None,
+        id="push-mass-1e140",
     ),
     pytest.param(
         "push",
@@ -493,12 +514,7 @@ OTHERS = [
         _replace(PUSH, "mu_ground: 0.3", "mu_ground: 3.5e-148"),
         [],
         None,
-        marks=pytest.mark.xfail(
-            strict=True,
-            reason="pushing/limit_surface.py unit_twist: a load of 3.4e-147 N overflows in "
-            "np.linalg.norm",
-        ),
-        id="push-mu-ground-3.5e-148",
+        id="push-mu-ground-3.5e-148",  # fixed: unit_twist's norm is math.hypot
     ),
     pytest.param(
         "grasp",

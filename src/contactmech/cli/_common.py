@@ -1,5 +1,7 @@
 """Small helpers shared by the subcommands: JSON output, output files, progress on a terminal.
 
+The progress bar is :class:`contactmech.progress.Progress`, re-exported here.
+
 Every file a command writes is first passed through :func:`ensure_parent` (or a folder
 through :func:`ensure_folder`), which refuses a path that is a directory and turns an
 OS error creating the parent folder into one :class:`OutputError` naming the path. Whatever
@@ -18,6 +20,7 @@ from typing import Any, TextIO
 import numpy as np
 
 from contactmech.errors import ContactMechError
+from contactmech.progress import Progress  # re-exported: it lives in contactmech.progress
 
 __all__ = [
     "OutputError",
@@ -105,49 +108,3 @@ def write_text(path: str | Path, text: str) -> Path:
     except OSError as exc:
         raise OutputError(f"cannot write {p} ({exc.strerror or exc})") from None
     return p
-
-
-def _is_terminal(stream: TextIO) -> bool:
-    try:
-        return bool(stream.isatty())
-    except (ValueError, AttributeError):  # closed or not a real stream
-        return False
-
-
-class Progress:
-    """A one-line progress bar on stderr, shown only when stderr is a terminal.
-
-    ``stream`` defaults to the current ``sys.stderr`` (read when the bar is made, so that
-    redirected or captured streams are honoured).
-
-    >>> with Progress(10, "simulate") as bar:
-    ...     bar.update(10)
-    """
-
-    def __init__(self, total: int, label: str, stream: TextIO | None = None) -> None:
-        self.total = max(int(total), 1)
-        self.label = label
-        self.count = 0
-        self._shown = -1
-        out = sys.stderr if stream is None else stream
-        self.stream: TextIO | None = out if _is_terminal(out) else None
-
-    def update(self, n: int = 1) -> None:
-        self.count += n
-        if self.stream is None:
-            return
-        percent = min(100, 100 * self.count // self.total)
-        if percent != self._shown:
-            self._shown = percent
-            filled = percent // 4
-            bar = "#" * filled + "-" * (25 - filled)
-            self.stream.write(f"\r{self.label} [{bar}] {percent:3d}%")
-            self.stream.flush()
-
-    def __enter__(self) -> Progress:
-        return self
-
-    def __exit__(self, *exc: object) -> None:
-        if self.stream is not None:
-            self.stream.write("\n")
-            self.stream.flush()

@@ -21,9 +21,10 @@ import time
 from pathlib import Path
 from typing import Any
 
-from contactmech.cli._common import Progress, dump_json, ensure_parent, use_agg_backend
+from contactmech.cli._common import dump_json, ensure_parent, use_agg_backend
 from contactmech.errors import InputError
 from contactmech.files.push_file import PushProblem, load_push
+from contactmech.progress import Progress
 from contactmech.pushing.report import PushReport, analyze_push
 
 __all__ = ["analyse", "register", "run", "run_demo"]

@@ -5,7 +5,7 @@
     grasps:
       - name: pinch
         center: [0, 0]             # optional: reference point for torques (default: origin)
-        friction_edges: 8          # optional: edges of the polyhedral cones in 3-D (default 8)
+        friction_edges: 8          # optional: edges of the 3-D polyhedral cones (8; 3..1024)
         contacts:
           - {point: [-1, 0], normal: [1, 0], mu: 0.5, model: hard}
           - {point: [1, 0], normal: [-1, 0], mu: 0.5, model: hard}
@@ -15,6 +15,9 @@ Contact keys: ``point``, ``normal`` (into the object; normalised), ``mu`` (requi
 ``soft_elliptic``), ``torsion`` (required for ``soft`` and ``soft_elliptic``, an error for the
 others), ``tangent`` (optional, spatial: first tangent of the contact frame). Unknown keys
 are errors; every error names the file, the grasp, the contact index and the field.
+``friction_edges`` is at most :data:`~contactmech.friction.MAX_EDGES` (1024), and a
+``soft_elliptic`` contact, whose cone has ``2 + edges (ceil(edges / 2) - 1)`` generators, takes
+at most 46 (:data:`~contactmech.friction.MAX_GENERATORS` generators per cone).
 """
 
 from __future__ import annotations
@@ -34,7 +37,7 @@ from contactmech.files._schema import (
     get_vector,
     read_document,
 )
-from contactmech.friction import DEFAULT_EDGES
+from contactmech.friction import DEFAULT_EDGES, MAX_EDGES
 from contactmech.grasp.model import Grasp
 
 __all__ = ["grasps_from_data", "load_grasps"]
@@ -94,7 +97,9 @@ def _grasp(entry: Any, index: int, source: str) -> Grasp:
                 f"{where}, contact {i}",
             )
     center = get_vector(entry, "center", where, dims=(dim,), default=[0.0] * dim)
-    edges = get_int(entry, "friction_edges", where, default=DEFAULT_EDGES, minimum=3)
+    edges = get_int(
+        entry, "friction_edges", where, default=DEFAULT_EDGES, minimum=3, maximum=MAX_EDGES
+    )
     return Grasp(tuple(contacts), center=center, friction_edges=edges, name=name, where=where)
 
 

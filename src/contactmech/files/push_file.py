@@ -29,7 +29,9 @@ timestep: 0.01                             # optional (s), default 0.01
 Box and circle are centred on the slider-frame origin; a polygon's vertices are in the slider
 frame. A contact must lie within ``DEFAULT_TOLERANCES.contact_distance`` (1e-4 m) of the
 boundary and not at a polygon corner (where the normal is undefined); it is snapped onto the
-boundary. Unknown keys, NaN, negative numbers and unknown shapes are :class:`InputError` s
+boundary. For sliders under 1 cm across the distance is 1 % of their size instead, and for
+huge ones at least ``1e-12`` of their coordinates (the rounding of the numbers): see
+:func:`contact_tolerance`. Unknown keys, NaN, negative numbers and unknown shapes are :class:`InputError` s
 naming the field.
 """
 
@@ -70,7 +72,7 @@ from contactmech.pushing.support import (
 from contactmech.pushing.trajectory import PusherFrame
 from contactmech.tolerances import DEFAULT_TOLERANCES
 
-__all__ = ["PushProblem", "load_push", "parse_push"]
+__all__ = ["PushProblem", "contact_tolerance", "load_push", "parse_push"]
 
 DEFAULT_TIMESTEP = 0.01
 #: Most trajectory steps a push file may ask for, so that a typo in the timestep does not
@@ -174,7 +176,7 @@ def _pressure(data: Any, shape: SupportRegion, where: str) -> SupportRegion:
             raise InputError("weights", weights, f"must be a list of {len(pts)} numbers", here)
         weights = [get_float({"weights": w}, "weights", here, minimum=0.0) for w in weights]
     for i, p in enumerate(pts):
-        if boundary_projection(shape, p)[2] > DEFAULT_TOLERANCES.contact_distance:
+        if boundary_projection(shape, p)[2] > contact_tolerance(shape):
             raise InputError("points", p.tolist(), f"support point {i} is outside the slider", here)
     try:
         return point_support(pts, weights)
@@ -197,10 +199,25 @@ def _path(pusher: Any, frame: PusherFrame, where: str) -> np.ndarray | None:
     return rows
 
 
+def contact_tolerance(shape: SupportRegion) -> float:
+    """Distance (m) within which a point counts as on the slider's outline ``shape``.
+
+    ``DEFAULT_TOLERANCES.contact_distance`` (1e-4 m), but at most 1 % of the slider's size
+    (a 1e-100 m slider is not all boundary) and at least ``1e-12`` of its largest
+    coordinate (a 1e140 m slider's points are only known to that).
+
+    >>> from contactmech.pushing.support import box_support
+    >>> contact_tolerance(box_support(0.1, 0.1)), contact_tolerance(box_support(2e-4, 2e-4))
+    (0.0001, 1.4142135623730952e-06)
+    """
+    tol = min(DEFAULT_TOLERANCES.contact_distance, 0.01 * shape.size)
+    return max(tol, 1e-12 * shape.unit)
+
+
 def _contact(
     shape: SupportRegion, point: np.ndarray, index: int, where: str
 ) -> tuple[np.ndarray, np.ndarray]:
-    tol = DEFAULT_TOLERANCES.contact_distance
+    tol = contact_tolerance(shape)
     q, normal, dist = boundary_projection(shape, point)
     here = f"{where}, contact {index}"
     if abs(dist) > tol:
@@ -282,7 +299,7 @@ def parse_push(data: Any, source: str = "push file") -> PushProblem:
         q, nrm = _contact(shape, p, i, where)
         pts.append(q)
         nrms.append(nrm)
-    if len(pts) == 2 and float(np.hypot(*(pts[0] - pts[1]))) <= DEFAULT_TOLERANCES.contact_distance:
+    if len(pts) == 2 and float(np.hypot(*(pts[0] - pts[1]))) <= contact_tolerance(shape):
         raise InputError("contacts", raw, "the two contacts coincide", where)
     frame = PusherFrame(get_choice(pusher, "frame", where, ("world", "slider"), default="world"))
     path = _path(pusher, frame, where)

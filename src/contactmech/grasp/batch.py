@@ -45,6 +45,7 @@ from contactmech.errors import InputError
 from contactmech.friction import DEFAULT_EDGES, cone_generators
 from contactmech.grasp.closure import ClosureResult, ClosureStatus, force_closure, form_closure
 from contactmech.grasp.model import Grasp
+from contactmech.progress import Progress
 from contactmech.tolerances import DEFAULT_TOLERANCES, Tolerances
 from contactmech.validation import MAX_MAGNITUDE, finite_float, positive_int
 
@@ -470,7 +471,7 @@ def _coefficient_chunk(
 
 
 class _Meter:
-    """The CLI's :class:`~contactmech.cli._common.Progress` bar, opened only when useful.
+    """The project's :class:`~contactmech.progress.Progress` bar, opened only when useful.
 
     ``mode`` ``None`` opens it once the batch has run for :data:`_SHOW_AFTER` seconds with
     work left; ``True`` at once; ``False`` never. ``Progress`` itself stays silent unless
@@ -488,8 +489,6 @@ class _Meter:
             self._open()
 
     def _open(self) -> None:
-        from contactmech.cli._common import Progress  # the project's one progress bar
-
         self.bar = Progress(self.total, self.label, stream=sys.stderr)
         self.bar.update(self.done)
 

@@ -11,17 +11,16 @@ import numpy as np
 
 from contactmech.contact import Contact
 from contactmech.errors import InputError
-from contactmech.friction import DEFAULT_EDGES
-from contactmech.validation import positive_int, vector
+from contactmech.friction import DEFAULT_EDGES, check_edges
+from contactmech.validation import vector
 
 __all__ = ["Grasp", "cone_edges"]
 
 
 def cone_edges(value: Any, field: str = "edges", where: str = "") -> int:
-    """A number of polyhedral-cone edges: an ``int >= 3`` (not a float such as ``4.0``)."""
-    if not isinstance(value, int | np.integer):
-        raise InputError(field, value, "must be an integer >= 3", where)
-    return positive_int(value, field, where, low=3)
+    """A number of polyhedral-cone edges: an ``int`` in ``[3, MAX_EDGES]`` (not a float such
+    as ``4.0``); :func:`~contactmech.friction.check_edges`."""
+    return check_edges(value, field=field, where=where)
 
 
 @dataclass(frozen=True, eq=False)
@@ -35,8 +34,10 @@ class Grasp:
     center:
         Reference point for torques, shape ``(d,)``; default the origin.
     friction_edges:
-        Edges of the polyhedral friction cones in 3-D (default 8; ignored in the plane,
-        where the two-edge cone is exact).
+        Edges of the polyhedral friction cones in 3-D (default 8, at most
+        :data:`~contactmech.friction.MAX_EDGES` and
+        :data:`~contactmech.friction.MAX_GENERATORS` generators per cone; ignored in the
+        plane, where the two-edge cone is exact).
     name:
         Used in reports and error messages.
 
@@ -74,7 +75,8 @@ class Grasp:
             if self.center is None
             else vector(self.center, "center", dim, where).copy()
         )
-        edges = cone_edges(self.friction_edges, "friction_edges", where)
+        models = tuple(dict.fromkeys(c.model for c in contacts))
+        edges = check_edges(self.friction_edges, models, dim, "friction_edges", where)
         center.setflags(write=False)
         object.__setattr__(self, "contacts", contacts)
         object.__setattr__(self, "center", center)

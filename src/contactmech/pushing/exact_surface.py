@@ -112,13 +112,14 @@ def exact_dissipation(
 def region_arrays(region: SupportRegion, tolerances: Tolerances = DEFAULT_TOLERANCES) -> tuple:
     """The region and its thresholds as the tuple the compiled kernels take.
 
-    ``(kind, vertices (N, 2), weights (N,), radius, nodes (M, 2), node_weights (M,),
-    |centroid|, size, area, far_pole, disk_rim, gauss_nodes (31, 1024), gauss_weights)``:
+    ``(kind, vertices (N, 2) / unit, weights (N,), radius / unit, nodes (M, 2),
+    node_weights (M,), |centroid|, size, area / unit², unit, far_pole, disk_rim,
+    gauss_nodes (31, 1024), gauss_weights)``:
     :attr:`~contactmech.pushing.support.SupportRegion.kernel_geometry` (computed once per
     region) with the two thresholds of ``tolerances`` in the middle.
     """
     geometry = region.kernel_geometry
-    return (*geometry[:9], tolerances.push_far_pole, tolerances.push_disk_rim, *geometry[9:])
+    return (*geometry[:10], tolerances.push_far_pole, tolerances.push_disk_rim, *geometry[10:])
 
 
 @njit(cache=True)
@@ -128,14 +129,17 @@ def exact_load_compiled(
     vy: float,
     om: float,
 ) -> tuple[float, float, float, float]:
-    """Compiled :func:`exact_wrench` and :func:`exact_dissipation`: ``(f_x, f_y, τ, D)``."""
-    kind, verts, pweights, radius, nodes, qweights, offset, size, area, far, rim, gn, gw = reg
+    """Compiled :func:`exact_wrench` and :func:`exact_dissipation`: ``(f_x, f_y, τ, D)``.
+
+    The closed-form moments are taken in lengths of the region's ``unit`` (exact powers of
+    two): ``verts``, ``radius`` and ``area`` arrive scaled, the pole is scaled here and
+    ``∫ r dA / A`` is scaled back.
+    """
+    kind, verts, _, radius, nodes, qweights, offset, size, area, unit, far, rim, gn, gw = reg
     speed = math.hypot(vx, vy)
     if speed == 0.0 and om == 0.0:
         return 0.0, 0.0, 0.0, 0.0
     if kind == 2 or om == 0.0 or speed >= (far * size + offset) * abs(om):
-        if kind == 2:
-            nodes, qweights = verts, pweights
         tiny = _NODE_AT_POLE * (speed + abs(om) * size)
         fx = fy = tau = dis = 0.0
         for k in range(nodes.shape[0]):
@@ -152,15 +156,16 @@ def exact_load_compiled(
         return fx + 0.0, fy + 0.0, tau + 0.0, dis
     px, py = -vy / om, vx / om
     if kind == 0:
-        mx, my, m_r = polygon_polar_moments_compiled(verts, px, py)
+        mx, my, m_r = polygon_polar_moments_compiled(verts, px / unit, py / unit)
     else:
         mx, my, m_r = disk_polar_moments_compiled(
-            verts[0, 0], verts[0, 1], radius, px, py, rim, gn, gw
+            verts[0, 0], verts[0, 1], radius, px / unit, py / unit, rim, gn, gw
         )
     s = 1.0 if om > 0 else -1.0
     fx, fy = -s * my / area, s * mx / area
-    tau = px * fy - py * fx + s * m_r / area
-    return fx + 0.0, fy + 0.0, tau + 0.0, abs(om) * m_r / area
+    mean_r = unit * (m_r / area)
+    tau = px * fy - py * fx + s * mean_r
+    return fx + 0.0, fy + 0.0, tau + 0.0, abs(om) * mean_r
 
 
 @njit(cache=True)

@@ -86,6 +86,14 @@ __all__ = [
 GRAVITY = STANDARD_GRAVITY
 #: Angle (rad) between ``W(v)`` and the requested wrench accepted by :func:`twist_from_wrench`.
 NORMALITY_TOLERANCE = DEFAULT_TOLERANCES.push_normality
+#: Smallest ``f_max`` and ``tau_max`` (N, N·m) of a limit surface (normal floats, far from
+#: underflow: a load is divided by them).
+_TINY = 1e-290
+
+
+def _norm(v: Any) -> float:
+    """Euclidean norm of a short vector without overflow or underflow (``math.hypot``)."""
+    return math.hypot(*(float(x) for x in v))
 
 
 class LimitSurfaceModel(enum.Enum):
@@ -172,10 +180,11 @@ def limit_surface(
     c = shifted.mean_distance(np.zeros(2))
     if not c > 0:
         raise InputError("support", region.kind.value, "support has no extent (c = 0)")
-    tau_max = float(mu) * float(normal_force) * c
-    if not (
-        0.0 < tau_max**2 < math.inf and 0.0 < (float(mu) * float(normal_force)) ** 2 < math.inf
-    ):
+    f_max = float(mu) * float(normal_force)
+    tau_max = f_max * c
+    # every map below works in units of f_max and c (scale-free); only the loads themselves
+    # must be normal floating-point numbers
+    if not (_TINY <= f_max < math.inf and _TINY <= tau_max < math.inf):
         raise InputError(
             "normal_force", normal_force, "mu * normal_force * size is out of floating-point range"
         )
@@ -194,16 +203,24 @@ def ellipsoid_limit_surface(region: SupportRegion, mu: float, normal_force: floa
 
 
 def unit_twist(ls: LimitSurface, twist: Any) -> np.ndarray:
-    """``twist / |(v_x, v_y, c ω)|``: the scale-free unit twist used in results, ``(3,)``."""
+    """``twist / |(v_x, v_y, c ω)|``: the scale-free unit twist used in results, ``(3,)``.
+
+    The norm is taken without squaring (no overflow or underflow for any finite twist).
+
+    >>> ls = limit_surface(box_support(1.0, 1.0), 1.0, 1.0)
+    >>> unit_twist(ls, [3e-200, 4e-200, 0.0]).round(12) + 0.0
+    array([0.6, 0.8, 0. ])
+    """
     v = np.asarray(twist, dtype=float)
-    norm = float(np.linalg.norm(v * np.array([1.0, 1.0, ls.c])))
+    norm = _norm(v * np.array([1.0, 1.0, ls.c]))
     return v / norm if norm > 0 else np.zeros(3)
 
 
 def limit_surface_wrench(ls: LimitSurface, twist: Any) -> np.ndarray:
     """Applied wrench ``W(v)`` on the limit surface for twist ``v`` ``(3,)`` (about the CoF).
 
-    Exact: the integral of the module docstring; ellipsoid: ``Λ v / √(vᵀΛv)``.
+    Exact: the integral of the module docstring; ellipsoid: ``Λ v / √(vᵀΛv)``, evaluated as
+    ``f_max (u_x, u_y, c u_ω) / |u|`` with ``u = (v_x, v_y, c ω)`` (no ``f_max²`` formed).
 
     >>> ls = limit_surface(box_support(1.0, 1.0), 1.0, 1.0, "exact")
     >>> limit_surface_wrench(ls, [1.0, 0.0, 0.0]).round(15) + 0.0
@@ -211,9 +228,9 @@ def limit_surface_wrench(ls: LimitSurface, twist: Any) -> np.ndarray:
     """
     v = np.asarray(twist, dtype=float)
     if ls.model is LimitSurfaceModel.ELLIPSOID:
-        lam = np.array([ls.f_max**2, ls.f_max**2, ls.tau_max**2])
-        d = math.sqrt(float(lam @ (v * v)))
-        return lam * v / d if d > 0 else np.zeros(3)
+        u = v * np.array([1.0, 1.0, ls.c])
+        d = _norm(u)
+        return ls.f_max * (u / d) * np.array([1.0, 1.0, ls.c]) if d > 0 else np.zeros(3)
     if ls.compiled:
         load = exact_load_compiled(region_arrays(ls.region), v[0], v[1], v[2])
         return ls.f_max * np.array(load[:3])
@@ -224,8 +241,7 @@ def dissipation(ls: LimitSurface, twist: Any) -> float:
     """Power dissipated by the support at twist ``v`` (W): ``D(v)``, whose gradient is ``W(v)``."""
     v = np.asarray(twist, dtype=float)
     if ls.model is LimitSurfaceModel.ELLIPSOID:
-        lam = np.array([ls.f_max**2, ls.f_max**2, ls.tau_max**2])
-        return math.sqrt(float(lam @ (v * v)))
+        return ls.f_max * _norm(v * np.array([1.0, 1.0, ls.c]))
     if ls.compiled:
         return ls.f_max * float(exact_load_compiled(region_arrays(ls.region), v[0], v[1], v[2])[3])
     return ls.f_max * exact_dissipation(ls.region, v)
@@ -257,12 +273,15 @@ class TwistResult:
 
 
 def _angle(a: np.ndarray, b: np.ndarray) -> float:
-    """Angle (rad) between two 3-vectors, ``atan2(|a × b|, a · b)`` (π if either is zero)."""
-    ax, ay, az = (float(x) for x in a)
-    bx, by, bz = (float(x) for x in b)
-    na, nb = math.sqrt(ax * ax + ay * ay + az * az), math.sqrt(bx * bx + by * by + bz * bz)
+    """Angle (rad) between two 3-vectors, ``atan2(|a × b|, a · b)`` (π if either is zero).
+
+    Each vector is first divided by its norm, so any finite magnitudes are safe.
+    """
+    na, nb = _norm(a), _norm(b)
     if na == 0 or nb == 0:
         return math.pi
+    ax, ay, az = (float(x) / na for x in a)
+    bx, by, bz = (float(x) / nb for x in b)
     cx, cy, cz = ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx
     return math.atan2(math.sqrt(cx * cx + cy * cy + cz * cz), ax * bx + ay * by + az * bz)
 
@@ -311,7 +330,7 @@ def _exact_inverse(
     to a normality angle 100 times tighter than the reference's (so that both land within
     1e-9 of the optimum), falling back to the reference when it does not converge.
     """
-    a = sw / float(np.linalg.norm(sw))
+    a = sw / _norm(sw)
     cvec = np.array([1.0, 1.0, 1.0 / ls.c])
     angle_tol = 0.01 * tolerances.push_normality
     if ls.compiled:
@@ -332,7 +351,9 @@ def twist_from_wrench(
 ) -> TwistResult:
     """Twist direction ``v`` with ``W(v) ∥ w`` for an applied wrench ``w`` ``(3,)``.
 
-    Ellipsoid: ``v ∝ Λ⁻¹ w`` (closed form). Exact: minimise ``D(v)`` on the plane
+    Both work in the scaled wrench ``S w`` (no ``f_max²`` is formed: any load from
+    ``1e-290`` N to ``1e300`` N is safe). Ellipsoid: ``v ∝ Λ⁻¹ w``, i.e. the unit twist
+    ``S w / |S w|`` in scaled coordinates (closed form). Exact: minimise ``D(v)`` on the plane
     ``(S w)·u = 1`` in scaled coordinates ``u = (v_x, v_y, c ω)``, ``S = diag(1, 1, 1/c)``
     (BFGS with the exact gradient ``W``, then Newton polishing); the answer is re-checked. A
     wrench on a flat facet of a support-points surface (the rotation about a support point,
@@ -346,14 +367,14 @@ def twist_from_wrench(
     w = vector(wrench, "wrench", 3)
     normality = tolerances.push_normality
     sw = w * ls.scale  # (f_x, f_y, τ/c): dual of u = (v_x, v_y, c ω)
-    norm_sw = float(np.linalg.norm(sw))
+    norm_sw = _norm(sw)
     if norm_sw <= 1e-300:
         return TwistResult(
             np.zeros(3), np.zeros(3), 0.0, SolveStatus.DEGENERATE, "zero wrench: no motion", 0, 0.0
         )
     if ls.model is LimitSurfaceModel.ELLIPSOID:
-        lam = np.array([ls.f_max**2, ls.f_max**2, ls.tau_max**2])
-        v = unit_twist(ls, w / lam)
+        # Λ⁻¹ w = S (S w) / f_max²: the unit twist is S (S w) / |S w| (the scale f_max² drops)
+        v = unit_twist(ls, (sw / norm_sw) * ls.scale)
         iterations = 0
         message = "closed form (ellipsoid normal)"
     else:
@@ -362,7 +383,7 @@ def twist_from_wrench(
         message = "minimum dissipation on the wrench's dual plane"
     big_w = limit_surface_wrench(ls, v)
     residual = _angle(big_w * ls.scale, sw)
-    load = norm_sw / float(np.linalg.norm(big_w * ls.scale))
+    load = norm_sw / _norm(big_w * ls.scale)
     if residual > normality and ls.model is LimitSurfaceModel.EXACT:
         facet = _facet_twist(ls, w)
         if facet is not None:  # w is on a flat facet: rotation about a support point
@@ -446,12 +467,11 @@ def limit_surface_distance(ls: LimitSurface, directions: int = 400) -> LimitSurf
     True
     """
     exact = ls.with_model(LimitSurfaceModel.EXACT)
-    lam_inv = np.array([1.0, 1.0, 1.0 / ls.c**2]) / ls.f_max**2
     radial, angles = [], []
     for u in _sphere_directions(int(directions)):
         v = u * np.array([1.0, 1.0, 1.0 / ls.c])
-        big_w = limit_surface_wrench(exact, v)
-        radial.append(abs(math.sqrt(float(big_w @ (lam_inv * big_w))) - 1.0))
-        v_e = lam_inv * big_w
-        angles.append(_angle(v_e * np.array([1.0, 1.0, ls.c]), u))
+        # the exact wrench in units of the ellipsoid's axes: (f_x, f_y, τ/c) / f_max
+        s_w = limit_surface_wrench(exact, v) * ls.scale / ls.f_max
+        radial.append(abs(_norm(s_w) - 1.0))
+        angles.append(_angle(s_w, u))  # the ellipsoid's twist of W, scaled, is ∝ S W
     return LimitSurfaceDistance(max(radial), float(np.mean(radial)), max(angles), int(directions))

@@ -38,6 +38,7 @@ from contactmech.validation import finite_array, positive_float
 __all__ = [
     "SupportKind",
     "SupportRegion",
+    "binary_unit",
     "boundary_projection",
     "box_support",
     "c_disk",
@@ -65,19 +66,38 @@ class SupportKind(enum.Enum):
 # --------------------------------------------------------------------------- kernels
 
 
+def binary_unit(length: float) -> float:
+    """The power of two in ``(length, 2 length]`` (1 for a zero or non-finite length).
+
+    Lengths are divided by it before moments are formed: the division is exact in binary
+    floating point, so the moments of ordinary regions are bit-for-bit those of the
+    unscaled formulas, while ``L³`` of a region ``1e140`` m across no longer overflows.
+
+    >>> binary_unit(0.09), binary_unit(1.0), binary_unit(0.0)
+    (0.125, 2.0, 1.0)
+    """
+    if not (length > 0.0 and math.isfinite(length)):
+        return 1.0
+    return math.ldexp(1.0, math.frexp(length)[1])
+
+
 def polygon_area_centroid(vertices: np.ndarray) -> tuple[float, np.ndarray]:
     """Signed area and centroid of a simple polygon, vertices ``(N, 2)`` (shoelace formula).
+
+    Evaluated in units of :func:`binary_unit` of the largest coordinate (scale-safe).
 
     >>> a, c = polygon_area_centroid(np.array([[0.0, 0], [2, 0], [2, 1], [0, 1]]))
     >>> a, c
     (2.0, array([1. , 0.5]))
     """
-    p = np.asarray(vertices, dtype=float)
+    raw = np.asarray(vertices, dtype=float)
+    unit = binary_unit(float(np.abs(raw).max()))
+    p = raw / unit
     q = np.roll(p, -1, axis=0)
     cr = cross2(p, q)
     area = 0.5 * float(cr.sum())
     centroid = ((p + q) * cr[:, None]).sum(axis=0) / (6.0 * area)
-    return area, centroid
+    return area * unit * unit, centroid * unit
 
 
 #: Gauss–Legendre order per direction of the far-field rule (machine precision for poles
@@ -180,7 +200,10 @@ class SupportRegion:
     Build one with :func:`polygon_support`, :func:`box_support`, :func:`disk_support` or
     :func:`point_support`. ``vertices``: polygon vertices ``(N, 2)`` counter-clockwise, or the
     support points ``(N, 2)``, or the disk centre ``(1, 2)``; ``weights``: ``(N,)`` summing to
-    one for points (empty otherwise); ``radius``: disk radius (0 otherwise).
+    one for points (empty otherwise); ``radius``: disk radius (0 otherwise). Derived:
+    ``area``, ``centroid``, ``size`` (largest distance from the centroid) and ``unit``
+    (:func:`binary_unit` of the largest distance from the origin, the length the moments
+    are computed in).
     """
 
     kind: SupportKind
@@ -190,6 +213,7 @@ class SupportRegion:
     area: float = field(init=False)
     centroid: np.ndarray = field(init=False)
     size: float = field(init=False)
+    unit: float = field(init=False)
 
     def __post_init__(self) -> None:
         # derived geometry, computed once: area (m², 0 for points), pressure-weighted
@@ -203,9 +227,11 @@ class SupportRegion:
             area, centroid = 0.0, self.weights @ self.vertices
             size = float(np.max(np.hypot(*(self.vertices - centroid).T)))
         centroid.setflags(write=False)
+        reach = float(np.abs(self.vertices).max()) + self.radius
         object.__setattr__(self, "area", float(area))
         object.__setattr__(self, "centroid", centroid)
         object.__setattr__(self, "size", size)
+        object.__setattr__(self, "unit", binary_unit(reach))
 
     def shifted(self, offset: np.ndarray) -> SupportRegion:
         """The same region translated by ``offset`` ``(2,)``."""
@@ -214,19 +240,25 @@ class SupportRegion:
         )
 
     def polar_moments(self, pole: np.ndarray) -> tuple[np.ndarray, float]:
-        """Normalised ``(E[r̂], E[r])`` about ``pole``, ``r = x - pole`` (``r̂ = 0`` at r = 0)."""
-        if self.kind is SupportKind.POLYGON:
-            m, r = polygon_polar_moments(self.vertices, pole, ccw=True)
-        elif self.kind is SupportKind.DISK:
-            m, r = disk_polar_moments(self.vertices[0], self.radius, pole)
-        else:
+        """Normalised ``(E[r̂], E[r])`` about ``pole``, ``r = x - pole`` (``r̂ = 0`` at r = 0).
+
+        Regions: the closed forms in lengths of ``unit`` (``E[r̂]`` is dimensionless,
+        ``E[r] = unit E'[r']``), so nothing of order ``L³`` is formed.
+        """
+        if self.kind is SupportKind.POINTS:
             rel = self.vertices - np.asarray(pole, dtype=float)
             dist = np.hypot(rel[:, 0], rel[:, 1])
             unit = np.zeros_like(rel)
             hit = dist > 1e-15 * max(self.size, 1e-300)
             unit[hit] = rel[hit] / dist[hit, None]
             return self.weights @ unit + 0.0, float(self.weights @ dist)
-        return m / self.area, r / self.area
+        pole_u = np.asarray(pole, dtype=float) / self.unit
+        if self.kind is SupportKind.POLYGON:
+            m, r = polygon_polar_moments(self.vertices / self.unit, pole_u, ccw=True)
+        else:
+            m, r = disk_polar_moments(self.vertices[0] / self.unit, self.radius / self.unit, pole_u)
+        area = self.area / (self.unit * self.unit)
+        return m / area, self.unit * (r / area)
 
     def mean_distance(self, about: Any = None) -> float:
         """``E|x - about|`` (about the centroid by default): ``c`` of Lynch et al. (1992)."""
@@ -242,24 +274,28 @@ class SupportRegion:
     def kernel_geometry(self) -> tuple[Any, ...]:
         """The region as plain numbers and arrays for the compiled kernels (computed once).
 
-        ``(kind code 0/1/2 = polygon/disk/points, vertices (N, 2), weights (N,), radius,
-        far-field nodes (M, 2), node weights (M,), |centroid|, size, area, gauss_nodes,
-        gauss_weights)``; the Gauss table (:func:`~contactmech.pushing.moments.gauss_table`)
-        only for disks, a ``(1, 1)`` placeholder otherwise.
+        ``(kind code 0/1/2 = polygon/disk/points, vertices (N, 2) / unit, weights (N,),
+        radius / unit, far-field nodes (M, 2), node weights (M,), |centroid|, size,
+        area / unit², unit, gauss_nodes, gauss_weights)``: the closed-form moments run in
+        lengths of :attr:`unit` (as in :meth:`polar_moments`); the Gauss table
+        (:func:`~contactmech.pushing.moments.gauss_table`) only for disks, a ``(1, 1)``
+        placeholder otherwise. Points regions are summed over the nodes (their own points).
         """
         nodes, weights = self.quadrature
         table = gauss_table() if self.kind is SupportKind.DISK else (np.zeros((1, 1)),) * 2
         code = {SupportKind.POLYGON: 0, SupportKind.DISK: 1, SupportKind.POINTS: 2}[self.kind]
+        unit = self.unit
         return (
             code,
-            np.array(self.vertices, dtype=float),
+            np.array(self.vertices, dtype=float) / unit,
             np.array(self.weights, dtype=float),
-            float(self.radius),
+            float(self.radius) / unit,
             np.array(nodes, dtype=float),
             np.array(weights, dtype=float),
             float(math.hypot(*self.centroid)),
             float(self.size),
-            float(self.area),
+            float(self.area) / (unit * unit),
+            unit,
             *table,
         )
 
@@ -317,24 +353,37 @@ def _drop_straight_vertices(p: np.ndarray) -> np.ndarray:
     return p[~straight] if np.count_nonzero(~straight) >= 3 else p
 
 
+#: Smallest area of a polygon, as a fraction of the square of its extent (the largest
+#: coordinate distance from its mean vertex), accepted by :func:`polygon_support`. Thinner
+#: polygons are slivers whose closed-form moments would lose every digit.
+SLIVER = 1e-12
+
+
 def polygon_support(vertices: Any) -> SupportRegion:
     """Uniform-pressure simple polygon (convex or not), vertices ``(N, 2)``, N >= 3.
 
     Clockwise input is reordered counter-clockwise; repeated vertices and vertices in the
-    middle of a straight edge are dropped (they are not corners); self-intersecting or
-    zero-area polygons are rejected.
+    middle of a straight edge are dropped (they are not corners); self-intersecting,
+    zero-area and sliver polygons (area at most :data:`SLIVER` times the extent squared, in
+    any unit of length) are rejected.
 
     >>> polygon_support([[0, 0], [0, 1], [1, 0]]).vertices.tolist()
     [[1.0, 0.0], [0.0, 1.0], [0.0, 0.0]]
     """
     p = _points(vertices, "vertices", 3)
-    area = 0.5 * float(cross2(p, np.roll(p, -1, axis=0)).sum())
-    scale = float(np.abs(p).max())
-    if (
-        abs(area) <= DEFAULT_TOLERANCES.zero_length * max(scale, 1.0) ** 2
-        or abs(area) < 1e-12 * scale**2
-    ):
-        raise InputError("vertices", vertices, "polygon has zero area")
+    # area in units of the polygon's own extent about its mean vertex: scale-free
+    rel = p - p.mean(axis=0)
+    extent = float(np.abs(rel).max())
+    rel = rel / (extent if extent > 0 else 1.0)
+    area = 0.5 * float(cross2(rel, np.roll(rel, -1, axis=0)).sum())
+    if abs(area) <= SLIVER:
+        reason = (
+            "polygon has zero area"
+            if area == 0
+            else f"polygon is a sliver: its area is {abs(area):.3g} of its extent squared "
+            f"(at most {SLIVER:g}: too thin for the moments to be computed)"
+        )
+        raise InputError("vertices", vertices, reason)
     if area < 0:
         p = p[::-1].copy()
     p = _drop_straight_vertices(p)
