@@ -31,8 +31,8 @@ frame. A contact must lie within ``DEFAULT_TOLERANCES.contact_distance`` (1e-4 m
 boundary and not at a polygon corner (where the normal is undefined); it is snapped onto the
 boundary. For sliders under 1 cm across the distance is 1 % of their size instead, and for
 huge ones at least ``1e-12`` of their coordinates (the rounding of the numbers): see
-:func:`contact_tolerance`. Unknown keys, NaN, negative numbers and unknown shapes are :class:`InputError` s
-naming the field.
+:func:`contact_tolerance`. Unknown keys, NaN, negative numbers and unknown shapes are
+:class:`InputError` s naming the field.
 """
 
 from __future__ import annotations

@@ -148,11 +148,11 @@ def exact_load_compiled(
             mag = math.hypot(ux, uy)  # not sqrt(ux² + uy²): tiny speeds would underflow
             wk = qweights[k]
             dis += wk * mag
-            if mag > tiny:
-                scale = wk / mag
-                fx += scale * ux
-                fy += scale * uy
-                tau += scale * (x * uy - y * ux)
+            if mag > tiny:  # unit velocity first: x * u_y of tiny x and u would underflow
+                ex, ey = ux / mag, uy / mag
+                fx += wk * ex
+                fy += wk * ey
+                tau += wk * (x * ey - y * ex)
         return fx + 0.0, fy + 0.0, tau + 0.0, dis
     px, py = -vy / om, vx / om
     if kind == 0:

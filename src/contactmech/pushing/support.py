@@ -322,7 +322,8 @@ def _segments_cross(p: np.ndarray) -> bool:
     """True when two non-adjacent edges of the closed polygon ``p`` ``(N, 2)`` cross properly.
 
     Convex counter-clockwise polygons are simple (O(N) check); otherwise every edge is tested
-    against all later ones, one vectorised row at a time (O(N²) work, O(N) memory).
+    against all later ones, one vectorised row at a time (O(N²) work, O(N) memory), by the
+    signs of the orientation tests (products of ``L²`` terms would overflow for huge ``L``).
     """
     if _is_convex_ccw(p):
         return False
@@ -335,7 +336,7 @@ def _segments_cross(p: np.ndarray) -> bool:
         c, d = a[j], b[j]
         d1, d2 = cross2(b[i] - a[i], c - a[i]), cross2(b[i] - a[i], d - a[i])
         d3, d4 = cross2(d - c, a[i] - c), cross2(d - c, b[i] - c)
-        if np.any((d1 * d2 < 0) & (d3 * d4 < 0)):
+        if np.any((np.sign(d1) * np.sign(d2) < 0) & (np.sign(d3) * np.sign(d4) < 0)):
             return True
     return False
 
