@@ -33,6 +33,7 @@ from contactmech.pushing import (
 from contactmech.pushing.exact_surface import exact_load_compiled, exact_wrench, region_arrays
 from contactmech.pushing.limit_surface import LimitSurfaceModel, limit_surface_distance, unit_twist
 from contactmech.pushing.moments import polygon_polar_moments
+from contactmech.pushing.report import analyze_push
 from contactmech.pushing.support import SLIVER, binary_unit
 
 SQUARE_C = (math.sqrt(2.0) + math.asinh(1.0)) / 6.0  # c / side of a square (Lynch et al.)
@@ -201,3 +202,39 @@ def test_contacts_are_placed_relative_to_tiny_and_huge_sliders():
                 "pusher": {"mu": 0.3, "contacts": [[-5e-101, 4.99e-101]], "velocity": [1, 0]},
             }
         )
+
+
+@pytest.mark.parametrize("model", ["ellipsoid", "exact"])
+@pytest.mark.parametrize("kind", ["box", "circle"])
+def test_a_whole_push_does_not_depend_on_the_unit_of_length(kind, model):
+    """Slider, contact and pusher velocity scaled by 2**k (1e-99 ... 3e138): the same mode,
+    the same twist and the same trajectory in units of the slider."""
+    a = math.radians(12.0)
+    results = []
+    for k in (-330, 0, 460):
+        s = 2.0**k
+        shape = (
+            {"type": "box", "size": [0.09 * s, 0.06 * s]}
+            if kind == "box"
+            else {"type": "circle", "radius": 0.05 * s}
+        )
+        contact = (
+            [-0.045 * s, 0.01 * s]
+            if kind == "box"
+            else [-0.05 * s * math.cos(a), 0.05 * s * math.sin(a)]
+        )
+        doc = {
+            "slider": {"shape": shape, "mass": 1.0, "mu_ground": 0.3},
+            "limit_surface": model,
+            "pusher": {"mu": 0.3, "contacts": [contact], "velocity": [0.05 * s, 0.01 * s]},
+            "duration": 0.5,
+            "timestep": 0.05,
+        }
+        out = analyze_push(parse_push(doc).setup).to_dict()
+        twist = np.array(out["twist"]) * np.array([1 / s, 1 / s, 1.0])
+        poses = np.array(out["trajectory"]) * np.array([1.0, 1 / s, 1 / s, 1.0])
+        results.append((out["mode"], twist, poses))
+    for mode, twist, poses in results[::2]:
+        assert mode == results[1][0]
+        assert np.allclose(twist, results[1][1], rtol=1e-9, atol=1e-12)
+        assert np.allclose(poses, results[1][2], rtol=1e-9, atol=1e-12)

@@ -282,11 +282,12 @@ def _sticking_twist(ls: LimitSurface, r: np.ndarray, vp: np.ndarray) -> tuple[np
     """Slider twist whose contact point at ``r`` moves with ``vp`` (sticking), iterations."""
     x, y = float(r[0]), float(r[1])
     if ls.model is LimitSurfaceModel.ELLIPSOID:
-        c2 = ls.c**2
-        den = c2 + x * x + y * y
-        vx = ((c2 + x * x) * vp[0] + x * y * vp[1]) / den
-        vy = (x * y * vp[0] + (c2 + y * y) * vp[1]) / den
-        return np.array([vx, vy, (x * vy - y * vx) / c2]), 0
+        # contact point in units of c (ξ, η) = (x, y) / c: no c², scale-free
+        xi, eta = x / ls.c, y / ls.c
+        den = 1.0 + xi * xi + eta * eta
+        vx = ((1.0 + xi * xi) * vp[0] + xi * eta * vp[1]) / den
+        vy = (xi * eta * vp[0] + (1.0 + eta * eta) * vp[1]) / den
+        return np.array([vx, vy, (xi * vy - eta * vx) / ls.c]), 0
     base = np.array([vp[0], vp[1], 0.0])
     u = np.array([y, -x, 1.0])  # rotation about the contact: zero contact velocity
     span = float(np.hypot(*vp)) / ls.c

@@ -102,7 +102,7 @@ def composite_wrench_cone(ls: LimitSurface, points: Any, normals: Any, mu: Any) 
 
 def _in_cone(gens: np.ndarray, w: np.ndarray, tol: float) -> tuple[bool, np.ndarray, float]:
     weights, res = optimize.nnls(gens.T, w)
-    rel = float(res) / max(float(np.linalg.norm(w)), 1e-300)
+    rel = float(res) / max(math.hypot(*w), 1e-300)  # hypot: no overflow of |w|²
     return rel <= tol, weights, rel
 
 
@@ -161,7 +161,7 @@ def stable_pushing(
     """
     contacts = _contacts(points, normals, mu)
     vp = vector(pusher_twist, "pusher_twist", 3)
-    scale = float(np.linalg.norm(vp * np.array([1.0, 1.0, ls.c])))
+    scale = math.hypot(vp[0], vp[1], ls.c * vp[2])
     if scale == 0:
         raise InputError("pusher_twist", pusher_twist, "must be nonzero")
     return stable_contacts_push(ls, contacts, vp, with_cone, tolerances)
@@ -176,7 +176,7 @@ def stable_contacts_push(
 ) -> StablePushResult:
     """:func:`stable_pushing` for validated pusher ``contacts`` and a nonzero twist ``vp``."""
     p = np.array([c.point for c in contacts])
-    scale = float(np.linalg.norm(vp * np.array([1.0, 1.0, ls.c])))
+    scale = math.hypot(vp[0], vp[1], ls.c * vp[2])
     gens = _generators(ls, contacts)
     edge_twists = (
         np.array([twist_from_wrench(ls, g, tolerances).twist for g in gens])
@@ -283,7 +283,7 @@ def _both_sliding(
     jacs = [c.jacobian(ls.center) for c in contacts]  # columns (n, t): Jᵀ v = (v_n, v_t)
     rows = np.array([jac[:, 0] for jac in jacs])
     z = np.linalg.svd(rows)[2][-1]  # relative twists keeping both normal velocities
-    z = z / float(np.linalg.norm(z * np.array([1.0, 1.0, ls.c])))
+    z = z / math.hypot(z[0], z[1], ls.c * z[2])
     drift = np.array([float(jac[:, 1] @ z) for jac in jacs])
     for sign in (1.0, -1.0):  # object twist vp + a z, a = sign * scale * tan(phi)
         # pusher slip at contact j: (vp - v)(p_j)·t_j = -a drift_j
