@@ -378,6 +378,16 @@ OTHERS = [
         id="grasp-soft-elliptic-256-edges",  # was a 70 GiB MemoryError: 32,514 generators
     ),
     pytest.param(
+        "grasp",
+        "g.yaml",
+        'grasps:\n  - name: "a\\x1Eb"\n    contacts:\n'
+        "      - {point: [-1, 0], normal: [1, 0], mu: 0.5}\n"
+        "      - {point: [1, 0], normal: [-1, 0], mu: 0.5, model: .nan}\n",
+        [],
+        "'model'",
+        id="grasp-name-with-a-line-break",  # "\x1e" split the error line (str.splitlines)
+    ),
+    pytest.param(
         "simulate",
         "s.yaml",
         SCENE,

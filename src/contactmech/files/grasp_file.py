@@ -78,8 +78,8 @@ def grasps_from_data(data: Mapping[str, Any], source: str = "<data>") -> list[Gr
 def _grasp(entry: Any, index: int, source: str) -> Grasp:
     where = f"{source}: grasp {index}"
     name = entry.get("name", f"grasp{index}") if isinstance(entry, dict) else None
-    if isinstance(name, str) and name:
-        where = f"{source}: grasp '{name}'"
+    if isinstance(name, str) and name:  # repr: a name holding a line break stays one line
+        where = f"{source}: grasp {name!r}"
     check_keys(entry, GRASP_KEYS, where, required=("contacts",))
     if not isinstance(name, str) or not name:
         raise InputError("name", name, "must be a non-empty string", where)
