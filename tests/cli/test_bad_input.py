@@ -527,6 +527,15 @@ OTHERS = [
         id="push-mu-ground-3.5e-148",  # fixed: unit_twist's norm is math.hypot
     ),
     pytest.param(
+        "push",
+        "p.yaml",
+        "slider: {shape: {type: box, size: [1e138, 1e138]}, mass: 1e112, mu_ground: 0.3}\n"
+        "pusher: {mu: 0.3, contacts: [[-5e137, 1e137]], force: [1e113, 1e112]}\n",
+        [],
+        None,
+        id="push-force-torque-1e250",  # r × f of in-range inputs was refused as 'wrench'
+    ),
+    pytest.param(
         "grasp",
         "g.yaml",
         "grasps:\n  - name: soft\n    contacts:\n"

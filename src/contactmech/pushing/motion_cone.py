@@ -538,12 +538,18 @@ def force_push(
     p = vector(point, "point", 2)
     f = vector(force, "force", 2)
     jac = planar_jacobian(p, _IDENTITY_NORMAL, ls.center)  # contact frame = slider frame
-    res = twist_from_wrench(ls, jac @ f, tolerances)
+    # the twist of a wrench does not depend on its size: map the unit force's wrench (its
+    # torque r × f of a huge force at a huge lever would leave floating point) and scale
+    # the load factor back
+    size = math.hypot(float(f[0]), float(f[1]))
+    res = twist_from_wrench(ls, jac @ (f / size if size > 0 else f), tolerances)
+    load = float(res.load_factor) * size if size > 0 else res.load_factor
+    moves = res.status is SolveStatus.SOLVED and load >= 1.0 - 1e-12
     return ForcePushResult(
         res.twist,
         res.wrench,
-        res.moves,
-        res.load_factor,
+        moves,
+        load,
         res.status,
         res.message,
         res.iterations,
