@@ -44,7 +44,8 @@ def test_zero_size_box_names_size(zero_size_box) -> None:
 def test_zero_area_polygon_names_vertices(zero_area_polygon) -> None:
     with pytest.raises(InputError) as info:
         polygon_support(zero_area_polygon)
-    assert info.value.field == "vertices" and "zero area" in str(info.value)
+    message = str(info.value)
+    assert info.value.field == "vertices" and ("zero area" in message or "sliver" in message)
 
 
 def test_zero_radius_disk_names_radius() -> None:

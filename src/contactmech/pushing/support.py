@@ -402,10 +402,8 @@ def box_support(width: float, height: float) -> SupportRegion:
     a, b = width / 2.0, height / 2.0
     try:
         return polygon_support([[-a, -b], [a, -b], [a, b], [-a, b]])
-    except InputError:  # only a zero area can fail: say so about the box's own field
-        raise InputError(
-            "size", [width, height], "box has zero area relative to its size"
-        ) from None
+    except InputError as exc:  # only a sliver can fail: say so about the box's own field
+        raise InputError("size", [width, height], exc.reason) from None
 
 
 def disk_support(radius: float, center: Any = (0.0, 0.0)) -> SupportRegion:
