@@ -45,10 +45,11 @@ change only through :meth:`DMP.imitate` (which returns the object, for chaining)
 
 >>> import numpy as np
 >>> t = np.linspace(0.0, 1.0, 201)
->>> dmp = DMP(1).imitate(t, np.sin(np.pi * t / 2)[:, None])
->>> times, y, v = dmp.rollout([0.0], [1.0], tau=1.0, dt=0.001)
->>> bool(abs(y[500, 0] - np.sin(np.pi / 4)) < 1e-2)
-True
+>>> path = np.column_stack([t**3 * (10 - 15 * t + 6 * t**2), np.cos(2 * np.pi * t)])
+>>> dmp = DMP(2).imitate(t, path)          # dimension 2 starts and ends at 1: fallback
+>>> times, y, v = dmp.rollout(path[0], path[-1], tau=1.0, dt=0.001)
+>>> bool(np.max(np.abs(y[::5] - path)) < 1e-2), dmp.fallback.tolist()
+(True, [False, True])
 """
 
 from __future__ import annotations
