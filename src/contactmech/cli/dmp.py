@@ -1,0 +1,148 @@
+"""``contactmech dmp FILE [--json] [--plot FILE.png]``.
+
+Reads a DMP file (:mod:`contactmech.files.dmp_file`), imitates its demonstration with a
+:class:`~contactmech.control.DMP` and rolls it out with the file's ``start``, ``goal``,
+``tau`` and ``dt``. ``--json`` prints:
+
+- ``file``, ``demonstration``, ``n_dims``, ``n_basis``, ``start``, ``goal``, ``tau``, ``dt``;
+- ``fallback``: per dimension, whether it starts and ends at the same point and is scaled by
+  its amplitude instead of ``g − y0``;
+- ``imitation_error``: the largest ``|y − y_demo|`` over the demonstration's samples and
+  dimensions of the rollout with the demonstration's own start, goal and duration (linear
+  interpolation between rollout steps);
+- ``times``, ``positions``, ``velocities`` of the new rollout, subsampled to at most
+  :data:`MAX_JSON_SAMPLES` + 1 rows: every ``stride``-th step (``stride`` is printed) plus the
+  last one.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from contactmech.cli._common import dump_json, ensure_parent, use_agg_backend
+from contactmech.control import DMP
+from contactmech.files.dmp_file import DmpProblem, load_dmp
+
+__all__ = ["MAX_JSON_SAMPLES", "DmpRun", "register", "run", "run_dmp"]
+
+#: Most rollout samples ``--json`` prints (plus the last one).
+MAX_JSON_SAMPLES = 1000
+
+
+@dataclass(frozen=True, eq=False, kw_only=True)
+class DmpRun:
+    """The fitted DMP, its reproduction of the demonstration and the new rollout.
+
+    ``reproduction`` and ``rollout``: ``(times (N,), positions (N, n), velocities (N, n))``.
+    """
+
+    problem: DmpProblem
+    dmp: DMP
+    reproduction: tuple[np.ndarray, np.ndarray, np.ndarray]
+    rollout: tuple[np.ndarray, np.ndarray, np.ndarray]
+    imitation_error: float
+
+    def to_dict(self) -> dict[str, Any]:
+        """The JSON fields listed in the module docstring."""
+        p = self.problem
+        times, pos, vel = self.rollout
+        stride = max(1, math.ceil((len(times) - 1) / MAX_JSON_SAMPLES))
+        rows = list(range(0, len(times), stride))
+        if rows[-1] != len(times) - 1:
+            rows.append(len(times) - 1)
+        return {
+            "file": p.source,
+            "demonstration": p.demonstration,
+            "n_dims": p.n_dims,
+            "n_basis": p.n_basis,
+            "start": p.start,
+            "goal": p.goal,
+            "tau": p.tau,
+            "dt": p.dt,
+            "fallback": self.dmp.fallback,
+            "imitation_error": self.imitation_error,
+            "stride": stride,
+            "times": times[rows],
+            "positions": pos[rows],
+            "velocities": vel[rows],
+        }
+
+
+def run_dmp(problem: DmpProblem) -> DmpRun:
+    """Imitate ``problem``'s demonstration; reproduce it and roll out the new motion."""
+    t, path = problem.times, problem.path
+    dmp = DMP(problem.n_dims, n_basis=problem.n_basis).imitate(t, path)
+    duration = float(t[-1] - t[0])
+    reproduction = dmp.rollout(path[0], path[-1], tau=duration, dt=problem.dt)
+    rt, ry, _ = reproduction
+    error = max(
+        float(np.max(np.abs(np.interp(t - t[0], rt, ry[:, d]) - path[:, d])))
+        for d in range(problem.n_dims)
+    )
+    rollout = dmp.rollout(problem.start, problem.goal, tau=problem.tau, dt=problem.dt)
+    return DmpRun(
+        problem=problem,
+        dmp=dmp,
+        reproduction=reproduction,
+        rollout=rollout,
+        imitation_error=error,
+    )
+
+
+def register(subparsers: Any) -> None:
+    """Add the ``dmp`` subcommand."""
+    p = subparsers.add_parser(
+        "dmp",
+        help="imitate a demonstration with a DMP and roll it out",
+        description="Fit a Dynamic Movement Primitive to the demonstration CSV of a DMP file "
+        "and roll it out with the file's start, goal, tau and dt.",
+    )
+    p.add_argument("file", help="DMP file (.yaml/.yml/.json)")
+    p.add_argument("--json", action="store_true", help="print the result as JSON")
+    p.add_argument("--plot", metavar="FILE.png", help="figure of demonstration and rollout")
+    p.set_defaults(run=run)
+
+
+def _text(result: DmpRun) -> list[str]:
+    p = result.problem
+    _, pos, _ = result.rollout
+    fmt = ", ".join
+    fallback = [d for d, f in enumerate(result.dmp.fallback) if f]
+    return [
+        p.source,
+        f"  demonstration {p.demonstration}: {len(p.times)} samples, {p.n_dims} dimensions, "
+        f"{p.times[-1] - p.times[0]:.4g} s; imitation error {result.imitation_error:.3g}",
+        f"  start = goal fallback (scaled by amplitude) in dimensions: {fallback or 'none'}",
+        f"  rollout tau = {p.tau:.4g} s, dt = {p.dt:.3g} s: from ({fmt(f'{v:.4g}' for v in pos[0])})"
+        f" to ({fmt(f'{v:.4g}' for v in pos[-1])}), goal ({fmt(f'{v:.4g}' for v in p.goal)})",
+    ]
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run ``contactmech dmp``."""
+    result = run_dmp(load_dmp(args.file))
+    out = result.to_dict()
+    if args.plot:
+        use_agg_backend()
+        import matplotlib.pyplot as plt
+
+        from contactmech.viz.dmp import plot_dmp
+
+        path = ensure_parent(args.plot)
+        p = result.problem
+        rollouts = {"reproduction": result.reproduction, "rollout": result.rollout}
+        fig = plot_dmp(p.times, p.path, rollouts, Path(args.file).name)
+        fig.savefig(path, dpi=100)
+        plt.close(fig)
+        out["figures"] = [str(path)]
+    if args.json:
+        dump_json(out)
+    else:
+        print("\n".join(_text(result)))
+    return 0
