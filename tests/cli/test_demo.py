@@ -111,11 +111,12 @@ def test_demo_prints_the_report_path_last(demo):
 def test_report_has_one_section_per_capability(demo):
     _, _, _, folder, summary = demo
     page = (folder / "index.html").read_text(encoding="utf-8")
-    keys = ["contacts", "grasp", "pushing", "lcp", "dynamics", "batch"]
+    keys = ["contacts", "grasp", "pushing", "lcp", "dynamics", "batch", "dmp"]
     assert list(summary["report"]) == keys
     for key in keys:
         assert f'<section id="{key}">' in page
-    assert page.count('<p class="notes">Notes: §2.') == len(keys)  # each names the notes
+    assert page.count('<p class="notes">Notes: §2.') == len(keys) - 1  # each names the notes
+    assert '<p class="notes">Notes: course outline, part 4' in page  # DMPs: outline only
     assert "<script" not in page and "http://" not in page and "https://" not in page
 
 

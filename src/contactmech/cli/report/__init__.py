@@ -17,6 +17,7 @@ from typing import Any
 from contactmech.cli._common import write_text
 from contactmech.cli.report.batch import batch_section
 from contactmech.cli.report.contacts import contact_section
+from contactmech.cli.report.dmp import dmp_section
 from contactmech.cli.report.dynamics import dynamics_section
 from contactmech.cli.report.grasping import grasp_section
 from contactmech.cli.report.lcps import lcp_section
@@ -43,6 +44,7 @@ SECTIONS: list[SectionBuilder] = [
     lcp_section,
     dynamics_section,
     batch_section,
+    dmp_section,
 ]
 
 
