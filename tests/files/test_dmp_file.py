@@ -98,5 +98,5 @@ def test_unusable_csv(tmp_path: Path, csv: str) -> None:
 def test_missing_csv(tmp_path: Path) -> None:
     path = tmp_path / "d.yaml"
     path.write_text("demonstration: nowhere.csv\n")
-    with pytest.raises(FileFormatError, match="nowhere.csv: no such file"):
+    with pytest.raises(FileFormatError, match=r"nowhere\.csv: no such file"):
         load_dmp(path)

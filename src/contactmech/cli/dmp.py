@@ -112,15 +112,18 @@ def register(subparsers: Any) -> None:
 def _text(result: DmpRun) -> list[str]:
     p = result.problem
     _, pos, _ = result.rollout
-    fmt = ", ".join
+
+    def fmt(values: np.ndarray) -> str:
+        return ", ".join(f"{v:.4g}" for v in values)
+
     fallback = [d for d, f in enumerate(result.dmp.fallback) if f]
     return [
         p.source,
         f"  demonstration {p.demonstration}: {len(p.times)} samples, {p.n_dims} dimensions, "
         f"{p.times[-1] - p.times[0]:.4g} s; imitation error {result.imitation_error:.3g}",
         f"  start = goal fallback (scaled by amplitude) in dimensions: {fallback or 'none'}",
-        f"  rollout tau = {p.tau:.4g} s, dt = {p.dt:.3g} s: from ({fmt(f'{v:.4g}' for v in pos[0])})"
-        f" to ({fmt(f'{v:.4g}' for v in pos[-1])}), goal ({fmt(f'{v:.4g}' for v in p.goal)})",
+        f"  rollout tau = {p.tau:.4g} s, dt = {p.dt:.3g} s: from ({fmt(pos[0])}) "
+        f"to ({fmt(pos[-1])}), goal ({fmt(p.goal)})",
     ]
 
 

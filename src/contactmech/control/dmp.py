@@ -60,7 +60,7 @@ from typing import Any
 import numpy as np
 
 from contactmech.errors import InputError
-from contactmech.validation import finite_array, finite_float, positive_float, positive_int
+from contactmech.validation import finite_array, positive_float, positive_int
 
 __all__ = ["AMPLITUDE_RTOL", "DMP", "MAX_ROLLOUT_STEPS"]
 
