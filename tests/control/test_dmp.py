@@ -145,6 +145,9 @@ def test_rollout_does_not_change_weights(fitted: DMP) -> None:
         (lambda: DMP(1).rollout([0.0], [1.0], tau=0.0), "tau"),
         (lambda: DMP(1).rollout([0.0], [1.0], dt=-1.0), "dt"),
         (lambda: DMP(1).rollout([0.0], [1.0], dt=1e-9), "dt"),
+        (lambda: DMP(1).rollout([0.0], [1.0], dt=0.1), "dt"),  # > 2 τ / α_z: RK4 unstable
+        (lambda: DMP(1).rollout([0.0], [1.0], tau=1e-140), "dt"),
+        (lambda: DMP(1).imitate([0.0, 1e-100, 1.0], [[0.0], [1e140], [0.0]]), "path"),
         (lambda: DMP(1).rollout([0.0, 1.0], [1.0]), "y0"),
         (lambda: DMP(1).rollout([0.0], [math.inf]), "goal"),
     ],

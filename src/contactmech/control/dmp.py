@@ -189,10 +189,15 @@ class DMP:
         if not np.all(np.diff(t) > 0.0):
             raise InputError("times", t, "must be strictly increasing", "DMP.imitate")
         tau = float(t[-1] - t[0])
-        v = np.gradient(y, t, axis=0, edge_order=2)
-        a = np.gradient(v, t, axis=0, edge_order=2)
         y0, goal = y[0], y[-1]
-        target = tau * tau * a - self._alpha_z * (self._beta_z * (goal - y) - tau * v)
+        with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+            v = np.gradient(y, t, axis=0, edge_order=2)
+            a = np.gradient(v, t, axis=0, edge_order=2)
+            target = tau * tau * a - self._alpha_z * (self._beta_z * (goal - y) - tau * v)
+        if not np.all(np.isfinite(target)):
+            raise InputError(
+                "path", "(demonstration)", "its numerical accelerations overflow", "DMP.imitate"
+            )
         amplitude = y.max(axis=0) - y.min(axis=0)
         fallback = np.abs(goal - y0) < AMPLITUDE_RTOL * amplitude
         amplitude = np.where(amplitude > 0.0, amplitude, 1.0)
@@ -201,7 +206,10 @@ class DMP:
         weights = np.zeros((self._n_dims, self._n_basis))
         for d in range(self._n_dims):
             if scale[d] != 0.0:
-                weights[d] = np.linalg.lstsq(phi, target[:, d] / scale[d], rcond=None)[0]
+                with np.errstate(over="ignore", invalid="ignore"):
+                    weights[d] = np.linalg.lstsq(phi, target[:, d] / scale[d], rcond=None)[0]
+        if not np.all(np.isfinite(weights)):
+            raise InputError("path", "(demonstration)", "gives non-finite weights", "DMP.imitate")
         self._weights, self._fallback, self._amplitude = weights, fallback, amplitude
         return self
 
@@ -223,7 +231,9 @@ class DMP:
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Integrate from rest at ``y0`` towards ``goal`` over ``t ∈ [0, τ]``.
 
-        ``y0``, ``goal``: ``(n_dims,)``; ``tau`` (s) ``> 0``; ``dt`` (s) ``> 0``. Takes
+        ``y0``, ``goal``: ``(n_dims,)``; ``tau`` (s) ``> 0``; ``dt`` (s) ``> 0`` and at most
+        ``2 τ / α_z`` (RK4 is stable for ``|λ| dt <= 2.78``; the spring's eigenvalue is
+        ``α_z / (2 τ)``). Takes
         ``N = ceil(τ / dt)`` (rounded to the nearest integer when within 1e-9 of it) RK4
         steps of ``dt``. Returns ``times`` ``(N + 1,)``, ``positions`` and ``velocities``
         ``(N + 1, n_dims)`` (``ẏ = z / τ``).
@@ -237,10 +247,31 @@ class DMP:
             raise InputError(
                 "dt", dt, f"gives more than {MAX_ROLLOUT_STEPS:,} steps for tau = {tau:g}", where
             )
+        if dt * self._alpha_z > 2.0 * tau:
+            raise InputError(
+                "dt",
+                dt,
+                f"must be <= 2 tau / alpha_z = {2.0 * tau / self._alpha_z:g} s for a stable "
+                f"RK4 step (tau = {tau:g} s)",
+                where,
+            )
         n = max(1, round(ratio) if abs(ratio - round(ratio)) < 1e-9 * ratio else math.ceil(ratio))
         h = dt / tau  # step in phase time s = t / τ: d/ds (y, z) = (z, α_z(β_z(g − y) − z) + f)
         s_half = np.arange(2 * n + 1) * (0.5 * h)
-        f = self.forcing(np.exp(-self._alpha_x * s_half), start, g)  # (2n + 1, n_dims)
+        with np.errstate(over="ignore", invalid="ignore"):
+            f = self.forcing(np.exp(-self._alpha_x * s_half), start, g)  # (2n + 1, n_dims)
+        with np.errstate(over="ignore", invalid="ignore"):
+            ys, zs = self._rk4(start, g, f, h, n)
+        if not (np.all(np.isfinite(ys)) and np.all(np.isfinite(zs / tau))):
+            raise InputError("goal", g, "the rollout overflows (values too large)", where)
+        times = np.arange(n + 1) * dt
+        return times, ys, zs / tau
+
+    def _rk4(
+        self, start: np.ndarray, g: np.ndarray, f: np.ndarray, h: float, n: int
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """``n`` RK4 steps of ``h`` in phase time ``s = t / τ``; ``f``: forcing at the
+        half steps ``(2n + 1, n_dims)``. Returns ``y`` and ``z`` ``(n + 1, n_dims)``."""
         az, bz = self._alpha_z, self._beta_z
         ys = np.empty((n + 1, self._n_dims))
         zs = np.empty((n + 1, self._n_dims))
@@ -258,8 +289,7 @@ class DMP:
             y = y + h / 6.0 * (k1y + 2.0 * k2y + 2.0 * k3y + k4y)
             z = z + h / 6.0 * (k1z + 2.0 * k2z + 2.0 * k3z + k4z)
             ys[k + 1], zs[k + 1] = y, z
-        times = np.arange(n + 1) * dt
-        return times, ys, zs / tau
+        return ys, zs
 
     def __repr__(self) -> str:
         fitted = bool(np.any(self._weights))
