@@ -111,11 +111,12 @@ def test_demo_prints_the_report_path_last(demo):
 def test_report_has_one_section_per_capability(demo):
     _, _, _, folder, summary = demo
     page = (folder / "index.html").read_text(encoding="utf-8")
-    keys = ["contacts", "grasp", "pushing", "lcp", "dynamics", "batch", "dmp"]
+    keys = ["contacts", "grasp", "pushing", "lcp", "dynamics", "batch", "quality", "dmp"]
     assert list(summary["report"]) == keys
     for key in keys:
         assert f'<section id="{key}">' in page
-    assert page.count('<p class="notes">Notes: §2.') == len(keys) - 1  # each names the notes
+    assert page.count('<p class="notes">Notes: §2.') == len(keys) - 2  # each names the notes
+    assert '<p class="notes">Notes: course outline, part 1' in page  # quality: outline only
     assert '<p class="notes">Notes: course outline, part 4' in page  # DMPs: outline only
     assert "<script" not in page and "http://" not in page and "https://" not in page
 
@@ -163,6 +164,10 @@ def test_report_numbers_match_closed_forms(demo):
     for got, mu_ in zip(batch["fractions"]["2"], batch["mus"]):
         assert got == pytest.approx(2 * math.atan(mu_) / math.pi, abs=5 * sigma)
     assert batch["grasps_per_second"] > 0
+    quality = report["quality"]  # closed forms derived in tests/grasp/test_quality.py
+    assert quality["square_epsilon"] == pytest.approx(0.5 / math.sqrt(2.0), rel=1e-12)
+    assert quality["disk_epsilon_error_below_cot"] < 1e-12  # ε = μ for μ <= cot(π/3)
+    assert quality["disk_mu_0.3"]["isotropy"] == pytest.approx(1.0)
 
 
 def test_sections_list_is_extensible(tmp_path):

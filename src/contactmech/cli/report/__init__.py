@@ -23,6 +23,7 @@ from contactmech.cli.report.grasping import grasp_section
 from contactmech.cli.report.lcps import lcp_section
 from contactmech.cli.report.page import Figure, ReportContext, Section, Table, render_page
 from contactmech.cli.report.pushing import push_section
+from contactmech.cli.report.quality import quality_section
 
 __all__ = [
     "SECTIONS",
@@ -44,6 +45,7 @@ SECTIONS: list[SectionBuilder] = [
     lcp_section,
     dynamics_section,
     batch_section,
+    quality_section,
     dmp_section,
 ]
 
