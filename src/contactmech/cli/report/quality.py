@@ -27,8 +27,8 @@ def _disk_grasp(n: int, mu: float) -> Grasp:
 
 def _square_grasp() -> Grasp:
     """Four frictionless fingers on the square [-1, 1]², offset by h = 0.5 from the axes."""
-    offsets = ((1.0, 0.5, -1.0, 0.0), (-1.0, -0.5, 1.0, 0.0), (0.5, 1.0, 0.0, -1.0))
-    offsets += ((-0.5, -1.0, 0.0, 1.0),)
+    offsets = [(1.0, 0.5, -1.0, 0.0), (-1.0, -0.5, 1.0, 0.0), (0.5, 1.0, 0.0, -1.0)]
+    offsets.append((-0.5, -1.0, 0.0, 1.0))
     return Grasp(
         tuple(Contact(np.array([x, y]), np.array([nx, ny])) for x, y, nx, ny in offsets),
         name="square-4",
