@@ -48,6 +48,9 @@ __all__ = ["BalanceMethod", "BalanceResult", "BalanceStatus", "static_balance"]
 #: largest of 1, ``|w_ext|`` and the solution's size).
 TOLERANCE = 1e-7
 
+#: ``mu`` and ``torsion`` below this are solved as 0 (see :func:`_coefficient`).
+TINY_COEFFICIENT = 1e-10
+
 
 class BalanceStatus(enum.Enum):
     """How a static-balance solve ended."""
@@ -123,6 +126,17 @@ def _weight(value: Any, size: int, name: str) -> np.ndarray:
     return 0.5 * (q + q.T)
 
 
+def _coefficient(value: float) -> float:
+    """A friction coefficient as the program uses it: below :data:`TINY_COEFFICIENT` it is 0.
+
+    A coefficient of 1e-100 would put that number beside 1 in one constraint row, which no
+    interior-point solver can scale; its cone differs from the ray by less than the re-check's
+    tolerance, so it is solved as the ray (and the answer still re-checked against the
+    given coefficient).
+    """
+    return 0.0 if value < TINY_COEFFICIENT else value
+
+
 def _lift(block_rows: np.ndarray, aux: int, start: int, first_aux: int, nvar: int) -> np.ndarray:
     """Rows on one contact's ``z = (f_i, a_i)`` as rows on the whole variable vector."""
     size = block_rows.shape[1] - aux
@@ -175,7 +189,10 @@ def static_balance(
     ext = finite_array(external_wrench, "external_wrench", shape=(m,))
     qw = _weight(Q_w, m, "Q_w")
     qf = _weight(Q_f, k, "Q_f")
-    blocks = [cone_model(c.model).conic_block(c.mu, c.torsion, c.dim) for c in grasp.contacts]
+    blocks = [
+        cone_model(c.model).conic_block(_coefficient(c.mu), _coefficient(c.torsion), c.dim)
+        for c in grasp.contacts
+    ]
     starts = np.concatenate([[0], np.cumsum([c.num_components for c in grasp.contacts])])
     naux = sum(b.aux for b in blocks)
     nvar = k + naux + m  # x = (f, a, w)
@@ -187,6 +204,9 @@ def static_balance(
     for start, block in zip(starts[:-1], blocks, strict=True):
         zero.append(_lift(block.zero, block.aux, int(start), slot, nvar))
         nonneg.append(_lift(block.nonneg, block.aux, int(start), slot, nvar))
+        normal_row = np.zeros((1, nvar))
+        normal_row[0, start] = 1.0  # f_n >= 0 (implied by the cone, explicit for small mu)
+        nonneg.append(normal_row)
         for cone in block.socs:
             rows = _lift(cone, block.aux, int(start), slot, nvar)
             if rows.shape[0] == 2:  # t >= |x| in the plane is two half-planes: a QP
