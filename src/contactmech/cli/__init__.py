@@ -35,7 +35,7 @@ from contactmech.errors import ContactMechError
 __all__ = ["build_parser", "main"]
 
 #: Subcommand modules, in the order ``contactmech --help`` lists them.
-SUBCOMMANDS = ("demo", "grasp", "push", "simulate", "lcp")
+SUBCOMMANDS = ("demo", "grasp", "push", "simulate", "lcp", "plan")
 
 
 class _Parser(argparse.ArgumentParser):
