@@ -15,7 +15,7 @@ A plan file names its ``problem``; only ``balance`` is built so far (``pivot`` a
     # ... or gravity through the center: -mass * gravity * (cos angle, sin angle[, 0])
     # mass: 1
     # gravity: 10                     # default STANDARD_GRAVITY (9.81)
-    # angle: 0.5235987755982988       # radians, default -pi/2 (gravity along -y)
+    # angle: 0.5235987755982988       # radians, default pi/2 (gravity along -y)
     Q_w: 1                            # optional: a number (times I) or a matrix; default I
     Q_f: 1                            # optional: the same for the contact forces
 
@@ -132,7 +132,7 @@ def _external_wrench(data: Mapping[str, Any], dim: int, source: str) -> np.ndarr
         raise InputError("external_wrench", None, "is required (or mass, gravity, angle)", source)
     mass = get_float(data, "mass", source, strictly_positive=True)
     gravity = get_float(data, "gravity", source, default=STANDARD_GRAVITY, minimum=0.0)
-    angle = get_float(data, "angle", source, default=-math.pi / 2)
+    angle = get_float(data, "angle", source, default=math.pi / 2)
     wrench = np.zeros(m)
     weight = mass * gravity
     if not math.isfinite(weight):
