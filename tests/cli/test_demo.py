@@ -111,11 +111,12 @@ def test_demo_prints_the_report_path_last(demo):
 def test_report_has_one_section_per_capability(demo):
     _, _, _, folder, summary = demo
     page = (folder / "index.html").read_text(encoding="utf-8")
-    keys = ["contacts", "grasp", "pushing", "lcp", "dynamics", "batch"]
+    keys = ["contacts", "grasp", "pushing", "lcp", "dynamics", "batch", "planning"]
     assert list(summary["report"]) == keys
     for key in keys:
         assert f'<section id="{key}">' in page
-    assert page.count('<p class="notes">Notes: §2.') == len(keys)  # each names the notes
+    assert page.count('<p class="notes">Notes: §2.') == len(keys) - 1  # each names the notes
+    assert '<p class="notes">Notes: Planning Through Contact' in page
     assert "<script" not in page and "http://" not in page and "https://" not in page
 
 
@@ -201,3 +202,12 @@ def test_open_uses_the_default_browser(monkeypatch, tmp_path):
 def test_demo_accepts_open(monkeypatch):
     args = cli.build_parser().parse_args(["demo", "--out", "x", "--open"])
     assert args.open is True and args.out == "x"
+
+
+def test_demo_planning_section(demo):
+    """The notes' balancing example, as in tests/planning/test_balance.py (closed form)."""
+    _, _, _, folder, summary = demo
+    plan = summary["plan"]
+    assert plan["status"] == "solved"
+    assert plan["objective"] == pytest.approx(26.32842333, abs=1e-7)
+    assert (folder / plan["figure"]).is_file()

@@ -24,7 +24,13 @@ from contactmech.cli._common import ensure_folder, jsonable, use_agg_backend, wr
 __all__ = ["DEMO_SECTIONS", "open_in_browser", "register", "run"]
 
 #: (summary key, CLI module providing ``run_demo(out_dir) -> dict``), in report order.
-DEMO_SECTIONS = (("grasp", "grasp"), ("push", "push"), ("simulate", "simulate"), ("lcp", "lcp"))
+DEMO_SECTIONS = (
+    ("grasp", "grasp"),
+    ("push", "push"),
+    ("simulate", "simulate"),
+    ("lcp", "lcp"),
+    ("plan", "plan"),
+)
 
 
 def register(subparsers: Any) -> None:
