@@ -61,6 +61,7 @@ nav:
       - pushing: api/pushing.md
       - lcp: api/lcp.md
       - dynamics: api/dynamics.md
+      - planning: api/planning.md
       - files: api/files.md
       - viz: api/viz.md
       - cli: api/cli.md
