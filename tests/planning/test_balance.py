@@ -124,6 +124,20 @@ def test_resting_block_needs_no_wrench() -> None:
     assert r.forces[:, 0] == pytest.approx([5.0, 5.0], abs=1e-6)
 
 
+def test_zero_and_huge_external_wrenches() -> None:
+    """Nothing to balance gives exactly nothing; the answer scales with w_ext (the program
+    is homogeneous), also at magnitudes Clarabel could not take unscaled."""
+    grasp, ext = notes_example()
+    zero = static_balance(grasp, np.zeros(3))
+    assert zero.success and zero.objective == 0.0 and not zero.wrench.any()
+    base = static_balance(grasp, ext)
+    for factor in (1e-120, 1e120):
+        r = static_balance(grasp, factor * ext)
+        assert r.success, r.message
+        assert r.wrench / factor == pytest.approx(base.wrench, rel=1e-7, abs=1e-7)
+        assert r.objective / factor**2 == pytest.approx(base.objective, rel=1e-7)
+
+
 def test_weights_shift_the_load() -> None:
     """A costly robot wrench makes the contacts carry more (Q_w = 100 I)."""
     grasp, ext = notes_example()

@@ -37,6 +37,7 @@ from contactmech.errors import InputError
 from contactmech.files._schema import check_keys, get_array, get_float, get_vector, read_document
 from contactmech.files.grasp_file import _contact
 from contactmech.grasp.model import Grasp
+from contactmech.validation import MAX_MAGNITUDE
 
 __all__ = ["PROBLEMS", "BalanceProblem", "load_plan", "plan_from_data"]
 
@@ -135,8 +136,8 @@ def _external_wrench(data: Mapping[str, Any], dim: int, source: str) -> np.ndarr
     angle = get_float(data, "angle", source, default=math.pi / 2)
     wrench = np.zeros(m)
     weight = mass * gravity
-    if not math.isfinite(weight):
-        raise InputError("mass", data["mass"], "times gravity overflows", source)
+    if not weight <= MAX_MAGNITUDE:
+        raise InputError("mass", data["mass"], f"times gravity is beyond {MAX_MAGNITUDE:g}", source)
     wrench[:2] = -weight * np.array([math.cos(angle), math.sin(angle)])
     return wrench
 

@@ -45,7 +45,7 @@ from contactmech.validation import finite_array
 __all__ = ["BalanceMethod", "BalanceResult", "BalanceStatus", "static_balance"]
 
 #: Relative tolerance of the re-check (equilibrium and cone membership, scaled by the
-#: largest of 1, ``|w_ext|`` and the solution's size).
+#: larger of ``max |w_ext|`` and the solution's largest entry).
 TOLERANCE = 1e-7
 
 #: ``mu`` and ``torsion`` below this are solved as 0 (see :func:`_coefficient`).
@@ -159,6 +159,24 @@ def _violation(block: ConicBlock, z: np.ndarray) -> float:
     return worst
 
 
+def _zero_answer(grasp: Grasp, m: int, k: int, method: BalanceMethod) -> BalanceResult:
+    """The exact answer for a zero external wrench: no force, no wrench."""
+    width = max(c.num_components for c in grasp.contacts)
+    return BalanceResult(
+        forces=np.zeros((grasp.num_contacts, width)),
+        force_vector=np.zeros(k),
+        wrench=np.zeros(m),
+        objective=0.0,
+        status=BalanceStatus.SOLVED,
+        message="zero external wrench: f = 0 and w = 0 (no solver run)",
+        iterations=0,
+        residual=0.0,
+        tolerance=TOLERANCE,
+        method=method,
+        solve_time=0.0,
+    )
+
+
 def static_balance(
     grasp: Grasp,
     external_wrench: Any,
@@ -217,8 +235,14 @@ def static_balance(
     a_zero = np.vstack(zero)
     a_nonneg = np.vstack([np.zeros((0, nvar)), *nonneg])
     A = -np.vstack([a_zero, a_nonneg, *socs])  # b - A x = (rows) x in the cone
+    # the program is homogeneous: solve for w_ext / s and scale the answer back by s, with
+    # the weights divided by their largest entry (the minimiser does not change), so that
+    # Clarabel sees numbers of order 1 whatever the units
+    s = float(np.abs(ext).max())
+    if s == 0.0:  # nothing to balance: f = 0, w = 0 is optimal (the objective is >= 0)
+        return _zero_answer(grasp, m, k, BalanceMethod.SOCP if socs else BalanceMethod.QP)
     b = np.zeros(A.shape[0])
-    b[:m] = ext  # the zero rows: b - A x = w_ext + G f + w = 0
+    b[:m] = ext / s  # the zero rows: b - A x = w_ext + G f + w = 0
     cones = [clarabel.ZeroConeT(a_zero.shape[0])]
     if a_nonneg.shape[0]:
         cones.append(clarabel.NonnegativeConeT(a_nonneg.shape[0]))
@@ -226,6 +250,8 @@ def static_balance(
     P = np.zeros((nvar, nvar))
     P[:k, :k] = qf
     P[wi:, wi:] = qw
+    p_scale = float(np.abs(P).max())
+    P = P / p_scale if p_scale > 0.0 else P
     settings = clarabel.DefaultSettings()
     settings.verbose = False
     settings.tol_gap_abs = 1e-11
@@ -239,7 +265,7 @@ def static_balance(
     sol = solver.solve()
     elapsed = time.perf_counter() - started
     text = str(sol.status)
-    x = np.asarray(sol.x, dtype=float)
+    x = np.asarray(sol.x, dtype=float) * s
     width = max(c.num_components for c in grasp.contacts)
     if text not in ("Solved", "AlmostSolved") or x.shape != (nvar,) or not np.all(np.isfinite(x)):
         return BalanceResult(
@@ -257,7 +283,7 @@ def static_balance(
         )
     f, w = x[:k], x[wi:]
     # the re-check: equilibrium, and each contact's cone (conic rows and exact membership)
-    scale = max(1.0, float(np.abs(ext).max()), float(np.abs(x).max()))
+    scale = max(s, float(np.abs(x).max()))  # relative to the problem's own size
     residual = float(np.abs(G @ f + w + ext).max())
     slot = k
     inside = True
