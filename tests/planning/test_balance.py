@@ -283,3 +283,5 @@ def test_rigid_motion_of_the_whole_problem_changes_nothing(
     scale = max(1.0, r0.objective)
     assert r1.objective == pytest.approx(r0.objective, abs=1e-6 * scale)
     assert r1.wrench == pytest.approx(rotate(r0.wrench), abs=1e-4 * math.sqrt(scale))
+    # the program is strictly convex (Q_f = Q_w = I): the same forces in the moved frames
+    assert r1.forces == pytest.approx(r0.forces, abs=1e-4 * math.sqrt(scale))
