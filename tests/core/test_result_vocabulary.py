@@ -48,6 +48,7 @@ from contactmech.grasp.quality import FerrariCannyResult, GraspQuality
 from contactmech.grasp.quality_batch import BatchQualityResult
 from contactmech.grasp.report import GraspReport
 from contactmech.lcp import LCPAlgorithm, LCPResult, LCPStatus
+from contactmech.planning import BalanceResult, BalanceStatus, static_balance
 from contactmech.pushing import (
     ForcePushResult,
     PushReport,
@@ -127,6 +128,7 @@ SOLVERS: dict[str, tuple[type, Callable[[], Any]]] = {
     "step": (StepResult, _step),
     "simulation": (Trajectory, _trajectory),
     "ferrari_canny": (FerrariCannyResult, lambda: cm.ferrari_canny(_SQUARE)),
+    "static_balance": (BalanceResult, lambda: static_balance(_SQUARE, [0.0, -10.0, 0.0])),
     "ferrari_canny_flat": (
         FerrariCannyResult,
         lambda: cm.ferrari_canny_from_wrenches([[1.0, 0.0, 0.0], [-1.0, 0.0, 0.0]]),
@@ -186,6 +188,7 @@ STATUS_ENUMS = [
     TrajectoryStatus,
     PointMassStatus,
     StepStatus,
+    BalanceStatus,
 ]
 
 
