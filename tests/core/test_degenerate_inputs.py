@@ -53,7 +53,7 @@ def test_spatial_tripod_frames_are_right_handed_rotations(spatial_tripod) -> Non
         np.testing.assert_array_equal(f[:, 0], c.normal)
 
 
-@pytest.mark.parametrize(("dim", "edges"), [(2, 2), (3, 4), (3, 8)])
+@pytest.mark.parametrize(("dim", "edges"), [(2, 3), (3, 4), (3, 8)])
 def test_frictionless_cone_collapses_onto_the_normal(dim: int, edges: int) -> None:
     gens = cone_generators(ContactModel.HARD, 0.0, dim=dim, edges=edges)
     normal = np.eye(dim)[:, 0]
@@ -67,7 +67,7 @@ def test_frictionless_cone_collapses_onto_the_normal(dim: int, edges: int) -> No
 
 def test_frictionless_pinch_wrench_cones_are_the_normal_wrenches(frictionless_pinch) -> None:
     for c in frictionless_pinch.contacts():
-        cone = wrench_cone(c, edges=2)
+        cone = wrench_cone(c, edges=3)  # edges >= 3 always (planar cones ignore it)
         expected = np.array([c.normal[0], c.normal[1], 0.0])  # contacts on the x axis
         np.testing.assert_allclose(cone.T, np.tile(expected, (cone.shape[1], 1)), atol=1e-15)
 
