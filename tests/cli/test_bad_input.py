@@ -425,10 +425,6 @@ OTHERS = [
         _replace(SCENE, "position: [0, 0.05]", "position: [0, 0.05], angular_velocity: 1e149"),
         [],
         "'angular_velocity'",
-        marks=pytest.mark.xfail(
-            strict=True,
-            reason="dynamics (Stewart-Trinkle step): angular_velocity 1e149 overflows in matmul",
-        ),
         id="scene-angular-velocity-1e149",
     ),
     pytest.param(
@@ -437,10 +433,6 @@ OTHERS = [
         _replace(SCENE, "position: [0, 0.05]", "position: [0, 0.05], torque: 1e149"),
         [],
         "'torque'",
-        marks=pytest.mark.xfail(
-            strict=True,
-            reason="dynamics (Stewart-Trinkle step): torque 1e149 overflows in matmul",
-        ),
         id="scene-torque-1e149",
     ),
     pytest.param(
@@ -535,13 +527,7 @@ OTHERS = [
             "mass: 0.5, position: [-0.3, -0.05]}\n",
         ),
         [],
-        None,
-        marks=pytest.mark.xfail(
-            strict=True,
-            reason="dynamics: penetration recovery flings a disk 1.7e16 m in radius that "
-            "overlaps the box at 3e18 m/s, then collision.py _point_polygon divides 0/0 "
-            "(issue 13 §1)",
-        ),
+        "'shape'",  # 1.7e17 times the box: their contacts are below float64's resolution
         id="scene-overlapping-disk-1.7e16",
     ),
 ]

@@ -12,7 +12,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from contactmech.dynamics.bodies import Body, Shape, StaticGeometry
@@ -72,6 +72,11 @@ def assert_same(a: ContactSet, b: ContactSet) -> None:
 def test_compiled_detection_equals_reference(scene) -> None:
     """Random scenes over every compiled shape pair: identical contact lists."""
     bodies, statics, poses, margins = scene
+    # Two bodies with the same centre have no contact normal (every face of the polygon ties
+    # in exact arithmetic, and the two paths' roundings may pick different ones).
+    centres = poses[:, :2]
+    gaps = np.linalg.norm(centres[:, None, :] - centres[None, :, :], axis=2)
+    assume(np.all(gaps[np.triu_indices(len(bodies), 1)] > 1e-9))
     ref = detect_contacts(bodies, statics, poses, margins, 1e-4)
     fast = detect_contacts_compiled(bodies, statics, poses, margins, 1e-4)
     assert_same(fast, ref)

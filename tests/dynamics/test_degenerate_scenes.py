@@ -77,3 +77,34 @@ def test_sliding_box_decelerates_by_mu_g(mu: float, decel: float) -> None:
     assert traj.twists[-1, 0, 0] == pytest.approx(1.0 - decel * 0.2, abs=1e-12)
     assert abs(traj.twists[-1, 0, 1]) < 1e-12 and abs(traj.twists[-1, 0, 2]) < 1e-12
     assert traj.poses[-1, 0, 1] == pytest.approx(0.05, abs=1e-9)  # neither sinks nor hops
+
+
+@pytest.mark.parametrize(
+    ("key", "value"),
+    [
+        ("velocity", [4e8, 0.0]),
+        ("angular_velocity", 4e9),  # 0.11 m bounding radius: a corner at 4.5e8 m/s
+        ("force", [4e11, 0.0]),  # 1 kg, h = 1 ms: 4e8 m/s gained in one step
+        ("torque", 4e10),  # I = m (w² + h²) / 12: a corner gains 1.1e9 m/s per step
+    ],
+)
+def test_faster_than_light_is_an_input_error(key: str, value: object) -> None:
+    """Rigid-body mechanics ends at the speed of light (constants.SPEED_OF_LIGHT)."""
+    body = Body(name="b", shape=Shape.box(0.2, 0.1), mass=1.0, **{key: value})
+    with pytest.raises(InputError) as info:
+        Scene([body], timestep=1e-3)
+    assert info.value.field == key and "light" in str(info.value)
+    slow = Body(name="b", shape=Shape.box(0.2, 0.1), mass=1.0, velocity=[2.9e8, 0.0])
+    Scene([slow], timestep=1e-3)  # just below the limit: accepted
+
+
+def test_sizes_beyond_float_resolution_are_an_input_error() -> None:
+    from contactmech.dynamics.simulate import MAX_SIZE_RATIO
+
+    small = Body(name="pebble", shape=Shape.circle(1e-3), mass=1.0)
+    ok = Body(name="rock", shape=Shape.circle(1e-3 * MAX_SIZE_RATIO), mass=1.0, position=[0, 1e10])
+    Scene([small, ok])
+    huge = Body(name="planet", shape=Shape.circle(1e-3 * MAX_SIZE_RATIO * 4), mass=1.0)
+    with pytest.raises(InputError, match="pebble") as info:
+        Scene([small, huge])
+    assert info.value.field == "shape" and info.value.where == "body 'planet'"

@@ -38,7 +38,7 @@ from typing import Any
 
 import numpy as np
 
-from contactmech.constants import STANDARD_GRAVITY
+from contactmech.constants import SPEED_OF_LIGHT, STANDARD_GRAVITY
 from contactmech.dynamics.bodies import Body, StaticGeometry
 from contactmech.dynamics.detection import detect_contacts
 from contactmech.dynamics.settings import (
@@ -74,6 +74,47 @@ MAX_STEPS = 1_000_000
 #: Overlaps at ``t = 0`` deeper than this (m) are reported (float rounding of a stack built
 #: edge to edge is far below it).
 OVERLAP_DEPTH = 1e-9
+#: Largest ratio of body sizes in one scene: beyond it the small body is below the big one's
+#: rounding error (float64 resolves ``r`` to ``2.2e-16 r``), so their contacts are noise.
+MAX_SIZE_RATIO = 1e12
+
+
+def _check_physical_scales(
+    bodies: Sequence[Body], timestep: float, gravity: Sequence[float]
+) -> None:
+    """Refuse what rigid-body mechanics in float64 cannot mean: a body faster than light, a
+    load or gravity that adds that much speed in one step, or bodies whose sizes differ by
+    more than :data:`MAX_SIZE_RATIO` (InputError naming the field)."""
+    if math.hypot(*gravity) * timestep > SPEED_OF_LIGHT:
+        raise InputError("gravity", list(gravity), "adds more than light speed per step", "scene")
+    for b in bodies:
+        where = f"body '{b.name}'"
+        r = b.shape.radius
+        checks = (
+            ("velocity", b.velocity, math.hypot(*b.velocity)),
+            ("angular_velocity", b.angular_velocity, abs(b.angular_velocity) * r),
+            ("force", b.force, math.hypot(*b.force) / b.mass * timestep),
+            ("torque", b.torque, abs(b.torque) * r / b.inertia * timestep),
+        )
+        for key, value, speed in checks:
+            if speed > SPEED_OF_LIGHT:
+                reason = (
+                    "makes a point of the body faster than light"
+                    if key in ("velocity", "angular_velocity")
+                    else "adds more than the speed of light to the body in one step"
+                )
+                raise InputError(key, value, reason, where)
+    if bodies:
+        small = min(bodies, key=lambda b: b.shape.radius)
+        large = max(bodies, key=lambda b: b.shape.radius)
+        if large.shape.radius > MAX_SIZE_RATIO * small.shape.radius:
+            raise InputError(
+                "shape",
+                large.shape.radius,
+                f"is more than {MAX_SIZE_RATIO:g} times the size of body '{small.name}' "
+                "(beyond float64's resolution of their contacts)",
+                f"body '{large.name}'",
+            )
 
 
 class OverlapWarning(UserWarning):
@@ -120,6 +161,7 @@ class Scene:
                 timestep, gravity, contact_distance, restitution_threshold, baumgarte, lcp_method
             )
         set_(self, "settings", settings)
+        _check_physical_scales(self.bodies, settings.timestep, settings.gravity)
         names = [b.name for b in self.bodies]
         for name in names:
             if names.count(name) != 1:
