@@ -45,6 +45,8 @@ from contactmech.pushing.moments import (
 )
 from contactmech.pushing.motion_cone import _sticking_twist
 from contactmech.pushing.support import boundary_projection, polygon_projection_compiled
+from contactmech.pushing.trajectory import _exact_sticking_step, push_step
+from contactmech.tolerances import DEFAULT_TOLERANCES
 
 U_SHAPE = [[0, 0], [0.1, 0], [0.1, 0.08], [0.07, 0.08], [0.07, 0.03], [0.03, 0.03], [0.03, 0.08]]
 U_SHAPE += [[0, 0.08]]
@@ -196,14 +198,45 @@ def test_two_contact_pushes_match_the_reference():
         ("box", [[-0.045, -0.02], [-0.045, 0.02]], [0.05, 0.01]),  # flat pusher
         ("disk", [[-0.04, -0.02]], [0.05, 0.01]),
         ("hexagon", [[-0.0433, 0.0]], [0.05, -0.02]),
+        ("u-polygon", [[0.05, -0.01]], [0.01, 0.05]),
+        ("disk", [[-0.04, 0.0]], [0.05, -0.05]),  # slides right
+        ("points", [[-0.01, 0.02]], [0.05, 0.01]),  # kinks: the general path
     ],
 )
 def test_trajectories_match_the_reference(name, contacts, velocity):
     fast, ref = _surfaces(name)
     region = REGIONS[name]
-    snapped = [boundary_projection(region, c)[0] for c in contacts]
-    a = simulate_push(fast, region, snapped, 0.3, velocity, 0.3, 0.01)
-    b = simulate_push(ref, region, snapped, 0.3, velocity, 0.3, 0.01)
+    shape = REGIONS["box"] if name == "points" else region
+    snapped = [boundary_projection(shape, c)[0] for c in contacts]
+    a = simulate_push(fast, shape, snapped, 0.3, velocity, 0.3, 0.01, pose0=(0.1, -0.2, 0.7))
+    b = simulate_push(ref, shape, snapped, 0.3, velocity, 0.3, 0.01, pose0=(0.1, -0.2, 0.7))
     assert a.modes == b.modes and a.status is b.status and a.steps > 0
     assert np.abs(a.poses - b.poses).max() <= 1e-9
     assert np.abs(a.pusher - b.pusher).max() <= 1e-9
+
+
+@pytest.mark.parametrize("name", ["box", "u-polygon", "hexagon", "disk"])
+def test_scalar_sticking_step_matches_the_reference_step(name):
+    """The scalar sticking step against the reference step (point push + SE(2) update) on
+    boundary points and pusher velocities that stick, slide and separate; where it declines
+    (None) the reference step must not be a re-checked sticking one."""
+    fast, ref = _surfaces(name)
+    region = REGIONS[name]
+    rng = np.random.default_rng(7)
+    taken = 0
+    for _ in range(40):
+        q, n, _ = boundary_projection(region, region.centroid + rng.normal(size=2) * 0.1)
+        vp = 0.05 * rng.normal(size=2)
+        pose = rng.normal(size=3)
+        fast_step = _exact_sticking_step(fast, q, n, 0.3, pose, vp, 0.01, DEFAULT_TOLERANCES)
+        b = push_step(ref, region, q[None, :], 0.3, pose, vp, 0.01)
+        if fast_step is None:
+            assert not (b.mode == "sticking" and b.solved)
+            continue
+        taken += 1
+        new_pose, point, twist = fast_step
+        assert b.mode == "sticking" and b.solved
+        assert np.abs(new_pose - b.pose).max() <= 1e-9
+        assert np.abs(point - b.points[0]).max() <= 1e-9
+        assert np.abs(twist - b.twist).max() <= 1e-9
+    assert 5 <= taken < 40  # both branches ran

@@ -39,8 +39,10 @@ import numpy as np
 
 from contactmech.contact import Contact, planar_jacobian
 from contactmech.errors import InputError
+from contactmech.pushing.exact_surface import exact_load_compiled, region_arrays
 from contactmech.pushing.limit_surface import LimitSurface, LimitSurfaceModel, SolveStatus
 from contactmech.pushing.motion_cone import (
+    _sticking_omega_compiled,
     contact_point_velocity,
     point_push,
     pusher_contact,
@@ -220,6 +222,75 @@ def _touching(
     return pts, touching, normals
 
 
+def _scalar_sticking(ls: LimitSurface) -> bool:
+    """Whether :func:`_exact_sticking_step` applies: a compiled exact surface without kinks
+    (a points support's dissipation has kinks, see :mod:`~contactmech.pushing.kinks`)."""
+    return (
+        ls.compiled
+        and ls.model is LimitSurfaceModel.EXACT
+        and ls.region.kind is not SupportKind.POINTS
+    )
+
+
+def _exact_sticking_step(
+    ls: LimitSurface,
+    point: np.ndarray,
+    normal: np.ndarray,
+    mu: float,
+    pose: np.ndarray,
+    vp: np.ndarray,
+    h: float,
+    tolerances: Tolerances,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
+    """A sticking step of one pusher point on a compiled exact surface, in scalars.
+
+    The same arithmetic as :func:`~contactmech.pushing.motion_cone.point_push` without the
+    cone (decide from the friction ratio, sticking twist, re-check) and :func:`se2_step`, with
+    no small arrays per stage. Returns ``(pose, point, twist)`` after the step, or None when
+    the push is not a re-checked sticking one (separating, sliding, unbracketed, failed
+    check) and the general path must decide.
+    """
+    cx, cy = float(ls.center[0]), float(ls.center[1])
+    rx, ry = float(point[0]) - cx, float(point[1]) - cy
+    nx, ny = float(normal[0]), float(normal[1])
+    tx, ty = -ny, nx
+    vpx, vpy = float(vp[0]), float(vp[1])
+    speed = math.hypot(vpx, vpy)
+    if speed == 0 or vpx * nx + vpy * ny <= tolerances.push_separation * speed:
+        return None
+    reg = region_arrays(ls.region)
+    omega, _, bracketed = _sticking_omega_compiled(reg, rx, ry, vpx, vpy, speed / ls.c)
+    if not bracketed:
+        return None
+    vx, vy = vpx + omega * ry, vpy - omega * rx  # twist about the centre of friction
+    load = exact_load_compiled(reg, vx, vy, omega)
+    fx, fy, tau = ls.f_max * load[0], ls.f_max * load[1], ls.f_max * load[2]
+    fn, ft = fx * nx + fy * ny, fx * tx + fy * ty
+    if not (fn > 0 and abs(ft) <= mu * fn * (1 + tolerances.push_mode_ratio)):
+        return None
+    ux, uy = vx - omega * ry, vy + omega * rx  # the contact point's velocity
+    moment_error = abs(tau - (rx * fy - ry * fx)) / max(ls.tau_max, 1e-300)
+    residual = max(math.hypot(ux - vpx, uy - vpy) / speed, moment_error)
+    if not (
+        math.atan2(abs(ft), fn) <= math.atan(mu) + tolerances.push_stick_check
+        and residual < tolerances.push_residual
+    ):
+        return None
+    # q ← q ∘ exp(h v_o), v_o the twist of the slider-frame origin (se2_step)
+    ox, oy = vx + omega * cy, vy - omega * cx
+    phi = omega * h
+    if abs(phi) < 1e-8:
+        a, b = 1.0 - phi * phi / 6.0, phi / 2.0
+    else:
+        a, b = math.sin(phi) / phi, (1.0 - math.cos(phi)) / phi
+    dx, dy = a * ox * h - b * oy * h, b * ox * h + a * oy * h
+    th = float(pose[2])
+    co, si = math.cos(th), math.sin(th)
+    new_pose = np.array([pose[0] + (co * dx - si * dy), pose[1] + (si * dx + co * dy), th + phi])
+    slipped = np.array([point[0] + h * (vpx - ux), point[1] + h * (vpy - uy)])
+    return new_pose, slipped, np.array([vx, vy, omega])
+
+
 def push_step(
     ls: LimitSurface,
     shape: SupportRegion,
@@ -242,6 +313,15 @@ def push_step(
         return PushStep(
             pose=pose, points=pts, twist=np.zeros(3), mode="", touching=False, solved=True
         )
+    if len(pts) == 1 and _scalar_sticking(ls):
+        fast = _exact_sticking_step(
+            ls, pts[0], normals[0], mu, pose, pusher_velocity, h, tolerances
+        )
+        if fast is not None:
+            new_pose, pts[0], twist = fast
+            return PushStep(
+                pose=new_pose, points=pts, twist=twist, mode="sticking", touching=True, solved=True
+            )
     if len(touching) == 1:  # the contact Jacobian J about the centre of friction
         point = pts[touching[0]]
         jac = planar_jacobian(point, normals[0], ls.center)
