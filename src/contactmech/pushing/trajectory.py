@@ -36,6 +36,7 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
+from numba import njit
 
 from contactmech.contact import Contact, planar_jacobian
 from contactmech.errors import InputError
@@ -232,6 +233,73 @@ def _scalar_sticking(ls: LimitSurface) -> bool:
     )
 
 
+@njit(cache=True)
+def _sticking_step_compiled(
+    reg: tuple,
+    consts: tuple,
+    cx: float,
+    cy: float,
+    px: float,
+    py: float,
+    nx: float,
+    ny: float,
+    vpx: float,
+    vpy: float,
+    x: float,
+    y: float,
+    th: float,
+    h: float,
+) -> tuple:
+    """Compiled sticking step: ``(ok, x, y, θ, p_x, p_y, v_x, v_y, ω)`` after the step.
+
+    ``consts = (mu, f_max, tau_max, c, push_separation, push_mode_ratio, push_stick_check,
+    push_residual)``; ``(px, py)`` the pusher point, ``(nx, ny)`` its inward normal, ``(x, y,
+    θ)`` the pose, ``(vpx, vpy)`` the pusher velocity (slider frame). ``ok`` is False when
+    the push is not a re-checked sticking one (then the other numbers mean nothing).
+    """
+    mu, f_max, tau_max, c, sep, ratio_tol, stick_check, residual_tol = consts
+    rx, ry = px - cx, py - cy
+    tx, ty = -ny, nx
+    speed = math.hypot(vpx, vpy)
+    fail = (False, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    if speed == 0 or vpx * nx + vpy * ny <= sep * speed:
+        return fail
+    omega, _, bracketed = _sticking_omega_compiled(reg, rx, ry, vpx, vpy, speed / c)
+    if not bracketed:
+        return fail
+    vx, vy = vpx + omega * ry, vpy - omega * rx  # twist about the centre of friction
+    load = exact_load_compiled(reg, vx, vy, omega)
+    fx, fy, tau = f_max * load[0], f_max * load[1], f_max * load[2]
+    fn, ft = fx * nx + fy * ny, fx * tx + fy * ty
+    if not (fn > 0 and abs(ft) <= mu * fn * (1 + ratio_tol)):
+        return fail
+    ux, uy = vx - omega * ry, vy + omega * rx  # the contact point's velocity
+    moment_error = abs(tau - (rx * fy - ry * fx)) / max(tau_max, 1e-300)
+    residual = max(math.hypot(ux - vpx, uy - vpy) / speed, moment_error)
+    if not (math.atan2(abs(ft), fn) <= math.atan(mu) + stick_check and residual < residual_tol):
+        return fail
+    # q ← q ∘ exp(h v_o), v_o the twist of the slider-frame origin (se2_step)
+    ox, oy = vx + omega * cy, vy - omega * cx
+    phi = omega * h
+    if abs(phi) < 1e-8:
+        a, b = 1.0 - phi * phi / 6.0, phi / 2.0
+    else:
+        a, b = math.sin(phi) / phi, (1.0 - math.cos(phi)) / phi
+    dx, dy = a * ox * h - b * oy * h, b * ox * h + a * oy * h
+    co, si = math.cos(th), math.sin(th)
+    return (
+        True,
+        x + (co * dx - si * dy),
+        y + (si * dx + co * dy),
+        th + phi,
+        px + h * (vpx - ux),
+        py + h * (vpy - uy),
+        vx,
+        vy,
+        omega,
+    )
+
+
 def _exact_sticking_step(
     ls: LimitSurface,
     point: np.ndarray,
@@ -242,53 +310,43 @@ def _exact_sticking_step(
     h: float,
     tolerances: Tolerances,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
-    """A sticking step of one pusher point on a compiled exact surface, in scalars.
+    """A sticking step of one pusher point on a compiled exact surface, in one kernel call.
 
     The same arithmetic as :func:`~contactmech.pushing.motion_cone.point_push` without the
-    cone (decide from the friction ratio, sticking twist, re-check) and :func:`se2_step`, with
-    no small arrays per stage. Returns ``(pose, point, twist)`` after the step, or None when
-    the push is not a re-checked sticking one (separating, sliding, unbracketed, failed
-    check) and the general path must decide.
+    cone (decide from the friction ratio, sticking twist, re-check) and :func:`se2_step`
+    (:func:`_sticking_step_compiled`). Returns ``(pose, point, twist)`` after the step, or
+    None when the push is not a re-checked sticking one (separating, sliding, unbracketed,
+    failed check) and the general path must decide.
     """
-    cx, cy = float(ls.center[0]), float(ls.center[1])
-    rx, ry = float(point[0]) - cx, float(point[1]) - cy
-    nx, ny = float(normal[0]), float(normal[1])
-    tx, ty = -ny, nx
-    vpx, vpy = float(vp[0]), float(vp[1])
-    speed = math.hypot(vpx, vpy)
-    if speed == 0 or vpx * nx + vpy * ny <= tolerances.push_separation * speed:
+    consts = (
+        float(mu),
+        ls.f_max,
+        ls.tau_max,
+        ls.c,
+        tolerances.push_separation,
+        tolerances.push_mode_ratio,
+        tolerances.push_stick_check,
+        tolerances.push_residual,
+    )
+    ok, x, y, th, px, py, vx, vy, om = _sticking_step_compiled(
+        region_arrays(ls.region),
+        consts,
+        float(ls.center[0]),
+        float(ls.center[1]),
+        float(point[0]),
+        float(point[1]),
+        float(normal[0]),
+        float(normal[1]),
+        float(vp[0]),
+        float(vp[1]),
+        float(pose[0]),
+        float(pose[1]),
+        float(pose[2]),
+        float(h),
+    )
+    if not ok:
         return None
-    reg = region_arrays(ls.region)
-    omega, _, bracketed = _sticking_omega_compiled(reg, rx, ry, vpx, vpy, speed / ls.c)
-    if not bracketed:
-        return None
-    vx, vy = vpx + omega * ry, vpy - omega * rx  # twist about the centre of friction
-    load = exact_load_compiled(reg, vx, vy, omega)
-    fx, fy, tau = ls.f_max * load[0], ls.f_max * load[1], ls.f_max * load[2]
-    fn, ft = fx * nx + fy * ny, fx * tx + fy * ty
-    if not (fn > 0 and abs(ft) <= mu * fn * (1 + tolerances.push_mode_ratio)):
-        return None
-    ux, uy = vx - omega * ry, vy + omega * rx  # the contact point's velocity
-    moment_error = abs(tau - (rx * fy - ry * fx)) / max(ls.tau_max, 1e-300)
-    residual = max(math.hypot(ux - vpx, uy - vpy) / speed, moment_error)
-    if not (
-        math.atan2(abs(ft), fn) <= math.atan(mu) + tolerances.push_stick_check
-        and residual < tolerances.push_residual
-    ):
-        return None
-    # q ← q ∘ exp(h v_o), v_o the twist of the slider-frame origin (se2_step)
-    ox, oy = vx + omega * cy, vy - omega * cx
-    phi = omega * h
-    if abs(phi) < 1e-8:
-        a, b = 1.0 - phi * phi / 6.0, phi / 2.0
-    else:
-        a, b = math.sin(phi) / phi, (1.0 - math.cos(phi)) / phi
-    dx, dy = a * ox * h - b * oy * h, b * ox * h + a * oy * h
-    th = float(pose[2])
-    co, si = math.cos(th), math.sin(th)
-    new_pose = np.array([pose[0] + (co * dx - si * dy), pose[1] + (si * dx + co * dy), th + phi])
-    slipped = np.array([point[0] + h * (vpx - ux), point[1] + h * (vpy - uy)])
-    return new_pose, slipped, np.array([vx, vy, omega])
+    return np.array([x, y, th]), np.array([px, py]), np.array([vx, vy, om])
 
 
 def push_step(
