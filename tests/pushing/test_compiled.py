@@ -43,7 +43,7 @@ from contactmech.pushing.moments import (
     polygon_polar_moments,
     polygon_polar_moments_compiled,
 )
-from contactmech.pushing.motion_cone import _sticking_twist
+from contactmech.pushing.motion_cone import _sticking_omega_compiled, _sticking_twist
 from contactmech.pushing.support import boundary_projection, polygon_projection_compiled
 from contactmech.pushing.trajectory import _exact_sticking_step, push_step
 from contactmech.tolerances import DEFAULT_TOLERANCES
@@ -240,3 +240,19 @@ def test_scalar_sticking_step_matches_the_reference_step(name):
         assert np.abs(point - b.points[0]).max() <= 1e-9
         assert np.abs(twist - b.twist).max() <= 1e-9
     assert 5 <= taken < 40  # both branches ran
+
+
+@pytest.mark.parametrize("name", ["box", "u-polygon", "disk", "points"])
+def test_warm_started_sticking_solve_finds_the_same_root(name):
+    """A guess near, above or below the root (or none) brackets the same ω."""
+    fast, _ = _surfaces(name)
+    reg = region_arrays(fast.region)
+    rng = np.random.default_rng(11)
+    for _ in range(10):
+        (x, y), (vx, vy) = rng.normal(size=2) * 0.04, rng.normal(size=2) * 0.05
+        span = math.hypot(vx, vy) / fast.c
+        root, _, ok = _sticking_omega_compiled(reg, x, y, vx, vy, span, math.nan)
+        assert ok
+        for guess in (root + 1e-6 * span, root - 0.3 * span, root + 40.0 * span):
+            again, _, ok = _sticking_omega_compiled(reg, x, y, vx, vy, span, guess)
+            assert ok and abs(again - root) <= 1e-12 * span

@@ -222,26 +222,53 @@ def _sticking_omega_compiled(
     vpx: float,
     vpy: float,
     span: float,
+    guess: float,
 ) -> tuple[float, int, bool]:
     """Compiled root of ``g(ω) = W(base + ω u) · u`` (``u = (y, -x, 1)``; Brent's method).
 
     Same bracket expansion and tolerances as the reference (``xtol = 1e-14 span``,
-    ``rtol = 1e-13``). Returns ``(ω, evaluations, bracketed)``.
+    ``rtol = 1e-13``). A finite ``guess`` (e.g. extrapolated from the previous steps; NaN for
+    none) first steps out from ``guess ± 10⁻⁴ span`` by factors of 4 until the root is
+    bracketed (``g`` increases: ``D`` is convex along ``u``), the same root.
+    Returns ``(ω, evaluations, bracketed)``.
     """
 
     def g(om: float) -> float:
         load = exact_load_compiled(reg, vpx + om * y, vpy - om * x, om)
         return load[0] * y - load[1] * x + load[2]
 
-    lo, hi, count = -span, span, 0
-    f_lo = g(lo)
-    while f_lo > 0 and count < 60:
-        lo, count = 4 * lo, count + 1
+    warm = False
+    count = 0
+    if guess == guess:  # not NaN: step out from the guess, each point bounding one side
+        d = 1e-4 * span
+        lo = guess - d
         f_lo = g(lo)
-    f_hi = g(hi)
-    while f_hi < 0 and count < 120:
-        hi, count = 4 * hi, count + 1
+        if f_lo > 0:
+            hi, f_hi = lo, f_lo
+            while f_lo > 0 and count < 60:
+                hi, f_hi = lo, f_lo
+                d, count = 4 * d, count + 1
+                lo = guess - d
+                f_lo = g(lo)
+        else:
+            hi = guess + d
+            f_hi = g(hi)
+            while f_hi < 0 and count < 60:
+                lo, f_lo = hi, f_hi
+                d, count = 4 * d, count + 1
+                hi = guess + d
+                f_hi = g(hi)
+        warm = f_lo <= 0.0 and f_hi >= 0.0
+    if not warm:
+        lo, hi = -span, span
+        f_lo = g(lo)
+        while f_lo > 0 and count < 60:
+            lo, count = 4 * lo, count + 1
+            f_lo = g(lo)
         f_hi = g(hi)
+        while f_hi < 0 and count < 120:
+            hi, count = 4 * hi, count + 1
+            f_hi = g(hi)
     if f_lo * f_hi > 0:
         return 0.0, count, False
     xtol, rtol = 1e-14 * span, 1e-13
@@ -298,7 +325,7 @@ def _sticking_twist(ls: LimitSurface, r: np.ndarray, vp: np.ndarray) -> tuple[np
     span = float(np.hypot(*vp)) / ls.c
     if ls.compiled:
         omega, count, ok = _sticking_omega_compiled(
-            region_arrays(ls.region), x, y, float(vp[0]), float(vp[1]), span
+            region_arrays(ls.region), x, y, float(vp[0]), float(vp[1]), span, math.nan
         )
         if ok:
             return base + omega * u, int(count)

@@ -249,12 +249,14 @@ def _sticking_step_compiled(
     y: float,
     th: float,
     h: float,
+    guess: float,
 ) -> tuple:
     """Compiled sticking step: ``(ok, x, y, θ, p_x, p_y, v_x, v_y, ω)`` after the step.
 
     ``consts = (mu, f_max, tau_max, c, push_separation, push_mode_ratio, push_stick_check,
     push_residual)``; ``(px, py)`` the pusher point, ``(nx, ny)`` its inward normal, ``(x, y,
-    θ)`` the pose, ``(vpx, vpy)`` the pusher velocity (slider frame). ``ok`` is False when
+    θ)`` the pose, ``(vpx, vpy)`` the pusher velocity (slider frame), ``guess`` a warm start
+    of ω (:func:`~contactmech.pushing.motion_cone._sticking_omega_compiled`). ``ok`` is False when
     the push is not a re-checked sticking one (then the other numbers mean nothing).
     """
     mu, f_max, tau_max, c, sep, ratio_tol, stick_check, residual_tol = consts
@@ -264,7 +266,7 @@ def _sticking_step_compiled(
     fail = (False, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
     if speed == 0 or vpx * nx + vpy * ny <= sep * speed:
         return fail
-    omega, _, bracketed = _sticking_omega_compiled(reg, rx, ry, vpx, vpy, speed / c)
+    omega, _, bracketed = _sticking_omega_compiled(reg, rx, ry, vpx, vpy, speed / c, guess)
     if not bracketed:
         return fail
     vx, vy = vpx + omega * ry, vpy - omega * rx  # twist about the centre of friction
@@ -309,6 +311,7 @@ def _exact_sticking_step(
     vp: np.ndarray,
     h: float,
     tolerances: Tolerances,
+    omega_guess: float = math.nan,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
     """A sticking step of one pusher point on a compiled exact surface, in one kernel call.
 
@@ -316,7 +319,8 @@ def _exact_sticking_step(
     cone (decide from the friction ratio, sticking twist, re-check) and :func:`se2_step`
     (:func:`_sticking_step_compiled`). Returns ``(pose, point, twist)`` after the step, or
     None when the push is not a re-checked sticking one (separating, sliding, unbracketed,
-    failed check) and the general path must decide.
+    failed check) and the general path must decide. ``omega_guess``: a warm start of the
+    sticking solve (the previous step's ω; NaN for none).
     """
     consts = (
         float(mu),
@@ -343,6 +347,7 @@ def _exact_sticking_step(
         float(pose[1]),
         float(pose[2]),
         float(h),
+        float(omega_guess),
     )
     if not ok:
         return None
@@ -365,6 +370,22 @@ def push_step(
     ``pose``: ``(3,)``, ``pusher_velocity``: ``(2,)``; inputs are taken as validated (see
     :func:`simulate_push`).
     """
+    return _push_step(ls, shape, points, mu, pose, pusher_velocity, h, tolerances, math.nan)
+
+
+def _push_step(
+    ls: LimitSurface,
+    shape: SupportRegion,
+    points: np.ndarray,
+    mu: float,
+    pose: np.ndarray,
+    pusher_velocity: np.ndarray,
+    h: float,
+    tolerances: Tolerances,
+    omega_guess: float,
+) -> PushStep:
+    """:func:`push_step`; ``omega_guess``: the previous step's ω (NaN for none), a warm start
+    of the compiled sticking solve (the same root to 1e-14 of its scale)."""
     tol = tolerances.push_contact * shape.size
     pts, touching, normals = _touching(shape, points, tol, ls.compiled)
     if not touching:
@@ -373,7 +394,7 @@ def push_step(
         )
     if len(pts) == 1 and _scalar_sticking(ls):
         fast = _exact_sticking_step(
-            ls, pts[0], normals[0], mu, pose, pusher_velocity, h, tolerances
+            ls, pts[0], normals[0], mu, pose, pusher_velocity, h, tolerances, omega_guess
         )
         if fast is not None:
             new_pose, pts[0], twist = fast
@@ -447,7 +468,8 @@ def simulate_push(
         v_world = rot2(float(pose[2])) @ v0
         profile = lambda t: v_world  # noqa: E731
     n_steps = math.ceil(duration / timestep - 1e-9)
-    times, poses, pushers, modes, twists = [0.0], [pose.copy()], [], [], []
+    times, poses, pushers, modes = [0.0], [pose.copy()], [], []
+    twists: list[np.ndarray] = []
 
     def world(points: np.ndarray, q: np.ndarray) -> np.ndarray:
         return q[:2] + points @ rot2(float(q[2])).T
@@ -461,7 +483,11 @@ def simulate_push(
             v_s = v0
         else:
             v_s = rot2(float(pose[2])).T @ profile(t + 0.5 * h)
-        result = push_step(ls, shape, pts, mu, pose, v_s, h, tolerances)
+        # warm start of the sticking solve: ω extrapolated from the last two steps
+        guess = math.nan if not twists else float(twists[-1][2])
+        if len(twists) > 1:
+            guess = 2.0 * guess - float(twists[-2][2])
+        result = _push_step(ls, shape, pts, mu, pose, v_s, h, tolerances, guess)
         pts = result.points
         if not result.touching:
             status = TrajectoryStatus.SEPARATED
