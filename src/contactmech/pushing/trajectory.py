@@ -368,7 +368,9 @@ def push_step(
 
     Steps 1--4 of the module docstring. ``points``: pusher points ``(k, 2)`` (slider frame),
     ``pose``: ``(3,)``, ``pusher_velocity``: ``(2,)``; inputs are taken as validated (see
-    :func:`simulate_push`).
+    :func:`simulate_push`). One pusher point on a compiled exact surface without kinks takes
+    the compiled sticking step (:func:`_sticking_step_compiled`) when it sticks; every other
+    case, and the reference path, the general one.
     """
     return _push_step(ls, shape, points, mu, pose, pusher_velocity, h, tolerances, math.nan)
 
