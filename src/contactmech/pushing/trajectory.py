@@ -36,11 +36,14 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
+from numba import njit
 
 from contactmech.contact import Contact, planar_jacobian
 from contactmech.errors import InputError
+from contactmech.pushing.exact_surface import exact_load_compiled, region_arrays
 from contactmech.pushing.limit_surface import LimitSurface, LimitSurfaceModel, SolveStatus
 from contactmech.pushing.motion_cone import (
+    _sticking_omega_compiled,
     contact_point_velocity,
     point_push,
     pusher_contact,
@@ -220,6 +223,137 @@ def _touching(
     return pts, touching, normals
 
 
+def _scalar_sticking(ls: LimitSurface) -> bool:
+    """Whether :func:`_exact_sticking_step` applies: a compiled exact surface without kinks
+    (a points support's dissipation has kinks, see :mod:`~contactmech.pushing.kinks`)."""
+    return (
+        ls.compiled
+        and ls.model is LimitSurfaceModel.EXACT
+        and ls.region.kind is not SupportKind.POINTS
+    )
+
+
+@njit(cache=True)
+def _sticking_step_compiled(
+    reg: tuple,
+    consts: tuple,
+    cx: float,
+    cy: float,
+    px: float,
+    py: float,
+    nx: float,
+    ny: float,
+    vpx: float,
+    vpy: float,
+    x: float,
+    y: float,
+    th: float,
+    h: float,
+    guess: float,
+) -> tuple:
+    """Compiled sticking step: ``(ok, x, y, θ, p_x, p_y, v_x, v_y, ω)`` after the step.
+
+    ``consts = (mu, f_max, tau_max, c, push_separation, push_mode_ratio, push_stick_check,
+    push_residual)``; ``(px, py)`` the pusher point, ``(nx, ny)`` its inward normal, ``(x, y,
+    θ)`` the pose, ``(vpx, vpy)`` the pusher velocity (slider frame), ``guess`` a warm start
+    of ω (:func:`~contactmech.pushing.motion_cone._sticking_omega_compiled`). ``ok`` is False when
+    the push is not a re-checked sticking one (then the other numbers mean nothing).
+    """
+    mu, f_max, tau_max, c, sep, ratio_tol, stick_check, residual_tol = consts
+    rx, ry = px - cx, py - cy
+    tx, ty = -ny, nx
+    speed = math.hypot(vpx, vpy)
+    fail = (False, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    if speed == 0 or vpx * nx + vpy * ny <= sep * speed:
+        return fail
+    omega, _, bracketed = _sticking_omega_compiled(reg, rx, ry, vpx, vpy, speed / c, guess)
+    if not bracketed:
+        return fail
+    vx, vy = vpx + omega * ry, vpy - omega * rx  # twist about the centre of friction
+    load = exact_load_compiled(reg, vx, vy, omega)
+    fx, fy, tau = f_max * load[0], f_max * load[1], f_max * load[2]
+    fn, ft = fx * nx + fy * ny, fx * tx + fy * ty
+    if not (fn > 0 and abs(ft) <= mu * fn * (1 + ratio_tol)):
+        return fail
+    ux, uy = vx - omega * ry, vy + omega * rx  # the contact point's velocity
+    moment_error = abs(tau - (rx * fy - ry * fx)) / max(tau_max, 1e-300)
+    residual = max(math.hypot(ux - vpx, uy - vpy) / speed, moment_error)
+    if not (math.atan2(abs(ft), fn) <= math.atan(mu) + stick_check and residual < residual_tol):
+        return fail
+    # q ← q ∘ exp(h v_o), v_o the twist of the slider-frame origin (se2_step)
+    ox, oy = vx + omega * cy, vy - omega * cx
+    phi = omega * h
+    if abs(phi) < 1e-8:
+        a, b = 1.0 - phi * phi / 6.0, phi / 2.0
+    else:
+        a, b = math.sin(phi) / phi, (1.0 - math.cos(phi)) / phi
+    dx, dy = a * ox * h - b * oy * h, b * ox * h + a * oy * h
+    co, si = math.cos(th), math.sin(th)
+    return (
+        True,
+        x + (co * dx - si * dy),
+        y + (si * dx + co * dy),
+        th + phi,
+        px + h * (vpx - ux),
+        py + h * (vpy - uy),
+        vx,
+        vy,
+        omega,
+    )
+
+
+def _exact_sticking_step(
+    ls: LimitSurface,
+    point: np.ndarray,
+    normal: np.ndarray,
+    mu: float,
+    pose: np.ndarray,
+    vp: np.ndarray,
+    h: float,
+    tolerances: Tolerances,
+    omega_guess: float = math.nan,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
+    """A sticking step of one pusher point on a compiled exact surface, in one kernel call.
+
+    The same arithmetic as :func:`~contactmech.pushing.motion_cone.point_push` without the
+    cone (decide from the friction ratio, sticking twist, re-check) and :func:`se2_step`
+    (:func:`_sticking_step_compiled`). Returns ``(pose, point, twist)`` after the step, or
+    None when the push is not a re-checked sticking one (separating, sliding, unbracketed,
+    failed check) and the general path must decide. ``omega_guess``: a warm start of the
+    sticking solve (the previous step's ω; NaN for none).
+    """
+    consts = (
+        float(mu),
+        ls.f_max,
+        ls.tau_max,
+        ls.c,
+        tolerances.push_separation,
+        tolerances.push_mode_ratio,
+        tolerances.push_stick_check,
+        tolerances.push_residual,
+    )
+    ok, x, y, th, px, py, vx, vy, om = _sticking_step_compiled(
+        region_arrays(ls.region),
+        consts,
+        float(ls.center[0]),
+        float(ls.center[1]),
+        float(point[0]),
+        float(point[1]),
+        float(normal[0]),
+        float(normal[1]),
+        float(vp[0]),
+        float(vp[1]),
+        float(pose[0]),
+        float(pose[1]),
+        float(pose[2]),
+        float(h),
+        float(omega_guess),
+    )
+    if not ok:
+        return None
+    return np.array([x, y, th]), np.array([px, py]), np.array([vx, vy, om])
+
+
 def push_step(
     ls: LimitSurface,
     shape: SupportRegion,
@@ -234,14 +368,41 @@ def push_step(
 
     Steps 1--4 of the module docstring. ``points``: pusher points ``(k, 2)`` (slider frame),
     ``pose``: ``(3,)``, ``pusher_velocity``: ``(2,)``; inputs are taken as validated (see
-    :func:`simulate_push`).
+    :func:`simulate_push`). One pusher point on a compiled exact surface without kinks takes
+    the compiled sticking step (:func:`_sticking_step_compiled`) when it sticks; every other
+    case, and the reference path, the general one.
     """
+    return _push_step(ls, shape, points, mu, pose, pusher_velocity, h, tolerances, math.nan)
+
+
+def _push_step(
+    ls: LimitSurface,
+    shape: SupportRegion,
+    points: np.ndarray,
+    mu: float,
+    pose: np.ndarray,
+    pusher_velocity: np.ndarray,
+    h: float,
+    tolerances: Tolerances,
+    omega_guess: float,
+) -> PushStep:
+    """:func:`push_step`; ``omega_guess``: the previous step's ω (NaN for none), a warm start
+    of the compiled sticking solve (the same root to 1e-14 of its scale)."""
     tol = tolerances.push_contact * shape.size
     pts, touching, normals = _touching(shape, points, tol, ls.compiled)
     if not touching:
         return PushStep(
             pose=pose, points=pts, twist=np.zeros(3), mode="", touching=False, solved=True
         )
+    if len(pts) == 1 and _scalar_sticking(ls):
+        fast = _exact_sticking_step(
+            ls, pts[0], normals[0], mu, pose, pusher_velocity, h, tolerances, omega_guess
+        )
+        if fast is not None:
+            new_pose, pts[0], twist = fast
+            return PushStep(
+                pose=new_pose, points=pts, twist=twist, mode="sticking", touching=True, solved=True
+            )
     if len(touching) == 1:  # the contact Jacobian J about the centre of friction
         point = pts[touching[0]]
         jac = planar_jacobian(point, normals[0], ls.center)
@@ -309,7 +470,8 @@ def simulate_push(
         v_world = rot2(float(pose[2])) @ v0
         profile = lambda t: v_world  # noqa: E731
     n_steps = math.ceil(duration / timestep - 1e-9)
-    times, poses, pushers, modes, twists = [0.0], [pose.copy()], [], [], []
+    times, poses, pushers, modes = [0.0], [pose.copy()], [], []
+    twists: list[np.ndarray] = []
 
     def world(points: np.ndarray, q: np.ndarray) -> np.ndarray:
         return q[:2] + points @ rot2(float(q[2])).T
@@ -323,7 +485,11 @@ def simulate_push(
             v_s = v0
         else:
             v_s = rot2(float(pose[2])).T @ profile(t + 0.5 * h)
-        result = push_step(ls, shape, pts, mu, pose, v_s, h, tolerances)
+        # warm start of the sticking solve: ω extrapolated from the last two steps
+        guess = math.nan if not twists else float(twists[-1][2])
+        if len(twists) > 1:
+            guess = 2.0 * guess - float(twists[-2][2])
+        result = _push_step(ls, shape, pts, mu, pose, v_s, h, tolerances, guess)
         pts = result.points
         if not result.touching:
             status = TrajectoryStatus.SEPARATED
