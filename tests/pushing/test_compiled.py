@@ -118,6 +118,7 @@ def test_compiled_gauss_legendre_matches_numpy(n):
 )
 @example("box", 0.0, 5e-324, 0.0)  # a subnormal twist: 1 / |v| overflowed to inf (found once)
 @example("disk", 1e-310, 0.0, 0.0)
+@example("box", 5e-324, 5e-324, 0.0)  # reference and compiled rounded differently
 def test_exact_load_matches_the_reference(name, vx, vy, omega):
     """Near poles (closed forms), far poles and translations (far-field rule), points."""
     region = REGIONS[name].shifted(-REGIONS[name].centroid)

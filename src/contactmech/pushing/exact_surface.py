@@ -41,6 +41,11 @@ __all__ = [
 _NODE_AT_POLE = 1e-13
 
 
+#: Twist magnitudes (m/s) inside which :func:`exact_wrench` works on the twist as given;
+#: outside, the twist is first scaled to order one (its direction is all that counts).
+_ORDINARY_SCALE = (1e-100, 1e100)
+
+
 def _far_pole(region: SupportRegion, speed: float, omega: float, far: float) -> bool:
     """True when the rotation centre is at least ``far`` sizes from the centroid."""
     if omega == 0.0:
@@ -69,9 +74,14 @@ def exact_wrench(
     array([0.        , 0.        , 0.38259786])
     """
     v = np.array([float(t) for t in twist])
-    speed = math.hypot(v[0], v[1])
-    if speed == 0.0 and v[2] == 0.0:
+    # W depends on the direction of v only: scale v to order one, so that subnormal twists
+    # (whose few significant bits would round every unit velocity differently) are exact.
+    scale = max(abs(v[0]), abs(v[1]), abs(v[2]) * region.size)
+    if scale == 0.0:
         return np.zeros(3)
+    if not _ORDINARY_SCALE[0] <= scale <= _ORDINARY_SCALE[1]:  # ordinary twists stay as given
+        v = v / scale
+    speed = math.hypot(v[0], v[1])
     if region.kind is SupportKind.POINTS or _far_pole(
         region, speed, v[2], tolerances.push_far_pole
     ):
@@ -136,9 +146,15 @@ def exact_load_compiled(
     ``∫ r dA / A`` is scaled back.
     """
     kind, verts, _, radius, nodes, qweights, offset, size, area, unit, far, rim, gn, gw = reg
-    speed = math.hypot(vx, vy)
-    if speed == 0.0 and om == 0.0:
+    # as exact_wrench: v scaled to order one (W depends on its direction, D is linear in it)
+    vscale = max(abs(vx), abs(vy), abs(om) * size)
+    if vscale == 0.0:
         return 0.0, 0.0, 0.0, 0.0
+    if _ORDINARY_SCALE[0] <= vscale <= _ORDINARY_SCALE[1]:
+        vscale = 1.0
+    else:
+        vx, vy, om = vx / vscale, vy / vscale, om / vscale
+    speed = math.hypot(vx, vy)
     if kind == 2 or om == 0.0 or speed >= (far * size + offset) * abs(om):
         tiny = _NODE_AT_POLE * (speed + abs(om) * size)
         fx = fy = tau = dis = 0.0
@@ -153,7 +169,7 @@ def exact_load_compiled(
                 fx += wk * ex
                 fy += wk * ey
                 tau += wk * (x * ey - y * ex)
-        return fx + 0.0, fy + 0.0, tau + 0.0, dis
+        return fx + 0.0, fy + 0.0, tau + 0.0, dis * vscale
     px, py = -vy / om, vx / om
     if kind == 0:
         mx, my, m_r = polygon_polar_moments_compiled(verts, px / unit, py / unit)
@@ -165,7 +181,7 @@ def exact_load_compiled(
     fx, fy = -s * my / area, s * mx / area
     mean_r = unit * (m_r / area)
     tau = px * fy - py * fx + s * mean_r
-    return fx + 0.0, fy + 0.0, tau + 0.0, abs(om) * mean_r
+    return fx + 0.0, fy + 0.0, tau + 0.0, abs(om) * mean_r * vscale
 
 
 @njit(cache=True)
