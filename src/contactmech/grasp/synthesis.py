@@ -1,0 +1,296 @@
+"""Grasp synthesis on planar objects (issue 10 §2): sample, filter by force closure, rank.
+
+Two samplers, both drawing every random number from one seeded :class:`numpy.random.Generator`
+so that the same seed gives the same grasps:
+
+- :func:`sample_point_grasps`: ``K`` hard point contacts, each uniform by arc length on the
+  boundary, normals into the object;
+- :func:`sample_antipodal_grasps`: a parallel-jaw gripper. A first contact is drawn uniform by
+  length; a direction is drawn inside its friction cone (angle uniform in
+  ``(-atan mu, atan mu)`` about the inward normal, so ``mu -> 0`` gives the normal itself); the
+  ray along it is cast through the object and the second contact is its FIRST exit (not the
+  farthest boundary point: on a thin wall the jaw closes on the near wall); pairs wider than
+  the maximum opening, or whose ray hits a corner, are dropped.
+
+:func:`score_grasps` then decides force closure with
+:func:`~contactmech.grasp.batch.force_closure_batch` (its ``d_star`` is the LP margin) and
+computes the L1 Ferrari–Canny ``epsilon`` with
+:func:`~contactmech.grasp.quality_batch.ferrari_canny_batch` and ``sigma_min(D G)``
+(:func:`~contactmech.grasp.quality.min_singular_value`) as one batched SVD, all about the
+object's centroid with the torque scale ``1 / L`` (``L`` the largest centroid-to-contact
+distance). :func:`plan_grasps` keeps the force-closure grasps and ranks them by a metric.
+
+>>> from contactmech.grasp.objects import box_object
+>>> plan = plan_grasps(box_object(0.1, 0.06), mu=0.5, max_width=0.2, samples=200, seed=1)
+>>> plan.grasps[0].force_closure, plan.grasps[0].antipodal
+(True, True)
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from contactmech.errors import InputError
+from contactmech.grasp.batch import force_closure_batch
+from contactmech.grasp.objects import GraspObject
+from contactmech.grasp.quality_batch import ferrari_canny_batch
+from contactmech.tolerances import DEFAULT_TOLERANCES, Tolerances
+from contactmech.validation import nonnegative_float, positive_float, positive_int
+
+__all__ = [
+    "GRIPPERS",
+    "METRICS",
+    "GraspPlan",
+    "PlannedGrasp",
+    "antipodal_mask",
+    "min_singular_batch",
+    "plan_grasps",
+    "sample_antipodal_grasps",
+    "sample_point_grasps",
+    "score_grasps",
+]
+
+#: Ranking metrics of :func:`plan_grasps` (``--metric``).
+METRICS = ("ferrari_canny", "min_singular", "d_star")
+#: Grippers of :func:`plan_grasps` (``--gripper``).
+GRIPPERS = ("parallel-jaw", "points")
+
+
+def sample_point_grasps(
+    obj: GraspObject, count: int, contacts: int, rng: np.random.Generator
+) -> tuple[np.ndarray, np.ndarray]:
+    """``count`` grasps of ``contacts`` points uniform by length on the boundary.
+
+    Returns points and inward normals, both ``(count, contacts, 2)``.
+    """
+    count = positive_int(count, "samples")
+    k = positive_int(contacts, "contacts")
+    p, n = obj.sample_boundary(count * k, rng)
+    return p.reshape(count, k, 2), n.reshape(count, k, 2)
+
+
+def sample_antipodal_grasps(
+    obj: GraspObject,
+    count: int,
+    mu: float,
+    max_width: float,
+    rng: np.random.Generator,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Parallel-jaw pairs from ``count`` rays cast inside the friction cone (see module).
+
+    Returns points and inward normals ``(M, 2, 2)`` and the widths ``(M,)`` of the ``M <=
+    count`` pairs whose first exit is not a corner and lies within ``max_width``.
+    """
+    count = positive_int(count, "samples")
+    mu = nonnegative_float(mu, "mu")
+    max_width = positive_float(max_width, "max_width")
+    p1, n1 = obj.sample_boundary(count, rng)
+    alpha = math.atan(mu) * rng.uniform(-1.0, 1.0, count)
+    c, s = np.cos(alpha), np.sin(alpha)
+    d = np.stack([c * n1[:, 0] - s * n1[:, 1], s * n1[:, 0] + c * n1[:, 1]], axis=1)
+    p2, n2, ok = obj.first_exit(p1, d)
+    width = np.linalg.norm(p2 - p1, axis=1)
+    keep = ok & (width <= max_width)
+    points = np.stack([p1[keep], p2[keep]], axis=1)
+    normals = np.stack([n1[keep], n2[keep]], axis=1)
+    return points, normals, width[keep]
+
+
+def antipodal_mask(
+    points: Any, normals: Any, mu: float, tolerances: Tolerances = DEFAULT_TOLERANCES
+) -> np.ndarray:
+    """:func:`~contactmech.grasp.antipodal.is_antipodal` of ``B`` pairs at once.
+
+    ``points``, ``normals``: ``(B, 2, d)`` (unit normals into the object); the pair is
+    antipodal iff ``mu cos a_i - sin a_i > tolerances.cone`` at both contacts, ``a_i`` the
+    angle between the chord (pointing away from contact ``i``) and normal ``i``, and
+    ``mu > tolerances.friction``. Returns ``(B,)`` booleans.
+    """
+    p = np.asarray(points, dtype=float)
+    n = np.asarray(normals, dtype=float)
+    chord = p[:, 1] - p[:, 0]
+    length = np.linalg.norm(chord, axis=1)
+    ok = length > 0
+    u = chord / np.where(ok, length, 1.0)[:, None]
+    good = ok & (mu > tolerances.friction)
+    for direction, normal in ((u, n[:, 0]), (-u, n[:, 1])):
+        cos_a = (direction * normal).sum(axis=1)
+        sin_a = np.linalg.norm(direction - cos_a[:, None] * normal, axis=1)
+        margin = np.where(cos_a > 0, mu * cos_a - sin_a, -1.0)
+        good &= margin > tolerances.cone
+    return np.asarray(good)
+
+
+def _torque_scale(points: np.ndarray, center: np.ndarray) -> np.ndarray:
+    length = np.linalg.norm(points - center, axis=2).max(axis=1)
+    return 1.0 / np.where(length > 0, length, 1.0)
+
+
+def min_singular_batch(points: Any, normals: Any, center: Any) -> np.ndarray:
+    """``sigma_min(D G)`` of ``B`` planar hard-contact grasps, ``(B,)``.
+
+    ``points``, ``normals``: ``(B, K, 2)``; ``center``: ``(2,)``. Each contact contributes the
+    columns ``[f; lambda (p - c) x f]`` for ``f`` its normal and tangent, ``lambda = 1 / L``
+    as :func:`~contactmech.grasp.quality.min_singular_value`; zero singular values are
+    appended when ``2 K < 3``.
+    """
+    p = np.asarray(points, dtype=float)
+    n = np.asarray(normals, dtype=float)
+    c = np.asarray(center, dtype=float)
+    lam = _torque_scale(p, c)
+    t = np.stack([-n[..., 1], n[..., 0]], axis=-1)
+    r = p - c
+    cols = []
+    for f in (n, t):
+        torque = (r[..., 0] * f[..., 1] - r[..., 1] * f[..., 0]) * lam[:, None]
+        cols.append(np.concatenate([f, torque[..., None]], axis=-1))
+    G = np.concatenate(cols, axis=1).transpose(0, 2, 1)  # (B, 3, 2K)
+    if G.shape[0] == 0:
+        return np.zeros(0)
+    s = np.linalg.svd(G, compute_uv=False)
+    if s.shape[1] < 3:
+        return np.zeros(G.shape[0])
+    return np.asarray(s.min(axis=1))
+
+
+def score_grasps(points: Any, normals: Any, mu: float, center: Any) -> dict[str, np.ndarray]:
+    """Force closure and every metric of ``B`` planar hard-contact grasps ``(B, K, 2)``.
+
+    Returns ``force_closure`` (bool), ``d_star``, ``ferrari_canny`` (L1 epsilon, normal edge
+    normalisation) and ``min_singular``, each ``(B,)``, about ``center`` ``(2,)``.
+    """
+    p = np.asarray(points, dtype=float)
+    n = np.asarray(normals, dtype=float)
+    if p.shape[0] == 0:
+        empty = np.zeros(0)
+        return {
+            "force_closure": empty.astype(bool),
+            "d_star": empty,
+            "ferrari_canny": empty,
+            "min_singular": empty,
+        }
+    closure = force_closure_batch(p, n, mu, center=center, progress=False)
+    quality = ferrari_canny_batch(p, n, mu, center=center)
+    return {
+        "force_closure": np.asarray(closure.closed, dtype=bool),
+        "d_star": np.asarray(closure.d_star, dtype=float),
+        "ferrari_canny": np.asarray(quality.epsilon, dtype=float),
+        "min_singular": min_singular_batch(p, n, center),
+    }
+
+
+@dataclass(frozen=True)
+class PlannedGrasp:
+    """One ranked grasp: points and inward normals ``(K, 2)`` in the object frame."""
+
+    rank: int
+    points: np.ndarray
+    normals: np.ndarray
+    width: float
+    quality: dict[str, float]
+    force_closure: bool
+    antipodal: bool | None
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "rank": self.rank,
+            "contacts": [
+                {"point": p.tolist(), "normal": n.tolist()}
+                for p, n in zip(self.points, self.normals)
+            ],
+            "width": self.width,
+            "quality": dict(self.quality),
+            "force_closure": self.force_closure,
+            "antipodal": self.antipodal,
+        }
+
+
+@dataclass(frozen=True)
+class GraspPlan:
+    """The outcome of :func:`plan_grasps`: the best grasps, best first, and the counts."""
+
+    object: GraspObject
+    gripper: str
+    mu: float
+    metric: str
+    grasps: tuple[PlannedGrasp, ...]
+    sampled: int
+    candidates: int
+    closed: int
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "object": self.object.to_dict(),
+            "gripper": {"type": self.gripper, "mu": self.mu, "metric": self.metric},
+            "sampled": self.sampled,
+            "candidates": self.candidates,
+            "force_closure": self.closed,
+            "grasps": [g.to_dict() for g in self.grasps],
+        }
+
+
+def plan_grasps(
+    obj: GraspObject,
+    gripper: str = "parallel-jaw",
+    contacts: int = 2,
+    mu: float = 0.5,
+    max_width: float | None = None,
+    metric: str = "ferrari_canny",
+    top: int = 5,
+    samples: int = 1000,
+    seed: int = 0,
+) -> GraspPlan:
+    """Sample ``samples`` grasps, keep those in force closure, rank them by ``metric``.
+
+    ``gripper``: ``"parallel-jaw"`` (two contacts, ``max_width`` the opening; default: no
+    limit) or ``"points"`` (``contacts`` point contacts). Ties in the metric keep the sampling
+    order, so the result is a function of ``seed``.
+    """
+    if gripper not in GRIPPERS:
+        raise InputError("gripper", gripper, f"must be one of {', '.join(GRIPPERS)}")
+    if metric not in METRICS:
+        raise InputError("metric", metric, f"must be one of {', '.join(METRICS)}")
+    mu = nonnegative_float(mu, "mu")
+    top = positive_int(top, "top")
+    rng = np.random.default_rng(positive_int(seed, "seed", low=0))
+    if gripper == "parallel-jaw":
+        if contacts != 2:
+            raise InputError("contacts", contacts, "a parallel-jaw gripper has 2 contacts")
+        width_limit = math.inf if max_width is None else positive_float(max_width, "max_width")
+        points, normals, width = sample_antipodal_grasps(obj, samples, mu, width_limit, rng)
+    else:
+        if max_width is not None:
+            raise InputError("max_width", max_width, "is for the parallel-jaw gripper only")
+        points, normals = sample_point_grasps(obj, samples, contacts, rng)
+        diff = points[:, :, None, :] - points[:, None, :, :]
+        width = np.linalg.norm(diff, axis=3).max(axis=(1, 2))
+    scores = score_grasps(points, normals, mu, obj.centroid)
+    closed = np.flatnonzero(scores["force_closure"])
+    order = closed[np.argsort(-scores[metric][closed], kind="stable")][:top]
+    pair = antipodal_mask(points, normals, mu) if points.shape[1] == 2 else None
+    grasps = tuple(
+        PlannedGrasp(
+            rank=r + 1,
+            points=points[i],
+            normals=normals[i],
+            width=float(width[i]),
+            quality={m: float(scores[m][i]) for m in METRICS},
+            force_closure=True,
+            antipodal=None if pair is None else bool(pair[i]),
+        )
+        for r, i in enumerate(order)
+    )
+    return GraspPlan(
+        object=obj,
+        gripper=gripper,
+        mu=mu,
+        metric=metric,
+        grasps=grasps,
+        sampled=int(samples),
+        candidates=int(points.shape[0]),
+        closed=int(closed.size),
+    )
