@@ -34,8 +34,9 @@ from contactmech.errors import ContactMechError
 
 __all__ = ["build_parser", "main"]
 
-#: Subcommand modules, in the order ``contactmech --help`` lists them.
-SUBCOMMANDS = ("demo", "grasp", "push", "simulate", "lcp")
+#: Subcommands, in the order ``contactmech --help`` lists them; each is the module of this
+#: package of the same name with ``-`` written ``_``.
+SUBCOMMANDS = ("demo", "grasp", "plan-grasp", "push", "simulate", "lcp")
 
 
 class _Parser(argparse.ArgumentParser):
@@ -56,7 +57,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"contactmech {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
     for name in SUBCOMMANDS:
-        module = importlib.import_module(f"contactmech.cli.{name}")
+        module = importlib.import_module(f"contactmech.cli.{name.replace('-', '_')}")
         module.register(sub)
     return parser
 

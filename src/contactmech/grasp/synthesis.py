@@ -199,7 +199,7 @@ class PlannedGrasp:
         return {
             "rank": self.rank,
             "contacts": [
-                {"point": p.tolist(), "normal": n.tolist()}
+                {"point": (p + 0.0).tolist(), "normal": (n + 0.0).tolist()}  # no -0.0
                 for p, n in zip(self.points, self.normals)
             ],
             "width": self.width,

@@ -1,0 +1,70 @@
+"""Grasp-object files (YAML or JSON): the object ``contactmech plan-grasp`` grasps.
+
+```yaml
+name: l_shape                  # optional, default the shape
+shape: polygon                 # polygon, box or disk
+vertices: [[0, 0], [0.1, 0], [0.1, 0.01], [0.01, 0.01], [0.01, 0.08], [0, 0.08]]
+# shape: box                   # the rectangle [-w/2, w/2] x [-h/2, h/2]
+# size: [0.1, 0.06]
+# shape: disk
+# radius: 0.04
+# center: [0, 0]               # optional, default the origin
+```
+
+Lengths are in metres, in the object frame; polygons may be convex or not, in either
+orientation, but must be simple (no crossing edges). Unknown keys, missing keys, NaN and
+non-positive sizes are :class:`~contactmech.errors.InputError` s naming the field.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from contactmech.errors import InputError
+from contactmech.files._schema import (
+    check_keys,
+    get_array,
+    get_choice,
+    get_float,
+    get_vector,
+    read_document,
+)
+from contactmech.grasp.objects import GraspObject, box_object, disk_object, polygon_object
+
+__all__ = ["SHAPES", "load_object", "parse_object"]
+
+#: Values of the ``shape`` key.
+SHAPES = ("polygon", "box", "disk")
+
+_KEYS = {"polygon": ("vertices",), "box": ("size",), "disk": ("radius", "center")}
+
+
+def parse_object(data: object, where: str = "object") -> GraspObject:
+    """The grasp object described by a mapping (the document of an object file)."""
+    doc = check_keys(data, ("name", "shape", "vertices", "size", "radius", "center"), where)
+    shape = get_choice(doc, "shape", where, SHAPES, default="")
+    for key in doc:
+        if key not in ("name", "shape", *_KEYS[shape]):
+            raise InputError(str(key), doc[key], f"is not a key of a {shape}", where)
+    name = doc.get("name", shape)
+    if not isinstance(name, str) or not name:
+        raise InputError("name", name, "must be a non-empty string", where)
+    if shape == "polygon":
+        if "vertices" not in doc:
+            raise InputError("vertices", None, "is required", where)
+        vertices = get_array(doc["vertices"], "vertices", where, ndim=2)
+        return polygon_object(vertices, name, where)
+    if shape == "box":
+        size = get_vector(doc, "size", where, dims=(2,))
+        for value in size:
+            if not value > 0:
+                raise InputError("size", size.tolist(), "entries must be > 0", where)
+        return box_object(float(size[0]), float(size[1]), name)
+    radius = get_float(doc, "radius", where, strictly_positive=True)
+    center = get_vector(doc, "center", where, dims=(2,), default=(0.0, 0.0))
+    return disk_object(radius, center, name)
+
+
+def load_object(path: str | Path) -> GraspObject:
+    """Read a grasp-object file (see the module docstring for its keys)."""
+    return parse_object(read_document(path), str(path))
