@@ -108,7 +108,9 @@ class PolygonObject:
         c = _cross(v, w)
         return ((v + w) * c[:, None]).sum(axis=0) / (6.0 * self.area)
 
-    def sample_boundary(self, count: int, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
+    def sample_boundary(
+        self, count: int, rng: np.random.Generator
+    ) -> tuple[np.ndarray, np.ndarray]:
         """``count`` points uniform by length on the boundary and their inward normals,
         both ``(count, 2)``. Draws ``count`` uniforms from ``rng``."""
         lengths = self.edge_lengths
@@ -195,7 +197,9 @@ class DiskObject:
     def perimeter(self) -> float:
         return 2.0 * math.pi * self.radius
 
-    def sample_boundary(self, count: int, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
+    def sample_boundary(
+        self, count: int, rng: np.random.Generator
+    ) -> tuple[np.ndarray, np.ndarray]:
         """``count`` points uniform on the circle and inward normals ``(count, 2)``."""
         angle = rng.uniform(0.0, 2.0 * math.pi, count)
         out = np.stack([np.cos(angle), np.sin(angle)], axis=1)
@@ -260,9 +264,6 @@ def polygon_object(vertices: Any, name: str = "polygon", where: str = "") -> Pol
     scale = float(np.abs(v).max()) or 1.0
     if np.any(np.linalg.norm(e, axis=1) <= 1e-12 * scale):
         raise InputError("vertices", vertices, "has a repeated consecutive vertex", where)
-    area = 0.5 * float(_cross(v, np.roll(v, -1, axis=0)).sum())
-    if abs(area) <= 1e-12 * scale * scale:
-        raise InputError("vertices", vertices, "encloses no area", where)
     n = v.shape[0]
     for i in range(n):
         for j in range(i + 2, n):
@@ -272,6 +273,9 @@ def polygon_object(vertices: Any, name: str = "polygon", where: str = "") -> Pol
                 raise InputError(
                     "vertices", vertices, f"edges {i} and {j} cross (not a simple polygon)", where
                 )
+    area = 0.5 * float(_cross(v, np.roll(v, -1, axis=0)).sum())
+    if abs(area) <= 1e-12 * scale * scale:
+        raise InputError("vertices", vertices, "encloses no area", where)
     if area < 0:
         v = v[::-1].copy()
     return PolygonObject(v, name)

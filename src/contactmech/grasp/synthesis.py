@@ -77,24 +77,25 @@ def sample_antipodal_grasps(
     obj: GraspObject,
     count: int,
     mu: float,
-    max_width: float,
+    max_width: float | None,
     rng: np.random.Generator,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Parallel-jaw pairs from ``count`` rays cast inside the friction cone (see module).
 
     Returns points and inward normals ``(M, 2, 2)`` and the widths ``(M,)`` of the ``M <=
-    count`` pairs whose first exit is not a corner and lies within ``max_width``.
+    count`` pairs whose first exit is not a corner and lies within ``max_width`` (``None``:
+    no limit).
     """
     count = positive_int(count, "samples")
     mu = nonnegative_float(mu, "mu")
-    max_width = positive_float(max_width, "max_width")
+    limit = math.inf if max_width is None else positive_float(max_width, "max_width")
     p1, n1 = obj.sample_boundary(count, rng)
     alpha = math.atan(mu) * rng.uniform(-1.0, 1.0, count)
     c, s = np.cos(alpha), np.sin(alpha)
     d = np.stack([c * n1[:, 0] - s * n1[:, 1], s * n1[:, 0] + c * n1[:, 1]], axis=1)
     p2, n2, ok = obj.first_exit(p1, d)
     width = np.linalg.norm(p2 - p1, axis=1)
-    keep = ok & (width <= max_width)
+    keep = ok & (width <= limit)
     points = np.stack([p1[keep], p2[keep]], axis=1)
     normals = np.stack([n1[keep], n2[keep]], axis=1)
     return points, normals, width[keep]
@@ -260,8 +261,7 @@ def plan_grasps(
     if gripper == "parallel-jaw":
         if contacts != 2:
             raise InputError("contacts", contacts, "a parallel-jaw gripper has 2 contacts")
-        width_limit = math.inf if max_width is None else positive_float(max_width, "max_width")
-        points, normals, width = sample_antipodal_grasps(obj, samples, mu, width_limit, rng)
+        points, normals, width = sample_antipodal_grasps(obj, samples, mu, max_width, rng)
     else:
         if max_width is not None:
             raise InputError("max_width", max_width, "is for the parallel-jaw gripper only")
