@@ -1,0 +1,104 @@
+"""``contactmech plan-grasp OBJECT`` (issue 10 §2): JSON contract, determinism, bad input."""
+
+from __future__ import annotations
+
+import json
+from importlib import resources
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import contactmech.cli as cli
+from contactmech.files.object_file import load_object
+
+BOX = str(resources.files("contactmech") / "examples" / "object_box.yaml")
+L_SHAPE = str(resources.files("contactmech") / "examples" / "object_l_shape.yaml")
+
+
+@pytest.fixture
+def run_cli(capsys):
+    def run(*args: object) -> tuple[int, str, str]:
+        status = cli.main([str(a) for a in args])
+        out, err = capsys.readouterr()
+        return status, out, err
+
+    return run
+
+
+def test_json_has_the_issue_keys_and_valid_grasps(run_cli):
+    status, out, err = run_cli("plan-grasp", L_SHAPE, "--max-width", "0.02", "--json", "--top", "4")
+    assert status == 0 and err == ""
+    data = json.loads(out)
+    assert {"object", "gripper", "grasps"} <= set(data)
+    assert data["object"]["shape"] == "polygon" and data["gripper"]["type"] == "parallel-jaw"
+    obj = load_object(L_SHAPE)
+    assert [g["rank"] for g in data["grasps"]] == [1, 2, 3, 4]
+    eps = [g["quality"]["ferrari_canny"] for g in data["grasps"]]
+    assert eps == sorted(eps, reverse=True)
+    for g in data["grasps"]:
+        assert set(g) == {"rank", "contacts", "width", "quality", "force_closure", "antipodal"}
+        assert set(g["quality"]) == {"ferrari_canny", "min_singular", "d_star"}
+        assert g["force_closure"] is True and g["antipodal"] is True and g["width"] <= 0.02
+        pts = np.array([c["point"] for c in g["contacts"]])
+        nrm = np.array([c["normal"] for c in g["contacts"]])
+        assert np.all(obj.boundary_distance(pts) < 1e-12)
+        assert np.allclose(np.linalg.norm(nrm, axis=1), 1.0)
+
+
+def test_same_seed_gives_byte_identical_output(run_cli):
+    args = ("plan-grasp", BOX, "--gripper", "points", "--contacts", "3", "--json")
+    first = run_cli(*args, "--seed", "11")[1]
+    second = run_cli(*args, "--seed", "11")[1]
+    other = run_cli(*args, "--seed", "12")[1]
+    assert first == second and first != other
+
+
+@pytest.mark.parametrize("metric", ["ferrari_canny", "min_singular", "d_star"])
+def test_table_and_metrics(run_cli, metric):
+    status, out, _ = run_cli("plan-grasp", BOX, "--metric", metric, "--samples", "200")
+    assert status == 0 and f"ranked by {metric}" in out and "\n1 " in out
+
+
+def test_plot_is_written(run_cli, tmp_path):
+    target = tmp_path / "sub" / "plan.png"
+    status, out, _ = run_cli("plan-grasp", BOX, "--plot", target, "--samples", "200")
+    assert status == 0 and target.stat().st_size > 1000 and str(target) in out
+
+
+def test_no_closure_is_reported_not_an_error(run_cli, tmp_path):
+    disk = tmp_path / "disk.yaml"
+    disk.write_text("shape: disk\nradius: 0.05\n")
+    status, out, _ = run_cli("plan-grasp", disk, "--gripper", "points", "--mu", "0")
+    assert status == 0 and "no grasp in force closure" in out
+
+
+@pytest.mark.parametrize(
+    "extra, needle",
+    [
+        (["--mu", "-1"], "mu"),
+        (["--mu", "nan"], "mu"),
+        (["--max-width", "0"], "max_width"),
+        (["--top", "0"], "top"),
+        (["--samples", "0"], "samples"),
+        (["--contacts", "3"], "--contacts"),
+        (["--gripper", "points", "--max-width", "1"], "max_width"),
+    ],
+)
+def test_bad_flags_one_line_exit_2(run_cli, extra, needle):
+    status, out, err = run_cli("plan-grasp", BOX, *extra)
+    assert status == 2 and out == "" and len(err.splitlines()) == 1 and needle in err
+
+
+def test_bad_files_one_line_exit_2(run_cli, tmp_path: Path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("shape: polygon\nvertices: [[0, 0], [1, 1], [1, 0], [0, 1]]\n")
+    for path in (bad, tmp_path / "missing.yaml"):
+        status, _, err = run_cli("plan-grasp", path)
+        assert status == 2 and len(err.splitlines()) == 1 and "plan-grasp" in err
+
+
+def test_unknown_choice_is_a_usage_error(capsys):
+    with pytest.raises(SystemExit) as stop:
+        cli.main(["plan-grasp", BOX, "--metric", "volume"])
+    assert stop.value.code == 2 and len(capsys.readouterr().err.splitlines()) == 1
