@@ -111,7 +111,7 @@ def test_demo_prints_the_report_path_last(demo):
 def test_report_has_one_section_per_capability(demo):
     _, _, _, folder, summary = demo
     page = (folder / "index.html").read_text(encoding="utf-8")
-    keys = ["contacts", "grasp", "pushing", "lcp", "dynamics", "batch"]
+    keys = ["contacts", "grasp", "pushing", "lcp", "dynamics", "batch", "synthesis"]
     assert list(summary["report"]) == keys
     for key in keys:
         assert f'<section id="{key}">' in page

@@ -102,3 +102,16 @@ def test_unknown_choice_is_a_usage_error(capsys):
     with pytest.raises(SystemExit) as stop:
         cli.main(["plan-grasp", BOX, "--metric", "volume"])
     assert stop.value.code == 2 and len(capsys.readouterr().err.splitlines()) == 1
+
+
+def test_demo_report_plans_the_box_and_l_shape(demo_run):
+    """The report's synthesis section: the best box pinch approaches the centred pinch's
+    closed form mu / sqrt(mu^2 + 2) (tests/grasp/test_synthesis.py derives it), and every
+    L-shape grasp is a 1 cm wall."""
+    numbers = demo_run.summary["report"]["synthesis"]
+    best, exact = numbers["box_best_epsilon"], numbers["box_closed_form_epsilon"]
+    assert exact * 0.97 < best <= exact + 1e-12
+    ell = numbers["plans"][1]
+    assert ell["object"]["name"] == "l_shape"
+    assert all(abs(g["width"] - 0.01) < 1e-3 for g in ell["grasps"])
+    assert (demo_run.folder / "synthesis_box.png").is_file()

@@ -39,9 +39,7 @@ def register(subparsers: Any) -> None:
     )
     parser.add_argument("--metric", choices=METRICS, default="ferrari_canny")
     parser.add_argument("--top", type=int, default=5, help="grasps to keep (default 5)")
-    parser.add_argument(
-        "--samples", type=int, default=1000, help="grasps sampled (default 1000)"
-    )
+    parser.add_argument("--samples", type=int, default=1000, help="grasps sampled (default 1000)")
     parser.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
     parser.add_argument("--json", action="store_true", help="print the plan as JSON")
     parser.add_argument("--plot", metavar="FILE", help="draw the best grasps into FILE (PNG)")

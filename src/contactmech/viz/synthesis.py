@@ -41,9 +41,7 @@ def plot_grasp_plan(plan: GraspPlan, show: int = 5) -> Figure:
         ax.plot(p[:, 0], p[:, 1], "o", color=color, ms=6, label=label)
         for q, m in zip(p, n):
             start = q - arrow * m
-            ax.annotate(
-                "", xy=q, xytext=start, arrowprops={"arrowstyle": "->", "color": color}
-            )
+            ax.annotate("", xy=q, xytext=start, arrowprops={"arrowstyle": "->", "color": color})
     ax.set_aspect("equal")
     ax.margins(0.15)
     ax.grid(True, alpha=0.3)

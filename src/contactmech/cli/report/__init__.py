@@ -22,6 +22,7 @@ from contactmech.cli.report.grasping import grasp_section
 from contactmech.cli.report.lcps import lcp_section
 from contactmech.cli.report.page import Figure, ReportContext, Section, Table, render_page
 from contactmech.cli.report.pushing import push_section
+from contactmech.cli.report.synthesis import synthesis_section
 
 __all__ = [
     "SECTIONS",
@@ -43,6 +44,7 @@ SECTIONS: list[SectionBuilder] = [
     lcp_section,
     dynamics_section,
     batch_section,
+    synthesis_section,
 ]
 
 
