@@ -115,3 +115,14 @@ def test_demo_report_plans_the_box_and_l_shape(demo_run):
     assert ell["object"]["name"] == "l_shape"
     assert all(abs(g["width"] - 0.01) < 1e-3 for g in ell["grasps"])
     assert (demo_run.folder / "synthesis_box.png").is_file()
+
+
+def test_cylinder_json_and_3d_plot(run_cli, tmp_path):
+    cyl = str(resources.files("contactmech") / "examples" / "object_cylinder.yaml")
+    target = tmp_path / "can.png"
+    status, out, _ = run_cli(
+        "plan-grasp", cyl, "--samples", "100", "--top", "2", "--json", "--plot", target
+    )
+    data = json.loads(out)
+    assert status == 0 and target.is_file() and data["object"]["shape"] == "cylinder"
+    assert all(len(c["point"]) == 3 for g in data["grasps"] for c in g["contacts"])

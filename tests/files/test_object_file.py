@@ -67,3 +67,13 @@ def test_bad_documents_name_the_field(data, field):
 def test_missing_file_is_a_contactmech_error(tmp_path):
     with pytest.raises(ContactMechError):
         load_object(tmp_path / "nope.yaml")
+
+
+def test_solids(tmp_path):
+    cyl = load_object(_example("object_cylinder.yaml"))
+    assert cyl.kind == "cylinder" and cyl.dim == 3 and cyl.height == 0.12
+    assert parse_object({"shape": "box", "size": [1, 2, 3]}).dim == 3
+    assert parse_object({"shape": "sphere", "radius": 0.5}).kind == "sphere"
+    with pytest.raises(InputError) as err:
+        parse_object({"shape": "sphere", "radius": 0.5, "height": 1.0})
+    assert err.value.field == "height"

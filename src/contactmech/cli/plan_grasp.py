@@ -25,7 +25,8 @@ def register(subparsers: Any) -> None:
         COMMAND,
         help="sample grasps of an object, keep those in force closure, rank them",
         description="Sample parallel-jaw or point-contact grasps of a grasp object (YAML: "
-        "polygon, box or disk), keep those in force closure and rank them by a quality "
+        "polygon, box or disk; or a solid box, sphere or cylinder), keep those in force "
+        "closure and rank them by a quality "
         "metric.",
     )
     parser.add_argument("object", metavar="OBJECT", help="grasp-object file (.yaml or .json)")
@@ -92,7 +93,7 @@ def format_plan(plan: GraspPlan) -> str:
     lines.append("rank  ferrari_canny  min_singular  d_star    width     points")
     for g in plan.grasps:
         q = g.quality
-        pts = " ".join(f"({p[0]:.4g}, {p[1]:.4g})" for p in g.points)
+        pts = " ".join("(" + ", ".join(f"{x:.4g}" for x in p) + ")" for p in g.points)
         lines.append(
             f"{g.rank:<4}  {q['ferrari_canny']:<13.4g}  {q['min_singular']:<12.4g}  "
             f"{q['d_star']:<8.4g}  {g.width:<8.4g}  {pts}"

@@ -9,11 +9,16 @@ vertices: [[0, 0], [0.1, 0], [0.1, 0.01], [0.01, 0.01], [0.01, 0.08], [0, 0.08]]
 # shape: disk
 # radius: 0.04
 # center: [0, 0]               # optional, default the origin
+# shape: box                   # a solid box: size with three entries, centred
+# size: [0.1, 0.06, 0.04]
+# shape: sphere                # radius; centred on the origin
+# shape: cylinder              # radius and height, axis z, centred
 ```
 
-Lengths are in metres, in the object frame; polygons may be convex or not, in either
-orientation, but must be simple (no crossing edges). Unknown keys, missing keys, NaN and
-non-positive sizes are :class:`~contactmech.errors.InputError` s naming the field.
+Lengths are in metres, in the object frame (polygon, 2-entry box and disk are planar; 3-entry
+box, sphere and cylinder are solids, :mod:`contactmech.grasp.solids`); polygons may be
+convex or not, in either orientation, but must be simple (no crossing edges). Unknown keys,
+missing keys, NaN and non-positive sizes are :class:`~contactmech.errors.InputError` s naming the field.
 """
 
 from __future__ import annotations
@@ -30,18 +35,27 @@ from contactmech.files._schema import (
     read_document,
 )
 from contactmech.grasp.objects import GraspObject, box_object, disk_object, polygon_object
+from contactmech.grasp.solids import Solid, box_solid, cylinder_solid, sphere_solid
 
 __all__ = ["SHAPES", "load_object", "parse_object"]
 
 #: Values of the ``shape`` key.
-SHAPES = ("polygon", "box", "disk")
+SHAPES = ("polygon", "box", "disk", "sphere", "cylinder")
 
-_KEYS = {"polygon": ("vertices",), "box": ("size",), "disk": ("radius", "center")}
+_KEYS = {
+    "polygon": ("vertices",),
+    "box": ("size",),
+    "disk": ("radius", "center"),
+    "sphere": ("radius",),
+    "cylinder": ("radius", "height"),
+}
 
 
-def parse_object(data: object, where: str = "object") -> GraspObject:
+def parse_object(data: object, where: str = "object") -> GraspObject | Solid:
     """The grasp object described by a mapping (the document of an object file)."""
-    doc = check_keys(data, ("name", "shape", "vertices", "size", "radius", "center"), where)
+    doc = check_keys(
+        data, ("name", "shape", "vertices", "size", "radius", "center", "height"), where
+    )
     shape = get_choice(doc, "shape", where, SHAPES, default="")
     for key in doc:
         if key not in ("name", "shape", *_KEYS[shape]):
@@ -55,16 +69,22 @@ def parse_object(data: object, where: str = "object") -> GraspObject:
         vertices = get_array(doc["vertices"], "vertices", where, ndim=2)
         return polygon_object(vertices, name, where)
     if shape == "box":
-        size = get_vector(doc, "size", where, dims=(2,))
+        size = get_vector(doc, "size", where, dims=(2, 3))
         for value in size:
             if not value > 0:
                 raise InputError("size", size.tolist(), "entries must be > 0", where)
+        if size.size == 3:
+            return box_solid(size, name)
         return box_object(float(size[0]), float(size[1]), name)
     radius = get_float(doc, "radius", where, strictly_positive=True)
+    if shape == "sphere":
+        return sphere_solid(radius, name)
+    if shape == "cylinder":
+        return cylinder_solid(radius, get_float(doc, "height", where, strictly_positive=True), name)
     center = get_vector(doc, "center", where, dims=(2,), default=(0.0, 0.0))
     return disk_object(radius, center, name)
 
 
-def load_object(path: str | Path) -> GraspObject:
+def load_object(path: str | Path) -> GraspObject | Solid:
     """Read a grasp-object file (see the module docstring for its keys)."""
     return parse_object(read_document(path), str(path))

@@ -38,15 +38,19 @@ from contactmech.errors import InputError
 from contactmech.grasp.batch import force_closure_batch
 from contactmech.grasp.objects import GraspObject
 from contactmech.grasp.quality_batch import ferrari_canny_batch
+from contactmech.grasp.solids import Solid
 from contactmech.tolerances import DEFAULT_TOLERANCES, Tolerances
 from contactmech.validation import nonnegative_float, positive_float, positive_int
 
 __all__ = [
     "GRIPPERS",
     "METRICS",
+    "PAD_RADIUS",
+    "PAD_TORSION",
     "GraspPlan",
     "PlannedGrasp",
     "antipodal_mask",
+    "cone_directions",
     "min_singular_batch",
     "plan_grasps",
     "sample_antipodal_grasps",
@@ -58,23 +62,29 @@ __all__ = [
 METRICS = ("ferrari_canny", "min_singular", "d_star")
 #: Grippers of :func:`plan_grasps` (``--gripper``).
 GRIPPERS = ("parallel-jaw", "points")
+#: Radius (m) of a parallel-jaw finger pad on a solid. Its fingers are soft contacts whose
+#: torsional capacity is that of a uniformly pressed disk pad, ``|tau_n| <= (2/3) mu a f_n``
+#: (integrate ``mu p r`` over the disk, ``p = f_n / (pi a^2)``): ``torsion = (2/3) mu a``.
+PAD_RADIUS = 0.005
+#: The factor 2/3 of the pad's torsional capacity (see :data:`PAD_RADIUS`).
+PAD_TORSION = 2.0 / 3.0
 
 
 def sample_point_grasps(
-    obj: GraspObject, count: int, contacts: int, rng: np.random.Generator
+    obj: GraspObject | Solid, count: int, contacts: int, rng: np.random.Generator
 ) -> tuple[np.ndarray, np.ndarray]:
     """``count`` grasps of ``contacts`` points uniform by length on the boundary.
 
-    Returns points and inward normals, both ``(count, contacts, 2)``.
+    Returns points and inward normals, both ``(count, contacts, d)``.
     """
     count = positive_int(count, "samples")
     k = positive_int(contacts, "contacts")
     p, n = obj.sample_boundary(count * k, rng)
-    return p.reshape(count, k, 2), n.reshape(count, k, 2)
+    return p.reshape(count, k, obj.dim), n.reshape(count, k, obj.dim)
 
 
 def sample_antipodal_grasps(
-    obj: GraspObject,
+    obj: GraspObject | Solid,
     count: int,
     mu: float,
     max_width: float | None,
@@ -82,7 +92,7 @@ def sample_antipodal_grasps(
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Parallel-jaw pairs from ``count`` rays cast inside the friction cone (see module).
 
-    Returns points and inward normals ``(M, 2, 2)`` and the widths ``(M,)`` of the ``M <=
+    Returns points and inward normals ``(M, 2, d)`` and the widths ``(M,)`` of the ``M <=
     count`` pairs whose first exit is not a corner and lies within ``max_width`` (``None``:
     no limit).
     """
@@ -90,15 +100,38 @@ def sample_antipodal_grasps(
     mu = nonnegative_float(mu, "mu")
     limit = math.inf if max_width is None else positive_float(max_width, "max_width")
     p1, n1 = obj.sample_boundary(count, rng)
-    alpha = math.atan(mu) * rng.uniform(-1.0, 1.0, count)
-    c, s = np.cos(alpha), np.sin(alpha)
-    d = np.stack([c * n1[:, 0] - s * n1[:, 1], s * n1[:, 0] + c * n1[:, 1]], axis=1)
+    d = cone_directions(n1, mu, rng)
     p2, n2, ok = obj.first_exit(p1, d)
     width = np.linalg.norm(p2 - p1, axis=1)
     keep = ok & (width <= limit)
     points = np.stack([p1[keep], p2[keep]], axis=1)
     normals = np.stack([n1[keep], n2[keep]], axis=1)
     return points, normals, width[keep]
+
+
+def cone_directions(normals: np.ndarray, mu: float, rng: np.random.Generator) -> np.ndarray:
+    """Unit directions inside the friction cones about ``normals`` ``(n, d)``.
+
+    Planar: the angle off the normal is uniform in ``(-atan mu, atan mu)``. Spatial: uniform
+    over the cone's solid angle, ``cos(theta)`` uniform in ``[cos(atan mu), 1]`` and the
+    azimuth uniform in ``[0, 2 pi)`` (a tangent basis from the axis least aligned with ``n``).
+    """
+    n = np.asarray(normals, dtype=float)
+    count, dim = n.shape
+    half = math.atan(mu)
+    if dim == 2:
+        alpha = half * rng.uniform(-1.0, 1.0, count)
+        c, s = np.cos(alpha), np.sin(alpha)
+        return np.stack([c * n[:, 0] - s * n[:, 1], s * n[:, 0] + c * n[:, 1]], axis=1)
+    cos_t = np.asarray(rng.uniform(math.cos(half), 1.0, count))
+    phi = rng.uniform(0.0, 2.0 * math.pi, count)
+    helper = np.eye(3)[np.argmin(np.abs(n), axis=1)]
+    t1 = np.cross(n, helper)
+    t1 /= np.linalg.norm(t1, axis=1, keepdims=True)
+    t2 = np.cross(n, t1)
+    sin_t = np.sqrt(np.maximum(1.0 - cos_t * cos_t, 0.0))
+    tangent = np.cos(phi)[:, None] * t1 + np.sin(phi)[:, None] * t2
+    return np.asarray(cos_t[:, None] * n + sin_t[:, None] * tangent)
 
 
 def antipodal_mask(
@@ -158,11 +191,15 @@ def min_singular_batch(points: Any, normals: Any, center: Any) -> np.ndarray:
     return np.asarray(s.min(axis=1))
 
 
-def score_grasps(points: Any, normals: Any, mu: float, center: Any) -> dict[str, np.ndarray]:
-    """Force closure and every metric of ``B`` planar hard-contact grasps ``(B, K, 2)``.
+def score_grasps(
+    points: Any, normals: Any, mu: float, center: Any, torsion: float | None = None
+) -> dict[str, np.ndarray]:
+    """Force closure and every metric of ``B`` grasps ``(B, K, d)`` about ``center`` ``(d,)``.
 
-    Returns ``force_closure`` (bool), ``d_star``, ``ferrari_canny`` (L1 epsilon, normal edge
-    normalisation) and ``min_singular``, each ``(B,)``, about ``center`` ``(2,)``.
+    Hard contacts, or soft ones (spatial only) when ``torsion`` is given. Returns
+    ``force_closure`` (bool), ``d_star``, ``ferrari_canny`` (L1 epsilon, normal edge
+    normalisation) and ``min_singular``, each ``(B,)``. Planar ``min_singular`` is one batched
+    SVD; spatial grasps go through :func:`~contactmech.grasp.quality.min_singular_value`.
     """
     p = np.asarray(points, dtype=float)
     n = np.asarray(normals, dtype=float)
@@ -174,19 +211,44 @@ def score_grasps(points: Any, normals: Any, mu: float, center: Any) -> dict[str,
             "ferrari_canny": empty,
             "min_singular": empty,
         }
-    closure = force_closure_batch(p, n, mu, center=center, progress=False)
-    quality = ferrari_canny_batch(p, n, mu, center=center)
+    model = "hard" if torsion is None else "soft"
+    closure = force_closure_batch(
+        p, n, mu, model=model, torsion=torsion, center=center, progress=False
+    )
+    quality = ferrari_canny_batch(p, n, mu, model=model, torsion=torsion, center=center)
+    if p.shape[2] == 2:
+        sigma = min_singular_batch(p, n, center)
+    else:
+        sigma = _min_singular_loop(p, n, mu, center, torsion)
     return {
         "force_closure": np.asarray(closure.closed, dtype=bool),
         "d_star": np.asarray(closure.d_star, dtype=float),
         "ferrari_canny": np.asarray(quality.epsilon, dtype=float),
-        "min_singular": min_singular_batch(p, n, center),
+        "min_singular": sigma,
     }
+
+
+def _min_singular_loop(
+    p: np.ndarray, n: np.ndarray, mu: float, center: Any, torsion: float | None
+) -> np.ndarray:
+    from contactmech.contact import Contact, ContactModel
+    from contactmech.grasp.model import Grasp
+    from contactmech.grasp.quality import min_singular_value
+
+    model = ContactModel.HARD if torsion is None else ContactModel.SOFT
+    out = np.empty(p.shape[0])
+    for b in range(p.shape[0]):
+        contacts = tuple(
+            Contact(p[b, k], n[b, k], mu=mu, model=model, torsion=torsion or 0.0)
+            for k in range(p.shape[1])
+        )
+        out[b] = min_singular_value(Grasp(contacts, center=center))
+    return out
 
 
 @dataclass(frozen=True)
 class PlannedGrasp:
-    """One ranked grasp: points and inward normals ``(K, 2)`` in the object frame."""
+    """One ranked grasp: points and inward normals ``(K, d)`` in the object frame."""
 
     rank: int
     points: np.ndarray
@@ -214,7 +276,7 @@ class PlannedGrasp:
 class GraspPlan:
     """The outcome of :func:`plan_grasps`: the best grasps, best first, and the counts."""
 
-    object: GraspObject
+    object: GraspObject | Solid
     gripper: str
     mu: float
     metric: str
@@ -235,7 +297,7 @@ class GraspPlan:
 
 
 def plan_grasps(
-    obj: GraspObject,
+    obj: GraspObject | Solid,
     gripper: str = "parallel-jaw",
     contacts: int = 2,
     mu: float = 0.5,
@@ -268,7 +330,10 @@ def plan_grasps(
         points, normals = sample_point_grasps(obj, samples, contacts, rng)
         diff = points[:, :, None, :] - points[:, None, :, :]
         width = np.linalg.norm(diff, axis=3).max(axis=(1, 2))
-    scores = score_grasps(points, normals, mu, obj.centroid)
+    torsion = None
+    if obj.dim == 3 and gripper == "parallel-jaw" and mu > 0:
+        torsion = PAD_TORSION * mu * PAD_RADIUS
+    scores = score_grasps(points, normals, mu, obj.centroid, torsion)
     closed = np.flatnonzero(scores["force_closure"])
     order = closed[np.argsort(-scores[metric][closed], kind="stable")][:top]
     pair = antipodal_mask(points, normals, mu) if points.shape[1] == 2 else None

@@ -1,0 +1,5 @@
+# A can-sized cylinder (issue 10 §2): 3 cm radius, 12 cm tall, axis z, centred.
+name: can
+shape: cylinder
+radius: 0.03
+height: 0.12
