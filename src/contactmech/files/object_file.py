@@ -18,7 +18,8 @@ vertices: [[0, 0], [0.1, 0], [0.1, 0.01], [0.01, 0.01], [0.01, 0.08], [0, 0.08]]
 Lengths are in metres, in the object frame (polygon, 2-entry box and disk are planar; 3-entry
 box, sphere and cylinder are solids, :mod:`contactmech.grasp.solids`); polygons may be
 convex or not, in either orientation, but must be simple (no crossing edges). Unknown keys,
-missing keys, NaN and non-positive sizes are :class:`~contactmech.errors.InputError` s naming the field.
+missing keys, NaN and non-positive sizes are :class:`~contactmech.errors.InputError` s
+naming the field.
 """
 
 from __future__ import annotations
