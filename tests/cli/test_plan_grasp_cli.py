@@ -126,3 +126,17 @@ def test_cylinder_json_and_3d_plot(run_cli, tmp_path):
     data = json.loads(out)
     assert status == 0 and target.is_file() and data["object"]["shape"] == "cylinder"
     assert all(len(c["point"]) == 3 for g in data["grasps"] for c in g["contacts"])
+
+
+def test_mug_and_open_mesh_files(run_cli, tmp_path):
+    trimesh = pytest.importorskip("trimesh")
+    from contactmech.grasp.mesh import mug_mesh
+
+    mug = str(resources.files("contactmech") / "examples" / "object_mug.yaml")
+    status, out, err = run_cli("plan-grasp", mug, "--samples", "80", "--top", "1", "--json")
+    assert status == 0 and err == "" and json.loads(out)["object"]["shape"] == "mesh"
+    m = mug_mesh()
+    path = tmp_path / "open.stl"
+    trimesh.Trimesh(m.vertices, m.faces[:-4]).export(path)
+    status, out, err = run_cli("plan-grasp", path, "--samples", "50", "--top", "1")
+    assert status == 0 and len(err.splitlines()) == 1 and "not watertight" in err

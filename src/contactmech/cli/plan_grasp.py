@@ -1,12 +1,15 @@
 """``contactmech plan-grasp OBJECT``: sample, filter and rank grasps of a grasp object.
 
-``OBJECT`` is a grasp-object file (:mod:`contactmech.files.object_file`). The grasps are
+``OBJECT`` is a grasp-object file (:mod:`contactmech.files.object_file`) or a mesh file
+(STL, OBJ, PLY; a mesh that is not watertight gives a one-line warning on stderr). The grasps are
 sampled with a seeded generator (``--seed``), so the same command prints the same bytes.
 """
 
 from __future__ import annotations
 
 import argparse
+import sys
+import warnings
 from typing import Any
 
 from contactmech.cli._common import dump_json, ensure_parent, use_agg_backend
@@ -48,7 +51,11 @@ def register(subparsers: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    obj = load_object(args.object)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", UserWarning)
+        obj = load_object(args.object)
+    for w in caught:  # e.g. a mesh that is not watertight: one line each
+        print(f"contactmech {COMMAND}: warning: {w.message}", file=sys.stderr)
     if args.gripper == "parallel-jaw":
         if args.contacts not in (None, 2):
             raise InputError("--contacts", args.contacts, "a parallel-jaw gripper has 2")

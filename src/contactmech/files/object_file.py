@@ -13,6 +13,9 @@ vertices: [[0, 0], [0.1, 0], [0.1, 0.01], [0.01, 0.01], [0.01, 0.08], [0, 0.08]]
 # size: [0.1, 0.06, 0.04]
 # shape: sphere                # radius; centred on the origin
 # shape: cylinder              # radius and height, axis z, centred
+# shape: mug                   # a cup mesh made in code: radius (0.04), height (0.1), wall
+#                              # (0.005), all optional
+# shape: mesh                  # path: an STL, OBJ or PLY file, relative to this file
 ```
 
 Lengths are in metres, in the object frame (polygon, 2-entry box and disk are planar; 3-entry
@@ -35,13 +38,14 @@ from contactmech.files._schema import (
     get_vector,
     read_document,
 )
+from contactmech.grasp.mesh import MESH_SUFFIXES, MeshSolid, load_mesh, mesh_solid, mug_mesh
 from contactmech.grasp.objects import GraspObject, box_object, disk_object, polygon_object
 from contactmech.grasp.solids import Solid, box_solid, cylinder_solid, sphere_solid
 
 __all__ = ["SHAPES", "load_object", "parse_object"]
 
 #: Values of the ``shape`` key.
-SHAPES = ("polygon", "box", "disk", "sphere", "cylinder")
+SHAPES = ("polygon", "box", "disk", "sphere", "cylinder", "mug", "mesh")
 
 _KEYS = {
     "polygon": ("vertices",),
@@ -49,13 +53,20 @@ _KEYS = {
     "disk": ("radius", "center"),
     "sphere": ("radius",),
     "cylinder": ("radius", "height"),
+    "mug": ("radius", "height", "wall"),
+    "mesh": ("path",),
 }
 
 
-def parse_object(data: object, where: str = "object") -> GraspObject | Solid:
-    """The grasp object described by a mapping (the document of an object file)."""
+def parse_object(
+    data: object, where: str = "object", base: Path | None = None
+) -> GraspObject | Solid | MeshSolid:
+    """The grasp object described by a mapping (the document of an object file); a mesh
+    ``path`` is relative to ``base`` (the file's folder) when given."""
     doc = check_keys(
-        data, ("name", "shape", "vertices", "size", "radius", "center", "height"), where
+        data,
+        ("name", "shape", "vertices", "size", "radius", "center", "height", "wall", "path"),
+        where,
     )
     shape = get_choice(doc, "shape", where, SHAPES, default="")
     for key in doc:
@@ -77,6 +88,19 @@ def parse_object(data: object, where: str = "object") -> GraspObject | Solid:
         if size.size == 3:
             return box_solid(size, name)
         return box_object(float(size[0]), float(size[1]), name)
+    if shape == "mesh":
+        target = doc.get("path")
+        if not isinstance(target, str) or not target:
+            raise InputError("path", target, "must name a mesh file (.stl, .obj, .ply)", where)
+        mesh = load_mesh(Path(base) / target if base is not None else target)
+        return mesh if "name" not in doc else mesh_solid(mesh.vertices, mesh.faces, name)
+    if shape == "mug":
+        return mug_mesh(
+            get_float(doc, "radius", where, default=0.04, strictly_positive=True),
+            get_float(doc, "height", where, default=0.1, strictly_positive=True),
+            get_float(doc, "wall", where, default=0.005, strictly_positive=True),
+            name=name,
+        )
     radius = get_float(doc, "radius", where, strictly_positive=True)
     if shape == "sphere":
         return sphere_solid(radius, name)
@@ -86,6 +110,9 @@ def parse_object(data: object, where: str = "object") -> GraspObject | Solid:
     return disk_object(radius, center, name)
 
 
-def load_object(path: str | Path) -> GraspObject | Solid:
-    """Read a grasp-object file (see the module docstring for its keys)."""
-    return parse_object(read_document(path), str(path))
+def load_object(path: str | Path) -> GraspObject | Solid | MeshSolid:
+    """Read a grasp-object file (see the module docstring for its keys), or a mesh file
+    (``.stl``, ``.obj``, ``.ply``: :func:`~contactmech.grasp.mesh.load_mesh`)."""
+    if Path(path).suffix.lower() in MESH_SUFFIXES:
+        return load_mesh(path)
+    return parse_object(read_document(path), str(path), Path(path).parent)

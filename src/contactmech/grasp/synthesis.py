@@ -36,6 +36,7 @@ import numpy as np
 
 from contactmech.errors import InputError
 from contactmech.grasp.batch import force_closure_batch
+from contactmech.grasp.mesh import MeshSolid
 from contactmech.grasp.objects import GraspObject
 from contactmech.grasp.quality_batch import ferrari_canny_batch
 from contactmech.grasp.solids import Solid
@@ -71,7 +72,7 @@ PAD_TORSION = 2.0 / 3.0
 
 
 def sample_point_grasps(
-    obj: GraspObject | Solid, count: int, contacts: int, rng: np.random.Generator
+    obj: GraspObject | Solid | MeshSolid, count: int, contacts: int, rng: np.random.Generator
 ) -> tuple[np.ndarray, np.ndarray]:
     """``count`` grasps of ``contacts`` points uniform by length on the boundary.
 
@@ -84,7 +85,7 @@ def sample_point_grasps(
 
 
 def sample_antipodal_grasps(
-    obj: GraspObject | Solid,
+    obj: GraspObject | Solid | MeshSolid,
     count: int,
     mu: float,
     max_width: float | None,
@@ -276,7 +277,7 @@ class PlannedGrasp:
 class GraspPlan:
     """The outcome of :func:`plan_grasps`: the best grasps, best first, and the counts."""
 
-    object: GraspObject | Solid
+    object: GraspObject | Solid | MeshSolid
     gripper: str
     mu: float
     metric: str
@@ -297,7 +298,7 @@ class GraspPlan:
 
 
 def plan_grasps(
-    obj: GraspObject | Solid,
+    obj: GraspObject | Solid | MeshSolid,
     gripper: str = "parallel-jaw",
     contacts: int = 2,
     mu: float = 0.5,
