@@ -1,4 +1,8 @@
-"""Grasp synthesis on planar objects (issue 10 §2): sample, filter by force closure, rank.
+"""Grasp synthesis (issue 10 §2): sample, filter by force closure, rank.
+
+Objects: planar polygons and disks (:mod:`.objects`), primitive solids (:mod:`.solids`) and
+triangle meshes (:mod:`.mesh`). On a solid the parallel jaw's fingers are soft contacts with
+the torsion of a uniformly pressed disk pad (:data:`PAD_RADIUS`); point contacts are hard.
 
 Two samplers, both drawing every random number from one seeded :class:`numpy.random.Generator`
 so that the same seed gives the same grasps:
@@ -8,9 +12,9 @@ so that the same seed gives the same grasps:
 - :func:`sample_antipodal_grasps`: a parallel-jaw gripper. A first contact is drawn uniform by
   length; a direction is drawn inside its friction cone (angle uniform in
   ``(-atan mu, atan mu)`` about the inward normal, so ``mu -> 0`` gives the normal itself); the
-  ray along it is cast through the object and the second contact is its FIRST exit (not the
-  farthest boundary point: on a thin wall the jaw closes on the near wall); pairs wider than
-  the maximum opening, or whose ray hits a corner, are dropped.
+  ray along it (:func:`cone_directions`) is cast through the object and the second contact
+  is its FIRST exit (not the farthest boundary point: on a thin wall the jaw closes on the
+  near wall); pairs wider than the maximum opening, or whose ray hits a corner, are dropped.
 
 :func:`score_grasps` then decides force closure with
 :func:`~contactmech.grasp.batch.force_closure_batch` (its ``d_star`` is the LP margin) and
