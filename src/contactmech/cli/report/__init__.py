@@ -25,6 +25,7 @@ from contactmech.cli.report.page import Figure, ReportContext, Section, Table, r
 from contactmech.cli.report.planning import planning_section
 from contactmech.cli.report.pushing import push_section
 from contactmech.cli.report.quality import quality_section
+from contactmech.cli.report.synthesis import synthesis_section
 
 __all__ = [
     "SECTIONS",
@@ -47,6 +48,7 @@ SECTIONS: list[SectionBuilder] = [
     dynamics_section,
     batch_section,
     quality_section,
+    synthesis_section,
     planning_section,
     dmp_section,
 ]
