@@ -47,10 +47,9 @@ from contactmech.dynamics.settings import (
     LCPSolver,
     StepSettings,
 )
-from contactmech.dynamics.stewart_trinkle import IslandKey, StepMethod, StepStatus, step
+from contactmech.dynamics.stewart_trinkle import IslandKey, SteppingResult, step
 from contactmech.errors import InputError
 from contactmech.lcp import LCPMethod
-from contactmech.result import NOT_APPLICABLE, SolverResult
 from contactmech.tolerances import DEFAULT_TOLERANCES
 from contactmech.validation import nonnegative_float, positive_int
 
@@ -203,7 +202,7 @@ class Scene:
 
 
 @dataclass(frozen=True, eq=False, kw_only=True)
-class Trajectory(SolverResult):
+class Trajectory(SteppingResult):
     """States of a simulation, ``T = steps + 1`` samples of ``B`` bodies.
 
     ``times (T,)``; ``poses (T, B, 3)`` ``(x, y, theta)``; ``twists (T, B, 3)``; ``energy
@@ -234,34 +233,9 @@ class Trajectory(SolverResult):
     initial_overlaps: tuple[tuple[str, str, float], ...] = ()
 
     @property
-    def status(self) -> StepStatus:
-        """``SOLVED`` without LCP failures, else ``LCP_FAILED``."""
-        return StepStatus.SOLVED if self.lcp_failures == 0 else StepStatus.LCP_FAILED
-
-    @property
-    def message(self) -> str:
-        """``messages`` (overlap warning, first LCP failures) joined by ``; ``."""
-        return "; ".join(self.messages)
-
-    @property
     def iterations(self) -> int:
         """The time steps taken (``steps``)."""
         return self.steps
-
-    @property
-    def residual(self) -> float:
-        """NaN: every LCP re-checks its own certificate (failures are counted instead)."""
-        return NOT_APPLICABLE
-
-    @property
-    def tolerance(self) -> float:
-        """NaN: no threshold of the simulation's own."""
-        return NOT_APPLICABLE
-
-    @property
-    def method(self) -> StepMethod:
-        """:attr:`StepMethod.STEWART_TRINKLE`."""
-        return StepMethod.STEWART_TRINKLE
 
     @property
     def failure_messages(self) -> tuple[str, ...]:

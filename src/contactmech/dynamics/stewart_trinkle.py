@@ -86,6 +86,7 @@ __all__ = [
     "IslandSolution",
     "StepMethod",
     "StepResult",
+    "SteppingResult",
     "StepSettings",
     "StepStatus",
     "apply_impulses",
@@ -162,8 +163,43 @@ class StepMethod(TextEnum):
     """The velocity-level LCP time step of Stewart & Trinkle (1996)."""
 
 
+class SteppingResult(SolverResult):
+    """The result core shared by one step (:class:`StepResult`) and a whole run
+    (:class:`~contactmech.dynamics.simulate.Trajectory`), derived from their ``lcp_failures``
+    and ``messages``; each adds its own ``iterations``."""
+
+    __slots__ = ()
+    lcp_failures: int
+    messages: tuple[str, ...]
+
+    @property
+    def status(self) -> StepStatus:
+        """``SOLVED`` without LCP failures, else ``LCP_FAILED``."""
+        return StepStatus.SOLVED if self.lcp_failures == 0 else StepStatus.LCP_FAILED
+
+    @property
+    def message(self) -> str:
+        """``messages`` (overlap warning, LCP failures) joined by ``; `` (``""`` if none)."""
+        return "; ".join(self.messages)
+
+    @property
+    def residual(self) -> float:
+        """NaN: every LCP re-checks its own certificate (failures are counted instead)."""
+        return NOT_APPLICABLE
+
+    @property
+    def tolerance(self) -> float:
+        """NaN: no threshold of the stepper's own."""
+        return NOT_APPLICABLE
+
+    @property
+    def method(self) -> StepMethod:
+        """:attr:`StepMethod.STEWART_TRINKLE`."""
+        return StepMethod.STEWART_TRINKLE
+
+
 @dataclass(frozen=True, eq=False, kw_only=True)
-class StepResult(SolverResult):
+class StepResult(SteppingResult):
     """Outcome of one step.
 
     ``poses``/``twists`` ``(B, 3)`` after the step; ``contacts`` detected at the start;
@@ -193,34 +229,9 @@ class StepResult(SolverResult):
     bases: Mapping[IslandKey, np.ndarray] = field(default_factory=dict)
 
     @property
-    def status(self) -> StepStatus:
-        """``SOLVED`` without LCP failures, else ``LCP_FAILED``."""
-        return StepStatus.SOLVED if self.lcp_failures == 0 else StepStatus.LCP_FAILED
-
-    @property
-    def message(self) -> str:
-        """The LCP failure messages joined by ``; `` (``""`` without failures)."""
-        return "; ".join(self.messages)
-
-    @property
     def iterations(self) -> int:
         """The LCP iterations summed over islands (``lcp_iterations``)."""
         return self.lcp_iterations
-
-    @property
-    def residual(self) -> float:
-        """NaN: every LCP re-checks its own certificate (failures are counted instead)."""
-        return NOT_APPLICABLE
-
-    @property
-    def tolerance(self) -> float:
-        """NaN: no threshold of the step's own."""
-        return NOT_APPLICABLE
-
-    @property
-    def method(self) -> StepMethod:
-        """:attr:`StepMethod.STEWART_TRINKLE`."""
-        return StepMethod.STEWART_TRINKLE
 
 
 def external_wrenches(bodies: Sequence[Body], poses: np.ndarray, gravity: np.ndarray) -> np.ndarray:
