@@ -40,7 +40,7 @@ from contactmech.files._schema import (
 from contactmech.friction import DEFAULT_EDGES, MAX_EDGES
 from contactmech.grasp.model import Grasp
 
-__all__ = ["grasps_from_data", "load_grasps"]
+__all__ = ["grasps_from_data", "load_grasps", "read_contacts"]
 
 GRASP_KEYS = ("name", "center", "friction_edges", "contacts")
 CONTACT_KEYS = ("point", "normal", "mu", "model", "torsion", "tangent")
@@ -83,10 +83,21 @@ def _grasp(entry: Any, index: int, source: str) -> Grasp:
     check_keys(entry, GRASP_KEYS, where, required=("contacts",))
     if not isinstance(name, str) or not name:
         raise InputError("name", name, "must be a non-empty string", where)
-    contacts_data = entry["contacts"]
-    if not isinstance(contacts_data, list) or not contacts_data:
-        raise InputError("contacts", contacts_data, "must be a non-empty list", where)
-    contacts = [_contact(c, i, where) for i, c in enumerate(contacts_data)]
+    contacts = read_contacts(entry["contacts"], where)
+    dim = contacts[0].dim
+    center = get_vector(entry, "center", where, dims=(dim,), default=[0.0] * dim)
+    edges = get_int(
+        entry, "friction_edges", where, default=DEFAULT_EDGES, minimum=3, maximum=MAX_EDGES
+    )
+    return Grasp(tuple(contacts), center=center, friction_edges=edges, name=name, where=where)
+
+
+def read_contacts(entries: Any, where: str) -> list[Contact]:
+    """The ``contacts`` list of a file: a non-empty list of contacts, all planar or all
+    spatial (:class:`InputError` naming the key and the contact otherwise)."""
+    if not isinstance(entries, list) or not entries:
+        raise InputError("contacts", entries, "must be a non-empty list", where)
+    contacts = [_contact(c, i, where) for i, c in enumerate(entries)]
     dim = contacts[0].dim
     for i, c in enumerate(contacts):
         if c.dim != dim:
@@ -96,11 +107,7 @@ def _grasp(entry: Any, index: int, source: str) -> Grasp:
                 f"is {c.dim}-D but contact 0 is {dim}-D (do not mix planar and spatial)",
                 f"{where}, contact {i}",
             )
-    center = get_vector(entry, "center", where, dims=(dim,), default=[0.0] * dim)
-    edges = get_int(
-        entry, "friction_edges", where, default=DEFAULT_EDGES, minimum=3, maximum=MAX_EDGES
-    )
-    return Grasp(tuple(contacts), center=center, friction_edges=edges, name=name, where=where)
+    return contacts
 
 
 def _contact(entry: Any, index: int, grasp_where: str) -> Contact:

@@ -35,7 +35,7 @@ import numpy as np
 from contactmech.constants import STANDARD_GRAVITY
 from contactmech.errors import InputError
 from contactmech.files._schema import check_keys, get_array, get_float, get_vector, read_document
-from contactmech.files.grasp_file import _contact
+from contactmech.files.grasp_file import read_contacts
 from contactmech.grasp.model import Grasp
 from contactmech.validation import MAX_MAGNITUDE
 
@@ -93,19 +93,8 @@ def _balance(data: Mapping[str, Any], source: str) -> BalanceProblem:
     name = data.get("name", "balance")
     if not isinstance(name, str) or not name:
         raise InputError("name", name, "must be a non-empty string", source)
-    entries = data["contacts"]
-    if not isinstance(entries, list) or not entries:
-        raise InputError("contacts", entries, "must be a non-empty list", source)
-    contacts = [_contact(c, i, source) for i, c in enumerate(entries)]
+    contacts = read_contacts(data["contacts"], source)
     dim = contacts[0].dim
-    for i, c in enumerate(contacts):
-        if c.dim != dim:
-            raise InputError(
-                "point",
-                c.point.tolist(),
-                f"is {c.dim}-D but contact 0 is {dim}-D (do not mix planar and spatial)",
-                f"{source}, contact {i}",
-            )
     center = get_vector(data, "center", source, dims=(dim,), default=[0.0] * dim)
     grasp = Grasp(tuple(contacts), center=center, name=name, where=source)
     m = grasp.wrench_dim
