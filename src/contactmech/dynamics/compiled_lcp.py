@@ -34,6 +34,7 @@ from contactmech.lcp.solve import AUTO_ENUMERATION_MAX_N
 __all__ = [
     "CODE_FAILED_CHECK",
     "assemble_kernel",
+    "contact_velocity",
     "impulse_velocity",
     "kinetic",
     "post_stabilise",
@@ -181,6 +182,25 @@ def solve_kernel(
 
 
 @njit(cache=True)
+def contact_velocity(
+    jac: np.ndarray, slot: np.ndarray, c: int, v: np.ndarray
+) -> tuple[float, float]:
+    """``(J_n v, J_t v)`` of contact ``c``: its rows ``jac[c]`` ``(12,)`` (``6 e + d``: normal,
+    ``6 e + 3 + d``: tangent, for its bodies ``e = 0, 1`` at the island slots ``slot[c]``,
+    ``-1`` for static geometry) against the island's twists ``v`` ``(b, 3)``."""
+    vn = 0.0
+    vt = 0.0
+    for e in range(2):
+        s = slot[c, e]
+        if s < 0:
+            continue
+        for d in range(3):
+            vn += jac[c, 6 * e + d] * v[s, d]
+            vt += jac[c, 6 * e + 3 + d] * v[s, d]
+    return vn, vt
+
+
+@njit(cache=True)
 def assemble_kernel(
     jac: np.ndarray,
     slot: np.ndarray,
@@ -241,15 +261,7 @@ def assemble_kernel(
         A[3 * k + c, c] = mu[c]
         A[3 * k + c, b1] = -1.0
         A[3 * k + c, b1 + 1] = -1.0
-        vn = 0.0
-        vt = 0.0
-        for e in range(2):
-            s = slot[c, e]
-            if s < 0:
-                continue
-            for d in range(3):
-                vn += jac[c, 6 * e + d] * v_star[s, d]
-                vt += jac[c, 6 * e + 3 + d] * v_star[s, d]
+        vn, vt = contact_velocity(jac, slot, c, v_star)
         q[c] = vn + bias[c]
         q[b1] = vt
         q[b1 + 1] = -vt
@@ -320,13 +332,7 @@ def post_stabilise(
     needed = False
     for r in range(m):
         c = pen[r]
-        vn = 0.0
-        for e in range(2):
-            s = slot[c, e]
-            if s < 0:
-                continue
-            for d in range(3):
-                vn += jac[c, 6 * e + d] * v_new[s, d]
+        vn = contact_velocity(jac, slot, c, v_new)[0]
         predicted = phi[c] + h * vn
         needed = needed or predicted < 0.0
         q[r] = beta * min(predicted, 0.0) + 0.0

@@ -32,6 +32,7 @@ from numba import njit
 from contactmech.dynamics.compiled_collision import detect_kernel, place_kernel
 from contactmech.dynamics.compiled_lcp import (
     assemble_kernel,
+    contact_velocity,
     impulse_velocity,
     kinetic,
     post_stabilise,
@@ -437,13 +438,7 @@ def run_kernel(
                 guess[kk + 2 * r + 1] = (bits & 4) != 0
                 guess[3 * kk + r] = (bits & 8) != 0
             for r in range(kk):
-                acc = 0.0
-                for e in range(2):
-                    s = slot[r, e]
-                    if s < 0:
-                        continue
-                    for d in range(3):
-                        acc += jac_i[r, 6 * e + d] * v0[s, d]
+                acc = contact_velocity(jac_i, slot, r, v0)[0]
                 vn0[r] = acc
                 bias[r] = _bias(phi[r], acc, rest[r], h, threshold)
             abuf = _grow_float(abuf, n * n)
