@@ -260,7 +260,21 @@ class Hard(ConeModel):
         return ConicBlock(aux=0, zero=np.zeros((0, k)), nonneg=np.zeros((0, k)), socs=(soc,))
 
 
-class Soft(ConeModel):
+class _TorsionalCone(ConeModel):
+    """What the soft finger models share: spatial only, a torsion parameter, and facets from
+    the hull of their generators (at ``mu = 0`` the torsion interval ``|tau_n| <= torsion
+    f_n`` with ``f_t = 0``)."""
+
+    torsional = True
+    spatial_only = True
+
+    def facets(self, mu: float, torsion: float, dim: int, edges: int) -> np.ndarray:
+        if mu == 0.0:
+            return _sticking_facets(4, 2, torsion)
+        return _hull_facets(self.generators(mu, torsion, dim, edges))
+
+
+class Soft(_TorsionalCone):
     """Linear soft finger ``|f_t| / mu + |tau_n| / torsion <= f_n`` (spatial only).
 
     Generators: the hard ring plus ``(1, 0, 0, +-torsion)`` (a bipyramid, inscribed: its
@@ -269,18 +283,11 @@ class Soft(ConeModel):
     """
 
     model = ContactModel.SOFT
-    torsional = True
-    spatial_only = True
 
     def generators(self, mu: float, torsion: float, dim: int, edges: int) -> np.ndarray:
         ring = np.vstack([_ring(mu, edges), np.zeros((1, edges))])
         apexes = np.array([[1.0, 1.0], [0.0, 0.0], [0.0, 0.0], [torsion, -torsion]])
         return np.hstack([ring, apexes])
-
-    def facets(self, mu: float, torsion: float, dim: int, edges: int) -> np.ndarray:
-        if mu == 0.0:
-            return _sticking_facets(4, 2, torsion)
-        return _hull_facets(self.generators(mu, torsion, dim, edges))
 
     def contains(self, f: np.ndarray, mu: float, torsion: float, slack: float) -> bool:
         fn = float(f[0])
@@ -313,7 +320,7 @@ class Soft(ConeModel):
         return ConicBlock(aux=1, zero=np.zeros((0, 5)), nonneg=nonneg, socs=(soc,))
 
 
-class SoftElliptic(ConeModel):
+class SoftElliptic(_TorsionalCone):
     """Elliptic soft finger ``f_t^2 / mu^2 + tau_n^2 / torsion^2 <= f_n^2`` (spatial only).
 
     The cross-section at ``f_n = 1`` is the ellipsoid of revolution with semi-axes
@@ -331,8 +338,6 @@ class SoftElliptic(ConeModel):
     """
 
     model = ContactModel.SOFT_ELLIPTIC
-    torsional = True
-    spatial_only = True
 
     def generators(self, mu: float, torsion: float, dim: int, edges: int) -> np.ndarray:
         m = max(2, math.ceil(edges / 2))
@@ -346,11 +351,6 @@ class SoftElliptic(ConeModel):
         )
         apexes = np.array([[1.0, 1.0], [0.0, 0.0], [0.0, 0.0], [torsion, -torsion]])
         return np.hstack([rings, apexes]) + 0.0
-
-    def facets(self, mu: float, torsion: float, dim: int, edges: int) -> np.ndarray:
-        if mu == 0.0:
-            return _sticking_facets(4, 2, torsion)
-        return _hull_facets(self.generators(mu, torsion, dim, edges))
 
     def contains(self, f: np.ndarray, mu: float, torsion: float, slack: float) -> bool:
         fn = float(f[0])
