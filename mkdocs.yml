@@ -63,6 +63,7 @@ nav:
       - dynamics: api/dynamics.md
       - planning: api/planning.md
       - control: api/control.md
+      - estimation: api/estimation.md
       - files: api/files.md
       - viz: api/viz.md
       - cli: api/cli.md
