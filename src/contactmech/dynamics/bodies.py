@@ -15,7 +15,9 @@ Mass properties (uniform density, area ``A``):
   polar second moment about the origin ``J_O = sum c_i (p_i.p_i + p_i.p_{i+1} +
   p_{i+1}.p_{i+1}) / 12``; then ``I = m (J_O / A - |centroid|^2)`` (parallel-axis theorem).
 
-Material combination of two surfaces (documented choice, as in Box2D):
+Material combination of two surfaces (documented choice, as in Box2D;
+:func:`combine_friction` and :func:`combine_restitution` live in :mod:`.contact_law`, which
+both steps call, and are re-exported here):
 
 * friction: geometric mean ``mu = sqrt(mu_a mu_b)``, exact when ``mu_a == mu_b``, so a body
   with ``mu`` resting on static geometry with the same ``mu`` sees exactly ``mu``;
@@ -39,6 +41,7 @@ from typing import Any
 
 import numpy as np
 
+from contactmech.dynamics.contact_law import combine_friction, combine_restitution
 from contactmech.dynamics.kinematic import path_pose, path_twist, validate_path
 from contactmech.errors import InputError
 from contactmech.spatial import cross2, perp, rot2
@@ -299,16 +302,6 @@ class StaticGeometry:
             shape,
             *_material(mu, restitution, where),
         )
-
-
-def combine_friction(mu_a: float, mu_b: float) -> float:
-    """Pair friction ``sqrt(mu_a mu_b)`` (exactly ``mu_a`` when both are equal)."""
-    return mu_a if mu_a == mu_b else math.sqrt(mu_a * mu_b)
-
-
-def combine_restitution(e_a: float, e_b: float) -> float:
-    """Pair restitution ``max(e_a, e_b)``."""
-    return max(e_a, e_b)
 
 
 def _material(mu: Any, restitution: Any, where: str) -> tuple[float, float]:

@@ -41,6 +41,7 @@ import numpy as np
 from numba import njit
 
 from contactmech.dynamics.bodies import Body, ShapeType, StaticGeometry
+from contactmech.dynamics.contact_law import combine_friction, combine_restitution
 from contactmech.dynamics.detection import ContactSet
 
 __all__ = [
@@ -396,11 +397,6 @@ def _collide(
 
 
 @njit(cache=True)
-def _friction(mu_a: float, mu_b: float) -> float:
-    return mu_a if mu_a == mu_b else math.sqrt(mu_a * mu_b)
-
-
-@njit(cache=True)
 def _argsort(keys: np.ndarray) -> np.ndarray:
     """Stable ascending order of ``keys (n,)`` (bottom-up merge sort; a few loops compile
     much faster than numba's ``np.argsort``)."""
@@ -512,7 +508,10 @@ def detect_kernel(
             pb = world[body_i[j, 1] : body_i[j, 1] + body_i[j, 2]]
             nb = none
             margin = contact_distance + margins[i] + margins[j]
-            mat = (_friction(body_f[i, 3], body_f[j, 3]), max(body_f[i, 4], body_f[j, 4]))
+            mat = (
+                combine_friction(body_f[i, 3], body_f[j, 3]),
+                combine_restitution(body_f[i, 4], body_f[j, 4]),
+            )
         else:
             s = (u - m) // n
             i = (u - m) - s * n
@@ -535,7 +534,10 @@ def detect_kernel(
             rb = static_f[s, 10]
             pb = static_verts[static_i[s, 1] : static_i[s, 1] + static_i[s, 2]]
             margin = contact_distance + margins[i]
-            mat = (_friction(body_f[i, 3], static_f[s, 4]), max(body_f[i, 4], static_f[s, 5]))
+            mat = (
+                combine_friction(body_f[i, 3], static_f[s, 4]),
+                combine_restitution(body_f[i, 4], static_f[s, 5]),
+            )
         pa = world[body_i[i, 1] : body_i[i, 1] + body_i[i, 2]]
         k, ci, cf = _collide(
             ci, cf, k, ids, body_i[i, 0], poses[i, :2], radii[i], pa,

@@ -38,6 +38,13 @@ from contactmech.dynamics.compiled_lcp import (
     post_stabilise,
     solve_kernel,
 )
+from contactmech.dynamics.contact_law import (
+    ENERGY_SLACK,
+    ROUNDING_SLACK,
+    energy_grew,
+    normal_bias,
+    z_zero_solves,
+)
 from contactmech.lcp.result import CODE_SOLVED
 
 __all__ = [
@@ -63,14 +70,6 @@ __all__ = [
 P_H, P_GX, P_GY, P_CONTACT_DISTANCE, P_THRESHOLD, P_BETA, P_TOL = range(7)
 # indices into the integer statistics vector
 S_FAILURES, S_MAX_SIZE, S_GUARDS, S_PIVOTS, S_LOGGED, S_WARM, S_LEMKE, S_FAILED_STEPS = range(8)
-
-#: ``q >= -ROUNDING_SLACK max(1, |q|_inf)`` counts as ``q >= 0`` (``z = 0``), as in
-#: the reference step (rounding of ``q`` where a contact neither approaches nor slides).
-ROUNDING_SLACK = 64 * float(np.finfo(np.float64).eps)
-
-
-#: Relative slack of the energy guard (as ``stewart_trinkle.ENERGY_SLACK``).
-ENERGY_SLACK = 1e-12
 
 
 @njit(cache=True)
@@ -104,16 +103,6 @@ def _jacobians(ci: np.ndarray, cf: np.ndarray, k: int, poses: np.ndarray, jac: n
             jac[c, o + 3] = tx
             jac[c, o + 4] = ty
             jac[c, o + 5] = (rx * ty - ry * tx) + 0.0
-
-
-@njit(cache=True)
-def _bias(phi: float, vn: float, e: float, h: float, threshold: float) -> float:
-    """Normal-row bias of :func:`~.stewart_trinkle.contact_bias` for one contact:
-    ``-e u`` at an impact, else ``max(phi, 0) / h``."""
-    approach = -vn
-    if e > 0.0 and approach > threshold and phi <= approach * h:
-        return -e * approach + 0.0
-    return max(phi, 0.0) / h + 0.0
 
 
 @njit(cache=True)
@@ -186,15 +175,9 @@ def _island_solve(
     stats: np.ndarray,
 ) -> tuple[int, int]:
     """The island's LCP: ``z = 0`` when ``q`` is nonnegative up to rounding
-    (``q >= -ROUNDING_SLACK max(1, |q|_inf)``, as the reference step), else
+    (:func:`.contact_law.z_zero_solves`, as the reference step), else
     :func:`.solve_kernel`. Returns ``(code, pivots)``."""
-    n = q.shape[0]
-    scale = 1.0
-    low = np.inf
-    for i in range(n):
-        scale = max(scale, abs(q[i]))
-        low = min(low, q[i])
-    if low >= -ROUNDING_SLACK * scale:
+    if z_zero_solves(q):
         z[:] = 0.0
         basis[:] = False
         return CODE_SOLVED, 0
@@ -440,7 +423,7 @@ def run_kernel(
             for r in range(kk):
                 acc = contact_velocity(jac_i, slot, r, v0)[0]
                 vn0[r] = acc
-                bias[r] = _bias(phi[r], acc, rest[r], h, threshold)
+                bias[r] = normal_bias(phi[r], acc, rest[r], h, threshold)
             abuf = _grow_float(abuf, n * n)
             A = abuf[: n * n].reshape((n, n))
             q = lbuf[0, :n]
@@ -453,11 +436,11 @@ def run_kernel(
             if code == CODE_SOLVED and any_e:
                 # energy guard (Kane and Levinson): re-solve inelastically if energy grows
                 impulse_velocity(jac_i, slot, w, vs, z, v_isl)
-                if kinetic(w, v_isl) > kinetic(w, vs) * (1.0 + ENERGY_SLACK) + ENERGY_SLACK:
+                if energy_grew(kinetic(w, v_isl), kinetic(w, vs), ENERGY_SLACK):
                     stats[S_GUARDS] += 1
                     for r in range(kk):
                         q[r] -= bias[r]
-                        bias[r] = _bias(phi[r], vn0[r], 0.0, h, threshold)
+                        bias[r] = normal_bias(phi[r], vn0[r], 0.0, h, threshold)
                         q[r] += bias[r]
                     code, its2 = _island_solve(A, q, guess, z, basis, tol, stats)
                     its += its2

@@ -54,6 +54,7 @@ import numpy as np
 from contactmech.constants import SPEED_OF_LIGHT
 from contactmech.dynamics.arm import PlanarArm
 from contactmech.dynamics.bodies import Body, StaticGeometry
+from contactmech.dynamics.contact_law import energy_grew
 from contactmech.dynamics.detection import ContactSet
 from contactmech.dynamics.robot_contacts import (
     LinkGeometry,
@@ -470,7 +471,7 @@ def step_robots(
         iterations += its
         if z is not None and np.any(sub.restitution > 0.0):
             v_try, _ = apply_impulses(w, vs, jn, jt, z)
-            if _kinetic(w, v_try) > _kinetic(w, vs) * (1.0 + ENERGY_SLACK) + ENERGY_SLACK:
+            if energy_grew(_kinetic(w, v_try), _kinetic(w, vs), ENERGY_SLACK):
                 guards += 1
                 z, failure, its, scale, basis = _island_lcp(
                     w, vs, jn, jt, vn, sub, settings, False, warm.get(key)

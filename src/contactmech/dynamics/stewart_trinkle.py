@@ -24,7 +24,8 @@ the ``2K x K`` block of ones, unknowns ``z = (c_n, beta, lambda)``::
     | diag(mu)     -Eᵀ        0 |       | 0          |
 
 then ``v+ = v* + W (J_nᵀ c_n + Dᵀ beta)``. ``lambda`` is the sliding speed of each contact.
-When every entry of the right-hand side is ``>= -ROUNDING_SLACK max(1, |q|_inf)`` the
+When every entry of the right-hand side is ``>= -ROUNDING_SLACK max(1, |q|_inf)``
+(:func:`.contact_law.z_zero_solves`) the
 answer is ``z = 0`` (no solver call; the island's bodies fly free this step).
 The contact rows come from :func:`contactmech.contact.planar_jacobian` (columns ``(n, t)``):
 body ``a`` of a contact gets ``J(p, n, c_a)``, body ``b`` gets ``J(p, -n, c_b)``, so
@@ -65,7 +66,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from contactmech.dynamics import contact_law
 from contactmech.dynamics.bodies import Body, StaticGeometry
+from contactmech.dynamics.contact_law import energy_grew, z_zero_solves
 from contactmech.dynamics.detection import ContactSet, detect_contacts
 from contactmech.dynamics.kinematic import inverse_masses, kinematic_twists
 from contactmech.dynamics.point_mass import ContactMode
@@ -102,13 +105,9 @@ __all__ = [
     "step",
 ]
 
-#: Relative slack of the energy guard (kinetic energy may not grow by more than this).
-ENERGY_SLACK = 1e-12
-#: An island LCP with ``q >= -ROUNDING_SLACK max(1, |q|_inf)`` is solved by ``z = 0`` without
-#: calling the solver: such ``q`` differ from ``q >= 0`` by rounding only (``-1e-17`` where
-#: a contact neither approaches nor slides), and on these degenerate problems Lemke's method
-#: can end on a secondary ray although ``z = 0`` solves them.
-ROUNDING_SLACK = 64 * float(np.finfo(float).eps)
+#: Relative slack of the energy guard (:data:`.contact_law.ENERGY_SLACK`; read at each step,
+#: so a test may change it here).
+ENERGY_SLACK = contact_law.ENERGY_SLACK
 
 
 @dataclass(frozen=True, eq=False)
@@ -285,7 +284,8 @@ def contact_bias(
 ) -> np.ndarray:
     """Normal-row bias ``b (K,)`` from gaps, pre-step normal velocities and restitution.
 
-    ``b = max(phi, 0) / h``, or ``-e u`` at an impact (module docstring). All arguments
+    ``b = max(phi, 0) / h``, or ``-e u`` at an impact (module docstring;
+    :func:`.contact_law.normal_bias` per contact, as in the compiled step). All arguments
     ``(K,)`` except the scalars. A penetration (``phi < 0``) gets ``b = 0``: the velocity
     rows never push bodies apart; :mod:`.stabilization` removes it at the position level.
 
@@ -293,9 +293,16 @@ def contact_bias(
     ...              np.array([0.0, 0.0, 0.5]), h=0.01).round(12).tolist()
     [0.1, 0.0, -1.0]
     """
-    approach = -normal_velocity
-    impact = (restitution > 0.0) & (approach > threshold) & (phi <= approach * h)
-    return np.where(impact, -restitution * approach, np.maximum(phi, 0.0) / h) + 0.0
+    out = np.empty(phi.shape[0])
+    contact_law.normal_biases(
+        np.ascontiguousarray(phi, dtype=float),
+        np.ascontiguousarray(normal_velocity, dtype=float),
+        np.ascontiguousarray(restitution, dtype=float),
+        float(h),
+        float(threshold),
+        out,
+    )
+    return out
 
 
 def lcp_matrices(
@@ -473,7 +480,7 @@ def _solve_island(
         # Energy guard: Newton restitution with friction can add energy (Kane and
         # Levinson); if these impulses would, the island is solved again inelastically.
         v_try, _ = apply_impulses(w, vs, jn, jt, z)
-        if _kinetic(w, v_try) > _kinetic(w, vs) * (1.0 + ENERGY_SLACK) + ENERGY_SLACK:
+        if energy_grew(_kinetic(w, v_try), _kinetic(w, vs), ENERGY_SLACK):
             guarded = True
             z, failure, its, scale, basis = _island_lcp(
                 w, vs, jn, jt, vn, sub, settings, False, guess
@@ -524,7 +531,7 @@ def _island_lcp(
     bias = contact_bias(sub.phi, vn, e, settings.timestep, settings.restitution_threshold)
     a, q = lcp_matrices(w, vs, jn, jt, bias, sub.mu)
     scale = max(1.0, float(np.abs(q).max()))
-    if np.all(q >= -ROUNDING_SLACK * scale):  # z = 0 solves it up to the rounding of q
+    if z_zero_solves(q):  # z = 0 solves it up to the rounding of q
         return np.zeros(len(q)), "", 0, scale, np.zeros(len(q), dtype=bool)
     result = solve_lcp(settings, a, q, guess)
     iterations = int(result.iterations)

@@ -1,0 +1,107 @@
+"""The per-contact laws of the Stewart–Trinkle step, written once for both steps.
+
+The reference step (:mod:`.stewart_trinkle`, :mod:`.detection`) and the compiled step
+(:mod:`.compiled_step`, :mod:`.compiled_collision`) call these same functions: each is a
+numba ``njit`` function, callable from Python as well as from compiled code, so a change to
+the friction model, the restitution rule or the normal-row bias is one edit here.
+
+* pair friction ``mu = sqrt(mu_a mu_b)``, exactly ``mu_a`` when both are equal (Box2D's
+  geometric mean; a frictionless surface makes the pair frictionless);
+* pair restitution ``e = max(e_a, e_b)`` (a bouncy ball bounces on any floor);
+* normal-row bias (notes §2.4.2 and errata; the module docstring of :mod:`.stewart_trinkle`
+  derives it): with the approach speed ``u = -v_n``, ``b = -e u`` at an impact (``e > 0``,
+  ``u`` above the restitution threshold and ``phi <= u h``: the gap closes within the step),
+  else ``b = max(phi, 0) / h``;
+* the rounding rule: an LCP whose ``q >= -ROUNDING_SLACK max(1, |q|_inf)`` is solved by
+  ``z = 0`` without a solver call;
+* the energy guard's test: impulses that raise the kinetic energy above that of the free
+  velocity by more than :data:`ENERGY_SLACK` (relative) make the island be solved again
+  without restitution (Kane and Levinson's example; Stronge, *Impact Mechanics*, §5).
+
+Tested in ``tests/dynamics/test_stewart_trinkle.py`` (the bias against its closed form) and
+``tests/dynamics/test_bodies.py`` (the material rules).
+
+>>> combine_friction(0.5, 0.5), combine_friction(0.25, 1.0), combine_restitution(0.2, 0.7)
+(0.5, 0.5, 0.7)
+>>> round(normal_bias(0.001, 0.0, 0.0, 0.01, 0.05), 12), normal_bias(0.0, -2.0, 0.5, 0.01, 0.05)
+(0.1, -1.0)
+>>> z_zero_solves(np.array([1.0, -1e-17])), z_zero_solves(np.array([1.0, -1e-3]))
+(True, False)
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+__all__ = [
+    "ENERGY_SLACK",
+    "ROUNDING_SLACK",
+    "combine_friction",
+    "combine_restitution",
+    "energy_grew",
+    "normal_bias",
+    "normal_biases",
+    "z_zero_solves",
+]
+
+#: Relative slack of the energy guard (kinetic energy may not grow by more than this).
+ENERGY_SLACK = 1e-12
+#: An island LCP with ``q >= -ROUNDING_SLACK max(1, |q|_inf)`` is solved by ``z = 0`` without
+#: calling the solver: such ``q`` differ from ``q >= 0`` by rounding only (``-1e-17`` where
+#: a contact neither approaches nor slides), and on these degenerate problems Lemke's method
+#: can end on a secondary ray although ``z = 0`` solves them.
+ROUNDING_SLACK = 64 * float(np.finfo(np.float64).eps)
+
+
+@njit(cache=True)
+def combine_friction(mu_a: float, mu_b: float) -> float:
+    """Pair friction ``sqrt(mu_a mu_b)`` (exactly ``mu_a`` when both are equal)."""
+    return mu_a if mu_a == mu_b else math.sqrt(mu_a * mu_b)
+
+
+@njit(cache=True)
+def combine_restitution(e_a: float, e_b: float) -> float:
+    """Pair restitution ``max(e_a, e_b)``."""
+    return max(e_a, e_b)
+
+
+@njit(cache=True)
+def normal_bias(phi: float, vn: float, e: float, h: float, threshold: float) -> float:
+    """Normal-row bias of one contact: ``-e u`` at an impact (``u = -vn``), else
+    ``max(phi, 0) / h`` (module docstring). ``phi`` signed distance (m), ``vn`` pre-step
+    normal velocity (m/s), ``e`` restitution, ``h`` timestep (s), ``threshold`` (m/s)."""
+    approach = -vn
+    if e > 0.0 and approach > threshold and phi <= approach * h:
+        return -e * approach + 0.0
+    return max(phi, 0.0) / h + 0.0
+
+
+@njit(cache=True)
+def normal_biases(
+    phi: np.ndarray, vn: np.ndarray, e: np.ndarray, h: float, threshold: float, out: np.ndarray
+) -> None:
+    """:func:`normal_bias` of ``K`` contacts: ``phi, vn, e, out`` all ``(K,)``."""
+    for c in range(phi.shape[0]):
+        out[c] = normal_bias(phi[c], vn[c], e[c], h, threshold)
+
+
+@njit(cache=True)
+def z_zero_solves(q: np.ndarray) -> bool:
+    """True when ``q (n,) >= -ROUNDING_SLACK max(1, |q|_inf)`` (``z = 0`` solves the LCP up
+    to the rounding of ``q``)."""
+    scale = 1.0
+    low = np.inf
+    for i in range(q.shape[0]):
+        scale = max(scale, abs(q[i]))
+        low = min(low, q[i])
+    return low >= -ROUNDING_SLACK * scale
+
+
+@njit(cache=True)
+def energy_grew(kinetic_after: float, kinetic_free: float, slack: float) -> bool:
+    """The energy guard's test ``T+ > T* (1 + slack) + slack`` (``slack`` is
+    :data:`ENERGY_SLACK` unless a test changes it)."""
+    return kinetic_after > kinetic_free * (1.0 + slack) + slack

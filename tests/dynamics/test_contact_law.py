@@ -1,0 +1,49 @@
+"""The per-contact laws both steps call (contactmech.dynamics.contact_law) against their
+closed forms (notes §2.4.2 and errata; Box2D's material rules)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from hypothesis import given
+from hypothesis import strategies as st
+
+from contactmech.dynamics.contact_law import (
+    ENERGY_SLACK,
+    combine_friction,
+    combine_restitution,
+    energy_grew,
+    normal_bias,
+    normal_biases,
+    z_zero_solves,
+)
+
+_finite = st.floats(-10.0, 10.0, allow_nan=False)
+
+
+@given(_finite, _finite, st.floats(0.0, 1.0), st.floats(1e-4, 0.1), st.floats(0.0, 1.0))
+def test_bias_is_the_closed_form(phi: float, vn: float, e: float, h: float, thr: float) -> None:
+    approach = -vn
+    impact = e > 0.0 and approach > thr and phi <= approach * h
+    expected = -e * approach if impact else max(phi, 0.0) / h
+    assert normal_bias(phi, vn, e, h, thr) == expected + 0.0
+    out = np.empty(1)
+    normal_biases(np.array([phi]), np.array([vn]), np.array([e]), h, thr, out)
+    assert out[0] == expected + 0.0
+
+
+@given(st.floats(0.0, 2.0), st.floats(0.0, 2.0))
+def test_materials_are_symmetric_and_exact_on_equal_surfaces(a: float, b: float) -> None:
+    assert combine_friction(a, b) == combine_friction(b, a)
+    assert combine_friction(a, a) == a
+    assert math.isclose(combine_friction(a, b), math.sqrt(a * b), rel_tol=1e-15) or a == b
+    assert combine_restitution(a, b) == max(a, b)
+
+
+def test_rounding_rule_and_energy_guard() -> None:
+    assert z_zero_solves(np.zeros(0))
+    assert z_zero_solves(np.array([100.0, -100.0 * 1e-15]))  # relative to |q|_inf
+    assert not z_zero_solves(np.array([1.0, -1e-12]))
+    assert not energy_grew(1.0 + 0.5 * ENERGY_SLACK, 1.0, ENERGY_SLACK)
+    assert energy_grew(1.0 + 3.0 * ENERGY_SLACK, 1.0, ENERGY_SLACK)
