@@ -12,8 +12,14 @@ theme:
     - navigation.sections
     - content.code.copy
 
+hooks:
+  - docs/_ext/notebooks.py   # a rendered page per notebook (notebooks/*.py, jupytext)
+
 markdown_extensions:
   - admonition
+  - pymdownx.details
+  - pymdownx.arithmatex:
+      generic: true
   - tables
   - toc:
       permalink: true
@@ -27,6 +33,10 @@ markdown_extensions:
 
 extra_css:
   - stylesheets/extra.css
+
+extra_javascript:   # typesets the notebooks' equations (pymdownx.arithmatex, generic mode)
+  - javascripts/mathjax.js
+  - https://cdn.jsdelivr.net/npm/mathjax@3/es5/tex-mml-chtml.js
 
 plugins:
   - search
@@ -55,6 +65,7 @@ nav:
   - File formats: file-formats.md
   - Notes to code: notes-map.md
   - Errata: errata.md
+  - Notebooks: notebooks/index.md   # filled with every notebook by docs/_ext/notebooks.py
   - API reference:
       - Core: api/core.md
       - grasp: api/grasp.md
