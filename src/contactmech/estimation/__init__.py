@@ -4,36 +4,71 @@
   — the contact point from a fingertip's force/torque reading (intrinsic contact sensing);
 * :mod:`~contactmech.estimation.formation` — point, line or face contact from the rank of
   the wrenches a contact transmits;
+* :mod:`~contactmech.estimation.filtering` (the filter protocol, :func:`run_filter`),
+  :mod:`~contactmech.estimation.kalman`, :mod:`~contactmech.estimation.unscented`,
+  :mod:`~contactmech.estimation.particle` — Bayes filters as small composable objects;
+  :mod:`~contactmech.estimation.consistency` — NEES and its χ² bounds;
 * :mod:`~contactmech.estimation.status` — the one status enum of every estimation result.
 """
 
 from __future__ import annotations
 
+from contactmech.estimation.consistency import chi2_bounds, nees
 from contactmech.estimation.contact_sensing import (
     ContactEstimate,
     SensingMethod,
     contact_from_wrench,
 )
+from contactmech.estimation.filtering import Filter, FilterMethod, FilterRun, Gaussian, run_filter
 from contactmech.estimation.formation import (
     ContactFormation,
     FormationMethod,
     FormationResult,
     contact_formation,
 )
+from contactmech.estimation.kalman import ExtendedKalmanFilter, KalmanFilter, gaussian_update
+from contactmech.estimation.particle import (
+    ParticleBelief,
+    ParticleFilter,
+    effective_sample_size,
+    systematic_resample,
+)
 from contactmech.estimation.status import EstimateStatus
 from contactmech.estimation.surfaces import Ellipsoid, Plane, Sphere, Surface
+from contactmech.estimation.unscented import (
+    UnscentedKalmanFilter,
+    sigma_points,
+    unscented_transform,
+)
 
 __all__ = [
     "ContactEstimate",
     "ContactFormation",
     "Ellipsoid",
     "EstimateStatus",
+    "ExtendedKalmanFilter",
+    "Filter",
+    "FilterMethod",
+    "FilterRun",
     "FormationMethod",
     "FormationResult",
+    "Gaussian",
+    "KalmanFilter",
+    "ParticleBelief",
+    "ParticleFilter",
     "Plane",
     "SensingMethod",
     "Sphere",
     "Surface",
+    "UnscentedKalmanFilter",
+    "chi2_bounds",
     "contact_formation",
     "contact_from_wrench",
+    "effective_sample_size",
+    "gaussian_update",
+    "nees",
+    "run_filter",
+    "sigma_points",
+    "systematic_resample",
+    "unscented_transform",
 ]
