@@ -63,6 +63,7 @@ nav:
       - dynamics: api/dynamics.md
       - planning: api/planning.md
       - control: api/control.md
+      - envs: api/envs.md
       - files: api/files.md
       - viz: api/viz.md
       - cli: api/cli.md

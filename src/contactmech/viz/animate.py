@@ -24,7 +24,14 @@ from contactmech.dynamics.bodies import ShapeType
 from contactmech.dynamics.simulate import Scene, Trajectory
 from contactmech.spatial import rot2
 
-__all__ = ["Painter", "animate_scene", "frame_indices", "inner_radius", "write_gif"]
+__all__ = [
+    "Painter",
+    "animate_scene",
+    "frame_indices",
+    "inner_radius",
+    "render_background",
+    "write_gif",
+]
 
 
 def _rgb(color: Any) -> tuple[int, int, int]:
@@ -80,6 +87,25 @@ def _font(size: int) -> Any:
         return ImageFont.load_default()
 
 
+def render_background(
+    fig: Figure, ax: Any, dpi: float = 100.0
+) -> tuple[Image.Image, Callable[[np.ndarray], np.ndarray]]:
+    """``fig`` rendered once as an RGB image, and the map of ``ax``'s data points ``(k, 2)``
+    to its pixels (y down): what a :class:`Painter` of each frame needs."""
+    fig.set_dpi(dpi)
+    canvas = FigureCanvasAgg(fig)
+    canvas.draw()
+    background = Image.fromarray(np.asarray(canvas.buffer_rgba())[:, :, :3].copy())
+    height = background.height
+    transform = ax.transData
+
+    def to_pixels(points: np.ndarray) -> np.ndarray:
+        px = transform.transform(points)
+        return np.column_stack([px[:, 0], height - px[:, 1]])
+
+    return background, to_pixels
+
+
 def write_gif(
     fig: Figure,
     ax: Any,
@@ -93,17 +119,7 @@ def write_gif(
     Each callable draws its frame with the :class:`Painter` it is given (data coordinates of
     ``ax``). The GIF loops forever, one frame every ``1/fps`` s.
     """
-    fig.set_dpi(dpi)
-    canvas = FigureCanvasAgg(fig)
-    canvas.draw()
-    background = Image.fromarray(np.asarray(canvas.buffer_rgba())[:, :, :3].copy())
-    height = background.height
-    transform = ax.transData
-
-    def to_pixels(points: np.ndarray) -> np.ndarray:
-        px = transform.transform(points)
-        return np.column_stack([px[:, 0], height - px[:, 1]])
-
+    background, to_pixels = render_background(fig, ax, dpi)
     images = []
     for paint in frames:
         image = background.copy()
