@@ -59,6 +59,8 @@ class Evaluation(SolverResult):
     message: str
     iterations: int
     method: EvaluationMethod = EvaluationMethod.SEEDED_EPISODES
+    residual: float = NOT_APPLICABLE  # nothing to re-check
+    tolerance: float = NOT_APPLICABLE  # the environment's own tolerance decides success
 
     @property
     def episodes(self) -> int:
@@ -69,16 +71,6 @@ class Evaluation(SolverResult):
     def success_rate(self) -> float:
         """Fraction of successful episodes."""
         return float(np.mean(self.successes)) if len(self.successes) else 0.0
-
-    @property
-    def residual(self) -> float:
-        """NaN: nothing to re-check."""
-        return NOT_APPLICABLE
-
-    @property
-    def tolerance(self) -> float:
-        """NaN: the environment's own tolerance decides success."""
-        return NOT_APPLICABLE
 
     def to_dict(self) -> dict[str, Any]:
         """JSON summary."""
