@@ -75,6 +75,7 @@ nav:
       - planning: api/planning.md
       - control: api/control.md
       - envs: api/envs.md
+      - estimation: api/estimation.md
       - files: api/files.md
       - viz: api/viz.md
       - cli: api/cli.md
