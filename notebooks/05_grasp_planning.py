@@ -86,10 +86,10 @@ for plan in (plan_l, plan_box):
         f"{plan.closed} in force closure; best eps = {best.quality['ferrari_canny']:.4f}, "
         f"width {best.width:.3f} m"
     )
-fig = plot_grasp_plan(plan_l, show=3)
+plot_grasp_plan(plan_l, show=3)
 
 # %%
-fig = plot_grasp_plan(plan_box, show=3)
+plot_grasp_plan(plan_box, show=3)
 
 # %% [markdown]
 # ## Ranking by the Ferrari–Canny $\varepsilon$
@@ -195,7 +195,7 @@ print(
     f"mug: {plan_mug.candidates} candidates, {plan_mug.closed} in force closure, "
     f"widths of the best five: {[round(g.width, 4) for g in plan_mug.grasps]}"
 )
-fig = plot_grasp_plan(plan_mug, show=3)
+plot_grasp_plan(plan_mug, show=3)
 
 # %% [markdown]
 # ## A small grasp dataset with Dask
@@ -224,7 +224,7 @@ names = np.array(table.column("object").to_pylist())
 fc = np.array(table.column("force_closure").to_pylist())
 for name in dict.fromkeys(names):
     print(f"  {name:8s}: {fc[names == name].mean():.0%} in force closure")
-fig = plot_grasp_dataset(table)
+plot_grasp_dataset(table)
 
 # %% [markdown]
 # ## Exercises
