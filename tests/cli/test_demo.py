@@ -17,7 +17,7 @@ import pytest
 from contactmech import cli
 from contactmech.cli import demo as demo_module
 from contactmech.cli.demo import DEMO_SECTIONS
-from contactmech.cli.report import SECTIONS, ReportContext, Section, write_report
+from contactmech.report import SECTIONS, ReportContext, Section, write_report
 
 
 @pytest.fixture(scope="module")
@@ -302,8 +302,8 @@ def test_demo_push_mpc_section(demo):
 
 def test_trajopt_sections_without_casadi_say_how_to_install_it(monkeypatch, tmp_path):
     """`pip install . && contactmech demo` has no planning extra: the sections say so."""
-    from contactmech.cli.report import trajopt
-    from contactmech.cli.report.page import ReportContext
+    from contactmech.report import trajopt
+    from contactmech.report.page import ReportContext
 
     monkeypatch.setattr(trajopt, "casadi_available", lambda: False)
     monkeypatch.setattr(trajopt, "run_trajopt_demo", None)  # would fail if called

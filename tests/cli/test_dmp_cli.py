@@ -14,8 +14,8 @@ import numpy as np
 import pytest
 
 import contactmech.cli as cli
-from contactmech.cli.report.dmp import dmp_section
-from contactmech.cli.report.page import ReportContext
+from contactmech.report.dmp import dmp_section
+from contactmech.report.page import ReportContext
 
 EXAMPLES = importlib.resources.files("contactmech") / "examples"
 

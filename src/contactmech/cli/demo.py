@@ -2,7 +2,7 @@
 
 It analyses the example grasps, runs the example pushes and simulation and solves the
 example LCPs shipped with the package, printing a summary table for each on stdout, then
-builds the report's sections (:mod:`contactmech.cli.report`), and writes into ``--out``
+builds the report's sections (:mod:`contactmech.report`), and writes into ``--out``
 (default ``./contactmech-demo/``) the figures, ``summary.json`` (the tables' numbers, and
 under ``"report"`` every number of the page) and ``index.html``, whose path it prints last.
 ``--open`` opens the page in the default web browser, if there is one.
@@ -67,7 +67,7 @@ def open_in_browser(page: Path) -> bool:
 
 
 def run(args: argparse.Namespace) -> int:
-    from contactmech.cli.report import ReportContext, write_report
+    from contactmech.report import ReportContext, write_report
 
     started = time.perf_counter()
     use_agg_backend()

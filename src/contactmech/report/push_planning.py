@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 
-from contactmech.cli.report.page import Figure, ReportContext, Section, Table
+from contactmech.report.page import Figure, ReportContext, Section, Table
 
 __all__ = ["push_planning_section"]
 

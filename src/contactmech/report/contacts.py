@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 
-from contactmech.cli.report.page import Figure, ReportContext, Section, Table
+from contactmech.report.page import Figure, ReportContext, Section, Table
 from contactmech.contact import Contact
 from contactmech.friction import contact_cone_generators
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from contactmech.cli.report.page import Figure, ReportContext, Section, Table
+from contactmech.report.page import Figure, ReportContext, Section, Table
 from contactmech.lcp import solve
 
 __all__ = ["NO_SOLUTION", "lcp_section"]

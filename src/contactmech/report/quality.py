@@ -7,7 +7,7 @@ import math
 
 import numpy as np
 
-from contactmech.cli.report.page import Figure, ReportContext, Section, Table
+from contactmech.report.page import Figure, ReportContext, Section, Table
 from contactmech.contact import Contact
 from contactmech.grasp import Grasp
 from contactmech.grasp.quality import ferrari_canny, grasp_quality

@@ -1,7 +1,7 @@
 """The HTML report ``contactmech demo`` writes: ``index.html`` beside its figures.
 
 :data:`SECTIONS` lists the section builders in page order; each is a function
-``(ReportContext) -> Section`` (:mod:`contactmech.cli.report.page`) that computes what it
+``(ReportContext) -> Section`` (:mod:`contactmech.report.page`) that computes what it
 shows, writes its figures into ``ctx.out`` and returns its text, tables and numbers. A part
 that adds a capability adds its section by writing one such function (in its own module of
 this package) and appending it to :data:`SECTIONS`.
@@ -15,23 +15,23 @@ from pathlib import Path
 from typing import Any
 
 from contactmech.cli._common import write_text
-from contactmech.cli.report.batch import batch_section
-from contactmech.cli.report.contacts import contact_section
-from contactmech.cli.report.control import control_section
-from contactmech.cli.report.dmp import dmp_section
-from contactmech.cli.report.dynamics import dynamics_section
-from contactmech.cli.report.grasping import grasp_section
-from contactmech.cli.report.lcps import lcp_section
-from contactmech.cli.report.page import Figure, ReportContext, Section, Table, render_page
-from contactmech.cli.report.pivot import pivot_section
-from contactmech.cli.report.planning import planning_section
-from contactmech.cli.report.push_mpc import push_mpc_section
-from contactmech.cli.report.push_planning import push_planning_section
-from contactmech.cli.report.pushing import push_section
-from contactmech.cli.report.quality import quality_section
-from contactmech.cli.report.robots import robot_section
-from contactmech.cli.report.synthesis import synthesis_section
-from contactmech.cli.report.trajopt import trajopt_point_mass_section, trajopt_push_section
+from contactmech.report.batch import batch_section
+from contactmech.report.contacts import contact_section
+from contactmech.report.control import control_section
+from contactmech.report.dmp import dmp_section
+from contactmech.report.dynamics import dynamics_section
+from contactmech.report.grasping import grasp_section
+from contactmech.report.lcps import lcp_section
+from contactmech.report.page import Figure, ReportContext, Section, Table, render_page
+from contactmech.report.pivot import pivot_section
+from contactmech.report.planning import planning_section
+from contactmech.report.push_mpc import push_mpc_section
+from contactmech.report.push_planning import push_planning_section
+from contactmech.report.pushing import push_section
+from contactmech.report.quality import quality_section
+from contactmech.report.robots import robot_section
+from contactmech.report.synthesis import synthesis_section
+from contactmech.report.trajopt import trajopt_point_mass_section, trajopt_push_section
 
 __all__ = [
     "SECTIONS",

@@ -9,7 +9,7 @@ from __future__ import annotations
 import importlib.util
 
 from contactmech.cli.plan_trajopt import DEMO_FILES, run_trajopt_demo
-from contactmech.cli.report.page import Figure, ReportContext, Section, Table
+from contactmech.report.page import Figure, ReportContext, Section, Table
 from contactmech.planning import PointMassProblem
 
 __all__ = ["trajopt_point_mass_section", "trajopt_push_section"]

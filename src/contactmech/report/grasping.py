@@ -7,7 +7,7 @@ from typing import Any
 
 import numpy as np
 
-from contactmech.cli.report.page import Figure, ReportContext, Section, Table
+from contactmech.report.page import Figure, ReportContext, Section, Table
 from contactmech.contact import Contact
 from contactmech.grasp.closure import ClosureResult, force_closure
 from contactmech.grasp.model import Grasp

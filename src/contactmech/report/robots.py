@@ -7,7 +7,7 @@ from importlib import resources
 
 import numpy as np
 
-from contactmech.cli.report.page import Figure, ReportContext, Section, Table
+from contactmech.report.page import Figure, ReportContext, Section, Table
 from contactmech.constants import STANDARD_GRAVITY
 from contactmech.dynamics import Link, PlanarArm, Robot, Scene, StaticGeometry, simulate
 from contactmech.files.scene_file import load_scene

@@ -9,7 +9,7 @@ from typing import Any
 
 import numpy as np
 
-from contactmech.cli.report.page import Figure, ReportContext, Section, Table
+from contactmech.report.page import Figure, ReportContext, Section, Table
 from contactmech.files.push_file import load_push
 from contactmech.pushing.report import analyze_push
 

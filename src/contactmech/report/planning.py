@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from contactmech.cli.report.page import Figure, ReportContext, Section, Table
+from contactmech.report.page import Figure, ReportContext, Section, Table
 
 __all__ = ["planning_section"]
 

@@ -9,7 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
-from contactmech.cli.report.page import Figure, ReportContext, Section, Table
+from contactmech.report.page import Figure, ReportContext, Section, Table
 from contactmech.dynamics.bodies import combine_friction
 from contactmech.dynamics.simulate import Scene, Trajectory, simulate
 from contactmech.files.scene_file import load_scene

@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 
 from contactmech.cli.push_mpc import DEMO_DURATION, DEMO_FILE, run_demo
-from contactmech.cli.report.page import Figure, ReportContext, Section, Table
+from contactmech.report.page import Figure, ReportContext, Section, Table
 
 __all__ = ["push_mpc_section"]
 

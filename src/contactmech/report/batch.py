@@ -7,7 +7,7 @@ import time
 
 import numpy as np
 
-from contactmech.cli.report.page import Figure, ReportContext, Section, Table
+from contactmech.report.page import Figure, ReportContext, Section, Table
 from contactmech.grasp.batch import force_closure_batch
 
 __all__ = ["BATCH", "MUS", "batch_section", "random_disk_grasps"]

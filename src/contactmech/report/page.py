@@ -1,7 +1,7 @@
 """The pieces of the HTML report and how they are rendered: one self-contained page.
 
 A report is a list of :class:`Section` objects, each built by a function
-``(ReportContext) -> Section`` (see :mod:`contactmech.cli.report`). A section has a title,
+``(ReportContext) -> Section`` (see :mod:`contactmech.report`). A section has a title,
 the section of the course notes it implements, a few short paragraphs, optional tables and
 figures (PNG or GIF files written into the report folder, linked by relative path, so the
 folder opens without network access) and the numbers it computed, which also go into

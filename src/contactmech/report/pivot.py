@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 
 from contactmech.cli.plan_pivot import DEMO_FILES, run_demo
-from contactmech.cli.report.page import Figure, ReportContext, Section, Table
+from contactmech.report.page import Figure, ReportContext, Section, Table
 
 __all__ = ["pivot_section"]
 
