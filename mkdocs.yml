@@ -65,4 +65,5 @@ nav:
       - control: api/control.md
       - files: api/files.md
       - viz: api/viz.md
+      - report: api/report.md
       - cli: api/cli.md

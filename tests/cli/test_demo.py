@@ -16,7 +16,6 @@ import pytest
 
 from contactmech import cli
 from contactmech.cli import demo as demo_module
-from contactmech.cli.demo import DEMO_SECTIONS
 from contactmech.report import SECTIONS, ReportContext, Section, write_report
 
 
@@ -31,7 +30,7 @@ def demo(demo_run):
 def test_demo_runs_every_section(demo):
     status, out, err, _, summary = demo
     assert status == 0, err
-    assert set(summary) == {name for name, _ in DEMO_SECTIONS} | {"report"}
+    assert set(summary) == {"grasp", "push", "simulate", "lcp", "plan", "plan_push", "report"}
     assert "pinch" in out and "push_square.yaml" in out and "Murty" in out
     assert "Traceback" not in err
 
@@ -306,7 +305,7 @@ def test_trajopt_sections_without_casadi_say_how_to_install_it(monkeypatch, tmp_
     from contactmech.report.page import ReportContext
 
     monkeypatch.setattr(trajopt, "casadi_available", lambda: False)
-    monkeypatch.setattr(trajopt, "run_trajopt_demo", None)  # would fail if called
+    monkeypatch.setattr(trajopt, "trajopt_plans", None)  # would fail if called
     ctx = ReportContext(out=tmp_path, summary={})
     for build, key in (
         (trajopt.trajopt_point_mass_section, "trajopt_point_mass"),

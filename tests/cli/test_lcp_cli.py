@@ -8,7 +8,6 @@ from pathlib import Path
 import pytest
 
 import contactmech.cli as cli
-from contactmech.cli import lcp as lcp_cli
 
 DATA = Path(__file__).resolve().parent.parent / "data" / "lcp"
 
@@ -100,7 +99,9 @@ def test_missing_file_and_bad_method_exit_2(capsys: pytest.CaptureFixture[str]) 
 def test_run_demo_solves_the_shipped_problems(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    summary = lcp_cli.run_demo(tmp_path)
+    from contactmech.report.lcps import lcp_summary
+
+    summary = lcp_summary(tmp_path)
     assert [p["status"] for p in summary["problems"]] == ["solved", "solved"]
     assert summary["problems"][0]["z"] == pytest.approx([0.0981, 0.0, 0.04905, 0.95095])
     assert summary["murty_pivots"][10] == 1024

@@ -285,11 +285,11 @@ def test_slider_frame_file_gives_the_closed_form_arc(run_cli, tmp_path):
 
 
 def test_demo_section_summary(tmp_path, capsys):
-    """run_demo returns one entry per shipped push file (not nested under "push": the demo
-    puts it there itself)."""
-    from contactmech.cli.push import run_demo
+    """push_summary returns one entry per shipped push file (not nested under "push": the
+    section puts it there itself)."""
+    from contactmech.report.pushing import push_summary
 
-    summary = run_demo(tmp_path)
+    summary = push_summary(tmp_path)
     assert set(summary) == {"push_disk.yaml", "push_line.yaml", "push_square.yaml"}
     square = summary["push_square.yaml"]
     assert square["limit_surface"]["c"] == pytest.approx(SQUARE_C, rel=1e-12)

@@ -115,9 +115,9 @@ def test_missing_file_and_wrong_suffix(
 
 
 def test_run_demo(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    from contactmech.cli.simulate import run_demo
+    from contactmech.report.dynamics import simulate_summary
 
-    summary = run_demo(tmp_path)
+    summary = simulate_summary(tmp_path)
     assert (tmp_path / "simulation.png").exists()
     assert summary["lcp_failures"] == 0 and summary["figures"] == ["simulation.png"]
     json.dumps(summary)

@@ -16,16 +16,12 @@ from contactmech.kinematics import PlanarFinger, joint_torques
 G = np.array([0.0, -9.81])
 
 
-class ConstantTorque:
-    """``tau = tau_0 + g(q)``: a static torque on top of gravity compensation."""
-
-    period = 1
+class ConstantTorque(JointPD):
+    """``tau = tau_0 + g(q)``: a static torque on top of gravity compensation (JointPD with
+    no gains and the feed-forward torque ``tau_0``)."""
 
     def __init__(self, arm: PlanarArm, tau0: np.ndarray) -> None:
-        self.arm, self.tau0 = arm, np.asarray(tau0, dtype=float)
-
-    def __call__(self, state: object) -> np.ndarray:
-        return self.tau0 + self.arm.gravity_torques(state.q, G)  # type: ignore[attr-defined]
+        super().__init__(arm, G, kp=0.0, kd=0.0, feedforward=tau0)
 
 
 def _pendulum(amplitude: float) -> tuple[PlanarArm, float]:

@@ -1,8 +1,9 @@
 """``contactmech demo [--out DIR] [--open]``: the main job, a report of every capability.
 
-It analyses the example grasps, runs the example pushes and simulation and solves the
-example LCPs shipped with the package, printing a summary table for each on stdout, then
-builds the report's sections (:mod:`contactmech.report`), and writes into ``--out``
+It only parses the flags and calls :func:`contactmech.report.write_demo`, which builds
+every section of the report (analysing the example grasps, running the example pushes and
+simulations, solving the example LCPs and plans shipped with the package, printing a table
+for several of them on stdout) and writes into ``--out``
 (default ``./contactmech-demo/``) the figures, ``summary.json`` (the tables' numbers, and
 under ``"report"`` every number of the page) and ``index.html``, whose path it prints last.
 ``--open`` opens the page in the default web browser, if there is one.
@@ -11,27 +12,15 @@ under ``"report"`` every number of the page) and ``index.html``, whose path it p
 from __future__ import annotations
 
 import argparse
-import importlib
-import json
 import sys
 import time
 import webbrowser
 from pathlib import Path
 from typing import Any
 
-from contactmech.cli._common import ensure_folder, jsonable, use_agg_backend, write_text
+from contactmech.cli._common import ensure_folder, use_agg_backend
 
-__all__ = ["DEMO_SECTIONS", "open_in_browser", "register", "run"]
-
-#: (summary key, CLI module providing ``run_demo(out_dir) -> dict``), in report order.
-DEMO_SECTIONS = (
-    ("grasp", "grasp"),
-    ("push", "push"),
-    ("simulate", "simulate"),
-    ("lcp", "lcp"),
-    ("plan", "plan"),
-    ("plan_push", "plan_push"),
-)
+__all__ = ["open_in_browser", "register", "run"]
 
 
 def register(subparsers: Any) -> None:
@@ -67,19 +56,12 @@ def open_in_browser(page: Path) -> bool:
 
 
 def run(args: argparse.Namespace) -> int:
-    from contactmech.report import ReportContext, write_report
+    from contactmech.report import write_demo
 
     started = time.perf_counter()
     use_agg_backend()
     out = ensure_folder(args.out)
-    summary: dict[str, Any] = {}
-    for key, module_name in DEMO_SECTIONS:
-        module = importlib.import_module(f"contactmech.cli.{module_name}")
-        summary[key] = module.run_demo(out)
-        print()
-    page, numbers = write_report(ReportContext(out, summary, started))
-    summary["report"] = numbers
-    write_text(out / "summary.json", json.dumps(jsonable(summary), indent=2) + "\n")
+    page, _ = write_demo(out, started)
     figures = sorted(p.name for p in out.glob("*.png")) + sorted(p.name for p in out.glob("*.gif"))
     print(
         f"Wrote summary.json and {len(figures)} figure(s) into {out}/ "

@@ -14,19 +14,18 @@ grasps given as arrays (:mod:`contactmech.files.batch_file`); writes the verdict
 from __future__ import annotations
 
 import argparse
-from importlib import resources
 from pathlib import Path
 from typing import Any
 
 from contactmech.cli._common import dump_json, use_agg_backend
 from contactmech.errors import InputError
-from contactmech.files.grasp_file import GraspEntry, load_grasp_file, load_grasps
+from contactmech.files.grasp_file import GraspEntry, load_grasp_file
 from contactmech.grasp.batch import BatchClosureResult, force_closure_batch
 from contactmech.grasp.fingers import FingerClosure, finger_closure
 from contactmech.grasp.report import GraspReport, analyze_grasp
 from contactmech.grasp.robust import RobustQuality, robust_quality
 
-__all__ = ["register", "run", "run_demo"]
+__all__ = ["register", "run"]
 
 
 def register(subparsers: Any) -> None:
@@ -241,17 +240,3 @@ def write_plots(
         plt.close(fig)
         paths.append(path)
     return paths
-
-
-def run_demo(out_dir: Path) -> dict[str, Any]:
-    """Analyse the shipped example grasps, print the table, write one PNG per grasp."""
-    source = resources.files("contactmech") / "examples" / "grasps.yaml"
-    with resources.as_file(source) as path:
-        reports = [analyze_grasp(g) for g in load_grasps(path)]
-    print("Grasp analysis (examples/grasps.yaml)")
-    print(format_table(reports))
-    paths = write_plots(reports, out_dir)
-    return {
-        "grasps": [r.to_dict() for r in reports],
-        "figures": [p.name for p in paths],
-    }

@@ -15,21 +15,17 @@ malformed file, unknown method) exits with 2 and one line on stderr.
 from __future__ import annotations
 
 import argparse
-from importlib import resources
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from contactmech.cli._common import dump_json, use_agg_backend
+from contactmech.cli._common import dump_json
 from contactmech.errors import InputError
 from contactmech.files._schema import check_keys, get_array, read_document
-from contactmech.lcp import LCPMethod, LCPProblem, LCPResult, murty_problem, read_siconos, solve
+from contactmech.lcp import LCPMethod, LCPProblem, LCPResult, read_siconos, solve
 
-__all__ = ["format_result", "load_problem", "register", "run", "run_demo"]
-
-DEMO_FILES = ("lcp_stewart_trinkle.dat", "lcp_murty.dat")
-"""Shipped problems solved by ``contactmech demo``."""
+__all__ = ["format_result", "load_problem", "register", "run"]
 
 
 def register(subparsers: Any) -> None:
@@ -97,43 +93,3 @@ def format_result(problem: LCPProblem, result: LCPResult) -> str:
         f"  {result.message}",
     ]
     return "\n".join(lines)
-
-
-def run_demo(out_dir: Path) -> dict[str, Any]:
-    """Solve the shipped problems, plot Lemke's pivots on Murty's family; return a summary."""
-    summary: dict[str, Any] = {"problems": []}
-    print("LCP solvers (contactmech lcp)")
-    print(f"  {'problem':22s} {'n':>3s} {'status':10s} {'method':8s} {'iter':>5s} residual")
-    for name in DEMO_FILES:
-        with resources.as_file(resources.files("contactmech") / "examples" / name) as path:
-            problem = read_siconos(path)
-        result = solve(problem.M, problem.q)
-        print(
-            f"  {problem.name:22s} {problem.n:3d} {result.status.value:10s} "
-            f"{result.method:8s} {result.iterations:5d} {result.residual:.2e}"
-        )
-        summary["problems"].append({"name": problem.name, **result.as_dict()})
-    sizes = list(range(1, 11))
-    pivots = [solve(p.M, p.q, "lemke").iterations for p in map(murty_problem, sizes)]
-    summary["murty_pivots"] = dict(zip(sizes, pivots))
-    print(f"  Murty's example: Lemke pivots for n = 1..10: {pivots} (2^n)")
-    summary["figure"] = _plot_murty(sizes, pivots, out_dir / "lcp_murty_pivots.png").name
-    return summary
-
-
-def _plot_murty(sizes: list[int], pivots: list[int], path: Path) -> Path:
-    use_agg_backend()
-    import matplotlib.pyplot as plt
-
-    fig, ax = plt.subplots(figsize=(5.0, 3.5))
-    ax.semilogy(sizes, pivots, "o", label="Lemke's method (covering vector e)")
-    ax.semilogy(sizes, [2.0**n for n in sizes], "-", lw=1, label="$2^n$")
-    ax.set_xlabel("problem size n")
-    ax.set_ylabel("pivots")
-    ax.set_title("Murty's example: exponential pivot count")
-    ax.legend()
-    fig.tight_layout()
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=100)
-    plt.close(fig)
-    return path

@@ -28,7 +28,6 @@ from contactmech.cli._common import dump_json
 from contactmech.files.plan_file import load_plan
 
 __all__ = [
-    "DEMO_FILE",
     "HANDLERS",
     "JSON_FIELDS",
     "format_result",
@@ -36,7 +35,6 @@ __all__ = [
     "plan_json",
     "register",
     "run",
-    "run_demo",
     "solve_plan",
 ]
 
@@ -61,10 +59,6 @@ JSON_FIELDS = (
     "wrenches",
     "inputs",
 )
-
-DEMO_FILE = "plan_balance.yaml"
-"""The shipped plan solved by ``contactmech demo`` under ``plan``: the notes' balancing
-example (the pivot examples have their own report section)."""
 
 
 def register(subparsers: Any) -> None:
@@ -134,11 +128,3 @@ def run(args: argparse.Namespace) -> int:
             if not args.json:
                 print(f"wrote {path}")
     return 0
-
-
-def run_demo(out_dir: Path) -> dict[str, Any]:
-    """The demo's ``plan`` summary: the shipped balance example (:data:`DEMO_FILE`)."""
-    from contactmech.cli.plan_balance import run_demo as balance_demo
-
-    summary: dict[str, Any] = balance_demo(out_dir)
-    return summary

@@ -8,7 +8,6 @@ static balance has no motion to animate (draw it with ``--plot``).
 
 from __future__ import annotations
 
-from importlib import resources
 from pathlib import Path
 from typing import Any
 
@@ -16,14 +15,11 @@ import numpy as np
 
 from contactmech.cli._common import ensure_parent, use_agg_backend
 from contactmech.files.plan_balance import BalanceProblem
-from contactmech.files.plan_file import load_plan
 from contactmech.planning import BalanceResult, static_balance
 
 __all__ = [
     "ANIMATES",
-    "DEMO_FILE",
     "format_result",
-    "run_demo",
     "solve",
     "to_json",
     "write_animation",
@@ -32,9 +28,6 @@ __all__ = [
 
 ANIMATES = False
 """A static balance does not move: ``--animate`` is refused."""
-
-DEMO_FILE = "plan_balance.yaml"
-"""The shipped plan solved by ``contactmech demo``: the notes' balancing example."""
 
 
 def solve(problem: BalanceProblem) -> BalanceResult:
@@ -99,14 +92,3 @@ def write_plot(problem: BalanceProblem, result: BalanceResult, path: Path) -> Pa
     fig.savefig(target, dpi=110)
     plt.close(fig)
     return target
-
-
-def run_demo(out_dir: Path) -> dict[str, Any]:
-    """Solve the shipped balance example, draw its solution space; return a summary."""
-    with resources.as_file(resources.files("contactmech") / "examples" / DEMO_FILE) as path:
-        problem = load_plan(path)
-    result = solve(problem)
-    print("Static balance (contactmech plan)")
-    print(format_result(problem, result))
-    figure = write_plot(problem, result, out_dir / "plan_balance.png")
-    return {"name": problem.name, **result.to_dict(), "figure": figure.name}

@@ -9,7 +9,6 @@ The problem module of :mod:`contactmech.cli.plan` for quasi-dynamic pivoting
 from __future__ import annotations
 
 import math
-from importlib import resources
 from pathlib import Path
 from typing import Any
 
@@ -17,15 +16,12 @@ import numpy as np
 
 from contactmech.cli._common import ensure_parent, use_agg_backend
 from contactmech.errors import InputError
-from contactmech.files.plan_file import load_plan
 from contactmech.files.plan_pivot import PivotProblem
-from contactmech.planning import PivotResult, replay_pivot, solve_pivot
+from contactmech.planning import PivotResult, solve_pivot
 
 __all__ = [
     "ANIMATES",
-    "DEMO_FILES",
     "format_result",
-    "run_demo",
     "solve",
     "to_json",
     "write_animation",
@@ -34,9 +30,6 @@ __all__ = [
 
 ANIMATES = True
 """``--animate`` writes a GIF of the pivot."""
-
-DEMO_FILES = ("plan_pivot.yaml", "plan_pivot_finger.yaml")
-"""The shipped pivot plans the report's pivot section solves."""
 
 
 def solve(problem: PivotProblem) -> PivotResult:
@@ -109,33 +102,3 @@ def write_animation(problem: PivotProblem, result: PivotResult | None, path: Pat
     target = ensure_parent(path)
     animate_pivot(result, target)
     return target
-
-
-def run_demo(out_dir: Path) -> dict[str, Any]:
-    """Plan the shipped pivots, replay them, draw the first and animate it; return a summary
-    keyed by file name (each: the ``--json`` fields without the arrays, the replay error)."""
-    summary: dict[str, Any] = {}
-    for name in DEMO_FILES:
-        with resources.as_file(resources.files("contactmech") / "examples" / name) as path:
-            problem = load_plan(path)
-        result = solve(problem)
-        replay = replay_pivot(problem.setup, result.inputs)
-        stem = Path(name).stem
-        figure = write_plot(problem, result, out_dir / f"{stem}.png")
-        entry = {
-            key: value
-            for key, value in result.to_dict().items()
-            if key not in ("times", "poses", "forces", "wrenches")
-        }
-        entry.update(
-            name=problem.name,
-            final_angle=float(result.poses[-1, 2]),
-            max_wrench=float(np.abs(result.wrenches).max()),
-            first_forces=result.forces[0].tolist(),
-            replay_error=float(np.abs(replay.poses - result.poses).max()),
-            figure=figure.name,
-        )
-        if name == DEMO_FILES[0]:
-            entry["animation"] = write_animation(problem, result, out_dir / f"{stem}.gif").name
-        summary[name] = entry
-    return summary

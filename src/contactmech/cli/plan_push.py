@@ -15,8 +15,6 @@ from __future__ import annotations
 
 import argparse
 import math
-import time
-from importlib import resources
 from pathlib import Path
 from typing import Any
 
@@ -24,10 +22,7 @@ from contactmech.cli._common import dump_json, ensure_parent, use_agg_backend
 from contactmech.files.push_plan_file import PushPlanProblem, load_push_plan, plan_pushes
 from contactmech.planning import PushPlan
 
-__all__ = ["DEMO_FILE", "format_plan", "register", "run", "run_demo", "write_plot"]
-
-DEMO_FILE = "push_plan.yaml"
-"""The shipped push-plan problem the demo solves."""
+__all__ = ["format_plan", "register", "run", "write_plot"]
 
 
 def register(subparsers: Any) -> None:
@@ -100,27 +95,3 @@ def run(args: argparse.Namespace) -> int:
         if not args.json:
             print(f"wrote {path}")
     return 0
-
-
-def run_demo(out_dir: Path) -> dict[str, Any]:
-    """Plan the shipped example, draw it; return a summary."""
-    started = time.perf_counter()
-    with resources.as_file(resources.files("contactmech") / "examples" / DEMO_FILE) as path:
-        problem = load_push_plan(path)
-    plan = plan_pushes(problem)
-    print("Push planning (contactmech plan-push)")
-    print(format_plan(problem, plan))
-    figure = write_plot(problem, plan, Path(out_dir) / "push_plan.png")
-    return {
-        "status": plan.status.value,
-        "reached": plan.reached,
-        "pushes": len(plan.segments),
-        "faces": list(dict.fromkeys(plan.faces)),
-        "final_error": list(plan.final_error),
-        "cost": plan.cost,
-        "duration": float(plan.times[-1]),
-        "iterations": plan.iterations,
-        "solve_time": plan.solve_time,
-        "seconds": time.perf_counter() - started,
-        "figure": figure.name,
-    }

@@ -9,7 +9,6 @@ optimiser cannot solve prints its status and exits 0; bad input exits 2 (one lin
 
 from __future__ import annotations
 
-from importlib import resources
 from pathlib import Path
 from typing import Any
 
@@ -23,15 +22,12 @@ from contactmech.planning import (
     PushProblem,
     TrajoptResult,
     contact_implicit_trajopt,
-    replay_push,
 )
 
 __all__ = [
     "ANIMATES",
-    "DEMO_FILES",
     "format_result",
     "format_trajopt",
-    "run_trajopt_demo",
     "solve",
     "solve_trajopt",
     "to_json",
@@ -40,9 +36,6 @@ __all__ = [
     "write_trajopt_animation",
     "write_trajopt_plot",
 ]
-
-#: The shipped trajopt plans the demo solves (issue 11 §3 (a) and (b)).
-DEMO_FILES = ("plan_trajopt_point_mass.yaml", "plan_trajopt_push.yaml")
 
 
 def solve_trajopt(plan: TrajoptPlan) -> TrajoptResult:
@@ -156,42 +149,3 @@ def write_plot(plan: TrajoptPlan, result: TrajoptResult, path: Path) -> Path:
 def write_animation(plan: TrajoptPlan, result: TrajoptResult, path: Path) -> Path:
     """The handler protocol's ``write_animation``: :func:`write_trajopt_animation`."""
     return write_trajopt_animation(plan, result, path)
-
-
-def run_trajopt_demo(out_dir: Path, files: tuple[str, ...] = DEMO_FILES) -> dict[str, Any]:
-    """Solve the shipped trajopt plans ``files``, draw and animate them, replay the push;
-    return a summary per plan keyed by model (``point_mass``, ``push_box``)."""
-    from contactmech.files.plan_file import load_plan
-
-    summary: dict[str, Any] = {}
-    for name in files:
-        with resources.as_file(resources.files("contactmech") / "examples" / name) as path:
-            plan = load_plan(path)
-        assert isinstance(plan, TrajoptPlan)
-        result = solve_trajopt(plan)
-        print(format_trajopt(plan, result))
-        stem = Path(name).stem
-        entry: dict[str, Any] = {"name": plan.name, **_brief(result)}
-        if result.success:
-            entry["figure"] = write_trajopt_plot(plan, result, out_dir / f"{stem}.png").name
-            entry["animation"] = write_trajopt_animation(plan, result, out_dir / f"{stem}.gif").name
-        if isinstance(plan.setup, PushProblem) and result.success:
-            _, traj = replay_push(plan.setup, result)
-            entry["replay_error"] = float(np.abs(traj.poses[-1, 0] - result.poses[-1, 0]).max())
-            entry["replay_final"] = traj.poses[-1, 0].tolist()
-        summary[result.problem] = entry
-    return summary
-
-
-def _brief(result: TrajoptResult) -> dict[str, Any]:
-    d = result.to_dict()
-    keep = ("status", "success", "message", "objective", "solve_time", "iterations")
-    out = {k: d[k] for k in keep}
-    out |= {"dynamics_residual": d["dynamics_residual"], "complementarity": d["complementarity"]}
-    out["final_state"] = dict(zip(result.state_names, result.states[-1].tolist(), strict=True))
-    out["contact_changes"] = [result.contact_changes(c) for c in range(len(result.contact_names))]
-    out["contact_intervals"] = result.schedule.sum(axis=0).tolist()
-    out["inputs"] = result.inputs[:, 0].tolist()
-    out["h"] = float(result.times[1] - result.times[0])
-    out["moving_intervals"] = int((np.abs(result.states[1:, 2]) > 1e-6).sum())
-    return out

@@ -14,10 +14,8 @@ The JSON fields are described in :meth:`~contactmech.pushing.PushReport.to_dict`
 from __future__ import annotations
 
 import argparse
-import importlib.resources
 import math
 import sys
-import time
 from pathlib import Path
 from typing import Any
 
@@ -27,11 +25,7 @@ from contactmech.files.push_file import PushProblem, load_push
 from contactmech.progress import Progress
 from contactmech.pushing.report import PushReport, analyze_push
 
-__all__ = ["analyse", "register", "run", "run_demo"]
-
-#: Shipped ``push_*`` examples in other formats (push-plan and push-MPC files, issue 12),
-#: which the push demo leaves to their own commands.
-OTHER_PUSH_FORMATS = ("push_plan", "push_mpc")
+__all__ = ["analyse", "register", "run"]
 
 
 def register(subparsers: Any) -> None:
@@ -112,42 +106,3 @@ def analyse(problem: PushProblem, on_step: Any = None) -> tuple[dict[str, Any], 
     directions = list(r.stable_set.intervals) if r.stable_set is not None else []
     figure = {"cones": list(r.motion_cones), "wrench_cone": r.wrench_cone}
     return r.to_dict(), r.trajectory, {**figure, "stable_directions": directions}
-
-
-def run_demo(out_dir: Path) -> dict[str, Any]:
-    """Run the shipped ``push_*.yaml`` examples, print a table, write ``push_<stem>.png``."""
-    out_dir = Path(out_dir)
-    out_dir.mkdir(parents=True, exist_ok=True)
-    examples = importlib.resources.files("contactmech") / "examples"
-    names = sorted(
-        p.name
-        for p in examples.iterdir()
-        if p.name.startswith("push_") and not p.name.startswith(OTHER_PUSH_FORMATS)
-    )
-    summary: dict[str, Any] = {}
-    print("Planar pushing (examples/push_*.yaml)")
-    print(
-        f"{'push file':<18} {'surface':<9} {'c (m)':>9} {'mode':<14} {'stable':<6} "
-        f"{'twist (vx, vy, omega)':<32} {'s':>5}"
-    )
-    for name in (n for n in names if n.endswith(".yaml")):
-        start = time.perf_counter()
-        with importlib.resources.as_file(examples / name) as path:
-            report = analyze_push(load_push(path).setup)
-        out = report.to_dict()
-        figures = _figures(report, name, out_dir / f"{Path(name).stem}.png")
-        stable, lsd = str(out.get("stable", "-")), out["limit_surface"]
-        twist = "(" + ", ".join(f"{float(v):.4g}" for v in out["twist"]) + ")"
-        print(
-            f"{name:<18} {lsd['model']:<9} {lsd['c']:>9.6f} {out['mode']:<14} {stable:<6} "
-            f"{twist:<32} {time.perf_counter() - start:>5.2f}"
-        )
-        summary[name] = {
-            "limit_surface": {k: lsd[k] for k in ("model", "f_max", "tau_max", "c")},
-            "mode": out["mode"],
-            "twist": [float(v) for v in out["twist"]],
-            "stable": out.get("stable"),
-            "final_pose": out["trajectory"][-1][1:] if out["trajectory"] else None,
-            "figures": [Path(f).name for f in figures],
-        }
-    return summary

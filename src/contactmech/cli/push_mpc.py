@@ -12,7 +12,6 @@ to_dict`: ``times``, ``states`` ``[[x, y, theta, p_y], ...]``, ``reference`` (sa
 from __future__ import annotations
 
 import argparse
-import importlib.resources
 import math
 import sys
 from collections import Counter
@@ -21,21 +20,15 @@ from typing import Any
 
 from contactmech.cli._common import dump_json, ensure_parent, use_agg_backend
 from contactmech.control.push_loop import PushTracking
-from contactmech.files._schema import read_document
 from contactmech.files.push_mpc_file import (
     PushMPCProblem,
     control_steps,
     load_push_mpc,
-    parse_push_mpc,
     run_push_mpc,
 )
 from contactmech.progress import Progress
 
-__all__ = ["DEMO_DURATION", "DEMO_FILE", "register", "run", "run_demo", "summary_lines"]
-
-#: The demo's example and its (shortened) duration: a quarter of the figure-eight's loop.
-DEMO_FILE = "push_mpc_figure8.yaml"
-DEMO_DURATION = 9.5
+__all__ = ["register", "run", "summary_lines"]
 
 
 def register(subparsers: Any) -> None:
@@ -97,32 +90,3 @@ def run(args: argparse.Namespace) -> int:
     else:
         print("\n".join(summary_lines(problem, result)))
     return 0
-
-
-def run_demo(out_dir: Path) -> dict[str, Any]:
-    """The shipped figure-eight for :data:`DEMO_DURATION` s (a quarter of its loop, to keep the
-    demo short); writes ``push_mpc_figure8.png`` into ``out_dir``; returns its numbers."""
-    out_dir = Path(out_dir)
-    out_dir.mkdir(parents=True, exist_ok=True)
-    source = importlib.resources.files("contactmech") / "examples" / DEMO_FILE
-    with importlib.resources.as_file(source) as path:
-        data = dict(read_document(path))
-    data["duration"] = DEMO_DURATION
-    problem = parse_push_mpc(data, source=DEMO_FILE)
-    _, result = run_push_mpc(problem)
-    use_agg_backend()
-    from contactmech.viz.push_mpc import plot_push_tracking
-
-    figure = out_dir / "push_mpc_figure8.png"
-    plot_push_tracking(result, problem.shape, f"{DEMO_FILE} (first {DEMO_DURATION:g} s)", figure)
-    out = result.to_dict()
-    return {
-        "file": DEMO_FILE,
-        "duration": DEMO_DURATION,
-        "status": result.status.value,
-        "tracking": out["tracking"],
-        "solve_time": out["solve_time"],
-        "modes": dict(Counter(result.modes)),
-        "figure": figure.name,
-        "summary": summary_lines(problem, result),
-    }

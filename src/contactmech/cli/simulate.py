@@ -30,7 +30,6 @@ import argparse
 import sys
 import time
 import warnings
-from importlib import resources
 from pathlib import Path
 from typing import Any
 
@@ -57,18 +56,14 @@ from contactmech.files.scene_file import load_scene
 from contactmech.validation import nonnegative_float
 
 __all__ = [
-    "DEMO_SCENE",
     "csv_header",
     "format_explanation",
+    "format_final_states",
     "register",
     "run",
-    "run_demo",
     "summary",
     "write_csv",
 ]
-
-#: The shipped scene that ``contactmech demo`` simulates.
-DEMO_SCENE = "scene_slide_bounce.yaml"
 
 _FIELDS = ("x", "y", "theta", "vx", "vy", "omega")
 
@@ -206,7 +201,8 @@ def format_explanation(rows: list[dict[str, Any]]) -> str:
     return "\n".join(lines)
 
 
-def _table(traj: Trajectory) -> str:
+def format_final_states(traj: Trajectory) -> str:
+    """The text table of ``contactmech simulate``: each body's and arm's final state."""
     lines = [
         f"{'body':<12} {'x (m)':>10} {'y (m)':>10} {'theta':>9} {'vx (m/s)':>10} "
         f"{'vy (m/s)':>10} {'omega':>9}"
@@ -322,24 +318,8 @@ def run(args: argparse.Namespace) -> int:
     if args.json:
         dump_json(report)
     else:
-        print(_table(traj))
+        print(format_final_states(traj))
         if rows is not None:
             print(f"\nStep at t = {traj.times[i]:.6g} s:")
             print(format_explanation(rows))
     return 1 if args.strict and traj.lcp_failures else 0
-
-
-def run_demo(out_dir: Path) -> dict[str, Any]:
-    """Simulate the shipped box-and-ball scene, print its table, write ``simulation.png``."""
-    use_agg_backend()
-    from contactmech.viz.trajectory_panels import plot_trajectory_panels
-
-    source = resources.files("contactmech") / "examples" / DEMO_SCENE
-    with resources.as_file(source) as path:
-        scene = load_scene(path)
-    traj = simulate(scene)
-    print(f"Simulation (examples/{DEMO_SCENE}): a box slides to rest, a ball bounces")
-    print(_table(traj))
-    figure = out_dir / "simulation.png"
-    plot_trajectory_panels(scene, traj, figure, title=f"examples/{DEMO_SCENE}")
-    return {"scene": DEMO_SCENE, **summary(scene, traj), "figures": [figure.name]}

@@ -1,11 +1,14 @@
-"""Joint-space PD control with gravity compensation.
+"""Joint-space PD control with gravity compensation and a feed-forward torque.
 
-    tau = K_p (q_d - q) - K_d q_d_dot + g(q)
+    tau = K_p (q_d - q) - K_d q_d_dot + g(q) + tau_ff
 
 with diagonal gains ``K_p``, ``K_d`` (N m/rad, N m s/rad) and ``g(q)`` the arm's gravity
 torques (Lynch & Park, *Modern Robotics*, §11.4.1). With ``K_p = K_d = 0`` it is pure gravity
 compensation: an arm at rest stays at rest (``M q_dd = tau - g = 0``). For ``K_p, K_d > 0`` the
-set point ``q_d`` is globally asymptotically stable (Takegaki & Arimoto 1981).
+set point ``q_d`` is globally asymptotically stable (Takegaki & Arimoto 1981). With
+``K_p = K_d = 0`` and a constant ``tau_ff = J^T f`` (notes §2.1, joint torques from contact
+forces) an arm pressing on a surface holds the contact force ``f`` in a static equilibrium
+(tests/dynamics/test_robots.py, the demo's robot section).
 
 >>> from contactmech.dynamics.arm import Link, PlanarArm
 >>> arm = PlanarArm("one", links=(Link(1.0, 2.0),))
@@ -46,7 +49,8 @@ def gains(value: Any, field: str, n: int, where: str = "") -> np.ndarray:
 
 
 class JointPD:
-    """``tau = K_p (q_d - q) - K_d q_dot + g(q)`` (``gravity_compensation`` adds ``g``)."""
+    """``tau = K_p (q_d - q) - K_d q_dot + g(q) + tau_ff`` (``gravity_compensation`` adds
+    ``g``; ``feedforward`` is ``tau_ff`` ``(n,)``, zero by default)."""
 
     def __init__(
         self,
@@ -57,6 +61,7 @@ class JointPD:
         target: Any = None,
         gravity_compensation: bool = True,
         period: int = 1,
+        feedforward: Any = None,
     ) -> None:
         n = arm.n_joints
         self.arm = arm
@@ -67,12 +72,15 @@ class JointPD:
         self.target = arm.q0.copy() if target is None else vector(target, "target", n).copy()
         self.gravity_compensation = bool(gravity_compensation)
         self.period = int(period)
+        self.feedforward = (
+            np.zeros(n) if feedforward is None else vector(feedforward, "feedforward", n).copy()
+        )
 
     def __call__(self, state: RobotState) -> np.ndarray:
         tau = self.kp * (self.target - state.q) - self.kd * state.qd
         if self.gravity_compensation:
             tau = tau + self.arm.gravity_torques(state.q, self.gravity)
-        return np.asarray(tau)
+        return np.asarray(tau + self.feedforward)
 
 
 def _from_dict(data: Mapping[str, Any], arm: PlanarArm, gravity: np.ndarray, where: str) -> JointPD:

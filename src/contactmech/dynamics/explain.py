@@ -1,4 +1,5 @@
-"""An account of one time step as data: its contacts, their modes and impulses.
+"""An account of a simulation as data: one step's contacts, modes and impulses; a run's
+bounce apexes.
 
 The rows are plain dicts (JSON-able); the text table is the CLI's job
 (:func:`contactmech.cli.simulate.format_explanation`).
@@ -26,7 +27,7 @@ from contactmech.dynamics.robot_step import RobotStepResult, step_robots
 from contactmech.dynamics.simulate import Scene
 from contactmech.dynamics.stewart_trinkle import StepResult, step
 
-__all__ = ["explain_step"]
+__all__ = ["apex_heights", "explain_step"]
 
 
 def explain_step(
@@ -89,3 +90,19 @@ def explain_step(
             }
         )
     return rows
+
+
+def apex_heights(y: np.ndarray) -> np.ndarray:
+    """Heights of the local maxima of a sampled height ``y`` ``(T,)``: the apexes of a
+    bouncing body's path, each ``e^2`` times the one before for a ball of restitution ``e``
+    (notes §2.4.2, the restitution form of the normal complementarity; the bounce test of
+    tests/dynamics/test_validation.py).
+
+    A sample is an apex when it is above the one before and not below the one after; the
+    end points never are.
+
+    >>> apex_heights(np.array([3.0, 1.0, 2.0, 1.0, 1.5, 1.0])).tolist()
+    [2.0, 1.5]
+    """
+    inner = (y[1:-1] > y[:-2]) & (y[1:-1] >= y[2:])
+    return y[1:-1][inner]

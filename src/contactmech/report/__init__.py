@@ -1,20 +1,37 @@
-"""The HTML report ``contactmech demo`` writes: ``index.html`` beside its figures.
+"""The demo report: ``index.html``, ``summary.json`` and the figures ``contactmech demo``
+writes, one section per capability, in the order of the notes.
 
-:data:`SECTIONS` lists the section builders in page order; each is a function
-``(ReportContext) -> Section`` (:mod:`contactmech.report.page`) that computes what it
-shows, writes its figures into ``ctx.out`` and returns its text, tables and numbers. A part
-that adds a capability adds its section by writing one such function (in its own module of
-this package) and appending it to :data:`SECTIONS`.
+**Adding a section.** Write one module in this package with one builder
+``def my_section(ctx: ReportContext) -> Section`` that computes what it shows through the
+public API (read a shipped example with its ``files/`` reader, solve, draw with ``viz/``),
+writes its figures into ``ctx.out`` and returns a :class:`Section` (title, the notes section it
+implements, paragraphs with this run's numbers, tables, figures, ``numbers``; ``summary`` only
+for an entry at the top level of ``summary.json``); then add one row, the builder, to
+:data:`SECTIONS` where it belongs in the notes' order, and list the module on
+``docs/api/report.md``. Nothing else: :func:`write_report` times each section and files its
+numbers under ``summary.json``'s ``"report"``; ``tests/cli/test_demo.py`` checks the page. A
+section needing something the library lacks (a controller, a sampler, an analysis) adds it to
+the library, with its own tests, rather than defining it here.
+
+>>> from contactmech.report.page import Section
+>>> def hello(ctx: ReportContext) -> Section:
+...     return Section("hello", "Hello", "§2.1", ("one paragraph",), numbers={"n": 1})
+>>> import tempfile
+>>> with tempfile.TemporaryDirectory() as folder:
+...     page, numbers = write_report(ReportContext(Path(folder)), [hello])
+...     (page.name, numbers["hello"]["n"])
+('index.html', 1)
 """
 
 from __future__ import annotations
 
+import json
 import time
 from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
-from contactmech.cli._common import write_text
+from contactmech.cli._common import jsonable, write_text
 from contactmech.report.batch import batch_section
 from contactmech.report.contacts import contact_section
 from contactmech.report.control import control_section
@@ -40,13 +57,14 @@ __all__ = [
     "Section",
     "SectionBuilder",
     "Table",
+    "write_demo",
     "write_report",
 ]
 
 SectionBuilder = Callable[[ReportContext], Section]
 
-#: The report's sections, in page order (the order of the notes).
-SECTIONS: list[SectionBuilder] = [
+#: The report's sections, in page order (the order of the notes): the one registry.
+SECTIONS: tuple[SectionBuilder, ...] = (
     contact_section,
     grasp_section,
     push_section,
@@ -64,14 +82,16 @@ SECTIONS: list[SectionBuilder] = [
     push_mpc_section,
     dmp_section,
     control_section,
-]
+)
 
 
 def write_report(
     ctx: ReportContext, sections: Sequence[SectionBuilder] | None = None
 ) -> tuple[Path, dict[str, Any]]:
-    """Build every section, write ``ctx.out / "index.html"``; return its path and the
-    sections' numbers (keyed by section key, with each section's build time in seconds)."""
+    """Build every section (default :data:`SECTIONS`), write ``ctx.out / "index.html"``;
+    return its path and the sections' numbers (keyed by section key, with each section's
+    build time in seconds). Each section's :attr:`Section.summary` goes into
+    ``ctx.summary``."""
     import matplotlib.pyplot as plt
 
     from contactmech import __version__
@@ -83,6 +103,7 @@ def write_report(
         section = build(ctx)
         plt.close("all")
         built.append(section)
+        ctx.summary.update(section.summary)
         numbers[section.key] = {**section.numbers, "seconds": time.perf_counter() - start}
     total = time.perf_counter() - ctx.started
     footer = (
@@ -91,3 +112,16 @@ def write_report(
     )
     page = render_page(built, "contactmech demo report", footer)
     return write_text(ctx.out / "index.html", page), numbers
+
+
+def write_demo(out: Path, started: float | None = None) -> tuple[Path, dict[str, Any]]:
+    """The whole demo into the folder ``out``: every section of :data:`SECTIONS` (each prints
+    its table on stdout), ``index.html`` and ``summary.json`` (the sections' top-level entries,
+    ``grasp``, ``push``, ``simulate``, ``lcp``, ``plan``, ``plan_push``, and every number of
+    the page under ``"report"``); the page's path and that summary. ``started`` is the
+    clock (:func:`time.perf_counter`) the page's footer counts from."""
+    ctx = ReportContext(out) if started is None else ReportContext(out, started=started)
+    page, numbers = write_report(ctx)
+    summary = {**ctx.summary, "report": numbers}
+    write_text(out / "summary.json", json.dumps(jsonable(summary), indent=2) + "\n")
+    return page, summary

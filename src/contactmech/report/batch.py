@@ -7,10 +7,11 @@ import time
 
 import numpy as np
 
-from contactmech.report.page import Figure, ReportContext, Section, Table
 from contactmech.grasp.batch import force_closure_batch
+from contactmech.grasp.objects import DiskObject
+from contactmech.report.page import Figure, ReportContext, Section, Table
 
-__all__ = ["BATCH", "MUS", "batch_section", "random_disk_grasps"]
+__all__ = ["BATCH", "MUS", "batch_section"]
 
 #: Grasps per friction coefficient and contact count.
 BATCH = 20_000
@@ -18,22 +19,14 @@ BATCH = 20_000
 MUS = tuple(np.round(np.linspace(0.0, 1.0, 11), 2).tolist())
 
 
-def random_disk_grasps(
-    count: int, contacts: int, rng: np.random.Generator
-) -> tuple[np.ndarray, np.ndarray]:
-    """``count`` grasps of ``contacts`` points uniform on the unit circle, normals to the
-    centre: points and normals ``(count, contacts, 2)``."""
-    angles = rng.uniform(0.0, 2.0 * math.pi, (count, contacts))
-    points = np.stack([np.cos(angles), np.sin(angles)], axis=-1)
-    return points, -points
-
-
 def batch_section(ctx: ReportContext) -> Section:
     """Fraction of random disk grasps in force closure against μ, and the throughput."""
     from contactmech.viz.grasp_batch import plot_closure_fractions
 
     rng = np.random.default_rng(2024)
-    grasps = {n: random_disk_grasps(BATCH, n, rng) for n in (2, 3)}
+    disk = DiskObject(np.zeros(2), 1.0)  # contacts uniform on the unit circle, normals inward
+    samples = {n: disk.sample_boundary(BATCH * n, rng) for n in (2, 3)}
+    grasps = {n: (p.reshape(BATCH, n, 2), d.reshape(BATCH, n, 2)) for n, (p, d) in samples.items()}
     start = time.perf_counter()
     force_closure_batch(grasps[2][0][:4], grasps[2][1][:4], 0.5, progress=False)
     warmup = time.perf_counter() - start  # compiling or loading the kernels

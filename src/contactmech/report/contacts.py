@@ -6,9 +6,9 @@ import math
 
 import numpy as np
 
-from contactmech.report.page import Figure, ReportContext, Section, Table
 from contactmech.contact import Contact
 from contactmech.friction import contact_cone_generators
+from contactmech.report.page import Figure, ReportContext, Section, Table
 
 __all__ = ["contact_section"]
 

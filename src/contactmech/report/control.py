@@ -9,10 +9,10 @@ from typing import Any
 
 import numpy as np
 
-from contactmech.report.page import Figure, ReportContext, Section, Table
 from contactmech.dynamics.bodies import ShapeType
 from contactmech.dynamics.simulate import Scene, Trajectory, simulate
 from contactmech.files.scene_file import load_scene
+from contactmech.report.page import Figure, ReportContext, Section, Table
 
 __all__ = ["CONTROL_SCENES", "control_section"]
 

@@ -9,9 +9,9 @@ from importlib import resources
 import numpy as np
 
 from contactmech.cli.dmp import run_dmp
-from contactmech.report.page import Figure, ReportContext, Section, Table
 from contactmech.control import DMP
 from contactmech.files.dmp_file import load_dmp
+from contactmech.report.page import Figure, ReportContext, Section, Table
 
 __all__ = ["dmp_section"]
 

@@ -6,15 +6,21 @@ import dataclasses
 import math
 from importlib import resources
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
-from contactmech.report.page import Figure, ReportContext, Section, Table
+from contactmech.cli.simulate import format_final_states, summary
 from contactmech.dynamics.bodies import combine_friction
+from contactmech.dynamics.explain import apex_heights
 from contactmech.dynamics.simulate import Scene, Trajectory, simulate
 from contactmech.files.scene_file import load_scene
+from contactmech.report.page import Figure, ReportContext, Section, Table
 
-__all__ = ["INCLINE_TIME", "SLIDING_MU", "apex_heights", "dynamics_section"]
+__all__ = ["DEMO_SCENE", "INCLINE_TIME", "SLIDING_MU", "dynamics_section", "simulate_summary"]
+
+#: The shipped scene whose run the demo prints and keeps under ``"simulate"``.
+DEMO_SCENE = "scene_slide_bounce.yaml"
 
 #: The block's friction in the sliding variant of ``scene_incline.yaml``.
 SLIDING_MU = 0.2
@@ -27,20 +33,23 @@ def _scene(name: str) -> Scene:
         return load_scene(path)
 
 
-def apex_heights(y: np.ndarray) -> np.ndarray:
-    """Heights of the strict local maxima of ``y`` ``(T,)`` after its first minimum.
-
-    >>> apex_heights(np.array([3.0, 1.0, 2.0, 1.0, 1.5, 1.0])).tolist()
-    [2.0, 1.5]
-    """
-    inner = (y[1:-1] > y[:-2]) & (y[1:-1] >= y[2:])
-    return y[1:-1][inner]
-
-
 def _panels(scene: Scene, traj: Trajectory, path: Path, title: str) -> None:
     from contactmech.viz.trajectory_panels import plot_trajectory_panels
 
     plot_trajectory_panels(scene, traj, path, title=title)
+
+
+def simulate_summary(out: Path) -> dict[str, Any]:
+    """Simulate :data:`DEMO_SCENE`, print the table of ``contactmech simulate``, write
+    ``simulation.png`` into ``out``; the demo's ``"simulate"`` entry (the ``--json`` summary
+    of the run, the scene's name and the figure)."""
+    scene = _scene(DEMO_SCENE)
+    traj = simulate(scene)
+    print(f"Simulation (examples/{DEMO_SCENE}): a box slides to rest, a ball bounces")
+    print(format_final_states(traj))
+    figure = out / "simulation.png"
+    _panels(scene, traj, figure, f"examples/{DEMO_SCENE}")
+    return {"scene": DEMO_SCENE, **summary(scene, traj), "figures": [figure.name]}
 
 
 def dynamics_section(ctx: ReportContext) -> Section:
@@ -48,7 +57,8 @@ def dynamics_section(ctx: ReportContext) -> Section:
     from contactmech.viz.animate import animate_scene
 
     out = ctx.out
-    bounce = _scene("scene_slide_bounce.yaml")
+    simulated = simulate_summary(out)
+    bounce = _scene(DEMO_SCENE)
     tb = simulate(bounce)
     frames = animate_scene(bounce, tb, out / "simulation.gif")
     box, ball = bounce.names.index("box"), bounce.names.index("ball")
@@ -128,7 +138,7 @@ def dynamics_section(ctx: ReportContext) -> Section:
         "Mechanics: Time-stepping and the simulation algorithm",
         paragraphs=paragraphs,
         figures=(
-            Figure(ctx.summary["simulate"]["figures"][0], "a box slides, a ball bounces"),
+            Figure(simulated["figures"][0], "a box slides, a ball bounces"),
             Figure("simulation.gif", "animation of the bounce"),
             Figure("incline_stick.png", "incline: the block sticks, the disk rolls"),
             Figure("incline_slide.png", f"incline: the block slides (μ = {SLIDING_MU})"),
@@ -143,4 +153,5 @@ def dynamics_section(ctx: ReportContext) -> Section:
             "stack_drift": drift,
             "animation_frames": frames,
         },
+        summary={"simulate": simulated},
     )

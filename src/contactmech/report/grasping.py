@@ -3,17 +3,35 @@
 from __future__ import annotations
 
 import math
+from importlib import resources
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from contactmech.report.page import Figure, ReportContext, Section, Table
+from contactmech.cli.grasp import format_table, write_plots
 from contactmech.contact import Contact
+from contactmech.files.grasp_file import load_grasps
 from contactmech.grasp.closure import ClosureResult, force_closure
 from contactmech.grasp.model import Grasp
+from contactmech.grasp.report import analyze_grasp
 from contactmech.kinematics import PlanarFinger
+from contactmech.report.page import Figure, ReportContext, Section, Table
 
-__all__ = ["grasp_section", "lp3_cases"]
+__all__ = ["grasp_section", "grasp_summary", "lp3_cases"]
+
+
+def grasp_summary(out: Path) -> dict[str, Any]:
+    """Analyse the shipped example grasps (``examples/grasps.yaml``), print the table of
+    ``contactmech grasp``, write one PNG per grasp into ``out``; the demo's ``"grasp"`` entry
+    (``grasps``: each report's JSON, ``figures``: the file names)."""
+    source = resources.files("contactmech") / "examples" / "grasps.yaml"
+    with resources.as_file(source) as path:
+        reports = [analyze_grasp(g) for g in load_grasps(path)]
+    print("Grasp analysis (examples/grasps.yaml)")
+    print(format_table(reports))
+    paths = write_plots(reports, out)
+    return {"grasps": [r.to_dict() for r in reports], "figures": [p.name for p in paths]}
 
 
 def _yes(flag: Any) -> str:
@@ -67,8 +85,6 @@ def _lp3(ctx: ReportContext) -> tuple[list[ClosureResult], list[str]]:
 
 def _hull_margins() -> dict[str, float | None]:
     """Margin of the origin inside the hull of each example grasp's generators."""
-    from importlib import resources
-
     from contactmech.files.grasp_file import load_grasps
     from contactmech.viz.grasp import origin_margin, scaled_generators
 
@@ -83,8 +99,8 @@ def _hull_margins() -> dict[str, float | None]:
 
 
 def grasp_section(ctx: ReportContext) -> Section:
-    """The shipped example grasps (already analysed by the demo) and an LP3 pair."""
-    data = ctx.summary["grasp"]
+    """The shipped example grasps (:func:`grasp_summary`) and an LP3 pair."""
+    data = grasp_summary(ctx.out)
     grasps = {g["name"]: g for g in data["grasps"]}
     margins = _hull_margins()
     rows = tuple(
@@ -172,4 +188,5 @@ def grasp_section(ctx: ReportContext) -> Section:
             ],
             "hull_margins": margins,
         },
+        summary={"grasp": data},
     )

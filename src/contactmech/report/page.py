@@ -43,10 +43,11 @@ class Table:
 class Section:
     """One capability on the page.
 
-    ``key``: anchor and ``summary.json`` key; ``notes``: the section of the notes it
-    implements (e.g. ``"§2.2.3 Grasp Analysis - Force Closure"``); ``paragraphs``: what the
-    figures show, in plain text with the numbers of this run; ``numbers``: those numbers as
-    JSON values.
+    ``key``: anchor and key under ``summary.json``'s ``"report"``; ``notes``: the section of
+    the notes it implements (e.g. ``"§2.2.3 Grasp Analysis - Force Closure"``);
+    ``paragraphs``: what the figures show, in plain text with the numbers of this run;
+    ``numbers``: those numbers as JSON values; ``summary``: entries the section adds at the top
+    level of ``summary.json`` (e.g. ``{"grasp": ...}``, the numbers of the table it printed).
     """
 
     key: str
@@ -56,18 +57,20 @@ class Section:
     figures: tuple[Figure, ...] = ()
     tables: tuple[Table, ...] = ()
     numbers: dict[str, Any] = field(default_factory=dict)
+    summary: dict[str, Any] = field(default_factory=dict)
 
 
 @dataclass
 class ReportContext:
-    """What section builders share: the output folder, the demo's summary and the clock.
+    """What section builders share: the output folder, a summary and the clock.
 
-    ``summary``: the ``run_demo`` results already computed (keys ``grasp``, ``push``,
-    ``simulate``, ``lcp``), so that a section reuses them instead of recomputing.
+    ``summary``: the top-level ``summary.json`` entries of the sections built so far
+    (:attr:`Section.summary`), filled in by :func:`contactmech.report.write_report`; a
+    section computes what it shows itself rather than reading another's entries.
     """
 
     out: Path
-    summary: dict[str, Any]
+    summary: dict[str, Any] = field(default_factory=dict)
     started: float = field(default_factory=time.perf_counter)
 
 

@@ -3,16 +3,56 @@
 from __future__ import annotations
 
 import math
+from importlib import resources
+from pathlib import Path
+from typing import Any
 
-from contactmech.cli.plan_pivot import DEMO_FILES, run_demo
+import numpy as np
+
+from contactmech.cli.plan_pivot import write_animation, write_plot
+from contactmech.files.plan_file import load_plan
+from contactmech.planning import replay_pivot, solve_pivot
 from contactmech.report.page import Figure, ReportContext, Section, Table
 
-__all__ = ["pivot_section"]
+__all__ = ["DEMO_FILES", "pivot_plans", "pivot_section"]
+
+#: The shipped pivot plans the section solves.
+DEMO_FILES = ("plan_pivot.yaml", "plan_pivot_finger.yaml")
+
+
+def pivot_plans(out: Path) -> dict[str, Any]:
+    """Plan :data:`DEMO_FILES`, replay them, draw each and animate the first into ``out``;
+    keyed by file name, each the ``--json`` fields without the arrays, and the replay error."""
+    summary: dict[str, Any] = {}
+    for name in DEMO_FILES:
+        with resources.as_file(resources.files("contactmech") / "examples" / name) as path:
+            problem = load_plan(path)
+        result = solve_pivot(problem.setup)
+        replay = replay_pivot(problem.setup, result.inputs)
+        stem = Path(name).stem
+        figure = write_plot(problem, result, out / f"{stem}.png")
+        entry = {
+            key: value
+            for key, value in result.to_dict().items()
+            if key not in ("times", "poses", "forces", "wrenches")
+        }
+        entry.update(
+            name=problem.name,
+            final_angle=float(result.poses[-1, 2]),
+            max_wrench=float(np.abs(result.wrenches).max()),
+            first_forces=result.forces[0].tolist(),
+            replay_error=float(np.abs(replay.poses - result.poses).max()),
+            figure=figure.name,
+        )
+        if name == DEMO_FILES[0]:
+            entry["animation"] = write_animation(problem, result, out / f"{stem}.gif").name
+        summary[name] = entry
+    return summary
 
 
 def pivot_section(ctx: ReportContext) -> Section:
     """Plan the shipped pivots (plan_pivot.yaml, plan_pivot_finger.yaml), replay, draw."""
-    plans = run_demo(ctx.out)
+    plans = pivot_plans(ctx.out)
     wrench, finger = (plans[name] for name in DEMO_FILES)
     paragraphs = (
         "A 10 cm cube of 0.5 kg turns about its lower-left corner from flat to its balance "

@@ -2,9 +2,31 @@
 
 from __future__ import annotations
 
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+from contactmech.cli.plan_balance import format_result, solve, write_plot
+from contactmech.files.plan_file import load_plan
 from contactmech.report.page import Figure, ReportContext, Section, Table
 
-__all__ = ["planning_section"]
+__all__ = ["DEMO_FILE", "plan_summary", "planning_section"]
+
+#: The shipped plan the demo solves under ``"plan"``: the notes' balancing example (the
+#: pivot examples have their own section).
+DEMO_FILE = "plan_balance.yaml"
+
+
+def plan_summary(out: Path) -> dict[str, Any]:
+    """Solve :data:`DEMO_FILE`, print it as ``contactmech plan`` does, draw its solution
+    space into ``out``; the demo's ``"plan"`` entry (the ``--json`` fields and the figure)."""
+    with resources.as_file(resources.files("contactmech") / "examples" / DEMO_FILE) as path:
+        problem = load_plan(path)
+    result = solve(problem)
+    print("Static balance (contactmech plan)")
+    print(format_result(problem, result))
+    figure = write_plot(problem, result, out / "plan_balance.png")
+    return {"name": problem.name, **result.to_dict(), "figure": figure.name}
 
 
 def _vec(values: list[float]) -> str:
@@ -12,8 +34,8 @@ def _vec(values: list[float]) -> str:
 
 
 def planning_section(ctx: ReportContext) -> Section:
-    """The notes' balancing example (plan_balance.yaml), solved by the demo."""
-    data = ctx.summary["plan"]
+    """The notes' balancing example (plan_balance.yaml), solved by :func:`plan_summary`."""
+    data = plan_summary(ctx.out)
     forces = data["forces"][0]
     paragraphs = (
         "A unit square (m = 1, g = 10) tilted by 30° rests on one corner, r = −(1/2)(1, 1), "
@@ -60,4 +82,5 @@ def planning_section(ctx: ReportContext) -> Section:
             "forces": data["forces"],
             "solve_time": data["solve_time"],
         },
+        summary={"plan": data},
     )

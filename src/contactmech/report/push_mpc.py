@@ -3,16 +3,54 @@
 from __future__ import annotations
 
 import math
+from collections import Counter
+from importlib import resources
+from pathlib import Path
+from typing import Any
 
-from contactmech.cli.push_mpc import DEMO_DURATION, DEMO_FILE, run_demo
+from contactmech.cli.push_mpc import summary_lines
+from contactmech.files._schema import read_document
+from contactmech.files.push_mpc_file import parse_push_mpc, run_push_mpc
 from contactmech.report.page import Figure, ReportContext, Section, Table
 
-__all__ = ["push_mpc_section"]
+__all__ = ["DEMO_DURATION", "DEMO_FILE", "push_mpc_run", "push_mpc_section"]
+
+#: The section's example and its (shortened) duration: a quarter of the figure-eight's loop.
+DEMO_FILE = "push_mpc_figure8.yaml"
+DEMO_DURATION = 9.5
+
+
+def push_mpc_run(out: Path) -> dict[str, Any]:
+    """Track :data:`DEMO_FILE` for :data:`DEMO_DURATION` s (a quarter of its loop, to keep the
+    demo short), draw ``push_mpc_figure8.png`` into ``out``; its numbers."""
+    from contactmech.viz.push_mpc import plot_push_tracking
+
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    source = resources.files("contactmech") / "examples" / DEMO_FILE
+    with resources.as_file(source) as path:
+        data = dict(read_document(path))
+    data["duration"] = DEMO_DURATION
+    problem = parse_push_mpc(data, source=DEMO_FILE)
+    _, result = run_push_mpc(problem)
+    figure = out / "push_mpc_figure8.png"
+    plot_push_tracking(result, problem.shape, f"{DEMO_FILE} (first {DEMO_DURATION:g} s)", figure)
+    run = result.to_dict()
+    return {
+        "file": DEMO_FILE,
+        "duration": DEMO_DURATION,
+        "status": result.status.value,
+        "tracking": run["tracking"],
+        "solve_time": run["solve_time"],
+        "modes": dict(Counter(result.modes)),
+        "figure": figure.name,
+        "summary": summary_lines(problem, result),
+    }
 
 
 def push_mpc_section(ctx: ReportContext) -> Section:
     """Run the shipped figure-eight for the first :data:`DEMO_DURATION` s and show it."""
-    data = run_demo(ctx.out)
+    data = push_mpc_run(ctx.out)
     tr, st = data["tracking"], data["solve_time"]
     modes = ", ".join(f"{k} {v}" for k, v in sorted(data["modes"].items()))
     paragraphs = (

@@ -3,15 +3,49 @@
 from __future__ import annotations
 
 import math
+import time
+from importlib import resources
+from pathlib import Path
+from typing import Any
 
+from contactmech.cli.plan_push import format_plan, write_plot
+from contactmech.files.push_plan_file import load_push_plan, plan_pushes
 from contactmech.report.page import Figure, ReportContext, Section, Table
 
-__all__ = ["push_planning_section"]
+__all__ = ["DEMO_FILE", "plan_push_summary", "push_planning_section"]
+
+#: The shipped push-plan problem the demo solves.
+DEMO_FILE = "push_plan.yaml"
+
+
+def plan_push_summary(out: Path) -> dict[str, Any]:
+    """Plan :data:`DEMO_FILE`, print it as ``contactmech plan-push`` does, draw it into
+    ``out``; the demo's ``"plan_push"`` entry."""
+    started = time.perf_counter()
+    with resources.as_file(resources.files("contactmech") / "examples" / DEMO_FILE) as path:
+        problem = load_push_plan(path)
+    plan = plan_pushes(problem)
+    print("Push planning (contactmech plan-push)")
+    print(format_plan(problem, plan))
+    figure = write_plot(problem, plan, Path(out) / "push_plan.png")
+    return {
+        "status": plan.status.value,
+        "reached": plan.reached,
+        "pushes": len(plan.segments),
+        "faces": list(dict.fromkeys(plan.faces)),
+        "final_error": list(plan.final_error),
+        "cost": plan.cost,
+        "duration": float(plan.times[-1]),
+        "iterations": plan.iterations,
+        "solve_time": plan.solve_time,
+        "seconds": time.perf_counter() - started,
+        "figure": figure.name,
+    }
 
 
 def push_planning_section(ctx: ReportContext) -> Section:
     """The demo's push plan around an obstacle, and its replay with the exact surface."""
-    data = ctx.summary["plan_push"]
+    data = plan_push_summary(ctx.out)
     pos, ang = data["final_error"]
     paragraphs = (
         "The 9 cm square of Hogan & Rodriguez (1.053 kg, μ_ground = 0.35, μ_pusher = 0.3) "
@@ -64,4 +98,5 @@ def push_planning_section(ctx: ReportContext) -> Section:
             "final_error": data["final_error"],
             "solve_time": data["solve_time"],
         },
+        summary={"plan_push": data},
     )

@@ -4,16 +4,22 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import time
 from importlib import resources
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from contactmech.report.page import Figure, ReportContext, Section, Table
 from contactmech.files.push_file import load_push
 from contactmech.pushing.report import analyze_push
+from contactmech.report.page import Figure, ReportContext, Section, Table
 
-__all__ = ["SLIDING_VELOCITY", "push_section"]
+__all__ = ["OTHER_PUSH_FORMATS", "SLIDING_VELOCITY", "push_section", "push_summary"]
+
+#: Shipped ``push_*`` examples in other formats (push-plan and push-MPC files), which the
+#: push section leaves to their own sections.
+OTHER_PUSH_FORMATS = ("push_plan", "push_mpc")
 
 #: Pusher velocity (slider frame, m/s) of the sliding variant of ``push_square.yaml``: steeper
 #: than the motion cone, so the finger slides along the edge.
@@ -24,13 +30,54 @@ def _twist(values: Any) -> str:
     return "(" + ", ".join(f"{float(v):.4g}" for v in values) + ")"
 
 
+def push_summary(out: Path) -> dict[str, Any]:
+    """Run the shipped ``push_*.yaml`` examples, print a table, write ``push_<stem>.png``
+    into ``out``; the demo's ``"push"`` entry, one item per file."""
+    from contactmech.viz.pushing import write_push_figures
+
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    examples = resources.files("contactmech") / "examples"
+    names = sorted(
+        p.name
+        for p in examples.iterdir()
+        if p.name.startswith("push_") and not p.name.startswith(OTHER_PUSH_FORMATS)
+    )
+    summary: dict[str, Any] = {}
+    print("Planar pushing (examples/push_*.yaml)")
+    print(
+        f"{'push file':<18} {'surface':<9} {'c (m)':>9} {'mode':<14} {'stable':<6} "
+        f"{'twist (vx, vy, omega)':<32} {'s':>5}"
+    )
+    for name in (n for n in names if n.endswith(".yaml")):
+        start = time.perf_counter()
+        with resources.as_file(examples / name) as path:
+            report = analyze_push(load_push(path).setup)
+        data = report.to_dict()
+        figures = write_push_figures(report, name, out / f"{Path(name).stem}.png")
+        stable, lsd = str(data.get("stable", "-")), data["limit_surface"]
+        print(
+            f"{name:<18} {lsd['model']:<9} {lsd['c']:>9.6f} {data['mode']:<14} {stable:<6} "
+            f"{_twist(data['twist']):<32} {time.perf_counter() - start:>5.2f}"
+        )
+        summary[name] = {
+            "limit_surface": {k: lsd[k] for k in ("model", "f_max", "tau_max", "c")},
+            "mode": data["mode"],
+            "twist": [float(v) for v in data["twist"]],
+            "stable": data.get("stable"),
+            "final_pose": data["trajectory"][-1][1:] if data["trajectory"] else None,
+            "figures": [Path(f).name for f in figures],
+        }
+    return summary
+
+
 def push_section(ctx: ReportContext) -> Section:
     """Sticking, sliding and stable two-point pushes, the limit surface, an animation."""
     import matplotlib.pyplot as plt
 
     from contactmech.viz.pushing import animate_push, plot_push_report
 
-    data = ctx.summary["push"]
+    data = push_summary(ctx.out)
     square, line, disk = data["push_square.yaml"], data["push_line.yaml"], data["push_disk.yaml"]
     with resources.as_file(resources.files("contactmech") / "examples" / "push_square.yaml") as p:
         setup = load_push(p).setup
@@ -108,4 +155,5 @@ def push_section(ctx: ReportContext) -> Section:
                 "twist": [float(v) for v in sliding.twist],
             }
         },
+        summary={"push": data},
     )

@@ -7,10 +7,10 @@ import math
 
 import numpy as np
 
-from contactmech.report.page import Figure, ReportContext, Section, Table
 from contactmech.contact import Contact
 from contactmech.grasp import Grasp
 from contactmech.grasp.quality import ferrari_canny, grasp_quality
+from contactmech.report.page import Figure, ReportContext, Section, Table
 
 __all__ = ["quality_section"]
 

@@ -7,26 +7,17 @@ from importlib import resources
 
 import numpy as np
 
-from contactmech.report.page import Figure, ReportContext, Section, Table
 from contactmech.constants import STANDARD_GRAVITY
+from contactmech.control.joint_pd import JointPD
 from contactmech.dynamics import Link, PlanarArm, Robot, Scene, StaticGeometry, simulate
 from contactmech.files.scene_file import load_scene
 from contactmech.kinematics import PlanarFinger, joint_torques
+from contactmech.report.page import Figure, ReportContext, Section, Table
 
 __all__ = ["robot_section"]
 
-
-class _Press:
-    """``tau = tau_0 + g(q)``: a static torque on top of gravity compensation."""
-
-    period = 1
-
-    def __init__(self, arm: PlanarArm, tau0: np.ndarray) -> None:
-        self.arm, self.tau0 = arm, tau0
-
-    def __call__(self, state: object) -> np.ndarray:
-        q = state.q  # type: ignore[attr-defined]
-        return self.tau0 + self.arm.gravity_torques(q, [0.0, -STANDARD_GRAVITY])
+#: Planar gravity, m/s².
+GRAVITY = np.array([0.0, -STANDARD_GRAVITY])
 
 
 def _pendulum() -> dict[str, float]:
@@ -63,7 +54,12 @@ def _press() -> dict[str, list[float]]:
     finger = PlanarFinger(lengths=np.array([l1, l2 + r]), base=np.array([0.0, l2 + r]))
     tau0 = joint_torques([finger], [arm.q0], force)
     floor = StaticGeometry.halfplane([0, 0], [0, 1], mu=0.5)
-    scene = Scene((), (floor,), robots=[Robot(arm, _Press(arm, tau0))], duration=0.02)
+    scene = Scene(
+        (),
+        (floor,),
+        robots=[Robot(arm, JointPD(arm, GRAVITY, kp=0.0, kd=0.0, feedforward=tau0))],
+        duration=0.02,
+    )
     traj = simulate(scene)
     return {"tau": tau0.tolist(), "floor_force": traj.robots["arm"].contact_force[-1].tolist()}
 

@@ -6,10 +6,10 @@ import math
 import time
 from importlib import resources
 
-from contactmech.report.page import Figure, ReportContext, Section, Table
 from contactmech.files.object_file import load_object
 from contactmech.grasp.robust import planned_grasp, robust_quality
 from contactmech.grasp.synthesis import plan_grasps
+from contactmech.report.page import Figure, ReportContext, Section, Table
 
 __all__ = ["SAMPLES", "synthesis_section"]
 

@@ -7,12 +7,27 @@ Both need CasADi, which comes with the ``planning`` extra: without it (a plain
 from __future__ import annotations
 
 import importlib.util
+from importlib import resources
+from pathlib import Path
+from typing import Any
 
-from contactmech.cli.plan_trajopt import DEMO_FILES, run_trajopt_demo
+import numpy as np
+
+from contactmech.cli.plan_trajopt import (
+    format_trajopt,
+    solve_trajopt,
+    write_trajopt_animation,
+    write_trajopt_plot,
+)
+from contactmech.files.plan_file import load_plan
+from contactmech.files.trajopt_file import TrajoptPlan
+from contactmech.planning import PointMassProblem, PushProblem, TrajoptResult, replay_push
 from contactmech.report.page import Figure, ReportContext, Section, Table
-from contactmech.planning import PointMassProblem
 
-__all__ = ["trajopt_point_mass_section", "trajopt_push_section"]
+__all__ = ["DEMO_FILES", "trajopt_plans", "trajopt_point_mass_section", "trajopt_push_section"]
+
+#: The shipped trajopt plans the sections solve (problems (a) and (b)).
+DEMO_FILES = ("plan_trajopt_point_mass.yaml", "plan_trajopt_push.yaml")
 
 NOTES = "Planning Through Contact: contact-implicit trajectory optimisation (Posa et al. 2014)"
 
@@ -40,12 +55,49 @@ def _check(d: dict) -> str:
     )
 
 
+def trajopt_plans(out: Path, files: tuple[str, ...] = DEMO_FILES) -> dict[str, Any]:
+    """Solve the shipped trajopt plans ``files``, draw and animate them into ``out``, replay
+    the push; a summary per plan keyed by model (``point_mass``, ``push_box``)."""
+    summary: dict[str, Any] = {}
+    for name in files:
+        with resources.as_file(resources.files("contactmech") / "examples" / name) as path:
+            plan = load_plan(path)
+        assert isinstance(plan, TrajoptPlan)
+        result = solve_trajopt(plan)
+        print(format_trajopt(plan, result))
+        stem = Path(name).stem
+        entry: dict[str, Any] = {"name": plan.name, **_brief(result)}
+        if result.success:
+            entry["figure"] = write_trajopt_plot(plan, result, out / f"{stem}.png").name
+            entry["animation"] = write_trajopt_animation(plan, result, out / f"{stem}.gif").name
+        if isinstance(plan.setup, PushProblem) and result.success:
+            _, traj = replay_push(plan.setup, result)
+            entry["replay_error"] = float(np.abs(traj.poses[-1, 0] - result.poses[-1, 0]).max())
+            entry["replay_final"] = traj.poses[-1, 0].tolist()
+        summary[result.problem] = entry
+    return summary
+
+
+def _brief(result: TrajoptResult) -> dict[str, Any]:
+    d = result.to_dict()
+    keep = ("status", "success", "message", "objective", "solve_time", "iterations")
+    out = {k: d[k] for k in keep}
+    out |= {"dynamics_residual": d["dynamics_residual"], "complementarity": d["complementarity"]}
+    out["final_state"] = dict(zip(result.state_names, result.states[-1].tolist(), strict=True))
+    out["contact_changes"] = [result.contact_changes(c) for c in range(len(result.contact_names))]
+    out["contact_intervals"] = result.schedule.sum(axis=0).tolist()
+    out["inputs"] = result.inputs[:, 0].tolist()
+    out["h"] = float(result.times[1] - result.times[0])
+    out["moving_intervals"] = int((np.abs(result.states[1:, 2]) > 1e-6).sum())
+    return out
+
+
 def trajopt_point_mass_section(ctx: ReportContext) -> Section:
     """Problem (a): the point mass of notes §2.4.1 moved rest to rest, against its closed form."""
     title = "Trajectory optimisation through contact: the point mass"
     if not casadi_available():
         return _needs_planning_extra("trajopt_point_mass", title, NOTES)
-    d = run_trajopt_demo(ctx.out, DEMO_FILES[:1])["point_mass"]
+    d = trajopt_plans(ctx.out, DEMO_FILES[:1])["point_mass"]
     p = PointMassProblem()
     always = (p.mu * p.mass * p.gravity) ** 2 * p.duration + 12 * p.mass**2 / p.duration**3
     paragraphs = (
@@ -105,7 +157,7 @@ def trajopt_push_section(ctx: ReportContext) -> Section:
     title = "Trajectory optimisation through contact: push and release"
     if not casadi_available():
         return _needs_planning_extra("trajopt_push", title, NOTES)
-    d = run_trajopt_demo(ctx.out, DEMO_FILES[1:])["push_box"]
+    d = trajopt_plans(ctx.out, DEMO_FILES[1:])["push_box"]
     final = d["final_state"]
     paragraphs = (
         "A point finger (a 1 cm circle at the box's mid-height whose horizontal velocity is "
