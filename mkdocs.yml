@@ -74,6 +74,7 @@ nav:
       - dynamics: api/dynamics.md
       - planning: api/planning.md
       - control: api/control.md
+      - estimation: api/estimation.md
       - files: api/files.md
       - viz: api/viz.md
       - report: api/report.md
