@@ -77,4 +77,5 @@ nav:
       - estimation: api/estimation.md
       - files: api/files.md
       - viz: api/viz.md
+      - report: api/report.md
       - cli: api/cli.md
