@@ -78,4 +78,5 @@ nav:
       - estimation: api/estimation.md
       - files: api/files.md
       - viz: api/viz.md
+      - report: api/report.md
       - cli: api/cli.md
