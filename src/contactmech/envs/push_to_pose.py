@@ -48,11 +48,11 @@ __all__ = ["DEFAULT_GOAL_REGION", "PushToPoseEnv", "default_push_problem", "rela
 
 #: Goals ``(x, y, θ)`` relative to the start: rows ``(low, high)`` (m, m, rad).
 DEFAULT_GOAL_REGION = ((0.15, -0.06, -0.6), (0.30, 0.06, 0.6))
-DEFAULT_FILE = "push_to_pose.yaml"
+DEFAULT_FILE = "push_mpc_to_pose.yaml"
 
 
 def default_push_problem() -> PushMPCProblem:
-    """The scene of the shipped ``examples/push_to_pose.yaml``."""
+    """The scene of the shipped ``examples/push_mpc_to_pose.yaml``."""
     source = importlib.resources.files("contactmech") / "examples" / DEFAULT_FILE
     with importlib.resources.as_file(source) as path:
         return load_push_mpc(path)
@@ -76,7 +76,7 @@ class PushToPoseEnv(gym.Env[np.ndarray, np.ndarray]):
     """The environment of the module docstring.
 
     ``problem``: a push-mpc file path or a :class:`~contactmech.files.push_mpc_file.
-    PushMPCProblem` (default: the shipped ``push_to_pose.yaml``); ``random_goals``;
+    PushMPCProblem` (default: the shipped ``push_mpc_to_pose.yaml``); ``random_goals``;
     ``goal_region`` ``(2, 3)``; ``tolerance`` ``(m, rad)``; ``substeps`` of the compiled step.
     """
 
