@@ -54,7 +54,6 @@ import numpy as np
 from contactmech.constants import SPEED_OF_LIGHT
 from contactmech.dynamics.arm import PlanarArm
 from contactmech.dynamics.bodies import Body, StaticGeometry
-from contactmech.dynamics.contact_law import energy_grew
 from contactmech.dynamics.detection import ContactSet
 from contactmech.dynamics.robot_contacts import (
     LinkGeometry,
@@ -69,14 +68,14 @@ from contactmech.dynamics.stewart_trinkle import (
     ENERGY_SLACK,
     IslandKey,
     StepResult,
-    _island_lcp,
-    apply_impulses,
     contact_modes,
     free_velocity,
+    net_planar,
+    planar_directions,
 )
+from contactmech.dynamics.velocity_lcp import solve_island_lcp
 from contactmech.errors import InputError
 from contactmech.spatial import cross2
-from contactmech.tolerances import DEFAULT_TOLERANCES
 
 if TYPE_CHECKING:
     from contactmech.control.base import Controller
@@ -465,29 +464,33 @@ def step_robots(
         w, vs, vn = system.w[dofs], system.vs[dofs], jn @ system.v[dofs]
         k = len(sub)
         size = max(size, 4 * k)
-        z, failure, its, scale, basis = _island_lcp(
-            w, vs, jn, jt, vn, sub, settings, True, warm.get(key)
+        answer = solve_island_lcp(
+            w,
+            vs,
+            vn,
+            jn,
+            planar_directions(jt),
+            sub.phi,
+            sub.mu,
+            sub.restitution,
+            settings,
+            warm.get(key),
+            energy_slack=ENERGY_SLACK,
         )
-        iterations += its
-        if z is not None and np.any(sub.restitution > 0.0):
-            v_try, _ = apply_impulses(w, vs, jn, jt, z)
-            if energy_grew(_kinetic(w, v_try), _kinetic(w, vs), ENERGY_SLACK):
-                guards += 1
-                z, failure, its, scale, basis = _island_lcp(
-                    w, vs, jn, jt, vn, sub, settings, False, warm.get(key)
-                )
-                iterations += its
-        if z is None:
-            failures.append(f"LCP of {4 * k} unknowns failed ({failure}); island stopped")
+        iterations += answer.iterations
+        guards += answer.energy_guard
+        if answer.z is None:
+            failures.append(answer.failure)
             v_new[dofs] = 0.0
             continue
-        if basis is not None:
-            bases[key] = basis
-        v_island, imp = apply_impulses(w, vs, jn, jt, z)
+        if answer.basis is not None:
+            bases[key] = answer.basis
+        v_island = answer.twists
+        imp = net_planar(answer.impulses)
         v_new[dofs] = v_island
         n_c = len(idx)
         impulses[idx] = imp[:n_c]
-        sliding[idx] = z[3 * k : 3 * k + n_c] > DEFAULT_TOLERANCES.lcp * scale
+        sliding[idx] = answer.sliding[:n_c]
         limit_z[lim] = imp[n_c:, 0]
         # -- position post-stabilisation of rows that started penetrating
         pen = sub.phi < 0.0

@@ -68,7 +68,6 @@ import numpy as np
 
 from contactmech.dynamics import contact_law
 from contactmech.dynamics.bodies import Body, StaticGeometry
-from contactmech.dynamics.contact_law import energy_grew, z_zero_solves
 from contactmech.dynamics.detection import ContactSet, detect_contacts
 from contactmech.dynamics.kinematic import inverse_masses, kinematic_twists
 from contactmech.dynamics.point_mass import ContactMode
@@ -76,12 +75,15 @@ from contactmech.dynamics.settings import (
     BAUMGARTE,
     RESTITUTION_THRESHOLD,
     StepSettings,
-    solve_lcp,
 )
 from contactmech.dynamics.stabilization import stabilize_positions
+from contactmech.dynamics.velocity_lcp import (
+    apply_friction_impulses,
+    friction_lcp,
+    solve_island_lcp,
+)
 from contactmech.result import NOT_APPLICABLE, SolverResult, TextEnum
 from contactmech.spatial import cross2, rot2
-from contactmech.tolerances import DEFAULT_TOLERANCES
 
 __all__ = [
     "BAUMGARTE",
@@ -330,35 +332,26 @@ def lcp_matrices(
     >>> q.tolist()
     [-0.0981, 1.0, -1.0, 0.0]
     """
-    k = jn.shape[0]
-    d = np.empty((2 * k, jn.shape[1]))
-    d[0::2] = jt
-    d[1::2] = -jt
-    e = np.zeros((2 * k, k))
-    e[np.arange(2 * k), np.repeat(np.arange(k), 2)] = 1.0
-    wn = jn * inv_mass
-    wd = d * inv_mass
-    a = np.zeros((4 * k, 4 * k))
-    a[:k, :k] = wn @ jn.T
-    a[:k, k : 3 * k] = wn @ d.T
-    a[k : 3 * k, :k] = wd @ jn.T
-    a[k : 3 * k, k : 3 * k] = wd @ d.T
-    a[k : 3 * k, 3 * k :] = e
-    a[3 * k :, :k] = np.diag(mu)
-    a[3 * k :, k : 3 * k] = -e.T
-    q = np.concatenate([jn @ v_star + bias, d @ v_star, np.zeros(k)])
-    return a + 0.0, q + 0.0
+    return friction_lcp(inv_mass, v_star, jn, planar_directions(jt), bias, mu)
 
 
 def apply_impulses(
     inv_mass: np.ndarray, v_star: np.ndarray, jn: np.ndarray, jt: np.ndarray, z: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray]:
     """``v+ = v* + W (J_nᵀ c_n + Dᵀ beta)`` and the net impulses ``(K, 2)`` ``(c_n, f_t)``."""
-    k = jn.shape[0]
-    cn = z[:k]
-    ft = z[k : 3 * k : 2] - z[k + 1 : 3 * k : 2]
-    v = v_star + inv_mass * (jn.T @ cn + jt.T @ ft)
-    return v, np.column_stack([cn, ft])
+    v, impulses = apply_friction_impulses(inv_mass, v_star, jn, planar_directions(jt), z)
+    return v, net_planar(impulses)
+
+
+def planar_directions(jt: np.ndarray) -> np.ndarray:
+    """The friction-direction rows ``(K, 2, n)`` ``(+J_t, -J_t)`` of planar contacts (the
+    exact 2-edge cone) for :mod:`.velocity_lcp`."""
+    return np.stack([jt, -jt], axis=1)
+
+
+def net_planar(impulses: np.ndarray) -> np.ndarray:
+    """Net planar impulses ``(K, 2)`` ``(c_n, beta_+ - beta_-)`` from ``(c_n, beta_+, beta_-)``."""
+    return np.column_stack([impulses[:, 0], impulses[:, 1] - impulses[:, 2]])
 
 
 def contact_islands(n_bodies: int, contacts: ContactSet) -> list[Island]:
@@ -470,75 +463,31 @@ def _solve_island(
     w = inv_mass[island.bodies].ravel()
     vn = jn @ twists[island.bodies].ravel()
     vs = v_star[island.bodies].ravel()
-    k = len(sub)
-    size = 4 * k
-    z, failure, iterations, scale, basis = _island_lcp(
-        w, vs, jn, jt, vn, sub, settings, True, guess
+    answer = solve_island_lcp(
+        w,
+        vs,
+        vn,
+        jn,
+        planar_directions(jt),
+        sub.phi,
+        sub.mu,
+        sub.restitution,
+        settings,
+        guess,
+        energy_slack=ENERGY_SLACK,
     )
-    guarded = False
-    if z is not None and np.any(sub.restitution > 0.0):
-        # Energy guard: Newton restitution with friction can add energy (Kane and
-        # Levinson); if these impulses would, the island is solved again inelastically.
-        v_try, _ = apply_impulses(w, vs, jn, jt, z)
-        if energy_grew(_kinetic(w, v_try), _kinetic(w, vs), ENERGY_SLACK):
-            guarded = True
-            z, failure, its, scale, basis = _island_lcp(
-                w, vs, jn, jt, vn, sub, settings, False, guess
-            )
-            iterations += its
-    if z is None:
-        return IslandSolution(
-            island,
-            np.zeros((len(island.bodies), 3)),
-            np.zeros((k, 2)),
-            np.zeros(k, dtype=bool),
-            jn,
-            f"LCP of {size} unknowns failed ({failure}); island stopped",
-            size,
-            iterations,
-            guarded,
-        )
-    v_island, impulses = apply_impulses(w, vs, jn, jt, z)
-    sliding = z[3 * k :] > DEFAULT_TOLERANCES.lcp * scale
     return IslandSolution(
         island,
-        v_island.reshape(-1, 3),
-        impulses,
-        sliding,
+        answer.twists.reshape(-1, 3),
+        net_planar(answer.impulses),
+        answer.sliding,
         jn,
-        "",
-        size,
-        iterations,
-        guarded,
-        basis,
+        answer.failure,
+        answer.size,
+        answer.iterations,
+        answer.energy_guard,
+        answer.basis,
     )
-
-
-def _island_lcp(
-    w: np.ndarray,
-    vs: np.ndarray,
-    jn: np.ndarray,
-    jt: np.ndarray,
-    vn: np.ndarray,
-    sub: ContactSet,
-    settings: StepSettings,
-    restitution: bool,
-    guess: np.ndarray | None,
-) -> tuple[np.ndarray | None, str, int, float, np.ndarray | None]:
-    """Solve the island's LCP: ``(z or None, failure message, iterations, max(1, |q|_inf),
-    final basis or None)``."""
-    e = sub.restitution if restitution else np.zeros_like(sub.restitution)
-    bias = contact_bias(sub.phi, vn, e, settings.timestep, settings.restitution_threshold)
-    a, q = lcp_matrices(w, vs, jn, jt, bias, sub.mu)
-    scale = max(1.0, float(np.abs(q).max()))
-    if z_zero_solves(q):  # z = 0 solves it up to the rounding of q
-        return np.zeros(len(q)), "", 0, scale, np.zeros(len(q), dtype=bool)
-    result = solve_lcp(settings, a, q, guess)
-    iterations = int(result.iterations)
-    if not result.success:
-        return None, f"{result.status.value}: {result.message}", iterations, scale, None
-    basis = getattr(result, "basis", None)
-    return np.asarray(result.z, dtype=float), "", iterations, scale, basis
 
 
 def gather(
@@ -613,13 +562,6 @@ def step(
         correction=correction,
         bases={key: s.basis for key, s in zip(keys, solutions, strict=True) if s.basis is not None},
     )
-
-
-def _kinetic(inv_mass: np.ndarray, v: np.ndarray) -> float:
-    """Kinetic energy ``v^T M v / 2`` with ``M = diag(1 / inv_mass)`` over the dynamic
-    entries (kinematic bodies, ``inv_mass = 0``, are an outside source of motion)."""
-    mass = np.divide(1.0, inv_mass, out=np.zeros_like(inv_mass), where=inv_mass > 0)
-    return 0.5 * float((v * v * mass).sum())
 
 
 def _subset(contacts: ContactSet, idx: np.ndarray) -> ContactSet:
