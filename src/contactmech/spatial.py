@@ -8,7 +8,15 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["cross2", "perp", "rot2", "spatial_tangents"]
+__all__ = [
+    "cross2",
+    "perp",
+    "quaternion_multiply",
+    "quaternion_to_matrix",
+    "rot2",
+    "rotvec_to_quaternion",
+    "spatial_tangents",
+]
 
 
 def rot2(theta: float) -> np.ndarray:
@@ -62,3 +70,56 @@ def spatial_tangents(n: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     t1 = t1 / np.linalg.norm(t1, axis=-1, keepdims=True)
     t2 = np.cross(n, t1)
     return t1, t2
+
+
+def quaternion_to_matrix(q: np.ndarray) -> np.ndarray:
+    """The rotation matrix ``(3, 3)`` of a quaternion ``(w, x, y, z)`` (normalised first).
+
+    ``R = I + 2 w [v]x + 2 [v]x^2`` for the unit quaternion ``(w, v)`` (Shoemake 1985).
+
+    >>> quaternion_to_matrix(np.array([np.cos(np.pi / 4), 0, 0, np.sin(np.pi / 4)])).round(12) + 0.0
+    array([[ 0., -1.,  0.],
+           [ 1.,  0.,  0.],
+           [ 0.,  0.,  1.]])
+    """
+    w, x, y, z = np.asarray(q, dtype=float) / np.linalg.norm(q)
+    return np.array(
+        [
+            [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+            [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+            [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
+        ]
+    )
+
+
+def quaternion_multiply(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """The Hamilton product ``a b`` of quaternions ``(w, x, y, z)`` (``(4,)`` each): the
+    rotation ``b`` followed by ``a``, ``R(a b) = R(a) R(b)``.
+
+    >>> quaternion_multiply(np.array([0.0, 1, 0, 0]), np.array([0.0, 0, 1, 0])).tolist()
+    [0.0, 0.0, 0.0, 1.0]
+    """
+    w1, x1, y1, z1 = np.asarray(a, dtype=float)
+    w2, x2, y2, z2 = np.asarray(b, dtype=float)
+    return np.array(
+        [
+            w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2,
+            w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2,
+            w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2,
+            w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2,
+        ]
+    )
+
+
+def rotvec_to_quaternion(w: np.ndarray) -> np.ndarray:
+    """The unit quaternion ``(cos(a / 2), sin(a / 2) k)`` of the rotation vector ``w = a k``
+    ``(3,)`` (the exponential map; a series for tiny angles keeps it exact to rounding).
+
+    >>> rotvec_to_quaternion(np.array([0.0, 0.0, np.pi])).round(12).tolist()
+    [0.0, 0.0, 0.0, 1.0]
+    """
+    w = np.asarray(w, dtype=float)
+    a = float(np.linalg.norm(w))
+    if a < 1e-8:
+        return np.concatenate([[1.0 - a * a / 8.0], (0.5 - a * a / 48.0) * w])
+    return np.concatenate([[np.cos(a / 2.0)], np.sin(a / 2.0) / a * w])

@@ -34,9 +34,10 @@ __all__ = ["ContactSet", "detect_contacts"]
 class ContactSet:
     """``K`` contacts as arrays (one contact per row).
 
-    ``body_a (K,)`` is the body the ``normal (K, 2)`` points into; ``body_b (K,)`` the other
+    ``body_a (K,)`` is the body the ``normal (K, d)`` points into; ``body_b (K,)`` the other
     body or ``-1`` for static geometry (then ``static (K,)`` is its index, else ``-1``).
-    ``point (K, 2)``, signed distance ``phi (K,)``, pair ``mu (K,)`` and ``restitution (K,)``.
+    ``point (K, d)`` (``d`` = 2 in the plane, 3 in space), signed distance ``phi (K,)``,
+    pair ``mu (K,)`` and ``restitution (K,)``.
     """
 
     body_a: np.ndarray
@@ -52,9 +53,23 @@ class ContactSet:
         return int(self.phi.shape[0])
 
     @classmethod
-    def empty(cls) -> ContactSet:
+    def empty(cls, dim: int = 2) -> ContactSet:
+        """No contacts, with ``point`` and ``normal`` of shape ``(0, dim)``."""
         i, f = np.zeros(0, dtype=int), np.zeros(0)
-        return cls(i, i, i, np.zeros((0, 2)), np.zeros((0, 2)), f, f, f)
+        return cls(i, i, i, np.zeros((0, dim)), np.zeros((0, dim)), f, f, f)
+
+    def subset(self, idx: np.ndarray) -> ContactSet:
+        """The contacts ``idx`` (indices or a mask), in that order."""
+        return ContactSet(
+            self.body_a[idx],
+            self.body_b[idx],
+            self.static[idx],
+            self.point[idx],
+            self.normal[idx],
+            self.phi[idx],
+            self.mu[idx],
+            self.restitution[idx],
+        )
 
 
 def _bounds(placed: Placed) -> np.ndarray:

@@ -164,7 +164,7 @@ def detect_with_robots(
     )
     if not len(found) or not len(geometry):
         return found
-    return _subset(found, np.flatnonzero(_not_duplicate(found, geometry, n_bodies)))
+    return found.subset(np.flatnonzero(_not_duplicate(found, geometry, n_bodies)))
 
 
 def _not_duplicate(found: ContactSet, geometry: LinkGeometry, n_bodies: int) -> np.ndarray:
@@ -203,12 +203,3 @@ def _not_duplicate(found: ContactSet, geometry: LinkGeometry, n_bodies: int) -> 
                     if drop == k:
                         break
     return keep
-
-
-def _subset(contacts: ContactSet, idx: np.ndarray) -> ContactSet:
-    return ContactSet(
-        *(
-            getattr(contacts, f)[idx]
-            for f in ("body_a", "body_b", "static", "point", "normal", "phi", "mu", "restitution")
-        )
-    )

@@ -59,7 +59,8 @@ _WARM_METHODS = (LCPMethod.AUTO, LCPMethod.LEMKE)
 
 @dataclass(frozen=True)
 class StepSettings:
-    """Parameters of a step: ``timestep`` h (s), ``gravity`` (m/s^2, ``(2,)``), the contact
+    """Parameters of a step: ``timestep`` h (s), ``gravity`` (m/s^2, ``(2,)`` in the plane,
+    ``(3,)`` in space), the contact
     distance (m), restitution threshold (m/s), Baumgarte fraction and LCP method.
 
     Every field is validated here (an :class:`~contactmech.errors.InputError` names it);
@@ -67,7 +68,7 @@ class StepSettings:
     """
 
     timestep: float
-    gravity: tuple[float, float] = (0.0, -STANDARD_GRAVITY)
+    gravity: tuple[float, ...] = (0.0, -STANDARD_GRAVITY)
     contact_distance: float = DEFAULT_TOLERANCES.contact_distance
     restitution_threshold: float = RESTITUTION_THRESHOLD
     baumgarte: float = BAUMGARTE
@@ -76,8 +77,9 @@ class StepSettings:
     def __post_init__(self) -> None:
         set_ = object.__setattr__
         set_(self, "timestep", positive_float(self.timestep, "timestep", _WHERE))
-        g = vector(self.gravity, "gravity", 2, _WHERE)
-        set_(self, "gravity", (float(g[0]), float(g[1])))
+        dim = 3 if np.ndim(self.gravity) == 1 and np.shape(self.gravity)[0] == 3 else 2
+        g = vector(self.gravity, "gravity", dim, _WHERE)
+        set_(self, "gravity", tuple(float(x) for x in g))
         for key in ("contact_distance", "restitution_threshold"):
             set_(self, key, nonnegative_float(getattr(self, key), key, _WHERE))
         set_(self, "baumgarte", finite_float(self.baumgarte, "baumgarte", _WHERE, low=0, high=1))

@@ -36,6 +36,7 @@ import numpy as np
 
 from contactmech.dynamics.detection import ContactSet
 from contactmech.dynamics.settings import StepSettings, solve_lcp
+from contactmech.dynamics.velocity_lcp import weighted
 
 __all__ = ["correction_lcp", "stabilize_positions"]
 
@@ -45,13 +46,14 @@ def correction_lcp(
 ) -> tuple[np.ndarray, np.ndarray]:
     """``(A (p, p), q (p,))`` of the correction LCP: ``A = J_n W J_nᵀ``, ``q = beta min(phi', 0)``.
 
-    ``inv_mass (n,)`` the diagonal of ``W``; ``jn (p, n)``; ``phi_predicted (p,)``.
+    ``inv_mass`` the diagonal ``(n,)`` of ``W`` or ``W (n, n)`` itself; ``jn (p, n)``;
+    ``phi_predicted (p,)``.
 
     >>> a, q = correction_lcp(np.ones(2), np.array([[0.0, 1.0]]), np.array([-0.01]), 0.2)
     >>> a.tolist(), q.round(12).tolist()
     ([[1.0]], [-0.002])
     """
-    a = (jn * inv_mass) @ jn.T
+    a = weighted(inv_mass, jn) @ jn.T
     return a + 0.0, beta * np.minimum(phi_predicted, 0.0) + 0.0
 
 

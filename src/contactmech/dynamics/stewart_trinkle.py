@@ -458,7 +458,7 @@ def _solve_island(
     n_bodies = len(poses)
     slots = -np.ones(n_bodies, dtype=int)
     slots[island.bodies] = np.arange(len(island.bodies))
-    sub = _subset(contacts, island.contacts)
+    sub = contacts.subset(island.contacts)
     jn, jt = contact_rows(sub, poses, slots, 3 * len(island.bodies))
     w = inv_mass[island.bodies].ravel()
     vn = jn @ twists[island.bodies].ravel()
@@ -561,13 +561,4 @@ def step(
         energy_guards=sum(s.energy_guard for s in solutions),
         correction=correction,
         bases={key: s.basis for key, s in zip(keys, solutions, strict=True) if s.basis is not None},
-    )
-
-
-def _subset(contacts: ContactSet, idx: np.ndarray) -> ContactSet:
-    return ContactSet(
-        *(
-            getattr(contacts, f)[idx]
-            for f in ("body_a", "body_b", "static", "point", "normal", "phi", "mu", "restitution")
-        )
     )

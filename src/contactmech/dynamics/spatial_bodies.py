@@ -1,0 +1,217 @@
+"""Rigid bodies and static geometry in space: shapes, mass properties, materials.
+
+A body's pose ``(x, y, z, qw, qx, qy, qz)`` is the world position of its centre of mass and
+its orientation (unit quaternion, scalar first); its twist ``(v, omega)`` holds the velocity
+of the centre of mass and the angular velocity, both in the world frame (design notes). Each
+shape is centred on its centre of mass with its principal axes along the body axes, so the
+body-frame inertia is diagonal. Mass properties of uniform solids of mass ``m``:
+
+* sphere of radius ``r``: ``I = 2 m r^2 / 5``;
+* box of full sizes ``(a, b, c)``: ``I = m diag(b^2 + c^2, a^2 + c^2, a^2 + b^2) / 12``;
+* cylinder of radius ``r`` and length ``L`` along ``z``: ``I_xx = I_yy = m (3 r^2 + L^2) / 12``,
+  ``I_zz = m r^2 / 2``;
+* capsule (a cylinder of radius ``r`` and length ``L`` along ``z`` capped by two hemispheres),
+  the masses split by volume, ``m_c`` the cylinder's and ``m_s`` the two hemispheres':
+  ``I_zz = m_c r^2 / 2 + 2 m_s r^2 / 5``, ``I_xx = I_yy = m_c (3 r^2 + L^2) / 12 + m_s (2 r^2
+  / 5 + L^2 / 4 + 3 L r / 8)`` (each hemisphere's centre of mass lies ``3 r / 8`` from its
+  flat face; parallel-axis theorem).
+
+Materials combine as in the plane (:mod:`.contact_law`: geometric-mean friction, maximum
+restitution).
+
+>>> body = SpatialBody("b", SpatialShape.box([0.1, 0.2, 0.3]), mass=12.0)
+>>> np.diag(body.inertia).round(12).tolist()
+[0.13, 0.1, 0.05]
+"""
+
+from __future__ import annotations
+
+import enum
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from contactmech.errors import InputError
+from contactmech.tolerances import DEFAULT_TOLERANCES
+from contactmech.validation import nonnegative_float, positive_float, vector
+
+__all__ = ["SpatialBody", "SpatialShape", "SpatialShapeType", "SpatialStatic"]
+
+
+class SpatialShapeType(enum.Enum):
+    """Kinds of geometry in space. ``PLANE`` is static only."""
+
+    SPHERE = "sphere"
+    BOX = "box"
+    CAPSULE = "capsule"
+    CYLINDER = "cylinder"
+    PLANE = "plane"
+
+
+@dataclass(frozen=True, eq=False)
+class SpatialShape:
+    """Body geometry about its centre of mass: ``type``, ``radius`` (sphere, capsule and
+    cylinder), ``size (3,)`` full box sizes, ``length`` (capsule and cylinder, along the body
+    ``z`` axis), ``inertia_per_mass (3,)`` the principal moments over the mass and
+    ``bounding_radius`` the radius of the smallest sphere about the centre holding it."""
+
+    type: SpatialShapeType
+    radius: float = 0.0
+    size: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    length: float = 0.0
+    inertia_per_mass: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    bounding_radius: float = 0.0
+
+    @classmethod
+    def sphere(cls, radius: Any, where: str = "") -> SpatialShape:
+        """A ball of ``radius > 0``."""
+        r = positive_float(radius, "radius", where)
+        k = 0.4 * r * r
+        return cls(SpatialShapeType.SPHERE, r, inertia_per_mass=np.full(3, k), bounding_radius=r)
+
+    @classmethod
+    def box(cls, size: Any, where: str = "") -> SpatialShape:
+        """A box of full sizes ``(a, b, c) > 0`` along the body axes."""
+        s = vector(size, "size", 3, where).copy()
+        if not (s > 0).all():
+            raise InputError("size", size, "every side must be > 0", where)
+        if s.min() <= DEFAULT_TOLERANCES.zero_length * max(1.0, float(s.max())):
+            raise InputError(
+                "size", size, "box has a side of zero length relative to the others", where
+            )
+        a, b, c = s * s
+        moments = np.array([b + c, a + c, a + b]) / 12.0
+        s.setflags(write=False)
+        return cls(
+            SpatialShapeType.BOX,
+            size=s,
+            inertia_per_mass=moments,
+            bounding_radius=0.5 * float(np.linalg.norm(s)),
+        )
+
+    @classmethod
+    def cylinder(cls, radius: Any, length: Any, where: str = "") -> SpatialShape:
+        """A solid cylinder of ``radius`` and ``length`` along the body ``z`` axis."""
+        r = positive_float(radius, "radius", where)
+        h = positive_float(length, "length", where)
+        side = (3 * r * r + h * h) / 12.0
+        return cls(
+            SpatialShapeType.CYLINDER,
+            r,
+            length=h,
+            inertia_per_mass=np.array([side, side, r * r / 2.0]),
+            bounding_radius=math.hypot(r, h / 2.0),
+        )
+
+    @classmethod
+    def capsule(cls, radius: Any, length: Any, where: str = "") -> SpatialShape:
+        """A capsule: the points within ``radius`` of the segment of ``length`` along ``z``."""
+        r = positive_float(radius, "radius", where)
+        h = positive_float(length, "length", where)
+        v_cyl, v_sph = math.pi * r * r * h, 4.0 / 3.0 * math.pi * r**3
+        mc, ms = v_cyl / (v_cyl + v_sph), v_sph / (v_cyl + v_sph)
+        izz = mc * r * r / 2.0 + ms * 0.4 * r * r
+        ixx = mc * (3 * r * r + h * h) / 12.0 + ms * (0.4 * r * r + h * h / 4.0 + 3.0 * h * r / 8.0)
+        return cls(
+            SpatialShapeType.CAPSULE,
+            r,
+            length=h,
+            inertia_per_mass=np.array([ixx, ixx, izz]),
+            bounding_radius=r + h / 2.0,
+        )
+
+
+@dataclass(frozen=True, eq=False)
+class SpatialBody:
+    """A rigid body in space.
+
+    ``position``/``velocity``/``angular_velocity`` ``(3,)`` world frame; ``orientation`` a
+    quaternion ``(w, x, y, z)`` (normalised here); ``force`` a constant world force at the
+    centre of mass; ``torque`` a constant world torque. ``inertia (3, 3)`` (body frame, about
+    the centre of mass) follows from the shape and the mass. Every error names the body and
+    the field.
+    """
+
+    name: str
+    shape: SpatialShape
+    mass: float
+    position: Any = (0.0, 0.0, 0.0)
+    orientation: Any = (1.0, 0.0, 0.0, 0.0)
+    velocity: Any = (0.0, 0.0, 0.0)
+    angular_velocity: Any = (0.0, 0.0, 0.0)
+    mu: float = 0.5
+    restitution: float = 0.0
+    force: Any = (0.0, 0.0, 0.0)
+    torque: Any = (0.0, 0.0, 0.0)
+    inertia: np.ndarray = field(default_factory=lambda: np.zeros((3, 3)), init=False)
+
+    def __post_init__(self) -> None:
+        where = f"body '{self.name}'"
+        set_ = object.__setattr__
+        if self.shape.type is SpatialShapeType.PLANE:
+            raise InputError("shape", "plane", "a plane is static geometry, not a body", where)
+        set_(self, "mass", positive_float(self.mass, "mass", where))
+        for key in ("position", "velocity", "angular_velocity", "force", "torque"):
+            set_(self, key, _frozen(vector(getattr(self, key), key, 3, where)))
+        q = vector(self.orientation, "orientation", 4, where)
+        norm = float(np.linalg.norm(q))
+        if norm <= DEFAULT_TOLERANCES.zero_length:
+            raise InputError("orientation", self.orientation, "must be a nonzero quaternion", where)
+        set_(self, "orientation", _frozen(q / norm))
+        set_(self, "mu", nonnegative_float(self.mu, "mu", where))
+        e = nonnegative_float(self.restitution, "restitution", where)
+        if e > 1.0:
+            raise InputError("restitution", self.restitution, "must be <= 1", where)
+        set_(self, "restitution", e)
+        set_(self, "inertia", _frozen(np.diag(self.mass * self.shape.inertia_per_mass)))
+
+    @property
+    def pose(self) -> np.ndarray:
+        """Initial pose ``(7,)``: position and quaternion."""
+        return np.concatenate([self.position, self.orientation])
+
+    @property
+    def twist(self) -> np.ndarray:
+        """Initial twist ``(6,)``: velocity and angular velocity (world frame)."""
+        return np.concatenate([self.velocity, self.angular_velocity])
+
+
+@dataclass(frozen=True, eq=False)
+class SpatialStatic:
+    """Immovable geometry in space: the half-space below a plane through ``point`` with unit
+    ``normal`` pointing into free space (``(x - point) . normal <= 0`` is solid)."""
+
+    type: SpatialShapeType
+    point: np.ndarray
+    normal: np.ndarray
+    mu: float = 0.5
+    restitution: float = 0.0
+
+    @classmethod
+    def plane(
+        cls,
+        point: Any = (0.0, 0.0, 0.0),
+        normal: Any = (0.0, 0.0, 1.0),
+        mu: Any = 0.5,
+        restitution: Any = 0.0,
+        where: str = "",
+    ) -> SpatialStatic:
+        """The half-space below the plane through ``point`` with outward ``normal``."""
+        p = vector(point, "point", 3, where)
+        n = vector(normal, "normal", 3, where)
+        length = float(np.linalg.norm(n))
+        if length <= DEFAULT_TOLERANCES.zero_length:
+            raise InputError("normal", normal, "must be nonzero", where)
+        e = nonnegative_float(restitution, "restitution", where)
+        if e > 1.0:
+            raise InputError("restitution", restitution, "must be <= 1", where)
+        m = nonnegative_float(mu, "mu", where)
+        return cls(SpatialShapeType.PLANE, _frozen(p), _frozen(n / length), m, e)
+
+
+def _frozen(a: np.ndarray) -> np.ndarray:
+    out = np.array(a, dtype=float)
+    out.setflags(write=False)
+    return out

@@ -1,0 +1,358 @@
+"""Narrow phase in space: contact points, normals and signed distances of shape pairs.
+
+Each function returns rows ``(point (3,), normal (3,), phi)`` for one pair, with the normal
+pointing *into the first body* of the pair (the direction the contact pushes it; design
+notes) and ``phi`` the signed distance along it (``< 0`` penetrating). Only points with
+``phi < reach`` are returned (``reach`` = contact distance plus the speculative margins).
+:data:`PAIRS` maps a pair of shape types to its function; a pair missing from it is refused
+when the scene is built (:func:`check_pairs`), never skipped silently.
+
+Manifolds: a box or cylinder resting on a face touches along a polygon; its corners (at most
+four, :func:`reduce_manifold`) are the contacts, so boxes rest flat without rocking.
+
+* shape–plane: the shape's support points below ``reach``: a sphere's lowest point, a
+  box's vertices, a capsule's two end spheres, a cylinder's deepest rim point per cap and
+  four rim points per cap (its flat face);
+* sphere–sphere and sphere–box: the closest points (inside a box, the nearest face);
+* box–box: separating axes (3 + 3 face normals, 9 edge cross products; Gottschalk, Lin and
+  Manocha 1996). A face axis clips the incident face of the other box against the
+  reference face's side planes (Sutherland–Hodgman); an edge axis gives one contact at the
+  closest points of the two support edges. Face axes are preferred unless an edge axis
+  separates more by a relative ``5 %`` (plus ``1e-4`` of the box size; as Box2D and ODE
+  do, to keep manifolds stable).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import numpy as np
+
+from contactmech.dynamics.spatial_bodies import SpatialShape, SpatialShapeType
+from contactmech.errors import InputError
+
+__all__ = ["PAIRS", "Placed3", "check_pairs", "collide_pair", "reduce_manifold", "shape_plane"]
+
+Rows = list[tuple[np.ndarray, np.ndarray, float]]
+
+#: Rim points per cylinder cap tested against a plane (besides the deepest one).
+RIM_POINTS = 4
+#: An edge axis beats the best face axis only when it separates more by this fraction.
+EDGE_PREFERENCE = 0.05
+
+_BOX_CORNERS = np.array(
+    [[sx, sy, sz] for sx in (-1.0, 1.0) for sy in (-1.0, 1.0) for sz in (-1.0, 1.0)]
+)
+
+
+class Placed3:
+    """A shape at a pose: ``center (3,)``, rotation ``R (3, 3)`` (body to world), ``shape``."""
+
+    __slots__ = ("R", "center", "shape")
+
+    def __init__(self, shape: SpatialShape, center: np.ndarray, R: np.ndarray) -> None:
+        self.shape, self.center, self.R = shape, center, R
+
+    def axis(self) -> np.ndarray:
+        """The body ``z`` axis in the world (capsules and cylinders)."""
+        return self.R[:, 2]
+
+    def corners(self) -> np.ndarray:
+        """Box vertices ``(8, 3)`` in the world."""
+        return self.center + (_BOX_CORNERS * (0.5 * self.shape.size)) @ self.R.T
+
+
+def reduce_manifold(rows: Rows, keep: int = 4) -> Rows:
+    """At most ``keep`` rows of one contact patch: the deepest, the farthest from it, then
+    the points that enlarge the polygon the most (area), so the support is kept.
+
+    >>> rows = [(np.array([x, y, 0.0]), np.array([0, 0, 1.0]), -0.001 * (x + y))
+    ...         for x in (0.0, 0.5, 1.0) for y in (0.0, 0.5, 1.0)]
+    >>> sorted((float(p[0]), float(p[1])) for p, _, _ in reduce_manifold(rows))
+    [(0.0, 0.0), (0.0, 1.0), (1.0, 0.0), (1.0, 1.0)]
+    """
+    if len(rows) <= keep:
+        return rows
+    pts = np.array([r[0] for r in rows])
+    phi = np.array([r[2] for r in rows])
+    chosen = [int(np.argmin(phi))]
+    chosen.append(int(np.argmax(np.linalg.norm(pts - pts[chosen[0]], axis=1))))
+    n = rows[chosen[0]][1]
+    while len(chosen) < keep:
+        best, gain = -1, 0.0
+        for i in range(len(rows)):
+            if i in chosen:
+                continue
+            area = _polygon_area(pts[[*chosen, i]], n)
+            if area > gain + 1e-300:
+                best, gain = i, area
+        if best < 0:
+            break
+        chosen.append(best)
+    return [rows[i] for i in chosen]
+
+
+def _polygon_area(points: np.ndarray, normal: np.ndarray) -> float:
+    """Area of the convex hull of ``points (m, 3)`` projected on the plane of ``normal``."""
+    u = np.cross(normal, [1.0, 0.0, 0.0])
+    if np.linalg.norm(u) < 0.5:
+        u = np.cross(normal, [0.0, 1.0, 0.0])
+    u /= np.linalg.norm(u)
+    v = np.cross(normal, u)
+    p2 = np.column_stack([points @ u, points @ v])
+    c = p2.mean(axis=0)
+    order = np.argsort(np.arctan2(p2[:, 1] - c[1], p2[:, 0] - c[0]))
+    q = p2[order]
+    x, y = q[:, 0], q[:, 1]
+    return 0.5 * abs(float(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1))))
+
+
+def shape_plane(body: Placed3, point: np.ndarray, normal: np.ndarray, reach: float) -> Rows:
+    """Contacts of a placed shape with the half-space below the plane (``normal`` outward)."""
+    shape, c = body.shape, body.center
+    kind = shape.type
+    cand: list[tuple[np.ndarray, float]] = []
+    if kind is SpatialShapeType.SPHERE:
+        cand.append((c - shape.radius * normal, float(normal @ (c - point)) - shape.radius))
+    elif kind is SpatialShapeType.BOX:
+        for v in body.corners():
+            cand.append((v, float(normal @ (v - point))))
+    elif kind is SpatialShapeType.CAPSULE:
+        a = body.axis() * (0.5 * shape.length)
+        for e in (c - a, c + a):
+            cand.append((e - shape.radius * normal, float(normal @ (e - point)) - shape.radius))
+    elif kind is SpatialShapeType.CYLINDER:
+        a = body.axis()
+        radial = -(normal - (normal @ a) * a)
+        b1, b2 = body.R[:, 0], body.R[:, 1]
+        for e in (c - 0.5 * shape.length * a, c + 0.5 * shape.length * a):
+            rims = [
+                e + shape.radius * (np.cos(t) * b1 + np.sin(t) * b2)
+                for t in 2.0 * np.pi * np.arange(RIM_POINTS) / RIM_POINTS
+            ]
+            size = float(np.linalg.norm(radial))
+            if size > 1e-9:
+                rims.append(e + shape.radius * radial / size)
+            for p in rims:
+                cand.append((p, float(normal @ (p - point))))
+    else:  # pragma: no cover - PLANE bodies are refused by SpatialBody
+        raise AssertionError(kind)
+    rows = [(p, normal, phi) for p, phi in cand if phi < reach]
+    return reduce_manifold(_dedupe(rows))
+
+
+def _dedupe(rows: Rows) -> Rows:
+    """Drop rows whose point repeats an earlier one (to rounding)."""
+    out: Rows = []
+    for r in rows:
+        if all(np.abs(r[0] - s[0]).max() > 1e-12 * (1.0 + np.abs(r[0]).max()) for s in out):
+            out.append(r)
+    return out
+
+
+def sphere_sphere(a: Placed3, b: Placed3, reach: float) -> Rows:
+    """Two balls: normal from ``b``'s centre to ``a``'s, point on ``b``'s surface."""
+    d = a.center - b.center
+    dist = float(np.linalg.norm(d))
+    phi = dist - a.shape.radius - b.shape.radius
+    if phi >= reach:
+        return []
+    n = d / dist if dist > 0 else np.array([0.0, 0.0, 1.0])
+    return [(b.center + b.shape.radius * n, n, phi)]
+
+
+def sphere_box(a: Placed3, b: Placed3, reach: float) -> Rows:
+    """A ball ``a`` and a box ``b``: the box point closest to the centre (or, from inside,
+    the nearest face); the normal points into the ball."""
+    half = 0.5 * b.shape.size
+    local = b.R.T @ (a.center - b.center)
+    closest = np.clip(local, -half, half)
+    d = local - closest
+    dist = float(np.linalg.norm(d))
+    if dist > 0.0:
+        n_local, phi = d / dist, dist - a.shape.radius
+    else:  # centre inside the box: leave through the nearest face
+        gaps = half - np.abs(local)
+        i = int(np.argmin(gaps))
+        n_local = np.zeros(3)
+        n_local[i] = 1.0 if local[i] >= 0 else -1.0
+        closest = local.copy()
+        closest[i] = half[i] * n_local[i]
+        phi = -float(gaps[i]) - a.shape.radius
+    if phi >= reach:
+        return []
+    return [(b.center + b.R @ closest, b.R @ n_local, phi)]
+
+
+def box_box(a: Placed3, b: Placed3, reach: float) -> Rows:
+    """Two boxes by separating axes (module docstring); normals point into ``a``."""
+    ha, hb = 0.5 * a.shape.size, 0.5 * b.shape.size
+    t = b.center - a.center
+    best_face: tuple[float, int, np.ndarray] | None = None
+    for k in range(6):
+        axis = a.R[:, k] if k < 3 else b.R[:, k - 3]
+        sep = _separation(axis, t, a.R, ha, b.R, hb)
+        if best_face is None or sep > best_face[0]:
+            best_face = (sep, k, axis)
+    assert best_face is not None
+    best_edge: tuple[float, int, int, np.ndarray] | None = None
+    for i in range(3):
+        for j in range(3):
+            axis = np.cross(a.R[:, i], b.R[:, j])
+            size = float(np.linalg.norm(axis))
+            if size < 1e-6:
+                continue
+            axis = axis / size
+            sep = _separation(axis, t, a.R, ha, b.R, hb)
+            if best_edge is None or sep > best_edge[0]:
+                best_edge = (sep, i, j, axis)
+    face_sep = best_face[0]
+    if face_sep >= reach:
+        return []
+    scale = max(float(ha.max()), float(hb.max()))
+    if (
+        best_edge is not None
+        and best_edge[0] > face_sep + EDGE_PREFERENCE * abs(face_sep) + 1e-4 * scale
+    ):
+        if best_edge[0] >= reach:
+            return []
+        return _edge_contact(a, b, ha, hb, t, best_edge)
+    _, k, axis = best_face
+    if k < 3:  # reference face on a, incident face on b: normal into a is -n_ref
+        n_ref = axis if axis @ t > 0 else -axis
+        rows = _clip_faces(a, ha, k, n_ref, b, hb, reach)
+        return [(p, -n_ref, phi) for p, _, phi in rows]
+    n_ref = axis if axis @ t < 0 else -axis  # b's face towards a
+    return _clip_faces(b, hb, k - 3, n_ref, a, ha, reach)
+
+
+def _separation(
+    axis: np.ndarray, t: np.ndarray, ra: np.ndarray, ha: np.ndarray, rb: np.ndarray, hb: np.ndarray
+) -> float:
+    """Gap of the two boxes' projections on a unit ``axis`` (``< 0`` overlapping)."""
+    return float(abs(axis @ t) - np.abs(axis @ ra) @ ha - np.abs(axis @ rb) @ hb)
+
+
+def _clip_faces(
+    ref: Placed3,
+    h_ref: np.ndarray,
+    k: int,
+    n_ref: np.ndarray,
+    inc: Placed3,
+    h_inc: np.ndarray,
+    reach: float,
+) -> Rows:
+    """Points of ``inc``'s incident face clipped to ``ref``'s face ``k`` (outward ``n_ref``);
+    rows are on ``inc`` with ``phi`` their height above the reference face and the normal
+    ``n_ref`` (into ``inc``)."""
+    face_center = ref.center + n_ref * h_ref[k]
+    # incident face: the face of inc most anti-parallel to n_ref
+    dots = inc.R.T @ n_ref
+    j = int(np.argmax(np.abs(dots)))
+    sign = -1.0 if dots[j] > 0 else 1.0
+    u, v = [m for m in range(3) if m != j]
+    center = inc.center + sign * h_inc[j] * inc.R[:, j]
+    poly = [
+        center + su * h_inc[u] * inc.R[:, u] + sv * h_inc[v] * inc.R[:, v]
+        for su, sv in ((-1, -1), (1, -1), (1, 1), (-1, 1))
+    ]
+    for m in range(3):
+        if m == k:
+            continue
+        side = ref.R[:, m]
+        for s in (1.0, -1.0):
+            poly = _clip(poly, s * side, float(s * side @ ref.center) + h_ref[m])
+            if not poly:
+                return []
+    rows = []
+    for p in poly:
+        phi = float(n_ref @ (p - face_center))
+        if phi < reach:
+            rows.append((p, n_ref, phi))
+    return reduce_manifold(_dedupe(rows))
+
+
+def _clip(poly: list[np.ndarray], n: np.ndarray, offset: float) -> list[np.ndarray]:
+    """Sutherland–Hodgman: the part of a polygon with ``n . x <= offset``."""
+    out: list[np.ndarray] = []
+    for i, p in enumerate(poly):
+        q = poly[(i + 1) % len(poly)]
+        dp, dq = float(n @ p) - offset, float(n @ q) - offset
+        if dp <= 0:
+            out.append(p)
+        if (dp < 0 < dq) or (dq < 0 < dp):
+            out.append(p + (q - p) * (dp / (dp - dq)))
+    return out
+
+
+def _edge_contact(
+    a: Placed3,
+    b: Placed3,
+    ha: np.ndarray,
+    hb: np.ndarray,
+    t: np.ndarray,
+    edge: tuple[float, int, int, np.ndarray],
+) -> Rows:
+    """One contact at the closest points of the support edges along the axis."""
+    sep, i, j, axis = edge
+    if axis @ t < 0:
+        axis = -axis  # from a towards b
+    pa = a.center + a.R @ (np.sign(a.R.T @ axis) * ha * (np.arange(3) != i))
+    pb = b.center + b.R @ (-np.sign(b.R.T @ axis) * hb * (np.arange(3) != j))
+    da, db = a.R[:, i], b.R[:, j]
+    # closest points of the lines pa + s da, pb + r db
+    w = pa - pb
+    aa, bb, cc, dd, ee = da @ da, da @ db, db @ db, da @ w, db @ w
+    den = aa * cc - bb * bb
+    s = (bb * ee - cc * dd) / den if den > 1e-12 else 0.0
+    r = (aa * ee - bb * dd) / den if den > 1e-12 else 0.0
+    s = float(np.clip(s, -ha[i], ha[i]))
+    r = float(np.clip(r, -hb[j], hb[j]))
+    point = 0.5 * ((pa + s * da) + (pb + r * db))
+    return [(point, -axis, sep)]
+
+
+def _swap(
+    fn: Callable[[Placed3, Placed3, float], Rows],
+) -> Callable[[Placed3, Placed3, float], Rows]:
+    """The pair function with the bodies exchanged: normals flipped, points kept."""
+
+    def swapped(a: Placed3, b: Placed3, reach: float) -> Rows:
+        return [(p, -n, phi) for p, n, phi in fn(b, a, reach)]
+
+    return swapped
+
+
+S, B = SpatialShapeType.SPHERE, SpatialShapeType.BOX
+#: ``(type of a, type of b) -> rows`` for body pairs (normals into ``a``).
+PAIRS: dict[
+    tuple[SpatialShapeType, SpatialShapeType], Callable[[Placed3, Placed3, float], Rows]
+] = {
+    (S, S): sphere_sphere,
+    (S, B): sphere_box,
+    (B, S): _swap(sphere_box),
+    (B, B): box_box,
+}
+
+
+def collide_pair(a: Placed3, b: Placed3, reach: float) -> Rows:
+    """Contacts of two placed bodies (normals into ``a``) from :data:`PAIRS`."""
+    return PAIRS[(a.shape.type, b.shape.type)](a, b, reach)
+
+
+def check_pairs(names: list[str], shapes: list[SpatialShape], where: str = "scene") -> None:
+    """Refuse a scene whose dynamic bodies include a pair of shapes without a narrow phase.
+
+    Every shape meets planes; body pairs need an entry of :data:`PAIRS`."""
+    for i in range(len(shapes)):
+        for j in range(i + 1, len(shapes)):
+            pair = (shapes[i].type, shapes[j].type)
+            if pair not in PAIRS:
+                raise InputError(
+                    "shape",
+                    f"{pair[0].value} and {pair[1].value}",
+                    f"bodies '{names[i]}' and '{names[j]}': contact between these shapes is not "
+                    "modelled in 3-D (supported body pairs: sphere-sphere, sphere-box, box-box; "
+                    "every shape meets planes)",
+                    where,
+                )

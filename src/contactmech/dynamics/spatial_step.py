@@ -1,0 +1,314 @@
+"""The Stewart–Trinkle step in space: the planar step's stages with spatial bodies.
+
+The stages are those of :func:`contactmech.dynamics.stewart_trinkle.step` (Algorithm 1 of
+the notes, §2.4.2, with the errata), and the island LCP, its solve, energy guard and
+impulses are the same code (:mod:`.velocity_lcp`); only the coordinates differ:
+
+1. :func:`free_velocity`: ``v* = v + h (g + f / m)``; the angular velocity by the implicit
+   midpoint rule of Euler's equations (:mod:`.euler_equations`), which keeps a free body's
+   energy and ``|L|``; the world inverse inertia ``W = diag(I / m, R I^-1 R^T)`` per body;
+2. :func:`detect`: contacts with a speculative margin ``h (|v| + |omega| r)`` per body
+   (bounding spheres pair the bodies; :mod:`.spatial_collision` gives the manifolds);
+3. islands (:func:`~.stewart_trinkle.contact_islands`) and one LCP per island with the
+   contact rows ``(n, r x n)`` and, per friction direction ``t_j`` of the pyramid of ``d``
+   edges, ``(t_j, r x t_j)`` (:func:`contact_rows`);
+4. :func:`integrate`: ``x+ = x + h v+`` and ``q+ = exp(h omega+ / 2) q`` (semi-implicit);
+5. position post-stabilisation of contacts that started penetrating (the correction LCP of
+   :mod:`.stabilization`), its rotation part applied by the exponential map.
+
+Friction is the inscribed pyramid of ``friction_edges`` directions (default 8): a slope
+along an edge has the exact stick threshold ``mu``, one halfway between two edges
+``mu cos(pi / d)`` (the polygon's inradius).
+
+Impulses are reported per contact as ``(c_n, f_t1, f_t2)`` (N s) in the contact frame
+``(n, t1, t2)`` of :func:`contactmech.spatial.spatial_tangents`.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from contactmech.dynamics.contact_law import combine_friction, combine_restitution
+from contactmech.dynamics.detection import ContactSet
+from contactmech.dynamics.euler_equations import midpoint_rotation, rotate
+from contactmech.dynamics.settings import StepSettings, solve_lcp
+from contactmech.dynamics.spatial_bodies import SpatialBody, SpatialStatic
+from contactmech.dynamics.spatial_collision import Placed3, collide_pair, shape_plane
+from contactmech.dynamics.stabilization import correction_lcp
+from contactmech.dynamics.stewart_trinkle import (
+    IslandKey,
+    StepResult,
+    contact_islands,
+    contact_modes,
+    island_key,
+)
+from contactmech.dynamics.velocity_lcp import (
+    friction_directions,
+    solve_island_lcp,
+    weighted,
+)
+from contactmech.spatial import quaternion_to_matrix, spatial_tangents
+
+__all__ = [
+    "DEFAULT_FRICTION_EDGES",
+    "SpatialState",
+    "contact_rows",
+    "detect",
+    "free_velocity",
+    "integrate",
+    "spatial_step",
+]
+
+#: Edges of the friction pyramid unless the scene says otherwise.
+DEFAULT_FRICTION_EDGES = 8
+
+
+@dataclass(frozen=True, eq=False)
+class SpatialState:
+    """Per-body quantities of one step start: rotations ``R (B, 3, 3)``, world inverse
+    inertias ``inv_inertia (B, 3, 3)`` and inverse masses ``inv_mass (B,)``."""
+
+    R: np.ndarray
+    inv_inertia: np.ndarray
+    inv_mass: np.ndarray
+
+    @classmethod
+    def at(cls, bodies: Sequence[SpatialBody], poses: np.ndarray) -> SpatialState:
+        rot = np.array([quaternion_to_matrix(p[3:]) for p in poses]).reshape(-1, 3, 3)
+        inv_body = [np.diag(1.0 / np.diag(b.inertia)) for b in bodies]
+        inv_world = np.array([r @ i @ r.T for r, i in zip(rot, inv_body, strict=True)])
+        inv_mass = np.array([1.0 / b.mass for b in bodies])
+        return cls(rot, inv_world.reshape(-1, 3, 3), inv_mass)
+
+    def block(self, bodies: np.ndarray) -> np.ndarray:
+        """The inverse mass matrix ``W (6 b, 6 b)`` of the listed bodies."""
+        w = np.zeros((6 * len(bodies), 6 * len(bodies)))
+        for s, i in enumerate(bodies.tolist()):
+            w[6 * s : 6 * s + 3, 6 * s : 6 * s + 3] = self.inv_mass[i] * np.eye(3)
+            w[6 * s + 3 : 6 * s + 6, 6 * s + 3 : 6 * s + 6] = self.inv_inertia[i]
+        return w
+
+
+def free_velocity(
+    bodies: Sequence[SpatialBody],
+    gravity: np.ndarray,
+    h: float,
+    state: SpatialState,
+    twists: np.ndarray,
+) -> np.ndarray:
+    """``v* (B, 6)``: gravity and applied forces on ``v``, Euler's equations on ``omega``
+    (implicit midpoint in the body frame, :func:`~.euler_equations.midpoint_rotation`)."""
+    out = np.empty_like(twists)
+    for i, b in enumerate(bodies):
+        out[i, :3] = twists[i, :3] + h * (gravity + b.force / b.mass)
+        R = state.R[i]
+        omega_body = midpoint_rotation(b.inertia, R.T @ twists[i, 3:], R.T @ b.torque, h)
+        out[i, 3:] = R @ omega_body
+    return out
+
+
+def detect(
+    bodies: Sequence[SpatialBody],
+    statics: Sequence[SpatialStatic],
+    state: SpatialState,
+    poses: np.ndarray,
+    margins: np.ndarray,
+    contact_distance: float,
+) -> ContactSet:
+    """Every contact at ``poses (B, 7)`` within ``contact_distance`` plus the margins."""
+    placed = [Placed3(b.shape, p[:3], r) for b, p, r in zip(bodies, poses, state.R, strict=True)]
+    rows: list[tuple[int, int, int, np.ndarray, np.ndarray, float, float, float]] = []
+    for i, (body, pb) in enumerate(zip(bodies, placed, strict=True)):
+        for s, geo in enumerate(statics):
+            reach = contact_distance + margins[i]
+            for p, n, phi in shape_plane(pb, geo.point, geo.normal, reach):
+                mu = combine_friction(body.mu, geo.mu)
+                e = combine_restitution(body.restitution, geo.restitution)
+                rows.append((i, -1, s, p, n, phi, mu, e))
+    for i in range(len(bodies)):
+        for j in range(i + 1, len(bodies)):
+            reach = contact_distance + margins[i] + margins[j]
+            gap = np.linalg.norm(placed[i].center - placed[j].center)
+            bound = bodies[i].shape.bounding_radius + bodies[j].shape.bounding_radius
+            if gap - bound >= reach:
+                continue
+            mu = combine_friction(bodies[i].mu, bodies[j].mu)
+            e = combine_restitution(bodies[i].restitution, bodies[j].restitution)
+            for p, n, phi in collide_pair(placed[i], placed[j], reach):
+                rows.append((i, j, -1, p, n, phi, mu, e))
+    if not rows:
+        return ContactSet.empty(dim=3)
+    cols = list(zip(*rows, strict=True))
+    return ContactSet(
+        np.array(cols[0], dtype=int),
+        np.array(cols[1], dtype=int),
+        np.array(cols[2], dtype=int),
+        np.array(cols[3], dtype=float).reshape(-1, 3),
+        np.array(cols[4], dtype=float).reshape(-1, 3),
+        np.array(cols[5], dtype=float),
+        np.array(cols[6], dtype=float),
+        np.array(cols[7], dtype=float),
+    )
+
+
+def contact_rows(
+    contacts: ContactSet, poses: np.ndarray, slots: np.ndarray, n_dof: int, edges: int
+) -> tuple[np.ndarray, np.ndarray]:
+    """Normal rows ``J_n (K, n_dof)`` and direction rows ``J_d (K, d, n_dof)``.
+
+    Body ``i`` occupies entries ``6 slot .. 6 slot + 5`` (``slots (B,)``); body ``a`` of a
+    contact gets ``(u, r_a x u)`` for each axis ``u`` (the normal, then the pyramid's
+    directions ``t_j = cos(2 pi j / d) t1 + sin(2 pi j / d) t2``), body ``b`` ``(-u, r_b x -u)``.
+    """
+    k = len(contacts)
+    n = contacts.normal
+    t1, t2 = spatial_tangents(n) if k else (np.zeros((0, 3)), np.zeros((0, 3)))
+    coeffs = friction_directions(3, edges)  # (d, 2)
+    dirs = coeffs[None, :, 0, None] * t1[:, None, :] + coeffs[None, :, 1, None] * t2[:, None, :]
+    axes = np.concatenate([n[:, None, :], dirs], axis=1)  # (K, 1 + d, 3)
+    rows = np.zeros((k, 1 + len(coeffs), n_dof))
+    for c in range(k):
+        for body, sign in ((contacts.body_a[c], 1.0), (contacts.body_b[c], -1.0)):
+            if body < 0 or slots[body] < 0:
+                continue
+            r = contacts.point[c] - poses[body, :3]
+            col = 6 * slots[body]
+            u = sign * axes[c]
+            rows[c, :, col : col + 3] = u
+            rows[c, :, col + 3 : col + 6] = u @ _skew(r).T  # r x u, row by row
+    return rows[:, 0] + 0.0, rows[:, 1:] + 0.0
+
+
+def _skew(v: np.ndarray) -> np.ndarray:
+    """``[v]x (3, 3)`` with ``[v]x u = v x u``."""
+    return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
+
+
+def integrate(poses: np.ndarray, twists: np.ndarray, h: float) -> np.ndarray:
+    """``x+ = x + h v+``, ``q+ = exp(h omega+ / 2) q`` (``(B, 7)``)."""
+    out = poses.copy()
+    out[:, :3] += h * twists[:, :3]
+    for i in range(len(poses)):
+        out[i, 3:] = rotate(poses[i, 3:], twists[i, 3:], h)
+    return out
+
+
+def _net(impulses: np.ndarray, edges: int) -> np.ndarray:
+    """``(c_n, f_t1, f_t2)`` ``(K, 3)`` from ``(c_n, beta_1 .. beta_d)``."""
+    coeffs = friction_directions(3, edges)
+    return np.column_stack([impulses[:, 0], impulses[:, 1:] @ coeffs])
+
+
+def spatial_step(
+    bodies: Sequence[SpatialBody],
+    statics: Sequence[SpatialStatic],
+    settings: StepSettings,
+    poses: np.ndarray,
+    twists: np.ndarray,
+    friction_edges: int = DEFAULT_FRICTION_EDGES,
+    warm_start: Mapping[IslandKey, np.ndarray] | None = None,
+) -> StepResult:
+    """Advance ``poses (B, 7)`` and ``twists (B, 6)`` by one step (module docstring).
+
+    ``settings.gravity`` must be 3-D. Returns the planar step's
+    :class:`~.stewart_trinkle.StepResult` with spatial arrays (``poses (B, 7)``, ``twists
+    (B, 6)``, ``impulses (K, 3)``, ``correction (B, 6)``: translation and rotation vector).
+    """
+    h = settings.timestep
+    warm = {} if warm_start is None else warm_start
+    gravity = np.asarray(settings.gravity, dtype=float)
+    state = SpatialState.at(bodies, poses)
+    v_star = free_velocity(bodies, gravity, h, state, twists)
+    radii = np.array([b.shape.bounding_radius for b in bodies])
+    speed = np.maximum(np.linalg.norm(twists[:, :3], axis=1), np.linalg.norm(v_star[:, :3], axis=1))
+    spin = np.maximum(np.linalg.norm(twists[:, 3:], axis=1), np.linalg.norm(v_star[:, 3:], axis=1))
+    margins = h * (speed + spin * radii)
+    contacts = detect(bodies, statics, state, poses, margins, settings.contact_distance)
+    islands = contact_islands(len(bodies), contacts)
+    v_new = v_star.copy()
+    correction = np.zeros((len(bodies), 6))
+    impulses = np.zeros((len(contacts), 3))
+    sliding = np.zeros(len(contacts), dtype=bool)
+    failures: list[str] = []
+    bases: dict[IslandKey, np.ndarray] = {}
+    size = iterations = guards = 0
+    for island in islands:
+        key = island_key(contacts, island)
+        slots = -np.ones(len(bodies), dtype=int)
+        slots[island.bodies] = np.arange(len(island.bodies))
+        sub = contacts.subset(island.contacts)
+        jn, jd = contact_rows(sub, poses, slots, 6 * len(island.bodies), friction_edges)
+        w = state.block(island.bodies)
+        vs = v_star[island.bodies].ravel()
+        vn = jn @ twists[island.bodies].ravel()
+        answer = solve_island_lcp(
+            w, vs, vn, jn, jd, sub.phi, sub.mu, sub.restitution, settings, warm.get(key)
+        )
+        size = max(size, answer.size)
+        iterations += answer.iterations
+        guards += answer.energy_guard
+        if answer.z is None:
+            failures.append(answer.failure)
+            v_new[island.bodies] = 0.0
+            continue
+        if answer.basis is not None:
+            bases[key] = answer.basis
+        v_island = answer.twists
+        v_new[island.bodies] = v_island.reshape(-1, 6)
+        impulses[island.contacts] = _net(answer.impulses, friction_edges)
+        sliding[island.contacts] = answer.sliding
+        failure = _stabilize(w, jn, sub.phi, v_island, settings, correction, island.bodies)
+        if failure:
+            failures.append(failure)
+    new_poses = integrate(poses, v_new, h)
+    for i in np.flatnonzero(np.abs(correction).max(axis=1) > 0.0):
+        new_poses[i, :3] += correction[i, :3]
+        new_poses[i, 3:] = rotate(new_poses[i, 3:], correction[i, 3:], 1.0)
+    return StepResult(
+        poses=new_poses,
+        twists=v_new,
+        contacts=contacts,
+        impulses=impulses,
+        modes=contact_modes(impulses, sliding),
+        lcp_failures=len(failures),
+        messages=tuple(failures),
+        islands=len(islands),
+        lcp_size=size,
+        lcp_iterations=iterations,
+        energy_guards=guards,
+        correction=correction,
+        bases=bases,
+    )
+
+
+def _stabilize(
+    w: np.ndarray,
+    jn: np.ndarray,
+    phi: np.ndarray,
+    v_island: np.ndarray,
+    settings: StepSettings,
+    correction: np.ndarray,
+    bodies: np.ndarray,
+) -> str:
+    """The position correction of :mod:`.stabilization` for one island (into ``correction``);
+    a failure message or ``""``."""
+    pen = phi < 0.0
+    if not pen.any():
+        return ""
+    rows = jn[pen]
+    predicted = phi[pen] + settings.timestep * (rows @ v_island)
+    if not (predicted < 0.0).any():
+        return ""
+    a, q = correction_lcp(w, rows, predicted, settings.baumgarte)
+    result = solve_lcp(settings, a, q)
+    if not result.success:
+        return (
+            f"position-correction LCP of {len(q)} unknowns failed "
+            f"({result.status.value}: {result.message}); island not corrected"
+        )
+    dq = weighted(w, rows).T @ np.asarray(result.z, dtype=float)
+    correction[bodies] = dq.reshape(-1, 6)
+    return ""
