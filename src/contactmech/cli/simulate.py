@@ -51,6 +51,7 @@ from contactmech.dynamics.simulate import (
     simulate,
     step_count,
 )
+from contactmech.dynamics.spatial_simulate import SpatialScene
 from contactmech.errors import InputError
 from contactmech.files.scene_file import load_scene
 from contactmech.validation import nonnegative_float
@@ -66,6 +67,8 @@ __all__ = [
 ]
 
 _FIELDS = ("x", "y", "theta", "vx", "vy", "omega")
+#: The columns per body of a 3-D run: position, quaternion, velocity, angular velocity.
+_FIELDS_3D = ("x", "y", "z", "qw", "qx", "qy", "qz", "vx", "vy", "vz", "wx", "wy", "wz")
 
 #: The progress bar appears once a run has taken this long (s).
 PROGRESS_AFTER = 1.5
@@ -159,26 +162,31 @@ def robot_summary(traj: Trajectory) -> dict[str, dict[str, Any]]:
     return out
 
 
-def csv_header(names: tuple[str, ...], joints: dict[str, int] | None = None) -> list[str]:
-    """``t`` then ``<name>.x, <name>.y, <name>.theta, <name>.vx, <name>.vy, <name>.omega``,
-    then per arm (``joints``: name -> joint count) ``<arm>.q1 ..`` and ``<arm>.qd1 ..``."""
+def csv_header(
+    names: tuple[str, ...], joints: dict[str, int] | None = None, dimension: int = 2
+) -> list[str]:
+    """``t`` then ``<name>.x, <name>.y, <name>.theta, <name>.vx, <name>.vy, <name>.omega``
+    (in 3-D ``<name>.x, .y, .z, .qw, .qx, .qy, .qz, .vx, .vy, .vz, .wx, .wy, .wz``), then per
+    arm (``joints``: name -> joint count) ``<arm>.q1 ..`` and ``<arm>.qd1 ..``."""
+    fields = _FIELDS_3D if dimension == 3 else _FIELDS
     arms = [
         f"{arm}.{kind}{j + 1}"
         for arm, n in (joints or {}).items()
         for kind in ("q", "qd")
         for j in range(n)
     ]
-    return ["t"] + [f"{name}.{f}" for name in names for f in _FIELDS] + arms
+    return ["t"] + [f"{name}.{f}" for name in names for f in fields] + arms
 
 
 def write_csv(traj: Trajectory, path: str | Path) -> Path:
     """Write one row per sample (``t = 0`` and after every step)."""
     p = ensure_parent(path)
-    states = np.concatenate([traj.poses, traj.twists], axis=2)  # (T, B, 6)
+    states = np.concatenate([traj.poses, traj.twists], axis=2)  # (T, B, 6) or (T, B, 13)
     arms = [a for rt in traj.robots.values() for a in (rt.q, rt.qd)]
     table = np.column_stack([traj.times, states.reshape(len(traj.times), -1), *arms])
     joints = {name: rt.q.shape[1] for name, rt in traj.robots.items()}
-    header = ",".join(csv_header(traj.names, joints))
+    dimension = 3 if traj.poses.shape[-1] == 7 else 2
+    header = ",".join(csv_header(traj.names, joints, dimension))
     np.savetxt(p, table, delimiter=",", header=header, comments="", fmt="%.12g")
     return p
 
@@ -203,6 +211,8 @@ def format_explanation(rows: list[dict[str, Any]]) -> str:
 
 def format_final_states(traj: Trajectory) -> str:
     """The text table of ``contactmech simulate``: each body's and arm's final state."""
+    if traj.poses.shape[-1] == 7:
+        return _format_final_states_3d(traj)
     lines = [
         f"{'body':<12} {'x (m)':>10} {'y (m)':>10} {'theta':>9} {'vx (m/s)':>10} "
         f"{'vy (m/s)':>10} {'omega':>9}"
@@ -220,6 +230,27 @@ def format_final_states(traj: Trajectory) -> str:
         lines.append(
             f"{name:<12} q = ({q}) rad, q_dot = ({qd}) rad/s, "
             f"end effector ({x:.4f}, {y:.4f}, {phi:.4f})"
+        )
+    lines.append(
+        f"t = {traj.times[-1]:.4g} s, {traj.steps} steps, LCP failures: "
+        f"{traj.lcp_failures}, max penetration: {traj.max_penetration:.3g} m"
+    )
+    return "\n".join(lines)
+
+
+def _format_final_states_3d(traj: Trajectory) -> str:
+    """The final-state table of a 3-D run: position, quaternion, speed and spin."""
+    lines = [
+        f"{'body':<12} {'x (m)':>9} {'y (m)':>9} {'z (m)':>9} {'orientation (w, x, y, z)':>32} "
+        f"{'|v| (m/s)':>10} {'|w| (rad/s)':>11}"
+    ]
+    for b in traj.final_state():
+        x, y, z = b["position"]
+        q = "(" + ", ".join(f"{c:.4f}" for c in b["orientation"]) + ")"
+        speed = float(np.linalg.norm(b["velocity"]))
+        spin = float(np.linalg.norm(b["angular_velocity"]))
+        lines.append(
+            f"{b['name']:<12} {x:>9.4f} {y:>9.4f} {z:>9.4f} {q:>32} {speed:>10.4f} {spin:>11.4f}"
         )
     lines.append(
         f"t = {traj.times[-1]:.4g} s, {traj.steps} steps, LCP failures: "
@@ -253,13 +284,15 @@ class _LateProgress:
             self.bar.__exit__()
 
 
-def _run_scene(scene: Scene, duration: float | None, max_steps: int = MAX_STEPS) -> Trajectory:
+def _run_scene(
+    scene: Scene | SpatialScene, duration: float | None, max_steps: int = MAX_STEPS
+) -> Trajectory:
     total = scene.duration if duration is None else nonnegative_float(duration, "--duration")
     progress = _LateProgress(step_count(scene, total, max_steps))
     try:
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always", OverlapWarning)
-            traj = simulate(scene, total, on_step=progress.update, max_steps=max_steps)
+            traj = simulate(scene, total, on_step=progress.update, max_steps=max_steps)  # type: ignore[arg-type]
     finally:
         progress.close()
     for w in caught:
@@ -288,9 +321,13 @@ def run(args: argparse.Namespace) -> int:
     if args.max_steps < 1:
         raise InputError("--max-steps", args.max_steps, "must be >= 1")
     scene = load_scene(args.scene)
+    if isinstance(scene, SpatialScene) and args.explain is not None:
+        raise InputError("--explain", args.explain, "is not available for 3-D scenes yet")
     traj = _run_scene(scene, args.duration, args.max_steps)
     if args.csv:
         write_csv(traj, args.csv)
+    if isinstance(scene, SpatialScene):
+        return _finish_spatial(args, scene, traj)
     if args.plot or args.animate:
         use_agg_backend()
         from contactmech.viz.animate import animate_scene
@@ -322,4 +359,23 @@ def run(args: argparse.Namespace) -> int:
         if rows is not None:
             print(f"\nStep at t = {traj.times[i]:.6g} s:")
             print(format_explanation(rows))
+    return 1 if args.strict and traj.lcp_failures else 0
+
+
+def _finish_spatial(args: argparse.Namespace, scene: SpatialScene, traj: Trajectory) -> int:
+    """Figures, summary and exit status of a 3-D run (``--explain`` is refused before it)."""
+    if args.plot or args.animate:
+        use_agg_backend()
+        from contactmech.viz.spatial import animate_spatial, plot_spatial_panels
+
+        if args.plot:
+            plot_spatial_panels(scene, traj, ensure_parent(args.plot), title=Path(args.scene).name)
+        if args.animate:
+            animate_spatial(scene, traj, ensure_parent(args.animate))
+    report = summary(scene, traj)  # type: ignore[arg-type]
+    report["dimension"] = 3
+    if args.json:
+        dump_json(report)
+    else:
+        print(format_final_states(traj))
     return 1 if args.strict and traj.lcp_failures else 0

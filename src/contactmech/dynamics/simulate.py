@@ -260,9 +260,21 @@ class Trajectory(SteppingResult):
         return self.messages[1:] if self.initial_overlaps else self.messages
 
     def final_state(self) -> list[dict[str, Any]]:
-        """The last pose and twist of every body, as JSON-able dicts, then the last joint
-        state of every arm (``name``, ``joint_angles``, ``joint_velocities``,
+        """The last pose and twist of every body, as JSON-able dicts (in 3-D ``position``
+        (3), ``orientation`` (4, ``w, x, y, z``), ``velocity`` (3), ``angular_velocity`` (3)),
+        then the last joint state of every arm (``name``, ``joint_angles``, ``joint_velocities``,
         ``end_effector`` ``[x, y, phi]``; :meth:`robot_final_state`)."""
+        if self.poses.shape[-1] == 7:  # a 3-D run: position, quaternion, velocity, omega
+            return [
+                {
+                    "name": name,
+                    "position": self.poses[-1, i, :3].tolist(),
+                    "orientation": self.poses[-1, i, 3:].tolist(),
+                    "velocity": self.twists[-1, i, :3].tolist(),
+                    "angular_velocity": self.twists[-1, i, 3:].tolist(),
+                }
+                for i, name in enumerate(self.names)
+            ]
         bodies = [
             {
                 "name": name,
@@ -431,6 +443,14 @@ def simulate(
     """
     if engine not in ENGINES:
         raise InputError("engine", engine, f"must be one of {', '.join(ENGINES)}", "simulate")
+    if getattr(scene, "dimension", 2) == 3:  # a SpatialScene: the spatial step
+        from contactmech.dynamics.spatial_simulate import simulate_spatial
+
+        if engine == "compiled":
+            raise InputError(
+                "engine", engine, "3-D scenes run on the reference step only", "simulate"
+            )
+        return simulate_spatial(scene, duration, on_step, max_steps)  # type: ignore[arg-type]
     if scene.robots:  # arms run on the reference step (issue 14)
         if engine == "compiled":
             raise InputError(

@@ -2,6 +2,7 @@
 
 Format (SI units, radians; optional keys show their defaults)::
 
+    dimension: 2                    # 2 (this format) or 3 (files.spatial_scene_file)
     timestep: 0.001                 # s, > 0
     duration: 2.0                   # s, >= 0
     gravity: [0, -9.81]             # m/s^2
@@ -59,22 +60,26 @@ from typing import Any
 from contactmech.dynamics.bodies import Body, Shape, StaticGeometry
 from contactmech.dynamics.kinematic import validate_path
 from contactmech.dynamics.simulate import Scene
+from contactmech.dynamics.spatial_simulate import SpatialScene
 from contactmech.dynamics.stewart_trinkle import BAUMGARTE, RESTITUTION_THRESHOLD
 from contactmech.errors import InputError
 from contactmech.files._schema import (
     check_keys,
     get_choice,
     get_float,
+    get_int,
     get_mapping,
     get_vector,
     read_document,
 )
 from contactmech.files.robot_file import robots_from_list
+from contactmech.files.spatial_scene_file import spatial_scene_from_dict
 from contactmech.tolerances import DEFAULT_TOLERANCES
 
 __all__ = ["load_scene", "scene_from_dict"]
 
 _TOP = (
+    "dimension",
     "timestep",
     "duration",
     "gravity",
@@ -120,14 +125,22 @@ _STATIC_KEYS = {
 }
 
 
-def load_scene(path: str | Path) -> Scene:
-    """Read and validate a scene file (``.yaml``, ``.yml`` or ``.json``)."""
+def load_scene(path: str | Path) -> Scene | SpatialScene:
+    """Read and validate a scene file (``.yaml``, ``.yml`` or ``.json``); one with
+    ``dimension: 3`` reads into a :class:`SpatialScene` (:mod:`.spatial_scene_file`)."""
     p = Path(path)
     return scene_from_dict(read_document(p), where=p.name)
 
 
-def scene_from_dict(data: Mapping[str, Any], where: str = "scene") -> Scene:
-    """Build a :class:`Scene` from a parsed document (see the module docstring)."""
+def scene_from_dict(data: Mapping[str, Any], where: str = "scene") -> Scene | SpatialScene:
+    """Build a :class:`Scene` from a parsed document (see the module docstring), or a
+    :class:`SpatialScene` when it says ``dimension: 3``."""
+    if isinstance(data, Mapping) and "dimension" in data:
+        dimension = get_int(data, "dimension", where, default=2)
+        if dimension == 3:
+            return spatial_scene_from_dict(data, where)
+        if dimension != 2:
+            raise InputError("dimension", data["dimension"], "must be 2 or 3", where)
     check_keys(data, _TOP, where, required=() if data.get("robots") else ("bodies",))
     bodies_raw = data.get("bodies", [])
     if not isinstance(bodies_raw, list) or not (bodies_raw or data.get("robots")):

@@ -1,0 +1,201 @@
+"""Scenes in space and their simulation loop: the planar loop's bookkeeping, spatial states.
+
+A :class:`SpatialScene` holds spatial bodies, static planes, the step settings (gravity
+``(3,)``) and the friction pyramid's edge count; :func:`simulate_spatial` (also reached through
+:func:`contactmech.dynamics.simulate.simulate`) runs :func:`~.spatial_step.spatial_step` and
+returns the planar :class:`~.simulate.Trajectory` with ``poses (T, B, 7)`` (position and
+quaternion ``w, x, y, z``) and ``twists (T, B, 6)`` (velocity and angular velocity, world
+frame). The counters, messages and step cap are the planar loop's (:class:`~.simulate.StepLog`,
+:func:`~.simulate.step_count`).
+
+Energy: ``E = sum_i (m_i |v_i|^2 + omega_i^T I_i omega_i) / 2 - m_i g . x_i`` with the world
+inertia ``I_i = R I_body R^T``.
+
+>>> from contactmech.dynamics.spatial_bodies import SpatialBody, SpatialShape, SpatialStatic
+>>> ball = SpatialBody("ball", SpatialShape.sphere(0.05), 1.0, position=[0, 0, 0.05])
+>>> scene = SpatialScene((ball,), (SpatialStatic.plane(),), timestep=0.01, duration=0.1)
+>>> traj = simulate_spatial(scene)
+>>> traj.poses.shape, traj.lcp_failures, round(float(traj.poses[-1, 0, 2]), 12)
+((11, 1, 7), 0, 0.05)
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from contactmech.cone_models import ContactModel
+from contactmech.constants import STANDARD_GRAVITY
+from contactmech.dynamics.settings import StepSettings
+from contactmech.dynamics.simulate import MAX_STEPS, StepLog, Trajectory, step_count
+from contactmech.dynamics.spatial_bodies import SpatialBody, SpatialStatic
+from contactmech.dynamics.spatial_collision import check_pairs
+from contactmech.dynamics.spatial_step import (
+    DEFAULT_FRICTION_EDGES,
+    SpatialState,
+    detect,
+    spatial_step,
+)
+from contactmech.dynamics.stewart_trinkle import IslandKey
+from contactmech.errors import InputError
+from contactmech.friction import check_edges
+from contactmech.validation import nonnegative_float
+
+__all__ = ["SpatialScene", "simulate_spatial", "spatial_energy"]
+
+
+@dataclass(frozen=True, eq=False, init=False)
+class SpatialScene:
+    """A scene in space: ``bodies``, ``static`` planes, ``duration`` (s), ``settings`` and
+    ``friction_edges`` (the pyramid's ``d``, at least 3).
+
+    Built as ``SpatialScene(bodies, static, timestep=..., duration=..., gravity=(0, 0,
+    -9.81), friction_edges=8, **settings)`` (the other keywords of
+    :class:`~.settings.StepSettings`). Pairs of body shapes without a narrow phase are
+    refused here (:func:`~.spatial_collision.check_pairs`)."""
+
+    bodies: tuple[SpatialBody, ...]
+    static: tuple[SpatialStatic, ...]
+    duration: float
+    settings: StepSettings
+    friction_edges: int = DEFAULT_FRICTION_EDGES
+    robots: tuple[Any, ...] = field(default=())
+
+    def __init__(
+        self,
+        bodies: Sequence[SpatialBody],
+        static: Sequence[SpatialStatic] = (),
+        *,
+        timestep: float = 0.001,
+        duration: float = 1.0,
+        gravity: Sequence[float] = (0.0, 0.0, -STANDARD_GRAVITY),
+        friction_edges: int = DEFAULT_FRICTION_EDGES,
+        **settings: Any,
+    ) -> None:
+        set_ = object.__setattr__
+        if len(np.ravel(gravity)) != 3:
+            raise InputError("gravity", list(np.ravel(gravity)), "must have 3 entries", "scene")
+        set_(self, "bodies", tuple(bodies))
+        set_(self, "static", tuple(static))
+        set_(self, "duration", nonnegative_float(duration, "duration", "scene"))
+        set_(self, "settings", StepSettings(timestep, tuple(gravity), **settings))
+        check_edges(friction_edges, (ContactModel.HARD,), 3, "scene: friction")
+        set_(self, "friction_edges", int(friction_edges))
+        set_(self, "robots", ())
+        names = [b.name for b in self.bodies]
+        for name in names:
+            if names.count(name) > 1:
+                raise InputError("name", name, "body names must be unique", "scene")
+        check_pairs(names, [b.shape for b in self.bodies])
+
+    @property
+    def timestep(self) -> float:
+        """The step ``h`` (s)."""
+        return self.settings.timestep
+
+    @property
+    def gravity(self) -> tuple[float, ...]:
+        """Gravity ``(3,)`` (m/s^2)."""
+        return self.settings.gravity
+
+    @property
+    def contact_distance(self) -> float:
+        """Signed distance (m) below which surfaces count as touching."""
+        return self.settings.contact_distance
+
+    @property
+    def names(self) -> tuple[str, ...]:
+        """The body names, in order."""
+        return tuple(b.name for b in self.bodies)
+
+    @property
+    def dimension(self) -> int:
+        """3."""
+        return 3
+
+
+def spatial_energy(
+    bodies: Sequence[SpatialBody], gravity: Any, poses: np.ndarray, twists: np.ndarray
+) -> np.ndarray:
+    """Kinetic plus gravitational energy of states ``poses (T, B, 7)``, ``twists (T, B, 6)``
+    -> ``(T,)`` (module docstring)."""
+    g = np.asarray(gravity, dtype=float)
+    out = np.zeros(poses.shape[0])
+    for t in range(poses.shape[0]):
+        state = SpatialState.at(bodies, poses[t])
+        for i, b in enumerate(bodies):
+            w = twists[t, i, 3:]
+            inertia = state.R[i] @ b.inertia @ state.R[i].T
+            v = twists[t, i, :3]
+            out[t] += 0.5 * (b.mass * v @ v + w @ inertia @ w) - b.mass * g @ poses[t, i, :3]
+    return out
+
+
+def simulate_spatial(
+    scene: SpatialScene,
+    duration: float | None = None,
+    on_step: Callable[[int], None] | None = None,
+    max_steps: int = MAX_STEPS,
+) -> Trajectory:
+    """Run ``scene`` for ``duration`` (default ``scene.duration``) seconds (module docstring).
+
+    ``on_step(i)`` is called after each step; more than ``max_steps`` steps are refused
+    before the run starts."""
+    n_steps = step_count(scene, duration, max_steps)  # type: ignore[arg-type]
+    n_bodies = len(scene.bodies)
+    poses = np.zeros((n_steps + 1, n_bodies, 7))
+    twists = np.zeros((n_steps + 1, n_bodies, 6))
+    poses[0] = [b.pose for b in scene.bodies]
+    twists[0] = [b.twist for b in scene.bodies]
+    counts = np.zeros(n_steps, dtype=int)
+    penetration = np.zeros(n_steps)
+    lifted = np.zeros(n_steps)
+    log = StepLog(scene.timestep)
+    masses = np.array([b.mass for b in scene.bodies])
+    gravity = np.asarray(scene.gravity, dtype=float)
+    bases: Mapping[IslandKey, np.ndarray] = {}
+    for i in range(n_steps):
+        result = spatial_step(
+            scene.bodies,
+            scene.static,
+            scene.settings,
+            poses[i],
+            twists[i],
+            scene.friction_edges,
+            bases,
+        )
+        bases = result.bases
+        poses[i + 1] = result.poses
+        twists[i + 1] = result.twists
+        counts[i] = len(result.contacts)
+        if len(result.contacts):
+            penetration[i] = max(0.0, -float(result.contacts.phi.min()))
+            lifted[i] = -float(masses @ (result.correction[:, :3] @ gravity))
+        log.record(i, result.lcp_failures, result.lcp_size, result.messages)
+        if on_step is not None:
+            on_step(i)
+    final = detect(
+        scene.bodies,
+        scene.static,
+        SpatialState.at(scene.bodies, poses[-1]),
+        poses[-1],
+        np.zeros(n_bodies),
+        scene.contact_distance,
+    )
+    deepest = max(0.0, -float(final.phi.min())) if len(final) else 0.0
+    return Trajectory(
+        names=scene.names,
+        times=np.arange(n_steps + 1) * scene.timestep,
+        poses=poses,
+        twists=twists,
+        energy=spatial_energy(scene.bodies, gravity, poses, twists),
+        contact_counts=counts,
+        penetration=penetration,
+        steps=n_steps,
+        max_penetration=max(deepest, float(penetration.max(initial=0.0))),
+        correction_energy=lifted,
+        **log.trajectory_fields(),
+    )

@@ -1,0 +1,219 @@
+"""Scene files in space (``dimension: 3``) for ``contactmech simulate``.
+
+A scene file with ``dimension: 3`` (the default is 2: :mod:`.scene_file`) reads into a
+:class:`~contactmech.dynamics.spatial_simulate.SpatialScene`. Format (SI units; optional
+keys show their defaults)::
+
+    dimension: 3
+    timestep: 0.001
+    duration: 1.0
+    gravity: [0, 0, -9.81]
+    friction: {model: pyramid, edges: 8}    # the inscribed pyramid of `edges` directions
+    restitution_threshold: 0.05
+    contact_distance: 0.0001
+    baumgarte: 0.2
+    lcp_method: auto
+    description: free text
+    static:
+      - {type: plane, point: [0, 0, 0], normal: [0, 0, 1], mu: 0.5, restitution: 0.0}
+    bodies:
+      - name: box                                  # required, unique
+        shape: {type: box, size: [0.1, 0.1, 0.1]}  # or {type: sphere, radius: r},
+                                                   # {type: capsule, radius: r, length: l},
+                                                   # {type: cylinder, radius: r, length: l}
+        mass: 1.0                                  # kg; inertia from the shape
+        position: [0, 0, 0.05]                     # m, the centre of mass
+        orientation: [1, 0, 0, 0]                  # quaternion w, x, y, z (normalised)
+        velocity: [0, 0, 0]
+        angular_velocity: [0, 0, 0]                # rad/s, world frame
+        mu: 0.5
+        restitution: 0.0
+        force: [0, 0, 0]                           # N, constant, at the centre of mass
+        torque: [0, 0, 0]                          # N m, constant, world frame
+
+Not yet in 3-D, and refused with a one-line error naming the key: the exact circular
+friction cone (``friction: {model: cone}``), mesh shapes, static boxes and meshes, and
+kinematic bodies with paths. Capsules and cylinders meet planes only (a scene where one
+could touch another body is refused). Every error names the file, the body and the field.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any
+
+from contactmech.dynamics.spatial_bodies import SpatialBody, SpatialShape, SpatialStatic
+from contactmech.dynamics.spatial_simulate import SpatialScene
+from contactmech.dynamics.spatial_step import DEFAULT_FRICTION_EDGES
+from contactmech.dynamics.stewart_trinkle import BAUMGARTE, RESTITUTION_THRESHOLD
+from contactmech.errors import InputError
+from contactmech.files._schema import check_keys, get_float, get_int, get_mapping, get_vector
+from contactmech.tolerances import DEFAULT_TOLERANCES
+
+__all__ = ["spatial_scene_from_dict"]
+
+_TOP = (
+    "dimension",
+    "timestep",
+    "duration",
+    "gravity",
+    "friction",
+    "static",
+    "bodies",
+    "restitution_threshold",
+    "contact_distance",
+    "baumgarte",
+    "lcp_method",
+    "description",
+)
+_BODY = (
+    "name",
+    "shape",
+    "mass",
+    "position",
+    "orientation",
+    "velocity",
+    "angular_velocity",
+    "mu",
+    "restitution",
+    "force",
+    "torque",
+    "kinematic",
+    "path",
+)
+_SHAPES = {
+    "sphere": ("type", "radius"),
+    "box": ("type", "size"),
+    "capsule": ("type", "radius", "length"),
+    "cylinder": ("type", "radius", "length"),
+}
+#: Shape, static and friction kinds of the format that this version does not simulate yet.
+_NOT_YET = {"mesh": "mesh shapes", "cone": "the exact friction cone"}
+
+
+def spatial_scene_from_dict(data: Mapping[str, Any], where: str = "scene") -> SpatialScene:
+    """Build a :class:`SpatialScene` from a parsed document (module docstring)."""
+    check_keys(data, _TOP, where, required=("bodies",))
+    bodies_raw = data.get("bodies")
+    if not isinstance(bodies_raw, list) or not bodies_raw:
+        raise InputError("bodies", bodies_raw, "must be a non-empty list", where)
+    static_raw = data.get("static", [])
+    if not isinstance(static_raw, list):
+        raise InputError("static", static_raw, "must be a list", where)
+    desc = data.get("description", "")
+    if not isinstance(desc, str):
+        raise InputError("description", desc, "must be text", where)
+    method = data.get("lcp_method", "auto")
+    if not isinstance(method, str):
+        raise InputError("lcp_method", method, "must be a method name", where)
+    bodies = [_body(item, i, where) for i, item in enumerate(bodies_raw)]
+    statics = [_static(item, i, where) for i, item in enumerate(static_raw)]
+    baumgarte = get_float(data, "baumgarte", where, default=BAUMGARTE, minimum=0.0)
+    if baumgarte > 1.0:
+        raise InputError("baumgarte", baumgarte, "must be <= 1", where)
+    try:
+        return SpatialScene(
+            bodies,
+            statics,
+            timestep=get_float(data, "timestep", where, default=0.001, strictly_positive=True),
+            duration=get_float(data, "duration", where, default=1.0, minimum=0.0),
+            gravity=tuple(get_vector(data, "gravity", where, dims=(3,), default=[0, 0, -9.81])),
+            friction_edges=_friction(data, where),
+            restitution_threshold=get_float(
+                data, "restitution_threshold", where, default=RESTITUTION_THRESHOLD, minimum=0.0
+            ),
+            contact_distance=get_float(
+                data,
+                "contact_distance",
+                where,
+                default=DEFAULT_TOLERANCES.contact_distance,
+                minimum=0.0,
+            ),
+            baumgarte=baumgarte,
+            lcp_method=method,
+        )
+    except InputError as exc:  # the scene's own checks: name the file
+        if exc.where and exc.where not in ("scene", "scene: friction"):
+            raise
+        raise InputError(exc.field, exc.value, exc.reason, where) from None
+
+
+def _friction(data: Mapping[str, Any], where: str) -> int:
+    if "friction" not in data:
+        return DEFAULT_FRICTION_EDGES
+    at = f"{where}: friction"
+    spec = get_mapping(data, "friction", where)
+    check_keys(spec, ("model", "edges"), at)
+    model = spec.get("model", "pyramid")
+    if model in _NOT_YET:
+        raise InputError("model", model, f"{_NOT_YET[model]} is not available in 3-D yet", at)
+    if model != "pyramid":
+        raise InputError("model", model, "must be pyramid", at)
+    return get_int(spec, "edges", at, default=DEFAULT_FRICTION_EDGES, minimum=3)
+
+
+def _shape(data: Mapping[str, Any], where: str) -> SpatialShape:
+    kind = data.get("type")
+    if isinstance(kind, str) and kind in _NOT_YET:
+        raise InputError("type", kind, f"{_NOT_YET[kind]} are not available in 3-D yet", where)
+    if kind not in _SHAPES:
+        raise InputError("type", kind, f"must be one of {', '.join(_SHAPES)}", where)
+    check_keys(data, _SHAPES[kind], where, required=_SHAPES[kind])
+    if kind == "sphere":
+        return SpatialShape.sphere(get_float(data, "radius", where, strictly_positive=True), where)
+    if kind == "box":
+        return SpatialShape.box(get_vector(data, "size", where, dims=(3,)), where)
+    radius = get_float(data, "radius", where, strictly_positive=True)
+    length = get_float(data, "length", where, strictly_positive=True)
+    build = SpatialShape.capsule if kind == "capsule" else SpatialShape.cylinder
+    return build(radius, length, where)
+
+
+def _body(item: Any, index: int, where: str) -> SpatialBody:
+    if not isinstance(item, Mapping):
+        raise InputError("bodies", item, "each body must be a mapping", f"{where}: body {index}")
+    name = item.get("name")
+    if not isinstance(name, str) or not name:
+        raise InputError("name", name, "is required (a non-empty text)", f"{where}: body {index}")
+    at = f"{where}: body '{name}'"
+    check_keys(item, _BODY, at, required=("name", "shape", "mass", "position"))
+    for key in ("kinematic", "path"):
+        if key in item and item[key] not in (False, None):
+            raise InputError(key, item[key], "kinematic bodies are not available in 3-D yet", at)
+    shape = _shape(get_mapping(item, "shape", at), f"{at}, shape")
+
+    def vec(key: str, default: Any) -> Any:
+        return get_vector(item, key, at, dims=(len(default),), default=list(default))
+
+    return SpatialBody(
+        name=name,
+        shape=shape,
+        mass=get_float(item, "mass", at, strictly_positive=True),
+        position=vec("position", (0.0, 0.0, 0.0)),
+        orientation=vec("orientation", (1.0, 0.0, 0.0, 0.0)),
+        velocity=vec("velocity", (0.0, 0.0, 0.0)),
+        angular_velocity=vec("angular_velocity", (0.0, 0.0, 0.0)),
+        mu=get_float(item, "mu", at, default=0.5, minimum=0.0),
+        restitution=get_float(item, "restitution", at, default=0.0, minimum=0.0),
+        force=vec("force", (0.0, 0.0, 0.0)),
+        torque=vec("torque", (0.0, 0.0, 0.0)),
+    )
+
+
+def _static(item: Any, index: int, where: str) -> SpatialStatic:
+    at = f"{where}: static {index}"
+    if not isinstance(item, Mapping):
+        raise InputError("static", item, "each static item must be a mapping", at)
+    kind = item.get("type")
+    if kind in ("box", "mesh"):
+        raise InputError("type", kind, f"static {kind}es are not available in 3-D yet", at)
+    if kind != "plane":
+        raise InputError("type", kind, "must be plane", at)
+    check_keys(item, ("type", "point", "normal", "mu", "restitution"), at)
+    return SpatialStatic.plane(
+        get_vector(item, "point", at, dims=(3,), default=[0.0, 0.0, 0.0]),
+        get_vector(item, "normal", at, dims=(3,), default=[0.0, 0.0, 1.0]),
+        get_float(item, "mu", at, default=0.5, minimum=0.0),
+        get_float(item, "restitution", at, default=0.0, minimum=0.0),
+        at,
+    )
