@@ -75,8 +75,12 @@ def reduce_manifold(rows: Rows, keep: int = 4) -> Rows:
         return rows
     pts = np.array([r[0] for r in rows])
     phi = np.array([r[2] for r in rows])
-    chosen = [int(np.argmin(phi))]
-    chosen.append(int(np.argmax(np.linalg.norm(pts - pts[chosen[0]], axis=1))))
+    size = float(np.ptp(pts, axis=0).max())
+    # each choice takes the first candidate within rounding of the best (ties resolve by
+    # order, the same in every frame)
+    chosen = [int(np.flatnonzero(phi <= phi.min() + 1e-12 * max(size, 1e-300))[0])]
+    dist = np.linalg.norm(pts - pts[chosen[0]], axis=1)
+    chosen.append(int(np.flatnonzero(dist >= dist.max() * (1 - 1e-9))[0]))
     n = rows[chosen[0]][1]
     while len(chosen) < keep:
         best, gain = -1, 0.0
@@ -84,7 +88,7 @@ def reduce_manifold(rows: Rows, keep: int = 4) -> Rows:
             if i in chosen:
                 continue
             area = _polygon_area(pts[[*chosen, i]], n)
-            if area > gain + 1e-300:
+            if area > gain * (1 + 1e-9) + 1e-300:
                 best, gain = i, area
         if best < 0:
             break
@@ -188,13 +192,15 @@ def box_box(a: Placed3, b: Placed3, reach: float) -> Rows:
     """Two boxes by separating axes (module docstring); normals point into ``a``."""
     ha, hb = 0.5 * a.shape.size, 0.5 * b.shape.size
     t = b.center - a.center
-    best_face: tuple[float, int, np.ndarray] | None = None
-    for k in range(6):
-        axis = a.R[:, k] if k < 3 else b.R[:, k - 3]
-        sep = _separation(axis, t, a.R, ha, b.R, hb)
-        if best_face is None or sep > best_face[0]:
-            best_face = (sep, k, axis)
-    assert best_face is not None
+    scale = max(float(ha.max()), float(hb.max()))
+    faces = [
+        (_separation(axis, t, a.R, ha, b.R, hb), k, axis) for k, axis in enumerate([*a.R.T, *b.R.T])
+    ]
+    # a's faces unless b's separate more beyond rounding: ties (parallel faces) resolve the
+    # same way in every frame, so the manifold moves with a rigid motion
+    best_a = max(faces[:3], key=lambda f: f[0])
+    best_b = max(faces[3:], key=lambda f: f[0])
+    best_face = best_b if best_b[0] > best_a[0] + 1e-9 * scale else best_a
     best_edge: tuple[float, int, int, np.ndarray] | None = None
     for i in range(3):
         for j in range(3):
@@ -209,7 +215,6 @@ def box_box(a: Placed3, b: Placed3, reach: float) -> Rows:
     face_sep = best_face[0]
     if face_sep >= reach:
         return []
-    scale = max(float(ha.max()), float(hb.max()))
     if (
         best_edge is not None
         and best_edge[0] > face_sep + EDGE_PREFERENCE * abs(face_sep) + 1e-4 * scale

@@ -185,6 +185,15 @@ def _body(item: Any, index: int, where: str) -> SpatialBody:
     def vec(key: str, default: Any) -> Any:
         return get_vector(item, key, at, dims=(len(default),), default=list(default))
 
+    try:
+        return _make_body(item, name, shape, at, vec)
+    except InputError as exc:  # the body's own checks: name the file
+        raise InputError(exc.field, exc.value, exc.reason, at) from None
+
+
+def _make_body(
+    item: Mapping[str, Any], name: str, shape: SpatialShape, at: str, vec: Any
+) -> SpatialBody:
     return SpatialBody(
         name=name,
         shape=shape,
