@@ -110,7 +110,7 @@ def register(subparsers: Any) -> None:
     parser.set_defaults(run=run)
 
 
-def summary(scene: Scene, traj: Trajectory) -> dict[str, Any]:
+def summary(scene: Scene | SpatialScene, traj: Trajectory) -> dict[str, Any]:
     """The JSON summary of a run."""
     return {
         "time": float(traj.times[-1]),
@@ -127,7 +127,11 @@ def summary(scene: Scene, traj: Trajectory) -> dict[str, Any]:
         "max_contacts": int(traj.contact_counts.max(initial=0)),
         "energy": {"initial": float(traj.energy[0]), "final": float(traj.energy[-1])},
         "bodies": traj.final_state()[: len(traj.names)],
-        **({"robots": _with_modes(scene, robot_summary(traj))} if traj.robots else {}),
+        **(
+            {"robots": _with_modes(scene, robot_summary(traj))}
+            if traj.robots and isinstance(scene, Scene)
+            else {}
+        ),
     }
 
 
@@ -292,7 +296,7 @@ def _run_scene(
     try:
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always", OverlapWarning)
-            traj = simulate(scene, total, on_step=progress.update, max_steps=max_steps)  # type: ignore[arg-type]
+            traj = simulate(scene, total, on_step=progress.update, max_steps=max_steps)
     finally:
         progress.close()
     for w in caught:
@@ -372,7 +376,7 @@ def _finish_spatial(args: argparse.Namespace, scene: SpatialScene, traj: Traject
             plot_spatial_panels(scene, traj, ensure_parent(args.plot), title=Path(args.scene).name)
         if args.animate:
             animate_spatial(scene, traj, ensure_parent(args.animate))
-    report = summary(scene, traj)  # type: ignore[arg-type]
+    report = summary(scene, traj)
     report["dimension"] = 3
     if args.json:
         dump_json(report)

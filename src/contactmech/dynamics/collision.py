@@ -151,6 +151,8 @@ def _point_polygon(c: np.ndarray, poly: Placed) -> tuple[float, np.ndarray]:
     d = c - closest
     dist = np.hypot(d[:, 0], d[:, 1])
     j = int(np.argmin(dist))
+    if dist[j] == 0.0:  # on the boundary (rounding put it a hair outside a face)
+        return 0.0, n[i]
     return float(dist[j]), d[j] / dist[j]
 
 

@@ -221,6 +221,8 @@ def _point_polygon(cx: float, cy: float, pv: np.ndarray) -> tuple[float, float, 
             dmin = dist
             dx_best = dx
             dy_best = dy
+    if dmin == 0.0:  # on the boundary (rounding put it a hair outside a face)
+        return 0.0, pv[i, 2], pv[i, 3]
     return dmin, dx_best / dmin, dy_best / dmin
 
 

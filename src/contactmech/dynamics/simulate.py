@@ -56,6 +56,7 @@ from contactmech.validation import nonnegative_float, positive_int
 
 if TYPE_CHECKING:
     from contactmech.dynamics.robot_simulate import RobotTrajectory
+    from contactmech.dynamics.spatial_simulate import SpatialScene
 
 __all__ = [
     "MAX_STEPS",
@@ -186,7 +187,7 @@ class Scene:
         return self.settings.timestep
 
     @property
-    def gravity(self) -> tuple[float, float]:
+    def gravity(self) -> tuple[float, ...]:
         """Gravity ``(2,)`` (m/s^2)."""
         return self.settings.gravity
 
@@ -354,7 +355,9 @@ class StepLog:
         }
 
 
-def step_count(scene: Scene, duration: float | None = None, max_steps: int = MAX_STEPS) -> int:
+def step_count(
+    scene: Scene | SpatialScene, duration: float | None = None, max_steps: int = MAX_STEPS
+) -> int:
     """``round(duration / timestep)``, refused up front (with the count) above ``max_steps``.
 
     >>> from contactmech.dynamics.bodies import Body, Shape
@@ -421,7 +424,7 @@ ENGINES = ("auto", "compiled", "reference")
 
 
 def simulate(
-    scene: Scene,
+    scene: Scene | SpatialScene,
     duration: float | None = None,
     on_step: Callable[[int], None] | None = None,
     max_steps: int = MAX_STEPS,
@@ -443,14 +446,14 @@ def simulate(
     """
     if engine not in ENGINES:
         raise InputError("engine", engine, f"must be one of {', '.join(ENGINES)}", "simulate")
-    if getattr(scene, "dimension", 2) == 3:  # a SpatialScene: the spatial step
-        from contactmech.dynamics.spatial_simulate import simulate_spatial
+    from contactmech.dynamics.spatial_simulate import SpatialScene, simulate_spatial
 
+    if isinstance(scene, SpatialScene):  # the spatial step
         if engine == "compiled":
             raise InputError(
                 "engine", engine, "3-D scenes run on the reference step only", "simulate"
             )
-        return simulate_spatial(scene, duration, on_step, max_steps)  # type: ignore[arg-type]
+        return simulate_spatial(scene, duration, on_step, max_steps)
     if scene.robots:  # arms run on the reference step (issue 14)
         if engine == "compiled":
             raise InputError(

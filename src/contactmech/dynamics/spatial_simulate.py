@@ -144,7 +144,7 @@ def simulate_spatial(
 
     ``on_step(i)`` is called after each step; more than ``max_steps`` steps are refused
     before the run starts."""
-    n_steps = step_count(scene, duration, max_steps)  # type: ignore[arg-type]
+    n_steps = step_count(scene, duration, max_steps)
     n_bodies = len(scene.bodies)
     poses = np.zeros((n_steps + 1, n_bodies, 7))
     twists = np.zeros((n_steps + 1, n_bodies, 6))

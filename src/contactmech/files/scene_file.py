@@ -76,7 +76,7 @@ from contactmech.files.robot_file import robots_from_list
 from contactmech.files.spatial_scene_file import spatial_scene_from_dict
 from contactmech.tolerances import DEFAULT_TOLERANCES
 
-__all__ = ["load_scene", "scene_from_dict"]
+__all__ = ["load_planar_scene", "load_scene", "scene_from_dict"]
 
 _TOP = (
     "dimension",
@@ -130,6 +130,15 @@ def load_scene(path: str | Path) -> Scene | SpatialScene:
     ``dimension: 3`` reads into a :class:`SpatialScene` (:mod:`.spatial_scene_file`)."""
     p = Path(path)
     return scene_from_dict(read_document(p), where=p.name)
+
+
+def load_planar_scene(path: str | Path) -> Scene:
+    """:func:`load_scene` for callers that need a planar :class:`Scene` (arms, controllers,
+    the planar figures): a ``dimension: 3`` file is an InputError naming the file."""
+    scene = load_scene(path)
+    if not isinstance(scene, Scene):
+        raise InputError("dimension", 3, "a planar scene is needed here", Path(path).name)
+    return scene
 
 
 def scene_from_dict(data: Mapping[str, Any], where: str = "scene") -> Scene | SpatialScene:

@@ -11,7 +11,7 @@ import numpy as np
 
 from contactmech.dynamics.bodies import ShapeType
 from contactmech.dynamics.simulate import Scene, Trajectory, simulate
-from contactmech.files.scene_file import load_scene
+from contactmech.files.scene_file import load_planar_scene
 from contactmech.report.page import Figure, ReportContext, Section, Table
 
 __all__ = ["CONTROL_SCENES", "control_section"]
@@ -27,7 +27,7 @@ CONTROL_SCENES = (
 
 def _scene(name: str) -> Scene:
     with resources.as_file(resources.files("contactmech") / "examples" / name) as path:
-        return load_scene(path)
+        return load_planar_scene(path)
 
 
 def _walls(

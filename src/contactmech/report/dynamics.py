@@ -14,7 +14,7 @@ from contactmech.cli.simulate import format_final_states, summary
 from contactmech.dynamics.bodies import combine_friction
 from contactmech.dynamics.explain import apex_heights
 from contactmech.dynamics.simulate import Scene, Trajectory, simulate
-from contactmech.files.scene_file import load_scene
+from contactmech.files.scene_file import load_planar_scene
 from contactmech.report.page import Figure, ReportContext, Section, Table
 
 __all__ = ["DEMO_SCENE", "INCLINE_TIME", "SLIDING_MU", "dynamics_section", "simulate_summary"]
@@ -30,7 +30,7 @@ INCLINE_TIME = 0.6
 
 def _scene(name: str) -> Scene:
     with resources.as_file(resources.files("contactmech") / "examples" / name) as path:
-        return load_scene(path)
+        return load_planar_scene(path)
 
 
 def _panels(scene: Scene, traj: Trajectory, path: Path, title: str) -> None:
@@ -62,7 +62,7 @@ def dynamics_section(ctx: ReportContext) -> Section:
     tb = simulate(bounce)
     frames = animate_scene(bounce, tb, out / "simulation.gif")
     box, ball = bounce.names.index("box"), bounce.names.index("ball")
-    g = float(np.hypot(*bounce.gravity))
+    g = float(np.linalg.norm(bounce.gravity))
     v0 = float(tb.twists[0, box, 0])
     mu_box = combine_friction(bounce.bodies[box].mu, bounce.static[0].mu)
     stop = v0**2 / (2 * mu_box * g)

@@ -10,7 +10,7 @@ import numpy as np
 from contactmech.constants import STANDARD_GRAVITY
 from contactmech.control.joint_pd import JointPD
 from contactmech.dynamics import Link, PlanarArm, Robot, Scene, StaticGeometry, simulate
-from contactmech.files.scene_file import load_scene
+from contactmech.files.scene_file import load_planar_scene
 from contactmech.kinematics import PlanarFinger, joint_torques
 from contactmech.report.page import Figure, ReportContext, Section, Table
 
@@ -72,7 +72,7 @@ def robot_section(ctx: ReportContext) -> Section:
     press = _press()
     name = "scene_arm_floor.yaml"
     with resources.as_file(resources.files("contactmech") / "examples" / name) as path:
-        scene = load_scene(path)
+        scene = load_planar_scene(path)
     traj = simulate(scene)
     plot_robot_panels(scene, traj, ctx.out / "robots.png", title=f"examples/{name}")
     arm = traj.robots["arm"]
