@@ -4,10 +4,12 @@ warm-started solve, the impulses, and the position post-stabilisation.
 :func:`assemble_kernel` builds the LCP of :func:`~.stewart_trinkle.lcp_matrices` from the
 contacts' Jacobian rows without forming ``J`` (each contact row touches at most two bodies,
 so ``J W Jᵀ`` is summed over the bodies two contacts share). :func:`solve_kernel` solves
-``LCP(A, q)`` in the order of the reference's ``auto`` method: ``z = 0`` when ``q >= 0``;
-else :func:`~contactmech.lcp.lemke_compiled.lemke_compiled` with the complementary basis
+``LCP(A, q)`` by the rows of the ``auto`` policy (:mod:`contactmech.lcp.policy`, which
+``lcp.solve`` reads too): ``z = 0`` when ``q >= 0``; else
+:func:`~contactmech.lcp.lemke_compiled.lemke_compiled` with the complementary basis
 guessed from the previous step as its warm start (one solve of ``A_BB z_B = -q_B``, kept
-if ``z_B >= 0`` and ``w_N >= 0``) and the covering vector ``e``, then with a ramp. Every
+if ``z_B >= 0`` and ``w_N >= 0``) and the covering vector ``e``, then the policy's other
+covering vectors, PGS and enumeration (the same compiled kernels ``lcp.solve`` runs). Every
 answer passes the certificate of :mod:`contactmech.lcp.certificate` (relative residual
 ``<= tol``) or the solve reports failure. :func:`impulse_velocity` is
 :func:`~.stewart_trinkle.apply_impulses`, :func:`post_stabilise` is
@@ -26,10 +28,23 @@ import numpy as np
 from numba import njit
 
 from contactmech.lcp.certificate import certificate_compiled
-from contactmech.lcp.lemke_compiled import _lu_solve, lemke_compiled
-from contactmech.lcp.pgs import PGS_DEFAULT_MAX_ITERATIONS, PGS_DIVERGENCE_LIMIT
-from contactmech.lcp.result import CODE_RAY, CODE_SOLVED
-from contactmech.lcp.solve import AUTO_ENUMERATION_MAX_N
+from contactmech.lcp.enumeration import enumerate_kernel
+from contactmech.lcp.lemke import default_max_pivots
+from contactmech.lcp.lemke_compiled import lemke_compiled
+from contactmech.lcp.pgs import PGS_DEFAULT_MAX_ITERATIONS, pgs_kernel
+from contactmech.lcp.policy import (
+    ALGO_LEMKE,
+    ALGO_PGS,
+    AUTO_PLAN,
+    PLAN_ALGORITHM,
+    PLAN_CONCLUSIVE,
+    PLAN_CONDITION,
+    PLAN_COVERING,
+    PLAN_WARM,
+    applies,
+    covering_vector,
+)
+from contactmech.lcp.result import CODE_NO_SOLUTION, CODE_SOLVED
 
 __all__ = [
     "CODE_FAILED_CHECK",
@@ -43,71 +58,6 @@ __all__ = [
 
 #: Code of an answer that Lemke's method called solved but that failed the certificate.
 CODE_FAILED_CHECK = 6
-#: The third covering vector of ``auto`` (``contactmech.lcp.solve._alternative_coverings``:
-#: ``default_rng(20240611).uniform(0.1, 1, n)``, whose first ``n`` draws are these).
-_RANDOM_COVER = np.random.default_rng(20240611).uniform(0.1, 1.0, 4096)
-
-
-@njit(cache=True)
-def _enumerate(A: np.ndarray, q: np.ndarray, z: np.ndarray, basis: np.ndarray, tol: float) -> bool:
-    """Every complementary basis in increasing bitmask order (as
-    :func:`~contactmech.lcp.enumeration.enumerate_kernel`); the first whose ``z`` passes the
-    certificate is kept in ``z`` and ``basis``. For ``n <= AUTO_ENUMERATION_MAX_N``."""
-    n = q.shape[0]
-    w = np.empty(n)
-    for mask in range(1 << n):
-        m = 0
-        for i in range(n):
-            basis[i] = (mask >> i) & 1 == 1
-            m += 1 if basis[i] else 0
-        idx = np.empty(m, dtype=np.int64)
-        m = 0
-        for i in range(n):
-            if basis[i]:
-                idx[m] = i
-                m += 1
-        S = np.empty((m, m))
-        b = np.empty(m)
-        for r in range(m):
-            b[r] = -q[idx[r]]
-            for c in range(m):
-                S[r, c] = A[idx[r], idx[c]]
-        if m > 0 and not _lu_solve(S, b):
-            continue
-        z[:] = 0.0
-        huge = False
-        for r in range(m):
-            huge = huge or not abs(b[r]) < 1e100
-            z[idx[r]] = b[r]
-        if not huge and certificate_compiled(A, q, z, w)[1] <= tol:
-            return True
-    z[:] = 0.0
-    basis[:] = False
-    return False
-
-
-@njit(cache=True)
-def _pgs(A: np.ndarray, q: np.ndarray, z: np.ndarray, tol: float) -> bool:
-    """Projected Gauss-Seidel from ``z = 0`` (:func:`~contactmech.lcp.pgs.pgs_kernel` with
-    ``omega = 1`` and its sweep limit), for the symmetric PSD correction LCP."""
-    n = q.shape[0]
-    w = np.empty(n)
-    z[:] = 0.0
-    for i in range(n):
-        if not A[i, i] > 0.0:
-            return False
-    for _ in range(PGS_DEFAULT_MAX_ITERATIONS):
-        for i in range(n):
-            acc = q[i]
-            for j in range(n):
-                acc += A[i, j] * z[j]
-            zi = z[i] - acc / A[i, i]
-            if zi > PGS_DIVERGENCE_LIMIT:
-                return False
-            z[i] = zi if zi > 0.0 else 0.0
-        if certificate_compiled(A, q, z, w)[1] <= tol:
-            return True
-    return False
 
 
 @njit(cache=True)
@@ -125,10 +75,13 @@ def solve_kernel(
     ``basis (n,)`` receives the final complementary basis (``z_i`` basic). Returns ``(code,
     pivots, warm)``: ``code`` a ``CODE_*`` of :mod:`contactmech.lcp.result` (``CODE_SOLVED``
     only when the certificate passed, :data:`CODE_FAILED_CHECK` when it did not), ``warm``
-    whether the guessed basis was the answer. The attempts of ``lcp.solve``'s ``auto``:
-    Lemke with ``e`` (warm-started), with a ramp, with the fixed pseudo-random covering
-    vector, then PGS if ``symmetric`` (the caller's word that ``A`` is symmetric PSD, as the
-    correction LCP is), then enumeration for ``n <= AUTO_ENUMERATION_MAX_N``.
+    whether the guessed basis was the answer, ``pivots`` the Lemke pivots made. The attempts
+    are the rows of :data:`contactmech.lcp.policy.AUTO_PLAN`, as ``lcp.solve``'s ``auto``
+    makes them; ``symmetric`` is the caller's word that ``A`` is symmetric PSD (as the
+    correction LCP is: the condition of the PGS row). When the walk ends without an answer
+    (every row failed, or a conclusive row found none), the first attempt's code and iterate
+    are returned (the simulator logs why its first solve failed; ``lcp.solve`` reports the
+    conclusive row's status instead).
     """
     n = q.shape[0]
     low = np.inf
@@ -138,46 +91,40 @@ def solve_kernel(
         z[:] = 0.0
         basis[:] = False
         return CODE_SOLVED, 0, False
-    limit = max(10_000, 100 * n)  # contactmech.lcp.lemke.default_max_pivots
+    limit = default_max_pivots(n)
     w = np.empty(n)
+    d = np.empty(n)
     pivots = 0
-    code = CODE_RAY
-    first = CODE_RAY
+    first = -1
     warm = False
     no_guess = np.zeros(n, dtype=np.bool_)
-    for attempt in range(3):
-        if attempt == 2 and n > _RANDOM_COVER.shape[0]:
-            break
-        d = np.empty(n)
-        for i in range(n):
-            d[i] = 1.0 if attempt == 0 else (i + 1.0) / n if attempt == 1 else _RANDOM_COVER[i]
-        zz, code, its, bb = lemke_compiled(A, q, d, limit, guess if attempt == 0 else no_guess)
-        warm = attempt == 0 and its == 0
-        pivots += its
+    for row in range(AUTO_PLAN.shape[0]):
+        if not applies(AUTO_PLAN[row, PLAN_CONDITION], n, symmetric):
+            continue
+        algorithm = AUTO_PLAN[row, PLAN_ALGORITHM]
+        if algorithm == ALGO_LEMKE:
+            covering_vector(AUTO_PLAN[row, PLAN_COVERING], d)
+            start = guess if AUTO_PLAN[row, PLAN_WARM] == 1 else no_guess
+            zz, code, its, bb = lemke_compiled(A, q, d, limit, start)
+            warm = AUTO_PLAN[row, PLAN_WARM] == 1 and its == 0
+            pivots += its
+        else:
+            if algorithm == ALGO_PGS:
+                zz, code, _ = pgs_kernel(A, q, np.zeros(n), 1.0, tol, PGS_DEFAULT_MAX_ITERATIONS)
+            else:
+                zz, code, _ = enumerate_kernel(A, q, tol)
+            bb = zz > 0.0
         if code == CODE_SOLVED and certificate_compiled(A, q, zz, w)[1] > tol:
             code = CODE_FAILED_CHECK
-        if attempt == 0:
+        if first < 0 or code == CODE_SOLVED:
+            z[:] = zz
+            basis[:] = bb
+        if first < 0:
             first = code
-            z[:] = zz
-            basis[:] = bb
         if code == CODE_SOLVED:
-            z[:] = zz
-            basis[:] = bb
             return code, pivots, warm
-    if symmetric:
-        zz = np.zeros(n)
-        if _pgs(A, q, zz, tol):
-            z[:] = zz
-            for i in range(n):
-                basis[i] = zz[i] > 0.0
-            return CODE_SOLVED, pivots, False
-    if n <= AUTO_ENUMERATION_MAX_N:
-        zz = np.zeros(n)
-        bb = np.zeros(n, dtype=np.bool_)
-        if _enumerate(A, q, zz, bb, tol):
-            z[:] = zz
-            basis[:] = bb
-            return CODE_SOLVED, pivots, False
+        if AUTO_PLAN[row, PLAN_CONCLUSIVE] == 1 and code == CODE_NO_SOLUTION:
+            break
     return first, pivots, False
 
 

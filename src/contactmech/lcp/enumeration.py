@@ -8,7 +8,12 @@ one with a nonsingular ``M_SS`` exists; when none passes, the LCP has no such so
 (A solution whose every basis is singular, e.g. some points of a continuum, is not found;
 another point of the continuum usually is.) Cost ``O(2^n n^3)``: small ``n`` only.
 
-Index sets are visited in increasing bitmask order, so ``z = 0`` is tried first.
+Index sets are visited in increasing bitmask order, so ``z = 0`` is tried first. Each
+``M_SS z_S = -q_S`` is solved by LU with partial pivoting
+(:func:`~contactmech.lcp.lemke_compiled.lu_solve`; a pivot below ``1e-13`` of the largest
+entry counts as singular and the set is skipped). :func:`enumerate_kernel` is compiled
+(numba ``njit``): ``solve(method="enumerate")``, the ``auto`` policy of :mod:`.policy` and
+the compiled simulator's island solve all call it.
 
 >>> import numpy as np
 >>> z, code, tried = enumerate_kernel(np.array([[2.0, 1.0], [1.0, 2.0]]),
@@ -20,8 +25,10 @@ Index sets are visited in increasing bitmask order, so ``z = 0`` is tried first.
 from __future__ import annotations
 
 import numpy as np
+from numba import njit
 
-from contactmech.lcp.certificate import lcp_residual
+from contactmech.lcp.certificate import certificate_compiled
+from contactmech.lcp.lemke_compiled import lu_solve
 from contactmech.lcp.result import CODE_NO_SOLUTION, CODE_SOLVED
 
 __all__ = ["ENUMERATION_MAX_N", "enumerate_kernel"]
@@ -32,15 +39,16 @@ ENUMERATION_MAX_N = 16
 _HUGE = 1e100  # a basic solution this large comes from a (numerically) singular M_SS
 
 
+@njit(cache=True)
 def enumerate_kernel(M: np.ndarray, q: np.ndarray, tol: float) -> tuple[np.ndarray, int, int]:
     """Try all ``2^n`` complementary bases; return ``(z, code, bases_tried)``.
 
     Parameters
     ----------
     M:
-        ``(n, n)`` float matrix.
+        ``(n, n)`` float64 matrix.
     q:
-        ``(n,)`` float vector.
+        ``(n,)`` float64 vector.
     tol:
         Relative residual a basic solution must not exceed.
 
@@ -56,17 +64,30 @@ def enumerate_kernel(M: np.ndarray, q: np.ndarray, tol: float) -> tuple[np.ndarr
     n = q.shape[0]
     total = 1 << n
     z = np.zeros(n)
+    w = np.empty(n)
+    idx = np.empty(n, dtype=np.int64)
     for mask in range(total):
-        support = np.array([i for i in range(n) if (mask >> i) & 1], dtype=np.int64)
+        m = 0
+        for i in range(n):
+            if (mask >> i) & 1 == 1:
+                idx[m] = i
+                m += 1
+        S = np.empty((m, m))
+        b = np.empty(m)
+        for r in range(m):
+            b[r] = -q[idx[r]]
+            for c in range(m):
+                S[r, c] = M[idx[r], idx[c]]
+        if m > 0 and not lu_solve(S, b):
+            continue
+        huge = False
+        for r in range(m):
+            huge = huge or not abs(b[r]) < _HUGE
+        if huge:
+            continue
         z[:] = 0.0
-        if support.shape[0] > 0:
-            try:
-                z_s = np.linalg.solve(M[support][:, support], -q[support])
-            except np.linalg.LinAlgError:
-                continue
-            if not np.all(np.abs(z_s) < _HUGE):
-                continue
-            z[support] = z_s
-        if lcp_residual(M, q, z)[1] <= tol:
+        for r in range(m):
+            z[idx[r]] = b[r]
+        if certificate_compiled(M, q, z, w)[1] <= tol:
             return z, CODE_SOLVED, mask + 1
     return np.zeros(n), CODE_NO_SOLUTION, total

@@ -33,6 +33,7 @@ lexicographic test reads.
 from __future__ import annotations
 
 import numpy as np
+from numba import njit
 
 from contactmech.lcp.result import CODE_ITERATION_LIMIT, CODE_RAY, CODE_SOLVED
 
@@ -46,10 +47,12 @@ LEMKE_TIE_TOL = 1e-12
 """Two ratios ``a <= b`` tie when ``b - a <= LEMKE_TIE_TOL * max(1, |a|)``."""
 
 
+@njit(cache=True)
 def default_max_pivots(n: int) -> int:
     """Pivot limit used when none is given: ``max(10000, 100 n)``.
 
-    Lemke's method usually needs ``O(n)`` pivots; Murty's example needs ``2^n``.
+    Lemke's method usually needs ``O(n)`` pivots; Murty's example needs ``2^n``. Compiled,
+    so that ``lcp.solve`` and the compiled simulator's island solve share it.
     """
     return max(10_000, 100 * n)
 

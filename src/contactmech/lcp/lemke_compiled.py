@@ -65,6 +65,7 @@ __all__ = [
     "WARM_START_TOL",
     "lemke_certified",
     "lemke_compiled",
+    "lu_solve",
     "warm_start",
 ]
 
@@ -77,7 +78,7 @@ _SINGULAR_TOL = 1e-13
 
 
 @numba.njit(cache=True)
-def _lu_solve(A: np.ndarray, b: np.ndarray) -> bool:
+def lu_solve(A: np.ndarray, b: np.ndarray) -> bool:
     """Solve ``A x = b`` in place (``b`` becomes ``x``) by LU with partial pivoting.
 
     ``A`` ``(m, m)`` is overwritten. Returns False (and leaves garbage) if ``A`` is singular
@@ -143,7 +144,7 @@ def warm_start(M: np.ndarray, q: np.ndarray, warm_basis: np.ndarray, z: np.ndarr
         b[a] = -q[ia]
         for c in range(m):
             A[a, c] = M[ia, idx[c]]
-    if not _lu_solve(A, b):
+    if not lu_solve(A, b):
         return False
     z_norm = 0.0
     for a in range(m):

@@ -11,8 +11,11 @@ one exists (Cottle-Pang-Stone Thm. 5.2.4); strict diagonal dominance also suffic
 non-symmetric Stewart-Trinkle matrices are outside this class: use Lemke's method there.
 
 Convergence test: after every sweep the certificate of
-:func:`contactmech.lcp.certificate.lcp_residual` (relative residual ``<= tol``), the same test the
-answer must pass afterwards, so convergence and acceptance never disagree.
+:func:`contactmech.lcp.certificate.certificate_compiled` (relative residual ``<= tol``), the
+same test the answer must pass afterwards, so convergence and acceptance never disagree.
+
+:func:`pgs_kernel` is compiled (numba ``njit``): ``solve(method="pgs")``, the ``auto``
+policy of :mod:`.policy` and the compiled simulator's island solve all call it.
 
 >>> import numpy as np
 >>> z, code, sweeps = pgs_kernel(np.array([[2.0, 1.0], [1.0, 2.0]]), np.array([-5.0, -6.0]),
@@ -24,8 +27,9 @@ answer must pass afterwards, so convergence and acceptance never disagree.
 from __future__ import annotations
 
 import numpy as np
+from numba import njit
 
-from contactmech.lcp.certificate import lcp_residual
+from contactmech.lcp.certificate import certificate_compiled
 from contactmech.lcp.result import (
     CODE_DIVERGED,
     CODE_ITERATION_LIMIT,
@@ -42,6 +46,7 @@ PGS_DIVERGENCE_LIMIT = 1e50
 """An iterate entry beyond this magnitude means divergence (stops before any overflow)."""
 
 
+@njit(cache=True)
 def pgs_kernel(
     M: np.ndarray,
     q: np.ndarray,
@@ -55,11 +60,11 @@ def pgs_kernel(
     Parameters
     ----------
     M:
-        ``(n, n)`` float matrix with a positive diagonal (else ``CODE_UNSUITABLE``).
+        ``(n, n)`` float64 matrix with a positive diagonal (else ``CODE_UNSUITABLE``).
     q:
-        ``(n,)`` float vector.
+        ``(n,)`` float64 vector.
     z0:
-        ``(n,)`` starting point (projected onto ``z >= 0``).
+        ``(n,)`` float64 starting point (projected onto ``z >= 0``).
     omega:
         Relaxation factor in ``(0, 2)`` (1 = Gauss-Seidel).
     tol:
@@ -77,18 +82,24 @@ def pgs_kernel(
         Number of sweeps made.
     """
     n = q.shape[0]
-    z = np.maximum(z0, 0.0)
-    diag = np.diag(M).copy()
-    if n > 0 and float(np.min(diag)) <= 0.0:
-        return z, CODE_UNSUITABLE, 0
-    if lcp_residual(M, q, z)[1] <= tol:
+    z = np.empty(n)
+    w = np.empty(n)
+    for i in range(n):
+        z[i] = max(z0[i], 0.0)
+    for i in range(n):
+        if not M[i, i] > 0.0:
+            return z, CODE_UNSUITABLE, 0
+    if certificate_compiled(M, q, z, w)[1] <= tol:
         return z, CODE_SOLVED, 0
     for sweep in range(1, max_iterations + 1):
         for i in range(n):
-            zi = z[i] - omega * (float(M[i] @ z) + q[i]) / diag[i]
+            acc = 0.0
+            for j in range(n):
+                acc += M[i, j] * z[j]
+            zi = z[i] - omega * (acc + q[i]) / M[i, i]
             if zi > PGS_DIVERGENCE_LIMIT:
                 return z, CODE_DIVERGED, sweep
             z[i] = zi if zi > 0.0 else 0.0
-        if lcp_residual(M, q, z)[1] <= tol:
+        if certificate_compiled(M, q, z, w)[1] <= tol:
             return z, CODE_SOLVED, sweep
     return z, CODE_ITERATION_LIMIT, max_iterations

@@ -51,6 +51,14 @@ from contactmech.lcp.lemke_compiled import (
     lemke_certified,
 )
 from contactmech.lcp.pgs import PGS_DEFAULT_MAX_ITERATIONS, pgs_kernel
+from contactmech.lcp.policy import (
+    AUTO_ENUMERATION_MAX_N,
+    AUTO_POLICY,
+    Attempt,
+    Condition,
+    applies,
+    covering_vector,
+)
 from contactmech.lcp.result import (
     CODE_SOLVED,
     STATUS_OF_CODE,
@@ -62,9 +70,6 @@ from contactmech.lcp.result import (
 from contactmech.tolerances import DEFAULT_TOLERANCES
 
 __all__ = ["AUTO_ENUMERATION_MAX_N", "LCPMethod", "solve"]
-
-AUTO_ENUMERATION_MAX_N = 10
-"""``auto`` falls back to enumeration only up to this size (``2^10`` bases, ~30 ms)."""
 
 _WHERE = "lcp.solve"
 
@@ -105,7 +110,8 @@ def solve(
         ``M``), ``"enumerate"`` (all ``2^n`` complementary bases, ``n <= 16``; an oracle) or
         ``"auto"``: ``z = 0`` if ``q >= 0``; else Lemke with covering vector ``e``, then with
         two other covering vectors, then PGS if ``M`` is symmetric PSD, then enumeration if
-        ``n <= 10``; the ``message`` lists every attempt.
+        ``n <= 10`` (the rows of :data:`~contactmech.lcp.policy.AUTO_POLICY`, which the
+        compiled simulator follows too); the ``message`` lists every attempt.
     basis:
         ``(n,)`` bool array (lemke, auto): a guess of which ``z_i`` are basic, usually the
         ``basis`` of the answer to a similar LCP (the previous time step). The complementary
@@ -478,18 +484,29 @@ def _run_enumerate(
     return _finish(M, q, z, code, tried, LCPAlgorithm.ENUMERATE, "enumeration", o.tol)
 
 
-def _alternative_coverings(n: int) -> list[tuple[str, np.ndarray]]:
-    """Covering vectors ``auto`` tries after ``e``: a ramp and a fixed pseudo-random one."""
-    ramp = np.arange(1.0, n + 1.0) / n
-    rng = np.random.default_rng(20240611)
-    return [("ramp covering vector", ramp), ("random covering vector", rng.uniform(0.1, 1.0, n))]
-
-
 def _looks_symmetric_psd(M: np.ndarray, tol: float) -> bool:
     scale = max(1.0, float(np.max(np.abs(M))))
     if not np.allclose(M, M.T, rtol=0.0, atol=tol * scale):
         return False
     return bool(np.min(np.linalg.eigvalsh(0.5 * (M + M.T))) >= -tol * scale)
+
+
+def _attempt(
+    M: np.ndarray,
+    q: np.ndarray,
+    o: _Options,
+    warm: np.ndarray,
+    given: tuple[Any, Any],
+    attempt: Attempt,
+) -> LCPResult:
+    """Run one row of :data:`~contactmech.lcp.policy.AUTO_POLICY` (not the first)."""
+    if attempt.algorithm is LCPAlgorithm.PGS:
+        return _run_pgs(M, q, o, warm, given)
+    if attempt.algorithm is LCPAlgorithm.ENUMERATE:
+        return _run_enumerate(M, q, o, warm, given)
+    d = np.empty(q.shape[0])
+    covering_vector(int(attempt.covering), d)
+    return _lemke(M, q, o, d, attempt.label, warm if attempt.warm else _NO_GUESS, given)
 
 
 def _run_auto(
@@ -500,7 +517,8 @@ def _run_auto(
     given: tuple[Any, Any],
     first: LCPResult | None = None,
 ) -> LCPResult:
-    """``auto``: Lemke (``first``, if already run), other coverings, PGS, enumeration."""
+    """``auto``: the rows of :data:`~contactmech.lcp.policy.AUTO_POLICY` in order (``first``:
+    the answer of its first row, if already run)."""
     n = q.shape[0]
     if first is None:
         if o.covering is None:
@@ -510,18 +528,16 @@ def _run_auto(
         if first.success:  # also q >= 0 (method "trivial")
             return first
     attempts = [first]
-    for label, cover in _alternative_coverings(n):
-        attempts.append(_lemke(M, q, o, cover, f"Lemke's method ({label})", _NO_GUESS, given))
-        if attempts[-1].success:
-            return _summarise(attempts, attempts[-1])
-    if _looks_symmetric_psd(M, o.tol):
-        attempts.append(_run_pgs(M, q, o, warm, given))
-        if attempts[-1].success:
-            return _summarise(attempts, attempts[-1])
-    if n <= AUTO_ENUMERATION_MAX_N:
-        attempts.append(_run_enumerate(M, q, o, warm, given))
-        if attempts[-1].success or attempts[-1].status is LCPStatus.NO_SOLUTION_FOUND:
-            return _summarise(attempts, attempts[-1])
+    symmetric: bool | None = None  # decided when a row needs it
+    for attempt in AUTO_POLICY[1:]:
+        if attempt.condition is Condition.SYMMETRIC_PSD and symmetric is None:
+            symmetric = _looks_symmetric_psd(M, o.tol)
+        if not applies(int(attempt.condition), n, bool(symmetric)):
+            continue
+        attempts.append(_attempt(M, q, o, warm, given, attempt))
+        last = attempts[-1]
+        if last.success or (attempt.conclusive and last.status is LCPStatus.NO_SOLUTION_FOUND):
+            return _summarise(attempts, last)
     return _summarise(attempts, attempts[0])
 
 
