@@ -1,9 +1,11 @@
-"""The compiled narrow and broad phase equal the reference detection (issue 7 §3).
+"""The compiled scene loop (packing, broad phase, pair order, margins, materials) equals the
+reference detection.
 
-Every shape pair the kernels are compiled for is compared on random placements: circle,
-box and convex polygon bodies against each other, against half-planes at any angle and
-against static convex polygons; the contact lists must agree row by row (same order, same
-bodies, points, normals, phi, mu, e) to 1e-12.
+Both call the same narrow-phase kernels (``test_narrow_phase_kernels.py`` checks those
+against a numpy oracle); what is compared here is everything around them, on random
+placements of circle, box and convex polygon bodies against each other, against half-planes
+at any angle and against static convex polygons: the contact lists must agree row by row
+(same order, same bodies, points, normals, phi, mu, e) to 1e-12.
 """
 
 from __future__ import annotations
@@ -16,8 +18,8 @@ from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from contactmech.dynamics.bodies import Body, Shape, StaticGeometry
-from contactmech.dynamics.compiled_collision import detect_contacts_compiled
 from contactmech.dynamics.detection import ContactSet, detect_contacts
+from contactmech.dynamics.detection_kernels import detect_contacts_compiled
 
 HEXAGON = [[0.06, 0], [0.03, 0.052], [-0.03, 0.052], [-0.06, 0], [-0.03, -0.052], [0.03, -0.052]]
 TRIANGLE = [[0.0, 0.0], [0.12, 0.0], [0.03, 0.09]]

@@ -20,13 +20,13 @@ import pytest
 
 from contactmech.constants import STANDARD_GRAVITY as G
 from contactmech.dynamics.bodies import Body, Shape, StaticGeometry
-from contactmech.dynamics.compiled_simulate import (
+from contactmech.dynamics.simulate import OverlapWarning, Scene, Trajectory, simulate
+from contactmech.dynamics.simulate_kernels import (
     run_compiled,
     simulate_compiled,
     supports_compiled,
 )
-from contactmech.dynamics.compiled_step import P_TOL, S_WARM
-from contactmech.dynamics.simulate import OverlapWarning, Scene, Trajectory, simulate
+from contactmech.dynamics.step_kernels import P_TOL, S_WARM
 from contactmech.errors import InputError
 from contactmech.files.scene_file import load_scene
 
@@ -243,7 +243,7 @@ def test_failed_lcps_are_counted_and_stop_the_island(monkeypatch) -> None:
     """A failing solve (here: a certificate tolerance no answer can meet) is counted, its
     message kept, and the island's bodies stop for the step, as in the reference step;
     the body without contacts flies on."""
-    import contactmech.dynamics.compiled_simulate as cs
+    import contactmech.dynamics.simulate_kernels as cs
 
     params = cs._params
 

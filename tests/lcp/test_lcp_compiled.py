@@ -1,7 +1,7 @@
 """The compiled Lemke (``lemke_compiled``) against the pure-numpy reference ``lemke_kernel``.
 
 The compiled kernel keeps only the nonbasic columns of the tableau but performs, pivot for
-pivot, the reference's arithmetic (see :mod:`contactmech.lcp.lemke_compiled`), so the two must
+pivot, the reference's arithmetic (see :mod:`contactmech.lcp.lemke_kernels`), so the two must
 take the same path: the same status code, the same number of pivots and the same ``z``. They
 are compared on many random problems of every kind Lemke's method meets: P-matrices (unique
 solution, Cottle-Pang-Stone 1992 Thm. 3.3.7), singular PSD matrices, degenerate integer
@@ -26,7 +26,7 @@ from contactmech import lcp
 from contactmech.errors import InputError
 from contactmech.lcp import LCPStatus
 from contactmech.lcp.certificate import certificate_compiled, projection_error, residuals
-from contactmech.lcp.lemke_compiled import lemke_compiled, warm_start
+from contactmech.lcp.lemke_kernels import lemke_compiled, warm_start
 from contactmech.lcp.result import CODE_RAY, CODE_SOLVED, LCPAlgorithm, LCPResult, new_result
 
 DATA = Path(__file__).resolve().parent.parent / "data" / "lcp"

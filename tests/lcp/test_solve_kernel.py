@@ -1,4 +1,4 @@
-"""The compiled island solve (``dynamics.compiled_lcp.solve_kernel``) against ``lcp.solve``.
+"""The compiled island solve (``dynamics.island_kernels.solve_kernel``) against ``lcp.solve``.
 
 Both walk the ``auto`` policy of :mod:`contactmech.lcp.policy` and call the same compiled
 kernels (Lemke, PGS, enumeration, the certificate), so on every problem they must end with
@@ -17,7 +17,7 @@ import numpy as np
 import pytest
 
 from contactmech import lcp
-from contactmech.dynamics.compiled_lcp import CODE_FAILED_CHECK, solve_kernel
+from contactmech.dynamics.island_kernels import CODE_FAILED_CHECK, solve_kernel
 from contactmech.lcp import LCPStatus
 from contactmech.lcp.policy import (
     AUTO_PLAN,

@@ -1,4 +1,4 @@
-"""The compiled pusher-slider step (pushing/pusher_slider_kernel.py) against its reference.
+"""The compiled pusher-slider step (pushing/pusher_slider_kernels.py) against its reference.
 
 The reference composes PusherSlider.dynamics (Hogan & Rodriguez, WAFR 2016, eqs. 4-7), itself
 tested in test_pusher_slider.py; here the compiled twin must agree with it on every mode, and
@@ -16,7 +16,7 @@ from hypothesis import strategies as st
 
 from contactmech.pushing import box_support, limit_surface
 from contactmech.pushing.pusher_slider import pusher_slider
-from contactmech.pushing.pusher_slider_kernel import (
+from contactmech.pushing.pusher_slider_kernels import (
     kernel_params,
     pusher_slider_step,
     pusher_slider_step_compiled,

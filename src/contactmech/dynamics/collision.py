@@ -23,6 +23,12 @@ any - half-plane       circle: its lowest point; polygon: every vertex below the
 The separating-axis separation of two apart polygons is a lower bound of their distance
 (exact for face-vertex configurations), which is conservative for speculative contacts.
 
+The formulas are written once, as the numba kernels of :mod:`.collision_kernels`:
+:data:`NARROW_PHASE` maps each pair of placed types to its kernel, :func:`collide` calls it
+from Python, and the compiled detection calls the same kernels. :func:`place` puts a body
+in the world with :func:`~.collision_kernels.place_rows_kernel`, which the compiled step
+calls too.
+
 >>> from contactmech.dynamics.bodies import Shape
 >>> a = place(Shape.circle(1.0), np.array([0.0, 1.5, 0.0]))
 >>> b = place(Shape.circle(0.5), np.zeros(3))
@@ -39,8 +45,16 @@ from dataclasses import dataclass
 import numpy as np
 
 from contactmech.dynamics.bodies import Shape, ShapeType, StaticGeometry
+from contactmech.dynamics.collision_kernels import (
+    circle_circle_kernel,
+    circle_halfplane_kernel,
+    circle_polygon_kernel,
+    place_rows_kernel,
+    polygon_circle_kernel,
+    polygon_halfplane_kernel,
+    polygon_polygon_kernel,
+)
 from contactmech.errors import InputError
-from contactmech.spatial import rot2
 
 __all__ = [
     "NARROW_PHASE",
@@ -53,9 +67,8 @@ __all__ = [
 
 Contacts = tuple[np.ndarray, np.ndarray, np.ndarray]
 
-#: Relative preference for the second polygon's face as reference face (avoids flip-flopping
-#: between two nearly equal separations, which would make resting contacts jitter).
-_REFERENCE_BIAS = 1e-9
+_NO_ROWS = np.zeros((0, 4))
+_NO_ROWS.setflags(write=False)
 
 
 @dataclass(frozen=True, eq=False)
@@ -63,31 +76,39 @@ class Placed:
     """A shape placed in the world. ``type`` is CIRCLE, POLYGON (boxes too) or HALFPLANE.
 
     ``center`` ``(2,)`` (circle/polygon centroid, or a point of a half-plane's boundary);
-    ``vertices``/``normals`` ``(N, 2)`` for polygons; ``normals[0]`` is a half-plane's normal.
+    ``rows`` ``(N, 4)`` the kernels' rows ``(v_x, v_y, n_x, n_y)``: world vertex and outward
+    edge normal of a polygon, the single row ``(p_x, p_y, n_x, n_y)`` of a half-plane, none
+    for a circle. :attr:`vertices` and :attr:`normals` ``(N, 2)`` are views of them (a
+    half-plane has no vertices and its normal as ``normals[0]``).
     """
 
     type: ShapeType
     center: np.ndarray
     radius: float
-    vertices: np.ndarray
-    normals: np.ndarray
+    rows: np.ndarray
+
+    @property
+    def vertices(self) -> np.ndarray:
+        """``(N, 2)`` world vertices of a polygon (none for circles and half-planes)."""
+        return self.rows[:0, 0:2] if self.type is ShapeType.HALFPLANE else self.rows[:, 0:2]
+
+    @property
+    def normals(self) -> np.ndarray:
+        """``(N, 2)`` outward edge normals of a polygon; ``normals[0]`` of a half-plane."""
+        return self.rows[:, 2:4]
 
 
 def _place_circle(shape: Shape, pose: np.ndarray) -> Placed:
-    empty = np.zeros((0, 2))
-    return Placed(ShapeType.CIRCLE, np.asarray(pose[:2], dtype=float), shape.radius, empty, empty)
+    center = np.array([pose[0], pose[1]], dtype=float)
+    return Placed(ShapeType.CIRCLE, center, shape.radius, _NO_ROWS)
 
 
 def _place_polygon(shape: Shape, pose: np.ndarray) -> Placed:
-    center = np.asarray(pose[:2], dtype=float)
-    rot = rot2(float(pose[2]))
-    return Placed(
-        ShapeType.POLYGON,
-        center,
-        shape.radius,
-        shape.vertices @ rot.T + center,
-        shape.normals @ rot.T,
-    )
+    rows = np.empty((len(shape.vertices), 4))
+    body = np.ascontiguousarray(np.hstack([shape.vertices, shape.normals]), dtype=float)
+    place_rows_kernel(body, float(pose[0]), float(pose[1]), float(pose[2]), rows)
+    center = np.array([pose[0], pose[1]], dtype=float)
+    return Placed(ShapeType.POLYGON, center, shape.radius, rows)
 
 
 Place = Callable[[Shape, np.ndarray], Placed]
@@ -113,146 +134,32 @@ def place(shape: Shape, pose: np.ndarray) -> Placed:
 def place_static(geometry: StaticGeometry) -> Placed:
     """World geometry of a static half-plane or polygon."""
     if geometry.type is ShapeType.HALFPLANE:
-        return Placed(
-            ShapeType.HALFPLANE, geometry.point, np.inf, np.zeros((0, 2)), geometry.normal[None, :]
-        )
+        row = np.array([[*geometry.point, *geometry.normal]], dtype=float)
+        return Placed(ShapeType.HALFPLANE, np.array(geometry.point, dtype=float), np.inf, row)
     assert geometry.shape is not None
     return place(geometry.shape, np.array([geometry.point[0], geometry.point[1], 0.0]))
 
 
-def _pack(points: list[np.ndarray], normals: list[np.ndarray], phi: list[float]) -> Contacts:
-    if not phi:
-        return np.zeros((0, 2)), np.zeros((0, 2)), np.zeros(0)
-    return np.array(points), np.array(normals), np.array(phi, dtype=float)
+PairKernel = Callable[..., int]
+"""``kernel(ca, ra, pa, cb, rb, pb, margin, out) -> count`` (:mod:`.collision_kernels`)."""
 
-
-def circle_circle(a: Placed, b: Placed, margin: float) -> Contacts:
-    """``phi = |c_a - c_b| - r_a - r_b``, normal along the centre line (``+y`` if coincident)."""
-    d = a.center - b.center
-    dist = float(np.hypot(d[0], d[1]))
-    n = d / dist if dist > 0.0 else np.array([0.0, 1.0])
-    phi = dist - a.radius - b.radius
-    if phi >= margin:
-        return _pack([], [], [])
-    point = b.center + n * (b.radius + phi / 2.0)
-    return _pack([point], [n], [phi])
-
-
-def _point_polygon(c: np.ndarray, poly: Placed) -> tuple[float, np.ndarray]:
-    """Signed distance of point ``c`` to a convex polygon and the outward unit direction."""
-    v, n = poly.vertices, poly.normals
-    s = ((c - v) * n).sum(axis=1)
-    i = int(np.argmax(s))
-    if s[i] <= 0.0:  # inside: the least-penetrated face
-        return float(s[i]), n[i]
-    e = np.roll(v, -1, axis=0) - v
-    t = np.clip(((c - v) * e).sum(axis=1) / (e * e).sum(axis=1), 0.0, 1.0)
-    closest = v + t[:, None] * e
-    d = c - closest
-    dist = np.hypot(d[:, 0], d[:, 1])
-    j = int(np.argmin(dist))
-    return float(dist[j]), d[j] / dist[j]
-
-
-def circle_polygon(a: Placed, b: Placed, margin: float) -> Contacts:
-    """Circle ``a`` against convex polygon ``b``: ``phi = dist(c_a, b) - r_a``."""
-    dist, n = _point_polygon(a.center, b)
-    phi = dist - a.radius
-    if phi >= margin:
-        return _pack([], [], [])
-    point = a.center - n * (a.radius + phi / 2.0)
-    return _pack([point], [n], [phi])
-
-
-def polygon_circle(a: Placed, b: Placed, margin: float) -> Contacts:
-    """Polygon ``a`` against circle ``b`` (the circle-polygon routine with the normal flipped)."""
-    points, normals, phi = circle_polygon(b, a, margin)
-    return points, -normals + 0.0, phi
-
-
-def _max_separation(p: Placed, q: Placed) -> tuple[float, int]:
-    """Largest separation of ``q`` from the face lines of ``p``, and that face's index."""
-    sep = ((q.vertices[None, :, :] - p.vertices[:, None, :]) * p.normals[:, None, :]).sum(2)
-    worst = sep.min(axis=1)
-    i = int(np.argmax(worst))
-    return float(worst[i]), i
-
-
-def polygon_polygon(a: Placed, b: Placed, margin: float) -> Contacts:
-    """Convex polygons by the separating-axis test and reference-face clipping."""
-    sep_a, face_a = _max_separation(a, b)
-    sep_b, face_b = _max_separation(b, a)
-    if max(sep_a, sep_b) >= margin:
-        return _pack([], [], [])
-    scale = max(a.radius, b.radius)
-    if sep_b >= sep_a - _REFERENCE_BIAS * scale:
-        ref, inc, face, sign = b, a, face_b, 1.0
-    else:
-        ref, inc, face, sign = a, b, face_a, -1.0
-    n_ref = ref.normals[face]
-    r1 = ref.vertices[face]
-    r2 = ref.vertices[(face + 1) % len(ref.vertices)]
-    j = int(np.argmin(inc.normals @ n_ref))  # the incident face is the most anti-parallel
-    incident = np.array([inc.vertices[j], inc.vertices[(j + 1) % len(inc.vertices)]])
-    tangent = (r2 - r1) / np.linalg.norm(r2 - r1)
-    half = _clip(incident, -tangent, -float(tangent @ r1))
-    seg = None if half is None else _clip(half, tangent, float(tangent @ r2))
-    if seg is None:
-        return _pack([], [], [])
-    points, normals, phis = [], [], []
-    for x in seg:
-        s = float(n_ref @ (x - r1))
-        if s < margin:
-            points.append(x - n_ref * (s / 2.0))
-            normals.append(sign * n_ref + 0.0)
-            phis.append(s)
-    return _pack(points, normals, phis)
-
-
-def _clip(seg: np.ndarray, direction: np.ndarray, offset: float) -> np.ndarray | None:
-    """Keep the part of segment ``seg`` ``(2, 2)`` where ``direction . x <= offset``."""
-    d = seg @ direction - offset
-    if d[0] > 0.0 and d[1] > 0.0:
-        return None
-    if d[0] <= 0.0 and d[1] <= 0.0:
-        return seg
-    x = seg[0] + (seg[1] - seg[0]) * (d[0] / (d[0] - d[1]))
-    return np.array([seg[0], x]) if d[0] <= 0.0 else np.array([x, seg[1]])
-
-
-def circle_halfplane(a: Placed, b: Placed, margin: float) -> Contacts:
-    """``phi = (c - p) . n - r`` for the half-plane through ``p`` with normal ``n``."""
-    n = b.normals[0]
-    s = float((a.center - b.center) @ n)
-    phi = s - a.radius
-    if phi >= margin:
-        return _pack([], [], [])
-    return _pack([a.center - n * ((a.radius + s) / 2.0)], [n], [phi])
-
-
-def polygon_halfplane(a: Placed, b: Placed, margin: float) -> Contacts:
-    """One contact per polygon vertex with ``(v - p) . n`` below the margin."""
-    n = b.normals[0]
-    s = (a.vertices - b.center) @ n
-    below = s < margin
-    points = a.vertices[below] - np.outer(s[below] / 2.0, n)
-    return points, np.tile(n, (int(below.sum()), 1)), s[below]
-
-
-Collide = Callable[[Placed, Placed, float], Contacts]
-
-#: Narrow-phase dispatch on the placed types ``(a.type, b.type)`` (boxes are placed as
-#: polygons; the second shape may be static).
-NARROW_PHASE: dict[tuple[ShapeType, ShapeType], Collide] = {
-    (ShapeType.CIRCLE, ShapeType.CIRCLE): circle_circle,
-    (ShapeType.CIRCLE, ShapeType.POLYGON): circle_polygon,
-    (ShapeType.POLYGON, ShapeType.CIRCLE): polygon_circle,
-    (ShapeType.POLYGON, ShapeType.POLYGON): polygon_polygon,
-    (ShapeType.CIRCLE, ShapeType.HALFPLANE): circle_halfplane,
-    (ShapeType.POLYGON, ShapeType.HALFPLANE): polygon_halfplane,
+#: Narrow-phase kernel of each pair of placed types ``(a.type, b.type)`` (boxes are placed
+#: as polygons; the second shape may be static). The compiled dispatcher
+#: :func:`~.collision_kernels.narrow_phase_kernel` is tested to cover exactly these pairs.
+NARROW_PHASE: dict[tuple[ShapeType, ShapeType], PairKernel] = {
+    (ShapeType.CIRCLE, ShapeType.CIRCLE): circle_circle_kernel,
+    (ShapeType.CIRCLE, ShapeType.POLYGON): circle_polygon_kernel,
+    (ShapeType.POLYGON, ShapeType.CIRCLE): polygon_circle_kernel,
+    (ShapeType.POLYGON, ShapeType.POLYGON): polygon_polygon_kernel,
+    (ShapeType.CIRCLE, ShapeType.HALFPLANE): circle_halfplane_kernel,
+    (ShapeType.POLYGON, ShapeType.HALFPLANE): polygon_halfplane_kernel,
 }
 
 
 def collide(a: Placed, b: Placed, margin: float) -> Contacts:
-    """Contacts of ``a`` against ``b`` with ``phi < margin`` (normals into ``a``)."""
-    return NARROW_PHASE[(a.type, b.type)](a, b, margin)
+    """Contacts of ``a`` against ``b`` with ``phi < margin`` (normals into ``a``): ``points
+    (k, 2)``, ``normals (k, 2)``, ``phi (k,)`` from the pair's kernel in :data:`NARROW_PHASE`."""
+    out = np.empty((max(2, a.rows.shape[0]), 5))
+    kernel = NARROW_PHASE[(a.type, b.type)]
+    k = kernel(a.center, a.radius, a.rows, b.center, b.radius, b.rows, float(margin), out)
+    return out[:k, 0:2].copy(), out[:k, 2:4].copy(), out[:k, 4].copy()

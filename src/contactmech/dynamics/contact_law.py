@@ -1,7 +1,7 @@
 """The per-contact laws of the Stewart–Trinkle step, written once for both steps.
 
 The reference step (:mod:`.stewart_trinkle`, :mod:`.detection`) and the compiled step
-(:mod:`.compiled_step`, :mod:`.compiled_collision`) call these same functions: each is a
+(:mod:`.step_kernels`, :mod:`.detection_kernels`) call these same functions: each is a
 numba ``njit`` function, callable from Python as well as from compiled code, so a change to
 the friction model, the restitution rule or the normal-row bias is one edit here.
 

@@ -417,7 +417,7 @@ def simulate(
 ) -> Trajectory:
     """Run ``scene`` for ``duration`` (default ``scene.duration``) seconds.
 
-    ``engine``: ``auto`` runs the compiled step of :mod:`.compiled_step` (the loop over
+    ``engine``: ``auto`` runs the compiled step of :mod:`.step_kernels` (the loop over
     steps in numba; same trajectory to rounding) when it supports the scene (LCP method
     ``auto``, no kinematic bodies), else this module's reference loop; ``compiled`` or
     ``reference`` force one (``compiled`` on a scene it does not support is an InputError).
@@ -444,7 +444,7 @@ def simulate(
 
         return simulate_robots(scene, duration, on_step, max_steps)
     if engine != "reference":
-        from contactmech.dynamics.compiled_simulate import simulate_compiled, supports_compiled
+        from contactmech.dynamics.simulate_kernels import simulate_compiled, supports_compiled
 
         kinematic = [b.name for b in scene.bodies if b.kinematic]
         if supports_compiled(scene) and not kinematic:

@@ -22,7 +22,7 @@ from __future__ import annotations
 from contactmech.lcp.certificate import lcp_residual, projection_error
 from contactmech.lcp.enumeration import enumerate_kernel
 from contactmech.lcp.lemke import lemke_kernel
-from contactmech.lcp.lemke_compiled import lemke_compiled
+from contactmech.lcp.lemke_kernels import lemke_compiled
 from contactmech.lcp.pgs import pgs_kernel
 from contactmech.lcp.problem import LCPProblem, murty_problem
 from contactmech.lcp.result import LCPAlgorithm, LCPResult, LCPStatus

@@ -10,7 +10,7 @@ another point of the continuum usually is.) Cost ``O(2^n n^3)``: small ``n`` onl
 
 Index sets are visited in increasing bitmask order, so ``z = 0`` is tried first. Each
 ``M_SS z_S = -q_S`` is solved by LU with partial pivoting
-(:func:`~contactmech.lcp.lemke_compiled.lu_solve`; a pivot below ``1e-13`` of the largest
+(:func:`~contactmech.lcp.lemke_kernels.lu_solve`; a pivot below ``1e-13`` of the largest
 entry counts as singular and the set is skipped). :func:`enumerate_kernel` is compiled
 (numba ``njit``): ``solve(method="enumerate")``, the ``auto`` policy of :mod:`.policy` and
 the compiled simulator's island solve all call it.
@@ -28,7 +28,7 @@ import numpy as np
 from numba import njit
 
 from contactmech.lcp.certificate import certificate_compiled
-from contactmech.lcp.lemke_compiled import lu_solve
+from contactmech.lcp.lemke_kernels import lu_solve
 from contactmech.lcp.result import CODE_NO_SOLUTION, CODE_SOLVED
 
 __all__ = ["ENUMERATION_MAX_N", "enumerate_kernel"]

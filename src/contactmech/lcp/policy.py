@@ -1,7 +1,7 @@
 """The ``auto`` policy of the LCP solvers, written once as data.
 
 ``solve(M, q, method="auto")`` (:mod:`.solve`) and the compiled island solve of the
-simulator (:func:`~contactmech.dynamics.compiled_lcp.solve_kernel`) both walk the rows of
+simulator (:func:`~contactmech.dynamics.island_kernels.solve_kernel`) both walk the rows of
 :data:`AUTO_POLICY` in order: ``z = 0`` when ``q >= 0``; else each row whose condition holds
 is tried, and the first certified answer is returned (an attempt marked ``conclusive``
 also ends the walk when it proves that no solution exists). When every attempt fails, the

@@ -14,13 +14,13 @@ contacts needs no special case).
 [4.0, 7.0]
 
 Speed: Lemke's method (``lemke``, and the first attempt of ``auto``) runs compiled
-(:func:`~contactmech.lcp.lemke_compiled.lemke_certified`: the finiteness check of ``M`` and
+(:func:`~contactmech.lcp.lemke_kernels.lemke_certified`: the finiteness check of ``M`` and
 ``q``, the pivoting and the certificate in one call), and a float64 C-contiguous ``M`` and
 ``q`` are used as they are, so a call costs a few microseconds beyond the pivots.
 
 Warm start: ``solve(M, q, basis=previous.basis)`` first tries the complementary basis of an
 earlier answer (one linear solve and a feasibility check, see
-:mod:`contactmech.lcp.lemke_compiled`); if it solves this LCP no pivot is made.
+:mod:`contactmech.lcp.lemke_kernels`); if it solves this LCP no pivot is made.
 
 >>> r2 = solve([[2, 1], [1, 2]], [-4, -6], basis=r.basis)
 >>> r2.iterations, r2.message
@@ -41,7 +41,7 @@ from contactmech.errors import InputError
 from contactmech.lcp.certificate import certificate_compiled
 from contactmech.lcp.enumeration import ENUMERATION_MAX_N, enumerate_kernel
 from contactmech.lcp.lemke import default_max_pivots
-from contactmech.lcp.lemke_compiled import (
+from contactmech.lcp.lemke_kernels import (
     FLAG_M_NOT_FINITE,
     FLAG_Q_NOT_FINITE,
     FLAG_TRIVIAL,

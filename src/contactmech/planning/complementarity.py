@@ -18,7 +18,8 @@ sticks through the first interval (cost 70.52 against 69.37 for ``T = 1.2 s``, `
 starting at ``1e-2`` finds the closed-form optimum in every case tested, in fewer iterations.
 
 CasADi is imported lazily (:func:`require_casadi`): ``import contactmech`` works without it,
-and a call that needs it raises :class:`MissingDependencyError` naming the ``planning`` extra.
+and a call that needs it raises :class:`~contactmech.errors.MissingExtraError` naming the
+``planning`` extra.
 """
 
 from __future__ import annotations

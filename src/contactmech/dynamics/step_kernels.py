@@ -1,12 +1,14 @@
 """The compiled Stewart–Trinkle step: the whole loop over steps in one numba call.
 
 The same step as :func:`~contactmech.dynamics.stewart_trinkle.step`, stage by stage, over
-the packed arrays of :mod:`.compiled_collision`:
+the packed arrays of :mod:`.detection_kernels`:
 
 1. **free velocity** ``v* = v + h W f_e`` (gravity, applied forces and torques);
-2. **detect** contacts with each body's speculative margin (:func:`.detect_kernel`);
+2. **detect** contacts with each body's speculative margin
+   (:func:`~.detection_kernels.detect_kernel`);
 3. **islands** (union-find over body-body contacts; static geometry does not connect);
-4. **solve** each island's velocity LCP (:func:`.assemble_kernel`, :func:`.solve_kernel`),
+4. **solve** each island's velocity LCP (:func:`~.island_kernels.assemble_kernel`,
+   :func:`~.island_kernels.solve_kernel`),
    warm-started from the complementary basis the same island had in the previous step (same
    contacts in the same order, as the reference step's ``island_key``), with the energy
    guard (re-solve with ``e = 0`` if the kinetic energy would grow) and the failure
@@ -29,21 +31,21 @@ import math
 import numpy as np
 from numba import njit
 
-from contactmech.dynamics.compiled_collision import detect_kernel, place_kernel
-from contactmech.dynamics.compiled_lcp import (
-    assemble_kernel,
-    contact_velocity,
-    impulse_velocity,
-    kinetic,
-    post_stabilise,
-    solve_kernel,
-)
 from contactmech.dynamics.contact_law import (
     ENERGY_SLACK,
     ROUNDING_SLACK,
     energy_grew,
     normal_bias,
     z_zero_solves,
+)
+from contactmech.dynamics.detection_kernels import detect_kernel, place_kernel
+from contactmech.dynamics.island_kernels import (
+    assemble_kernel,
+    contact_velocity,
+    impulse_velocity,
+    kinetic,
+    post_stabilise,
+    solve_kernel,
 )
 from contactmech.lcp.result import CODE_SOLVED
 
@@ -176,7 +178,7 @@ def _island_solve(
 ) -> tuple[int, int]:
     """The island's LCP: ``z = 0`` when ``q`` is nonnegative up to rounding
     (:func:`.contact_law.z_zero_solves`, as the reference step), else
-    :func:`.solve_kernel`. Returns ``(code, pivots)``."""
+    :func:`~.island_kernels.solve_kernel`. Returns ``(code, pivots)``."""
     if z_zero_solves(q):
         z[:] = 0.0
         basis[:] = False

@@ -1,9 +1,10 @@
-"""``simulate`` through the compiled step: the Python side of :mod:`.compiled_step`.
+"""``simulate`` through the compiled step: the Python side of :mod:`.step_kernels`.
 
 :func:`simulate_compiled` takes the arguments of :func:`~.simulate.simulate`, makes the same
-checks (step cap, overlap warning), packs the scene once (:func:`.pack_geometry`), runs
-:func:`.run_kernel` over preallocated arrays (in chunks only when a progress callback is
-given) and returns the same :class:`~.simulate.Trajectory` as the reference loop.
+checks (step cap, overlap warning), packs the scene once
+(:func:`~.detection_kernels.pack_geometry`), runs :func:`~.step_kernels.run_kernel` over
+preallocated arrays (in chunks only when a progress callback is given) and returns the same
+:class:`~.simulate.Trajectory` as the reference loop.
 :func:`supports_compiled` says which scenes it takes; ``simulate(engine="auto")`` uses it.
 
 >>> from contactmech.dynamics.bodies import Body, Shape, StaticGeometry
@@ -21,9 +22,19 @@ from collections.abc import Callable
 
 import numpy as np
 
-from contactmech.dynamics.compiled_collision import detect_contacts_compiled, pack_geometry
-from contactmech.dynamics.compiled_lcp import CODE_FAILED_CHECK
-from contactmech.dynamics.compiled_step import (
+from contactmech.dynamics.detection_kernels import detect_contacts_compiled, pack_geometry
+from contactmech.dynamics.island_kernels import CODE_FAILED_CHECK
+from contactmech.dynamics.simulate import (
+    MAX_MESSAGES,
+    MAX_STEPS,
+    Scene,
+    StepLog,
+    Trajectory,
+    energy,
+    initial_overlaps,
+    step_count,
+)
+from contactmech.dynamics.step_kernels import (
     P_BETA,
     P_CONTACT_DISTANCE,
     P_GX,
@@ -36,16 +47,6 @@ from contactmech.dynamics.compiled_step import (
     S_LOGGED,
     S_MAX_SIZE,
     run_kernel,
-)
-from contactmech.dynamics.simulate import (
-    MAX_MESSAGES,
-    MAX_STEPS,
-    Scene,
-    StepLog,
-    Trajectory,
-    energy,
-    initial_overlaps,
-    step_count,
 )
 from contactmech.lcp import LCPMethod
 from contactmech.lcp.result import STATUS_OF_CODE, LCPStatus

@@ -6,7 +6,7 @@ contacts' Jacobian rows without forming ``J`` (each contact row touches at most 
 so ``J W Jᵀ`` is summed over the bodies two contacts share). :func:`solve_kernel` solves
 ``LCP(A, q)`` by the rows of the ``auto`` policy (:mod:`contactmech.lcp.policy`, which
 ``lcp.solve`` reads too): ``z = 0`` when ``q >= 0``; else
-:func:`~contactmech.lcp.lemke_compiled.lemke_compiled` with the complementary basis
+:func:`~contactmech.lcp.lemke_kernels.lemke_compiled` with the complementary basis
 guessed from the previous step as its warm start (one solve of ``A_BB z_B = -q_B``, kept
 if ``z_B >= 0`` and ``w_N >= 0``) and the covering vector ``e``, then the policy's other
 covering vectors, PGS and enumeration (the same compiled kernels ``lcp.solve`` runs). Every
@@ -30,7 +30,7 @@ from numba import njit
 from contactmech.lcp.certificate import certificate_compiled
 from contactmech.lcp.enumeration import enumerate_kernel
 from contactmech.lcp.lemke import default_max_pivots
-from contactmech.lcp.lemke_compiled import lemke_compiled
+from contactmech.lcp.lemke_kernels import lemke_compiled
 from contactmech.lcp.pgs import PGS_DEFAULT_MAX_ITERATIONS, pgs_kernel
 from contactmech.lcp.policy import (
     ALGO_LEMKE,
