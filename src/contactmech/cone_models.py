@@ -4,8 +4,12 @@ Each model is one :class:`ConeModel` object that knows everything the rest of th
 asks of a contact model: its contact-frame force components, the validation of its
 parameters (``mu``, ``torsion``), the generators and facets of its inscribed polyhedral
 cone, exact membership, and the conic constraints of its exact cone for the
-second-order-cone program of the exact force-closure test. :data:`CONE_MODELS` maps every
-:class:`ContactModel` to its object; adding a model means one class here and one row there.
+second-order-cone program of the exact force-closure test, how many generators its
+polyhedral cone has, and its code in the compiled batch kernels (if it has one).
+:data:`CONE_MODELS` maps every :class:`ContactModel` to its object; adding a model means one
+class here and one row there, and nothing else branches on the model (``friction``,
+``grasp/batch.py``, ``quality_batch.py`` and ``robust.py`` ask the object). Dimension:
+every method takes ``dim`` (2 or 3), so a 3-D step reads the same cones as the grasp code.
 
 Force components (in this order, the columns of the contact Jacobian):
 ``f_n``, then the tangential forces if the model has friction (``f_t`` planar, ``f_t1, f_t2``
@@ -52,6 +56,7 @@ __all__ = [
     "ConeModel",
     "ConicBlock",
     "ContactModel",
+    "batch_models",
     "cone_model",
 ]
 
@@ -103,13 +108,16 @@ class ConeModel(abc.ABC):
 
     Class attributes say which components the model has: ``friction`` (tangential forces,
     coefficient ``mu``), ``torsional`` (a torsional moment ``tau_n``, coefficient
-    ``torsion > 0`` required), ``spatial_only``.
+    ``torsion > 0`` required), ``spatial_only``; ``batch_code`` is the model's code in the
+    compiled batch kernels of ``grasp/batch_kernels.py`` (``None``: the batch paths do not
+    take it, the per-grasp functions do).
     """
 
     model: ClassVar[ContactModel]
     friction: ClassVar[bool] = True
     torsional: ClassVar[bool] = False
     spatial_only: ClassVar[bool] = False
+    batch_code: ClassVar[int | None] = None
 
     def tangential(self, dim: int) -> int:
         """Number of tangential force components (0, 1 or 2)."""
@@ -147,6 +155,10 @@ class ConeModel(abc.ABC):
             f"is only for {soft} contacts: a {self.model.value} contact has none",
             where,
         )
+
+    @abc.abstractmethod
+    def generator_count(self, dim: int, edges: int) -> int:
+        """Number of columns of :meth:`generators` (without building them)."""
 
     @abc.abstractmethod
     def generators(self, mu: float, torsion: float, dim: int, edges: int) -> np.ndarray:
@@ -211,6 +223,10 @@ class Frictionless(ConeModel):
 
     model = ContactModel.FRICTIONLESS
     friction = False
+    batch_code = 0
+
+    def generator_count(self, dim: int, edges: int) -> int:
+        return 1
 
     def generators(self, mu: float, torsion: float, dim: int, edges: int) -> np.ndarray:
         return np.ones((1, 1))
@@ -230,6 +246,10 @@ class Hard(ConeModel):
     ``(1, mu cos(2 pi j / n), mu sin(2 pi j / n))`` spatial (notes' ``S_i``)."""
 
     model = ContactModel.HARD
+    batch_code = 1
+
+    def generator_count(self, dim: int, edges: int) -> int:
+        return 2 if dim == 2 else edges
 
     def generators(self, mu: float, torsion: float, dim: int, edges: int) -> np.ndarray:
         if dim == 2:
@@ -283,6 +303,10 @@ class Soft(_TorsionalCone):
     """
 
     model = ContactModel.SOFT
+    batch_code = 2
+
+    def generator_count(self, dim: int, edges: int) -> int:
+        return 2 if dim == 2 else edges + 2
 
     def generators(self, mu: float, torsion: float, dim: int, edges: int) -> np.ndarray:
         ring = np.vstack([_ring(mu, edges), np.zeros((1, edges))])
@@ -338,6 +362,9 @@ class SoftElliptic(_TorsionalCone):
     """
 
     model = ContactModel.SOFT_ELLIPTIC
+
+    def generator_count(self, dim: int, edges: int) -> int:
+        return 2 if dim == 2 else 2 + edges * (max(2, math.ceil(edges / 2)) - 1)
 
     def generators(self, mu: float, torsion: float, dim: int, edges: int) -> np.ndarray:
         m = max(2, math.ceil(edges / 2))
@@ -397,4 +424,17 @@ def cone_model(model: ContactModel | str) -> ConeModel:
     >>> cone_model("soft_elliptic").torsional
     True
     """
-    return CONE_MODELS[ContactModel.parse(model)]
+    kind = ContactModel.parse(model)
+    try:
+        return CONE_MODELS[kind]
+    except KeyError:
+        raise InputError("model", kind.value, "has no cone model (no row in CONE_MODELS)") from None
+
+
+def batch_models() -> tuple[ContactModel, ...]:
+    """The models the compiled batch paths take (a ``batch_code``), in registry order.
+
+    >>> [m.value for m in batch_models()]
+    ['frictionless', 'hard', 'soft']
+    """
+    return tuple(m for m, c in CONE_MODELS.items() if c.batch_code is not None)

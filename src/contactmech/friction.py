@@ -67,21 +67,15 @@ MAX_EDGES = 1024
 MAX_GENERATORS = MAX_EDGES + 2
 
 
-def generator_count(model: ContactModel, dim: int, edges: int) -> int:
-    """Number of generators (columns) of :func:`cone_generators`, without building them.
+def generator_count(model: ContactModel | str, dim: int, edges: int) -> int:
+    """Number of generators (columns) of :func:`cone_generators`, without building them
+    (:meth:`~contactmech.cone_models.ConeModel.generator_count` of the model's object; a model
+    without one is an :class:`InputError`).
 
     >>> [generator_count(m, 3, 8) for m in ContactModel]
     [1, 8, 10, 26]
     """
-    if model is ContactModel.FRICTIONLESS:
-        return 1
-    if dim == 2:
-        return 2
-    if model is ContactModel.HARD:
-        return edges
-    if model is ContactModel.SOFT:
-        return edges + 2
-    return 2 + edges * (max(2, math.ceil(edges / 2)) - 1)
+    return cone_model(model).generator_count(dim, edges)
 
 
 def check_edges(

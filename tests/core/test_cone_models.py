@@ -189,3 +189,35 @@ def test_soft_conic_block_with_its_auxiliary_variable(values, mu, torsion):
         v = soc @ z
         ok &= v[0] >= np.linalg.norm(v[1:], axis=0) - 1e-12
     assert bool(ok.any()) == spec.contains(f, mu, torsion, 0.0)
+
+
+def test_the_model_object_answers_what_the_batch_paths_and_counts_ask(monkeypatch):
+    """Nothing outside cone_models.py branches on the model: the generator count is the
+    object's (checked against the generators it builds), the batch paths take exactly the
+    models with a ``batch_code`` (the codes the compiled kernel reads), and a model with no
+    row is refused by name instead of being counted as elliptic."""
+    from contactmech import friction
+    from contactmech.cone_models import batch_models
+    from contactmech.grasp import batch_kernels
+    from contactmech.grasp.batch import force_closure_batch
+
+    for model, spec in CONE_MODELS.items():
+        dims = (3,) if spec.spatial_only else (2, 3)
+        for dim in dims:
+            gens = cone_generators(model, 0.5, 0.1 if spec.torsional else 0.0, dim, 8)
+            assert (
+                spec.generator_count(dim, 8)
+                == gens.shape[1]
+                == friction.generator_count(model, dim, 8)
+            )
+    kernel_codes = {M.FRICTIONLESS: batch_kernels.FRICTIONLESS, M.HARD: batch_kernels.HARD}
+    kernel_codes[M.SOFT] = batch_kernels.SOFT
+    assert {m: CONE_MODELS[m].batch_code for m in batch_models()} == kernel_codes
+    p = np.array([[[1.0, 0, 0], [-1, 0, 0]]])
+    with pytest.raises(InputError, match="the batch path supports frictionless, hard, soft"):
+        force_closure_batch(p, -p, mu=0.5, model=E, torsion=0.1)
+    monkeypatch.setattr(
+        "contactmech.cone_models.CONE_MODELS", {m: s for m, s in CONE_MODELS.items() if m is not E}
+    )
+    with pytest.raises(InputError, match=r"model.*no cone model.*soft_elliptic"):
+        friction.generator_count(E, 3, 8)

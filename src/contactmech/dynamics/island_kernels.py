@@ -27,6 +27,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from contactmech.dynamics.stabilization import correction_rhs
 from contactmech.lcp.certificate import certificate_compiled
 from contactmech.lcp.enumeration import enumerate_kernel
 from contactmech.lcp.lemke import default_max_pivots
@@ -276,14 +277,12 @@ def post_stabilise(
     if m == 0:
         return CODE_SOLVED, 0, 0
     q = np.empty(m)
-    needed = False
+    phi_pen = np.empty(m)
+    vn = np.empty(m)
     for r in range(m):
-        c = pen[r]
-        vn = contact_velocity(jac, slot, c, v_new)[0]
-        predicted = phi[c] + h * vn
-        needed = needed or predicted < 0.0
-        q[r] = beta * min(predicted, 0.0) + 0.0
-    if not needed:
+        phi_pen[r] = phi[pen[r]]
+        vn[r] = contact_velocity(jac, slot, pen[r], v_new)[0]
+    if not correction_rhs(phi_pen, vn, h, beta, q):
         return CODE_SOLVED, 0, 0
     N = np.empty((m, m))
     for r in range(m):

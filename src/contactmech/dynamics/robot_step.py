@@ -63,8 +63,8 @@ from contactmech.dynamics.robot_contacts import (
     element_poses,
     link_geometry,
 )
-from contactmech.dynamics.settings import StepSettings, solve_lcp
-from contactmech.dynamics.stabilization import correction_lcp
+from contactmech.dynamics.settings import StepSettings
+from contactmech.dynamics.stabilization import correct_island
 from contactmech.dynamics.stewart_trinkle import (
     ENERGY_SLACK,
     IslandKey,
@@ -490,20 +490,11 @@ def step_robots(
         sliding[idx] = z[3 * k : 3 * k + n_c] > DEFAULT_TOLERANCES.lcp * scale
         limit_z[lim] = imp[n_c:, 0]
         # -- position post-stabilisation of rows that started penetrating
-        pen = sub.phi < 0.0
-        if pen.any():
-            rows = jn[pen]
-            predicted = sub.phi[pen] + h * (rows @ v_island)
-            if (predicted < 0.0).any():
-                a, qv = correction_lcp(w, rows, predicted, settings.baumgarte)
-                result = solve_lcp(settings, a, qv)
-                if result.success:
-                    dq[dofs] = w * (rows.T @ np.asarray(result.z, dtype=float))
-                else:
-                    failures.append(
-                        f"position-correction LCP of {len(qv)} unknowns failed "
-                        f"({result.status.value}: {result.message}); island not corrected"
-                    )
+        found, problem = correct_island(w, jn, sub.phi, v_island, settings)
+        if problem is not None:
+            failures.append(problem)
+        if found is not None:
+            dq[dofs] = found
     return _finish(
         system,
         contacts,

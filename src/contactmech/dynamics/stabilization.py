@@ -26,6 +26,13 @@ resting stack (``phi = 0``) and a sticking block get no correction at all.
 
 A failed correction LCP leaves the island's poses uncorrected and is counted as an LCP failure
 with its message.
+
+Written once: :func:`correction_rhs` (which rows, the predicted gaps and ``beta min(phi', 0)``)
+is compiled and called by :func:`correct_island` (the step of bodies, through
+:func:`stabilize_positions`, and the robot step) and by the compiled step's
+:func:`~.island_kernels.post_stabilise`. Nothing here is planar: ``J_n`` may have any number
+of columns (``3 b`` for planar bodies, the generalized coordinates of an arm, ``6 b`` for a
+3-D step).
 """
 
 from __future__ import annotations
@@ -33,11 +40,34 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 import numpy as np
+from numba import njit
 
 from contactmech.dynamics.detection import ContactSet
 from contactmech.dynamics.settings import StepSettings, solve_lcp
 
-__all__ = ["correction_lcp", "stabilize_positions"]
+__all__ = ["correct_island", "correction_lcp", "correction_rhs", "stabilize_positions"]
+
+
+@njit(cache=True)
+def correction_rhs(phi: np.ndarray, vn: np.ndarray, h: float, beta: float, q: np.ndarray) -> bool:
+    """``q (p,)`` of the correction LCP, ``q_r = beta min(phi_r + h vn_r, 0)``; returns whether
+    any predicted gap ``phi' = phi + h vn`` is negative (if none, nothing is corrected).
+
+    ``phi (p,)`` the start-of-step gaps of the penetrating rows, ``vn (p,)`` their normal
+    velocities after the step (``J_n v+``).
+
+    >>> q = np.empty(2)
+    >>> correction_rhs(np.array([-0.01, -0.02]), np.array([0.0, 1.0]), 0.01, 0.2, q)
+    True
+    >>> q.round(12).tolist()
+    [-0.002, 0.0]
+    """
+    needed = False
+    for r in range(phi.shape[0]):
+        predicted = phi[r] + h * vn[r]
+        needed = needed or predicted < 0.0
+        q[r] = beta * min(predicted, 0.0) + 0.0
+    return needed
 
 
 def correction_lcp(
@@ -52,7 +82,41 @@ def correction_lcp(
     ([[1.0]], [-0.002])
     """
     a = (jn * inv_mass) @ jn.T
-    return a + 0.0, beta * np.minimum(phi_predicted, 0.0) + 0.0
+    q = np.empty(len(phi_predicted))
+    phi = np.ascontiguousarray(phi_predicted, dtype=float)
+    correction_rhs(phi, np.zeros_like(phi), 0.0, float(beta), q)
+    return a + 0.0, q
+
+
+def correct_island(
+    inv_mass: np.ndarray,
+    jn: np.ndarray,
+    phi: np.ndarray,
+    v: np.ndarray,
+    settings: StepSettings,
+) -> tuple[np.ndarray | None, str | None]:
+    """The displacement ``dq = W J_nᵀ x (n,)`` of one island, or ``None`` (nothing to correct,
+    or the correction LCP failed: then the message says why).
+
+    ``inv_mass (n,)`` the diagonal of ``W``; ``jn (k, n)`` the island's normal rows; ``phi
+    (k,)`` their start-of-step gaps; ``v (n,)`` the island's post-step velocities.
+    """
+    pen = phi < 0.0
+    if not pen.any():
+        return None, None
+    rows = jn[pen]
+    q = np.empty(rows.shape[0])
+    vn = np.ascontiguousarray(rows @ v, dtype=float)
+    phi_pen = np.ascontiguousarray(phi[pen], dtype=float)
+    if not correction_rhs(phi_pen, vn, settings.timestep, settings.baumgarte, q):
+        return None, None
+    result = solve_lcp(settings, (rows * inv_mass) @ rows.T + 0.0, q)
+    if not result.success:
+        return None, (
+            f"position-correction LCP of {len(q)} unknowns failed "
+            f"({result.status.value}: {result.message}); island not corrected"
+        )
+    return inv_mass * (rows.T @ np.asarray(result.z, dtype=float)), None
 
 
 def stabilize_positions(
@@ -70,23 +134,11 @@ def stabilize_positions(
     """
     dq = np.zeros_like(twists)
     failures: list[str] = []
-    h = settings.timestep
     for bodies, idx, jn in islands:
-        pen = contacts.phi[idx] < 0.0
-        if not pen.any():
-            continue
-        rows = jn[pen]
         w = inv_mass[bodies].ravel()
-        phi_predicted = contacts.phi[idx][pen] + h * (rows @ twists[bodies].ravel())
-        if not (phi_predicted < 0.0).any():
-            continue
-        a, q = correction_lcp(w, rows, phi_predicted, settings.baumgarte)
-        result = solve_lcp(settings, a, q)
-        if not result.success:
-            failures.append(
-                f"position-correction LCP of {len(q)} unknowns failed "
-                f"({result.status.value}: {result.message}); island not corrected"
-            )
-            continue
-        dq[bodies] = (w * (rows.T @ np.asarray(result.z, dtype=float))).reshape(-1, 3)
+        found, failure = correct_island(w, jn, contacts.phi[idx], twists[bodies].ravel(), settings)
+        if failure is not None:
+            failures.append(failure)
+        if found is not None:
+            dq[bodies] = found.reshape(-1, 3)
     return dq, tuple(failures)

@@ -40,6 +40,7 @@ from typing import Any
 
 import numpy as np
 
+from contactmech.cone_models import ConeModel, batch_models, cone_model
 from contactmech.contact import Contact, ContactModel
 from contactmech.errors import InputError
 from contactmech.friction import DEFAULT_EDGES, cone_generators
@@ -83,7 +84,6 @@ BATCH_METHODS: tuple[ClosureMethod, ...] = (
 #: Grasps per chunk: each chunk is converted, checked and decided on its own.
 CHUNK = 16384
 
-_MODEL_CODES = {ContactModel.FRICTIONLESS: 0, ContactModel.HARD: 1, ContactModel.SOFT: 2}
 _SHOW_AFTER = 1.0  # seconds before an automatic progress bar appears
 
 
@@ -202,26 +202,25 @@ def force_closure_batch(
     """
     where = "force_closure_batch"
     kind = ContactModel.parse(model, where)
-    if kind not in _MODEL_CODES:
-        supported = ", ".join(m.value for m in _MODEL_CODES)
-        raise InputError(
-            "model", kind.value, f"the batch path supports {supported}; use force_closure", where
-        )
+    spec = batch_cone(kind, where, "; use force_closure")
     pts, nrm = _geometry(points, normals, where)
     batch, n, dim = pts.shape
-    if kind is ContactModel.SOFT and dim == 2:
-        raise InputError("model", "soft", "soft contacts are spatial only (d = 3)", where)
+    if spec.spatial_only and dim == 2:
+        raise InputError(
+            "model", kind.value, f"{kind.value} contacts are spatial only (d = 3)", where
+        )
     n_edges = positive_int(edges, "edges", where, low=3)
-    if mu is None and kind is not ContactModel.FRICTIONLESS:
+    if mu is None and spec.friction:
         raise InputError("mu", mu, f"is required for {kind.value} contacts", where)
     mu_in = _coefficients(0.0 if mu is None else mu, "mu", batch, n, where, strict=False)
-    if kind is ContactModel.SOFT:
+    if spec.torsional:
         if torsion is None:
-            raise InputError("torsion", torsion, "is required for soft contacts", where)
+            raise InputError("torsion", torsion, f"is required for {kind.value} contacts", where)
         tor_in = _coefficients(torsion, "torsion", batch, n, where, strict=True)
     elif torsion is not None:
+        torsional = " and ".join(m.value for m in batch_models() if cone_model(m).torsional)
         raise InputError(
-            "torsion", torsion, f"is for soft contacts only (model is '{kind.value}')", where
+            "torsion", torsion, f"is for {torsional} contacts only (model is '{kind.value}')", where
         )
     else:
         tor_in = 0.0
@@ -253,6 +252,16 @@ def form_closure_batch(
     return _run(pts, nrm, 0.0, 0.0, center, kind, DEFAULT_EDGES, "form", progress, tolerances)
 
 
+def batch_cone(kind: ContactModel, where: str = "", hint: str = "") -> ConeModel:
+    """The cone model of ``kind`` if the compiled batch kernels take it (it has a
+    ``batch_code``), else :class:`InputError` naming the models they take."""
+    spec = cone_model(kind)
+    if spec.batch_code is None:
+        supported = ", ".join(m.value for m in batch_models())
+        raise InputError("model", kind.value, f"the batch path supports {supported}{hint}", where)
+    return spec
+
+
 def _run(
     pts: np.ndarray,
     nrm: np.ndarray,
@@ -278,6 +287,8 @@ def _run(
     residual = np.zeros(batch)
     meter = _Meter(batch, f"{test} closure", progress)
     base, dmu, dtor = _generator_templates(kind, dim, edges)
+    model_code = batch_cone(kind).batch_code
+    assert model_code is not None  # batch_cone refuses a model without one
     failed_code = BATCH_STATUSES.index(ClosureStatus.SOLVER_FAILED)
     try:
         for start in range(0, batch, CHUNK):
@@ -296,7 +307,7 @@ def _run(
                 base,
                 dmu,
                 dtor,
-                _MODEL_CODES[kind],
+                model_code,
                 float(tol.closure),
                 float(tol.rank),
                 float(tol.friction),

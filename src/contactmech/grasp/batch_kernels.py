@@ -52,7 +52,8 @@ RANK_DEFICIENT = 1
 NO_INTERNAL_FORCE = 2
 SOLVER_FAILED = 3
 
-#: Model codes (the order of :class:`~contactmech.contact.ContactModel`).
+#: Model codes: the ``batch_code`` of each :class:`~contactmech.cone_models.ConeModel`
+#: (tests/core/test_cone_models.py checks that they agree).
 FRICTIONLESS, HARD, SOFT = 0, 1, 2
 
 _PIVOT_TOL = 1e-11  # entries below this (relative to the row scale) are never pivots

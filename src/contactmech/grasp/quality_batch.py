@@ -17,7 +17,7 @@ from typing import Any
 
 import numpy as np
 
-from contactmech.cone_models import ContactModel, cone_model
+from contactmech.cone_models import ContactModel
 from contactmech.errors import InputError
 from contactmech.friction import DEFAULT_EDGES
 from contactmech.grasp.model import cone_edges
@@ -49,7 +49,6 @@ BATCH_QUALITY_STATUSES: tuple[QualityStatus, ...] = (
 )
 #: Method code ``i`` of a batch result means ``BATCH_QUALITY_METHODS[i]``.
 BATCH_QUALITY_METHODS: tuple[str, ...] = ("closed_form", "qhull")
-_BATCH_MODELS = (ContactModel.FRICTIONLESS, ContactModel.HARD, ContactModel.SOFT)
 
 
 @dataclass(frozen=True, eq=False, kw_only=True)
@@ -122,28 +121,26 @@ def ferrari_canny_batch(
 
     where = "ferrari_canny_batch"
     kind = ContactModel.parse(model, where)
-    if kind not in _BATCH_MODELS:
-        names = ", ".join(m.value for m in _BATCH_MODELS)
-        raise InputError("model", kind.value, f"the batch path supports {names}", where)
+    spec = _b.batch_cone(kind, where)
     which = _choice(norm, "norm", NORMS)
     normalization = _choice(edge_normalization, "edge_normalization", EDGE_NORMALIZATIONS)
     n_edges = cone_edges(edges)
     pts, nrm = _b._geometry(points, normals, where)
     batch, n, dim = pts.shape
-    if cone_model(kind).spatial_only and dim == 2:
+    if spec.spatial_only and dim == 2:
         raise InputError("model", kind.value, f"{kind.value} contacts are spatial only", where)
-    if mu is None and kind is not ContactModel.FRICTIONLESS:
+    if mu is None and spec.friction:
         raise InputError("mu", mu, f"is required for {kind.value} contacts", where)
     mu_in = _b._coefficients(0.0 if mu is None else mu, "mu", batch, n, where, strict=False)
-    if (torsion is None) == (kind is ContactModel.SOFT):
+    soft = spec.torsional
+    if (torsion is None) == soft:
         raise InputError(
             "torsion", torsion, "is required for soft contacts, and only for them", where
         )
-    soft = kind is ContactModel.SOFT
     tor_in = _b._coefficients(torsion if soft else 0.0, "torsion", batch, n, where, strict=soft)
     lam_given = None if torque_scale is None else positive_float(torque_scale, "torque_scale")
     cen = _b._center(center, batch, dim)
-    tol, spec = tolerances, cone_model(kind)
+    tol = tolerances
     gens = _b._generator_templates(kind, dim, n_edges)
     eps, status = np.zeros(batch), np.zeros(batch, dtype=np.int8)
     normal, lam = np.zeros((batch, 3 if dim == 2 else 6)), np.zeros(batch)

@@ -85,7 +85,6 @@ DEFAULT_SIGMA_NORMAL = 0.05
 #: Default friction noise (absolute): 0.05.
 DEFAULT_SIGMA_MU = 0.05
 
-_BATCH_MODELS = (ContactModel.HARD, ContactModel.FRICTIONLESS, ContactModel.SOFT)
 
 
 class RobustStatus(enum.Enum):
@@ -249,7 +248,8 @@ def robust_quality(
     mu = np.concatenate([np.array([[c.mu for c in grasp.contacts]]), mu])
     models = {c.model for c in grasp.contacts}
     kind = next(iter(models))
-    if metric != "min_singular" and len(models) == 1 and kind in _BATCH_MODELS:
+    batched = cone_model(kind).batch_code is not None
+    if metric != "min_singular" and len(models) == 1 and batched:
         values, ok = _batch_scores(grasp, metric, kind, pts, nrm, mu, 1.0 / length, tolerances)
         method = RobustMethod.BATCH
     else:
@@ -316,9 +316,10 @@ def _batch_scores(
     from contactmech.grasp.batch import BATCH_STATUSES, force_closure_batch
     from contactmech.grasp.quality_batch import ferrari_canny_batch
 
-    friction = None if kind is ContactModel.FRICTIONLESS else mu
+    spec = cone_model(kind)
+    friction = mu if spec.friction else None
     torsion = None
-    if kind is ContactModel.SOFT:
+    if spec.torsional:
         torsion = np.broadcast_to(np.array([c.torsion for c in grasp.contacts]), mu.shape)
     if metric == "ferrari_canny":
         r = ferrari_canny_batch(
