@@ -55,8 +55,10 @@ from contactmech.validation import (
 )
 
 __all__ = [
+    "SHAPES",
     "Body",
     "Shape",
+    "ShapeKind",
     "ShapeType",
     "StaticGeometry",
     "combine_friction",
@@ -66,12 +68,39 @@ __all__ = [
 
 
 class ShapeType(enum.Enum):
-    """Kinds of geometry. ``HALFPLANE`` is static only; the others can be bodies or static."""
+    """Kinds of geometry; :data:`SHAPES` says what each is and where it may be used."""
 
     CIRCLE = "circle"
     BOX = "box"
     POLYGON = "polygon"
     HALFPLANE = "halfplane"
+
+
+@dataclass(frozen=True)
+class ShapeKind:
+    """One row of the shape table :data:`SHAPES`.
+
+    ``geometry``: the type the shape is placed, collided and drawn as (a box is a polygon);
+    the placers of :mod:`.collision`, the narrow phase (:data:`~.collision.NARROW_PHASE`,
+    keyed by geometry pairs), the compiled kinds and the drawers are keyed by it.
+    ``body``: it can be a body's shape; ``static``: it can be static geometry.
+    """
+
+    geometry: ShapeType
+    body: bool
+    static: bool
+
+
+SHAPES: dict[ShapeType, ShapeKind] = {
+    ShapeType.CIRCLE: ShapeKind(ShapeType.CIRCLE, body=True, static=False),
+    ShapeType.BOX: ShapeKind(ShapeType.POLYGON, body=True, static=False),
+    ShapeType.POLYGON: ShapeKind(ShapeType.POLYGON, body=True, static=True),
+    ShapeType.HALFPLANE: ShapeKind(ShapeType.HALFPLANE, body=False, static=True),
+}
+"""The shape table. A shape type that is geometrically one we have (a regular polygon, say)
+is one member above, one row here, its constructor and its reader in the scene file; a new
+geometry adds its placer, its narrow-phase kernels and its outline, each keyed by it
+(``tests/dynamics/test_shape_table.py`` checks that every place covers the table)."""
 
 
 def polygon_mass_properties(vertices: np.ndarray) -> tuple[float, np.ndarray, float]:

@@ -44,7 +44,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from contactmech.dynamics.bodies import Shape, ShapeType, StaticGeometry
+from contactmech.dynamics.bodies import SHAPES, Shape, ShapeType, StaticGeometry
 from contactmech.dynamics.collision_kernels import (
     circle_circle_kernel,
     circle_halfplane_kernel,
@@ -59,6 +59,7 @@ from contactmech.errors import InputError
 __all__ = [
     "NARROW_PHASE",
     "PLACE",
+    "PLACERS",
     "Placed",
     "collide",
     "place",
@@ -113,12 +114,16 @@ def _place_polygon(shape: Shape, pose: np.ndarray) -> Placed:
 
 Place = Callable[[Shape, np.ndarray], Placed]
 
-#: How each body shape type is put into the world; the placed type keys :data:`NARROW_PHASE`
-#: (a box is placed as a polygon). A new shape type adds one row here and its collide rows.
-PLACE: dict[ShapeType, Place] = {
+#: How each geometry of the shape table :data:`~.bodies.SHAPES` is put into the world.
+PLACERS: dict[ShapeType, Place] = {
     ShapeType.CIRCLE: _place_circle,
-    ShapeType.BOX: _place_polygon,
     ShapeType.POLYGON: _place_polygon,
+}
+
+#: The placer of each body shape type (derived from :data:`~.bodies.SHAPES`: a box is placed
+#: as a polygon); the placed type keys :data:`NARROW_PHASE`.
+PLACE: dict[ShapeType, Place] = {
+    kind: PLACERS[row.geometry] for kind, row in SHAPES.items() if row.body
 }
 
 

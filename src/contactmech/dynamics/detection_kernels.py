@@ -42,11 +42,12 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit
 
-from contactmech.dynamics.bodies import Body, ShapeType, StaticGeometry
+from contactmech.dynamics.bodies import SHAPES, Body, ShapeType, StaticGeometry
 from contactmech.dynamics.broadphase import sweep_and_prune_kernel
 from contactmech.dynamics.collision_kernels import (
     KIND_CIRCLE,
     KIND_HALFPLANE,
+    KIND_OF,
     KIND_POLYGON,
     narrow_phase_kernel,
     place_rows_kernel,
@@ -85,11 +86,11 @@ def pack_geometry(bodies: Sequence[Body], statics: Sequence[StaticGeometry]) -> 
     start = 0
     for i, b in enumerate(bodies):
         shape = b.shape
+        kind = KIND_OF[SHAPES[shape.type].geometry]
         count = 0
-        if shape.type is not ShapeType.CIRCLE:
+        if kind == KIND_POLYGON:
             count = len(shape.vertices)
             rows.append(np.hstack([shape.vertices, shape.normals]))
-        kind = KIND_CIRCLE if shape.type is ShapeType.CIRCLE else KIND_POLYGON
         body_i[i] = (kind, start, count)
         start += count
         body_f[i] = (

@@ -86,7 +86,6 @@ DEFAULT_SIGMA_NORMAL = 0.05
 DEFAULT_SIGMA_MU = 0.05
 
 
-
 class RobustStatus(enum.Enum):
     """How the sampling ended; every member but ``FAILED`` is a trustworthy answer."""
 

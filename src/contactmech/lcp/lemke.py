@@ -23,6 +23,12 @@ The tableau ``B^{-1} [I, -M, -d, q]`` is stored densely; a pivot is one rank-one
 (``O(n^2)``). Columns ``0..n-1`` of the tableau hold ``B^{-1}`` itself, which is what the
 lexicographic test reads.
 
+This is the readable reference and the test oracle only: ``solve`` and the compiled
+simulator run :func:`~contactmech.lcp.lemke_kernels.lemke_compiled`, the one implementation
+the library executes, which ``tests/lcp/test_lcp_compiled.py`` checks against this function
+pivot by pivot (same pivots, same answers). The tolerances :data:`LEMKE_PIVOT_TOL`,
+:data:`LEMKE_TIE_TOL` and :func:`default_max_pivots` are defined here once and read by both.
+
 >>> import numpy as np
 >>> z, code, pivots = lemke_kernel(np.array([[2.0, 1.0], [1.0, 2.0]]),
 ...                                np.array([-5.0, -6.0]), np.ones(2), 100)

@@ -20,7 +20,7 @@ from matplotlib.colors import to_rgb
 from matplotlib.figure import Figure
 from PIL import Image, ImageDraw, ImageFont
 
-from contactmech.dynamics.bodies import ShapeType
+from contactmech.dynamics.bodies import SHAPES, ShapeType
 from contactmech.dynamics.simulate import Scene, Trajectory
 from contactmech.spatial import rot2
 
@@ -187,7 +187,7 @@ def animate_scene(
         def paint(p: Painter) -> None:
             for i, body in enumerate(scene.bodies):
                 pose = traj.poses[k, i]
-                if body.shape.type is ShapeType.CIRCLE:
+                if SHAPES[body.shape.type].geometry is ShapeType.CIRCLE:
                     p.circle(pose[:2], body.shape.radius, colors[i])
                 else:
                     p.polygon(body.world_vertices(pose), colors[i])
@@ -216,7 +216,7 @@ def inner_radius(shape: Any) -> float:
     >>> inner_radius(Shape.box(0.2, 0.1)), inner_radius(Shape.circle(0.05))
     (0.1, 0.05)
     """
-    if shape.type is ShapeType.CIRCLE or not len(shape.vertices):
+    if SHAPES[shape.type].geometry is ShapeType.CIRCLE or not len(shape.vertices):
         return float(shape.radius)
     nx = shape.normals[:, 0]
     ahead = nx > 1e-12

@@ -17,7 +17,7 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 from matplotlib.patches import Circle, Polygon
 
-from contactmech.dynamics.bodies import Body, ShapeType
+from contactmech.dynamics.bodies import SHAPES, Body, ShapeType
 from contactmech.dynamics.simulate import Scene, Trajectory
 from contactmech.spatial import rot2
 
@@ -83,11 +83,15 @@ def _polygon_outline(body: Body, pose: np.ndarray, **style: Any) -> Any:
     return Polygon(body.world_vertices(pose), closed=True, fill=False, **style)
 
 
-#: How each body shape type is drawn (a new shape type adds one row).
-OUTLINES: dict[ShapeType, Callable[..., Any]] = {
+#: How each geometry of the shape table :data:`~contactmech.dynamics.bodies.SHAPES` is drawn.
+GEOMETRY_OUTLINES: dict[ShapeType, Callable[..., Any]] = {
     ShapeType.CIRCLE: _circle_outline,
-    ShapeType.BOX: _polygon_outline,
     ShapeType.POLYGON: _polygon_outline,
+}
+
+#: How each body shape type is drawn (derived from the shape table: a box as a polygon).
+OUTLINES: dict[ShapeType, Callable[..., Any]] = {
+    kind: GEOMETRY_OUTLINES[row.geometry] for kind, row in SHAPES.items() if row.body
 }
 
 
