@@ -8,6 +8,8 @@
   :mod:`~contactmech.estimation.kalman`, :mod:`~contactmech.estimation.unscented`,
   :mod:`~contactmech.estimation.particle` — Bayes filters as small composable objects;
   :mod:`~contactmech.estimation.consistency` — NEES and its χ² bounds;
+* :mod:`~contactmech.estimation.friction_id` — Coulomb ``μ`` with its standard error from
+  sliding and pusher logs;
 * :mod:`~contactmech.estimation.status` — the one status enum of every estimation result.
 """
 
@@ -25,6 +27,11 @@ from contactmech.estimation.formation import (
     FormationMethod,
     FormationResult,
     contact_formation,
+)
+from contactmech.estimation.friction_id import (
+    FrictionEstimate,
+    FrictionMethod,
+    identify_friction,
 )
 from contactmech.estimation.kalman import ExtendedKalmanFilter, KalmanFilter, gaussian_update
 from contactmech.estimation.particle import (
@@ -52,6 +59,8 @@ __all__ = [
     "FilterRun",
     "FormationMethod",
     "FormationResult",
+    "FrictionEstimate",
+    "FrictionMethod",
     "Gaussian",
     "KalmanFilter",
     "ParticleBelief",
@@ -66,6 +75,7 @@ __all__ = [
     "contact_from_wrench",
     "effective_sample_size",
     "gaussian_update",
+    "identify_friction",
     "nees",
     "run_filter",
     "sigma_points",
