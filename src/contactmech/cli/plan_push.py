@@ -19,8 +19,9 @@ from pathlib import Path
 from typing import Any
 
 from contactmech.cli._common import dump_json, ensure_parent, use_agg_backend
-from contactmech.files.push_plan_file import PushPlanProblem, load_push_plan, plan_pushes
+from contactmech.files.push_plan_file import load_push_plan
 from contactmech.planning import PushPlan
+from contactmech.planning.push_plan import PushPlanProblem, plan_pushes
 
 __all__ = ["format_plan", "register", "run", "write_plot"]
 

@@ -20,12 +20,8 @@ from typing import Any
 
 from contactmech.cli._common import dump_json, ensure_parent, use_agg_backend
 from contactmech.control.push_loop import PushTracking
-from contactmech.files.push_mpc_file import (
-    PushMPCProblem,
-    control_steps,
-    load_push_mpc,
-    run_push_mpc,
-)
+from contactmech.control.push_task import PushMPCProblem, control_steps, run_push_mpc
+from contactmech.files.push_mpc_file import load_push_mpc
 from contactmech.progress import Progress
 
 __all__ = ["register", "run", "summary_lines"]

@@ -25,6 +25,10 @@ noise: [0.0, 0.0, 0.0]                     # optional: std of the measured x, y,
 seed: 0                                    # optional: the noise's seed
 ```
 
+The reader returns a :class:`~contactmech.control.push_task.PushMPCProblem`;
+:func:`~contactmech.control.push_task.run_push_mpc` runs it (``PushMPCProblem``,
+``run_push_mpc`` and ``control_steps`` are importable from here too, where they were first).
+
 ``limit_surface`` (the push file's key) is accepted as the default of ``plant``. ``p_y`` is the
 contact's offset along the face from the point in line with the centre of friction
 (:func:`~contactmech.pushing.pusher_slider.face_of`). A ``pusher.face`` point puts the
@@ -34,22 +38,13 @@ starting contact there (its offset is added to ``initial_offset``'s ``p_y``). Un
 
 from __future__ import annotations
 
-import math
-from collections.abc import Callable
-from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from contactmech.control.push_loop import PushTracking, track_push
 from contactmech.control.push_mpc import MPCMethod, MPCSettings
-from contactmech.control.push_reference import (
-    Figure8Reference,
-    LineReference,
-    PushReference,
-    SampledReference,
-)
+from contactmech.control.push_task import PushMPCProblem, control_steps, run_push_mpc
 from contactmech.errors import InputError
 from contactmech.files._schema import (
     check_keys,
@@ -61,71 +56,13 @@ from contactmech.files._schema import (
     read_document,
 )
 from contactmech.files.push_file import read_slider
-from contactmech.pushing.limit_surface import LimitSurface, LimitSurfaceModel
-from contactmech.pushing.pusher_slider import FACE_NORMALS, PusherSlider, pusher_slider
-from contactmech.pushing.support import SupportRegion
+from contactmech.pushing.limit_surface import LimitSurfaceModel
+from contactmech.pushing.pusher_slider import pusher_slider
 
 __all__ = ["PushMPCProblem", "control_steps", "load_push_mpc", "parse_push_mpc", "run_push_mpc"]
 
 #: Most control steps a file may ask for (a typo in ``duration`` must not hang).
 MAX_STEPS = 20_000
-
-
-@dataclass(frozen=True, eq=False, kw_only=True)
-class PushMPCProblem:
-    """A validated push-mpc file.
-
-    ``model``: the controller's :class:`~contactmech.pushing.pusher_slider.PusherSlider`
-    (ellipsoid); ``plant``: the plant's limit surface; ``reference_spec``: the file's
-    ``reference`` mapping (validated); ``initial_offset`` ``(4,)``; ``noise`` ``(3,)``.
-    """
-
-    source: str
-    shape: SupportRegion
-    model: PusherSlider
-    plant: LimitSurface
-    reference_spec: dict[str, Any]
-    initial_offset: np.ndarray
-    settings: MPCSettings
-    duration: float
-    noise: np.ndarray
-    seed: int
-
-    def reference(self) -> PushReference:
-        """The :class:`~contactmech.control.push_reference.PushReference` of the file."""
-        spec = self.reference_spec
-        if spec["type"] == "line":
-            return LineReference(self.model, spec["speed"], spec["heading"])
-        if spec["type"] == "figure8":
-            return Figure8Reference(self.model, spec["radius"], spec["speed"], spec["heading"])
-        return _plan_reference(self, spec["goal"])
-
-
-def _plan_reference(problem: PushMPCProblem, goal: list[float]) -> SampledReference:
-    """``plan_push`` from the origin pose to ``goal`` on the file's face (sticking only)."""
-    from contactmech.contact import Contact
-    from contactmech.planning import plan_push
-    from contactmech.pushing.report import PushSetup
-
-    face = problem.model.face
-    if face.name not in FACE_NORMALS:
-        raise InputError("face", face.name, "a plan reference needs a named face", problem.source)
-    setup = PushSetup(
-        problem.shape,
-        problem.plant,
-        (Contact(point=face.point(0.0), normal=face.normal, mu=problem.model.mu),),
-        velocity=np.array([0.05, 0.0]),
-        name=problem.source,
-    )
-    plan = plan_push(setup, [0.0, 0.0, 0.0], goal, faces=[face.name], dt=problem.settings.dt)
-    if not plan.success:
-        raise InputError(
-            "goal",
-            goal,
-            f"the planner found no plan on face {face.name}: {plan.message}",
-            problem.source,
-        )
-    return SampledReference(plan.times, plan.states, plan.inputs, goal=tuple(goal))
 
 
 def _reference(data: Any, where: str) -> dict[str, Any]:
@@ -246,28 +183,3 @@ def parse_push_mpc(data: Any, source: str = "push-mpc file") -> PushMPCProblem:
 def load_push_mpc(path: str | Path) -> PushMPCProblem:
     """Read and validate a push-mpc file (``.yaml``/``.yml``/``.json``)."""
     return parse_push_mpc(read_document(path), source=str(path))
-
-
-def run_push_mpc(
-    problem: PushMPCProblem, on_step: Callable[[int], None] | None = None
-) -> tuple[PushReference, PushTracking]:
-    """Build the reference and run the closed loop of a file: ``(reference, run)``."""
-    reference = problem.reference()
-    run = track_push(
-        problem.model,
-        problem.plant,
-        problem.shape,
-        reference,
-        duration=problem.duration,
-        settings=problem.settings,
-        initial_offset=problem.initial_offset,
-        noise=problem.noise,
-        seed=problem.seed,
-        on_step=on_step,
-    )
-    return reference, run
-
-
-def control_steps(problem: PushMPCProblem) -> int:
-    """Number of control steps of the file's run (for a progress bar)."""
-    return math.ceil(problem.duration / problem.settings.dt - 1e-9)

@@ -26,16 +26,15 @@ clearance: 0.001                           # optional: distance kept from obstac
 A ``face`` (or every entry of ``faces``) must be an edge of the slider facing that way (see
 :func:`~contactmech.planning.push_primitives.slider_faces`); ``face: left`` keeps the plan on
 that face. Unknown keys, NaN and out-of-range numbers are :class:`InputError` s naming the
-field. :func:`plan_pushes` runs :func:`~contactmech.planning.plan_push` on a file.
+field. The reader returns a :class:`~contactmech.planning.push_plan.PushPlanProblem`;
+:func:`~contactmech.planning.push_plan.plan_pushes` plans it (both importable from here too,
+where they were first).
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
-
-import numpy as np
 
 from contactmech.contact import Contact
 from contactmech.errors import InputError
@@ -50,7 +49,7 @@ from contactmech.files._schema import (
 )
 from contactmech.files.push_file import read_slider
 from contactmech.planning.obstacles import CircleObstacle, Obstacle, PolygonObstacle
-from contactmech.planning.push_plan import PushPlan, plan_push
+from contactmech.planning.push_plan import PushPlanProblem, plan_pushes
 from contactmech.planning.push_primitives import FACE_NAMES, slider_faces
 from contactmech.pushing.limit_surface import LimitSurfaceModel
 from contactmech.pushing.report import PushSetup
@@ -59,24 +58,6 @@ __all__ = ["PushPlanProblem", "load_push_plan", "parse_push_plan", "plan_pushes"
 
 DEFAULT_SPEED = 0.05
 DEFAULT_TIMESTEP = 0.05
-
-
-@dataclass(frozen=True, eq=False, kw_only=True)
-class PushPlanProblem:
-    """A validated push-plan file: ``setup`` (its contact the first face's midpoint, its
-    velocity ``speed`` along that face's normal), ``start``, ``goal`` ``(3,)``, ``faces``,
-    ``obstacles``, ``speed`` (m/s), ``timestep`` (s), ``clearance`` (m), ``model``."""
-
-    source: str
-    setup: PushSetup
-    start: np.ndarray
-    goal: np.ndarray
-    faces: tuple[str, ...]
-    obstacles: tuple[Obstacle, ...]
-    speed: float
-    timestep: float
-    clearance: float | None
-    model: LimitSurfaceModel
 
 
 def _obstacle(item: Any, index: int, where: str) -> Obstacle:
@@ -193,18 +174,3 @@ def parse_push_plan(data: Any, source: str = "push-plan file") -> PushPlanProble
 def load_push_plan(path: str | Path) -> PushPlanProblem:
     """Read and validate a push-plan file (``.yaml``/``.yml``/``.json``)."""
     return parse_push_plan(read_document(path), source=str(path))
-
-
-def plan_pushes(problem: PushPlanProblem) -> PushPlan:
-    """:func:`~contactmech.planning.plan_push` on a file's problem."""
-    return plan_push(
-        problem.setup,
-        problem.start,
-        problem.goal,
-        faces=problem.faces,
-        obstacles=problem.obstacles,
-        speed=problem.speed,
-        dt=problem.timestep,
-        clearance=problem.clearance,
-        model=problem.model,
-    )

@@ -71,7 +71,14 @@ from contactmech.pushing.trajectory import PusherFrame, simulate_push
 from contactmech.result import SolverResult, TextEnum
 from contactmech.validation import positive_float, positive_int, vector
 
-__all__ = ["PlanMethod", "PushPlan", "PushPlanStatus", "plan_push"]
+__all__ = [
+    "PlanMethod",
+    "PushPlan",
+    "PushPlanProblem",
+    "PushPlanStatus",
+    "plan_push",
+    "plan_pushes",
+]
 
 #: Default goal tolerance of the replay: 5 mm and 3°.
 GOAL_TOLERANCE = (0.005, math.radians(3.0))
@@ -421,4 +428,47 @@ def plan_push(
         cost=float(cost),
         solve_time=time.perf_counter() - t_start,
         iterations=expansions,
+    )
+
+
+@dataclass(frozen=True, eq=False, kw_only=True)
+class PushPlanProblem:
+    """A push-planning problem (what a push-plan file describes, read by
+    :mod:`contactmech.files.push_plan_file`): ``setup`` (its contact the first face's midpoint, its
+    velocity ``speed`` along that face's normal), ``start``, ``goal`` ``(3,)``, ``faces``,
+    ``obstacles``, ``speed`` (m/s), ``timestep`` (s), ``clearance`` (m), ``model``."""
+
+    source: str
+    setup: PushSetup
+    start: np.ndarray
+    goal: np.ndarray
+    faces: tuple[str, ...]
+    obstacles: tuple[Obstacle, ...]
+    speed: float
+    timestep: float
+    clearance: float | None
+    model: LimitSurfaceModel
+
+
+def plan_pushes(problem: PushPlanProblem) -> PushPlan:
+    """:func:`plan_push` on a :class:`PushPlanProblem` (every setting from the problem).
+
+    >>> from contactmech.files.push_plan_file import parse_push_plan
+    >>> doc = {"slider": {"shape": {"type": "box", "size": [0.09, 0.09]}, "mass": 1.0,
+    ...        "mu_ground": 0.35}, "pusher": {"mu": 0.3, "face": "left"},
+    ...        "start": [0, 0, 0], "goal": [0.1, 0, 0]}
+    >>> plan = plan_pushes(parse_push_plan(doc))
+    >>> plan.reached, plan.faces[0]
+    (True, 'left')
+    """
+    return plan_push(
+        problem.setup,
+        problem.start,
+        problem.goal,
+        faces=problem.faces,
+        obstacles=problem.obstacles,
+        speed=problem.speed,
+        dt=problem.timestep,
+        clearance=problem.clearance,
+        model=problem.model,
     )

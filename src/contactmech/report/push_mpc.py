@@ -9,8 +9,9 @@ from pathlib import Path
 from typing import Any
 
 from contactmech.cli.push_mpc import summary_lines
+from contactmech.control.push_task import run_push_mpc
 from contactmech.files._schema import read_document
-from contactmech.files.push_mpc_file import parse_push_mpc, run_push_mpc
+from contactmech.files.push_mpc_file import parse_push_mpc
 from contactmech.report.page import Figure, ReportContext, Section, Table
 
 __all__ = ["DEMO_DURATION", "DEMO_FILE", "push_mpc_run", "push_mpc_section"]

@@ -9,7 +9,8 @@ from pathlib import Path
 from typing import Any
 
 from contactmech.cli.plan_push import format_plan, write_plot
-from contactmech.files.push_plan_file import load_push_plan, plan_pushes
+from contactmech.files.push_plan_file import load_push_plan
+from contactmech.planning.push_plan import plan_pushes
 from contactmech.report.page import Figure, ReportContext, Section, Table
 
 __all__ = ["DEMO_FILE", "plan_push_summary", "push_planning_section"]
