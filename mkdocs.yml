@@ -74,6 +74,7 @@ nav:
       - dynamics: api/dynamics.md
       - planning: api/planning.md
       - control: api/control.md
+      - envs: api/envs.md
       - estimation: api/estimation.md
       - files: api/files.md
       - viz: api/viz.md
