@@ -1,5 +1,5 @@
 """The API reference lists every module: a module added without a page fails here, before the
-strict ``mkdocs build`` of CI would silently leave it out (docs/api/*.md, issue 8 §3)."""
+strict ``mkdocs build`` of CI would silently leave it out (docs/api/*.md)."""
 
 from __future__ import annotations
 

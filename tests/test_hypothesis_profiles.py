@@ -1,4 +1,4 @@
-"""The hypothesis profiles of tests/conftest.py and the fuzz test's own (issue 9 §5)."""
+"""The hypothesis profiles of tests/conftest.py and the fuzz test's own."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Every notebook in ``notebooks/`` runs from top to bottom without an error (issue 8 §2).
+"""Every notebook in ``notebooks/`` runs from top to bottom without an error (notebooks/README).
 
 Each notebook is a jupytext percent-format ``.py`` file. It is converted with jupytext and
 executed with nbclient in a fresh Python kernel that imports the same ``contactmech`` as this

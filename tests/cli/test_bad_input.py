@@ -1,6 +1,6 @@
-"""Issue 13 §2: every bad input is one line on stderr and exit status 2.
+"""Every bad input is one line on stderr and exit status 2.
 
-The cases of the issue (a file that is not UTF-8, ``--plot`` to a path that cannot be written,
+The cases (a file that is not UTF-8, ``--plot`` to a path that cannot be written,
 ``--csv`` pointing at a directory, ``duration: 1e308``, values far outside physical ranges,
 ``demo --help`` showing markup) and the shared boundary that fixes them: the file reader of
 ``contactmech.files._schema`` (UTF-8, YAML aliases, nesting, magnitudes 1e-150..1e150 of
@@ -560,7 +560,7 @@ def _overlapping_scene(tmp_path: Path) -> Path:
 def test_warnings_print_once_the_command_succeeds(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    """The overlap warning is one line on stderr after a successful run (issue 13 §1)."""
+    """The overlap warning is one line on stderr after a successful run."""
     assert cli.main(["simulate", str(_overlapping_scene(tmp_path))]) == 0
     err = capsys.readouterr().err.splitlines()
     assert len(err) == 1 and err[0].startswith("contactmech simulate: warning: ")

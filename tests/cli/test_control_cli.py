@@ -1,4 +1,4 @@
-"""``contactmech simulate`` on the shipped control scenes (issue 14 §2): the JSON reports a
+"""``contactmech simulate`` on the shipped control scenes: the JSON reports a
 mode schedule's modes and switching times; bad controllers are one line and exit 2."""
 
 from __future__ import annotations

@@ -1,7 +1,7 @@
 """``contactmech demo``: the main job runs every section and writes a complete report.
 
 Expected values come from the section tests: grasps (tests/grasp/test_closure.py), pushing
-(issue 4's example: f_max = μ m g = 0.35 · 1.053 · 9.81, c = 0.3825978582 a for a square of
+(push_square.yaml: f_max = μ m g = 0.35 · 1.053 · 9.81, c = 0.3825978582 a for a square of
 side a = 0.09), the slide-and-bounce scene (a box sliding from v0 stops after v0²/(2 μ g))
 and Murty's example (2^n Lemke pivots).
 """
@@ -277,7 +277,7 @@ def test_demo_pivot_section(demo):
 
 
 def test_demo_trajopt_sections(demo):
-    """Issue 11 §3 (a), (b): the closed form of tests/planning/test_trajopt.py, the replay."""
+    """The two trajopt examples: the closed form of tests/planning/test_trajopt.py, the replay."""
     _, _, _, folder, summary = demo
     a = summary["report"]["trajopt_point_mass"]
     assert a["objective"] == pytest.approx(a["closed_form"], rel=5e-3)
@@ -290,7 +290,7 @@ def test_demo_trajopt_sections(demo):
 
 
 def test_demo_push_mpc_section(demo):
-    """The tracked figure-eight (issue 12 §3) over the demo's shortened duration."""
+    """The tracked figure-eight over the demo's shortened duration."""
     _, _, _, folder, summary = demo
     mpc = summary["report"]["push_mpc"]
     assert mpc["duration"] < 10.0

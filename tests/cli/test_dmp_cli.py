@@ -1,4 +1,4 @@
-"""``contactmech dmp FILE [--json] [--plot FILE.png]`` (issue 14 §4) and its report section.
+"""``contactmech dmp FILE [--json] [--plot FILE.png]`` and its report section.
 
 The JSON contract, the figure, and bad input: exit status 2 with one line on stderr.
 """

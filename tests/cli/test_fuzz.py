@@ -1,6 +1,6 @@
 """Fuzzing the CLI boundary: no file a user gives ends in a traceback, a warning or exit 1.
 
-Issue 13 §2: grasp, scene, push and LCP files are generated from their schemas (the shipped
+Grasp, scene, push and LCP files are generated from their schemas (the shipped
 examples and a few extra documents that use every key of ``contactmech.files``), then broken:
 a value replaced by a wrong type, NaN, ±inf, a huge or tiny number (also a valid number scaled
 by ``10**k``), an empty list or a list of the wrong length; a key deleted or an unknown one
@@ -31,9 +31,9 @@ a check naming the field: such a case is a cause left to fix, not a contract vio
 
 Scenes whose timestep is below ``MIN_TIMESTEP``, push files asking for more than
 ``MAX_FUZZ_STEPS`` steps and grasps with more than 64 ``friction_edges`` are not run
-(``assume``): they are valid but slow (a step cap for ``simulate`` is issue 13 §1; the
-missing bound on ``friction_edges`` is a regression test in ``test_bad_input.py``), which
-would make the run long, not wrong.
+(``assume``): they are valid but slow (a step cap for ``simulate`` is tested in
+tests/cli/test_simulate_cli.py; the missing bound on ``friction_edges`` is a regression test in
+``test_bad_input.py``), which would make the run long, not wrong.
 """
 
 from __future__ import annotations

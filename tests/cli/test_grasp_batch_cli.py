@@ -1,8 +1,8 @@
-"""``contactmech grasp --batch FILE.npz [--out VERDICTS.npz]`` (issue 7 §1).
+"""``contactmech grasp --batch FILE.npz [--out VERDICTS.npz]``.
 
 The verdicts must be those of ``force_closure_batch`` on the same arrays (itself checked
-against part 1 in tests/grasp/test_batch.py); bad arrays are one line on stderr and exit 2,
-naming the array and the first bad index.
+against contactmech.grasp.closure in tests/grasp/test_batch.py); bad arrays are one line on stderr
+and exit 2, naming the array and the first bad index.
 """
 
 from __future__ import annotations

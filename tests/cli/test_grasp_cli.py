@@ -1,4 +1,4 @@
-"""``contactmech grasp FILE [--json] [--plot DIR]`` and ``contactmech demo`` (issue 2 §1, §4).
+"""``contactmech grasp FILE [--json] [--plot DIR]`` and ``contactmech demo``.
 
 Grasp files live in tests/data/grasps/. Bad input must give exit status 2 and exactly one
 line on stderr naming the grasp, the contact index and the field -- never a traceback.
@@ -41,8 +41,9 @@ def run_cli(monkeypatch, capsys):
 
 
 def test_json_of_the_issue_example(run_cli):
-    """Issue 2 §4: the pinch. Values derived in tests/grasp/test_closure.py; rank(G_n) = 1
-    (both normal wrenches are (+-1, 0, 0); the issue's illustration prints 2)."""
+    """tests/data/grasps/pinch.yaml (notes Fig. 2.12): the pinch. Values derived in
+    tests/grasp/test_closure.py; rank(G_n) = 1 (both normal wrenches are (+-1, 0, 0); 2 is
+    impossible for a pinch)."""
     status, out, err = run_cli("grasp", DATA / "pinch.yaml", "--json")
     assert status == 0 and err == ""
     data = json.loads(out)
@@ -136,7 +137,7 @@ BAD = [
     ("bad_unknown_key.yaml", ["g-key", "contact 1", "'friction'", "unknown key"]),
     ("bad_missing_mu.yaml", ["g-nomu", "contact 1", "'mu'", "required"]),
     ("bad_soft_without_torsion.yaml", ["g-soft", "contact 1", "'torsion'"]),
-    # issue 13 §2: torsion means nothing on a hard contact
+    # torsion means nothing on a hard contact
     ("bad_torsion_on_hard.yaml", ["g-torsion", "contact 1", "'torsion'", "hard"]),
     ("bad_contacts_not_list.yaml", ["g-notlist", "'contacts'", "list"]),
     ("bad_malformed.yaml", ["bad_malformed.yaml", "malformed YAML", "line"]),
@@ -259,7 +260,7 @@ def test_figure_layout():
 
 
 def test_soft_elliptic_contacts_from_a_file(run_cli, tmp_path):
-    """The elliptic soft finger is one more model name in grasp files (issue 9 §2)."""
+    """The elliptic soft finger is one more model name in grasp files (contactmech.cone_models)."""
     path = tmp_path / "elliptic.yaml"
     path.write_text(
         "grasps:\n"

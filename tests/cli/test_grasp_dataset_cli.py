@@ -1,4 +1,4 @@
-"""``contactmech grasp-dataset OBJECTS... --out TABLE`` (issue 10 §3): summary, table, errors."""
+"""``contactmech grasp-dataset OBJECTS... --out TABLE``: summary, table, errors."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""``contactmech plan-grasp OBJECT`` (issue 10 §2): JSON contract, determinism, bad input."""
+"""``contactmech plan-grasp OBJECT``: JSON contract, determinism, bad input."""
 
 from __future__ import annotations
 

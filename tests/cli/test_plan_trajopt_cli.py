@@ -1,4 +1,4 @@
-"""``contactmech plan FILE --json/--plot/--animate`` on trajopt plan files (issue 11 §4)."""
+"""``contactmech plan FILE --json/--plot/--animate`` on trajopt plan files."""
 
 from __future__ import annotations
 

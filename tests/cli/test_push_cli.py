@@ -1,7 +1,7 @@
-"""``contactmech push FILE [--json] [--plot FILE.png] [--animate FILE.gif]`` (issue 4).
+"""``contactmech push FILE [--json] [--plot FILE.png] [--animate FILE.gif]``.
 
-The issue's JSON contract and example numbers, figures, and bad input: exit status 2 with
-exactly one line on stderr naming the field, never a traceback.
+The JSON contract of docs/file-formats.md and the example's numbers, figures, and bad input: exit
+status 2 with exactly one line on stderr naming the field, never a traceback.
 """
 
 from __future__ import annotations
@@ -301,7 +301,7 @@ def test_demo_section_summary(tmp_path, capsys):
 
 
 def _force_doc(force) -> dict:
-    """push_disk.yaml with the velocity replaced by a pusher force (issue 8 §5)."""
+    """push_disk.yaml with the velocity replaced by a pusher force."""
     doc = yaml.safe_load((EXAMPLES / "push_disk.yaml").read_text())
     del doc["pusher"]["velocity"]
     doc["pusher"]["force"] = force

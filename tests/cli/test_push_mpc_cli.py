@@ -1,7 +1,7 @@
-"""``contactmech push-mpc FILE [--json] [--plot] [--animate]`` and push-mpc files (issue 12 §4).
+"""``contactmech push-mpc FILE [--json] [--plot] [--animate]`` and push-mpc files.
 
-The issue's JSON contract, the shipped examples, figures, and bad input: exit status 2 with
-one line on stderr naming the field. Runs are kept short (the targets live in
+The JSON contract of docs/file-formats.md, the shipped examples, figures, and bad input: exit status
+2 with one line on stderr naming the field. Runs are kept short (the targets live in
 tests/control/test_push_mpc.py).
 """
 

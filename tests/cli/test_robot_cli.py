@@ -1,4 +1,4 @@
-"""``contactmech simulate`` on scenes with robot arms (issue 14 §3-4): output and bad input.
+"""``contactmech simulate`` on scenes with robot arms: output and bad input.
 
 Bad robot definitions are one line on stderr and exit status 2, in the style of
 tests/cli/test_bad_input.py (which covers the other readers).

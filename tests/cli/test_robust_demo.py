@@ -1,4 +1,4 @@
-"""The demo's synthesis section shows the robust epsilon of its best grasps (issue 10 §4)."""
+"""The demo's synthesis section shows the robust epsilon of its best grasps."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""``contactmech simulate`` on scene files (issue 3 §3).
+"""``contactmech simulate`` on scene files.
 
 The reader itself is tested in tests/files/test_scene_file.py.
 """
@@ -137,7 +137,7 @@ def test_explain_a_step(main, tmp_path: Path, capsys: pytest.CaptureFixture[str]
 def test_overlap_at_start_is_one_warning_line(
     main, tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    """Issue 13 §1: overlapping bodies at t = 0 give one stderr line naming them and the
+    """A regression: overlapping bodies at t = 0 give one stderr line naming them and the
     depth, and the JSON lists them."""
     text = GOOD.replace("position: [1, 0.5]", "position: [0, 0.08]")
     assert main(["simulate", str(write(tmp_path, text)), "--json"]) == 0
@@ -151,7 +151,7 @@ def test_overlap_at_start_is_one_warning_line(
 def test_pgs_is_refused_when_the_scene_is_read(
     main, tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    """Issue 13 §1: pgs failed on every contact step (2,549 silent failures, exit 0)."""
+    """A regression: pgs failed on every contact step (2,549 silent failures, exit 0)."""
     path = write(tmp_path, "lcp_method: pgs\n" + GOOD)
     assert main(["simulate", str(path)]) == 2
     err = capsys.readouterr().err
@@ -199,7 +199,7 @@ def test_lcp_failures_warn_once_and_strict_exits_1(
 def test_step_limit_is_one_line_up_front(
     main, tmp_path: Path, capsys: pytest.CaptureFixture[str], args: list[str], message: str
 ) -> None:
-    """Issue 13 §1: timestep 1e-6 and duration 100 ran silently for minutes."""
+    """A regression: timestep 1e-6 and duration 100 ran silently for minutes."""
     assert main(["simulate", str(write(tmp_path, GOOD)), *args]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and message in err

@@ -1,5 +1,5 @@
 """The controllers against real contact: the two-link arm in the Stewart–Trinkle simulator
-(rigid walls, exact Coulomb friction; issue 14 §2's closed-form checks)."""
+(rigid walls, exact Coulomb friction; closed-form checks)."""
 
 from __future__ import annotations
 
@@ -35,7 +35,7 @@ def _run(controller, wall_x: float, duration: float, mu: float = 0.3):
 
 
 def test_impedance_against_rigid_wall_presses_with_K_times_commanded_penetration():
-    # issue 14: K = 100 N/m, 5 cm commanded past the wall: f = K (x_d - x_w) = 5 N within 1 %
+    # by hand: K = 100 N/m, 5 cm commanded past the wall: f = K (x_d - x_w) = 5 N within 1 %
     x_w = 1.1 - RADIUS  # where the end-effector point stops (the capsule's cap touches)
     ctl = Impedance(ARM, GRAVITY, stiffness=100.0, damping=20.0, target=[x_w + 0.05, 1.0])
     _, run = _run(ctl, 1.1, 1.5)
@@ -61,7 +61,7 @@ def test_critically_damped_impedance_approach_does_not_overshoot():
 
 
 def test_arm_pressing_with_10_N_applies_J_transpose_f():
-    # issue 14: l1 = l2 = 1, q = (0, pi/2), J = [[-1, -1], [1, 0]]: f = (10, 0) needs
+    # by hand: l1 = l2 = 1, q = (0, pi/2), J = [[-1, -1], [1, 0]]: f = (10, 0) needs
     # tau = J^T f = (-10, -10) on top of gravity compensation; the wall touches the tip
     ctl = ForceControl(ARM, GRAVITY, direction=[1.0, 0.0], force=10.0)
     _, run = _run(ctl, 1.0 + RADIUS + 1e-4, 1.0)

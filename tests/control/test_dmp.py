@@ -100,7 +100,7 @@ def test_reproduces_demonstration(fitted: DMP) -> None:
 
 def test_cos_start_equals_end() -> None:
     """cos(2π t), t ∈ [0, 1], starts and ends at 1: the amplitude fallback, 30 basis
-    functions reproduce it to 1e-2 (the issue's check)."""
+    functions reproduce it to 1e-2 (a reconstruction check)."""
     path = np.cos(2 * np.pi * T)
     dmp = DMP(1, n_basis=30).imitate(T, path)
     assert dmp.fallback.tolist() == [True]

@@ -1,4 +1,4 @@
-"""The DMP-driven hybrid wipe (issue 14 §3: a DMP drives an arm "to wipe along a surface with
+"""The DMP-driven hybrid wipe (a DMP drives an arm "to wipe along a surface with
 constant normal force"): ``scene_dmp_wipe.yaml`` run in the Stewart–Trinkle simulator against
 a rigid floor with exact Coulomb friction mu = 0.3."""
 

@@ -14,7 +14,7 @@ GRAVITY = np.array([0.0, -9.81])
 
 
 def test_force_and_hybrid_press_with_jacobian_transpose(two_link):
-    # issue 14: at q = (0, pi/2), f = (10, 0) needs tau = J^T f = (-10, -10)
+    # by hand: at q = (0, pi/2), f = (10, 0) needs tau = J^T f = (-10, -10)
     # in contact, the wall already pushing back with 10 N: no force error
     state = RobotState.measure(two_link, 0.0, two_link.q0, np.zeros(2), [-10.0, 0.0], True)
     g = two_link.gravity_torques(two_link.q0, GRAVITY)

@@ -1,6 +1,6 @@
 """Impedance control F = K (x_d - x) + D (x_d_dot - x_dot), tau = J^T F + g (Hogan 1985;
 Lynch & Park, Modern Robotics §11.6): closed forms of the law against an elastic wall,
-critical damping, and tau = J^T f on the two-link arm of issue 14."""
+critical damping, and tau = J^T f on the two-link arm (by hand)."""
 
 from __future__ import annotations
 
@@ -36,7 +36,7 @@ def _point_mass(ctl: Impedance, m: float, x0: float, k_e: float, x_w: float, t_e
     depth=st.floats(1e-3, 0.1),
 )
 def test_point_mass_against_elastic_wall_settles_at_closed_form(two_link, K, k_e, depth):
-    # x_ss = (K x_d + k_e x_w) / (K + k_e), f = K k_e (x_d - x_w) / (K + k_e) (issue 14 §2)
+    # x_ss = (K x_d + k_e x_w) / (K + k_e), f = K k_e (x_d - x_w) / (K + k_e) (springs in series)
     x_w, m = 0.05, 1.0
     x_d = x_w + depth
     ctl = Impedance(two_link, GRAVITY, stiffness=K, damping=2 * math.sqrt(m * K), target=[x_d, 0])
@@ -80,7 +80,7 @@ def test_under_damping_does_overshoot(two_link):
 
 
 def test_two_link_arm_pressing_needs_jacobian_transpose(two_link):
-    # issue 14: l1 = l2 = 1, q = (0, pi/2), J = [[-1, -1], [1, 0]], f = (10, 0): tau = (-10, -10)
+    # by hand: l1 = l2 = 1, q = (0, pi/2), J = [[-1, -1], [1, 0]], f = (10, 0): tau = (-10, -10)
     ctl = Impedance(two_link, GRAVITY, stiffness=[100.0, 100.0], damping=0.0, target=[1.1, 1.0])
     state = RobotState.measure(two_link, 0.0, two_link.q0, np.zeros(2))
     tau = ctl(state) - two_link.gravity_torques(two_link.q0, GRAVITY)

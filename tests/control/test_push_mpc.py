@@ -2,10 +2,10 @@
 
 References: Hogan & Rodriguez, *Feedback control of the pusher-slider system* (WAFR 2016): their
 controller defaults (N = 35, h = 0.03 s, Q, Q_N, R, the 9 cm 1.053 kg square, μ_g = 0.35,
-μ_p = 0.3) and their targets as issue 12 states them (from a 15° heading error on a straight
-line, position error < 3 mm and heading error < 2° after 10 s; figure-eight RMS < 5 mm over one
-loop), with part 3's exact limit surface as the plant. Each QP is also re-solved here from an
-independent dense formulation with Clarabel.
+μ_p = 0.3) and the targets this project holds it to (from a 15° heading error on a straight
+line, position error < 3 mm and heading error < 2° after 10 s; figure-eight RMS
+< 5 mm over one loop), with the exact limit surface (contactmech.pushing.simulate_push) as the
+plant. Each QP is also re-solved here from an independent dense formulation with Clarabel.
 """
 
 from __future__ import annotations
@@ -196,7 +196,7 @@ def test_figure_eight_rms_under_5mm_over_one_loop_on_the_exact_plant():
 
 
 def test_ellipsoid_plant_on_the_reference_stays_on_it():
-    """No model mismatch: the loop reproduces the reference (the plant is part 3's simulator)."""
+    """No model mismatch: the loop reproduces the reference (the plant is simulate_push)."""
     ref = Figure8Reference(MODEL, 0.15, 0.05)
     run = track_push(MODEL, LS, BOX, ref, duration=1.5)
     assert run.tracking.rms_position < 1e-5
@@ -279,7 +279,7 @@ def test_references_are_sticking_motions_on_every_face(radius, speed, heading, f
 
 
 def test_a_turning_plan_is_tracked_on_the_exact_plant():
-    """plan_push (issue 12 §2) on the left face, then tracked: the planner's output as reference."""
+    """plan_push on the left face, then tracked: the planner's output as reference."""
     from contactmech.contact import Contact
     from contactmech.planning import plan_push
     from contactmech.pushing import PushSetup

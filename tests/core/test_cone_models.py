@@ -1,4 +1,4 @@
-"""The cone-model table (issue 9 §2) and the elliptic soft finger it makes easy to add.
+"""The cone-model table (contactmech.cone_models) and the elliptic soft finger it makes easy to add.
 
 References: the elliptic soft-finger cone ``f_t^2 / mu^2 + tau_n^2 / torsion^2 <= f_n^2``
 (Howe & Cutkosky 1996; the soft-finger model of Prattichizzo & Trinkle, "Grasping", Springer
@@ -47,7 +47,7 @@ def test_elliptic_contact_is_spatial_and_needs_torsion():
 @pytest.mark.parametrize("model", ["hard", "frictionless"])
 @pytest.mark.parametrize("dim", [2, 3])
 def test_torsion_on_a_contact_without_torsional_friction_is_rejected(model, dim):
-    """Issue 13 §2: torsion only means something for a soft contact."""
+    """Torsion only means something for a soft contact."""
     with pytest.raises(InputError) as info:
         Contact(np.zeros(dim), np.eye(dim)[0], mu=0.5, model=model, torsion=0.05, where="c 1")
     assert info.value.field == "torsion"
@@ -57,7 +57,7 @@ def test_torsion_on_a_contact_without_torsional_friction_is_rejected(model, dim)
 
 @pytest.mark.parametrize("value", [1e151, -1e200, 1e308])
 def test_magnitudes_beyond_the_accepted_range_are_input_errors(value):
-    """Positions beyond validation.MAX_MAGNITUDE are refused at input (issue 13 §2)."""
+    """Positions beyond validation.MAX_MAGNITUDE are refused at input."""
     with pytest.raises(InputError) as info:
         Contact([value, 0.0], [1.0, 0.0], mu=0.5)
     assert info.value.field == "point"

@@ -1,4 +1,4 @@
-"""Contacts, contact frames and friction cones on the shared degenerate inputs (issue 9 §5).
+"""Contacts, contact frames and friction cones on the shared degenerate inputs (tests/conftest.py).
 
 Fixtures: tests/conftest.py. A zero or vanishing normal is an InputError naming ``normal``;
 coincident contacts and parallel normals give ordinary frames; ``μ = 0`` cones collapse onto

@@ -1,4 +1,4 @@
-"""Every solver result speaks one vocabulary (issue 9 §4, :mod:`contactmech.result`).
+"""Every solver result speaks one vocabulary (:mod:`contactmech.result`).
 
 Each result is a frozen, keyword-only dataclass with ``success`` (bool, from ``status``),
 ``status`` (an enum whose members say whether they count as success), ``message`` (str),

@@ -114,6 +114,7 @@ def test_material_combination() -> None:
     ],
 )
 def test_values_beyond_physical_ranges_are_refused(make) -> None:
-    """Issue 13 §2: sizes and positions near 1e308 overflowed to NaN angles; now refused."""
+    """Found by tests/cli/test_fuzz.py: sizes and positions near 1e308 overflowed to NaN angles; now
+    refused."""
     with pytest.raises(InputError, match="beyond the accepted magnitude"):
         make()

@@ -114,7 +114,7 @@ def test_broad_phase_prunes_a_hundred_bodies() -> None:
 
 
 def test_place_dispatches_on_the_shape_type() -> None:
-    """Issue 9 §3: place() looks the shape type up in PLACE (boxes as polygons) instead of
+    """place() looks the shape type up in PLACE (boxes as polygons) instead of
     treating every non-circle as a polygon; a type with no row is refused, not misdrawn."""
     from contactmech.dynamics.bodies import ShapeType
     from contactmech.dynamics.collision import PLACE

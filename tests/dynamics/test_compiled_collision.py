@@ -1,4 +1,4 @@
-"""The compiled narrow and broad phase equal the reference detection (issue 7 §3).
+"""The compiled narrow and broad phase equal the reference detection.
 
 Every shape pair the kernels are compiled for is compared on random placements: circle,
 box and convex polygon bodies against each other, against half-planes at any angle and

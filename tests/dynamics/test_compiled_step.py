@@ -1,4 +1,4 @@
-"""The compiled step (issue 7 §3): same trajectories as the reference step, same fidelity.
+"""The compiled step: same trajectories as the reference step, same fidelity.
 
 Agreement: the shipped example scenes, drops of every shape pair, penetrating starts (the
 position post-stabilisation) and restitution (the energy guard) run through both steps and
@@ -191,7 +191,8 @@ def test_simulate_dispatches_on_the_engine() -> None:
 
 
 def test_incline_sticks() -> None:
-    """tan theta = 0.4 < mu = 0.5: static friction holds; < 1e-9 m in 2 s (issue 7 §3)."""
+    """tan theta = 0.4 < mu = 0.5: static friction holds; < 1e-9 m in 2 s (MuJoCo's incline
+    test)."""
     traj = simulate_compiled(incline(0.4, 2.0))
     assert np.abs(traj.poses[:, 0] - traj.poses[0, 0]).max() < 1e-9
     assert traj.lcp_failures == 0

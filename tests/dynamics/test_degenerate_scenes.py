@@ -1,4 +1,4 @@
-"""Contact dynamics on the shared degenerate inputs (issue 9 §5): zero-size shapes,
+"""Contact dynamics on the shared degenerate inputs (tests/conftest.py): zero-size shapes,
 coincident bodies, frictionless sliding.
 
 Fixtures: tests/conftest.py. Zero-size shapes are an InputError naming the field; bodies

@@ -1,4 +1,4 @@
-"""Kinematic scene bodies: prescribed motion, infinite mass (issue 11 §3).
+"""Kinematic scene bodies: prescribed motion, infinite mass (notes §2.4.2).
 
 Closed forms: a box pushed at constant speed moves with the pusher; released at speed v it
 slides v^2 / (2 mu g) (Coulomb, notes §2.4.1), less v h / 2 under semi-implicit Euler
@@ -189,7 +189,7 @@ def test_bad_paths_give_one_line_and_exit_2(
 
 
 def test_kinematic_body_follows_its_path_in_a_scene_with_robots():
-    """Scenes with arms run the robot step (issue 14), which reads paths at each step's
+    """Scenes with arms run the robot step (robot_step), which reads paths at each step's
     start time as the body step does: the kinematic pusher is on its path, and pushes the box
     exactly as without the (far away) arm."""
     from contactmech.dynamics.arm import Link, PlanarArm

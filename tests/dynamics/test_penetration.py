@@ -1,4 +1,5 @@
-"""Penetration recovery without energy (issue 13 §1) and the fidelity it must keep (issue 7 §3).
+"""Penetration recovery without energy and the fidelity it must keep
+(tests/dynamics/test_compiled_step.py).
 
 The velocity rows of a penetrating contact get no Baumgarte push (``b = 0``); penetration is
 removed by position post-stabilisation (Cline and Pai, ICRA 2003; dynamics.stabilization),
@@ -90,7 +91,7 @@ def circle_in_box(velocity: float = 0.0) -> Scene:
 
 
 def test_box_started_inside_the_floor_does_not_jump() -> None:
-    """Issue 13 §1: a 0.1 m box 1 cm into the floor reached y = 0.245 m at 2 m/s under a
+    """A regression: a 0.1 m box 1 cm into the floor reached y = 0.245 m at 2 m/s under a
     velocity-level Baumgarte term. Now it rises to rest (y = 0.05) and never moves faster
     than rounding; its energy gain is exactly the lift m g d = 0.0981 J."""
     box = Body("box", Shape.box(0.2, 0.1), 1.0, position=[0.0, 0.04])
@@ -106,7 +107,7 @@ def test_box_started_inside_the_floor_does_not_jump() -> None:
 
 
 def test_coincident_boxes_separate_without_flying_apart() -> None:
-    """Issue 13 §1: two boxes created at the same place flew apart at 20 m/s. Now the upper
+    """A regression: two boxes created at the same place flew apart at 20 m/s. Now the upper
     one is lifted by its height (0.1 m) at the position level and both stay at rest."""
     a = Body("a", Shape.box(0.2, 0.1), 1.0, position=[0.0, 0.05])
     b = Body("b", Shape.box(0.2, 0.1), 1.0, position=[0.0, 0.05])
@@ -196,7 +197,7 @@ def test_the_bound_fails_without_the_energy_guard(monkeypatch: pytest.MonkeyPatc
 
 
 def test_resting_stack_of_ten_neither_sinks_nor_drifts() -> None:
-    """Issue 7 §3 fidelity: ten 0.2 m boxes (mu = 0.5) stacked on the floor for 10 s sink
+    """Fidelity: ten 0.2 m boxes (mu = 0.5) stacked on the floor for 10 s sink
     <= 1e-6 m and drift <= 1e-9 m (pymunk drifts 0.3 mm in 2 s). Run here at h = 10 ms
     (1,000 steps of the pure-Python step); benchmarks/soak_simulate.py runs h = 1 ms."""
     bodies = tuple(
@@ -211,7 +212,7 @@ def test_resting_stack_of_ten_neither_sinks_nor_drifts() -> None:
 
 
 def test_block_on_incline_tan_04_mu_05_sticks() -> None:
-    """Issue 7 §3: tan(theta) = 0.4 < mu = 0.5, h = 1 ms, 2 s: moves < 1e-9 m (MuJoCo
+    """Fidelity: tan(theta) = 0.4 < mu = 0.5, h = 1 ms, 2 s: moves < 1e-9 m (MuJoCo
     creeps 7 mm, PyBullet 0.14 mm in the same test)."""
     theta, mu = math.atan(0.4), 0.5
     normal = [-math.sin(theta), math.cos(theta)]

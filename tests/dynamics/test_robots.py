@@ -1,4 +1,5 @@
-"""Planar arms in the Stewart–Trinkle step (issue 14 §1): closed forms and invariants."""
+"""Planar arms in the Stewart–Trinkle step (contactmech.dynamics.robot_step): closed forms and
+invariants."""
 
 from __future__ import annotations
 
@@ -88,7 +89,8 @@ def test_without_compensation_the_arm_falls_as_forward_dynamics_says() -> None:
 def _pressing_arm(force: np.ndarray) -> tuple[PlanarArm, np.ndarray]:
     """Link 1 horizontal at height l2 + r, link 2 straight down: the capsule's end touches
     the floor y = 0 at the point ``(l1, 0)``, the tip of a finger with lengths (l1, l2 + r).
-    Returns the arm and the static torque that presses with ``force`` (part 1's joint_torques)."""
+    Returns the arm and the static torque that presses with ``force``
+    (contactmech.kinematics.joint_torques)."""
     r, l1, l2 = 0.025, 0.8, 0.6
     links = (Link(l1, 1.0, width=2 * r), Link(l2, 0.5, width=2 * r))
     arm = PlanarArm("arm", links=links, base=[0.0, l2 + r], q0=[0.0, -np.pi / 2])

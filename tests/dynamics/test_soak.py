@@ -1,4 +1,4 @@
-"""Short soak test (issue 13 §4): random piles of boxes, circles and convex polygons dropped
+"""Short soak test: random piles of boxes, circles and convex polygons dropped
 into a box (floor and two walls), 1,500 steps of h = 2 ms each, three piles of 8 bodies.
 
 Checked on every step: no NaN; no LCP failure (none is left unreported either: failures are

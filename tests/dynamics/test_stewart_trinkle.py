@@ -104,8 +104,8 @@ def test_contact_rows_are_planar_jacobians_of_both_bodies() -> None:
 
 
 def test_bias_rules() -> None:
-    """Gap phi/h; a penetration gets b = 0 (issue 13 §1: no velocity push out of it; it was
-    the Baumgarte -0.2 phi / h = -0.02 before); restitution only at impacts, -e u also
+    """Gap phi/h; a penetration gets b = 0 (docs/errata.md §2.4.2: no velocity push out of it; it
+    was the Baumgarte -0.2 phi / h = -0.02 before); restitution only at impacts, -e u also
     inside a penetration."""
     h = 0.01
     phi = np.array([0.002, -0.001, 0.0, 0.0, 0.05, -0.001])
@@ -166,7 +166,7 @@ def test_failed_lcp_is_counted_reported_and_stops_the_island() -> None:
     [("lemkee", "must be one of"), ("pgs", "symmetric"), (3, "must be one of")],
 )
 def test_lcp_method_is_checked_when_the_scene_is_built(method, reason: str) -> None:
-    """Issue 9 §3 / 13 §1: a misspelt method, or PGS (which needs a symmetric matrix; the
+    """A misspelt method, or PGS (which needs a symmetric matrix; the
     Stewart-Trinkle matrix is not), is refused by Scene, not at the first contact step."""
     from contactmech.dynamics.simulate import Scene
     from contactmech.errors import InputError

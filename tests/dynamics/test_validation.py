@@ -1,4 +1,4 @@
-"""Textbook validation of the simulator (issue 3 §4). Each test states its analytic answer.
+"""Textbook validation of the simulator. Each test states its analytic answer.
 
 Semi-implicit Euler moves a body under constant acceleration a by
 ``x_n = a h^2 n (n + 1) / 2 = a t^2 (1 + h / t) / 2``: a relative error ``h / t``.

@@ -1,4 +1,4 @@
-"""The grasp-file reader ``load_grasps`` (issue 2 §1).
+"""The grasp-file reader ``load_grasps`` (docs/file-formats.md, grasp files).
 
 The ``grasp`` command is tested in tests/cli/test_grasp_cli.py.
 """

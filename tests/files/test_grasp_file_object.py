@@ -1,4 +1,4 @@
-"""Grasp files with an ``object`` (normals from its surface) and ``fingers`` (LP3), issue 10.
+"""Grasp files with an ``object`` (normals from its surface) and ``fingers`` (LP3, notes §2.2.3).
 
 A file without normals must give the verdicts of the same file with the normals written out
 (the closed forms of tests/grasp/test_surface.py); the LP3 numbers of the finger pair are

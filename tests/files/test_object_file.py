@@ -1,4 +1,5 @@
-"""Grasp-object files (issue 10 §2): the shipped examples load; bad files name the field."""
+"""Grasp-object files (docs/file-formats.md): the shipped examples load; bad files name the
+field."""
 
 from __future__ import annotations
 

@@ -1,4 +1,5 @@
-"""Push files (files/push_file.py): the issue's schema, the shipped examples, bad input.
+"""Push files (files/push_file.py): the schema of docs/file-formats.md, the shipped examples, bad
+input.
 
 Every bad value is an InputError naming its field; unreadable files are FileFormatErrors.
 Documents are built from push_square.yaml with one change each.
@@ -241,7 +242,7 @@ def test_json_push_file_with_nan(tmp_path: Path):
     assert info.value.field == "mu_ground"
 
 
-# Moved from test_edge_cases.py (edge cases found in review), issue 9 §5.
+# Moved from test_edge_cases.py (edge cases found in review).
 
 
 def test_a_contact_on_a_vertex_in_the_middle_of_an_edge_gets_the_edge_normal():

@@ -1,4 +1,4 @@
-"""The scene-file reader ``load_scene`` (issue 3 §3).
+"""The scene-file reader ``load_scene`` (docs/file-formats.md, scene files).
 
 The ``simulate`` command is tested in tests/cli/test_simulate_cli.py.
 """

@@ -1,4 +1,4 @@
-"""Plan files with ``problem: trajopt`` (issue 11 §4): schema, defaults, errors."""
+"""Plan files with ``problem: trajopt`` (docs/file-formats.md): schema, defaults, errors."""
 
 from __future__ import annotations
 
@@ -23,7 +23,7 @@ def test_shipped_examples_are_the_issues_problems(name: str, cls: type) -> None:
     with importlib.resources.as_file(EXAMPLES / name) as path:
         plan = load_plan(path)
     assert isinstance(plan, TrajoptPlan) and isinstance(plan.setup, cls)
-    assert plan.setup == cls(knots=plan.setup.knots)  # the issue's numbers are the defaults
+    assert plan.setup == cls(knots=plan.setup.knots)  # the examples' numbers are the defaults
     assert plan.epsilons == EPSILONS
 
 

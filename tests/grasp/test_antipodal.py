@@ -59,7 +59,7 @@ def test_spatial_and_order():
 
 
 def test_frictionless_pairs_are_never_antipodal():
-    """Issue 10 §0: a frictionless cone is a ray with no interior, so no segment lies
+    """Notes §2.2.4: a frictionless cone is a ray with no interior, so no segment lies
     strictly inside it, even along both normals (this pair used to count as antipodal; it
     has rank(G) = 2 and is not force closure)."""
     ice = [
@@ -75,7 +75,7 @@ def test_frictionless_pairs_are_never_antipodal():
 
 @pytest.mark.parametrize("model", ["hard", "frictionless"])
 def test_pinch_with_frictionless_second_contact_is_not_antipodal(model):
-    """Issue 10 §0: (-1, 0) with normal (1, 0), mu = 1, and (1, 0) with normal (-1, 0),
+    """Notes §2.2.4: (-1, 0) with normal (1, 0), mu = 1, and (1, 0) with normal (-1, 0),
     mu = 0 (or frictionless): force closure is False (rank G = 2), so antipodal must be
     False too; the report's rank_G is the rank the test used."""
     c1 = Contact([-1, 0], [1, 0], mu=1.0)

@@ -1,9 +1,9 @@
-"""Batched closure (issue 7 §1): the same verdicts and ``d*`` as part 1, grasp by grasp.
+"""Batched closure: the same verdicts and ``d*`` as contactmech.grasp.closure, grasp by grasp.
 
-The reference is part 1 itself: ``force_closure(Grasp(...))`` / ``form_closure(...)``, which
-solve LP2 / LP1 with HiGHS. The batch solves them with a compiled dense simplex, so any
-disagreement beyond the LP tolerance is a defect. Verdicts are compared on every grasp whose
-``d*`` is not within ``NEAR`` of the threshold; ``d*`` on every grasp.
+The reference is contactmech.grasp.closure itself: ``force_closure(Grasp(...))`` /
+``form_closure(...)``, which solve LP2 / LP1 with HiGHS. The batch solves them with a compiled dense
+simplex, so any disagreement beyond the LP tolerance is a defect. Verdicts are compared on every
+grasp whose ``d*`` is not within ``NEAR`` of the threshold; ``d*`` on every grasp.
 
 Also: the compiled kernel against its interpreted reference (``py_func``) on every input
 shape it is compiled for, chunking, input errors naming the array and index, the progress
@@ -38,7 +38,7 @@ def random_arrays(rng, batch, n, dim, spread=0.6, mu=(0.05, 1.2)):
 
 
 def reference(points, normals, mu, model="hard", torsion=None, edges=8, test="force"):
-    """Part 1, one grasp at a time: arrays closed, d_star, rank, status codes."""
+    """contactmech.grasp.closure, one grasp at a time: arrays closed, d_star, rank, status codes."""
     out = []
     for b in range(points.shape[0]):
         contacts = [
@@ -160,7 +160,7 @@ def test_lattice_grasps_agree_with_part_one(dim, model):
 
 def test_unverified_simplex_answers_fall_back_to_part_one():
     """Cones a million times wider than long (mu = 1e6) defeat the simplex's re-check on
-    some grasps; those get part 1's answer (method "lp"), so every verdict still matches."""
+    some grasps; those get closure's answer (method "lp"), so every verdict still matches."""
     rng = np.random.default_rng(0)
     p, nrm, _, _ = random_arrays(rng, 50, 4, 3, spread=0.5)
     mu = np.full((50, 4), 1e6)
@@ -175,7 +175,8 @@ def test_unverified_simplex_answers_fall_back_to_part_one():
 
 def test_pinch_closed_form():
     """Two opposed hard fingers, mu = 0.5: d* = 0.5 (generator weights 0.5 each, total N = 2;
-    the value part 1 documents); tilt the line of the fingers beyond atan(mu) and it opens."""
+    the value contactmech.grasp.closure documents); tilt the line of the fingers beyond atan(mu) and
+    it opens."""
     points = np.array([[[-1.0, 0.0], [1.0, 0.0]], [[-1.0, 0.0], [1.0, 1.5]]])
     normals = np.array([[[1.0, 0.0], [-1.0, 0.0]], [[1.0, 0.0], [-1.0, 0.0]]])
     r = cm.force_closure_batch(points, normals, 0.5)
@@ -465,7 +466,7 @@ def test_rigid_motion_changes_nothing(seed, dim):
 @settings(max_examples=20, deadline=None)
 @given(seed=SEEDS, scale=st.sampled_from([1e-9, 1e-3, 1e3, 1e9]))
 def test_unit_of_length_changes_nothing(seed, scale):
-    """Issue 13 §3: the same grasps at scales 1e-9 ... 1e9 give identical verdicts and d*."""
+    """Scale-free: the same grasps at scales 1e-9 ... 1e9 give identical verdicts and d*."""
     rng = np.random.default_rng(seed)
     p, nrm, mu, tor = random_arrays(rng, 30, 4, 3)
     a = cm.force_closure_batch(p, nrm, mu, model="soft", torsion=tor)

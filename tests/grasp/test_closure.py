@@ -244,8 +244,9 @@ def test_form_closure_with_rank_three_but_no_positive_null_vector():
 
 
 def test_pinch_force_closure_value():
-    """Issue 2's JSON example: pinch, mu = 0.5: d* = 0.5. Derivation: the only internal force
-    is the squeeze f_n = 1 per contact (sum <= 2); its generator weights are 1/2 each."""
+    """tests/data/grasps/pinch.yaml (notes Fig. 2.12): pinch, mu = 0.5: d* = 0.5. Derivation: the
+    only internal force is the squeeze f_n = 1 per contact (sum <= 2); its generator weights are 1/2
+    each."""
     r = force_closure(pinch(0.5))
     assert r.closed and r.status is ClosureStatus.CLOSED
     assert r.d_star == pytest.approx(0.5, abs=1e-9)

@@ -1,5 +1,5 @@
-"""Grasp datasets (issue 10 §3): one table whatever the scheduler, seeded by chunk, and every
-metric column equal to the per-grasp function of part 7 §1 on the same contacts."""
+"""Grasp datasets: one table whatever the scheduler, seeded by chunk, and every
+metric column equal to the per-grasp function (contactmech.grasp.quality) on the same contacts."""
 
 from __future__ import annotations
 

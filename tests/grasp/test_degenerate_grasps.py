@@ -1,4 +1,4 @@
-"""Closure, antipodality and batch closure on the shared degenerate grasps (issue 9 §5).
+"""Closure, antipodality and batch closure on the shared degenerate grasps (tests/conftest.py).
 
 Fixtures: tests/conftest.py. Every degenerate grasp ends with a status that says why it is
 not closed (rank, or no internal force), never a wrong ``True``; the single-grasp tests and

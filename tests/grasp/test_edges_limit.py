@@ -1,4 +1,4 @@
-"""The number of polyhedral-cone edges is bounded (issue 13 §2: found by the fuzz test).
+"""The number of polyhedral-cone edges is bounded (found by tests/cli/test_fuzz.py).
 
 ``friction_edges: 1000000000000000`` ended in a MemoryError and 1e8 hung; a soft elliptic cone
 with 256 edges has 32,514 generators per contact and the LP asked for 70 GiB. Every path that

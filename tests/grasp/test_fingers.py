@@ -1,4 +1,4 @@
-"""LP3 from fingers (issue 10: ``fingers`` in grasp files), against hand-derived numbers.
+"""LP3 from fingers (notes §2.2.3; ``fingers`` in grasp files), against hand-derived numbers.
 
 The pinch: contacts at ``(-1, 0)`` (normal ``(1, 0)``, tangent ``(0, 1)``) and ``(1, 0)``
 (normal ``(-1, 0)``, tangent ``(0, -1)``), ``mu = 0.5``; world forces ``(f_n1, f_t1)`` and

@@ -1,4 +1,4 @@
-"""Triangle meshes (issue 10 §2): the generated mug, trimesh files, thin walls, warnings."""
+"""Triangle meshes: the generated mug, trimesh files, thin walls, warnings."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Grasp objects (issue 10 §2): boundary sampling, inward normals, first-exit ray casting."""
+"""Grasp objects (notes §2.2.4): boundary sampling, inward normals, first-exit ray casting."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Invariants of grasp analysis (issue 2 §3), property-based with hypothesis.
+"""Invariants of grasp analysis (notes §2.2), property-based with hypothesis.
 
 * rigid motion of the whole grasp (points, normals, centre, spatial tangents) changes nothing;
 * reordering the contacts changes nothing;

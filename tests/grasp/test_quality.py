@@ -1,8 +1,9 @@
-"""Grasp quality metrics (issue 10 §1): Ferrari-Canny epsilon, singular values, batch path.
+"""Grasp quality metrics (Ferrari and Canny 1992): Ferrari-Canny epsilon, singular values, batch
+path.
 
-Reference values are closed forms derived in each test's docstring (the issue's square is
-re-derived there; the issue's disk value holds only for small enough mu, see
-``test_disk_closed_form``). Invariants (L_inf >= L1, monotonicity, rigid motion, batch =
+Reference values are closed forms derived in each test's docstring (the square of
+four frictionless contacts is re-derived there; the disk value eps = mu holds only for small enough
+mu, see ``test_disk_closed_form``). Invariants (L_inf >= L1, monotonicity, rigid motion, batch =
 per grasp) are hypothesis properties.
 """
 
@@ -37,7 +38,7 @@ TIGHT = 1e-10
 
 
 def square(lam_points: float = 1.0) -> Grasp:
-    """Issue 10 §1's four frictionless contacts on [-1, 1]^2, normals inward."""
+    """Four frictionless contacts on [-1, 1]^2, normals inward."""
     pts = [(1, 0.5), (-1, -0.5), (0.5, 1), (-0.5, -1)]
     nrm = [(-1, 0), (1, 0), (0, -1), (0, 1)]
     return Grasp([Contact(p, n, model="frictionless") for p, n in zip(pts, nrm)])
@@ -80,10 +81,10 @@ def arrays(grasps: list[Grasp]) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.
 
 @pytest.mark.parametrize("lam", [0.25, 1.0, 2.0, 7.0])
 def test_square_closed_form(lam: float) -> None:
-    """Issue 10 §1, re-derived: the wrenches are w1,2 = (-+1, 0, h), w3,4 = (0, -+1, -h),
+    """Re-derived by hand: the wrenches are w1,2 = (-+1, 0, h), w3,4 = (0, -+1, -h),
     h = lam / 2, a tetrahedron. The facet through w1, w2, w3 has normal
     (w2 - w1) x (w3 - w1) = (0, 4h, -2), offset -2h: distance h / sqrt(1 + 4h^2); the four
-    facets are equivalent by symmetry. So the issue's value is right."""
+    facets are equivalent by symmetry. So the expected value is right."""
     h = 0.5 * lam
     r = ferrari_canny(square(), torque_scale=lam)
     assert r.status is QualityStatus.INSIDE
@@ -117,7 +118,7 @@ def disk_epsilon(n: int, mu: float) -> float:
     mu r (cos(pi/N) + cos gamma) / sqrt(4 mu^2 + r^2 (cos gamma - cos(pi/N))^2)
     (the bottom triangles are mirror images). eps = mu exactly when that is >= mu, i.e.
     (1 + mu^2) cos(pi/N) cos(gamma) >= mu^2 -- always when mu <= cot(pi/N), never for
-    large mu: the issue's "eps = mu for N >= 3" holds only below that threshold.
+    large mu: the often quoted "eps = mu for N >= 3" holds only below that threshold.
     """
     r = math.sqrt(1 + mu * mu)
     beta = math.fmod(2 * math.atan(mu), 2 * math.pi / n)
@@ -130,7 +131,7 @@ def disk_epsilon(n: int, mu: float) -> float:
 @pytest.mark.parametrize("n", [3, 4, 5, 6, 8])
 @pytest.mark.parametrize("mu", [0.1, 0.3, 0.5, 0.7, 1.0, 1.5, 2.0, 3.0])
 def test_disk_closed_form(n: int, mu: float) -> None:
-    """The issue's disk: eps = mu when (1 + mu^2) cos(pi/N) cos(gamma) >= mu^2 (see
+    """The disk: eps = mu when (1 + mu^2) cos(pi/N) cos(gamma) >= mu^2 (see
     :func:`disk_epsilon`), the side-facet distance otherwise (e.g. N = 3, mu = 1: 0.9351)."""
     r = ferrari_canny(disk(n, mu))
     assert r.torque_scale == 1.0

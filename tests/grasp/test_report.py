@@ -21,8 +21,8 @@ ISSUE_KEYS = {
 
 
 def test_pinch_report_matches_the_issue():
-    """Issue 2's JSON example (pinch, mu = 0.5). rank(G_n) is 1 by hand: both normal
-    wrenches are (+-1, 0, 0) (the issue's example prints 2, which no pinch can have)."""
+    """tests/data/grasps/pinch.yaml (notes Fig. 2.12; pinch, mu = 0.5). rank(G_n) is 1 by hand: both
+    normal wrenches are (+-1, 0, 0) (2 would be impossible for any pinch)."""
     g = Grasp([Contact([-1, 0], [1, 0], mu=0.5), Contact([1, 0], [-1, 0], mu=0.5)], name="pinch")
     d = analyze_grasp(g).to_dict()
     assert ISSUE_KEYS <= set(d)

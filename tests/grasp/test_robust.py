@@ -1,8 +1,8 @@
-"""Robust quality (issue 10 §4): sampled perturbations of positions, normals and mu.
+"""Robust quality (Dex-Net's robust metrics): sampled perturbations of positions, normals and mu.
 
 Invariants: zero noise gives every sample the nominal value; the same seed the same numbers;
 the nominal is the metric of the unperturbed grasp (:func:`ferrari_canny` with the same
-torque scale, part 1's ``d_star``); perturbed normals stay unit and rotate by the sampled
+torque scale, closure's ``d_star``); perturbed normals stay unit and rotate by the sampled
 angle; mu is clipped at 0. A pinch near the force-closure boundary (mu = 0.2: the normals
 may tilt by only atan 0.2 = 11 degrees) loses quality on average as the noise grows; a grasp
 just OUTSIDE closure gains on average (epsilon = max(0, .) clips the losses: Jensen).

@@ -1,4 +1,4 @@
-"""Verdicts do not depend on the unit of length (issue 13 §3).
+"""Verdicts do not depend on the unit of length.
 
 Scaling every length of a grasp (points, reference point, torsion) by ``s`` is a change of
 unit: a wrench ``(f, tau)`` becomes ``(f, s tau)``, an invertible map of wrench space, so
@@ -78,7 +78,7 @@ def test_same_verdicts_and_d_star_at_every_scale(seed, n, dim, log_scale, exact)
 @pytest.mark.parametrize("scale", [1e-12, 1e-9, 1.0, 1e9, 1e100, 1e149])
 @pytest.mark.parametrize("dim", [2, 3])
 def test_pinch_at_any_scale(scale, dim):
-    """Issue 13 §3's case: a pinch at +-1e-12 m flipped to 'not in force closure'. Planar
+    """A regression: a pinch at +-1e-12 m flipped to 'not in force closure'. Planar
     hard pinch with mu = 0.5: closed, d* = 0.5 (LP) and 1 (exact, the squeeze with no
     tangential force). Spatial: soft fingers, closed; hard ones rank 5."""
     x = np.eye(dim)[0]
@@ -102,7 +102,7 @@ def test_pinch_at_any_scale(scale, dim):
 
 @pytest.mark.parametrize("scale", [1e-12, 1.0, 1e9])
 def test_frictionless_second_contact_rank_is_the_rank_used(scale):
-    """Issue 13 §3: rank_G said 3 while the verdict said rank(G) = 2."""
+    """A regression: rank_G said 3 while the verdict said rank(G) = 2."""
     g = Grasp([Contact([-scale, 0], [1, 0], mu=1.0), Contact([scale, 0], [-1, 0], mu=0.0)])
     r = analyze_grasp(g)
     assert r.rank_G == r.force_closure.rank == 2

@@ -1,4 +1,4 @@
-"""Primitive solids and soft-finger parallel jaws in 3-D (issue 10 §2)."""
+"""Primitive solids and soft-finger parallel jaws in 3-D (notes §2.2.4)."""
 
 from __future__ import annotations
 

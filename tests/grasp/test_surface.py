@@ -1,4 +1,5 @@
-"""Surface normals of grasp objects (issue 10: a grasp-file contact may omit its normal).
+"""Surface normals of grasp objects (a grasp-file contact may omit its normal:
+docs/file-formats.md).
 
 Closed forms: the inward normal of a polygon edge ``a -> b`` (counter-clockwise) is
 ``(-e_y, e_x) / |e|``; of a circle or sphere ``-(p - c) / r``; of a box face ``x_i = s h_i``

@@ -1,4 +1,4 @@
-"""Grasp synthesis (issue 10 §2): samplers, antipodal test, force-closure filter, ranking."""
+"""Grasp synthesis (notes §2.2.4): samplers, antipodal test, force-closure filter, ranking."""
 
 from __future__ import annotations
 

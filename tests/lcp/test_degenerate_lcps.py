@@ -1,4 +1,4 @@
-"""Every LCP method on degenerate problems (issue 9 §5): n = 0, the zero matrix, duplicated
+"""Every LCP method on degenerate problems: n = 0, the zero matrix, duplicated
 rows. Each answer is either a solution whose certificate ``z >= 0, w = M z + q >= 0,
 z . w = 0`` re-checks here, or a failing status that says why, never a wrong success.
 

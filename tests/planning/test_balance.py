@@ -1,4 +1,4 @@
-"""Static balance (issue 11 §1): the notes' worked example in closed form, and invariants."""
+"""Static balance: the notes' worked example in closed form, and invariants."""
 
 from __future__ import annotations
 

@@ -1,4 +1,5 @@
-"""Quasi-dynamic pivoting (issue 11 §2): acceptance, closed forms, limits and invariants.
+"""Quasi-dynamic pivoting (docs/errata.md, pivoting): acceptance, closed forms, limits and
+invariants.
 
 The closed forms are derived here by hand, independently of the library's contact maps:
 a unit square (a = b = 1) about its lower-left corner, whose lever arm from the centre is

@@ -1,8 +1,9 @@
-"""Push planning (issue 12 §2): closed forms, turns, face switches, obstacles, invariants.
+"""Push planning (Hogan and Rodriguez, WAFR 2016): closed forms, turns, face switches, obstacles,
+invariants.
 
 The slider is Hogan & Rodriguez's (2016): a 0.09 m square of 1.053 kg, μ_ground = 0.35,
-μ_pusher = 0.3, uniform pressure. Every plan is replayed by the planner in part 3's push
-simulator with the exact limit surface; the issue's goal tolerance is 5 mm and 3°.
+μ_pusher = 0.3, uniform pressure. Every plan is replayed by the planner in the push
+simulator with the exact limit surface; the goal tolerance is 5 mm and 3° (push_plan.yaml).
 """
 
 from __future__ import annotations
@@ -169,8 +170,8 @@ def test_walled_in_goal_is_not_found() -> None:
 
 
 def test_every_push_is_inside_its_motion_cone_and_sticks() -> None:
-    """Re-check each push with part 3: the pusher velocity lies strictly inside the motion
-    cone of its contact (Mason 1986), and push_twist says sticking with the planned twist."""
+    """Re-check each push with contactmech.pushing: the pusher velocity lies strictly inside the
+    motion cone of its contact (Mason 1986), and push_twist says sticking with the planned twist."""
     plan = plan_push(
         SETUP, [0, 0, 0], [0.3, 0.15, 2.0], obstacles=[CircleObstacle([0.15, 0.05], 0.03)]
     )
@@ -191,7 +192,7 @@ def test_every_push_is_inside_its_motion_cone_and_sticks() -> None:
 
 
 def test_inputs_and_states_agree_through_the_push_model() -> None:
-    """Each interval's input (v_n, v_t) at the state's p_y, put through part 3's push_twist,
+    """Each interval's input (v_n, v_t) at the state's p_y, put through push_twist,
     carries state i to state i + 1 (the reference the MPC tracks is consistent)."""
     plan = plan_push(SETUP, [0.05, 0, 0.3], [0.3, 0.2, 1.2], dt=0.2)
     assert_reached(plan)

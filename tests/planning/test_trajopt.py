@@ -1,4 +1,4 @@
-"""Contact-implicit trajectory optimisation (issue 11 §3; Posa, Cantu and Tedrake, IJRR 2014).
+"""Contact-implicit trajectory optimisation (Posa, Cantu and Tedrake, IJRR 2014).
 
 Closed forms derived in :mod:`contactmech.planning.trajopt` (least ∫u² for a rest-to-rest
 move of the point mass of notes §2.4.1 with Coulomb friction).
@@ -31,13 +31,14 @@ G = STANDARD_GRAVITY
 
 @pytest.fixture(scope="module")
 def point_mass():
-    """Issue 11 §3 (a): m = 1, mu = 0.3, 0 -> 1 m in 2 s, |u| <= 10 N, 40 intervals."""
+    """plan_trajopt_point_mass.yaml (docs/errata.md): m = 1, mu = 0.3, 0 -> 1 m in 2 s, |u| <= 10 N,
+    40 intervals."""
     return trajopt_point_mass()
 
 
 @pytest.fixture(scope="module")
 def push():
-    """Issue 11 §3 (b): 0.2 m, 1 kg box, mu = 0.4, pushed 0 -> 0.3 m from 0.1 m away."""
+    """plan_trajopt_push.yaml: 0.2 m, 1 kg box, mu = 0.4, pushed 0 -> 0.3 m from 0.1 m away."""
     return trajopt_push_box()
 
 
@@ -205,7 +206,7 @@ def test_push_box_keyword_api():
 
 
 def test_planned_push_replays_in_the_simulator(push):
-    """Issue 11 §3: the planned finger path, replayed as a kinematic circle in the
+    """The planned finger path, replayed as a kinematic circle in the
     Stewart-Trinkle simulator (box on a static floor), leaves the box within 5 mm of the
     planned final pose; at the plan's own step the two solve the same equations."""
     problem = PushProblem()

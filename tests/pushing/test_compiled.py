@@ -1,4 +1,4 @@
-"""The compiled exact limit surface against the Python reference path (issue 7 §4).
+"""The compiled exact limit surface against the Python reference path.
 
 Every compiled kernel is compared with the reference function it sits beside, on every kind
 of input it is compiled for: polygons (convex and not), disks (poles at the centre, inside,

@@ -1,4 +1,4 @@
-"""Pushing on the shared degenerate inputs (issue 9 §5): zero-area supports, μ = 0 pushers,
+"""Pushing on the shared degenerate inputs (tests/conftest.py): zero-area supports, μ = 0 pushers,
 coincident pusher points.
 
 Fixtures: tests/conftest.py. A support without area or extent is an InputError naming the

@@ -268,7 +268,7 @@ def test_force_push_off_centre_ellipsoid_closed_form():
     assert big.moves and big.load_factor == pytest.approx(10 * load, rel=1e-12)
 
 
-# Moved from test_edge_cases.py (edge cases found in review), issue 9 §5.
+# Moved from test_edge_cases.py (edge cases found in review).
 
 
 def test_a_vertex_in_the_middle_of_an_edge_is_not_a_corner():

@@ -103,7 +103,7 @@ def scaled_angle(a, b, c):
     return math.atan2(np.linalg.norm(np.cross(a, b)), a @ b)
 
 
-# the three sliders of issue item 1, each with a contact on its boundary (slider frame)
+# three sliders, each with a contact on its boundary (slider frame)
 U_SHAPE = [[0, 0], [0.1, 0], [0.1, 0.08], [0.07, 0.08], [0.07, 0.03], [0.03, 0.03]]
 U_SHAPE += [[0.03, 0.08], [0, 0.08]]
 SLIDERS = {
@@ -123,7 +123,7 @@ SLIDERS = {
 @pytest.mark.parametrize("model", MODELS)
 @pytest.mark.parametrize("name", list(SLIDERS))
 def test_modes_switch_exactly_at_the_motion_cone_edges(name, model):
-    """Issue item 1: a pusher velocity 1e-6 rad inside an edge sticks, 1e-6 rad outside slides
+    """Notes §2.3.2: a pusher velocity 1e-6 rad inside an edge sticks, 1e-6 rad outside slides
     to that side; the cone-free route (with_cone=False, friction ratio of the sticking
     hypothesis) agrees. Ellipsoid edges: the closed form (Lynch et al. 1992)."""
     region, point, normal = SLIDERS[name]
@@ -174,7 +174,7 @@ def test_exact_edges_are_normals_of_the_friction_cone_edges():
 
 
 def test_square_example_numbers():
-    """push_square.yaml (issue 4): c = 0.09 (√2 + ln(1+√2))/6, contact (-0.045, 0.02),
+    """push_square.yaml: c = 0.09 (√2 + ln(1+√2))/6, contact (-0.045, 0.02),
     v_p = (0.05, 0): the twist printed in the push_twist doctest, from the closed form."""
     ls = limit_surface(box_support(0.09, 0.09), 0.35, 1.053 * 9.81)
     assert ls.c == pytest.approx(SQUARE_C, rel=1e-12)
@@ -392,7 +392,7 @@ def test_separation(model, beta):
 
 
 def test_rotation_centre_on_a_support_point():
-    """Issue item 5: weighted support points (exact surface), the pusher moving so that the
+    """Weighted support points (exact surface), the pusher moving so that the
     sticking twist rotates about the support point p. The dissipation has a kink there; the
     applied wrench is an element W₀ + a (u, p × u), |u| <= 1, of its subdifferential
     (Goyal et al. 1991). The twist is the rotation about p (closed form); the force found is
@@ -450,7 +450,7 @@ def test_exact_and_ellipsoid_agree_on_normal_pushes_through_the_centre():
 
 
 def test_exact_vs_ellipsoid_on_a_disk_quantified():
-    """Issue item 7, quantified. Disk of radius R, contact (-R, 0), v_p = (1, ε).
+    """Quantified: disk of radius R, contact (-R, 0), v_p = (1, ε).
 
     Near pure translation the exact surface gives τ = μ f_n E[x²] ω = μ f_n (R²/4) ω (first
     order in ω), the ellipsoid τ = μ f_n c² ω with c² = 4R²/9. With the force through the
@@ -480,7 +480,7 @@ def test_exact_vs_ellipsoid_on_a_disk_quantified():
     assert 0.05 < worst[0.5] < 0.1 and 0.05 < worst[1.0] < 0.1
 
 
-# Moved from test_edge_cases.py (edge cases found in review), issue 9 §5.
+# Moved from test_edge_cases.py (edge cases found in review).
 REVIEW_SQUARE = limit_surface(box_support(0.09, 0.09), 0.35, 10.33)
 
 

@@ -1,7 +1,7 @@
 """The pusher-slider control model (pushing/pusher_slider.py).
 
-References: part 3's ``push_twist`` on the same slider with the ellipsoidal surface (Lynch,
-Salisbury & Mason 1992), which must give the same twist to 1e-9 in every mode; Hogan &
+References: ``contactmech.pushing.push_twist`` on the same slider with the ellipsoidal surface
+(Lynch, Salisbury & Mason 1992), which must give the same twist to 1e-9 in every mode; Hogan &
 Rodriguez (WAFR 2016) eq. 6 for the motion-cone slope written out here; and central finite
 differences for the Jacobians of each mode.
 """

@@ -1,5 +1,5 @@
-"""The pushing domain layer: PushSetup -> analyze_push -> PushReport (issue 9 §1), force
-control (issue 8 §5), the PushMode name and InputError at every public entry (issue 9 §4)."""
+"""The pushing domain layer: PushSetup -> analyze_push -> PushReport, force
+control, the PushMode name and InputError at every public entry (docs/api/pushing.md)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Pushing at any unit of length and load (issue 13 §2: bugs found by the fuzz test).
+"""Pushing at any unit of length and load (bugs found by tests/cli/test_fuzz.py).
 
 The moments of a support region are taken in lengths of :func:`binary_unit` (a power of
 two), so a slider 1e-100 m or 1e140 m across has the same dimensionless limit surface as one

@@ -198,7 +198,7 @@ def test_stability_verdict_matches_the_formula(d, mu, beta, model):
         assert res.twist == pytest.approx(vp, abs=1e-15)
 
 
-# Moved from test_edge_cases.py (edge cases found in review), issue 9 §5.
+# Moved from test_edge_cases.py (edge cases found in review).
 REVIEW_SQUARE = limit_surface(box_support(0.09, 0.09), 0.35, 10.33)
 
 

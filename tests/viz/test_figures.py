@@ -1,4 +1,4 @@
-"""Figures that tell the truth (issue 8 §4): what the grasp, simulation and push figures draw.
+"""Figures that tell the truth: what the grasp, simulation and push figures draw.
 
 Reference values: the example grasps' verdicts (tests/grasp/test_closure.py); the hull
 margin of a square is its inradius; GIF sizes follow from figure size times dpi.

@@ -1,4 +1,4 @@
-"""``contactmech plan FILE`` for ``problem: balance``: solve, print, plot (issue 11 §1).
+"""``contactmech plan FILE`` for ``problem: balance``: solve, print, plot.
 
 The problem module of :mod:`contactmech.cli.plan` for static balance
 (:func:`contactmech.planning.static_balance`, file keys in

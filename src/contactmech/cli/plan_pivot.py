@@ -1,4 +1,4 @@
-"""``contactmech plan FILE`` for ``problem: pivot``: plan, print, plot, animate (issue 11 §2).
+"""``contactmech plan FILE`` for ``problem: pivot``: plan, print, plot, animate.
 
 The problem module of :mod:`contactmech.cli.plan` for quasi-dynamic pivoting
 (:func:`contactmech.planning.plan_pivot`, file keys in :mod:`contactmech.files.plan_pivot`).

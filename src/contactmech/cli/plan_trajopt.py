@@ -1,4 +1,4 @@
-"""``contactmech plan FILE`` for ``problem: trajopt`` files (issue 11 §3-4).
+"""``contactmech plan FILE`` for ``problem: trajopt`` files.
 
 Reads a :class:`~contactmech.files.trajopt_file.TrajoptPlan`, solves it with
 :func:`~contactmech.planning.contact_implicit_trajopt`, and prints the answer (text or

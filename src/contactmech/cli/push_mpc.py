@@ -2,7 +2,7 @@
 
 Reads a push-mpc file (:mod:`contactmech.files.push_mpc_file`), runs the closed loop
 (:func:`~contactmech.control.push_loop.track_push`: the family-of-modes MPC on the ellipsoidal
-model, part 3's push simulator as the plant) with a progress bar, and prints the tracking
+model, the push simulator as the plant) with a progress bar, and prints the tracking
 errors and solve times. ``--json`` prints :meth:`~contactmech.control.push_loop.PushTracking.
 to_dict`: ``times``, ``states`` ``[[x, y, theta, p_y], ...]``, ``reference`` (same shape),
 ``inputs`` ``[[v_n, v_t], ...]``, ``modes``, ``solve_time`` ``{median, max}`` (s) and
@@ -33,7 +33,7 @@ def register(subparsers: Any) -> None:
         "push-mpc",
         help="model-predictive control of pushing (family of modes) in closed loop",
         description="Track a reference (line, figure-eight or a push plan) with the "
-        "family-of-modes MPC of Hogan & Rodriguez on part 3's push simulator.",
+        "family-of-modes MPC of Hogan & Rodriguez on the push simulator.",
     )
     p.add_argument("file", help="push-mpc file (.yaml/.yml/.json)")
     p.add_argument("--json", action="store_true", help="print the run as JSON")

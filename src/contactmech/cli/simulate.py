@@ -8,7 +8,7 @@ stepping, with a progress bar on a terminal. Prints a table of the final states 
 <name>.vy, <name>.omega``; ``--plot`` draws the paths with body snapshots; ``--animate``
 writes a GIF. A bad scene is one line on stderr and exit status 2.
 
-Scenes with robot arms (issue 14): the table adds each arm's final joint state; ``--json``
+Scenes with robot arms: the table adds each arm's final joint state; ``--json``
 adds ``robots: {name: {joint_angles, joint_velocities, end_effector, contact_force}}`` (and
 ``modes``, ``switch_times`` for an arm driven by a mode schedule) where
 ``contact_force`` *summarises* the per-step force on the end-effector link (``final`` and

@@ -1,4 +1,4 @@
-"""Control for manipulation (issue 14): robot controllers and Dynamic Movement Primitives.
+"""Control for manipulation: robot controllers and Dynamic Movement Primitives.
 
 Controllers (:mod:`~contactmech.control.base`) map a measured :class:`RobotState` to joint
 torques; each controller module registers its scene-file ``type``.

@@ -1,5 +1,5 @@
-"""A task-space DMP as the free-direction reference of hybrid position–force control (issue 14
-§3: a DMP drives an arm "to wipe along a surface with constant normal force").
+"""A task-space DMP as the free-direction reference of hybrid position–force control (a
+DMP drives an arm "to wipe along a surface with constant normal force").
 
 The ``dmp_hybrid`` scene type is :class:`~contactmech.control.hybrid.HybridControl` whose
 reference is :func:`~contactmech.control.dmp_impedance.dmp_reference`'s rollout: along the

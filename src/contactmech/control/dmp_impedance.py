@@ -1,4 +1,4 @@
-"""A task-space DMP as the reference of an impedance controller (issue 14 §3: a DMP drives an
+"""A task-space DMP as the reference of an impedance controller (a DMP drives an
 arm, e.g. to wipe along a surface with constant normal force).
 
 :func:`dmp_reference` imitates a demonstration ``(t, x, y)`` with a two-dimensional

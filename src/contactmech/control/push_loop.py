@@ -1,4 +1,4 @@
-"""Closed-loop pushing: the MPC on the ellipsoidal model, part 3's push simulator as the plant.
+"""Closed-loop pushing: the MPC on the ellipsoidal model, the push simulator as the plant.
 
 Every control period ``h`` (the MPC's ``dt``): measure the state (optionally with Gaussian
 noise on the pose), compute the input ``(v_n, v_t)`` (:class:`~contactmech.control.push_mpc.

@@ -1,4 +1,4 @@
-"""Planar serial-chain robot arms: kinematics and rigid-body dynamics (notes §2.1, issue 14).
+"""Planar serial-chain robot arms: kinematics and rigid-body dynamics (notes §2.1).
 
 An arm is a fixed base at ``base`` with revolute joints ``q_1..q_n``, each angle relative to
 the previous link; link ``i`` has length ``l_i`` and points along the absolute angle

@@ -70,7 +70,7 @@ def _params(scene: Scene) -> np.ndarray:
 
 def supports_compiled(scene: Scene) -> bool:
     """Whether the compiled step covers ``scene``: it takes every shape and static geometry
-    of part 2; the LCP method must be ``auto`` (other methods and callables run the
+    of :mod:`.stewart_trinkle`; the LCP method must be ``auto`` (other methods and callables run the
     reference step); scenes with robot arms run the reference step."""
     return scene.lcp_method is LCPMethod.AUTO and not scene.robots
 

@@ -1,4 +1,4 @@
-"""Kinematic bodies: scene bodies with prescribed motion (issue 11 §3).
+"""Kinematic bodies: scene bodies with prescribed motion (notes §2.4.2; docs/notes-map.md).
 
 A body with ``kinematic=True`` follows its ``path``, rows ``[t, x, y, theta]`` (times
 strictly increasing, at least two rows), interpolated **linearly** in each coordinate

@@ -1,4 +1,4 @@
-"""Collision geometry of robot links and contact detection for scenes with robots (issue 14).
+"""Collision geometry of robot links and contact detection for scenes with robots.
 
 Every link of a :class:`~contactmech.dynamics.arm.PlanarArm` becomes one or three collision
 *elements*, ordinary :class:`~contactmech.dynamics.bodies.Body` shapes placed each step at the

@@ -1,4 +1,5 @@
-"""The simulation loop for scenes with robot arms and their controllers (issue 14).
+"""The simulation loop for scenes with robot arms and their controllers (:mod:`.robot_step` each
+step).
 
 :func:`simulate_robots` runs :func:`~contactmech.dynamics.robot_step.step_robots` like
 :func:`~contactmech.dynamics.simulate.simulate` runs the body step, and adds, per arm, the

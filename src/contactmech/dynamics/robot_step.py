@@ -1,4 +1,5 @@
-"""The Stewart–Trinkle step with generalized coordinates: free bodies and planar arms (issue 14).
+"""The Stewart–Trinkle step with generalized coordinates: free bodies and planar arms (notes §2.4.2
+in generalized coordinates; docs/errata.md §2.4.2).
 
 The system velocity is the free bodies' twists ``(v_x, v_y, omega)`` followed by each arm's
 joint rates ``q_d (n_r,)``; the mass matrix is block diagonal, ``diag(m, m, I)`` per body and

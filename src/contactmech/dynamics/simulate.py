@@ -136,7 +136,7 @@ class Scene:
     The settings' fields read as attributes of the scene (``scene.timestep``, ...). Every
     value is validated here (``lcp_method="lemkee"`` raises :class:`InputError`).
     ``robots``: planar arms with their controllers (:class:`~.robot_step.Robot`, keyword
-    only; issue 14), simulated by :mod:`.robot_simulate`.
+    only; :mod:`.robot_step`), simulated by :mod:`.robot_simulate`.
     """
 
     bodies: tuple[Body, ...]
@@ -431,7 +431,7 @@ def simulate(
     """
     if engine not in ENGINES:
         raise InputError("engine", engine, f"must be one of {', '.join(ENGINES)}", "simulate")
-    if scene.robots:  # arms run on the reference step (issue 14)
+    if scene.robots:  # arms run on the reference step (robot_step)
         if engine == "compiled":
             raise InputError(
                 "engine",

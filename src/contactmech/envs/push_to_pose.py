@@ -5,8 +5,9 @@ Physics: the pusher-slider model (:mod:`~contactmech.pushing.pusher_slider`; Lyn
 surface, the pusher's contact sticks or slides along the face as the motion cone decides. With
 ``plant: ellipsoid`` (the default scene) each step is the compiled step
 :func:`~contactmech.pushing.pusher_slider_kernel.pusher_slider_step_compiled` (``substeps``
-Euler substeps per control period); with ``plant: exact`` it is part 3's push simulator on the
-exact limit surface (:func:`~contactmech.pushing.push_step`, about a hundred times slower).
+Euler substeps per control period); with ``plant: exact`` it is the push simulator
+(:func:`contactmech.pushing.simulate_push`) on the exact limit surface
+(:func:`~contactmech.pushing.push_step`, about a hundred times slower).
 
 * Scene: a push-mpc file (:mod:`~contactmech.files.push_mpc_file`): the slider, the pusher's
   face and ``mu``, ``plant``, ``initial_offset`` (the start ``(x, y, θ, p_y)``), ``duration``
@@ -227,7 +228,7 @@ class PushToPoseEnv(gym.Env[np.ndarray, np.ndarray]):
         return {"state": self.state.copy(), "goal": self.goal.copy(), "is_success": success}
 
     def _exact_step(self, u: np.ndarray) -> bool:
-        """Part 3's push simulator for one period; False when the contact was lost."""
+        """The push simulator for one period; False when the contact was lost."""
         face = self.model.face
         vp = u[0] * face.normal + u[1] * face.tangent
         res = push_step(

@@ -1,4 +1,4 @@
-# A 10 cm x 6 cm box (issue 10 §2), for `contactmech plan-grasp`.
+# A 10 cm x 6 cm box, for `contactmech plan-grasp`.
 name: box
 shape: box
 size: [0.1, 0.06]

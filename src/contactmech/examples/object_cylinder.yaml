@@ -1,4 +1,4 @@
-# A can-sized cylinder (issue 10 §2): 3 cm radius, 12 cm tall, axis z, centred.
+# A can-sized cylinder: 3 cm radius, 12 cm tall, axis z, centred.
 name: can
 shape: cylinder
 radius: 0.03

@@ -1,4 +1,4 @@
-# An L-shaped prism's outline with 1 cm thin walls (issue 10 §2): a parallel jaw must close
+# An L-shaped prism's outline with 1 cm thin walls (notes §2.2.4): a parallel jaw must close
 # on the near wall, not span the whole L.
 name: l_shape
 shape: polygon

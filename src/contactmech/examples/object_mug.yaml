@@ -1,4 +1,4 @@
-# A mug-like cup generated in code (issue 10 §2): 4 cm radius, 10 cm tall, 5 mm walls.
+# A mug-like cup generated in code (contactmech.grasp.mesh): 4 cm radius, 10 cm tall, 5 mm walls.
 name: mug
 shape: mug
 radius: 0.04

@@ -1,4 +1,4 @@
-# Quasi-dynamic pivoting (issue 11 §2, after the notes' Planning Through Contact: Balancing and
+# Quasi-dynamic pivoting (contactmech.planning.pivot, after the notes' Planning Through Contact: Balancing and
 # Pivoting): a 10 cm cube of 0.5 kg turns about its lower-left corner, which must stick on the
 # table (mu = 0.5), from flat (0) to its balance angle (45 degrees: the centre over the corner)
 # in 20 steps of 50 ms, driven by the least robot wrench at its centre (Q_w = Q_f = I).

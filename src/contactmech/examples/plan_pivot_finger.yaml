@@ -1,4 +1,4 @@
-# Quasi-dynamic pivoting with a finger (issue 11 §2): the cube of plan_pivot.yaml, driven by
+# Quasi-dynamic pivoting with a finger (contactmech.planning.pivot): the cube of plan_pivot.yaml, driven by
 # one finger contact at a fixed point of its right face, 3 cm above the centre, with its own
 # friction (mu = 0.6); the corner must stick on the table (mu = 0.5). The finger pushes into
 # the face and, with friction, lifts: the least ½|f|² over the table and finger forces.

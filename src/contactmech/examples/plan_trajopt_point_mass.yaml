@@ -1,4 +1,4 @@
-# Issue 11 §3 (a): the point mass of notes §2.4.1 on the ground, moved by a horizontal
+# Contact-implicit trajectory optimisation (docs/errata.md, planning: the point mass): the point mass of notes §2.4.1 on the ground, moved by a horizontal
 # force u from rest at x = 0 to rest at x = 1 m in 2 s with least ∫ u² dt.
 # Closed form (contactmech.planning.trajopt): with T = 2 s > tau* = sqrt(6 Δx / (mu g))
 # = 1.428 s the optimum sticks, slides for tau* and sticks again: ∫ u² = 16.49 N² s.

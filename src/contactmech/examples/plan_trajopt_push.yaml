@@ -1,4 +1,4 @@
-# Issue 11 §3 (b): a point finger (a 1 cm circle whose horizontal velocity is the input)
+# Contact-implicit trajectory optimisation (Posa, Cantu and Tedrake 2014): a point finger (a 1 cm circle whose horizontal velocity is the input)
 # starts 0.1 m from a 0.2 m, 1 kg box (mu = 0.4 on the table), pushes it from x = 0 to
 # x = 0.3 m and lets go: the box ends at rest, the finger at least 2 cm away. The optimiser
 # chooses when the finger touches and leaves (least ∫ u² dt).

@@ -1,5 +1,5 @@
-# Issue 12 §3: track a figure-eight (two circles of radius 0.15 m, 0.05 m/s: one loop is
-# 37.7 s) with the family-of-modes MPC; the plant is part 3's push simulator with the exact
+# Push MPC (Hogan and Rodriguez, WAFR 2016): track a figure-eight (two circles of radius 0.15 m, 0.05 m/s: one loop is
+# 37.7 s) with the family-of-modes MPC; the plant is the push simulator with the exact
 # limit surface. The RMS position error over the loop should stay under 5 mm.
 slider:
   shape: {type: box, size: [0.09, 0.09]}

@@ -1,6 +1,6 @@
-# Issue 12 §3: Hogan & Rodriguez's (WAFR 2016) straight-line test. The 9 cm square (1.053 kg,
+# Push MPC: Hogan & Rodriguez's (WAFR 2016) straight-line test. The 9 cm square (1.053 kg,
 # mu_ground 0.35, pusher mu 0.3) starts 15 degrees off the line's heading; the family-of-modes
-# MPC (on the ellipsoidal limit surface) steers part 3's push simulator (exact surface) back
+# MPC (on the ellipsoidal limit surface) steers the push simulator (exact surface) back
 # onto the line: `contactmech push-mpc` should end within 3 mm and 2 degrees after 10 s.
 slider:
   shape: {type: box, size: [0.09, 0.09]}

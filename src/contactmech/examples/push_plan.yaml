@@ -1,4 +1,4 @@
-# Issue 12 §2: plan sticking pushes that take Hogan & Rodriguez's 9 cm square (1.053 kg,
+# Push planning (Hogan and Rodriguez, WAFR 2016): plan sticking pushes that take Hogan & Rodriguez's 9 cm square (1.053 kg,
 # mu_ground 0.35, mu_pusher 0.3) to a turned goal around a round obstacle.
 # `contactmech plan-push` plans with the exact limit surface and replays the plan in the
 # push simulator (exact surface): it must end within 5 mm and 3 degrees of the goal.

@@ -1,4 +1,4 @@
-# Issue 4's example: a 9 cm square block pushed off-centre by a point finger.
+# The push example of docs/file-formats.md: a 9 cm square block pushed off-centre by a point finger.
 slider:
   shape: {type: box, size: [0.09, 0.09]}
   mass: 1.053

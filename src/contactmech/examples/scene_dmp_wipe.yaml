@@ -1,5 +1,5 @@
 description: >
-  A DMP-driven hybrid position-force wipe (issue 14 par. 3): a two-dimensional DMP imitates a
+  A DMP-driven hybrid position-force wipe (tests/control/test_dmp_wipe.py): a two-dimensional DMP imitates a
   demonstrated wiping pass (forward 0.4 m in 1 s, its speed scrubbing in two waves) and is
   rolled out from (0.3, 0) to (0.8, 0) over tau = 2 s, starting at t = 0.5 s. Hybrid control
   (Raibert & Craig 1981) in the world frame: task x, along the floor, follows the DMP's

@@ -1,5 +1,5 @@
 description: >
-  Impedance control against a rigid wall (issue 14 §2): a two-link arm (l1 = l2 = 1 m, 1 kg
+  Impedance control against a rigid wall (tests/control/test_control_scenes.py): a two-link arm (l1 = l2 = 1 m, 1 kg
   each) starts at q = (0, pi/2) with its end effector at (1, 1) and is commanded 5 cm past the
   wall at x = 1.1 with K = 100 N/m, D = 20 N s/m and gravity compensation. Its capsule tip
   (radius 2.5 cm) stops the end-effector point at x_w = 1.075; at rest it presses with

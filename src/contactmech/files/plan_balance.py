@@ -1,4 +1,4 @@
-"""Plan files, ``problem: balance``: a static-balance problem (issue 11 §1).
+"""Plan files, ``problem: balance``: a static-balance problem (:mod:`contactmech.planning.balance`).
 
 Read through :func:`contactmech.files.plan_file.load_plan`. The keys (SI units, radians):
 

@@ -1,4 +1,5 @@
-"""Plan files (YAML or JSON, by extension): the planning problems of issue 11.
+"""Plan files (YAML or JSON, by extension): the planning-through-contact problems
+(docs/file-formats.md, plan files).
 
 A plan file names its ``problem``; each problem's keys are read by its own module, listed
 in :data:`PROBLEMS`:

@@ -1,4 +1,5 @@
-"""Plan files, ``problem: pivot``: a quasi-dynamic pivot of a block (issue 11 §2).
+"""Plan files, ``problem: pivot``: a quasi-dynamic pivot of a block
+(:mod:`contactmech.planning.pivot`).
 
 Read through :func:`contactmech.files.plan_file.load_plan`; the keys are the arguments of
 :func:`~contactmech.planning.plan_pivot` (SI units, radians):

@@ -1,4 +1,5 @@
-"""The ``robots:`` list of a scene file (issue 14): planar arms and their controllers.
+"""The ``robots:`` list of a scene file (docs/file-formats.md, robot arms): planar arms and their
+controllers.
 
 Format (SI units, radians; optional keys show their defaults)::
 

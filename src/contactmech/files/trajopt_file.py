@@ -1,4 +1,5 @@
-"""Plan files with ``problem: trajopt``: contact-implicit trajectory optimisation (issue 11 §3).
+"""Plan files with ``problem: trajopt``: contact-implicit trajectory optimisation
+(:mod:`contactmech.planning.trajopt`).
 
 A ``model`` names the problem; its other keys are the fields of the problem's dataclass
 (:class:`~contactmech.planning.PointMassProblem`, :class:`~contactmech.planning.PushProblem`),

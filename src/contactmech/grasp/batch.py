@@ -1,4 +1,5 @@
-"""Batched form and force closure: millions of grasps through one compiled kernel (issue 7 §1).
+"""Batched form and force closure: millions of grasps through one compiled kernel (notes
+§2.2.2–2.2.3).
 
 :func:`force_closure_batch` and :func:`form_closure_batch` decide ``B`` grasps of ``N``
 contacts each, given as arrays ``(B, N, d)``, with the verdicts of
@@ -9,7 +10,7 @@ the same LP (LP2 in generator form, LP1 for form closure) with the same meaning 
 the same tolerances. The LP is solved by a small dense simplex compiled with numba
 (:mod:`contactmech.grasp.batch_kernels`) instead of one HiGHS call per grasp. The rare grasp
 whose simplex answer fails its re-check (badly scaled cones, e.g. ``mu`` of 1e6) is handed to
-part 1 itself, so it gets part 1's verdict too (``method`` code 2).
+:mod:`.closure` itself, so it gets its verdict too (``method`` code 2).
 
 Grasps stream through in chunks of :data:`CHUNK` grasps: besides the results (24 bytes per
 grasp) the working memory does not grow with ``B``. A progress bar appears on stderr when a
@@ -19,7 +20,7 @@ batch runs longer than about a second (only on a terminal; ``progress=False`` tu
 Status codes (``BatchClosureResult.status``) map to :class:`ClosureStatus` through
 :data:`BATCH_STATUSES`: ``0`` closed, ``1`` rank deficient, ``2`` no internal force,
 ``3`` solver failed. ``BatchClosureResult.method`` codes are those of :data:`BATCH_METHODS`:
-``0`` the rank test decided, ``1`` the compiled simplex, ``2`` part 1's HiGHS path.
+``0`` the rank test decided, ``1`` the compiled simplex, ``2`` the HiGHS path of :mod:`.closure`.
 
 >>> import numpy as np
 >>> points = np.array([[[-1.0, 0.0], [1.0, 0.0]], [[-1.0, 0.0], [1.0, 1.5]]])
@@ -72,8 +73,8 @@ BATCH_STATUSES: tuple[ClosureStatus, ...] = (
     ClosureStatus.SOLVER_FAILED,
 )
 
-#: Method code ``i`` of a batch result means ``BATCH_METHODS[i]`` (part 1's ``method`` names,
-#: with the compiled simplex as ``"simplex"``).
+#: Method code ``i`` of a batch result means ``BATCH_METHODS[i]`` (:mod:`.closure`'s ``method``
+#: names, with the compiled simplex as ``"simplex"``).
 BATCH_METHODS: tuple[ClosureMethod, ...] = (
     ClosureMethod.RANK,
     ClosureMethod.SIMPLEX,
@@ -104,7 +105,7 @@ class BatchClosureResult:
         ``(B,)`` int8 codes, ``BATCH_STATUSES[code]`` is the :class:`ClosureStatus`.
     method:
         ``(B,)`` int8: what decided, ``BATCH_METHODS[code]``: the rank test, the compiled
-        simplex, or (for grasps whose simplex answer failed its re-check) part 1's LP.
+        simplex, or (for grasps whose simplex answer failed its re-check) the LP of :mod:`.closure`.
     iterations:
         ``(B,)`` int32: simplex pivots or HiGHS iterations (0 when the rank test decided).
     residual:
@@ -346,7 +347,8 @@ def _part_one(
     test: str,
     tol: Tolerances,
 ) -> ClosureResult:
-    """Part 1's verdict on one grasp (``(N, d)`` arrays): the fallback of the simplex."""
+    """The verdict of :mod:`.closure` on one grasp (``(N, d)`` arrays): the fallback of the
+    simplex."""
     contacts = [
         Contact(points[i], normals[i], mu=float(mu[i]), model=kind, torsion=float(torsion[i]))
         for i in range(points.shape[0])
@@ -361,7 +363,7 @@ def _generator_templates(
     """``(base, dmu, dtor)`` with ``cone_generators(kind, mu, tau) = base + mu dmu + tau dtor``.
 
     Read off :func:`~contactmech.friction.cone_generators` itself, so the batch uses the very
-    generators of part 1; the affine form is checked at a third point.
+    generators of :mod:`.closure`; the affine form is checked at a third point.
     """
 
     def gen(m: float, t: float) -> np.ndarray:

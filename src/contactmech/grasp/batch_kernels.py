@@ -3,7 +3,7 @@
 :func:`closure_kernel` decides a chunk of grasps, one after the other, exactly as
 :func:`contactmech.grasp.closure.force_closure` decides one:
 
-1. **Normalise** (scale-free, as the closure tests of part 1): lever arms ``r_i`` are taken
+1. **Normalise** (scale-free, as the closure tests of :mod:`.closure`): lever arms ``r_i`` are taken
    about the contacts' centroid and divided by the characteristic length ``L`` (the largest
    distance from the centroid; contacts that all coincide have ``r = 0``). A soft contact's
    torsional capacity becomes ``torsion / L``. Coefficients at or below ``tol_friction``
@@ -20,11 +20,11 @@
    row has a zero right-hand side, so Gauss-Jordan pivots with complete pivoting on those
    rows give a feasible starting basis (no phase 1); phase 2 uses Dantzig's rule and falls
    back to Bland's rule (which cannot cycle) after a run of degenerate pivots.
-4. **Re-check** ``|W p|`` and ``min p >= d`` as part 1's ``_judge_lp`` does.
+4. **Re-check** ``|W p|`` and ``min p >= d`` as :mod:`.closure`'s ``_judge_lp`` does.
 
 Polyhedral cones come in as *templates*: contact-frame generators are
 ``base + mu dmu + torsion dtor`` (each ``(k, g)``), taken from
-:func:`contactmech.friction.cone_generators`, so the generators are those of part 1.
+:func:`contactmech.friction.cone_generators`, so the generators are those of :mod:`.closure`.
 
 The kernel never raises on degenerate geometry: it writes a status code per grasp
 (:data:`CLOSED`, :data:`RANK_DEFICIENT`, :data:`NO_INTERNAL_FORCE`, :data:`SOLVER_FAILED`).
@@ -397,7 +397,7 @@ def closure_kernel(
         if not ok:
             status_out[b] = SOLVER_FAILED
             continue
-        # 4. re-check W p = 0 and p >= d (part 1's _judge_lp)
+        # 4. re-check W p = 0 and p >= d (closure._judge_lp)
         for j in range(m):
             p[j] = d
         for i in range(w + 1):

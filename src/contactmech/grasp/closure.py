@@ -64,7 +64,7 @@ class ClosureStatus(enum.Enum):
 
 
 class ClosureMethod(TextEnum):
-    """What decided a closure test (equal to part 1's names: ``method == "lp"``)."""
+    """What decided a closure test (the names of :func:`force_closure`: ``method == "lp"``)."""
 
     RANK = "rank"
     """The rank test (``rank(G) <`` the wrench dimension)."""

@@ -1,5 +1,5 @@
-"""Grasp datasets (issue 10 §3): sample and score grasps of many objects with Dask into one
-pyarrow table.
+"""Grasp datasets (after Dex-Net, Mahler et al. 2017): sample and score grasps of many objects with
+Dask into one pyarrow table.
 
 Work is cut into *chunks*: object ``i``'s ``grasps_per_object`` grasps are split into chunks
 of ``chunk_size`` (the last one shorter), and chunk ``j`` of object ``i`` draws every random

@@ -3,7 +3,7 @@
 A :class:`GraspFinger` is a :class:`~contactmech.kinematics.PlanarFinger` (base, link
 lengths) at joint angles ``angles`` whose tip touches contact ``contact`` of a planar grasp.
 :func:`finger_closure` checks that every tip lies on its contact (within
-:data:`FINGERTIP_TOLERANCE` of the finger's reach ``sum l_i``), then runs part 1's force
+:data:`FINGERTIP_TOLERANCE` of the finger's reach ``sum l_i``), then runs the force
 closure with the fingers' joint-torque maps ``J_f = (dp/dtheta)^T`` (notes §2.1), i.e. LP3
 (notes §2.2.3, errata: ``d* > 0`` means an internal force that no joint torque controls):
 

@@ -1,4 +1,4 @@
-"""Triangle meshes to grasp (issue 10 §2): STL, OBJ or PLY through trimesh, and a mug.
+"""Triangle meshes to grasp (notes §2.2.4): STL, OBJ or PLY through trimesh, and a mug.
 
 A :class:`MeshSolid` answers the same questions as the primitive solids
 (:mod:`contactmech.grasp.solids`) with numpy only: ``sample_boundary`` picks triangles by area

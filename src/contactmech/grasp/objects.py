@@ -1,4 +1,4 @@
-"""Objects to grasp (issue 10 §2): planar polygons (convex or not) and disks.
+"""Objects to grasp (notes §2.2.4): planar polygons (convex or not) and disks.
 
 Every object answers the three questions grasp synthesis asks of it, with numpy only:
 

@@ -29,8 +29,8 @@ Conventions (parameters with defaults):
 * torques about the grasp's ``center``.
 
 Friction coefficients at or below ``tolerances.friction`` count as 0 (torsion: relative to
-``L``), as in part 1. ``epsilon`` counts as 0 when it is at most ``tolerances.closure`` times
-the largest primitive wrench. Degenerate wrench sets never reach the hull code: the rank of
+``L``), as in :mod:`.closure`. ``epsilon`` counts as 0 when it is at most ``tolerances.closure``
+times the largest primitive wrench. Degenerate wrench sets never reach the hull code: the rank of
 the wrenches and the affine dimension of the L1 set are checked first, and a Qhull failure is
 a status too.
 
@@ -40,9 +40,9 @@ smallest singular value, the volume ``V_w prod_i sigma_i`` of the ellipsoid
 ``{D G f : |f| <= 1}`` (``V_w`` the volume of the unit ``w``-ball; 0 when rank-deficient)
 and the isotropy ``sigma_min / sigma_max``.
 
-**Reading d* beside these.** Part 1's ``d_star`` is the margin of the closure LP (the smallest
-generator weight of an internal force), a certificate of force closure whose scale depends on
-the LP's normalisation, not a quality; ``epsilon`` is the quality (the worst-case wrench the
+**Reading d* beside these.** :mod:`.closure`'s ``d_star`` is the margin of the closure LP (the
+smallest generator weight of an internal force), a certificate of force closure whose scale depends
+on the LP's normalisation, not a quality; ``epsilon`` is the quality (the worst-case wrench the
 grasp resists per unit of total normal force).
 """
 
@@ -388,7 +388,7 @@ def ferrari_canny(
     edge_normalization:
         ``"normal"`` (edges ``n + mu t``) or ``"force"`` (edges of unit length).
 
-    Four frictionless contacts on the square ``[-1, 1]^2`` (issue 10 §1):
+    Four frictionless contacts on the square ``[-1, 1]^2`` (tests/grasp/test_quality.py):
     ``epsilon = h / sqrt(1 + 4 h^2)`` with ``h = lambda / 2``.
 
     >>> from contactmech import Contact
@@ -507,7 +507,8 @@ def isotropy(grasp: Grasp, torque_scale: float | None = None) -> float:
 @dataclass(frozen=True, eq=False, kw_only=True)
 class GraspQuality:
     """Every metric of one grasp (:func:`grasp_quality`); ``epsilon`` is
-    ``ferrari_canny.epsilon``, ``d_star`` and ``force_closure`` part 1's LP2 answer."""
+    ``ferrari_canny.epsilon``, ``d_star`` and ``force_closure`` the LP2 answer of
+    :mod:`.closure`."""
 
     epsilon: float
     ferrari_canny: FerrariCannyResult
@@ -542,7 +543,7 @@ def grasp_quality(
     edge_normalization: str = "normal",
     tolerances: Tolerances = DEFAULT_TOLERANCES,
 ) -> GraspQuality:
-    """All metrics: Ferrari-Canny, the singular-value metrics and part 1's ``d_star``.
+    """All metrics: Ferrari-Canny, the singular-value metrics and :mod:`.closure`'s ``d_star``.
 
     >>> from contactmech import Contact
     >>> pinch = Grasp([Contact([-1, 0], [1, 0], mu=0.5), Contact([1, 0], [-1, 0], mu=0.5)])

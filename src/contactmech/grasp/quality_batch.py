@@ -1,4 +1,4 @@
-"""Batched Ferrari-Canny epsilon over ``(B, N, d)`` arrays (issue 10 §1).
+"""Batched Ferrari-Canny epsilon over ``(B, N, d)`` arrays (:mod:`.quality` grasp by grasp).
 
 :func:`ferrari_canny_batch` gives, grasp by grasp, the answer of
 :func:`~contactmech.grasp.quality.ferrari_canny` on the same contacts: the same

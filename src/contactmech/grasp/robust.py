@@ -1,4 +1,4 @@
-"""Robust grasp quality under uncertainty (issue 10 §4), as Dex-Net's robust metrics.
+"""Robust grasp quality under uncertainty, as Dex-Net's robust metrics.
 
 A grasp's quality ``Q`` (``ferrari_canny``, ``min_singular`` or ``d_star``) is computed on
 ``S`` perturbed copies of the grasp (Mahler et al. 2016, "Dex-Net 1.0", and Weisz & Allen

@@ -1,4 +1,4 @@
-"""Primitive solids to grasp (issue 10 §2): box, sphere and cylinder, centred on the origin.
+"""Primitive solids to grasp (notes §2.2.4): box, sphere and cylinder, centred on the origin.
 
 The 3-D counterparts of :mod:`contactmech.grasp.objects`, with the same three methods:
 ``sample_boundary`` (uniform by area, normals into the solid), ``first_exit`` (where a ray

@@ -1,10 +1,10 @@
 """The surface normal of a grasp object at given points, pointing INTO the object.
 
-What a grasp file needs when a contact gives its ``point`` but not its ``normal`` (issue 10):
-for every point, the distance to the object's surface and the inward normal of the nearest
-surface piece. The object is cut into pieces with one normal field each (polygon edges, the
-six box faces, the side and the two caps of a cylinder, mesh triangles, the whole circle or
-sphere), the distance from the point to every piece is computed in closed form, and
+What a grasp file needs when a contact gives its ``point`` but not its ``normal``
+(docs/file-formats.md, grasp files): for every point, the distance to the object's surface and the
+inward normal of the nearest surface piece. The object is cut into pieces with one normal field each
+(polygon edges, the six box faces, the side and the two caps of a cylinder, mesh triangles, the
+whole circle or sphere), the distance from the point to every piece is computed in closed form, and
 
 - the point is **off the surface** when its distance to the nearest piece exceeds the
   absolute tolerance ``tolerance * L`` (``L``: the object's length scale, ``size`` of a

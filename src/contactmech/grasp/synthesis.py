@@ -1,4 +1,4 @@
-"""Grasp synthesis (issue 10 §2): sample, filter by force closure, rank.
+"""Grasp synthesis (notes §2.2.4): sample, filter by force closure, rank.
 
 Objects: planar polygons and disks (:mod:`.objects`), primitive solids (:mod:`.solids`) and
 triangle meshes (:mod:`.mesh`). On a solid the parallel jaw's fingers are soft contacts with

@@ -1,4 +1,4 @@
-"""Planning through contact (issues 11 and 12).
+"""Planning through contact: balance, pivoting, trajectory optimisation and push planning.
 
 :func:`static_balance` finds the least wrench a robot applies, together with contact forces
 inside their friction cones, that holds an object in static equilibrium. :func:`plan_pivot`

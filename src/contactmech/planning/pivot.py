@@ -1,7 +1,7 @@
 """Quasi-dynamic pivoting: the least effort that turns a block about a sticking corner.
 
-The program (issue 11 §2, after the notes' *Planning Through Contact: Balancing and
-Pivoting*)::
+The program (docs/errata.md, planning: pivoting; after the notes' *Planning Through Contact:
+Balancing and Pivoting*)::
 
     minimise    Σ_t ½ w_tᵀ Q_w w_t + ½ f_tᵀ Q_f f_t + ½ ‖q^d_t − q_t‖²
     over        w_t (robot wrench at the centre), f_t (contact forces, contact frames), q_t

@@ -11,7 +11,7 @@ the arc
 
 and the other corners stay above the table for ``0 <= θ <= π/2``.
 
-The quasi-dynamic model (issue 11 §2; derived in :mod:`contactmech.planning.pivot`)::
+The quasi-dynamic model (derived in :mod:`contactmech.planning.pivot`)::
 
     q_{t+1} = q_t + h² M⁻¹ (τ_t + Σ_i J_iᵀ(q_t) f_{i,t} − g),   M = diag(m, m, I),
     g = (0, m g, 0)

@@ -1,11 +1,12 @@
-"""Push planning (issue 12, §2): sticking pushes that take a slider from a start to a goal pose.
+"""Push planning (Hogan and Rodriguez, WAFR 2016): sticking pushes that take a slider from a start
+to a goal pose.
 
 The method is a search over motion-cone primitives (Lynch & Mason 1996, *Stable pushing:
 mechanics, controllability, and planning*, IJRR 15(6): a best-first search over a finite set
 of sticking pushes on the slider's faces, the slider behaving as a car of bounded
 curvature), closed by exact Dubins-like connections (Dubins 1957), in the manner of a
 hybrid A* (Dolgov, Thrun, Montemerlo & Diebel 2008). Differential flatness (Zhou, Hou &
-Mason, *Pushing revisited*, IJRR 2019) is the other road the issue offers; it was not taken
+Mason, *Pushing revisited*, IJRR 2019) is the other road; it was not taken
 because its flat outputs belong to the ellipsoidal surface, whereas constant sticking
 pushes give exact arcs under any limit surface, so a plan replays in the exact-surface
 simulator to rounding.
@@ -23,7 +24,7 @@ simulator to rounding.
    a weighted A* (cost so far plus twice the distance to the goal); a path found is then
    shortened greedily: from each of its poses, the farthest later one that a cheaper
    collision-free connection reaches;
-4. replay the plan in part 3's push simulator
+4. replay the plan in the push simulator (:func:`contactmech.pushing.simulate_push`)
    (:func:`~contactmech.pushing.simulate_push`) with the *exact* limit surface, each push
    with its pusher velocity fixed in the slider frame, chained from the replayed pose; the
    plan has reached the goal when the replayed end pose is within ``tolerance`` (5 mm, 3°).

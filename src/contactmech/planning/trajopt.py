@@ -1,9 +1,9 @@
 """Contact-implicit trajectory optimisation (Posa, Cantu and Tedrake, IJRR 2014).
 
 States, inputs and contact forces are the decision variables of one nonlinear program; the
-contact conditions of part 2's time step (no penetration, push only, Coulomb friction with
-stick/slide complementarity) are constraints, relaxed to ``a b <= eps`` with ``eps`` driven
-from 1e-2 to 1e-8 over warm-started IPOPT solves
+contact conditions of the Stewart–Trinkle time step (:mod:`contactmech.dynamics.stewart_trinkle`)
+(no penetration, push only, Coulomb friction with stick/slide complementarity) are constraints,
+relaxed to ``a b <= eps`` with ``eps`` driven from 1e-2 to 1e-8 over warm-started IPOPT solves
 (:mod:`contactmech.planning.complementarity`). The optimiser therefore chooses when each
 contact makes and breaks and when it sticks or slides. The transcriptions are in
 :mod:`contactmech.planning.trajopt_models`.
@@ -23,10 +23,10 @@ of length ``τ``; ``Δv = 0`` rest to rest, and the least ``∫ a²`` is the cub
 ``u(t) = mu m g + 6 m Δx (τ - 2 t) / τ³`` and the cost ``J(τ) = (mu m g)² τ + 12 m² Δx² / τ³``.
 ``J`` is least at ``τ* = sqrt(6 Δx / (mu g))`` with ``J* = (4/3) (mu m g)² τ*``; since
 ``J*`` grows as ``sqrt(Δx)``, splitting the move into several windows costs more. So for
-``T <= τ*`` the mass slides the whole time (``τ = T``, the formula of issue 11) and for
-``T > τ*`` the optimum sticks (``u = 0``), slides for ``τ*`` and sticks again. The issue's
-numbers (``mu = 0.3``, ``Δx = 1 m``, ``T = 2 s``) are of the second kind: ``τ* = 1.428 s``,
-``J* = 16.49 N² s`` against ``18.82 N² s`` for sliding the whole 2 s.
+``T <= τ*`` the mass slides the whole time (``τ = T``, the formula docs/errata.md corrects) and
+for ``T > τ*`` the optimum sticks (``u = 0``), slides for ``τ*`` and sticks again. The
+example's numbers (``mu = 0.3``, ``Δx = 1 m``, ``T = 2 s``) are of the second kind: ``τ* = 1.428
+s``, ``J* = 16.49 N² s`` against ``18.82 N² s`` for sliding the whole 2 s.
 
 >>> r = trajopt_point_mass(duration=1.0, knots=10)
 >>> r.success, r.dynamics_residual < 1e-6, r.complementarity < 1e-6

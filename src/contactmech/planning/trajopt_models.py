@@ -1,10 +1,12 @@
-"""The two worked problems of contact-implicit trajectory optimisation (issue 11 §3).
+"""The two worked problems of contact-implicit trajectory optimisation (Posa, Cantu and Tedrake,
+IJRR 2014).
 
-Both are transcribed in the time-stepping form of Stewart and Trinkle (part 2, notes §2.4.2)
-that Posa, Cantu and Tedrake (IJRR 2014, eqs. 7-12) optimise over: ``N`` intervals of length
-``h = T / N``, states at the knots ``k = 0..N``, inputs and contact forces (impulse / ``h``) on
-the intervals ``k = 0..N-1``, velocities implicit (``v_{k+1}`` from the forces of interval
-``k``), positions semi-implicit (``x_{k+1} = x_k + h v_{k+1}``).
+Both are transcribed in the time-stepping form of Stewart and Trinkle
+(:mod:`contactmech.dynamics.stewart_trinkle`, notes §2.4.2) that Posa, Cantu and Tedrake (IJRR 2014,
+eqs. 7-12) optimise over: ``N`` intervals of length ``h = T / N``, states at the knots ``k = 0..N``,
+inputs and contact forces (impulse / ``h``) on the intervals ``k = 0..N-1``, velocities implicit
+(``v_{k+1}`` from the forces of interval ``k``), positions semi-implicit (``x_{k+1} = x_k + h
+v_{k+1}``).
 
 A body on the ground (height ``y`` of its lowest point, horizontal velocity ``v``), normal
 force ``c_n`` and friction ``beta_1 - beta_2`` (the two-edge planar cone, exact), with the
@@ -289,7 +291,8 @@ class PushProblem:
     ``box_size`` a (m, square side), ``box_mass`` (kg), ``mu`` box-table, ``finger_radius``
     r (m), ``start_gap`` (m, finger to box face at t = 0), ``goal`` (m, box centre; it starts
     at 0), ``release_gap`` (m, least finger-box gap at t = T), ``duration`` (s), ``knots``,
-    ``speed_limit`` (m/s, ``|u| <= speed_limit``), ``gravity``. Defaults: issue 11 §3 (b).
+    ``speed_limit`` (m/s, ``|u| <= speed_limit``), ``gravity``. Defaults:
+    ``examples/plan_trajopt_push.yaml``.
     """
 
     box_size: float = 0.2

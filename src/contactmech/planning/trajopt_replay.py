@@ -1,4 +1,5 @@
-"""Replaying a planned push in part 2's time-stepping simulator (issue 11 §3).
+"""Replaying a planned push in the Stewart–Trinkle simulator
+(:func:`contactmech.dynamics.simulate`).
 
 :func:`push_replay_scene` turns the plan of :class:`~contactmech.planning.PushProblem` into a
 :class:`~contactmech.dynamics.Scene`: the box (its size, mass and ``mu``) at rest on a static

@@ -25,11 +25,12 @@ of the friction-cone edges ``n ± μ_p t`` have slopes ::
     γ_down = (-μ c² - ξ η - μ ξ²) / (c² + η² + μ ξ η)
 
 Modes (Hogan & Rodriguez eq. 7): sticking, ``γ_down v_n <= v_t <= γ_up v_n``: ``w = (v_n, v_t)``,
-``ṗ_y = 0``; sliding up (``v_t > γ_up v_n``, part 3's ``sliding_left``): ``w = (v_n, γ_up v_n)``,
-``ṗ_y = v_t - γ_up v_n``; sliding down (part 3's ``sliding_right``): ``γ_down`` likewise. The
-world state moves with ``(ẋ, ẏ) = R(θ) v_o``, ``θ̇ = ω``, ``v_o`` the twist of the slider-frame
-origin. :meth:`PusherSlider.linearize` gives the Jacobians ``A = ∂f/∂x``, ``B = ∂f/∂u`` of each
-mode in closed form (checked against finite differences in the tests).
+``ṗ_y = 0``; sliding up (``v_t > γ_up v_n``, :class:`~contactmech.pushing.PushMode`'s
+``sliding_left``): ``w = (v_n, γ_up v_n)``, ``ṗ_y = v_t - γ_up v_n``; sliding down
+(``sliding_right``): ``γ_down`` likewise. The world state moves with ``(ẋ, ẏ) = R(θ) v_o``, ``θ̇ =
+ω``, ``v_o`` the twist of the slider-frame origin. :meth:`PusherSlider.linearize` gives the
+Jacobians ``A = ∂f/∂x``, ``B = ∂f/∂u`` of each mode in closed form (checked against finite
+differences in the tests).
 
 >>> from contactmech.pushing import box_support, limit_surface
 >>> box = box_support(0.09, 0.09)
@@ -269,7 +270,7 @@ class PusherSlider:
     def body_twist(self, state: Any, u: Any, mode: PusherSliderMode | str) -> np.ndarray:
         """Slider twist at the centre of friction, slider frame, ``(3,)`` or ``(K, 3)``.
 
-        The quantity part 3's :func:`~contactmech.pushing.push_twist` returns.
+        The quantity :func:`~contactmech.pushing.push_twist` returns.
         """
         s, v, single = self._batch(state, u)
         mode = _mode(mode)

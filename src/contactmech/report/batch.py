@@ -1,4 +1,5 @@
-"""Report section: batched force closure of random grasps (notes §2.2.3, issue 7)."""
+"""Report section: batched force closure of random grasps (notes §2.2.3;
+:mod:`contactmech.grasp.batch`)."""
 
 from __future__ import annotations
 

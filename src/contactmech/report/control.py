@@ -78,7 +78,8 @@ def _figure(
 
 
 def control_section(ctx: ReportContext) -> Section:
-    """Run the four control scenes; check them against the closed forms of issue 14 §2."""
+    """Run the four control scenes; check them against the closed forms of
+    tests/control/test_control_scenes.py."""
     runs: dict[str, tuple[Scene, Trajectory]] = {}
     for name in CONTROL_SCENES:
         scene = _scene(name)
@@ -194,7 +195,7 @@ def control_section(ctx: ReportContext) -> Section:
         )
     )
 
-    # tau = J^T f on the two-link arm at q = (0, pi/2) (issue 14)
+    # tau = J^T f on the two-link arm at q = (0, pi/2) (tests/control/test_impedance.py)
     arm = runs["scene_impedance_wall.yaml"][0].robots[0].arm
     tau = arm.jacobian([0.0, np.pi / 2]).T @ np.array([10.0, 0.0])
     numbers["jacobian_transpose_tau"] = tau.tolist()
@@ -216,7 +217,7 @@ def control_section(ctx: ReportContext) -> Section:
         "C q̇ + g with Λ = (J M⁻¹ Jᵀ)⁻¹ (Khatib 1987) damped near singularities.",
         f"scene_impedance_wall.yaml: K = 100 N/m commanded 5 cm past the wall presses with "
         f"{im['force']:.4f} N (K (x_d − x_w) = {im['expected']:.4f} N; error "
-        f"{im['relative_error']:.1e}). The two-link arm of issue 14 at q = (0, π/2) pressing "
+        f"{im['relative_error']:.1e}). The two-link arm at q = (0, π/2) pressing "
         f"with f = (10, 0) needs τ = Jᵀ f = ({tau[0]:g}, {tau[1]:g}).",
         "scene_hybrid_wall.yaml: the wall normal is force controlled "
         f"(f_d = {hy['target_force']:g} N), the wall tangent position controlled; over the "

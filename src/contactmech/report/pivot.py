@@ -1,4 +1,5 @@
-"""Report section: planning through contact, quasi-dynamic pivoting (issue 11 §2)."""
+"""Report section: planning through contact, quasi-dynamic pivoting
+(:mod:`contactmech.planning.pivot`)."""
 
 from __future__ import annotations
 

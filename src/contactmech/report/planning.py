@@ -1,4 +1,5 @@
-"""Report section: planning through contact, static balance (issue 11 §1)."""
+"""Report section: planning through contact, static balance
+(:mod:`contactmech.planning.balance`)."""
 
 from __future__ import annotations
 

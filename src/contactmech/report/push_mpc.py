@@ -1,4 +1,5 @@
-"""Report section: model-predictive control of pushing (issue 12 §3), a tracked figure-eight."""
+"""Report section: model-predictive control of pushing (Hogan and Rodriguez, WAFR 2016), a tracked
+figure-eight."""
 
 from __future__ import annotations
 
@@ -58,9 +59,9 @@ def push_mpc_section(ctx: ReportContext) -> Section:
         "The pusher-slider (Hogan & Rodriguez, WAFR 2016): the 9 cm square of 1.053 kg, "
         "μ_ground = 0.35, pushed by a point finger with μ_p = 0.3 on its left face; state "
         "(x, y, θ, p_y), input the pusher velocity (v_n, v_t) in the slider frame. The "
-        "controller's model is part 3's ellipsoidal limit surface with its motion cone, "
+        "controller's model is the ellipsoidal limit surface (notes §2.3.2) with its motion cone, "
         "linearised about the reference in each contact mode (sticking, sliding up, sliding "
-        "down); the plant is part 3's push simulator with the exact limit surface.",
+        "down); the plant is the push simulator with the exact limit surface.",
         "Family-of-modes MPC: at every 0.03 s step three QPs over 35 steps, the first step "
         "fixed to one mode and sticking after, solved by OSQP with the matrices' sparsity fixed "
         "and warm starts; the first input of the cheapest is applied. "

@@ -1,4 +1,5 @@
-"""Report section: push planning (issue 12 §2), the shipped push_plan.yaml solved."""
+"""Report section: push planning (:mod:`contactmech.planning.push_plan`), the shipped push_plan.yaml
+solved."""
 
 from __future__ import annotations
 
@@ -60,7 +61,7 @@ def push_planning_section(ctx: ReportContext) -> Section:
         f"The plan: status {data['status']}, {data['pushes']} pushes on faces "
         f"{', '.join(data['faces'])}, {data['duration']:.3g} s of pushing at 0.05 m/s, "
         f"{data['iterations']} search expansions in {data['solve_time']:.2g} s. Replayed in "
-        "part 3's push simulator with the exact limit surface, the slider ends "
+        "the push simulator with the exact limit surface, the slider ends "
         f"{pos * 1e3:.2g} mm and {math.degrees(ang):.2g}° from the goal (tolerance 5 mm, "
         "3°): the plan was made with the same surface, so only rounding separates them.",
     )
@@ -68,7 +69,7 @@ def push_planning_section(ctx: ReportContext) -> Section:
         key="push_planning",
         title="Push planning: sticking pushes to a goal around obstacles",
         notes="§2.3.2 Single Finger Pushing (motion cones), §2.3.3 Stable Pushing; "
-        "issue 12 §2 push planning",
+        "Hogan and Rodriguez (WAFR 2016) push planning",
         paragraphs=paragraphs,
         figures=(
             Figure(

@@ -96,7 +96,7 @@ def quality_section(ctx: ReportContext) -> Section:
                     ("smallest singular value of G", f"{metrics.min_singular_value:.6g}"),
                     ("isotropy σ_min / σ_max", f"{metrics.isotropy:.6g}"),
                     ("wrench ellipsoid volume", f"{metrics.wrench_ellipsoid_volume:.6g}"),
-                    ("d* of LP2 (part 1)", f"{metrics.d_star:.6g}"),
+                    ("d* of LP2 (notes §2.2.3)", f"{metrics.d_star:.6g}"),
                 ),
                 "Numbers of this run",
             ),

@@ -1,4 +1,5 @@
-"""Report section: planar robot arms in the Stewart–Trinkle step (issue 14 §1)."""
+"""Report section: planar robot arms in the Stewart–Trinkle step
+(:mod:`contactmech.dynamics.robot_step`)."""
 
 from __future__ import annotations
 
@@ -65,7 +66,7 @@ def _press() -> dict[str, list[float]]:
 
 
 def robot_section(ctx: ReportContext) -> Section:
-    """Pendulum against its closed forms, the pressing arm against part 1, the arm scene."""
+    """Pendulum against its closed forms, the pressing arm against joint_torques, the arm scene."""
     from contactmech.viz.robots import plot_robot_panels
 
     pend = _pendulum()
@@ -97,7 +98,7 @@ def robot_section(ctx: ReportContext) -> Section:
         f"{pend['period_closed_form']:.5f} s; its energy stays within "
         f"{pend['energy_deviation']:.2e} of the swing energy, inside the semi-implicit Euler "
         f"bound h ω = {pend['energy_bound']:.2e}.",
-        f"An arm pressing its capsule end on the floor with the torques part 1's joint_torques "
+        f"An arm pressing its capsule end on the floor with the torques joint_torques "
         f"gives for f = (2, −10) N, τ = ({press['tau'][0]:g}, {press['tau'][1]:g}) N m, gets "
         f"the floor force λ/h = ({fx:.6g}, {fy:.6g}) N = −f.",
         f"The figure: examples/{name}, a two-link arm under joint PD control with gravity "

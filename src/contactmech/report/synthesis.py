@@ -1,4 +1,4 @@
-"""Report section: grasp synthesis on the shipped box and L-shape (issue 10 §2)."""
+"""Report section: grasp synthesis on the shipped box and L-shape (notes §2.2.4)."""
 
 from __future__ import annotations
 
@@ -75,7 +75,7 @@ def synthesis_section(ctx: ReportContext) -> Section:
     return Section(
         key="synthesis",
         title="Grasp synthesis",
-        notes="§2.2.4 antipodal grasps; issue 10 §2 sampling, filtering and ranking",
+        notes="§2.2.4 antipodal grasps; sampling, filtering and ranking as in Dex-Net",
         paragraphs=paragraphs,
         figures=tuple(figures),
         tables=(

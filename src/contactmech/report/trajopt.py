@@ -1,4 +1,5 @@
-"""Report sections: contact-implicit trajectory optimisation (issue 11 §3 (a) and (b)).
+"""Report sections: contact-implicit trajectory optimisation (the point mass and
+the pushed box of the two ``plan_trajopt_*.yaml`` examples).
 
 Both need CasADi, which comes with the ``planning`` extra: without it (a plain
 ``pip install .``) each section says how to install it instead of failing the demo.

@@ -194,7 +194,7 @@ def animate_scene(
                 inner = inner_radius(body.shape)
                 marker = pose[:2] + rot2(float(pose[2])) @ np.array([0.6 * inner, 0.0])
                 p.dots(marker[None, :], colors[i], size=2.5)
-            if scene.robots:  # arms (issue 14)
+            if scene.robots:  # arms
                 from contactmech.viz.robots import paint_robots
 
                 paint_robots(p, scene, traj, k)

@@ -1,4 +1,4 @@
-"""Figures of robot arms in simulated scenes (issue 14 §4).
+"""Figures of robot arms in simulated scenes.
 
 :func:`plot_robot_panels` draws the scene with arm snapshots and the end-effector path (left)
 and, against time, the joint angles, the contact force on each end-effector link and the

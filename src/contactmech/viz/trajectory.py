@@ -33,7 +33,7 @@ def _limits(scene: Scene, traj: Trajectory) -> tuple[float, float, float, float]
         (xy - radii[None, :, None]).reshape(-1, 2),
         (xy + radii[None, :, None]).reshape(-1, 2),
     ]
-    if scene.robots:  # arms (issue 14)
+    if scene.robots:  # arms
         from contactmech.viz.robots import robot_points
 
         points.append(robot_points(scene, traj))

@@ -1,4 +1,4 @@
-# The example of issue 2 §4 (a two-finger pinch of a bar, notes Fig. 2.12).
+# The grasp-file example of docs/file-formats.md (a two-finger pinch of a bar, notes Fig. 2.12).
 grasps:
   - name: pinch
     center: [0, 0]
