@@ -3,7 +3,9 @@
 Importing this package registers (Gymnasium's registry, ``gymnasium.make``):
 
 * ``contactmech/PushToPose-v0``: :class:`~contactmech.envs.push_to_pose.PushToPoseEnv` with
-  random goals, expert :class:`~contactmech.envs.push_expert.PushToPoseExpert`.
+  random goals, expert :class:`~contactmech.envs.push_expert.PushToPoseExpert`;
+* ``contactmech/PlanarGrasp-v0``: :class:`~contactmech.envs.planar_grasp.PlanarGraspEnv`,
+  expert :class:`~contactmech.envs.grasp_expert.PlanarGraspExpert`.
 
 Needs the ``envs`` extra (Gymnasium): ``pip install 'contactmech[envs]'``; ``import
 contactmech`` does not import this package.
@@ -19,12 +21,16 @@ except ImportError as exc:  # pragma: no cover - the extra is installed in the t
     raise MissingExtraError("gymnasium", "envs", "contactmech.envs") from exc
 
 from contactmech.envs.evaluate import Evaluation, RandomPolicy, evaluate, rollout
+from contactmech.envs.grasp_expert import PlanarGraspExpert
+from contactmech.envs.planar_grasp import PlanarGraspEnv
 from contactmech.envs.push_expert import PushToPoseExpert
 from contactmech.envs.push_to_pose import PushToPoseEnv
 
 __all__ = [
     "ENV_IDS",
     "Evaluation",
+    "PlanarGraspEnv",
+    "PlanarGraspExpert",
     "PushToPoseEnv",
     "PushToPoseExpert",
     "RandomPolicy",
@@ -38,6 +44,7 @@ ENV_IDS: dict[str, tuple[str, dict[str, object]]] = {
         "contactmech.envs.push_to_pose:PushToPoseEnv",
         {"random_goals": True},
     ),
+    "contactmech/PlanarGrasp-v0": ("contactmech.envs.planar_grasp:PlanarGraspEnv", {}),
 }
 
 for _id, (_entry, _kwargs) in ENV_IDS.items():
