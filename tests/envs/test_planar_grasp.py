@@ -14,6 +14,8 @@ import gymnasium as gym
 import numpy as np
 import pytest
 from gymnasium.utils.env_checker import check_env
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 import contactmech.envs as envs
 from contactmech.contact import Contact
@@ -56,6 +58,20 @@ def test_make_vec_and_frames() -> None:
     assert before.shape == after.shape and before.dtype == np.uint8 and np.any(before != after)
 
 
+@settings(max_examples=40, deadline=None)
+@given(st.integers(0, 2**31 - 1))
+def test_observation_is_the_whole_polygon_inside_the_space(seed: int) -> None:
+    # the observation space must hold every drawn polygon unclipped: the expert reads the
+    # polygon back from it (vertices within radius[1] of the origin, 2 radius[1] of the centroid)
+    env = PlanarGraspEnv()
+    obs, _ = env.reset(seed=seed)
+    assert env.observation_space.contains(obs)
+    seen = observed_polygon(obs)
+    mine = env.object.vertices - env.object.centroid
+    shift = int(np.argmin(np.linalg.norm(mine - seen[0], axis=1)))
+    np.testing.assert_array_equal(np.roll(mine, -shift, axis=0), seen)
+
+
 def test_jaws_closing_across_a_box_and_along_its_diagonal() -> None:
     box = box_object(0.1, 0.06)
     p, n, ok = jaw_contacts(box, np.array([0.0, 0.01]), math.pi / 2)
@@ -91,8 +107,8 @@ def test_expert_action_reproduces_the_planned_grasp() -> None:
     best = plan_grasps(obj, mu=0.5, max_width=0.08, top=1, samples=300, seed=0).grasps[0]
     planned = best.points + env.object.centroid
     assert ok
-    same = np.allclose(points, planned, atol=1e-12) or np.allclose(points, planned[::-1], atol=1e-12)
-    assert same
+    flipped = np.allclose(points, planned[::-1], atol=1e-12)
+    assert np.allclose(points, planned, atol=1e-12) or flipped
 
 
 def test_expert_beats_random_on_a_seeded_sample() -> None:

@@ -32,7 +32,7 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
-from scipy.spatial import ConvexHull
+from scipy.spatial import ConvexHull, QhullError
 
 from contactmech.contact import Contact
 from contactmech.errors import InputError
@@ -62,7 +62,7 @@ def random_polygon(
         pts = np.column_stack([r * np.cos(angle), r * np.sin(angle)])
         try:
             hull = ConvexHull(pts)
-        except Exception:  # noqa: BLE001 - qhull refuses collinear draws: draw again
+        except QhullError:  # qhull refuses degenerate (collinear) draws: draw again
             continue
         if len(hull.vertices) >= 3 and hull.volume > 1e-6 * radius[1] ** 2:
             return polygon_object(pts[hull.vertices], name="random")
@@ -115,7 +115,9 @@ class PlanarGraspEnv(gym.Env[np.ndarray, np.ndarray]):
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise InputError("render_mode", render_mode, "must be rgb_array or None")
         self.render_mode = render_mode
-        bound = max([hi, *(o.size for o in self.objects)])
+        # a random polygon's vertices lie within ``hi`` of the origin, so within ``2 hi`` of
+        # its centroid; a file object's within its size
+        bound = max([2.0 * hi, *(o.size for o in self.objects)])
         self.bound = bound
         self.observation_space = spaces.Box(
             -bound, bound, shape=(2 * self.max_vertices,), dtype=np.float64
@@ -151,8 +153,7 @@ class PlanarGraspEnv(gym.Env[np.ndarray, np.ndarray]):
     def grasp_of(self, action: Any) -> tuple[np.ndarray, np.ndarray, bool]:
         """The jaw contacts of ``action`` ``(3,)`` (:func:`jaw_contacts`), clipped to bounds."""
         a = np.clip(np.asarray(action, dtype=float).reshape(3), -1.0, 1.0)
-        r_max = float(np.max(np.linalg.norm(self.object.vertices - self.object.centroid, axis=1)))
-        center = self.object.centroid + r_max * a[:2]
+        center = self.object.centroid + self.object.size * a[:2]
         return jaw_contacts(self.object, center, float(a[2]) * math.pi / 2.0)
 
     def step(self, action: Any) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
@@ -168,7 +169,7 @@ class PlanarGraspEnv(gym.Env[np.ndarray, np.ndarray]):
             "is_success": False,
         }
         if ok and width <= self.max_width:
-            contacts = [Contact(p, n, mu=self.mu) for p, n in zip(points, normals)]
+            contacts = tuple(Contact(p, n, mu=self.mu) for p, n in zip(points, normals))
             grasp = Grasp(contacts, center=self.object.centroid)
             seed = int(self.np_random.integers(2**31))
             rq = robust_quality(grasp, samples=self.robust_samples, seed=seed)
@@ -183,7 +184,7 @@ class PlanarGraspEnv(gym.Env[np.ndarray, np.ndarray]):
         start = int(np.argmin(np.arctan2(v[:, 1], v[:, 0])))
         v = np.roll(v, -start, axis=0)
         pad = np.repeat(v[-1:], self.max_vertices - len(v), axis=0)
-        return np.clip(np.vstack([v, pad]).ravel(), -self.bound, self.bound)
+        return np.vstack([v, pad]).ravel()
 
     def render(self) -> np.ndarray | None:
         """An ``rgb_array`` frame: the object and the last grasp's fingers."""
