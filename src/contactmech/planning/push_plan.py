@@ -1,11 +1,12 @@
-"""Push planning (issue 12, §2): sticking pushes that take a slider from a start to a goal pose.
+"""Push planning (Hogan and Rodriguez, WAFR 2016): sticking pushes that take a slider from a start
+to a goal pose.
 
 The method is a search over motion-cone primitives (Lynch & Mason 1996, *Stable pushing:
 mechanics, controllability, and planning*, IJRR 15(6): a best-first search over a finite set
 of sticking pushes on the slider's faces, the slider behaving as a car of bounded
 curvature), closed by exact Dubins-like connections (Dubins 1957), in the manner of a
 hybrid A* (Dolgov, Thrun, Montemerlo & Diebel 2008). Differential flatness (Zhou, Hou &
-Mason, *Pushing revisited*, IJRR 2019) is the other road the issue offers; it was not taken
+Mason, *Pushing revisited*, IJRR 2019) is the other road; it was not taken
 because its flat outputs belong to the ellipsoidal surface, whereas constant sticking
 pushes give exact arcs under any limit surface, so a plan replays in the exact-surface
 simulator to rounding.
@@ -23,7 +24,7 @@ simulator to rounding.
    a weighted A* (cost so far plus twice the distance to the goal); a path found is then
    shortened greedily: from each of its poses, the farthest later one that a cheaper
    collision-free connection reaches;
-4. replay the plan in part 3's push simulator
+4. replay the plan in the push simulator (:func:`contactmech.pushing.simulate_push`)
    (:func:`~contactmech.pushing.simulate_push`) with the *exact* limit surface, each push
    with its pusher velocity fixed in the slider frame, chained from the replayed pose; the
    plan has reached the goal when the replayed end pose is within ``tolerance`` (5 mm, 3°).
@@ -71,7 +72,14 @@ from contactmech.pushing.trajectory import PusherFrame, simulate_push
 from contactmech.result import SolverResult, TextEnum
 from contactmech.validation import positive_float, positive_int, vector
 
-__all__ = ["PlanMethod", "PushPlan", "PushPlanStatus", "plan_push"]
+__all__ = [
+    "PlanMethod",
+    "PushPlan",
+    "PushPlanProblem",
+    "PushPlanStatus",
+    "plan_push",
+    "plan_pushes",
+]
 
 #: Default goal tolerance of the replay: 5 mm and 3°.
 GOAL_TOLERANCE = (0.005, math.radians(3.0))
@@ -421,4 +429,47 @@ def plan_push(
         cost=float(cost),
         solve_time=time.perf_counter() - t_start,
         iterations=expansions,
+    )
+
+
+@dataclass(frozen=True, eq=False, kw_only=True)
+class PushPlanProblem:
+    """A push-planning problem (what a push-plan file describes, read by
+    :mod:`contactmech.files.push_plan_file`): ``setup`` (its contact the first face's midpoint, its
+    velocity ``speed`` along that face's normal), ``start``, ``goal`` ``(3,)``, ``faces``,
+    ``obstacles``, ``speed`` (m/s), ``timestep`` (s), ``clearance`` (m), ``model``."""
+
+    source: str
+    setup: PushSetup
+    start: np.ndarray
+    goal: np.ndarray
+    faces: tuple[str, ...]
+    obstacles: tuple[Obstacle, ...]
+    speed: float
+    timestep: float
+    clearance: float | None
+    model: LimitSurfaceModel
+
+
+def plan_pushes(problem: PushPlanProblem) -> PushPlan:
+    """:func:`plan_push` on a :class:`PushPlanProblem` (every setting from the problem).
+
+    >>> from contactmech.files.push_plan_file import parse_push_plan
+    >>> doc = {"slider": {"shape": {"type": "box", "size": [0.09, 0.09]}, "mass": 1.0,
+    ...        "mu_ground": 0.35}, "pusher": {"mu": 0.3, "face": "left"},
+    ...        "start": [0, 0, 0], "goal": [0.1, 0, 0]}
+    >>> plan = plan_pushes(parse_push_plan(doc))
+    >>> plan.reached, plan.faces[0]
+    (True, 'left')
+    """
+    return plan_push(
+        problem.setup,
+        problem.start,
+        problem.goal,
+        faces=problem.faces,
+        obstacles=problem.obstacles,
+        speed=problem.speed,
+        dt=problem.timestep,
+        clearance=problem.clearance,
+        model=problem.model,
     )
