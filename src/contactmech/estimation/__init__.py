@@ -9,7 +9,9 @@
   :mod:`~contactmech.estimation.particle` — Bayes filters as small composable objects;
   :mod:`~contactmech.estimation.consistency` — NEES and its χ² bounds;
 * :mod:`~contactmech.estimation.friction_id` — Coulomb ``μ`` with its standard error from
-  sliding and pusher logs;
+  sliding and pusher logs; :mod:`~contactmech.estimation.limit_surface_id` — convex
+  quadratic and quartic limit surfaces from pushes, through
+  :mod:`~contactmech.estimation.conic` (least squares under LMIs, Clarabel);
 * :mod:`~contactmech.estimation.status` — the one status enum of every estimation result.
 """
 
@@ -34,6 +36,11 @@ from contactmech.estimation.friction_id import (
     identify_friction,
 )
 from contactmech.estimation.kalman import ExtendedKalmanFilter, KalmanFilter, gaussian_update
+from contactmech.estimation.limit_surface_id import (
+    IdentifiedLimitSurface,
+    LimitSurfaceFit,
+    identify_limit_surface,
+)
 from contactmech.estimation.particle import (
     ParticleBelief,
     ParticleFilter,
@@ -62,7 +69,9 @@ __all__ = [
     "FrictionEstimate",
     "FrictionMethod",
     "Gaussian",
+    "IdentifiedLimitSurface",
     "KalmanFilter",
+    "LimitSurfaceFit",
     "ParticleBelief",
     "ParticleFilter",
     "Plane",
@@ -76,6 +85,7 @@ __all__ = [
     "effective_sample_size",
     "gaussian_update",
     "identify_friction",
+    "identify_limit_surface",
     "nees",
     "run_filter",
     "sigma_points",
