@@ -12,11 +12,19 @@
   sliding and pusher logs; :mod:`~contactmech.estimation.limit_surface_id` — convex
   quadratic and quartic limit surfaces from pushes, through
   :mod:`~contactmech.estimation.conic` (least squares under LMIs, Clarabel);
+* :mod:`~contactmech.estimation.articulation` — rigid, prismatic, revolute or free joints
+  from pose trajectories;
 * :mod:`~contactmech.estimation.status` — the one status enum of every estimation result.
 """
 
 from __future__ import annotations
 
+from contactmech.estimation.articulation import (
+    ArticulationMethod,
+    ArticulationResult,
+    JointKind,
+    infer_articulation,
+)
 from contactmech.estimation.consistency import chi2_bounds, nees
 from contactmech.estimation.contact_sensing import (
     ContactEstimate,
@@ -56,6 +64,8 @@ from contactmech.estimation.unscented import (
 )
 
 __all__ = [
+    "ArticulationMethod",
+    "ArticulationResult",
     "ContactEstimate",
     "ContactFormation",
     "Ellipsoid",
@@ -70,6 +80,7 @@ __all__ = [
     "FrictionMethod",
     "Gaussian",
     "IdentifiedLimitSurface",
+    "JointKind",
     "KalmanFilter",
     "LimitSurfaceFit",
     "ParticleBelief",
@@ -86,6 +97,7 @@ __all__ = [
     "gaussian_update",
     "identify_friction",
     "identify_limit_surface",
+    "infer_articulation",
     "nees",
     "run_filter",
     "sigma_points",
