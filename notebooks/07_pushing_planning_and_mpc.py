@@ -1,0 +1,270 @@
+# ---
+# jupyter:
+#   jupytext:
+#     formats: py:percent
+#   kernelspec:
+#     display_name: Python 3
+#     language: python
+#     name: python3
+# ---
+
+# %% [markdown]
+# # 7. Planar manipulation planning and model-predictive control of pushing
+#
+# *Course outline, part 3 (planar manipulation planning) and part 4 (model predictive control
+# through contact). Builds on the notes' §2.3.2 (limit surface, motion cone) and §2.3.3
+# (stable pushing); the planner follows Lynch & Mason, "Stable pushing: mechanics,
+# controllability, and planning", IJRR 1996, the controller Hogan & Rodriguez, "Feedback
+# control of the pusher-slider system: a story of hybrid and underactuated contact
+# dynamics", WAFR 2016.*
+#
+# Notebook 3 predicted what one push does. Here we *choose* pushes: first offline, a
+# sequence of sticking pushes that takes a slider around an obstacle to a goal pose, then
+# online, a controller that re-plans every 30 ms to follow a path while the real slider
+# behaves differently from its model.
+
+# %%
+import math
+
+import matplotlib.pyplot as plt
+import numpy as np
+
+import contactmech as cm
+from contactmech.constants import STANDARD_GRAVITY
+from contactmech.control.push_loop import track_push
+from contactmech.control.push_reference import Figure8Reference, LineReference
+from contactmech.planning import CircleObstacle, plan_push
+from contactmech.planning.push_primitives import push_primitives, slider_faces
+from contactmech.pushing import box_support, limit_surface, point_support
+from contactmech.pushing.pusher_slider import pusher_slider
+from contactmech.viz.push_mpc import plot_push_tracking
+from contactmech.viz.push_plan import plot_push_plan
+from contactmech.viz.pushing import plot_push_report
+
+np.set_printoptions(precision=5, suppress=True)
+
+# %% [markdown]
+# ## Motion cones as primitives
+#
+# The slider of Hogan & Rodriguez: a 9 cm square of 1.053 kg, $\mu_{ground} = 0.35$,
+# pushed by a point finger with $\mu_p = 0.3$. A pusher velocity inside the motion cone
+# **sticks** (notebook 3): the slider then moves rigidly with the pusher. If that velocity
+# is constant in the slider frame, so is the slider's body twist, and the slider moves on an
+# exact circular arc — under *any* limit surface. These sticking pushes are the planner's
+# primitives: on each face, a straight push (the force along the face normal through the
+# centre of friction: a pure translation) and two turns (the force along the normal at
+# $p_y = \pm 0.8 \cdot$ half the face).
+#
+# **Turning radius, ellipsoid.** A force $f$ along $+x$ at $(-a/2, p_y)$ has the wrench
+# $(f, 0, -p_y f)$. The ellipsoid's normal there is $\boldsymbol v \propto (f/f_{\max}^2, 0,
+# -p_y f/\tau_{\max}^2)$, so the centre moves along $x$ while turning at
+# $\omega/v_x = -p_y f_{\max}^2/\tau_{\max}^2 = -p_y/c^2$: a circle of radius $c^2/|p_y|$.
+
+# %%
+box = box_support(0.09, 0.09)
+weight = 1.053 * STANDARD_GRAVITY
+ellipsoid = limit_surface(box, 0.35, weight)
+exact = limit_surface(box, 0.35, weight, model="exact")
+faces = slider_faces(box)
+for name, ls in (("ellipsoid", ellipsoid), ("exact", exact)):
+    prims = push_primitives(ls, faces, 0.3, 0.05)
+    turn = next(p for p in prims if p.face.name == "left" and p.kind == "ccw")
+    radius = np.hypot(*turn.twist[:2]) / abs(turn.omega)
+    print(
+        f"{name:9s}: {len(prims)} primitives; left ccw turn at p_y = {turn.offset:+.4f} m, "
+        f"radius {radius:.5f} m (c^2/|p_y| = {ls.c**2 / abs(turn.offset):.5f} m)"
+    )
+
+# %% [markdown]
+# The left face's three primitives drawn for two seconds each, and the motion cone of the
+# turning contact (the pusher's velocity, along the face normal, is inside it):
+
+# %%
+fig, ax = plt.subplots(figsize=(5, 4))
+for prim in push_primitives(exact, {"left": faces["left"]}, 0.3, 0.05):
+    pose, path = np.zeros(3), [np.zeros(3)]
+    for _ in range(100):  # integrate the constant body twist, 20 ms steps
+        u, w = prim.twist[:2], prim.twist[2]
+        rot = np.array(
+            [[math.cos(pose[2]), -math.sin(pose[2])], [math.sin(pose[2]), math.cos(pose[2])]]
+        )
+        pose = pose + 0.02 * np.array([*(rot @ u), w])
+        path.append(pose.copy())
+    path = np.array(path)
+    ax.plot(path[:, 0], path[:, 1], label=f"{prim.kind} (p_y = {prim.offset:+.3f} m)")
+ax.set_aspect("equal")
+ax.set_xlabel("x (m)")
+ax.set_ylabel("y (m)")
+ax.set_title("sticking pushes on the left face, 2 s at 5 cm/s")
+ax.legend(fontsize=8)
+fig.tight_layout()
+turning = cm.PushSetup(
+    box, exact, (cm.Contact([-0.045, -0.036], [1.0, 0.0], mu=0.3),), velocity=[0.05, 0.0]
+)
+fig = plot_push_report(cm.analyze_push(turning), "the ccw primitive: sticking, inside its cone")
+
+# %% [markdown]
+# ## A push plan around an obstacle
+#
+# `plan_push` searches over the primitives (a best-first search in the manner of Lynch &
+# Mason, with the slider behaving like a car of bounded curvature) and, from every pose it
+# expands, tries closed-form turn–straight–turn connections to the goal, as for Dubins
+# cars; every candidate's swept footprint must keep clear of the obstacles. The plan is then
+# **replayed** in the push simulator of notebook 3 with the exact limit surface, each push
+# with its own pusher velocity. Here the slider must go 0.4 m ahead, turned by 46°, with a
+# disc of radius 5 cm in the way.
+
+# %%
+setup = cm.PushSetup(
+    box,
+    exact,
+    (cm.Contact([-0.045, 0.0], [1.0, 0.0], mu=0.3),),
+    velocity=[0.05, 0.0],
+    timestep=0.05,
+)
+obstacles = [CircleObstacle([0.2, 0.0], 0.05)]
+plan = plan_push(setup, [0, 0, 0], [0.4, 0.05, 0.8], obstacles=obstacles)
+print(
+    f"{plan.status.value} ({plan.message}); {len(plan.segments)} pushes, faces "
+    f"{list(dict.fromkeys(plan.faces))}, {plan.times[-1]:.2f} s of pushing"
+)
+for seg in plan.segments:
+    print(f"  {seg.primitive.label:15s} for {seg.duration:.3f} s")
+pos, ang = plan.final_error
+print(
+    f"replay: {pos * 1e3:.2g} mm and {math.degrees(ang):.2g} deg from the goal; reached "
+    f"{plan.reached}"
+)
+fig = plot_push_plan(plan, box, obstacles, "a push plan around a disc")
+
+# %% [markdown]
+# ## Model-predictive control: the family of modes
+#
+# Open-loop plans break as soon as the world disagrees with the model. Hogan & Rodriguez
+# close the loop. The state is $\boldsymbol x = (x, y, \theta, p_y)$ (the slider's pose and
+# the contact's offset along the face), the input the pusher velocity $(v_n, v_t)$ in the
+# contact frame. The dynamics are hybrid: sticking, sliding up or sliding down, each a
+# different smooth map (the motion cone of notebook 3 on the ellipsoid). Around the
+# reference, each mode is linearised, and at every step the controller solves **three**
+# QPs over a horizon of 35 steps of 30 ms,
+#
+# $$
+# \min \sum_k \bar{\boldsymbol x}_k^T\mathbf Q\bar{\boldsymbol x}_k
+#   + \bar{\boldsymbol u}_k^T\mathbf R\bar{\boldsymbol u}_k
+#   + \bar{\boldsymbol x}_N^T\mathbf Q_N\bar{\boldsymbol x}_N
+# \quad\text{s.t.}\quad \bar{\boldsymbol x}_{k+1} = \mathbf A_k^{m_k}\bar{\boldsymbol x}_k +
+#   \mathbf B_k^{m_k}\bar{\boldsymbol u}_k,\ \text{mode constraints},
+# $$
+#
+# with the first step's mode $m_0$ fixed to one of the three and sticking after — the
+# *family of modes* — and applies the first input of the cheapest. The plant below is the
+# push simulator with the **exact** limit surface, so the controller's model (ellipsoid) is
+# never quite right.
+#
+# **A line**, starting 15° off its heading:
+
+# %%
+model = pusher_slider(ellipsoid, box, "left", 0.3)
+line = track_push(
+    model,
+    exact,
+    box,
+    LineReference(model, 0.05, 0.0),
+    duration=10.0,
+    initial_offset=[0.0, 0.0, math.radians(15.0), 0.0],
+)
+tr = line.tracking
+print(
+    f"{line.status.value}: final error {tr.final_position_error * 1e3:.2f} mm, "
+    f"{math.degrees(tr.final_angle_error):.2f} deg; median QP step "
+    f"{np.median(line.solve_times) * 1e3:.2f} ms"
+)
+print("modes applied:", {m: line.modes.count(m) for m in set(line.modes)})
+plot_push_tracking(line, box, "MPC back onto a line")
+
+# %% [markdown]
+# **A figure-eight** (two circles of 15 cm at 5 cm/s; here its first 9.5 s, a quarter of a
+# loop — `contactmech push-mpc examples/push_mpc_figure8.yaml` runs the whole loop):
+
+# %%
+eight = Figure8Reference(model, 0.15, 0.05)
+duration = 9.5
+runs = {
+    "ellipsoid plant (the model itself)": track_push(
+        model, ellipsoid, box, eight, duration=duration
+    ),
+    "exact plant": track_push(model, exact, box, eight, duration=duration),
+}
+plot_push_tracking(runs["exact plant"], box, "MPC on a figure-eight, exact-surface plant")
+
+# %% [markdown]
+# ## What model mismatch does
+#
+# With the model as the plant the tracking is exact to rounding: the reference is a
+# sticking motion of the model, and the MPC reproduces it. The exact surface bends the
+# twists by up to a few degrees (notebook 3: `limit_surface_distance`), which costs a few
+# millimetres. A worse mismatch is a support the model does not know: if the pressure
+# under the slider grows towards its top edge, the centre of friction moves off the pushing
+# line and a push through the geometric centre turns the slider. The controller was never
+# told; it compensates from the measured pose only.
+
+# %%
+grid = np.linspace(-0.0405, 0.0405, 10)
+points = np.array([[x, y] for x in grid for y in grid])
+for skew in (0.3, 0.6):
+    support = point_support(points, 1.0 + skew * points[:, 1] / 0.045)
+    plant = limit_surface(support, 0.35, weight, model="exact")
+    label = f"pressure skewed, centre of friction {plant.center[1] * 1e3:.1f} mm up"
+    runs[label] = track_push(model, plant, box, eight, duration=duration)
+for label, run in runs.items():
+    print(f"{label:45s}: RMS {run.tracking.rms_position * 1e3:7.3f} mm ({run.status.value})")
+fig, ax = plt.subplots(figsize=(6, 3.2))
+for label, run in runs.items():
+    err = np.hypot(*(run.states[:, :2] - run.reference[:, :2]).T)
+    ax.plot(run.times, err * 1e3, label=label)
+ax.set_xlabel("t (s)")
+ax.set_ylabel("position error (mm)")
+ax.legend(fontsize=7)
+fig.tight_layout()
+
+# %% [markdown]
+# ## Exercises
+#
+# 1. **Straight pushes.** Show that the straight primitive of every face is a pure
+#    translation along the face's inward normal, for the ellipsoid and the exact surface.
+# 2. **Turning radius.** Check $R = c^2/|p_y|$ for the ellipsoid's turning primitives with
+#    `turn_fraction` 0.3, 0.5 and 0.8, and that the exact surface turns more tightly than
+#    the ellipsoid at the same offset.
+# 3. **Friction does not matter (quasi-statically).** Show that doubling $\mu_{ground}$ of
+#    the plant scales its limit surface and leaves every twist — and hence the closed loop —
+#    unchanged: run two seconds of the figure-eight with $\mu_{ground} = 0.35$ and 0.7.
+
+# %% tags=["solution", "hide-input"]
+# Solution 1: the force along n through the centre of friction is the wrench of a
+# translation along n for any limit surface symmetric about its centre.
+for ls in (ellipsoid, exact):
+    for prim in push_primitives(ls, faces, 0.3, 0.05):
+        if prim.kind == "straight":
+            assert abs(prim.omega) < 1e-12
+            assert np.allclose(prim.twist[:2], 0.05 * prim.face.normal, atol=1e-12)
+
+# Solution 2: omega / v_x = -p_y / c^2 (derived above).
+for fraction in (0.3, 0.5, 0.8):
+    for prim in push_primitives(ellipsoid, faces, 0.3, 0.05, turn_fraction=fraction):
+        if prim.kind != "straight":
+            radius = np.hypot(*prim.twist[:2]) / abs(prim.omega)
+            assert np.isclose(radius, ellipsoid.c**2 / abs(prim.offset))
+    ex = push_primitives(exact, {"left": faces["left"]}, 0.3, 0.05, turn_fraction=fraction)
+    el = push_primitives(ellipsoid, {"left": faces["left"]}, 0.3, 0.05, turn_fraction=fraction)
+    for a, b in zip(ex, el):
+        if a.kind != "straight":
+            assert np.isclose(a.offset, b.offset)
+            assert np.hypot(*a.twist[:2]) / abs(a.omega) < np.hypot(*b.twist[:2]) / abs(b.omega)
+
+# Solution 3: W(v) is proportional to mu, so its normal (the twist of a wrench) is not.
+short = [
+    track_push(model, limit_surface(box, mu_g, weight, model="exact"), box, eight, duration=2.0)
+    for mu_g in (0.35, 0.7)
+]
+assert np.allclose(short[0].states, short[1].states, atol=1e-9)
+print("all exercise checks passed")
