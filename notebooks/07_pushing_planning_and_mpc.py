@@ -37,7 +37,7 @@ from contactmech.planning import CircleObstacle, plan_push
 from contactmech.planning.push_primitives import push_primitives, slider_faces
 from contactmech.pushing import box_support, limit_surface, point_support
 from contactmech.pushing.pusher_slider import pusher_slider
-from contactmech.viz.push_mpc import plot_push_tracking
+from contactmech.viz.push_mpc import plot_push_tracking, plot_tracking_errors
 from contactmech.viz.push_plan import plot_push_plan
 from contactmech.viz.pushing import plot_push_report
 
@@ -170,7 +170,7 @@ line = track_push(
     exact,
     box,
     LineReference(model, 0.05, 0.0),
-    duration=10.0,
+    duration=4.0,
     initial_offset=[0.0, 0.0, math.radians(15.0), 0.0],
 )
 tr = line.tracking
@@ -183,27 +183,28 @@ print("modes applied:", {m: line.modes.count(m) for m in set(line.modes)})
 plot_push_tracking(line, box, "MPC back onto a line")
 
 # %% [markdown]
-# **A figure-eight** (two circles of 15 cm at 5 cm/s; here its first 9.5 s, a quarter of a
-# loop — `contactmech push-mpc examples/push_mpc_figure8.yaml` runs the whole loop):
+# Within two seconds the slider is back on the line, the heading error below a degree;
+# most of the way back the controller slides the contact (the orange and purple rows of the
+# mode panel) to turn the slider, then it sticks.
+#
+# **A figure-eight** (two circles of 15 cm at 5 cm/s; here its first 6 s, the start of the
+# first circle — `contactmech push-mpc examples/push_mpc_figure8.yaml` runs the whole loop,
+# 37.7 s):
 
 # %%
 eight = Figure8Reference(model, 0.15, 0.05)
-duration = 9.5
-runs = {
-    "ellipsoid plant (the model itself)": track_push(
-        model, ellipsoid, box, eight, duration=duration
-    ),
-    "exact plant": track_push(model, exact, box, eight, duration=duration),
-}
+duration = 6.0
+runs = {"exact plant": track_push(model, exact, box, eight, duration=duration)}
+print(f"period of one loop: {eight.period:.1f} s")
 plot_push_tracking(runs["exact plant"], box, "MPC on a figure-eight, exact-surface plant")
 
 # %% [markdown]
 # ## What model mismatch does
 #
-# With the model as the plant the tracking is exact to rounding: the reference is a
-# sticking motion of the model, and the MPC reproduces it. The exact surface bends the
-# twists by up to a few degrees (notebook 3: `limit_surface_distance`), which costs a few
-# millimetres. A worse mismatch is a support the model does not know: if the pressure
+# With the model as the plant the tracking is exact to rounding (exercise 3 checks it): the
+# reference is a sticking motion of the model, and the MPC reproduces it. The exact surface
+# bends the twists by up to a few degrees (notebook 3: `limit_surface_distance`), which
+# costs a few millimetres. A worse mismatch is a support the model does not know: if the pressure
 # under the slider grows towards its top edge, the centre of friction moves off the pushing
 # line and a push through the geometric centre turns the slider. The controller was never
 # told; it compensates from the measured pose only.
@@ -211,21 +212,29 @@ plot_push_tracking(runs["exact plant"], box, "MPC on a figure-eight, exact-surfa
 # %%
 grid = np.linspace(-0.0405, 0.0405, 10)
 points = np.array([[x, y] for x in grid for y in grid])
-for skew in (0.3, 0.6):
+for skew in (0.6,):
     support = point_support(points, 1.0 + skew * points[:, 1] / 0.045)
     plant = limit_surface(support, 0.35, weight, model="exact")
     label = f"pressure skewed, centre of friction {plant.center[1] * 1e3:.1f} mm up"
     runs[label] = track_push(model, plant, box, eight, duration=duration)
 for label, run in runs.items():
-    print(f"{label:45s}: RMS {run.tracking.rms_position * 1e3:7.3f} mm ({run.status.value})")
-fig, ax = plt.subplots(figsize=(6, 3.2))
-for label, run in runs.items():
-    err = np.hypot(*(run.states[:, :2] - run.reference[:, :2]).T)
-    ax.plot(run.times, err * 1e3, label=label)
-ax.set_xlabel("t (s)")
-ax.set_ylabel("position error (mm)")
-ax.legend(fontsize=7)
-fig.tight_layout()
+    print(
+        f"{label:45s}: RMS {run.tracking.rms_position * 1e3:6.2f} mm, final "
+        f"{run.tracking.final_position_error * 1e3:6.2f} mm ({run.status.value})"
+    )
+    print(" " * 47 + "modes applied:", {m: run.modes.count(m) for m in sorted(set(run.modes))})
+plot_tracking_errors(runs, "the same controller, two plants")
+
+# %% [markdown]
+# The exact surface costs a bounded error of a few millimetres: the controller's model is
+# wrong only in how much a push at a given offset turns the slider, and feedback absorbs
+# that. The unmodelled centre of friction is a *persistent* disturbance of a different
+# kind: every push turns the slider by a torque the model does not predict, and the
+# controller — which has no integral action and re-linearises about the model's sticking
+# reference at every step — answers by sliding the contact most of the time, yet the error
+# grows steadily around the circle. Two remedies follow from the picture: estimate the
+# centre of friction (system identification from the pushes themselves) and rebuild the
+# model, or add integral action on the error.
 
 # %% [markdown]
 # ## Exercises
@@ -233,11 +242,16 @@ fig.tight_layout()
 # 1. **Straight pushes.** Show that the straight primitive of every face is a pure
 #    translation along the face's inward normal, for the ellipsoid and the exact surface.
 # 2. **Turning radius.** Check $R = c^2/|p_y|$ for the ellipsoid's turning primitives with
-#    `turn_fraction` 0.3, 0.5 and 0.8, and that the exact surface turns more tightly than
-#    the ellipsoid at the same offset.
-# 3. **Friction does not matter (quasi-statically).** Show that doubling $\mu_{ground}$ of
-#    the plant scales its limit surface and leaves every twist — and hence the closed loop —
-#    unchanged: run two seconds of the figure-eight with $\mu_{ground} = 0.35$ and 0.7.
+#    `turn_fraction` 0.3, 0.5 and 0.8; show that on both surfaces the turn tightens as the
+#    contact moves off centre, and that the two disagree in opposite directions: near the
+#    centre the exact surface turns *more* tightly than the ellipsoid, near the corner
+#    *less* (the ellipsoid is fitted to the surface's pure-force and pure-moment points,
+#    $f_{\max}$ and $\tau_{\max}$, not to its curvature in between).
+# 3. **The model as the plant; friction does not matter (quasi-statically).** Show that
+#    with the ellipsoid itself as the plant the figure-eight is tracked to rounding, and
+#    that doubling $\mu_{ground}$ of the exact plant scales its limit surface but leaves
+#    every twist — and hence the closed loop — unchanged: one second of the figure-eight
+#    each.
 
 # %% tags=["solution", "hide-input"]
 # Solution 1: the force along n through the centre of friction is the wrench of a
@@ -248,22 +262,32 @@ for ls in (ellipsoid, exact):
             assert abs(prim.omega) < 1e-12
             assert np.allclose(prim.twist[:2], 0.05 * prim.face.normal, atol=1e-12)
 
+
 # Solution 2: omega / v_x = -p_y / c^2 (derived above).
+def turn_radius(ls, fraction):
+    left = {"left": faces["left"]}
+    prim = next(p for p in push_primitives(ls, left, 0.3, 0.05, fraction) if p.kind == "ccw")
+    return prim.offset, np.hypot(*prim.twist[:2]) / abs(prim.omega)
+
+
 for fraction in (0.3, 0.5, 0.8):
     for prim in push_primitives(ellipsoid, faces, 0.3, 0.05, turn_fraction=fraction):
         if prim.kind != "straight":
             radius = np.hypot(*prim.twist[:2]) / abs(prim.omega)
             assert np.isclose(radius, ellipsoid.c**2 / abs(prim.offset))
-    ex = push_primitives(exact, {"left": faces["left"]}, 0.3, 0.05, turn_fraction=fraction)
-    el = push_primitives(ellipsoid, {"left": faces["left"]}, 0.3, 0.05, turn_fraction=fraction)
-    for a, b in zip(ex, el):
-        if a.kind != "straight":
-            assert np.isclose(a.offset, b.offset)
-            assert np.hypot(*a.twist[:2]) / abs(a.omega) < np.hypot(*b.twist[:2]) / abs(b.omega)
+fractions = (0.1, 0.3, 0.5, 0.8, 0.95)
+for ls in (ellipsoid, exact):
+    radii = [turn_radius(ls, f)[1] for f in fractions]
+    assert np.all(np.diff(radii) < 0)
+assert turn_radius(exact, 0.3)[1] < turn_radius(ellipsoid, 0.3)[1]
+assert turn_radius(exact, 0.8)[1] > turn_radius(ellipsoid, 0.8)[1]
 
-# Solution 3: W(v) is proportional to mu, so its normal (the twist of a wrench) is not.
+# Solution 3: the reference is a sticking motion of the model, so the model as the plant
+# follows it exactly; W(v) is proportional to mu, so its normal (the twist) is not.
+itself = track_push(model, ellipsoid, box, eight, duration=1.0)
+assert itself.tracking.rms_position < 1e-9
 short = [
-    track_push(model, limit_surface(box, mu_g, weight, model="exact"), box, eight, duration=2.0)
+    track_push(model, limit_surface(box, mu_g, weight, model="exact"), box, eight, duration=1.0)
     for mu_g in (0.35, 0.7)
 ]
 assert np.allclose(short[0].states, short[1].states, atol=1e-9)

@@ -46,6 +46,7 @@ def test_notebooks_exist_in_the_order_of_the_notes() -> None:
         "04_lcp_and_time_stepping",
         "05_grasp_planning",
         "06_planning_through_contact",
+        "07_pushing_planning_and_mpc",
     ]
 
 

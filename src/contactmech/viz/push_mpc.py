@@ -3,7 +3,9 @@
 :func:`plot_push_tracking`: left, the world plane with the reference path of the slider
 frame's origin (dashed), the tracked path (solid), slider snapshots with the pusher contact
 (red dots); right, the position and heading errors against time and, below, the contact mode
-applied at each step. :func:`animate_push_tracking`: a GIF of the slider and pusher over the
+applied at each step. :func:`plot_tracking_errors`: the position error against time of
+several runs on one axis (the same reference under different plants, say).
+:func:`animate_push_tracking`: a GIF of the slider and pusher over the
 reference. Select a backend (``contactmech.cli._common.use_agg_backend``) before importing
 this module in scripts that only write files.
 """
@@ -11,6 +13,7 @@ this module in scripts that only write files.
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
@@ -22,7 +25,7 @@ from contactmech.control.push_mpc import wrap_angle
 from contactmech.pushing.pusher_slider import PusherSliderMode
 from contactmech.pushing.support import SupportRegion
 
-__all__ = ["animate_push_tracking", "plot_push_tracking"]
+__all__ = ["animate_push_tracking", "plot_push_tracking", "plot_tracking_errors"]
 
 _MODE_ROWS = {m.value: i for i, m in enumerate(PusherSliderMode)}
 _MODE_COLORS = {"sticking": "tab:green", "sliding_up": "tab:orange", "sliding_down": "tab:purple"}
@@ -92,6 +95,42 @@ def plot_push_tracking(
     modes.set_xlabel("t (s)")
     modes.set_title("mode applied (cheapest QP's first step)", fontsize=9)
     modes.grid(True, axis="x", alpha=0.3)
+    fig.tight_layout()
+    if path is not None:
+        fig.savefig(path, dpi=110)
+    return fig
+
+
+def plot_tracking_errors(
+    runs: Mapping[str, PushTracking], title: str = "", path: str | Path | None = None
+) -> Figure:
+    """The position error ``|(x, y) - (x*, y*)|`` (mm) of each run against time, one line per
+    run labelled by its key and its RMS; saved to ``path`` when given.
+
+    >>> from contactmech.pushing import box_support, limit_surface
+    >>> from contactmech.pushing.pusher_slider import pusher_slider
+    >>> from contactmech.control.push_loop import track_push
+    >>> from contactmech.control.push_reference import LineReference
+    >>> box = box_support(0.09, 0.09)
+    >>> ls = limit_surface(box, 0.35, 10.33)
+    >>> model = pusher_slider(ls, box, "left", 0.3)
+    >>> run = track_push(model, ls, box, LineReference(model, 0.05, 0.0), duration=0.09)
+    >>> fig = plot_tracking_errors({"the model as the plant": run})
+    >>> [str(line.get_label()) for line in fig.axes[0].get_lines()]
+    ['the model as the plant (RMS 0.00 mm)']
+    """
+    fig = Figure(figsize=(6.4, 3.4))
+    ax = fig.add_subplot(1, 1, 1)
+    for label, run in runs.items():
+        err = np.hypot(*(run.states[:, :2] - run.reference[:, :2]).T)
+        rms = 1e3 * run.tracking.rms_position
+        ax.plot(run.times, 1e3 * err, lw=1.3, label=f"{label} (RMS {rms:.2f} mm)")
+    ax.set_xlabel("t (s)")
+    ax.set_ylabel("position error (mm)")
+    ax.set_ylim(bottom=0.0)
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=8, loc="best")
+    ax.set_title(title or "tracking error")
     fig.tight_layout()
     if path is not None:
         fig.savefig(path, dpi=110)
