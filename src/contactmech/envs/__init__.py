@@ -4,6 +4,8 @@ Importing this package registers (Gymnasium's registry, ``gymnasium.make``):
 
 * ``contactmech/PushToPose-v0``: :class:`~contactmech.envs.push_to_pose.PushToPoseEnv` with
   random goals, expert :class:`~contactmech.envs.push_expert.PushToPoseExpert`;
+* ``contactmech/ArmPush-v0``: :class:`~contactmech.envs.arm_push.ArmPushEnv` (action
+  ``"velocity"`` or ``"torque"``), expert :class:`~contactmech.envs.arm_expert.ArmPushExpert`;
 * ``contactmech/PlanarGrasp-v0``: :class:`~contactmech.envs.planar_grasp.PlanarGraspEnv`,
   expert :class:`~contactmech.envs.grasp_expert.PlanarGraspExpert`.
 
@@ -20,6 +22,8 @@ except ImportError as exc:  # pragma: no cover - the extra is installed in the t
 
     raise MissingExtraError("gymnasium", "envs", "contactmech.envs") from exc
 
+from contactmech.envs.arm_expert import ArmPushExpert
+from contactmech.envs.arm_push import ArmPushEnv
 from contactmech.envs.evaluate import Evaluation, RandomPolicy, evaluate, rollout
 from contactmech.envs.grasp_expert import PlanarGraspExpert
 from contactmech.envs.planar_grasp import PlanarGraspEnv
@@ -28,6 +32,8 @@ from contactmech.envs.push_to_pose import PushToPoseEnv
 
 __all__ = [
     "ENV_IDS",
+    "ArmPushEnv",
+    "ArmPushExpert",
     "Evaluation",
     "PlanarGraspEnv",
     "PlanarGraspExpert",
@@ -44,6 +50,7 @@ ENV_IDS: dict[str, tuple[str, dict[str, object]]] = {
         "contactmech.envs.push_to_pose:PushToPoseEnv",
         {"random_goals": True},
     ),
+    "contactmech/ArmPush-v0": ("contactmech.envs.arm_push:ArmPushEnv", {}),
     "contactmech/PlanarGrasp-v0": ("contactmech.envs.planar_grasp:PlanarGraspEnv", {}),
 }
 
