@@ -1,6 +1,6 @@
 """``contactmech/ArmPush-v0``: a two-link arm pushes a box along the floor to a goal.
 
-Physics: part 14's Stewart–Trinkle step with generalized coordinates
+Physics: the Stewart–Trinkle step with generalized coordinates
 (:func:`~contactmech.dynamics.robot_step.step_robots`): the arm's links collide with the box
 and the floor, the box slides and tips with exact Coulomb friction; ``substeps`` simulator
 steps of the scene's ``timestep`` per action (the control period ``dt``).
