@@ -45,7 +45,7 @@ from numba import njit
 from contactmech.dynamics.detection import ContactSet
 from contactmech.dynamics.settings import StepSettings, solve_lcp
 
-__all__ = ["correct_island", "correction_lcp", "correction_rhs", "stabilize_positions"]
+__all__ = ["correct_island", "correction_rhs", "stabilize_positions"]
 
 
 @njit(cache=True)
@@ -68,24 +68,6 @@ def correction_rhs(phi: np.ndarray, vn: np.ndarray, h: float, beta: float, q: np
         needed = needed or predicted < 0.0
         q[r] = beta * min(predicted, 0.0) + 0.0
     return needed
-
-
-def correction_lcp(
-    inv_mass: np.ndarray, jn: np.ndarray, phi_predicted: np.ndarray, beta: float
-) -> tuple[np.ndarray, np.ndarray]:
-    """``(A (p, p), q (p,))`` of the correction LCP: ``A = J_n W J_nᵀ``, ``q = beta min(phi', 0)``.
-
-    ``inv_mass (n,)`` the diagonal of ``W``; ``jn (p, n)``; ``phi_predicted (p,)``.
-
-    >>> a, q = correction_lcp(np.ones(2), np.array([[0.0, 1.0]]), np.array([-0.01]), 0.2)
-    >>> a.tolist(), q.round(12).tolist()
-    ([[1.0]], [-0.002])
-    """
-    a = (jn * inv_mass) @ jn.T
-    q = np.empty(len(phi_predicted))
-    phi = np.ascontiguousarray(phi_predicted, dtype=float)
-    correction_rhs(phi, np.zeros_like(phi), 0.0, float(beta), q)
-    return a + 0.0, q
 
 
 def correct_island(
