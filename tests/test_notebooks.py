@@ -47,6 +47,7 @@ def test_notebooks_exist_in_the_order_of_the_notes() -> None:
         "05_grasp_planning",
         "06_planning_through_contact",
         "07_pushing_planning_and_mpc",
+        "08_control_through_contact",
     ]
 
 
