@@ -26,7 +26,6 @@
 # %%
 import math
 
-import matplotlib.pyplot as plt
 import numpy as np
 
 import contactmech as cm
@@ -38,7 +37,7 @@ from contactmech.planning.push_primitives import push_primitives, slider_faces
 from contactmech.pushing import box_support, limit_surface, point_support
 from contactmech.pushing.pusher_slider import pusher_slider
 from contactmech.viz.push_mpc import plot_push_tracking, plot_tracking_errors
-from contactmech.viz.push_plan import plot_push_plan
+from contactmech.viz.push_plan import plot_push_plan, plot_push_primitives
 from contactmech.viz.pushing import plot_push_report
 
 np.set_printoptions(precision=5, suppress=True)
@@ -76,28 +75,13 @@ for name, ls in (("ellipsoid", ellipsoid), ("exact", exact)):
     )
 
 # %% [markdown]
-# The left face's three primitives drawn for two seconds each, and the motion cone of the
-# turning contact (the pusher's velocity, along the face normal, is inside it):
+# The left face's three primitives held for two seconds each (exact arcs about their centres
+# of rotation), and the motion cone of the turning contact (the pusher's velocity, along the
+# face normal, is inside it):
 
 # %%
-fig, ax = plt.subplots(figsize=(5, 4))
-for prim in push_primitives(exact, {"left": faces["left"]}, 0.3, 0.05):
-    pose, path = np.zeros(3), [np.zeros(3)]
-    for _ in range(100):  # integrate the constant body twist, 20 ms steps
-        u, w = prim.twist[:2], prim.twist[2]
-        rot = np.array(
-            [[math.cos(pose[2]), -math.sin(pose[2])], [math.sin(pose[2]), math.cos(pose[2])]]
-        )
-        pose = pose + 0.02 * np.array([*(rot @ u), w])
-        path.append(pose.copy())
-    path = np.array(path)
-    ax.plot(path[:, 0], path[:, 1], label=f"{prim.kind} (p_y = {prim.offset:+.3f} m)")
-ax.set_aspect("equal")
-ax.set_xlabel("x (m)")
-ax.set_ylabel("y (m)")
-ax.set_title("sticking pushes on the left face, 2 s at 5 cm/s")
-ax.legend(fontsize=8)
-fig.tight_layout()
+left = push_primitives(exact, {"left": faces["left"]}, 0.3, 0.05)
+fig = plot_push_primitives(left, box, 2.0, "sticking pushes on the left face, 2 s at 5 cm/s")
 turning = cm.PushSetup(
     box, exact, (cm.Contact([-0.045, -0.036], [1.0, 0.0], mu=0.3),), velocity=[0.05, 0.0]
 )

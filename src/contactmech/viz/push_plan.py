@@ -5,6 +5,10 @@ outlines, the planned path of the slider-frame origin, the replayed path (dotted
 limit surface) and slider snapshots coloured by the face being pushed, each with its pusher
 contact (a dot) and pushing direction (an arrow). Right: the pusher velocity ``(v_n, v_t)``
 (contact frame) and the contact offset ``p_y`` against time.
+
+:func:`plot_push_primitives`: the planner's building blocks on their own -- each sticking
+primitive held for a while from the origin (its exact arc, ``pose ∘ exp(t ξ)``), with
+slider snapshots and the pusher contact, coloured by face.
 """
 
 from __future__ import annotations
@@ -15,13 +19,15 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from contactmech.planning.obstacles import CircleObstacle, Obstacle
+from contactmech.planning.push_connect import se2_poses
 from contactmech.planning.push_plan import PushPlan
+from contactmech.planning.push_primitives import Primitive
 from contactmech.pushing.support import SupportRegion
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
-__all__ = ["FACE_COLORS", "plot_push_plan"]
+__all__ = ["FACE_COLORS", "plot_push_plan", "plot_push_primitives"]
 
 #: One colour per face.
 FACE_COLORS = {"left": "tab:blue", "right": "tab:orange", "top": "tab:green", "bottom": "tab:red"}
@@ -106,5 +112,54 @@ def plot_push_plan(
         side.legend(fontsize=7)
     side.set_xlabel("t (s)")
     side.set_title("pusher input (v_n, v_t), offset p_y; shading: face", fontsize=9)
+    fig.tight_layout()
+    return fig
+
+
+def plot_push_primitives(
+    primitives: Sequence[Primitive],
+    shape: SupportRegion,
+    duration: float,
+    title: str = "",
+    snapshots: int = 4,
+    samples: int = 60,
+) -> Figure:
+    """Each primitive held for ``duration`` (s) from the pose ``(0, 0, 0)``: the path of the
+    slider-frame origin, the exact arc ``se2_poses(0, twist, t)``, with ``snapshots``
+    outlines of ``shape`` and the pusher contact (a dot), coloured by face (one line per
+    primitive, labelled ``face:kind``).
+
+    >>> from contactmech.pushing import box_support, limit_surface
+    >>> from contactmech.planning.push_primitives import push_primitives, slider_faces
+    >>> box = box_support(0.09, 0.09)
+    >>> left = {"left": slider_faces(box)["left"]}
+    >>> prims = push_primitives(limit_surface(box, 0.35, 10.33), left, 0.3, 0.05)
+    >>> fig = plot_push_primitives(prims, box, 2.0)
+    >>> [str(line.get_label()) for line in fig.axes[0].get_lines()[:3]]
+    ['left:straight', 'left:ccw', 'left:cw']
+    """
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(5.6, 4.6))
+    times = np.linspace(0.0, float(duration), max(samples, 2))
+    paths = [se2_poses(np.zeros(3), prim.twist, times) for prim in primitives]
+    styles = {"straight": "-", "ccw": "--", "cw": "-."}
+    for prim, path in zip(primitives, paths):
+        color = FACE_COLORS.get(prim.face.name, "k")
+        ax.plot(*path[:, :2].T, styles.get(prim.kind, "-"), color=color, lw=1.5, label=prim.label)
+    verts = shape.vertices
+    picks = np.unique(np.linspace(0, len(times) - 1, max(snapshots, 2)).round().astype(int))
+    for prim, path in zip(primitives, paths):
+        color = FACE_COLORS.get(prim.face.name, "k")
+        for k in picks[1:]:
+            ax.plot(*_closed(_placed(verts, path[k])).T, color=color, lw=0.7, alpha=0.5)
+            ax.plot(*_placed(prim.point[None, :], path[k])[0], "o", color=color, ms=3)
+    ax.plot(*_closed(verts).T, color="k", lw=1.4, label="start")
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=7, loc="best")
+    ax.set_title(title or f"sticking primitives held for {duration:g} s", fontsize=9)
     fig.tight_layout()
     return fig
