@@ -20,6 +20,10 @@ Contact sets (:class:`ContactSet`, contact normals point into the object, design
 * ``frictionless_pinch`` — the pinch with ``μ = 0``: ``rank G = 1``.
 * ``frictionless_tripod`` — the tripod with ``μ = 0``: ``rank G = 2 < 6``.
 
+The command line: ``run_cli`` calls :func:`contactmech.cli.main` with its arguments (any
+objects, turned into strings) and returns ``(status, stdout, stderr)``; a test module that
+needs fewer subcommands registered overrides it, requesting this one.
+
 Shapes: ``zero_area_polygons`` (collinear, repeated and sliver vertex lists) and
 ``zero_size_boxes`` (a side of zero or of ``1e-300`` against ``1``).
 
@@ -34,6 +38,7 @@ from __future__ import annotations
 
 import math
 import os
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -134,3 +139,16 @@ def zero_area_polygon(request: pytest.FixtureRequest) -> list[list[float]]:
 def zero_size_box(request: pytest.FixtureRequest) -> tuple[float, float]:
     """Each zero-area ``(width, height)`` in turn."""
     return ZERO_SIZE_BOXES[request.param]
+
+
+@pytest.fixture
+def run_cli(capsys: pytest.CaptureFixture[str]) -> Callable[..., tuple[int, str, str]]:
+    """``run_cli(*args) -> (status, stdout, stderr)`` of ``contactmech ARGS``."""
+    from contactmech import cli
+
+    def run(*args: object) -> tuple[int, str, str]:
+        status = cli.main([str(a) for a in args])
+        out, err = capsys.readouterr()
+        return status, out, err
+
+    return run

@@ -21,15 +21,10 @@ EXAMPLES = importlib.resources.files("contactmech") / "examples"
 
 
 @pytest.fixture
-def run_cli(monkeypatch, capsys):
+def run_cli(monkeypatch, run_cli):
+    """The shared ``run_cli`` (tests/conftest.py) with only ``dmp`` registered."""
     monkeypatch.setattr(cli, "SUBCOMMANDS", ("dmp",))
-
-    def run(*args: object) -> tuple[int, str, str]:
-        status = cli.main([str(a) for a in args])
-        out, err = capsys.readouterr()
-        return status, out, err
-
-    return run
+    return run_cli
 
 
 @pytest.fixture

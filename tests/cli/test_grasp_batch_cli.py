@@ -11,17 +11,6 @@ import numpy as np
 import pytest
 
 import contactmech as cm
-import contactmech.cli as cli
-
-
-@pytest.fixture
-def run_cli(capsys):
-    def run(*args: object) -> tuple[int, str, str]:
-        status = cli.main([str(a) for a in args])
-        out, err = capsys.readouterr()
-        return status, out, err
-
-    return run
 
 
 def arrays(batch=200, n=3, dim=2, seed=0):

@@ -11,7 +11,6 @@ from pathlib import Path
 
 import pytest
 
-import contactmech.cli as cli
 from contactmech import load_grasps
 
 DATA = Path(__file__).resolve().parents[1] / "data" / "grasps"
@@ -26,18 +25,6 @@ ISSUE_KEYS = {
     "force_closure_exact",
     "antipodal",
 }
-
-
-@pytest.fixture
-def run_cli(monkeypatch, capsys):
-    """Call ``contactmech.cli.main`` and return (status, stdout, stderr)."""
-
-    def run(*args: object) -> tuple[int, str, str]:
-        status = cli.main([str(a) for a in args])
-        out, err = capsys.readouterr()
-        return status, out, err
-
-    return run
 
 
 def test_json_of_the_issue_example(run_cli):

@@ -17,16 +17,6 @@ BOX, L_SHAPE = (str(EXAMPLES / f"object_{n}.yaml") for n in ("box", "l_shape"))
 SYNC = ("--scheduler", "synchronous", "--grasps-per-object", "6", "--chunk-size", "4")
 
 
-@pytest.fixture
-def run_cli(capsys):
-    def run(*args: object) -> tuple[int, str, str]:
-        status = cli.main([str(a) for a in args])
-        out, err = capsys.readouterr()
-        return status, out, err
-
-    return run
-
-
 def test_writes_the_table_and_a_summary(run_cli, tmp_path):
     out = tmp_path / "sub" / "t.parquet"
     status, text, err = run_cli("grasp-dataset", BOX, L_SHAPE, "--out", out, *SYNC)

@@ -16,16 +16,6 @@ BOX = str(resources.files("contactmech") / "examples" / "object_box.yaml")
 L_SHAPE = str(resources.files("contactmech") / "examples" / "object_l_shape.yaml")
 
 
-@pytest.fixture
-def run_cli(capsys):
-    def run(*args: object) -> tuple[int, str, str]:
-        status = cli.main([str(a) for a in args])
-        out, err = capsys.readouterr()
-        return status, out, err
-
-    return run
-
-
 def test_json_has_the_issue_keys_and_valid_grasps(run_cli):
     status, out, err = run_cli("plan-grasp", L_SHAPE, "--max-width", "0.02", "--json", "--top", "4")
     assert status == 0 and err == ""

@@ -29,16 +29,10 @@ def _available(name: str) -> bool:
 
 
 @pytest.fixture
-def run_cli(monkeypatch, capsys):
-    """Call ``contactmech.cli.main`` and return (status, stdout, stderr)."""
+def run_cli(monkeypatch, run_cli):
+    """The shared ``run_cli`` (tests/conftest.py) with the available subcommands only."""
     monkeypatch.setattr(cli, "SUBCOMMANDS", tuple(n for n in cli.SUBCOMMANDS if _available(n)))
-
-    def run(*args: object) -> tuple[int, str, str]:
-        status = cli.main([str(a) for a in args])
-        out, err = capsys.readouterr()
-        return status, out, err
-
-    return run
+    return run_cli
 
 
 @pytest.fixture

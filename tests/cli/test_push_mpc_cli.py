@@ -15,7 +15,6 @@ import numpy as np
 import pytest
 import yaml
 
-import contactmech.cli as cli
 from contactmech.errors import InputError
 from contactmech.files.push_mpc_file import load_push_mpc, parse_push_mpc, run_push_mpc
 
@@ -25,16 +24,6 @@ JSON_KEYS = {"times", "states", "reference", "inputs", "modes", "solve_time", "t
 
 def _doc(name: str = "push_mpc_line.yaml") -> dict:
     return yaml.safe_load((EXAMPLES / name).read_text())
-
-
-@pytest.fixture
-def run_cli(capsys):
-    def run(*args: object) -> tuple[int, str, str]:
-        status = cli.main([str(a) for a in args])
-        out, err = capsys.readouterr()
-        return status, out, err
-
-    return run
 
 
 def _write(tmp_path, doc, name="m.yaml"):

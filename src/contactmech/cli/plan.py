@@ -1,7 +1,9 @@
 """``contactmech plan FILE [--json] [--plot FILE.png] [--animate FILE.gif]``: solve a plan file.
 
 FILE is a plan file (:mod:`contactmech.files.plan_file`) naming its ``problem``. Each problem
-has its own module, listed in :data:`HANDLERS`, providing ``solve(problem)``,
+has its own module, the ``handler`` of its row of the one registry
+:data:`~contactmech.files.plan_problems.PLAN_PROBLEMS` (:data:`HANDLERS` is that column),
+providing ``solve(problem)``,
 ``format_result(problem, result)``, ``to_json(problem, result)``,
 ``write_plot(problem, result, path)``, ``write_animation(problem, result, path)`` and
 ``ANIMATES`` (``False``: ``--animate`` is refused before solving):
@@ -9,7 +11,11 @@ has its own module, listed in :data:`HANDLERS`, providing ``solve(problem)``,
 - ``balance``: :mod:`contactmech.cli.plan_balance` (static balance; ``--animate`` refused);
 - ``pivot``: :mod:`contactmech.cli.plan_pivot` (quasi-dynamic pivoting);
 - ``trajopt``: :mod:`contactmech.cli.plan_trajopt` (contact-implicit trajectory
-  optimisation, CasADi + IPOPT: the ``planning`` extra).
+  optimisation, CasADi + IPOPT: the ``planning`` extra);
+- ``push``: :mod:`contactmech.cli.plan_push` (a push-plan file with ``problem: push``;
+  ``contactmech plan-push FILE`` is the same problem with its own ``--json`` fields);
+- ``grasp``: :mod:`contactmech.cli.plan_grasp` (a grasp-object file with ``problem: grasp``,
+  planned with ``plan-grasp``'s defaults; ``contactmech plan-grasp OBJECT`` takes the flags).
 
 ``--json`` prints, for every problem, the fields of :data:`JSON_FIELDS` (``null`` where the
 problem has none) and the problem's own. A problem the solver cannot answer prints its
@@ -26,6 +32,7 @@ from typing import Any
 
 from contactmech.cli._common import dump_json
 from contactmech.files.plan_file import load_plan
+from contactmech.files.plan_problems import PLAN_PROBLEMS
 
 __all__ = [
     "HANDLERS",
@@ -38,12 +45,9 @@ __all__ = [
     "solve_plan",
 ]
 
-#: The module that solves, prints and draws each problem of a plan file.
-HANDLERS = {
-    "balance": "contactmech.cli.plan_balance",
-    "pivot": "contactmech.cli.plan_pivot",
-    "trajopt": "contactmech.cli.plan_trajopt",
-}
+#: The module that solves, prints and draws each problem of a plan file: the ``handler``
+#: column of :data:`~contactmech.files.plan_problems.PLAN_PROBLEMS`.
+HANDLERS = {name: kind.handler for name, kind in PLAN_PROBLEMS.items()}
 
 #: The ``--json`` fields every problem prints (``null`` where it has none).
 JSON_FIELDS = (
@@ -64,12 +68,14 @@ JSON_FIELDS = (
 def register(subparsers: Any) -> None:
     parser = subparsers.add_parser(
         "plan",
-        help="solve a planning-through-contact problem (balance, pivot, trajopt) given in a file",
+        help="solve a planning problem (balance, pivot, trajopt, push, grasp) given in a file",
         description="Solve the problem of a plan file: problem: balance (the least robot "
         "wrench and contact forces inside their friction cones that hold the object still), "
         "problem: pivot (the forces and wrenches that pivot a block about a sticking "
         "corner, quasi-dynamic) or problem: trajopt (contact-implicit trajectory "
-        "optimisation of states, inputs and contact forces, CasADi + IPOPT).",
+        "optimisation of states, inputs and contact forces, CasADi + IPOPT), problem: push "
+        "(a push-plan file: sticking pushes to a goal, as plan-push) or problem: grasp (a "
+        "grasp-object file: grasps sampled and ranked, as plan-grasp with its defaults).",
     )
     parser.add_argument("file", help="plan file (.yaml, .yml or .json)")
     parser.add_argument("--json", action="store_true", help="print the solution as JSON")

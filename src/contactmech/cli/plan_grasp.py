@@ -16,11 +16,12 @@ from __future__ import annotations
 
 import argparse
 import warnings
+from pathlib import Path
 from typing import Any
 
 from contactmech.cli._common import dump_json, ensure_parent, use_agg_backend, warn_user
 from contactmech.errors import InputError
-from contactmech.files.object_file import load_object
+from contactmech.files.object_file import GraspPlanProblem, load_object
 from contactmech.grasp.robust import (
     DEFAULT_ROBUST_SAMPLES,
     DEFAULT_SIGMA_MU,
@@ -32,16 +33,25 @@ from contactmech.grasp.robust import (
 from contactmech.grasp.synthesis import GRIPPERS, METRICS, GraspPlan, plan_grasps
 
 __all__ = [
+    "ANIMATES",
     "COMMAND",
     "add_robust_arguments",
     "format_plan",
+    "format_result",
     "register",
     "robust_settings",
     "run",
+    "solve",
+    "to_json",
+    "write_animation",
+    "write_plot",
 ]
 
 #: The command name (the module's name has an underscore).
 COMMAND = "plan-grasp"
+
+#: ``--animate`` is refused (a grasp does not move).
+ANIMATES = False
 
 
 def register(subparsers: Any) -> None:
@@ -179,6 +189,55 @@ def run(args: argparse.Namespace) -> int:
         if not args.json:
             print(f"wrote {path}")
     return 0
+
+
+def solve(problem: GraspPlanProblem) -> GraspPlan:
+    """The ``contactmech plan`` handler's solver: :func:`plan_grasps` with the default settings
+    of ``contactmech plan-grasp`` (parallel jaw, mu 0.5, 1000 samples, seed 0, top 5)."""
+    return plan_grasps(problem.object)
+
+
+def format_result(problem: GraspPlanProblem, plan: GraspPlan) -> str:
+    """The ``contactmech plan`` handler's text: :func:`format_plan`."""
+    return format_plan(plan)
+
+
+def to_json(problem: GraspPlanProblem, plan: GraspPlan) -> dict[str, Any]:
+    """The ``contactmech plan --json`` fields: ``plan-grasp --json``'s, with ``status``
+    ``solved`` (some grasp is in force closure) or ``not_found``, ``objective`` the best
+    grasp's quality by the ranking metric, and no poses, forces, wrenches or inputs."""
+    best = plan.grasps[0].quality[plan.metric] if plan.grasps else None
+    found = bool(plan.grasps)
+    return {
+        **plan.to_dict(),
+        "status": "solved" if found else "not_found",
+        "success": found,
+        "message": f"{len(plan.grasps)} grasp(s) in force closure, best first"
+        if found
+        else "no sampled grasp is in force closure",
+        "objective": best,
+        "solve_time": None,
+        **dict.fromkeys(("poses", "forces", "wrenches", "inputs")),
+    }
+
+
+def write_plot(problem: GraspPlanProblem, plan: GraspPlan, path: Path) -> Path:
+    """Draw the best grasps into ``path`` (a PNG)."""
+    use_agg_backend()
+    import matplotlib.pyplot as plt
+
+    from contactmech.viz.synthesis import plot_grasp_plan
+
+    target = ensure_parent(path)
+    fig = plot_grasp_plan(plan, show=len(plan.grasps))
+    fig.savefig(target, dpi=110)
+    plt.close(fig)
+    return target
+
+
+def write_animation(problem: GraspPlanProblem, plan: GraspPlan | None, path: Path) -> Path:
+    """Refused: a grasp does not move (one line on stderr, exit status 2)."""
+    raise InputError("--animate", str(path), "a grasp does not move: draw it with --plot")
 
 
 def format_plan(plan: GraspPlan, robust: tuple[RobustQuality, ...] | None = None) -> str:

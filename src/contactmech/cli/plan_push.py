@@ -19,11 +19,25 @@ from pathlib import Path
 from typing import Any
 
 from contactmech.cli._common import dump_json, ensure_parent, use_agg_backend
+from contactmech.errors import InputError
 from contactmech.files.push_plan_file import load_push_plan
 from contactmech.planning import PushPlan
 from contactmech.planning.push_plan import PushPlanProblem, plan_pushes
 
-__all__ = ["format_plan", "register", "run", "write_plot"]
+__all__ = [
+    "ANIMATES",
+    "format_plan",
+    "format_result",
+    "register",
+    "run",
+    "solve",
+    "to_json",
+    "write_animation",
+    "write_plot",
+]
+
+#: ``--animate`` is refused (a plan is drawn with ``--plot``).
+ANIMATES = False
 
 
 def register(subparsers: Any) -> None:
@@ -67,6 +81,29 @@ def format_plan(problem: PushPlanProblem, plan: PushPlan) -> str:
             f"from the goal ({'reached' if plan.reached else 'missed'}); cost {plan.cost:.4g} m"
         )
     return "\n".join(lines)
+
+
+def solve(problem: PushPlanProblem) -> PushPlan:
+    """The ``contactmech plan`` handler's solver: :func:`plan_pushes`."""
+    return plan_pushes(problem)
+
+
+def format_result(problem: PushPlanProblem, plan: PushPlan) -> str:
+    """The ``contactmech plan`` handler's text: :func:`format_plan`."""
+    return format_plan(problem, plan)
+
+
+def to_json(problem: PushPlanProblem, plan: PushPlan) -> dict[str, Any]:
+    """The ``contactmech plan --json`` fields: ``plan-push --json``'s, with ``objective`` the
+    plan's cost (m), ``poses`` its slider poses ``(T, 3)`` and no ``forces`` or ``wrenches``."""
+    data = {"file": problem.source, **plan.to_dict()}
+    poses = [state[:3] for state in data["states"]]
+    return {**data, "objective": plan.cost, "poses": poses, "forces": None, "wrenches": None}
+
+
+def write_animation(problem: PushPlanProblem, plan: PushPlan | None, path: Path) -> Path:
+    """Refused: a push plan is drawn with ``--plot`` (one line on stderr, exit status 2)."""
+    raise InputError("--animate", str(path), "a push plan is drawn with --plot")
 
 
 def write_plot(problem: PushPlanProblem, plan: PushPlan, path: Path) -> Path:

@@ -2,6 +2,7 @@
 # mu_ground 0.35, mu_pusher 0.3) to a turned goal around a round obstacle.
 # `contactmech plan-push` plans with the exact limit surface and replays the plan in the
 # push simulator (exact surface): it must end within 5 mm and 3 degrees of the goal.
+problem: push                 # optional here; lets `contactmech plan` read the file too
 slider:
   shape: {type: box, size: [0.09, 0.09]}
   mass: 1.053

@@ -1,6 +1,7 @@
 """Grasp-object files (YAML or JSON): the object ``contactmech plan-grasp`` grasps.
 
 ```yaml
+problem: grasp                 # optional: lets `contactmech plan` read the file
 name: l_shape                  # optional, default the shape
 shape: polygon                 # polygon, box or disk
 vertices: [[0, 0], [0.1, 0], [0.1, 0.01], [0.01, 0.01], [0.01, 0.08], [0, 0.08]]
@@ -27,7 +28,9 @@ naming the field.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from pathlib import Path
+from typing import Any, ClassVar
 
 from contactmech.errors import InputError
 from contactmech.files._schema import (
@@ -42,7 +45,7 @@ from contactmech.grasp.mesh import MESH_SUFFIXES, MeshSolid, load_mesh, mesh_sol
 from contactmech.grasp.objects import GraspObject, box_object, disk_object, polygon_object
 from contactmech.grasp.solids import Solid, box_solid, cylinder_solid, sphere_solid
 
-__all__ = ["SHAPES", "load_object", "parse_object"]
+__all__ = ["SHAPES", "GraspPlanProblem", "load_object", "parse_object", "read_problem"]
 
 #: Values of the ``shape`` key.
 SHAPES = ("polygon", "box", "disk", "sphere", "cylinder", "mug", "mesh")
@@ -63,14 +66,13 @@ def parse_object(
 ) -> GraspObject | Solid | MeshSolid:
     """The grasp object described by a mapping (the document of an object file); a mesh
     ``path`` is relative to ``base`` (the file's folder) when given."""
-    doc = check_keys(
-        data,
-        ("name", "shape", "vertices", "size", "radius", "center", "height", "wall", "path"),
-        where,
-    )
+    keys = ("problem", "name", "shape", "vertices", "size", "radius", "center", "height")
+    doc = check_keys(data, (*keys, "wall", "path"), where)
+    if doc.get("problem", "grasp") != "grasp":
+        raise InputError("problem", doc["problem"], "must be grasp in a grasp-object file", where)
     shape = get_choice(doc, "shape", where, SHAPES, default="")
     for key in doc:
-        if key not in ("name", "shape", *_KEYS[shape]):
+        if key not in ("problem", "name", "shape", *_KEYS[shape]):
             raise InputError(str(key), doc[key], f"is not a key of a {shape}", where)
     name = doc.get("name", shape)
     if not isinstance(name, str) or not name:
@@ -108,6 +110,27 @@ def parse_object(
         return cylinder_solid(radius, get_float(doc, "height", where, strictly_positive=True), name)
     center = get_vector(doc, "center", where, dims=(2,), default=(0.0, 0.0))
     return disk_object(radius, center, name)
+
+
+@dataclass(frozen=True)
+class GraspPlanProblem:
+    """A plan file with ``problem: grasp``: the object to grasp (the file's other keys are an
+    object file's) and its ``name``."""
+
+    object: GraspObject | Solid | MeshSolid
+    name: str
+    problem: ClassVar[str] = "grasp"
+
+
+def read_problem(data: Any, source: str) -> GraspPlanProblem:
+    """Read a ``problem: grasp`` plan file (the plan_file reader protocol): a grasp-object
+    document with ``problem: grasp``; a mesh ``path`` is relative to the file's folder.
+
+    >>> read_problem({"problem": "grasp", "shape": "disk", "radius": 0.04}, "d.yaml").name
+    'disk'
+    """
+    obj = parse_object(data, source, Path(source).parent)
+    return GraspPlanProblem(obj, obj.name)
 
 
 def load_object(path: str | Path) -> GraspObject | Solid | MeshSolid:

@@ -1,13 +1,18 @@
-"""Plan files (YAML or JSON, by extension): the planning-through-contact problems
-(docs/file-formats.md, plan files).
+"""Plan files (YAML or JSON, by extension): planning through contact (balance, pivoting,
+trajectory optimisation), push planning and grasp planning (docs/file-formats.md, plan files).
 
 A plan file names its ``problem``; each problem's keys are read by its own module, listed
-in :data:`PROBLEMS`:
+with its solver, report and figures in the one registry
+:data:`~contactmech.files.plan_problems.PLAN_PROBLEMS`:
 
-- ``balance``: :mod:`contactmech.files.plan_balance` (static balance, §1);
-- ``pivot``: :mod:`contactmech.files.plan_pivot` (quasi-dynamic pivoting, §2);
+- ``balance``: :mod:`contactmech.files.plan_balance` (static balance);
+- ``pivot``: :mod:`contactmech.files.plan_pivot` (quasi-dynamic pivoting);
 - ``trajopt``: :mod:`contactmech.files.trajopt_file` (contact-implicit trajectory
-  optimisation, §3).
+  optimisation);
+- ``push``: :mod:`contactmech.files.push_plan_file` (a push-plan file, sticking pushes to a
+  goal);
+- ``grasp``: :mod:`contactmech.files.object_file` (a grasp-object file, grasps sampled and
+  ranked with the default settings of ``contactmech plan-grasp``).
 
 Every reader module provides ``read_problem(data, source)``, which returns a frozen problem
 object with the attributes ``problem`` (its name above) and ``name``. Unknown keys are
@@ -25,15 +30,13 @@ import numpy as np
 
 from contactmech.errors import InputError
 from contactmech.files._schema import get_array, get_float, read_document
+from contactmech.files.plan_problems import PLAN_PROBLEMS
 
 __all__ = ["PROBLEMS", "PlanProblem", "load_plan", "plan_from_data", "read_weight"]
 
-#: Every problem a plan file may name, and the module that reads it (``None``: not built).
-PROBLEMS: dict[str, str | None] = {
-    "balance": "contactmech.files.plan_balance",
-    "pivot": "contactmech.files.plan_pivot",
-    "trajopt": "contactmech.files.trajopt_file",
-}
+#: Every problem a plan file may name, and the module that reads it: the ``reader`` column of
+#: :data:`~contactmech.files.plan_problems.PLAN_PROBLEMS`.
+PROBLEMS: dict[str, str] = {name: kind.reader for name, kind in PLAN_PROBLEMS.items()}
 
 
 class PlanProblem(Protocol):
@@ -61,11 +64,7 @@ def plan_from_data(data: Mapping[str, Any], source: str = "<data>") -> Any:
     problem = data["problem"]
     if not isinstance(problem, str) or problem not in PROBLEMS:
         raise InputError("problem", problem, f"must be one of {names}", source)
-    module = PROBLEMS[problem]
-    if module is None:
-        built = ", ".join(k for k, v in PROBLEMS.items() if v is not None)
-        raise InputError("problem", problem, f"is not built yet (built: {built})", source)
-    return importlib.import_module(module).read_problem(data, source)
+    return importlib.import_module(PROBLEMS[problem]).read_problem(data, source)
 
 
 def read_weight(data: Mapping[str, Any], key: str, size: int, source: str) -> np.ndarray:

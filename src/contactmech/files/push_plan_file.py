@@ -1,6 +1,7 @@
 """Push-plan files: a push file's slider and pusher, a start and a goal pose, obstacles.
 
 ```yaml
+problem: push                              # optional: lets `contactmech plan` read the file
 slider:                                    # as in a push file (contactmech.files.push_file)
   shape: {type: box, size: [0.09, 0.09]}   # box or polygon (planning needs named faces)
   mass: 1.053
@@ -54,7 +55,7 @@ from contactmech.planning.push_primitives import FACE_NAMES, slider_faces
 from contactmech.pushing.limit_surface import LimitSurfaceModel
 from contactmech.pushing.report import PushSetup
 
-__all__ = ["PushPlanProblem", "load_push_plan", "parse_push_plan", "plan_pushes"]
+__all__ = ["PushPlanProblem", "load_push_plan", "parse_push_plan", "plan_pushes", "read_problem"]
 
 DEFAULT_SPEED = 0.05
 DEFAULT_TIMESTEP = 0.05
@@ -103,9 +104,12 @@ def _faces(pusher: Any, where: str) -> tuple[str, ...] | None:
 
 def parse_push_plan(data: Any, source: str = "push-plan file") -> PushPlanProblem:
     """Validate a push-plan document (a mapping) and build its :class:`PushPlanProblem`."""
+    if isinstance(data, dict) and data.get("problem", "push") != "push":
+        raise InputError("problem", data["problem"], "must be push in a push-plan file", source)
     top = check_keys(
         data,
         (
+            "problem",
             "slider",
             "limit_surface",
             "pusher",
@@ -169,6 +173,11 @@ def parse_push_plan(data: Any, source: str = "push-plan file") -> PushPlanProble
         clearance=clearance,
         model=model,
     )
+
+
+def read_problem(data: Any, source: str) -> PushPlanProblem:
+    """Read a ``problem: push`` plan file (the plan_file reader protocol): a push-plan file."""
+    return parse_push_plan(data, source)
 
 
 def load_push_plan(path: str | Path) -> PushPlanProblem:

@@ -57,6 +57,7 @@ __all__ = [
     "antipodal_mask",
     "cone_directions",
     "min_singular_batch",
+    "plan_grasp",
     "plan_grasps",
     "sample_antipodal_grasps",
     "sample_point_grasps",
@@ -364,3 +365,8 @@ def plan_grasps(
         candidates=int(points.shape[0]),
         closed=int(closed.size),
     )
+
+
+#: :func:`plan_grasps` under the ``plan_<problem>`` name every planner of the plan-problem
+#: registry has (:data:`~contactmech.files.plan_problems.PLAN_PROBLEMS`).
+plan_grasp = plan_grasps

@@ -8,6 +8,11 @@ plans the forces and wrenches that pivot a block about a sticking corner along a
 :func:`contact_implicit_trajopt` (with :func:`trajopt_point_mass`, :func:`trajopt_push_box`)
 optimises states, inputs and contact forces together through contact (Posa et al. 2014);
 :func:`replay_push` replays a planned push in the time-stepping simulator.
+
+Every problem of a plan file has a planner named ``plan_<problem>``: :func:`plan_balance`
+(:func:`static_balance`), :func:`plan_pivot`, :func:`plan_trajopt`
+(:func:`contact_implicit_trajopt`), :func:`plan_push` and
+:func:`~contactmech.grasp.synthesis.plan_grasp` (:func:`~contactmech.grasp.synthesis.plan_grasps`).
 """
 
 from __future__ import annotations
@@ -16,6 +21,7 @@ from contactmech.planning.balance import (
     BalanceMethod,
     BalanceResult,
     BalanceStatus,
+    plan_balance,
     static_balance,
 )
 from contactmech.planning.obstacles import CircleObstacle, PolygonObstacle
@@ -40,6 +46,7 @@ from contactmech.planning.trajopt import (
     TrajoptResult,
     TrajoptStatus,
     contact_implicit_trajopt,
+    plan_trajopt,
     trajopt_point_mass,
     trajopt_push_box,
 )
@@ -66,8 +73,10 @@ __all__ = [
     "TrajoptStatus",
     "contact_implicit_trajopt",
     "pivot_setup",
+    "plan_balance",
     "plan_pivot",
     "plan_push",
+    "plan_trajopt",
     "push_replay_scene",
     "replay_pivot",
     "replay_push",

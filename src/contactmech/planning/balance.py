@@ -42,7 +42,7 @@ from contactmech.grasp.model import Grasp
 from contactmech.result import SolverResult, TextEnum
 from contactmech.validation import finite_array, weight_matrix
 
-__all__ = ["BalanceMethod", "BalanceResult", "BalanceStatus", "static_balance"]
+__all__ = ["BalanceMethod", "BalanceResult", "BalanceStatus", "plan_balance", "static_balance"]
 
 #: Relative tolerance of the re-check (equilibrium and cone membership, scaled by the
 #: larger of ``max |w_ext|`` and the solution's largest entry).
@@ -299,3 +299,9 @@ def static_balance(
         method=method,
         solve_time=elapsed,
     )
+
+
+#: :func:`static_balance` under the ``plan_<problem>`` name every planner of the plan-problem
+#: registry has (:data:`~contactmech.files.plan_problems.PLAN_PROBLEMS`); ``static_balance``
+#: stays, the name the notes' example uses.
+plan_balance = static_balance

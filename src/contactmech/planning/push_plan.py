@@ -49,7 +49,8 @@ import math
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any
+from pathlib import Path
+from typing import Any, ClassVar
 
 import numpy as np
 
@@ -449,6 +450,12 @@ class PushPlanProblem:
     timestep: float
     clearance: float | None
     model: LimitSurfaceModel
+    problem: ClassVar[str] = "push"
+
+    @property
+    def name(self) -> str:
+        """The file's name (the problem's ``source`` without its folder)."""
+        return Path(self.source).name
 
 
 def plan_pushes(problem: PushPlanProblem) -> PushPlan:

@@ -61,6 +61,7 @@ __all__ = [
     "TrajoptResult",
     "TrajoptStatus",
     "contact_implicit_trajopt",
+    "plan_trajopt",
     "trajopt_point_mass",
     "trajopt_push_box",
 ]
@@ -272,3 +273,9 @@ MODELS: dict[str, Callable[..., TrajoptProblem]] = {
     PointMassProblem.name: PointMassProblem,
     PushProblem.name: PushProblem,
 }
+
+
+#: :func:`contact_implicit_trajopt` under the ``plan_<problem>`` name every planner of the
+#: plan-problem registry has (:data:`~contactmech.files.plan_problems.PLAN_PROBLEMS`);
+#: ``contact_implicit_trajopt`` stays, the method's name in Posa, Cantu and Tedrake (2014).
+plan_trajopt = contact_implicit_trajopt
