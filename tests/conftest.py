@@ -6,7 +6,8 @@ traceback), and a few well-posed textbook cases to compare them with. Each packa
 ``test_degenerate_*.py`` module uses them (the way shapely's ``tests/common.py`` shares its
 empty and degenerate geometries).
 
-Contact sets (:class:`ContactSet`, contact normals point into the object, design.md):
+Contact sets (:class:`ContactSet`; contact normals point into the object, as everywhere in
+contactmech: README.md, "Conventions"):
 
 * ``planar_pinch`` — two opposed planar contacts at ``(±1, 0)``, ``μ = 0.5``: force closure
   (``d* = 0.5``), not form closure (Lynch & Park, *Modern Robotics*, §12.1: two frictional

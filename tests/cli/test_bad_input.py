@@ -3,13 +3,12 @@
 The cases (a file that is not UTF-8, ``--plot`` to a path that cannot be written,
 ``--csv`` pointing at a directory, ``duration: 1e308``, values far outside physical ranges,
 ``demo --help`` showing markup) and the shared boundary that fixes them: the file reader of
-``contactmech.files._schema`` (UTF-8, YAML aliases, nesting, magnitudes 1e-150..1e150 of
+``contactmech.schema`` (UTF-8, YAML aliases, nesting, magnitudes 1e-150..1e150 of
 ``contactmech.validation.MAX_MAGNITUDE``), the output helpers of ``contactmech.cli._common``
 and the dispatcher ``contactmech.cli.main`` (output OS errors, arithmetic failures).
 
-The tests marked ``xfail(strict=True)`` at the end are bugs found by ``tests/cli/test_fuzz.py``
-in modules this boundary does not own; the dispatcher keeps them to one line and exit 2 (or
-they exit 1), but the field is not named. Each passes, and must be un-marked, once fixed.
+Bugs found by ``tests/cli/test_fuzz.py`` are fixed where they arise; the cases stay here, or
+in the owning package's tests, as regression tests.
 """
 
 from __future__ import annotations
@@ -27,7 +26,7 @@ import pytest
 
 from contactmech import cli
 from contactmech.errors import FileFormatError, InputError
-from contactmech.files._schema import (
+from contactmech.schema import (
     MIN_MAGNITUDE,
     check_tiny,
     get_float,

@@ -8,7 +8,7 @@ added; the whole document replaced; the text written as YAML or JSON, then possi
 or spliced with bytes that are not UTF-8. Every command (``grasp``, ``simulate`` with a tiny
 ``--duration``, ``push`` with a short trajectory, ``lcp``) runs on each file in-process via
 :func:`contactmech.cli.main` with captured stdout and stderr. The contract checked on every
-run (the README's "bad input gives one line on stderr ... and exit status 2"):
+run (docs/file-formats.md: bad input is "one line on stderr and exits with status 2"):
 
 - the exit status is 0 or 2 (1 is an internal error, i.e. a bug);
 - on exit 2, stderr is exactly one line ``contactmech <command>: error: ...``;

@@ -163,6 +163,30 @@ def test_scene_file_reads_a_kinematic_body(tmp_path: Path):
         scene_from_dict(data, "scene.yaml")
 
 
+def test_a_kinematic_pose_equal_to_the_path_start_is_accepted():
+    """The path's first row is the pose at t = 0 (docs/file-formats.md, scene files): a
+    ``position``/``angle`` equal to it is redundant, not an error; a different one names both
+    the given and the path's value; a velocity stays the path's alone."""
+    import yaml
+
+    data = yaml.safe_load(SCENE.replace("PATH", "[[0, -0.2, 0.1, 0.3], [1, 0, 0.1, 0.3]]"))
+    finger = data["bodies"][1]
+    finger.update(position=[-0.2, 0.1], angle=0.3)
+    assert scene_from_dict(data, "s.yaml").bodies[1].pose.tolist() == pytest.approx(
+        [-0.2, 0.1, 0.3]
+    )
+    finger["position"] = [-0.2, 0.2]
+    with pytest.raises(InputError, match=r"'position'.*\[-0.2, 0.1\].*\[-0.2, 0.2\]"):
+        scene_from_dict(data, "s.yaml")
+    finger.update(position=[-0.2, 0.1], angle=0.0)
+    with pytest.raises(InputError, match=r"'angle'.*0.3.*got 0.0"):
+        scene_from_dict(data, "s.yaml")
+    del finger["angle"]
+    finger["velocity"] = [0.2, 0.0]
+    with pytest.raises(InputError, match=r"velocity.*set by the path"):
+        scene_from_dict(data, "s.yaml")
+
+
 @pytest.mark.parametrize(
     ("path", "message"),
     [

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from contactmech.files._schema import read_document
+from contactmech.schema import read_document
 
 
 def test_exponents_without_a_dot_are_numbers(tmp_path):

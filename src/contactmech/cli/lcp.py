@@ -22,8 +22,8 @@ import numpy as np
 
 from contactmech.cli._common import dump_json
 from contactmech.errors import InputError
-from contactmech.files._schema import check_keys, get_array, read_document
 from contactmech.lcp import LCPMethod, LCPProblem, LCPResult, read_siconos, solve
+from contactmech.schema import check_keys, get_array, read_document
 
 __all__ = ["format_result", "load_problem", "register", "run"]
 

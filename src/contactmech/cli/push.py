@@ -21,11 +21,11 @@ from typing import Any
 
 from contactmech.cli._common import dump_json, ensure_parent, use_agg_backend
 from contactmech.errors import InputError
-from contactmech.files.push_file import PushProblem, load_push
+from contactmech.files.push_file import load_push
 from contactmech.progress import Progress
 from contactmech.pushing.report import PushReport, analyze_push
 
-__all__ = ["analyse", "register", "run"]
+__all__ = ["register", "run"]
 
 
 def register(subparsers: Any) -> None:
@@ -97,12 +97,3 @@ def run(args: argparse.Namespace) -> int:
     else:
         print("\n".join(_text(report)))
     return 0
-
-
-def analyse(problem: PushProblem, on_step: Any = None) -> tuple[dict[str, Any], Any, Any]:
-    """The old entry point, kept as an alias: ``analyze_push(problem.setup)`` as
-    ``(JSON dict, trajectory, {cones, wrench_cone, stable_directions})``."""
-    r = analyze_push(problem.setup, on_step=on_step)
-    directions = list(r.stable_set.intervals) if r.stable_set is not None else []
-    figure = {"cones": list(r.motion_cones), "wrench_cone": r.wrench_cone}
-    return r.to_dict(), r.trajectory, {**figure, "stable_directions": directions}

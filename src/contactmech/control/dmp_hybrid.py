@@ -43,7 +43,7 @@ from contactmech.control.base import register_controller
 from contactmech.control.dmp_impedance import DMP_KEYS, dmp_reference_from
 from contactmech.control.hybrid import HYBRID_KEYS, HybridControl, hybrid_options
 from contactmech.dynamics.arm import PlanarArm
-from contactmech.files._schema import check_keys
+from contactmech.schema import check_keys
 
 __all__: list[str] = []
 

@@ -46,7 +46,7 @@ from contactmech.control.impedance import Impedance
 from contactmech.control.task_frame import Reference, flag, task_gains
 from contactmech.dynamics.arm import PlanarArm
 from contactmech.errors import InputError
-from contactmech.files._schema import check_keys, get_array, get_float, get_int
+from contactmech.schema import check_keys, get_array, get_float, get_int
 from contactmech.validation import finite_array, finite_float, positive_float, vector
 
 __all__ = ["dmp_reference"]

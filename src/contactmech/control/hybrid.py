@@ -71,7 +71,7 @@ from contactmech.control.task_frame import (
 )
 from contactmech.dynamics.arm import PlanarArm
 from contactmech.errors import InputError
-from contactmech.files._schema import check_keys, get_float, get_int
+from contactmech.schema import check_keys, get_float, get_int
 from contactmech.validation import finite_float, vector
 
 __all__ = ["STICK_SPEED", "HybridControl"]

@@ -36,7 +36,7 @@ import numpy as np
 from contactmech.control.base import RobotState, register_controller
 from contactmech.control.task_frame import Reference, flag, reference_from, task_gains
 from contactmech.dynamics.arm import PlanarArm
-from contactmech.files._schema import check_keys, get_int
+from contactmech.schema import check_keys, get_int
 from contactmech.validation import vector
 
 __all__ = ["Impedance"]

@@ -28,7 +28,7 @@ import numpy as np
 from contactmech.control.base import RobotState, register_controller
 from contactmech.dynamics.arm import PlanarArm
 from contactmech.errors import InputError
-from contactmech.files._schema import check_keys, get_int
+from contactmech.schema import check_keys, get_int
 from contactmech.validation import finite_float, vector
 
 __all__ = ["JointPD", "gains"]

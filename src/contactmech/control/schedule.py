@@ -46,7 +46,7 @@ from contactmech.control.base import (
 )
 from contactmech.dynamics.arm import PlanarArm
 from contactmech.errors import InputError
-from contactmech.files._schema import check_keys, get_float, get_int
+from contactmech.schema import check_keys, get_float, get_int
 from contactmech.validation import finite_float
 
 __all__ = ["Mode", "ModeSchedule", "Until"]

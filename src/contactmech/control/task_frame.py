@@ -42,7 +42,7 @@ import numpy as np
 
 from contactmech.dynamics.arm import PlanarArm
 from contactmech.errors import InputError
-from contactmech.files._schema import get_array
+from contactmech.schema import get_array
 from contactmech.validation import finite_array, finite_float, vector
 
 __all__ = [

@@ -48,7 +48,7 @@ from contactmech.control.task_frame import (
     task_gains,
 )
 from contactmech.dynamics.arm import PlanarArm
-from contactmech.files._schema import check_keys, get_float, get_int
+from contactmech.schema import check_keys, get_float, get_int
 from contactmech.validation import finite_float, vector
 
 __all__ = ["TaskSpace"]

@@ -6,7 +6,7 @@ step).
 controller loop and a :class:`RobotTrajectory`:
 
 * before step ``i`` (time ``t_i = i h``), each arm whose controller is due (``i`` a multiple
-  of its ``period``) is measured (:class:`~contactmech.control.base.RobotState`: joint angles
+  of its ``period``) is measured (:class:`~.controller.RobotState`: joint angles
   and rates, end-effector pose and velocity, and the contact force on the end-effector link of
   the previous step, impulse / ``h``) and its controller called; the torques are clipped to
   ``torque_limits`` and held (zero-order hold) until the next call. Arms without a controller
@@ -36,6 +36,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from contactmech.dynamics.controller import RobotState
 from contactmech.dynamics.robot_contacts import (
     LinkGeometry,
     detect_with_robots,
@@ -113,7 +114,6 @@ def simulate_robots(
 ) -> Trajectory:
     """Run a scene with robots (module docstring); arguments as
     :func:`~contactmech.dynamics.simulate.simulate`."""
-    from contactmech.control.base import RobotState  # control builds on dynamics
 
     n_steps = step_count(scene, duration, max_steps)
     h = scene.timestep

@@ -80,7 +80,7 @@ from contactmech.spatial import cross2
 from contactmech.tolerances import DEFAULT_TOLERANCES
 
 if TYPE_CHECKING:
-    from contactmech.control.base import Controller
+    from contactmech.dynamics.controller import Controller
 
 __all__ = ["Robot", "RobotStepResult", "arm_free_velocity", "check_robot_scales", "step_robots"]
 
@@ -90,7 +90,7 @@ class Robot:
     """An arm in a scene and the controller that drives it (``None``: zero torques).
 
     The simulator calls ``controller(state)`` every ``controller.period`` steps with the
-    measured :class:`~contactmech.control.base.RobotState` and holds the torques, clipped to
+    measured :class:`~contactmech.dynamics.controller.RobotState` and holds the torques, clipped to
     ``arm.torque_limits``, until the next call; a controller with a ``reset()`` method gets it
     called when a simulation starts.
     """

@@ -27,7 +27,7 @@ from typing import Any
 import numpy as np
 
 from contactmech.errors import FileFormatError, InputError
-from contactmech.files._schema import (
+from contactmech.schema import (
     check_keys,
     check_tiny,
     get_float,

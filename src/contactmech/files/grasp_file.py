@@ -59,15 +59,6 @@ import numpy as np
 from contactmech.cone_models import ContactModel, cone_model
 from contactmech.contact import Contact
 from contactmech.errors import InputError
-from contactmech.files._schema import (
-    check_keys,
-    get_array,
-    get_choice,
-    get_float,
-    get_int,
-    get_vector,
-    read_document,
-)
 from contactmech.files.object_file import load_object, parse_object
 from contactmech.friction import DEFAULT_EDGES, MAX_EDGES
 from contactmech.grasp.fingers import GraspFinger, check_fingers
@@ -77,6 +68,15 @@ from contactmech.grasp.objects import GraspObject
 from contactmech.grasp.solids import Solid
 from contactmech.grasp.surface import surface_normals
 from contactmech.kinematics import PlanarFinger
+from contactmech.schema import (
+    check_keys,
+    get_array,
+    get_choice,
+    get_float,
+    get_int,
+    get_vector,
+    read_document,
+)
 
 __all__ = [
     "GraspEntry",

@@ -32,10 +32,10 @@ import numpy as np
 
 from contactmech.constants import STANDARD_GRAVITY
 from contactmech.errors import InputError
-from contactmech.files._schema import check_keys, get_float, get_vector
 from contactmech.files.grasp_file import read_contacts
 from contactmech.files.plan_file import read_weight
 from contactmech.grasp.model import Grasp
+from contactmech.schema import check_keys, get_float, get_vector
 from contactmech.validation import MAX_MAGNITUDE
 
 __all__ = ["BALANCE_KEYS", "BalanceProblem", "read_problem"]

@@ -29,8 +29,8 @@ from typing import Any, Protocol
 import numpy as np
 
 from contactmech.errors import InputError
-from contactmech.files._schema import get_array, get_float, read_document
 from contactmech.files.plan_problems import PLAN_PROBLEMS
+from contactmech.schema import get_array, get_float, read_document
 
 __all__ = ["PROBLEMS", "PlanProblem", "load_plan", "plan_from_data", "read_weight"]
 
@@ -78,12 +78,3 @@ def read_weight(data: Mapping[str, Any], key: str, size: int, source: str) -> np
     if q.shape != (size, size):
         raise InputError(key, value, f"must be a {size} x {size} matrix (or a number)", source)
     return q
-
-
-def __getattr__(name: str) -> Any:
-    """``BalanceProblem`` lived here before each problem had its own module."""
-    if name == "BalanceProblem":
-        from contactmech.files.plan_balance import BalanceProblem
-
-        return BalanceProblem
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -36,7 +36,9 @@ from typing import Any, ClassVar
 
 from contactmech.constants import STANDARD_GRAVITY
 from contactmech.errors import InputError
-from contactmech.files._schema import (
+from contactmech.files.plan_file import read_weight
+from contactmech.planning.pivot_model import MAX_STEPS, PivotSetup, pivot_setup
+from contactmech.schema import (
     check_keys,
     get_choice,
     get_float,
@@ -44,8 +46,6 @@ from contactmech.files._schema import (
     get_mapping,
     get_vector,
 )
-from contactmech.files.plan_file import read_weight
-from contactmech.planning.pivot_model import MAX_STEPS, PivotSetup, pivot_setup
 
 __all__ = ["FINGER_KEYS", "PIVOT_KEYS", "PivotProblem", "read_problem"]
 

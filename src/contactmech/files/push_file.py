@@ -47,14 +47,6 @@ import numpy as np
 from contactmech.constants import STANDARD_GRAVITY
 from contactmech.contact import Contact
 from contactmech.errors import InputError
-from contactmech.files._schema import (
-    check_keys,
-    get_choice,
-    get_float,
-    get_mapping,
-    get_vector,
-    read_document,
-)
 from contactmech.pushing.limit_surface import (
     LimitSurface,
     LimitSurfaceModel,
@@ -71,6 +63,14 @@ from contactmech.pushing.support import (
     polygon_support,
 )
 from contactmech.pushing.trajectory import PusherFrame
+from contactmech.schema import (
+    check_keys,
+    get_choice,
+    get_float,
+    get_mapping,
+    get_vector,
+    read_document,
+)
 from contactmech.tolerances import DEFAULT_TOLERANCES
 
 __all__ = ["PushProblem", "Slider", "contact_tolerance", "load_push", "parse_push", "read_slider"]

@@ -46,7 +46,10 @@ import numpy as np
 from contactmech.control.push_mpc import MPCMethod, MPCSettings
 from contactmech.control.push_task import PushMPCProblem, control_steps, run_push_mpc
 from contactmech.errors import InputError
-from contactmech.files._schema import (
+from contactmech.files.push_file import read_slider
+from contactmech.pushing.limit_surface import LimitSurfaceModel
+from contactmech.pushing.pusher_slider import pusher_slider
+from contactmech.schema import (
     check_keys,
     get_choice,
     get_float,
@@ -55,9 +58,6 @@ from contactmech.files._schema import (
     get_vector,
     read_document,
 )
-from contactmech.files.push_file import read_slider
-from contactmech.pushing.limit_surface import LimitSurfaceModel
-from contactmech.pushing.pusher_slider import pusher_slider
 
 __all__ = ["PushMPCProblem", "control_steps", "load_push_mpc", "parse_push_mpc", "run_push_mpc"]
 

@@ -39,7 +39,13 @@ from typing import Any
 
 from contactmech.contact import Contact
 from contactmech.errors import InputError
-from contactmech.files._schema import (
+from contactmech.files.push_file import read_slider
+from contactmech.planning.obstacles import CircleObstacle, Obstacle, PolygonObstacle
+from contactmech.planning.push_plan import PushPlanProblem, plan_pushes
+from contactmech.planning.push_primitives import FACE_NAMES, slider_faces
+from contactmech.pushing.limit_surface import LimitSurfaceModel
+from contactmech.pushing.report import PushSetup
+from contactmech.schema import (
     check_keys,
     get_array,
     get_choice,
@@ -48,12 +54,6 @@ from contactmech.files._schema import (
     get_vector,
     read_document,
 )
-from contactmech.files.push_file import read_slider
-from contactmech.planning.obstacles import CircleObstacle, Obstacle, PolygonObstacle
-from contactmech.planning.push_plan import PushPlanProblem, plan_pushes
-from contactmech.planning.push_primitives import FACE_NAMES, slider_faces
-from contactmech.pushing.limit_surface import LimitSurfaceModel
-from contactmech.pushing.report import PushSetup
 
 __all__ = ["PushPlanProblem", "load_push_plan", "parse_push_plan", "plan_pushes", "read_problem"]
 

@@ -43,7 +43,7 @@ import numpy as np
 from contactmech.dynamics.arm import Link, LinkShape, PlanarArm
 from contactmech.dynamics.robot_step import Robot
 from contactmech.errors import InputError
-from contactmech.files._schema import check_keys, get_array, get_choice, get_float, get_vector
+from contactmech.schema import check_keys, get_array, get_choice, get_float, get_vector
 
 __all__ = ["robots_from_list"]
 

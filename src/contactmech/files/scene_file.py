@@ -56,12 +56,15 @@ from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from contactmech.dynamics.bodies import Body, Shape, StaticGeometry
-from contactmech.dynamics.kinematic import validate_path
+from contactmech.dynamics.kinematic import path_pose, validate_path
 from contactmech.dynamics.simulate import Scene
 from contactmech.dynamics.stewart_trinkle import BAUMGARTE, RESTITUTION_THRESHOLD
 from contactmech.errors import InputError
-from contactmech.files._schema import (
+from contactmech.files.robot_file import robots_from_list
+from contactmech.schema import (
     check_keys,
     get_choice,
     get_float,
@@ -69,7 +72,6 @@ from contactmech.files._schema import (
     get_vector,
     read_document,
 )
-from contactmech.files.robot_file import robots_from_list
 from contactmech.tolerances import DEFAULT_TOLERANCES
 
 __all__ = ["load_scene", "scene_from_dict"]
@@ -113,6 +115,8 @@ _PRESCRIBED = (
     "force_point",
     "torque",
 )
+#: Of those, the keys a kinematic body may repeat if they equal its path's pose at ``t = 0``.
+_PATH_POSE = ("position", "angle")
 _REQUIRED = ("name", "shape", "mass", "position")
 _STATIC_KEYS = {
     "halfplane": ("type", "point", "normal", "mu", "restitution"),
@@ -202,8 +206,9 @@ def _body(item: Any, index: int, where: str) -> Body:
         raise InputError("path", "...", "needs kinematic: true", at)
     if kinematic and "path" in item:
         required: tuple[str, ...] = ("name", "shape", "path")
+        _check_path_pose(item, at)
         for key in _PRESCRIBED:
-            if key in item:
+            if key in item and key not in _PATH_POSE:
                 raise InputError(key, item[key], "is set by the path of a kinematic body", at)
     else:
         required = ("name", "shape", "position") if kinematic else _REQUIRED
@@ -237,6 +242,27 @@ def _body(item: Any, index: int, where: str) -> Body:
         kinematic=kinematic,
         path=validate_path(item["path"], at) if "path" in item else None,
     )
+
+
+def _check_path_pose(item: Mapping[str, Any], at: str) -> None:
+    """A kinematic body's ``position`` and ``angle``, when given, must be its path's pose at
+    ``t = 0`` (:func:`~contactmech.dynamics.kinematic.path_pose`, to 1e-9 relative): the path
+    sets them, so a consistent value is accepted and an inconsistent one names both."""
+    pose = path_pose(validate_path(item["path"], at), 0.0)
+    given = {}
+    if "position" in item:
+        given["position"] = (get_vector(item, "position", at, dims=(2,)), pose[:2])
+    if "angle" in item:
+        given["angle"] = (np.array([get_float(item, "angle", at)]), pose[2:])
+    for key, (value, expected) in given.items():
+        if not np.allclose(value, expected, rtol=1e-9, atol=1e-12):
+            shown = expected.tolist() if key == "position" else float(expected[0])
+            raise InputError(
+                key,
+                item[key],
+                f"is set by the path of a kinematic body: its pose at t = 0 has {key} {shown}",
+                at,
+            )
 
 
 def _circle(data: Mapping[str, Any], where: str) -> Shape:

@@ -45,9 +45,10 @@ from dataclasses import dataclass
 from typing import Any, ClassVar
 
 from contactmech.errors import InputError
-from contactmech.files._schema import check_keys, get_float, get_int
 from contactmech.planning.complementarity import EPSILONS
+from contactmech.planning.trajopt import MODELS
 from contactmech.planning.trajopt_models import PointMassProblem, PushProblem
+from contactmech.schema import check_keys, get_float, get_int
 
 __all__ = [
     "MODELS",
@@ -55,12 +56,6 @@ __all__ = [
     "read_problem",
     "trajopt_from_data",
 ]
-
-#: The models a trajopt plan may name, and their problem classes.
-MODELS: dict[str, type[PointMassProblem] | type[PushProblem]] = {
-    "point_mass": PointMassProblem,
-    "push_box": PushProblem,
-}
 
 
 @dataclass(frozen=True)

@@ -286,7 +286,7 @@ def _task(
 
 def _load(item: Any, index: int) -> tuple[GraspBody, str | None]:
     if isinstance(item, (str, Path)):
-        from contactmech.files.object_file import load_object
+        from contactmech.grasp.object_spec import load_object
 
         return load_object(item), str(item)
     if not hasattr(item, "sample_boundary") or not hasattr(item, "centroid"):

@@ -34,9 +34,9 @@ def read_siconos(path: str | Path) -> LCPProblem:
 
     Raises :class:`~contactmech.errors.FileFormatError` naming the file, the line and what is
     wrong (missing or non-UTF-8 file, bad header, non-numeric, non-finite, huge or tiny entry
-    (outside the magnitudes of :mod:`contactmech.files._schema`), too few numbers).
+    (outside the magnitudes of :mod:`contactmech.schema`), too few numbers).
     """
-    from contactmech.files._schema import MIN_MAGNITUDE, read_text  # the shared file reader
+    from contactmech.schema import MIN_MAGNITUDE, read_text  # the shared file reader
 
     p = Path(path)
     text = read_text(p)

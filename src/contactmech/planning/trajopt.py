@@ -37,7 +37,7 @@ from __future__ import annotations
 
 import enum
 import itertools
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -268,8 +268,9 @@ def trajopt_push_box(**kwargs: Any) -> TrajoptResult:
     return contact_implicit_trajopt(PushProblem(**kwargs))
 
 
-#: The problems by name (plan files' ``model`` key).
-MODELS: dict[str, Callable[..., TrajoptProblem]] = {
+#: The problems by name: a trajopt plan file's ``model`` key
+#: (:mod:`contactmech.files.trajopt_file` reads it from here).
+MODELS: dict[str, type[PointMassProblem] | type[PushProblem]] = {
     PointMassProblem.name: PointMassProblem,
     PushProblem.name: PushProblem,
 }

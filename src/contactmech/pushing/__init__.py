@@ -27,7 +27,6 @@ from __future__ import annotations
 
 from contactmech.constants import STANDARD_GRAVITY  # noqa: F401 (doctest)
 from contactmech.pushing.limit_surface import (
-    GRAVITY,
     LimitSurface,
     LimitSurfaceDistance,
     LimitSurfaceModel,
@@ -77,7 +76,6 @@ from contactmech.pushing.trajectory import (
 )
 
 __all__ = [
-    "GRAVITY",
     "ContactMode",
     "ForcePushResult",
     "LimitSurface",

@@ -47,7 +47,6 @@ from typing import Any
 import numpy as np
 from scipy import optimize
 
-from contactmech.constants import STANDARD_GRAVITY
 from contactmech.errors import InputError
 from contactmech.pushing.exact_surface import (
     _point_velocities,
@@ -68,7 +67,6 @@ from contactmech.tolerances import DEFAULT_TOLERANCES, Tolerances
 from contactmech.validation import positive_float, vector
 
 __all__ = [
-    "GRAVITY",
     "LimitSurface",
     "LimitSurfaceDistance",
     "LimitSurfaceModel",
@@ -83,8 +81,6 @@ __all__ = [
     "unit_twist",
 ]
 
-#: Standard gravity (m/s²) used to turn a mass into a normal force (an alias kept for old code).
-GRAVITY = STANDARD_GRAVITY
 #: Angle (rad) between ``W(v)`` and the requested wrench accepted by :func:`twist_from_wrench`.
 NORMALITY_TOLERANCE = DEFAULT_TOLERANCES.push_normality
 #: Smallest ``f_max`` and ``tau_max`` (N, N·m) of a limit surface (normal floats, far from

@@ -11,9 +11,9 @@ from typing import Any
 
 from contactmech.cli.push_mpc import summary_lines
 from contactmech.control.push_task import run_push_mpc
-from contactmech.files._schema import read_document
 from contactmech.files.push_mpc_file import parse_push_mpc
 from contactmech.report.page import Figure, ReportContext, Section, Table
+from contactmech.schema import read_document
 
 __all__ = ["DEMO_DURATION", "DEMO_FILE", "push_mpc_run", "push_mpc_section"]
 

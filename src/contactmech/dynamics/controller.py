@@ -1,0 +1,76 @@
+"""The interface the simulator calls to drive a robot arm: :class:`RobotState` in, torques out.
+
+The step (:mod:`.robot_step`, :mod:`.robot_simulate`) calls a :class:`Controller` every
+``period`` time steps with the *measured* :class:`RobotState` of one arm and holds the joint
+torques it returns (zero-order hold), clipped to the arm's ``torque_limits``. The interface
+lives here, beside the step that calls it; :mod:`contactmech.control` implements it (and
+builds controllers from files), so ``control`` depends on ``dynamics`` and never the reverse.
+
+>>> from contactmech.dynamics.arm import Link
+>>> arm = PlanarArm("two", links=(Link(1.0, 1.0), Link(1.0, 1.0)))
+>>> RobotState.measure(arm, 0.0, [0.0, 0.0], [0.0, 1.0]).ee_velocity.round(12).tolist()
+[0.0, 1.0, 1.0]
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Protocol, runtime_checkable
+
+import numpy as np
+
+from contactmech.dynamics.arm import PlanarArm
+
+__all__ = ["Controller", "RobotState"]
+
+
+@dataclass(frozen=True, eq=False)
+class RobotState:
+    """The measured state of one arm at time ``time`` (s).
+
+    ``q``, ``qd``: ``(n,)`` joint angles and rates; ``ee_pose``: ``(3,)`` end-effector
+    ``(x, y, phi)``; ``ee_velocity``: ``(3,)`` its rate ``J(q) q_d`` (with ``phi_dot``);
+    ``contact_force``: ``(2,)`` world-frame force that contacts applied to the end-effector
+    link over the last step (impulse / h); ``in_contact``: whether any link touches anything.
+    """
+
+    time: float
+    q: np.ndarray
+    qd: np.ndarray
+    ee_pose: np.ndarray
+    ee_velocity: np.ndarray
+    contact_force: np.ndarray
+    in_contact: bool
+
+    @classmethod
+    def measure(
+        cls,
+        arm: PlanarArm,
+        time: float,
+        q: np.ndarray,
+        qd: np.ndarray,
+        contact_force: np.ndarray | None = None,
+        in_contact: bool = False,
+    ) -> RobotState:
+        """The state of ``arm`` at joint state ``(q, qd)`` with the given contact reading."""
+        force = np.zeros(2) if contact_force is None else np.asarray(contact_force, float)
+        return cls(
+            time=float(time),
+            q=np.array(q, dtype=float),
+            qd=np.array(qd, dtype=float),
+            ee_pose=arm.end_effector(q),
+            ee_velocity=arm.jacobian(q, orientation=True) @ np.asarray(qd, float),
+            contact_force=force.copy(),
+            in_contact=bool(in_contact),
+        )
+
+
+@runtime_checkable
+class Controller(Protocol):
+    """Joint torques from a measured state, run every ``period`` simulator steps."""
+
+    period: int
+
+    def __call__(self, state: RobotState) -> np.ndarray:
+        """Joint torques ``(n,)`` (N m) for the measured ``state``."""
+        ...
