@@ -8,11 +8,23 @@
   :mod:`~contactmech.estimation.kalman`, :mod:`~contactmech.estimation.unscented`,
   :mod:`~contactmech.estimation.particle` — Bayes filters as small composable objects;
   :mod:`~contactmech.estimation.consistency` — NEES and its χ² bounds;
+* :mod:`~contactmech.estimation.friction_id` — Coulomb ``μ`` with its standard error from
+  sliding and pusher logs; :mod:`~contactmech.estimation.limit_surface_id` — convex
+  quadratic and quartic limit surfaces from pushes, through
+  :mod:`~contactmech.estimation.conic` (least squares under LMIs, Clarabel);
+* :mod:`~contactmech.estimation.articulation` — rigid, prismatic, revolute or free joints
+  from pose trajectories;
 * :mod:`~contactmech.estimation.status` — the one status enum of every estimation result.
 """
 
 from __future__ import annotations
 
+from contactmech.estimation.articulation import (
+    ArticulationMethod,
+    ArticulationResult,
+    JointKind,
+    infer_articulation,
+)
 from contactmech.estimation.consistency import chi2_bounds, nees
 from contactmech.estimation.contact_sensing import (
     ContactEstimate,
@@ -26,7 +38,17 @@ from contactmech.estimation.formation import (
     FormationResult,
     contact_formation,
 )
+from contactmech.estimation.friction_id import (
+    FrictionEstimate,
+    FrictionMethod,
+    identify_friction,
+)
 from contactmech.estimation.kalman import ExtendedKalmanFilter, KalmanFilter, gaussian_update
+from contactmech.estimation.limit_surface_id import (
+    IdentifiedLimitSurface,
+    LimitSurfaceFit,
+    identify_limit_surface,
+)
 from contactmech.estimation.particle import (
     ParticleBelief,
     ParticleFilter,
@@ -42,6 +64,8 @@ from contactmech.estimation.unscented import (
 )
 
 __all__ = [
+    "ArticulationMethod",
+    "ArticulationResult",
     "ContactEstimate",
     "ContactFormation",
     "Ellipsoid",
@@ -52,8 +76,13 @@ __all__ = [
     "FilterRun",
     "FormationMethod",
     "FormationResult",
+    "FrictionEstimate",
+    "FrictionMethod",
     "Gaussian",
+    "IdentifiedLimitSurface",
+    "JointKind",
     "KalmanFilter",
+    "LimitSurfaceFit",
     "ParticleBelief",
     "ParticleFilter",
     "Plane",
@@ -66,6 +95,9 @@ __all__ = [
     "contact_from_wrench",
     "effective_sample_size",
     "gaussian_update",
+    "identify_friction",
+    "identify_limit_surface",
+    "infer_articulation",
     "nees",
     "run_filter",
     "sigma_points",
