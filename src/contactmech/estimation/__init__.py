@@ -12,6 +12,8 @@
   sliding and pusher logs; :mod:`~contactmech.estimation.limit_surface_id` — convex
   quadratic and quartic limit surfaces from pushes, through
   :mod:`~contactmech.estimation.conic` (least squares under LMIs, Clarabel);
+  :mod:`~contactmech.estimation.inertia_id` — an arm's link parameters, least squares and
+  physically consistent;
 * :mod:`~contactmech.estimation.articulation` — rigid, prismatic, revolute or free joints
   from pose trajectories;
 * :mod:`~contactmech.estimation.status` — the one status enum of every estimation result.
@@ -42,6 +44,11 @@ from contactmech.estimation.friction_id import (
     FrictionEstimate,
     FrictionMethod,
     identify_friction,
+)
+from contactmech.estimation.inertia_id import (
+    InertiaEstimate,
+    InertiaMethod,
+    identify_inertia,
 )
 from contactmech.estimation.kalman import ExtendedKalmanFilter, KalmanFilter, gaussian_update
 from contactmech.estimation.limit_surface_id import (
@@ -80,6 +87,8 @@ __all__ = [
     "FrictionMethod",
     "Gaussian",
     "IdentifiedLimitSurface",
+    "InertiaEstimate",
+    "InertiaMethod",
     "JointKind",
     "KalmanFilter",
     "LimitSurfaceFit",
@@ -96,6 +105,7 @@ __all__ = [
     "effective_sample_size",
     "gaussian_update",
     "identify_friction",
+    "identify_inertia",
     "identify_limit_surface",
     "infer_articulation",
     "nees",
