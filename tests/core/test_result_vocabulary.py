@@ -1,15 +1,20 @@
-"""Every solver result speaks one vocabulary (issue 9 §4, :mod:`contactmech.result`).
+"""Every solver result speaks one vocabulary (the module docstring of :mod:`contactmech.result`).
 
 Each result is a frozen, keyword-only dataclass with ``success`` (bool, from ``status``),
-``status`` (an enum whose members say whether they count as success), ``message`` (str),
-``iterations`` (int), ``residual`` and ``tolerance`` (float) and ``method`` (an enum).
+``status`` (a :class:`~contactmech.result.Status` whose members say whether they count as
+success), ``message`` (str), ``iterations`` (int), ``residual`` and ``tolerance`` (float) and
+``method`` (an enum). The result classes and status enums are found by walking the
+subclasses of :class:`~contactmech.result.SolverResult` and :class:`~contactmech.result.Status`
+after importing every module of the package, so a new one is checked without being listed.
 """
 
 from __future__ import annotations
 
 import dataclasses
 import enum
+import importlib
 import math
+import pkgutil
 from collections.abc import Callable
 from typing import Any
 
@@ -21,7 +26,6 @@ from contactmech import Contact, lcp
 from contactmech.dynamics import (
     Body,
     PointMassResult,
-    PointMassStatus,
     Shape,
     StaticGeometry,
     StepResult,
@@ -44,11 +48,14 @@ from contactmech.grasp import (
     force_closure_batch,
     form_closure,
 )
+from contactmech.grasp.objects import disk_object
 from contactmech.grasp.quality import FerrariCannyResult, GraspQuality
 from contactmech.grasp.quality_batch import BatchQualityResult
 from contactmech.grasp.report import GraspReport
+from contactmech.grasp.robust import RobustPlan, RobustQuality, rank_robust, robust_quality
+from contactmech.grasp.synthesis import GraspPlan, GraspPlanStatus, plan_grasps
 from contactmech.lcp import LCPAlgorithm, LCPResult, LCPStatus
-from contactmech.planning import BalanceResult, BalanceStatus, static_balance
+from contactmech.planning import BalanceResult, static_balance
 from contactmech.pushing import (
     ForcePushResult,
     PushReport,
@@ -67,7 +74,37 @@ from contactmech.pushing import (
     twist_from_wrench,
 )
 from contactmech.pushing.trajectory import PushStep
-from contactmech.result import ResultStatus, SolverResult, TextEnum
+from contactmech.result import (
+    SHARED_STATUSES,
+    BatchSolverResult,
+    ResultStatus,
+    SolverResult,
+    Status,
+    TextEnum,
+)
+
+
+def _import_everything() -> None:
+    """Import every module of the package, so that every result class and status exists."""
+    for info in pkgutil.walk_packages(cm.__path__, "contactmech."):
+        if not info.name.endswith("__main__"):
+            importlib.import_module(info.name)
+
+
+def _subclasses(cls: type) -> list[type]:
+    found: list[type] = []
+    for sub in cls.__subclasses__():
+        found += [sub, *_subclasses(sub)]
+    return sorted(set(found), key=lambda c: (c.__module__, c.__qualname__))
+
+
+_import_everything()
+RESULT_CLASSES = [c for c in _subclasses(SolverResult) if c.__module__.startswith("contactmech")]
+STATUS_ENUMS = [
+    c
+    for c in _subclasses(Status)
+    if c.__module__.startswith("contactmech") and len(c)  # type: ignore[arg-type]
+]
 
 _SQUARE = Grasp(
     [
@@ -129,19 +166,101 @@ SOLVERS: dict[str, tuple[type, Callable[[], Any]]] = {
     "simulation": (Trajectory, _trajectory),
     "ferrari_canny": (FerrariCannyResult, lambda: cm.ferrari_canny(_SQUARE)),
     "static_balance": (BalanceResult, lambda: static_balance(_SQUARE, [0.0, -10.0, 0.0])),
+    "grasp_plan": (GraspPlan, lambda: plan_grasps(disk_object(0.03), samples=40, top=2)),
+    "robust_plan": (
+        RobustPlan,
+        lambda: rank_robust(plan_grasps(disk_object(0.03), samples=40, top=2), 1, samples=8),
+    ),
+    "robust_quality": (RobustQuality, lambda: robust_quality(_SQUARE, samples=8)),
     "ferrari_canny_flat": (
         FerrariCannyResult,
         lambda: cm.ferrari_canny_from_wrenches([[1.0, 0.0, 0.0], [-1.0, 0.0, 0.0]]),
     ),
 }
 
-# Every frozen result or report record: keyword-only.
+# Every frozen result (found by the walk) or report record: keyword-only.
 KEYWORD_ONLY = sorted(
-    {cls for cls, _ in SOLVERS.values()}
-    | {BatchClosureResult, GraspReport, PushReport, PushProblem, PushStep}
-    | {BatchQualityResult, GraspQuality},
+    {cls for cls in RESULT_CLASSES if dataclasses.is_dataclass(cls)}
+    | {GraspReport, PushReport, PushProblem, PushStep, GraspQuality},
     key=lambda cls: cls.__name__,
 )
+
+
+def test_the_walk_finds_the_results_and_statuses() -> None:
+    """The walk sees at least the classes that existed when it replaced the hand list."""
+    listed = {cls for cls, _ in SOLVERS.values()} | {BatchClosureResult, BatchQualityResult}
+    assert listed <= set(RESULT_CLASSES)
+    assert {LCPStatus, ClosureStatus, SolveStatus, StepStatus, GraspPlanStatus} <= set(STATUS_ENUMS)
+
+
+@pytest.mark.parametrize("cls", RESULT_CLASSES, ids=lambda cls: cls.__qualname__)
+def test_every_result_class_has_the_core(cls: type) -> None:
+    """A result class is a frozen dataclass with the seven core attributes; a class that is
+    not a dataclass is a mixin base that concrete results derive from."""
+    if not dataclasses.is_dataclass(cls):
+        assert _subclasses(cls), f"{cls.__qualname__}: neither a dataclass nor a base"
+        return
+    for name in ("status", "message", "iterations", "residual", "tolerance", "method"):
+        assert hasattr(cls, name) or name in {f.name for f in dataclasses.fields(cls)}, name
+    assert isinstance(cls.__dict__.get("success", SolverResult.success), property)
+
+
+@pytest.mark.parametrize("enum_cls", STATUS_ENUMS, ids=lambda e: e.__qualname__)
+def test_shared_statuses_mean_one_thing(enum_cls: type[Status]) -> None:
+    for member in enum_cls:
+        shared = SHARED_STATUSES.get(member.name)
+        if shared is not None:
+            assert member.value == shared.value and member.success is shared.success
+            assert member.meaning == shared.meaning
+        else:
+            assert member.success is (member.name in enum_cls.__answers__)
+
+
+def test_every_status_enum_is_on_the_base() -> None:
+    """No status enum of the package is outside the shared vocabulary."""
+    stray = [
+        f"{obj.__module__}.{obj.__qualname__}"
+        for module in list(importlib.sys.modules.values())  # type: ignore[attr-defined]
+        if getattr(module, "__name__", "").startswith("contactmech.")
+        for obj in vars(module).values()
+        if isinstance(obj, type)
+        and issubclass(obj, enum.Enum)
+        and obj.__name__.endswith("Status")
+        and obj.__module__.startswith("contactmech")
+        and not issubclass(obj, Status)
+    ]
+    assert stray == []
+
+
+def test_a_shared_name_with_another_value_is_refused() -> None:
+    with pytest.raises(TypeError, match="shared status SOLVED"):
+
+        class Wrong(Status):
+            SOLVED = "ok"
+
+    with pytest.raises(TypeError, match="not own members"):
+
+        class Claims(Status):
+            FAILED = "failed"
+            __answers__ = frozenset({"FAILED"})
+
+
+def test_the_batch_core_is_per_problem() -> None:
+    p = np.array([[[1, 0.5], [-1, -0.5], [-0.5, -1], [0.5, 1]]] * 2, dtype=float)
+    n = np.array([[[-1, 0], [1, 0], [0, 1], [0, -1]]] * 2, dtype=float)
+    for batch in (force_closure_batch(p, n, 0.0), cm.grasp.ferrari_canny_batch(p, n, 0.5)):
+        assert isinstance(batch, BatchSolverResult) and isinstance(batch, SolverResult)
+        assert batch.success.shape == batch.status.shape == (2,)
+        assert batch.iterations.shape == batch.residual.shape == (2,)
+        assert isinstance(batch.message, str) and "2 " in batch.message
+        assert isinstance(batch.tolerance, float)
+
+
+def test_a_plan_that_found_nothing_is_not_success() -> None:
+    # frictionless two-finger grasps of a disk are never in force closure
+    plan = plan_grasps(disk_object(0.03), mu=0.0, samples=20, top=2)
+    assert plan.closed == 0 and plan.status is GraspPlanStatus.NOT_FOUND
+    assert plan.success is False and "0 of 20" in plan.message
 
 
 @pytest.mark.parametrize("name", sorted(SOLVERS))
@@ -181,18 +300,7 @@ def test_results_cannot_be_changed(name: str) -> None:
         r.success = not r.success  # type: ignore[misc]
 
 
-STATUS_ENUMS = [
-    LCPStatus,
-    ClosureStatus,
-    SolveStatus,
-    TrajectoryStatus,
-    PointMassStatus,
-    StepStatus,
-    BalanceStatus,
-]
-
-
-@pytest.mark.parametrize("enum_cls", STATUS_ENUMS, ids=lambda e: e.__name__)
+@pytest.mark.parametrize("enum_cls", STATUS_ENUMS, ids=lambda e: e.__qualname__)
 def test_every_status_says_whether_it_is_success(enum_cls: type[enum.Enum]) -> None:
     flags = {member: member.success for member in enum_cls}  # type: ignore[attr-defined]
     assert all(type(flag) is bool for flag in flags.values())

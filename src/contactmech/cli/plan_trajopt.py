@@ -20,7 +20,7 @@ from contactmech.errors import InputError
 from contactmech.files.trajopt_file import TrajoptPlan
 from contactmech.planning import (
     PointMassProblem,
-    PushProblem,
+    PushBoxProblem,
     TrajoptResult,
     contact_implicit_trajopt,
     replay_push,
@@ -122,7 +122,7 @@ def write_trajopt_animation(plan: TrajoptPlan, result: TrajoptResult, path: Path
 
     target = ensure_parent(path)
     p = plan.setup
-    if isinstance(p, PushProblem):
+    if isinstance(p, PushBoxProblem):
         animate_trajopt(result, target, p.box_size, p.finger_radius, fps=1.0 / p.h)
     else:
         animate_trajopt(result, target, fps=1.0 / p.h)
@@ -175,7 +175,7 @@ def run_trajopt_demo(out_dir: Path, files: tuple[str, ...] = DEMO_FILES) -> dict
         if result.success:
             entry["figure"] = write_trajopt_plot(plan, result, out_dir / f"{stem}.png").name
             entry["animation"] = write_trajopt_animation(plan, result, out_dir / f"{stem}.gif").name
-        if isinstance(plan.setup, PushProblem) and result.success:
+        if isinstance(plan.setup, PushBoxProblem) and result.success:
             _, traj = replay_push(plan.setup, result)
             entry["replay_error"] = float(np.abs(traj.poses[-1, 0] - result.poses[-1, 0]).max())
             entry["replay_final"] = traj.poses[-1, 0].tolist()

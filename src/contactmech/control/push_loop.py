@@ -21,7 +21,6 @@ left the pusher point on the face.
 
 from __future__ import annotations
 
-import enum
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -42,7 +41,7 @@ from contactmech.pushing.limit_surface import LimitSurface
 from contactmech.pushing.pusher_slider import PusherSlider
 from contactmech.pushing.support import SupportRegion
 from contactmech.pushing.trajectory import push_step
-from contactmech.result import NOT_APPLICABLE, SolverResult
+from contactmech.result import NOT_APPLICABLE, SolverResult, Status
 from contactmech.validation import finite_array, nonnegative_float
 
 __all__ = [
@@ -61,17 +60,12 @@ CONTROLLERS: dict[MPCMethod, type[FamilyOfModesMPC] | type[MixedIntegerMPC]] = {
 }
 
 
-class TrackingStatus(enum.Enum):
+class TrackingStatus(Status):
     """How a closed-loop run ended."""
 
     COMPLETED = "completed"
     SEPARATED = "separated"  # the pusher lost the slider
     FAILED = "failed"  # the plant's contact solve failed
-
-    @property
-    def success(self) -> bool:
-        """The run finished its duration."""
-        return self is TrackingStatus.COMPLETED
 
 
 @dataclass(frozen=True)

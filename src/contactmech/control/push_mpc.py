@@ -27,7 +27,6 @@ residuals of the chosen QP) before it is applied.
 
 from __future__ import annotations
 
-import enum
 import math
 import time
 from dataclasses import dataclass
@@ -39,7 +38,7 @@ from scipy import sparse
 from contactmech.control.push_reference import PushReference
 from contactmech.errors import InputError
 from contactmech.pushing.pusher_slider import PusherSlider, PusherSliderMode
-from contactmech.result import SolverResult, TextEnum
+from contactmech.result import SolverResult, Status, TextEnum
 from contactmech.validation import finite_array, finite_float, positive_float, positive_int
 
 __all__ = ["FamilyOfModesMPC", "MPCMethod", "MPCSettings", "MPCStatus", "MPCStep", "wrap_angle"]
@@ -66,16 +65,11 @@ class MPCMethod(TextEnum):
     MIQP = "miqp"
 
 
-class MPCStatus(enum.Enum):
+class MPCStatus(Status):
     """How a control step ended."""
 
     SOLVED = "solved"
     FALLBACK = "fallback"  # no QP solved: the nominal input was applied
-
-    @property
-    def success(self) -> bool:
-        """Only a solved, re-checked QP counts."""
-        return self is MPCStatus.SOLVED
 
 
 def wrap_angle(a: Any) -> Any:

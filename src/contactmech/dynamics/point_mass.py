@@ -26,7 +26,7 @@ from typing import Any
 import numpy as np
 
 from contactmech.errors import InputError
-from contactmech.result import NOT_APPLICABLE, ClosedForm, SolverResult
+from contactmech.result import NOT_APPLICABLE, ClosedForm, SolverResult, Status
 
 __all__ = ["REST_SPEED", "ContactMode", "PointMassResult", "PointMassStatus", "point_mass"]
 
@@ -42,15 +42,10 @@ class ContactMode(enum.Enum):
     SLIDING = "sliding"
 
 
-class PointMassStatus(enum.Enum):
+class PointMassStatus(Status):
     """How :func:`point_mass` ended: its case analysis always gives an answer."""
 
     SOLVED = "solved"
-
-    @property
-    def success(self) -> bool:
-        """Always True (bad input raises ``InputError`` instead)."""
-        return True
 
 
 @dataclass(frozen=True, kw_only=True)

@@ -59,7 +59,6 @@ post-stabilised), which adds neither energy nor penetration; the next step start
 
 from __future__ import annotations
 
-import enum
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 
@@ -76,7 +75,7 @@ from contactmech.dynamics.settings import (
     solve_lcp,
 )
 from contactmech.dynamics.stabilization import stabilize_positions
-from contactmech.result import NOT_APPLICABLE, SolverResult, TextEnum
+from contactmech.result import NOT_APPLICABLE, SolverResult, Status, TextEnum
 from contactmech.spatial import cross2, rot2
 from contactmech.tolerances import DEFAULT_TOLERANCES
 
@@ -143,18 +142,13 @@ class IslandSolution:
     basis: np.ndarray | None = None
 
 
-class StepStatus(enum.Enum):
+class StepStatus(Status):
     """How a time step (or a simulation, :class:`~contactmech.dynamics.Trajectory`) ended."""
 
     SOLVED = "solved"
     """Every island's LCP was solved and re-checked."""
     LCP_FAILED = "lcp_failed"
     """Some LCP failed; its island took the safe fallback (``messages`` say which)."""
-
-    @property
-    def success(self) -> bool:
-        """Only :attr:`SOLVED` counts as success."""
-        return self is StepStatus.SOLVED
 
 
 class StepMethod(TextEnum):

@@ -1,7 +1,7 @@
 """Plan files with ``problem: trajopt``: contact-implicit trajectory optimisation (issue 11 §3).
 
 A ``model`` names the problem; its other keys are the fields of the problem's dataclass
-(:class:`~contactmech.planning.PointMassProblem`, :class:`~contactmech.planning.PushProblem`),
+(:class:`~contactmech.planning.PointMassProblem`, :class:`~contactmech.planning.PushBoxProblem`),
 each optional with the dataclass's default (SI units):
 
 .. code-block:: yaml
@@ -46,7 +46,7 @@ from typing import Any, ClassVar
 from contactmech.errors import InputError
 from contactmech.files._schema import check_keys, get_float, get_int
 from contactmech.planning.complementarity import EPSILONS
-from contactmech.planning.trajopt_models import PointMassProblem, PushProblem
+from contactmech.planning.trajopt_models import PointMassProblem, PushBoxProblem
 
 __all__ = [
     "MODELS",
@@ -56,9 +56,9 @@ __all__ = [
 ]
 
 #: The models a trajopt plan may name, and their problem classes.
-MODELS: dict[str, type[PointMassProblem] | type[PushProblem]] = {
+MODELS: dict[str, type[PointMassProblem] | type[PushBoxProblem]] = {
     "point_mass": PointMassProblem,
-    "push_box": PushProblem,
+    "push_box": PushBoxProblem,
 }
 
 
@@ -68,7 +68,7 @@ class TrajoptPlan:
     ``epsilons``."""
 
     name: str
-    setup: PointMassProblem | PushProblem
+    setup: PointMassProblem | PushBoxProblem
     epsilons: tuple[float, ...]
     problem: ClassVar[str] = "trajopt"
 

@@ -36,7 +36,7 @@ from __future__ import annotations
 import sys
 import time
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 
@@ -52,6 +52,7 @@ from contactmech.grasp.closure import (
 )
 from contactmech.grasp.model import Grasp
 from contactmech.progress import Progress
+from contactmech.result import BatchSolverResult
 from contactmech.tolerances import DEFAULT_TOLERANCES, Tolerances
 from contactmech.validation import MAX_MAGNITUDE, finite_float, positive_int
 
@@ -88,7 +89,7 @@ _SHOW_AFTER = 1.0  # seconds before an automatic progress bar appears
 
 
 @dataclass(frozen=True, eq=False, kw_only=True)
-class BatchClosureResult:
+class BatchClosureResult(BatchSolverResult):
     """Verdicts of a batch of closure tests; every array has length ``B`` (read-only).
 
     Attributes
@@ -129,18 +130,12 @@ class BatchClosureResult:
     tolerance: float
     rank_tolerance: float
 
+    STATUSES: ClassVar[tuple[ClosureStatus, ...]] = BATCH_STATUSES
+    """The batch core of :mod:`contactmech.result` (``success`` per grasp is
+    ``ClosureStatus.success`` of its code; ``message`` the tally)."""
+
     def __len__(self) -> int:
         return int(self.closed.shape[0])
-
-    @property
-    def success(self) -> np.ndarray:
-        """``(B,)`` bool: the verdict was decided and re-checked (``ClosureStatus.success``).
-
-        The batch form of the core of :mod:`contactmech.result`: its ``status`` and
-        ``method`` are code arrays (:data:`BATCH_STATUSES`, :data:`BATCH_METHODS`).
-        """
-        ok = np.array([s.success for s in BATCH_STATUSES])
-        return ok[self.status.astype(np.intp)]
 
     def statuses(self) -> list[ClosureStatus]:
         """The status of every grasp as a :class:`ClosureStatus` (a list of ``B``)."""

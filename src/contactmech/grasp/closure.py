@@ -22,7 +22,6 @@ References: Murray, Li & Sastry (1994), §5.4; Prattichizzo & Trinkle (2016), §
 from __future__ import annotations
 
 import dataclasses
-import enum
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -41,14 +40,14 @@ from contactmech.grasp._programs import (
 )
 from contactmech.grasp.matrix import AnalysisMatrices, analysis_matrices, matrix_rank
 from contactmech.grasp.model import Grasp, cone_edges
-from contactmech.result import SolverResult, TextEnum
+from contactmech.result import SolverResult, Status, TextEnum
 from contactmech.tolerances import DEFAULT_TOLERANCES, Tolerances
 from contactmech.validation import finite_array
 
 __all__ = ["ClosureMethod", "ClosureResult", "ClosureStatus", "force_closure", "form_closure"]
 
 
-class ClosureStatus(enum.Enum):
+class ClosureStatus(Status):
     """How a closure test ended."""
 
     CLOSED = "closed"
@@ -57,10 +56,7 @@ class ClosureStatus(enum.Enum):
     STRUCTURAL_FORCE = "structural_internal_force"
     SOLVER_FAILED = "solver_failed"
 
-    @property
-    def success(self) -> bool:
-        """Every status but :attr:`SOLVER_FAILED` is a re-checked verdict (closed or not)."""
-        return self is not ClosureStatus.SOLVER_FAILED
+    __answers__ = frozenset({"CLOSED", "NO_INTERNAL_FORCE", "STRUCTURAL_FORCE"})
 
 
 class ClosureMethod(TextEnum):

@@ -49,7 +49,6 @@ grasp resists per unit of total normal force).
 from __future__ import annotations
 
 import dataclasses
-import enum
 import math
 from dataclasses import dataclass
 from typing import Any
@@ -63,7 +62,7 @@ from contactmech.friction import DEFAULT_EDGES
 from contactmech.grasp.closure import force_closure
 from contactmech.grasp.matrix import grasp_matrix, matrix_rank
 from contactmech.grasp.model import Grasp, cone_edges
-from contactmech.result import SolverResult, TextEnum
+from contactmech.result import SolverResult, Status, TextEnum
 from contactmech.tolerances import DEFAULT_TOLERANCES, Tolerances
 from contactmech.validation import finite_array, positive_float
 
@@ -91,7 +90,7 @@ EDGE_NORMALIZATIONS: tuple[str, ...] = ("normal", "force")
 _RECHECK = 1e-8  # relative mismatch of the support re-check that downgrades an answer
 
 
-class QualityStatus(enum.Enum):
+class QualityStatus(Status):
     """Why ``epsilon`` has its value; every member but ``HULL_FAILED`` is a trustworthy
     answer (``success``), a zero epsilon included."""
 
@@ -101,10 +100,7 @@ class QualityStatus(enum.Enum):
     FLAT = "flat_wrench_set"  # full span but the L1 hull is flat (misses the origin)
     HULL_FAILED = "hull_failed"  # Qhull's answer failed its re-check
 
-    @property
-    def success(self) -> bool:
-        """False only when the hull's answer failed its re-check."""
-        return self is not QualityStatus.HULL_FAILED
+    __answers__ = frozenset({"INSIDE", "ORIGIN_OUTSIDE", "FLAT"})
 
 
 class QualityMethod(TextEnum):

@@ -13,7 +13,7 @@ built for the whole chunk in one numpy pass. numba is imported on the first call
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 
@@ -28,6 +28,7 @@ from contactmech.grasp.quality import (
     _choice,
     _hull_answer,
 )
+from contactmech.result import NOT_APPLICABLE, BatchSolverResult
 from contactmech.tolerances import DEFAULT_TOLERANCES, Tolerances
 from contactmech.validation import positive_float
 
@@ -53,7 +54,7 @@ _BATCH_MODELS = (ContactModel.FRICTIONLESS, ContactModel.HARD, ContactModel.SOFT
 
 
 @dataclass(frozen=True, eq=False, kw_only=True)
-class BatchQualityResult:
+class BatchQualityResult(BatchSolverResult):
     """Ferrari-Canny epsilon of ``B`` grasps; arrays are read-only.
 
     ``epsilon`` ``(B,)``; ``status`` ``(B,)`` int8, ``BATCH_QUALITY_STATUSES[code]``;
@@ -74,11 +75,26 @@ class BatchQualityResult:
     def __len__(self) -> int:
         return int(self.epsilon.shape[0])
 
+    STATUSES: ClassVar[tuple[QualityStatus, ...]] = BATCH_QUALITY_STATUSES
+    """The batch core of :mod:`contactmech.result`: ``success`` per grasp is
+    ``QualityStatus.success`` of its code, ``message`` the tally; the closed form and Qhull
+    are not iterative (``iterations`` 0) and have no re-check or threshold of their own
+    (``residual``, ``tolerance`` NaN)."""
+
     @property
-    def success(self) -> np.ndarray:
-        """``(B,)`` bool: ``QualityStatus.success`` of each grasp's status code."""
-        ok = np.array([s.success for s in BATCH_QUALITY_STATUSES])
-        return ok[self.status.astype(np.intp)]
+    def iterations(self) -> np.ndarray:  # type: ignore[override]
+        """``(B,)`` zeros: no iterative solver ran."""
+        return np.zeros(len(self), dtype=np.int32)
+
+    @property
+    def residual(self) -> np.ndarray:  # type: ignore[override]
+        """``(B,)`` NaN: no re-check of its own."""
+        return np.full(len(self), NOT_APPLICABLE)
+
+    @property
+    def tolerance(self) -> float:
+        """NaN: no threshold of its own."""
+        return NOT_APPLICABLE
 
     def statuses(self) -> list[QualityStatus]:
         """The status of every grasp as a :class:`QualityStatus`."""

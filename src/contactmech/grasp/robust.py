@@ -40,9 +40,9 @@ True
 from __future__ import annotations
 
 import dataclasses
-import enum
 import math
 from dataclasses import dataclass
+from enum import Enum
 from typing import Any
 
 import numpy as np
@@ -52,7 +52,7 @@ from contactmech.contact import Contact
 from contactmech.errors import InputError
 from contactmech.grasp.model import Grasp
 from contactmech.grasp.synthesis import PAD_RADIUS, PAD_TORSION, GraspPlan, PlannedGrasp
-from contactmech.result import NOT_APPLICABLE, SolverResult, TextEnum
+from contactmech.result import NOT_APPLICABLE, SolverResult, Status, TextEnum
 from contactmech.tolerances import DEFAULT_TOLERANCES, Tolerances
 from contactmech.validation import finite_float, nonnegative_float, positive_int
 
@@ -88,16 +88,14 @@ DEFAULT_SIGMA_MU = 0.05
 _BATCH_MODELS = (ContactModel.HARD, ContactModel.FRICTIONLESS, ContactModel.SOFT)
 
 
-class RobustStatus(enum.Enum):
+class RobustStatus(Status):
     """How the sampling ended; every member but ``FAILED`` is a trustworthy answer."""
 
     SOLVED = "solved"  # every sample scored
     PARTIAL = "partial"  # some samples' solves failed: left out of the statistics
     FAILED = "failed"  # no sample could be scored
 
-    @property
-    def success(self) -> bool:
-        return self is not RobustStatus.FAILED
+    __answers__ = frozenset({"PARTIAL"})
 
 
 class RobustMethod(TextEnum):
@@ -408,14 +406,52 @@ def planned_grasp(plan: GraspPlan, planned: PlannedGrasp) -> Grasp:
     return Grasp(contacts, center=obj.centroid, name=f"{obj.name}#{planned.rank}")
 
 
-@dataclass(frozen=True)
-class RobustPlan:
+@dataclass(frozen=True, kw_only=True)
+class RobustPlan(SolverResult):
     """A plan re-ranked by the robust lower quantile: ``plan`` (ranks renumbered) and the
-    :class:`RobustQuality` of each of its grasps, in order."""
+    :class:`RobustQuality` of each of its grasps, in order.
+
+    The core of :mod:`contactmech.result`: the plan's status when it found no grasp, else
+    the worst of the grasps' robust statuses (``FAILED``, then ``PARTIAL``, then ``SOLVED``);
+    ``iterations`` the samples scored in all; ``method`` that of the scoring.
+    """
 
     plan: GraspPlan
     robust: tuple[RobustQuality, ...]
     pool: int
+
+    @property
+    def status(self) -> Status:
+        """See the class docstring."""
+        if not self.plan.success or not self.robust:
+            return self.plan.status
+        order = (RobustStatus.FAILED, RobustStatus.PARTIAL, RobustStatus.SOLVED)
+        return min((r.status for r in self.robust), key=order.index)
+
+    @property
+    def message(self) -> str:
+        """The plan's counts and the robust scoring."""
+        return f"{self.plan.message}; {len(self.robust)} re-ranked of {self.pool}"
+
+    @property
+    def iterations(self) -> int:
+        """Samples scored over every grasp."""
+        return sum(r.iterations for r in self.robust)
+
+    @property
+    def residual(self) -> float:
+        """No re-check of its own (NaN)."""
+        return NOT_APPLICABLE
+
+    @property
+    def tolerance(self) -> float:
+        """The plan's force-closure threshold."""
+        return self.plan.tolerance
+
+    @property
+    def method(self) -> Enum:
+        """The scoring method of the grasps (the plan's when none was scored)."""
+        return self.robust[0].method if self.robust else self.plan.method
 
     def to_dict(self) -> dict[str, Any]:
         """``plan.to_dict()`` with ``"robust": {"mean", "quantile", "q", "samples", ...}``
@@ -461,5 +497,7 @@ def rank_robust(plan: GraspPlan, top: int, **settings: Any) -> RobustPlan:
     kept = scored[:top]
     grasps = tuple(dataclasses.replace(g, rank=r + 1) for r, (_, _, g) in enumerate(kept))
     return RobustPlan(
-        dataclasses.replace(plan, grasps=grasps), tuple(r for r, _, _ in kept), len(scored)
+        plan=dataclasses.replace(plan, grasps=grasps),
+        robust=tuple(r for r, _, _ in kept),
+        pool=len(scored),
     )

@@ -44,6 +44,7 @@ from contactmech.grasp.mesh import MeshSolid
 from contactmech.grasp.objects import GraspObject
 from contactmech.grasp.quality_batch import ferrari_canny_batch
 from contactmech.grasp.solids import Solid
+from contactmech.result import NOT_APPLICABLE, SolverResult, Status, TextEnum
 from contactmech.tolerances import DEFAULT_TOLERANCES, Tolerances
 from contactmech.validation import nonnegative_float, positive_float, positive_int
 
@@ -53,6 +54,8 @@ __all__ = [
     "PAD_RADIUS",
     "PAD_TORSION",
     "GraspPlan",
+    "GraspPlanMethod",
+    "GraspPlanStatus",
     "PlannedGrasp",
     "antipodal_mask",
     "cone_directions",
@@ -277,9 +280,29 @@ class PlannedGrasp:
         }
 
 
-@dataclass(frozen=True)
-class GraspPlan:
-    """The outcome of :func:`plan_grasps`: the best grasps, best first, and the counts."""
+class GraspPlanStatus(Status):
+    """How grasp synthesis ended: ``SOLVED`` when some sampled grasp is in force closure
+    (the verdicts re-checked by :func:`~contactmech.grasp.force_closure_batch`), ``NOT_FOUND``
+    when none is (no grasp to return: not a success, :mod:`contactmech.result`)."""
+
+    SOLVED = "solved"
+    NOT_FOUND = "not_found"
+
+
+class GraspPlanMethod(TextEnum):
+    """How the grasps were found: uniform sampling of the surface, ranked by the metric."""
+
+    SAMPLING = "sampling"
+
+
+@dataclass(frozen=True, kw_only=True)
+class GraspPlan(SolverResult):
+    """The outcome of :func:`plan_grasps`: the best grasps, best first, and the counts.
+
+    The core of :mod:`contactmech.result`: ``status`` (:class:`GraspPlanStatus`),
+    ``iterations`` the grasps sampled, ``tolerance`` the force-closure threshold; no
+    residual of its own (NaN).
+    """
 
     object: GraspObject | Solid | MeshSolid
     gripper: str
@@ -289,6 +312,24 @@ class GraspPlan:
     sampled: int
     candidates: int
     closed: int
+    tolerance: float = NOT_APPLICABLE
+    residual: float = NOT_APPLICABLE
+    method: GraspPlanMethod = GraspPlanMethod.SAMPLING
+
+    @property
+    def status(self) -> GraspPlanStatus:
+        """``SOLVED`` when some sampled grasp is in force closure, else ``NOT_FOUND``."""
+        return GraspPlanStatus.SOLVED if self.closed > 0 else GraspPlanStatus.NOT_FOUND
+
+    @property
+    def iterations(self) -> int:
+        """The grasps sampled."""
+        return self.sampled
+
+    @property
+    def message(self) -> str:
+        """The counts in words."""
+        return f"{self.closed} of {self.sampled} sampled grasps in force closure"
 
     def to_dict(self) -> dict[str, Any]:
         return {
@@ -363,4 +404,5 @@ def plan_grasps(
         sampled=int(samples),
         candidates=int(points.shape[0]),
         closed=int(closed.size),
+        tolerance=DEFAULT_TOLERANCES.closure,
     )

@@ -14,12 +14,11 @@ integer code; :data:`STATUS_OF_CODE` turns a code into the :class:`LCPStatus` se
 from __future__ import annotations
 
 from dataclasses import dataclass
-from enum import Enum
 from typing import Any
 
 import numpy as np
 
-from contactmech.result import SolverResult, TextEnum
+from contactmech.result import SolverResult, Status, TextEnum
 
 __all__ = [
     "CODE_DIVERGED",
@@ -36,7 +35,7 @@ __all__ = [
 ]
 
 
-class LCPStatus(Enum):
+class LCPStatus(Status):
     """How an LCP solve ended."""
 
     SOLVED = "solved"
@@ -53,11 +52,6 @@ class LCPStatus(Enum):
     """The method does not apply to this matrix (e.g. PGS with a diagonal entry <= 0)."""
     DIVERGED = "diverged"
     """The iterates grew without bound (PGS on a matrix it does not suit)."""
-
-    @property
-    def success(self) -> bool:
-        """Only :attr:`SOLVED` counts as success (the certificate passed)."""
-        return self is LCPStatus.SOLVED
 
 
 class LCPAlgorithm(TextEnum):

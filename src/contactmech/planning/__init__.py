@@ -36,13 +36,14 @@ from contactmech.planning.pivot_model import (
 from contactmech.planning.push_plan import PlanMethod, PushPlan, PushPlanStatus, plan_push
 from contactmech.planning.trajopt import (
     PointMassProblem,
-    PushProblem,
+    PushBoxProblem,
     TrajoptResult,
     TrajoptStatus,
     contact_implicit_trajopt,
     trajopt_point_mass,
     trajopt_push_box,
 )
+from contactmech.planning.trajopt_models import PushProblem as PushProblem  # old name, kept
 from contactmech.planning.trajopt_replay import push_replay_scene, replay_push
 
 __all__ = [
@@ -59,9 +60,9 @@ __all__ = [
     "PlanMethod",
     "PointMassProblem",
     "PolygonObstacle",
+    "PushBoxProblem",
     "PushPlan",
     "PushPlanStatus",
-    "PushProblem",
     "TrajoptResult",
     "TrajoptStatus",
     "contact_implicit_trajopt",

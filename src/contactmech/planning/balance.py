@@ -26,7 +26,6 @@ status other than :attr:`BalanceStatus.SOLVED` means the solver or the re-check 
 
 from __future__ import annotations
 
-import enum
 import time
 from dataclasses import dataclass
 from typing import Any
@@ -39,7 +38,7 @@ from contactmech.cone_models import ConicBlock, cone_model
 from contactmech.errors import InputError
 from contactmech.grasp.matrix import grasp_matrix
 from contactmech.grasp.model import Grasp
-from contactmech.result import SolverResult, TextEnum
+from contactmech.result import SolverResult, Status, TextEnum
 from contactmech.validation import finite_array, weight_matrix
 
 __all__ = ["BalanceMethod", "BalanceResult", "BalanceStatus", "static_balance"]
@@ -52,17 +51,12 @@ TOLERANCE = 1e-7
 TINY_COEFFICIENT = 1e-10
 
 
-class BalanceStatus(enum.Enum):
+class BalanceStatus(Status):
     """How a static-balance solve ended."""
 
     SOLVED = "solved"
     INACCURATE = "inaccurate"
     FAILED = "failed"
-
-    @property
-    def success(self) -> bool:
-        """Only ``SOLVED`` answers passed the re-check."""
-        return self is BalanceStatus.SOLVED
 
 
 class BalanceMethod(TextEnum):

@@ -31,12 +31,15 @@ from typing import Any
 import numpy as np
 
 from contactmech.errors import MissingExtraError
+from contactmech.result import NOT_APPLICABLE, SolverResult, Status, TextEnum
 
 __all__ = [
     "EPSILONS",
     "RETRY_OPTIONS",
     "ComplementarityNLP",
     "ContinuationResult",
+    "ContinuationStatus",
+    "TrajoptMethod",
     "require_casadi",
     "solve_continuation",
 ]
@@ -178,24 +181,48 @@ class ComplementarityNLP:
         return ca.nlpsol("trajopt", "ipopt", nlp, opts)
 
 
-@dataclass(frozen=True)
-class ContinuationResult:
+class ContinuationStatus(Status):
+    """How the continuation's last IPOPT solve ended (IPOPT's own convergence test; the
+    planners re-check the answer against the physics themselves)."""
+
+    SOLVED = "solved"
+    INFEASIBLE = "infeasible"
+    FAILED = "failed"
+
+
+class TrajoptMethod(TextEnum):
+    """What produced the answer: IPOPT through CasADi, one solve per ``eps``."""
+
+    IPOPT = "casadi_ipopt"
+
+
+@dataclass(frozen=True, kw_only=True)
+class ContinuationResult(SolverResult):
     """The last solve of :func:`solve_continuation`.
 
-    ``x`` the decision vector; ``objective``; ``success`` and ``return_status`` of IPOPT's
+    ``x`` the decision vector; ``objective``; ``status`` and ``return_status`` of IPOPT's
     last solve; ``iterations`` summed over the solves; ``epsilons`` solved; ``retries`` the
     solves repeated with :data:`RETRY_OPTIONS`; ``solve_time`` (s, wall clock of the IPOPT
-    calls, building the program excluded).
+    calls, building the program excluded). No residual or tolerance of its own (NaN): the
+    planners re-check the answer (:mod:`contactmech.result`).
     """
 
     x: np.ndarray
     objective: float
-    success: bool
+    status: ContinuationStatus
     return_status: str
     iterations: int
     epsilons: tuple[float, ...]
     solve_time: float
     retries: int = 0
+    residual: float = NOT_APPLICABLE
+    tolerance: float = NOT_APPLICABLE
+    method: TrajoptMethod = TrajoptMethod.IPOPT
+
+    @property
+    def message(self) -> str:
+        """IPOPT's return status of the last solve."""
+        return f"IPOPT: {self.return_status}"
 
 
 def solve_continuation(
@@ -241,10 +268,16 @@ def solve_continuation(
     elapsed = time.perf_counter() - start
     if not success and lam_x is None:
         x = np.asarray(sol["x"], dtype=float).ravel()
+    if success:
+        outcome = ContinuationStatus.SOLVED
+    elif "Infeasible" in status:
+        outcome = ContinuationStatus.INFEASIBLE
+    else:
+        outcome = ContinuationStatus.FAILED
     return ContinuationResult(
         x=x,
         objective=objective,
-        success=success,
+        status=outcome,
         return_status=status,
         iterations=total_iterations,
         epsilons=tuple(done),

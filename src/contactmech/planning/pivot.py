@@ -39,7 +39,6 @@ Variant ``finger``: ``w = 0`` and a finger contact at a body point on a face wit
 
 from __future__ import annotations
 
-import enum
 import time
 from dataclasses import dataclass
 from typing import Any
@@ -54,7 +53,7 @@ from contactmech.planning.pivot_model import (
     contact_maps,
     pivot_setup,
 )
-from contactmech.result import SolverResult, TextEnum
+from contactmech.result import SolverResult, Status, TextEnum
 
 __all__ = ["PivotMethod", "PivotResult", "PivotStatus", "plan_pivot", "solve_pivot"]
 
@@ -64,18 +63,13 @@ __all__ = ["PivotMethod", "PivotResult", "PivotStatus", "plan_pivot", "solve_piv
 TOLERANCE = 1e-7
 
 
-class PivotStatus(enum.Enum):
+class PivotStatus(Status):
     """How a pivot plan ended."""
 
     SOLVED = "solved"
     INFEASIBLE = "infeasible"
     INACCURATE = "inaccurate"
     FAILED = "failed"
-
-    @property
-    def success(self) -> bool:
-        """Only ``SOLVED`` plans passed the re-check."""
-        return self is PivotStatus.SOLVED
 
 
 class PivotMethod(TextEnum):

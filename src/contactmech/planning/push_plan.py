@@ -68,7 +68,7 @@ from contactmech.planning.push_search import Sweeper, search, shortcut
 from contactmech.pushing.limit_surface import LimitSurfaceModel
 from contactmech.pushing.report import PushSetup
 from contactmech.pushing.trajectory import PusherFrame, simulate_push
-from contactmech.result import SolverResult, TextEnum
+from contactmech.result import SolverResult, TextEnum, TextStatus
 from contactmech.validation import positive_float, positive_int, vector
 
 __all__ = ["PlanMethod", "PushPlan", "PushPlanStatus", "plan_push"]
@@ -80,7 +80,7 @@ DEFAULT_SPEED = 0.05
 MAX_SAMPLES = 100_000
 
 
-class PushPlanStatus(TextEnum):
+class PushPlanStatus(TextStatus):
     """How planning ended; only ``SOLVED`` is a plan that replays to the goal."""
 
     SOLVED = "solved"
@@ -88,11 +88,6 @@ class PushPlanStatus(TextEnum):
     GOAL_IN_COLLISION = "goal_in_collision"
     NOT_FOUND = "not_found"
     REPLAY_MISSED = "replay_missed"
-
-    @property
-    def success(self) -> bool:
-        """True for ``SOLVED``."""
-        return self is PushPlanStatus.SOLVED
 
 
 class PlanMethod(TextEnum):

@@ -43,8 +43,8 @@ from contactmech.tolerances import DEFAULT_TOLERANCES, Tolerances
 
 __all__ = [
     "FACE_NAMES",
-    "Face",
     "Primitive",
+    "PrimitiveFace",
     "push_primitives",
     "slider_faces",
 ]
@@ -57,9 +57,11 @@ _FACE_COS = math.cos(math.radians(45.0)) - 1e-12
 
 
 @dataclass(frozen=True)
-class Face:
-    """One named face: ``midpoint``, inward ``normal`` and ``tangent`` ``(2,)`` (slider frame)
-    and ``half_length`` (m)."""
+class PrimitiveFace:
+    """One named face the planner's primitives push on: ``midpoint``, inward ``normal`` and
+    ``tangent`` ``(2,)`` (slider frame) and ``half_length`` (m). (The pusher-slider model's
+    face, with ends relative to the centre of friction, is
+    :class:`contactmech.pushing.pusher_slider.Face`.)"""
 
     name: str
     midpoint: np.ndarray
@@ -86,7 +88,7 @@ class Primitive:
     centre of rotation ``(−u_y/ω, u_x/ω)`` (slider frame; None for a translation).
     """
 
-    face: Face
+    face: PrimitiveFace
     kind: str
     offset: float
     point: np.ndarray
@@ -105,7 +107,7 @@ class Primitive:
         return f"{self.face.name}:{self.kind}"
 
 
-def slider_faces(shape: SupportRegion) -> dict[str, Face]:
+def slider_faces(shape: SupportRegion) -> dict[str, PrimitiveFace]:
     """The named faces of a polygonal outline (module docstring), by name.
 
     >>> from contactmech.pushing import box_support
@@ -128,7 +130,7 @@ def slider_faces(shape: SupportRegion) -> dict[str, Face]:
         if score[k] < _FACE_COS:
             continue
         normal = -outward[k] + 0.0
-        faces[name] = Face(
+        faces[name] = PrimitiveFace(
             name=name,
             midpoint=verts[k] + 0.5 * edges[k],
             normal=normal,
@@ -146,7 +148,7 @@ def _origin_twist(twist_cof: np.ndarray, center: np.ndarray) -> np.ndarray:
 
 def _primitive(
     ls: LimitSurface,
-    face: Face,
+    face: PrimitiveFace,
     kind: str,
     offset: float,
     mu: float,
@@ -184,7 +186,7 @@ def _primitive(
 
 def push_primitives(
     ls: LimitSurface,
-    faces: dict[str, Face],
+    faces: dict[str, PrimitiveFace],
     mu: float,
     speed: float,
     turn_fraction: float = 0.8,

@@ -9,7 +9,7 @@ contact makes and breaks and when it sticks or slides. The transcriptions are in
 :mod:`contactmech.planning.trajopt_models`.
 
 :func:`contact_implicit_trajopt` solves a problem (:class:`PointMassProblem` or
-:class:`PushProblem`); :func:`trajopt_point_mass` and :func:`trajopt_push_box` build and
+:class:`PushBoxProblem`); :func:`trajopt_point_mass` and :func:`trajopt_push_box` build and
 solve one from keyword arguments. After solving, the answer is re-checked in numpy: the
 dynamics residual (largest violation of the discrete equations of motion, N s and m) and the
 complementarity (largest ``max(-a, -b, a b)`` over every pair) must both be below
@@ -35,7 +35,6 @@ numbers (``mu = 0.3``, ``Δx = 1 m``, ``T = 2 s``) are of the second kind: ``τ*
 
 from __future__ import annotations
 
-import enum
 import itertools
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
@@ -47,15 +46,17 @@ from contactmech.errors import InputError
 from contactmech.planning.complementarity import (
     EPSILONS,
     ComplementarityNLP,
+    ContinuationResult,
+    TrajoptMethod,
     solve_continuation,
 )
-from contactmech.planning.trajopt_models import PointMassProblem, PushProblem
-from contactmech.result import SolverResult, TextEnum
+from contactmech.planning.trajopt_models import PointMassProblem, PushBoxProblem
+from contactmech.result import SolverResult, Status
 
 __all__ = [
     "TOLERANCE",
     "PointMassProblem",
-    "PushProblem",
+    "PushBoxProblem",
     "TrajoptMethod",
     "TrajoptProblem",
     "TrajoptResult",
@@ -72,10 +73,10 @@ TOLERANCE = 1e-6
 #: problem's weight ``m g`` (the relaxation leaves forces of order ``eps / gap`` elsewhere).
 ACTIVE_FRACTION = 1e-4
 
-TrajoptProblem = PointMassProblem | PushProblem
+TrajoptProblem = PointMassProblem | PushBoxProblem
 
 
-class TrajoptStatus(enum.Enum):
+class TrajoptStatus(Status):
     """How a trajectory optimisation ended."""
 
     SOLVED = "solved"
@@ -86,17 +87,6 @@ class TrajoptStatus(enum.Enum):
     """IPOPT found the program (locally) infeasible."""
     FAILED = "failed"
     """IPOPT stopped without converging (iteration limit, numerical trouble)."""
-
-    @property
-    def success(self) -> bool:
-        """Only ``SOLVED`` answers passed the re-check."""
-        return self is TrajoptStatus.SOLVED
-
-
-class TrajoptMethod(TextEnum):
-    """What produced the answer."""
-
-    IPOPT = "casadi_ipopt"
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -174,11 +164,9 @@ class TrajoptResult(SolverResult):
         return int(np.abs(np.diff(s)).sum())
 
 
-def _status(success: bool, return_status: str, residual: float) -> tuple[TrajoptStatus, str]:
-    if not success:
-        if "Infeasible" in return_status:
-            return TrajoptStatus.INFEASIBLE, f"IPOPT: {return_status}"
-        return TrajoptStatus.FAILED, f"IPOPT: {return_status}"
+def _status(run: ContinuationResult, residual: float) -> tuple[TrajoptStatus, str]:
+    if not run.success:
+        return TrajoptStatus[run.status.name], run.message
     if not residual <= TOLERANCE:
         return (
             TrajoptStatus.INACCURATE,
@@ -194,11 +182,11 @@ def contact_implicit_trajopt(
 
     ``epsilons``: the relaxation schedule ``a b <= eps``, decreasing, each ``> 0``.
     """
-    if not isinstance(problem, PointMassProblem | PushProblem):
+    if not isinstance(problem, PointMassProblem | PushBoxProblem):
         raise InputError(
             "problem",
             type(problem).__name__,
-            "must be a PointMassProblem or PushProblem",
+            "must be a PointMassProblem or PushBoxProblem",
             "contact_implicit_trajopt",
         )
     eps = _schedule(epsilons)
@@ -207,7 +195,7 @@ def contact_implicit_trajopt(
     run = solve_continuation(nlp, eps)
     sol = problem.solution(nlp.split(run.x))
     residual = max(sol.dynamics_residual, sol.complementarity)
-    status, message = _status(run.success, run.return_status, residual)
+    status, message = _status(run, residual)
     if run.retries:
         message += f" ({run.retries} solve(s) repeated from the multipliers of the last)"
     n = problem.knots
@@ -263,12 +251,12 @@ def trajopt_point_mass(**kwargs: Any) -> TrajoptResult:
 
 
 def trajopt_push_box(**kwargs: Any) -> TrajoptResult:
-    """Problem (b), :class:`PushProblem` ``(**kwargs)``, solved."""
-    return contact_implicit_trajopt(PushProblem(**kwargs))
+    """Problem (b), :class:`PushBoxProblem` ``(**kwargs)``, solved."""
+    return contact_implicit_trajopt(PushBoxProblem(**kwargs))
 
 
 #: The problems by name (plan files' ``model`` key).
 MODELS: dict[str, Callable[..., TrajoptProblem]] = {
     PointMassProblem.name: PointMassProblem,
-    PushProblem.name: PushProblem,
+    PushBoxProblem.name: PushBoxProblem,
 }

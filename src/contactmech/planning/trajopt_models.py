@@ -24,7 +24,7 @@ build the CasADi constraints and, on the numpy answer, the re-check
 
 :class:`PointMassProblem` (a): the point mass of notes §2.4.1 pushed by a horizontal force
 ``u`` from rest at ``start`` to rest at ``goal``, minimising ``h sum u_k^2`` (``∫ u² dt``).
-:class:`PushProblem` (b): a point finger, a circle of radius ``r`` at the box's mid-height
+:class:`PushBoxProblem` (b): a point finger, a circle of radius ``r`` at the box's mid-height
 whose horizontal velocity is the input, pushes a square box resting on the table; it starts
 ``start_gap`` from the box's left face and must end at least ``release_gap`` away from it,
 the box at rest at ``goal``; cost ``h sum u_k^2``. The finger-box contact is frictionless
@@ -49,7 +49,7 @@ from contactmech.validation import finite_float, nonnegative_float, positive_flo
 __all__ = [
     "MAX_KNOTS",
     "PointMassProblem",
-    "PushProblem",
+    "PushBoxProblem",
     "TrajoptSolution",
     "complementarity_violation",
     "ground_dynamics",
@@ -283,7 +283,7 @@ def _residual(res: list[np.ndarray]) -> float:
 
 
 @dataclass(frozen=True)
-class PushProblem:
+class PushBoxProblem:
     """Problem (b): a point finger (velocity input) pushes a box to ``goal`` and lets go.
 
     ``box_size`` a (m, square side), ``box_mass`` (kg), ``mu`` box-table, ``finger_radius``
@@ -430,3 +430,8 @@ class PushProblem:
             dynamics_residual=_residual(res),
             complementarity=complementarity_violation(pairs),
         )
+
+
+#: The old name of :class:`PushBoxProblem`, kept for code that imports it (README before 0.1);
+#: the top-level ``contactmech.PushProblem`` is a push *file* (:mod:`contactmech.files.push_file`).
+PushProblem = PushBoxProblem

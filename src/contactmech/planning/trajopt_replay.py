@@ -1,6 +1,6 @@
 """Replaying a planned push in part 2's time-stepping simulator (issue 11 §3).
 
-:func:`push_replay_scene` turns the plan of :class:`~contactmech.planning.PushProblem` into a
+:func:`push_replay_scene` turns the plan of :class:`~contactmech.planning.PushBoxProblem` into a
 :class:`~contactmech.dynamics.Scene`: the box (its size, mass and ``mu``) at rest on a static
 floor with the same ``mu`` (so the pair sees exactly ``mu``), the finger a frictionless
 kinematic circle (:mod:`contactmech.dynamics.kinematic`) whose path is the planned finger
@@ -23,18 +23,18 @@ import numpy as np
 from contactmech.dynamics.bodies import Body, Shape, StaticGeometry
 from contactmech.dynamics.simulate import Scene, Trajectory, simulate
 from contactmech.errors import InputError
-from contactmech.planning.trajopt import PushProblem, TrajoptResult
+from contactmech.planning.trajopt import PushBoxProblem, TrajoptResult
 from contactmech.validation import positive_float
 
 __all__ = ["push_replay_scene", "replay_push"]
 
 
 def push_replay_scene(
-    problem: PushProblem, result: TrajoptResult, timestep: float | None = None
+    problem: PushBoxProblem, result: TrajoptResult, timestep: float | None = None
 ) -> Scene:
     """The scene that replays ``result`` (a solved ``problem``); ``timestep`` defaults to
     the plan's interval ``h``."""
-    if result.problem != PushProblem.name:
+    if result.problem != PushBoxProblem.name:
         raise InputError("result", result.problem, "must be a push_box plan", "replay")
     if not result.success:
         raise InputError("result", result.status.value, "has no solved plan to replay", "replay")
@@ -62,7 +62,7 @@ def push_replay_scene(
 
 
 def replay_push(
-    problem: PushProblem, result: TrajoptResult, timestep: float | None = None
+    problem: PushBoxProblem, result: TrajoptResult, timestep: float | None = None
 ) -> tuple[Scene, Trajectory]:
     """Simulate :func:`push_replay_scene`; returns the scene and its trajectory (bodies
     ``box``, ``finger``)."""

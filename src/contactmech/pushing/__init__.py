@@ -40,7 +40,9 @@ from contactmech.pushing.limit_surface import (
     twist_from_wrench,
 )
 from contactmech.pushing.motion_cone import (
-    ContactMode,
+    ContactMode as ContactMode,  # old name of PushMode, kept (motion_cone)
+)
+from contactmech.pushing.motion_cone import (
     ForcePushResult,
     MotionCone,
     PushMode,
@@ -78,7 +80,6 @@ from contactmech.pushing.trajectory import (
 
 __all__ = [
     "GRAVITY",
-    "ContactMode",
     "ForcePushResult",
     "LimitSurface",
     "LimitSurfaceDistance",

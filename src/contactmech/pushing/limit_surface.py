@@ -62,7 +62,7 @@ from contactmech.pushing.support import (  # box_support: used by the doctests
     SupportRegion,
     box_support,  # noqa: F401
 )
-from contactmech.result import SolverResult
+from contactmech.result import SolverResult, Status
 from contactmech.spatial import cross2
 from contactmech.tolerances import DEFAULT_TOLERANCES, Tolerances
 from contactmech.validation import positive_float, vector
@@ -104,17 +104,12 @@ class LimitSurfaceModel(enum.Enum):
     EXACT = "exact"
 
 
-class SolveStatus(enum.Enum):
+class SolveStatus(Status):
     """Outcome of a numerical solve."""
 
     SOLVED = "solved"
     NOT_CONVERGED = "not_converged"
     DEGENERATE = "degenerate"
-
-    @property
-    def success(self) -> bool:
-        """Only :attr:`SOLVED` counts as success (the answer re-checked)."""
-        return self is SolveStatus.SOLVED
 
 
 # -------------------------------------------------------------------- the surface

@@ -58,7 +58,6 @@ from contactmech.tolerances import DEFAULT_TOLERANCES, Tolerances
 from contactmech.validation import nonnegative_float, vector
 
 __all__ = [
-    "ContactMode",
     "ForcePushResult",
     "MotionCone",
     "PushMode",
@@ -88,7 +87,9 @@ class PushMode(enum.Enum):
     SEPARATING = "separating"
 
 
-#: The old name of :class:`PushMode` (the point mass has its own ``ContactMode``).
+#: The old name of :class:`PushMode`, kept for code that imports it from here; not in
+#: ``__all__``, so that ``ContactMode`` is one thing: the point mass's
+#: (:class:`contactmech.dynamics.ContactMode`).
 ContactMode = PushMode
 
 

@@ -55,7 +55,7 @@ from contactmech.pushing.support import (
     boundary_projection,
     polygon_projection_compiled,
 )
-from contactmech.result import NOT_APPLICABLE, SolverResult
+from contactmech.result import NOT_APPLICABLE, SolverResult, Status
 from contactmech.spatial import perp, rot2
 from contactmech.tolerances import DEFAULT_TOLERANCES, Tolerances
 from contactmech.validation import finite_array, nonnegative_float, positive_float, vector
@@ -83,17 +83,14 @@ class PusherFrame(enum.Enum):
     SLIDER = "slider"
 
 
-class TrajectoryStatus(enum.Enum):
+class TrajectoryStatus(Status):
     """How a simulation ended."""
 
     COMPLETED = "completed"
     SEPARATED = "separated"
     FAILED = "failed"
 
-    @property
-    def success(self) -> bool:
-        """Completed, or ended early because contact ended (a correct outcome); not failed."""
-        return self is not TrajectoryStatus.FAILED
+    __answers__ = frozenset({"SEPARATED"})
 
 
 @dataclass(frozen=True, kw_only=True)
