@@ -17,28 +17,25 @@ stable-baselines3's convention).
 
 from __future__ import annotations
 
-import enum
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
-from contactmech.result import NOT_APPLICABLE, SolverResult, TextEnum
+from contactmech.result import NOT_APPLICABLE, SolverResult, Status, TextEnum
 from contactmech.validation import positive_int
 
 __all__ = ["Evaluation", "EvaluationStatus", "RandomPolicy", "evaluate", "rollout"]
 
 
-class EvaluationStatus(enum.Enum):
-    """How an evaluation ended (every episode ran: the policy's failures are in the rates)."""
+class EvaluationStatus(Status):
+    """How an evaluation ended (every episode ran: the policy's failures are in the rates).
+
+    ``COMPLETED`` (shared, success): every episode ran to its end.
+    """
 
     COMPLETED = "completed"
-
-    @property
-    def success(self) -> bool:
-        """Every episode ran to its end."""
-        return self is EvaluationStatus.COMPLETED
 
 
 class EvaluationMethod(TextEnum):

@@ -10,27 +10,23 @@ produced the result.
 
 from __future__ import annotations
 
-import enum
+from contactmech.result import Status
 
 __all__ = ["EstimateStatus"]
 
 
-class EstimateStatus(enum.Enum):
+class EstimateStatus(Status):
     """How an estimate ended; only :attr:`SOLVED` counts as success.
 
     ``SOLVED``: the estimate was produced and its re-check passed. ``INCONSISTENT``: an
     estimate was produced but the data do not fit the model within the tolerance (the
     residual says by how much). ``DEGENERATE``: the data cannot decide (no force, too few
     samples, a rank-deficient design). ``NOT_CONVERGED``: an iterative or conic solver
-    stopped without an answer.
+    stopped without an answer. ``SOLVED`` and ``DEGENERATE`` are the shared members
+    (:data:`contactmech.result.SHARED_STATUSES`); the own members are not success.
     """
 
     SOLVED = "solved"
     INCONSISTENT = "inconsistent"
     DEGENERATE = "degenerate"
     NOT_CONVERGED = "not_converged"
-
-    @property
-    def success(self) -> bool:
-        """Only :attr:`SOLVED` is a trustworthy answer."""
-        return self is EstimateStatus.SOLVED
