@@ -21,6 +21,7 @@ from contactmech.files.push_mpc_file import load_push_mpc, parse_push_mpc, run_p
 
 EXAMPLES = importlib.resources.files("contactmech") / "examples"
 JSON_KEYS = {"times", "states", "reference", "inputs", "modes", "solve_time", "tracking"}
+STATUS_KEYS = {"status", "success", "message"}
 
 
 def _doc(name: str = "push_mpc_line.yaml") -> dict:
@@ -66,13 +67,19 @@ def test_json_fields_plot_and_animation(run_cli, tmp_path):
     )
     assert status == 0, err
     data = json.loads(out)
-    assert set(data) == JSON_KEYS
+    assert set(data) == JSON_KEYS | STATUS_KEYS
     assert len(data["times"]) == 21 and data["times"][-1] == pytest.approx(0.6)
     assert np.shape(data["states"]) == np.shape(data["reference"]) == (21, 4)
     assert np.shape(data["inputs"]) == (20, 2) and len(data["modes"]) == 20
     assert set(data["modes"]) <= {"sticking", "sliding_up", "sliding_down"}
     assert set(data["solve_time"]) == {"median", "max"}
-    assert set(data["tracking"]) == {"rms_position", "final_position_error", "final_angle_error"}
+    assert set(data["tracking"]) == {
+        "rms_position",
+        "final_position_error",
+        "final_angle_error",
+        "position_tolerance",
+        "angle_tolerance",
+    }
     assert data["states"][0][2] == pytest.approx(0.2618)  # the initial offset
     assert (tmp_path / "f.png").stat().st_size > 10_000
     assert (tmp_path / "a.gif").read_bytes()[:6] == b"GIF89a"
@@ -141,3 +148,48 @@ def test_circle_slider_is_refused(run_cli, tmp_path):
     doc["slider"]["shape"] = {"type": "circle", "radius": 0.05}
     status, _, err = run_cli("push-mpc", _write(tmp_path, doc))
     assert status == 2 and "face" in err and "polygonal" in err
+
+
+def test_a_lost_run_says_so_and_fails_under_strict(run_cli, tmp_path):
+    """The slider 1 m and 3 rad off the line: exit 0 with the status, exit 1 with --strict."""
+    doc = _doc()
+    doc.update(duration=0.3, initial_offset=[1.0, 1.0, 3.0, 0.0], plant="ellipsoid")
+    path = _write(tmp_path, doc)
+    status, out, _ = run_cli("push-mpc", path)
+    assert status == 0 and "lost: ran for 0.3 s but lost the reference" in out
+    status, out, _ = run_cli("push-mpc", path, "--json", "--strict")
+    assert status == 1
+    data = json.loads(out)
+    assert (data["status"], data["success"]) == ("lost", False)
+    doc.update(initial_offset=[0.0, 0.0, 0.0, 0.0])
+    status, out, _ = run_cli("push-mpc", _write(tmp_path, doc), "--json", "--strict")
+    assert status == 0 and json.loads(out)["status"] == "completed"
+
+
+@pytest.mark.parametrize(
+    "reference",
+    [{"type": "line", "speed": 1.0}, {"type": "figure8", "radius": 0.001, "speed": 0.05}],
+)
+def test_an_impossible_reference_is_one_line_naming_the_file(run_cli, tmp_path, reference):
+    doc = _doc()
+    doc["reference"] = reference
+    path = _write(tmp_path, doc)
+    status, out, err = run_cli("push-mpc", path)
+    assert status == 2 and out == "" and len(err.splitlines()) == 1
+    assert str(path) in err and "field 'reference'" in err and "v_max" in err
+
+
+def test_output_paths_are_checked_before_the_run(run_cli, tmp_path, monkeypatch):
+    import contactmech.control.push_task as task
+
+    def never(*args, **kwargs):
+        raise AssertionError("the run started before the output path was checked")
+
+    monkeypatch.setattr(task, "track_push", never)
+    path = _write(tmp_path, _doc())
+    (tmp_path / "plot.png").mkdir()
+    status, _, err = run_cli("push-mpc", path, "--plot", tmp_path / "plot.png")
+    assert status == 2 and "is a directory" in err
+    (tmp_path / "file").write_text("")
+    status, _, err = run_cli("push-mpc", path, "--animate", tmp_path / "file" / "a.gif")
+    assert status == 2 and "cannot write into" in err

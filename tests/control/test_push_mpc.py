@@ -183,6 +183,9 @@ def test_line_converges_from_15_degrees_on_the_exact_plant():
         "modes",
         "solve_time",
         "tracking",
+        "status",
+        "success",
+        "message",
     }
     assert len(out["states"]) == len(out["times"]) == len(out["inputs"]) + 1
 

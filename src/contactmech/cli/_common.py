@@ -8,6 +8,13 @@ OS error creating the parent folder into one :class:`OutputError` naming the pat
 OS error still happens while writing (permission, full disk) is mapped to one line and exit
 status 2 by the dispatcher, :func:`contactmech.cli.main`.
 
+:func:`check_outputs` runs these checks on every output path a command was given *before* it
+computes, so a long run is not lost to a typo in ``--plot``. :func:`add_strict` adds the
+``--strict`` flag of a command whose answer can fail (a solver that did not solve, a run that
+did not track, a simulation whose steps failed): :func:`exit_status` then gives exit status 1
+when the result's ``success`` is False, 0 otherwise (the answer is printed either way, with
+its status).
+
 A command's warnings for the user (bodies overlapping at the start, a mesh that is not
 watertight) go through :func:`warn_user`: the dispatcher prints them, one line each, once the
 command has succeeded, so that a command that then fails still writes exactly one line on
@@ -16,8 +23,10 @@ stderr (its error).
 
 from __future__ import annotations
 
+import argparse
 import json
 import math
+import os
 import sys
 from pathlib import Path
 from typing import Any, TextIO
@@ -30,9 +39,12 @@ from contactmech.progress import Progress  # re-exported: it lives in contactmec
 __all__ = [
     "OutputError",
     "Progress",
+    "add_strict",
+    "check_outputs",
     "dump_json",
     "ensure_folder",
     "ensure_parent",
+    "exit_status",
     "flush_warnings",
     "jsonable",
     "use_agg_backend",
@@ -130,3 +142,28 @@ def write_text(path: str | Path, text: str) -> Path:
     except OSError as exc:
         raise OutputError(f"cannot write {p} ({exc.strerror or exc})") from None
     return p
+
+
+def check_outputs(*paths: str | Path | None) -> None:
+    """Check the output files ``paths`` (``None`` skipped) before the command computes.
+
+    :func:`ensure_parent` on each, then the folder must be writable and an existing file
+    too; :class:`OutputError` naming the path otherwise.
+    """
+    for path in paths:
+        if path is None:
+            continue
+        p = ensure_parent(path)
+        folder = p.parent if str(p.parent) else Path(".")
+        if not os.access(folder, os.W_OK) or (p.exists() and not os.access(p, os.W_OK)):
+            raise OutputError(f"cannot write {p}: permission denied")
+
+
+def add_strict(parser: argparse.ArgumentParser, failure: str) -> None:
+    """Add ``--strict``: exit with status 1 when ``failure`` (what an unsuccessful answer is)."""
+    parser.add_argument("--strict", action="store_true", help=f"exit with status 1 if {failure}")
+
+
+def exit_status(args: argparse.Namespace, success: bool) -> int:
+    """1 when ``--strict`` was given and the answer failed (``success`` False), else 0."""
+    return 1 if getattr(args, "strict", False) and not success else 0

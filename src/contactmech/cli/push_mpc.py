@@ -6,7 +6,11 @@ model, the push simulator as the plant) with a progress bar, and prints the trac
 errors and solve times. ``--json`` prints :meth:`~contactmech.control.push_loop.PushTracking.
 to_dict`: ``times``, ``states`` ``[[x, y, theta, p_y], ...]``, ``reference`` (same shape),
 ``inputs`` ``[[v_n, v_t], ...]``, ``modes``, ``solve_time`` ``{median, max}`` (s) and
-``tracking`` ``{rms_position, final_position_error, final_angle_error}`` (m, rad).
+``tracking`` ``{rms_position, final_position_error, final_angle_error, position_tolerance,
+angle_tolerance}`` (m, rad), and the run's ``status`` (``completed``: tracked; ``lost``,
+``separated``, ``failed``: :class:`~contactmech.control.push_loop.TrackingStatus`),
+``success`` and ``message``. A run that did not track prints its status and exits 0, or 1
+with ``--strict``; a reference the pusher bounds make impossible is refused (exit 2).
 """
 
 from __future__ import annotations
@@ -18,7 +22,14 @@ from collections import Counter
 from pathlib import Path
 from typing import Any
 
-from contactmech.cli._common import dump_json, ensure_parent, use_agg_backend
+from contactmech.cli._common import (
+    add_strict,
+    check_outputs,
+    dump_json,
+    ensure_parent,
+    exit_status,
+    use_agg_backend,
+)
 from contactmech.control.push_loop import PushTracking
 from contactmech.control.push_task import PushMPCProblem, control_steps, run_push_mpc
 from contactmech.files.push_mpc_file import load_push_mpc
@@ -39,6 +50,7 @@ def register(subparsers: Any) -> None:
     p.add_argument("--json", action="store_true", help="print the run as JSON")
     p.add_argument("--plot", metavar="FILE.png", help="reference, path, errors and modes")
     p.add_argument("--animate", metavar="FILE.gif", help="GIF of the tracked push")
+    add_strict(p, "the run did not track its reference (status other than completed)")
     p.set_defaults(run=run)
 
 
@@ -78,6 +90,7 @@ def _outputs(problem: PushMPCProblem, run: PushTracking, args: argparse.Namespac
 def run(args: argparse.Namespace) -> int:
     """Run ``contactmech push-mpc``."""
     problem = load_push_mpc(args.file)
+    check_outputs(args.plot, args.animate)
     with Progress(control_steps(problem), "push-mpc", stream=sys.stderr) as bar:
         _, result = run_push_mpc(problem, on_step=lambda _: bar.update())
     _outputs(problem, result, args)
@@ -85,4 +98,4 @@ def run(args: argparse.Namespace) -> int:
         dump_json(result.to_dict())
     else:
         print("\n".join(summary_lines(problem, result)))
-    return 0
+    return exit_status(args, result.success)

@@ -42,13 +42,14 @@ from contactmech.pushing.pusher_slider import PusherSlider
 from contactmech.pushing.support import SupportRegion
 from contactmech.pushing.trajectory import push_step
 from contactmech.result import NOT_APPLICABLE, SolverResult, Status
-from contactmech.validation import finite_array, nonnegative_float
+from contactmech.validation import finite_array, nonnegative_float, positive_float
 
 __all__ = [
     "CONTROLLERS",
     "PushTracking",
     "TrackingErrors",
     "TrackingStatus",
+    "check_reference",
     "make_controller",
     "track_push",
 ]
@@ -59,13 +60,27 @@ CONTROLLERS: dict[MPCMethod, type[FamilyOfModesMPC] | type[MixedIntegerMPC]] = {
     MPCMethod.MIQP: MixedIntegerMPC,
 }
 
+#: Default final angle error of a tracked run (rad): 10°.
+DEFAULT_ANGLE_TOLERANCE = math.radians(10.0)
+
 
 class TrackingStatus(Status):
-    """How a closed-loop run ended."""
+    """How a closed-loop run ended; only :attr:`COMPLETED` (tracked) is success.
+
+    ``COMPLETED``: the run reached its duration and ended on the reference: the final position
+    error is at most ``position_tolerance`` and the final angle error at most
+    ``angle_tolerance`` (:func:`track_push`). ``LOST``: the run reached its duration but
+    ended off the reference (either error above its tolerance). ``SEPARATED``: the pusher lost
+    the slider (no contact, or the contact left the face). ``FAILED``: the plant's contact
+    solve failed. A reference whose nominal input the pusher bounds cannot give is refused
+    before the run (:func:`check_reference`), so no run ends "tracked" on a reference it could
+    not follow.
+    """
 
     COMPLETED = "completed"
-    SEPARATED = "separated"  # the pusher lost the slider
-    FAILED = "failed"  # the plant's contact solve failed
+    LOST = "lost"
+    SEPARATED = "separated"
+    FAILED = "failed"
 
 
 @dataclass(frozen=True)
@@ -114,10 +129,16 @@ class PushTracking(SolverResult):
         """NaN: no threshold of the run's own."""
         return NOT_APPLICABLE
 
+    position_tolerance: float
+    angle_tolerance: float
+
     def to_dict(self) -> dict[str, Any]:
         """The JSON of ``contactmech push-mpc --json``."""
         st = self.solve_times
         return {
+            "status": self.status.value,
+            "success": self.success,
+            "message": self.message,
             "times": self.times.tolist(),
             "states": self.states.tolist(),
             "reference": self.reference.tolist(),
@@ -131,6 +152,8 @@ class PushTracking(SolverResult):
                 "rms_position": self.tracking.rms_position,
                 "final_position_error": self.tracking.final_position_error,
                 "final_angle_error": self.tracking.final_angle_error,
+                "position_tolerance": self.position_tolerance,
+                "angle_tolerance": self.angle_tolerance,
             },
         }
 
@@ -140,6 +163,50 @@ def tracking_errors(states: np.ndarray, reference: np.ndarray) -> TrackingErrors
     d = np.hypot(*(states[:, :2] - reference[:, :2]).T)
     angle = abs(float(wrap_angle(states[-1, 2] - reference[-1, 2])))
     return TrackingErrors(float(np.sqrt(np.mean(d * d))), float(d[-1]), angle)
+
+
+def check_reference(
+    model: PusherSlider, reference: PushReference, settings: MPCSettings, duration: float
+) -> None:
+    """Refuse a reference the pusher bounds make impossible to follow.
+
+    Every reference is followed under sticking with the nominal input ``u*(t) = (v_n, v_t)``
+    of :mod:`~contactmech.control.push_reference` (``ẋ* = f_stick(x*, u*)``); the MPC can only
+    apply ``0 <= v_n <= v_max``, ``|v_t| <= v_max`` (:class:`~contactmech.control.push_mpc.
+    MPCSettings`). A reference whose nominal input leaves that box at any control instant of
+    ``[0, duration]`` cannot be tracked, whatever the controller does: :class:`InputError`
+    naming ``reference`` and the input it needs (a line faster than ``v_max``; a figure-eight
+    so tight that ``v_t = ω (c² + ξ²)/ξ`` with ``ω = V/r`` exceeds it).
+
+    >>> from contactmech.pushing import box_support, limit_surface
+    >>> from contactmech.pushing.pusher_slider import pusher_slider
+    >>> from contactmech.control.push_reference import LineReference
+    >>> box = box_support(0.09, 0.09)
+    >>> model = pusher_slider(limit_surface(box, 0.35, 10.33), box, "left", 0.3)
+    >>> check_reference(model, LineReference(model, 1.0, 0.0), MPCSettings(), 1.0)
+    Traceback (most recent call last):
+    ...
+    contactmech.errors.InputError: field 'reference': ... needs v_n = 1 m/s, above v_max = 0.1 m/s
+    """
+    steps = max(math.ceil(duration / settings.dt - 1e-9), 1)
+    _, u = reference.at(np.linspace(0.0, duration, steps + 1))
+    vmax = settings.v_max
+    slack = 1e-9 * vmax
+    vn_low, vn_high = float(np.min(u[:, 0])), float(np.max(u[:, 0]))
+    vt = float(np.max(np.abs(u[:, 1])))
+    need = None
+    if vn_high > vmax + slack:
+        need = f"v_n = {vn_high:.3g} m/s, above v_max = {vmax:g} m/s"
+    elif vn_low < -slack:
+        need = f"v_n = {vn_low:.3g} m/s, a pull (v_n >= 0)"
+    elif vt > vmax + slack:
+        need = f"|v_t| = {vt:.3g} m/s, above v_max = {vmax:g} m/s"
+    if need is not None:
+        raise InputError(
+            "reference",
+            reference.describe(),
+            f"cannot be tracked within the pusher bounds: its nominal sticking input needs {need}",
+        )
 
 
 def make_controller(
@@ -161,16 +228,30 @@ def track_push(
     noise: Any = (0.0, 0.0, 0.0),
     seed: int = 0,
     on_step: Callable[[int], None] | None = None,
+    position_tolerance: float | None = None,
+    angle_tolerance: float = DEFAULT_ANGLE_TOLERANCE,
 ) -> PushTracking:
     """Run the closed loop for ``duration`` (s) from the reference's start plus
     ``initial_offset`` ``(4,)`` (``x, y, θ, p_y``).
 
     ``plant``: the plant's limit surface (exact or ellipsoid) of ``shape``; ``noise`` ``(3,)``:
     standard deviations of the measured ``(x, y, θ)`` (m, m, rad; ``seed`` fixes them);
-    ``on_step(i)`` after each step (a progress bar).
+    ``on_step(i)`` after each step (a progress bar). The reference is first checked against
+    the pusher bounds (:func:`check_reference`). The run is tracked
+    (:attr:`TrackingStatus.COMPLETED`) when it reaches ``duration`` with the final position
+    error ``<= position_tolerance`` (m; default a fifth of the pusher face's length, 18 mm for
+    the 9 cm square: the scale of the slider, so the verdict is unit-free) and the final angle
+    error ``<= angle_tolerance`` (rad, default 10°); otherwise :attr:`TrackingStatus.LOST`.
     """
     settings = settings if settings is not None else MPCSettings()
     duration = nonnegative_float(duration, "duration")
+    face_length = model.face.high - model.face.low
+    pos_tol = positive_float(
+        0.2 * face_length if position_tolerance is None else position_tolerance,
+        "position_tolerance",
+    )
+    ang_tol = positive_float(angle_tolerance, "angle_tolerance")
+    check_reference(model, reference, settings, duration)
     offset = finite_array(initial_offset, "initial_offset", shape=(4,))
     sigma = finite_array(noise, "noise", shape=(3,))
     if np.any(sigma < 0):
@@ -229,6 +310,17 @@ def track_push(
     t_arr = np.array(times)
     x_arr = np.array(states)
     ref, _ = reference.at(t_arr)
+    errors = tracking_errors(x_arr, ref)
+    if status is TrackingStatus.COMPLETED and not (
+        errors.final_position_error <= pos_tol and errors.final_angle_error <= ang_tol
+    ):
+        status = TrackingStatus.LOST
+        message = (
+            f"ran for {duration:g} s but lost the reference: final error "
+            f"{1e3 * errors.final_position_error:.3g} mm (tolerance {1e3 * pos_tol:.3g} mm) and "
+            f"{math.degrees(errors.final_angle_error):.3g} deg "
+            f"(tolerance {math.degrees(ang_tol):.3g} deg)"
+        )
     return PushTracking(
         times=t_arr,
         states=x_arr,
@@ -238,10 +330,12 @@ def track_push(
         plant_modes=tuple(plant_modes),
         solve_times=np.array(solve_times),
         pusher=np.array(pushers),
-        tracking=tracking_errors(x_arr, ref),
+        tracking=errors,
         fallbacks=fallbacks,
         status=status,
         message=message if not fallbacks else f"{message}; {fallbacks} fallback steps",
         iterations=iterations,
         method=settings.method,
+        position_tolerance=pos_tol,
+        angle_tolerance=ang_tol,
     )

@@ -14,7 +14,7 @@ from typing import Any
 
 import numpy as np
 
-from contactmech.control.push_loop import PushTracking, track_push
+from contactmech.control.push_loop import PushTracking, check_reference, track_push
 from contactmech.control.push_mpc import MPCSettings
 from contactmech.control.push_reference import (
     Figure8Reference,
@@ -91,8 +91,16 @@ def plan_reference(problem: PushMPCProblem, goal: list[float]) -> SampledReferen
 def run_push_mpc(
     problem: PushMPCProblem, on_step: Callable[[int], None] | None = None
 ) -> tuple[PushReference, PushTracking]:
-    """Build the reference and run the closed loop of a file: ``(reference, run)``."""
+    """Build the reference and run the closed loop of a file: ``(reference, run)``.
+
+    A reference the pusher bounds make impossible (:func:`~contactmech.control.push_loop.
+    check_reference`) is an :class:`InputError` naming the file and ``reference``.
+    """
     reference = problem.reference()
+    try:
+        check_reference(problem.model, reference, problem.settings, problem.duration)
+    except InputError as exc:
+        raise InputError(exc.field, exc.value, exc.reason, problem.source) from None
     run = track_push(
         problem.model,
         problem.plant,
