@@ -183,10 +183,11 @@ def check_reference(
     >>> from contactmech.control.push_reference import LineReference
     >>> box = box_support(0.09, 0.09)
     >>> model = pusher_slider(limit_surface(box, 0.35, 10.33), box, "left", 0.3)
-    >>> check_reference(model, LineReference(model, 1.0, 0.0), MPCSettings(), 1.0)
-    Traceback (most recent call last):
-    ...
-    contactmech.errors.InputError: field 'reference': ... needs v_n = 1 m/s, above v_max = 0.1 m/s
+    >>> try:
+    ...     check_reference(model, LineReference(model, 1.0, 0.0), MPCSettings(), 1.0)
+    ... except InputError as exc:
+    ...     print(exc.reason.split("needs ")[1])
+    v_n = 1 m/s, above v_max = 0.1 m/s
     """
     steps = max(math.ceil(duration / settings.dt - 1e-9), 1)
     _, u = reference.at(np.linspace(0.0, duration, steps + 1))
