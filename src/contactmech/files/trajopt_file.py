@@ -2,7 +2,7 @@
 (:mod:`contactmech.planning.trajopt`).
 
 A ``model`` names the problem; its other keys are the fields of the problem's dataclass
-(:class:`~contactmech.planning.PointMassProblem`, :class:`~contactmech.planning.PushProblem`),
+(:class:`~contactmech.planning.PointMassProblem`, :class:`~contactmech.planning.PushBoxProblem`),
 each optional with the dataclass's default (SI units):
 
 .. code-block:: yaml
@@ -47,7 +47,7 @@ from typing import Any, ClassVar
 from contactmech.errors import InputError
 from contactmech.planning.complementarity import EPSILONS
 from contactmech.planning.trajopt import MODELS
-from contactmech.planning.trajopt_models import PointMassProblem, PushProblem
+from contactmech.planning.trajopt_models import PointMassProblem, PushBoxProblem
 from contactmech.schema import check_keys, get_float, get_int
 
 __all__ = [
@@ -64,7 +64,7 @@ class TrajoptPlan:
     ``epsilons``."""
 
     name: str
-    setup: PointMassProblem | PushProblem
+    setup: PointMassProblem | PushBoxProblem
     epsilons: tuple[float, ...]
     problem: ClassVar[str] = "trajopt"
 

@@ -39,7 +39,9 @@ from contactmech.pushing.limit_surface import (
     twist_from_wrench,
 )
 from contactmech.pushing.motion_cone import (
-    ContactMode,
+    ContactMode as ContactMode,  # old name of PushMode, kept (motion_cone)
+)
+from contactmech.pushing.motion_cone import (
     ForcePushResult,
     MotionCone,
     PushMode,
@@ -76,7 +78,6 @@ from contactmech.pushing.trajectory import (
 )
 
 __all__ = [
-    "ContactMode",
     "ForcePushResult",
     "LimitSurface",
     "LimitSurfaceDistance",
