@@ -47,7 +47,6 @@ from typing import Any
 import numpy as np
 from scipy import optimize
 
-from contactmech.constants import STANDARD_GRAVITY
 from contactmech.errors import InputError
 from contactmech.pushing.exact_surface import (
     _point_velocities,
@@ -62,13 +61,12 @@ from contactmech.pushing.support import (  # box_support: used by the doctests
     SupportRegion,
     box_support,  # noqa: F401
 )
-from contactmech.result import SolverResult
+from contactmech.result import SolverResult, Status
 from contactmech.spatial import cross2
 from contactmech.tolerances import DEFAULT_TOLERANCES, Tolerances
 from contactmech.validation import positive_float, vector
 
 __all__ = [
-    "GRAVITY",
     "LimitSurface",
     "LimitSurfaceDistance",
     "LimitSurfaceModel",
@@ -83,8 +81,6 @@ __all__ = [
     "unit_twist",
 ]
 
-#: Standard gravity (m/s²) used to turn a mass into a normal force (an alias kept for old code).
-GRAVITY = STANDARD_GRAVITY
 #: Angle (rad) between ``W(v)`` and the requested wrench accepted by :func:`twist_from_wrench`.
 NORMALITY_TOLERANCE = DEFAULT_TOLERANCES.push_normality
 #: Smallest ``f_max`` and ``tau_max`` (N, N·m) of a limit surface (normal floats, far from
@@ -104,17 +100,12 @@ class LimitSurfaceModel(enum.Enum):
     EXACT = "exact"
 
 
-class SolveStatus(enum.Enum):
+class SolveStatus(Status):
     """Outcome of a numerical solve."""
 
     SOLVED = "solved"
     NOT_CONVERGED = "not_converged"
     DEGENERATE = "degenerate"
-
-    @property
-    def success(self) -> bool:
-        """Only :attr:`SOLVED` counts as success (the answer re-checked)."""
-        return self is SolveStatus.SOLVED
 
 
 # -------------------------------------------------------------------- the surface
