@@ -29,6 +29,8 @@ from contactmech.dynamics.compiled_step import (
     P_GX,
     P_GY,
     P_H,
+    P_MAX_SWEEPS,
+    P_NSGS_MIN,
     P_THRESHOLD,
     P_TOL,
     S_FAILED_STEPS,
@@ -47,9 +49,10 @@ from contactmech.dynamics.simulate import (
     initial_overlaps,
     step_count,
 )
+from contactmech.dynamics.nsgs import METHOD_OF_CODE
+from contactmech.dynamics.settings import NSGS_MIN_CONTACTS
 from contactmech.lcp import LCPMethod
 from contactmech.lcp.result import STATUS_OF_CODE, LCPStatus
-from contactmech.tolerances import DEFAULT_TOLERANCES
 
 __all__ = ["run_compiled", "simulate_compiled", "supports_compiled"]
 
@@ -58,13 +61,15 @@ _STATUS += [LCPStatus.FAILED_CHECK.value] * (CODE_FAILED_CHECK + 1 - len(_STATUS
 
 
 def _params(scene: Scene) -> np.ndarray:
-    p = np.zeros(7)
+    p = np.zeros(9)
     p[P_H] = scene.timestep
     p[P_GX], p[P_GY] = scene.gravity
     p[P_CONTACT_DISTANCE] = scene.contact_distance
     p[P_THRESHOLD] = scene.restitution_threshold
     p[P_BETA] = scene.baumgarte
-    p[P_TOL] = DEFAULT_TOLERANCES.lcp
+    p[P_TOL] = scene.settings.lcp_tolerance
+    p[P_MAX_SWEEPS] = scene.settings.lcp_max_iterations
+    p[P_NSGS_MIN] = NSGS_MIN_CONTACTS
     return p
 
 
@@ -122,15 +127,20 @@ def run_compiled(
     prev_count = np.zeros(2, dtype=np.int64)
     stats = np.zeros(8, dtype=np.int64)
     log = np.zeros((MAX_MESSAGES, 5), dtype=np.int64)
+    prev_key = np.zeros((16, 4), dtype=np.int64)
+    prev_imp = np.zeros((16, 2))
+    residuals = np.zeros(n_steps)
+    methods = np.zeros(n_steps, dtype=np.int64)
     done = 0
     size = chunk if chunk > 0 else (8 if on_step is not None else n_steps)
     while done < n_steps:
         stop = min(n_steps, done + size)
         t0 = time.perf_counter()
-        ci, cf, prev_trip, prev_isl = run_kernel(
+        ci, cf, prev_trip, prev_isl, prev_key, prev_imp = run_kernel(
             g.body_i, g.body_f, g.verts, g.static_i, g.static_f, g.static_verts, params,
             poses, twists, counts, penetration, lifted, done, stop,
             ci, cf, prev_trip, prev_isl, prev_count, stats, log,
+            prev_key, prev_imp, residuals, methods,
         )  # fmt: skip
         elapsed = time.perf_counter() - t0
         if on_step is not None:
@@ -160,6 +170,9 @@ def run_compiled(
         correction_energy=lifted,
         failed_steps=int(stats[S_FAILED_STEPS]),
         initial_overlaps=tuple(overlaps),
+        lcp_residuals=residuals,
+        lcp_methods=np.array([METHOD_OF_CODE[m].value for m in range(3)])[methods],
+        lcp_tolerance=scene.settings.lcp_tolerance,
     )
     return traj, stats
 
@@ -169,6 +182,11 @@ def _failure_message(row: np.ndarray, h: float) -> str:
     step, n, code, pivots, kind = (int(x) for x in row)
     status = _STATUS[code] if code < len(_STATUS) else "failed"
     why = f"{status}: compiled Lemke's method ({pivots} pivots)"
+    if kind == 2:
+        return (
+            f"t = {(step + 1) * h:.6g} s: NSGS on an island of {n} contacts missed the "
+            f"tolerance after {pivots} sweeps ({status}); its last iterate was applied"
+        )
     if kind == 0:
         text = f"LCP of {n} unknowns failed ({why}); island stopped"
     else:

@@ -38,6 +38,14 @@ from contactmech.dynamics.compiled_lcp import (
     post_stabilise,
     solve_kernel,
 )
+from contactmech.dynamics.nsgs import (
+    correct_positions,
+    delassus_blocks,
+    index_previous,
+    natural_residual,
+    nsgs_kernel,
+    warm_impulses,
+)
 from contactmech.lcp.result import CODE_SOLVED
 
 __all__ = [
@@ -46,6 +54,8 @@ __all__ = [
     "P_GX",
     "P_GY",
     "P_H",
+    "P_MAX_SWEEPS",
+    "P_NSGS_MIN",
     "P_THRESHOLD",
     "ROUNDING_SLACK",
     "S_FAILED_STEPS",
@@ -60,7 +70,7 @@ __all__ = [
 ]
 
 # indices into the float parameter vector
-P_H, P_GX, P_GY, P_CONTACT_DISTANCE, P_THRESHOLD, P_BETA, P_TOL = range(7)
+P_H, P_GX, P_GY, P_CONTACT_DISTANCE, P_THRESHOLD, P_BETA, P_TOL, P_MAX_SWEEPS, P_NSGS_MIN = range(9)
 # indices into the integer statistics vector
 S_FAILURES, S_MAX_SIZE, S_GUARDS, S_PIVOTS, S_LOGGED, S_WARM, S_LEMKE, S_FAILED_STEPS = range(8)
 
@@ -245,18 +255,27 @@ def run_kernel(
     prev_count: np.ndarray,
     stats: np.ndarray,
     log: np.ndarray,
-) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    prev_key: np.ndarray,
+    prev_imp: np.ndarray,
+    residuals: np.ndarray,
+    methods: np.ndarray,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Steps ``start .. stop - 1`` of a trajectory ``poses, twists (T, B, 3)`` (row
     ``start`` given), with ``counts, penetration, lifted (T - 1,)`` (contacts, deepest
     penetration and potential energy added by the position correction per step).
 
     ``params``: ``P_*`` entries (timestep, gravity, contact distance, restitution threshold,
-    the post-stabilisation fraction beta, the LCP tolerance). ``ci, cf``:
+    the post-stabilisation fraction beta, the LCP tolerance, the NSGS sweep cap, the island
+    size from which NSGS answers). ``ci, cf``:
     contact buffers; ``prev_trip (C, 4)``, ``prev_isl (I, 2)``, ``prev_count (2,)``: the
     previous step's warm-start state (:func:`_find_island`); ``stats``:
     ``S_*`` counters; ``log (L, 5)``: the first LCP failures ``(step, n, code, pivots,
-    kind)``.
-    Returns the (possibly regrown) ``ci, cf, prev_trip, prev_isl``.
+    kind)`` (kind 2: NSGS missed the tolerance, its iterate applied); ``prev_key (C, 4)``
+    ``(body_a, body_b, static, place in pair)`` and ``prev_imp (C, 2)`` the previous step's
+    contacts and impulses (NSGS warm start, :mod:`.nsgs`); ``residuals, methods (T - 1,)``
+    per step the largest :func:`~.nsgs.natural_residual` of its islands and the largest
+    :class:`~.nsgs.IslandMethod` code.
+    Returns the (possibly regrown) ``ci, cf, prev_trip, prev_isl, prev_key, prev_imp``.
     """
     n_bodies = poses.shape[1]
     h = params[P_H]
@@ -265,6 +284,15 @@ def run_kernel(
     threshold = params[P_THRESHOLD]
     beta = params[P_BETA]
     tol = params[P_TOL]
+    max_sweeps = int(params[P_MAX_SWEEPS])
+    nsgs_min = int(params[P_NSGS_MIN])
+    cur_key = np.zeros_like(prev_key)
+    cur_imp = np.zeros_like(prev_imp)
+    pstart = np.zeros(n_bodies + 1, dtype=np.int64)
+    prows = np.zeros(prev_key.shape[0], dtype=np.int64)
+    kbuf = np.zeros((16, 4), dtype=np.int64)
+    rbuf = np.zeros((16, 2))
+    gbuf = np.zeros((16, 3))
     inv = np.empty((n_bodies, 3))
     for i in range(n_bodies):
         inv[i, 0] = 1.0 / body_f[i, 1]
@@ -341,6 +369,25 @@ def run_kernel(
             bbuf = np.zeros((2, 8 * k), dtype=np.bool_)
         order = _grow_int(order, k)
         cur_trip = _grow_int(cur_trip, k)
+        cur_key = _grow_int(cur_key, k)
+        cur_imp = _grow_float(cur_imp, k)
+        kbuf = _grow_int(kbuf, k)
+        rbuf = _grow_float(rbuf, k)
+        gbuf = _grow_float(gbuf, k)
+        for c in range(k):  # contact identity: its pair and its place within the pair
+            same = c > 0 and ci[c - 1, 0] == ci[c, 0] and ci[c - 1, 1] == ci[c, 1]
+            same = same and ci[c - 1, 2] == ci[c, 2]
+            cur_key[c, 0] = ci[c, 0]
+            cur_key[c, 1] = ci[c, 1]
+            cur_key[c, 2] = ci[c, 2]
+            cur_key[c, 3] = cur_key[c - 1, 3] + 1 if same else 0
+            cur_imp[c, 0] = 0.0
+            cur_imp[c, 1] = 0.0
+        if prows.shape[0] < prev_count[0]:
+            prows = np.zeros(2 * prev_count[0], dtype=np.int64)
+        index_previous(prev_key, prev_count[0], n_bodies, pstart, prows)
+        step_rho = 0.0
+        step_method = 0
         _jacobians(ci, cf, k, pose, jac)
         # 3. islands
         failed_step = False
@@ -441,14 +488,71 @@ def run_kernel(
                 acc = contact_velocity(jac_i, slot, r, v0)[0]
                 vn0[r] = acc
                 bias[r] = _bias(phi[r], acc, rest[r], h, threshold)
+            stats[S_MAX_SIZE] = max(stats[S_MAX_SIZE], n)
+            v_isl = vib[:nb]
+            rr = rbuf[:kk]
+            gg = gbuf[:kk]
+            if kk >= nsgs_min:
+                keys = kbuf[:kk]
+                for r in range(kk):
+                    keys[r] = cur_key[order[cstart[g] + r, 1]]
+                warm_impulses(keys, prev_key, prev_imp, pstart, prows, rr)
+                ok, sweeps, rho = nsgs_kernel(
+                    jac_i, slot, w, vs, bias, mu, rr, tol, max_sweeps, v_isl, gg, False
+                )
+                grow = kinetic(w, v_isl) > kinetic(w, vs) * (1.0 + ENERGY_SLACK) + ENERGY_SLACK
+                if ok and any_e and grow:
+                    stats[S_GUARDS] += 1
+                    for r in range(kk):
+                        bias[r] = _bias(phi[r], vn0[r], 0.0, h, threshold)
+                    ok, sweeps2, rho = nsgs_kernel(
+                        jac_i, slot, w, vs, bias, mu, rr, tol, max_sweeps, v_isl, gg, False
+                    )
+                    sweeps += sweeps2
+                stats[S_PIVOTS] += sweeps
+                step_rho = max(step_rho, rho)
+                step_method = 2
+                if not ok:
+                    failed_step = True
+                    finite = rho < np.inf
+                    _log_failure(log, stats, it, kk, 2 if finite else 5, sweeps, 2)
+                    if not finite:
+                        v_isl[:, :] = 0.0
+                        rr[:, :] = 0.0
+                cur_isl[g, 0] = cstart[g]
+                cur_isl[g, 1] = -1  # no basis: the next step warm-starts from impulses
+                for r in range(kk):
+                    c = order[cstart[g] + r, 1]
+                    cur_imp[c, 0] = rr[r, 0]
+                    cur_imp[c, 1] = rr[r, 1]
+                    cur_trip[cstart[g] + r, 3] = 0
+                for s in range(nb):
+                    i = border[bstart[g] + s]
+                    for d in range(3):
+                        v_new[i, d] = v_isl[s, d]
+                dq = dqb[:nb]
+                ok, sweeps, m = correct_positions(
+                    jac_i, slot, w, vs, v_isl, phi, h, beta, tol, max_sweeps, dq
+                )
+                stats[S_PIVOTS] += sweeps
+                if not ok:
+                    _log_failure(log, stats, it, m, 2, sweeps, 1)
+                    failed_step = True
+                elif m > 0:
+                    for s in range(nb):
+                        i = border[bstart[g] + s]
+                        moved[i] = True
+                        for d in range(3):
+                            dq_all[i, d] = dq[s, d]
+                for s in range(nb):
+                    slot_of[border[bstart[g] + s]] = -1
+                continue
             abuf = _grow_float(abuf, n * n)
             A = abuf[: n * n].reshape((n, n))
             q = lbuf[0, :n]
             assemble_kernel(jac_i, slot, w, vs, bias, mu, A, q)
-            stats[S_MAX_SIZE] = max(stats[S_MAX_SIZE], n)
             z = lbuf[1, :n]
             basis = bbuf[1, :n]
-            v_isl = vib[:nb]
             code, its = _island_solve(A, q, guess, z, basis, tol, stats)
             if code == CODE_SOLVED and any_e:
                 # energy guard (Kane and Levinson): re-solve inelastically if energy grows
@@ -467,8 +571,23 @@ def run_kernel(
                 v_isl[:, :] = 0.0
                 cur_isl[g, 0] = cstart[g]
                 cur_isl[g, 1] = -1  # no basis to reuse
+                step_rho = np.inf
             else:
                 impulse_velocity(jac_i, slot, w, vs, z, v_isl)
+                solved = False
+                for r in range(kk):
+                    rr[r, 0] = z[r]
+                    rr[r, 1] = z[kk + 2 * r] - z[kk + 2 * r + 1]
+                    solved = solved or z[r] > 0.0
+                    c = order[cstart[g] + r, 1]
+                    cur_imp[c, 0] = rr[r, 0]
+                    cur_imp[c, 1] = rr[r, 1]
+                if solved:
+                    delassus_blocks(jac_i, slot, w, gg)
+                    vchk = v0b[:nb]  # the twists were read already: reuse as scratch
+                    rho = natural_residual(jac_i, slot, w, vs, bias, mu, rr, gg, vchk)
+                    step_rho = max(step_rho, rho)
+                    step_method = max(step_method, 1)
                 cur_isl[g, 0] = cstart[g]
                 cur_isl[g, 1] = kk
                 for r in range(kk):
@@ -509,11 +628,15 @@ def run_kernel(
                 energy_added += body_f[i, 1] * (dq_all[i, 0] * gx + dq_all[i, 1] * gy)
             moved[i] = False
         lifted[it] = -energy_added + 0.0
+        residuals[it] = step_rho
+        methods[it] = step_method
         if failed_step:
             stats[S_FAILED_STEPS] += 1
         # remember this step's islands and bases for the next warm start
         prev_trip, cur_trip = cur_trip, prev_trip
         prev_isl, cur_isl = cur_isl, prev_isl
+        prev_key, cur_key = cur_key, prev_key
+        prev_imp, cur_imp = cur_imp, prev_imp
         prev_count[0] = k
         prev_count[1] = n_isl
-    return ci, cf, prev_trip, prev_isl
+    return ci, cf, prev_trip, prev_isl, prev_key, prev_imp

@@ -34,10 +34,18 @@ from contactmech.errors import InputError
 from contactmech.lcp import LCPMethod, LCPResult, LCPStatus, solve
 from contactmech.lcp.enumeration import ENUMERATION_MAX_N
 from contactmech.tolerances import DEFAULT_TOLERANCES
-from contactmech.validation import finite_float, nonnegative_float, positive_float, vector
+from contactmech.validation import (
+    finite_float,
+    nonnegative_float,
+    positive_float,
+    positive_int,
+    vector,
+)
 
 __all__ = [
     "BAUMGARTE",
+    "LCP_MAX_ITERATIONS",
+    "NSGS_MIN_CONTACTS",
     "RESTITUTION_THRESHOLD",
     "LCPSolver",
     "RefusedLCP",
@@ -50,6 +58,14 @@ BAUMGARTE = 0.2
 #: Approach speed (m/s) above which a contact counts as an impact and restitution applies.
 RESTITUTION_THRESHOLD = 0.05
 
+#: Islands of at least this many contacts are solved by NSGS (:mod:`.nsgs`) under ``auto``,
+#: smaller ones by Lemke's method: measured on hex piles of circles at rest (the dense LCP's
+#: cost grows like the cube of the contacts, a warm-started NSGS sweep linearly;
+#: ``python -m benchmarks --only simulate``, benchmarks/RESULTS.md).
+NSGS_MIN_CONTACTS = 48
+#: Default cap on the NSGS sweeps of one island in one step (``lcp_max_iterations``).
+LCP_MAX_ITERATIONS = 2000
+
 #: A user-supplied LCP solver: ``(M (n, n), q (n,)) -> LCPResult``.
 LCPSolver = Callable[[np.ndarray, np.ndarray], LCPResult]
 
@@ -60,7 +76,10 @@ _WARM_METHODS = (LCPMethod.AUTO, LCPMethod.LEMKE)
 @dataclass(frozen=True)
 class StepSettings:
     """Parameters of a step: ``timestep`` h (s), ``gravity`` (m/s^2, ``(2,)``), the contact
-    distance (m), restitution threshold (m/s), Baumgarte fraction and LCP method.
+    distance (m), restitution threshold (m/s), Baumgarte fraction and LCP method;
+    ``lcp_tolerance`` the relative residual every island's answer is held to (Lemke's
+    certificate, :mod:`contactmech.lcp.certificate`, and the natural-map residual of
+    :mod:`.nsgs` recorded per step) and ``lcp_max_iterations`` the NSGS sweep cap per island.
 
     Every field is validated here (an :class:`~contactmech.errors.InputError` names it);
     ``lcp_method`` becomes an :class:`~contactmech.lcp.LCPMethod` unless it is a callable.
@@ -72,6 +91,8 @@ class StepSettings:
     restitution_threshold: float = RESTITUTION_THRESHOLD
     baumgarte: float = BAUMGARTE
     lcp_method: LCPMethod | str | LCPSolver = LCPMethod.AUTO
+    lcp_tolerance: float = DEFAULT_TOLERANCES.lcp
+    lcp_max_iterations: int = LCP_MAX_ITERATIONS
 
     def __post_init__(self) -> None:
         set_ = object.__setattr__
@@ -82,6 +103,15 @@ class StepSettings:
             set_(self, key, nonnegative_float(getattr(self, key), key, _WHERE))
         set_(self, "baumgarte", finite_float(self.baumgarte, "baumgarte", _WHERE, low=0, high=1))
         set_(self, "lcp_method", _lcp_method(self.lcp_method))
+        tol = finite_float(self.lcp_tolerance, "lcp_tolerance", _WHERE, low=0, high=1)
+        if not tol > 0.0:
+            raise InputError("lcp_tolerance", self.lcp_tolerance, "must be > 0", _WHERE)
+        set_(self, "lcp_tolerance", tol)
+        set_(
+            self,
+            "lcp_max_iterations",
+            positive_int(self.lcp_max_iterations, "lcp_max_iterations", _WHERE),
+        )
 
 
 def _lcp_method(method: Any) -> LCPMethod | LCPSolver:
@@ -133,7 +163,7 @@ def solve_lcp(
         return RefusedLCP(reason, np.zeros(n))
     if isinstance(method, LCPMethod):
         warm = basis is not None and len(basis) == n and method in _WARM_METHODS
-        return solve(M, q, method=method, basis=basis if warm else None)
+        return solve(M, q, method=method, basis=basis if warm else None, tol=settings.lcp_tolerance)
     if callable(method):
         return method(M, q)
     raise AssertionError(f"unvalidated LCP method {method!r}")

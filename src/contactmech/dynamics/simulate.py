@@ -44,6 +44,7 @@ from contactmech.dynamics.detection import detect_contacts
 from contactmech.dynamics.robot_step import Robot, check_robot_scales
 from contactmech.dynamics.settings import (
     BAUMGARTE,
+    LCP_MAX_ITERATIONS,
     RESTITUTION_THRESHOLD,
     LCPSolver,
     StepSettings,
@@ -51,6 +52,7 @@ from contactmech.dynamics.settings import (
 from contactmech.dynamics.stewart_trinkle import IslandKey, SteppingResult, step
 from contactmech.errors import InputError
 from contactmech.lcp import LCPMethod
+from contactmech.result import NOT_APPLICABLE
 from contactmech.tolerances import DEFAULT_TOLERANCES
 from contactmech.validation import nonnegative_float, positive_int
 
@@ -131,7 +133,8 @@ class Scene:
     ``settings`` (:class:`StepSettings`).
 
     Built as ``Scene(bodies, static, timestep=..., duration=..., gravity=...,
-    restitution_threshold=..., contact_distance=..., lcp_method=..., baumgarte=...)``, whose
+    restitution_threshold=..., contact_distance=..., lcp_method=..., baumgarte=...,
+    lcp_tolerance=..., lcp_max_iterations=...)``, whose
     keywords fill the settings, or ``Scene(bodies, static, duration=..., settings=s)``.
     The settings' fields read as attributes of the scene (``scene.timestep``, ...). Every
     value is validated here (``lcp_method="lemkee"`` raises :class:`InputError`).
@@ -157,6 +160,8 @@ class Scene:
         lcp_method: LCPMethod | str | LCPSolver = LCPMethod.AUTO,
         baumgarte: float = BAUMGARTE,
         *,
+        lcp_tolerance: float = DEFAULT_TOLERANCES.lcp,
+        lcp_max_iterations: int = LCP_MAX_ITERATIONS,
         settings: StepSettings | None = None,
         robots: Sequence[Robot] = (),
     ) -> None:
@@ -170,7 +175,14 @@ class Scene:
         set_(self, "duration", nonnegative_float(duration, "duration", "scene"))
         if settings is None:
             settings = StepSettings(
-                timestep, gravity, contact_distance, restitution_threshold, baumgarte, lcp_method
+                timestep,
+                gravity,
+                contact_distance,
+                restitution_threshold,
+                baumgarte,
+                lcp_method,
+                lcp_tolerance,
+                lcp_max_iterations,
             )
         set_(self, "settings", settings)
         _check_physical_scales(self.bodies, settings.timestep, settings.gravity)
@@ -227,9 +239,16 @@ class Trajectory(SteppingResult):
     in each step (:mod:`.stabilization`); ``failed_steps`` the number of steps with an LCP
     failure; ``initial_overlaps`` ``(a, b, depth)`` of :func:`initial_overlaps`;
     ``robots``: per arm name its :class:`~.robot_simulate.RobotTrajectory` (joint angles,
-    rates, torques, end-effector pose, contact force; empty without arms). The core
-    of :mod:`contactmech.result` (``status`` from ``lcp_failures``, ``message``,
-    ``iterations`` = ``steps``, ``residual``/``tolerance`` NaN, ``method``) is derived.
+    rates, torques, end-effector pose, contact force; empty without arms);
+    ``lcp_residuals (steps,)`` per step the largest residual of its islands' answers (the
+    relative natural map of :func:`~.nsgs.natural_residual`; 0 where no LCP was solved,
+    ``inf`` where one failed) and ``lcp_methods (steps,)`` the :class:`~.nsgs.IslandMethod`
+    name that answered its largest island (``trivial``, ``lemke``, ``nsgs``);
+    ``lcp_tolerance`` the tolerance they were held to. The core of
+    :mod:`contactmech.result` (``status`` from ``lcp_failures``, ``message``,
+    ``iterations`` = ``steps``, ``residual`` the largest of ``lcp_residuals``,
+    ``tolerance`` = ``lcp_tolerance``, ``method``) is derived; a step whose residual
+    exceeds the tolerance is an LCP failure.
     """
 
     names: tuple[str, ...]
@@ -248,11 +267,24 @@ class Trajectory(SteppingResult):
     failed_steps: int = 0
     initial_overlaps: tuple[tuple[str, str, float], ...] = ()
     robots: Mapping[str, RobotTrajectory] = field(default_factory=dict)
+    lcp_residuals: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    lcp_methods: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype="<U7"))
+    lcp_tolerance: float = DEFAULT_TOLERANCES.lcp
 
     @property
     def iterations(self) -> int:
         """The time steps taken (``steps``)."""
         return self.steps
+
+    @property
+    def residual(self) -> float:
+        """The largest of ``lcp_residuals`` (NaN for a run without residuals recorded)."""
+        return float(self.lcp_residuals.max()) if len(self.lcp_residuals) else NOT_APPLICABLE
+
+    @property
+    def tolerance(self) -> float:
+        """``lcp_tolerance``."""
+        return self.lcp_tolerance
 
     @property
     def failure_messages(self) -> tuple[str, ...]:

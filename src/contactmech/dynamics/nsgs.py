@@ -1,0 +1,662 @@
+"""Nonsmooth Gauss–Seidel (NSGS) for large contact islands, with an exact Coulomb solve per
+contact; and the one residual measure every island answer of the step is certified by.
+
+The island problem is the Stewart–Trinkle velocity LCP of :mod:`.stewart_trinkle` (notes
+§2.4.2, errata), written per contact in its local form. With ``r_c = (c_n, f_t)`` the net
+impulse of contact ``c`` (``f_t = beta_+ - beta_-``), ``J_c`` its rows ``(n, t)`` and ``W``
+the inverse masses, the contact velocity is ``u_c = J_c v+ + (b_c, 0)``, ``v+ = v* + W Σ_d
+J_dᵀ r_d``, and the conditions at every contact are
+
+    0 <= c_n  ⊥  u_n >= 0,     |f_t| <= mu c_n,     u_t = 0 if |f_t| < mu c_n,
+    f_t = -mu c_n if u_t > 0,  f_t = mu c_n if u_t < 0,
+
+which is the LCP with ``beta_± = max(±f_t, 0)`` and ``lambda = |u_t|``. NSGS (Jean 1999;
+Acary and Brogliato, *Numerical Methods for Nonsmooth Dynamical Systems*, §13.6, Siconos'
+``fc2d_nsgs``) sweeps the contacts in order; each solves its own 2 x 2 problem exactly with
+the others' impulses fixed (:func:`local_coulomb`), so static friction holds exactly at
+convergence and nothing is regularised. Only the Delassus blocks ``G_c = J_c W J_cᵀ``
+``(2 x 2)`` are formed; the coupling goes through ``v+``, updated by ``W J_cᵀ Δr_c`` after
+each contact, so a sweep costs ``O(K)`` and no ``n x n`` matrix exists.
+
+Warm start (Box2D's accumulated impulses, Catto 2005): the impulses of the same contact in
+the previous step (same bodies, static geometry and place within its pair; matched by the
+caller) start the sweeps; at rest they are the answer and one sweep certifies it.
+
+Residual (:func:`natural_residual`, the one measure of ``Trajectory.lcp_residuals``): the
+natural map ``min(z, w)`` of the Stewart–Trinkle LCP at ``z = (c_n, beta_±, lambda)``,
+``w = A z + q``, each pair measured against its own scale: impulses against ``P = max(|c_n|_∞,
+V / max_c G_nn)`` (N s), velocities against ``V = max(|J v* + b|_∞, |J_t v*|_∞)`` (m/s)::
+
+    rho = max_c max(|min(c_n / P, u_n / V)|, |min(beta_+ / P, (u_t + lambda) / V)|,
+                    |min(beta_- / P, (lambda - u_t) / V)|,
+                    |min(lambda / V, (mu c_n - beta_+ - beta_-) / P)|)
+
+zero exactly at a solution, dimensionless and independent of the units. With ``lambda =
+|u_t|`` the last term is the cone violation and the middle ones the friction's failure to
+oppose the slip. ``V = 0`` (nothing moves and nothing pushes) gives ``rho = 0``.
+
+>>> jac = np.zeros((1, 12)); jac[0, :6] = [0, 1, 0, 1, 0, 0]  # one circle on the floor
+>>> slot = np.array([[0, -1]]); w = np.ones((1, 3)); vs = np.array([[0.0, -0.0981, 0.0]])
+>>> r = np.zeros((1, 2)); v = np.zeros((1, 3)); g = np.zeros((1, 3))
+>>> ok, sweeps, rho = nsgs_kernel(jac, slot, w, vs, np.zeros(1), np.array([0.5]), r,
+...                               1e-9, 100, v, g, False)
+>>> bool(ok), sweeps, r.round(12).tolist(), float(rho)
+(True, 1, [[0.0981, 0.0]], 0.0)
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit
+
+from contactmech.dynamics.compiled_lcp import contact_velocity
+from contactmech.dynamics.detection import ContactSet
+from contactmech.lcp.result import LCPStatus
+from contactmech.result import SolverResult, TextEnum
+
+__all__ = [
+    "IslandMethod",
+    "NSGSResult",
+    "correct_positions",
+    "delassus_blocks",
+    "find_previous",
+    "index_previous",
+    "local_coulomb",
+    "natural_residual",
+    "nsgs_kernel",
+    "solve_nsgs",
+    "sparse_rows",
+    "stewart_trinkle_variables",
+    "velocity_from_impulses",
+    "warm_impulses",
+]
+
+#: Sweeps between two Newton polishes (:func:`polish`) of an unconverged NSGS iterate.
+POLISH_EVERY = 8
+#: Smallest admissible local normal compliance relative to the largest of the island (a
+#: contact between two bodies of zero inverse mass has none and cannot be solved locally).
+_SINGULAR = 1e-14
+
+
+@njit(cache=True)
+def local_coulomb(
+    g_nn: float, g_nt: float, g_tt: float, u_n: float, u_t: float, mu: float
+) -> tuple[float, float]:
+    """The exact impulse ``(c_n, f_t)`` of one planar contact with ``u = u0 + G r``.
+
+    ``u0 = (u_n, u_t)`` the contact velocity without this contact's impulse, ``G = [[g_nn,
+    g_nt], [g_nt, g_tt]]`` its Delassus block. Cases in order (Acary and Brogliato §13.6):
+    separation ``r = 0`` if ``u_n >= 0``; sticking ``G r = -u0`` if inside the cone; sliding
+    on the edge opposite to the slip, ``f_t = ∓ mu c_n`` with ``u_n = 0``, whichever gives a
+    slip of the right sign. Without an admissible case (a singular ``G``) it returns the
+    sticking impulse projected on the cone.
+
+    A unit mass pressed down at ``0.0981`` m/s while sliding at 1 m/s, ``mu = 0.5``:
+
+    >>> local_coulomb(1.0, 0.0, 1.0, -0.0981, 1.0, 0.5)
+    (0.0981, -0.04905)
+    >>> local_coulomb(1.0, 0.0, 1.0, -0.0981, 0.01, 0.5)  # sticks: f_t = -u_t
+    (0.0981, -0.01)
+    """
+    if u_n >= 0.0:
+        return 0.0, 0.0
+    det = g_nn * g_tt - g_nt * g_nt
+    if det > _SINGULAR * (g_nn * g_tt + _SINGULAR):
+        c_n = (-g_tt * u_n + g_nt * u_t) / det
+        f_t = (g_nt * u_n - g_nn * u_t) / det
+        if c_n >= 0.0 and abs(f_t) <= mu * c_n:
+            return c_n + 0.0, f_t + 0.0
+    for sign in (-1.0, 1.0):  # f_t = sign mu c_n: slip u_t must have the sign -sign
+        den = g_nn + sign * mu * g_nt
+        if den > 0.0:
+            c_n = -u_n / den
+            slip = u_t + (g_nt + sign * mu * g_tt) * c_n
+            if -sign * slip >= 0.0:
+                return c_n + 0.0, sign * mu * c_n + 0.0
+    if g_nn > 0.0:
+        c_n = max(-u_n / g_nn, 0.0)
+        return c_n, 0.0
+    return 0.0, 0.0
+
+
+@njit(cache=True)
+def delassus_blocks(jac: np.ndarray, slot: np.ndarray, w: np.ndarray, out: np.ndarray) -> None:
+    """``out (K, 3)``: ``(G_nn, G_nt, G_tt)`` of each contact's block ``G_c = J_c W J_cᵀ``.
+
+    ``jac (K, 12)`` and ``slot (K, 2)`` as :func:`~.compiled_lcp.assemble_kernel` reads them
+    (per contact the ``(n, t)`` rows of body ``a`` then body ``b``); ``w (nb, 3)``."""
+    for c in range(jac.shape[0]):
+        nn = 0.0
+        nt = 0.0
+        tt = 0.0
+        for e in range(2):
+            s = slot[c, e]
+            if s < 0:
+                continue
+            for d in range(3):
+                jn = jac[c, 6 * e + d]
+                jt = jac[c, 6 * e + 3 + d]
+                nn += jn * w[s, d] * jn
+                nt += jn * w[s, d] * jt
+                tt += jt * w[s, d] * jt
+        out[c, 0] = nn
+        out[c, 1] = nt
+        out[c, 2] = tt
+
+
+@njit(cache=True)
+def velocity_from_impulses(
+    jac: np.ndarray,
+    slot: np.ndarray,
+    w: np.ndarray,
+    v_star: np.ndarray,
+    r: np.ndarray,
+    out: np.ndarray,
+) -> None:
+    """``out = v* + W Σ_c J_cᵀ r_c`` ``(nb, 3)``, summed afresh from ``r (K, 2)``."""
+    out[:, :] = v_star
+    for c in range(jac.shape[0]):
+        for e in range(2):
+            s = slot[c, e]
+            if s < 0:
+                continue
+            for d in range(3):
+                out[s, d] += w[s, d] * (
+                    jac[c, 6 * e + d] * r[c, 0] + jac[c, 6 * e + 3 + d] * r[c, 1]
+                )
+
+
+@njit(cache=True)
+def _velocity_scale(
+    jac: np.ndarray, slot: np.ndarray, v_star: np.ndarray, bias: np.ndarray, floor: float
+) -> float:
+    """``V = max(floor, |J v* + b|_inf, |J_t v*|_inf)`` of :func:`natural_residual`."""
+    vel = floor
+    for c in range(jac.shape[0]):
+        un, ut = contact_velocity(jac, slot, c, v_star)
+        vel = max(vel, max(abs(un + bias[c]), abs(ut)))
+    return vel
+
+
+@njit(cache=True)
+def natural_residual(
+    jac: np.ndarray,
+    slot: np.ndarray,
+    w: np.ndarray,
+    v_star: np.ndarray,
+    bias: np.ndarray,
+    mu: np.ndarray,
+    r: np.ndarray,
+    g: np.ndarray,
+    v_out: np.ndarray,
+    floor: float = 0.0,
+) -> float:
+    """The relative natural-map residual ``rho`` of the module docstring at impulses ``r
+    (K, 2)``; writes ``v+`` into ``v_out (nb, 3)``. ``g (K, 3)`` the Delassus blocks;
+    ``floor`` a lower bound of the velocity scale ``V`` (the position correction measures
+    its displacements against how far the bodies move in a step)."""
+    k = jac.shape[0]
+    vel = floor
+    g_max = 0.0
+    imp = 0.0
+    for c in range(k):
+        un, ut = contact_velocity(jac, slot, c, v_star)
+        vel = max(vel, max(abs(un + bias[c]), abs(ut)))
+        g_max = max(g_max, g[c, 0])
+        imp = max(imp, abs(r[c, 0]))
+    if not vel > 0.0:
+        velocity_from_impulses(jac, slot, w, v_star, r, v_out)
+        return 0.0 if imp == 0.0 else np.inf
+    imp = max(imp, vel / g_max) if g_max > 0.0 else max(imp, 1.0)
+    velocity_from_impulses(jac, slot, w, v_star, r, v_out)
+    rho = 0.0
+    for c in range(k):
+        un, ut = contact_velocity(jac, slot, c, v_out)
+        un += bias[c]
+        cn = r[c, 0] / imp
+        bp = max(r[c, 1], 0.0) / imp
+        bm = max(-r[c, 1], 0.0) / imp
+        lam = abs(ut) / vel
+        ut /= vel
+        m = max(abs(min(cn, un / vel)), abs(min(bp, ut + lam)))
+        m = max(m, abs(min(bm, lam - ut)))
+        m = max(m, abs(min(lam, mu[c] * cn - bp - bm)))
+        # a finite r can still give a NaN u (overflow): report it as infinitely wrong
+        rho = max(rho, m) if m == m else np.inf
+    return rho
+
+
+@njit(cache=True)
+def _apply(
+    jac: np.ndarray, slot: np.ndarray, w: np.ndarray, x: np.ndarray, out: np.ndarray
+) -> None:
+    """``out = J (W Jᵀ x)`` ``(K, 2)`` for impulses ``x (K, 2)`` (the Delassus operator)."""
+    k = jac.shape[0]
+    v = np.zeros((w.shape[0], 3))
+    for c in range(k):
+        for e in range(2):
+            s = slot[c, e]
+            if s < 0:
+                continue
+            for d in range(3):
+                v[s, d] += w[s, d] * (jac[c, 6 * e + d] * x[c, 0] + jac[c, 6 * e + 3 + d] * x[c, 1])
+    for c in range(k):
+        un, ut = contact_velocity(jac, slot, c, v)
+        out[c, 0] = un
+        out[c, 1] = ut
+
+
+@njit(cache=True)
+def polish(
+    jac: np.ndarray,
+    slot: np.ndarray,
+    w: np.ndarray,
+    bias: np.ndarray,
+    mu: np.ndarray,
+    r: np.ndarray,
+    v: np.ndarray,
+    tol: float,
+    scale: float,
+) -> bool:
+    """Newton polish of an NSGS iterate ``r (K, 2)`` with ``v = v+`` ``(nb, 3)`` at ``r``.
+
+    With the modes the sweeps found kept (a contact strictly inside its cone sticks, one
+    without normal impulse separates, one on the cone's edge keeps its impulse), the
+    conditions of the sticking contacts are linear, ``J_S W J_Sᵀ Δ = -u_S``: solved by
+    conjugate gradients on the Delassus operator (matrix-free, ``O(K)`` per iteration; the
+    operator is symmetric positive semi-definite and the system consistent). Kept, with ``v``
+    updated, only if every sticking impulse stays in its cone; returns whether it was."""
+    k = jac.shape[0]
+    mask = np.zeros((k, 2))
+    res = np.zeros((k, 2))
+    for c in range(k):
+        if r[c, 0] > 0.0 and abs(r[c, 1]) < mu[c] * r[c, 0]:
+            un, ut = contact_velocity(jac, slot, c, v)
+            mask[c, 0] = 1.0
+            mask[c, 1] = 1.0
+            res[c, 0] = -(un + bias[c])
+            res[c, 1] = -ut
+    x = np.zeros((k, 2))
+    p = res.copy()
+    hp = np.zeros((k, 2))
+    rr = (res * res).sum()
+    goal = (0.01 * tol * scale) ** 2
+    for _ in range(4 * k + 20):
+        if rr <= goal:
+            break
+        _apply(jac, slot, w, p, hp)
+        hp *= mask
+        php = (p * hp).sum()
+        if not php > 0.0:
+            break
+        alpha = rr / php
+        x += alpha * p
+        res -= alpha * hp
+        rr_new = (res * res).sum()
+        p = res + (rr_new / rr) * p
+        rr = rr_new
+    for c in range(k):
+        if mask[c, 0] > 0.0:
+            cn = r[c, 0] + x[c, 0]
+            if not (cn >= 0.0 and abs(r[c, 1] + x[c, 1]) <= mu[c] * cn):
+                return False
+    r += x
+    for c in range(k):
+        for e in range(2):
+            s = slot[c, e]
+            if s < 0:
+                continue
+            for d in range(3):
+                v[s, d] += w[s, d] * (jac[c, 6 * e + d] * x[c, 0] + jac[c, 6 * e + 3 + d] * x[c, 1])
+    return True
+
+
+@njit(cache=True)
+def nsgs_kernel(
+    jac: np.ndarray,
+    slot: np.ndarray,
+    w: np.ndarray,
+    v_star: np.ndarray,
+    bias: np.ndarray,
+    mu: np.ndarray,
+    r: np.ndarray,
+    tol: float,
+    max_sweeps: int,
+    v_out: np.ndarray,
+    g: np.ndarray,
+    normal_only: bool,
+    floor: float = 0.0,
+) -> tuple[bool, int, float]:
+    """Solve one island by NSGS from the warm start ``r (K, 2)`` (overwritten by the answer).
+
+    ``jac (K, 12)``, ``slot (K, 2)``, ``w, v_star (nb, 3)``, ``bias, mu (K,)`` as
+    :func:`~.compiled_lcp.assemble_kernel`; ``g (K, 3)`` scratch for the Delassus blocks;
+    ``v_out (nb, 3)`` receives ``v+``. Sweeps until :func:`natural_residual` ``<= tol`` or
+    ``max_sweeps``; returns ``(converged, sweeps, rho)``. ``normal_only``: frictionless
+    (``f_t = 0``; projected Gauss–Seidel on the normal rows, for the position correction);
+    ``floor`` as :func:`natural_residual`. Sweeps alternate forwards and backwards through
+    the contacts (symmetric Gauss–Seidel: a load travels through a pile in both directions
+    at the same speed). A non-finite warm start is replaced by zeros.
+    """
+    k = jac.shape[0]
+    delassus_blocks(jac, slot, w, g)
+    for c in range(k):
+        if not (math.isfinite(r[c, 0]) and math.isfinite(r[c, 1])):
+            r[:, :] = 0.0
+            break
+        if normal_only:
+            r[c, 1] = 0.0
+    rho = natural_residual(jac, slot, w, v_star, bias, mu, r, g, v_out, floor)
+    if rho <= tol:
+        return True, 0, rho
+    sweeps = 0
+    while sweeps < max_sweeps:
+        sweeps += 1
+        for u in range(k):
+            c = u if sweeps % 2 == 1 else k - 1 - u
+            un, ut = contact_velocity(jac, slot, c, v_out)
+            un += bias[c] - g[c, 0] * r[c, 0] - g[c, 1] * r[c, 1]
+            ut -= g[c, 1] * r[c, 0] + g[c, 2] * r[c, 1]
+            if normal_only:
+                cn = max(-un / g[c, 0], 0.0) if g[c, 0] > 0.0 else 0.0
+                ft = 0.0
+            else:
+                cn, ft = local_coulomb(g[c, 0], g[c, 1], g[c, 2], un, ut, mu[c])
+            dn = cn - r[c, 0]
+            dt = ft - r[c, 1]
+            r[c, 0] = cn
+            r[c, 1] = ft
+            for e in range(2):
+                s = slot[c, e]
+                if s < 0:
+                    continue
+                for d in range(3):
+                    v_out[s, d] += w[s, d] * (jac[c, 6 * e + d] * dn + jac[c, 6 * e + 3 + d] * dt)
+        rho = natural_residual(jac, slot, w, v_star, bias, mu, r, g, v_out, floor)
+        if rho <= tol:
+            return True, sweeps, rho
+        if not rho < np.inf:
+            return False, sweeps, rho
+        if sweeps % POLISH_EVERY == 0 and not normal_only:
+            saved = r.copy()
+            if polish(
+                jac,
+                slot,
+                w,
+                bias,
+                mu,
+                r,
+                v_out,
+                tol,
+                _velocity_scale(jac, slot, v_star, bias, floor),
+            ):
+                rho_p = natural_residual(jac, slot, w, v_star, bias, mu, r, g, v_out, floor)
+                if rho_p <= tol:
+                    return True, sweeps, rho_p
+                if not rho_p < rho:
+                    r[:, :] = saved
+                    natural_residual(jac, slot, w, v_star, bias, mu, r, g, v_out, floor)
+    return False, sweeps, rho
+
+
+@njit(cache=True)
+def index_previous(
+    prev_key: np.ndarray, n_prev: int, n_bodies: int, start: np.ndarray, rows: np.ndarray
+) -> None:
+    """Index the previous step's contacts ``prev_key (C, 4)`` ``(body_a, body_b, static,
+    place in pair)`` by ``body_a``: ``start (B + 1,)`` and ``rows (C,)`` (CSR)."""
+    start[:] = 0
+    for c in range(n_prev):
+        start[prev_key[c, 0] + 1] += 1
+    for i in range(n_bodies):
+        start[i + 1] += start[i]
+    fill = start[:n_bodies].copy()
+    for c in range(n_prev):
+        a = prev_key[c, 0]
+        rows[fill[a]] = c
+        fill[a] += 1
+
+
+@njit(cache=True)
+def find_previous(
+    prev_key: np.ndarray, start: np.ndarray, rows: np.ndarray, key: np.ndarray
+) -> int:
+    """Row of the previous step's contact with identity ``key (4,)``, or -1 (a new contact).
+
+    ``start, rows`` from :func:`index_previous`; only the contacts of ``body_a`` are read."""
+    a = key[0]
+    for u in range(start[a], start[a + 1]):
+        c = rows[u]
+        if prev_key[c, 1] == key[1] and prev_key[c, 2] == key[2] and prev_key[c, 3] == key[3]:
+            return c
+    return -1
+
+
+class IslandMethod(TextEnum):
+    """What answered an island's LCP (``Trajectory.lcp_methods``, per step the largest
+    ``code`` over its islands)."""
+
+    TRIVIAL = "trivial"
+    """No LCP to solve: no contacts, or ``q >= 0`` made the impulses zero."""
+    LEMKE = "lemke"
+    """Lemke's method (``lcp.solve``'s ``auto`` attempts), certified."""
+    NSGS = "nsgs"
+    """Nonsmooth Gauss–Seidel with the exact Coulomb solve per contact (this module)."""
+
+    @property
+    def code(self) -> int:
+        """0, 1, 2: the integer the compiled step records per step."""
+        return _CODES[self]
+
+
+_CODES = {IslandMethod.TRIVIAL: 0, IslandMethod.LEMKE: 1, IslandMethod.NSGS: 2}
+#: ``IslandMethod`` of a code (``METHOD_OF_CODE[m.code] is m``).
+METHOD_OF_CODE = tuple(_CODES)
+
+
+@dataclass(frozen=True, eq=False, kw_only=True)
+class NSGSResult(SolverResult):
+    """An island solved by :func:`solve_nsgs`: ``impulses (K, 2)`` ``(c_n, f_t)``, ``twists
+    (nb, 3)`` ``v+``, ``iterations`` (sweeps), ``residual`` (:func:`natural_residual`) and
+    the ``tolerance`` it was held to; ``status`` ``SOLVED`` or ``ITERATION_LIMIT``."""
+
+    impulses: np.ndarray
+    twists: np.ndarray
+    iterations: int
+    residual: float
+    tolerance: float
+
+    @property
+    def status(self) -> LCPStatus:
+        """``SOLVED`` when ``residual <= tolerance``, else ``ITERATION_LIMIT``."""
+        return LCPStatus.SOLVED if self.residual <= self.tolerance else LCPStatus.ITERATION_LIMIT
+
+    @property
+    def method(self) -> IslandMethod:
+        """:attr:`IslandMethod.NSGS`."""
+        return IslandMethod.NSGS
+
+    @property
+    def message(self) -> str:
+        """The sweeps and the residual against the tolerance, in words."""
+        verb = "converged" if self.success else "did not reach the tolerance"
+        return (
+            f"NSGS {verb} after {self.iterations} sweeps (residual {self.residual:.3g}, "
+            f"tolerance {self.tolerance:.3g})"
+        )
+
+
+def sparse_rows(
+    contacts: ContactSet, poses: np.ndarray, slots: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """The contacts' rows ``jac (K, 12)`` and island slots ``slot (K, 2)`` (``-1``: static).
+
+    The same rows as :func:`~.stewart_trinkle.contact_rows` (columns of
+    :func:`~contactmech.contact.planar_jacobian`, body ``b`` with ``-n``), kept per contact
+    instead of in a ``(K, 3 b)`` matrix: the compiled step's ``_jacobians`` computes them.
+    ``poses (B, 3)``; ``slots (B,)`` each body's place in the island (-1 if absent).
+
+    >>> from contactmech.dynamics.detection import ContactSet
+    >>> cs = ContactSet(np.array([0]), np.array([-1]), np.array([0]), np.array([[0.5, 0.0]]),
+    ...                 np.array([[0.0, 1.0]]), np.zeros(1), np.ones(1), np.zeros(1))
+    >>> jac, slot = sparse_rows(cs, np.array([[0.0, 0.1, 0.0]]), np.array([0]))
+    >>> jac[0, :6].round(12).tolist(), slot.tolist()
+    ([0.0, 1.0, 0.5, -1.0, 0.0, -0.1], [[0, -1]])
+    """
+    from contactmech.dynamics.compiled_step import _jacobians
+
+    k = len(contacts)
+    ci = np.zeros((k, 4), dtype=np.int64)
+    ci[:, 0] = contacts.body_a
+    ci[:, 1] = contacts.body_b
+    cf = np.zeros((k, 7))
+    cf[:, :2] = contacts.point
+    cf[:, 2:4] = contacts.normal
+    jac = np.zeros((k, 12))
+    _jacobians(ci, cf, k, np.ascontiguousarray(poses, dtype=float), jac)
+    slot = np.column_stack(
+        [slots[contacts.body_a], np.where(contacts.body_b >= 0, slots[contacts.body_b], -1)]
+    )
+    return jac, slot.astype(np.int64)
+
+
+def stewart_trinkle_variables(
+    jac: np.ndarray, slot: np.ndarray, impulses: np.ndarray, twists: np.ndarray
+) -> np.ndarray:
+    """The LCP unknowns ``z (4K,)`` ``(c_n, beta_+/beta_- interleaved, lambda)`` of
+    :func:`~.stewart_trinkle.lcp_matrices` for impulses ``(K, 2)`` and ``v+`` ``(nb, 3)``:
+    ``beta_± = max(±f_t, 0)``, ``lambda = |u_t|`` (module docstring)."""
+    k = len(impulses)
+    z = np.zeros(4 * k)
+    z[:k] = impulses[:, 0]
+    z[k : 3 * k : 2] = np.maximum(impulses[:, 1], 0.0)
+    z[k + 1 : 3 * k : 2] = np.maximum(-impulses[:, 1], 0.0)
+    for c in range(k):
+        z[3 * k + c] = abs(contact_velocity(jac, slot, c, twists)[1])
+    return z
+
+
+def solve_nsgs(
+    jac: np.ndarray,
+    slot: np.ndarray,
+    inv_mass: np.ndarray,
+    v_star: np.ndarray,
+    bias: np.ndarray,
+    mu: np.ndarray,
+    warm: np.ndarray | None = None,
+    tolerance: float = 1e-9,
+    max_sweeps: int = 1000,
+) -> NSGSResult:
+    """Solve one island by NSGS (:func:`nsgs_kernel`) from ``warm (K, 2)`` (default zeros).
+
+    ``jac (K, 12)``, ``slot (K, 2)`` from :func:`sparse_rows`; ``inv_mass, v_star (nb, 3)``;
+    ``bias, mu (K,)``. Inputs are the step's checked arrays (no validation here).
+    """
+    k = jac.shape[0]
+    r = np.zeros((k, 2)) if warm is None else np.array(warm, dtype=float).reshape(k, 2)
+    v = np.empty_like(v_star, dtype=float)
+    g = np.empty((k, 3))
+    _, sweeps, rho = nsgs_kernel(
+        jac, slot, inv_mass, v_star, bias, mu, r, tolerance, max_sweeps, v, g, False
+    )
+    return NSGSResult(
+        impulses=r, twists=v, iterations=int(sweeps), residual=float(rho), tolerance=tolerance
+    )
+
+
+@njit(cache=True)
+def warm_impulses(
+    keys: np.ndarray,
+    prev_key: np.ndarray,
+    prev_imp: np.ndarray,
+    start: np.ndarray,
+    rows: np.ndarray,
+    r: np.ndarray,
+) -> int:
+    """``r (K, 2)``: the previous step's impulse of each contact ``keys (K, 4)`` (identity as
+    :func:`find_previous`), zero for new contacts; returns how many were found."""
+    found = 0
+    for c in range(keys.shape[0]):
+        p = find_previous(prev_key, start, rows, keys[c])
+        if p >= 0:
+            r[c, 0] = prev_imp[p, 0]
+            r[c, 1] = prev_imp[p, 1]
+            found += 1
+        else:
+            r[c, 0] = 0.0
+            r[c, 1] = 0.0
+    return found
+
+
+@njit(cache=True)
+def correct_positions(
+    jac: np.ndarray,
+    slot: np.ndarray,
+    w: np.ndarray,
+    v_star: np.ndarray,
+    v_new: np.ndarray,
+    phi: np.ndarray,
+    h: float,
+    beta: float,
+    tol: float,
+    max_sweeps: int,
+    dq: np.ndarray,
+) -> tuple[bool, int, int]:
+    """The position post-stabilisation of a large island without its dense matrix.
+
+    The correction LCP of :func:`~.stabilization.stabilize_positions` over the contacts that
+    penetrate at the start of the step (``phi < 0``), ``J_n W J_nᵀ p + beta min(phi + h J_n
+    v+, 0) >= 0 ⊥ p >= 0``, solved by :func:`nsgs_kernel` without friction; ``dq = W J_nᵀ p``
+    ``(nb, 3)`` (zero when nothing needs correcting or on failure). Its residual is measured
+    against ``h V`` at least, ``V`` the velocity scale of the island's LCP (from ``v_star
+    (nb, 3)``): a correction is exact to ``tol`` of how far the bodies move in a step, not
+    of a rounding-level penetration. Returns ``(solved, sweeps, m)`` with ``m`` the number
+    of penetrating contacts."""
+    dq[:, :] = 0.0
+    m = 0
+    needed = False
+    scale = 0.0
+    for c in range(phi.shape[0]):
+        if phi[c] < 0.0:
+            m += 1
+        un, ut = contact_velocity(jac, slot, c, v_star)
+        scale = max(scale, max(abs(un), abs(ut)))
+    if m == 0:
+        return True, 0, 0
+    sub = np.empty((m, 12))
+    sslot = np.empty((m, 2), dtype=np.int64)
+    q = np.empty(m)
+    u = 0
+    for c in range(phi.shape[0]):
+        if phi[c] < 0.0:
+            sub[u] = jac[c]
+            sslot[u] = slot[c]
+            predicted = phi[c] + h * contact_velocity(jac, slot, c, v_new)[0]
+            needed = needed or predicted < 0.0
+            q[u] = beta * min(predicted, 0.0) + 0.0
+            u += 1
+    if not needed:
+        return True, 0, m
+    p = np.zeros((m, 2))
+    zero = np.zeros_like(w)
+    ok, sweeps, _ = nsgs_kernel(
+        sub,
+        sslot,
+        w,
+        zero,
+        q,
+        np.zeros(m),
+        p,
+        tol,
+        max_sweeps,
+        dq,
+        np.empty((m, 3)),
+        True,
+        h * scale,
+    )
+    if not ok:
+        dq[:, :] = 0.0
+    return ok, sweeps, m
