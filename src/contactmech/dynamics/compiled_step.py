@@ -53,7 +53,6 @@ from contactmech.dynamics.nsgs import (
     nsgs_kernel,
     warm_impulses,
 )
-)
 from contactmech.lcp.result import CODE_SOLVED
 
 __all__ = [
