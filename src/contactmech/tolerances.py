@@ -46,6 +46,13 @@ class Tolerances:
         Slack of the exact friction-cone membership test, relative to the normal force.
     lcp:
         Residual below which an LCP answer is accepted, relative to ``max(1, |q|_inf)``.
+    island_residual:
+        Largest natural-map residual of a simulation step's contact answer (relative to the
+        impulse and velocity scales of its island, :func:`contactmech.dynamics.nsgs.
+        natural_residual`), the default ``StepSettings.lcp_tolerance``: NSGS sweeps until
+        its residual is below it, Lemke's exact answers sit at rounding. At rest (the
+        velocity scale ``h g``) it bounds velocity errors by ``1e-5 h g``: ``1e-7`` m/s at
+        ``h = 1`` ms, far below the fidelity figures' drifts.
     contact_distance:
         Signed distance (m) below which two bodies are taken to be in contact.
     push_normality:
@@ -92,6 +99,7 @@ class Tolerances:
     zero_length: float = 1e-12
     cone: float = 1e-12
     lcp: float = 1e-9
+    island_residual: float = 1e-5
     contact_distance: float = 1e-4
     push_normality: float = 1e-7
     push_edge: float = 1e-9

@@ -26,11 +26,13 @@ from contactmech.dynamics.compiled_lcp import CODE_FAILED_CHECK
 from contactmech.dynamics.compiled_step import (
     P_BETA,
     P_CONTACT_DISTANCE,
+    P_DENSE_MAX,
     P_GX,
     P_GY,
     P_H,
     P_MAX_SWEEPS,
     P_NSGS_MIN,
+    P_NSGS_TOL,
     P_THRESHOLD,
     P_TOL,
     S_FAILED_STEPS,
@@ -39,6 +41,7 @@ from contactmech.dynamics.compiled_step import (
     S_MAX_SIZE,
     run_kernel,
 )
+from contactmech.dynamics.nsgs import METHOD_OF_CODE
 from contactmech.dynamics.simulate import (
     MAX_MESSAGES,
     MAX_STEPS,
@@ -49,10 +52,10 @@ from contactmech.dynamics.simulate import (
     initial_overlaps,
     step_count,
 )
-from contactmech.dynamics.nsgs import METHOD_OF_CODE
-from contactmech.dynamics.settings import NSGS_MIN_CONTACTS
 from contactmech.lcp import LCPMethod
+from contactmech.lcp.policy import DENSE_MAX_CONTACTS, NSGS_MIN_CONTACTS
 from contactmech.lcp.result import STATUS_OF_CODE, LCPStatus
+from contactmech.tolerances import DEFAULT_TOLERANCES
 
 __all__ = ["run_compiled", "simulate_compiled", "supports_compiled"]
 
@@ -61,15 +64,17 @@ _STATUS += [LCPStatus.FAILED_CHECK.value] * (CODE_FAILED_CHECK + 1 - len(_STATUS
 
 
 def _params(scene: Scene) -> np.ndarray:
-    p = np.zeros(9)
+    p = np.zeros(11)
     p[P_H] = scene.timestep
     p[P_GX], p[P_GY] = scene.gravity
     p[P_CONTACT_DISTANCE] = scene.contact_distance
     p[P_THRESHOLD] = scene.restitution_threshold
     p[P_BETA] = scene.baumgarte
-    p[P_TOL] = scene.settings.lcp_tolerance
+    p[P_TOL] = DEFAULT_TOLERANCES.lcp  # Lemke's certificate
+    p[P_NSGS_TOL] = scene.settings.lcp_tolerance
     p[P_MAX_SWEEPS] = scene.settings.lcp_max_iterations
     p[P_NSGS_MIN] = NSGS_MIN_CONTACTS
+    p[P_DENSE_MAX] = DENSE_MAX_CONTACTS
     return p
 
 
@@ -104,7 +109,7 @@ def run_compiled(
     max_steps: int = MAX_STEPS,
     chunk: int = 0,
 ) -> tuple[Trajectory, np.ndarray]:
-    """:func:`simulate_compiled` and the kernel's ``S_*`` counters ``(8,)``."""
+    """:func:`simulate_compiled` and the kernel's ``S_*`` counters ``(9,)``."""
     n_steps = step_count(scene, duration, max_steps)
     n_bodies = len(scene.bodies)
     startup = StepLog(scene.timestep)
@@ -125,7 +130,7 @@ def run_compiled(
     prev_trip = np.zeros((16, 4), dtype=np.int64)
     prev_isl = np.zeros((16, 2), dtype=np.int64)
     prev_count = np.zeros(2, dtype=np.int64)
-    stats = np.zeros(8, dtype=np.int64)
+    stats = np.zeros(9, dtype=np.int64)
     log = np.zeros((MAX_MESSAGES, 5), dtype=np.int64)
     prev_key = np.zeros((16, 4), dtype=np.int64)
     prev_imp = np.zeros((16, 2))

@@ -58,11 +58,13 @@ from contactmech.lcp.result import CODE_SOLVED
 __all__ = [
     "P_BETA",
     "P_CONTACT_DISTANCE",
+    "P_DENSE_MAX",
     "P_GX",
     "P_GY",
     "P_H",
     "P_MAX_SWEEPS",
     "P_NSGS_MIN",
+    "P_NSGS_TOL",
     "P_THRESHOLD",
     "ROUNDING_SLACK",
     "S_FAILED_STEPS",
@@ -71,15 +73,18 @@ __all__ = [
     "S_LEMKE",
     "S_LOGGED",
     "S_MAX_SIZE",
+    "S_NSGS_FINISHED",
     "S_PIVOTS",
     "S_WARM",
     "run_kernel",
 ]
 
 # indices into the float parameter vector
-P_H, P_GX, P_GY, P_CONTACT_DISTANCE, P_THRESHOLD, P_BETA, P_TOL, P_MAX_SWEEPS, P_NSGS_MIN = range(9)
+(P_H, P_GX, P_GY, P_CONTACT_DISTANCE, P_THRESHOLD, P_BETA, P_TOL, P_MAX_SWEEPS, P_NSGS_MIN,
+ P_NSGS_TOL, P_DENSE_MAX) = range(11)  # fmt: skip
 # indices into the integer statistics vector
-S_FAILURES, S_MAX_SIZE, S_GUARDS, S_PIVOTS, S_LOGGED, S_WARM, S_LEMKE, S_FAILED_STEPS = range(8)
+(S_FAILURES, S_MAX_SIZE, S_GUARDS, S_PIVOTS, S_LOGGED, S_WARM, S_LEMKE, S_FAILED_STEPS,
+ S_NSGS_FINISHED) = range(9)  # fmt: skip
 
 
 @njit(cache=True)
@@ -269,6 +274,8 @@ def run_kernel(
     tol = params[P_TOL]
     max_sweeps = int(params[P_MAX_SWEEPS])
     nsgs_min = int(params[P_NSGS_MIN])
+    nsgs_tol = params[P_NSGS_TOL]
+    dense_max = int(params[P_DENSE_MAX])
     cur_key = np.zeros_like(prev_key)
     cur_imp = np.zeros_like(prev_imp)
     pstart = np.zeros(n_bodies + 1, dtype=np.int64)
@@ -475,13 +482,14 @@ def run_kernel(
             v_isl = vib[:nb]
             rr = rbuf[:kk]
             gg = gbuf[:kk]
+            nsgs_done = False
             if kk >= nsgs_min:
                 keys = kbuf[:kk]
                 for r in range(kk):
                     keys[r] = cur_key[order[cstart[g] + r, 1]]
                 warm_impulses(keys, prev_key, prev_imp, pstart, prows, rr)
                 ok, sweeps, rho = nsgs_kernel(
-                    jac_i, slot, w, vs, bias, mu, rr, tol, max_sweeps, v_isl, gg, False
+                    jac_i, slot, w, vs, bias, mu, rr, nsgs_tol, max_sweeps, v_isl, gg, False
                 )
                 grow = energy_grew(kinetic(w, v_isl), kinetic(w, vs), ENERGY_SLACK)
                 if ok and any_e and grow:
@@ -489,10 +497,19 @@ def run_kernel(
                     for r in range(kk):
                         bias[r] = normal_bias(phi[r], vn0[r], 0.0, h, threshold)
                     ok, sweeps2, rho = nsgs_kernel(
-                        jac_i, slot, w, vs, bias, mu, rr, tol, max_sweeps, v_isl, gg, False
+                        jac_i, slot, w, vs, bias, mu, rr, nsgs_tol, max_sweeps, v_isl, gg, False
                     )
                     sweeps += sweeps2
                 stats[S_PIVOTS] += sweeps
+                if not ok and kk <= dense_max:
+                    for r in range(kk):  # finish with the dense LCP (Lemke), cold
+                        for b in range(4):
+                            guess[r + b * kk] = False
+                    stats[S_NSGS_FINISHED] += 1
+                    nsgs_done = False
+                else:
+                    nsgs_done = True
+            if nsgs_done:
                 step_rho = max(step_rho, rho)
                 step_method = 2
                 if not ok:
@@ -515,7 +532,7 @@ def run_kernel(
                         v_new[i, d] = v_isl[s, d]
                 dq = dqb[:nb]
                 ok, sweeps, m = correct_positions(
-                    jac_i, slot, w, vs, v_isl, phi, h, beta, tol, max_sweeps, dq
+                    jac_i, slot, w, vs, v_isl, phi, h, beta, nsgs_tol, max_sweeps, dq
                 )
                 stats[S_PIVOTS] += sweeps
                 if not ok:

@@ -74,8 +74,10 @@ __all__ = [
     "warm_impulses",
 ]
 
-#: Sweeps between two Newton polishes (:func:`polish`) of an unconverged NSGS iterate.
-POLISH_EVERY = 8
+#: An unconverged NSGS iterate is polished (:func:`polish`) after this many sweeps, then after
+#: twice as many, and so on (8, 16, 32, ...): a hard step costs ``log2`` polishes, not one per
+#: few sweeps (each costs up to ``4 K + 20`` conjugate-gradient iterations).
+POLISH_FIRST = 8
 #: Smallest admissible local normal compliance relative to the largest of the island (a
 #: contact between two bodies of zero inverse mass has none and cannot be solved locally).
 _SINGULAR = 1e-14
@@ -380,7 +382,7 @@ def nsgs_kernel(
             return True, sweeps, rho
         if not rho < np.inf:
             return False, sweeps, rho
-        if sweeps % POLISH_EVERY == 0 and not normal_only:
+        if sweeps >= POLISH_FIRST and sweeps & (sweeps - 1) == 0 and not normal_only:
             saved = r.copy()
             if polish(
                 jac,

@@ -45,7 +45,6 @@ from contactmech.validation import (
 __all__ = [
     "BAUMGARTE",
     "LCP_MAX_ITERATIONS",
-    "NSGS_MIN_CONTACTS",
     "RESTITUTION_THRESHOLD",
     "LCPSolver",
     "RefusedLCP",
@@ -58,11 +57,6 @@ BAUMGARTE = 0.2
 #: Approach speed (m/s) above which a contact counts as an impact and restitution applies.
 RESTITUTION_THRESHOLD = 0.05
 
-#: Islands of at least this many contacts are solved by NSGS (:mod:`.nsgs`) under ``auto``,
-#: smaller ones by Lemke's method: measured on hex piles of circles at rest (the dense LCP's
-#: cost grows like the cube of the contacts, a warm-started NSGS sweep linearly;
-#: ``python -m benchmarks --only simulate``, benchmarks/RESULTS.md).
-NSGS_MIN_CONTACTS = 48
 #: Default cap on the NSGS sweeps of one island in one step (``lcp_max_iterations``).
 LCP_MAX_ITERATIONS = 2000
 
@@ -77,9 +71,10 @@ _WARM_METHODS = (LCPMethod.AUTO, LCPMethod.LEMKE)
 class StepSettings:
     """Parameters of a step: ``timestep`` h (s), ``gravity`` (m/s^2, ``(2,)``), the contact
     distance (m), restitution threshold (m/s), Baumgarte fraction and LCP method;
-    ``lcp_tolerance`` the relative residual every island's answer is held to (Lemke's
-    certificate, :mod:`contactmech.lcp.certificate`, and the natural-map residual of
-    :mod:`.nsgs` recorded per step) and ``lcp_max_iterations`` the NSGS sweep cap per island.
+    ``lcp_tolerance`` the natural-map residual (:func:`.nsgs.natural_residual`, recorded per
+    step as ``Trajectory.lcp_residuals``) every island's answer is held to (NSGS sweeps until
+    it is met; Lemke's answers also pass their own certificate at ``DEFAULT_TOLERANCES.lcp``)
+    and ``lcp_max_iterations`` the NSGS sweep cap per island and step.
 
     Every field is validated here (an :class:`~contactmech.errors.InputError` names it);
     ``lcp_method`` becomes an :class:`~contactmech.lcp.LCPMethod` unless it is a callable.
@@ -91,7 +86,7 @@ class StepSettings:
     restitution_threshold: float = RESTITUTION_THRESHOLD
     baumgarte: float = BAUMGARTE
     lcp_method: LCPMethod | str | LCPSolver = LCPMethod.AUTO
-    lcp_tolerance: float = DEFAULT_TOLERANCES.lcp
+    lcp_tolerance: float = DEFAULT_TOLERANCES.island_residual
     lcp_max_iterations: int = LCP_MAX_ITERATIONS
 
     def __post_init__(self) -> None:
@@ -163,7 +158,7 @@ def solve_lcp(
         return RefusedLCP(reason, np.zeros(n))
     if isinstance(method, LCPMethod):
         warm = basis is not None and len(basis) == n and method in _WARM_METHODS
-        return solve(M, q, method=method, basis=basis if warm else None, tol=settings.lcp_tolerance)
+        return solve(M, q, method=method, basis=basis if warm else None)
     if callable(method):
         return method(M, q)
     raise AssertionError(f"unvalidated LCP method {method!r}")

@@ -160,7 +160,7 @@ class Scene:
         lcp_method: LCPMethod | str | LCPSolver = LCPMethod.AUTO,
         baumgarte: float = BAUMGARTE,
         *,
-        lcp_tolerance: float = DEFAULT_TOLERANCES.lcp,
+        lcp_tolerance: float = DEFAULT_TOLERANCES.island_residual,
         lcp_max_iterations: int = LCP_MAX_ITERATIONS,
         settings: StepSettings | None = None,
         robots: Sequence[Robot] = (),
@@ -269,7 +269,7 @@ class Trajectory(SteppingResult):
     robots: Mapping[str, RobotTrajectory] = field(default_factory=dict)
     lcp_residuals: np.ndarray = field(default_factory=lambda: np.zeros(0))
     lcp_methods: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype="<U7"))
-    lcp_tolerance: float = DEFAULT_TOLERANCES.lcp
+    lcp_tolerance: float = DEFAULT_TOLERANCES.island_residual
 
     @property
     def iterations(self) -> int:
@@ -285,6 +285,24 @@ class Trajectory(SteppingResult):
     def tolerance(self) -> float:
         """``lcp_tolerance``."""
         return self.lcp_tolerance
+
+    @property
+    def steps_over_tolerance(self) -> int:
+        """How many steps' ``lcp_residuals`` exceed ``lcp_tolerance`` (``inf`` included)."""
+        return int(np.count_nonzero(~(self.lcp_residuals <= self.lcp_tolerance)))
+
+    def lcp_summary(self) -> dict[str, Any]:
+        """``tolerance``, ``max_residual`` (None without recorded residuals),
+        ``steps_over_tolerance`` and ``methods`` (steps per :class:`~.nsgs.IslandMethod`
+        name), JSON-able: the ``lcp`` entry of ``simulate --json``."""
+        names, counts = np.unique(self.lcp_methods, return_counts=True)
+        worst = self.residual
+        return {
+            "tolerance": self.lcp_tolerance,
+            "max_residual": None if np.isnan(worst) else worst,
+            "steps_over_tolerance": self.steps_over_tolerance,
+            "methods": {str(n): int(c) for n, c in zip(names, counts, strict=True)},
+        }
 
     @property
     def failure_messages(self) -> tuple[str, ...]:

@@ -9,6 +9,8 @@ Format (SI units, radians; optional keys show their defaults)::
     contact_distance: 0.0001        # m: "in contact" below this signed distance
     baumgarte: 0.2                  # fraction of a penetration removed per step (positions)
     lcp_method: auto                # auto | lemke | enumerate (pgs cannot solve these LCPs)
+    lcp_tolerance: 1.0e-5           # largest natural-map residual of a step's answer, (0, 1]
+    lcp_max_iterations: 2000        # NSGS sweeps per island and step at most, >= 1
     description: free text
     static:                         # immovable geometry, world coordinates
       - {type: halfplane, point: [0, 0], normal: [0, 1], mu: 0.5, restitution: 0.0}
@@ -58,6 +60,7 @@ from typing import Any
 
 from contactmech.dynamics.bodies import Body, Shape, StaticGeometry
 from contactmech.dynamics.kinematic import validate_path
+from contactmech.dynamics.settings import LCP_MAX_ITERATIONS
 from contactmech.dynamics.simulate import Scene
 from contactmech.dynamics.stewart_trinkle import BAUMGARTE, RESTITUTION_THRESHOLD
 from contactmech.errors import InputError
@@ -84,6 +87,8 @@ _TOP = (
     "contact_distance",
     "baumgarte",
     "lcp_method",
+    "lcp_tolerance",
+    "lcp_max_iterations",
     "description",
     "robots",
 )
@@ -178,6 +183,8 @@ def _scene(
         ),
         baumgarte=_fraction(data, "baumgarte", where, BAUMGARTE),
         lcp_method=method,
+        lcp_tolerance=data.get("lcp_tolerance", DEFAULT_TOLERANCES.island_residual),
+        lcp_max_iterations=data.get("lcp_max_iterations", LCP_MAX_ITERATIONS),
     )
 
 

@@ -19,6 +19,18 @@ pgs         --               ``M`` sym. PSD    converges there (Cottle-Pang-Ston
 enumerate   --               ``n <= 10``       exhaustive; a "no solution" is conclusive
 ==========  ===============  ================  ============================================
 
+The simulator's islands come first, before any matrix is formed (:data:`ISLAND_POLICY`,
+walked by :func:`~contactmech.dynamics.compiled_step.run_kernel`):
+
+===========  =======================================  ========================================
+algorithm    condition                                why
+===========  =======================================  ========================================
+nsgs         ``K >= NSGS_MIN_CONTACTS`` contacts      a sweep costs ``O(K)``, no ``4K x 4K``
+                                                      matrix (:mod:`~contactmech.dynamics.nsgs`)
+the table    NSGS missed, ``K <= DENSE_MAX_CONTACTS`` finished by the rows above, certified
+the table    ``K < NSGS_MIN_CONTACTS``                Lemke is exact and fast there
+===========  =======================================  ========================================
+
 :data:`AUTO_PLAN` is the same table as an integer array ``(A, 5)`` (``PLAN_*`` columns) for
 compiled code, and :func:`covering_vector` fills a covering vector by its rule for both.
 
@@ -45,6 +57,9 @@ __all__ = [
     "AUTO_PLAN",
     "AUTO_POLICY",
     "AUTO_SEED",
+    "DENSE_MAX_CONTACTS",
+    "ISLAND_POLICY",
+    "NSGS_MIN_CONTACTS",
     "RANDOM_COVER_MAX_N",
     "Attempt",
     "Condition",
@@ -55,6 +70,16 @@ __all__ = [
 
 AUTO_ENUMERATION_MAX_N = 10
 """``auto`` falls back to enumeration only up to this size (``2^10`` bases, ~30 ms)."""
+
+NSGS_MIN_CONTACTS = 48
+"""Islands of at least this many contacts are solved by NSGS first: on hex piles of circles
+at rest a warm-started NSGS step overtakes the dense Lemke step between 25 and 50 circles
+(``benchmarks/bench_scale.py``, benchmarks/RESULTS.md)."""
+
+DENSE_MAX_CONTACTS = 320
+"""An island NSGS could not bring to the tolerance is solved again by the dense table when
+it has at most this many contacts (an LCP of ``4 x 320`` unknowns, ~13 MB); larger islands
+keep NSGS's last iterate and the step reports the miss."""
 
 AUTO_SEED = 20240611
 """Seed of the pseudo-random covering vector (fixed: ``auto`` is deterministic)."""
@@ -154,6 +179,15 @@ AUTO_PLAN = np.array(
 )
 """:data:`AUTO_POLICY` as an ``(A, 5)`` int64 array (``PLAN_*`` columns) for compiled code."""
 AUTO_PLAN.setflags(write=False)
+
+
+ISLAND_POLICY: tuple[tuple[str, str], ...] = (
+    ("nsgs", f"K >= {NSGS_MIN_CONTACTS}"),
+    ("auto", f"NSGS missed the tolerance and K <= {DENSE_MAX_CONTACTS}"),
+    ("auto", f"K < {NSGS_MIN_CONTACTS}"),
+)
+"""The island rows of the module docstring as ``(algorithm, condition)`` text (the compiled
+step reads the two thresholds)."""
 
 
 @njit(cache=True)
