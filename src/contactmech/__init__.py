@@ -18,6 +18,7 @@ from contactmech import lcp
 from contactmech.contact import Contact, ContactModel
 from contactmech.dynamics.settings import StepSettings
 from contactmech.dynamics.simulate import OverlapWarning, Scene, Trajectory, simulate
+from contactmech.dynamics.sweep_run import simulate_many
 from contactmech.errors import ContactMechError, FileFormatError, InputError
 from contactmech.files.grasp_file import load_grasps
 from contactmech.files.push_file import PushProblem, load_push
@@ -126,6 +127,7 @@ __all__ = [
     "normal_grasp_matrix",
     "push_twist",
     "simulate",
+    "simulate_many",
     "simulate_push",
     "stable_pushing",
     "wrench_cone",

@@ -235,3 +235,81 @@ def test_progress_bar_only_after_a_while_and_only_on_a_terminal(monkeypatch) -> 
         text = stream.getvalue()
         assert ("simulate 1,000 steps" in text and "100%" in text) is shown
         assert shown or text == ""
+
+
+def test_json_summarises_residuals_and_methods(
+    main, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """``lcp``: the tolerance of the scene file, the largest residual recorded per step
+    (within it) and the steps each method answered (all of them)."""
+    text = GOOD + "lcp_tolerance: 1.0e-7\nlcp_max_iterations: 50\n"
+    assert main(["simulate", str(write(tmp_path, text)), "--json", "--strict"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    lcp = data["lcp"]
+    assert lcp["tolerance"] == 1e-7 and lcp["steps_over_tolerance"] == 0
+    assert lcp["max_residual"] is not None and lcp["max_residual"] <= 1e-7
+    assert sum(lcp["methods"].values()) == data["steps"]
+    assert set(lcp["methods"]) <= {"trivial", "lemke", "nsgs"}
+
+
+@pytest.mark.parametrize(
+    "extra, field",
+    [
+        ("lcp_tolerance: 0\n", "lcp_tolerance"),
+        ("lcp_tolerance: 2\n", "lcp_tolerance"),
+        ("lcp_max_iterations: 0\n", "lcp_max_iterations"),
+        ("lcp_max_iterations: 2.5\n", "lcp_max_iterations"),
+    ],
+)
+def test_bad_lcp_settings_are_one_line(
+    main, tmp_path: Path, capsys: pytest.CaptureFixture[str], extra: str, field: str
+) -> None:
+    assert main(["simulate", str(write(tmp_path, GOOD + extra))]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and field in err and "scene.yaml" in err
+
+
+SWEEP = """
+samples: 2
+seed: 1
+vary:
+  box.mu: [0.3, 0.6]
+"""
+
+
+def test_sweep_writes_one_row_per_run(
+    main, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    pq = pytest.importorskip("pyarrow.parquet")
+    scene, sweep = write(tmp_path, GOOD), write(tmp_path, SWEEP, "sweep.yaml")
+    out = tmp_path / "runs.parquet"
+    args = ["simulate", str(scene), "--sweep", str(sweep), "--out", str(out)]
+    assert main([*args, "--scheduler", "synchronous", "--json", "--strict"]) == 0
+    report = json.loads(capsys.readouterr().out)
+    assert report == {"runs": 4, "ok": 4, "lcp_failed": 0, "errors": 0, "out": str(out)}
+    table = pq.read_table(out)
+    assert table.column("box.mu").to_pylist() == [0.3, 0.3, 0.6, 0.6]
+
+
+@pytest.mark.parametrize(
+    "extra, message",
+    [
+        ([], "--sweep needs --out RESULTS.parquet"),
+        (["--out", "x.parquet", "--csv", "x.csv"], "'--csv': cannot go with --sweep"),
+        (["--out", "x.parquet", "--workers", "2", "--scheduler", "synchronous"], "--scheduler"),
+    ],
+)
+def test_sweep_flags_are_checked(
+    main, tmp_path: Path, capsys: pytest.CaptureFixture[str], extra: list[str], message: str
+) -> None:
+    scene, sweep = write(tmp_path, GOOD), write(tmp_path, SWEEP, "sweep.yaml")
+    assert main(["simulate", str(scene), "--sweep", str(sweep), *extra]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and message in err
+
+
+def test_out_without_sweep_is_refused(
+    main, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    assert main(["simulate", str(write(tmp_path, GOOD)), "--out", "x.parquet"]) == 2
+    assert "'--out': needs --sweep" in capsys.readouterr().err

@@ -53,8 +53,10 @@ def test_a_two_worker_local_cluster_gives_the_synchronous_table(table):
 
 
 def test_an_existing_cluster_by_address_gives_the_same_table(table):
-    distributed = pytest.importorskip("distributed")
-    cluster = ds._local_cluster(distributed, 1)
+    pytest.importorskip("distributed")
+    from contactmech.parallel import local_cluster
+
+    cluster = local_cluster(1)
     try:
         other = ds.grasp_dataset([BOX, CAN], scheduler=cluster.scheduler_address, **KW)
     finally:

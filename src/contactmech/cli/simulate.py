@@ -18,10 +18,17 @@ end-effector path, joint angles and contact force against time
 (:func:`contactmech.viz.robots.plot_robot_panels`); ``--animate`` draws the links.
 ``--explain`` names links ``<arm>.link<i>``.
 
+``--sweep SWEEP.yaml --out RESULTS.parquet [--workers N | --scheduler ADDRESS]`` runs the
+scene once per run of the sweep file (:mod:`contactmech.dynamics.sweep`) on Dask and writes
+one Parquet row per run (:mod:`contactmech.dynamics.sweep_run`); progress on stderr.
+
 Runs longer than :data:`PROGRESS_AFTER` seconds show a progress bar (stderr, terminals only).
 More than ``--max-steps`` steps (default 10^6) are refused before the run, naming the count.
 Warnings (one line each on stderr): bodies overlapping at ``t = 0`` (names and depth), and at
-the end of the run the number of LCP failures, if any; ``--strict`` then exits with status 1.
+the end of the run the number of LCP failures, if any; ``--strict`` then exits with status 1,
+as it does when a step's recorded residual (``lcp.max_residual`` of ``--json``, with
+``lcp.tolerance``, ``lcp.steps_over_tolerance`` and the steps each method answered,
+``lcp.methods``) exceeds the scene's ``lcp_tolerance``.
 """
 
 from __future__ import annotations
@@ -95,7 +102,24 @@ def register(subparsers: Any) -> None:
     parser.add_argument(
         "--strict",
         action="store_true",
-        help="exit with status 1 if the LCP of any step failed",
+        help="exit with status 1 if the LCP of any step failed or missed the tolerance",
+    )
+    parser.add_argument(
+        "--sweep",
+        metavar="SWEEP.yaml",
+        help="run the scene once per run of this sweep file on Dask (needs --out)",
+    )
+    parser.add_argument(
+        "--out", metavar="RESULTS.parquet", help="with --sweep: the Parquet table of the runs"
+    )
+    parser.add_argument(
+        "--workers", type=int, default=None, metavar="N", help="with --sweep: local workers"
+    )
+    parser.add_argument(
+        "--scheduler",
+        metavar="ADDRESS",
+        default=None,
+        help="with --sweep: a running Dask scheduler (tcp://host:8786) or 'synchronous'",
     )
     parser.add_argument(
         "--explain",
@@ -121,6 +145,7 @@ def summary(scene: Scene, traj: Trajectory) -> dict[str, Any]:
         ],
         "max_penetration": traj.max_penetration,
         "max_lcp_size": traj.max_lcp_size,
+        "lcp": traj.lcp_summary(),
         "max_contacts": int(traj.contact_counts.max(initial=0)),
         "energy": {"initial": float(traj.energy[0]), "final": float(traj.energy[-1])},
         "bodies": traj.final_state()[: len(traj.names)],
@@ -280,6 +305,40 @@ def _warn(message: str) -> None:
     warn_user("simulate", message)
 
 
+def run_sweep(args: argparse.Namespace, scene: Scene) -> int:
+    """``--sweep``: :func:`~contactmech.dynamics.sweep_run.simulate_many` into ``--out``;
+    prints the runs, errors and LCP failures (``--json``: as a mapping). ``--strict``:
+    exit 1 when a run failed or one of its steps missed the tolerance."""
+    for option in ("csv", "plot", "animate", "explain", "duration"):
+        if getattr(args, option) is not None:
+            raise InputError(f"--{option}", getattr(args, option), "cannot go with --sweep")
+    if args.out is None or Path(args.out).suffix.lower() != ".parquet":
+        raise InputError("--out", args.out, "--sweep needs --out RESULTS.parquet")
+    if args.workers is not None and args.scheduler is not None:
+        raise InputError("--workers", args.workers, "cannot go with --scheduler")
+    from contactmech.dynamics.sweep_run import simulate_many
+    from contactmech.files.sweep_file import load_sweep
+
+    spec = load_sweep(args.sweep)
+    table = simulate_many(scene, spec, args.workers, args.scheduler, out=ensure_parent(args.out))
+    status = table.column("status").to_pylist()
+    report = {
+        "runs": table.num_rows,
+        "ok": status.count("ok"),
+        "lcp_failed": status.count("lcp_failed"),
+        "errors": status.count("error"),
+        "out": str(args.out),
+    }
+    if args.json:
+        dump_json(report)
+    else:
+        print(
+            f"{report['runs']} runs: {report['ok']} ok, {report['lcp_failed']} with LCP "
+            f"failures, {report['errors']} errors -> {args.out}"
+        )
+    return 1 if args.strict and report["ok"] < report["runs"] else 0
+
+
 def run(args: argparse.Namespace) -> int:
     for option, suffix in (("plot", ".png"), ("animate", ".gif")):
         target = getattr(args, option)
@@ -288,6 +347,11 @@ def run(args: argparse.Namespace) -> int:
     if args.max_steps < 1:
         raise InputError("--max-steps", args.max_steps, "must be >= 1")
     scene = load_scene(args.scene)
+    if args.sweep is not None:
+        return run_sweep(args, scene)
+    for option in ("out", "workers", "scheduler"):
+        if getattr(args, option) is not None:
+            raise InputError(f"--{option}", getattr(args, option), "needs --sweep")
     traj = _run_scene(scene, args.duration, args.max_steps)
     if args.csv:
         write_csv(traj, args.csv)
@@ -322,4 +386,4 @@ def run(args: argparse.Namespace) -> int:
         if rows is not None:
             print(f"\nStep at t = {traj.times[i]:.6g} s:")
             print(format_explanation(rows))
-    return 1 if args.strict and traj.lcp_failures else 0
+    return 1 if args.strict and (traj.lcp_failures or traj.steps_over_tolerance) else 0

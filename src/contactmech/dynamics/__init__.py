@@ -8,6 +8,8 @@
 - :mod:`.simulate`: :class:`Scene`, :class:`Trajectory`, :func:`simulate`, energy.
 - :mod:`.settings`: :class:`StepSettings` and the choice of LCP solver.
 - :mod:`.explain`: one step as data (contacts, modes, impulses).
+- :mod:`.nsgs`: nonsmooth Gauss–Seidel for large islands and the per-step residual measure.
+- :mod:`.sweep`, :mod:`.sweep_run`: sweeps over a scene and ``simulate_many`` on Dask.
 - :mod:`.arm`, :mod:`.robot_contacts`, :mod:`.robot_step`, :mod:`.robot_simulate`: planar
   robot arms in the same step (generalized coordinates, link contacts, controllers).
 """

@@ -25,13 +25,8 @@ centroid, ``lambda = 1 / L``, 8 cone edges, unit normal edge components; on a so
 parallel jaw's fingers are soft contacts with torsion
 ``PAD_TORSION * mu * PAD_RADIUS`` (:mod:`~contactmech.grasp.synthesis`).
 
-Execution (``scheduler``):
-
-- ``None``: a :class:`distributed.LocalCluster` of ``workers`` single-threaded worker
-  processes (default: the number of cores, at most one per chunk), started and shut down here;
-- ``"synchronous"``: Dask's synchronous scheduler in this process (tests, debugging);
-- any other string: the address of a running Dask scheduler (``tcp://host:8786``); its
-  workers must be able to import contactmech.
+Execution: the schedulers of :mod:`contactmech.parallel` (``scheduler``: None for a local
+cluster of ``workers`` processes, ``"synchronous"``, or a scheduler's address).
 
 The columns are listed in :data:`COLUMNS` (and in ``docs/file-formats.md``). Dask,
 distributed and pyarrow are the ``datasets`` extra (``pip install 'contactmech[datasets]'``);
@@ -46,11 +41,9 @@ they are imported when a dataset is made, and their absence is a :class:`Missing
 
 from __future__ import annotations
 
-import importlib
 import io
 import json
 import math
-import os
 import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -73,6 +66,7 @@ from contactmech.grasp.synthesis import (
     sample_antipodal_grasps,
     sample_point_grasps,
 )
+from contactmech.parallel import CONNECT_TIMEOUT, EXTRA, check_scheduler, require, run_tasks
 from contactmech.progress import Progress
 from contactmech.validation import nonnegative_float, positive_float, positive_int
 
@@ -94,10 +88,6 @@ __all__ = [
 DEFAULT_CHUNK_SIZE = 100
 #: A parallel-jaw chunk casts at most this many times its size of rays.
 ATTEMPTS = 20
-#: Seconds to wait for an existing scheduler (``scheduler=ADDRESS``) to answer.
-CONNECT_TIMEOUT = 10.0
-#: The optional dependencies' extra.
-EXTRA = "datasets"
 #: The table's columns, in order (see ``docs/file-formats.md`` for their meaning).
 COLUMNS = (
     "object_index",
@@ -134,10 +124,7 @@ _FLOAT_METRICS = (
 
 
 def _require(module: str) -> Any:
-    try:
-        return importlib.import_module(module)
-    except ImportError:
-        raise MissingExtraError(module.split(".")[0], EXTRA, "grasp datasets") from None
+    return require(module, "grasp datasets")
 
 
 @dataclass(frozen=True)
@@ -270,7 +257,7 @@ def chunk_rows(
 
 
 def _task(
-    obj: GraspBody, object_index: int, chunk: int, count: int, spec: DatasetSpec
+    bodies: Sequence[GraspBody], object_index: int, chunk: int, count: int, spec: DatasetSpec
 ) -> dict[str, np.ndarray]:
     """:func:`chunk_rows` as a Dask task: a ``RuntimeWarning`` is an error, as in the CLI's
     own process (no warning reaches a user from a worker), and a
@@ -279,7 +266,7 @@ def _task(
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("error", RuntimeWarning)
-            return chunk_rows(obj, object_index, chunk, count, spec)
+            return chunk_rows(bodies[object_index], object_index, chunk, count, spec)
     except ContactMechError as exc:
         raise ContactMechError(f"object {object_index}, chunk {chunk}: {exc}") from None
 
@@ -352,14 +339,7 @@ def grasp_dataset(
         raise InputError("objects", objects, "must be a non-empty list of objects or paths")
     count = positive_int(grasps_per_object, "grasps_per_object")
     spec = _spec(gripper, contacts, mu, max_width, seed, chunk_size)
-    if scheduler is not None and (not isinstance(scheduler, str) or not scheduler.strip()):
-        raise InputError("scheduler", scheduler, "must be 'synchronous' or a scheduler address")
-    if workers is not None:
-        workers = positive_int(workers, "workers")
-        if scheduler is not None:
-            raise InputError(
-                "workers", workers, f"is for the local cluster, not with scheduler {scheduler!r}"
-            )
+    workers = check_scheduler(scheduler, workers)
     pa = _require("pyarrow")
     _require("dask")
     loaded = [_load(item, i) for i, item in enumerate(objects)]
@@ -389,72 +369,16 @@ def _compute(
     left = [sum(1 for i, _, _ in plan if i == k) for k in range(len(bodies))]
     results: dict[tuple[int, int], dict[str, np.ndarray]] = {}
 
-    def done(i: int, j: int, rows: dict[str, np.ndarray]) -> None:
+    def done(t: int, rows: dict[str, np.ndarray]) -> None:
+        i, j, _ = plan[t]
         results[i, j] = rows
         left[i] -= 1
         if left[i] == 0:
             bar.update()
 
-    if scheduler == "synchronous":
-        dask = _require("dask")
-        task = dask.delayed(_task, pure=True)
-        for i, j, n in plan:
-            done(i, j, dask.compute(task(bodies[i], i, j, n, spec), scheduler="synchronous")[0])
-        return results
-    distributed = _require("distributed")
-    cluster = None
-    if scheduler is None:
-        cluster = _local_cluster(distributed, min(workers or os.cpu_count() or 1, len(plan)))
-        client = distributed.Client(cluster)
-    else:
-        try:
-            client = distributed.Client(scheduler, timeout=CONNECT_TIMEOUT)
-        except (OSError, TimeoutError, ValueError) as exc:
-            raise InputError(
-                "scheduler", scheduler, f"no Dask scheduler answers there ({exc})"
-            ) from None
-    try:
-        refs = client.scatter(bodies)
-        futures = {
-            client.submit(_task, refs[i], i, j, n, spec, pure=False): (i, j) for i, j, n in plan
-        }
-        for future in distributed.as_completed(futures):
-            try:
-                rows = future.result()
-            except ImportError as exc:  # a worker of an existing cluster without contactmech
-                raise ContactMechError(
-                    f"a Dask worker cannot import what a chunk needs ({exc}): install "
-                    f"contactmech[{EXTRA}] on every worker"
-                ) from None
-            done(*futures[future], rows)
-    finally:
-        client.close()
-        if cluster is not None:
-            cluster.close()
+    tasks = [(i, j, n, spec) for i, j, n in plan]
+    run_tasks(_task, tasks, done, scheduler, workers, shared=(bodies,))
     return results
-
-
-def _local_cluster(distributed: Any, workers: int) -> Any:
-    """``workers`` single-threaded worker processes whose ``PYTHONPATH`` finds this package
-    (it may run from a source tree that is not installed). The chunks are independent tasks
-    known up front, so the scheduler sends workers more than one at a time (worker saturation
-    unlimited): a worker starts its next chunk without a round trip to the scheduler."""
-    import logging
-
-    import contactmech
-
-    dask = _require("dask")
-    root = str(Path(contactmech.__file__).resolve().parent.parent)
-    path = os.pathsep.join(p for p in (root, os.environ.get("PYTHONPATH", "")) if p)
-    with dask.config.set({"distributed.scheduler.worker-saturation": math.inf}):
-        return distributed.LocalCluster(
-            n_workers=workers,
-            threads_per_worker=1,
-            processes=True,
-            dashboard_address=":0",
-            silence_logs=logging.ERROR,
-            env={"PYTHONPATH": path},
-        )
 
 
 def _nested(pa: Any, arrays: list[np.ndarray]) -> Any:

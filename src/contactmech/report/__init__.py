@@ -47,6 +47,7 @@ from contactmech.report.push_planning import push_planning_section
 from contactmech.report.pushing import push_section
 from contactmech.report.quality import quality_section
 from contactmech.report.robots import robot_section
+from contactmech.report.scale import scale_section
 from contactmech.report.synthesis import synthesis_section
 from contactmech.report.trajopt import trajopt_point_mass_section, trajopt_push_section
 
@@ -70,6 +71,7 @@ SECTIONS: tuple[SectionBuilder, ...] = (
     push_section,
     lcp_section,
     dynamics_section,
+    scale_section,
     robot_section,
     batch_section,
     quality_section,
