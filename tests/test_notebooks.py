@@ -1,4 +1,4 @@
-"""Every notebook in ``notebooks/`` runs from top to bottom without an error (issue 8 §2).
+"""Every notebook in ``notebooks/`` runs from top to bottom without an error (notebooks/README).
 
 Each notebook is a jupytext percent-format ``.py`` file. It is converted with jupytext and
 executed with nbclient in a fresh Python kernel that imports the same ``contactmech`` as this
@@ -46,6 +46,8 @@ def test_notebooks_exist_in_the_order_of_the_notes() -> None:
         "04_lcp_and_time_stepping",
         "05_grasp_planning",
         "06_planning_through_contact",
+        "07_pushing_planning_and_mpc",
+        "08_control_through_contact",
     ]
 
 

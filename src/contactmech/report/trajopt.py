@@ -1,4 +1,5 @@
-"""Report sections: contact-implicit trajectory optimisation (issue 11 §3 (a) and (b)).
+"""Report sections: contact-implicit trajectory optimisation (the point mass and
+the pushed box of the two ``plan_trajopt_*.yaml`` examples).
 
 Both need CasADi, which comes with the ``planning`` extra: without it (a plain
 ``pip install .``) each section says how to install it instead of failing the demo.
@@ -21,7 +22,7 @@ from contactmech.cli.plan_trajopt import (
 )
 from contactmech.files.plan_file import load_plan
 from contactmech.files.trajopt_file import TrajoptPlan
-from contactmech.planning import PointMassProblem, PushProblem, TrajoptResult, replay_push
+from contactmech.planning import PointMassProblem, PushBoxProblem, TrajoptResult, replay_push
 from contactmech.report.page import Figure, ReportContext, Section, Table
 
 __all__ = ["DEMO_FILES", "trajopt_plans", "trajopt_point_mass_section", "trajopt_push_section"]
@@ -70,7 +71,7 @@ def trajopt_plans(out: Path, files: tuple[str, ...] = DEMO_FILES) -> dict[str, A
         if result.success:
             entry["figure"] = write_trajopt_plot(plan, result, out / f"{stem}.png").name
             entry["animation"] = write_trajopt_animation(plan, result, out / f"{stem}.gif").name
-        if isinstance(plan.setup, PushProblem) and result.success:
+        if isinstance(plan.setup, PushBoxProblem) and result.success:
             _, traj = replay_push(plan.setup, result)
             entry["replay_error"] = float(np.abs(traj.poses[-1, 0] - result.poses[-1, 0]).max())
             entry["replay_final"] = traj.poses[-1, 0].tolist()
