@@ -180,7 +180,7 @@ def hex_pile(rows: int, per_row: int, r: float = 0.05) -> Scene:
 def test_hex_pile_of_50_circles_stays_at_rest() -> None:
     """50 circles hex-packed at rest (one island of ~130 contacts, above the NSGS size):
     NSGS answers every step within the tolerance and no circle moves 1e-6 m in 0.1 s
-    (the issue's target for the piles; pymunk moves them ~1e-4 m)."""
+    (pymunk moves them ~1e-4 m: benchmarks/bench_scale.py)."""
     scene = hex_pile(5, 10)
     traj, _ = run_compiled(scene, duration=0.1)
     assert traj.contact_counts.max() >= NSGS_MIN_CONTACTS

@@ -1,8 +1,9 @@
 """Sweeps (``contactmech.dynamics.sweep``) and ``simulate_many`` on Dask (``sweep_run``).
 
 References: the closed form of a box sliding to rest on a floor (``v(t) = v0 - mu g t``,
-the deceleration of Coulomb friction, pair mu = sqrt(mu_a mu_b)) for the rows' final twists; numpy's ``SeedSequence``
-spawn keys for the draws (a run's draws do not depend on how many runs there are).
+the deceleration of Coulomb friction, pair mu = sqrt(mu_a mu_b)) for the rows' final
+twists; numpy's ``SeedSequence`` spawn keys for the draws (a run's draws do not depend on
+how many runs there are).
 """
 
 from __future__ import annotations
