@@ -18,7 +18,7 @@ from typing import Any
 
 import numpy as np
 
-from benchmarks.bench_simulate import MU, ContactmechSim, circle_pile, steps_per_second
+from benchmarks.bench_simulate import MU, circle_pile, steps_per_second
 from benchmarks.peers import require
 from benchmarks.peers.pymunk_engine import ITERATIONS
 from benchmarks.workload import FidelityCheck, Measurement, Workload
@@ -32,10 +32,26 @@ R = 0.05
 MASS = 0.1
 
 
+#: NSGS sweeps allowed per step: the first step starts cold (no previous impulses) and a
+#: pile of 1,000 needs thousands of sweeps there; later steps need one or two.
+MAX_SWEEPS = 20000
+
+
 def pile(n: int) -> Scene:
-    """The hex pile of ``n`` circles at rest (:func:`~benchmarks.bench_simulate.circle_pile`)."""
+    """The hex pile of ``n`` circles at rest (:func:`~benchmarks.bench_simulate.circle_pile`)
+    with :data:`MAX_SWEEPS`."""
     rows, per_row = PILES[n]
-    return circle_pile(rows, per_row, R)
+    base = circle_pile(rows, per_row, R)
+    return Scene(base.bodies, base.static, timestep=base.timestep, lcp_max_iterations=MAX_SWEEPS)
+
+
+def _run(scene: Scene, steps: int) -> tuple[float, Any]:
+    t0 = time.perf_counter()
+    traj = simulate(scene, duration=steps * scene.timestep)
+    elapsed = time.perf_counter() - t0
+    if traj.lcp_failures:
+        raise RuntimeError(f"{traj.lcp_failures} LCP failures: {traj.messages[:1]}")
+    return elapsed, traj
 
 
 class PymunkPile:
@@ -84,7 +100,19 @@ def _agree(a: object, b: object) -> bool:
 
 
 def _ours(n: int, budget: float) -> Measurement:
-    return steps_per_second(ContactmechSim(pile(n)), budget, 1, first=1)
+    """Steps per second of one ``simulate`` call after its first step: a run of ``N`` steps
+    less a run of 1 (the cold first step, warm-started from nothing, and the set-up), with
+    ``N`` grown until the difference fills ``budget``."""
+    scene = pile(n)
+    once, traj = _run(scene, 1)  # compiles on a fresh cache; the answer
+    once, _ = _run(scene, 1)
+    steps = 10
+    while True:
+        elapsed, _ = _run(scene, steps)
+        if elapsed - once >= budget or steps >= 10**5:
+            break
+        steps = max(2 * steps, round(steps * budget / max(elapsed - once, 1e-3)))
+    return Measurement((steps - 1) / max(elapsed - once, 1e-9), traj.poses[-1])
 
 
 def _peer(n: int, budget: float) -> Measurement:
@@ -114,11 +142,20 @@ def workloads(quick: bool) -> list[Workload]:
 
 def _drift(engine: str, n: int, steps: int) -> dict[str, float]:
     scene = pile(n)
-    sim = ContactmechSim(scene) if engine == "contactmech" else PymunkPile(scene)
     start = np.array([b.pose for b in scene.bodies])
-    sim.run(steps)
-    moved = np.hypot(*(sim.poses()[:, :2] - start[:, :2]).T).max()
-    return {f"pile of {n:,}, largest displacement [m]": float(moved)}
+    if engine == "contactmech":
+        _, traj = _run(scene, steps)
+        end = traj.poses[-1]
+        extra = {
+            f"pile of {n:,}, largest step residual": float(traj.residual),
+            f"pile of {n:,}, steps over the tolerance": float(traj.steps_over_tolerance),
+        }
+    else:
+        sim = PymunkPile(scene)
+        sim.run(steps)
+        end, extra = sim.poses(), {}
+    moved = np.hypot(*(end[:, :2] - start[:, :2]).T).max()
+    return {f"pile of {n:,}, largest displacement [m]": float(moved), **extra}
 
 
 def step_memory(n: int = 1000) -> dict[str, float]:
@@ -131,7 +168,7 @@ def step_memory(n: int = 1000) -> dict[str, float]:
     elapsed = time.perf_counter() - t0
     _, peak = tracemalloc.get_traced_memory()
     tracemalloc.stop()
-    return {f"one step of {n:,} circles, tracemalloc peak [MB]": peak / 1e6, "[s]": elapsed}
+    return {"circles": n, "tracemalloc peak [MB]": peak / 1e6, "step [s]": elapsed}
 
 
 def fidelity(quick: bool) -> list[FidelityCheck]:
