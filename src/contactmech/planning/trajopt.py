@@ -36,7 +36,7 @@ s``, ``J* = 16.49 N² s`` against ``18.82 N² s`` for sliding the whole 2 s.
 from __future__ import annotations
 
 import itertools
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -62,6 +62,7 @@ __all__ = [
     "TrajoptResult",
     "TrajoptStatus",
     "contact_implicit_trajopt",
+    "plan_trajopt",
     "trajopt_point_mass",
     "trajopt_push_box",
 ]
@@ -255,8 +256,15 @@ def trajopt_push_box(**kwargs: Any) -> TrajoptResult:
     return contact_implicit_trajopt(PushBoxProblem(**kwargs))
 
 
-#: The problems by name (plan files' ``model`` key).
-MODELS: dict[str, Callable[..., TrajoptProblem]] = {
+#: The problems by name: a trajopt plan file's ``model`` key
+#: (:mod:`contactmech.files.trajopt_file` reads it from here).
+MODELS: dict[str, type[PointMassProblem] | type[PushBoxProblem]] = {
     PointMassProblem.name: PointMassProblem,
     PushBoxProblem.name: PushBoxProblem,
 }
+
+
+#: :func:`contact_implicit_trajopt` under the ``plan_<problem>`` name every planner of the
+#: plan-problem registry has (:data:`~contactmech.files.plan_problems.PLAN_PROBLEMS`);
+#: ``contact_implicit_trajopt`` stays, the method's name in Posa, Cantu and Tedrake (2014).
+plan_trajopt = contact_implicit_trajopt
