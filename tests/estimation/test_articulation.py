@@ -10,6 +10,8 @@ from scipy.spatial.transform import Rotation
 from contactmech.errors import InputError
 from contactmech.estimation import EstimateStatus, JointKind, infer_articulation
 
+NOISE = {"position_noise": 0.002, "angle_noise": np.radians(0.3)}  # what _poses adds
+
 
 def _poses(rot: Rotation, p: np.ndarray, rng: np.random.Generator) -> np.ndarray:
     """Poses (T, 7) with 2 mm position noise and 0.3° orientation noise."""
@@ -32,7 +34,7 @@ def test_door_is_revolute_with_its_hinge_axis_and_point(seed: int) -> None:
     rot = Rotation.from_rotvec(theta[:, None] * axis)
     offset = np.cross(axis, rng.normal(size=3))
     offset *= 0.8 / np.linalg.norm(offset)  # the handle 0.8 m from the hinge
-    fit = infer_articulation(_poses(rot, hinge + rot.apply(offset), rng))
+    fit = infer_articulation(_poses(rot, hinge + rot.apply(offset), rng), **NOISE)
     assert fit.success and fit.kind is JointKind.REVOLUTE
     assert _angle_deg(fit.axis, axis) < 1.0
     assert fit.axis @ axis > 0  # oriented along the opening
@@ -48,7 +50,9 @@ def test_drawer_is_prismatic_with_its_axis(seed: int) -> None:
     axis /= np.linalg.norm(axis)
     s = np.linspace(0.0, 0.35, 60)
     rot = Rotation.from_rotvec(np.tile(rng.normal(size=3), (60, 1)))
-    fit = infer_articulation(_poses(rot, np.array([0.2, 0.1, 0.7]) + s[:, None] * axis, rng))
+    fit = infer_articulation(
+        _poses(rot, np.array([0.2, 0.1, 0.7]) + s[:, None] * axis, rng), **NOISE
+    )
     assert fit.success and fit.kind is JointKind.PRISMATIC
     assert _angle_deg(fit.axis, axis) < 1.0 and fit.axis @ axis > 0
     assert fit.motion == pytest.approx(0.35, abs=0.01)

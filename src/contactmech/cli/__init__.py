@@ -49,6 +49,7 @@ SUBCOMMANDS = (
     "grasp-dataset",
     "plan-push",
     "push-mpc",
+    "identify",
 )
 
 

@@ -7,9 +7,9 @@ for learning kinematic models of articulated objects*, JAIR 2011):
 * rigid: ``p_t = p̄``, ``R_t = R̄``;
 * prismatic: ``R_t = R̄`` and ``p_t = p̄ + s_t a`` (``a`` the first principal direction of the
   positions);
-* revolute: ``R_t R_0ᵀ = Rot(a, θ_t)`` and ``p_t = c + R_t r`` (``c`` on the axis, ``r`` the
-  part's offset from it in its own frame): ``a`` the principal direction of the rotation
-  vectors ``log(R_t R_0ᵀ)``, ``(c, r)`` by linear least squares;
+* revolute: ``R_t R_0ᵀ = Rot(a, θ_t)`` and the positions on a circle about the axis through
+  ``c``: ``a`` the principal direction of the rotation vectors ``log(R_t R_0ᵀ)``, the circle
+  by Kåsa's algebraic fit in the plane normal to ``a``;
 * free: none of them fits.
 
 The simplest model whose RMS position misfit is within ``3 position_noise`` and whose RMS
@@ -89,18 +89,29 @@ def _rms(rows: np.ndarray) -> float:
 
 
 def _revolute(p: np.ndarray, rot: Rotation) -> tuple[np.ndarray, np.ndarray, float, float]:
-    """Revolute fit: unit axis, a point ``c`` on it, RMS position misfit (m) of
-    ``p_t = c + R_t r`` and RMS off-axis rotation (rad) of ``log(R_t R_0ᵀ)``."""
+    """Revolute fit: unit axis, a point ``c`` on it, RMS position misfit (m) of the circle
+    about it and RMS off-axis rotation (rad) of ``log(R_t R_0ᵀ)``.
+
+    The axis comes from the rotations; the circle from the positions alone (Kåsa's algebraic
+    fit in the plane normal to the axis: ``|x|² + d·x + e = 0``, linear in ``d, e``), so the
+    orientation noise, magnified by the lever arm, stays out of the position misfit."""
     rotvec = (rot * rot[0].inv()).as_rotvec()
     axis = _principal(rotvec)
     angles = rotvec @ axis
     if angles[-1] < angles[0]:
         axis = -axis
     off_axis = _rms(rotvec - np.outer(rotvec @ axis, axis))
-    design = np.concatenate([np.tile(np.eye(3), (len(p), 1)), rot.as_matrix().reshape(-1, 3)], 1)
-    sol = np.linalg.lstsq(design, p.reshape(-1), rcond=None)[0]
-    misfit = _rms((design @ sol).reshape(-1, 3) - p)
-    return axis, sol[:3], misfit, off_axis
+    mean = p.mean(axis=0)
+    basis = np.linalg.svd(np.eye(3) - np.outer(axis, axis))[0][:, :2]  # the plane ⟂ axis
+    flat = (p - mean) @ basis
+    design = np.column_stack([flat, np.ones(len(p))])
+    d = np.linalg.lstsq(design, -np.sum(flat**2, axis=1), rcond=None)[0]
+    center = -0.5 * d[:2]
+    radius = float(np.sqrt(max(center @ center - d[2], 0.0)))
+    radial = np.linalg.norm(flat - center, axis=1) - radius
+    height = (p - mean) @ axis
+    misfit = float(np.sqrt(np.mean(radial**2 + (height - height.mean()) ** 2)))
+    return axis, mean + basis @ center, misfit, off_axis
 
 
 def infer_articulation(
@@ -146,7 +157,7 @@ def infer_articulation(
         motion = float(np.ptp(along))
     elif fits["revolute"] <= tol_p and off_axis <= tol_a:
         kind, angle_residual = JointKind.REVOLUTE, off_axis
-        point = c + ((p.mean(axis=0) - c) @ axis) * axis
+        point = c
         motion = float(np.ptp((rot * rot[0].inv()).as_rotvec() @ axis))
     else:
         kind, axis, motion, angle_residual = JointKind.FREE, nan3, float("nan"), off_axis
