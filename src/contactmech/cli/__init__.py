@@ -47,6 +47,7 @@ SUBCOMMANDS = (
     "plan",
     "dmp",
     "grasp-dataset",
+    "learn-grasp",
     "plan-push",
     "push-mpc",
 )

@@ -10,6 +10,11 @@ perturbed copies (``--sigma-position``, default 2 % of the grasp's length; ``--s
 0.05 rad; ``--sigma-mu`` 0.05; drawn with ``--seed``) and ranked by the lower ``--quantile``
 (0.05) of ``--metric``; ``--json`` gains ``"robust": {"mean", "quantile", "q", "samples",
 ...}`` per grasp.
+
+``--metric learned:MODEL`` ranks the force-closure grasps by a model of ``contactmech
+learn-grasp`` (:func:`contactmech.grasp.learned.rank_learned`: its predicted probability of
+robust force closure, the ``learned`` quality of each grasp); a joblib model is a pickle:
+load only models you trust. It does not combine with ``--robust``.
 """
 
 from __future__ import annotations
@@ -62,7 +67,12 @@ def register(subparsers: Any) -> None:
     parser.add_argument(
         "--max-width", type=float, default=None, help="parallel-jaw opening (default: no limit)"
     )
-    parser.add_argument("--metric", choices=METRICS, default="ferrari_canny")
+    parser.add_argument(
+        "--metric",
+        type=_metric,
+        default="ferrari_canny",
+        help=f"{', '.join(METRICS)} or learned:MODEL (a learn-grasp model; default ferrari_canny)",
+    )
     parser.add_argument("--top", type=int, default=5, help="grasps to keep (default 5)")
     parser.add_argument("--samples", type=int, default=1000, help="grasps sampled (default 1000)")
     parser.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
@@ -136,7 +146,26 @@ def robust_settings(args: argparse.Namespace, seed: int) -> dict[str, Any]:
     }
 
 
+#: The prefix of a learned metric, ``learned:MODEL``.
+LEARNED = "learned:"
+
+
+def _metric(text: str) -> str:
+    if text in METRICS or (text.startswith(LEARNED) and len(text) > len(LEARNED)):
+        return text
+    raise argparse.ArgumentTypeError(
+        f"invalid choice: {text!r} (choose from {', '.join(METRICS)} or learned:MODEL)"
+    )
+
+
 def run(args: argparse.Namespace) -> int:
+    learned = None
+    if args.metric.startswith(LEARNED):
+        if args.robust:
+            raise InputError("--robust", True, "does not combine with a learned metric")
+        from contactmech.grasp.learned import load_grasp_model
+
+        learned = load_grasp_model(args.metric[len(LEARNED) :])
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", UserWarning)
         obj = load_object(args.object)
@@ -155,11 +184,15 @@ def run(args: argparse.Namespace) -> int:
         contacts=contacts,
         mu=args.mu,
         max_width=args.max_width,
-        metric=args.metric,
-        top=ROBUST_POOL * args.top if args.robust and args.top > 0 else args.top,
+        metric="ferrari_canny" if learned is not None else args.metric,
+        top=_pool(args, learned is not None),
         samples=args.samples,
         seed=args.seed,
     )
+    if learned is not None:
+        from contactmech.grasp.learned import rank_learned
+
+        plan = rank_learned(plan, learned, args.top, args.metric)
     robust: tuple[RobustQuality, ...] | None = None
     if args.robust:
         ranked = rank_robust(plan, args.top, **settings)
@@ -181,6 +214,13 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
+def _pool(args: argparse.Namespace, learned: bool) -> int:
+    """How many grasps the sampling plan keeps for a re-ranking (all for a learned one)."""
+    if learned and args.top > 0:
+        return max(args.samples, args.top)
+    return ROBUST_POOL * args.top if args.robust and args.top > 0 else args.top
+
+
 def format_plan(plan: GraspPlan, robust: tuple[RobustQuality, ...] | None = None) -> str:
     """A header line of counts, then one row per grasp (rank, metrics, width, points); with
     ``robust``, the robust mean and lower quantile of the ranking metric too."""
@@ -199,13 +239,16 @@ def format_plan(plan: GraspPlan, robust: tuple[RobustQuality, ...] | None = None
             f"sigma_normal {r0.sigma_normal:g}, sigma_mu {r0.sigma_mu:g})"
         )
         extra = f"robust mean  q{r0.q:g}".ljust(22) + "  "
+    learned = "learned" in plan.grasps[0].quality
+    if learned:
+        extra = "learned   " + extra
     lines.append(f"rank  ferrari_canny  min_singular  d_star    {extra}width     points")
     for k, g in enumerate(plan.grasps):
         q = g.quality
         pts = " ".join("(" + ", ".join(f"{x:.4g}" for x in p) + ")" for p in g.points)
-        cells = ""
+        cells = f"{q['learned']:<8.4g}  " if learned else ""
         if robust:
-            cells = f"{robust[k].mean:<11.4g}  {robust[k].quantile:<8.4g}".ljust(22) + "  "
+            cells += f"{robust[k].mean:<11.4g}  {robust[k].quantile:<8.4g}".ljust(22) + "  "
         lines.append(
             f"{g.rank:<4}  {q['ferrari_canny']:<13.4g}  {q['min_singular']:<12.4g}  "
             f"{q['d_star']:<8.4g}  {cells}{g.width:<8.4g}  {pts}"
