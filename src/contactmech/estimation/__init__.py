@@ -12,11 +12,21 @@
   sliding and pusher logs; :mod:`~contactmech.estimation.limit_surface_id` — convex
   quadratic and quartic limit surfaces from pushes, through
   :mod:`~contactmech.estimation.conic` (least squares under LMIs, Clarabel);
+  :mod:`~contactmech.estimation.inertia_id` — an arm's link parameters, least squares and
+  physically consistent;
+* :mod:`~contactmech.estimation.articulation` — rigid, prismatic, revolute or free joints
+  from pose trajectories;
 * :mod:`~contactmech.estimation.status` — the one status enum of every estimation result.
 """
 
 from __future__ import annotations
 
+from contactmech.estimation.articulation import (
+    ArticulationMethod,
+    ArticulationResult,
+    JointKind,
+    infer_articulation,
+)
 from contactmech.estimation.consistency import chi2_bounds, nees
 from contactmech.estimation.contact_sensing import (
     ContactEstimate,
@@ -34,6 +44,11 @@ from contactmech.estimation.friction_id import (
     FrictionEstimate,
     FrictionMethod,
     identify_friction,
+)
+from contactmech.estimation.inertia_id import (
+    InertiaEstimate,
+    InertiaMethod,
+    identify_inertia,
 )
 from contactmech.estimation.kalman import ExtendedKalmanFilter, KalmanFilter, gaussian_update
 from contactmech.estimation.limit_surface_id import (
@@ -56,6 +71,8 @@ from contactmech.estimation.unscented import (
 )
 
 __all__ = [
+    "ArticulationMethod",
+    "ArticulationResult",
     "ContactEstimate",
     "ContactFormation",
     "Ellipsoid",
@@ -70,6 +87,9 @@ __all__ = [
     "FrictionMethod",
     "Gaussian",
     "IdentifiedLimitSurface",
+    "InertiaEstimate",
+    "InertiaMethod",
+    "JointKind",
     "KalmanFilter",
     "LimitSurfaceFit",
     "ParticleBelief",
@@ -85,7 +105,9 @@ __all__ = [
     "effective_sample_size",
     "gaussian_update",
     "identify_friction",
+    "identify_inertia",
     "identify_limit_surface",
+    "infer_articulation",
     "nees",
     "run_filter",
     "sigma_points",

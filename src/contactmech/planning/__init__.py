@@ -8,6 +8,11 @@ plans the forces and wrenches that pivot a block about a sticking corner along a
 :func:`contact_implicit_trajopt` (with :func:`trajopt_point_mass`, :func:`trajopt_push_box`)
 optimises states, inputs and contact forces together through contact (Posa et al. 2014);
 :func:`replay_push` replays a planned push in the time-stepping simulator.
+
+Every problem of a plan file has a planner named ``plan_<problem>``: :func:`plan_balance`
+(:func:`static_balance`), :func:`plan_pivot`, :func:`plan_trajopt`
+(:func:`contact_implicit_trajopt`), :func:`plan_push` and
+:func:`~contactmech.grasp.synthesis.plan_grasp` (:func:`~contactmech.grasp.synthesis.plan_grasps`).
 """
 
 from __future__ import annotations
@@ -16,6 +21,7 @@ from contactmech.planning.balance import (
     BalanceMethod,
     BalanceResult,
     BalanceStatus,
+    plan_balance,
     static_balance,
 )
 from contactmech.planning.obstacles import CircleObstacle, PolygonObstacle
@@ -36,13 +42,15 @@ from contactmech.planning.pivot_model import (
 from contactmech.planning.push_plan import PlanMethod, PushPlan, PushPlanStatus, plan_push
 from contactmech.planning.trajopt import (
     PointMassProblem,
-    PushProblem,
+    PushBoxProblem,
     TrajoptResult,
     TrajoptStatus,
     contact_implicit_trajopt,
+    plan_trajopt,
     trajopt_point_mass,
     trajopt_push_box,
 )
+from contactmech.planning.trajopt_models import PushProblem as PushProblem  # old name, kept
 from contactmech.planning.trajopt_replay import push_replay_scene, replay_push
 
 __all__ = [
@@ -59,15 +67,17 @@ __all__ = [
     "PlanMethod",
     "PointMassProblem",
     "PolygonObstacle",
+    "PushBoxProblem",
     "PushPlan",
     "PushPlanStatus",
-    "PushProblem",
     "TrajoptResult",
     "TrajoptStatus",
     "contact_implicit_trajopt",
     "pivot_setup",
+    "plan_balance",
     "plan_pivot",
     "plan_push",
+    "plan_trajopt",
     "push_replay_scene",
     "replay_pivot",
     "replay_push",

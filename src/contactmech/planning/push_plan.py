@@ -49,7 +49,8 @@ import math
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any
+from pathlib import Path
+from typing import Any, ClassVar
 
 import numpy as np
 
@@ -69,7 +70,7 @@ from contactmech.planning.push_search import Sweeper, search, shortcut
 from contactmech.pushing.limit_surface import LimitSurfaceModel
 from contactmech.pushing.report import PushSetup
 from contactmech.pushing.trajectory import PusherFrame, simulate_push
-from contactmech.result import SolverResult, TextEnum
+from contactmech.result import SolverResult, TextEnum, TextStatus
 from contactmech.validation import positive_float, positive_int, vector
 
 __all__ = [
@@ -88,7 +89,7 @@ DEFAULT_SPEED = 0.05
 MAX_SAMPLES = 100_000
 
 
-class PushPlanStatus(TextEnum):
+class PushPlanStatus(TextStatus):
     """How planning ended; only ``SOLVED`` is a plan that replays to the goal."""
 
     SOLVED = "solved"
@@ -96,11 +97,6 @@ class PushPlanStatus(TextEnum):
     GOAL_IN_COLLISION = "goal_in_collision"
     NOT_FOUND = "not_found"
     REPLAY_MISSED = "replay_missed"
-
-    @property
-    def success(self) -> bool:
-        """True for ``SOLVED``."""
-        return self is PushPlanStatus.SOLVED
 
 
 class PlanMethod(TextEnum):
@@ -449,6 +445,12 @@ class PushPlanProblem:
     timestep: float
     clearance: float | None
     model: LimitSurfaceModel
+    problem: ClassVar[str] = "push"
+
+    @property
+    def name(self) -> str:
+        """The file's name (the problem's ``source`` without its folder)."""
+        return Path(self.source).name
 
 
 def plan_pushes(problem: PushPlanProblem) -> PushPlan:

@@ -27,7 +27,6 @@ from __future__ import annotations
 
 from contactmech.constants import STANDARD_GRAVITY  # noqa: F401 (doctest)
 from contactmech.pushing.limit_surface import (
-    GRAVITY,
     LimitSurface,
     LimitSurfaceDistance,
     LimitSurfaceModel,
@@ -40,7 +39,9 @@ from contactmech.pushing.limit_surface import (
     twist_from_wrench,
 )
 from contactmech.pushing.motion_cone import (
-    ContactMode,
+    ContactMode as ContactMode,  # old name of PushMode, kept (motion_cone)
+)
+from contactmech.pushing.motion_cone import (
     ForcePushResult,
     MotionCone,
     PushMode,
@@ -77,8 +78,6 @@ from contactmech.pushing.trajectory import (
 )
 
 __all__ = [
-    "GRAVITY",
-    "ContactMode",
     "ForcePushResult",
     "LimitSurface",
     "LimitSurfaceDistance",
