@@ -36,7 +36,6 @@ pickle: loading one runs code from it, so load only models you made or trust.
 from __future__ import annotations
 
 import dataclasses
-import enum
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -50,7 +49,7 @@ from contactmech.errors import InputError, MissingExtraError
 from contactmech.grasp.model import Grasp
 from contactmech.grasp.robust import DEFAULT_SIGMA_POSITION, robust_quality
 from contactmech.grasp.synthesis import PAD_RADIUS, PAD_TORSION, GraspPlan
-from contactmech.result import NOT_APPLICABLE, SolverResult, TextEnum
+from contactmech.result import NOT_APPLICABLE, SolverResult, Status, TextEnum
 from contactmech.validation import positive_int
 
 __all__ = [
@@ -234,16 +233,14 @@ def load_grasp_model(path: str | Path) -> LearnedGraspModel:
     return model
 
 
-class LearnStatus(enum.Enum):
-    """How training ended."""
+class LearnStatus(Status):
+    """How training ended: ``TRAINED`` (success: a classifier was fitted and evaluated) or
+    ``ONE_CLASS`` (the training rows have one label only: nothing to learn)."""
+
+    __answers__ = frozenset({"TRAINED"})
 
     TRAINED = "trained"
     ONE_CLASS = "one_class"
-
-    @property
-    def success(self) -> bool:
-        """A classifier was trained (both labels occur in the training rows)."""
-        return self is LearnStatus.TRAINED
 
 
 class LearnMethod(TextEnum):
