@@ -8,7 +8,16 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["cross2", "perp", "rot2", "spatial_tangents"]
+__all__ = [
+    "cross2",
+    "matrix_to_quaternion",
+    "perp",
+    "quaternion_to_matrix",
+    "rot2",
+    "rotation_angle",
+    "rotvec_to_matrix",
+    "spatial_tangents",
+]
 
 
 def rot2(theta: float) -> np.ndarray:
@@ -62,3 +71,87 @@ def spatial_tangents(n: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     t1 = t1 / np.linalg.norm(t1, axis=-1, keepdims=True)
     t2 = np.cross(n, t1)
     return t1, t2
+
+
+def quaternion_to_matrix(q: np.ndarray) -> np.ndarray:
+    """The rotation matrix ``(3, 3)`` of a quaternion ``(w, x, y, z)`` (normalised first).
+
+    ``R = I + 2 w [v]x + 2 [v]x^2`` for the unit quaternion ``(w, v)`` (Shoemake 1985).
+
+    >>> quaternion_to_matrix(np.array([np.cos(np.pi / 4), 0, 0, np.sin(np.pi / 4)])).round(12) + 0.0
+    array([[ 0., -1.,  0.],
+           [ 1.,  0.,  0.],
+           [ 0.,  0.,  1.]])
+    """
+    w, x, y, z = np.asarray(q, dtype=float) / np.linalg.norm(q)
+    return np.array(
+        [
+            [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+            [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+            [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
+        ]
+    )
+
+
+def matrix_to_quaternion(R: np.ndarray) -> np.ndarray:
+    """The unit quaternion ``(w, x, y, z)`` with ``w >= 0`` of a rotation matrix ``(3, 3)``
+    (Shepperd 1978: from the largest of ``w^2, x^2, y^2, z^2`` for accuracy).
+
+    >>> matrix_to_quaternion(np.diag([1.0, -1.0, -1.0])).round(12) + 0.0
+    array([0., 1., 0., 0.])
+    """
+    m = np.asarray(R, dtype=float)
+    t = np.trace(m)
+    cands = np.array([t, m[0, 0], m[1, 1], m[2, 2]])
+    k = int(np.argmax(cands))
+    if k == 0:
+        w = np.sqrt(1 + t) / 2
+        q = np.array(
+            [
+                w,
+                (m[2, 1] - m[1, 2]) / (4 * w),
+                (m[0, 2] - m[2, 0]) / (4 * w),
+                (m[1, 0] - m[0, 1]) / (4 * w),
+            ]
+        )
+    else:
+        i, j, h = k - 1, k % 3, (k + 1) % 3
+        r = np.sqrt(max(1 + 2 * m[i, i] - t, 0.0)) / 2
+        q = np.zeros(4)
+        q[0] = (m[h, j] - m[j, h]) / (4 * r)
+        q[1 + i] = r
+        q[1 + j] = (m[j, i] + m[i, j]) / (4 * r)
+        q[1 + h] = (m[h, i] + m[i, h]) / (4 * r)
+    q /= np.linalg.norm(q)
+    return q if q[0] >= 0 else -q
+
+
+def rotvec_to_matrix(w: np.ndarray) -> np.ndarray:
+    """Rodrigues' formula: ``R = I + sin(a) [k]x + (1 - cos a) [k]x^2`` for the rotation
+    vector ``w = a k`` ``(3,)`` (Murray, Li & Sastry 1994, eq. 2.14).
+
+    >>> rotvec_to_matrix(np.array([0, 0, np.pi / 2])).round(12) + 0.0
+    array([[ 0., -1.,  0.],
+           [ 1.,  0.,  0.],
+           [ 0.,  0.,  1.]])
+    """
+    w = np.asarray(w, dtype=float)
+    a = float(np.linalg.norm(w))
+    K = np.array([[0, -w[2], w[1]], [w[2], 0, -w[0]], [-w[1], w[0], 0]])
+    if a < 1e-8:  # second-order series: exact to rounding for such angles
+        return np.eye(3) + K + 0.5 * K @ K
+    K /= a
+    return np.eye(3) + np.sin(a) * K + (1 - np.cos(a)) * (K @ K)
+
+
+def rotation_angle(R: np.ndarray) -> float:
+    """The angle (rad) of a rotation matrix, ``atan2(|vee(R - R^T)| / 2, (tr R - 1) / 2)``
+    (accurate near 0 and near pi, unlike ``arccos``).
+
+    >>> round(rotation_angle(rotvec_to_matrix(np.array([0.3, 0.0, 0.0]))), 12)
+    0.3
+    """
+    m = np.asarray(R, dtype=float)
+    s = 0.5 * np.linalg.norm([m[2, 1] - m[1, 2], m[0, 2] - m[2, 0], m[1, 0] - m[0, 1]])
+    c = 0.5 * (np.trace(m) - 1.0)
+    return float(np.arctan2(s, c))

@@ -19,6 +19,7 @@ used to read files and decide watertightness; a mesh that is not watertight stil
 
 from __future__ import annotations
 
+import itertools
 import math
 import warnings
 from dataclasses import dataclass, field
@@ -31,7 +32,7 @@ from contactmech.errors import FileFormatError, InputError
 from contactmech.grasp.objects import GEOMETRY_TOLERANCE
 from contactmech.validation import positive_float, positive_int
 
-__all__ = ["MESH_SUFFIXES", "MeshSolid", "load_mesh", "mesh_solid", "mug_mesh"]
+__all__ = ["MESH_SUFFIXES", "MeshSolid", "load_mesh", "mesh_solid", "mug_mesh", "revolve"]
 
 #: File suffixes read by :func:`load_mesh`.
 MESH_SUFFIXES = (".stl", ".obj", ".ply")
@@ -213,6 +214,18 @@ def mug_mesh(
         raise InputError("wall", wall, "must be thinner than the radius and the height")
     n = positive_int(segments, "segments", low=3)
     profile = [(0.0, 0.0), (r, 0.0), (r, h), (r - w, h), (r - w, w), (0.0, w)]
+    return revolve(profile, n, name)
+
+
+def revolve(profile: Any, segments: int, name: str = "mesh") -> MeshSolid:
+    """The closed surface of revolution about ``z`` of a profile of ``(radius, z)`` points
+    ``(P, 2)`` that starts and ends on the axis, in ``segments`` steps; vertices on the axis
+    are shared (triangle fans).
+
+    >>> revolve([(0, 0), (1, 0), (1, 1), (0, 1)], 8).watertight   # a closed cylinder
+    True
+    """
+    n = positive_int(segments, "segments", low=3)
     phi = 2 * math.pi * np.arange(n) / n
     ring = np.stack([np.cos(phi), np.sin(phi)], axis=1)
     vertices: list[np.ndarray] = []
@@ -225,11 +238,10 @@ def mug_mesh(
             index.append(np.arange(len(vertices), len(vertices) + n))
             vertices.extend(np.column_stack([rho * ring, np.full(n, z)]))
     faces = []
-    for i in range(len(profile) - 1):
-        lo, hi = index[i], index[i + 1]
+    for lo, hi in itertools.pairwise(index):
         lo2, hi2 = np.roll(lo, -1), np.roll(hi, -1)
         for tri in (np.stack([lo, lo2, hi2], 1), np.stack([lo, hi2, hi], 1)):
             faces.append(
                 tri[(tri[:, 0] != tri[:, 1]) & (tri[:, 1] != tri[:, 2]) & (tri[:, 0] != tri[:, 2])]
             )
-    return mesh_solid(np.array(vertices), np.concatenate(faces), name)
+    return mesh_solid(np.array(vertices, dtype=float), np.concatenate(faces), name)

@@ -1,0 +1,58 @@
+"""Perception for manipulation: from a depth image to object poses and grasps.
+
+Cameras (:mod:`.camera`), depth rendering (:mod:`.render`) and sensor noise (:mod:`.noise`),
+point clouds (:mod:`.cloud`), depth files (:mod:`.depth_io`), RANSAC planes and Euclidean
+clusters (:mod:`.segment`), meshes of the grasp objects (:mod:`.shapes`), ICP (:mod:`.icp`),
+global registration (:mod:`.registration`), pose estimation (:mod:`.pose`) and pose errors
+(:mod:`.metrics`).
+"""
+
+from contactmech.perception.camera import Camera, look_at_pose
+from contactmech.perception.cloud import (
+    depth_pixels,
+    depth_to_points,
+    estimate_normals,
+    voxel_downsample,
+)
+from contactmech.perception.depth_io import read_depth, write_depth_png
+from contactmech.perception.metrics import (
+    add_error,
+    adds_error,
+    rotation_error,
+    translation_error,
+)
+from contactmech.perception.noise import DepthNoise, apply_noise
+from contactmech.perception.pose import PoseResult, estimate_pose
+from contactmech.perception.render import Rendering, render, render_depth
+from contactmech.perception.segment import PlaneResult, cluster, ransac_iterations, segment_plane
+from contactmech.perception.shapes import object_mesh
+from contactmech.perception.status import PerceptionMethod, PerceptionStatus
+
+__all__ = [
+    "Camera",
+    "DepthNoise",
+    "PerceptionMethod",
+    "PerceptionStatus",
+    "PlaneResult",
+    "PoseResult",
+    "Rendering",
+    "add_error",
+    "adds_error",
+    "apply_noise",
+    "cluster",
+    "depth_pixels",
+    "depth_to_points",
+    "estimate_normals",
+    "estimate_pose",
+    "look_at_pose",
+    "object_mesh",
+    "ransac_iterations",
+    "read_depth",
+    "render",
+    "render_depth",
+    "rotation_error",
+    "segment_plane",
+    "translation_error",
+    "voxel_downsample",
+    "write_depth_png",
+]

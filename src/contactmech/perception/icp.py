@@ -1,0 +1,254 @@
+"""Iterative closest point: a model's surface samples, and the ICP loop.
+
+:func:`pose_model` turns a mesh (or an ``(M, 3)`` cloud) into a :class:`PoseModel`: surface
+points uniform by area with their outward normals and a KD-tree over them, built once.
+:func:`icp` aligns an observed cloud to it. The loop maps the *observed* points into the model
+frame (so that the tree is never rebuilt, and every observed point, the visible part of the
+surface, has a true partner on the full model), and at each step:
+
+1. matches each point to its nearest model sample within the gate (``cKDTree.query``),
+   rejecting pairs whose normals disagree by more than 60° (the two sides of a thin wall);
+2. solves for the update: **point-to-plane** (Chen & Medioni 1992), linearised as in Low (2004):
+   ``min Σ ((q_i + ω × q_i + v - m_i) · n_i)²``, the 6 × 6 normal equations of
+   ``A = [q_i × n_i, n_i]``, ``b = (m_i - q_i) · n_i``, applied as the exact rotation
+   ``exp(ω)`` (Rodrigues); or **point-to-point** (Besl & McKay 1992), the closed-form rotation
+   of the cross-covariance's SVD (Arun, Huang & Blostein 1987, with Umeyama's 1991 sign fix);
+3. weighs the point-to-plane residuals by the Cauchy loss with a robust scale
+   (:func:`cauchy_weights`), so that matches across an edge of the model or onto a wrong wall
+   do not bias the fit; the gate stays fixed (wide enough for the start's error).
+
+Point-to-plane ICP starts with point-to-point steps until their update is below
+:data:`COARSE_STEP` (point-to-plane alone slides along the planes of a view that constrains
+them weakly, point-to-point converges slowly but from farther), then finishes point-to-plane.
+It stops when the update is below ``1e-10`` (rad, and times the model's size in metres) and
+reports ``rmse`` (RMS distance of the matched points, within ``distance``) and ``fitness``
+(the fraction of observed points matched within ``distance``) at the final pose.
+
+>>> import trimesh
+>>> model = pose_model(trimesh.creation.box([0.1, 0.06, 0.04]), samples=2000, seed=0)
+>>> bool(model.extent > 0.12), model.points.shape, model.oriented
+(True, (2000, 3), True)
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from scipy.spatial import cKDTree
+
+from contactmech.errors import InputError
+from contactmech.perception.cloud import estimate_normals
+from contactmech.spatial import rotvec_to_matrix
+from contactmech.validation import finite_array, positive_int
+
+__all__ = ["IcpOutcome", "PoseModel", "cauchy_weights", "icp", "kabsch", "pose_model"]
+
+#: Cosine of the largest angle between matched normals (60°).
+NORMAL_AGREEMENT = 0.5
+#: Update size (rad, and relative to the model size) at which ICP has converged.
+CONVERGED_STEP = 1e-10
+#: Update size below which point-to-plane ICP switches from its point-to-point start.
+COARSE_STEP = 1e-4
+#: Cells per side of a model's nearest-sample lookup grid, and its margin around the model
+#: (relative to the model's size).
+GRID_SIZE = 48
+GRID_PAD = 0.25
+#: Fewest matched pairs that determine a pose.
+MIN_PAIRS = 6
+
+
+@dataclass(frozen=True, eq=False)
+class PoseModel:
+    """Surface samples ``points`` ``(M, 3)`` and normals ``(M, 3)`` of a model, in its frame.
+
+    ``oriented``: the normals point out of the model (from a mesh); otherwise their sign is
+    unknown (from a cloud) and matching compares ``|cos|``. ``extent``: the bounding box's
+    diagonal, the model's length scale.
+    """
+
+    points: np.ndarray
+    normals: np.ndarray
+    oriented: bool
+    tree: cKDTree
+    extent: float
+    centroid: np.ndarray
+    grid: np.ndarray
+    grid_origin: np.ndarray
+    grid_cell: float
+
+    def nearest_approx(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """``(distance, index)`` of the model sample nearest to the centre of the grid cell of
+        each point ``q`` ``(..., 3)`` (the distance is the exact one to that sample): a
+        lookup table for the global search's many coarse queries, within a cell of the true
+        nearest sample. Points outside the grid get ``inf`` and index 0."""
+        cell = np.floor((q - self.grid_origin) / self.grid_cell).astype(np.int64)
+        size = self.grid.shape[0]
+        inside = np.all((cell >= 0) & (cell < size), axis=-1)
+        c = np.where(inside[..., None], cell, 0)
+        j = self.grid[c[..., 0], c[..., 1], c[..., 2]]
+        d = np.linalg.norm(q - self.points[j], axis=-1)
+        return np.where(inside, d, np.inf), j
+
+
+def pose_model(model: Any, samples: int = 4000, seed: int = 0) -> PoseModel:
+    """A :class:`PoseModel` of a mesh (``vertices`` and ``faces``: ``samples`` points uniform
+    by area, Osada et al. 2002, with outward face normals) or of points ``(M, 3)`` (normals
+    from 16 neighbours). A :class:`PoseModel` is returned unchanged."""
+    if isinstance(model, PoseModel):
+        return model
+    count = positive_int(samples, "samples", low=10)
+    if hasattr(model, "vertices") and hasattr(model, "faces"):
+        from contactmech.grasp.mesh import mesh_solid
+
+        solid = mesh_solid(np.asarray(model.vertices), np.asarray(model.faces))
+        rng = np.random.default_rng(positive_int(seed, "seed", low=0))
+        points, inward = solid.sample_boundary(count, rng)
+        normals, oriented = -inward, True
+    else:
+        points = finite_array(model, "model", shape=(None, 3))
+        if len(points) < MIN_PAIRS:
+            raise InputError("model", len(points), f"needs at least {MIN_PAIRS} points")
+        normals, oriented = estimate_normals(points), False
+    lo, hi = points.min(axis=0), points.max(axis=0)
+    extent = float(np.linalg.norm(hi - lo))
+    if not extent > 0:
+        raise InputError("model", extent, "has no extent (all points coincide)")
+    tree = cKDTree(points)
+    centre = (lo + hi) / 2
+    span = float((hi - lo).max()) + 2 * GRID_PAD * extent
+    cell = span / GRID_SIZE
+    origin = centre - span / 2
+    axis = origin[None] + cell * (np.arange(GRID_SIZE) + 0.5)[:, None]
+    centres = np.stack(np.meshgrid(axis[:, 0], axis[:, 1], axis[:, 2], indexing="ij"), -1)
+    grid = tree.query(centres.reshape(-1, 3))[1].reshape((GRID_SIZE,) * 3)
+    return PoseModel(
+        points, normals, oriented, tree, extent, points.mean(axis=0), grid, origin, cell
+    )
+
+
+def kabsch(source: np.ndarray, target: np.ndarray) -> np.ndarray:
+    """The rigid transform ``(4, 4)`` minimising ``Σ |R s_i + t - t_i|²`` of paired points
+    ``(N, 3)`` (Arun et al. 1987; Umeyama 1991: ``R = U diag(1, 1, det(U V^T)) V^T``).
+
+    >>> s = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1.0]])
+    >>> kabsch(s, s + [1, 2, 3])[:3, 3].round(12).tolist()
+    [1.0, 2.0, 3.0]
+    """
+    cs, ct = source.mean(axis=0), target.mean(axis=0)
+    H = (source - cs).T @ (target - ct)
+    U, _, Vt = np.linalg.svd(H)
+    D = np.diag([1.0, 1.0, np.sign(np.linalg.det(Vt.T @ U.T)) or 1.0])
+    R = Vt.T @ D @ U.T
+    T = np.eye(4)
+    T[:3, :3], T[:3, 3] = R, ct - R @ cs
+    return T
+
+
+@dataclass(frozen=True)
+class IcpOutcome:
+    """What :func:`icp` ends with: ``transform`` ``(4, 4)`` maps observed points into the
+    model frame (the pose is its inverse)."""
+
+    transform: np.ndarray
+    rmse: float
+    fitness: float
+    iterations: int
+    converged: bool
+    pairs: int
+
+
+def cauchy_weights(residuals: np.ndarray, extent: float) -> np.ndarray:
+    """IRLS weights ``1 / (1 + (r / c)^2)`` of the Cauchy loss with the robust scale
+    ``c = 2.385 * 1.4826 * MAD(r)`` (95 % efficiency under Gaussian noise; Holland & Welsch
+    1977), floored at ``1e-9 * extent``: noiseless matches on the right face keep weight 1
+    while the few across an edge of the model fade out."""
+    mad = float(np.median(np.abs(residuals - np.median(residuals))))
+    c = max(2.385 * 1.4826 * mad, 1e-9 * extent)
+    return np.asarray(1.0 / (1.0 + (residuals / c) ** 2))
+
+
+def _agree(model: PoseModel, rotated_normals: np.ndarray | None, j: np.ndarray) -> np.ndarray:
+    if rotated_normals is None:
+        return np.ones(len(j), dtype=bool)
+    dots = np.einsum("ij,ij->i", rotated_normals, model.normals[j])
+    if not model.oriented:
+        dots = np.abs(dots)
+    return np.asarray(dots >= NORMAL_AGREEMENT)
+
+
+def evaluate(
+    model: PoseModel, points: np.ndarray, normals: np.ndarray | None, T: np.ndarray, distance: float
+) -> tuple[float, float]:
+    """``(rmse, fitness)`` of the observed ``points`` mapped by ``T`` into the model frame:
+    the RMS distance of those matched within ``distance`` and their fraction."""
+    q = points @ T[:3, :3].T + T[:3, 3]
+    d, j = model.tree.query(q, distance_upper_bound=distance)
+    ok = np.isfinite(d)
+    rn = None if normals is None else normals @ T[:3, :3].T
+    ok[ok] &= _agree(model, None if rn is None else rn[ok], j[ok])
+    if not ok.any():
+        return math.inf, 0.0
+    return float(np.sqrt(np.mean(d[ok] ** 2))), float(ok.mean())
+
+
+def icp(
+    model: PoseModel,
+    points: np.ndarray,
+    normals: np.ndarray | None,
+    init: np.ndarray,
+    distance: float,
+    gate: float,
+    point_to_plane: bool = True,
+    max_iterations: int = 200,
+    coarse: bool = True,
+) -> IcpOutcome:
+    """ICP from ``init`` (observed-to-model, ``(4, 4)``), gate starting at ``gate`` (module
+    docstring). ``normals`` ``(N, 3)`` of the observed points (facing the sensor) or ``None``;
+    ``coarse``: start point-to-plane ICP with point-to-point steps (module docstring)."""
+    T = np.array(init, dtype=float)
+    converged = False
+    pairs = 0
+    it = 0
+    for it in range(1, max_iterations + 1):
+        R, t = T[:3, :3], T[:3, 3]
+        q = points @ R.T + t
+        d, j = model.tree.query(q, distance_upper_bound=gate)
+        ok = np.isfinite(d)
+        if normals is not None:
+            ok[ok] &= _agree(model, normals[ok] @ R.T, j[ok])
+        pairs = int(ok.sum())
+        if pairs < MIN_PAIRS:
+            break
+        qo, m = q[ok], model.points[j[ok]]
+        if point_to_plane and not coarse:
+            n = model.normals[j[ok]]
+            A = np.concatenate([np.cross(qo, n), n], axis=1)
+            b = np.einsum("ij,ij->i", m - qo, n)
+            w = cauchy_weights(b, model.extent)
+            H = A.T @ (w[:, None] * A)
+            try:
+                x = np.linalg.solve(H + 1e-12 * np.trace(H) / 6 * np.eye(6), A.T @ (w * b))
+            except np.linalg.LinAlgError:
+                break
+            step = np.eye(4)
+            step[:3, :3] = rotvec_to_matrix(x[:3])
+            step[:3, 3] = x[3:]
+            size = max(float(np.linalg.norm(x[:3])), float(np.linalg.norm(x[3:])) / model.extent)
+        else:
+            step = kabsch(qo, m)
+            size = max(
+                float(np.linalg.norm(step[:3, :3] - np.eye(3))),
+                float(np.linalg.norm(step[:3, 3])) / model.extent,
+            )
+        T = step @ T
+        if coarse and point_to_plane and (size < COARSE_STEP or it >= 3 * max_iterations // 4):
+            coarse = False
+            continue
+        if size < CONVERGED_STEP:
+            converged = True
+            break
+    rmse, fitness = evaluate(model, points, normals, T, distance)
+    return IcpOutcome(T, rmse, fitness, it, converged, pairs)

@@ -1,0 +1,212 @@
+"""Pose estimation of a known model in a point cloud: :func:`estimate_pose` → :class:`PoseResult`.
+
+Methods (``method=``), each one row of :data:`METHODS`:
+
+- ``"point_to_plane"`` / ``"point_to_point"``: ICP from ``init`` (:mod:`.icp`); a local method,
+  it converges to the nearest minimum;
+- ``"global"``: ICP from many rotations (:mod:`.registration`), ``init`` ignored;
+- ``"auto"`` (default): point-to-plane ICP from ``init`` when given, and the global search;
+  the better of the two by fitness, then RMS distance. So ``auto`` succeeds from any start.
+
+The re-check at the final pose: the fraction of observed points within ``distance`` of the
+model surface (``fitness``) must reach ``min_fitness`` and their RMS distance (``rmse``) stay
+below ``distance``; otherwise the status is ``POOR_FIT`` (``success`` False), and
+``MAX_ITERATIONS`` when ICP had not converged. ``distance`` defaults to 2 % of the model's size
+(its bounding-box diagonal).
+
+>>> import trimesh
+>>> from contactmech.spatial import rotvec_to_matrix
+>>> box = trimesh.creation.box([0.1, 0.06, 0.04])
+>>> truth = np.eye(4); truth[:3, :3] = rotvec_to_matrix([0.1, -0.1, 0.05]); truth[:3, 3] = 0.01
+>>> cloud = pose_model(box, samples=3000, seed=1).points @ truth[:3, :3].T + truth[:3, 3]
+>>> res = estimate_pose(box, cloud, init=np.eye(4), method="point_to_plane")
+>>> res.success, bool(np.abs(res.pose - truth).max() < 1e-3)
+(True, True)
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from contactmech.errors import InputError
+from contactmech.perception.cloud import estimate_normals
+from contactmech.perception.icp import MIN_PAIRS, IcpOutcome, icp, pose_model
+from contactmech.perception.registration import global_registration
+from contactmech.perception.status import PerceptionMethod, PerceptionStatus
+from contactmech.result import SolverResult
+from contactmech.spatial import matrix_to_quaternion
+from contactmech.validation import finite_array, finite_float, positive_float, positive_int
+
+__all__ = ["METHODS", "PoseResult", "estimate_pose", "invert"]
+
+#: ``method=`` values of :func:`estimate_pose`.
+METHODS = {m.value: m for m in PerceptionMethod if m is not PerceptionMethod.RANSAC}
+#: Default inlier distance of :func:`estimate_pose`, relative to the model's size.
+DISTANCE = 0.02
+#: Default fitness the final pose must reach.
+MIN_FITNESS = 0.8
+
+
+def invert(T: np.ndarray) -> np.ndarray:
+    """The inverse ``(4, 4)`` of a rigid transform: ``[R^T, -R^T t]``."""
+    out = np.eye(4)
+    out[:3, :3] = T[:3, :3].T
+    out[:3, 3] = -T[:3, :3].T @ T[:3, 3]
+    return out
+
+
+@dataclass(frozen=True, eq=False, kw_only=True)
+class PoseResult(SolverResult):
+    """A model's pose in the world: ``pose`` ``(4, 4)`` maps model to world coordinates.
+
+    ``rmse`` (m) and ``fitness`` (in [0, 1]) are measured at the final pose (module
+    docstring); ``residual`` is ``rmse``, ``tolerance`` the inlier ``distance``.
+    """
+
+    pose: np.ndarray
+    rmse: float
+    fitness: float
+    status: PerceptionStatus
+    message: str
+    iterations: int
+    tolerance: float
+    method: PerceptionMethod
+
+    @property
+    def residual(self) -> float:
+        """The re-checked RMS distance at the final pose (``rmse``)."""
+        return self.rmse
+
+    @property
+    def position(self) -> np.ndarray:
+        """The model origin in the world, ``(3,)``."""
+        return np.array(self.pose[:3, 3])
+
+    @property
+    def orientation(self) -> np.ndarray:
+        """The rotation as a quaternion ``(w, x, y, z)``, ``w >= 0``."""
+        return matrix_to_quaternion(self.pose[:3, :3])
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "position": self.position.tolist(),
+            "orientation": self.orientation.tolist(),
+            "rmse": self.rmse if math.isfinite(self.rmse) else None,
+            "fitness": self.fitness,
+            "status": self.status.value,
+            "success": self.success,
+            "method": self.method.value,
+            "iterations": self.iterations,
+        }
+
+
+def _result(
+    out: IcpOutcome | None,
+    steps: int,
+    method: PerceptionMethod,
+    distance: float,
+    min_fitness: float,
+    message: str = "",
+) -> PoseResult:
+    if out is None:
+        return PoseResult(
+            pose=np.eye(4),
+            rmse=math.nan,
+            fitness=0.0,
+            status=PerceptionStatus.TOO_FEW_POINTS,
+            message=message,
+            iterations=steps,
+            tolerance=distance,
+            method=method,
+        )
+    fit = f"fitness {out.fitness:.3f}, rmse {out.rmse:.3g} m"
+    if not (out.fitness >= min_fitness and out.rmse <= distance):
+        status, text = PerceptionStatus.POOR_FIT, f"poor fit: {fit} (needs {min_fitness:g})"
+    elif not out.converged:
+        status, text = PerceptionStatus.MAX_ITERATIONS, f"ICP did not converge: {fit}"
+    else:
+        status, text = PerceptionStatus.CONVERGED, f"converged: {fit}"
+    return PoseResult(
+        pose=invert(out.transform),
+        rmse=out.rmse,
+        fitness=out.fitness,
+        status=status,
+        message=text,
+        iterations=steps,
+        tolerance=distance,
+        method=method,
+    )
+
+
+def estimate_pose(
+    model: Any,
+    points: Any,
+    init: Any = None,
+    method: str = "auto",
+    seed: int = 0,
+    *,
+    normals: Any = None,
+    viewpoint: Any = None,
+    distance: float | None = None,
+    min_fitness: float = MIN_FITNESS,
+    max_iterations: int = 200,
+) -> PoseResult:
+    """The pose ``(4, 4)``, model to world, of ``model`` in the observed ``points`` ``(N, 3)``.
+
+    ``model``: a mesh (``vertices``/``faces``: a ``trimesh.Trimesh``, a
+    :class:`~contactmech.grasp.mesh.MeshSolid`), points ``(M, 3)`` or a prepared
+    :class:`~.icp.PoseModel`. ``init``: a model-to-world guess ``(4, 4)``. ``normals``
+    ``(N, 3)`` of the observed points, or ``viewpoint`` ``(3,)`` (the sensor) to estimate them
+    facing it; with neither, normals are estimated unoriented. See the module docstring for
+    ``method``, ``distance`` and ``min_fitness``; ``seed`` draws the global search's subsample.
+    """
+    if method not in METHODS:
+        raise InputError("method", method, f"must be one of {', '.join(METHODS)}")
+    chosen = METHODS[method]
+    m = pose_model(model, seed=positive_int(seed, "seed", low=0))
+    p = finite_array(points, "points", shape=(None, 3))
+    tol = DISTANCE * m.extent if distance is None else positive_float(distance, "distance")
+    least = finite_float(min_fitness, "min_fitness", low=0.0, high=1.0)
+    steps_max = positive_int(max_iterations, "max_iterations")
+    if len(p) < MIN_PAIRS:
+        return _result(None, 0, chosen, tol, least, f"{len(p)} points: a pose needs {MIN_PAIRS}")
+    n: np.ndarray | None = None
+    if normals is not None:
+        n = finite_array(normals, "normals", shape=p.shape)
+    else:
+        oriented = viewpoint is not None and m.oriented
+        n = estimate_normals(p, viewpoint=viewpoint) if oriented else None
+    start = None
+    if init is not None:
+        start = invert(finite_array(init, "init", shape=(4, 4)))
+    elif chosen in (PerceptionMethod.POINT_TO_PLANE, PerceptionMethod.POINT_TO_POINT):
+        start = np.eye(4)
+        start[:3, 3] = m.centroid - p.mean(axis=0)
+    rng = np.random.default_rng(seed)
+    candidates: list[IcpOutcome] = []
+    steps = 0
+    if start is not None and chosen is not PerceptionMethod.GLOBAL:
+        out = icp(
+            m,
+            p,
+            n,
+            start,
+            tol,
+            gate=0.5 * m.extent,
+            point_to_plane=chosen is not PerceptionMethod.POINT_TO_POINT,
+            max_iterations=steps_max,
+        )
+        candidates.append(out)
+        steps += out.iterations
+    if chosen in (PerceptionMethod.GLOBAL, PerceptionMethod.AUTO):
+        good = candidates and candidates[0].fitness >= 0.99 and candidates[0].rmse <= tol / 3
+        if not good:  # an excellent local answer needs no global search
+            out, more = global_registration(m, p, n, tol, rng)
+            candidates.append(out)
+            steps += more
+    best = max(candidates, key=lambda c: (round(c.fitness, 3), -c.rmse))
+    return _result(best, steps, chosen, tol, least)
