@@ -76,6 +76,7 @@ nav:
       - control: api/control.md
       - envs: api/envs.md
       - estimation: api/estimation.md
+      - perception: api/perception.md
       - files: api/files.md
       - viz: api/viz.md
       - report: api/report.md

@@ -10,9 +10,7 @@ from hypothesis import strategies as st
 from contactmech.errors import InputError
 from contactmech.perception import Camera, look_at_pose
 
-quat = st.lists(st.floats(-1, 1), min_size=4, max_size=4).filter(
-    lambda q: np.linalg.norm(q) > 0.1
-)
+quat = st.lists(st.floats(-1, 1), min_size=4, max_size=4).filter(lambda q: np.linalg.norm(q) > 0.1)
 
 
 @settings(max_examples=40, deadline=None)
@@ -23,7 +21,8 @@ quat = st.lists(st.floats(-1, 1), min_size=4, max_size=4).filter(
     st.integers(0, 2**31),
 )
 def test_project_then_unproject_round_trips(q, t, dist, seed):
-    """Round trip to 1e-9 (issue §4), with and without lens distortion, any pose."""
+    """Round trip to 1e-9, with and without lens distortion, any pose; the points are inside
+    the image, where lenses of |k|, |p| <= 0.05 are monotone (so invertible)."""
     from contactmech.spatial import quaternion_to_matrix
 
     pose = np.eye(4)
@@ -31,7 +30,9 @@ def test_project_then_unproject_round_trips(q, t, dist, seed):
     rng = np.random.default_rng(seed)
     for distortion in (None, dist):
         cam = Camera(525.0, 520.0, 319.5, 239.5, 640, 480, pose=pose, distortion=distortion)
-        local = np.column_stack([rng.uniform(-0.4, 0.4, (20, 2)), rng.uniform(0.3, 3.0, 20)])
+        z = rng.uniform(0.3, 3.0, 20)
+        xy = rng.uniform([-0.6, -0.45], [0.6, 0.45], (20, 2)) * z[:, None]
+        local = np.column_stack([xy, z])
         world = local @ pose[:3, :3].T + pose[:3, 3]
         uv = cam.project(world)
         back = cam.unproject(uv, local[:, 2])
@@ -48,7 +49,7 @@ def test_pinhole_closed_form_and_behind_camera():
 def test_distortion_matches_opencv_formula():
     """k1 = 0.1 alone: x'' = x' (1 + k1 r^2) (Brown 1966), tangential p1 terms by hand."""
     cam = Camera(1.0, 1.0, 0.0, 0.0, 10, 10, distortion=[0.1, 0, 0, 0, 0])
-    assert cam.project([[0.3, 0.4, 1.0]]) == pytest.approx([[0.3 * 1.025, 0.4 * 1.025]])
+    assert cam.project([[0.3, 0.4, 1.0]])[0] == pytest.approx([0.3 * 1.025, 0.4 * 1.025])
     cam = Camera(1.0, 1.0, 0.0, 0.0, 10, 10, distortion=[0, 0, 0.01, 0, 0])
     x, y = 0.3, 0.4
     want = [x + 2 * 0.01 * x * y, y + 0.01 * (0.25 + 2 * y * y)]

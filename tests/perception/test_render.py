@@ -50,7 +50,9 @@ def test_nothing_seen_is_zero_and_behind_is_clipped():
     behind.apply_translation([0, 0, 4])
     assert not render_depth(behind, cam).any()
     # a floor that passes under the camera and behind it: clipped, no crash, all seen
-    floor = trimesh.Trimesh([[-9, -9, 0], [9, -9, 0], [9, 9, 0], [-9, 9, 0]], [[0, 1, 2], [0, 2, 3]])
+    floor = trimesh.Trimesh(
+        [[-9, -9, 0], [9, -9, 0], [9, 9, 0], [-9, 9, 0]], [[0, 1, 2], [0, 2, 3]]
+    )
     side = Camera.look_at([0, 0, 0.5], [1, 0, 0.3], width=16, height=12, fx=10.0)
     d = render_depth(floor, side)
     assert (d[-1] > 0).all() and np.isfinite(d).all()
@@ -60,7 +62,9 @@ def test_noise_models():
     """σ(z) = k z²: the sample std of a plane at 2 m matches k·4 within 5 %; quantisation to
     1 mm; dropout removes about the given fraction; all reproducible from the seed."""
     cam = Camera(200.0, 200.0, 99.5, 99.5, 200, 200)
-    plane = trimesh.Trimesh([[-9, -9, 2.0], [9, -9, 2.0], [9, 9, 2.0], [-9, 9, 2.0]], [[0, 1, 2], [0, 2, 3]])
+    plane = trimesh.Trimesh(
+        [[-9, -9, 2.0], [9, -9, 2.0], [9, 9, 2.0], [-9, 9, 2.0]], [[0, 1, 2], [0, 2, 3]]
+    )
     d = render_depth(plane, cam, DepthNoise(gaussian=0.002), seed=1)
     assert d.std() == pytest.approx(0.008, rel=0.05)
     q = render_depth(plane, cam, DepthNoise(gaussian=0.002, quantum=0.001), seed=1)

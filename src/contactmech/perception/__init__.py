@@ -3,8 +3,8 @@
 Cameras (:mod:`.camera`), depth rendering (:mod:`.render`) and sensor noise (:mod:`.noise`),
 point clouds (:mod:`.cloud`), depth files (:mod:`.depth_io`), RANSAC planes and Euclidean
 clusters (:mod:`.segment`), meshes of the grasp objects (:mod:`.shapes`), ICP (:mod:`.icp`),
-global registration (:mod:`.registration`), pose estimation (:mod:`.pose`) and pose errors
-(:mod:`.metrics`).
+global registration (:mod:`.registration`), render-and-compare (:mod:`.visibility`), pose
+estimation (:mod:`.pose`) and pose errors (:mod:`.metrics`).
 """
 
 from contactmech.perception.camera import Camera, look_at_pose
@@ -27,6 +27,7 @@ from contactmech.perception.render import Rendering, render, render_depth
 from contactmech.perception.segment import PlaneResult, cluster, ransac_iterations, segment_plane
 from contactmech.perception.shapes import object_mesh
 from contactmech.perception.status import PerceptionMethod, PerceptionStatus
+from contactmech.perception.visibility import free_space_violation, points_depth
 
 __all__ = [
     "Camera",
@@ -44,8 +45,10 @@ __all__ = [
     "depth_to_points",
     "estimate_normals",
     "estimate_pose",
+    "free_space_violation",
     "look_at_pose",
     "object_mesh",
+    "points_depth",
     "ransac_iterations",
     "read_depth",
     "render",

@@ -21,8 +21,9 @@ Point-to-plane ICP starts with point-to-point steps until their update is below
 :data:`COARSE_STEP` (point-to-plane alone slides along the planes of a view that constrains
 them weakly, point-to-point converges slowly but from farther), then finishes point-to-plane.
 It stops when the update is below ``1e-10`` (rad, and times the model's size in metres) and
-reports ``rmse`` (RMS distance of the matched points, within ``distance``) and ``fitness``
-(the fraction of observed points matched within ``distance``) at the final pose.
+reports ``rmse`` (RMS distance of the matched points to the model surface) and ``fitness``
+(the fraction of observed points within ``distance`` of a model sample) at the final pose
+(:func:`evaluate`).
 
 >>> import trimesh
 >>> model = pose_model(trimesh.creation.box([0.1, 0.06, 0.04]), samples=2000, seed=0)
@@ -66,7 +67,8 @@ class PoseModel:
 
     ``oriented``: the normals point out of the model (from a mesh); otherwise their sign is
     unknown (from a cloud) and matching compares ``|cos|``. ``extent``: the bounding box's
-    diagonal, the model's length scale.
+    diagonal, the model's length scale. ``mesh``: the mesh it was sampled from (``None`` for
+    a cloud), for render-and-compare (:mod:`.visibility`).
     """
 
     points: np.ndarray
@@ -78,6 +80,7 @@ class PoseModel:
     grid: np.ndarray
     grid_origin: np.ndarray
     grid_cell: float
+    mesh: Any = None
 
     def nearest_approx(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """``(distance, index)`` of the model sample nearest to the centre of the grid cell of
@@ -106,12 +109,12 @@ def pose_model(model: Any, samples: int = 4000, seed: int = 0) -> PoseModel:
         solid = mesh_solid(np.asarray(model.vertices), np.asarray(model.faces))
         rng = np.random.default_rng(positive_int(seed, "seed", low=0))
         points, inward = solid.sample_boundary(count, rng)
-        normals, oriented = -inward, True
+        normals, oriented, mesh = -inward, True, solid
     else:
         points = finite_array(model, "model", shape=(None, 3))
         if len(points) < MIN_PAIRS:
             raise InputError("model", len(points), f"needs at least {MIN_PAIRS} points")
-        normals, oriented = estimate_normals(points), False
+        normals, oriented, mesh = estimate_normals(points), False, None
     lo, hi = points.min(axis=0), points.max(axis=0)
     extent = float(np.linalg.norm(hi - lo))
     if not extent > 0:
@@ -125,7 +128,7 @@ def pose_model(model: Any, samples: int = 4000, seed: int = 0) -> PoseModel:
     centres = np.stack(np.meshgrid(axis[:, 0], axis[:, 1], axis[:, 2], indexing="ij"), -1)
     grid = tree.query(centres.reshape(-1, 3))[1].reshape((GRID_SIZE,) * 3)
     return PoseModel(
-        points, normals, oriented, tree, extent, points.mean(axis=0), grid, origin, cell
+        points, normals, oriented, tree, extent, points.mean(axis=0), grid, origin, cell, mesh
     )
 
 
@@ -180,18 +183,25 @@ def _agree(model: PoseModel, rotated_normals: np.ndarray | None, j: np.ndarray) 
 
 
 def evaluate(
-    model: PoseModel, points: np.ndarray, normals: np.ndarray | None, T: np.ndarray, distance: float
+    model: PoseModel, points: np.ndarray, T: np.ndarray, distance: float
 ) -> tuple[float, float]:
-    """``(rmse, fitness)`` of the observed ``points`` mapped by ``T`` into the model frame:
-    the RMS distance of those matched within ``distance`` and their fraction."""
+    """``(rmse, fitness)`` of the observed ``points`` mapped by ``T`` into the model frame.
+
+    A point is matched when its nearest model sample is within ``distance``; ``fitness`` is
+    the matched fraction and ``rmse`` the RMS distance of the matched points to the model
+    surface, the tangent plane of their nearest sample (the distance to the sample itself
+    would measure the sampling density, about half a sample spacing, not the fit). Normals
+    play no part: estimated normals are unreliable along edges, and a thin wall's far side is
+    farther than ``distance`` whenever the wall is thicker than it.
+    """
     q = points @ T[:3, :3].T + T[:3, 3]
     d, j = model.tree.query(q, distance_upper_bound=distance)
     ok = np.isfinite(d)
-    rn = None if normals is None else normals @ T[:3, :3].T
-    ok[ok] &= _agree(model, None if rn is None else rn[ok], j[ok])
     if not ok.any():
         return math.inf, 0.0
-    return float(np.sqrt(np.mean(d[ok] ** 2))), float(ok.mean())
+    jj = j[ok]
+    plane = np.einsum("ij,ij->i", q[ok] - model.points[jj], model.normals[jj])
+    return float(np.sqrt(np.mean(plane**2))), float(ok.mean())
 
 
 def icp(
@@ -250,5 +260,5 @@ def icp(
         if size < CONVERGED_STEP:
             converged = True
             break
-    rmse, fitness = evaluate(model, points, normals, T, distance)
+    rmse, fitness = evaluate(model, points, T, distance)
     return IcpOutcome(T, rmse, fitness, it, converged, pairs)

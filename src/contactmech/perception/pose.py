@@ -5,13 +5,20 @@ Methods (``method=``), each one row of :data:`METHODS`:
 - ``"point_to_plane"`` / ``"point_to_point"``: ICP from ``init`` (:mod:`.icp`); a local method,
   it converges to the nearest minimum;
 - ``"global"``: ICP from many rotations (:mod:`.registration`), ``init`` ignored;
-- ``"auto"`` (default): point-to-plane ICP from ``init`` when given, and the global search;
-  the better of the two by fitness, then RMS distance. So ``auto`` succeeds from any start.
+- ``"auto"`` (default): point-to-plane ICP from ``init`` when given, and the global search
+  (skipped when the local answer already explains 99 % of the points); the best candidate
+  wins. So ``auto`` succeeds from any start.
+
+Candidates are ranked by fitness, then RMS distance; with the sensor's ``camera`` (and its
+depth image) and a mesh model, by fitness minus the free-space violation
+(:func:`~.visibility.free_space_violation`): a partial view that a turned-over pose explains
+almost as well is decided by where the sensor saw through the model.
 
 The re-check at the final pose: the fraction of observed points within ``distance`` of the
-model surface (``fitness``) must reach ``min_fitness`` and their RMS distance (``rmse``) stay
-below ``distance``; otherwise the status is ``POOR_FIT`` (``success`` False), and
-``MAX_ITERATIONS`` when ICP had not converged. ``distance`` defaults to 2 % of the model's size
+model surface (``fitness``) must reach ``min_fitness``, their RMS distance (``rmse``) stay
+below ``distance`` and the free-space violation (with a camera) stay below
+:data:`MAX_VIOLATION`; otherwise the status is ``INACCURATE`` (``success`` False), and
+``ITERATION_LIMIT`` when ICP had not converged. ``distance`` defaults to 2 % of the model's size
 (its bounding-box diagonal).
 
 >>> import trimesh
@@ -33,10 +40,12 @@ from typing import Any
 import numpy as np
 
 from contactmech.errors import InputError
+from contactmech.perception.camera import Camera
 from contactmech.perception.cloud import estimate_normals
 from contactmech.perception.icp import MIN_PAIRS, IcpOutcome, icp, pose_model
 from contactmech.perception.registration import global_registration
 from contactmech.perception.status import PerceptionMethod, PerceptionStatus
+from contactmech.perception.visibility import free_space_violation, points_depth
 from contactmech.result import SolverResult
 from contactmech.spatial import matrix_to_quaternion
 from contactmech.validation import finite_array, finite_float, positive_float, positive_int
@@ -49,6 +58,8 @@ METHODS = {m.value: m for m in PerceptionMethod if m is not PerceptionMethod.RAN
 DISTANCE = 0.02
 #: Default fitness the final pose must reach.
 MIN_FITNESS = 0.8
+#: Largest free-space violation (:mod:`.visibility`) of an accepted pose.
+MAX_VIOLATION = 0.1
 
 
 def invert(T: np.ndarray) -> np.ndarray:
@@ -75,6 +86,7 @@ class PoseResult(SolverResult):
     iterations: int
     tolerance: float
     method: PerceptionMethod
+    violation: float = math.nan
 
     @property
     def residual(self) -> float:
@@ -101,6 +113,7 @@ class PoseResult(SolverResult):
             "success": self.success,
             "method": self.method.value,
             "iterations": self.iterations,
+            "violation": self.violation if math.isfinite(self.violation) else None,
         }
 
 
@@ -111,6 +124,7 @@ def _result(
     distance: float,
     min_fitness: float,
     message: str = "",
+    violation: float = math.nan,
 ) -> PoseResult:
     if out is None:
         return PoseResult(
@@ -124,12 +138,16 @@ def _result(
             method=method,
         )
     fit = f"fitness {out.fitness:.3f}, rmse {out.rmse:.3g} m"
+    if math.isfinite(violation):
+        fit += f", free-space violation {violation:.3f}"
     if not (out.fitness >= min_fitness and out.rmse <= distance):
-        status, text = PerceptionStatus.POOR_FIT, f"poor fit: {fit} (needs {min_fitness:g})"
+        status, text = PerceptionStatus.INACCURATE, f"poor fit: {fit} (needs {min_fitness:g})"
+    elif violation > MAX_VIOLATION:
+        status, text = PerceptionStatus.INACCURATE, f"contradicts the image: {fit}"
     elif not out.converged:
-        status, text = PerceptionStatus.MAX_ITERATIONS, f"ICP did not converge: {fit}"
+        status, text = PerceptionStatus.ITERATION_LIMIT, f"ICP did not converge: {fit}"
     else:
-        status, text = PerceptionStatus.CONVERGED, f"converged: {fit}"
+        status, text = PerceptionStatus.SOLVED, f"converged: {fit}"
     return PoseResult(
         pose=invert(out.transform),
         rmse=out.rmse,
@@ -139,6 +157,7 @@ def _result(
         iterations=steps,
         tolerance=distance,
         method=method,
+        violation=violation,
     )
 
 
@@ -154,6 +173,8 @@ def estimate_pose(
     distance: float | None = None,
     min_fitness: float = MIN_FITNESS,
     max_iterations: int = 200,
+    camera: Camera | None = None,
+    depth: Any = None,
 ) -> PoseResult:
     """The pose ``(4, 4)``, model to world, of ``model`` in the observed ``points`` ``(N, 3)``.
 
@@ -163,6 +184,9 @@ def estimate_pose(
     ``(N, 3)`` of the observed points, or ``viewpoint`` ``(3,)`` (the sensor) to estimate them
     facing it; with neither, normals are estimated unoriented. See the module docstring for
     ``method``, ``distance`` and ``min_fitness``; ``seed`` draws the global search's subsample.
+    ``camera`` (the sensor's) and ``depth`` (its whole image ``(height, width)``; by default
+    the image of ``points`` alone) turn on render-and-compare for a mesh model (module
+    docstring); ``viewpoint`` defaults to the camera's centre.
     """
     if method not in METHODS:
         raise InputError("method", method, f"must be one of {', '.join(METHODS)}")
@@ -174,12 +198,23 @@ def estimate_pose(
     steps_max = positive_int(max_iterations, "max_iterations")
     if len(p) < MIN_PAIRS:
         return _result(None, 0, chosen, tol, least, f"{len(p)} points: a pose needs {MIN_PAIRS}")
+    observed = None
+    if camera is not None:
+        if not isinstance(camera, Camera):
+            raise InputError("camera", type(camera).__name__, "must be a Camera")
+        viewpoint = camera.center if viewpoint is None else viewpoint
+        shape = (camera.height, camera.width)
+        observed = (
+            points_depth(p, camera) if depth is None else finite_array(depth, "depth", shape=shape)
+        )
+    view = None if viewpoint is None else finite_array(viewpoint, "viewpoint", shape=(3,))
     n: np.ndarray | None = None
     if normals is not None:
         n = finite_array(normals, "normals", shape=p.shape)
     else:
-        oriented = viewpoint is not None and m.oriented
-        n = estimate_normals(p, viewpoint=viewpoint) if oriented else None
+        # facing the sensor, or unoriented for a cloud model (compared by |cos|); an
+        # oriented model needs oriented normals, so without a viewpoint it matches without
+        n = estimate_normals(p, viewpoint=view) if view is not None or not m.oriented else None
     start = None
     if init is not None:
         start = invert(finite_array(init, "init", shape=(4, 4)))
@@ -205,8 +240,21 @@ def estimate_pose(
     if chosen in (PerceptionMethod.GLOBAL, PerceptionMethod.AUTO):
         good = candidates and candidates[0].fitness >= 0.99 and candidates[0].rmse <= tol / 3
         if not good:  # an excellent local answer needs no global search
-            out, more = global_registration(m, p, n, tol, rng)
-            candidates.append(out)
+            found, more = global_registration(m, p, n, tol, rng, viewpoint=view)
+            candidates.extend(found)
             steps += more
-    best = max(candidates, key=lambda c: (round(c.fitness, 3), -c.rmse))
-    return _result(best, steps, chosen, tol, least)
+    violation = [math.nan] * len(candidates)
+    if observed is not None and m.mesh is not None:
+        assert camera is not None
+        violation = [
+            free_space_violation(m.mesh, invert(c.transform), camera, observed, tol)
+            for c in candidates
+        ]
+    k = max(
+        range(len(candidates)),
+        key=lambda i: (
+            round(candidates[i].fitness - np.nan_to_num(violation[i]), 3),
+            -candidates[i].rmse,
+        ),
+    )
+    return _result(candidates[k], steps, chosen, tol, least, violation=violation[k])

@@ -10,7 +10,8 @@ on the same 100 poses.
 
 1. the start rotations are the super-Fibonacci spiral (Alexa 2022), ``S`` quaternions spread
    uniformly over the 3-sphere (:func:`fibonacci_rotations`), each with the translation that
-   maps the cloud's centroid onto the model's;
+   maps the cloud's centroid onto the centroid of the model samples that face the sensor at
+   that rotation (the model's centroid when the viewpoint is unknown);
 2. all ``S`` starts run point-to-point ICP together on a subsample of the cloud, with normal
    agreement and a shrinking gate; each step is one batched SVD and one lookup of the model's
    nearest-sample grid (:meth:`~.icp.PoseModel.nearest_approx`, exact to a grid cell, ample
@@ -27,6 +28,7 @@ from __future__ import annotations
 
 import math
 
+import numba
 import numpy as np
 
 from contactmech.perception.icp import NORMAL_AGREEMENT, IcpOutcome, PoseModel, icp
@@ -41,6 +43,8 @@ SUBSAMPLE = 160
 COARSE_STEPS = 14
 #: Starts refined on the whole cloud.
 REFINED = 6
+#: Smallest rotation (rad) between two refined starts.
+DISTINCT = math.radians(30)
 
 _PSI = 1.533751168755204288118041  # the root of psi^4 = psi + 4 (Alexa 2022)
 
@@ -68,22 +72,136 @@ def _matrices(q: np.ndarray) -> np.ndarray:
     )
 
 
-def _batched_kabsch(
-    src: np.ndarray, dst: np.ndarray, weight: np.ndarray
-) -> tuple[np.ndarray, np.ndarray]:
-    """Weighted Kabsch of ``S`` paired sets ``(S, n, 3)``: ``R (S, 3, 3)``, ``t (S, 3)``."""
-    wsum = np.maximum(weight.sum(axis=1), 1e-300)[:, None]
-    cs = (weight[..., None] * src).sum(axis=1) / wsum
-    cd = (weight[..., None] * dst).sum(axis=1) / wsum
-    H = np.transpose(weight[..., None] * (src - cs[:, None]), (0, 2, 1)) @ (dst - cd[:, None])
-    U, _, Vt = np.linalg.svd(H)
-    d = np.sign(np.linalg.det(np.transpose(Vt, (0, 2, 1)) @ np.transpose(U, (0, 2, 1))))
-    D = np.zeros((len(d), 3, 3))
-    D[:, 0, 0] = D[:, 1, 1] = 1.0
-    D[:, 2, 2] = np.where(d == 0, 1.0, d)
-    R = np.transpose(Vt, (0, 2, 1)) @ D @ np.transpose(U, (0, 2, 1))
-    t = cd - (R @ cs[..., None])[..., 0]
-    return R, t
+@numba.njit(cache=True)
+def _coarse_icp(
+    sub: np.ndarray,
+    sub_n: np.ndarray,
+    use_normals: bool,
+    oriented: bool,
+    R: np.ndarray,
+    t: np.ndarray,
+    model_points: np.ndarray,
+    model_normals: np.ndarray,
+    grid: np.ndarray,
+    origin: np.ndarray,
+    cell: float,
+    gate0: float,
+    distance: float,
+    steps: int,
+) -> tuple[np.ndarray, np.ndarray]:  # pragma: no cover - compiled
+    """Point-to-point ICP of ``sub`` ``(n, 3)`` from each start ``R[s], t[s]`` (updated in
+    place) against the model's nearest-sample grid, with normal agreement and the gate
+    shrinking to three times the RMS distance; returns each start's final fitness (within
+    ``distance``) and RMS distance over the matched points."""
+    size = grid.shape[0]
+    n = sub.shape[0]
+    S = R.shape[0]
+    fitness = np.zeros(S)
+    rms_out = np.full(S, np.inf)
+    q = np.empty(3)
+    pairs_src = np.empty((n, 3))
+    pairs_dst = np.empty((n, 3))
+    for s in range(S):
+        gate = gate0
+        for step in range(steps + 1):
+            wsum = 0.0
+            cs = np.zeros(3)
+            cd = np.zeros(3)
+            sq = 0.0
+            hits = 0
+            for i in range(n):
+                for a in range(3):
+                    q[a] = R[s, a, 0] * sub[i, 0] + R[s, a, 1] * sub[i, 1] + R[s, a, 2] * sub[i, 2]
+                    q[a] += t[s, a]
+                c0 = int(np.floor((q[0] - origin[0]) / cell))
+                c1 = int(np.floor((q[1] - origin[1]) / cell))
+                c2 = int(np.floor((q[2] - origin[2]) / cell))
+                if c0 < 0 or c1 < 0 or c2 < 0 or c0 >= size or c1 >= size or c2 >= size:
+                    continue
+                j = grid[c0, c1, c2]
+                d2 = 0.0
+                for a in range(3):
+                    d2 += (q[a] - model_points[j, a]) ** 2
+                d = np.sqrt(d2)
+                if step == steps:  # the final evaluation
+                    if d <= distance:
+                        hits += 1
+                        sq += d2
+                    continue
+                if d > gate:
+                    continue
+                if use_normals:
+                    dot = 0.0
+                    for a in range(3):
+                        rn = R[s, a, 0] * sub_n[i, 0] + R[s, a, 1] * sub_n[i, 1]
+                        dot += (rn + R[s, a, 2] * sub_n[i, 2]) * model_normals[j, a]
+                    if not oriented:
+                        dot = abs(dot)
+                    if dot < NORMAL_AGREEMENT:
+                        continue
+                k = int(wsum)
+                for a in range(3):
+                    pairs_src[k, a] = q[a]
+                    pairs_dst[k, a] = model_points[j, a]
+                    cs[a] += q[a]
+                    cd[a] += model_points[j, a]
+                wsum += 1.0
+                sq += d2
+            if step == steps:
+                fitness[s] = hits / n
+                rms_out[s] = np.sqrt(sq / hits) if hits > 0 else np.inf
+                break
+            k = int(wsum)
+            if k < 3:
+                break
+            cs /= wsum
+            cd /= wsum
+            H = np.zeros((3, 3))
+            for i in range(k):
+                for a in range(3):
+                    for b in range(3):
+                        H[a, b] += (pairs_src[i, a] - cs[a]) * (pairs_dst[i, b] - cd[b])
+            U, _, Vt = np.linalg.svd(H)
+            V = Vt.T
+            D = np.eye(3)
+            if np.linalg.det(V @ U.T) < 0:
+                D[2, 2] = -1.0
+            dR = V @ D @ U.T
+            dt = cd - dR @ cs
+            R[s] = dR @ R[s]
+            t[s] = dR @ t[s] + dt
+            gate = max(distance, min(gate, 3.0 * np.sqrt(sq / wsum)))
+    return fitness, rms_out
+
+
+def _start_centres(
+    model: PoseModel, R: np.ndarray, points: np.ndarray, viewpoint: np.ndarray | None
+) -> np.ndarray:
+    """Where the cloud's centroid should land in the model frame for each start rotation
+    ``R`` ``(S, 3, 3)``: the centroid of the model samples facing the viewpoint (a sensor sees
+    only those, so the centroid of a partial view is theirs, not the model's), or the model's
+    centroid without a viewpoint."""
+    if viewpoint is None:
+        return np.broadcast_to(model.centroid, (len(R), 3))
+    towards = R @ (np.asarray(viewpoint, dtype=float) - points.mean(axis=0))  # (S, 3)
+    facing = (model.normals @ towards.T > 0).T.astype(float)  # (S, M)
+    count = facing.sum(axis=1, keepdims=True)
+    centres = facing @ model.points / np.maximum(count, 1.0)
+    return np.where(count > 0, centres, model.centroid)
+
+
+def _distinct(R: np.ndarray, order: np.ndarray, count: int) -> list[int]:
+    """The first ``count`` starts of ``order`` whose rotations ``R`` are more than
+    :data:`DISTINCT` apart (non-maximum suppression): the best of each basin, so that one
+    near-symmetric basin (a face seen turned over) cannot fill every refinement slot."""
+    chosen: list[int] = []
+    bound = 1 + 2 * math.cos(DISTINCT)  # tr(Ra^T Rb) = 1 + 2 cos(angle between them)
+    for s in order:
+        if all(np.sum(R[s] * R[c]) < bound for c in chosen):
+            chosen.append(int(s))
+            if len(chosen) == count:
+                break
+    return chosen
 
 
 def global_registration(
@@ -93,47 +211,41 @@ def global_registration(
     distance: float,
     rng: np.random.Generator,
     starts: int = STARTS,
-) -> tuple[IcpOutcome, int]:
-    """The best ICP end point over ``starts`` start rotations (module docstring) and the
-    total ICP steps taken. The outcome's transform maps observed points into the model."""
+    viewpoint: np.ndarray | None = None,
+) -> tuple[list[IcpOutcome], int]:
+    """The refined ICP end points of the best :data:`REFINED` of ``starts`` start rotations,
+    best first (by fitness, then RMS distance; module docstring), and the total ICP steps
+    taken. Each outcome's transform maps observed points into the model."""
     n = len(points)
     pick = rng.choice(n, min(SUBSAMPLE, n), replace=False)
     sub = points[pick]
     sub_n = None if normals is None else normals[pick]
-    R = _matrices(fibonacci_rotations(starts))
-    t = model.centroid - R @ points.mean(axis=0)
-    gate = np.full(starts, 0.5 * model.extent)
-    steps = 0
-    for _ in range(COARSE_STEPS):
-        q = sub @ np.transpose(R, (0, 2, 1)) + t[:, None]
-        d, j = model.nearest_approx(q)
-        ok = d <= gate[:, None]
-        if sub_n is not None:
-            rn = sub_n @ np.transpose(R, (0, 2, 1))
-            dots = (rn * model.normals[j]).sum(axis=2)
-            ok &= (dots if model.oriented else np.abs(dots)) >= NORMAL_AGREEMENT
-        w = ok.astype(float)
-        dR, dt = _batched_kabsch(q, model.points[j], w)
-        R = dR @ R
-        t = (dR @ t[..., None])[..., 0] + dt
-        rms = np.sqrt((w * np.where(ok, d, 0.0) ** 2).sum(axis=1) / np.maximum(w.sum(axis=1), 1.0))
-        gate = np.maximum(distance, np.minimum(gate, 3.0 * rms))
-        steps += 1
-    q = sub @ np.transpose(R, (0, 2, 1)) + t[:, None]
-    d, _ = model.nearest_approx(q)
-    inside = d <= distance
-    fitness = inside.mean(axis=1)
-    rms = np.sqrt((np.where(inside, d, 0.0) ** 2).sum(axis=1) / np.maximum(inside.sum(axis=1), 1))
-    order = np.lexsort((rms, -fitness))[:REFINED]
-    best: IcpOutcome | None = None
+    R = np.ascontiguousarray(_matrices(fibonacci_rotations(starts)))
+    t = np.ascontiguousarray(_start_centres(model, R, points, viewpoint) - R @ points.mean(axis=0))
+    fitness, rms = _coarse_icp(
+        np.ascontiguousarray(sub),
+        np.ascontiguousarray(sub if sub_n is None else sub_n),
+        sub_n is not None,
+        model.oriented,
+        R,
+        t,
+        model.points,
+        model.normals,
+        model.grid,
+        model.grid_origin,
+        model.grid_cell,
+        0.5 * model.extent,
+        distance,
+        COARSE_STEPS,
+    )
+    steps = starts * COARSE_STEPS
+    order = _distinct(R, np.lexsort((rms, -fitness)), REFINED)
+    refined: list[IcpOutcome] = []
     for s in order:
         T = np.eye(4)
         T[:3, :3], T[:3, 3] = R[s], t[s]
-        out = icp(
-            model, points, normals, T, distance, gate=max(3 * distance, 3 * rms[s]), coarse=False
-        )
-        steps += out.iterations
-        if best is None or (out.fitness, -out.rmse) > (best.fitness, -best.rmse):
-            best = out
-    assert best is not None
-    return best, steps
+        gate = max(3 * distance, min(3 * float(rms[s]), 0.5 * model.extent))
+        refined.append(icp(model, points, normals, T, distance, gate=gate, coarse=False))
+        steps += refined[-1].iterations
+    refined.sort(key=lambda out: (-out.fitness, out.rmse))
+    return refined, steps

@@ -119,9 +119,9 @@ def segment_plane(
 
     ``iterations``: a fixed number of hypotheses; ``None`` (default) adapts it to the best
     inlier ratio with ``confidence``, up to :data:`MAX_ITERATIONS`. The status is
-    ``CONVERGED``, ``MAX_ITERATIONS`` (the adaptive count was not reached),
+    ``SOLVED``, ``ITERATION_LIMIT`` (the adaptive count was not reached),
     ``TOO_FEW_POINTS`` (fewer than 3 points or inliers), ``DEGENERATE`` (collinear) or
-    ``POOR_FIT`` (the refit's RMS distance exceeds ``distance``).
+    ``INACCURATE`` (the refit's RMS distance exceeds ``distance``).
 
     >>> rng = np.random.default_rng(0)
     >>> floor = np.column_stack([rng.random((200, 2)), np.zeros(200)])
@@ -200,15 +200,15 @@ def segment_plane(
     if spread <= 1e-12 * scale:
         return result(PerceptionStatus.DEGENERATE, "the inliers are collinear", **fields)
     if not rms <= tol:
-        return result(PerceptionStatus.POOR_FIT, f"RMS distance {rms:.3g} > {tol:g}", **fields)
+        return result(PerceptionStatus.INACCURATE, f"RMS distance {rms:.3g} > {tol:g}", **fields)
     if fixed is None and drawn < needed:
         return result(
-            PerceptionStatus.MAX_ITERATIONS,
+            PerceptionStatus.ITERATION_LIMIT,
             f"stopped at {drawn} hypotheses, {needed} needed for confidence {confidence:g}",
             **fields,
         )
     return result(
-        PerceptionStatus.CONVERGED,
+        PerceptionStatus.SOLVED,
         f"{len(inliers)} inliers ({len(inliers) / n_pts:.1%}) in {drawn} hypotheses",
         **fields,
     )

@@ -1,6 +1,10 @@
 """The status vocabulary of perception results (:class:`PerceptionStatus`) and their methods.
 
->>> PerceptionStatus.CONVERGED.success, PerceptionStatus.TOO_FEW_POINTS.success
+The members spell the shared meanings of :mod:`contactmech.result` with the shared names
+(``SOLVED``, ``INACCURATE``, ``ITERATION_LIMIT``, ``DEGENERATE``); ``TOO_FEW_POINTS`` is the
+family's own (a cloud too small for the model: nothing was estimated).
+
+>>> PerceptionStatus.SOLVED.success, PerceptionStatus.TOO_FEW_POINTS.success
 (True, False)
 """
 
@@ -14,18 +18,18 @@ __all__ = ["PerceptionMethod", "PerceptionStatus"]
 
 
 class PerceptionStatus(enum.Enum):
-    """How a plane fit or a pose estimate ended; ``success`` for ``CONVERGED`` only."""
+    """How a plane fit or a pose estimate ended; ``success`` for ``SOLVED`` only."""
 
-    CONVERGED = "converged"  # the answer passed its re-check
-    MAX_ITERATIONS = "max_iterations"  # the iteration budget ran out before convergence
-    POOR_FIT = "poor_fit"  # converged, but the fit fails its re-check (rmse or fitness)
-    TOO_FEW_POINTS = "too_few_points"  # not enough points (or inliers) for the model
+    SOLVED = "solved"  # the answer passed its re-check (inlier distance, fitness)
+    INACCURATE = "inaccurate"  # an answer, but it fails its re-check (rmse or fitness)
+    ITERATION_LIMIT = "iteration_limit"  # the iteration budget ran out before convergence
     DEGENERATE = "degenerate"  # the points do not determine the model (collinear, ...)
+    TOO_FEW_POINTS = "too_few_points"  # not enough points (or inliers) for the model
 
     @property
     def success(self) -> bool:
         """True when the answer passed its re-check."""
-        return self is PerceptionStatus.CONVERGED
+        return self is PerceptionStatus.SOLVED
 
 
 class PerceptionMethod(TextEnum):
