@@ -1,10 +1,12 @@
-"""The two worked problems of contact-implicit trajectory optimisation (issue 11 §3).
+"""The two worked problems of contact-implicit trajectory optimisation (Posa, Cantu and Tedrake,
+IJRR 2014).
 
-Both are transcribed in the time-stepping form of Stewart and Trinkle (part 2, notes §2.4.2)
-that Posa, Cantu and Tedrake (IJRR 2014, eqs. 7-12) optimise over: ``N`` intervals of length
-``h = T / N``, states at the knots ``k = 0..N``, inputs and contact forces (impulse / ``h``) on
-the intervals ``k = 0..N-1``, velocities implicit (``v_{k+1}`` from the forces of interval
-``k``), positions semi-implicit (``x_{k+1} = x_k + h v_{k+1}``).
+Both are transcribed in the time-stepping form of Stewart and Trinkle
+(:mod:`contactmech.dynamics.stewart_trinkle`, notes §2.4.2) that Posa, Cantu and Tedrake (IJRR 2014,
+eqs. 7-12) optimise over: ``N`` intervals of length ``h = T / N``, states at the knots ``k = 0..N``,
+inputs and contact forces (impulse / ``h``) on the intervals ``k = 0..N-1``, velocities implicit
+(``v_{k+1}`` from the forces of interval ``k``), positions semi-implicit (``x_{k+1} = x_k + h
+v_{k+1}``).
 
 A body on the ground (height ``y`` of its lowest point, horizontal velocity ``v``), normal
 force ``c_n`` and friction ``beta_1 - beta_2`` (the two-edge planar cone, exact), with the
@@ -24,7 +26,7 @@ build the CasADi constraints and, on the numpy answer, the re-check
 
 :class:`PointMassProblem` (a): the point mass of notes §2.4.1 pushed by a horizontal force
 ``u`` from rest at ``start`` to rest at ``goal``, minimising ``h sum u_k^2`` (``∫ u² dt``).
-:class:`PushProblem` (b): a point finger, a circle of radius ``r`` at the box's mid-height
+:class:`PushBoxProblem` (b): a point finger, a circle of radius ``r`` at the box's mid-height
 whose horizontal velocity is the input, pushes a square box resting on the table; it starts
 ``start_gap`` from the box's left face and must end at least ``release_gap`` away from it,
 the box at rest at ``goal``; cost ``h sum u_k^2``. The finger-box contact is frictionless
@@ -49,7 +51,7 @@ from contactmech.validation import finite_float, nonnegative_float, positive_flo
 __all__ = [
     "MAX_KNOTS",
     "PointMassProblem",
-    "PushProblem",
+    "PushBoxProblem",
     "TrajoptSolution",
     "complementarity_violation",
     "ground_dynamics",
@@ -283,13 +285,14 @@ def _residual(res: list[np.ndarray]) -> float:
 
 
 @dataclass(frozen=True)
-class PushProblem:
+class PushBoxProblem:
     """Problem (b): a point finger (velocity input) pushes a box to ``goal`` and lets go.
 
     ``box_size`` a (m, square side), ``box_mass`` (kg), ``mu`` box-table, ``finger_radius``
     r (m), ``start_gap`` (m, finger to box face at t = 0), ``goal`` (m, box centre; it starts
     at 0), ``release_gap`` (m, least finger-box gap at t = T), ``duration`` (s), ``knots``,
-    ``speed_limit`` (m/s, ``|u| <= speed_limit``), ``gravity``. Defaults: issue 11 §3 (b).
+    ``speed_limit`` (m/s, ``|u| <= speed_limit``), ``gravity``. Defaults:
+    ``examples/plan_trajopt_push.yaml``.
     """
 
     box_size: float = 0.2
@@ -430,3 +433,8 @@ class PushProblem:
             dynamics_residual=_residual(res),
             complementarity=complementarity_violation(pairs),
         )
+
+
+#: The old name of :class:`PushBoxProblem`, kept for code that imports it (README before 0.1);
+#: the top-level ``contactmech.PushProblem`` is a push *file* (:mod:`contactmech.files.push_file`).
+PushProblem = PushBoxProblem
