@@ -10,26 +10,20 @@ family's own (a cloud too small for the model: nothing was estimated).
 
 from __future__ import annotations
 
-import enum
-
-from contactmech.result import TextEnum
+from contactmech.result import Status, TextEnum
 
 __all__ = ["PerceptionMethod", "PerceptionStatus"]
 
 
-class PerceptionStatus(enum.Enum):
-    """How a plane fit or a pose estimate ended; ``success`` for ``SOLVED`` only."""
+class PerceptionStatus(Status):
+    """How a plane fit or a pose estimate ended; ``success`` for ``SOLVED`` only (the shared
+    rule of :class:`contactmech.result.Status`: the own ``TOO_FEW_POINTS`` is not success)."""
 
     SOLVED = "solved"  # the answer passed its re-check (inlier distance, fitness)
     INACCURATE = "inaccurate"  # an answer, but it fails its re-check (rmse or fitness)
     ITERATION_LIMIT = "iteration_limit"  # the iteration budget ran out before convergence
     DEGENERATE = "degenerate"  # the points do not determine the model (collinear, ...)
     TOO_FEW_POINTS = "too_few_points"  # not enough points (or inliers) for the model
-
-    @property
-    def success(self) -> bool:
-        """True when the answer passed its re-check."""
-        return self is PerceptionStatus.SOLVED
 
 
 class PerceptionMethod(TextEnum):
