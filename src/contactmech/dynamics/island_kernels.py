@@ -13,7 +13,8 @@ covering vectors, PGS and enumeration (the same compiled kernels ``lcp.solve`` r
 answer passes the certificate of :mod:`contactmech.lcp.certificate` (relative residual
 ``<= tol``) or the solve reports failure. :func:`impulse_velocity` is
 :func:`~.stewart_trinkle.apply_impulses`, :func:`post_stabilise` is
-:func:`~.stabilization.stabilize_positions` for one island.
+:func:`~.stabilization.stabilize_positions` for one island (both take the right-hand side
+from :func:`~.stabilization.correction_rhs`, as NSGS's :func:`~.nsgs.correct_positions` does).
 
 >>> A = np.array([[2.0, 1.0], [1.0, 2.0]]); q = np.array([-5.0, -6.0])
 >>> z = np.zeros(2); basis = np.zeros(2, dtype=np.bool_)

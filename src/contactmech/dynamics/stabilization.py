@@ -29,10 +29,10 @@ with its message.
 
 Written once: :func:`correction_rhs` (which rows, the predicted gaps and ``beta min(phi', 0)``)
 is compiled and called by :func:`correct_island` (the step of bodies, through
-:func:`stabilize_positions`, and the robot step) and by the compiled step's
-:func:`~.island_kernels.post_stabilise`. Nothing here is planar: ``J_n`` may have any number
-of columns (``3 b`` for planar bodies, the generalized coordinates of an arm, ``6 b`` for a
-3-D step).
+:func:`stabilize_positions`, and the robot step), by the compiled step's
+:func:`~.island_kernels.post_stabilise` and by NSGS's :func:`~.nsgs.correct_positions`.
+Nothing here is planar: ``J_n`` may have any number of columns (``3 b`` for planar bodies,
+the generalized coordinates of an arm, ``6 b`` for a 3-D step).
 """
 
 from __future__ import annotations
