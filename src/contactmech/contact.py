@@ -32,6 +32,11 @@ frame axis ``a`` produces the object wrench ``(a, r x a)``; a unit torsional mom
 velocity of the object's material point at the contact in the contact frame (and, for soft
 contacts, the spin about ``n``): ``v_c = J^T v``. Power is preserved: ``w^T v = f_c^T v_c``.
 
+Dimension: :func:`contact_frame` and :func:`jacobian_from_frame` take planar and spatial
+contacts alike, and the cones of :mod:`contactmech.cone_models` take ``dim``; the planar
+step (:mod:`contactmech.dynamics.stewart_trinkle`) reads its rows off them, and a 3-D step
+is meant to read its normal and friction rows off the same two functions.
+
 >>> c = Contact(point=[1.0, 0.0], normal=[-1.0, 0.0], mu=0.5)
 >>> c.jacobian()
 array([[-1.,  0.],
