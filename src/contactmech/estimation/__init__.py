@@ -8,6 +8,8 @@
   :mod:`~contactmech.estimation.kalman`, :mod:`~contactmech.estimation.unscented`,
   :mod:`~contactmech.estimation.particle` — Bayes filters as small composable objects;
   :mod:`~contactmech.estimation.consistency` — NEES and its χ² bounds;
+  :mod:`~contactmech.estimation.push_tracker` — a pushed slider tracked from vision and the
+  pusher's force/torque sensor on the pusher-slider model;
 * :mod:`~contactmech.estimation.friction_id` — Coulomb ``μ`` with its standard error from
   sliding and pusher logs; :mod:`~contactmech.estimation.limit_surface_id` — convex
   quadratic and quartic limit surfaces from pushes, through
@@ -62,6 +64,12 @@ from contactmech.estimation.particle import (
     effective_sample_size,
     systematic_resample,
 )
+from contactmech.estimation.push_tracker import (
+    PushTrack,
+    TrackerMethod,
+    pusher_force,
+    track_push,
+)
 from contactmech.estimation.status import EstimateStatus
 from contactmech.estimation.surfaces import Ellipsoid, Plane, Sphere, Surface
 from contactmech.estimation.unscented import (
@@ -95,9 +103,11 @@ __all__ = [
     "ParticleBelief",
     "ParticleFilter",
     "Plane",
+    "PushTrack",
     "SensingMethod",
     "Sphere",
     "Surface",
+    "TrackerMethod",
     "UnscentedKalmanFilter",
     "chi2_bounds",
     "contact_formation",
@@ -109,8 +119,10 @@ __all__ = [
     "identify_limit_surface",
     "infer_articulation",
     "nees",
+    "pusher_force",
     "run_filter",
     "sigma_points",
     "systematic_resample",
+    "track_push",
     "unscented_transform",
 ]
