@@ -10,6 +10,8 @@
   :mod:`~contactmech.estimation.consistency` — NEES and its χ² bounds;
   :mod:`~contactmech.estimation.push_tracker` — a pushed slider tracked from vision and the
   pusher's force/torque sensor on the pusher-slider model;
+  :mod:`~contactmech.estimation.touch` — an object's pose from touches alone, a particle
+  filter on the contact manifold;
 * :mod:`~contactmech.estimation.friction_id` — Coulomb ``μ`` with its standard error from
   sliding and pusher logs; :mod:`~contactmech.estimation.limit_surface_id` — convex
   quadratic and quartic limit surfaces from pushes, through
@@ -72,6 +74,13 @@ from contactmech.estimation.push_tracker import (
 )
 from contactmech.estimation.status import EstimateStatus
 from contactmech.estimation.surfaces import Ellipsoid, Plane, Sphere, Surface
+from contactmech.estimation.touch import (
+    Touch,
+    TouchLocalization,
+    TouchMethod,
+    localize_by_touch,
+    polygon_sdf,
+)
 from contactmech.estimation.unscented import (
     UnscentedKalmanFilter,
     sigma_points,
@@ -107,6 +116,9 @@ __all__ = [
     "SensingMethod",
     "Sphere",
     "Surface",
+    "Touch",
+    "TouchLocalization",
+    "TouchMethod",
     "TrackerMethod",
     "UnscentedKalmanFilter",
     "chi2_bounds",
@@ -118,7 +130,9 @@ __all__ = [
     "identify_inertia",
     "identify_limit_surface",
     "infer_articulation",
+    "localize_by_touch",
     "nees",
+    "polygon_sdf",
     "pusher_force",
     "run_filter",
     "sigma_points",
