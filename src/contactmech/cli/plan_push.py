@@ -22,7 +22,7 @@ from contactmech.cli._common import dump_json, ensure_parent, use_agg_backend
 from contactmech.errors import InputError
 from contactmech.files.push_plan_file import load_push_plan
 from contactmech.planning import PushPlan
-from contactmech.planning.push_plan import PushPlanProblem, plan_pushes
+from contactmech.planning.push.plan import PushPlanProblem, plan_pushes
 
 __all__ = [
     "ANIMATES",

@@ -1,14 +1,14 @@
 """``contactmech push-mpc FILE [--json] [--plot FILE.png] [--animate FILE.gif]``.
 
 Reads a push-mpc file (:mod:`contactmech.files.push_mpc_file`), runs the closed loop
-(:func:`~contactmech.control.push_loop.track_push`: the family-of-modes MPC on the ellipsoidal
+(:func:`~contactmech.control.push.loop.track_push`: the family-of-modes MPC on the ellipsoidal
 model, the push simulator as the plant) with a progress bar, and prints the tracking
-errors and solve times. ``--json`` prints :meth:`~contactmech.control.push_loop.PushTracking.
+errors and solve times. ``--json`` prints :meth:`~contactmech.control.push.loop.PushTracking.
 to_dict`: ``times``, ``states`` ``[[x, y, theta, p_y], ...]``, ``reference`` (same shape),
 ``inputs`` ``[[v_n, v_t], ...]``, ``modes``, ``solve_time`` ``{median, max}`` (s) and
 ``tracking`` ``{rms_position, final_position_error, final_angle_error, position_tolerance,
 angle_tolerance}`` (m, rad), and the run's ``status`` (``completed``: tracked; ``lost``,
-``separated``, ``failed``: :class:`~contactmech.control.push_loop.TrackingStatus`),
+``separated``, ``failed``: :class:`~contactmech.control.push.loop.TrackingStatus`),
 ``success`` and ``message``. A run that did not track prints its status and exits 0, or 1
 with ``--strict``; a reference the pusher bounds make impossible is refused (exit 2).
 """
@@ -30,8 +30,8 @@ from contactmech.cli._common import (
     exit_status,
     use_agg_backend,
 )
-from contactmech.control.push_loop import PushTracking
-from contactmech.control.push_task import PushMPCProblem, control_steps, run_push_mpc
+from contactmech.control.push.loop import PushTracking
+from contactmech.control.push.task import PushMPCProblem, control_steps, run_push_mpc
 from contactmech.files.push_mpc_file import load_push_mpc
 from contactmech.progress import Progress
 

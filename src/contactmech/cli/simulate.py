@@ -130,7 +130,7 @@ def summary(scene: Scene, traj: Trajectory) -> dict[str, Any]:
 
 def _with_modes(scene: Scene, robots: dict[str, dict[str, Any]]) -> dict[str, dict[str, Any]]:
     """Add ``modes`` and ``switch_times`` (s) of each arm driven by a mode schedule
-    (:class:`~contactmech.control.schedule.ModeSchedule`) to its summary."""
+    (:class:`~contactmech.control.arm.schedule.ModeSchedule`) to its summary."""
     for robot in scene.robots:
         switches = getattr(robot.controller, "switch_times", None)
         if switches is not None and robot.name in robots:

@@ -44,7 +44,7 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-from contactmech.control.task_frame import jacobian_dot_qd, robust_inverse
+from contactmech.control.arm.task_frame import jacobian_dot_qd, robust_inverse
 from contactmech.dynamics.arm import LinkShape, PlanarArm
 from contactmech.dynamics.robot_contacts import link_geometry
 from contactmech.dynamics.robot_step import step_robots

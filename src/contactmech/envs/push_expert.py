@@ -3,7 +3,7 @@
 At reset the expert plans sticking pushes on the environment's face from the start to the
 observed goal (:func:`~contactmech.planning.plan_push`, motion-cone primitives and Dubins-like
 connections; Lynch & Mason 1996), in the start's slider frame, and tracks the plan with
-:class:`~contactmech.control.push_mpc.FamilyOfModesMPC` (Hogan & Rodriguez, WAFR 2016) with
+:class:`~contactmech.control.push.mpc.FamilyOfModesMPC` (Hogan & Rodriguez, WAFR 2016) with
 the scene's MPC settings. It needs only observations: with ``G`` the goal in the start frame
 (the first observation) and ``e_k`` the observed goal in the slider frame, the slider's pose
 in the start frame is ``G ∘ e_k⁻¹`` (the mechanics are invariant to rigid motions). If no plan
@@ -29,9 +29,9 @@ from typing import Any
 import numpy as np
 
 from contactmech.contact import Contact
-from contactmech.control.push_mpc import FamilyOfModesMPC
-from contactmech.control.push_reference import SampledReference
-from contactmech.planning.push_plan import plan_push
+from contactmech.control.push.mpc import FamilyOfModesMPC
+from contactmech.control.push.reference import SampledReference
+from contactmech.planning.push.plan import plan_push
 from contactmech.pushing.report import PushSetup
 
 __all__ = ["PushToPoseExpert", "start_frame_pose"]

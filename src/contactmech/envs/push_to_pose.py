@@ -37,7 +37,7 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-from contactmech.control.push_mpc import MPCSettings
+from contactmech.control.push.mpc import MPCSettings
 from contactmech.errors import InputError
 from contactmech.files.push_mpc_file import PushMPCProblem, load_push_mpc
 from contactmech.pushing.limit_surface import LimitSurfaceModel

@@ -74,7 +74,7 @@ PLAN_PROBLEMS: dict[str, PlanKind] = {
         PlanKind(
             "push",
             "contactmech.files.push_plan_file",
-            "contactmech.planning.push_plan.plan_push",
+            "contactmech.planning.push.plan.plan_push",
             "contactmech.cli.plan_push",
             "push_plan.yaml",
             "plan-push",

@@ -25,8 +25,8 @@ noise: [0.0, 0.0, 0.0]                     # optional: std of the measured x, y,
 seed: 0                                    # optional: the noise's seed
 ```
 
-The reader returns a :class:`~contactmech.control.push_task.PushMPCProblem`;
-:func:`~contactmech.control.push_task.run_push_mpc` runs it (``PushMPCProblem``,
+The reader returns a :class:`~contactmech.control.push.task.PushMPCProblem`;
+:func:`~contactmech.control.push.task.run_push_mpc` runs it (``PushMPCProblem``,
 ``run_push_mpc`` and ``control_steps`` are importable from here too, where they were first).
 
 ``limit_surface`` (the push file's key) is accepted as the default of ``plant``. ``p_y`` is the
@@ -43,8 +43,8 @@ from typing import Any
 
 import numpy as np
 
-from contactmech.control.push_mpc import MPCMethod, MPCSettings
-from contactmech.control.push_task import PushMPCProblem, control_steps, run_push_mpc
+from contactmech.control.push.mpc import MPCMethod, MPCSettings
+from contactmech.control.push.task import PushMPCProblem, control_steps, run_push_mpc
 from contactmech.errors import InputError
 from contactmech.files.push_file import read_slider
 from contactmech.pushing.limit_surface import LimitSurfaceModel

@@ -25,10 +25,10 @@ clearance: 0.001                           # optional: distance kept from obstac
 ```
 
 A ``face`` (or every entry of ``faces``) must be an edge of the slider facing that way (see
-:func:`~contactmech.planning.push_primitives.slider_faces`); ``face: left`` keeps the plan on
+:func:`~contactmech.planning.push.primitives.slider_faces`); ``face: left`` keeps the plan on
 that face. Unknown keys, NaN and out-of-range numbers are :class:`InputError` s naming the
-field. The reader returns a :class:`~contactmech.planning.push_plan.PushPlanProblem`;
-:func:`~contactmech.planning.push_plan.plan_pushes` plans it (both importable from here too,
+field. The reader returns a :class:`~contactmech.planning.push.plan.PushPlanProblem`;
+:func:`~contactmech.planning.push.plan.plan_pushes` plans it (both importable from here too,
 where they were first).
 """
 
@@ -41,8 +41,8 @@ from contactmech.contact import Contact
 from contactmech.errors import InputError
 from contactmech.files.push_file import read_slider
 from contactmech.planning.obstacles import CircleObstacle, Obstacle, PolygonObstacle
-from contactmech.planning.push_plan import PushPlanProblem, plan_pushes
-from contactmech.planning.push_primitives import FACE_NAMES, slider_faces
+from contactmech.planning.push.plan import PushPlanProblem, plan_pushes
+from contactmech.planning.push.primitives import FACE_NAMES, slider_faces
 from contactmech.pushing.limit_surface import LimitSurfaceModel
 from contactmech.pushing.report import PushSetup
 from contactmech.schema import (

@@ -21,7 +21,7 @@ Format (SI units, radians; optional keys show their defaults)::
         controller: {type: joint_pd, kp: 100, kd: 20, target: [0, 0], period: 1}
 
 The controller types are those registered with
-:func:`~contactmech.control.base.register_controller` (``joint_pd`` and the other controllers
+:func:`~contactmech.control.arm.base.register_controller` (``joint_pd`` and the other controllers
 of :mod:`contactmech.control`); each refuses its unknown keys. A robot without ``controller``
 gets zero torques. Every error is one :class:`~contactmech.errors.InputError` naming the file,
 the robot (and link) and the field.

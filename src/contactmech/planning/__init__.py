@@ -1,5 +1,9 @@
 """Planning through contact: balance, pivoting, trajectory optimisation and push planning.
 
+Push planning has its own place, :mod:`contactmech.planning.push` (the planner, its motion
+primitives, search and connections); its modules lived here in contactmech 0.1 as
+``planning.push_plan``, ... and still import under those names (:data:`MOVED`).
+
 :func:`static_balance` finds the least wrench a robot applies, together with contact forces
 inside their friction cones, that holds an object in static equilibrium. :func:`plan_pivot`
 plans the forces and wrenches that pivot a block about a sticking corner along an arc
@@ -16,6 +20,9 @@ Every problem of a plan file has a planner named ``plan_<problem>``: :func:`plan
 """
 
 from __future__ import annotations
+
+import importlib
+import sys
 
 from contactmech.planning.balance import (
     BalanceMethod,
@@ -39,7 +46,7 @@ from contactmech.planning.pivot_model import (
     pivot_setup,
     replay_pivot,
 )
-from contactmech.planning.push_plan import PlanMethod, PushPlan, PushPlanStatus, plan_push
+from contactmech.planning.push.plan import PlanMethod, PushPlan, PushPlanStatus, plan_push
 from contactmech.planning.trajopt import (
     PointMassProblem,
     PushBoxProblem,
@@ -86,3 +93,8 @@ __all__ = [
     "trajopt_point_mass",
     "trajopt_push_box",
 ]
+
+#: The 0.1 module names and the push-planning module each now is (the same module object).
+MOVED = {f"push_{name}": f"push.{name}" for name in ("plan", "primitives", "search", "connect")}
+for _old, _new in MOVED.items():
+    sys.modules[f"{__name__}.{_old}"] = importlib.import_module(f"{__name__}.{_new}")

@@ -12,7 +12,7 @@ A footprint *collides* when it intersects an obstacle or comes closer than ``cle
   or the smallest vertex–edge distance between the two is below ``clearance`` (for two
   disjoint polygons that is their distance).
 
-The planner (:mod:`~contactmech.planning.push_plan`) checks a path at poses between which no
+The planner (:mod:`~contactmech.planning.push.plan`) checks a path at poses between which no
 point of the slider moves more than ``clearance``: any point between two samples is then within
 ``clearance / 2`` of where it was at the nearer sample, so a path whose samples keep
 ``clearance`` never touches an obstacle.

@@ -1,4 +1,4 @@
-"""Report section: push planning (:mod:`contactmech.planning.push_plan`), the shipped push_plan.yaml
+"""Report section: push planning (:mod:`contactmech.planning.push.plan`), the shipped push_plan.yaml
 solved."""
 
 from __future__ import annotations
@@ -11,7 +11,7 @@ from typing import Any
 
 from contactmech.cli.plan_push import format_plan, write_plot
 from contactmech.files.push_plan_file import load_push_plan
-from contactmech.planning.push_plan import plan_pushes
+from contactmech.planning.push.plan import plan_pushes
 from contactmech.report.page import Figure, ReportContext, Section, Table
 
 __all__ = ["DEMO_FILE", "plan_push_summary", "push_planning_section"]

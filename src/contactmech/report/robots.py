@@ -9,7 +9,7 @@ from importlib import resources
 import numpy as np
 
 from contactmech.constants import STANDARD_GRAVITY
-from contactmech.control.joint_pd import JointPD
+from contactmech.control.arm.joint_pd import JointPD
 from contactmech.dynamics import Link, PlanarArm, Robot, Scene, StaticGeometry, simulate
 from contactmech.files.scene_file import load_scene
 from contactmech.kinematics import PlanarFinger, joint_torques

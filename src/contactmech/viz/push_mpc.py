@@ -20,8 +20,8 @@ from typing import Any
 import numpy as np
 from matplotlib.figure import Figure
 
-from contactmech.control.push_loop import PushTracking
-from contactmech.control.push_mpc import wrap_angle
+from contactmech.control.push.loop import PushTracking
+from contactmech.control.push.mpc import wrap_angle
 from contactmech.pushing.pusher_slider import PusherSliderMode
 from contactmech.pushing.support import SupportRegion
 
@@ -109,8 +109,8 @@ def plot_tracking_errors(
 
     >>> from contactmech.pushing import box_support, limit_surface
     >>> from contactmech.pushing.pusher_slider import pusher_slider
-    >>> from contactmech.control.push_loop import track_push
-    >>> from contactmech.control.push_reference import LineReference
+    >>> from contactmech.control.push.loop import track_push
+    >>> from contactmech.control.push.reference import LineReference
     >>> box = box_support(0.09, 0.09)
     >>> ls = limit_surface(box, 0.35, 10.33)
     >>> model = pusher_slider(ls, box, "left", 0.3)

@@ -15,7 +15,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from contactmech.planning.obstacles import CircleObstacle, Obstacle
-from contactmech.planning.push_plan import PushPlan
+from contactmech.planning.push.plan import PushPlan
 from contactmech.pushing.support import SupportRegion
 
 if TYPE_CHECKING:

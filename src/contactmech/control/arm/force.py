@@ -36,8 +36,8 @@ from typing import Any
 
 import numpy as np
 
-from contactmech.control.base import RobotState, register_controller
-from contactmech.control.task_frame import flag, task_gains, unit_direction
+from contactmech.control.arm.base import RobotState, register_controller
+from contactmech.control.arm.task_frame import flag, task_gains, unit_direction
 from contactmech.dynamics.arm import PlanarArm
 from contactmech.schema import check_keys, get_float, get_int
 from contactmech.validation import finite_float, vector

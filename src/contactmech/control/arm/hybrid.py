@@ -19,7 +19,7 @@ with ``K``, ``D`` (N/m, N s/m) diagonal in the task frame, ``f~_d`` the desired 
 effector applies on the environment along the force axes (N), ``f_c`` the measured contact
 force on the end-effector link, ``u~_I = clip(k_i int e~ dt, +-lim)`` and ``lim`` the
 ``integral_limit`` (N). Each axis is either a PD (PID with ``position_ki`` ``k_ip`` > 0,
-N/(m s)) position servo or the PI force servo of :mod:`~contactmech.control.force`, so at
+N/(m s)) position servo or the PI force servo of :mod:`~contactmech.control.arm.force`, so at
 rest the applied force along the force axes is ``f~_d`` exactly once the integral has
 settled. Along the position axes, Coulomb friction ``mu f_n`` stops a PD servo anywhere
 within ``mu f_n / K`` of the target; the position integral (default 0: off) removes that
@@ -58,10 +58,10 @@ from typing import Any
 
 import numpy as np
 
-from contactmech.control.base import RobotState, register_controller
-from contactmech.control.force import ForceIntegrator
-from contactmech.control.joint_pd import gains
-from contactmech.control.task_frame import (
+from contactmech.control.arm.base import RobotState, register_controller
+from contactmech.control.arm.force import ForceIntegrator
+from contactmech.control.arm.joint_pd import gains
+from contactmech.control.arm.task_frame import (
     Reference,
     flag,
     jacobian_dot_qd,

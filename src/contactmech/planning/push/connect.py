@@ -1,6 +1,6 @@
 """Closed-form Dubins-like connections between two slider poses with sticking primitives.
 
-A push segment is a :class:`~contactmech.planning.push_primitives.Primitive` held for a
+A push segment is a :class:`~contactmech.planning.push.primitives.Primitive` held for a
 duration ``t``: the pose moves as ``q ← q ∘ exp(t ξ)`` (``ξ`` the primitive's constant body
 twist, the SE(2) exponential of :func:`~contactmech.pushing.trajectory.se2_step`). A
 *connection* is a word turn–straight–turn ``A S C`` (Dubins 1957's CSC words; Lynch & Mason
@@ -36,7 +36,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from contactmech.planning.push_primitives import Primitive
+from contactmech.planning.push.primitives import Primitive
 
 __all__ = [
     "CONNECT_TOLERANCE",
@@ -235,7 +235,7 @@ def connect(
     ``face``: the face pushing before the connection (None at the start of a plan).
 
     >>> from contactmech.pushing import box_support, limit_surface
-    >>> from contactmech.planning.push_primitives import push_primitives, slider_faces
+    >>> from contactmech.planning.push.primitives import push_primitives, slider_faces
     >>> box = box_support(0.09, 0.09)
     >>> ls = limit_surface(box, 0.35, 10.33)
     >>> prims = push_primitives(ls, slider_faces(box), 0.3, 0.05)

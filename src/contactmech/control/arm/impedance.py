@@ -6,8 +6,8 @@ manipulation", ASME J. Dyn. Syst. Meas. Control 107, 1985; Lynch & Park, *Modern
 
 with ``x, x_dot`` the measured end-effector position and velocity ``(2,)`` (world, m),
 stiffness ``K`` (N/m) and damping ``D`` (N s/m) as ``(2, 2)`` matrices
-(:func:`~contactmech.control.task_frame.task_gains`), the reference ``x_d(t)`` of a
-:class:`~contactmech.control.task_frame.Reference` and a constant feed-forward force
+(:func:`~contactmech.control.arm.task_frame.task_gains`), the reference ``x_d(t)`` of a
+:class:`~contactmech.control.arm.task_frame.Reference` and a constant feed-forward force
 ``f_ff`` ``(2,)`` (N). For a constant target ``x_d_dot = 0`` and the law is the textbook
 ``F = K (x_d - x) - D x_dot``.
 
@@ -33,8 +33,8 @@ from typing import Any
 
 import numpy as np
 
-from contactmech.control.base import RobotState, register_controller
-from contactmech.control.task_frame import Reference, flag, reference_from, task_gains
+from contactmech.control.arm.base import RobotState, register_controller
+from contactmech.control.arm.task_frame import Reference, flag, reference_from, task_gains
 from contactmech.dynamics.arm import PlanarArm
 from contactmech.schema import check_keys, get_int
 from contactmech.validation import vector

@@ -4,7 +4,7 @@ arm, e.g. to wipe along a surface with constant normal force).
 :func:`dmp_reference` imitates a demonstration ``(t, x, y)`` with a two-dimensional
 :class:`~contactmech.control.dmp.DMP`, rolls it out from ``start`` to ``goal`` over ``tau``
 seconds and returns the rollout, delayed by ``start_time``, as a
-:class:`~contactmech.control.task_frame.Reference` (positions and the DMP's own velocities).
+:class:`~contactmech.control.arm.task_frame.Reference` (positions and the DMP's own velocities).
 
 **Coming to rest.** A rollout ends at ``t = tau`` a little short of the goal and still moving
 (the spring has not quite converged); a reference that then jumped to rest would kick the
@@ -15,7 +15,7 @@ left out, leaving the critically damped spring
 rollout's last position error ``e_0`` and velocity ``v_0``: position and velocity stay
 continuous and the reference ends at the goal to ``(1 + w tau) e^{-w tau} |e_0|``.
 The ``dmp_impedance`` scene type feeds that reference to
-:class:`~contactmech.control.impedance.Impedance`.
+:class:`~contactmech.control.arm.impedance.Impedance`.
 
 **Constant normal force.** Against a rigid surface with inward normal ``n`` the impedance law
 at rest along ``n`` gives the normal force ``n^T K (x_s - x_d)`` for the surface point
@@ -23,7 +23,7 @@ at rest along ``n`` gives the normal force ``n^T K (x_s - x_d)`` for the surface
 ``n`` presses with ``k_n d`` whatever the tangential motion (friction acts along the
 surface, the normal dynamics stay those of the static case up to the arm's inertia
 coupling, which moves it by tens of per cent during a brisk stroke). The example
-``scene_dmp_wipe.yaml`` therefore uses :mod:`~contactmech.control.dmp_hybrid`, which servos
+``scene_dmp_wipe.yaml`` therefore uses :mod:`~contactmech.control.arm.dmp_hybrid`, which servos
 the measured normal force instead.
 
 >>> t = np.linspace(0.0, 1.0, 51)                     # a minimum-jerk reach along x
@@ -40,10 +40,10 @@ from typing import Any
 
 import numpy as np
 
-from contactmech.control.base import register_controller
+from contactmech.control.arm.base import register_controller
+from contactmech.control.arm.impedance import Impedance
+from contactmech.control.arm.task_frame import Reference, flag, task_gains
 from contactmech.control.dmp import DMP
-from contactmech.control.impedance import Impedance
-from contactmech.control.task_frame import Reference, flag, task_gains
 from contactmech.dynamics.arm import PlanarArm
 from contactmech.errors import InputError
 from contactmech.schema import check_keys, get_array, get_float, get_int

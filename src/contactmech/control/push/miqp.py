@@ -1,7 +1,7 @@
 """Mixed-integer MPC of pushing: the contact mode of every step a binary (big-M), one MIQP.
 
 The optional variant of Hogan & Rodriguez (WAFR 2016, their MIQP formulation) beside the
-family of modes (:mod:`~contactmech.control.push_mpc`): over the horizon each step ``k`` has
+family of modes (:mod:`~contactmech.control.push.mpc`): over the horizon each step ``k`` has
 three binaries ``δ_k = (δ_stick, δ_up, δ_down)``, ``Σ δ_k = 1``, and every mode's dynamics and
 motion-cone rows hold only when its binary is 1 (big-M relaxations, ``M_DYNAMICS`` for the
 dynamics rows, ``M_CONE`` for the cone rows) ::
@@ -31,7 +31,7 @@ from typing import Any
 import numpy as np
 from scipy import sparse
 
-from contactmech.control.push_mpc import (
+from contactmech.control.push.mpc import (
     MODES,
     QP_RESIDUAL_TOLERANCE,
     MPCMethod,
@@ -40,7 +40,7 @@ from contactmech.control.push_mpc import (
     MPCStep,
     wrap_angle,
 )
-from contactmech.control.push_reference import PushReference
+from contactmech.control.push.reference import PushReference
 from contactmech.errors import InputError
 from contactmech.pushing.pusher_slider import PusherSlider, PusherSliderMode
 from contactmech.validation import finite_array

@@ -6,7 +6,7 @@ against the obstacles (:mod:`~contactmech.planning.obstacles`) at poses between 
 of the slider moves more than the clearance; :func:`search` pops poses cheapest
 ``g + HEURISTIC_WEIGHT · |p − p_goal|`` first (``g`` the pusher path length plus switch costs
 so far), tries the cheapest connections to the goal from each
-(:func:`~contactmech.planning.push_connect.connect`) and otherwise expands it with every
+(:func:`~contactmech.planning.push.connect.connect`) and otherwise expands it with every
 primitive held for ``step / speed`` seconds, one pose per grid cell (``step / 2``, 15°);
 :func:`shortcut` then replaces stretches of the path by cheaper collision-free connections.
 """
@@ -22,8 +22,8 @@ import numpy as np
 
 from contactmech.errors import InputError
 from contactmech.planning.obstacles import Obstacle, footprint, footprints_collide
-from contactmech.planning.push_connect import Segment, connect, end_pose, se2_poses
-from contactmech.planning.push_primitives import Primitive
+from contactmech.planning.push.connect import Segment, connect, end_pose, se2_poses
+from contactmech.planning.push.primitives import Primitive
 
 __all__ = ["HEURISTIC_WEIGHT", "MAX_SWEEP", "Sweeper", "search", "shortcut"]
 

@@ -1,7 +1,7 @@
 """Closed-loop pushing: the MPC on the ellipsoidal model, the push simulator as the plant.
 
 Every control period ``h`` (the MPC's ``dt``): measure the state (optionally with Gaussian
-noise on the pose), compute the input ``(v_n, v_t)`` (:class:`~contactmech.control.push_mpc.
+noise on the pose), compute the input ``(v_n, v_t)`` (:class:`~contactmech.control.push.mpc.
 FamilyOfModesMPC` or the mixed-integer variant), and advance the plant one step with
 :func:`~contactmech.pushing.push_step` -- the pusher point at ``face.point(p_y)`` moving at
 ``v_n n + v_t t`` (slider frame) over the plant's limit surface (``exact`` by default: the
@@ -10,7 +10,7 @@ left the pusher point on the face.
 
 >>> from contactmech.pushing import box_support, limit_surface
 >>> from contactmech.pushing.pusher_slider import pusher_slider
->>> from contactmech.control.push_reference import LineReference
+>>> from contactmech.control.push.reference import LineReference
 >>> box = box_support(0.09, 0.09)
 >>> ls = limit_surface(box, 0.35, 1.053 * 9.81)
 >>> model = pusher_slider(ls, box, "left", 0.3)
@@ -28,14 +28,14 @@ from typing import Any
 
 import numpy as np
 
-from contactmech.control.push_miqp import MixedIntegerMPC
-from contactmech.control.push_mpc import (
+from contactmech.control.push.miqp import MixedIntegerMPC
+from contactmech.control.push.mpc import (
     FamilyOfModesMPC,
     MPCMethod,
     MPCSettings,
     wrap_angle,
 )
-from contactmech.control.push_reference import PushReference
+from contactmech.control.push.reference import PushReference
 from contactmech.errors import InputError
 from contactmech.pushing.limit_surface import LimitSurface
 from contactmech.pushing.pusher_slider import PusherSlider
@@ -171,8 +171,8 @@ def check_reference(
     """Refuse a reference the pusher bounds make impossible to follow.
 
     Every reference is followed under sticking with the nominal input ``u*(t) = (v_n, v_t)``
-    of :mod:`~contactmech.control.push_reference` (``ẋ* = f_stick(x*, u*)``); the MPC can only
-    apply ``0 <= v_n <= v_max``, ``|v_t| <= v_max`` (:class:`~contactmech.control.push_mpc.
+    of :mod:`~contactmech.control.push.reference` (``ẋ* = f_stick(x*, u*)``); the MPC can only
+    apply ``0 <= v_n <= v_max``, ``|v_t| <= v_max`` (:class:`~contactmech.control.push.mpc.
     MPCSettings`). A reference whose nominal input leaves that box at any control instant of
     ``[0, duration]`` cannot be tracked, whatever the controller does: :class:`InputError`
     naming ``reference`` and the input it needs (a line faster than ``v_max``; a figure-eight
@@ -180,7 +180,7 @@ def check_reference(
 
     >>> from contactmech.pushing import box_support, limit_surface
     >>> from contactmech.pushing.pusher_slider import pusher_slider
-    >>> from contactmech.control.push_reference import LineReference
+    >>> from contactmech.control.push.reference import LineReference
     >>> box = box_support(0.09, 0.09)
     >>> model = pusher_slider(limit_surface(box, 0.35, 10.33), box, "left", 0.3)
     >>> try:

@@ -6,7 +6,7 @@ formulation", IEEE J. Robotics and Automation 3(1), 1987):
     tau = J^T Lambda (a* - J_dot q_dot) + C(q, q_dot) q_dot + g(q) + N^T tau_0,
 
 with ``Lambda = (J M^-1 J^T)^-1`` the ``(2, 2)`` operational-space inertia, ``J_dot q_dot``
-from :func:`~contactmech.control.task_frame.jacobian_dot_qd`, and, for a redundant arm
+from :func:`~contactmech.control.arm.task_frame.jacobian_dot_qd`, and, for a redundant arm
 (``n > 2``), the dynamically consistent null-space projector ``N^T = I - J^T J_bar^T``,
 ``J_bar = M^-1 J^T Lambda``, applied to joint damping ``tau_0 = -d_null q_dot``.
 
@@ -17,7 +17,7 @@ so the position error obeys ``e_dd + K_d e_d + K_p e = 0`` whatever the configur
 acceleration gains, scalars, ``(2,)`` or ``(2, 2)`` (:func:`task_gains`).
 
 **Singularities.** ``Lambda`` is computed with
-:func:`~contactmech.control.task_frame.robust_inverse` (Nakamura & Hanafusa's variable
+:func:`~contactmech.control.arm.task_frame.robust_inverse` (Nakamura & Hanafusa's variable
 damping, relative threshold ``threshold``): exact away from singular configurations, bounded
 at them (the lost direction is then simply not driven).
 
@@ -38,8 +38,8 @@ from typing import Any
 
 import numpy as np
 
-from contactmech.control.base import RobotState, register_controller
-from contactmech.control.task_frame import (
+from contactmech.control.arm.base import RobotState, register_controller
+from contactmech.control.arm.task_frame import (
     DEFAULT_THRESHOLD,
     Reference,
     jacobian_dot_qd,

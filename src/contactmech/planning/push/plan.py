@@ -11,12 +11,12 @@ because its flat outputs belong to the ellipsoidal surface, whereas constant sti
 pushes give exact arcs under any limit surface, so a plan replays in the exact-surface
 simulator to rounding.
 
-1. primitives (:mod:`~contactmech.planning.push_primitives`): on each allowed face a
+1. primitives (:mod:`~contactmech.planning.push.primitives`): on each allowed face a
    straight push and two turns, each a sticking push of constant pusher velocity whose
    force lies inside the friction cone, so the pusher velocity lies inside the motion cone
    and the slider moves on an exact arc;
-2. from each pose the search pops (:mod:`~contactmech.planning.push_search`), try every
-   turn–straight–turn connection to the goal (:func:`~contactmech.planning.push_connect.connect`,
+2. from each pose the search pops (:mod:`~contactmech.planning.push.search`), try every
+   turn–straight–turn connection to the goal (:func:`~contactmech.planning.push.connect.connect`,
    closed form, cheapest first) and take the first whose swept footprint keeps
    ``clearance`` from the obstacles (:mod:`~contactmech.planning.obstacles`);
 3. otherwise expand the pose with every primitive held for the time the pusher needs to
@@ -60,13 +60,13 @@ from contactmech.planning.obstacles import (
     as_obstacles,
     transform_obstacle,
 )
-from contactmech.planning.push_connect import Segment, end_pose, se2_poses
-from contactmech.planning.push_primitives import (
+from contactmech.planning.push.connect import Segment, end_pose, se2_poses
+from contactmech.planning.push.primitives import (
     FACE_NAMES,
     push_primitives,
     slider_faces,
 )
-from contactmech.planning.push_search import Sweeper, search, shortcut
+from contactmech.planning.push.search import Sweeper, search, shortcut
 from contactmech.pushing.limit_surface import LimitSurfaceModel
 from contactmech.pushing.report import PushSetup
 from contactmech.pushing.trajectory import PusherFrame, simulate_push
@@ -109,7 +109,7 @@ class PlanMethod(TextEnum):
 class PushPlan(SolverResult):
     """A push plan and its replay (module docstring for the arrays).
 
-    ``segments``: the pushes (:class:`~contactmech.planning.push_connect.Segment`, in the
+    ``segments``: the pushes (:class:`~contactmech.planning.push.connect.Segment`, in the
     world: each primitive's geometry is in the slider frame); ``reached``: the replayed end
     pose is within ``goal_tolerance``; ``final_error``: its ``(position m, angle rad)`` error;
     ``replayed``: the replayed end pose ``(3,)``; ``replay_poses``: the replayed poses at
@@ -304,7 +304,7 @@ def plan_push(
     * ``tolerance``: the replay's goal tolerance (m, rad);
     * ``model``: the limit surface planned with (the replay uses the exact one);
     * ``turn_fraction``: where the turning contacts sit
-      (:func:`~contactmech.planning.push_primitives.push_primitives`);
+      (:func:`~contactmech.planning.push.primitives.push_primitives`);
     * ``max_iterations``: search expansions before giving up (status ``not_found``).
 
     See the module docstring.

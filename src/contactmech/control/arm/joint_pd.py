@@ -25,7 +25,7 @@ from typing import Any
 
 import numpy as np
 
-from contactmech.control.base import RobotState, register_controller
+from contactmech.control.arm.base import RobotState, register_controller
 from contactmech.dynamics.arm import PlanarArm
 from contactmech.errors import InputError
 from contactmech.schema import check_keys, get_int

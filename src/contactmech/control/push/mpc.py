@@ -3,7 +3,7 @@
 At each control step, three QPs over the horizon ``N``: the first step's contact mode fixed to
 sticking, sliding up or sliding down and every later step sticking; the first input of the
 cheapest is applied. Each QP, in the deviations ``x̃ = x - x*``, ``ũ = u - u*`` from the
-nominal (:mod:`~contactmech.control.push_reference`), is ::
+nominal (:mod:`~contactmech.control.push.reference`), is ::
 
     min  Σ_{k=1}^{N-1} x̃_kᵀ Q x̃_k + x̃_Nᵀ Q_N x̃_N + Σ_{k=0}^{N-1} ũ_kᵀ R_u ũ_k + R_p ṗ_{y,0}²
     s.t. x̃_{k+1} = x̃_k + h (A_k x̃_k + B_k ũ_k) + e_k                (Euler; A, B of the mode)
@@ -35,7 +35,7 @@ from typing import Any
 import numpy as np
 from scipy import sparse
 
-from contactmech.control.push_reference import PushReference
+from contactmech.control.push.reference import PushReference
 from contactmech.errors import InputError
 from contactmech.pushing.pusher_slider import PusherSlider, PusherSliderMode
 from contactmech.result import SolverResult, Status, TextEnum

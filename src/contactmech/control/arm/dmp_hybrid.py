@@ -1,8 +1,8 @@
 """A task-space DMP as the free-direction reference of hybrid position–force control (a
 DMP drives an arm "to wipe along a surface with constant normal force").
 
-The ``dmp_hybrid`` scene type is :class:`~contactmech.control.hybrid.HybridControl` whose
-reference is :func:`~contactmech.control.dmp_impedance.dmp_reference`'s rollout: along the
+The ``dmp_hybrid`` scene type is :class:`~contactmech.control.arm.hybrid.HybridControl` whose
+reference is :func:`~contactmech.control.arm.dmp_impedance.dmp_reference`'s rollout: along the
 position-controlled task axes (``selection`` 1, the surface's tangent) the end effector
 follows the DMP, ``F~_pos = K (x~_d - x~) + D (x~_d_dot - x~_dot) + u~_Ip``; along the
 force-controlled axes (the surface normal) the PI force servo holds the applied force at
@@ -20,7 +20,7 @@ the surface, disturbed by the arm's inertia coupling during the stroke's acceler
 normal force is measured and servoed: the example ``scene_dmp_wipe.yaml`` holds 5 N within a
 few per cent over the whole stroke against Coulomb friction ``mu = 0.3``.
 
->>> from contactmech.control.base import controller_from_dict
+>>> from contactmech.control.arm.base import controller_from_dict
 >>> from contactmech.dynamics.arm import Link, PlanarArm
 >>> arm = PlanarArm("two", links=(Link(1.0, 1.0), Link(1.0, 1.0)), q0=[0.0, np.pi / 2])
 >>> t = np.linspace(0.0, 1.0, 21)
@@ -39,9 +39,9 @@ from typing import Any
 
 import numpy as np
 
-from contactmech.control.base import register_controller
-from contactmech.control.dmp_impedance import DMP_KEYS, dmp_reference_from
-from contactmech.control.hybrid import HYBRID_KEYS, HybridControl, hybrid_options
+from contactmech.control.arm.base import register_controller
+from contactmech.control.arm.dmp_impedance import DMP_KEYS, dmp_reference_from
+from contactmech.control.arm.hybrid import HYBRID_KEYS, HybridControl, hybrid_options
 from contactmech.dynamics.arm import PlanarArm
 from contactmech.schema import check_keys
 

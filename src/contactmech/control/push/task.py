@@ -1,7 +1,7 @@
 """A pusher-slider tracking task and its closed-loop run: the domain object a push-MPC file
 describes (:mod:`contactmech.files.push_mpc_file` reads it), the reference it names (a line, a
 figure-eight or a push plan) and :func:`run_push_mpc`, which builds the reference and runs
-:func:`~contactmech.control.push_loop.track_push` (Hogan & Rodriguez 2016; docs/file-formats.md,
+:func:`~contactmech.control.push.loop.track_push` (Hogan & Rodriguez 2016; docs/file-formats.md,
 "Push-MPC files"; tests/cli/test_push_mpc_cli.py).
 """
 
@@ -14,9 +14,9 @@ from typing import Any
 
 import numpy as np
 
-from contactmech.control.push_loop import PushTracking, check_reference, track_push
-from contactmech.control.push_mpc import MPCSettings
-from contactmech.control.push_reference import (
+from contactmech.control.push.loop import PushTracking, check_reference, track_push
+from contactmech.control.push.mpc import MPCSettings
+from contactmech.control.push.reference import (
     Figure8Reference,
     LineReference,
     PushReference,
@@ -52,7 +52,7 @@ class PushMPCProblem:
     seed: int
 
     def reference(self) -> PushReference:
-        """The :class:`~contactmech.control.push_reference.PushReference` of the file."""
+        """The :class:`~contactmech.control.push.reference.PushReference` of the file."""
         spec = self.reference_spec
         if spec["type"] == "line":
             return LineReference(self.model, spec["speed"], spec["heading"])
@@ -93,7 +93,7 @@ def run_push_mpc(
 ) -> tuple[PushReference, PushTracking]:
     """Build the reference and run the closed loop of a file: ``(reference, run)``.
 
-    A reference the pusher bounds make impossible (:func:`~contactmech.control.push_loop.
+    A reference the pusher bounds make impossible (:func:`~contactmech.control.push.loop.
     check_reference`) is an :class:`InputError` naming the file and ``reference``.
     """
     reference = problem.reference()

@@ -19,7 +19,7 @@ switch on ``contact`` reports the first controller call that measures contact: w
 controller period of the first contact. Both are reset when time goes backwards (a new run)
 or by :meth:`ModeSchedule.reset`. The modes' controllers run at the schedule's ``period``.
 
->>> from contactmech.control.joint_pd import JointPD
+>>> from contactmech.control.arm.joint_pd import JointPD
 >>> from contactmech.dynamics.arm import Link, PlanarArm
 >>> arm = PlanarArm("one", links=(Link(1.0, 1.0),))
 >>> hold = JointPD(arm, np.zeros(2), kp=1.0, kd=0.0)
@@ -38,7 +38,7 @@ from typing import Any
 
 import numpy as np
 
-from contactmech.control.base import (
+from contactmech.control.arm.base import (
     Controller,
     RobotState,
     controller_from_dict,
