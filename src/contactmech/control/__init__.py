@@ -10,7 +10,7 @@
   table of controllers (:data:`~contactmech.control.push.loop.CONTROLLERS`) and closed loop.
 
 The modules lived directly in this package in contactmech 0.1 (``control.joint_pd``,
-``control.push_mpc``, ...); those names still import the same modules (:data:`MOVED`), so code
+``control.push_mpc``, ...); those names still import the same modules (``MOVED``), so code
 written against them keeps working.
 
 >>> from contactmech.control import DMP

@@ -2,7 +2,7 @@
 
 Push planning has its own place, :mod:`contactmech.planning.push` (the planner, its motion
 primitives, search and connections); its modules lived here in contactmech 0.1 as
-``planning.push_plan``, ... and still import under those names (:data:`MOVED`).
+``planning.push_plan``, ... and still import under those names (``MOVED``).
 
 :func:`static_balance` finds the least wrench a robot applies, together with contact forces
 inside their friction cones, that holds an object in static equilibrium. :func:`plan_pivot`
