@@ -50,6 +50,7 @@ SUBCOMMANDS = (
     "learn-grasp",
     "plan-push",
     "push-mpc",
+    "identify",
 )
 
 
