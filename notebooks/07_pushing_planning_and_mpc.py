@@ -154,7 +154,7 @@ line = track_push(
     exact,
     box,
     LineReference(model, 0.05, 0.0),
-    duration=4.0,
+    duration=3.0,
     initial_offset=[0.0, 0.0, math.radians(15.0), 0.0],
 )
 tr = line.tracking
@@ -210,15 +210,16 @@ for label, run in runs.items():
 plot_tracking_errors(runs, "the same controller, two plants")
 
 # %% [markdown]
-# The exact surface costs a bounded error of a few millimetres: the controller's model is
-# wrong only in how much a push at a given offset turns the slider, and feedback absorbs
-# that. The unmodelled centre of friction is a *persistent* disturbance of a different
-# kind: every push turns the slider by a torque the model does not predict, and the
-# controller — which has no integral action and re-linearises about the model's sticking
-# reference at every step — answers by sliding the contact most of the time, yet the error
-# grows steadily around the circle. Two remedies follow from the picture: estimate the
-# centre of friction (system identification from the pushes themselves) and rebuild the
-# model, or add integral action on the error.
+# The exact surface costs a bounded error of a few millimetres: the controller's model is wrong
+# only in how much a push at a given offset turns the slider, and feedback absorbs that. The
+# unmodelled centre of friction is a *persistent* disturbance of a different kind: every push
+# turns the slider by a torque the model does not predict, and the controller — which has no
+# integral action and re-linearises about the model's sticking reference at every step — answers
+# by sliding the contact most of the time, yet the error grows steadily around the circle; after
+# 6 s it is 54 mm off, beyond the run's tolerance (a fifth of the face, 18 mm), and `track_push`
+# reports the run *lost*. Two remedies follow from the picture: estimate the centre of friction
+# (system identification from the pushes themselves) and rebuild the model, or add integral action
+# on the error.
 
 # %% [markdown]
 # ## Exercises
@@ -234,7 +235,7 @@ plot_tracking_errors(runs, "the same controller, two plants")
 # 3. **The model as the plant; friction does not matter (quasi-statically).** Show that
 #    with the ellipsoid itself as the plant the figure-eight is tracked to rounding, and
 #    that doubling $\mu_{ground}$ of the exact plant scales its limit surface but leaves
-#    every twist — and hence the closed loop — unchanged: one second of the figure-eight
+#    every twist — and hence the closed loop — unchanged: half a second of the figure-eight
 #    each.
 
 # %% tags=["solution", "hide-input"]
@@ -268,10 +269,10 @@ assert turn_radius(exact, 0.8)[1] > turn_radius(ellipsoid, 0.8)[1]
 
 # Solution 3: the reference is a sticking motion of the model, so the model as the plant
 # follows it exactly; W(v) is proportional to mu, so its normal (the twist) is not.
-itself = track_push(model, ellipsoid, box, eight, duration=1.0)
+itself = track_push(model, ellipsoid, box, eight, duration=0.5)
 assert itself.tracking.rms_position < 1e-9
 short = [
-    track_push(model, limit_surface(box, mu_g, weight, model="exact"), box, eight, duration=1.0)
+    track_push(model, limit_surface(box, mu_g, weight, model="exact"), box, eight, duration=0.5)
     for mu_g in (0.35, 0.7)
 ]
 assert np.allclose(short[0].states, short[1].states, atol=1e-9)

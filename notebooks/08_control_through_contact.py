@@ -384,6 +384,7 @@ for decouple in (False, True):
     )
     scene = Scene((), [floor], robots=[Robot(wiper, ctl)], timestep=H, duration=3.0)
     traj = simulate(scene)
+    assert traj.status.name == "SOLVED", traj.message
     wipes[decouple] = (traj, traj.robots["wiper"])
 during = (traj.times[:-1] >= 0.5) & (traj.times[:-1] <= 2.5)
 for decouple, (_, wp) in wipes.items():
