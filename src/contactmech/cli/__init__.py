@@ -47,8 +47,10 @@ SUBCOMMANDS = (
     "plan",
     "dmp",
     "grasp-dataset",
+    "learn-grasp",
     "plan-push",
     "push-mpc",
+    "identify",
 )
 
 
