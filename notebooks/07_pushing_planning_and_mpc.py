@@ -172,8 +172,8 @@ plot_push_tracking(line, box, "MPC back onto a line")
 # mode panel) to turn the slider, then it sticks.
 #
 # **A figure-eight** (two circles of 15 cm at 5 cm/s; here its first 6 s, the start of the
-# first circle — `contactmech push-mpc examples/push_mpc_figure8.yaml` runs the whole loop,
-# 37.7 s):
+# first circle — `contactmech push-mpc src/contactmech/examples/push_mpc_figure8.yaml` runs
+# the whole loop, 37.7 s):
 
 # %%
 eight = Figure8Reference(model, 0.15, 0.05)

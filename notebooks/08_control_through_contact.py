@@ -25,6 +25,11 @@
 # decides its joint torques from what it measures. We go from moving in free space to
 # pressing on a wall, sliding along it with a chosen force, switching controllers at
 # contact, and finally wiping a floor along a motion learnt from one demonstration.
+#
+# Every run here is also a scene file the command line simulates, with the controller as
+# one entry of its robot (`docs/file-formats.md`, *Controllers*): `contactmech simulate
+# src/contactmech/examples/scene_impedance_wall.yaml --plot wall.png`, and likewise
+# `scene_hybrid_wall.yaml`, `scene_mode_schedule.yaml` and `scene_dmp_wipe.yaml`.
 
 # %%
 import math
