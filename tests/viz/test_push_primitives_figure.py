@@ -8,7 +8,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from contactmech.planning.push_primitives import push_primitives, slider_faces
+from contactmech.planning.push.primitives import push_primitives, slider_faces
 from contactmech.pushing import box_support, limit_surface
 from contactmech.viz.push_plan import plot_push_primitives
 

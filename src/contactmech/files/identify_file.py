@@ -39,7 +39,8 @@ import numpy as np
 
 from contactmech.dynamics.arm import PlanarArm
 from contactmech.errors import FileFormatError, InputError
-from contactmech.files._schema import (
+from contactmech.files.robot_file import robots_from_list
+from contactmech.schema import (
     check_keys,
     get_choice,
     get_float,
@@ -47,7 +48,6 @@ from contactmech.files._schema import (
     read_document,
     read_text,
 )
-from contactmech.files.robot_file import robots_from_list
 from contactmech.validation import finite_array
 
 __all__ = ["IdentifyKind", "IdentifyProblem", "load_identify", "parse_identify", "read_log"]

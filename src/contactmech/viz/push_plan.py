@@ -19,9 +19,9 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from contactmech.planning.obstacles import CircleObstacle, Obstacle
-from contactmech.planning.push_connect import se2_poses
-from contactmech.planning.push_plan import PushPlan
-from contactmech.planning.push_primitives import Primitive
+from contactmech.planning.push.connect import se2_poses
+from contactmech.planning.push.plan import PushPlan
+from contactmech.planning.push.primitives import Primitive
 from contactmech.pushing.support import SupportRegion
 
 if TYPE_CHECKING:
@@ -130,7 +130,7 @@ def plot_push_primitives(
     primitive, labelled ``face:kind``).
 
     >>> from contactmech.pushing import box_support, limit_surface
-    >>> from contactmech.planning.push_primitives import push_primitives, slider_faces
+    >>> from contactmech.planning.push.primitives import push_primitives, slider_faces
     >>> box = box_support(0.09, 0.09)
     >>> left = {"left": slider_faces(box)["left"]}
     >>> prims = push_primitives(limit_surface(box, 0.35, 10.33), left, 0.3, 0.05)
