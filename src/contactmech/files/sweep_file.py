@@ -10,7 +10,7 @@ from pathlib import Path
 
 from contactmech.dynamics.sweep import SweepSpec, sweep_spec
 from contactmech.errors import InputError
-from contactmech.files._schema import read_document
+from contactmech.schema import read_document
 
 __all__ = ["load_sweep"]
 
