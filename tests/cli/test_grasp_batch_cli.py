@@ -1,8 +1,8 @@
-"""``contactmech grasp --batch FILE.npz [--out VERDICTS.npz]`` (issue 7 §1).
+"""``contactmech grasp --batch FILE.npz [--out VERDICTS.npz]``.
 
 The verdicts must be those of ``force_closure_batch`` on the same arrays (itself checked
-against part 1 in tests/grasp/test_batch.py); bad arrays are one line on stderr and exit 2,
-naming the array and the first bad index.
+against contactmech.grasp.closure in tests/grasp/test_batch.py); bad arrays are one line on stderr
+and exit 2, naming the array and the first bad index.
 """
 
 from __future__ import annotations
@@ -11,17 +11,6 @@ import numpy as np
 import pytest
 
 import contactmech as cm
-import contactmech.cli as cli
-
-
-@pytest.fixture
-def run_cli(capsys):
-    def run(*args: object) -> tuple[int, str, str]:
-        status = cli.main([str(a) for a in args])
-        out, err = capsys.readouterr()
-        return status, out, err
-
-    return run
 
 
 def arrays(batch=200, n=3, dim=2, seed=0):

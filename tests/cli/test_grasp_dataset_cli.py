@@ -1,4 +1,4 @@
-"""``contactmech grasp-dataset OBJECTS... --out TABLE`` (issue 10 §3): summary, table, errors."""
+"""``contactmech grasp-dataset OBJECTS... --out TABLE``: summary, table, errors."""
 
 from __future__ import annotations
 
@@ -15,16 +15,6 @@ pytest.importorskip("distributed")
 EXAMPLES = resources.files("contactmech") / "examples"
 BOX, L_SHAPE = (str(EXAMPLES / f"object_{n}.yaml") for n in ("box", "l_shape"))
 SYNC = ("--scheduler", "synchronous", "--grasps-per-object", "6", "--chunk-size", "4")
-
-
-@pytest.fixture
-def run_cli(capsys):
-    def run(*args: object) -> tuple[int, str, str]:
-        status = cli.main([str(a) for a in args])
-        out, err = capsys.readouterr()
-        return status, out, err
-
-    return run
 
 
 def test_writes_the_table_and_a_summary(run_cli, tmp_path):

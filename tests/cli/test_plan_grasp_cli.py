@@ -1,4 +1,4 @@
-"""``contactmech plan-grasp OBJECT`` (issue 10 §2): JSON contract, determinism, bad input."""
+"""``contactmech plan-grasp OBJECT``: JSON contract, determinism, bad input."""
 
 from __future__ import annotations
 
@@ -14,16 +14,6 @@ from contactmech.files.object_file import load_object
 
 BOX = str(resources.files("contactmech") / "examples" / "object_box.yaml")
 L_SHAPE = str(resources.files("contactmech") / "examples" / "object_l_shape.yaml")
-
-
-@pytest.fixture
-def run_cli(capsys):
-    def run(*args: object) -> tuple[int, str, str]:
-        status = cli.main([str(a) for a in args])
-        out, err = capsys.readouterr()
-        return status, out, err
-
-    return run
 
 
 def test_json_has_the_issue_keys_and_valid_grasps(run_cli):

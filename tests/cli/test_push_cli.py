@@ -1,7 +1,7 @@
-"""``contactmech push FILE [--json] [--plot FILE.png] [--animate FILE.gif]`` (issue 4).
+"""``contactmech push FILE [--json] [--plot FILE.png] [--animate FILE.gif]``.
 
-The issue's JSON contract and example numbers, figures, and bad input: exit status 2 with
-exactly one line on stderr naming the field, never a traceback.
+The JSON contract of docs/file-formats.md and the example's numbers, figures, and bad input: exit
+status 2 with exactly one line on stderr naming the field, never a traceback.
 """
 
 from __future__ import annotations
@@ -29,16 +29,10 @@ def _available(name: str) -> bool:
 
 
 @pytest.fixture
-def run_cli(monkeypatch, capsys):
-    """Call ``contactmech.cli.main`` and return (status, stdout, stderr)."""
+def run_cli(monkeypatch, run_cli):
+    """The shared ``run_cli`` (tests/conftest.py) with the available subcommands only."""
     monkeypatch.setattr(cli, "SUBCOMMANDS", tuple(n for n in cli.SUBCOMMANDS if _available(n)))
-
-    def run(*args: object) -> tuple[int, str, str]:
-        status = cli.main([str(a) for a in args])
-        out, err = capsys.readouterr()
-        return status, out, err
-
-    return run
+    return run_cli
 
 
 @pytest.fixture
@@ -301,7 +295,7 @@ def test_demo_section_summary(tmp_path, capsys):
 
 
 def _force_doc(force) -> dict:
-    """push_disk.yaml with the velocity replaced by a pusher force (issue 8 §5)."""
+    """push_disk.yaml with the velocity replaced by a pusher force."""
     doc = yaml.safe_load((EXAMPLES / "push_disk.yaml").read_text())
     del doc["pusher"]["velocity"]
     doc["pusher"]["force"] = force

@@ -1,4 +1,4 @@
-"""The DMP-driven hybrid wipe (issue 14 §3: a DMP drives an arm "to wipe along a surface with
+"""The DMP-driven hybrid wipe (a DMP drives an arm "to wipe along a surface with
 constant normal force"): ``scene_dmp_wipe.yaml`` run in the Stewart–Trinkle simulator against
 a rigid floor with exact Coulomb friction mu = 0.3."""
 
@@ -8,10 +8,10 @@ from importlib import resources
 
 import numpy as np
 import pytest
-
-from contactmech.control import HybridControl, Reference, RobotState, controller_from_dict
 from contactmech.control.hybrid import STICK_SPEED
 from contactmech.control.task_frame import jacobian_dot_qd, rotation
+
+from contactmech.control import HybridControl, Reference, RobotState, controller_from_dict
 from contactmech.dynamics.arm import Link, PlanarArm
 from contactmech.dynamics.simulate import simulate
 from contactmech.errors import InputError

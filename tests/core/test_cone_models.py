@@ -1,4 +1,4 @@
-"""The cone-model table (issue 9 §2) and the elliptic soft finger it makes easy to add.
+"""The cone-model table (contactmech.cone_models) and the elliptic soft finger it makes easy to add.
 
 References: the elliptic soft-finger cone ``f_t^2 / mu^2 + tau_n^2 / torsion^2 <= f_n^2``
 (Howe & Cutkosky 1996; the soft-finger model of Prattichizzo & Trinkle, "Grasping", Springer
@@ -47,7 +47,7 @@ def test_elliptic_contact_is_spatial_and_needs_torsion():
 @pytest.mark.parametrize("model", ["hard", "frictionless"])
 @pytest.mark.parametrize("dim", [2, 3])
 def test_torsion_on_a_contact_without_torsional_friction_is_rejected(model, dim):
-    """Issue 13 §2: torsion only means something for a soft contact."""
+    """Torsion only means something for a soft contact."""
     with pytest.raises(InputError) as info:
         Contact(np.zeros(dim), np.eye(dim)[0], mu=0.5, model=model, torsion=0.05, where="c 1")
     assert info.value.field == "torsion"
@@ -57,7 +57,7 @@ def test_torsion_on_a_contact_without_torsional_friction_is_rejected(model, dim)
 
 @pytest.mark.parametrize("value", [1e151, -1e200, 1e308])
 def test_magnitudes_beyond_the_accepted_range_are_input_errors(value):
-    """Positions beyond validation.MAX_MAGNITUDE are refused at input (issue 13 §2)."""
+    """Positions beyond validation.MAX_MAGNITUDE are refused at input."""
     with pytest.raises(InputError) as info:
         Contact([value, 0.0], [1.0, 0.0], mu=0.5)
     assert info.value.field == "point"
@@ -189,3 +189,35 @@ def test_soft_conic_block_with_its_auxiliary_variable(values, mu, torsion):
         v = soc @ z
         ok &= v[0] >= np.linalg.norm(v[1:], axis=0) - 1e-12
     assert bool(ok.any()) == spec.contains(f, mu, torsion, 0.0)
+
+
+def test_the_model_object_answers_what_the_batch_paths_and_counts_ask(monkeypatch):
+    """Nothing outside cone_models.py branches on the model: the generator count is the
+    object's (checked against the generators it builds), the batch paths take exactly the
+    models with a ``batch_code`` (the codes the compiled kernel reads), and a model with no
+    row is refused by name instead of being counted as elliptic."""
+    from contactmech import friction
+    from contactmech.cone_models import batch_models
+    from contactmech.grasp import batch_kernels
+    from contactmech.grasp.batch import force_closure_batch
+
+    for model, spec in CONE_MODELS.items():
+        dims = (3,) if spec.spatial_only else (2, 3)
+        for dim in dims:
+            gens = cone_generators(model, 0.5, 0.1 if spec.torsional else 0.0, dim, 8)
+            assert (
+                spec.generator_count(dim, 8)
+                == gens.shape[1]
+                == friction.generator_count(model, dim, 8)
+            )
+    kernel_codes = {M.FRICTIONLESS: batch_kernels.FRICTIONLESS, M.HARD: batch_kernels.HARD}
+    kernel_codes[M.SOFT] = batch_kernels.SOFT
+    assert {m: CONE_MODELS[m].batch_code for m in batch_models()} == kernel_codes
+    p = np.array([[[1.0, 0, 0], [-1, 0, 0]]])
+    with pytest.raises(InputError, match="the batch path supports frictionless, hard, soft"):
+        force_closure_batch(p, -p, mu=0.5, model=E, torsion=0.1)
+    monkeypatch.setattr(
+        "contactmech.cone_models.CONE_MODELS", {m: s for m, s in CONE_MODELS.items() if m is not E}
+    )
+    with pytest.raises(InputError, match=r"model.*no cone model.*soft_elliptic"):
+        friction.generator_count(E, 3, 8)

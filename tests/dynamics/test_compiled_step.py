@@ -1,4 +1,4 @@
-"""The compiled step (issue 7 §3): same trajectories as the reference step, same fidelity.
+"""The compiled step: same trajectories as the reference step, same fidelity.
 
 Agreement: the shipped example scenes, drops of every shape pair, penetrating starts (the
 position post-stabilisation) and restitution (the energy guard) run through both steps and
@@ -20,13 +20,13 @@ import pytest
 
 from contactmech.constants import STANDARD_GRAVITY as G
 from contactmech.dynamics.bodies import Body, Shape, StaticGeometry
-from contactmech.dynamics.compiled_simulate import (
+from contactmech.dynamics.simulate import OverlapWarning, Scene, Trajectory, simulate
+from contactmech.dynamics.simulate_kernels import (
     run_compiled,
     simulate_compiled,
     supports_compiled,
 )
-from contactmech.dynamics.compiled_step import P_TOL, S_WARM
-from contactmech.dynamics.simulate import OverlapWarning, Scene, Trajectory, simulate
+from contactmech.dynamics.step_kernels import P_TOL, S_WARM
 from contactmech.errors import InputError
 from contactmech.files.scene_file import load_scene
 
@@ -191,7 +191,8 @@ def test_simulate_dispatches_on_the_engine() -> None:
 
 
 def test_incline_sticks() -> None:
-    """tan theta = 0.4 < mu = 0.5: static friction holds; < 1e-9 m in 2 s (issue 7 §3)."""
+    """tan theta = 0.4 < mu = 0.5: static friction holds; < 1e-9 m in 2 s (MuJoCo's incline
+    test)."""
     traj = simulate_compiled(incline(0.4, 2.0))
     assert np.abs(traj.poses[:, 0] - traj.poses[0, 0]).max() < 1e-9
     assert traj.lcp_failures == 0
@@ -243,7 +244,7 @@ def test_failed_lcps_are_counted_and_stop_the_island(monkeypatch) -> None:
     """A failing solve (here: a certificate tolerance no answer can meet) is counted, its
     message kept, and the island's bodies stop for the step, as in the reference step;
     the body without contacts flies on."""
-    import contactmech.dynamics.compiled_simulate as cs
+    import contactmech.dynamics.simulate_kernels as cs
 
     params = cs._params
 

@@ -1,4 +1,4 @@
-"""Kinematic scene bodies: prescribed motion, infinite mass (issue 11 §3).
+"""Kinematic scene bodies: prescribed motion, infinite mass (notes §2.4.2).
 
 Closed forms: a box pushed at constant speed moves with the pusher; released at speed v it
 slides v^2 / (2 mu g) (Coulomb, notes §2.4.1), less v h / 2 under semi-implicit Euler
@@ -163,6 +163,30 @@ def test_scene_file_reads_a_kinematic_body(tmp_path: Path):
         scene_from_dict(data, "scene.yaml")
 
 
+def test_a_kinematic_pose_equal_to_the_path_start_is_accepted():
+    """The path's first row is the pose at t = 0 (docs/file-formats.md, scene files): a
+    ``position``/``angle`` equal to it is redundant, not an error; a different one names both
+    the given and the path's value; a velocity stays the path's alone."""
+    import yaml
+
+    data = yaml.safe_load(SCENE.replace("PATH", "[[0, -0.2, 0.1, 0.3], [1, 0, 0.1, 0.3]]"))
+    finger = data["bodies"][1]
+    finger.update(position=[-0.2, 0.1], angle=0.3)
+    assert scene_from_dict(data, "s.yaml").bodies[1].pose.tolist() == pytest.approx(
+        [-0.2, 0.1, 0.3]
+    )
+    finger["position"] = [-0.2, 0.2]
+    with pytest.raises(InputError, match=r"'position'.*\[-0.2, 0.1\].*\[-0.2, 0.2\]"):
+        scene_from_dict(data, "s.yaml")
+    finger.update(position=[-0.2, 0.1], angle=0.0)
+    with pytest.raises(InputError, match=r"'angle'.*0.3.*got 0.0"):
+        scene_from_dict(data, "s.yaml")
+    del finger["angle"]
+    finger["velocity"] = [0.2, 0.0]
+    with pytest.raises(InputError, match=r"velocity.*set by the path"):
+        scene_from_dict(data, "s.yaml")
+
+
 @pytest.mark.parametrize(
     ("path", "message"),
     [
@@ -189,7 +213,7 @@ def test_bad_paths_give_one_line_and_exit_2(
 
 
 def test_kinematic_body_follows_its_path_in_a_scene_with_robots():
-    """Scenes with arms run the robot step (issue 14), which reads paths at each step's
+    """Scenes with arms run the robot step (robot_step), which reads paths at each step's
     start time as the body step does: the kinematic pusher is on its path, and pushes the box
     exactly as without the (far away) arm."""
     from contactmech.dynamics.arm import Link, PlanarArm

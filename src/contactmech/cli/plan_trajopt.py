@@ -1,4 +1,4 @@
-"""``contactmech plan FILE`` for ``problem: trajopt`` files (issue 11 §3-4).
+"""``contactmech plan FILE`` for ``problem: trajopt`` files.
 
 Reads a :class:`~contactmech.files.trajopt_file.TrajoptPlan`, solves it with
 :func:`~contactmech.planning.contact_implicit_trajopt`, and prints the answer (text or
@@ -19,7 +19,7 @@ from contactmech.errors import InputError
 from contactmech.files.trajopt_file import TrajoptPlan
 from contactmech.planning import (
     PointMassProblem,
-    PushProblem,
+    PushBoxProblem,
     TrajoptResult,
     contact_implicit_trajopt,
 )
@@ -115,7 +115,7 @@ def write_trajopt_animation(plan: TrajoptPlan, result: TrajoptResult, path: Path
 
     target = ensure_parent(path)
     p = plan.setup
-    if isinstance(p, PushProblem):
+    if isinstance(p, PushBoxProblem):
         animate_trajopt(result, target, p.box_size, p.finger_radius, fps=1.0 / p.h)
     else:
         animate_trajopt(result, target, fps=1.0 / p.h)

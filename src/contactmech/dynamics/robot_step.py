@@ -1,4 +1,5 @@
-"""The Stewart–Trinkle step with generalized coordinates: free bodies and planar arms (issue 14).
+"""The Stewart–Trinkle step with generalized coordinates: free bodies and planar arms (notes §2.4.2
+in generalized coordinates; docs/errata.md §2.4.2).
 
 The system velocity is the free bodies' twists ``(v_x, v_y, omega)`` followed by each arm's
 joint rates ``q_d (n_r,)``; the mass matrix is block diagonal, ``diag(m, m, I)`` per body and
@@ -62,8 +63,8 @@ from contactmech.dynamics.robot_contacts import (
     element_poses,
     link_geometry,
 )
-from contactmech.dynamics.settings import StepSettings, solve_lcp
-from contactmech.dynamics.stabilization import correction_lcp
+from contactmech.dynamics.settings import StepSettings
+from contactmech.dynamics.stabilization import correct_island
 from contactmech.dynamics.stewart_trinkle import (
     ENERGY_SLACK,
     IslandKey,
@@ -78,7 +79,7 @@ from contactmech.errors import InputError
 from contactmech.spatial import cross2
 
 if TYPE_CHECKING:
-    from contactmech.control.base import Controller
+    from contactmech.dynamics.controller import Controller
 
 __all__ = ["Robot", "RobotStepResult", "arm_free_velocity", "check_robot_scales", "step_robots"]
 
@@ -88,7 +89,7 @@ class Robot:
     """An arm in a scene and the controller that drives it (``None``: zero torques).
 
     The simulator calls ``controller(state)`` every ``controller.period`` steps with the
-    measured :class:`~contactmech.control.base.RobotState` and holds the torques, clipped to
+    measured :class:`~contactmech.dynamics.controller.RobotState` and holds the torques, clipped to
     ``arm.torque_limits``, until the next call; a controller with a ``reset()`` method gets it
     called when a simulation starts.
     """
@@ -393,10 +394,6 @@ def _lcp_set(contacts: ContactSet, limits: _Limits, idx: np.ndarray, lim: np.nda
     )
 
 
-def _kinetic(w: np.ndarray, v: np.ndarray) -> float:
-    return 0.5 * float((v * v / w).sum())
-
-
 def step_robots(
     bodies: Sequence[Body],
     statics: Sequence[StaticGeometry],
@@ -493,20 +490,11 @@ def step_robots(
         sliding[idx] = answer.sliding[:n_c]
         limit_z[lim] = imp[n_c:, 0]
         # -- position post-stabilisation of rows that started penetrating
-        pen = sub.phi < 0.0
-        if pen.any():
-            rows = jn[pen]
-            predicted = sub.phi[pen] + h * (rows @ v_island)
-            if (predicted < 0.0).any():
-                a, qv = correction_lcp(w, rows, predicted, settings.baumgarte)
-                result = solve_lcp(settings, a, qv)
-                if result.success:
-                    dq[dofs] = w * (rows.T @ np.asarray(result.z, dtype=float))
-                else:
-                    failures.append(
-                        f"position-correction LCP of {len(qv)} unknowns failed "
-                        f"({result.status.value}: {result.message}); island not corrected"
-                    )
+        found, problem = correct_island(w, jn, sub.phi, v_island, settings)
+        if problem is not None:
+            failures.append(problem)
+        if found is not None:
+            dq[dofs] = found
     return _finish(
         system,
         contacts,

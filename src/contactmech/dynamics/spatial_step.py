@@ -34,10 +34,10 @@ import numpy as np
 from contactmech.dynamics.contact_law import combine_friction, combine_restitution
 from contactmech.dynamics.detection import ContactSet
 from contactmech.dynamics.euler_equations import midpoint_rotation, rotate
-from contactmech.dynamics.settings import StepSettings, solve_lcp
+from contactmech.dynamics.settings import StepSettings
 from contactmech.dynamics.spatial_bodies import SpatialBody, SpatialStatic
 from contactmech.dynamics.spatial_collision import Placed3, collide_pair, shape_plane
-from contactmech.dynamics.stabilization import correction_lcp
+from contactmech.dynamics.stabilization import correct_island
 from contactmech.dynamics.stewart_trinkle import (
     IslandKey,
     StepResult,
@@ -48,7 +48,6 @@ from contactmech.dynamics.stewart_trinkle import (
 from contactmech.dynamics.velocity_lcp import (
     friction_directions,
     solve_island_lcp,
-    weighted,
 )
 from contactmech.spatial import quaternion_to_matrix, spatial_tangents
 
@@ -293,22 +292,9 @@ def _stabilize(
     correction: np.ndarray,
     bodies: np.ndarray,
 ) -> str:
-    """The position correction of :mod:`.stabilization` for one island (into ``correction``);
-    a failure message or ``""``."""
-    pen = phi < 0.0
-    if not pen.any():
-        return ""
-    rows = jn[pen]
-    predicted = phi[pen] + settings.timestep * (rows @ v_island)
-    if not (predicted < 0.0).any():
-        return ""
-    a, q = correction_lcp(w, rows, predicted, settings.baumgarte)
-    result = solve_lcp(settings, a, q)
-    if not result.success:
-        return (
-            f"position-correction LCP of {len(q)} unknowns failed "
-            f"({result.status.value}: {result.message}); island not corrected"
-        )
-    dq = weighted(w, rows).T @ np.asarray(result.z, dtype=float)
-    correction[bodies] = dq.reshape(-1, 6)
-    return ""
+    """The position correction of :mod:`.stabilization` for one island (into ``correction``:
+    translation and rotation vector per body); a failure message or ``""``."""
+    dq, problem = correct_island(w, jn, phi, v_island, settings)
+    if dq is not None:
+        correction[bodies] = dq.reshape(-1, 6)
+    return problem or ""

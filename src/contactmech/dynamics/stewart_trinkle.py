@@ -60,7 +60,6 @@ post-stabilised), which adds neither energy nor penetration; the next step start
 
 from __future__ import annotations
 
-import enum
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 
@@ -82,7 +81,7 @@ from contactmech.dynamics.velocity_lcp import (
     friction_lcp,
     solve_island_lcp,
 )
-from contactmech.result import NOT_APPLICABLE, SolverResult, TextEnum
+from contactmech.result import NOT_APPLICABLE, SolverResult, Status, TextEnum
 from contactmech.spatial import cross2, rot2
 
 __all__ = [
@@ -144,18 +143,13 @@ class IslandSolution:
     basis: np.ndarray | None = None
 
 
-class StepStatus(enum.Enum):
+class StepStatus(Status):
     """How a time step (or a simulation, :class:`~contactmech.dynamics.Trajectory`) ended."""
 
     SOLVED = "solved"
     """Every island's LCP was solved and re-checked."""
     LCP_FAILED = "lcp_failed"
     """Some LCP failed; its island took the safe fallback (``messages`` say which)."""
-
-    @property
-    def success(self) -> bool:
-        """Only :attr:`SOLVED` counts as success."""
-        return self is StepStatus.SOLVED
 
 
 class StepMethod(TextEnum):

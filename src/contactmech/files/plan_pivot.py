@@ -1,4 +1,5 @@
-"""Plan files, ``problem: pivot``: a quasi-dynamic pivot of a block (issue 11 §2).
+"""Plan files, ``problem: pivot``: a quasi-dynamic pivot of a block
+(:mod:`contactmech.planning.pivot`).
 
 Read through :func:`contactmech.files.plan_file.load_plan`; the keys are the arguments of
 :func:`~contactmech.planning.plan_pivot` (SI units, radians):
@@ -35,7 +36,9 @@ from typing import Any, ClassVar
 
 from contactmech.constants import STANDARD_GRAVITY
 from contactmech.errors import InputError
-from contactmech.files._schema import (
+from contactmech.files.plan_file import read_weight
+from contactmech.planning.pivot_model import MAX_STEPS, PivotSetup, pivot_setup
+from contactmech.schema import (
     check_keys,
     get_choice,
     get_float,
@@ -43,8 +46,6 @@ from contactmech.files._schema import (
     get_mapping,
     get_vector,
 )
-from contactmech.files.plan_file import read_weight
-from contactmech.planning.pivot_model import MAX_STEPS, PivotSetup, pivot_setup
 
 __all__ = ["FINGER_KEYS", "PIVOT_KEYS", "PivotProblem", "read_problem"]
 

@@ -1,6 +1,7 @@
 """Push-plan files: a push file's slider and pusher, a start and a goal pose, obstacles.
 
 ```yaml
+problem: push                              # optional: lets `contactmech plan` read the file
 slider:                                    # as in a push file (contactmech.files.push_file)
   shape: {type: box, size: [0.09, 0.09]}   # box or polygon (planning needs named faces)
   mass: 1.053
@@ -24,22 +25,27 @@ clearance: 0.001                           # optional: distance kept from obstac
 ```
 
 A ``face`` (or every entry of ``faces``) must be an edge of the slider facing that way (see
-:func:`~contactmech.planning.push_primitives.slider_faces`); ``face: left`` keeps the plan on
+:func:`~contactmech.planning.push.primitives.slider_faces`); ``face: left`` keeps the plan on
 that face. Unknown keys, NaN and out-of-range numbers are :class:`InputError` s naming the
-field. :func:`plan_pushes` runs :func:`~contactmech.planning.plan_push` on a file.
+field. The reader returns a :class:`~contactmech.planning.push.plan.PushPlanProblem`;
+:func:`~contactmech.planning.push.plan.plan_pushes` plans it (both importable from here too,
+where they were first).
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-
 from contactmech.contact import Contact
 from contactmech.errors import InputError
-from contactmech.files._schema import (
+from contactmech.files.push_file import read_slider
+from contactmech.planning.obstacles import CircleObstacle, Obstacle, PolygonObstacle
+from contactmech.planning.push.plan import PushPlanProblem, plan_pushes
+from contactmech.planning.push.primitives import FACE_NAMES, slider_faces
+from contactmech.pushing.limit_surface import LimitSurfaceModel
+from contactmech.pushing.report import PushSetup
+from contactmech.schema import (
     check_keys,
     get_array,
     get_choice,
@@ -48,35 +54,11 @@ from contactmech.files._schema import (
     get_vector,
     read_document,
 )
-from contactmech.files.push_file import read_slider
-from contactmech.planning.obstacles import CircleObstacle, Obstacle, PolygonObstacle
-from contactmech.planning.push_plan import PushPlan, plan_push
-from contactmech.planning.push_primitives import FACE_NAMES, slider_faces
-from contactmech.pushing.limit_surface import LimitSurfaceModel
-from contactmech.pushing.report import PushSetup
 
-__all__ = ["PushPlanProblem", "load_push_plan", "parse_push_plan", "plan_pushes"]
+__all__ = ["PushPlanProblem", "load_push_plan", "parse_push_plan", "plan_pushes", "read_problem"]
 
 DEFAULT_SPEED = 0.05
 DEFAULT_TIMESTEP = 0.05
-
-
-@dataclass(frozen=True, eq=False, kw_only=True)
-class PushPlanProblem:
-    """A validated push-plan file: ``setup`` (its contact the first face's midpoint, its
-    velocity ``speed`` along that face's normal), ``start``, ``goal`` ``(3,)``, ``faces``,
-    ``obstacles``, ``speed`` (m/s), ``timestep`` (s), ``clearance`` (m), ``model``."""
-
-    source: str
-    setup: PushSetup
-    start: np.ndarray
-    goal: np.ndarray
-    faces: tuple[str, ...]
-    obstacles: tuple[Obstacle, ...]
-    speed: float
-    timestep: float
-    clearance: float | None
-    model: LimitSurfaceModel
 
 
 def _obstacle(item: Any, index: int, where: str) -> Obstacle:
@@ -122,9 +104,12 @@ def _faces(pusher: Any, where: str) -> tuple[str, ...] | None:
 
 def parse_push_plan(data: Any, source: str = "push-plan file") -> PushPlanProblem:
     """Validate a push-plan document (a mapping) and build its :class:`PushPlanProblem`."""
+    if isinstance(data, dict) and data.get("problem", "push") != "push":
+        raise InputError("problem", data["problem"], "must be push in a push-plan file", source)
     top = check_keys(
         data,
         (
+            "problem",
             "slider",
             "limit_surface",
             "pusher",
@@ -190,21 +175,11 @@ def parse_push_plan(data: Any, source: str = "push-plan file") -> PushPlanProble
     )
 
 
+def read_problem(data: Any, source: str) -> PushPlanProblem:
+    """Read a ``problem: push`` plan file (the plan_file reader protocol): a push-plan file."""
+    return parse_push_plan(data, source)
+
+
 def load_push_plan(path: str | Path) -> PushPlanProblem:
     """Read and validate a push-plan file (``.yaml``/``.yml``/``.json``)."""
     return parse_push_plan(read_document(path), source=str(path))
-
-
-def plan_pushes(problem: PushPlanProblem) -> PushPlan:
-    """:func:`~contactmech.planning.plan_push` on a file's problem."""
-    return plan_push(
-        problem.setup,
-        problem.start,
-        problem.goal,
-        faces=problem.faces,
-        obstacles=problem.obstacles,
-        speed=problem.speed,
-        dt=problem.timestep,
-        clearance=problem.clearance,
-        model=problem.model,
-    )

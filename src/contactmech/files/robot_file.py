@@ -1,4 +1,5 @@
-"""The ``robots:`` list of a scene file (issue 14): planar arms and their controllers.
+"""The ``robots:`` list of a scene file (docs/file-formats.md, robot arms): planar arms and their
+controllers.
 
 Format (SI units, radians; optional keys show their defaults)::
 
@@ -20,7 +21,7 @@ Format (SI units, radians; optional keys show their defaults)::
         controller: {type: joint_pd, kp: 100, kd: 20, target: [0, 0], period: 1}
 
 The controller types are those registered with
-:func:`~contactmech.control.base.register_controller` (``joint_pd`` and the other controllers
+:func:`~contactmech.control.arm.base.register_controller` (``joint_pd`` and the other controllers
 of :mod:`contactmech.control`); each refuses its unknown keys. A robot without ``controller``
 gets zero torques. Every error is one :class:`~contactmech.errors.InputError` naming the file,
 the robot (and link) and the field.
@@ -42,7 +43,7 @@ import numpy as np
 from contactmech.dynamics.arm import Link, LinkShape, PlanarArm
 from contactmech.dynamics.robot_step import Robot
 from contactmech.errors import InputError
-from contactmech.files._schema import check_keys, get_array, get_choice, get_float, get_vector
+from contactmech.schema import check_keys, get_array, get_choice, get_float, get_vector
 
 __all__ = ["robots_from_list"]
 

@@ -10,6 +10,8 @@ Format (SI units, radians; optional keys show their defaults)::
     contact_distance: 0.0001        # m: "in contact" below this signed distance
     baumgarte: 0.2                  # fraction of a penetration removed per step (positions)
     lcp_method: auto                # auto | lemke | enumerate (pgs cannot solve these LCPs)
+    lcp_tolerance: 1.0e-5           # largest natural-map residual of a step's answer, (0, 1]
+    lcp_max_iterations: 2000        # NSGS sweeps per island and step at most, >= 1
     description: free text
     static:                         # immovable geometry, world coordinates
       - {type: halfplane, point: [0, 0], normal: [0, 1], mu: 0.5, restitution: 0.0}
@@ -57,13 +59,18 @@ from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from contactmech.dynamics.bodies import Body, Shape, StaticGeometry
-from contactmech.dynamics.kinematic import validate_path
+from contactmech.dynamics.kinematic import path_pose, validate_path
+from contactmech.dynamics.settings import LCP_MAX_ITERATIONS
 from contactmech.dynamics.simulate import Scene
 from contactmech.dynamics.spatial_simulate import SpatialScene
 from contactmech.dynamics.stewart_trinkle import BAUMGARTE, RESTITUTION_THRESHOLD
 from contactmech.errors import InputError
-from contactmech.files._schema import (
+from contactmech.files.robot_file import robots_from_list
+from contactmech.files.spatial_scene_file import spatial_scene_from_dict
+from contactmech.schema import (
     check_keys,
     get_choice,
     get_float,
@@ -72,8 +79,6 @@ from contactmech.files._schema import (
     get_vector,
     read_document,
 )
-from contactmech.files.robot_file import robots_from_list
-from contactmech.files.spatial_scene_file import spatial_scene_from_dict
 from contactmech.tolerances import DEFAULT_TOLERANCES
 
 __all__ = ["load_planar_scene", "load_scene", "scene_from_dict"]
@@ -89,6 +94,8 @@ _TOP = (
     "contact_distance",
     "baumgarte",
     "lcp_method",
+    "lcp_tolerance",
+    "lcp_max_iterations",
     "description",
     "robots",
 )
@@ -118,6 +125,8 @@ _PRESCRIBED = (
     "force_point",
     "torque",
 )
+#: Of those, the keys a kinematic body may repeat if they equal its path's pose at ``t = 0``.
+_PATH_POSE = ("position", "angle")
 _REQUIRED = ("name", "shape", "mass", "position")
 _STATIC_KEYS = {
     "halfplane": ("type", "point", "normal", "mu", "restitution"),
@@ -200,6 +209,8 @@ def _scene(
         ),
         baumgarte=_fraction(data, "baumgarte", where, BAUMGARTE),
         lcp_method=method,
+        lcp_tolerance=data.get("lcp_tolerance", DEFAULT_TOLERANCES.island_residual),
+        lcp_max_iterations=data.get("lcp_max_iterations", LCP_MAX_ITERATIONS),
     )
 
 
@@ -224,8 +235,9 @@ def _body(item: Any, index: int, where: str) -> Body:
         raise InputError("path", "...", "needs kinematic: true", at)
     if kinematic and "path" in item:
         required: tuple[str, ...] = ("name", "shape", "path")
+        _check_path_pose(item, at)
         for key in _PRESCRIBED:
-            if key in item:
+            if key in item and key not in _PATH_POSE:
                 raise InputError(key, item[key], "is set by the path of a kinematic body", at)
     else:
         required = ("name", "shape", "position") if kinematic else _REQUIRED
@@ -259,6 +271,27 @@ def _body(item: Any, index: int, where: str) -> Body:
         kinematic=kinematic,
         path=validate_path(item["path"], at) if "path" in item else None,
     )
+
+
+def _check_path_pose(item: Mapping[str, Any], at: str) -> None:
+    """A kinematic body's ``position`` and ``angle``, when given, must be its path's pose at
+    ``t = 0`` (:func:`~contactmech.dynamics.kinematic.path_pose`, to 1e-9 relative): the path
+    sets them, so a consistent value is accepted and an inconsistent one names both."""
+    pose = path_pose(validate_path(item["path"], at), 0.0)
+    given = {}
+    if "position" in item:
+        given["position"] = (get_vector(item, "position", at, dims=(2,)), pose[:2])
+    if "angle" in item:
+        given["angle"] = (np.array([get_float(item, "angle", at)]), pose[2:])
+    for key, (value, expected) in given.items():
+        if not np.allclose(value, expected, rtol=1e-9, atol=1e-12):
+            shown = expected.tolist() if key == "position" else float(expected[0])
+            raise InputError(
+                key,
+                item[key],
+                f"is set by the path of a kinematic body: its pose at t = 0 has {key} {shown}",
+                at,
+            )
 
 
 def _circle(data: Mapping[str, Any], where: str) -> Shape:

@@ -1,7 +1,8 @@
-"""Plan files with ``problem: trajopt``: contact-implicit trajectory optimisation (issue 11 §3).
+"""Plan files with ``problem: trajopt``: contact-implicit trajectory optimisation
+(:mod:`contactmech.planning.trajopt`).
 
 A ``model`` names the problem; its other keys are the fields of the problem's dataclass
-(:class:`~contactmech.planning.PointMassProblem`, :class:`~contactmech.planning.PushProblem`),
+(:class:`~contactmech.planning.PointMassProblem`, :class:`~contactmech.planning.PushBoxProblem`),
 each optional with the dataclass's default (SI units):
 
 .. code-block:: yaml
@@ -44,9 +45,10 @@ from dataclasses import dataclass
 from typing import Any, ClassVar
 
 from contactmech.errors import InputError
-from contactmech.files._schema import check_keys, get_float, get_int
 from contactmech.planning.complementarity import EPSILONS
-from contactmech.planning.trajopt_models import PointMassProblem, PushProblem
+from contactmech.planning.trajopt import MODELS
+from contactmech.planning.trajopt_models import PointMassProblem, PushBoxProblem
+from contactmech.schema import check_keys, get_float, get_int
 
 __all__ = [
     "MODELS",
@@ -55,12 +57,6 @@ __all__ = [
     "trajopt_from_data",
 ]
 
-#: The models a trajopt plan may name, and their problem classes.
-MODELS: dict[str, type[PointMassProblem] | type[PushProblem]] = {
-    "point_mass": PointMassProblem,
-    "push_box": PushProblem,
-}
-
 
 @dataclass(frozen=True)
 class TrajoptPlan:
@@ -68,7 +64,7 @@ class TrajoptPlan:
     ``epsilons``."""
 
     name: str
-    setup: PointMassProblem | PushProblem
+    setup: PointMassProblem | PushBoxProblem
     epsilons: tuple[float, ...]
     problem: ClassVar[str] = "trajopt"
 

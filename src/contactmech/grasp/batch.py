@@ -1,4 +1,5 @@
-"""Batched form and force closure: millions of grasps through one compiled kernel (issue 7 §1).
+"""Batched form and force closure: millions of grasps through one compiled kernel (notes
+§2.2.2–2.2.3).
 
 :func:`force_closure_batch` and :func:`form_closure_batch` decide ``B`` grasps of ``N``
 contacts each, given as arrays ``(B, N, d)``, with the verdicts of
@@ -9,7 +10,7 @@ the same LP (LP2 in generator form, LP1 for form closure) with the same meaning 
 the same tolerances. The LP is solved by a small dense simplex compiled with numba
 (:mod:`contactmech.grasp.batch_kernels`) instead of one HiGHS call per grasp. The rare grasp
 whose simplex answer fails its re-check (badly scaled cones, e.g. ``mu`` of 1e6) is handed to
-part 1 itself, so it gets part 1's verdict too (``method`` code 2).
+:mod:`.closure` itself, so it gets its verdict too (``method`` code 2).
 
 Grasps stream through in chunks of :data:`CHUNK` grasps: besides the results (24 bytes per
 grasp) the working memory does not grow with ``B``. A progress bar appears on stderr when a
@@ -19,7 +20,7 @@ batch runs longer than about a second (only on a terminal; ``progress=False`` tu
 Status codes (``BatchClosureResult.status``) map to :class:`ClosureStatus` through
 :data:`BATCH_STATUSES`: ``0`` closed, ``1`` rank deficient, ``2`` no internal force,
 ``3`` solver failed. ``BatchClosureResult.method`` codes are those of :data:`BATCH_METHODS`:
-``0`` the rank test decided, ``1`` the compiled simplex, ``2`` part 1's HiGHS path.
+``0`` the rank test decided, ``1`` the compiled simplex, ``2`` the HiGHS path of :mod:`.closure`.
 
 >>> import numpy as np
 >>> points = np.array([[[-1.0, 0.0], [1.0, 0.0]], [[-1.0, 0.0], [1.0, 1.5]]])
@@ -36,10 +37,11 @@ from __future__ import annotations
 import sys
 import time
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 
+from contactmech.cone_models import ConeModel, batch_models, cone_model
 from contactmech.contact import Contact, ContactModel
 from contactmech.errors import InputError
 from contactmech.friction import DEFAULT_EDGES, cone_generators
@@ -52,6 +54,7 @@ from contactmech.grasp.closure import (
 )
 from contactmech.grasp.model import Grasp
 from contactmech.progress import Progress
+from contactmech.result import BatchSolverResult
 from contactmech.tolerances import DEFAULT_TOLERANCES, Tolerances
 from contactmech.validation import MAX_MAGNITUDE, finite_float, positive_int
 
@@ -72,8 +75,8 @@ BATCH_STATUSES: tuple[ClosureStatus, ...] = (
     ClosureStatus.SOLVER_FAILED,
 )
 
-#: Method code ``i`` of a batch result means ``BATCH_METHODS[i]`` (part 1's ``method`` names,
-#: with the compiled simplex as ``"simplex"``).
+#: Method code ``i`` of a batch result means ``BATCH_METHODS[i]`` (:mod:`.closure`'s ``method``
+#: names, with the compiled simplex as ``"simplex"``).
 BATCH_METHODS: tuple[ClosureMethod, ...] = (
     ClosureMethod.RANK,
     ClosureMethod.SIMPLEX,
@@ -83,12 +86,11 @@ BATCH_METHODS: tuple[ClosureMethod, ...] = (
 #: Grasps per chunk: each chunk is converted, checked and decided on its own.
 CHUNK = 16384
 
-_MODEL_CODES = {ContactModel.FRICTIONLESS: 0, ContactModel.HARD: 1, ContactModel.SOFT: 2}
 _SHOW_AFTER = 1.0  # seconds before an automatic progress bar appears
 
 
 @dataclass(frozen=True, eq=False, kw_only=True)
-class BatchClosureResult:
+class BatchClosureResult(BatchSolverResult):
     """Verdicts of a batch of closure tests; every array has length ``B`` (read-only).
 
     Attributes
@@ -104,7 +106,7 @@ class BatchClosureResult:
         ``(B,)`` int8 codes, ``BATCH_STATUSES[code]`` is the :class:`ClosureStatus`.
     method:
         ``(B,)`` int8: what decided, ``BATCH_METHODS[code]``: the rank test, the compiled
-        simplex, or (for grasps whose simplex answer failed its re-check) part 1's LP.
+        simplex, or (for grasps whose simplex answer failed its re-check) the LP of :mod:`.closure`.
     iterations:
         ``(B,)`` int32: simplex pivots or HiGHS iterations (0 when the rank test decided).
     residual:
@@ -129,18 +131,12 @@ class BatchClosureResult:
     tolerance: float
     rank_tolerance: float
 
+    STATUSES: ClassVar[tuple[ClosureStatus, ...]] = BATCH_STATUSES
+    """The batch core of :mod:`contactmech.result` (``success`` per grasp is
+    ``ClosureStatus.success`` of its code; ``message`` the tally)."""
+
     def __len__(self) -> int:
         return int(self.closed.shape[0])
-
-    @property
-    def success(self) -> np.ndarray:
-        """``(B,)`` bool: the verdict was decided and re-checked (``ClosureStatus.success``).
-
-        The batch form of the core of :mod:`contactmech.result`: its ``status`` and
-        ``method`` are code arrays (:data:`BATCH_STATUSES`, :data:`BATCH_METHODS`).
-        """
-        ok = np.array([s.success for s in BATCH_STATUSES])
-        return ok[self.status.astype(np.intp)]
 
     def statuses(self) -> list[ClosureStatus]:
         """The status of every grasp as a :class:`ClosureStatus` (a list of ``B``)."""
@@ -202,26 +198,25 @@ def force_closure_batch(
     """
     where = "force_closure_batch"
     kind = ContactModel.parse(model, where)
-    if kind not in _MODEL_CODES:
-        supported = ", ".join(m.value for m in _MODEL_CODES)
-        raise InputError(
-            "model", kind.value, f"the batch path supports {supported}; use force_closure", where
-        )
+    spec = batch_cone(kind, where, "; use force_closure")
     pts, nrm = _geometry(points, normals, where)
     batch, n, dim = pts.shape
-    if kind is ContactModel.SOFT and dim == 2:
-        raise InputError("model", "soft", "soft contacts are spatial only (d = 3)", where)
+    if spec.spatial_only and dim == 2:
+        raise InputError(
+            "model", kind.value, f"{kind.value} contacts are spatial only (d = 3)", where
+        )
     n_edges = positive_int(edges, "edges", where, low=3)
-    if mu is None and kind is not ContactModel.FRICTIONLESS:
+    if mu is None and spec.friction:
         raise InputError("mu", mu, f"is required for {kind.value} contacts", where)
     mu_in = _coefficients(0.0 if mu is None else mu, "mu", batch, n, where, strict=False)
-    if kind is ContactModel.SOFT:
+    if spec.torsional:
         if torsion is None:
-            raise InputError("torsion", torsion, "is required for soft contacts", where)
+            raise InputError("torsion", torsion, f"is required for {kind.value} contacts", where)
         tor_in = _coefficients(torsion, "torsion", batch, n, where, strict=True)
     elif torsion is not None:
+        torsional = " and ".join(m.value for m in batch_models() if cone_model(m).torsional)
         raise InputError(
-            "torsion", torsion, f"is for soft contacts only (model is '{kind.value}')", where
+            "torsion", torsion, f"is for {torsional} contacts only (model is '{kind.value}')", where
         )
     else:
         tor_in = 0.0
@@ -253,6 +248,16 @@ def form_closure_batch(
     return _run(pts, nrm, 0.0, 0.0, center, kind, DEFAULT_EDGES, "form", progress, tolerances)
 
 
+def batch_cone(kind: ContactModel, where: str = "", hint: str = "") -> ConeModel:
+    """The cone model of ``kind`` if the compiled batch kernels take it (it has a
+    ``batch_code``), else :class:`InputError` naming the models they take."""
+    spec = cone_model(kind)
+    if spec.batch_code is None:
+        supported = ", ".join(m.value for m in batch_models())
+        raise InputError("model", kind.value, f"the batch path supports {supported}{hint}", where)
+    return spec
+
+
 def _run(
     pts: np.ndarray,
     nrm: np.ndarray,
@@ -278,6 +283,8 @@ def _run(
     residual = np.zeros(batch)
     meter = _Meter(batch, f"{test} closure", progress)
     base, dmu, dtor = _generator_templates(kind, dim, edges)
+    model_code = batch_cone(kind).batch_code
+    assert model_code is not None  # batch_cone refuses a model without one
     failed_code = BATCH_STATUSES.index(ClosureStatus.SOLVER_FAILED)
     try:
         for start in range(0, batch, CHUNK):
@@ -296,7 +303,7 @@ def _run(
                 base,
                 dmu,
                 dtor,
-                _MODEL_CODES[kind],
+                model_code,
                 float(tol.closure),
                 float(tol.rank),
                 float(tol.friction),
@@ -346,7 +353,8 @@ def _part_one(
     test: str,
     tol: Tolerances,
 ) -> ClosureResult:
-    """Part 1's verdict on one grasp (``(N, d)`` arrays): the fallback of the simplex."""
+    """The verdict of :mod:`.closure` on one grasp (``(N, d)`` arrays): the fallback of the
+    simplex."""
     contacts = [
         Contact(points[i], normals[i], mu=float(mu[i]), model=kind, torsion=float(torsion[i]))
         for i in range(points.shape[0])
@@ -361,7 +369,7 @@ def _generator_templates(
     """``(base, dmu, dtor)`` with ``cone_generators(kind, mu, tau) = base + mu dmu + tau dtor``.
 
     Read off :func:`~contactmech.friction.cone_generators` itself, so the batch uses the very
-    generators of part 1; the affine form is checked at a third point.
+    generators of :mod:`.closure`; the affine form is checked at a third point.
     """
 
     def gen(m: float, t: float) -> np.ndarray:

@@ -1,4 +1,4 @@
-"""Batched Ferrari-Canny epsilon over ``(B, N, d)`` arrays (issue 10 §1).
+"""Batched Ferrari-Canny epsilon over ``(B, N, d)`` arrays (:mod:`.quality` grasp by grasp).
 
 :func:`ferrari_canny_batch` gives, grasp by grasp, the answer of
 :func:`~contactmech.grasp.quality.ferrari_canny` on the same contacts: the same
@@ -13,11 +13,11 @@ built for the whole chunk in one numpy pass. numba is imported on the first call
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 
-from contactmech.cone_models import ContactModel, cone_model
+from contactmech.cone_models import ContactModel
 from contactmech.errors import InputError
 from contactmech.friction import DEFAULT_EDGES
 from contactmech.grasp.model import cone_edges
@@ -28,6 +28,7 @@ from contactmech.grasp.quality import (
     _choice,
     _hull_answer,
 )
+from contactmech.result import NOT_APPLICABLE, BatchSolverResult
 from contactmech.tolerances import DEFAULT_TOLERANCES, Tolerances
 from contactmech.validation import positive_float
 
@@ -49,11 +50,10 @@ BATCH_QUALITY_STATUSES: tuple[QualityStatus, ...] = (
 )
 #: Method code ``i`` of a batch result means ``BATCH_QUALITY_METHODS[i]``.
 BATCH_QUALITY_METHODS: tuple[str, ...] = ("closed_form", "qhull")
-_BATCH_MODELS = (ContactModel.FRICTIONLESS, ContactModel.HARD, ContactModel.SOFT)
 
 
 @dataclass(frozen=True, eq=False, kw_only=True)
-class BatchQualityResult:
+class BatchQualityResult(BatchSolverResult):
     """Ferrari-Canny epsilon of ``B`` grasps; arrays are read-only.
 
     ``epsilon`` ``(B,)``; ``status`` ``(B,)`` int8, ``BATCH_QUALITY_STATUSES[code]``;
@@ -74,11 +74,26 @@ class BatchQualityResult:
     def __len__(self) -> int:
         return int(self.epsilon.shape[0])
 
+    STATUSES: ClassVar[tuple[QualityStatus, ...]] = BATCH_QUALITY_STATUSES
+    """The batch core of :mod:`contactmech.result`: ``success`` per grasp is
+    ``QualityStatus.success`` of its code, ``message`` the tally; the closed form and Qhull
+    are not iterative (``iterations`` 0) and have no re-check or threshold of their own
+    (``residual``, ``tolerance`` NaN)."""
+
     @property
-    def success(self) -> np.ndarray:
-        """``(B,)`` bool: ``QualityStatus.success`` of each grasp's status code."""
-        ok = np.array([s.success for s in BATCH_QUALITY_STATUSES])
-        return ok[self.status.astype(np.intp)]
+    def iterations(self) -> np.ndarray:  # type: ignore[override]
+        """``(B,)`` zeros: no iterative solver ran."""
+        return np.zeros(len(self), dtype=np.int32)
+
+    @property
+    def residual(self) -> np.ndarray:  # type: ignore[override]
+        """``(B,)`` NaN: no re-check of its own."""
+        return np.full(len(self), NOT_APPLICABLE)
+
+    @property
+    def tolerance(self) -> float:
+        """NaN: no threshold of its own."""
+        return NOT_APPLICABLE
 
     def statuses(self) -> list[QualityStatus]:
         """The status of every grasp as a :class:`QualityStatus`."""
@@ -122,28 +137,26 @@ def ferrari_canny_batch(
 
     where = "ferrari_canny_batch"
     kind = ContactModel.parse(model, where)
-    if kind not in _BATCH_MODELS:
-        names = ", ".join(m.value for m in _BATCH_MODELS)
-        raise InputError("model", kind.value, f"the batch path supports {names}", where)
+    spec = _b.batch_cone(kind, where)
     which = _choice(norm, "norm", NORMS)
     normalization = _choice(edge_normalization, "edge_normalization", EDGE_NORMALIZATIONS)
     n_edges = cone_edges(edges)
     pts, nrm = _b._geometry(points, normals, where)
     batch, n, dim = pts.shape
-    if cone_model(kind).spatial_only and dim == 2:
+    if spec.spatial_only and dim == 2:
         raise InputError("model", kind.value, f"{kind.value} contacts are spatial only", where)
-    if mu is None and kind is not ContactModel.FRICTIONLESS:
+    if mu is None and spec.friction:
         raise InputError("mu", mu, f"is required for {kind.value} contacts", where)
     mu_in = _b._coefficients(0.0 if mu is None else mu, "mu", batch, n, where, strict=False)
-    if (torsion is None) == (kind is ContactModel.SOFT):
+    soft = spec.torsional
+    if (torsion is None) == soft:
         raise InputError(
             "torsion", torsion, "is required for soft contacts, and only for them", where
         )
-    soft = kind is ContactModel.SOFT
     tor_in = _b._coefficients(torsion if soft else 0.0, "torsion", batch, n, where, strict=soft)
     lam_given = None if torque_scale is None else positive_float(torque_scale, "torque_scale")
     cen = _b._center(center, batch, dim)
-    tol, spec = tolerances, cone_model(kind)
+    tol = tolerances
     gens = _b._generator_templates(kind, dim, n_edges)
     eps, status = np.zeros(batch), np.zeros(batch, dtype=np.int8)
     normal, lam = np.zeros((batch, 3 if dim == 2 else 6)), np.zeros(batch)

@@ -1,4 +1,8 @@
-"""Planning through contact (issues 11 and 12).
+"""Planning through contact: balance, pivoting, trajectory optimisation and push planning.
+
+Push planning has its own place, :mod:`contactmech.planning.push` (the planner, its motion
+primitives, search and connections); its modules lived here in contactmech 0.1 as
+``planning.push_plan``, ... and still import under those names (``MOVED``).
 
 :func:`static_balance` finds the least wrench a robot applies, together with contact forces
 inside their friction cones, that holds an object in static equilibrium. :func:`plan_pivot`
@@ -8,14 +12,23 @@ plans the forces and wrenches that pivot a block about a sticking corner along a
 :func:`contact_implicit_trajopt` (with :func:`trajopt_point_mass`, :func:`trajopt_push_box`)
 optimises states, inputs and contact forces together through contact (Posa et al. 2014);
 :func:`replay_push` replays a planned push in the time-stepping simulator.
+
+Every problem of a plan file has a planner named ``plan_<problem>``: :func:`plan_balance`
+(:func:`static_balance`), :func:`plan_pivot`, :func:`plan_trajopt`
+(:func:`contact_implicit_trajopt`), :func:`plan_push` and
+:func:`~contactmech.grasp.synthesis.plan_grasp` (:func:`~contactmech.grasp.synthesis.plan_grasps`).
 """
 
 from __future__ import annotations
+
+import importlib
+import sys
 
 from contactmech.planning.balance import (
     BalanceMethod,
     BalanceResult,
     BalanceStatus,
+    plan_balance,
     static_balance,
 )
 from contactmech.planning.obstacles import CircleObstacle, PolygonObstacle
@@ -33,16 +46,18 @@ from contactmech.planning.pivot_model import (
     pivot_setup,
     replay_pivot,
 )
-from contactmech.planning.push_plan import PlanMethod, PushPlan, PushPlanStatus, plan_push
+from contactmech.planning.push.plan import PlanMethod, PushPlan, PushPlanStatus, plan_push
 from contactmech.planning.trajopt import (
     PointMassProblem,
-    PushProblem,
+    PushBoxProblem,
     TrajoptResult,
     TrajoptStatus,
     contact_implicit_trajopt,
+    plan_trajopt,
     trajopt_point_mass,
     trajopt_push_box,
 )
+from contactmech.planning.trajopt_models import PushProblem as PushProblem  # old name, kept
 from contactmech.planning.trajopt_replay import push_replay_scene, replay_push
 
 __all__ = [
@@ -59,15 +74,17 @@ __all__ = [
     "PlanMethod",
     "PointMassProblem",
     "PolygonObstacle",
+    "PushBoxProblem",
     "PushPlan",
     "PushPlanStatus",
-    "PushProblem",
     "TrajoptResult",
     "TrajoptStatus",
     "contact_implicit_trajopt",
     "pivot_setup",
+    "plan_balance",
     "plan_pivot",
     "plan_push",
+    "plan_trajopt",
     "push_replay_scene",
     "replay_pivot",
     "replay_push",
@@ -76,3 +93,8 @@ __all__ = [
     "trajopt_point_mass",
     "trajopt_push_box",
 ]
+
+#: The 0.1 module names and the push-planning module each now is (the same module object).
+MOVED = {f"push_{name}": f"push.{name}" for name in ("plan", "primitives", "search", "connect")}
+for _old, _new in MOVED.items():
+    sys.modules[f"{__name__}.{_old}"] = importlib.import_module(f"{__name__}.{_new}")

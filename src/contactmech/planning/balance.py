@@ -26,7 +26,6 @@ status other than :attr:`BalanceStatus.SOLVED` means the solver or the re-check 
 
 from __future__ import annotations
 
-import enum
 import time
 from dataclasses import dataclass
 from typing import Any
@@ -39,10 +38,10 @@ from contactmech.cone_models import ConicBlock, cone_model
 from contactmech.errors import InputError
 from contactmech.grasp.matrix import grasp_matrix
 from contactmech.grasp.model import Grasp
-from contactmech.result import SolverResult, TextEnum
+from contactmech.result import SolverResult, Status, TextEnum
 from contactmech.validation import finite_array, weight_matrix
 
-__all__ = ["BalanceMethod", "BalanceResult", "BalanceStatus", "static_balance"]
+__all__ = ["BalanceMethod", "BalanceResult", "BalanceStatus", "plan_balance", "static_balance"]
 
 #: Relative tolerance of the re-check (equilibrium and cone membership, scaled by the
 #: larger of ``max |w_ext|`` and the solution's largest entry).
@@ -52,17 +51,12 @@ TOLERANCE = 1e-7
 TINY_COEFFICIENT = 1e-10
 
 
-class BalanceStatus(enum.Enum):
+class BalanceStatus(Status):
     """How a static-balance solve ended."""
 
     SOLVED = "solved"
     INACCURATE = "inaccurate"
     FAILED = "failed"
-
-    @property
-    def success(self) -> bool:
-        """Only ``SOLVED`` answers passed the re-check."""
-        return self is BalanceStatus.SOLVED
 
 
 class BalanceMethod(TextEnum):
@@ -299,3 +293,9 @@ def static_balance(
         method=method,
         solve_time=elapsed,
     )
+
+
+#: :func:`static_balance` under the ``plan_<problem>`` name every planner of the plan-problem
+#: registry has (:data:`~contactmech.files.plan_problems.PLAN_PROBLEMS`); ``static_balance``
+#: stays, the name the notes' example uses.
+plan_balance = static_balance
