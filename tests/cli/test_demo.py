@@ -113,14 +113,14 @@ def test_report_has_one_section_per_capability(demo):
     keys = [
         *("contacts", "grasp", "pushing", "lcp", "dynamics", "scale", "robots", "batch"),
         *("quality", "synthesis", "planning", "pivot", "trajopt_point_mass", "trajopt_push"),
-        *("push_planning", "push_mpc", "dmp", "control"),
+        *("push_planning", "push_mpc", "dmp", "control", "learning"),
     ]
     assert list(summary["report"]) == keys
     for key in keys:
         assert f'<section id="{key}">' in page
-    # each names the notes; quality, planning, pivot, dmp, control and the two trajopt
-    # sections do not name §2.
-    assert page.count('<p class="notes">Notes: §2.') == len(keys) - 7
+    # each names the notes; quality, planning, pivot, dmp, control, learning and the two
+    # trajopt sections do not name §2.
+    assert page.count('<p class="notes">Notes: §2.') == len(keys) - 8
     assert '<p class="notes">Notes: course outline, part 1' in page  # quality: outline only
     assert '<p class="notes">Notes: Planning Through Contact' in page
     assert '<p class="notes">Notes: course outline, part 4' in page  # DMPs: outline only
@@ -315,3 +315,29 @@ def test_trajopt_sections_without_casadi_say_how_to_install_it(monkeypatch, tmp_
         assert section.key == key and section.figures == ()
         assert "pip install 'contactmech[planning]'" in section.paragraphs[0]
         assert section.numbers == {"skipped": "needs contactmech[planning]"}
+
+
+def test_demo_learning_section(demo):
+    """Each environment's expert succeeds on its seeded episodes; the learned grasp quality
+    ranks the held-out object's grasps better than chance."""
+    _, _, _, folder, summary = demo
+    learning = summary["report"]["learning"]
+    for name in ("PlanarGrasp-v0", "PushToPose-v0", "ArmPush-v0"):
+        assert learning["environments"][name]["expert_success"] == 1.0
+    assert learning["environments"]["PlanarGrasp-v0"]["random_success"] <= 0.3
+    grasp = learning["learned_grasp"]
+    assert grasp["status"] == "trained" and grasp["roc_auc"] > 0.7
+    assert grasp["accuracy"] > grasp["majority_accuracy"]
+    assert (folder / "learning.png").is_file()
+
+
+def test_learning_section_without_the_envs_extra_says_how_to_install_it(monkeypatch, tmp_path):
+    """`pip install . && contactmech demo` has no envs extra: the section says so."""
+    from contactmech.report import learning
+    from contactmech.report.page import ReportContext
+
+    monkeypatch.setattr(learning, "envs_available", lambda: False)
+    monkeypatch.setattr(learning, "_episodes", None)  # would fail if called
+    section = learning.learning_section(ReportContext(out=tmp_path, summary={}))
+    assert section.key == "learning" and section.figures == ()
+    assert "pip install 'contactmech[envs]'" in section.paragraphs[0]

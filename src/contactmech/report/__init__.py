@@ -39,6 +39,7 @@ from contactmech.report.dmp import dmp_section
 from contactmech.report.dynamics import dynamics_section
 from contactmech.report.grasping import grasp_section
 from contactmech.report.lcps import lcp_section
+from contactmech.report.learning import learning_section
 from contactmech.report.page import Figure, ReportContext, Section, Table, render_page
 from contactmech.report.pivot import pivot_section
 from contactmech.report.planning import planning_section
@@ -84,6 +85,7 @@ SECTIONS: tuple[SectionBuilder, ...] = (
     push_mpc_section,
     dmp_section,
     control_section,
+    learning_section,
 )
 
 
