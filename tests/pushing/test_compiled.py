@@ -35,7 +35,7 @@ from contactmech.pushing.exact_surface import (
     region_arrays,
 )
 from contactmech.pushing.moments import (
-    _gauss_legendre_compiled,
+    _gauss_legendre_kernel,
     disk_polar_moments,
     disk_polar_moments_compiled,
     gauss_legendre,
@@ -43,7 +43,7 @@ from contactmech.pushing.moments import (
     polygon_polar_moments,
     polygon_polar_moments_compiled,
 )
-from contactmech.pushing.motion_cone import _sticking_omega_compiled, _sticking_twist
+from contactmech.pushing.motion_cone import _sticking_omega_kernel, _sticking_twist
 from contactmech.pushing.support import boundary_projection, polygon_projection_compiled
 from contactmech.pushing.trajectory import _exact_sticking_step, push_step
 from contactmech.tolerances import DEFAULT_TOLERANCES
@@ -103,7 +103,7 @@ def test_disk_moments_match_the_reference(distance, angle):
 @pytest.mark.parametrize("n", [12, 64, 96, 512, 1024])
 def test_compiled_gauss_legendre_matches_numpy(n):
     x, w = np.zeros(n), np.zeros(n)
-    _gauss_legendre_compiled(x, w)
+    _gauss_legendre_kernel(x, w)
     ref_x, ref_w = gauss_legendre(n)
     assert np.abs(x - ref_x).max() <= 1e-15 and np.abs(w - ref_w).max() <= 1e-13
     assert w.sum() == pytest.approx(2.0, abs=1e-13)
@@ -252,8 +252,8 @@ def test_warm_started_sticking_solve_finds_the_same_root(name):
     for _ in range(10):
         (x, y), (vx, vy) = rng.normal(size=2) * 0.04, rng.normal(size=2) * 0.05
         span = math.hypot(vx, vy) / fast.c
-        root, _, ok = _sticking_omega_compiled(reg, x, y, vx, vy, span, math.nan)
+        root, _, ok = _sticking_omega_kernel(reg, x, y, vx, vy, span, math.nan)
         assert ok
         for guess in (root + 1e-6 * span, root - 0.3 * span, root + 40.0 * span):
-            again, _, ok = _sticking_omega_compiled(reg, x, y, vx, vy, span, guess)
+            again, _, ok = _sticking_omega_kernel(reg, x, y, vx, vy, span, guess)
             assert ok and abs(again - root) <= 1e-12 * span

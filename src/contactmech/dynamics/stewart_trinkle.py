@@ -30,6 +30,13 @@ answer is ``z = 0`` (no solver call; the island's bodies fly free this step).
 The contact rows come from :func:`contactmech.contact.planar_jacobian` (columns ``(n, t)``):
 body ``a`` of a contact gets ``J(p, n, c_a)``, body ``b`` gets ``J(p, -n, c_b)``, so
 ``J_n v`` is the relative normal velocity (``> 0`` separating).
+Dimension seam: only the friction rows are planar. ``D`` holds the two tangential directions
+``+-t`` of each contact, the generators of the hard cone at ``dim = 2``
+(:mod:`contactmech.cone_models`); a 3-D step replaces them by the ``m`` tangential columns of
+the ``dim = 3`` cone (``E`` becomes ``m K x K``) and keeps everything else: the normal rows and
+their bias (:mod:`.contact_law`), the complementarity structure, the ``auto`` policy of
+:mod:`contactmech.lcp.policy` (which never looks at the dimension) and the position
+correction of :mod:`.stabilization`.
 
 Normal-row bias ``b`` (per contact, signed distance ``phi``, pre-step normal velocity
 ``v_n = J_n v``, approach speed ``u = -v_n``):

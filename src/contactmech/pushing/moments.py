@@ -223,7 +223,7 @@ def disk_polar_moments(
 
 
 @njit(cache=True)
-def _gauss_legendre_compiled(x: np.ndarray, w: np.ndarray) -> None:
+def _gauss_legendre_kernel(x: np.ndarray, w: np.ndarray) -> None:
     """Gauss–Legendre rule of order ``n = len(x)`` into ``x``, ``w``: Newton's method on ``P_n``.
 
     ``P_n`` and ``P_n'`` by the three-term recurrence; ``w_i = 2 / ((1 - x_i²) P_n'(x_i)²)``.
@@ -253,7 +253,7 @@ def gauss_table() -> tuple[np.ndarray, np.ndarray]:
     weights = np.zeros_like(nodes)
     for k, n in enumerate(orders):
         x, w = np.zeros(n), np.zeros(n)
-        _gauss_legendre_compiled(x, w)
+        _gauss_legendre_kernel(x, w)
         nodes[k, :n], weights[k, :n] = x, w
     return nodes, weights
 

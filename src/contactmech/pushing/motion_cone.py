@@ -216,7 +216,7 @@ class PushResult(SolverResult):
 
 
 @njit(cache=True)
-def _sticking_omega_compiled(
+def _sticking_omega_kernel(
     reg: tuple,
     x: float,
     y: float,
@@ -325,7 +325,7 @@ def _sticking_twist(ls: LimitSurface, r: np.ndarray, vp: np.ndarray) -> tuple[np
     u = np.array([y, -x, 1.0])  # rotation about the contact: zero contact velocity
     span = float(np.hypot(*vp)) / ls.c
     if ls.compiled:
-        omega, count, ok = _sticking_omega_compiled(
+        omega, count, ok = _sticking_omega_kernel(
             region_arrays(ls.region), x, y, float(vp[0]), float(vp[1]), span, math.nan
         )
         if ok:

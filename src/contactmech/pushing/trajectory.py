@@ -43,7 +43,7 @@ from contactmech.errors import InputError
 from contactmech.pushing.exact_surface import exact_load_compiled, region_arrays
 from contactmech.pushing.limit_surface import LimitSurface, LimitSurfaceModel, SolveStatus
 from contactmech.pushing.motion_cone import (
-    _sticking_omega_compiled,
+    _sticking_omega_kernel,
     contact_point_velocity,
     point_push,
     pusher_contact,
@@ -231,7 +231,7 @@ def _scalar_sticking(ls: LimitSurface) -> bool:
 
 
 @njit(cache=True)
-def _sticking_step_compiled(
+def _sticking_step_kernel(
     reg: tuple,
     consts: tuple,
     cx: float,
@@ -253,7 +253,7 @@ def _sticking_step_compiled(
     ``consts = (mu, f_max, tau_max, c, push_separation, push_mode_ratio, push_stick_check,
     push_residual)``; ``(px, py)`` the pusher point, ``(nx, ny)`` its inward normal, ``(x, y,
     θ)`` the pose, ``(vpx, vpy)`` the pusher velocity (slider frame), ``guess`` a warm start
-    of ω (:func:`~contactmech.pushing.motion_cone._sticking_omega_compiled`). ``ok`` is False when
+    of ω (:func:`~contactmech.pushing.motion_cone._sticking_omega_kernel`). ``ok`` is False when
     the push is not a re-checked sticking one (then the other numbers mean nothing).
     """
     mu, f_max, tau_max, c, sep, ratio_tol, stick_check, residual_tol = consts
@@ -263,7 +263,7 @@ def _sticking_step_compiled(
     fail = (False, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
     if speed == 0 or vpx * nx + vpy * ny <= sep * speed:
         return fail
-    omega, _, bracketed = _sticking_omega_compiled(reg, rx, ry, vpx, vpy, speed / c, guess)
+    omega, _, bracketed = _sticking_omega_kernel(reg, rx, ry, vpx, vpy, speed / c, guess)
     if not bracketed:
         return fail
     vx, vy = vpx + omega * ry, vpy - omega * rx  # twist about the centre of friction
@@ -314,7 +314,7 @@ def _exact_sticking_step(
 
     The same arithmetic as :func:`~contactmech.pushing.motion_cone.point_push` without the
     cone (decide from the friction ratio, sticking twist, re-check) and :func:`se2_step`
-    (:func:`_sticking_step_compiled`). Returns ``(pose, point, twist)`` after the step, or
+    (:func:`_sticking_step_kernel`). Returns ``(pose, point, twist)`` after the step, or
     None when the push is not a re-checked sticking one (separating, sliding, unbracketed,
     failed check) and the general path must decide. ``omega_guess``: a warm start of the
     sticking solve (the previous step's ω; NaN for none).
@@ -329,7 +329,7 @@ def _exact_sticking_step(
         tolerances.push_stick_check,
         tolerances.push_residual,
     )
-    ok, x, y, th, px, py, vx, vy, om = _sticking_step_compiled(
+    ok, x, y, th, px, py, vx, vy, om = _sticking_step_kernel(
         region_arrays(ls.region),
         consts,
         float(ls.center[0]),
@@ -366,7 +366,7 @@ def push_step(
     Steps 1--4 of the module docstring. ``points``: pusher points ``(k, 2)`` (slider frame),
     ``pose``: ``(3,)``, ``pusher_velocity``: ``(2,)``; inputs are taken as validated (see
     :func:`simulate_push`). One pusher point on a compiled exact surface without kinks takes
-    the compiled sticking step (:func:`_sticking_step_compiled`) when it sticks; every other
+    the compiled sticking step (:func:`_sticking_step_kernel`) when it sticks; every other
     case, and the reference path, the general one.
     """
     return _push_step(ls, shape, points, mu, pose, pusher_velocity, h, tolerances, math.nan)
