@@ -77,3 +77,17 @@ def test_plan_takes_a_grasp_problem_with_plan_grasps_defaults(run_cli, tmp_path)
     assert plan["grasps"] == alias["grasps"]
     assert plan["objective"] == alias["grasps"][0]["quality"]["ferrari_canny"]
     assert status == 2 and "--animate" in err
+
+
+def test_plan_takes_a_push_problem(run_cli) -> None:
+    """``contactmech plan`` on push_plan.yaml (``problem: push``) prints the uniform fields
+    first, then plan-push's own; the poses are the plan's slider poses (the first three state
+    entries) and the objective its cost."""
+    with importlib.resources.as_file(EXAMPLES / "push_plan.yaml") as path:
+        status, out, err = run_cli("plan", str(path), "--json")
+    assert status == 0, err
+    plan = json.loads(out)
+    assert list(plan)[: len(JSON_FIELDS)] == list(JSON_FIELDS)
+    assert plan["problem"] == "push" and plan["success"] is True
+    assert plan["poses"] == [state[:3] for state in plan["states"]]
+    assert plan["objective"] == plan["cost"] > 0
