@@ -384,9 +384,12 @@ def run(args: argparse.Namespace) -> int:
     if args.max_steps < 1:
         raise InputError("--max-steps", args.max_steps, "must be >= 1")
     scene = load_scene(args.scene)
-    if isinstance(scene, SpatialScene) and args.explain is not None:
-        raise InputError("--explain", args.explain, "is not available for 3-D scenes yet")
-    if args.sweep is not None:
+    if isinstance(scene, SpatialScene):
+        for option in ("explain", "sweep"):
+            if getattr(args, option) is not None:
+                value = getattr(args, option)
+                raise InputError(f"--{option}", value, "is not available for 3-D scenes yet")
+    elif args.sweep is not None:
         return run_sweep(args, scene)
     for option in ("out", "workers", "scheduler"):
         if getattr(args, option) is not None:

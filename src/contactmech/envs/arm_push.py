@@ -50,7 +50,7 @@ from contactmech.dynamics.robot_contacts import link_geometry
 from contactmech.dynamics.robot_step import step_robots
 from contactmech.dynamics.simulate import Scene
 from contactmech.errors import InputError
-from contactmech.files.scene_file import load_scene
+from contactmech.files.scene_file import load_planar_scene
 from contactmech.validation import finite_float, positive_float, positive_int
 
 __all__ = ["ACTIONS", "ArmPushEnv", "default_arm_scene", "task_velocity_torques"]
@@ -68,7 +68,7 @@ def default_arm_scene() -> Scene:
     """The scene of the shipped ``examples/scene_arm_push.yaml``."""
     source = importlib.resources.files("contactmech") / "examples" / DEFAULT_FILE
     with importlib.resources.as_file(source) as path:
-        return load_scene(path)
+        return load_planar_scene(path)
 
 
 def task_velocity_torques(
@@ -127,7 +127,7 @@ class ArmPushEnv(gym.Env[np.ndarray, np.ndarray]):
         if scene is None:
             scene = default_arm_scene()
         elif not isinstance(scene, Scene):
-            scene = load_scene(scene)
+            scene = load_planar_scene(scene)
         if len(scene.robots) != 1 or scene.robots[0].arm.n_joints != 2:
             raise InputError("robots", len(scene.robots), "ArmPush needs one two-link arm")
         if len(scene.bodies) != 1 or not scene.bodies[0].shape.is_polygon:
