@@ -51,6 +51,7 @@ SUBCOMMANDS = (
     "plan-push",
     "push-mpc",
     "identify",
+    "perceive",
 )
 
 

@@ -20,7 +20,8 @@ surface, has a true partner on the full model), and at each step:
 Point-to-plane ICP starts with point-to-point steps until their update is below
 :data:`COARSE_STEP` (point-to-plane alone slides along the planes of a view that constrains
 them weakly, point-to-point converges slowly but from farther), then finishes point-to-plane.
-It stops when the update is below ``1e-10`` (rad, and times the model's size in metres) and
+It stops when the update is below ``1e-10`` (rad, and times the model's size in metres), or
+below ``1e-6`` while the residual no longer changes (:data:`PLATEAU`), and
 reports ``rmse`` (RMS distance of the matched points to the model surface) and ``fitness``
 (the fraction of observed points within ``distance`` of a model sample) at the final pose
 (:func:`evaluate`).
@@ -51,12 +52,25 @@ __all__ = ["IcpOutcome", "PoseModel", "cauchy_weights", "icp", "kabsch", "pose_m
 NORMAL_AGREEMENT = 0.5
 #: Update size (rad, and relative to the model size) at which ICP has converged.
 CONVERGED_STEP = 1e-10
+#: Converged also when the RMS point-to-plane residual changes by less than ``PLATEAU`` times
+#: the model's size in a step smaller than ``PLATEAU_STEP`` (a faceted symmetric model drifts
+#: about its axis by ever smaller steps that change nothing).
+PLATEAU = 1e-12
+PLATEAU_STEP = 1e-6
 #: Update size below which point-to-plane ICP switches from its point-to-point start.
 COARSE_STEP = 1e-4
 #: Cells per side of a model's nearest-sample lookup grid, and its margin around the model
 #: (relative to the model's size).
 GRID_SIZE = 48
 GRID_PAD = 0.25
+#: Relative eigenvalue of the point-to-plane normal equations below which a direction counts
+#: as unconstrained (a symmetry; :func:`_stable_step`): a 48-facet cylinder's turn about its
+#: axis has about 1e-4, the weakest direction of the L-shape and box views 1e-2.
+UNCONSTRAINED = 1e-3
+#: Surface samples of a mesh model: their spacing relative to the model's size, and bounds.
+SPACING = 0.01
+MIN_SAMPLES = 4000
+MAX_SAMPLES = 40_000
 #: Fewest matched pairs that determine a pose.
 MIN_PAIRS = 6
 
@@ -96,17 +110,27 @@ class PoseModel:
         return np.where(inside, d, np.inf), j
 
 
-def pose_model(model: Any, samples: int = 4000, seed: int = 0) -> PoseModel:
+def pose_model(model: Any, samples: int | None = None, seed: int = 0) -> PoseModel:
     """A :class:`PoseModel` of a mesh (``vertices`` and ``faces``: ``samples`` points uniform
     by area, Osada et al. 2002, with outward face normals) or of points ``(M, 3)`` (normals
-    from 16 neighbours). A :class:`PoseModel` is returned unchanged."""
+    from 16 neighbours). A :class:`PoseModel` is returned unchanged.
+
+    ``samples`` defaults to enough for a spacing ``sqrt(area / samples)`` of
+    :data:`SPACING` times the model's size, at least :data:`MIN_SAMPLES` and at most
+    :data:`MAX_SAMPLES`: a point on the surface is then within about half a spacing of a
+    sample, well inside the default inlier distance (2 % of the size), whatever the shape."""
     if isinstance(model, PoseModel):
         return model
-    count = positive_int(samples, "samples", low=10)
     if hasattr(model, "vertices") and hasattr(model, "faces"):
         from contactmech.grasp.mesh import mesh_solid
 
         solid = mesh_solid(np.asarray(model.vertices), np.asarray(model.faces))
+        if samples is None:
+            size = float(np.linalg.norm(np.ptp(solid.vertices, axis=0)))
+            wanted = float(solid.face_areas.sum()) / (SPACING * size) ** 2
+            count = int(min(MAX_SAMPLES, max(MIN_SAMPLES, math.ceil(wanted))))
+        else:
+            count = positive_int(samples, "samples", low=10)
         rng = np.random.default_rng(positive_int(seed, "seed", low=0))
         points, inward = solid.sample_boundary(count, rng)
         normals, oriented, mesh = -inward, True, solid
@@ -204,6 +228,22 @@ def evaluate(
     return float(np.sqrt(np.mean(plane**2))), float(ok.mean())
 
 
+def _stable_step(A: np.ndarray, b: np.ndarray, w: np.ndarray, extent: float) -> np.ndarray:
+    """The point-to-plane update ``(6,)`` minimising ``Σ w (A x - b)²`` in the directions the
+    matches constrain: the normal equations in units of rad and model sizes, solved through
+    their eigenvectors, dropping those whose eigenvalue is below :data:`UNCONSTRAINED` times
+    the largest (a symmetry of the model: the turn about a cylinder's axis, the slide along a
+    plane; Gelfand et al. 2003). So a symmetric object converges instead of drifting."""
+    scale = np.array([1.0, 1.0, 1.0, extent, extent, extent])
+    As = A * scale
+    H = As.T @ (w[:, None] * As)
+    g = As.T @ (w * b)
+    values, vectors = np.linalg.eigh(H)
+    keep = values > UNCONSTRAINED * max(float(values[-1]), 1e-300)
+    y = vectors[:, keep] @ ((vectors[:, keep].T @ g) / values[keep])
+    return np.asarray(y * scale)
+
+
 def icp(
     model: PoseModel,
     points: np.ndarray,
@@ -222,6 +262,7 @@ def icp(
     converged = False
     pairs = 0
     it = 0
+    last_cost, plateau = math.inf, False
     for it in range(1, max_iterations + 1):
         R, t = T[:3, :3], T[:3, 3]
         q = points @ R.T + t
@@ -238,11 +279,10 @@ def icp(
             A = np.concatenate([np.cross(qo, n), n], axis=1)
             b = np.einsum("ij,ij->i", m - qo, n)
             w = cauchy_weights(b, model.extent)
-            H = A.T @ (w[:, None] * A)
-            try:
-                x = np.linalg.solve(H + 1e-12 * np.trace(H) / 6 * np.eye(6), A.T @ (w * b))
-            except np.linalg.LinAlgError:
-                break
+            x = _stable_step(A, b, w, model.extent)
+            cost = float(np.sqrt(np.mean(b * b)))
+            plateau = abs(cost - last_cost) <= PLATEAU * model.extent
+            last_cost = cost
             step = np.eye(4)
             step[:3, :3] = rotvec_to_matrix(x[:3])
             step[:3, 3] = x[3:]
@@ -257,7 +297,7 @@ def icp(
         if coarse and point_to_plane and (size < COARSE_STEP or it >= 3 * max_iterations // 4):
             coarse = False
             continue
-        if size < CONVERGED_STEP:
+        if size < CONVERGED_STEP or (plateau and size < PLATEAU_STEP):
             converged = True
             break
     rmse, fitness = evaluate(model, points, T, distance)

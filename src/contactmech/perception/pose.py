@@ -240,7 +240,14 @@ def estimate_pose(
     if chosen in (PerceptionMethod.GLOBAL, PerceptionMethod.AUTO):
         good = candidates and candidates[0].fitness >= 0.99 and candidates[0].rmse <= tol / 3
         if not good:  # an excellent local answer needs no global search
-            found, more = global_registration(m, p, n, tol, rng, viewpoint=view)
+            penalty = None
+            if observed is not None and m.mesh is not None:
+                seen, cam = observed, camera
+
+                def penalty(T: np.ndarray) -> float:
+                    return free_space_violation(m.mesh, invert(T), cam, seen, tol)
+
+            found, more = global_registration(m, p, n, tol, rng, viewpoint=view, penalty=penalty)
             candidates.extend(found)
             steps += more
     violation = [math.nan] * len(candidates)
@@ -257,4 +264,15 @@ def estimate_pose(
             -candidates[i].rmse,
         ),
     )
-    return _result(candidates[k], steps, chosen, tol, least, violation=violation[k])
+    best = candidates[k]
+    if not best.converged:  # the global search's refinements are short: polish the winner
+        best = icp(
+            m, p, n, best.transform, tol, gate=3 * tol, coarse=False, max_iterations=steps_max
+        )
+        steps += best.iterations
+        if observed is not None and m.mesh is not None:
+            assert camera is not None
+            violation[k] = free_space_violation(
+                m.mesh, invert(best.transform), camera, observed, tol
+            )
+    return _result(best, steps, chosen, tol, least, violation=violation[k])

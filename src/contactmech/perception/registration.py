@@ -27,6 +27,7 @@ on the same 100 poses.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 
 import numba
 import numpy as np
@@ -43,6 +44,10 @@ SUBSAMPLE = 160
 COARSE_STEPS = 14
 #: Starts refined on the whole cloud.
 REFINED = 6
+#: Distinct starts screened by the penalty (render-and-compare) when one is given.
+SCREENED = 24
+#: ICP steps of each refinement (the winner is polished to convergence by the caller).
+REFINE_STEPS = 30
 #: Smallest rotation (rad) between two refined starts.
 DISTINCT = math.radians(30)
 
@@ -212,10 +217,13 @@ def global_registration(
     rng: np.random.Generator,
     starts: int = STARTS,
     viewpoint: np.ndarray | None = None,
+    penalty: Callable[[np.ndarray], float] | None = None,
 ) -> tuple[list[IcpOutcome], int]:
     """The refined ICP end points of the best :data:`REFINED` of ``starts`` start rotations,
     best first (by fitness, then RMS distance; module docstring), and the total ICP steps
-    taken. Each outcome's transform maps observed points into the model."""
+    taken. Each outcome's transform maps observed points into the model. ``penalty`` (of an
+    observed-to-model transform, e.g. its free-space violation) re-ranks the best
+    :data:`SCREENED` distinct starts by fitness minus penalty before they are refined."""
     n = len(points)
     pick = rng.choice(n, min(SUBSAMPLE, n), replace=False)
     sub = points[pick]
@@ -239,13 +247,23 @@ def global_registration(
         COARSE_STEPS,
     )
     steps = starts * COARSE_STEPS
-    order = _distinct(R, np.lexsort((rms, -fitness)), REFINED)
+    order = _distinct(R, np.lexsort((rms, -fitness)), REFINED if penalty is None else SCREENED)
+    if penalty is not None:
+        scored = []
+        for s in order:
+            T = np.eye(4)
+            T[:3, :3], T[:3, 3] = R[s], t[s]
+            scored.append(fitness[s] - penalty(T))
+        order = [order[k] for k in np.argsort(-np.asarray(scored), kind="stable")[:REFINED]]
     refined: list[IcpOutcome] = []
     for s in order:
         T = np.eye(4)
         T[:3, :3], T[:3, 3] = R[s], t[s]
         gate = max(3 * distance, min(3 * float(rms[s]), 0.5 * model.extent))
-        refined.append(icp(model, points, normals, T, distance, gate=gate, coarse=False))
+        out = icp(
+            model, points, normals, T, distance, gate, coarse=False, max_iterations=REFINE_STEPS
+        )
+        refined.append(out)
         steps += refined[-1].iterations
     refined.sort(key=lambda out: (-out.fitness, out.rmse))
     return refined, steps
