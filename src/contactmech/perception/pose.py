@@ -241,7 +241,7 @@ def estimate_pose(
         good = candidates and candidates[0].fitness >= 0.99 and candidates[0].rmse <= tol / 3
         if not good:  # an excellent local answer needs no global search
             penalty = None
-            if observed is not None and m.mesh is not None:
+            if observed is not None and m.mesh is not None and camera is not None:
                 seen, cam = observed, camera
 
                 def penalty(T: np.ndarray) -> float:
