@@ -8,6 +8,11 @@ tested against every half-plane by its bounding circle and against static polygo
 bounding boxes. Kinematic bodies (:mod:`.kinematic`) are tested against dynamic bodies
 only. Friction and restitution of each pair follow
 :func:`~contactmech.dynamics.bodies.combine_friction` / ``combine_restitution``.
+
+Contacts are ordered by pair: the body pairs ``(i, j)`` sorted, then each static geometry
+``s`` against the bodies in index order (the step matches a contact with the previous
+step's by this order). The loop is written once, as the kernel
+:func:`~.detection_kernels.detect_kernel`, which the compiled step calls too.
 """
 
 from __future__ import annotations
@@ -17,15 +22,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from contactmech.dynamics.bodies import (
-    Body,
-    ShapeType,
-    StaticGeometry,
-    combine_friction,
-    combine_restitution,
-)
-from contactmech.dynamics.broadphase import aabbs, overlaps, sweep_and_prune
-from contactmech.dynamics.collision import Placed, collide, place, place_static
+from contactmech.dynamics.bodies import Body, StaticGeometry
 
 __all__ = ["ContactSet", "detect_contacts"]
 
@@ -57,11 +54,6 @@ class ContactSet:
         return cls(i, i, i, np.zeros((0, 2)), np.zeros((0, 2)), f, f, f)
 
 
-def _bounds(placed: Placed) -> np.ndarray:
-    v = placed.vertices
-    return np.concatenate([v.min(axis=0), v.max(axis=0)])
-
-
 def detect_contacts(
     bodies: Sequence[Body],
     statics: Sequence[StaticGeometry],
@@ -73,72 +65,17 @@ def detect_contacts(
     """All contacts of ``bodies`` at ``poses (B, 3)`` with speculative ``margins (B,)``.
 
     ``groups (B,)`` (optional): bodies with the same group ``>= 0`` are never tested against
-    each other (the links of one robot arm, :mod:`.robot_contacts`).
+    each other (the links of one robot arm, :mod:`.robot_contacts`). Runs the scene kernel
+    :func:`~.detection_kernels.detect_kernel` (module docstring).
+
+    >>> from contactmech.dynamics.bodies import Shape
+    >>> ground = StaticGeometry.halfplane([0, 0], [0, 1])
+    >>> box = Body("b", Shape.box(0.2, 0.1), 1.0, position=[0, 0.05])
+    >>> c = detect_contacts([box], [ground], np.array([box.pose]), np.zeros(1), 1e-4)
+    >>> c.point.round(12).tolist(), c.phi.round(12).tolist(), c.static.tolist()
+    ([[-0.1, 0.0], [0.1, 0.0]], [0.0, 0.0], [0, 0])
     """
-    placed = [place(b.shape, p) for b, p in zip(bodies, poses, strict=True)]
-    radii = np.array([b.shape.radius for b in bodies])
-    rows: list[tuple[int, int, int, np.ndarray, np.ndarray, np.ndarray, float, float]] = []
+    from contactmech.dynamics.detection_kernels import pack_geometry, run_detection
 
-    def add(
-        a: int,
-        b: int,
-        s: int,
-        found: tuple[np.ndarray, np.ndarray, np.ndarray],
-        mu: float,
-        e: float,
-    ) -> None:
-        points, normals, phi = found
-        if len(phi):
-            rows.append((a, b, s, points, normals, phi, mu, e))
-
-    boxes = aabbs(poses[:, :2], radii, margins)
-    kinematic = np.array([b.kinematic for b in bodies], dtype=bool)
-    for i, j in sweep_and_prune(boxes):
-        if kinematic[i] and kinematic[j]:
-            continue  # both motions prescribed: nothing to resolve
-        if groups is not None and groups[i] >= 0 and groups[i] == groups[j]:
-            continue
-        margin = contact_distance + margins[i] + margins[j]
-        bi, bj = bodies[i], bodies[j]
-        add(
-            i,
-            j,
-            -1,
-            collide(placed[i], placed[j], margin),
-            combine_friction(bi.mu, bj.mu),
-            combine_restitution(bi.restitution, bj.restitution),
-        )
-    for s, geometry in enumerate(statics):
-        other = place_static(geometry)
-        if geometry.type is ShapeType.HALFPLANE:
-            reach = (poses[:, :2] - geometry.point) @ geometry.normal - radii - margins
-            near = np.flatnonzero(reach < contact_distance)
-        else:
-            near = np.flatnonzero(overlaps(boxes, _bounds(other)[None, :]))
-        for i in near[~kinematic[near]].tolist():
-            body = bodies[i]
-            add(
-                i,
-                -1,
-                s,
-                collide(placed[i], other, contact_distance + margins[i]),
-                combine_friction(body.mu, geometry.mu),
-                combine_restitution(body.restitution, geometry.restitution),
-            )
-    if not rows:
-        return ContactSet.empty()
-    counts = [len(r[5]) for r in rows]
-
-    def column(k: int, dtype: type = float) -> np.ndarray:
-        return np.repeat(np.array([r[k] for r in rows], dtype=dtype), counts)
-
-    return ContactSet(
-        body_a=column(0, int),
-        body_b=column(1, int),
-        static=column(2, int),
-        point=np.vstack([r[3] for r in rows]),
-        normal=np.vstack([r[4] for r in rows]),
-        phi=np.concatenate([r[5] for r in rows]),
-        mu=column(6),
-        restitution=column(7),
-    )
+    packed = pack_geometry(bodies, statics, groups)
+    return run_detection(packed, poses, margins, contact_distance)

@@ -1,18 +1,21 @@
 """Compiled contact detection: the scene loop of :mod:`.detection` as a numba kernel over
 packed arrays.
 
-The narrow phase is not repeated here: :func:`detect_kernel` calls the pair kernels of
-:mod:`.collision_kernels` (through :func:`~.collision_kernels.narrow_phase_kernel`), the very
-functions the reference :func:`~.collision.collide` calls, and places polygons with
-:func:`~.collision_kernels.place_rows_kernel` as :func:`~.collision.place` does; the broad
-phase is the sort and sweep of :func:`~.broadphase.sweep_and_prune_kernel`. The scene loop
-itself (which pairs, their margins, the pair order) follows :func:`~.detection.detect_contacts`,
-the readable reference it is tested against, so that the compiled step of
-:mod:`.step_kernels` and the reference step agree to rounding. A scene is packed once by
+This is the one scene loop: :func:`~.detection.detect_contacts` (the reference step, the
+robot step) and the compiled step both run :func:`detect_kernel` (the readable Python loop it
+replaced is kept in the tests as its oracle, ``tests/dynamics/test_compiled_collision.py``).
+It calls the pair kernels of :mod:`.collision_kernels` (through
+:func:`~.collision_kernels.narrow_phase_kernel`), the very functions
+:func:`~.collision.collide` calls, places polygons with
+:func:`~.collision_kernels.place_rows_kernel` as :func:`~.collision.place` does, and takes
+its body pairs from the sort and sweep of :func:`~.broadphase.sweep_and_prune_kernel`.
+A scene is packed once by
 :func:`pack_geometry` into a :class:`PackedGeometry` of flat arrays:
 
-* ``body_i (B, 3)`` int64: shape kind (:data:`KIND_CIRCLE`, :data:`KIND_POLYGON`), first
-  vertex row, vertex count; ``body_f (B, 10)`` float64: bounding radius, mass, inertia, mu,
+* ``body_i (B, 5)`` int64: shape kind (:data:`KIND_CIRCLE`, :data:`KIND_POLYGON`), first
+  vertex row, vertex count, group (bodies of one group ``>= 0`` are never paired: the links
+  of one arm; ``-1`` none), kinematic flag (kinematic bodies meet dynamic bodies only);
+  ``body_f (B, 10)`` float64: bounding radius, mass, inertia, mu,
   restitution, force ``(2)``, force point ``(2)``, torque;
 * ``verts (V, 4)``: body-frame polygon vertices and outward edge normals, one row each;
 * ``static_i (S, 3)`` (kind :data:`KIND_HALFPLANE` or :data:`KIND_POLYGON`, first row, count),
@@ -64,6 +67,7 @@ __all__ = [
     "detect_kernel",
     "pack_geometry",
     "place_kernel",
+    "run_detection",
 ]
 
 
@@ -78,9 +82,12 @@ class PackedGeometry(NamedTuple):
     static_verts: np.ndarray
 
 
-def pack_geometry(bodies: Sequence[Body], statics: Sequence[StaticGeometry]) -> PackedGeometry:
-    """Pack validated ``bodies`` and ``statics`` into the arrays the kernels read."""
-    body_i = np.zeros((len(bodies), 3), dtype=np.int64)
+def pack_geometry(
+    bodies: Sequence[Body], statics: Sequence[StaticGeometry], groups: np.ndarray | None = None
+) -> PackedGeometry:
+    """Pack validated ``bodies`` and ``statics`` into the arrays the kernels read
+    (``groups (B,)``: as :func:`~.detection.detect_contacts`)."""
+    body_i = np.zeros((len(bodies), 5), dtype=np.int64)
     body_f = np.zeros((len(bodies), 10))
     rows: list[np.ndarray] = []
     start = 0
@@ -91,7 +98,8 @@ def pack_geometry(bodies: Sequence[Body], statics: Sequence[StaticGeometry]) -> 
         if kind == KIND_POLYGON:
             count = len(shape.vertices)
             rows.append(np.hstack([shape.vertices, shape.normals]))
-        body_i[i] = (kind, start, count)
+        group = -1 if groups is None else int(groups[i])
+        body_i[i] = (kind, start, count, group, int(b.kinematic))
         start += count
         body_f[i] = (
             shape.radius,
@@ -209,6 +217,10 @@ def detect_kernel(
         if u < m:
             i = codes[u] // n
             j = codes[u] - i * n
+            if body_i[i, 4] == 1 and body_i[j, 4] == 1:
+                continue  # both motions prescribed: nothing to resolve
+            if body_i[i, 3] >= 0 and body_i[i, 3] == body_i[j, 3]:
+                continue
             ids = (i, j, -1, codes[u])
             kind_b = body_i[j, 0]
             cb = poses[j, :2]
@@ -222,6 +234,8 @@ def detect_kernel(
         else:
             s = (u - m) // n
             i = (u - m) - s * n
+            if body_i[i, 4] == 1:
+                continue
             kind_b = static_i[s, 0]
             cb = static_f[s, 0:2]
             nb = static_f[s, 2:4]
@@ -271,8 +285,16 @@ def detect_contacts_compiled(
     contact_distance: float,
     packed: PackedGeometry | None = None,
 ) -> ContactSet:
-    """:func:`~.detection.detect_contacts` through the compiled kernels (same arguments)."""
+    """:func:`~.detection.detect_contacts` with an already packed scene (``packed``, from
+    :func:`pack_geometry`; packed here when ``None``)."""
     g = pack_geometry(bodies, statics) if packed is None else packed
+    return run_detection(g, poses, margins, contact_distance)
+
+
+def run_detection(
+    g: PackedGeometry, poses: np.ndarray, margins: np.ndarray, contact_distance: float
+) -> ContactSet:
+    """Place the packed scene ``g`` at ``poses (B, 3)`` and run :func:`detect_kernel`."""
     p = np.ascontiguousarray(poses, dtype=float)
     world = np.zeros_like(g.verts)
     place_kernel(p, g.body_i, g.verts, world)
