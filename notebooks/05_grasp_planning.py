@@ -26,7 +26,6 @@
 # %%
 import math
 
-import matplotlib.pyplot as plt
 import numpy as np
 
 import contactmech as cm
@@ -37,6 +36,7 @@ from contactmech.grasp.robust import planned_grasp, rank_robust, robust_quality
 from contactmech.grasp.synthesis import plan_grasps, sample_antipodal_grasps, score_grasps
 from contactmech.viz.dataset import plot_grasp_dataset
 from contactmech.viz.grasp import plot_grasp
+from contactmech.viz.metrics import plot_metric_comparison
 from contactmech.viz.synthesis import plot_grasp_plan
 
 np.set_printoptions(precision=4, suppress=True)
@@ -134,7 +134,8 @@ fig = plot_grasp(pinch, cm.analyze_grasp(pinch))
 # by $\lambda$) measures how well the grasp matrix transmits forces in its weakest
 # direction; it ignores the friction cones, so it does not know that a contact can only push
 # inside its cone. $\varepsilon$ does. On the L-shape's force-closure grasps the two are
-# only loosely correlated, and their favourite grasps differ:
+# only loosely correlated, and their favourite grasps differ (the figure rings the ten best by
+# $\sigma_{\min}$ and crosses the ten best by $\varepsilon$):
 
 # %%
 eps, sigma = scores["ferrari_canny"][closed], scores["min_singular"][closed]
@@ -148,12 +149,14 @@ for name, plan in (("eps", plan_l), ("sigma_min", plan_sigma)):
         for g in plan.grasps[:3]
     ]
     print(f"best three by {name:9s} (eps, sigma_min):", rows)
-fig, ax = plt.subplots(figsize=(4.5, 3.5))
-ax.scatter(sigma, eps, s=6)
-ax.set_xlabel(r"$\sigma_{\min}(DG)$")
-ax.set_ylabel(r"Ferrari–Canny $\varepsilon$")
-ax.set_title("force-closure grasps of the L-shape")
-fig.tight_layout()
+plot_metric_comparison(
+    sigma,
+    eps,
+    r"$\sigma_{\min}$",
+    r"$\varepsilon$",
+    top=10,
+    title="the L-shape's force-closure grasps",
+)
 
 # %% [markdown]
 # ## Robust quality
