@@ -17,7 +17,6 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from contactmech.dynamics import Body, Scene, Shape, StaticGeometry
-from contactmech.dynamics.compiled_simulate import run_compiled
 from contactmech.dynamics.detection import detect_contacts
 from contactmech.dynamics.nsgs import (
     IslandMethod,
@@ -28,6 +27,7 @@ from contactmech.dynamics.nsgs import (
     sparse_rows,
     stewart_trinkle_variables,
 )
+from contactmech.dynamics.simulate_kernels import run_compiled
 from contactmech.dynamics.stewart_trinkle import contact_bias, contact_rows, lcp_matrices
 from contactmech.lcp import solve
 from contactmech.lcp.policy import NSGS_MIN_CONTACTS
@@ -215,7 +215,7 @@ def test_a_missed_tolerance_is_finished_by_lemke() -> None:
 def test_a_missed_tolerance_without_finisher_is_a_failure(monkeypatch) -> None:
     """Without the dense finisher (as for islands beyond ``DENSE_MAX_CONTACTS``), a step NSGS
     could not bring to the tolerance is a failure: counted, named, never success."""
-    import contactmech.dynamics.compiled_simulate as cs
+    import contactmech.dynamics.simulate_kernels as cs
 
     monkeypatch.setattr(cs, "DENSE_MAX_CONTACTS", 0)
     scene = hex_pile(5, 10)
