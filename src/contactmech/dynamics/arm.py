@@ -167,15 +167,17 @@ class PlanarArm:
         return np.vstack([self.base, self.base + np.cumsum(steps, axis=0)])
 
     def end_effector(self, q: Any) -> np.ndarray:
-        """End-effector pose ``(x, y, phi_n)``, shape ``(3,)``."""
-        p = self.joint_positions(q)[-1]
-        return np.array([p[0], p[1], self.link_angles(q)[-1]])
+        """End-effector pose ``(x, y, phi_n)``, shape ``(3,)`` (``q`` checked once)."""
+        phi = self.link_angles(q)
+        p = self._joints(phi)[-1]
+        return np.array([p[0], p[1], phi[-1]])
 
     def link_poses(self, q: Any) -> np.ndarray:
         """Centre pose ``(x, y, phi_i)`` of every link, shape ``(n, 3)``."""
-        joints = self.joint_positions(q)
+        phi = self.link_angles(q)
+        joints = self._joints(phi)
         centres = 0.5 * (joints[:-1] + joints[1:])
-        return np.column_stack([centres, self.link_angles(q)])
+        return np.column_stack([centres, phi])
 
     def point_jacobian(self, q: Any, link: int, point: Any) -> np.ndarray:
         """Jacobian ``(2, n)`` of a world point ``point`` ``(2,)`` fixed to link ``link``."""
@@ -193,8 +195,8 @@ class PlanarArm:
 
     def jacobian(self, q: Any, *, orientation: bool = False) -> np.ndarray:
         """End-effector Jacobian ``(2, n)``; with ``orientation``, ``(3, n)`` of ``(x, y, phi)``."""
-        tip = self.joint_positions(q)[-1]
-        jac = self.point_jacobian(q, self.n_joints - 1, tip)
+        joints = self.joint_positions(q)  # q checked once; the tip needs no check
+        jac = self._point_jacobian(joints, self.n_joints - 1, joints[-1])
         if orientation:
             jac = np.vstack([jac, np.ones(self.n_joints)])
         return jac

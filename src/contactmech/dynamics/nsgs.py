@@ -76,8 +76,11 @@ __all__ = [
 
 #: An unconverged NSGS iterate is polished (:func:`polish`) after this many sweeps, then after
 #: twice as many, and so on (8, 16, 32, ...): a hard step costs ``log2`` polishes, not one per
-#: few sweeps (each costs up to ``4 K + 20`` conjugate-gradient iterations).
+#: few sweeps.
 POLISH_FIRST = 8
+#: Conjugate-gradient iterations of one polish at most (each costs a sweep's work): on a
+#: pile of 400 circles uncapped polishes (``4 K + 20`` iterations) took most of the step.
+POLISH_CG_MAX = 64
 #: Smallest admissible local normal compliance relative to the largest of the island (a
 #: contact between two bodies of zero inverse mass has none and cannot be solved locally).
 _SINGULAR = 1e-14
@@ -268,8 +271,9 @@ def polish(
     With the modes the sweeps found kept (a contact strictly inside its cone sticks, one
     without normal impulse separates, one on the cone's edge keeps its impulse), the
     conditions of the sticking contacts are linear, ``J_S W J_Sᵀ Δ = -u_S``: solved by
-    conjugate gradients on the Delassus operator (matrix-free, ``O(K)`` per iteration; the
-    operator is symmetric positive semi-definite and the system consistent). Kept, with ``v``
+    conjugate gradients on the Delassus operator (matrix-free, ``O(K)`` per iteration, at
+    most :data:`POLISH_CG_MAX`; the operator is symmetric positive semi-definite and the
+    system consistent). Kept, with ``v``
     updated, only if every sticking impulse stays in its cone; returns whether it was."""
     k = jac.shape[0]
     mask = np.zeros((k, 2))
@@ -286,7 +290,7 @@ def polish(
     hp = np.zeros((k, 2))
     rr = (res * res).sum()
     goal = (0.01 * tol * scale) ** 2
-    for _ in range(4 * k + 20):
+    for _ in range(min(4 * k + 20, POLISH_CG_MAX)):
         if rr <= goal:
             break
         _apply(jac, slot, w, p, hp)

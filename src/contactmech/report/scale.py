@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import math
 import time
+from typing import Any
 
 import numpy as np
 
@@ -18,7 +19,7 @@ __all__ = ["PILE_ROWS", "PILE_WIDTH", "hex_pile", "scale_section"]
 PILE_ROWS, PILE_WIDTH = 10, 20
 R, MASS, MU, H = 0.05, 0.1, 0.5, 0.001
 #: Simulated seconds of the pile (kept short: the demo's time budget).
-DURATION = 0.2
+DURATION = 0.1
 
 
 def hex_pile(rows: int, per_row: int) -> Scene:
@@ -44,14 +45,20 @@ def hex_pile(rows: int, per_row: int) -> Scene:
     return Scene(bodies, walls, timestep=H, duration=DURATION)
 
 
-def _rate(rows: int, per_row: int, steps: int) -> tuple[float, int, str]:
-    """Steps per second of the compiled step on a pile after its first step (warm), the
-    pile's contacts and the method that answered its island."""
-    scene = hex_pile(rows, per_row)
-    simulate(scene, duration=H)
+def _timed(scene: Scene, steps: int) -> tuple[float, Any]:
     t0 = time.perf_counter()
     traj = simulate(scene, duration=steps * H)
-    rate = steps / (time.perf_counter() - t0)
+    return time.perf_counter() - t0, traj
+
+
+def _rate(rows: int, per_row: int, steps: int) -> tuple[float, int, str]:
+    """Steps per second of the compiled step on a pile, its first step excluded (a run of
+    ``steps`` less a run of one: the first step starts without warm start), the pile's
+    contacts and the method that answered its island."""
+    scene = hex_pile(rows, per_row)
+    once, _ = _timed(scene, 1)
+    elapsed, traj = _timed(scene, steps)
+    rate = (steps - 1) / max(elapsed - once, 1e-9)
     return rate, int(traj.contact_counts.max()), str(traj.lcp_methods[-1])
 
 
@@ -65,8 +72,8 @@ def scale_section(ctx: ReportContext) -> Section:
     moved = float(np.abs(traj.poses[:, :, :2] - traj.poses[0, :, :2]).max())
     plot_pile_residuals(scene, traj, ctx.out / "scale_pile.png", "hex pile at rest")
     frames = animate_scene(scene, traj, ctx.out / "scale_pile.gif", fps=50.0, max_frames=10)
-    sizes = ((2, 5), (5, 10), (10, 10), (PILE_ROWS, PILE_WIDTH))
-    rates = [(r * w, *_rate(r, w, 20)) for r, w in sizes]
+    sizes = ((2, 5), (5, 10), (10, 10))
+    rates = [(r * w, *_rate(r, w, 40)) for r, w in sizes]
     counts = traj.lcp_summary()
     print(f"Scale: {len(scene.bodies)} circles at rest, largest displacement {moved:.2e} m")
     rows = tuple((f"{n}", f"{k}", method, f"{rate:,.0f}") for n, rate, k, method in rates)
@@ -79,8 +86,9 @@ def scale_section(ctx: ReportContext) -> Section:
         f"(largest {counts['max_residual']:.2e}, tolerance {counts['tolerance']:g}; "
         f"{counts['steps_over_tolerance']} steps over it); the methods that answered: "
         f"{', '.join(f'{k} {v} steps' for k, v in counts['methods'].items())}.",
-        "Steps per second of the compiled step on piles of growing size (this run, 20 steps "
-        "after the first; the machine's load is not controlled here: see "
+        "Steps per second of the compiled step on piles of growing size (this run, 39 steps "
+        "after the first; Lemke's method answers the small island, NSGS the large ones; the "
+        "machine's load is not controlled here: see "
         "benchmarks/RESULTS.md for ratios against pymunk measured side by side).",
     )
     return Section(
