@@ -150,7 +150,11 @@ def _drift(engine: str, n: int, steps: int) -> dict[str, float]:
     else:
         sim = PymunkPile(scene)
         sim.run(steps)
-        end, extra = sim.poses(), {}
+        end = sim.poses()
+        extra = {  # contactmech's own certificate: pymunk has none
+            f"pile of {n:,}, largest step residual": math.nan,
+            f"pile of {n:,}, steps over the tolerance": math.nan,
+        }
     moved = np.hypot(*(end[:, :2] - start[:, :2]).T).max()
     return {f"pile of {n:,}, largest displacement [m]": float(moved), **extra}
 

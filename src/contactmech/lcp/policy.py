@@ -72,9 +72,12 @@ AUTO_ENUMERATION_MAX_N = 10
 """``auto`` falls back to enumeration only up to this size (``2^10`` bases, ~30 ms)."""
 
 NSGS_MIN_CONTACTS = 48
-"""Islands of at least this many contacts are solved by NSGS first: on hex piles of circles
-at rest a warm-started NSGS step overtakes the dense Lemke step between 25 and 50 circles
-(``benchmarks/bench_scale.py``, benchmarks/RESULTS.md)."""
+"""Islands of at least this many contacts are solved by NSGS first. Measured on hex piles
+of circles at rest (CPU time per step after the first, compiled step): NSGS is faster than
+the dense Lemke step from the smallest pile on (24 contacts: 99,700 against 25,100 steps/s;
+78: 29,500 against 2,130; 281: 2,870 against 69), so speed alone would put the line lower;
+it sits above the islands of the fidelity figures (stacks of up to 20 boxes, at most 40
+contacts), which keep Lemke's exact answers (no creep, drift or sink above rounding)."""
 
 DENSE_MAX_CONTACTS = 320
 """An island NSGS could not bring to the tolerance is solved again by the dense table when
