@@ -1,5 +1,5 @@
 """The tracking-error figure draws each run's position error, the distance between the slider
-and its reference (the definition in ``contactmech.control.push_loop.TrackingErrors``)."""
+and its reference (the definition in ``contactmech.control.push.loop.TrackingErrors``)."""
 
 from __future__ import annotations
 
@@ -8,8 +8,8 @@ import math
 import numpy as np
 import pytest
 
-from contactmech.control.push_loop import track_push
-from contactmech.control.push_reference import LineReference
+from contactmech.control.push.loop import track_push
+from contactmech.control.push.reference import LineReference
 from contactmech.pushing import box_support, limit_surface
 from contactmech.pushing.pusher_slider import pusher_slider
 from contactmech.viz.push_mpc import plot_tracking_errors

@@ -52,8 +52,9 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
-from contactmech.dynamics.compiled_lcp import contact_velocity
 from contactmech.dynamics.detection import ContactSet
+from contactmech.dynamics.island_kernels import contact_velocity
+from contactmech.dynamics.stabilization import correction_rhs
 from contactmech.lcp.result import LCPStatus
 from contactmech.result import SolverResult, TextEnum
 
@@ -131,7 +132,7 @@ def local_coulomb(
 def delassus_blocks(jac: np.ndarray, slot: np.ndarray, w: np.ndarray, out: np.ndarray) -> None:
     """``out (K, 3)``: ``(G_nn, G_nt, G_tt)`` of each contact's block ``G_c = J_c W J_cᵀ``.
 
-    ``jac (K, 12)`` and ``slot (K, 2)`` as :func:`~.compiled_lcp.assemble_kernel` reads them
+    ``jac (K, 12)`` and ``slot (K, 2)`` as :func:`~.island_kernels.assemble_kernel` reads them
     (per contact the ``(n, t)`` rows of body ``a`` then body ``b``); ``w (nb, 3)``."""
     for c in range(jac.shape[0]):
         nn = 0.0
@@ -339,7 +340,7 @@ def nsgs_kernel(
     """Solve one island by NSGS from the warm start ``r (K, 2)`` (overwritten by the answer).
 
     ``jac (K, 12)``, ``slot (K, 2)``, ``w, v_star (nb, 3)``, ``bias, mu (K,)`` as
-    :func:`~.compiled_lcp.assemble_kernel`; ``g (K, 3)`` scratch for the Delassus blocks;
+    :func:`~.island_kernels.assemble_kernel`; ``g (K, 3)`` scratch for the Delassus blocks;
     ``v_out (nb, 3)`` receives ``v+``. Sweeps until :func:`natural_residual` ``<= tol`` or
     ``max_sweeps``; returns ``(converged, sweeps, rho)``. ``normal_only``: frictionless
     (``f_t = 0``; projected Gauss–Seidel on the normal rows, for the position correction);
@@ -512,7 +513,7 @@ def sparse_rows(
     >>> jac[0, :6].round(12).tolist(), slot.tolist()
     ([0.0, 1.0, 0.5, -1.0, 0.0, -0.1], [[0, -1]])
     """
-    from contactmech.dynamics.compiled_step import _jacobians
+    from contactmech.dynamics.step_kernels import _jacobians
 
     k = len(contacts)
     ci = np.zeros((k, 4), dtype=np.int64)
@@ -623,7 +624,6 @@ def correct_positions(
     of penetrating contacts."""
     dq[:, :] = 0.0
     m = 0
-    needed = False
     scale = 0.0
     for c in range(phi.shape[0]):
         if phi[c] < 0.0:
@@ -635,16 +635,17 @@ def correct_positions(
     sub = np.empty((m, 12))
     sslot = np.empty((m, 2), dtype=np.int64)
     q = np.empty(m)
+    phi_pen = np.empty(m)
+    vn = np.empty(m)
     u = 0
     for c in range(phi.shape[0]):
         if phi[c] < 0.0:
             sub[u] = jac[c]
             sslot[u] = slot[c]
-            predicted = phi[c] + h * contact_velocity(jac, slot, c, v_new)[0]
-            needed = needed or predicted < 0.0
-            q[u] = beta * min(predicted, 0.0) + 0.0
+            phi_pen[u] = phi[c]
+            vn[u] = contact_velocity(jac, slot, c, v_new)[0]
             u += 1
-    if not needed:
+    if not correction_rhs(phi_pen, vn, h, beta, q):
         return True, 0, m
     p = np.zeros((m, 2))
     zero = np.zeros_like(w)

@@ -6,14 +6,15 @@ contacts' Jacobian rows without forming ``J`` (each contact row touches at most 
 so ``J W Jᵀ`` is summed over the bodies two contacts share). :func:`solve_kernel` solves
 ``LCP(A, q)`` by the rows of the ``auto`` policy (:mod:`contactmech.lcp.policy`, which
 ``lcp.solve`` reads too): ``z = 0`` when ``q >= 0``; else
-:func:`~contactmech.lcp.lemke_compiled.lemke_compiled` with the complementary basis
+:func:`~contactmech.lcp.lemke_kernels.lemke_compiled` with the complementary basis
 guessed from the previous step as its warm start (one solve of ``A_BB z_B = -q_B``, kept
 if ``z_B >= 0`` and ``w_N >= 0``) and the covering vector ``e``, then the policy's other
 covering vectors, PGS and enumeration (the same compiled kernels ``lcp.solve`` runs). Every
 answer passes the certificate of :mod:`contactmech.lcp.certificate` (relative residual
 ``<= tol``) or the solve reports failure. :func:`impulse_velocity` is
 :func:`~.stewart_trinkle.apply_impulses`, :func:`post_stabilise` is
-:func:`~.stabilization.stabilize_positions` for one island.
+:func:`~.stabilization.stabilize_positions` for one island (both take the right-hand side
+from :func:`~.stabilization.correction_rhs`, as NSGS's :func:`~.nsgs.correct_positions` does).
 
 >>> A = np.array([[2.0, 1.0], [1.0, 2.0]]); q = np.array([-5.0, -6.0])
 >>> z = np.zeros(2); basis = np.zeros(2, dtype=np.bool_)
@@ -27,10 +28,11 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from contactmech.dynamics.stabilization import correction_rhs
 from contactmech.lcp.certificate import certificate_compiled
 from contactmech.lcp.enumeration import enumerate_kernel
 from contactmech.lcp.lemke import default_max_pivots
-from contactmech.lcp.lemke_compiled import lemke_compiled
+from contactmech.lcp.lemke_kernels import lemke_compiled
 from contactmech.lcp.pgs import PGS_DEFAULT_MAX_ITERATIONS, pgs_kernel
 from contactmech.lcp.policy import (
     ALGO_LEMKE,
@@ -276,14 +278,12 @@ def post_stabilise(
     if m == 0:
         return CODE_SOLVED, 0, 0
     q = np.empty(m)
-    needed = False
+    phi_pen = np.empty(m)
+    vn = np.empty(m)
     for r in range(m):
-        c = pen[r]
-        vn = contact_velocity(jac, slot, c, v_new)[0]
-        predicted = phi[c] + h * vn
-        needed = needed or predicted < 0.0
-        q[r] = beta * min(predicted, 0.0) + 0.0
-    if not needed:
+        phi_pen[r] = phi[pen[r]]
+        vn[r] = contact_velocity(jac, slot, pen[r], v_new)[0]
+    if not correction_rhs(phi_pen, vn, h, beta, q):
         return CODE_SOLVED, 0, 0
     N = np.empty((m, m))
     for r in range(m):
