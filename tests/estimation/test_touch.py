@@ -9,7 +9,13 @@ import pytest
 
 from contactmech.errors import InputError
 from contactmech.estimation import EstimateStatus
-from contactmech.estimation.touch import Touch, _to_object, localize_by_touch, polygon_sdf
+from contactmech.estimation.touch import (
+    Touch,
+    _to_object,
+    localize_by_touch,
+    polygon_sdf,
+    probe_contact,
+)
 
 TRIANGLE = np.array([[-0.04, -0.03], [0.06, -0.03], [-0.04, 0.05]])
 PRIOR_STD = np.array([0.02, 0.02, np.radians(15.0)])
@@ -22,11 +28,10 @@ def _touches(truth: np.ndarray, rng: np.random.Generator) -> list[Touch]:
     for angle in ANGLES:
         d = -np.array([np.cos(angle), np.sin(angle)])
         start = -0.2 * d + rng.uniform(-0.01, 0.01, 2)
-        path = start + np.linspace(0.0, 0.4, 40001)[:, None] * d  # 10 µm steps
-        inside = polygon_sdf(TRIANGLE, _to_object(truth[None], path))[0] <= 0
+        contact = probe_contact(TRIANGLE, truth, start, d)
         noise = 5e-4 * rng.normal(size=2)
-        if inside.any():  # a probe that misses the object gives no touch
-            out.append(Touch(start, d, path[np.argmax(inside)] + noise))
+        if contact is not None:  # a probe that misses the object gives no touch
+            out.append(Touch(start, d, contact + noise))
     return out
 
 
@@ -66,3 +71,16 @@ def test_bad_input() -> None:
     far = Touch(np.array([1.0, 1.0]), np.array([1.0, 0.0]), np.array([2.0, 1.0]))
     res = localize_by_touch(TRIANGLE, [far], np.zeros(3), PRIOR_STD)  # 2 m from the prior
     assert res.status is EstimateStatus.INCONSISTENT and not res.success
+
+
+def test_probe_contact_is_on_the_boundary_and_first_along_the_ray() -> None:
+    """The exact ray-edge intersection: zero signed distance, free path before it."""
+    pose = np.array([0.01, -0.02, 0.4])
+    for angle in np.linspace(0.0, 2 * np.pi, 12, endpoint=False):
+        d = -np.array([np.cos(angle), np.sin(angle)])
+        c = probe_contact(TRIANGLE, pose, -0.2 * d, d)
+        assert c is not None
+        before = c - np.linspace(1e-4, 0.1, 50)[:, None] * d
+        assert abs(polygon_sdf(TRIANGLE, _to_object(pose[None], c[None]))[0, 0]) < 1e-12
+        assert np.all(polygon_sdf(TRIANGLE, _to_object(pose[None], before))[0] > 0)
+    assert probe_contact(TRIANGLE, pose, [1.0, 1.0], [1.0, 0.0]) is None

@@ -68,8 +68,10 @@ from contactmech.estimation.particle import (
 )
 from contactmech.estimation.push_tracker import (
     PushTrack,
+    SensedPush,
     TrackerMethod,
     pusher_force,
+    sensed_push,
     track_push,
 )
 from contactmech.estimation.status import EstimateStatus
@@ -80,6 +82,7 @@ from contactmech.estimation.touch import (
     TouchMethod,
     localize_by_touch,
     polygon_sdf,
+    probe_contact,
 )
 from contactmech.estimation.unscented import (
     UnscentedKalmanFilter,
@@ -113,6 +116,7 @@ __all__ = [
     "ParticleFilter",
     "Plane",
     "PushTrack",
+    "SensedPush",
     "SensingMethod",
     "Sphere",
     "Surface",
@@ -133,8 +137,10 @@ __all__ = [
     "localize_by_touch",
     "nees",
     "polygon_sdf",
+    "probe_contact",
     "pusher_force",
     "run_filter",
+    "sensed_push",
     "sigma_points",
     "systematic_resample",
     "track_push",

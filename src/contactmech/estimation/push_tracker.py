@@ -31,9 +31,9 @@ from contactmech.estimation.filtering import Gaussian
 from contactmech.estimation.status import EstimateStatus
 from contactmech.pushing.pusher_slider import PusherSlider
 from contactmech.result import SolverResult, TextEnum
-from contactmech.validation import finite_array, positive_float
+from contactmech.validation import finite_array, positive_float, positive_int
 
-__all__ = ["PushTrack", "TrackerMethod", "pusher_force", "track_push"]
+__all__ = ["PushTrack", "SensedPush", "TrackerMethod", "pusher_force", "sensed_push", "track_push"]
 
 
 class TrackerMethod(TextEnum):
@@ -194,3 +194,61 @@ def track_push(
         f"{residual:.3g} per component", iterations=steps, residual=residual,
         tolerance=float("nan"), method=TrackerMethod.EKF_PUSHER_SLIDER,
     )  # fmt: skip
+
+
+@dataclass(frozen=True, kw_only=True)
+class SensedPush:
+    """A simulated push with its sensors: ``times`` ``(T,)``, true ``states`` ``(T, 4)``,
+    ``vision`` ``(T, 3)`` (NaN rows: no frame), ``forces`` ``(T - 1, 2)`` (N, world) and the
+    ``controls`` ``(T - 1, 2)`` commanded; ``dropout`` ``(T,)`` marks the vision dropout."""
+
+    times: np.ndarray
+    states: np.ndarray
+    controls: np.ndarray
+    vision: np.ndarray
+    forces: np.ndarray
+    dropout: np.ndarray
+
+
+def sensed_push(
+    model: PusherSlider,
+    controls: Any,
+    dt: float,
+    start: Any,
+    *,
+    actuation_noise: float = 0.03,
+    vision_sigma: Any = (0.002, 0.002, 0.035),
+    vision_every: int = 3,
+    dropout: tuple[float, float] | None = None,
+    force_noise: float = 0.02,
+    seed: int = 0,
+) -> SensedPush:
+    """Simulate a push on ``model`` and what its sensors read (seeded).
+
+    The slider follows the commanded ``controls`` ``(T - 1, 2)`` scaled by ``1 + ε``,
+    ``ε ~ N(0, actuation_noise²)`` per component and step (the pusher does not move exactly
+    as asked), from ``start`` ``(4,)``; vision sees the pose every ``vision_every`` steps with
+    noise ``vision_sigma`` ``(3,)`` and not at all over ``dropout = (t0, t1)`` (s); the
+    force/torque sensor reads :func:`pusher_force` of the commanded input with noise
+    ``force_noise · f_max``.
+    """
+    u = finite_array(controls, "controls", shape=(None, 2))
+    h = positive_float(dt, "dt")
+    sigma = finite_array(vision_sigma, "vision_sigma", shape=(3,))
+    rng = np.random.default_rng(seed)
+    steps = u.shape[0]
+    x = np.zeros((steps + 1, 4))
+    x[0] = finite_array(start, "start", shape=(4,))
+    for k in range(steps):
+        applied = u[k] * (1.0 + actuation_noise * rng.normal(size=2))
+        x[k + 1] = x[k] + h * model.dynamics(x[k], applied, model.mode_of(x[k], applied))
+    forces = np.array([pusher_force(model, x[k], u[k]) for k in range(steps)])
+    forces += force_noise * model.ls.f_max * rng.normal(size=forces.shape)
+    times = np.arange(steps + 1) * h
+    vision = x[:, :3] + sigma * rng.normal(size=(steps + 1, 3))
+    vision[np.arange(steps + 1) % positive_int(vision_every, "vision_every") != 0] = np.nan
+    off = np.zeros(steps + 1, dtype=bool)
+    if dropout is not None:
+        off = (times >= dropout[0]) & (times < dropout[1])
+    vision[off] = np.nan
+    return SensedPush(times=times, states=x, controls=u, vision=vision, forces=forces, dropout=off)

@@ -39,7 +39,14 @@ from contactmech.estimation.status import EstimateStatus
 from contactmech.result import SolverResult, TextEnum
 from contactmech.validation import finite_array, positive_float, positive_int
 
-__all__ = ["Touch", "TouchLocalization", "TouchMethod", "localize_by_touch", "polygon_sdf"]
+__all__ = [
+    "Touch",
+    "TouchLocalization",
+    "TouchMethod",
+    "localize_by_touch",
+    "polygon_sdf",
+    "probe_contact",
+]
 
 
 class TouchMethod(TextEnum):
@@ -72,6 +79,36 @@ def polygon_sdf(vertices: np.ndarray, points: np.ndarray) -> np.ndarray:
     normals /= np.linalg.norm(normals, axis=1, keepdims=True)
     offsets = np.einsum("ij,ij->i", normals, vertices)
     return np.asarray(np.max(points @ normals.T - offsets, axis=-1))
+
+
+def probe_contact(vertices: Any, pose: Any, start: Any, direction: Any) -> np.ndarray | None:
+    """Where a finger moving from ``start`` ``(2,)`` along ``direction`` ``(2,)`` first touches
+    the polygon ``vertices`` ``(V, 2)`` at ``pose`` ``(3,)`` (world, ``(2,)``), or None if it
+    misses: the nearest ray–edge intersection ``s + t d = a + λ (b - a)``, ``t ≥ 0``,
+    ``0 ≤ λ ≤ 1`` (the probe a simulated touch sensor reports).
+
+    >>> square = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]])
+    >>> probe_contact(square, [0.0, 0.0, 0.0], [-1.0, 0.5], [1.0, 0.0]).tolist()
+    [0.0, 0.5]
+    """
+    verts = finite_array(vertices, "vertices", shape=(None, 2))
+    x = finite_array(pose, "pose", shape=(3,))
+    s = _to_object(x[None], finite_array(start, "start", shape=(2,))[None])[0, 0]
+    d = finite_array(direction, "direction", shape=(2,))
+    c, si = np.cos(x[2]), np.sin(x[2])
+    d = np.array([c * d[0] + si * d[1], -si * d[0] + c * d[1]])
+    best = np.inf
+    for a, b in zip(verts, np.roll(verts, -1, axis=0), strict=True):
+        mat = np.column_stack([d, a - b])
+        if abs(np.linalg.det(mat)) < 1e-15:
+            continue
+        t, lam = np.linalg.solve(mat, a - s)
+        if t >= 0 and -1e-12 <= lam <= 1 + 1e-12:
+            best = min(best, float(t))
+    if not np.isfinite(best):
+        return None
+    local = s + best * d
+    return np.array([c * local[0] - si * local[1], si * local[0] + c * local[1]]) + x[:2]
 
 
 def _to_object(poses: np.ndarray, points: np.ndarray) -> np.ndarray:

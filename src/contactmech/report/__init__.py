@@ -37,6 +37,7 @@ from contactmech.report.contacts import contact_section
 from contactmech.report.control import control_section
 from contactmech.report.dmp import dmp_section
 from contactmech.report.dynamics import dynamics_section
+from contactmech.report.estimation import estimation_section
 from contactmech.report.grasping import grasp_section
 from contactmech.report.lcps import lcp_section
 from contactmech.report.page import Figure, ReportContext, Section, Table, render_page
@@ -84,6 +85,7 @@ SECTIONS: tuple[SectionBuilder, ...] = (
     push_mpc_section,
     dmp_section,
     control_section,
+    estimation_section,
 )
 
 
