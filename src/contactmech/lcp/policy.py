@@ -1,7 +1,7 @@
 """The ``auto`` policy of the LCP solvers, written once as data.
 
 ``solve(M, q, method="auto")`` (:mod:`.solve`) and the compiled island solve of the
-simulator (:func:`~contactmech.dynamics.compiled_lcp.solve_kernel`) both walk the rows of
+simulator (:func:`~contactmech.dynamics.island_kernels.solve_kernel`) both walk the rows of
 :data:`AUTO_POLICY` in order: ``z = 0`` when ``q >= 0``; else each row whose condition holds
 is tried, and the first certified answer is returned (an attempt marked ``conclusive``
 also ends the walk when it proves that no solution exists). When every attempt fails, the
@@ -20,7 +20,7 @@ enumerate   --               ``n <= 10``       exhaustive; a "no solution" is co
 ==========  ===============  ================  ============================================
 
 The simulator's islands come first, before any matrix is formed (:data:`ISLAND_POLICY`,
-walked by :func:`~contactmech.dynamics.compiled_step.run_kernel`):
+walked by :func:`~contactmech.dynamics.step_kernels.run_kernel`):
 
 ===========  =======================================  ========================================
 algorithm    condition                                why
