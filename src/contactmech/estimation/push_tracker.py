@@ -1,6 +1,6 @@
 """Tracking a pushed slider from vision and the pusher's force/torque sensor.
 
-The process is the pusher-slider model (:class:`~contactmech.pushing.PusherSlider`, Hogan &
+The process is the pusher-slider model (:class:`~contactmech.pushing.pusher_slider.PusherSlider`, Hogan &
 Rodriguez 2016) on the state ``x = (x, y, θ, p_y)`` with the commanded pusher velocity ``u``,
 stepped by explicit Euler, ``x_{k+1} = x_k + h f_mode(x_k, u_k)`` (the mode from the motion
 cone at the estimate), plus white process noise ``Q = h diag(σ_q²)``. Two sensors correct it
