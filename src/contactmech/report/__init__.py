@@ -40,6 +40,7 @@ from contactmech.report.dynamics import dynamics_section
 from contactmech.report.estimation import estimation_section
 from contactmech.report.grasping import grasp_section
 from contactmech.report.lcps import lcp_section
+from contactmech.report.learning import learning_section
 from contactmech.report.page import Figure, ReportContext, Section, Table, render_page
 from contactmech.report.pivot import pivot_section
 from contactmech.report.planning import planning_section
@@ -86,6 +87,7 @@ SECTIONS: tuple[SectionBuilder, ...] = (
     dmp_section,
     control_section,
     estimation_section,
+    learning_section,
 )
 
 
