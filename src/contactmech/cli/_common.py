@@ -1,6 +1,8 @@
 """Small helpers shared by the subcommands: JSON output, output files, progress on a terminal.
 
-The progress bar is :class:`contactmech.progress.Progress`, re-exported here.
+The progress bar is :class:`contactmech.progress.Progress`, and the output helpers
+(:func:`jsonable`, :func:`ensure_parent`, :func:`write_text`, ...) live in
+:mod:`contactmech.output`; both are re-exported here.
 
 Every file a command writes is first passed through :func:`ensure_parent` (or a folder
 through :func:`ensure_folder`), which refuses a path that is a directory and turns an
@@ -25,15 +27,19 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import os
 import sys
 from pathlib import Path
 from typing import Any, TextIO
 
-import numpy as np
-
-from contactmech.errors import ContactMechError
+from contactmech.output import (  # re-exported: they live in contactmech.output
+    OutputError,
+    ensure_folder,
+    ensure_parent,
+    jsonable,
+    use_agg_backend,
+    write_text,
+)
 from contactmech.progress import Progress  # re-exported: it lives in contactmech.progress
 
 __all__ = [
@@ -55,10 +61,6 @@ __all__ = [
 _PENDING_WARNINGS: list[str] = []
 
 
-class OutputError(ContactMechError):
-    """An output file or folder cannot be written (the message names the path)."""
-
-
 def warn_user(command: str, message: str) -> None:
     """Queue ``contactmech <command>: warning: <message>`` for stderr (module docstring)."""
     _PENDING_WARNINGS.append(f"contactmech {command}: warning: {' '.join(message.split())}")
@@ -72,76 +74,11 @@ def flush_warnings(print_them: bool = True) -> None:
     _PENDING_WARNINGS.clear()
 
 
-def jsonable(value: Any) -> Any:
-    """Convert numpy scalars/arrays, enums and tuples to plain JSON values (NaN -> None)."""
-    if isinstance(value, dict):
-        return {str(k): jsonable(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [jsonable(v) for v in value]
-    if isinstance(value, np.ndarray):
-        return jsonable(value.tolist())
-    if isinstance(value, (np.bool_, bool)):
-        return bool(value)
-    if isinstance(value, (np.integer,)):
-        return int(value)
-    if isinstance(value, (np.floating, float)):
-        x = float(value)
-        return x if math.isfinite(x) else None
-    if hasattr(value, "value") and hasattr(value, "name"):  # enum
-        return value.value
-    return value
-
-
 def dump_json(data: Any, stream: TextIO | None = None) -> None:
     """Print ``data`` as indented JSON on ``stream`` (stdout by default)."""
     out = sys.stdout if stream is None else stream
     json.dump(jsonable(data), out, indent=2)
     out.write("\n")
-
-
-def use_agg_backend() -> None:
-    """Select matplotlib's file-only backend (the CLI never opens windows)."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-
-
-def ensure_parent(path: str | Path) -> Path:
-    """Create the parent folder of the output file ``path`` if needed; return it as a Path.
-
-    Raises :class:`OutputError` naming the path when it is a directory or its folder cannot
-    be created (a file in the way, no permission).
-    """
-    p = Path(path)
-    if p.is_dir():
-        raise OutputError(f"cannot write {p}: is a directory, not a file")
-    ensure_folder(p.parent)
-    return p
-
-
-def ensure_folder(path: str | Path) -> Path:
-    """Create the output folder ``path`` (and its parents) if needed; return it as a Path.
-
-    Raises :class:`OutputError` naming the folder when it cannot be created.
-    """
-    p = Path(path)
-    try:
-        p.mkdir(parents=True, exist_ok=True)
-    except FileExistsError:
-        raise OutputError(f"cannot write into {p}: it is a file, not a folder") from None
-    except OSError as exc:
-        raise OutputError(f"cannot create folder {p} ({exc.strerror or exc})") from None
-    return p
-
-
-def write_text(path: str | Path, text: str) -> Path:
-    """Write ``text`` (UTF-8) to the output file ``path``; :class:`OutputError` on failure."""
-    p = ensure_parent(path)
-    try:
-        p.write_text(text, encoding="utf-8")
-    except OSError as exc:
-        raise OutputError(f"cannot write {p} ({exc.strerror or exc})") from None
-    return p
 
 
 def check_outputs(*paths: str | Path | None) -> None:

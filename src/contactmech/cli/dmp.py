@@ -13,86 +13,23 @@ Reads a DMP file (:mod:`contactmech.files.dmp_file`), imitates its demonstration
 - ``times``, ``positions``, ``velocities`` of the new rollout, subsampled to at most
   :data:`MAX_JSON_SAMPLES` + 1 rows: every ``stride``-th step (``stride`` is printed) plus the
   last one.
+
+The run itself (:func:`run_dmp`, :class:`DmpRun`) lives in :mod:`contactmech.control.dmp`.
 """
 
 from __future__ import annotations
 
 import argparse
-import math
-from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from contactmech.cli._common import dump_json, ensure_parent, use_agg_backend
-from contactmech.control import DMP
-from contactmech.files.dmp_file import DmpProblem, load_dmp
+from contactmech.control.dmp import MAX_JSON_SAMPLES, DmpRun, run_dmp  # re-exported
+from contactmech.files.dmp_file import load_dmp
 
 __all__ = ["MAX_JSON_SAMPLES", "DmpRun", "register", "run", "run_dmp"]
-
-#: Most rollout samples ``--json`` prints (plus the last one).
-MAX_JSON_SAMPLES = 1000
-
-
-@dataclass(frozen=True, eq=False, kw_only=True)
-class DmpRun:
-    """The fitted DMP, its reproduction of the demonstration and the new rollout.
-
-    ``reproduction`` and ``rollout``: ``(times (N,), positions (N, n), velocities (N, n))``.
-    """
-
-    problem: DmpProblem
-    dmp: DMP
-    reproduction: tuple[np.ndarray, np.ndarray, np.ndarray]
-    rollout: tuple[np.ndarray, np.ndarray, np.ndarray]
-    imitation_error: float
-
-    def to_dict(self) -> dict[str, Any]:
-        """The JSON fields listed in the module docstring."""
-        p = self.problem
-        times, pos, vel = self.rollout
-        stride = max(1, math.ceil((len(times) - 1) / MAX_JSON_SAMPLES))
-        rows = list(range(0, len(times), stride))
-        if rows[-1] != len(times) - 1:
-            rows.append(len(times) - 1)
-        return {
-            "file": p.source,
-            "demonstration": p.demonstration,
-            "n_dims": p.n_dims,
-            "n_basis": p.n_basis,
-            "start": p.start,
-            "goal": p.goal,
-            "tau": p.tau,
-            "dt": p.dt,
-            "fallback": self.dmp.fallback,
-            "imitation_error": self.imitation_error,
-            "stride": stride,
-            "times": times[rows],
-            "positions": pos[rows],
-            "velocities": vel[rows],
-        }
-
-
-def run_dmp(problem: DmpProblem) -> DmpRun:
-    """Imitate ``problem``'s demonstration; reproduce it and roll out the new motion."""
-    t, path = problem.times, problem.path
-    dmp = DMP(problem.n_dims, n_basis=problem.n_basis).imitate(t, path)
-    duration = float(t[-1] - t[0])
-    reproduction = dmp.rollout(path[0], path[-1], tau=duration, dt=problem.dt)
-    rt, ry, _ = reproduction
-    error = max(
-        float(np.max(np.abs(np.interp(t - t[0], rt, ry[:, d]) - path[:, d])))
-        for d in range(problem.n_dims)
-    )
-    rollout = dmp.rollout(problem.start, problem.goal, tau=problem.tau, dt=problem.dt)
-    return DmpRun(
-        problem=problem,
-        dmp=dmp,
-        reproduction=reproduction,
-        rollout=rollout,
-        imitation_error=error,
-    )
 
 
 def register(subparsers: Any) -> None:

@@ -17,15 +17,17 @@ import argparse
 from pathlib import Path
 from typing import Any
 
-from contactmech.cli._common import dump_json, use_agg_backend
+from contactmech.cli._common import dump_json
 from contactmech.errors import InputError
 from contactmech.files.grasp_file import GraspEntry, load_grasp_file
 from contactmech.grasp.batch import BatchClosureResult, force_closure_batch
 from contactmech.grasp.fingers import FingerClosure, finger_closure
 from contactmech.grasp.report import GraspReport, analyze_grasp
 from contactmech.grasp.robust import RobustQuality, robust_quality
+from contactmech.grasp.summary import format_table, yes_no
+from contactmech.viz.grasp_files import write_plots
 
-__all__ = ["register", "run"]
+__all__ = ["format_table", "register", "run", "write_plots"]
 
 
 def register(subparsers: Any) -> None:
@@ -112,7 +114,7 @@ def format_extras(
         d3 = "not run (no force closure)" if r.lp3_d_star is None else f"d* = {r.lp3_d_star:.4g}"
         lines.append(
             f"{rep.grasp.name}: LP3 with {len(fc.fingers)} finger(s): {d3}, "
-            f"closed: {_yes(r.closed)} ({r.status.value})"
+            f"closed: {yes_no(r.closed)} ({r.status.value})"
         )
         for f, tau in zip(fc.fingers, fc.joint_torques):
             torques = ", ".join(f"{t:.4g}" for t in tau)
@@ -165,78 +167,3 @@ def format_counts(result: BatchClosureResult) -> str:
     width = max(len(s.value) for s in counts)
     lines += [f"  {s.value.ljust(width)}  {n}" for s, n in counts.items()]
     return "\n".join(lines)
-
-
-def _yes(flag: bool | None) -> str:
-    return "-" if flag is None else ("yes" if flag else "no")
-
-
-def format_table(reports: list[GraspReport]) -> str:
-    """A readable table: one row per grasp."""
-    header = (
-        "grasp",
-        "dim",
-        "N",
-        "rank G",
-        "rank Gn",
-        "form (d*)",
-        "force (d*, by)",
-        "exact",
-        "antipodal",
-    )
-    rows = [header]
-    for r in reports:
-        fc, fo, ex = r.form_closure, r.force_closure, r.force_closure_exact
-        rows.append(
-            (
-                r.grasp.name,
-                f"{r.grasp.dim}D",
-                str(r.grasp.num_contacts),
-                str(r.rank_G),
-                str(r.rank_Gn),
-                f"{_yes(fc.closed)} ({fc.d_star:.4g})",
-                f"{_yes(fo.closed)} ({fo.d_star:.4g}, {fo.method})",
-                f"{_yes(ex.closed)} ({ex.method})",
-                _yes(r.antipodal),
-            )
-        )
-    widths = [max(len(row[i]) for row in rows) for i in range(len(header))]
-    lines = ["  ".join(cell.ljust(w) for cell, w in zip(row, widths)).rstrip() for row in rows]
-    lines.insert(1, "  ".join("-" * w for w in widths))
-    return "\n".join(lines)
-
-
-def _safe_name(name: str) -> str:
-    return "".join(ch if ch.isalnum() or ch in "-_." else "_" for ch in name)
-
-
-def write_plots(
-    reports: list[GraspReport], folder: Path, entries: list[GraspEntry] | None = None
-) -> list[Path]:
-    """One PNG per grasp in ``folder`` (created if needed); ``entries`` give the objects and
-    fingers to draw."""
-    use_agg_backend()
-    import matplotlib.pyplot as plt
-
-    from contactmech.viz.grasp import plot_grasp
-
-    folder.mkdir(parents=True, exist_ok=True)
-    paths: list[Path] = []
-    for k, r in enumerate(reports):
-        entry = entries[k] if entries is not None else None
-        fig = plot_grasp(
-            r.grasp,
-            r,
-            obj=None if entry is None else entry.object,
-            fingers=() if entry is None else entry.fingers,
-        )
-        stem = f"grasp_{_safe_name(r.grasp.name)}"
-        path = folder / f"{stem}.png"
-        suffix = 2
-        while path in paths:  # two names that differ only in unsafe characters
-            path = folder / f"{stem}-{suffix}.png"
-            suffix += 1
-        fig.savefig(path, dpi=110)
-        plt.close(fig)
-        paths.append(path)
-    return paths

@@ -16,9 +16,7 @@ with ``--strict``; a reference the pusher bounds make impossible is refused (exi
 from __future__ import annotations
 
 import argparse
-import math
 import sys
-from collections import Counter
 from pathlib import Path
 from typing import Any
 
@@ -31,6 +29,7 @@ from contactmech.cli._common import (
     use_agg_backend,
 )
 from contactmech.control.push.loop import PushTracking
+from contactmech.control.push.summary import summary_lines  # re-exported
 from contactmech.control.push.task import PushMPCProblem, control_steps, run_push_mpc
 from contactmech.files.push_mpc_file import load_push_mpc
 from contactmech.progress import Progress
@@ -52,26 +51,6 @@ def register(subparsers: Any) -> None:
     p.add_argument("--animate", metavar="FILE.gif", help="GIF of the tracked push")
     add_strict(p, "the run did not track its reference (status other than completed)")
     p.set_defaults(run=run)
-
-
-def summary_lines(problem: PushMPCProblem, run: PushTracking) -> list[str]:
-    """The run as a few lines of text."""
-    tr = run.tracking
-    counts = Counter(run.modes)
-    modes = ", ".join(f"{name} {counts[name]}" for name in sorted(counts))
-    st = run.to_dict()["solve_time"]
-    spec = problem.reference_spec
-    return [
-        f"{problem.source}: {spec['type']} reference, plant {problem.plant.model.value}, "
-        f"MPC {problem.settings.method.value} (N = {problem.settings.horizon}, "
-        f"h = {problem.settings.dt:g} s), face {problem.model.face.name}",
-        f"  {run.status.value}: {run.message}",
-        f"  tracking: RMS position {1e3 * tr.rms_position:.3f} mm, final "
-        f"{1e3 * tr.final_position_error:.3f} mm and "
-        f"{math.degrees(tr.final_angle_error):.3f} deg",
-        f"  solve time per step: median {1e3 * st['median']:.2f} ms, max "
-        f"{1e3 * st['max']:.2f} ms; modes: {modes}",
-    ]
 
 
 def _outputs(problem: PushMPCProblem, run: PushTracking, args: argparse.Namespace) -> None:

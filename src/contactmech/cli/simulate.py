@@ -59,6 +59,11 @@ from contactmech.dynamics.simulate import (
     step_count,
 )
 from contactmech.dynamics.spatial_simulate import SpatialScene
+from contactmech.dynamics.summary import (  # re-exported: they live in the library
+    format_final_states,
+    robot_summary,
+    summary,
+)
 from contactmech.errors import InputError
 from contactmech.files.scene_file import load_scene
 from contactmech.validation import nonnegative_float
@@ -68,6 +73,7 @@ __all__ = [
     "format_explanation",
     "format_final_states",
     "register",
+    "robot_summary",
     "run",
     "summary",
     "write_csv",
@@ -134,63 +140,6 @@ def register(subparsers: Any) -> None:
     parser.set_defaults(run=run)
 
 
-def summary(scene: Scene | SpatialScene, traj: Trajectory) -> dict[str, Any]:
-    """The JSON summary of a run."""
-    return {
-        "time": float(traj.times[-1]),
-        "timestep": scene.timestep,
-        "steps": traj.steps,
-        "lcp_failures": traj.lcp_failures,
-        "lcp_failure_messages": list(traj.failure_messages),
-        "lcp_failed_steps": traj.failed_steps,
-        "initial_overlaps": [
-            {"a": a, "b": b, "depth": depth} for a, b, depth in traj.initial_overlaps
-        ],
-        "max_penetration": traj.max_penetration,
-        "max_lcp_size": traj.max_lcp_size,
-        "lcp": traj.lcp_summary(),
-        "max_contacts": int(traj.contact_counts.max(initial=0)),
-        "energy": {"initial": float(traj.energy[0]), "final": float(traj.energy[-1])},
-        "bodies": traj.final_state()[: len(traj.names)],
-        **(
-            {"robots": _with_modes(scene, robot_summary(traj))}
-            if traj.robots and isinstance(scene, Scene)
-            else {}
-        ),
-    }
-
-
-def _with_modes(scene: Scene, robots: dict[str, dict[str, Any]]) -> dict[str, dict[str, Any]]:
-    """Add ``modes`` and ``switch_times`` (s) of each arm driven by a mode schedule
-    (:class:`~contactmech.control.arm.schedule.ModeSchedule`) to its summary."""
-    for robot in scene.robots:
-        switches = getattr(robot.controller, "switch_times", None)
-        if switches is not None and robot.name in robots:
-            robots[robot.name]["modes"] = list(getattr(robot.controller, "modes", []))
-            robots[robot.name]["switch_times"] = [float(t) for t in switches]
-    return robots
-
-
-def robot_summary(traj: Trajectory) -> dict[str, dict[str, Any]]:
-    """Per arm: final ``joint_angles``, ``joint_velocities``, ``end_effector`` ``[x, y, phi]``
-    and a summary of the contact force on its end-effector link (``final``, ``max`` by
-    magnitude, ``[f_x, f_y]`` in N, and ``steps_in_contact``)."""
-    out = traj.robot_final_state()
-    for name, rt in traj.robots.items():
-        force = rt.contact_force
-        if len(force):
-            strongest = force[int(np.argmax(np.hypot(force[:, 0], force[:, 1])))]
-            final = force[-1]
-        else:
-            strongest = final = np.zeros(2)
-        out[name]["contact_force"] = {
-            "final": final.tolist(),
-            "max": strongest.tolist(),
-            "steps_in_contact": int(rt.in_contact.sum()),
-        }
-    return out
-
-
 def csv_header(
     names: tuple[str, ...], joints: dict[str, int] | None = None, dimension: int = 2
 ) -> list[str]:
@@ -235,56 +184,6 @@ def format_explanation(rows: list[dict[str, Any]]) -> str:
             f"{r['a']:<10} {r['b']:<10} {point:>20} {normal:>16} {r['phi']:>10.2e} "
             f"{r['mode']:<10} {r['normal_impulse']:>10.5f} {r['friction_impulse']:>10.5f}"
         )
-    return "\n".join(lines)
-
-
-def format_final_states(traj: Trajectory) -> str:
-    """The text table of ``contactmech simulate``: each body's and arm's final state."""
-    if traj.poses.shape[-1] == 7:
-        return _format_final_states_3d(traj)
-    lines = [
-        f"{'body':<12} {'x (m)':>10} {'y (m)':>10} {'theta':>9} {'vx (m/s)':>10} "
-        f"{'vy (m/s)':>10} {'omega':>9}"
-    ]
-    for b in traj.final_state()[: len(traj.names)]:
-        (x, y), (vx, vy) = b["position"], b["velocity"]
-        lines.append(
-            f"{b['name']:<12} {x:>10.4f} {y:>10.4f} {b['angle']:>9.4f} {vx:>10.4f} "
-            f"{vy:>10.4f} {b['angular_velocity']:>9.4f}"
-        )
-    for name, state in traj.robot_final_state().items():
-        q = ", ".join(f"{v:.4f}" for v in state["joint_angles"])
-        qd = ", ".join(f"{v:.4f}" for v in state["joint_velocities"])
-        x, y, phi = state["end_effector"]
-        lines.append(
-            f"{name:<12} q = ({q}) rad, q_dot = ({qd}) rad/s, "
-            f"end effector ({x:.4f}, {y:.4f}, {phi:.4f})"
-        )
-    lines.append(
-        f"t = {traj.times[-1]:.4g} s, {traj.steps} steps, LCP failures: "
-        f"{traj.lcp_failures}, max penetration: {traj.max_penetration:.3g} m"
-    )
-    return "\n".join(lines)
-
-
-def _format_final_states_3d(traj: Trajectory) -> str:
-    """The final-state table of a 3-D run: position, quaternion, speed and spin."""
-    lines = [
-        f"{'body':<12} {'x (m)':>9} {'y (m)':>9} {'z (m)':>9} {'orientation (w, x, y, z)':>32} "
-        f"{'|v| (m/s)':>10} {'|w| (rad/s)':>11}"
-    ]
-    for b in traj.final_state():
-        x, y, z = b["position"]
-        q = "(" + ", ".join(f"{c:.4f}" for c in b["orientation"]) + ")"
-        speed = float(np.linalg.norm(b["velocity"]))
-        spin = float(np.linalg.norm(b["angular_velocity"]))
-        lines.append(
-            f"{b['name']:<12} {x:>9.4f} {y:>9.4f} {z:>9.4f} {q:>32} {speed:>10.4f} {spin:>11.4f}"
-        )
-    lines.append(
-        f"t = {traj.times[-1]:.4g} s, {traj.steps} steps, LCP failures: "
-        f"{traj.lcp_failures}, max penetration: {traj.max_penetration:.3g} m"
-    )
     return "\n".join(lines)
 
 

@@ -43,6 +43,12 @@ about 1e-9 of the amplitude for the defaults and ``dt = τ / 1000``).
 change only through :meth:`DMP.imitate` (which returns the object, for chaining);
 :meth:`DMP.rollout` never changes it.
 
+**A file run.** :func:`run_dmp` fits a DMP to a :class:`DmpProblem` (what
+:class:`contactmech.files.dmp_file.DmpProblem` holds; this layer does not import the file
+readers), reproduces the demonstration with its own start, goal and duration (the largest
+error is ``imitation_error``) and rolls out the new start, goal, ``tau`` and ``dt``;
+:class:`DmpRun` holds the answer and the JSON fields of ``contactmech dmp --json``.
+
 >>> import numpy as np
 >>> t = np.linspace(0.0, 1.0, 201)
 >>> path = np.column_stack([t**3 * (10 - 15 * t + 6 * t**2), np.cos(2 * np.pi * t)])
@@ -55,14 +61,23 @@ change only through :meth:`DMP.imitate` (which returns the object, for chaining)
 from __future__ import annotations
 
 import math
-from typing import Any
+from dataclasses import dataclass
+from typing import Any, Protocol
 
 import numpy as np
 
 from contactmech.errors import InputError
 from contactmech.validation import finite_array, positive_float, positive_int
 
-__all__ = ["AMPLITUDE_RTOL", "DMP", "MAX_ROLLOUT_STEPS"]
+__all__ = [
+    "AMPLITUDE_RTOL",
+    "DMP",
+    "MAX_JSON_SAMPLES",
+    "MAX_ROLLOUT_STEPS",
+    "DmpProblem",
+    "DmpRun",
+    "run_dmp",
+]
 
 #: A demonstrated dimension whose ``|g − y0|`` is below this fraction of its amplitude is
 #: scaled by its amplitude instead of ``g − y0`` (the start = goal fallback).
@@ -297,3 +312,95 @@ class DMP:
             f"DMP(n_dims={self._n_dims}, n_basis={self._n_basis}, alpha_z={self._alpha_z:g}, "
             f"beta_z={self._beta_z:g}, alpha_x={self._alpha_x:g}, fitted={fitted})"
         )
+
+
+class DmpProblem(Protocol):
+    """What a run needs of a DMP file (:class:`contactmech.files.dmp_file.DmpProblem` has
+    it; the control layer does not import the file readers): the demonstration ``times``
+    ``(T,)`` (s) and ``path`` ``(T, n)``, the new ``start``, ``goal`` ``(n,)``, ``tau`` and
+    ``dt`` (s), ``n_basis``, ``n_dims`` and the names ``source`` and ``demonstration``."""
+
+    @property
+    def source(self) -> str: ...
+    @property
+    def demonstration(self) -> str: ...
+    @property
+    def times(self) -> np.ndarray: ...
+    @property
+    def path(self) -> np.ndarray: ...
+    @property
+    def start(self) -> np.ndarray: ...
+    @property
+    def goal(self) -> np.ndarray: ...
+    @property
+    def tau(self) -> float: ...
+    @property
+    def dt(self) -> float: ...
+    @property
+    def n_basis(self) -> int: ...
+    @property
+    def n_dims(self) -> int: ...
+
+
+#: Most rollout samples ``--json`` prints (plus the last one).
+MAX_JSON_SAMPLES = 1000
+
+
+@dataclass(frozen=True, eq=False, kw_only=True)
+class DmpRun:
+    """The fitted DMP, its reproduction of the demonstration and the new rollout.
+
+    ``reproduction`` and ``rollout``: ``(times (N,), positions (N, n), velocities (N, n))``.
+    """
+
+    problem: DmpProblem
+    dmp: DMP
+    reproduction: tuple[np.ndarray, np.ndarray, np.ndarray]
+    rollout: tuple[np.ndarray, np.ndarray, np.ndarray]
+    imitation_error: float
+
+    def to_dict(self) -> dict[str, Any]:
+        """The JSON fields of ``contactmech dmp --json`` (listed in :mod:`contactmech.cli.dmp`)."""
+        p = self.problem
+        times, pos, vel = self.rollout
+        stride = max(1, math.ceil((len(times) - 1) / MAX_JSON_SAMPLES))
+        rows = list(range(0, len(times), stride))
+        if rows[-1] != len(times) - 1:
+            rows.append(len(times) - 1)
+        return {
+            "file": p.source,
+            "demonstration": p.demonstration,
+            "n_dims": p.n_dims,
+            "n_basis": p.n_basis,
+            "start": p.start,
+            "goal": p.goal,
+            "tau": p.tau,
+            "dt": p.dt,
+            "fallback": self.dmp.fallback,
+            "imitation_error": self.imitation_error,
+            "stride": stride,
+            "times": times[rows],
+            "positions": pos[rows],
+            "velocities": vel[rows],
+        }
+
+
+def run_dmp(problem: DmpProblem) -> DmpRun:
+    """Imitate ``problem``'s demonstration; reproduce it and roll out the new motion."""
+    t, path = problem.times, problem.path
+    dmp = DMP(problem.n_dims, n_basis=problem.n_basis).imitate(t, path)
+    duration = float(t[-1] - t[0])
+    reproduction = dmp.rollout(path[0], path[-1], tau=duration, dt=problem.dt)
+    rt, ry, _ = reproduction
+    error = max(
+        float(np.max(np.abs(np.interp(t - t[0], rt, ry[:, d]) - path[:, d])))
+        for d in range(problem.n_dims)
+    )
+    rollout = dmp.rollout(problem.start, problem.goal, tau=problem.tau, dt=problem.dt)
+    return DmpRun(
+        problem=problem,
+        dmp=dmp,
+        reproduction=reproduction,
+        rollout=rollout,
+        imitation_error=error,
+    )

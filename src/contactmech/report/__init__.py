@@ -31,7 +31,7 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
-from contactmech.cli._common import jsonable, write_text
+from contactmech.output import jsonable, write_text
 from contactmech.report.batch import batch_section
 from contactmech.report.contacts import contact_section
 from contactmech.report.control import control_section

@@ -8,8 +8,8 @@ from importlib import resources
 
 import numpy as np
 
-from contactmech.cli.dmp import run_dmp
 from contactmech.control import DMP
+from contactmech.control.dmp import run_dmp
 from contactmech.files.dmp_file import load_dmp
 from contactmech.report.page import Figure, ReportContext, Section, Table
 

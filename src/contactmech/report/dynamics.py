@@ -10,10 +10,10 @@ from typing import Any
 
 import numpy as np
 
-from contactmech.cli.simulate import format_final_states, summary
 from contactmech.dynamics.bodies import combine_friction
 from contactmech.dynamics.explain import apex_heights
 from contactmech.dynamics.simulate import Scene, Trajectory, simulate
+from contactmech.dynamics.summary import format_final_states, summary
 from contactmech.files.scene_file import load_planar_scene
 from contactmech.report.page import Figure, ReportContext, Section, Table
 

@@ -7,8 +7,8 @@ from importlib import resources
 
 import numpy as np
 
-from contactmech.cli.identify import run_identify
 from contactmech.estimation import Gaussian, localize_by_touch, sensed_push, track_push
+from contactmech.estimation.identify import run_identify
 from contactmech.estimation.touch import Touch, probe_contact
 from contactmech.files.identify_file import load_identify
 from contactmech.pushing.limit_surface import limit_surface, limit_surface_wrench

@@ -9,14 +9,15 @@ from typing import Any
 
 import numpy as np
 
-from contactmech.cli.grasp import format_table, write_plots
 from contactmech.contact import Contact
 from contactmech.files.grasp_file import load_grasps
 from contactmech.grasp.closure import ClosureResult, force_closure
 from contactmech.grasp.model import Grasp
 from contactmech.grasp.report import analyze_grasp
+from contactmech.grasp.summary import format_table
 from contactmech.kinematics import PlanarFinger
 from contactmech.report.page import Figure, ReportContext, Section, Table
+from contactmech.viz.grasp_files import write_plots
 
 __all__ = ["grasp_section", "grasp_summary", "lp3_cases"]
 

@@ -10,9 +10,9 @@ from typing import Any
 
 import numpy as np
 
-from contactmech.cli.plan_pivot import write_animation, write_plot
 from contactmech.files.plan_file import load_plan
 from contactmech.planning import replay_pivot, solve_pivot
+from contactmech.planning.outputs.pivot import write_animation, write_plot
 from contactmech.report.page import Figure, ReportContext, Section, Table
 
 __all__ = ["DEMO_FILES", "pivot_plans", "pivot_section"]

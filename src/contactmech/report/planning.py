@@ -7,8 +7,8 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
-from contactmech.cli.plan_balance import format_result, solve, write_plot
 from contactmech.files.plan_file import load_plan
+from contactmech.planning.outputs.balance import format_result, solve, write_plot
 from contactmech.report.page import Figure, ReportContext, Section, Table
 
 __all__ = ["DEMO_FILE", "plan_summary", "planning_section"]

@@ -9,7 +9,7 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
-from contactmech.cli.push_mpc import summary_lines
+from contactmech.control.push.summary import summary_lines
 from contactmech.control.push.task import run_push_mpc
 from contactmech.files.push_mpc_file import parse_push_mpc
 from contactmech.report.page import Figure, ReportContext, Section, Table

@@ -9,8 +9,8 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
-from contactmech.cli.plan_push import format_plan, write_plot
 from contactmech.files.push_plan_file import load_push_plan
+from contactmech.planning.outputs.push import format_plan, write_plot
 from contactmech.planning.push.plan import plan_pushes
 from contactmech.report.page import Figure, ReportContext, Section, Table
 

@@ -14,15 +14,15 @@ from typing import Any
 
 import numpy as np
 
-from contactmech.cli.plan_trajopt import (
+from contactmech.files.plan_file import load_plan
+from contactmech.files.trajopt_file import TrajoptPlan
+from contactmech.planning import PointMassProblem, PushBoxProblem, TrajoptResult, replay_push
+from contactmech.planning.outputs.trajopt import (
     format_trajopt,
     solve_trajopt,
     write_trajopt_animation,
     write_trajopt_plot,
 )
-from contactmech.files.plan_file import load_plan
-from contactmech.files.trajopt_file import TrajoptPlan
-from contactmech.planning import PointMassProblem, PushBoxProblem, TrajoptResult, replay_push
 from contactmech.report.page import Figure, ReportContext, Section, Table
 
 __all__ = ["DEMO_FILES", "trajopt_plans", "trajopt_point_mass_section", "trajopt_push_section"]
