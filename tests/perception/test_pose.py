@@ -102,3 +102,23 @@ def test_adds_is_zero_for_a_symmetry():
     assert adds_error(ring, turned, np.eye(4)) < 1e-12
     assert add_error(ring, turned, np.eye(4)) == pytest.approx(2 * math.sin(math.pi / 24))
     assert math.degrees(rotation_error(turned, np.eye(4))) == pytest.approx(15)
+
+
+def test_auto_from_random_rotations_is_right_or_says_so(ell, ell_model):
+    """The L-shape at 12 random rotations (a 320 x 240 view): ``auto`` finds most within
+    5 mm / 2 deg, and every pose it calls a success is one of those (no wrong True)."""
+    from contactmech.perception import Camera
+    from contactmech.spatial import quaternion_to_matrix
+
+    cam = Camera.look_at([0.5, 0.0, 0.45], [0.0, 0.0, 0.0], width=320, height=240, fx=262.5)
+    rng = np.random.default_rng(3)
+    right = 0
+    for _ in range(12):
+        truth = rigid(quaternion_to_matrix(rng.standard_normal(4)), [0.0, 0.0, 0.0])
+        cloud = depth_to_points(render_depth([(ell, truth)], cam), cam)
+        res = estimate_pose(ell_model, cloud, camera=cam)
+        close = translation_error(res.pose, truth) < 0.005
+        close &= math.degrees(rotation_error(res.pose, truth)) < 2
+        assert close or not res.success
+        right += close
+    assert right >= 9
