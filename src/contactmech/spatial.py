@@ -12,10 +12,12 @@ __all__ = [
     "cross2",
     "matrix_to_quaternion",
     "perp",
+    "quaternion_multiply",
     "quaternion_to_matrix",
     "rot2",
     "rotation_angle",
     "rotvec_to_matrix",
+    "rotvec_to_quaternion",
     "spatial_tangents",
 ]
 
@@ -155,3 +157,36 @@ def rotation_angle(R: np.ndarray) -> float:
     s = 0.5 * np.linalg.norm([m[2, 1] - m[1, 2], m[0, 2] - m[2, 0], m[1, 0] - m[0, 1]])
     c = 0.5 * (np.trace(m) - 1.0)
     return float(np.arctan2(s, c))
+
+
+def quaternion_multiply(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """The Hamilton product ``a b`` of quaternions ``(w, x, y, z)`` (``(4,)`` each): the
+    rotation ``b`` followed by ``a``, ``R(a b) = R(a) R(b)``.
+
+    >>> quaternion_multiply(np.array([0.0, 1, 0, 0]), np.array([0.0, 0, 1, 0])).tolist()
+    [0.0, 0.0, 0.0, 1.0]
+    """
+    w1, x1, y1, z1 = np.asarray(a, dtype=float)
+    w2, x2, y2, z2 = np.asarray(b, dtype=float)
+    return np.array(
+        [
+            w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2,
+            w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2,
+            w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2,
+            w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2,
+        ]
+    )
+
+
+def rotvec_to_quaternion(w: np.ndarray) -> np.ndarray:
+    """The unit quaternion ``(cos(a / 2), sin(a / 2) k)`` of the rotation vector ``w = a k``
+    ``(3,)`` (the exponential map; a series for tiny angles keeps it exact to rounding).
+
+    >>> rotvec_to_quaternion(np.array([0.0, 0.0, np.pi])).round(12).tolist()
+    [0.0, 0.0, 0.0, 1.0]
+    """
+    w = np.asarray(w, dtype=float)
+    a = float(np.linalg.norm(w))
+    if a < 1e-8:
+        return np.concatenate([[1.0 - a * a / 8.0], (0.5 - a * a / 48.0) * w])
+    return np.concatenate([[np.cos(a / 2.0)], np.sin(a / 2.0) / a * w])

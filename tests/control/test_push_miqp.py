@@ -10,11 +10,11 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-
-from contactmech.control import push_loop, push_miqp
 from contactmech.control.push_miqp import MixedIntegerMPC, miqp_available
 from contactmech.control.push_mpc import FamilyOfModesMPC, MPCMethod, MPCSettings, MPCStatus
 from contactmech.control.push_reference import LineReference
+
+from contactmech.control import push_loop, push_miqp
 from contactmech.errors import InputError
 from contactmech.pushing import box_support, limit_surface
 from contactmech.pushing.pusher_slider import pusher_slider

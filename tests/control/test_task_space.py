@@ -9,11 +9,11 @@ import math
 
 import numpy as np
 import pytest
+from contactmech.control.task_frame import jacobian_dot_qd, robust_inverse
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from contactmech.control import RobotState, TaskSpace
-from contactmech.control.task_frame import jacobian_dot_qd, robust_inverse
 from contactmech.dynamics.arm import Link, PlanarArm
 
 GRAVITY = np.array([0.0, -9.81])

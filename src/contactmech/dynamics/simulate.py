@@ -58,6 +58,7 @@ from contactmech.validation import nonnegative_float, positive_int
 
 if TYPE_CHECKING:
     from contactmech.dynamics.robot_simulate import RobotTrajectory
+    from contactmech.dynamics.spatial_simulate import SpatialScene
 
 __all__ = [
     "MAX_STEPS",
@@ -198,7 +199,7 @@ class Scene:
         return self.settings.timestep
 
     @property
-    def gravity(self) -> tuple[float, float]:
+    def gravity(self) -> tuple[float, ...]:
         """Gravity ``(2,)`` (m/s^2)."""
         return self.settings.gravity
 
@@ -310,9 +311,21 @@ class Trajectory(SteppingResult):
         return self.messages[1:] if self.initial_overlaps else self.messages
 
     def final_state(self) -> list[dict[str, Any]]:
-        """The last pose and twist of every body, as JSON-able dicts, then the last joint
-        state of every arm (``name``, ``joint_angles``, ``joint_velocities``,
+        """The last pose and twist of every body, as JSON-able dicts (in 3-D ``position``
+        (3), ``orientation`` (4, ``w, x, y, z``), ``velocity`` (3), ``angular_velocity`` (3)),
+        then the last joint state of every arm (``name``, ``joint_angles``, ``joint_velocities``,
         ``end_effector`` ``[x, y, phi]``; :meth:`robot_final_state`)."""
+        if self.poses.shape[-1] == 7:  # a 3-D run: position, quaternion, velocity, omega
+            return [
+                {
+                    "name": name,
+                    "position": self.poses[-1, i, :3].tolist(),
+                    "orientation": self.poses[-1, i, 3:].tolist(),
+                    "velocity": self.twists[-1, i, :3].tolist(),
+                    "angular_velocity": self.twists[-1, i, 3:].tolist(),
+                }
+                for i, name in enumerate(self.names)
+            ]
         bodies = [
             {
                 "name": name,
@@ -392,7 +405,9 @@ class StepLog:
         }
 
 
-def step_count(scene: Scene, duration: float | None = None, max_steps: int = MAX_STEPS) -> int:
+def step_count(
+    scene: Scene | SpatialScene, duration: float | None = None, max_steps: int = MAX_STEPS
+) -> int:
     """``round(duration / timestep)``, refused up front (with the count) above ``max_steps``.
 
     >>> from contactmech.dynamics.bodies import Body, Shape
@@ -459,7 +474,7 @@ ENGINES = ("auto", "compiled", "reference")
 
 
 def simulate(
-    scene: Scene,
+    scene: Scene | SpatialScene,
     duration: float | None = None,
     on_step: Callable[[int], None] | None = None,
     max_steps: int = MAX_STEPS,
@@ -481,6 +496,14 @@ def simulate(
     """
     if engine not in ENGINES:
         raise InputError("engine", engine, f"must be one of {', '.join(ENGINES)}", "simulate")
+    from contactmech.dynamics.spatial_simulate import SpatialScene, simulate_spatial
+
+    if isinstance(scene, SpatialScene):  # the spatial step
+        if engine == "compiled":
+            raise InputError(
+                "engine", engine, "3-D scenes run on the reference step only", "simulate"
+            )
+        return simulate_spatial(scene, duration, on_step, max_steps)
     if scene.robots:  # arms run on the reference step (robot_step)
         if engine == "compiled":
             raise InputError(
