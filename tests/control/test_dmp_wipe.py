@@ -8,10 +8,10 @@ from importlib import resources
 
 import numpy as np
 import pytest
-
-from contactmech.control import HybridControl, Reference, RobotState, controller_from_dict
 from contactmech.control.hybrid import STICK_SPEED
 from contactmech.control.task_frame import jacobian_dot_qd, rotation
+
+from contactmech.control import HybridControl, Reference, RobotState, controller_from_dict
 from contactmech.dynamics.arm import Link, PlanarArm
 from contactmech.dynamics.simulate import simulate
 from contactmech.errors import InputError
