@@ -113,14 +113,15 @@ def test_report_has_one_section_per_capability(demo):
     keys = [
         *("contacts", "grasp", "pushing", "lcp", "dynamics", "scale", "robots", "batch"),
         *("quality", "synthesis", "planning", "pivot", "trajopt_point_mass", "trajopt_push"),
-        *("push_planning", "push_mpc", "dmp", "control", "estimation", "learning"),
+        *("push_planning", "push_mpc", "dmp", "control", "estimation", "perception"),
+        "learning",
     ]
     assert list(summary["report"]) == keys
     for key in keys:
         assert f'<section id="{key}">' in page
-    # each names the notes; quality, planning, pivot, dmp, control, estimation, learning and
-    # the two trajopt sections do not name §2.
-    assert page.count('<p class="notes">Notes: §2.') == len(keys) - 9
+    # each names the notes; quality, planning, pivot, dmp, control, estimation, perception,
+    # learning and the two trajopt sections do not name §2.
+    assert page.count('<p class="notes">Notes: §2.') == len(keys) - 10
     assert '<p class="notes">Notes: course outline, part 1' in page  # quality: outline only
     assert '<p class="notes">Notes: Planning Through Contact' in page
     assert '<p class="notes">Notes: course outline, part 4' in page  # DMPs: outline only

@@ -42,6 +42,7 @@ from contactmech.report.grasping import grasp_section
 from contactmech.report.lcps import lcp_section
 from contactmech.report.learning import learning_section
 from contactmech.report.page import Figure, ReportContext, Section, Table, render_page
+from contactmech.report.perception import perception_section
 from contactmech.report.pivot import pivot_section
 from contactmech.report.planning import planning_section
 from contactmech.report.push_mpc import push_mpc_section
@@ -87,6 +88,7 @@ SECTIONS: tuple[SectionBuilder, ...] = (
     dmp_section,
     control_section,
     estimation_section,
+    perception_section,
     learning_section,
 )
 
