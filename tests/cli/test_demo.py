@@ -111,7 +111,8 @@ def test_report_has_one_section_per_capability(demo):
     _, _, _, folder, summary = demo
     page = (folder / "index.html").read_text(encoding="utf-8")
     keys = [
-        *("contacts", "grasp", "pushing", "lcp", "dynamics", "scale", "robots", "batch"),
+        *("contacts", "grasp", "pushing", "lcp", "dynamics", "scale", "spatial", "robots"),
+        "batch",
         *("quality", "synthesis", "planning", "pivot", "trajopt_point_mass", "trajopt_push"),
         *("push_planning", "push_mpc", "dmp", "control", "estimation", "learning"),
     ]

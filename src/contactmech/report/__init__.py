@@ -50,6 +50,7 @@ from contactmech.report.pushing import push_section
 from contactmech.report.quality import quality_section
 from contactmech.report.robots import robot_section
 from contactmech.report.scale import scale_section
+from contactmech.report.spatial import spatial_section
 from contactmech.report.synthesis import synthesis_section
 from contactmech.report.trajopt import trajopt_point_mass_section, trajopt_push_section
 
@@ -74,6 +75,7 @@ SECTIONS: tuple[SectionBuilder, ...] = (
     lcp_section,
     dynamics_section,
     scale_section,
+    spatial_section,
     robot_section,
     batch_section,
     quality_section,

@@ -1,0 +1,95 @@
+"""Report section: contact dynamics in 3-D (the planar step's design with spatial bodies;
+:mod:`contactmech.dynamics.spatial_step`), on the shipped ``scene3d_*.yaml`` examples: a
+stack at rest, a ball that starts rolling at ``t* = 2 v0 / (7 mu g)`` with ``v = 5 v0 / 7``,
+and two fingers that lift a box they squeeze (held iff ``2 mu F >= m (g + a)``)."""
+
+from __future__ import annotations
+
+import math
+from importlib import resources
+
+import numpy as np
+
+from contactmech.dynamics.simulate import Trajectory, simulate
+from contactmech.dynamics.spatial_simulate import SpatialScene
+from contactmech.files.scene_file import load_scene
+from contactmech.report.page import Figure, ReportContext, Section, Table
+
+__all__ = ["spatial_section"]
+
+#: Simulated seconds of the stack (kept short: the demo's time budget).
+STACK_SECONDS = 0.2
+
+
+def _run(name: str, duration: float | None = None) -> tuple[SpatialScene, Trajectory]:
+    with resources.as_file(resources.files("contactmech") / "examples" / name) as path:
+        scene = load_scene(path)
+    assert isinstance(scene, SpatialScene), name  # the shipped 3-D examples
+    return scene, simulate(scene, duration)
+
+
+def spatial_section(ctx: ReportContext) -> Section:
+    """The three 3-D examples against their closed forms, with figures and a GIF."""
+    from contactmech.viz.spatial import animate_spatial, plot_spatial_panels
+
+    stack, ts = _run("scene3d_stack.yaml", STACK_SECONDS)
+    drift = float(np.abs(ts.poses[:, :, :2] - ts.poses[0, :, :2]).max())
+    sink = float((ts.poses[0, :, 2] - ts.poses[:, :, 2]).max())
+    plot_spatial_panels(stack, ts, ctx.out / "spatial_stack.png", title="3-D stack at rest")
+    ball, tb = _run("scene3d_rolling_sphere.yaml")
+    body = ball.bodies[0]
+    r, v0, mu = body.shape.radius, float(body.velocity[0]), body.mu
+    slip = tb.twists[:, 0, :3] + np.cross(tb.twists[:, 0, 3:], [0.0, 0.0, -r])
+    rolling = np.flatnonzero(np.linalg.norm(slip, axis=1) < 1e-9)
+    g = float(np.linalg.norm(ball.gravity))
+    t_star = 2 * v0 / (7 * mu * g)
+    t_roll = float(tb.times[rolling[0]]) if len(rolling) else math.nan
+    plot_spatial_panels(ball, tb, ctx.out / "spatial_rolling.png", title="a ball starts rolling")
+    lift, tl = _run("scene3d_two_finger_lift.yaml")
+    slid = float(
+        np.abs(
+            (tl.poses[:, 0, 2] - tl.poses[:, 1, 2]) - (tl.poses[0, 0, 2] - tl.poses[0, 1, 2])
+        ).max()
+    )
+    risen = float(tl.poses[-1, 0, 2] - tl.poses[0, 0, 2])
+    frames = animate_spatial(lift, tl, ctx.out / "spatial_lift.gif", max_frames=40)
+    failures = ts.lcp_failures + tb.lcp_failures + tl.lcp_failures
+    print(
+        f"3-D: stack drift {drift:.1e} m, sink {sink:.1e} m; ball rolls at t = {t_roll:.3f} s "
+        f"(2 v0 / (7 mu g) = {t_star:.3f} s); lifted box slid {slid:.1e} m"
+    )
+    rows = (
+        ("stack of 3 cubes, drift / sink (m)", "0 / 0", f"{drift:.1e} / {sink:.1e}"),
+        ("ball: time to roll (s)", f"{t_star:.4f}", f"{t_roll:.4f}"),
+        ("ball: rolling speed / v0", f"{5 / 7:.6f}", f"{float(tb.twists[-1, 0, 0]) / v0:.6f}"),
+        ("lift: box slip on the fingers (m)", "0 (2 mu F > m (g + a))", f"{slid:.1e}"),
+    )
+    return Section(
+        key="spatial",
+        title="Contact dynamics in 3-D",
+        notes="§2.4.2 Extended-Body Contact Mechanics (the Stewart–Trinkle LCP with a friction "
+        "pyramid in space)",
+        paragraphs=(
+            "The planar step's stages with spatial bodies: Euler's equations by the implicit "
+            "midpoint rule (a free body keeps its energy and |L|), face manifolds of up to four "
+            "points, the friction pyramid of the scene's edges (exact along an edge, "
+            "μ cos(π/d) halfway between two), the same island LCP, energy guard and position "
+            "correction as in the plane.",
+            f"The lifted box rose {risen:.3f} m with the fingers in {tl.times[-1]:.1f} s. "
+            f"LCP failures over the three runs: {failures}.",
+        ),
+        figures=(
+            Figure("spatial_stack.png", "a stack of three cubes at rest"),
+            Figure("spatial_rolling.png", "a ball launched sliding starts rolling"),
+            Figure("spatial_lift.gif", f"two fingers squeeze and lift a box ({frames} frames)"),
+        ),
+        tables=(Table(("check", "closed form", "simulated"), rows, "h = 1 ms"),),
+        numbers={
+            "stack_drift": drift,
+            "stack_sink": sink,
+            "time_to_roll": t_roll,
+            "time_to_roll_closed_form": t_star,
+            "lift_slip": slid,
+            "lcp_failures": failures,
+        },
+    )
