@@ -21,7 +21,12 @@ end-effector path, joint angles and contact force against time
 Runs longer than :data:`PROGRESS_AFTER` seconds show a progress bar (stderr, terminals only).
 More than ``--max-steps`` steps (default 10^6) are refused before the run, naming the count.
 Warnings (one line each on stderr): bodies overlapping at ``t = 0`` (names and depth), and at
-the end of the run the number of LCP failures, if any; ``--strict`` then exits with status 1.
+the end of the run the number of LCP failures, if any, and each failed run check
+(:mod:`contactmech.dynamics.run_checks`: a state that diverged, an arm driven deeper than half
+a link radius into a contact, a kinematic body off its path); ``--json`` has the run's
+``status`` (``solved``, ``lcp_failed``, ``diverged``, ``penetrated``, ``off_path``),
+``success`` and ``message``; ``--strict`` exits with status 1 when the run is not a success.
+The output paths are checked before the run.
 """
 
 from __future__ import annotations
@@ -37,6 +42,7 @@ import numpy as np
 
 from contactmech.cli._common import (
     Progress,
+    check_outputs,
     dump_json,
     ensure_parent,
     use_agg_backend,
@@ -95,7 +101,8 @@ def register(subparsers: Any) -> None:
     parser.add_argument(
         "--strict",
         action="store_true",
-        help="exit with status 1 if the LCP of any step failed",
+        help="exit with status 1 if the run failed: an LCP failure, a divergence, a deep "
+        "penetration or a kinematic body off its path",
     )
     parser.add_argument(
         "--explain",
@@ -110,6 +117,9 @@ def register(subparsers: Any) -> None:
 def summary(scene: Scene, traj: Trajectory) -> dict[str, Any]:
     """The JSON summary of a run."""
     return {
+        "status": traj.status.value,
+        "success": traj.success,
+        "message": traj.message,
         "time": float(traj.times[-1]),
         "timestep": scene.timestep,
         "steps": traj.steps,
@@ -273,6 +283,8 @@ def _run_scene(scene: Scene, duration: float | None, max_steps: int = MAX_STEPS)
             f"the LCP failed {traj.lcp_failures} times on {traj.failed_steps} of "
             f"{traj.steps} steps (each failed island was stopped for its step); first: {first}"
         )
+    for _, message in traj.verdicts:
+        _warn(message)
     return traj
 
 
@@ -288,6 +300,7 @@ def run(args: argparse.Namespace) -> int:
     if args.max_steps < 1:
         raise InputError("--max-steps", args.max_steps, "must be >= 1")
     scene = load_scene(args.scene)
+    check_outputs(args.csv, args.plot, args.animate)
     traj = _run_scene(scene, args.duration, args.max_steps)
     if args.csv:
         write_csv(traj, args.csv)
@@ -322,4 +335,4 @@ def run(args: argparse.Namespace) -> int:
         if rows is not None:
             print(f"\nStep at t = {traj.times[i]:.6g} s:")
             print(format_explanation(rows))
-    return 1 if args.strict and traj.lcp_failures else 0
+    return 1 if args.strict and not traj.success else 0

@@ -24,6 +24,7 @@ from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
+from scipy.linalg import eigh
 
 from contactmech.control.base import RobotState, register_controller
 from contactmech.dynamics.arm import PlanarArm
@@ -75,6 +76,17 @@ class JointPD:
         self.feedforward = (
             np.zeros(n) if feedforward is None else vector(feedforward, "feedforward", n).copy()
         )
+
+    def gain_rates(self) -> tuple[float, float]:
+        """``(k, d)``: the largest eigenvalues of ``M(q)^-1 K_p`` and ``M(q)^-1 K_d`` (1/s², 1/s)
+        over the start ``q0`` and the target (:mod:`contactmech.control.stability`)."""
+        assert self.arm.q0 is not None
+        k = d = 0.0
+        for q in (self.arm.q0, self.target):
+            m = self.arm.mass_matrix(q)
+            k = max(k, float(eigh(np.diag(self.kp), m, eigvals_only=True).max()))
+            d = max(d, float(eigh(np.diag(self.kd), m, eigvals_only=True).max()))
+        return k, d
 
     def __call__(self, state: RobotState) -> np.ndarray:
         tau = self.kp * (self.target - state.q) - self.kd * state.qd

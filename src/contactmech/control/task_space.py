@@ -83,6 +83,17 @@ class TaskSpace:
         self.threshold = finite_float(threshold, "threshold", low=0.0, high=1.0)
         self.period = int(period)
 
+    def gain_rates(self) -> tuple[float, float]:
+        """``(k, d)``: the largest eigenvalues of ``K_p`` and ``K_d`` (1/s², 1/s; the closed
+        loop is ``e_dd + K_d e_d + K_p e = 0``), ``d`` at least the null-space damping's rate
+        ``d_null λ_max(M(q0)^-1)`` (:mod:`contactmech.control.stability`)."""
+        k = float(np.linalg.eigvalsh(self.kp).max())
+        d = float(np.linalg.eigvalsh(self.kd).max())
+        if self.arm.n_joints > 2 and self.null_damping > 0.0 and self.arm.q0 is not None:
+            m_min = float(np.linalg.eigvalsh(self.arm.mass_matrix(self.arm.q0)).min())
+            d = max(d, self.null_damping / m_min)
+        return k, d
+
     def command(self, state: RobotState) -> np.ndarray:
         """The commanded end-effector acceleration ``a*`` ``(2,)``."""
         x_d, v_d, a_d = self.reference.at(state.time)

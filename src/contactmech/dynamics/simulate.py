@@ -30,6 +30,7 @@ early.)
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import warnings
 from collections.abc import Callable, Mapping, Sequence
@@ -48,7 +49,7 @@ from contactmech.dynamics.settings import (
     LCPSolver,
     StepSettings,
 )
-from contactmech.dynamics.stewart_trinkle import IslandKey, SteppingResult, step
+from contactmech.dynamics.stewart_trinkle import IslandKey, SteppingResult, StepStatus, step
 from contactmech.errors import InputError
 from contactmech.lcp import LCPMethod
 from contactmech.tolerances import DEFAULT_TOLERANCES
@@ -248,6 +249,19 @@ class Trajectory(SteppingResult):
     failed_steps: int = 0
     initial_overlaps: tuple[tuple[str, str, float], ...] = ()
     robots: Mapping[str, RobotTrajectory] = field(default_factory=dict)
+    verdicts: tuple[tuple[StepStatus, str], ...] = ()
+
+    @property
+    def status(self) -> StepStatus:
+        """The first failed run check (``verdicts``, :mod:`.run_checks`: ``DIVERGED``,
+        ``PENETRATED``, ``OFF_PATH``), else ``LCP_FAILED`` after an LCP failure, else
+        ``SOLVED``."""
+        return self.verdicts[0][0] if self.verdicts else super().status
+
+    @property
+    def message(self) -> str:
+        """The failed run checks, then ``messages``, joined by ``; ``."""
+        return "; ".join([m for _, m in self.verdicts] + list(self.messages))
 
     @property
     def iterations(self) -> int:
@@ -427,7 +441,9 @@ def simulate(
     ``on_step(i)`` is called after each step (e.g. a progress bar). More than ``max_steps``
     steps (default :data:`MAX_STEPS`) are refused before the run starts
     (:func:`step_count`). Bodies overlapping at ``t = 0`` give one :class:`OverlapWarning`
-    (also the first entry of ``messages``).
+    (also the first entry of ``messages``). The finished run is checked for divergence, deep
+    penetration and kinematic bodies off their paths (:mod:`.run_checks`): a failed check is
+    the trajectory's ``status`` and opens its ``message``.
     """
     if engine not in ENGINES:
         raise InputError("engine", engine, f"must be one of {', '.join(ENGINES)}", "simulate")
@@ -442,13 +458,13 @@ def simulate(
             )
         from contactmech.dynamics.robot_simulate import simulate_robots
 
-        return simulate_robots(scene, duration, on_step, max_steps)
+        return _judged(scene, simulate_robots(scene, duration, on_step, max_steps))
     if engine != "reference":
         from contactmech.dynamics.compiled_simulate import simulate_compiled, supports_compiled
 
         kinematic = [b.name for b in scene.bodies if b.kinematic]
         if supports_compiled(scene) and not kinematic:
-            return simulate_compiled(scene, duration, on_step, max_steps)
+            return _judged(scene, simulate_compiled(scene, duration, on_step, max_steps))
         if engine == "compiled":
             reason = (
                 f"the compiled step has no kinematic bodies ({', '.join(kinematic)}); "
@@ -491,7 +507,7 @@ def simulate(
         scene.bodies, scene.static, poses[-1], np.zeros(n_bodies), scene.contact_distance
     )
     deepest = max(0.0, -float(final.phi.min())) if len(final) else 0.0
-    return Trajectory(
+    traj = Trajectory(
         names=scene.names,
         times=np.arange(n_steps + 1) * scene.timestep,
         poses=poses,
@@ -505,3 +521,12 @@ def simulate(
         initial_overlaps=tuple(overlaps),
         **log.trajectory_fields(),
     )
+    return _judged(scene, traj)
+
+
+def _judged(scene: Scene, traj: Trajectory) -> Trajectory:
+    """``traj`` with the verdicts of its run checks (:func:`.run_checks.run_verdicts`)."""
+    from contactmech.dynamics.run_checks import run_verdicts
+
+    verdicts = run_verdicts(scene, traj)
+    return dataclasses.replace(traj, verdicts=verdicts) if verdicts else traj

@@ -148,6 +148,12 @@ class StepStatus(Status):
     """Every island's LCP was solved and re-checked."""
     LCP_FAILED = "lcp_failed"
     """Some LCP failed; its island took the safe fallback (``messages`` say which)."""
+    DIVERGED = "diverged"
+    """A run's state ran away (:mod:`.run_checks`)."""
+    PENETRATED = "penetrated"
+    """A run's arm went deeper than half a link radius into a contact (:mod:`.run_checks`)."""
+    OFF_PATH = "off_path"
+    """A run's kinematic body could not follow its path (:mod:`.run_checks`)."""
 
 
 class StepMethod(TextEnum):

@@ -37,7 +37,9 @@ end; :mod:`contactmech.dynamics.kinematic`): it pushes the other bodies, nothing
 gravity does not act on it, and it does not touch static geometry or other kinematic
 bodies. Its pose comes from the path, so ``position``, ``angle``, ``velocity``,
 ``angular_velocity``, ``force``, ``force_point`` and ``torque`` are errors beside a
-``path``; ``mass`` is optional (unused). Without a path it holds ``position`` and ``angle``.
+``path``; ``mass`` is optional (unused). Without a path it holds ``position`` and ``angle``,
+and ``velocity``, ``angular_velocity``, ``force``, ``force_point`` and ``torque`` are errors
+(they would have no effect).
     robots:                         # planar arms with controllers: files.robot_file
       - {name: arm, base: [0, 0], links: [{length: 0.5, mass: 1.0}], controller: {...}}
 
@@ -56,6 +58,7 @@ from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import Any
 
+from contactmech.control.stability import check_gains
 from contactmech.dynamics.bodies import Body, Shape, StaticGeometry
 from contactmech.dynamics.kinematic import validate_path
 from contactmech.dynamics.simulate import Scene
@@ -159,11 +162,14 @@ def _scene(
 ) -> Scene:
     gravity = tuple(get_vector(data, "gravity", where, dims=(2,), default=[0.0, -9.81]))
     robots = robots_from_list(data.get("robots", []), gravity, where)
+    timestep = get_float(data, "timestep", where, default=0.001, strictly_positive=True)
+    for robot in robots:
+        check_gains(robot.controller, timestep, f"{where}: robot '{robot.name}', controller")
     return Scene(
         bodies=tuple(bodies),
         robots=robots,
         static=tuple(_static(item, i, where) for i, item in enumerate(static_raw)),
-        timestep=get_float(data, "timestep", where, default=0.001, strictly_positive=True),
+        timestep=timestep,
         duration=get_float(data, "duration", where, default=1.0, minimum=0.0),
         gravity=gravity,
         restitution_threshold=get_float(
@@ -207,6 +213,15 @@ def _body(item: Any, index: int, where: str) -> Body:
                 raise InputError(key, item[key], "is set by the path of a kinematic body", at)
     else:
         required = ("name", "shape", "position") if kinematic else _REQUIRED
+        for key in _PRESCRIBED[2:] if kinematic else ():
+            if key in item:
+                raise InputError(
+                    key,
+                    item[key],
+                    "has no effect on a kinematic body without a path (it holds its position "
+                    "and angle): give it a path",
+                    at,
+                )
     check_keys(item, _BODY, at, required=required)
     shape = _shape(get_mapping(item, "shape", at), f"{at}, shape")
 
