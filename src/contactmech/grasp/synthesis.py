@@ -60,6 +60,7 @@ __all__ = [
     "antipodal_mask",
     "cone_directions",
     "min_singular_batch",
+    "plan_grasp",
     "plan_grasps",
     "sample_antipodal_grasps",
     "sample_point_grasps",
@@ -406,3 +407,8 @@ def plan_grasps(
         closed=int(closed.size),
         tolerance=DEFAULT_TOLERANCES.closure,
     )
+
+
+#: :func:`plan_grasps` under the ``plan_<problem>`` name every planner of the plan-problem
+#: registry has (:data:`~contactmech.files.plan_problems.PLAN_PROBLEMS`).
+plan_grasp = plan_grasps
