@@ -61,8 +61,52 @@ MIN_MAGNITUDE = 1.0 / MAX_MAGNITUDE
 """Smallest accepted non-zero absolute value of a number in a file (1e-150)."""
 
 
+class _DuplicateKey(Exception):
+    """A key written twice in one mapping: the key and the two (1-based) lines, if known."""
+
+    def __init__(self, key: Any, first: int | None = None, second: int | None = None) -> None:
+        super().__init__(key)
+        self.key, self.first, self.second = key, first, second
+
+    def describe(self, path: Path) -> str:
+        lines = f" at lines {self.first} and {self.second}" if self.first else ""
+        return (
+            f"{path}: duplicate key '{self.key}'{lines} (a key may appear once in a mapping; "
+            "the reader would silently keep the last)"
+        )
+
+
 class _NumberLoader(yaml.SafeLoader):
-    """YAML 1.1 reads ``1e-3`` and ``1.0e308`` as strings; read them as numbers (YAML 1.2)."""
+    """YAML 1.1 reads ``1e-3`` and ``1.0e308`` as strings; read them as numbers (YAML 1.2).
+
+    A key written twice in one mapping is refused (:class:`_DuplicateKey`, both lines), not
+    resolved to the last; keys brought in by a merge (``<<: *anchor``) may be overridden.
+    """
+
+    def construct_mapping(self, node: yaml.Node, deep: bool = False) -> dict[Any, Any]:
+        if isinstance(node, yaml.MappingNode):
+            seen: dict[Any, int] = {}
+            for key_node, _ in node.value:
+                if key_node.tag == "tag:yaml.org,2002:merge" or not isinstance(
+                    key_node, yaml.ScalarNode
+                ):
+                    continue
+                key = self.construct_object(key_node, deep=True)
+                line = key_node.start_mark.line + 1
+                if key in seen:
+                    raise _DuplicateKey(key, seen[key], line)
+                seen[key] = line
+        return super().construct_mapping(node, deep)  # type: ignore[no-any-return]
+
+
+def _unique_pairs(pairs: list[tuple[str, Any]]) -> dict[str, Any]:
+    """``json.loads``'s ``object_pairs_hook``: a key twice in one object is refused."""
+    out: dict[str, Any] = {}
+    for key, value in pairs:
+        if key in out:
+            raise _DuplicateKey(key)
+        out[key] = value
+    return out
 
 
 _NumberLoader.add_implicit_resolver(
@@ -76,7 +120,8 @@ def read_document(path: str | Path) -> dict[str, Any]:
     """Read a ``.yaml``/``.yml``/``.json`` file into a mapping (chosen by extension).
 
     Raises :class:`~contactmech.errors.FileFormatError` naming the file when it cannot be
-    read, is not UTF-8 text, does not parse, or is not a mapping at the top level.
+    read, is not UTF-8 text, does not parse, writes a key twice in one mapping (naming the
+    key and, in YAML, both lines), or is not a mapping at the top level.
     """
     p = Path(path)
     suffix = p.suffix.lower()
@@ -84,7 +129,12 @@ def read_document(path: str | Path) -> dict[str, Any]:
         raise FileFormatError(f"{p}: unknown file type '{suffix}' (use .yaml, .yml or .json)")
     text = read_text(p)
     try:
-        data = json.loads(text) if suffix == ".json" else yaml.load(text, Loader=_NumberLoader)
+        if suffix == ".json":
+            data = json.loads(text, object_pairs_hook=_unique_pairs)
+        else:
+            data = yaml.load(text, Loader=_NumberLoader)
+    except _DuplicateKey as exc:
+        raise FileFormatError(exc.describe(p)) from None
     except json.JSONDecodeError as exc:
         raise FileFormatError(f"{p}: malformed JSON at line {exc.lineno}: {exc.msg}") from None
     except yaml.YAMLError as exc:
