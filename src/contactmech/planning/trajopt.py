@@ -11,9 +11,12 @@ contact makes and breaks and when it sticks or slides. The transcriptions are in
 :func:`contact_implicit_trajopt` solves a problem (:class:`PointMassProblem` or
 :class:`PushBoxProblem`); :func:`trajopt_point_mass` and :func:`trajopt_push_box` build and
 solve one from keyword arguments. After solving, the answer is re-checked in numpy: the
-dynamics residual (largest violation of the discrete equations of motion, N s and m) and the
-complementarity (largest ``max(-a, -b, a b)`` over every pair) must both be below
-:data:`TOLERANCE` for the status ``SOLVED``.
+dynamics residual (largest violation of the discrete equations of motion) and the
+complementarity (largest ``max(-â, -b̂, â b̂)`` over every pair), both relative to the
+problem's own length, velocity, force and momentum scales
+(:class:`~contactmech.planning.trajopt_models.Scales`, so the certificate means the same at
+every mass and length the inputs accept), must both be below :data:`TOLERANCE` for the status
+``SOLVED``.
 
 Closed form of problem (a), least ``∫ u² dt`` for a mass ``m`` on ground with friction
 ``mu`` moved rest to rest by ``Δx > 0``. While it slides forward, ``m a = u - mu m g``, so
@@ -67,7 +70,8 @@ __all__ = [
     "trajopt_push_box",
 ]
 
-#: The re-check threshold: dynamics residual and complementarity of a ``SOLVED`` answer.
+#: The re-check threshold (dimensionless, relative to the problem's scales): dynamics residual
+#: and complementarity of a ``SOLVED`` answer.
 TOLERANCE = 1e-6
 
 #: A contact is "active" on an interval when its normal force exceeds this fraction of the

@@ -24,6 +24,16 @@ Each pair ``0 <= a ⊥ b >= 0`` is relaxed to ``a b <= eps``
 build the CasADi constraints and, on the numpy answer, the re-check
 (``dynamics_residual``, ``complementarity``).
 
+**The re-check is relative to the problem's own magnitudes** (:class:`Scales`), so that it
+certifies the same thing at every scale the inputs accept: a length ``L`` (the move, the box),
+a time ``T`` (the duration), a velocity ``V = L / T`` and a force ``F = max(m g, m L / T², f)``
+(``f`` the force limit of problem (a)). Each momentum row is divided by ``max(h F, m V)`` and
+each position row by ``L``; each pair ``(a, b)`` is checked as ``max(-â, -b̂, â b̂)`` with
+``â = a / s_a``, ``b̂ = b / s_b`` and ``(s_a, s_b)`` its pair's scales (``(L, F)`` for a gap
+and its normal force, ``(V, F)`` for a sliding speed and a friction force). An absolute check
+would pass a 1e-140 kg mass whose state jumps 1e5 m in one knot (its momenta are all tiny),
+or a box of 1e-8 kg floating 3 cm above the table (``y c_n`` is tiny when ``c_n`` is).
+
 :class:`PointMassProblem` (a): the point mass of notes §2.4.1 pushed by a horizontal force
 ``u`` from rest at ``start`` to rest at ``goal``, minimising ``h sum u_k^2`` (``∫ u² dt``).
 :class:`PushBoxProblem` (b): a point finger, a circle of radius ``r`` at the box's mid-height
@@ -52,6 +62,7 @@ __all__ = [
     "MAX_KNOTS",
     "PointMassProblem",
     "PushBoxProblem",
+    "Scales",
     "TrajoptSolution",
     "complementarity_violation",
     "ground_dynamics",
@@ -99,17 +110,56 @@ def ground_pairs(
     ]
 
 
-def complementarity_violation(pairs: list[tuple[np.ndarray, np.ndarray]]) -> float:
-    """``max`` over pairs of ``max(-a, -b, a b, 0)``: 0 exactly when every pair holds.
+@dataclass(frozen=True)
+class Scales:
+    """The magnitudes the re-check divides by (module docstring): ``length`` L (m),
+    ``velocity`` V (m/s), ``force`` F (N), ``momentum`` ``max(h F, m V)`` (N s)."""
+
+    length: float
+    velocity: float
+    force: float
+    momentum: float
+
+    @classmethod
+    def of(
+        cls,
+        mass: float,
+        gravity: float,
+        h: float,
+        duration: float,
+        length: float,
+        force: float = 0.0,
+    ) -> Scales:
+        """The scales of a body of ``mass`` moved over ``length`` in ``duration``."""
+        length = length if length > 0 else gravity * duration * duration
+        velocity = length / duration
+        f = max(mass * gravity, mass * length / duration**2, force)
+        return cls(length, velocity, f, max(h * f, mass * velocity))
+
+    def ground(self) -> list[tuple[float, float]]:
+        """The scales of :func:`ground_pairs`' four pairs."""
+        L, V, F = self.length, self.velocity, self.force
+        return [(L, F), (V, F), (V, F), (F, V)]
+
+
+def complementarity_violation(
+    pairs: list[tuple[np.ndarray, np.ndarray]],
+    scales: list[tuple[float, float]] | None = None,
+) -> float:
+    """``max`` over pairs of ``max(-â, -b̂, â b̂, 0)`` with ``â = a / s_a``, ``b̂ = b / s_b``
+    (``scales`` ``[(s_a, s_b), ...]``, default 1): 0 exactly when every pair holds.
 
     >>> complementarity_violation([(np.array([0.0, 1.0]), np.array([2.0, 0.0]))])
     0.0
     >>> complementarity_violation([(np.array([1e-3]), np.array([2.0]))])
     0.002
+    >>> complementarity_violation([(np.array([1e-3]), np.array([2.0]))], [(1e-3, 2.0)])
+    1.0
     """
     worst = 0.0
-    for a, b in pairs:
-        a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    for i, (a, b) in enumerate(pairs):
+        sa, sb = (1.0, 1.0) if scales is None else scales[i]
+        a, b = np.asarray(a, dtype=float) / sa, np.asarray(b, dtype=float) / sb
         worst = max(worst, float(np.max(np.maximum(np.maximum(-a, -b), a * b), initial=0.0)))
     return worst
 
@@ -232,6 +282,7 @@ class PointMassProblem:
         friction = b1 - b2
         res = ground_dynamics(m, h, g, x, y, v, vy, u, cn, friction)
         pairs = ground_pairs(self.mu, y[1:], v[1:], cn, b1, b2, gamma)
+        sc = self.scales()
         poses = np.stack([x, y, np.zeros_like(x)], axis=1)[:, None, :]
         return TrajoptSolution(
             states=np.stack([x, y, v, vy], axis=1),
@@ -240,9 +291,15 @@ class PointMassProblem:
             poses=poses,
             wrenches=np.stack([u, np.zeros_like(u), np.zeros_like(u)], axis=1)[:, None, :],
             normal_forces=cn[:, None],
-            dynamics_residual=_residual(res),
-            complementarity=complementarity_violation(pairs),
+            dynamics_residual=_residual(res, [sc.momentum] * 2 + [sc.length] * 2),
+            complementarity=complementarity_violation(pairs, sc.ground()),
         )
+
+    def scales(self) -> Scales:
+        """The re-check's magnitudes: ``L = max(|goal - start|, |start|, |goal|)``, ``T``, the
+        force limit (module docstring)."""
+        length = max(abs(self.goal - self.start), abs(self.start), abs(self.goal))
+        return Scales.of(self.mass, self.gravity, self.h, self.duration, length, self.force_limit)
 
     @property
     def sliding_time(self) -> float:
@@ -279,9 +336,9 @@ def _fr(b: dict[str, Any]) -> Any:
     return b["b1"] - b["b2"]
 
 
-def _residual(res: list[np.ndarray]) -> float:
-    """Largest dynamics residual, each row in its own units (N s momentum, m positions)."""
-    return max(float(np.max(np.abs(r), initial=0.0)) for r in res)
+def _residual(res: list[np.ndarray], scales: list[float]) -> float:
+    """Largest dynamics residual, each row divided by its scale (momentum, length)."""
+    return max(float(np.max(np.abs(r), initial=0.0)) / s for r, s in zip(res, scales, strict=True))
 
 
 @dataclass(frozen=True)
@@ -340,6 +397,12 @@ class PushBoxProblem:
     def h(self) -> float:
         """The interval length ``T / N`` (s)."""
         return self.duration / self.knots
+
+    def scales(self) -> Scales:
+        """The re-check's magnitudes: ``L = max(a, |goal|, start_gap)``, ``T`` (module
+        docstring)."""
+        length = max(self.box_size, abs(self.goal), self.start_gap)
+        return Scales.of(self.box_mass, self.gravity, self.h, self.duration, length)
 
     @property
     def finger_start(self) -> float:
@@ -416,6 +479,7 @@ class PushBoxProblem:
         res.append(xf[1:] - xf[:-1] - h * u)
         pairs = [(self.gap(x[1:], xf[1:]), lam)]
         pairs += ground_pairs(self.mu, y[1:], v[1:], cn, b1, b2, gamma)
+        sc = self.scales()
         zeros = np.zeros_like(x)
         half = self.box_size / 2
         poses = np.stack(
@@ -430,8 +494,8 @@ class PushBoxProblem:
             poses=poses,
             wrenches=np.stack([lam, zu, zu], axis=1)[:, None, :],
             normal_forces=np.stack([lam, cn], axis=1),
-            dynamics_residual=_residual(res),
-            complementarity=complementarity_violation(pairs),
+            dynamics_residual=_residual(res, [sc.momentum] * 2 + [sc.length] * 3),
+            complementarity=complementarity_violation(pairs, [(sc.length, sc.force), *sc.ground()]),
         )
 
 
