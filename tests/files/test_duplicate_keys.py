@@ -38,7 +38,7 @@ def _with_duplicate(tmp_path, name):
     first = next(i for i, line in enumerate(lines) if line and line[0].isalpha())
     key = lines[first].split(":")[0]
     path = tmp_path / name
-    path.write_text("\n".join(lines + [lines[first]]) + "\n")
+    path.write_text("\n".join([*lines, lines[first]]) + "\n")
     return path, key, first + 1, len(lines) + 1
 
 
