@@ -24,16 +24,18 @@ stderr (its error).
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import math
 import os
 import sys
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Any, TextIO
 
 import numpy as np
 
-from contactmech.errors import ContactMechError
+from contactmech.errors import ContactMechError, InputError
 from contactmech.progress import Progress  # re-exported: it lives in contactmech.progress
 
 __all__ = [
@@ -45,6 +47,7 @@ __all__ = [
     "ensure_folder",
     "ensure_parent",
     "exit_status",
+    "flag_names",
     "flush_warnings",
     "jsonable",
     "use_agg_backend",
@@ -167,3 +170,17 @@ def add_strict(parser: argparse.ArgumentParser, failure: str) -> None:
 def exit_status(args: argparse.Namespace, success: bool) -> int:
     """1 when ``--strict`` was given and the answer failed (``success`` False), else 0."""
     return 1 if getattr(args, "strict", False) and not success else 0
+
+
+@contextlib.contextmanager
+def flag_names(*fields: str) -> Iterator[None]:
+    """Name a flag as the user wrote it: an :class:`InputError` about the function argument
+    ``field`` (one of ``fields``, raised without a ``where``) is raised again as ``--field``
+    (underscores as dashes), so ``--samples 10**8`` is refused as ``field '--samples'``."""
+    try:
+        yield
+    except InputError as exc:
+        if exc.where or exc.field not in fields:
+            raise
+        flag = "--" + exc.field.replace("_", "-")
+        raise InputError(flag, exc.value, exc.reason) from None

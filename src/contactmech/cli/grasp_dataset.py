@@ -18,7 +18,7 @@ import time
 import warnings
 from typing import Any
 
-from contactmech.cli._common import dump_json, ensure_parent, use_agg_backend, warn_user
+from contactmech.cli._common import dump_json, ensure_parent, flag_names, use_agg_backend, warn_user
 from contactmech.errors import InputError
 from contactmech.grasp.synthesis import GRIPPERS
 
@@ -39,7 +39,10 @@ def register(subparsers: Any) -> None:
     parser.add_argument("objects", metavar="OBJECTS", nargs="+", help="object or mesh files")
     parser.add_argument("--out", metavar="TABLE", required=True, help="Parquet file to write")
     parser.add_argument(
-        "--grasps-per-object", type=int, default=100, help="grasps per object (default 100)"
+        "--grasps-per-object",
+        type=int,
+        default=100,
+        help="grasps per object (default 100, at most 1,000,000)",
     )
     parser.add_argument(
         "--workers",
@@ -80,7 +83,10 @@ def run(args: argparse.Namespace) -> int:
     out = ensure_parent(args.out)
     plot = None if args.plot is None else ensure_parent(args.plot)
     start = time.perf_counter()
-    with warnings.catch_warnings(record=True) as caught:
+    with (
+        warnings.catch_warnings(record=True) as caught,
+        flag_names("grasps_per_object", "chunk_size", "contacts"),
+    ):
         warnings.simplefilter("always", UserWarning)
         table = grasp_dataset(
             args.objects,

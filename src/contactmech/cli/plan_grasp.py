@@ -19,7 +19,14 @@ import warnings
 from pathlib import Path
 from typing import Any
 
-from contactmech.cli._common import dump_json, ensure_parent, use_agg_backend, warn_user
+from contactmech.cli._common import (
+    check_outputs,
+    dump_json,
+    ensure_parent,
+    flag_names,
+    use_agg_backend,
+    warn_user,
+)
 from contactmech.errors import InputError
 from contactmech.files.object_file import GraspPlanProblem, load_object
 from contactmech.grasp.robust import (
@@ -30,7 +37,13 @@ from contactmech.grasp.robust import (
     RobustQuality,
     rank_robust,
 )
-from contactmech.grasp.synthesis import GRIPPERS, METRICS, GraspPlan, plan_grasps
+from contactmech.grasp.synthesis import (
+    GRIPPERS,
+    METRICS,
+    GraspPlan,
+    check_grasp_sizes,
+    plan_grasps,
+)
 
 __all__ = [
     "ANIMATES",
@@ -66,7 +79,10 @@ def register(subparsers: Any) -> None:
     parser.add_argument("object", metavar="OBJECT", help="grasp-object file (.yaml or .json)")
     parser.add_argument("--gripper", choices=GRIPPERS, default="parallel-jaw")
     parser.add_argument(
-        "--contacts", type=int, default=None, help="contacts per grasp (points gripper; default 3)"
+        "--contacts",
+        type=int,
+        default=None,
+        help="contacts per grasp (points gripper; default 3, at most 16)",
     )
     parser.add_argument("--mu", type=float, default=0.5, help="finger friction (default 0.5)")
     parser.add_argument(
@@ -74,7 +90,9 @@ def register(subparsers: Any) -> None:
     )
     parser.add_argument("--metric", choices=METRICS, default="ferrari_canny")
     parser.add_argument("--top", type=int, default=5, help="grasps to keep (default 5)")
-    parser.add_argument("--samples", type=int, default=1000, help="grasps sampled (default 1000)")
+    parser.add_argument(
+        "--samples", type=int, default=1000, help="grasps sampled (default 1000, at most 100,000)"
+    )
     parser.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
     parser.add_argument("--json", action="store_true", help="print the plan as JSON")
     parser.add_argument("--plot", metavar="FILE", help="draw the best grasps into FILE (PNG)")
@@ -159,6 +177,9 @@ def run(args: argparse.Namespace) -> int:
     else:
         contacts = 3 if args.contacts is None else args.contacts
     settings = robust_settings(args, args.seed)
+    check_outputs(args.plot)
+    with flag_names("samples", "contacts"):
+        check_grasp_sizes(args.samples, contacts, obj.dim)
     plan = plan_grasps(
         obj,
         gripper=args.gripper,

@@ -70,6 +70,7 @@ from contactmech.grasp.synthesis import (
     PAD_RADIUS,
     PAD_TORSION,
     antipodal_mask,
+    check_grasp_sizes,
     sample_antipodal_grasps,
     sample_point_grasps,
 )
@@ -82,6 +83,7 @@ __all__ = [
     "CONNECT_TIMEOUT",
     "DEFAULT_CHUNK_SIZE",
     "EXTRA",
+    "MAX_GRASPS_PER_OBJECT",
     "DatasetSpec",
     "MissingExtraError",
     "chunk_rows",
@@ -314,14 +316,20 @@ def _spec(
             raise InputError("max_width", max_width, "is for the parallel-jaw gripper only")
         k = 3 if contacts is None else positive_int(contacts, "contacts")
         width = None
+    chunk = positive_int(chunk_size, "chunk_size")
+    check_grasp_sizes(chunk, k, 3, field="chunk_size")  # one chunk's memory, before any work
     return DatasetSpec(
         gripper=gripper,
         contacts=k,
         mu=nonnegative_float(mu, "mu"),
         max_width=width,
         seed=positive_int(seed, "seed", low=0),
-        chunk_size=positive_int(chunk_size, "chunk_size"),
+        chunk_size=chunk,
     )
+
+
+#: Most grasps per object :func:`grasp_dataset` samples (a typo must not run for days).
+MAX_GRASPS_PER_OBJECT = 1_000_000
 
 
 def grasp_dataset(
@@ -351,6 +359,12 @@ def grasp_dataset(
     if isinstance(objects, (str, Path)) or not isinstance(objects, Sequence) or not objects:
         raise InputError("objects", objects, "must be a non-empty list of objects or paths")
     count = positive_int(grasps_per_object, "grasps_per_object")
+    if count > MAX_GRASPS_PER_OBJECT:
+        raise InputError(
+            "grasps_per_object",
+            count,
+            f"must be <= {MAX_GRASPS_PER_OBJECT:,} (checked before any work)",
+        )
     spec = _spec(gripper, contacts, mu, max_width, seed, chunk_size)
     if scheduler is not None and (not isinstance(scheduler, str) or not scheduler.strip()):
         raise InputError("scheduler", scheduler, "must be 'synchronous' or a scheduler address")

@@ -39,6 +39,7 @@ from typing import Any
 import numpy as np
 
 from contactmech.errors import InputError
+from contactmech.friction import DEFAULT_EDGES
 from contactmech.grasp.batch import force_closure_batch
 from contactmech.grasp.mesh import MeshSolid
 from contactmech.grasp.objects import GraspObject
@@ -50,6 +51,9 @@ from contactmech.validation import nonnegative_float, positive_float, positive_i
 
 __all__ = [
     "GRIPPERS",
+    "MAX_CONTACTS",
+    "MAX_MEMORY",
+    "MAX_SAMPLES",
     "METRICS",
     "PAD_RADIUS",
     "PAD_TORSION",
@@ -58,7 +62,9 @@ __all__ = [
     "GraspPlanStatus",
     "PlannedGrasp",
     "antipodal_mask",
+    "check_grasp_sizes",
     "cone_directions",
+    "grasp_memory",
     "min_singular_batch",
     "plan_grasp",
     "plan_grasps",
@@ -343,6 +349,48 @@ class GraspPlan(SolverResult):
         }
 
 
+#: Most grasps :func:`plan_grasps` samples: checked before any work (a typo must not run for
+#: hours; 1e5 grasps are scored in about a minute).
+MAX_SAMPLES = 100_000
+#: Most contacts of a ``points`` grasp (beyond it the wrench hulls grow without purpose).
+MAX_CONTACTS = 16
+#: Most memory (bytes) the scoring of the sampled grasps may need, estimated first
+#: (:func:`grasp_memory`).
+MAX_MEMORY = 2 * 1024**3
+
+
+def grasp_memory(samples: int, contacts: int, dim: int) -> int:
+    """Estimated bytes to score ``samples`` grasps of ``contacts`` contacts in ``dim`` = 2 or 3:
+    ``samples × contacts × (DEFAULT_EDGES + 2) × w × 8 × 4`` with ``w`` = 3 or 6 the wrench
+    dimension (each contact's cone generators as wrenches, float64, about four live copies
+    in the batch paths).
+
+    >>> grasp_memory(1000, 2, 2)
+    1920000
+    """
+    w = 3 if dim == 2 else 6
+    return int(samples) * int(contacts) * (DEFAULT_EDGES + 2) * w * 8 * 4
+
+
+def check_grasp_sizes(samples: int, contacts: int, dim: int, field: str = "samples") -> None:
+    """Refuse sizes over :data:`MAX_SAMPLES`, :data:`MAX_CONTACTS` or :data:`MAX_MEMORY`
+    before any work: :class:`InputError` naming ``field`` (or ``contacts``) and the cap."""
+    samples = positive_int(samples, field)
+    contacts = positive_int(contacts, "contacts")
+    if samples > MAX_SAMPLES:
+        raise InputError(field, samples, f"must be <= {MAX_SAMPLES:,} (checked before sampling)")
+    if contacts > MAX_CONTACTS:
+        raise InputError("contacts", contacts, f"must be <= {MAX_CONTACTS} per grasp")
+    need = grasp_memory(samples, contacts, dim)
+    if need > MAX_MEMORY:
+        raise InputError(
+            field,
+            samples,
+            f"with {contacts} contacts would need about {need / 1024**3:.3g} GiB to score "
+            f"(limit {MAX_MEMORY / 1024**3:g} GiB); sample fewer",
+        )
+
+
 def plan_grasps(
     obj: GraspObject | Solid | MeshSolid,
     gripper: str = "parallel-jaw",
@@ -358,7 +406,8 @@ def plan_grasps(
 
     ``gripper``: ``"parallel-jaw"`` (two contacts, ``max_width`` the opening; default: no
     limit) or ``"points"`` (``contacts`` point contacts). Ties in the metric keep the sampling
-    order, so the result is a function of ``seed``.
+    order, so the result is a function of ``seed``. ``samples``, ``contacts`` and the memory
+    they need are capped before any work (:func:`check_grasp_sizes`).
     """
     if gripper not in GRIPPERS:
         raise InputError("gripper", gripper, f"must be one of {', '.join(GRIPPERS)}")
@@ -367,6 +416,7 @@ def plan_grasps(
     mu = nonnegative_float(mu, "mu")
     top = positive_int(top, "top")
     rng = np.random.default_rng(positive_int(seed, "seed", low=0))
+    check_grasp_sizes(samples, contacts, obj.dim)
     if gripper == "parallel-jaw":
         if contacts != 2:
             raise InputError("contacts", contacts, "a parallel-jaw gripper has 2 contacts")
@@ -375,8 +425,10 @@ def plan_grasps(
         if max_width is not None:
             raise InputError("max_width", max_width, "is for the parallel-jaw gripper only")
         points, normals = sample_point_grasps(obj, samples, contacts, rng)
-        diff = points[:, :, None, :] - points[:, None, :, :]
-        width = np.linalg.norm(diff, axis=3).max(axis=(1, 2))
+        width = np.zeros(points.shape[0])
+        for k in range(points.shape[1]):  # the widest pair, one contact at a time (no K² copy)
+            gap = np.linalg.norm(points - points[:, k : k + 1, :], axis=2).max(axis=1)
+            width = np.maximum(width, gap)
     torsion = None
     if obj.dim == 3 and gripper == "parallel-jaw" and mu > 0:
         torsion = PAD_TORSION * mu * PAD_RADIUS
