@@ -18,6 +18,10 @@ end-effector path, joint angles and contact force against time
 (:func:`contactmech.viz.robots.plot_robot_panels`); ``--animate`` draws the links.
 ``--explain`` names links ``<arm>.link<i>``.
 
+``--sweep SWEEP.yaml --out RESULTS.parquet [--workers N | --scheduler ADDRESS]`` runs the
+scene once per run of the sweep file (:mod:`contactmech.dynamics.sweep`) on Dask and writes
+one Parquet row per run (:mod:`contactmech.dynamics.sweep_run`); progress on stderr.
+
 Runs longer than :data:`PROGRESS_AFTER` seconds show a progress bar (stderr, terminals only).
 More than ``--max-steps`` steps (default 10^6) are refused before the run, naming the count.
 Warnings (one line each on stderr): bodies overlapping at ``t = 0`` (names and depth), and at
@@ -25,8 +29,11 @@ the end of the run the number of LCP failures, if any, and each failed run check
 (:mod:`contactmech.dynamics.run_checks`: a state that diverged, an arm driven deeper than half
 a link radius into a contact, a kinematic body off its path); ``--json`` has the run's
 ``status`` (``solved``, ``lcp_failed``, ``diverged``, ``penetrated``, ``off_path``),
-``success`` and ``message``; ``--strict`` exits with status 1 when the run is not a success.
-The output paths are checked before the run.
+``success`` and ``message``; ``--strict`` exits with status 1 when the run is not a success,
+as it does when a step's recorded residual (``lcp.max_residual`` of ``--json``, with
+``lcp.tolerance``, ``lcp.steps_over_tolerance`` and the steps each method answered,
+``lcp.methods``) exceeds the scene's ``lcp_tolerance``. The output paths are checked before
+the run.
 """
 
 from __future__ import annotations
@@ -101,8 +108,25 @@ def register(subparsers: Any) -> None:
     parser.add_argument(
         "--strict",
         action="store_true",
-        help="exit with status 1 if the run failed: an LCP failure, a divergence, a deep "
-        "penetration or a kinematic body off its path",
+        help="exit with status 1 if the run failed (an LCP failure, a divergence, a deep "
+        "penetration, a kinematic body off its path) or an LCP missed the tolerance",
+    )
+    parser.add_argument(
+        "--sweep",
+        metavar="SWEEP.yaml",
+        help="run the scene once per run of this sweep file on Dask (needs --out)",
+    )
+    parser.add_argument(
+        "--out", metavar="RESULTS.parquet", help="with --sweep: the Parquet table of the runs"
+    )
+    parser.add_argument(
+        "--workers", type=int, default=None, metavar="N", help="with --sweep: local workers"
+    )
+    parser.add_argument(
+        "--scheduler",
+        metavar="ADDRESS",
+        default=None,
+        help="with --sweep: a running Dask scheduler (tcp://host:8786) or 'synchronous'",
     )
     parser.add_argument(
         "--explain",
@@ -131,6 +155,7 @@ def summary(scene: Scene, traj: Trajectory) -> dict[str, Any]:
         ],
         "max_penetration": traj.max_penetration,
         "max_lcp_size": traj.max_lcp_size,
+        "lcp": traj.lcp_summary(),
         "max_contacts": int(traj.contact_counts.max(initial=0)),
         "energy": {"initial": float(traj.energy[0]), "final": float(traj.energy[-1])},
         "bodies": traj.final_state()[: len(traj.names)],
@@ -292,6 +317,40 @@ def _warn(message: str) -> None:
     warn_user("simulate", message)
 
 
+def run_sweep(args: argparse.Namespace, scene: Scene) -> int:
+    """``--sweep``: :func:`~contactmech.dynamics.sweep_run.simulate_many` into ``--out``;
+    prints the runs, errors and LCP failures (``--json``: as a mapping). ``--strict``:
+    exit 1 when a run failed or one of its steps missed the tolerance."""
+    for option in ("csv", "plot", "animate", "explain", "duration"):
+        if getattr(args, option) is not None:
+            raise InputError(f"--{option}", getattr(args, option), "cannot go with --sweep")
+    if args.out is None or Path(args.out).suffix.lower() != ".parquet":
+        raise InputError("--out", args.out, "--sweep needs --out RESULTS.parquet")
+    if args.workers is not None and args.scheduler is not None:
+        raise InputError("--workers", args.workers, "cannot go with --scheduler")
+    from contactmech.dynamics.sweep_run import simulate_many
+    from contactmech.files.sweep_file import load_sweep
+
+    spec = load_sweep(args.sweep)
+    table = simulate_many(scene, spec, args.workers, args.scheduler, out=ensure_parent(args.out))
+    status = table.column("status").to_pylist()
+    report = {
+        "runs": table.num_rows,
+        "ok": status.count("ok"),
+        "lcp_failed": status.count("lcp_failed"),
+        "errors": status.count("error"),
+        "out": str(args.out),
+    }
+    if args.json:
+        dump_json(report)
+    else:
+        print(
+            f"{report['runs']} runs: {report['ok']} ok, {report['lcp_failed']} with LCP "
+            f"failures, {report['errors']} errors -> {args.out}"
+        )
+    return 1 if args.strict and report["ok"] < report["runs"] else 0
+
+
 def run(args: argparse.Namespace) -> int:
     for option, suffix in (("plot", ".png"), ("animate", ".gif")):
         target = getattr(args, option)
@@ -300,6 +359,11 @@ def run(args: argparse.Namespace) -> int:
     if args.max_steps < 1:
         raise InputError("--max-steps", args.max_steps, "must be >= 1")
     scene = load_scene(args.scene)
+    if args.sweep is not None:
+        return run_sweep(args, scene)
+    for option in ("out", "workers", "scheduler"):
+        if getattr(args, option) is not None:
+            raise InputError(f"--{option}", getattr(args, option), "needs --sweep")
     check_outputs(args.csv, args.plot, args.animate)
     traj = _run_scene(scene, args.duration, args.max_steps)
     if args.csv:
@@ -335,4 +399,4 @@ def run(args: argparse.Namespace) -> int:
         if rows is not None:
             print(f"\nStep at t = {traj.times[i]:.6g} s:")
             print(format_explanation(rows))
-    return 1 if args.strict and not traj.success else 0
+    return 1 if args.strict and (not traj.success or traj.steps_over_tolerance) else 0
