@@ -25,7 +25,13 @@ from typing import Any
 
 import numpy as np
 
-from contactmech.cli._common import dump_json, ensure_parent, use_agg_backend
+from contactmech.cli._common import (
+    check_outputs,
+    dump_json,
+    ensure_parent,
+    use_agg_backend,
+    warn_user,
+)
 from contactmech.control import DMP
 from contactmech.files.dmp_file import DmpProblem, load_dmp
 
@@ -74,12 +80,19 @@ class DmpRun:
         }
 
 
+#: The reproduction's step as a fraction of the demonstration's duration, at most.
+REPRODUCTION_STEP = 1e-3
+
+
 def run_dmp(problem: DmpProblem) -> DmpRun:
     """Imitate ``problem``'s demonstration; reproduce it and roll out the new motion."""
     t, path = problem.times, problem.path
     dmp = DMP(problem.n_dims, n_basis=problem.n_basis).imitate(t, path)
     duration = float(t[-1] - t[0])
-    reproduction = dmp.rollout(path[0], path[-1], tau=duration, dt=problem.dt)
+    # the reproduction runs over the demonstration's own duration: the file's dt (chosen for
+    # its tau) may be too coarse for it, so it takes at most REPRODUCTION_STEP of it
+    step = min(problem.dt, REPRODUCTION_STEP * duration)
+    reproduction = dmp.rollout(path[0], path[-1], tau=duration, dt=step)
     rt, ry, _ = reproduction
     error = max(
         float(np.max(np.abs(np.interp(t - t[0], rt, ry[:, d]) - path[:, d])))
@@ -129,7 +142,17 @@ def _text(result: DmpRun) -> list[str]:
 
 def run(args: argparse.Namespace) -> int:
     """Run ``contactmech dmp``."""
-    result = run_dmp(load_dmp(args.file))
+    problem = load_dmp(args.file)
+    check_outputs(args.plot)
+    samples = len(problem.times)
+    if problem.n_basis > samples // 2:
+        warn_user(
+            "dmp",
+            f"{problem.source}: n_basis {problem.n_basis} is more than half the "
+            f"{samples} samples of the demonstration: the fit is underdetermined between "
+            "samples (check the imitation error)",
+        )
+    result = run_dmp(problem)
     out = result.to_dict()
     if args.plot:
         use_agg_backend()

@@ -60,9 +60,11 @@ def register(subparsers: Any) -> None:
 def format_plan(problem: PushPlanProblem, plan: PushPlan) -> str:
     """The plan as a few lines of text."""
     g = plan.goal
+    wrapped = math.remainder(float(g[2]), math.tau)  # angles are planned modulo a turn
+    turn = f" (the file's {g[2]:.4g} rad, wrapped)" if abs(wrapped - g[2]) > 1e-12 else ""
     lines = [
         f"{problem.source}: push plan to ({g[0]:.4g} m, {g[1]:.4g} m, "
-        f"{math.degrees(g[2]):.4g} deg), faces {', '.join(problem.faces)}, "
+        f"{math.degrees(wrapped):.4g} deg{turn}), faces {', '.join(problem.faces)}, "
         f"{len(problem.obstacles)} obstacle(s)",
         f"  status   {plan.status.value} ({plan.message}), {plan.method}, "
         f"{plan.iterations} expansions, {plan.solve_time:.3g} s",

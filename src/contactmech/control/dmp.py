@@ -37,7 +37,8 @@ with ``g = y0`` in such a dimension stays at ``y0``: the affine map with factor 
 
 **Integration.** The phase is evaluated in closed form; ``(y, z)`` are integrated by the
 classical fourth-order Runge–Kutta scheme with step ``dt`` (global error ``O((ω dt)⁴)``:
-about 1e-9 of the amplitude for the defaults and ``dt = τ / 1000``).
+about 1e-9 of the amplitude for the defaults and ``dt = τ / 1000``), compiled
+(:mod:`contactmech.control.dmp_kernel`: a million steps in about a second).
 
 **State.** As in pydmps, a :class:`DMP` is a mutable object whose weights start at zero and
 change only through :meth:`DMP.imitate` (which returns the object, for chaining);
@@ -59,6 +60,7 @@ from typing import Any
 
 import numpy as np
 
+from contactmech.control.dmp_kernel import dmp_rollout_compiled
 from contactmech.errors import InputError
 from contactmech.validation import finite_array, positive_float, positive_int
 
@@ -257,39 +259,24 @@ class DMP:
             )
         n = max(1, round(ratio) if abs(ratio - round(ratio)) < 1e-9 * ratio else math.ceil(ratio))
         h = dt / tau  # step in phase time s = t / τ: d/ds (y, z) = (z, α_z(β_z(g − y) − z) + f)
-        s_half = np.arange(2 * n + 1) * (0.5 * h)
         with np.errstate(over="ignore", invalid="ignore"):
-            f = self.forcing(np.exp(-self._alpha_x * s_half), start, g)  # (2n + 1, n_dims)
-        with np.errstate(over="ignore", invalid="ignore"):
-            ys, zs = self._rk4(start, g, f, h, n)
+            ys, zs = dmp_rollout_compiled(
+                start,
+                g,
+                self._scale(start, g),
+                self._weights,
+                self._centres,
+                self._widths,
+                self._alpha_x,
+                self._alpha_z,
+                self._beta_z,
+                h,
+                n,
+            )
         if not (np.all(np.isfinite(ys)) and np.all(np.isfinite(zs / tau))):
             raise InputError("goal", g, "the rollout overflows (values too large)", where)
         times = np.arange(n + 1) * dt
         return times, ys, zs / tau
-
-    def _rk4(
-        self, start: np.ndarray, g: np.ndarray, f: np.ndarray, h: float, n: int
-    ) -> tuple[np.ndarray, np.ndarray]:
-        """``n`` RK4 steps of ``h`` in phase time ``s = t / τ``; ``f``: forcing at the
-        half steps ``(2n + 1, n_dims)``. Returns ``y`` and ``z`` ``(n + 1, n_dims)``."""
-        az, bz = self._alpha_z, self._beta_z
-        ys = np.empty((n + 1, self._n_dims))
-        zs = np.empty((n + 1, self._n_dims))
-        y, z = start.copy(), np.zeros(self._n_dims)
-        ys[0], zs[0] = y, z
-        for k in range(n):
-            f0, f1, f2 = f[2 * k], f[2 * k + 1], f[2 * k + 2]
-            k1y, k1z = z, az * (bz * (g - y) - z) + f0
-            y2, z2 = y + 0.5 * h * k1y, z + 0.5 * h * k1z
-            k2y, k2z = z2, az * (bz * (g - y2) - z2) + f1
-            y3, z3 = y + 0.5 * h * k2y, z + 0.5 * h * k2z
-            k3y, k3z = z3, az * (bz * (g - y3) - z3) + f1
-            y4, z4 = y + h * k3y, z + h * k3z
-            k4y, k4z = z4, az * (bz * (g - y4) - z4) + f2
-            y = y + h / 6.0 * (k1y + 2.0 * k2y + 2.0 * k3y + k4y)
-            z = z + h / 6.0 * (k1z + 2.0 * k2z + 2.0 * k3z + k4z)
-            ys[k + 1], zs[k + 1] = y, z
-        return ys, zs
 
     def __repr__(self) -> str:
         fitted = bool(np.any(self._weights))

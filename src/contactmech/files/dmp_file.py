@@ -14,7 +14,11 @@ The CSV holds one sample per line, ``t, y1, ..., yn`` separated by commas; blank
 lines starting with ``#`` are skipped, and a first line that is not numbers is a header.
 It needs at least 3 samples with strictly increasing times. Unknown keys, NaN, a
 non-positive ``tau`` or ``dt``, ``start``/``goal`` of the wrong length and a bad CSV are
-:class:`~contactmech.errors.InputError` s naming the field (and the CSV line).
+:class:`~contactmech.errors.InputError` s naming the field (and the CSV line). ``tau / dt`` is
+at most :data:`MAX_STEPS` (10⁶ steps, seconds compiled) and ``dt`` at most ``2 tau / α_z``
+(the rollout's stable RK4 step, with the file's ``tau``; the reproduction of the
+demonstration takes its own step). The command warns when ``n_basis`` exceeds half the
+demonstration's samples (the fit is then underdetermined between samples).
 """
 
 from __future__ import annotations
@@ -41,6 +45,9 @@ from contactmech.validation import finite_array
 __all__ = ["DmpProblem", "load_dmp", "parse_dmp", "read_demonstration"]
 
 DEFAULT_DT = 0.001
+#: The DMP's spring gain (the default of :class:`~contactmech.control.dmp.DMP`).
+ALPHA_Z = 25.0
+
 #: Most rollout steps (``tau / dt``) a DMP file may ask for, so that a typo does not hang.
 MAX_STEPS = 1_000_000
 #: Most basis functions per dimension a DMP file may ask for.
@@ -126,8 +133,18 @@ def parse_dmp(data: Any, source: str = "DMP file", base: Path | None = None) -> 
     duration = float(times[-1] - times[0])
     tau = get_float(data, "tau", where, default=duration, strictly_positive=True)
     dt = get_float(data, "dt", where, default=DEFAULT_DT, strictly_positive=True)
-    if not tau / dt <= MAX_STEPS or not duration / dt <= MAX_STEPS:
-        raise InputError("dt", dt, f"gives more than {MAX_STEPS:,} steps", where)
+    if not tau / dt <= MAX_STEPS:
+        raise InputError(
+            "dt", dt, f"gives more than {MAX_STEPS:,} steps for tau = {tau:g} s", where
+        )
+    if dt * ALPHA_Z > 2.0 * tau:  # the rollout's RK4 bound (DMP.rollout), with this tau
+        raise InputError(
+            "dt",
+            dt,
+            f"must be <= 2 tau / alpha_z = {2.0 * tau / ALPHA_Z:g} s for a stable rollout "
+            f"(tau = {tau:g} s)",
+            where,
+        )
     n_basis = get_int(data, "n_basis", where, default=30, minimum=2, maximum=MAX_BASIS)
     if math.isclose(duration, 0.0):
         raise InputError("demonstration", name, "must last longer than 0 s", where)
