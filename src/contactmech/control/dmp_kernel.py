@@ -17,8 +17,8 @@ float64 and is skipped, which is exact and leaves only the few basis functions n
 >>> c = np.exp(-25 / 3 * np.linspace(0, 1, 5)); w = 1 / np.append(np.diff(c), np.diff(c)[-1]) ** 2
 >>> ys, zs = dmp_rollout_compiled(np.zeros(1), np.ones(1), np.ones(1), np.zeros((1, 5)), c, w,
 ...                               25 / 3, 25.0, 6.25, 1e-3, 1000)
->>> round(float(ys[-1, 0]), 6)  # no forcing: the critically damped spring from 0 towards 1
-0.999997
+>>> round(float(ys[-1, 0]), 6)  # no forcing, critically damped: 1 - (1 + 12.5) e^-12.5 at s = 1
+0.99995
 """
 
 from __future__ import annotations
