@@ -38,6 +38,8 @@ from __future__ import annotations
 
 from typing import Any
 
+import numpy as np
+
 from contactmech.errors import InputError
 
 __all__ = ["check_gains", "stability_margin"]
@@ -66,8 +68,8 @@ def check_gains(controller: Any, timestep: float, where: str = "") -> None:
         return
     t = period * timestep
     field = "kd" if 2.0 * d * t >= 4.0 else "kp"
-    value = getattr(controller, field, None)
-    shown = value.tolist() if hasattr(value, "tolist") else value
+    value: Any = getattr(controller, field, None)
+    shown = value.tolist() if isinstance(value, np.ndarray) else value
     raise InputError(
         field,
         shown,
