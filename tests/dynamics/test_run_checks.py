@@ -2,7 +2,7 @@
 the run checks (divergence, deep penetration, a kinematic body off its path).
 
 Sources: the held-torque discretisation of ``q_dd = -k q`` under semi-implicit Euler and Jury's
-stability test (derived in :mod:`contactmech.control.stability`); at ``p = 1``, ``k_d = 0`` the
+stability test (derived in :mod:`contactmech.control.arm.stability`); at ``p = 1``, ``k_d = 0`` the
 map is ``z² - (2 - k h²) z + 1``, whose roots leave the unit circle exactly when
 ``k h² > 4`` (the symplectic Euler bound ``ω h < 2``, e.g. Hairer, Lubich & Wanner,
 *Geometric Numerical Integration*, §I.1); the criteria of :mod:`contactmech.dynamics.run_checks`.
@@ -17,7 +17,7 @@ import numpy as np
 import pytest
 
 from contactmech.control.joint_pd import JointPD
-from contactmech.control.stability import check_gains, stability_margin
+from contactmech.control.arm.stability import check_gains, stability_margin
 from contactmech.dynamics.arm import Link, PlanarArm
 from contactmech.dynamics.robot_step import Robot
 from contactmech.dynamics.simulate import Scene, simulate

@@ -62,7 +62,7 @@ from typing import Any
 
 import numpy as np
 
-from contactmech.control.stability import check_gains
+from contactmech.control.arm.stability import check_gains
 from contactmech.dynamics.bodies import Body, Shape, StaticGeometry
 from contactmech.dynamics.kinematic import path_pose, validate_path
 from contactmech.dynamics.settings import LCP_MAX_ITERATIONS

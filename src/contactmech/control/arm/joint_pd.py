@@ -26,7 +26,7 @@ from typing import Any
 import numpy as np
 from scipy.linalg import eigh
 
-from contactmech.control.base import RobotState, register_controller
+from contactmech.control.arm.base import RobotState, register_controller
 from contactmech.dynamics.arm import PlanarArm
 from contactmech.errors import InputError
 from contactmech.schema import check_keys, get_int
@@ -79,7 +79,7 @@ class JointPD:
 
     def gain_rates(self) -> tuple[float, float]:
         """``(k, d)``: the largest eigenvalues of ``M(q)^-1 K_p`` and ``M(q)^-1 K_d`` (1/s², 1/s)
-        over the start ``q0`` and the target (:mod:`contactmech.control.stability`)."""
+        over the start ``q0`` and the target (:mod:`contactmech.control.arm.stability`)."""
         assert self.arm.q0 is not None
         k = d = 0.0
         for q in (self.arm.q0, self.target):
