@@ -38,7 +38,7 @@ with ``g = y0`` in such a dimension stays at ``y0``: the affine map with factor 
 **Integration.** The phase is evaluated in closed form; ``(y, z)`` are integrated by the
 classical fourth-order Runge–Kutta scheme with step ``dt`` (global error ``O((ω dt)⁴)``:
 about 1e-9 of the amplitude for the defaults and ``dt = τ / 1000``), compiled
-(:mod:`contactmech.control.dmp_kernel`: a million steps in about a second).
+(:mod:`contactmech.control.dmp_kernels`: a million steps in about a second).
 
 **State.** As in pydmps, a :class:`DMP` is a mutable object whose weights start at zero and
 change only through :meth:`DMP.imitate` (which returns the object, for chaining);
@@ -60,7 +60,7 @@ from typing import Any
 
 import numpy as np
 
-from contactmech.control.dmp_kernel import dmp_rollout_compiled
+from contactmech.control.dmp_kernels import dmp_rollout_compiled
 from contactmech.errors import InputError
 from contactmech.validation import finite_array, positive_float, positive_int
 

@@ -11,7 +11,7 @@ normalised in log space (the largest ``ψ`` is 1), evaluated at each half step i
 being tabulated first: a rollout of ``10⁶`` steps with ``1000`` basis functions would tabulate
 ``2·10⁹`` values (16 GB). A ``ψ`` whose logarithm lies more than 745 below the largest is 0 in
 float64 and is skipped, which is exact and leaves only the few basis functions near ``x``.
-``tests/control/test_dmp_kernel.py`` checks it against the tabulated numpy forcing.
+``tests/control/test_dmp_kernels.py`` checks it against the tabulated numpy forcing.
 
 >>> import numpy as np
 >>> c = np.exp(-25 / 3 * np.linspace(0, 1, 5)); w = 1 / np.append(np.diff(c), np.diff(c)[-1]) ** 2
