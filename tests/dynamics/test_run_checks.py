@@ -16,7 +16,7 @@ import math
 import numpy as np
 import pytest
 
-from contactmech.control.joint_pd import JointPD
+from contactmech.control.arm.joint_pd import JointPD
 from contactmech.control.arm.stability import check_gains, stability_margin
 from contactmech.dynamics.arm import Link, PlanarArm
 from contactmech.dynamics.robot_step import Robot
