@@ -55,11 +55,11 @@ def test_points_gripper_options(run_cli, tmp_path):
     ("extra", "needle"),
     [
         (("--workers", "2", "--scheduler", "tcp://127.0.0.1:9"), "'--workers'"),
-        (("--grasps-per-object", "0"), "'grasps_per_object'"),
-        (("--mu", "-1", "--scheduler", "synchronous"), "'mu'"),
-        (("--max-width", "nan", "--scheduler", "synchronous"), "'max_width'"),
-        (("--gripper", "points", "--max-width", "0.1"), "'max_width'"),
-        (("--workers", "0"), "'workers'"),
+        (("--grasps-per-object", "0"), "'--grasps-per-object'"),
+        (("--mu", "-1", "--scheduler", "synchronous"), "'--mu'"),
+        (("--max-width", "nan", "--scheduler", "synchronous"), "'--max-width'"),
+        (("--gripper", "points", "--max-width", "0.1"), "'--max-width'"),
+        (("--workers", "0"), "'--workers'"),
     ],
 )
 def test_bad_values_are_one_line_and_exit_2(run_cli, tmp_path, extra, needle):

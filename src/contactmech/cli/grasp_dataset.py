@@ -85,7 +85,9 @@ def run(args: argparse.Namespace) -> int:
     start = time.perf_counter()
     with (
         warnings.catch_warnings(record=True) as caught,
-        flag_names("grasps_per_object", "chunk_size", "contacts"),
+        flag_names(
+            "grasps_per_object", "chunk_size", "contacts", "mu", "max_width", "workers", "seed"
+        ),
     ):
         warnings.simplefilter("always", UserWarning)
         table = grasp_dataset(
