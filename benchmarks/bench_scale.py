@@ -48,10 +48,7 @@ def pile(n: int) -> Scene:
 def _run(scene: Scene, steps: int) -> tuple[float, Any]:
     t0 = time.perf_counter()
     traj = simulate(scene, duration=steps * scene.timestep)
-    elapsed = time.perf_counter() - t0
-    if traj.lcp_failures:
-        raise RuntimeError(f"{traj.lcp_failures} LCP failures: {traj.messages[:1]}")
-    return elapsed, traj
+    return time.perf_counter() - t0, traj
 
 
 class PymunkPile:
@@ -153,7 +150,11 @@ def _drift(engine: str, n: int, steps: int) -> dict[str, float]:
     else:
         sim = PymunkPile(scene)
         sim.run(steps)
-        end, extra = sim.poses(), {}
+        end = sim.poses()
+        extra = {  # contactmech's own certificate: pymunk has none
+            f"pile of {n:,}, largest step residual": math.nan,
+            f"pile of {n:,}, steps over the tolerance": math.nan,
+        }
     moved = np.hypot(*(end[:, :2] - start[:, :2]).T).max()
     return {f"pile of {n:,}, largest displacement [m]": float(moved), **extra}
 

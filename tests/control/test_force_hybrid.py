@@ -6,9 +6,9 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from contactmech.control.task_frame import rotation
 
 from contactmech.control import ForceControl, HybridControl, RobotState
-from contactmech.control.task_frame import rotation
 
 GRAVITY = np.array([0.0, -9.81])
 

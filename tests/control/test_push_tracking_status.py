@@ -11,10 +11,10 @@ from __future__ import annotations
 import math
 
 import pytest
-
 from contactmech.control.push_loop import TrackingStatus, check_reference, track_push
 from contactmech.control.push_mpc import MPCSettings
 from contactmech.control.push_reference import Figure8Reference, LineReference
+
 from contactmech.errors import InputError
 from contactmech.pushing import box_support, limit_surface
 from contactmech.pushing.pusher_slider import pusher_slider

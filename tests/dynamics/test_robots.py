@@ -5,8 +5,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-
 from contactmech.control.joint_pd import JointPD
+
 from contactmech.dynamics.arm import Link, PlanarArm
 from contactmech.dynamics.bodies import Body, Shape, StaticGeometry
 from contactmech.dynamics.robot_step import Robot, step_robots
