@@ -25,7 +25,8 @@ def test_an_old_module_name_is_the_new_module(old: str, new: str) -> None:
 
 
 def test_every_controller_module_is_in_a_family() -> None:
-    """Nothing but the package, the DMPs and the family folders is left at control/'s top."""
+    """Nothing but the package, the DMPs (with their compiled rollout) and the family folders
+    is left at control/'s top."""
     top = {p.stem for p in importlib.resources.files(control).iterdir() if p.name.endswith(".py")}
-    assert top == {"__init__", "dmp"}
+    assert top == {"__init__", "dmp", "dmp_kernels"}
     assert len(PAIRS) == 19
