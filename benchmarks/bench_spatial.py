@@ -1,0 +1,324 @@
+"""3-D contact dynamics side by side with MuJoCo: fidelity on scenes with known answers, and
+steps per second on resting stacks of cubes.
+
+Every scene is built twice from the same numbers: once through contactmech's public 3-D API
+(:class:`~contactmech.dynamics.spatial_simulate.SpatialScene`, run by
+:func:`~contactmech.dynamics.simulate.simulate`) and once as an MJCF string for MuJoCo (free
+joints, box or sphere geoms, an infinite plane), h = 1 ms, gravity 9.81 m/s^2, the same mu on
+every geom (MuJoCo combines two geoms' friction by the maximum: exactly mu) and MuJoCo's
+**elliptic** cone. MuJoCo runs twice:
+
+- ``mujoco (default)``: every other solver option at its default (Newton, tolerance 1e-8,
+  100 iterations, soft contacts ``solref = 0.02 1``, ``impratio = 1``);
+- ``mujoco (tight)``: tolerance 1e-12, 1000 iterations and 100 no-slip iterations (the
+  post-pass MuJoCo offers to remove the slip its soft cone allows), the contact softness
+  unchanged.
+
+Fidelity (the same run, one column per engine):
+
+1. incline creep: a 10 cm cube of 1 kg on a plane tilted 20 deg (tan = 0.364 < mu = 0.5, so
+   static friction must hold it exactly), 2 s: distance moved (m);
+2. stack drift and sink: 5 such cubes stacked on the floor, 2 s: largest horizontal motion and
+   largest drop of a cube (m); both are exactly 0 for rigid bodies;
+3. rolling sphere: r = 0.05 m, 1 kg, mu = 0.3, launched sliding at v0 = 1 m/s without spin.
+   Kinetic friction decelerates it at mu g and spins it up at 5 mu g / (2 r) until
+   v = r omega, at t* = 2 v0 / (7 mu g) with v = 5 v0 / 7 (solid sphere, I = 2 m r^2 / 5;
+   e.g. Routh, *Dynamics of a System of Rigid Bodies*, or any text on billiards). Reported:
+   t* of the engine (first time the contact slip falls below 1 % of v0) over the closed form,
+   and the speed afterwards over 5 v0 / 7.
+
+Speed: steps per second on resting stacks of 5 and 10 cubes (the ratio is contactmech's over
+MuJoCo's default). ``--quick`` runs the fidelity scenes for 0.2 s (the sphere for 0.2 s as
+well: t* is 0.097 s) and times shorter runs, because contactmech's 3-D step is pure Python.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import replace
+
+import numpy as np
+
+from benchmarks.bench_simulate import steps_per_second
+from benchmarks.peers import require
+from benchmarks.workload import FidelityCheck, Measurement, Workload
+from contactmech.dynamics.simulate import simulate
+from contactmech.dynamics.spatial_bodies import SpatialBody, SpatialShape, SpatialStatic
+from contactmech.dynamics.spatial_simulate import SpatialScene
+
+__all__ = [
+    "ContactmechSim3",
+    "MujocoSim3",
+    "Scene3",
+    "fidelity",
+    "incline",
+    "mjcf",
+    "rolling_sphere",
+    "stack",
+    "workloads",
+]
+
+H = 0.001
+G = 9.81
+CUBE = 0.1
+INCLINE_DEG = 20.0
+RADIUS = 0.05
+V0 = 1.0
+#: Two engines agree on a resting stack when every cube is within this distance (m, 10 % of
+#: a cube) of where the other put it: both keep the stack standing.
+AGREE_TOL = 0.01
+#: MuJoCo's options for the two runs (module docstring).
+MUJOCO_OPTIONS = {
+    "default": 'cone="elliptic"',
+    "tight": 'cone="elliptic" tolerance="1e-12" iterations="1000" noslip_iterations="100"',
+}
+
+
+class Scene3:
+    """Bodies as ``(shape, size, mass, pose (7,), twist (6,))`` on one plane (normal, mu)."""
+
+    def __init__(
+        self,
+        bodies: list[tuple[str, float, float, np.ndarray, np.ndarray]],
+        normal: np.ndarray,
+        mu: float,
+    ) -> None:
+        self.bodies, self.normal, self.mu = bodies, np.asarray(normal, dtype=float), mu
+
+    def initial_poses(self) -> np.ndarray:
+        return np.array([b[3] for b in self.bodies])
+
+
+def _quat_y(angle: float) -> np.ndarray:
+    return np.array([math.cos(angle / 2), 0.0, math.sin(angle / 2), 0.0])
+
+
+def incline(deg: float = INCLINE_DEG, mu: float = 0.5) -> Scene3:
+    """A 10 cm cube of 1 kg resting on the plane through the origin tilted ``deg`` about y."""
+    a = math.radians(deg)
+    normal = np.array([-math.sin(a), 0.0, math.cos(a)])
+    pose = np.concatenate([normal * CUBE / 2, _quat_y(-a)])
+    return Scene3([("box", CUBE, 1.0, pose, np.zeros(6))], normal, mu)
+
+
+def stack(n: int, mu: float = 0.5) -> Scene3:
+    """``n`` 10 cm cubes of 1 kg stacked exactly on each other on the floor z = 0."""
+    q = np.array([1.0, 0.0, 0.0, 0.0])
+    bodies = [
+        ("box", CUBE, 1.0, np.concatenate([[0.0, 0.0, CUBE / 2 + CUBE * i], q]), np.zeros(6))
+        for i in range(n)
+    ]
+    return Scene3(bodies, np.array([0.0, 0.0, 1.0]), mu)
+
+
+def rolling_sphere(mu: float = 0.3) -> Scene3:
+    """A 1 kg sphere of radius 0.05 m on the floor, sliding at ``V0`` along x without spin."""
+    pose = np.array([0.0, 0.0, RADIUS, 1.0, 0.0, 0.0, 0.0])
+    twist = np.array([V0, 0.0, 0.0, 0.0, 0.0, 0.0])
+    return Scene3([("sphere", RADIUS, 1.0, pose, twist)], np.array([0.0, 0.0, 1.0]), mu)
+
+
+class ContactmechSim3:
+    """A :class:`Scene3` through contactmech's public API; ``run(steps)`` is one ``simulate``
+    call from the current state. ``twists()`` are world-frame ``(B, 6)``."""
+
+    def __init__(self, scene: Scene3) -> None:
+        self.bodies = []
+        for i, (kind, size, mass, pose, _) in enumerate(scene.bodies):
+            shape = SpatialShape.box([size] * 3) if kind == "box" else SpatialShape.sphere(size)
+            self.bodies.append(SpatialBody(f"b{i}", shape, mass, pose[:3], pose[3:], mu=scene.mu))
+        self.static = (SpatialStatic.plane((0.0, 0.0, 0.0), scene.normal, mu=scene.mu),)
+        self.pose = scene.initial_poses()
+        self.twist = np.array([b[4] for b in scene.bodies])
+        self.history: list[np.ndarray] = []
+
+    def run(self, steps: int, keep: bool = False) -> None:
+        bodies = [
+            replace(b, position=p[:3], orientation=p[3:], velocity=v[:3], angular_velocity=v[3:])
+            for b, p, v in zip(self.bodies, self.pose, self.twist)
+        ]
+        scene = SpatialScene(bodies, self.static, timestep=H, gravity=(0.0, 0.0, -G))
+        traj = simulate(scene, duration=steps * H)
+        if traj.lcp_failures:
+            raise RuntimeError(f"{traj.lcp_failures} LCP failures: {traj.messages[:1]}")
+        if keep:
+            self.history = list(traj.twists[1:])
+        self.pose, self.twist = traj.poses[-1].copy(), traj.twists[-1].copy()
+
+    def poses(self) -> np.ndarray:
+        return self.pose
+
+    def twists(self) -> np.ndarray:
+        return self.twist
+
+
+def mjcf(scene: Scene3, options: str) -> str:
+    """The MJCF model of ``scene`` with ``<option>`` attributes ``options``."""
+    friction = f'friction="{scene.mu:.17g} 0.005 0.0001"'
+    n = scene.normal
+    tilt = math.atan2(n[0], n[2])
+    geoms = []
+    for i, (kind, size, mass, pose, _) in enumerate(scene.bodies):
+        dims = f"{size / 2:.17g} {size / 2:.17g} {size / 2:.17g}" if kind == "box" else f"{size}"
+        p, q = " ".join(f"{x:.17g}" for x in pose[:3]), " ".join(f"{x:.17g}" for x in pose[3:])
+        geoms.append(
+            f'<body name="b{i}" pos="{p}" quat="{q}"><freejoint/>'
+            f'<geom type="{kind}" size="{dims}" mass="{mass:.17g}" {friction}/></body>'
+        )
+    return (
+        f'<mujoco><option timestep="{H}" gravity="0 0 {-G}" {options}/><worldbody>'
+        f'<geom type="plane" size="0 0 1" euler="0 {math.degrees(tilt):.17g} 0" {friction}/>'
+        + "".join(geoms)
+        + "</worldbody></mujoco>"
+    )
+
+
+class MujocoSim3:
+    """A :class:`Scene3` as an ``MjModel``; ``run(steps)`` calls ``mj_step``."""
+
+    def __init__(self, scene: Scene3, options: str = MUJOCO_OPTIONS["default"]) -> None:
+        self._mj = require("mujoco")
+        self.model = self._mj.MjModel.from_xml_string(mjcf(scene, options))
+        self.data = self._mj.MjData(self.model)
+        for i, (_, _, _, _, twist) in enumerate(scene.bodies):
+            self.data.qvel[6 * i : 6 * i + 6] = twist  # zero spin: frames do not matter
+        self.history: list[np.ndarray] = []
+
+    def run(self, steps: int, keep: bool = False) -> None:
+        if not keep:
+            self._mj.mj_step(self.model, self.data, nstep=steps)
+            return
+        self.history = []
+        for _ in range(steps):
+            self._mj.mj_step(self.model, self.data)
+            self.history.append(self.twists())
+
+    def poses(self) -> np.ndarray:
+        return np.asarray(self.data.qpos).reshape(-1, 7).copy()
+
+    def twists(self) -> np.ndarray:
+        """World-frame ``(B, 6)``: MuJoCo's free-joint angular velocity is in the body frame."""
+        qvel = np.asarray(self.data.qvel).reshape(-1, 6)
+        out = qvel.copy()
+        for i, q in enumerate(self.poses()[:, 3:]):
+            out[i, 3:] = _rotation(q) @ qvel[i, 3:]
+        return out
+
+
+def _rotation(q: np.ndarray) -> np.ndarray:
+    w, x, y, z = q / np.linalg.norm(q)
+    return np.array(
+        [
+            [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+            [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+            [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
+        ]
+    )
+
+
+Engine = Callable[[Scene3], "ContactmechSim3 | MujocoSim3"]
+ENGINES: dict[str, Engine] = {
+    "contactmech": ContactmechSim3,
+    "mujoco (default)": lambda s: MujocoSim3(s, MUJOCO_OPTIONS["default"]),
+    "mujoco (tight)": lambda s: MujocoSim3(s, MUJOCO_OPTIONS["tight"]),
+}
+
+
+def _creep(engine: Engine, steps: int) -> Callable[[], dict[str, float]]:
+    def measure() -> dict[str, float]:
+        scene = incline()
+        sim = engine(scene)
+        sim.run(steps)
+        moved = sim.poses()[0, :3] - scene.initial_poses()[0, :3]
+        return {"creep, distance moved [m]": float(np.linalg.norm(moved))}
+
+    return measure
+
+
+def _drift(engine: Engine, n: int, steps: int) -> Callable[[], dict[str, float]]:
+    def measure() -> dict[str, float]:
+        scene = stack(n)
+        sim = engine(scene)
+        sim.run(steps)
+        moved = sim.poses()[:, :3] - scene.initial_poses()[:, :3]
+        return {
+            "stack drift, max xy [m]": float(np.linalg.norm(moved[:, :2], axis=1).max()),
+            "stack sink, max -dz [m]": max(0.0, float(-moved[:, 2].min())),
+        }
+
+    return measure
+
+
+def _roll(engine: Engine, steps: int, mu: float = 0.3) -> Callable[[], dict[str, float]]:
+    def measure() -> dict[str, float]:
+        sim = engine(rolling_sphere(mu))
+        sim.run(steps, keep=True)
+        twists = np.array(sim.history)[:, 0]
+        slip = np.abs(twists[:, 0] - RADIUS * twists[:, 4])  # contact point: v_x - r w_y
+        rolling = np.flatnonzero(slip < 0.01 * V0)
+        t_star = 2 * V0 / (7 * mu * G)
+        if not len(rolling):
+            return {"roll t* / (2 v0 / 7 mu g)": math.inf, "roll v / (5 v0 / 7)": math.nan}
+        return {
+            "roll t* / (2 v0 / 7 mu g)": (rolling[0] + 1) * H / t_star,
+            "roll v / (5 v0 / 7)": float(twists[-1, 0]) / (5 * V0 / 7),
+        }
+
+    return measure
+
+
+def fidelity(quick: bool) -> list[FidelityCheck]:
+    """Incline creep, 5-cube stack drift and sink, rolling sphere; every engine."""
+    t = 0.2 if quick else 2.0
+    tag = " (quick)" if quick else ""
+    steps = round(t / H)
+    roll_steps = round((0.2 if quick else 0.5) / H)
+    checks = []
+    for name, engine in ENGINES.items():
+        checks += [
+            FidelityCheck(
+                f"3-D cube on a mu = 0.5 plane tilted {INCLINE_DEG:g} deg, {t:g} s{tag}",
+                name,
+                _creep(engine, steps),
+            ),
+            FidelityCheck(f"3-D stack of 5 cubes, {t:g} s{tag}", name, _drift(engine, 5, steps)),
+            FidelityCheck(
+                f"sphere launched sliding, mu = 0.3, v0 = {V0:g} m/s",
+                name,
+                _roll(engine, roll_steps),
+            ),
+        ]
+    return checks
+
+
+def _agree(a: object, b: object) -> bool:
+    return bool(np.abs(np.asarray(a)[:, :3] - np.asarray(b)[:, :3]).max() <= AGREE_TOL)
+
+
+def workloads(quick: bool) -> list[Workload]:
+    """Steps per second of the 3-D step against MuJoCo (default options) on cube stacks."""
+    budget = 1.0 if quick else 4.0
+    answer = 20 if quick else 100
+    rows = []
+    for n in (5, 10):
+        scene = stack(n)
+        rows.append(
+            Workload(
+                group="spatial",
+                name=f"simulate 3-D, resting stack of {n} cubes",
+                unit="steps/s",
+                ours=_timed(ContactmechSim3, scene, budget, answer),
+                peer_name="mujoco (default, elliptic)",
+                peer=_timed(ENGINES["mujoco (default)"], scene, budget, answer),
+                higher_is_better=True,
+                agree=_agree,
+                note=f"3-D stacks: the answers agree when every cube is within {AGREE_TOL:g} m "
+                f"of MuJoCo's after {answer} steps",
+            )
+        )
+    return rows
+
+
+def _timed(engine: Engine, scene: Scene3, budget: float, answer: int) -> Callable[[], Measurement]:
+    return lambda: steps_per_second(engine(scene), budget, answer, first=1)  # type: ignore[arg-type]
