@@ -281,12 +281,19 @@ def fidelity(quick: bool) -> list[FidelityCheck]:
                 f"3-D cube on a mu = 0.5 plane tilted {INCLINE_DEG:g} deg, {t:g} s{tag}",
                 name,
                 _creep(engine, steps),
+                group="spatial",
             ),
-            FidelityCheck(f"3-D stack of 5 cubes, {t:g} s{tag}", name, _drift(engine, 5, steps)),
+            FidelityCheck(
+                f"3-D stack of 5 cubes, {t:g} s{tag}",
+                name,
+                _drift(engine, 5, steps),
+                group="spatial",
+            ),
             FidelityCheck(
                 f"sphere launched sliding, mu = 0.3, v0 = {V0:g} m/s",
                 name,
                 _roll(engine, roll_steps),
+                group="spatial",
             ),
         ]
     return checks
