@@ -48,6 +48,7 @@ def test_notebooks_exist_in_the_order_of_the_notes() -> None:
         "06_planning_through_contact",
         "07_pushing_planning_and_mpc",
         "08_control_through_contact",
+        "10_sensing_and_estimation",
         "11_learning_and_task_planning",
     ]
 
