@@ -15,10 +15,6 @@ import math
 import clarabel
 import numpy as np
 import pytest
-from hypothesis import given, settings
-from hypothesis import strategies as st
-from scipy import sparse
-
 from contactmech.control.push_loop import TrackingStatus, track_push
 from contactmech.control.push_mpc import (
     MODES,
@@ -28,6 +24,10 @@ from contactmech.control.push_mpc import (
     wrap_angle,
 )
 from contactmech.control.push_reference import Figure8Reference, LineReference, SampledReference
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from scipy import sparse
+
 from contactmech.errors import InputError
 from contactmech.pushing import box_support, limit_surface
 from contactmech.pushing.pusher_slider import PusherSliderMode, pusher_slider

@@ -12,6 +12,7 @@ import math
 
 import numpy as np
 import pytest
+from contactmech.planning.push_connect import se2_poses
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -25,7 +26,6 @@ from contactmech.planning import (
     plan_push,
 )
 from contactmech.planning.obstacles import footprint, footprints_collide
-from contactmech.planning.push_connect import se2_poses
 from contactmech.pushing import (
     PushMode,
     PushSetup,

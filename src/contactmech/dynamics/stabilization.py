@@ -44,6 +44,7 @@ from numba import njit
 
 from contactmech.dynamics.detection import ContactSet
 from contactmech.dynamics.settings import StepSettings, solve_lcp
+from contactmech.dynamics.velocity_lcp import weighted
 
 __all__ = ["correct_island", "correction_rhs", "stabilize_positions"]
 
@@ -80,7 +81,8 @@ def correct_island(
     """The displacement ``dq = W J_nᵀ x (n,)`` of one island, or ``None`` (nothing to correct,
     or the correction LCP failed: then the message says why).
 
-    ``inv_mass (n,)`` the diagonal of ``W``; ``jn (k, n)`` the island's normal rows; ``phi
+    ``inv_mass`` the diagonal ``(n,)`` of ``W`` or ``W (n, n)`` itself (bodies in space);
+    ``jn (k, n)`` the island's normal rows; ``phi
     (k,)`` their start-of-step gaps; ``v (n,)`` the island's post-step velocities.
     """
     pen = phi < 0.0
@@ -92,13 +94,14 @@ def correct_island(
     phi_pen = np.ascontiguousarray(phi[pen], dtype=float)
     if not correction_rhs(phi_pen, vn, settings.timestep, settings.baumgarte, q):
         return None, None
-    result = solve_lcp(settings, (rows * inv_mass) @ rows.T + 0.0, q)
+    weighted_rows = weighted(inv_mass, rows)  # J_n W
+    result = solve_lcp(settings, weighted_rows @ rows.T + 0.0, q)
     if not result.success:
         return None, (
             f"position-correction LCP of {len(q)} unknowns failed "
             f"({result.status.value}: {result.message}); island not corrected"
         )
-    return inv_mass * (rows.T @ np.asarray(result.z, dtype=float)), None
+    return weighted_rows.T @ np.asarray(result.z, dtype=float), None
 
 
 def stabilize_positions(
