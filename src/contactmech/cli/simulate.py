@@ -25,10 +25,15 @@ one Parquet row per run (:mod:`contactmech.dynamics.sweep_run`); progress on std
 Runs longer than :data:`PROGRESS_AFTER` seconds show a progress bar (stderr, terminals only).
 More than ``--max-steps`` steps (default 10^6) are refused before the run, naming the count.
 Warnings (one line each on stderr): bodies overlapping at ``t = 0`` (names and depth), and at
-the end of the run the number of LCP failures, if any; ``--strict`` then exits with status 1,
+the end of the run the number of LCP failures, if any, and each failed run check
+(:mod:`contactmech.dynamics.run_checks`: a state that diverged, an arm driven deeper than half
+a link radius into a contact, a kinematic body off its path); ``--json`` has the run's
+``status`` (``solved``, ``lcp_failed``, ``diverged``, ``penetrated``, ``off_path``),
+``success`` and ``message``; ``--strict`` exits with status 1 when the run is not a success,
 as it does when a step's recorded residual (``lcp.max_residual`` of ``--json``, with
 ``lcp.tolerance``, ``lcp.steps_over_tolerance`` and the steps each method answered,
-``lcp.methods``) exceeds the scene's ``lcp_tolerance``.
+``lcp.methods``) exceeds the scene's ``lcp_tolerance``. The output paths are checked before
+the run.
 """
 
 from __future__ import annotations
@@ -44,6 +49,7 @@ import numpy as np
 
 from contactmech.cli._common import (
     Progress,
+    check_outputs,
     dump_json,
     ensure_parent,
     use_agg_backend,
@@ -105,7 +111,8 @@ def register(subparsers: Any) -> None:
     parser.add_argument(
         "--strict",
         action="store_true",
-        help="exit with status 1 if the LCP of any step failed or missed the tolerance",
+        help="exit with status 1 if the run failed (an LCP failure, a divergence, a deep "
+        "penetration, a kinematic body off its path) or an LCP missed the tolerance",
     )
     parser.add_argument(
         "--sweep",
@@ -137,6 +144,9 @@ def register(subparsers: Any) -> None:
 def summary(scene: Scene | SpatialScene, traj: Trajectory) -> dict[str, Any]:
     """The JSON summary of a run."""
     return {
+        "status": traj.status.value,
+        "success": traj.success,
+        "message": traj.message,
         "time": float(traj.times[-1]),
         "timestep": scene.timestep,
         "steps": traj.steps,
@@ -335,6 +345,8 @@ def _run_scene(
             f"the LCP failed {traj.lcp_failures} times on {traj.failed_steps} of "
             f"{traj.steps} steps (each failed island was stopped for its step); first: {first}"
         )
+    for _, message in traj.verdicts:
+        _warn(message)
     return traj
 
 
@@ -394,6 +406,7 @@ def run(args: argparse.Namespace) -> int:
     for option in ("out", "workers", "scheduler"):
         if getattr(args, option) is not None:
             raise InputError(f"--{option}", getattr(args, option), "needs --sweep")
+    check_outputs(args.csv, args.plot, args.animate)
     traj = _run_scene(scene, args.duration, args.max_steps)
     if args.csv:
         write_csv(traj, args.csv)
@@ -430,7 +443,7 @@ def run(args: argparse.Namespace) -> int:
         if rows is not None:
             print(f"\nStep at t = {traj.times[i]:.6g} s:")
             print(format_explanation(rows))
-    return 1 if args.strict and (traj.lcp_failures or traj.steps_over_tolerance) else 0
+    return 1 if args.strict and (not traj.success or traj.steps_over_tolerance) else 0
 
 
 def _finish_spatial(args: argparse.Namespace, scene: SpatialScene, traj: Trajectory) -> int:
@@ -449,4 +462,4 @@ def _finish_spatial(args: argparse.Namespace, scene: SpatialScene, traj: Traject
         dump_json(report)
     else:
         print(format_final_states(traj))
-    return 1 if args.strict and traj.lcp_failures else 0
+    return 1 if args.strict and not traj.success else 0
