@@ -48,6 +48,7 @@ __all__ = [
     "RESTITUTION_THRESHOLD",
     "LCPSolver",
     "RefusedLCP",
+    "SceneSettings",
     "StepSettings",
     "solve_lcp",
 ]
@@ -164,3 +165,47 @@ def solve_lcp(
     if callable(method):
         return method(M, q)
     raise AssertionError(f"unvalidated LCP method {method!r}")
+
+
+class SceneSettings:
+    """The step settings of a scene read as its attributes (``scene.timestep``, ...): the
+    base of the planar :class:`~.simulate.Scene` and the spatial
+    :class:`~.spatial_simulate.SpatialScene`, which hold ``settings`` and ``bodies``."""
+
+    settings: StepSettings
+    bodies: tuple[Any, ...]
+
+    @property
+    def timestep(self) -> float:
+        """``h`` (s)."""
+        return self.settings.timestep
+
+    @property
+    def gravity(self) -> tuple[float, ...]:
+        """Gravity (m/s^2): ``(2,)`` in the plane, ``(3,)`` in space."""
+        return self.settings.gravity
+
+    @property
+    def restitution_threshold(self) -> float:
+        """Approach speed (m/s) above which restitution applies."""
+        return self.settings.restitution_threshold
+
+    @property
+    def contact_distance(self) -> float:
+        """Signed distance (m) below which two surfaces are in contact."""
+        return self.settings.contact_distance
+
+    @property
+    def lcp_method(self) -> LCPMethod | str | LCPSolver:
+        """The LCP method (an :class:`~contactmech.lcp.LCPMethod` or a callable)."""
+        return self.settings.lcp_method
+
+    @property
+    def baumgarte(self) -> float:
+        """Fraction of a penetration removed per step."""
+        return self.settings.baumgarte
+
+    @property
+    def names(self) -> tuple[str, ...]:
+        """The body names, in order."""
+        return tuple(b.name for b in self.bodies)

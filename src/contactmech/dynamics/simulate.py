@@ -48,6 +48,7 @@ from contactmech.dynamics.settings import (
     LCP_MAX_ITERATIONS,
     RESTITUTION_THRESHOLD,
     LCPSolver,
+    SceneSettings,
     StepSettings,
 )
 from contactmech.dynamics.stewart_trinkle import IslandKey, SteppingResult, StepStatus, step
@@ -130,7 +131,7 @@ class OverlapWarning(UserWarning):
 
 
 @dataclass(frozen=True, eq=False, init=False)
-class Scene:
+class Scene(SceneSettings):
     """A planar scene: ``bodies``, ``static`` geometry, ``duration`` (s) and the step
     ``settings`` (:class:`StepSettings`).
 
@@ -193,40 +194,6 @@ class Scene:
         for name in names:
             if names.count(name) != 1:
                 raise InputError("name", name, "body and robot names must be unique", where="scene")
-
-    @property
-    def timestep(self) -> float:
-        """``h`` (s)."""
-        return self.settings.timestep
-
-    @property
-    def gravity(self) -> tuple[float, ...]:
-        """Gravity ``(2,)`` (m/s^2)."""
-        return self.settings.gravity
-
-    @property
-    def restitution_threshold(self) -> float:
-        """Approach speed (m/s) above which restitution applies."""
-        return self.settings.restitution_threshold
-
-    @property
-    def contact_distance(self) -> float:
-        """Signed distance (m) below which two surfaces are in contact."""
-        return self.settings.contact_distance
-
-    @property
-    def lcp_method(self) -> LCPMethod | str | LCPSolver:
-        """The LCP method (an :class:`~contactmech.lcp.LCPMethod` or a callable)."""
-        return self.settings.lcp_method
-
-    @property
-    def baumgarte(self) -> float:
-        """Fraction of a penetration removed per step."""
-        return self.settings.baumgarte
-
-    @property
-    def names(self) -> tuple[str, ...]:
-        return tuple(b.name for b in self.bodies)
 
 
 @dataclass(frozen=True, eq=False, kw_only=True)

@@ -29,7 +29,7 @@ import numpy as np
 
 from contactmech.cone_models import ContactModel
 from contactmech.constants import STANDARD_GRAVITY
-from contactmech.dynamics.settings import StepSettings
+from contactmech.dynamics.settings import SceneSettings, StepSettings
 from contactmech.dynamics.simulate import MAX_STEPS, StepLog, Trajectory, step_count
 from contactmech.dynamics.spatial_bodies import SpatialBody, SpatialStatic
 from contactmech.dynamics.spatial_collision import check_pairs
@@ -48,7 +48,7 @@ __all__ = ["SpatialScene", "simulate_spatial", "spatial_energy"]
 
 
 @dataclass(frozen=True, eq=False, init=False)
-class SpatialScene:
+class SpatialScene(SceneSettings):
     """A scene in space: ``bodies``, ``static`` planes, ``duration`` (s), ``settings`` and
     ``friction_edges`` (the pyramid's ``d``, at least 3).
 
@@ -90,26 +90,6 @@ class SpatialScene:
             if names.count(name) > 1:
                 raise InputError("name", name, "body names must be unique", "scene")
         check_pairs(names, [b.shape for b in self.bodies])
-
-    @property
-    def timestep(self) -> float:
-        """The step ``h`` (s)."""
-        return self.settings.timestep
-
-    @property
-    def gravity(self) -> tuple[float, ...]:
-        """Gravity ``(3,)`` (m/s^2)."""
-        return self.settings.gravity
-
-    @property
-    def contact_distance(self) -> float:
-        """Signed distance (m) below which surfaces count as touching."""
-        return self.settings.contact_distance
-
-    @property
-    def names(self) -> tuple[str, ...]:
-        """The body names, in order."""
-        return tuple(b.name for b in self.bodies)
 
     @property
     def dimension(self) -> int:
