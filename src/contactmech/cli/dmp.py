@@ -25,11 +25,22 @@ from typing import Any
 
 import numpy as np
 
-from contactmech.cli._common import dump_json, ensure_parent, use_agg_backend
-from contactmech.control.dmp import MAX_JSON_SAMPLES, DmpRun, run_dmp  # re-exported
+from contactmech.cli._common import (
+    check_outputs,
+    dump_json,
+    ensure_parent,
+    use_agg_backend,
+    warn_user,
+)
+from contactmech.control.dmp import (  # re-exported
+    MAX_JSON_SAMPLES,
+    REPRODUCTION_STEP,
+    DmpRun,
+    run_dmp,
+)
 from contactmech.files.dmp_file import load_dmp
 
-__all__ = ["MAX_JSON_SAMPLES", "DmpRun", "register", "run", "run_dmp"]
+__all__ = ["MAX_JSON_SAMPLES", "REPRODUCTION_STEP", "DmpRun", "register", "run", "run_dmp"]
 
 
 def register(subparsers: Any) -> None:
@@ -66,7 +77,17 @@ def _text(result: DmpRun) -> list[str]:
 
 def run(args: argparse.Namespace) -> int:
     """Run ``contactmech dmp``."""
-    result = run_dmp(load_dmp(args.file))
+    problem = load_dmp(args.file)
+    check_outputs(args.plot)
+    samples = len(problem.times)
+    if problem.n_basis > samples // 2:
+        warn_user(
+            "dmp",
+            f"{problem.source}: n_basis {problem.n_basis} is more than half the "
+            f"{samples} samples of the demonstration: the fit is underdetermined between "
+            "samples (check the imitation error)",
+        )
+    result = run_dmp(problem)
     out = result.to_dict()
     if args.plot:
         use_agg_backend()

@@ -30,6 +30,7 @@ early.)
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import warnings
 from collections.abc import Callable, Mapping, Sequence
@@ -47,9 +48,10 @@ from contactmech.dynamics.settings import (
     LCP_MAX_ITERATIONS,
     RESTITUTION_THRESHOLD,
     LCPSolver,
+    SceneSettings,
     StepSettings,
 )
-from contactmech.dynamics.stewart_trinkle import IslandKey, SteppingResult, step
+from contactmech.dynamics.stewart_trinkle import IslandKey, SteppingResult, StepStatus, step
 from contactmech.errors import InputError
 from contactmech.lcp import LCPMethod
 from contactmech.result import NOT_APPLICABLE
@@ -129,7 +131,7 @@ class OverlapWarning(UserWarning):
 
 
 @dataclass(frozen=True, eq=False, init=False)
-class Scene:
+class Scene(SceneSettings):
     """A planar scene: ``bodies``, ``static`` geometry, ``duration`` (s) and the step
     ``settings`` (:class:`StepSettings`).
 
@@ -193,40 +195,6 @@ class Scene:
             if names.count(name) != 1:
                 raise InputError("name", name, "body and robot names must be unique", where="scene")
 
-    @property
-    def timestep(self) -> float:
-        """``h`` (s)."""
-        return self.settings.timestep
-
-    @property
-    def gravity(self) -> tuple[float, ...]:
-        """Gravity ``(2,)`` (m/s^2)."""
-        return self.settings.gravity
-
-    @property
-    def restitution_threshold(self) -> float:
-        """Approach speed (m/s) above which restitution applies."""
-        return self.settings.restitution_threshold
-
-    @property
-    def contact_distance(self) -> float:
-        """Signed distance (m) below which two surfaces are in contact."""
-        return self.settings.contact_distance
-
-    @property
-    def lcp_method(self) -> LCPMethod | str | LCPSolver:
-        """The LCP method (an :class:`~contactmech.lcp.LCPMethod` or a callable)."""
-        return self.settings.lcp_method
-
-    @property
-    def baumgarte(self) -> float:
-        """Fraction of a penetration removed per step."""
-        return self.settings.baumgarte
-
-    @property
-    def names(self) -> tuple[str, ...]:
-        return tuple(b.name for b in self.bodies)
-
 
 @dataclass(frozen=True, eq=False, kw_only=True)
 class Trajectory(SteppingResult):
@@ -271,6 +239,19 @@ class Trajectory(SteppingResult):
     lcp_residuals: np.ndarray = field(default_factory=lambda: np.zeros(0))
     lcp_methods: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype="<U7"))
     lcp_tolerance: float = DEFAULT_TOLERANCES.island_residual
+    verdicts: tuple[tuple[StepStatus, str], ...] = ()
+
+    @property
+    def status(self) -> StepStatus:
+        """The first failed run check (``verdicts``, :mod:`.run_checks`: ``DIVERGED``,
+        ``PENETRATED``, ``OFF_PATH``), else ``LCP_FAILED`` after an LCP failure, else
+        ``SOLVED``."""
+        return self.verdicts[0][0] if self.verdicts else super().status
+
+    @property
+    def message(self) -> str:
+        """The failed run checks, then ``messages``, joined by ``; ``."""
+        return "; ".join([m for _, m in self.verdicts] + list(self.messages))
 
     @property
     def iterations(self) -> int:
@@ -492,7 +473,9 @@ def simulate(
     ``on_step(i)`` is called after each step (e.g. a progress bar). More than ``max_steps``
     steps (default :data:`MAX_STEPS`) are refused before the run starts
     (:func:`step_count`). Bodies overlapping at ``t = 0`` give one :class:`OverlapWarning`
-    (also the first entry of ``messages``).
+    (also the first entry of ``messages``). The finished run is checked for divergence, deep
+    penetration and kinematic bodies off their paths (:mod:`.run_checks`): a failed check is
+    the trajectory's ``status`` and opens its ``message``.
     """
     if engine not in ENGINES:
         raise InputError("engine", engine, f"must be one of {', '.join(ENGINES)}", "simulate")
@@ -515,13 +498,13 @@ def simulate(
             )
         from contactmech.dynamics.robot_simulate import simulate_robots
 
-        return simulate_robots(scene, duration, on_step, max_steps)
+        return _judged(scene, simulate_robots(scene, duration, on_step, max_steps))
     if engine != "reference":
         from contactmech.dynamics.simulate_kernels import simulate_compiled, supports_compiled
 
         kinematic = [b.name for b in scene.bodies if b.kinematic]
         if supports_compiled(scene) and not kinematic:
-            return simulate_compiled(scene, duration, on_step, max_steps)
+            return _judged(scene, simulate_compiled(scene, duration, on_step, max_steps))
         if engine == "compiled":
             reason = (
                 f"the compiled step has no kinematic bodies ({', '.join(kinematic)}); "
@@ -564,7 +547,7 @@ def simulate(
         scene.bodies, scene.static, poses[-1], np.zeros(n_bodies), scene.contact_distance
     )
     deepest = max(0.0, -float(final.phi.min())) if len(final) else 0.0
-    return Trajectory(
+    traj = Trajectory(
         names=scene.names,
         times=np.arange(n_steps + 1) * scene.timestep,
         poses=poses,
@@ -578,3 +561,12 @@ def simulate(
         initial_overlaps=tuple(overlaps),
         **log.trajectory_fields(),
     )
+    return _judged(scene, traj)
+
+
+def _judged(scene: Scene, traj: Trajectory) -> Trajectory:
+    """``traj`` with the verdicts of its run checks (:func:`.run_checks.run_verdicts`)."""
+    from contactmech.dynamics.run_checks import run_verdicts
+
+    verdicts = run_verdicts(scene, traj)
+    return dataclasses.replace(traj, verdicts=verdicts) if verdicts else traj

@@ -21,6 +21,9 @@ __all__ = ["format_final_states", "robot_summary", "summary"]
 def summary(scene: Scene | SpatialScene, traj: Trajectory) -> dict[str, Any]:
     """The JSON summary of a run."""
     return {
+        "status": traj.status.value,
+        "success": traj.success,
+        "message": traj.message,
         "time": float(traj.times[-1]),
         "timestep": scene.timestep,
         "steps": traj.steps,

@@ -42,6 +42,7 @@ from contactmech.report.grasping import grasp_section
 from contactmech.report.lcps import lcp_section
 from contactmech.report.learning import learning_section
 from contactmech.report.page import Figure, ReportContext, Section, Table, render_page
+from contactmech.report.perception import perception_section
 from contactmech.report.pivot import pivot_section
 from contactmech.report.planning import planning_section
 from contactmech.report.push_mpc import push_mpc_section
@@ -50,6 +51,7 @@ from contactmech.report.pushing import push_section
 from contactmech.report.quality import quality_section
 from contactmech.report.robots import robot_section
 from contactmech.report.scale import scale_section
+from contactmech.report.spatial import spatial_section
 from contactmech.report.synthesis import synthesis_section
 from contactmech.report.trajopt import trajopt_point_mass_section, trajopt_push_section
 
@@ -74,6 +76,7 @@ SECTIONS: tuple[SectionBuilder, ...] = (
     lcp_section,
     dynamics_section,
     scale_section,
+    spatial_section,
     robot_section,
     batch_section,
     quality_section,
@@ -87,6 +90,7 @@ SECTIONS: tuple[SectionBuilder, ...] = (
     dmp_section,
     control_section,
     estimation_section,
+    perception_section,
     learning_section,
 )
 
