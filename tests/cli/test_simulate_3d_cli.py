@@ -103,7 +103,13 @@ def test_the_shipped_rolling_ball_rolls_at_five_sevenths(
         ("mass: 0.5", "mass: -1", "field 'mass'"),
         ("orientation: [1, 0, 0, 0]", "orientation: [0, 0, 0, 0]", "nonzero quaternion"),
         ("velocity: [0.5, 0, 0]", "velocity: [.nan, 0, 0]", "field 'velocity'"),
-        ("angular_velocity: [0, 0, 0]", "kinematic: true", "kinematic bodies"),
+        (
+            "angular_velocity: [0, 0, 0]",
+            "kinematic: true\n    path: [[0, 0.3, 0, 0.05, 1, 0, 0, 0], "
+            "[1, 0.4, 0, 0.05, 1, 0, 0, 0]]",
+            "is set by the path",
+        ),
+        ("angular_velocity: [0, 0, 0]", "path: [[0, 0, 0, 0, 1, 0, 0, 0]]", "needs kinematic"),
         ("{type: plane, point", "{type: box, point", "static boxes"),
     ],
 )

@@ -167,3 +167,24 @@ def test_body_order_does_not_change_the_motion() -> None:
     one = simulate(SpatialScene((a, b), plane, timestep=1e-3, duration=0.2))
     two = simulate(SpatialScene((b, a), plane, timestep=1e-3, duration=0.2))
     np.testing.assert_allclose(one.poses[:, ::-1], two.poses, atol=1e-12)
+
+
+def test_a_kinematic_pusher_follows_its_path_and_pushes_a_cube_along() -> None:
+    # a prescribed paddle moving at 0.1 m/s meets a cube at rest on the floor: from contact
+    # on, the cube moves with it (the paddle cannot be slowed), and the paddle stays exactly
+    # on its path (kinematic bodies have infinite mass; notes §2.4.2)
+    path = [[0.0, -0.08, 0, 0.05, 1, 0, 0, 0], [0.5, -0.03, 0, 0.05, 1, 0, 0, 0]]
+    paddle = SpatialBody(
+        "paddle", SpatialShape.box([0.02, 0.1, 0.08]), 1.0, mu=0.3, kinematic=True, path=path
+    )
+    cube = SpatialBody("cube", CUBE, 1.0, position=[0, 0, 0.05], mu=0.3)
+    scene = SpatialScene(
+        (paddle, cube), (SpatialStatic.plane(mu=0.3),), timestep=1e-3, duration=0.5
+    )
+    traj = simulate(scene)
+    assert traj.lcp_failures == 0
+    np.testing.assert_allclose(traj.poses[:, 0, 0], -0.08 + 0.1 * traj.times, atol=1e-12)
+    assert traj.poses[:, 0, 2] == pytest.approx(0.05, abs=1e-15)
+    late = traj.times > 0.35  # contact at t = 0.3 s (the 4 cm gap closes)
+    assert traj.twists[late, 1, 0] == pytest.approx(0.1, abs=1e-9)
+    assert traj.max_penetration < 1e-6

@@ -33,6 +33,7 @@ from typing import Any
 
 import numpy as np
 
+from contactmech.dynamics.spatial_kinematic import spatial_path_pose, validate_spatial_path
 from contactmech.errors import InputError
 from contactmech.tolerances import DEFAULT_TOLERANCES
 from contactmech.validation import nonnegative_float, positive_float, vector
@@ -130,8 +131,10 @@ class SpatialBody:
     ``position``/``velocity``/``angular_velocity`` ``(3,)`` world frame; ``orientation`` a
     quaternion ``(w, x, y, z)`` (normalised here); ``force`` a constant world force at the
     centre of mass; ``torque`` a constant world torque. ``inertia (3, 3)`` (body frame, about
-    the centre of mass) follows from the shape and the mass. Every error names the body and
-    the field.
+    the centre of mass) follows from the shape and the mass. ``kinematic`` bodies follow
+    ``path`` (rows ``[t, x, y, z, qw, qx, qy, qz]``, :mod:`.spatial_kinematic`; the body
+    starts at its first pose) or, without one, hold their pose. Every error names the body
+    and the field.
     """
 
     name: str
@@ -145,6 +148,8 @@ class SpatialBody:
     restitution: float = 0.0
     force: Any = (0.0, 0.0, 0.0)
     torque: Any = (0.0, 0.0, 0.0)
+    kinematic: bool = False
+    path: Any = None
     inertia: np.ndarray = field(default_factory=lambda: np.zeros((3, 3)), init=False)
 
     def __post_init__(self) -> None:
@@ -166,6 +171,16 @@ class SpatialBody:
             raise InputError("restitution", self.restitution, "must be <= 1", where)
         set_(self, "restitution", e)
         set_(self, "inertia", _frozen(np.diag(self.mass * self.shape.inertia_per_mass)))
+        if not isinstance(self.kinematic, bool):
+            raise InputError("kinematic", self.kinematic, "must be true or false", where)
+        if self.path is not None:
+            if not self.kinematic:
+                raise InputError("path", "...", "needs kinematic: true", where)
+            path = validate_spatial_path(self.path, where)
+            set_(self, "path", path)
+            pose = spatial_path_pose(path, float(path[0, 0]))
+            set_(self, "position", _frozen(pose[:3]))
+            set_(self, "orientation", _frozen(pose[3:]))
 
     @property
     def pose(self) -> np.ndarray:

@@ -107,6 +107,8 @@ def spatial_energy(
     for t in range(poses.shape[0]):
         state = SpatialState.at(bodies, poses[t])
         for i, b in enumerate(bodies):
+            if b.kinematic:  # prescribed from outside: no energy of the system's
+                continue
             w = twists[t, i, 3:]
             inertia = state.R[i] @ b.inertia @ state.R[i].T
             v = twists[t, i, :3]
@@ -146,6 +148,7 @@ def simulate_spatial(
             twists[i],
             scene.friction_edges,
             bases,
+            i * scene.timestep,
         )
         bases = result.bases
         poses[i + 1] = result.poses

@@ -37,6 +37,7 @@ from contactmech.dynamics.euler_equations import midpoint_rotation, rotate
 from contactmech.dynamics.settings import StepSettings
 from contactmech.dynamics.spatial_bodies import SpatialBody, SpatialStatic
 from contactmech.dynamics.spatial_collision import Placed3, collide_pair, shape_plane
+from contactmech.dynamics.spatial_kinematic import spatial_path_pose, spatial_path_twist
 from contactmech.dynamics.stabilization import correct_island
 from contactmech.dynamics.stewart_trinkle import (
     IslandKey,
@@ -77,9 +78,11 @@ class SpatialState:
     @classmethod
     def at(cls, bodies: Sequence[SpatialBody], poses: np.ndarray) -> SpatialState:
         rot = np.array([quaternion_to_matrix(p[3:]) for p in poses]).reshape(-1, 3, 3)
-        inv_body = [np.diag(1.0 / np.diag(b.inertia)) for b in bodies]
+        inv_body = [
+            np.zeros((3, 3)) if b.kinematic else np.diag(1.0 / np.diag(b.inertia)) for b in bodies
+        ]
         inv_world = np.array([r @ i @ r.T for r, i in zip(rot, inv_body, strict=True)])
-        inv_mass = np.array([1.0 / b.mass for b in bodies])
+        inv_mass = np.array([0.0 if b.kinematic else 1.0 / b.mass for b in bodies])
         return cls(rot, inv_world.reshape(-1, 3, 3), inv_mass)
 
     def block(self, bodies: np.ndarray) -> np.ndarray:
@@ -97,11 +100,16 @@ def free_velocity(
     h: float,
     state: SpatialState,
     twists: np.ndarray,
+    time: float = 0.0,
 ) -> np.ndarray:
     """``v* (B, 6)``: gravity and applied forces on ``v``, Euler's equations on ``omega``
-    (implicit midpoint in the body frame, :func:`~.euler_equations.midpoint_rotation`)."""
+    (implicit midpoint in the body frame, :func:`~.euler_equations.midpoint_rotation`); a
+    kinematic body's prescribed twist over ``[time, time + h]``."""
     out = np.empty_like(twists)
     for i, b in enumerate(bodies):
+        if b.kinematic:
+            out[i] = 0.0 if b.path is None else spatial_path_twist(b.path, time, h)
+            continue
         out[i, :3] = twists[i, :3] + h * (gravity + b.force / b.mass)
         R = state.R[i]
         omega_body = midpoint_rotation(b.inertia, R.T @ twists[i, 3:], R.T @ b.torque, h)
@@ -121,7 +129,7 @@ def detect(
     placed = [Placed3(b.shape, p[:3], r) for b, p, r in zip(bodies, poses, state.R, strict=True)]
     rows: list[tuple[int, int, int, np.ndarray, np.ndarray, float, float, float]] = []
     for i, (body, pb) in enumerate(zip(bodies, placed, strict=True)):
-        for s, geo in enumerate(statics):
+        for s, geo in enumerate(statics if not body.kinematic else ()):
             reach = contact_distance + margins[i]
             for p, n, phi in shape_plane(pb, geo.point, geo.normal, reach):
                 mu = combine_friction(body.mu, geo.mu)
@@ -129,6 +137,8 @@ def detect(
                 rows.append((i, -1, s, p, n, phi, mu, e))
     for i in range(len(bodies)):
         for j in range(i + 1, len(bodies)):
+            if bodies[i].kinematic and bodies[j].kinematic:
+                continue
             reach = contact_distance + margins[i] + margins[j]
             gap = np.linalg.norm(placed[i].center - placed[j].center)
             bound = bodies[i].shape.bounding_radius + bodies[j].shape.bounding_radius
@@ -209,18 +219,20 @@ def spatial_step(
     twists: np.ndarray,
     friction_edges: int = DEFAULT_FRICTION_EDGES,
     warm_start: Mapping[IslandKey, np.ndarray] | None = None,
+    time: float = 0.0,
 ) -> StepResult:
     """Advance ``poses (B, 7)`` and ``twists (B, 6)`` by one step (module docstring).
 
     ``settings.gravity`` must be 3-D. Returns the planar step's
     :class:`~.stewart_trinkle.StepResult` with spatial arrays (``poses (B, 7)``, ``twists
     (B, 6)``, ``impulses (K, 3)``, ``correction (B, 6)``: translation and rotation vector).
+    ``time``: the start of the step (s), where kinematic bodies read their paths.
     """
     h = settings.timestep
     warm = {} if warm_start is None else warm_start
     gravity = np.asarray(settings.gravity, dtype=float)
     state = SpatialState.at(bodies, poses)
-    v_star = free_velocity(bodies, gravity, h, state, twists)
+    v_star = free_velocity(bodies, gravity, h, state, twists, time)
     radii = np.array([b.shape.bounding_radius for b in bodies])
     speed = np.maximum(np.linalg.norm(twists[:, :3], axis=1), np.linalg.norm(v_star[:, :3], axis=1))
     spin = np.maximum(np.linalg.norm(twists[:, 3:], axis=1), np.linalg.norm(v_star[:, 3:], axis=1))
@@ -263,6 +275,9 @@ def spatial_step(
         if failure:
             failures.append(failure)
     new_poses = integrate(poses, v_new, h)
+    for i, b in enumerate(bodies):  # kinematic bodies land exactly on their paths
+        if b.kinematic and b.path is not None:
+            new_poses[i] = spatial_path_pose(b.path, time + h)
     for i in np.flatnonzero(np.abs(correction).max(axis=1) > 0.0):
         new_poses[i, :3] += correction[i, :3]
         new_poses[i, 3:] = rotate(new_poses[i, 3:], correction[i, 3:], 1.0)

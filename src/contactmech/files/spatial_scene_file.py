@@ -30,10 +30,17 @@ keys show their defaults)::
         restitution: 0.0
         force: [0, 0, 0]                           # N, constant, at the centre of mass
         torque: [0, 0, 0]                          # N m, constant, world frame
+      - name: finger                               # prescribed motion, infinite mass
+        shape: {type: sphere, radius: 0.01}
+        kinematic: true
+        path: [[0, -0.2, 0, 0.01, 1, 0, 0, 0], [2, 0, 0, 0.01, 1, 0, 0, 0]]
+                                                   # rows [t, x, y, z, qw, qx, qy, qz]
 
 Not yet in 3-D, and refused with a one-line error naming the key: the exact circular
-friction cone (``friction: {model: cone}``), mesh shapes, static boxes and meshes, and
-kinematic bodies with paths. Capsules and cylinders meet planes only (a scene where one
+friction cone (``friction: {model: cone}``), mesh shapes, and static boxes and meshes.
+A kinematic body follows its ``path`` (:mod:`contactmech.dynamics.spatial_kinematic`), so
+its ``position``, ``orientation``, velocities, ``force`` and ``torque`` are errors beside one;
+``mass`` is optional for it. Capsules and cylinders meet planes only (a scene where one
 could touch another body is refused). Every error names the file, the body and the field.
 """
 
@@ -81,6 +88,8 @@ _BODY = (
     "kinematic",
     "path",
 )
+#: Keys a kinematic body with a path may not have (its motion is the path's).
+_PRESCRIBED = ("position", "orientation", "velocity", "angular_velocity", "force", "torque")
 _SHAPES = {
     "sphere": ("type", "radius"),
     "box": ("type", "size"),
@@ -176,10 +185,18 @@ def _body(item: Any, index: int, where: str) -> SpatialBody:
     if not isinstance(name, str) or not name:
         raise InputError("name", name, "is required (a non-empty text)", f"{where}: body {index}")
     at = f"{where}: body '{name}'"
-    check_keys(item, _BODY, at, required=("name", "shape", "mass", "position"))
-    for key in ("kinematic", "path"):
-        if key in item and item[key] not in (False, None):
-            raise InputError(key, item[key], "kinematic bodies are not available in 3-D yet", at)
+    kinematic = item.get("kinematic", False)
+    if not isinstance(kinematic, bool):
+        raise InputError("kinematic", kinematic, "must be true or false", at)
+    if "path" in item and not kinematic:
+        raise InputError("path", "...", "needs kinematic: true", at)
+    required: tuple[str, ...] = ("name", "shape", "mass", "position")
+    if kinematic:
+        required = ("name", "shape", "path") if "path" in item else ("name", "shape", "position")
+        for key in _PRESCRIBED if "path" in item else ():
+            if key in item:
+                raise InputError(key, item[key], "is set by the path of a kinematic body", at)
+    check_keys(item, _BODY, at, required=required)
     shape = _shape(get_mapping(item, "shape", at), f"{at}, shape")
 
     def vec(key: str, default: Any) -> Any:
@@ -197,7 +214,9 @@ def _make_body(
     return SpatialBody(
         name=name,
         shape=shape,
-        mass=get_float(item, "mass", at, strictly_positive=True),
+        mass=get_float(
+            item, "mass", at, default=1.0 if item.get("kinematic") else None, strictly_positive=True
+        ),
         position=vec("position", (0.0, 0.0, 0.0)),
         orientation=vec("orientation", (1.0, 0.0, 0.0, 0.0)),
         velocity=vec("velocity", (0.0, 0.0, 0.0)),
@@ -206,6 +225,8 @@ def _make_body(
         restitution=get_float(item, "restitution", at, default=0.0, minimum=0.0),
         force=vec("force", (0.0, 0.0, 0.0)),
         torque=vec("torque", (0.0, 0.0, 0.0)),
+        kinematic=bool(item.get("kinematic", False)),
+        path=item.get("path"),
     )
 
 
