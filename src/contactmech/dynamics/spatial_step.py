@@ -278,7 +278,7 @@ def spatial_step(
     for i, b in enumerate(bodies):  # kinematic bodies land exactly on their paths
         if b.kinematic and b.path is not None:
             new_poses[i] = spatial_path_pose(b.path, time + h)
-    for i in np.flatnonzero(np.abs(correction).max(axis=1) > 0.0):
+    for i in np.flatnonzero(np.abs(correction).max(axis=1) > 0.0).tolist():
         new_poses[i, :3] += correction[i, :3]
         new_poses[i, 3:] = rotate(new_poses[i, 3:], correction[i, 3:], 1.0)
     return StepResult(
