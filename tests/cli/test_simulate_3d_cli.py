@@ -99,7 +99,7 @@ def test_the_shipped_rolling_ball_rolls_at_five_sevenths(
         ("{model: pyramid, edges: 6}", "{model: pyramid, edges: 2}", "field 'edges'"),
         ("gravity: [0, 0, -9.81]", "gravity: [0, -9.81]", "field 'gravity': must have 3"),
         ("duration: 0.05", "wobble: 1", "field 'wobble'"),
-        ("{type: sphere, radius: 0.05}", "{type: mesh, file: mug.stl}", "mesh shapes"),
+        ("{type: sphere, radius: 0.05}", "{type: mesh, file: no-such.stl}", "field 'file'"),
         ("mass: 0.5", "mass: -1", "field 'mass'"),
         ("orientation: [1, 0, 0, 0]", "orientation: [0, 0, 0, 0]", "nonzero quaternion"),
         ("velocity: [0.5, 0, 0]", "velocity: [.nan, 0, 0]", "field 'velocity'"),

@@ -48,6 +48,7 @@ class SpatialShapeType(enum.Enum):
     BOX = "box"
     CAPSULE = "capsule"
     CYLINDER = "cylinder"
+    MESH = "mesh"
     PLANE = "plane"
 
 
@@ -55,8 +56,11 @@ class SpatialShapeType(enum.Enum):
 class SpatialShape:
     """Body geometry about its centre of mass: ``type``, ``radius`` (sphere, capsule and
     cylinder), ``size (3,)`` full box sizes, ``length`` (capsule and cylinder, along the body
-    ``z`` axis), ``inertia_per_mass (3,)`` the principal moments over the mass and
-    ``bounding_radius`` the radius of the smallest sphere about the centre holding it."""
+    ``z`` axis), ``inertia_per_mass (3,)`` the principal moments over the mass (for a mesh
+    the diagonal of ``inertia_tensor``), ``bounding_radius`` the radius of the smallest
+    sphere about the centre holding it; a mesh's ``vertices (V, 3)`` about its centre of
+    mass, its hull's ``edges (E, 2)``, ``inertia_tensor (3, 3)`` over the mass and
+    ``offset (3,)`` where its centre of mass lay in the given coordinates."""
 
     type: SpatialShapeType
     radius: float = 0.0
@@ -64,6 +68,55 @@ class SpatialShape:
     length: float = 0.0
     inertia_per_mass: np.ndarray = field(default_factory=lambda: np.zeros(3))
     bounding_radius: float = 0.0
+    vertices: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
+    edges: np.ndarray = field(default_factory=lambda: np.zeros((0, 2), dtype=int))
+    inertia_tensor: np.ndarray | None = None
+    offset: np.ndarray = field(default_factory=lambda: np.zeros(3))
+
+    @classmethod
+    def mesh(
+        cls, vertices: Any, faces: Any = None, hull: bool = False, where: str = ""
+    ) -> SpatialShape:
+        """A convex solid: the convex hull of ``vertices (V, 3)`` (a point set is taken as
+        its hull), or a mesh with ``faces (F, 3)`` that must be convex unless ``hull`` says to
+        use its convex hull (documented choice for non-convex meshes: no decomposition).
+        Mass properties of the uniform solid (trimesh's polyhedral integrals)."""
+        import trimesh
+
+        v = np.asarray(vertices, dtype=float)
+        if v.ndim != 2 or v.shape[1] != 3 or len(v) < 4 or not np.isfinite(v).all():
+            raise InputError("vertices", "...", "must be at least 4 finite points [x, y, z]", where)
+        if faces is not None:
+            solid = trimesh.Trimesh(v, np.asarray(faces, dtype=int), process=True)
+            if not hull and not solid.is_convex:
+                raise InputError(
+                    "type",
+                    "mesh",
+                    "the mesh is not convex: 3-D contacts need convex shapes (add hull: true "
+                    "to simulate its convex hull; no convex decomposition is made)",
+                    where,
+                )
+            v = np.asarray(solid.vertices, dtype=float)
+        try:
+            solid = trimesh.convex.convex_hull(v)
+        except Exception as exc:  # Qhull: flat or degenerate point sets
+            raise InputError("vertices", "...", f"have no 3-D convex hull ({exc})", where) from None
+        if not solid.volume > 1e-12 * float(np.ptp(v, axis=0).max()) ** 3:
+            raise InputError("vertices", "...", "span no volume (a flat or degenerate hull)", where)
+        com = np.asarray(solid.center_mass, dtype=float)
+        tensor = np.asarray(solid.moment_inertia, dtype=float) / float(solid.mass)
+        local = np.asarray(solid.vertices, dtype=float) - com
+        for arr in (local, tensor, com):
+            arr.setflags(write=False)
+        return cls(
+            SpatialShapeType.MESH,
+            inertia_per_mass=np.diag(tensor).copy(),
+            bounding_radius=float(np.linalg.norm(local, axis=1).max()),
+            vertices=local,
+            edges=np.asarray(solid.edges_unique, dtype=int),
+            inertia_tensor=tensor,
+            offset=com,
+        )
 
     @classmethod
     def sphere(cls, radius: Any, where: str = "") -> SpatialShape:
@@ -170,7 +223,9 @@ class SpatialBody:
         if e > 1.0:
             raise InputError("restitution", self.restitution, "must be <= 1", where)
         set_(self, "restitution", e)
-        set_(self, "inertia", _frozen(np.diag(self.mass * self.shape.inertia_per_mass)))
+        tensor = self.shape.inertia_tensor
+        moments = np.diag(self.shape.inertia_per_mass) if tensor is None else tensor
+        set_(self, "inertia", _frozen(self.mass * moments))
         if not isinstance(self.kinematic, bool):
             raise InputError("kinematic", self.kinematic, "must be true or false", where)
         if self.path is not None:

@@ -11,8 +11,8 @@ Manifolds: a box or cylinder resting on a face touches along a polygon; its corn
 four, :func:`reduce_manifold`) are the contacts, so boxes rest flat without rocking.
 
 * shape–plane: the shape's support points below ``reach``: a sphere's lowest point, a
-  box's vertices, a capsule's two end spheres, a cylinder's deepest rim point per cap and
-  four rim points per cap (its flat face);
+  box's or a convex mesh's vertices, a capsule's two end spheres, a cylinder's deepest rim
+  point per cap and four rim points per cap (its flat face);
 * sphere–sphere and sphere–box: the closest points (inside a box, the nearest face);
 * box–box: separating axes (3 + 3 face normals, 9 edge cross products; Gottschalk, Lin and
   Manocha 1996). A face axis clips the incident face of the other box against the
@@ -120,6 +120,9 @@ def shape_plane(body: Placed3, point: np.ndarray, normal: np.ndarray, reach: flo
         cand.append((c - shape.radius * normal, float(normal @ (c - point)) - shape.radius))
     elif kind is SpatialShapeType.BOX:
         for v in body.corners():
+            cand.append((v, float(normal @ (v - point))))
+    elif kind is SpatialShapeType.MESH:
+        for v in body.center + shape.vertices @ body.R.T:
             cand.append((v, float(normal @ (v - point))))
     elif kind is SpatialShapeType.CAPSULE:
         a = body.axis() * (0.5 * shape.length)

@@ -20,7 +20,9 @@ keys show their defaults)::
       - name: box                                  # required, unique
         shape: {type: box, size: [0.1, 0.1, 0.1]}  # or {type: sphere, radius: r},
                                                    # {type: capsule, radius: r, length: l},
-                                                   # {type: cylinder, radius: r, length: l}
+                                                   # {type: cylinder, radius: r, length: l},
+                                                   # {type: mesh, vertices: [[x, y, z], ...]},
+                                                   # {type: mesh, file: f.stl, hull: false}
         mass: 1.0                                  # kg; inertia from the shape
         position: [0, 0, 0.05]                     # m, the centre of mass
         orientation: [1, 0, 0, 0]                  # quaternion w, x, y, z (normalised)
@@ -37,7 +39,8 @@ keys show their defaults)::
                                                    # rows [t, x, y, z, qw, qx, qy, qz]
 
 Not yet in 3-D, and refused with a one-line error naming the key: the exact circular
-friction cone (``friction: {model: cone}``), mesh shapes, and static boxes and meshes.
+friction cone (``friction: {model: cone}``) and static boxes and meshes. A mesh must be
+convex (``hull: true`` simulates a non-convex mesh's convex hull; no decomposition is made).
 A kinematic body follows its ``path`` (:mod:`contactmech.dynamics.spatial_kinematic`), so
 its ``position``, ``orientation``, velocities, ``force`` and ``torque`` are errors beside one;
 ``mass`` is optional for it. Capsules and cylinders meet planes only (a scene where one
@@ -95,9 +98,10 @@ _SHAPES = {
     "box": ("type", "size"),
     "capsule": ("type", "radius", "length"),
     "cylinder": ("type", "radius", "length"),
+    "mesh": ("type", "file", "vertices", "hull"),
 }
 #: Shape, static and friction kinds of the format that this version does not simulate yet.
-_NOT_YET = {"mesh": "mesh shapes", "cone": "the exact friction cone"}
+_NOT_YET = {"cone": "the exact friction cone"}
 
 
 def spatial_scene_from_dict(data: Mapping[str, Any], where: str = "scene") -> SpatialScene:
@@ -167,6 +171,8 @@ def _shape(data: Mapping[str, Any], where: str) -> SpatialShape:
         raise InputError("type", kind, f"{_NOT_YET[kind]} are not available in 3-D yet", where)
     if kind not in _SHAPES:
         raise InputError("type", kind, f"must be one of {', '.join(_SHAPES)}", where)
+    if kind == "mesh":
+        return _mesh(data, where)
     check_keys(data, _SHAPES[kind], where, required=_SHAPES[kind])
     if kind == "sphere":
         return SpatialShape.sphere(get_float(data, "radius", where, strictly_positive=True), where)
@@ -176,6 +182,31 @@ def _shape(data: Mapping[str, Any], where: str) -> SpatialShape:
     length = get_float(data, "length", where, strictly_positive=True)
     build = SpatialShape.capsule if kind == "capsule" else SpatialShape.cylinder
     return build(radius, length, where)
+
+
+def _mesh(data: Mapping[str, Any], where: str) -> SpatialShape:
+    """``{type: mesh, file: PATH | vertices: [[x, y, z], ...], hull: false}``: a convex mesh
+    (a file trimesh reads, relative to the working directory) or the hull of the vertices."""
+    check_keys(data, _SHAPES["mesh"], where)
+    if ("file" in data) == ("vertices" in data):
+        raise InputError("file", data.get("file"), "give exactly one of file and vertices", where)
+    hull = data.get("hull", False)
+    if not isinstance(hull, bool):
+        raise InputError("hull", hull, "must be true or false", where)
+    if "vertices" in data:
+        return SpatialShape.mesh(data["vertices"], where=where)
+    import trimesh
+
+    name = data["file"]
+    if not isinstance(name, str):
+        raise InputError("file", name, "must be a path", where)
+    try:
+        solid = trimesh.load(name, force="mesh")
+    except Exception as exc:  # missing, unreadable or not a mesh
+        raise InputError("file", name, f"cannot be read as a mesh ({exc})", where) from None
+    if not isinstance(solid, trimesh.Trimesh):
+        raise InputError("file", name, "holds no triangle mesh", where)
+    return SpatialShape.mesh(solid.vertices, solid.faces, hull=hull, where=where)
 
 
 def _body(item: Any, index: int, where: str) -> SpatialBody:

@@ -32,7 +32,8 @@ def _ring(radius: float, z: float) -> np.ndarray:
 
 def wireframe(shape: SpatialShape, pose: np.ndarray) -> list[np.ndarray]:
     """Polylines ``(k, 3)`` (world) outlining ``shape`` at ``pose (7,)``: a box's 12 edges, a
-    sphere's three great circles, a capsule's or cylinder's two rims and four sides."""
+    sphere's three great circles, a capsule's or cylinder's two rims and four sides, a
+    mesh's hull edges."""
     R = quaternion_to_matrix(pose[3:])
     lines: list[np.ndarray] = []
     if shape.type is SpatialShapeType.BOX:
@@ -42,6 +43,8 @@ def wireframe(shape: SpatialShape, pose: np.ndarray) -> list[np.ndarray]:
             for j in range(i + 1, 8):
                 if np.count_nonzero(corners[i] != corners[j]) == 1:
                     lines.append(corners[[i, j]])
+    elif shape.type is SpatialShapeType.MESH:
+        lines += [shape.vertices[list(edge)] for edge in shape.edges]
     elif shape.type is SpatialShapeType.SPHERE:
         ring = _ring(shape.radius, 0.0)
         lines += [ring, ring[:, [0, 2, 1]], ring[:, [2, 0, 1]]]
