@@ -20,7 +20,9 @@ keys show their defaults)::
       - name: box                                  # required, unique
         shape: {type: box, size: [0.1, 0.1, 0.1]}  # or {type: sphere, radius: r},
                                                    # {type: capsule, radius: r, length: l},
-                                                   # {type: cylinder, radius: r, length: l}
+                                                   # {type: cylinder, radius: r, length: l},
+                                                   # {type: mesh, vertices: [[x, y, z], ...]},
+                                                   # {type: mesh, file: f.stl, hull: false}
         mass: 1.0                                  # kg; inertia from the shape
         position: [0, 0, 0.05]                     # m, the centre of mass
         orientation: [1, 0, 0, 0]                  # quaternion w, x, y, z (normalised)
@@ -30,10 +32,18 @@ keys show their defaults)::
         restitution: 0.0
         force: [0, 0, 0]                           # N, constant, at the centre of mass
         torque: [0, 0, 0]                          # N m, constant, world frame
+      - name: finger                               # prescribed motion, infinite mass
+        shape: {type: sphere, radius: 0.01}
+        kinematic: true
+        path: [[0, -0.2, 0, 0.01, 1, 0, 0, 0], [2, 0, 0, 0.01, 1, 0, 0, 0]]
+                                                   # rows [t, x, y, z, qw, qx, qy, qz]
 
 Not yet in 3-D, and refused with a one-line error naming the key: the exact circular
-friction cone (``friction: {model: cone}``), mesh shapes, static boxes and meshes, and
-kinematic bodies with paths. Capsules and cylinders meet planes only (a scene where one
+friction cone (``friction: {model: cone}``) and static boxes and meshes. A mesh must be
+convex (``hull: true`` simulates a non-convex mesh's convex hull; no decomposition is made).
+A kinematic body follows its ``path`` (:mod:`contactmech.dynamics.spatial_kinematic`), so
+its ``position``, ``orientation``, velocities, ``force`` and ``torque`` are errors beside one;
+``mass`` is optional for it. Capsules and cylinders meet planes only (a scene where one
 could touch another body is refused). Every error names the file, the body and the field.
 """
 
@@ -81,14 +91,17 @@ _BODY = (
     "kinematic",
     "path",
 )
+#: Keys a kinematic body with a path may not have (its motion is the path's).
+_PRESCRIBED = ("position", "orientation", "velocity", "angular_velocity", "force", "torque")
 _SHAPES = {
     "sphere": ("type", "radius"),
     "box": ("type", "size"),
     "capsule": ("type", "radius", "length"),
     "cylinder": ("type", "radius", "length"),
+    "mesh": ("type", "file", "vertices", "hull"),
 }
 #: Shape, static and friction kinds of the format that this version does not simulate yet.
-_NOT_YET = {"mesh": "mesh shapes", "cone": "the exact friction cone"}
+_NOT_YET = {"cone": "the exact friction cone"}
 
 
 def spatial_scene_from_dict(data: Mapping[str, Any], where: str = "scene") -> SpatialScene:
@@ -158,6 +171,8 @@ def _shape(data: Mapping[str, Any], where: str) -> SpatialShape:
         raise InputError("type", kind, f"{_NOT_YET[kind]} are not available in 3-D yet", where)
     if kind not in _SHAPES:
         raise InputError("type", kind, f"must be one of {', '.join(_SHAPES)}", where)
+    if kind == "mesh":
+        return _mesh(data, where)
     check_keys(data, _SHAPES[kind], where, required=_SHAPES[kind])
     if kind == "sphere":
         return SpatialShape.sphere(get_float(data, "radius", where, strictly_positive=True), where)
@@ -169,6 +184,31 @@ def _shape(data: Mapping[str, Any], where: str) -> SpatialShape:
     return build(radius, length, where)
 
 
+def _mesh(data: Mapping[str, Any], where: str) -> SpatialShape:
+    """``{type: mesh, file: PATH | vertices: [[x, y, z], ...], hull: false}``: a convex mesh
+    (a file trimesh reads, relative to the working directory) or the hull of the vertices."""
+    check_keys(data, _SHAPES["mesh"], where)
+    if ("file" in data) == ("vertices" in data):
+        raise InputError("file", data.get("file"), "give exactly one of file and vertices", where)
+    hull = data.get("hull", False)
+    if not isinstance(hull, bool):
+        raise InputError("hull", hull, "must be true or false", where)
+    if "vertices" in data:
+        return SpatialShape.mesh(data["vertices"], where=where)
+    import trimesh
+
+    name = data["file"]
+    if not isinstance(name, str):
+        raise InputError("file", name, "must be a path", where)
+    try:
+        solid = trimesh.load(name, force="mesh")
+    except Exception as exc:  # missing, unreadable or not a mesh
+        raise InputError("file", name, f"cannot be read as a mesh ({exc})", where) from None
+    if not isinstance(solid, trimesh.Trimesh):
+        raise InputError("file", name, "holds no triangle mesh", where)
+    return SpatialShape.mesh(solid.vertices, solid.faces, hull=hull, where=where)
+
+
 def _body(item: Any, index: int, where: str) -> SpatialBody:
     if not isinstance(item, Mapping):
         raise InputError("bodies", item, "each body must be a mapping", f"{where}: body {index}")
@@ -176,10 +216,18 @@ def _body(item: Any, index: int, where: str) -> SpatialBody:
     if not isinstance(name, str) or not name:
         raise InputError("name", name, "is required (a non-empty text)", f"{where}: body {index}")
     at = f"{where}: body '{name}'"
-    check_keys(item, _BODY, at, required=("name", "shape", "mass", "position"))
-    for key in ("kinematic", "path"):
-        if key in item and item[key] not in (False, None):
-            raise InputError(key, item[key], "kinematic bodies are not available in 3-D yet", at)
+    kinematic = item.get("kinematic", False)
+    if not isinstance(kinematic, bool):
+        raise InputError("kinematic", kinematic, "must be true or false", at)
+    if "path" in item and not kinematic:
+        raise InputError("path", "...", "needs kinematic: true", at)
+    required: tuple[str, ...] = ("name", "shape", "mass", "position")
+    if kinematic:
+        required = ("name", "shape", "path") if "path" in item else ("name", "shape", "position")
+        for key in _PRESCRIBED if "path" in item else ():
+            if key in item:
+                raise InputError(key, item[key], "is set by the path of a kinematic body", at)
+    check_keys(item, _BODY, at, required=required)
     shape = _shape(get_mapping(item, "shape", at), f"{at}, shape")
 
     def vec(key: str, default: Any) -> Any:
@@ -197,7 +245,9 @@ def _make_body(
     return SpatialBody(
         name=name,
         shape=shape,
-        mass=get_float(item, "mass", at, strictly_positive=True),
+        mass=get_float(
+            item, "mass", at, default=1.0 if item.get("kinematic") else None, strictly_positive=True
+        ),
         position=vec("position", (0.0, 0.0, 0.0)),
         orientation=vec("orientation", (1.0, 0.0, 0.0, 0.0)),
         velocity=vec("velocity", (0.0, 0.0, 0.0)),
@@ -206,6 +256,8 @@ def _make_body(
         restitution=get_float(item, "restitution", at, default=0.0, minimum=0.0),
         force=vec("force", (0.0, 0.0, 0.0)),
         torque=vec("torque", (0.0, 0.0, 0.0)),
+        kinematic=bool(item.get("kinematic", False)),
+        path=item.get("path"),
     )
 
 
