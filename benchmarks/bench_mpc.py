@@ -23,15 +23,15 @@ from collections.abc import Callable
 import numpy as np
 
 from benchmarks.workload import FidelityCheck, Measurement, PeerMissing, Workload, speed_ratio
-from contactmech.control.push_loop import track_push
-from contactmech.control.push_mpc import (
+from contactmech.control.push.loop import track_push
+from contactmech.control.push.mpc import (
     MODES,
     FamilyOfModesMPC,
     MPCSettings,
     PusherSliderMode,
     wrap_angle,
 )
-from contactmech.control.push_reference import Figure8Reference, LineReference
+from contactmech.control.push.reference import Figure8Reference, LineReference
 from contactmech.pushing import box_support, limit_surface
 from contactmech.pushing.pusher_slider import pusher_slider
 

@@ -1,7 +1,7 @@
 """Discrete stability of a PD loop at the controller's period: refuse gains that diverge.
 
 A controller runs every ``p`` simulator steps of length ``h`` and its torque is held over the
-period ``T = p h`` (:mod:`contactmech.control.base`). Along one mode of the closed loop the
+period ``T = p h`` (:mod:`contactmech.dynamics.controller`). Along one mode of the closed loop the
 arm is ``q_dd = u``, ``u = -k q - d q_d`` with ``k`` (1/s²) and ``d`` (1/s) the stiffness and
 damping *rates* of the mode (the gains divided by the mode's inertia). The simulator's step is
 semi-implicit Euler (:func:`~contactmech.dynamics.robot_step.arm_free_velocity`:
@@ -23,9 +23,9 @@ second condition asks for damping (the hold lags); it is not refused: a slow gro
 caught by the run's own checks (:mod:`contactmech.dynamics.robot_simulate`).
 
 The rates of a controller come from its ``gain_rates()``: ``(k, d)`` of its stiffest mode,
-for :class:`~contactmech.control.joint_pd.JointPD` the largest eigenvalues of ``M(q)⁻¹ K_p``
+for :class:`~contactmech.control.arm.joint_pd.JointPD` the largest eigenvalues of ``M(q)⁻¹ K_p``
 and ``M(q)⁻¹ K_d`` at the start and the target (``M`` varies with ``q``; the bound is checked
-where the arm is), for :class:`~contactmech.control.task_space.TaskSpace` those of its
+where the arm is), for :class:`~contactmech.control.arm.task_space.TaskSpace` those of its
 acceleration gains (its closed loop is ``e_dd + K_d e_d + K_p e = 0`` in any configuration).
 
 >>> round(stability_margin(k=100.0, d=20.0, timestep=0.001, period=1), 6)  # (0.04 + 1e-4) / 4
