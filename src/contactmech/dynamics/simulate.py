@@ -51,7 +51,13 @@ from contactmech.dynamics.settings import (
     SceneSettings,
     StepSettings,
 )
-from contactmech.dynamics.stewart_trinkle import IslandKey, SteppingResult, StepStatus, step
+from contactmech.dynamics.stewart_trinkle import (
+    IslandKey,
+    SteppingResult,
+    StepResult,
+    StepStatus,
+    step,
+)
 from contactmech.errors import InputError
 from contactmech.lcp import LCPMethod
 from contactmech.result import NOT_APPLICABLE
@@ -70,6 +76,7 @@ __all__ = [
     "Trajectory",
     "energy",
     "initial_overlaps",
+    "run_steps",
     "simulate",
     "step_count",
 ]
@@ -454,6 +461,42 @@ def _other(name: str) -> str:
 ENGINES = ("auto", "compiled", "reference")
 
 
+def run_steps(
+    scene: Scene | SpatialScene,
+    advance: Callable[[int, np.ndarray, np.ndarray, Mapping[IslandKey, np.ndarray]], StepResult],
+    poses: np.ndarray,
+    twists: np.ndarray,
+    log: StepLog,
+    on_step: Callable[[int], None] | None = None,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The loop of the reference steps, planar and spatial: ``advance(i, pose, twist,
+    bases)`` takes step ``i`` from ``poses[i], twists[i]`` (filled in place, ``(T, B, .)``);
+    the warm-start bases pass from step to step and ``log`` counts failures. Returns the
+    contact count, the deepest penetration at the start of each step (m) and the potential
+    energy the position correction added (J), each ``(T - 1,)``."""
+    n_steps = poses.shape[0] - 1
+    counts = np.zeros(n_steps, dtype=int)
+    penetration = np.zeros(n_steps)
+    lifted = np.zeros(n_steps)
+    masses = np.array([b.mass for b in scene.bodies])
+    gravity = np.asarray(scene.gravity, dtype=float)
+    dim = len(gravity)
+    bases: Mapping[IslandKey, np.ndarray] = {}
+    for i in range(n_steps):
+        result = advance(i, poses[i], twists[i], bases)
+        bases = result.bases
+        poses[i + 1] = result.poses
+        twists[i + 1] = result.twists
+        counts[i] = len(result.contacts)
+        if len(result.contacts):
+            penetration[i] = max(0.0, -float(result.contacts.phi.min()))
+            lifted[i] = -float(masses @ (result.correction[:, :dim] @ gravity))
+        log.record(i, result.lcp_failures, result.lcp_size, result.messages)
+        if on_step is not None:
+            on_step(i)
+    return counts, penetration, lifted
+
+
 def simulate(
     scene: Scene | SpatialScene,
     duration: float | None = None,
@@ -519,30 +562,17 @@ def simulate(
     twists = np.zeros((n_steps + 1, n_bodies, 3))
     poses[0] = [b.pose for b in scene.bodies]
     twists[0] = [b.twist for b in scene.bodies]
-    counts = np.zeros(n_steps, dtype=int)
-    penetration = np.zeros(n_steps)
-    lifted = np.zeros(n_steps)
     log = StepLog(scene.timestep)
     overlaps = initial_overlaps(scene) if n_bodies else []
     log.warn_overlaps(overlaps, stacklevel=2)
-    masses = np.array([b.mass for b in scene.bodies])
-    gravity = np.asarray(scene.gravity, dtype=float)
     settings = scene.settings
-    bases: Mapping[IslandKey, np.ndarray] = {}
-    for i in range(n_steps):
-        result = step(
-            scene.bodies, scene.static, settings, poses[i], twists[i], bases, i * scene.timestep
-        )
-        bases = result.bases
-        poses[i + 1] = result.poses
-        twists[i + 1] = result.twists
-        counts[i] = len(result.contacts)
-        if len(result.contacts):
-            penetration[i] = max(0.0, -float(result.contacts.phi.min()))
-            lifted[i] = -float(masses @ (result.correction[:, :2] @ gravity))
-        log.record(i, result.lcp_failures, result.lcp_size, result.messages)
-        if on_step is not None:
-            on_step(i)
+
+    def advance(
+        i: int, pose: np.ndarray, twist: np.ndarray, bases: Mapping[IslandKey, np.ndarray]
+    ) -> StepResult:
+        return step(scene.bodies, scene.static, settings, pose, twist, bases, i * scene.timestep)
+
+    counts, penetration, lifted = run_steps(scene, advance, poses, twists, log, on_step)
     final = detect_contacts(
         scene.bodies, scene.static, poses[-1], np.zeros(n_bodies), scene.contact_distance
     )

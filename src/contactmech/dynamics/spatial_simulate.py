@@ -30,7 +30,7 @@ import numpy as np
 from contactmech.cone_models import ContactModel
 from contactmech.constants import STANDARD_GRAVITY
 from contactmech.dynamics.settings import SceneSettings, StepSettings
-from contactmech.dynamics.simulate import MAX_STEPS, StepLog, Trajectory, step_count
+from contactmech.dynamics.simulate import MAX_STEPS, StepLog, Trajectory, run_steps, step_count
 from contactmech.dynamics.spatial_bodies import SpatialBody, SpatialStatic
 from contactmech.dynamics.spatial_collision import check_pairs
 from contactmech.dynamics.spatial_step import (
@@ -39,7 +39,7 @@ from contactmech.dynamics.spatial_step import (
     detect,
     spatial_step,
 )
-from contactmech.dynamics.stewart_trinkle import IslandKey
+from contactmech.dynamics.stewart_trinkle import IslandKey, StepResult
 from contactmech.errors import InputError
 from contactmech.friction import check_edges
 from contactmech.validation import nonnegative_float
@@ -132,34 +132,23 @@ def simulate_spatial(
     twists = np.zeros((n_steps + 1, n_bodies, 6))
     poses[0] = [b.pose for b in scene.bodies]
     twists[0] = [b.twist for b in scene.bodies]
-    counts = np.zeros(n_steps, dtype=int)
-    penetration = np.zeros(n_steps)
-    lifted = np.zeros(n_steps)
     log = StepLog(scene.timestep)
-    masses = np.array([b.mass for b in scene.bodies])
-    gravity = np.asarray(scene.gravity, dtype=float)
-    bases: Mapping[IslandKey, np.ndarray] = {}
-    for i in range(n_steps):
-        result = spatial_step(
+
+    def advance(
+        i: int, pose: np.ndarray, twist: np.ndarray, bases: Mapping[IslandKey, np.ndarray]
+    ) -> StepResult:
+        return spatial_step(
             scene.bodies,
             scene.static,
             scene.settings,
-            poses[i],
-            twists[i],
+            pose,
+            twist,
             scene.friction_edges,
             bases,
             i * scene.timestep,
         )
-        bases = result.bases
-        poses[i + 1] = result.poses
-        twists[i + 1] = result.twists
-        counts[i] = len(result.contacts)
-        if len(result.contacts):
-            penetration[i] = max(0.0, -float(result.contacts.phi.min()))
-            lifted[i] = -float(masses @ (result.correction[:, :3] @ gravity))
-        log.record(i, result.lcp_failures, result.lcp_size, result.messages)
-        if on_step is not None:
-            on_step(i)
+
+    counts, penetration, lifted = run_steps(scene, advance, poses, twists, log, on_step)
     final = detect(
         scene.bodies,
         scene.static,
@@ -174,7 +163,7 @@ def simulate_spatial(
         times=np.arange(n_steps + 1) * scene.timestep,
         poses=poses,
         twists=twists,
-        energy=spatial_energy(scene.bodies, gravity, poses, twists),
+        energy=spatial_energy(scene.bodies, scene.gravity, poses, twists),
         contact_counts=counts,
         penetration=penetration,
         steps=n_steps,
