@@ -57,7 +57,7 @@ from contactmech.dynamics.spatial_simulate import SpatialScene
 from contactmech.dynamics.spatial_step import DEFAULT_FRICTION_EDGES
 from contactmech.dynamics.stewart_trinkle import BAUMGARTE, RESTITUTION_THRESHOLD
 from contactmech.errors import InputError
-from contactmech.files._schema import check_keys, get_float, get_int, get_mapping, get_vector
+from contactmech.schema import check_keys, get_float, get_int, get_mapping, get_vector
 from contactmech.tolerances import DEFAULT_TOLERANCES
 
 __all__ = ["spatial_scene_from_dict"]
