@@ -18,6 +18,7 @@ __all__ = [
     "rotation_angle",
     "rotvec_to_matrix",
     "rotvec_to_quaternion",
+    "skew",
     "spatial_tangents",
 ]
 
@@ -73,6 +74,15 @@ def spatial_tangents(n: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     t1 = t1 / np.linalg.norm(t1, axis=-1, keepdims=True)
     t2 = np.cross(n, t1)
     return t1, t2
+
+
+def skew(v: np.ndarray) -> np.ndarray:
+    """The cross-product matrix ``[v]x (3, 3)`` of ``v (3,)``: ``[v]x u = v x u``.
+
+    >>> skew(np.array([1.0, 2.0, 3.0])) @ np.array([4.0, 5.0, 6.0])
+    array([-3.,  6., -3.])
+    """
+    return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
 
 
 def quaternion_to_matrix(q: np.ndarray) -> np.ndarray:
@@ -139,7 +149,7 @@ def rotvec_to_matrix(w: np.ndarray) -> np.ndarray:
     """
     w = np.asarray(w, dtype=float)
     a = float(np.linalg.norm(w))
-    K = np.array([[0, -w[2], w[1]], [w[2], 0, -w[0]], [-w[1], w[0], 0]])
+    K = skew(w)
     if a < 1e-8:  # second-order series: exact to rounding for such angles
         return np.eye(3) + K + 0.5 * K @ K
     K /= a

@@ -32,16 +32,12 @@ from __future__ import annotations
 
 import numpy as np
 
-from contactmech.spatial import quaternion_multiply, rotvec_to_quaternion
+from contactmech.spatial import quaternion_multiply, rotvec_to_quaternion, skew
 
 __all__ = ["MAX_NEWTON_ITERATIONS", "midpoint_rotation", "rotate"]
 
 #: Newton iterations of one midpoint step at most; it converges in 3–6 for ``h |omega| < 1``.
 MAX_NEWTON_ITERATIONS = 50
-
-
-def _skew(v: np.ndarray) -> np.ndarray:
-    return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
 
 
 def midpoint_rotation(
@@ -62,9 +58,9 @@ def midpoint_rotation(
     for _ in range(MAX_NEWTON_ITERATIONS):
         wm = 0.5 * (w0 + w1)
         lm = inertia @ wm
-        skew_m = _skew(wm)
+        skew_m = skew(wm)
         residual = inertia @ w1 + h * (skew_m @ lm) - rhs
-        jac = inertia + 0.5 * h * (skew_m @ inertia - _skew(lm))
+        jac = inertia + 0.5 * h * (skew_m @ inertia - skew(lm))
         delta = np.linalg.solve(jac, residual)
         w1 = w1 - delta
         if float(np.abs(delta).max()) <= 1e-15 * scale:

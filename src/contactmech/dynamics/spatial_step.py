@@ -50,7 +50,7 @@ from contactmech.dynamics.velocity_lcp import (
     friction_directions,
     solve_island_lcp,
 )
-from contactmech.spatial import quaternion_to_matrix, spatial_tangents
+from contactmech.spatial import quaternion_to_matrix, skew, spatial_tangents
 
 __all__ = [
     "DEFAULT_FRICTION_EDGES",
@@ -185,13 +185,8 @@ def contact_rows(
             col = 6 * slots[body]
             u = sign * axes[c]
             rows[c, :, col : col + 3] = u
-            rows[c, :, col + 3 : col + 6] = u @ _skew(r).T  # r x u, row by row
+            rows[c, :, col + 3 : col + 6] = u @ skew(r).T  # r x u, row by row
     return rows[:, 0] + 0.0, rows[:, 1:] + 0.0
-
-
-def _skew(v: np.ndarray) -> np.ndarray:
-    """``[v]x (3, 3)`` with ``[v]x u = v x u``."""
-    return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
 
 
 def integrate(poses: np.ndarray, twists: np.ndarray, h: float) -> np.ndarray:

@@ -44,6 +44,7 @@ from contactmech.errors import InputError
 from contactmech.estimation.status import EstimateStatus
 from contactmech.estimation.surfaces import Ellipsoid, Plane, Surface
 from contactmech.result import SolverResult
+from contactmech.spatial import skew
 from contactmech.validation import finite_float, vector
 
 __all__ = ["ContactEstimate", "SensingMethod", "contact_from_wrench"]
@@ -90,10 +91,6 @@ def _adjugate(b: np.ndarray) -> np.ndarray:
     return c.T
 
 
-def _skew(v: np.ndarray) -> np.ndarray:
-    return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
-
-
 def _hard_quadric(f: np.ndarray, m_c: np.ndarray, tip: Ellipsoid) -> np.ndarray:
     """Entry point of the line of action into the quadric (about its centre), ``(3,)``."""
     a_mat = tip.shape_matrix
@@ -111,7 +108,7 @@ def _hard_quadric(f: np.ndarray, m_c: np.ndarray, tip: Ellipsoid) -> np.ndarray:
 def _soft_quadric(f: np.ndarray, m_c: np.ndarray, tip: Ellipsoid) -> np.ndarray | None:
     """The compressive, least-torsion root of the degree-6 polynomial (module docstring)."""
     a_mat = tip.shape_matrix
-    c_mat = -_skew(f)
+    c_mat = -skew(f)
     adj_a = _adjugate(a_mat)
     x_lin = _adjugate(a_mat + c_mat) - adj_a - np.outer(f, f)  # adj(kA + C) = k²adj A + kX + ffᵀ
     n2, n1, n0 = adj_a @ m_c, x_lin @ m_c, f * (f @ m_c)
