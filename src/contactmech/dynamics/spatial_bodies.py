@@ -184,7 +184,8 @@ class SpatialBody:
     ``position``/``velocity``/``angular_velocity`` ``(3,)`` world frame; ``orientation`` a
     quaternion ``(w, x, y, z)`` (normalised here); ``force`` a constant world force at the
     centre of mass; ``torque`` a constant world torque. ``inertia (3, 3)`` (body frame, about
-    the centre of mass) follows from the shape and the mass. ``kinematic`` bodies follow
+    the centre of mass) follows from the shape and the mass, and so does its
+    ``inverse_inertia`` (computed once, for the step). ``kinematic`` bodies follow
     ``path`` (rows ``[t, x, y, z, qw, qx, qy, qz]``, :mod:`.spatial_kinematic`; the body
     starts at its first pose) or, without one, hold their pose. Every error names the body
     and the field.
@@ -204,6 +205,7 @@ class SpatialBody:
     kinematic: bool = False
     path: Any = None
     inertia: np.ndarray = field(default_factory=lambda: np.zeros((3, 3)), init=False)
+    inverse_inertia: np.ndarray = field(default_factory=lambda: np.zeros((3, 3)), init=False)
 
     def __post_init__(self) -> None:
         where = f"body '{self.name}'"
@@ -226,6 +228,7 @@ class SpatialBody:
         tensor = self.shape.inertia_tensor
         moments = np.diag(self.shape.inertia_per_mass) if tensor is None else tensor
         set_(self, "inertia", _frozen(self.mass * moments))
+        set_(self, "inverse_inertia", _frozen(np.linalg.inv(self.inertia)))
         if not isinstance(self.kinematic, bool):
             raise InputError("kinematic", self.kinematic, "must be true or false", where)
         if self.path is not None:

@@ -42,6 +42,7 @@ from contactmech.dynamics.spatial_step import (
 from contactmech.dynamics.stewart_trinkle import IslandKey, StepResult
 from contactmech.errors import InputError
 from contactmech.friction import check_edges
+from contactmech.spatial import quaternion_to_matrix
 from contactmech.validation import nonnegative_float
 
 __all__ = ["SpatialScene", "simulate_spatial", "spatial_energy"]
@@ -105,14 +106,13 @@ def spatial_energy(
     g = np.asarray(gravity, dtype=float)
     out = np.zeros(poses.shape[0])
     for t in range(poses.shape[0]):
-        state = SpatialState.at(bodies, poses[t])
         for i, b in enumerate(bodies):
             if b.kinematic:  # prescribed from outside: no energy of the system's
                 continue
-            w = twists[t, i, 3:]
-            inertia = state.R[i] @ b.inertia @ state.R[i].T
+            w_body = quaternion_to_matrix(poses[t, i, 3:]).T @ twists[t, i, 3:]
             v = twists[t, i, :3]
-            out[t] += 0.5 * (b.mass * v @ v + w @ inertia @ w) - b.mass * g @ poses[t, i, :3]
+            spin = w_body @ b.inertia @ w_body
+            out[t] += 0.5 * (b.mass * v @ v + spin) - b.mass * g @ poses[t, i, :3]
     return out
 
 

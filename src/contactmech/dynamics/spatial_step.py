@@ -78,7 +78,7 @@ class SpatialState:
     @classmethod
     def at(cls, bodies: Sequence[SpatialBody], poses: np.ndarray) -> SpatialState:
         rot = np.array([quaternion_to_matrix(p[3:]) for p in poses]).reshape(-1, 3, 3)
-        inv_body = [np.zeros((3, 3)) if b.kinematic else np.linalg.inv(b.inertia) for b in bodies]
+        inv_body = [np.zeros((3, 3)) if b.kinematic else b.inverse_inertia for b in bodies]
         inv_world = np.array([r @ i @ r.T for r, i in zip(rot, inv_body, strict=True)])
         inv_mass = np.array([0.0 if b.kinematic else 1.0 / b.mass for b in bodies])
         return cls(rot, inv_world.reshape(-1, 3, 3), inv_mass)
