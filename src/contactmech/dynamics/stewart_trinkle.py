@@ -85,6 +85,7 @@ from contactmech.dynamics.settings import (
 from contactmech.dynamics.stabilization import stabilize_positions
 from contactmech.dynamics.velocity_lcp import (
     apply_friction_impulses,
+    contact_bias,
     friction_lcp,
     solve_island_lcp,
 )
@@ -282,36 +283,6 @@ def contact_rows(
             out[rows[has], col + 1] = axis[:, 1]
             out[rows[has], col + 2] = cross2(r, axis)
     return jn + 0.0, jt + 0.0
-
-
-def contact_bias(
-    phi: np.ndarray,
-    normal_velocity: np.ndarray,
-    restitution: np.ndarray,
-    h: float,
-    threshold: float = RESTITUTION_THRESHOLD,
-) -> np.ndarray:
-    """Normal-row bias ``b (K,)`` from gaps, pre-step normal velocities and restitution.
-
-    ``b = max(phi, 0) / h``, or ``-e u`` at an impact (module docstring;
-    :func:`.contact_law.normal_bias` per contact, as in the compiled step). All arguments
-    ``(K,)`` except the scalars. A penetration (``phi < 0``) gets ``b = 0``: the velocity
-    rows never push bodies apart; :mod:`.stabilization` removes it at the position level.
-
-    >>> contact_bias(np.array([0.001, -0.001, 0.0]), np.array([0.0, 0.0, -2.0]),
-    ...              np.array([0.0, 0.0, 0.5]), h=0.01).round(12).tolist()
-    [0.1, 0.0, -1.0]
-    """
-    out = np.empty(phi.shape[0])
-    contact_law.normal_biases(
-        np.ascontiguousarray(phi, dtype=float),
-        np.ascontiguousarray(normal_velocity, dtype=float),
-        np.ascontiguousarray(restitution, dtype=float),
-        float(h),
-        float(threshold),
-        out,
-    )
-    return out
 
 
 def lcp_matrices(

@@ -38,13 +38,14 @@ import numpy as np
 from contactmech.cone_models import ContactModel
 from contactmech.dynamics import contact_law
 from contactmech.dynamics.contact_law import energy_grew, z_zero_solves
-from contactmech.dynamics.settings import StepSettings, solve_lcp
+from contactmech.dynamics.settings import RESTITUTION_THRESHOLD, StepSettings, solve_lcp
 from contactmech.friction import cone_generators
 from contactmech.tolerances import DEFAULT_TOLERANCES
 
 __all__ = [
     "IslandLCPAnswer",
     "apply_friction_impulses",
+    "contact_bias",
     "friction_directions",
     "friction_lcp",
     "kinetic_energy",
@@ -68,6 +69,36 @@ def friction_directions(dim: int, edges: int) -> np.ndarray:
         return np.array([[1.0], [-1.0]])
     gens = cone_generators(ContactModel.HARD, 1.0, dim=dim, edges=edges)
     return np.ascontiguousarray(gens[1:].T) + 0.0
+
+
+def contact_bias(
+    phi: np.ndarray,
+    normal_velocity: np.ndarray,
+    restitution: np.ndarray,
+    h: float,
+    threshold: float = RESTITUTION_THRESHOLD,
+) -> np.ndarray:
+    """Normal-row bias ``b (K,)`` from gaps, pre-step normal velocities and restitution.
+
+    ``b = max(phi, 0) / h``, or ``-e u`` at an impact (:mod:`.stewart_trinkle`'s docstring;
+    :func:`.contact_law.normal_bias` per contact, as in the compiled step). All arguments
+    ``(K,)`` except the scalars. A penetration (``phi < 0``) gets ``b = 0``: the velocity
+    rows never push bodies apart; :mod:`.stabilization` removes it at the position level.
+
+    >>> contact_bias(np.array([0.001, -0.001, 0.0]), np.array([0.0, 0.0, -2.0]),
+    ...              np.array([0.0, 0.0, 0.5]), h=0.01).round(12).tolist()
+    [0.1, 0.0, -1.0]
+    """
+    out = np.empty(phi.shape[0])
+    contact_law.normal_biases(
+        np.ascontiguousarray(phi, dtype=float),
+        np.ascontiguousarray(normal_velocity, dtype=float),
+        np.ascontiguousarray(restitution, dtype=float),
+        float(h),
+        float(threshold),
+        out,
+    )
+    return out
 
 
 def weighted(inv_mass: np.ndarray, rows: np.ndarray) -> np.ndarray:
@@ -233,14 +264,8 @@ def _solve(
     guess: np.ndarray | None,
 ) -> tuple[np.ndarray | None, str, int, float, np.ndarray | None]:
     """``(z or None, failure message, iterations, max(1, |q|_inf), final basis or None)``."""
-    bias = np.empty(phi.shape[0])
-    contact_law.normal_biases(
-        np.ascontiguousarray(phi, dtype=float),
-        np.ascontiguousarray(normal_velocity, dtype=float),
-        np.ascontiguousarray(restitution, dtype=float),
-        float(settings.timestep),
-        float(settings.restitution_threshold),
-        bias,
+    bias = contact_bias(
+        phi, normal_velocity, restitution, settings.timestep, settings.restitution_threshold
     )
     a, q = friction_lcp(inv_mass, v_star, jn, jd, bias, mu)
     scale = max(1.0, float(np.abs(q).max()))
