@@ -233,20 +233,11 @@ def _body(item: Any, index: int, where: str) -> SpatialBody:
     def vec(key: str, default: Any) -> Any:
         return get_vector(item, key, at, dims=(len(default),), default=list(default))
 
-    try:
-        return _make_body(item, name, shape, at, vec)
-    except InputError as exc:  # the body's own checks: name the file
-        raise InputError(exc.field, exc.value, exc.reason, at) from None
-
-
-def _make_body(
-    item: Mapping[str, Any], name: str, shape: SpatialShape, at: str, vec: Any
-) -> SpatialBody:
-    return SpatialBody(
+    fields = dict(
         name=name,
         shape=shape,
         mass=get_float(
-            item, "mass", at, default=1.0 if item.get("kinematic") else None, strictly_positive=True
+            item, "mass", at, default=1.0 if kinematic else None, strictly_positive=True
         ),
         position=vec("position", (0.0, 0.0, 0.0)),
         orientation=vec("orientation", (1.0, 0.0, 0.0, 0.0)),
@@ -256,9 +247,13 @@ def _make_body(
         restitution=get_float(item, "restitution", at, default=0.0, minimum=0.0),
         force=vec("force", (0.0, 0.0, 0.0)),
         torque=vec("torque", (0.0, 0.0, 0.0)),
-        kinematic=bool(item.get("kinematic", False)),
+        kinematic=kinematic,
         path=item.get("path"),
     )
+    try:
+        return SpatialBody(**fields)
+    except InputError as exc:  # the body's own checks: name the file
+        raise InputError(exc.field, exc.value, exc.reason, at) from None
 
 
 def _static(item: Any, index: int, where: str) -> SpatialStatic:
