@@ -13,6 +13,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import numpy as np
+
 __all__ = ["DEFAULT_TOLERANCES", "Tolerances"]
 
 
@@ -38,6 +40,16 @@ class Tolerances:
     friction:
         Friction coefficients at or below this (and torsion lengths at or below this times
         the grasp's size) count as zero: no solver can tell such a cone from a ray.
+    friction_cap:
+        Friction coefficients above this (and torsion lengths above this times the grasp's
+        size) count as this in closure tests and quality metrics
+        (:meth:`effective_mu`, :meth:`effective_torsion`). A cone of half-angle
+        ``atan(1e4)`` is within 1e-4 rad of the half-space, so only grasps that need a
+        wider cone change verdict; wider cones put generator entries of size ``mu`` beside
+        normal ones of size 1, and past about 1e5 the LPs' re-check of ``W p = 0``
+        (relative to the largest entry) can no longer see the normal forces: verdicts at
+        ``mu = 1e20`` came out as "no internal force". Capped, every accepted ``mu`` (up
+        to ``validation.MAX_MAGNITUDE``) and every size gives the verdict of ``mu = 1e4``.
     zero_length:
         Directions shorter than this (absolute) are "zero", e.g. a zero contact normal.
         Between points it is relative to their coordinates: contacts closer than
@@ -96,6 +108,7 @@ class Tolerances:
     closure: float = 1e-9
     conic: float = 1e-7
     friction: float = 1e-9
+    friction_cap: float = 1e4
     zero_length: float = 1e-12
     cone: float = 1e-12
     lcp: float = 1e-9
@@ -112,6 +125,33 @@ class Tolerances:
     push_contact: float = 1e-3
     push_far_pole: float = 3.0
     push_disk_rim: float = 1e-9
+
+    def effective_mu(self, mu: float | np.ndarray) -> np.ndarray:
+        """Friction coefficients as closure tests and quality metrics use them (elementwise):
+        0 at or below :attr:`friction`, at most :attr:`friction_cap`. Returns an array of
+        ``mu``'s shape (0-d for a scalar).
+
+        >>> DEFAULT_TOLERANCES.effective_mu([1e-12, 0.5, 1e20]).tolist()
+        [0.0, 0.5, 10000.0]
+        """
+        m = np.asarray(mu, dtype=float)
+        return np.where(m > self.friction, np.minimum(m, self.friction_cap), 0.0)
+
+    def effective_torsion(
+        self, torsion: float | np.ndarray, length: float | np.ndarray
+    ) -> np.ndarray:
+        """Torsion lengths as closure tests and quality metrics use them (elementwise): 0 at
+        or below ``friction * length``, at most ``friction_cap * length`` (``length``: the
+        grasp's characteristic length, broadcast against ``torsion``).
+
+        >>> DEFAULT_TOLERANCES.effective_torsion([1e-12, 0.01, 1.0], 1e-3).tolist()
+        [0.0, 0.01, 1.0]
+        >>> DEFAULT_TOLERANCES.effective_torsion(1.0, 1e-140).tolist()
+        1e-136
+        """
+        t = np.asarray(torsion, dtype=float)
+        size = np.asarray(length, dtype=float)
+        return np.where(t > self.friction * size, np.minimum(t, self.friction_cap * size), 0.0)
 
 
 DEFAULT_TOLERANCES = Tolerances()

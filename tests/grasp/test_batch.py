@@ -37,7 +37,9 @@ def random_arrays(rng, batch, n, dim, spread=0.6, mu=(0.05, 1.2)):
     return p, normals, rng.uniform(*mu, size=(batch, n)), rng.uniform(0.02, 0.3, size=(batch, n))
 
 
-def reference(points, normals, mu, model="hard", torsion=None, edges=8, test="force"):
+def reference(
+    points, normals, mu, model="hard", torsion=None, edges=8, test="force", tolerances=None
+):
     """contactmech.grasp.closure, one grasp at a time: arrays closed, d_star, rank, status codes."""
     out = []
     for b in range(points.shape[0]):
@@ -52,7 +54,8 @@ def reference(points, normals, mu, model="hard", torsion=None, edges=8, test="fo
             for i in range(points.shape[1])
         ]
         grasp = cm.Grasp(contacts, friction_edges=edges)
-        r = cm.force_closure(grasp) if test == "force" else cm.form_closure(grasp)
+        tol = cm.DEFAULT_TOLERANCES if tolerances is None else tolerances
+        r = cm.force_closure(grasp, tolerances=tol) if test == "force" else cm.form_closure(grasp)
         out.append((r.closed, r.d_star, r.rank, cm.BATCH_STATUSES.index(r.status)))
     closed, d, rank, status = (np.array(col) for col in zip(*out))
     return closed, d, rank, status
@@ -159,15 +162,17 @@ def test_lattice_grasps_agree_with_part_one(dim, model):
 
 
 def test_unverified_simplex_answers_fall_back_to_part_one():
-    """Cones a million times wider than long (mu = 1e6) defeat the simplex's re-check on
-    some grasps; those get closure's answer (method "lp"), so every verdict still matches."""
+    """Cones a million times wider than long (mu = 1e6, above the default friction_cap, so
+    the cap is raised) defeat the simplex's re-check on some grasps; those get closure's
+    answer (method "lp"), so every verdict still matches."""
     rng = np.random.default_rng(0)
     p, nrm, _, _ = random_arrays(rng, 50, 4, 3, spread=0.5)
     mu = np.full((50, 4), 1e6)
-    result = cm.force_closure_batch(p, nrm, mu)
+    wide = cm.Tolerances(friction_cap=1e6)
+    result = cm.force_closure_batch(p, nrm, mu, tolerances=wide)
     methods = [cm.BATCH_METHODS[k] for k in result.method]
     assert "lp" in methods and "simplex" in methods
-    ref = reference(p, nrm, mu)
+    ref = reference(p, nrm, mu, tolerances=wide)
     solved = ref[3] != cm.BATCH_STATUSES.index(cm.ClosureStatus.SOLVER_FAILED)
     np.testing.assert_array_equal(result.closed[solved], ref[0][solved])
     np.testing.assert_allclose(result.d_star[solved], ref[1][solved], rtol=0, atol=D_TOL)

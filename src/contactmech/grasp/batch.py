@@ -307,6 +307,7 @@ def _run(
                 float(tol.closure),
                 float(tol.rank),
                 float(tol.friction),
+                float(tol.friction_cap),
                 float(tol.zero_length),
                 d_star[start:stop],
                 rank[start:stop],

@@ -7,7 +7,8 @@
    about the contacts' centroid and divided by the characteristic length ``L`` (the largest
    distance from the centroid; contacts that all coincide have ``r = 0``). A soft contact's
    torsional capacity becomes ``torsion / L``. Coefficients at or below ``tol_friction``
-   (torsion: relative to ``L``) count as 0.
+   (torsion: relative to ``L``) count as 0, those above ``friction_cap`` as that
+   (:meth:`~contactmech.tolerances.Tolerances.effective_mu`).
 2. **Rank test**: singular values of the transmitted columns of ``G`` (normal; tangential
    when ``mu > 0``; torsional when ``torsion > 0``), by one-sided Jacobi (Hestenes 1958),
    which gives them to high relative accuracy; ``rank = #{s > tol_rank s_max}``.
@@ -244,6 +245,7 @@ def closure_kernel(
     tol_closure: float,
     tol_rank: float,
     tol_friction: float,
+    friction_cap: float,
     tol_zero: float,
     d_out: np.ndarray,
     rank_out: np.ndarray,
@@ -335,10 +337,12 @@ def closure_kernel(
                 for a in range(dim):
                     r[i, a] = 0.0
         for i in range(n):
-            mu_e[i] = mu[b, i] if model != FRICTIONLESS and mu[b, i] > tol_friction else 0.0
+            mu_e[i] = 0.0
+            if model != FRICTIONLESS and mu[b, i] > tol_friction:
+                mu_e[i] = min(mu[b, i], friction_cap)
             tor_e[i] = 0.0
             if model == SOFT and torsion[b, i] > tol_friction * char_length:
-                tor_e[i] = torsion[b, i] / char_length
+                tor_e[i] = min(torsion[b, i] / char_length, friction_cap)
         # 2. rank of the transmitted columns of G
         cols = 0
         for i in range(n):

@@ -60,10 +60,9 @@ from contactmech.grasp.quality_batch import BATCH_QUALITY_STATUSES, ferrari_cann
 from contactmech.grasp.solids import Solid
 from contactmech.grasp.synthesis import (
     GRIPPERS,
-    PAD_RADIUS,
-    PAD_TORSION,
     antipodal_mask,
     check_grasp_sizes,
+    pad_torsion,
     sample_antipodal_grasps,
     sample_point_grasps,
 )
@@ -223,9 +222,7 @@ def chunk_rows(
     rng = np.random.default_rng(chunk_seed(spec.seed, object_index, chunk))
     p, n, width = _sample(obj, spec, count, rng)
     center = obj.centroid
-    torsion = None
-    if obj.dim == 3 and spec.gripper == "parallel-jaw" and spec.mu > 0:
-        torsion = PAD_TORSION * spec.mu * PAD_RADIUS
+    torsion = pad_torsion(obj.dim, spec.gripper, spec.mu)
     rows = len(width)
     out: dict[str, np.ndarray] = {"points": p + 0.0, "normals": n + 0.0, "width": width}
     out["grasp"] = chunk * spec.chunk_size + np.arange(rows)

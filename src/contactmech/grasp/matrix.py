@@ -70,8 +70,9 @@ class AnalysisMatrices:
         ``(K,)`` mask of the components the contacts can transmit (no tangential columns
         when ``mu`` is negligible, no torsion column when ``torsion`` is).
     mu, torsion:
-        ``(N,)`` effective coefficients (negligible ones set to 0; ``torsion`` is 1 for a
-        soft contact with torsion, as the normalised torsion variable is ``tau / torsion``).
+        ``(N,)`` effective coefficients (negligible ones set to 0, huge ``mu`` capped;
+        ``torsion`` is 1 for a soft contact with torsion, as the normalised torsion variable
+        is ``tau / torsion``, ``torsion`` the effective, capped one of ``column_scale``).
     length:
         The characteristic length used.
     """
@@ -98,7 +99,9 @@ def analysis_matrices(grasp: Grasp, tol: Tolerances = DEFAULT_TOLERANCES) -> Ana
     of ``torsion`` (its column ``(0, n) / L`` times ``torsion``). This keeps rank tests and
     programs well conditioned for any size (tested from 1e-12 m to 1e9 m) and any reference
     point. Coefficients at or below ``tol.friction`` (``torsion`` relative to ``L``) count
-    as 0.
+    as 0, those above ``tol.friction_cap`` as that (:meth:`~contactmech.tolerances.
+    Tolerances.effective_mu`): the cone and the torsional capacity are then within 1e-4 of
+    the half-space, and the matrices stay well conditioned at any accepted ``mu`` or size.
     """
     points = grasp.points
     centroid = points.mean(axis=0)
@@ -119,8 +122,9 @@ def analysis_matrices(grasp: Grasp, tol: Tolerances = DEFAULT_TOLERANCES) -> Ana
     for c, r in zip(grasp.contacts, offsets):
         spec = cone_model(c.model)
         jacobians.append(jacobian_from_frame(r, c.frame(), c.model))
-        mu = c.mu if spec.friction and c.mu > tol.friction else 0.0
-        has_torsion = spec.torsional and c.torsion > tol.friction * length
+        mu = float(tol.effective_mu(c.mu)) if spec.friction else 0.0
+        torsion = float(tol.effective_torsion(c.torsion, length)) if spec.torsional else 0.0
+        has_torsion = torsion > 0.0
         mus.append(mu)
         torsions.append(1.0 if has_torsion else 0.0)
         tangential = spec.tangential(c.dim)
@@ -128,7 +132,7 @@ def analysis_matrices(grasp: Grasp, tol: Tolerances = DEFAULT_TOLERANCES) -> Ana
         mask += [True] + [mu > 0] * tangential
         torque_only += [False] * (1 + tangential)
         if spec.torsional:
-            scale.append(c.torsion)
+            scale.append(torsion if has_torsion else c.torsion)
             mask.append(has_torsion)
             torque_only.append(True)
     column_scale = np.array(scale)

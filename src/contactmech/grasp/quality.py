@@ -28,9 +28,10 @@ Conventions (parameters with defaults):
   force already and keep their moment);
 * torques about the grasp's ``center``.
 
-Friction coefficients at or below ``tolerances.friction`` count as 0 (torsion: relative to
-``L``), as in :mod:`.closure`. ``epsilon`` counts as 0 when it is at most ``tolerances.closure``
-times the largest primitive wrench. Degenerate wrench sets never reach the hull code: the rank of
+Friction coefficients at or below ``tolerances.friction`` count as 0 and those above
+``tolerances.friction_cap`` as that (torsion: relative to ``L``), as in :mod:`.closure`.
+``epsilon`` counts as 0 when it is at most ``tolerances.closure`` times the largest primitive
+wrench. Degenerate wrench sets never reach the hull code: the rank of
 the wrenches and the affine dimension of the L1 set are checked first, and a Qhull failure is
 a status too.
 
@@ -218,8 +219,8 @@ def primitive_wrenches(
     blocks, owners = [], []
     for i, c in enumerate(grasp.contacts):
         spec = cone_model(c.model)
-        mu = c.mu if spec.friction and c.mu > tolerances.friction else 0.0
-        torsion = c.torsion if spec.torsional and c.torsion > tolerances.friction * length else 0.0
+        mu = float(tolerances.effective_mu(c.mu)) if spec.friction else 0.0
+        torsion = float(tolerances.effective_torsion(c.torsion, length)) if spec.torsional else 0.0
         gens = spec.generators(mu, torsion, c.dim, n_edges)
         if normalization == "force":
             forces = gens[: 1 + spec.tangential(c.dim)]

@@ -176,8 +176,8 @@ def ferrari_canny_batch(
         length = np.linalg.norm(p - c[:, None, :], axis=2).max(axis=1)
         length = np.where(length > 0, length, 1.0)
         lam[start:stop] = 1.0 / length if lam_given is None else lam_given
-        m = np.where(m > tol.friction, m, 0.0) if spec.friction else np.zeros_like(m)
-        t = np.where(t > tol.friction * length[:, None], t, 0.0)
+        m = tol.effective_mu(m) if spec.friction else np.zeros_like(m)
+        t = tol.effective_torsion(t, length[:, None])
         force = normalization == "force"
         if closed_form:
             W = np.empty((stop - start, n * (2 if spec.friction else 1), 3))

@@ -66,6 +66,7 @@ __all__ = [
     "cone_directions",
     "grasp_memory",
     "min_singular_batch",
+    "pad_torsion",
     "plan_grasp",
     "plan_grasps",
     "sample_antipodal_grasps",
@@ -83,6 +84,25 @@ GRIPPERS = ("parallel-jaw", "points")
 PAD_RADIUS = 0.005
 #: The factor 2/3 of the pad's torsional capacity (see :data:`PAD_RADIUS`).
 PAD_TORSION = 2.0 / 3.0
+
+
+def pad_torsion(dim: int, gripper: str, mu: float, pad_radius: float = PAD_RADIUS) -> float | None:
+    """Torsion length of a finger: ``PAD_TORSION * mu * pad_radius`` for a parallel jaw on a
+    solid (``dim == 3``) with friction, else ``None`` (hard point contacts).
+
+    The pad is the gripper's, not the object's: its radius does not scale with the object,
+    so a 5 mm pad on a 1 µm sphere resists torsion far beyond that sphere's size (closure
+    tests cap it at ``Tolerances.friction_cap`` times the grasp's size). Scale ``pad_radius``
+    with the object to pose the same problem at another scale.
+
+    >>> pad_torsion(3, "parallel-jaw", 0.6)
+    0.002
+    >>> pad_torsion(2, "parallel-jaw", 0.6) is None
+    True
+    """
+    if dim != 3 or gripper != "parallel-jaw" or mu <= 0:
+        return None
+    return PAD_TORSION * mu * positive_float(pad_radius, "pad_radius")
 
 
 def sample_point_grasps(
@@ -401,11 +421,13 @@ def plan_grasps(
     top: int = 5,
     samples: int = 1000,
     seed: int = 0,
+    pad_radius: float = PAD_RADIUS,
 ) -> GraspPlan:
     """Sample ``samples`` grasps, keep those in force closure, rank them by ``metric``.
 
     ``gripper``: ``"parallel-jaw"`` (two contacts, ``max_width`` the opening; default: no
-    limit) or ``"points"`` (``contacts`` point contacts). Ties in the metric keep the sampling
+    limit; on a solid its fingers are pads of radius ``pad_radius``, :func:`pad_torsion`) or
+    ``"points"`` (``contacts`` point contacts). Ties in the metric keep the sampling
     order, so the result is a function of ``seed``. ``samples``, ``contacts`` and the memory
     they need are capped before any work (:func:`check_grasp_sizes`).
     """
@@ -429,9 +451,7 @@ def plan_grasps(
         for k in range(points.shape[1]):  # the widest pair, one contact at a time (no K² copy)
             gap = np.linalg.norm(points - points[:, k : k + 1, :], axis=2).max(axis=1)
             width = np.maximum(width, gap)
-    torsion = None
-    if obj.dim == 3 and gripper == "parallel-jaw" and mu > 0:
-        torsion = PAD_TORSION * mu * PAD_RADIUS
+    torsion = pad_torsion(obj.dim, gripper, mu, pad_radius)
     scores = score_grasps(points, normals, mu, obj.centroid, torsion)
     closed = np.flatnonzero(scores["force_closure"])
     order = closed[np.argsort(-scores[metric][closed], kind="stable")][:top]
