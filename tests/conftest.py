@@ -23,7 +23,9 @@ contactmech: README.md, "Conventions"):
 
 The command line: ``run_cli`` calls :func:`contactmech.cli.main` with its arguments (any
 objects, turned into strings) and returns ``(status, stdout, stderr)``; a test module that
-needs fewer subcommands registered overrides it, requesting this one.
+needs fewer subcommands registered overrides it, requesting this one. ``run_cli_quiet`` is the
+same and also fails when a Python warning escapes the command (the CLI reports its warnings
+as lines on stderr).
 
 Shapes: ``zero_area_polygons`` (collinear, repeated and sliver vertex lists) and
 ``zero_size_boxes`` (a side of zero or of ``1e-300`` against ``1``).
@@ -39,6 +41,7 @@ from __future__ import annotations
 
 import math
 import os
+import warnings
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -151,5 +154,21 @@ def run_cli(capsys: pytest.CaptureFixture[str]) -> Callable[..., tuple[int, str,
         status = cli.main([str(a) for a in args])
         out, err = capsys.readouterr()
         return status, out, err
+
+    return run
+
+
+@pytest.fixture
+def run_cli_quiet(
+    run_cli: Callable[..., tuple[int, str, str]],
+) -> Callable[..., tuple[int, str, str]]:
+    """``run_cli``, failing if the command lets any Python warning escape."""
+
+    def run(*args: object) -> tuple[int, str, str]:
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            result = run_cli(*args)
+        assert not caught, [str(w.message) for w in caught]
+        return result
 
     return run

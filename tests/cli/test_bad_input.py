@@ -14,10 +14,8 @@ in the owning package's tests, as regression tests.
 from __future__ import annotations
 
 import argparse
-import contextlib
-import io
 import math
-import warnings
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -36,6 +34,9 @@ from contactmech.schema import (
 )
 from contactmech.validation import MAX_MAGNITUDE
 
+#: ``run(*args) -> (status, stdout, stderr)`` (the fixtures of tests/conftest.py).
+Run = Callable[..., tuple[int, str, str]]
+
 GRASP = """grasps:
   - name: pinch
     contacts:
@@ -53,17 +54,6 @@ pusher: {mu: 0.3, contacts: [[-0.05, 0.0]], velocity: [0.05, 0.0]}
 """
 LCP = "M: [[2, 1], [1, 2]]\nq: [-5, -6]\n"
 DAT = "2\n0\n2\n2\n2 2\n2 1\n1 2\n-5 -6\n"
-
-
-def run(*argv: str) -> tuple[int, str, str]:
-    """``cli.main(argv)``; fails if any warning escapes. Returns (status, stdout, stderr)."""
-    out, err = io.StringIO(), io.StringIO()
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
-        with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
-            status = cli.main(list(argv))
-    assert not caught, [str(w.message) for w in caught]
-    return status, out.getvalue(), err.getvalue()
 
 
 def one_line_error(status: int, err: str, *needles: str) -> None:
@@ -92,9 +82,11 @@ COMMANDS = [  # (command, file name, valid text, extra arguments)
 
 
 @pytest.mark.parametrize(("command", "name", "text", "extra"), COMMANDS)
-def test_valid_files_run(tmp_path: Path, command: str, name: str, text: str, extra: list) -> None:
+def test_valid_files_run(
+    run_cli_quiet: Run, tmp_path: Path, command: str, name: str, text: str, extra: list
+) -> None:
     """The base files of this module are valid, so each case below fails for its own reason."""
-    status, _, err = run(command, write(tmp_path, name, text), *extra)
+    status, _, err = run_cli_quiet(command, write(tmp_path, name, text), *extra)
     assert status == 0 and err == ""
 
 
@@ -103,18 +95,18 @@ def test_valid_files_run(tmp_path: Path, command: str, name: str, text: str, ext
 
 @pytest.mark.parametrize(("command", "name", "text", "extra"), COMMANDS)
 def test_a_file_that_is_not_utf8(
-    tmp_path: Path, command: str, name: str, text: str, extra: list
+    run_cli_quiet: Run, tmp_path: Path, command: str, name: str, text: str, extra: list
 ) -> None:
     raw = text.encode()
     path = write(tmp_path, name, raw[:10] + b"\xff\xfe" + raw[10:])
-    status, _, err = run(command, path, *extra)
+    status, _, err = run_cli_quiet(command, path, *extra)
     one_line_error(status, err, path, "not a UTF-8 text file", "0xff")
 
 
-def test_a_directory_given_as_the_file(tmp_path: Path) -> None:
+def test_a_directory_given_as_the_file(run_cli_quiet: Run, tmp_path: Path) -> None:
     folder = tmp_path / "scene.yaml"
     folder.mkdir()
-    status, _, err = run("simulate", str(folder))
+    status, _, err = run_cli_quiet("simulate", str(folder))
     one_line_error(status, err, str(folder), "is a directory")
 
 
@@ -135,15 +127,17 @@ def test_a_directory_given_as_the_file(tmp_path: Path) -> None:
     ],
     ids=["recursive-alias", "alias-bomb", "deep-nesting", "5000-digit-int", "list"],
 )
-def test_yaml_that_cannot_be_a_document(tmp_path: Path, text: str, needle: str) -> None:
+def test_yaml_that_cannot_be_a_document(
+    run_cli_quiet: Run, tmp_path: Path, text: str, needle: str
+) -> None:
     path = write(tmp_path, "g.yaml", text)
-    status, _, err = run("grasp", path)
+    status, _, err = run_cli_quiet("grasp", path)
     one_line_error(status, err, path, needle)
 
 
-def test_json_with_an_unpaired_surrogate(tmp_path: Path) -> None:
+def test_json_with_an_unpaired_surrogate(run_cli_quiet: Run, tmp_path: Path) -> None:
     path = write(tmp_path, "g.json", '{"grasps": [{"name": "\\ud800", "contacts": []}]}')
-    status, _, err = run("grasp", path)
+    status, _, err = run_cli_quiet("grasp", path)
     one_line_error(status, err, path, "surrogate")
 
 
@@ -169,11 +163,18 @@ def test_json_with_an_unpaired_surrogate(tmp_path: Path) -> None:
     ],
 )
 def test_magnitudes_outside_1e_150_to_1e150(
-    tmp_path: Path, command: str, name: str, text: str, old: str, new: str, field: str
+    run_cli_quiet: Run,
+    tmp_path: Path,
+    command: str,
+    name: str,
+    text: str,
+    old: str,
+    new: str,
+    field: str,
 ) -> None:
     assert old in text
     path = write(tmp_path, name, text.replace(old, new, 1))
-    status, out, err = run(command, path)
+    status, out, err = run_cli_quiet(command, path)
     one_line_error(status, err, field)
     assert "nan" not in out.lower()
 
@@ -216,9 +217,9 @@ def afile(tmp_path: Path) -> Path:
     return path
 
 
-def test_csv_pointing_at_a_directory(tmp_path: Path) -> None:
+def test_csv_pointing_at_a_directory(run_cli_quiet: Run, tmp_path: Path) -> None:
     scene = write(tmp_path, "s.yaml", SCENE)
-    status, _, err = run("simulate", scene, "--csv", str(tmp_path))
+    status, _, err = run_cli_quiet("simulate", scene, "--csv", str(tmp_path))
     one_line_error(status, err, str(tmp_path), "is a directory")
 
 
@@ -234,22 +235,29 @@ def test_csv_pointing_at_a_directory(tmp_path: Path) -> None:
     ],
 )
 def test_outputs_that_cannot_be_written(
-    tmp_path: Path, afile: Path, command: str, name: str, text: str, option: str, target: str
+    run_cli_quiet: Run,
+    tmp_path: Path,
+    afile: Path,
+    command: str,
+    name: str,
+    text: str,
+    option: str,
+    target: str,
 ) -> None:
     path = write(tmp_path, name, text)
-    status, _, err = run(command, path, option, target.format(afile=afile))
+    status, _, err = run_cli_quiet(command, path, option, target.format(afile=afile))
     one_line_error(status, err, str(afile), "cannot")
 
 
-def test_plot_to_a_directory_named_like_a_png(tmp_path: Path) -> None:
+def test_plot_to_a_directory_named_like_a_png(run_cli_quiet: Run, tmp_path: Path) -> None:
     (tmp_path / "fig.png").mkdir()
     path = write(tmp_path, "p.yaml", PUSH)
-    status, _, err = run("push", path, "--plot", str(tmp_path / "fig.png"))
+    status, _, err = run_cli_quiet("push", path, "--plot", str(tmp_path / "fig.png"))
     one_line_error(status, err, "fig.png", "is a directory")
 
 
-def test_demo_out_is_a_file(afile: Path) -> None:
-    status, out, err = run("demo", "--out", str(afile))
+def test_demo_out_is_a_file(run_cli_quiet: Run, afile: Path) -> None:
+    status, out, err = run_cli_quiet("demo", "--out", str(afile))
     one_line_error(status, err, str(afile))
     assert out == ""  # refused before any work
 
@@ -273,13 +281,13 @@ def _patched_run(monkeypatch: pytest.MonkeyPatch, effect: Any) -> None:
     ],
 )
 def test_os_errors_while_writing_are_one_line(
-    monkeypatch: pytest.MonkeyPatch, error: OSError, needle: str
+    run_cli_quiet: Run, monkeypatch: pytest.MonkeyPatch, error: OSError, needle: str
 ) -> None:
     def effect() -> None:
         raise error
 
     _patched_run(monkeypatch, effect)
-    status, _, err = run("lcp", "unused.yaml")
+    status, _, err = run_cli_quiet("lcp", "unused.yaml")
     one_line_error(status, err, needle)
 
 
@@ -294,21 +302,23 @@ def test_os_errors_while_writing_are_one_line(
     ids=["numpy-overflow", "numpy-log0", "math-overflow", "zero-division"],
 )
 def test_arithmetic_failures_are_one_line_and_no_warning(
-    monkeypatch: pytest.MonkeyPatch, effect: Any
+    run_cli_quiet: Run, monkeypatch: pytest.MonkeyPatch, effect: Any
 ) -> None:
     """The dispatcher's last line of defence: no RuntimeWarning reaches a user."""
     _patched_run(monkeypatch, effect)
-    status, _, err = run("lcp", "unused.yaml")
+    status, _, err = run_cli_quiet("lcp", "unused.yaml")
     assert status == 2 and len(err.splitlines()) == 1
     assert err.startswith(f"contactmech lcp: error: {cli.NUMERICAL_FAILURE} (")
 
 
-def test_other_exceptions_are_internal_errors(monkeypatch: pytest.MonkeyPatch) -> None:
+def test_other_exceptions_are_internal_errors(
+    run_cli_quiet: Run, monkeypatch: pytest.MonkeyPatch
+) -> None:
     def effect() -> None:
         raise KeyError("bug")
 
     _patched_run(monkeypatch, effect)
-    status, _, err = run("lcp", "unused.yaml")
+    status, _, err = run_cli_quiet("lcp", "unused.yaml")
     assert status == 1 and "internal error (KeyError" in err and len(err.splitlines()) == 1
 
 
@@ -534,10 +544,16 @@ OTHERS = [
 
 @pytest.mark.parametrize(("command", "name", "text", "extra", "field"), OTHERS)
 def test_found_by_fuzzing_elsewhere(
-    tmp_path: Path, command: str, name: str, text: str, extra: list, field: str | None
+    run_cli_quiet: Run,
+    tmp_path: Path,
+    command: str,
+    name: str,
+    text: str,
+    extra: list,
+    field: str | None,
 ) -> None:
     """Exit 0 with a finite answer, or one line naming ``field`` (``None``: must run)."""
-    status, out, err = run(command, write(tmp_path, name, text), *extra)
+    status, out, err = run_cli_quiet(command, write(tmp_path, name, text), *extra)
     if field is None:
         assert status == 0 and err == "" and "nan" not in out.lower(), err
     else:

@@ -3,30 +3,23 @@ mode schedule's modes and switching times; bad controllers are one line and exit
 
 from __future__ import annotations
 
-import contextlib
-import io
 import json
+from collections.abc import Callable
 from importlib import resources
 from pathlib import Path
 
 import pytest
 
-from contactmech import cli
-
-
-def run(*argv: str) -> tuple[int, str, str]:
-    out, err = io.StringIO(), io.StringIO()
-    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
-        status = cli.main(list(argv))
-    return status, out.getvalue(), err.getvalue()
+#: ``run(*args) -> (status, stdout, stderr)`` (the fixtures of tests/conftest.py).
+Run = Callable[..., tuple[int, str, str]]
 
 
 def example(name: str) -> str:
     return str(resources.files("contactmech") / "examples" / name)
 
 
-def test_json_reports_the_schedule_switches() -> None:
-    status, out, err = run("simulate", example("scene_mode_schedule.yaml"), "--json")
+def test_json_reports_the_schedule_switches(run_cli: Run) -> None:
+    status, out, err = run_cli("simulate", example("scene_mode_schedule.yaml"), "--json")
     assert status == 0, err
     arm = json.loads(out)["robots"]["arm"]
     assert arm["modes"] == ["approach", "press", "release"]
@@ -35,11 +28,11 @@ def test_json_reports_the_schedule_switches() -> None:
     assert 0.0 < first and second - first == pytest.approx(0.5, abs=1e-9)
 
 
-def test_bad_controller_is_one_line(tmp_path: Path) -> None:
+def test_bad_controller_is_one_line(run_cli: Run, tmp_path: Path) -> None:
     text = Path(example("scene_impedance_wall.yaml")).read_text()
     bad = text.replace("stiffness: 100", "stiffness: -100")
     path = tmp_path / "bad.yaml"
     path.write_text(bad)
-    status, out, err = run("simulate", str(path))
+    status, out, err = run_cli("simulate", str(path))
     assert status == 2 and out == ""
     assert len(err.strip().splitlines()) == 1 and "'stiffness'" in err

@@ -18,15 +18,10 @@ EXAMPLES = importlib.resources.files("contactmech") / "examples"
 
 
 @pytest.fixture
-def run_cli(monkeypatch, capsys):
+def run_cli(monkeypatch, run_cli):
+    """The shared ``run_cli`` (tests/conftest.py) with only ``identify`` registered."""
     monkeypatch.setattr(cli, "SUBCOMMANDS", ("identify",))
-
-    def run(*args: object) -> tuple[int, str, str]:
-        status = cli.main([str(a) for a in args])
-        out, err = capsys.readouterr()
-        return status, out, err
-
-    return run
+    return run_cli
 
 
 def _example(name: str) -> Path:

@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import functools
 import json
+from collections.abc import Callable
 from pathlib import Path
 
 import pytest
@@ -18,14 +20,18 @@ def only_lcp_subcommand(monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.setattr(cli, "SUBCOMMANDS", ("lcp",))
 
 
-def run(capsys: pytest.CaptureFixture[str], *argv: str) -> tuple[int, str, str]:
-    status = cli.main(["lcp", *argv])
-    out, err = capsys.readouterr()
-    return status, out, err
+#: ``run(*args) -> (status, stdout, stderr)``.
+Run = Callable[..., tuple[int, str, str]]
 
 
-def test_json_output_has_the_contract_keys(capsys: pytest.CaptureFixture[str]) -> None:
-    status, out, err = run(capsys, str(DATA / "lcp_deudeu.dat"), "--json")
+@pytest.fixture
+def run(run_cli: Run) -> Run:
+    """``contactmech lcp ARGS``: the shared ``run_cli`` of tests/conftest.py."""
+    return functools.partial(run_cli, "lcp")
+
+
+def test_json_output_has_the_contract_keys(run: Run) -> None:
+    status, out, err = run(str(DATA / "lcp_deudeu.dat"), "--json")
     assert status == 0 and err == ""
     data = json.loads(out)
     for key in (
@@ -45,26 +51,26 @@ def test_json_output_has_the_contract_keys(capsys: pytest.CaptureFixture[str]) -
     assert data["z"] == pytest.approx([4 / 3, 7 / 3])
 
 
-def test_no_solution_prints_failure_and_exits_zero(capsys: pytest.CaptureFixture[str]) -> None:
+def test_no_solution_prints_failure_and_exits_zero(run: Run) -> None:
     path = DATA / "lcp_Pang_isolated_sol_perturbed.dat"
-    status, out, _ = run(capsys, str(path), "--json")
+    status, out, _ = run(str(path), "--json")
     data = json.loads(out)
     assert status == 0 and data["success"] is False and data["status"] == "no_solution_found"
-    status, out, _ = run(capsys, str(path), "--method", "lemke", "--json")
+    status, out, _ = run(str(path), "--method", "lemke", "--json")
     assert status == 0 and json.loads(out)["status"] == "ray_termination"
 
 
-def test_text_mode_is_a_readable_summary(capsys: pytest.CaptureFixture[str]) -> None:
-    status, out, _ = run(capsys, str(DATA / "lcp_exp_murty2.dat"), "--method", "lemke")
+def test_text_mode_is_a_readable_summary(run: Run) -> None:
+    status, out, _ = run(str(DATA / "lcp_exp_murty2.dat"), "--method", "lemke")
     assert status == 0
     assert "lcp_exp_murty2" in out and "solved" in out and "64 iterations" in out
 
 
-def test_yaml_and_json_problems(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+def test_yaml_and_json_problems(tmp_path: Path, run: Run) -> None:
     (tmp_path / "p.yaml").write_text("name: deudeu\nM: [[2, 1], [1, 2]]\nq: [-5, -6]\n")
     (tmp_path / "p.json").write_text('{"M": [[2, 1], [1, 2]], "q": [-5, -6]}')
     for name in ("p.yaml", "p.json"):
-        status, out, _ = run(capsys, str(tmp_path / name), "--json")
+        status, out, _ = run(str(tmp_path / name), "--json")
         assert status == 0 and json.loads(out)["z"] == pytest.approx([4 / 3, 7 / 3])
 
 
@@ -80,19 +86,19 @@ def test_yaml_and_json_problems(tmp_path: Path, capsys: pytest.CaptureFixture[st
     ],
 )
 def test_bad_file_exits_2_with_one_line(
-    tmp_path: Path, capsys: pytest.CaptureFixture[str], name: str, text: str, needle: str
+    tmp_path: Path, run: Run, name: str, text: str, needle: str
 ) -> None:
     path = tmp_path / name
     path.write_text(text)
-    status, out, err = run(capsys, str(path))
+    status, out, err = run(str(path))
     assert status == 2 and out == ""
     assert len(err.strip().splitlines()) == 1 and needle in err and "contactmech lcp" in err
 
 
-def test_missing_file_and_bad_method_exit_2(capsys: pytest.CaptureFixture[str]) -> None:
-    status, _, err = run(capsys, "no/such/file.dat")
+def test_missing_file_and_bad_method_exit_2(run: Run) -> None:
+    status, _, err = run("no/such/file.dat")
     assert status == 2 and "no such file" in err
-    status, _, err = run(capsys, str(DATA / "lcp_deudeu.dat"), "--method", "simplex")
+    status, _, err = run(str(DATA / "lcp_deudeu.dat"), "--method", "simplex")
     assert status == 2 and "field 'method'" in err and len(err.strip().splitlines()) == 1
 
 

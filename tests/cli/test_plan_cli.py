@@ -2,9 +2,11 @@
 
 from __future__ import annotations
 
+import functools
 import importlib.resources
 import json
 import math
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -20,15 +22,19 @@ def only_plan_subcommand(monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.setattr(cli, "SUBCOMMANDS", ("plan",))
 
 
-def run(capsys: pytest.CaptureFixture[str], *argv: str) -> tuple[int, str, str]:
-    status = cli.main(["plan", *argv])
-    out, err = capsys.readouterr()
-    return status, out, err
+#: ``run(*args) -> (status, stdout, stderr)``.
+Run = Callable[..., tuple[int, str, str]]
 
 
-def test_json_has_the_contract_keys(capsys: pytest.CaptureFixture[str]) -> None:
+@pytest.fixture
+def run(run_cli: Run) -> Run:
+    """``contactmech plan ARGS``: the shared ``run_cli`` of tests/conftest.py."""
+    return functools.partial(run_cli, "plan")
+
+
+def test_json_has_the_contract_keys(run: Run) -> None:
     with importlib.resources.as_file(EXAMPLE) as path:
-        status, out, err = run(capsys, str(path), "--json")
+        status, out, err = run(str(path), "--json")
     assert status == 0 and err == ""
     data = json.loads(out)
     for key in ("forces", "wrench", "objective", "status", "solve_time", "success"):
@@ -39,10 +45,10 @@ def test_json_has_the_contract_keys(capsys: pytest.CaptureFixture[str]) -> None:
     assert data["solve_time"] > 0
 
 
-def test_text_and_plot(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+def test_text_and_plot(run: Run, tmp_path: Path) -> None:
     png = tmp_path / "fig" / "balance.png"
     with importlib.resources.as_file(EXAMPLE) as path:
-        status, out, err = run(capsys, str(path), "--plot", str(png))
+        status, out, err = run(str(path), "--plot", str(png))
     assert status == 0 and err == ""
     assert "objective  26.328423" in out and png.stat().st_size > 10_000
 
@@ -69,23 +75,21 @@ def _write(tmp_path: Path, text: str) -> str:
     ],
 )
 def test_bad_files_are_one_line_and_exit_2(
-    capsys: pytest.CaptureFixture[str], tmp_path: Path, text: str, needle: str
+    run: Run, tmp_path: Path, text: str, needle: str
 ) -> None:
-    status, out, err = run(capsys, _write(tmp_path, text))
+    status, out, err = run(_write(tmp_path, text))
     assert status == 2 and out == ""
     assert err.count("\n") == 1 and needle in err
 
 
-def test_spatial_problem_solves_but_does_not_plot(
-    capsys: pytest.CaptureFixture[str], tmp_path: Path
-) -> None:
+def test_spatial_problem_solves_but_does_not_plot(run: Run, tmp_path: Path) -> None:
     text = (
         "problem: balance\ncontacts: [{point: [0, 0, -1], normal: [0, 0, 1], mu: 0.5}]\n"
         "external_wrench: [0, 0, -10, 0, 0, 0]\n"
     )
-    status, out, _ = run(capsys, _write(tmp_path, text), "--json")
+    status, out, _ = run(_write(tmp_path, text), "--json")
     assert status == 0 and json.loads(out)["method"] == "clarabel_socp"
-    status, _, err = run(capsys, _write(tmp_path, text), "--plot", str(tmp_path / "x.png"))
+    status, _, err = run(_write(tmp_path, text), "--plot", str(tmp_path / "x.png"))
     assert status == 2 and "planar" in err
 
 
@@ -106,11 +110,9 @@ UNIFORM = (
 
 
 @pytest.mark.parametrize("name", ("plan_balance.yaml", *PIVOTS))
-def test_json_fields_are_uniform_across_problems(
-    capsys: pytest.CaptureFixture[str], name: str
-) -> None:
+def test_json_fields_are_uniform_across_problems(run: Run, name: str) -> None:
     with importlib.resources.as_file(EXAMPLE.parent / name) as path:
-        status, out, err = run(capsys, str(path), "--json")
+        status, out, err = run(str(path), "--json")
     assert status == 0 and err == ""
     data = json.loads(out)
     assert list(data)[: len(UNIFORM)] == list(UNIFORM)
@@ -128,12 +130,10 @@ def test_json_fields_are_uniform_across_problems(
 
 
 @pytest.mark.parametrize("name", PIVOTS)
-def test_pivot_text_plot_and_animation(
-    capsys: pytest.CaptureFixture[str], tmp_path: Path, name: str
-) -> None:
+def test_pivot_text_plot_and_animation(run: Run, tmp_path: Path, name: str) -> None:
     png, gif = tmp_path / "out" / "pivot.png", tmp_path / "out" / "pivot.gif"
     with importlib.resources.as_file(EXAMPLE.parent / name) as path:
-        status, out, err = run(capsys, str(path), "--plot", str(png), "--animate", str(gif))
+        status, out, err = run(str(path), "--plot", str(png), "--animate", str(gif))
     assert status == 0 and err == ""
     assert "status        solved" in out and "corner drift" in out
     assert png.stat().st_size > 10_000
@@ -143,29 +143,25 @@ def test_pivot_text_plot_and_animation(
         assert im.n_frames == 21  # one per pose (20 steps of 50 ms at 20 fps)
 
 
-def test_balance_refuses_to_animate_before_solving(
-    capsys: pytest.CaptureFixture[str], tmp_path: Path
-) -> None:
+def test_balance_refuses_to_animate_before_solving(run: Run, tmp_path: Path) -> None:
     with importlib.resources.as_file(EXAMPLE) as path:
-        status, out, err = run(capsys, str(path), "--animate", str(tmp_path / "b.gif"))
+        status, out, err = run(str(path), "--animate", str(tmp_path / "b.gif"))
     assert status == 2 and out == ""
     assert err.count("\n") == 1 and "does not move" in err
     assert not (tmp_path / "b.gif").exists()
 
 
-def test_infeasible_pivot_is_a_status_not_an_error(
-    capsys: pytest.CaptureFixture[str], tmp_path: Path
-) -> None:
+def test_infeasible_pivot_is_a_status_not_an_error(run: Run, tmp_path: Path) -> None:
     text = (
         "problem: pivot\nvariant: finger\nsize: [0.1, 0.1]\nmass: 0.5\ngoal_angle: 0.7\n"
         "mu: 0.05\nfinger: {point: [0.05, 0.03], mu: 0}\n"
     )
-    status, out, err = run(capsys, _write(tmp_path, text), "--json")
+    status, out, err = run(_write(tmp_path, text), "--json")
     assert status == 0 and err == ""
     data = json.loads(out)
     assert data["status"] == "infeasible" and data["success"] is False
     assert data["objective"] is None
-    status, out, err = run(capsys, _write(tmp_path, text), "--plot", str(tmp_path / "p.png"))
+    status, out, err = run(_write(tmp_path, text), "--plot", str(tmp_path / "p.png"))
     assert status == 2 and "infeasible" in err
 
 
@@ -178,8 +174,8 @@ def test_infeasible_pivot_is_a_status_not_an_error(
     ],
 )
 def test_bad_pivot_files_are_one_line_and_exit_2(
-    capsys: pytest.CaptureFixture[str], tmp_path: Path, text: str, needle: str
+    run: Run, tmp_path: Path, text: str, needle: str
 ) -> None:
-    status, out, err = run(capsys, _write(tmp_path, text))
+    status, out, err = run(_write(tmp_path, text))
     assert status == 2 and out == ""
     assert err.count("\n") == 1 and needle in err

@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+import functools
 import importlib.resources
 import json
+from collections.abc import Callable
 from pathlib import Path
 
 import pytest
@@ -23,15 +25,19 @@ def only_plan_push_subcommand(monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.setattr(cli, "SUBCOMMANDS", ("plan-push",))
 
 
-def run(capsys: pytest.CaptureFixture[str], *argv: str) -> tuple[int, str, str]:
-    status = cli.main(["plan-push", *argv])
-    out, err = capsys.readouterr()
-    return status, out, err
+#: ``run(*args) -> (status, stdout, stderr)``.
+Run = Callable[..., tuple[int, str, str]]
 
 
-def test_json_has_the_contract_fields(capsys: pytest.CaptureFixture[str]) -> None:
+@pytest.fixture
+def run(run_cli: Run) -> Run:
+    """``contactmech plan-push ARGS``: the shared ``run_cli`` of tests/conftest.py."""
+    return functools.partial(run_cli, "plan-push")
+
+
+def test_json_has_the_contract_fields(run: Run) -> None:
     with importlib.resources.as_file(EXAMPLE) as path:
-        status, out, err = run(capsys, str(path), "--json")
+        status, out, err = run(str(path), "--json")
     assert status == 0 and err == ""
     data = json.loads(out)
     for key in CONTRACT:
@@ -45,22 +51,20 @@ def test_json_has_the_contract_fields(capsys: pytest.CaptureFixture[str]) -> Non
     assert data["states"][-1][:3] == pytest.approx(data["goal"], abs=1e-9)
 
 
-def test_text_and_plot(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+def test_text_and_plot(run: Run, tmp_path: Path) -> None:
     png = tmp_path / "fig" / "plan.png"
     with importlib.resources.as_file(EXAMPLE) as path:
-        status, out, err = run(capsys, str(path), "--plot", str(png))
+        status, out, err = run(str(path), "--plot", str(png))
     assert status == 0 and err == ""
     assert "status   solved" in out and "(reached)" in out and png.stat().st_size > 20_000
 
 
-def test_goal_in_an_obstacle_prints_the_status(
-    capsys: pytest.CaptureFixture[str], tmp_path: Path
-) -> None:
+def test_goal_in_an_obstacle_prints_the_status(run: Run, tmp_path: Path) -> None:
     doc = yaml.safe_load(EXAMPLE.read_text())
     doc["goal"] = [0.2, 0.0, 0.0]  # the disc's centre
     path = tmp_path / "p.yaml"
     path.write_text(yaml.safe_dump(doc))
-    status, out, err = run(capsys, str(path), "--json")
+    status, out, err = run(str(path), "--json")
     assert status == 0 and err == ""
     data = json.loads(out)
     assert data["status"] == "goal_in_collision" and data["success"] is False
@@ -81,11 +85,11 @@ def test_goal_in_an_obstacle_prints_the_status(
     ],
 )
 def test_bad_files_exit_2_with_one_line(
-    capsys: pytest.CaptureFixture[str], tmp_path: Path, change: dict, needle: str
+    run: Run, tmp_path: Path, change: dict, needle: str
 ) -> None:
     doc = {**yaml.safe_load(EXAMPLE.read_text()), **change}
     path = tmp_path / "p.yaml"
     path.write_text(yaml.safe_dump(doc))
-    status, out, err = run(capsys, str(path))
+    status, out, err = run(str(path))
     assert status == 2 and out == ""
     assert len(err.strip().splitlines()) == 1 and needle in err

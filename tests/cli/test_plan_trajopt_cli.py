@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+import functools
 import importlib.resources
 import json
+from collections.abc import Callable
 from pathlib import Path
 
 import pytest
@@ -19,18 +21,20 @@ def only_plan_subcommand(monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.setattr(cli, "SUBCOMMANDS", ("plan",))
 
 
-def run(capsys: pytest.CaptureFixture[str], *argv: str) -> tuple[int, str, str]:
-    status = cli.main(["plan", *argv])
-    out, err = capsys.readouterr()
-    return status, out, err
+#: ``run(*args) -> (status, stdout, stderr)``.
+Run = Callable[..., tuple[int, str, str]]
 
 
-def test_push_json_plot_and_animation(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+@pytest.fixture
+def run(run_cli: Run) -> Run:
+    """``contactmech plan ARGS``: the shared ``run_cli`` of tests/conftest.py."""
+    return functools.partial(run_cli, "plan")
+
+
+def test_push_json_plot_and_animation(run: Run, tmp_path: Path) -> None:
     png, gif = tmp_path / "push.png", tmp_path / "out" / "push.gif"
     with importlib.resources.as_file(EXAMPLES / "plan_trajopt_push.yaml") as path:
-        status, out, err = run(
-            capsys, str(path), "--json", "--plot", str(png), "--animate", str(gif)
-        )
+        status, out, err = run(str(path), "--json", "--plot", str(png), "--animate", str(gif))
     assert status == 0 and err == ""
     data = json.loads(out)
     for key in ("problem", "status", "success", "message", "objective", "solve_time"):
@@ -45,9 +49,9 @@ def test_push_json_plot_and_animation(capsys: pytest.CaptureFixture[str], tmp_pa
         assert im.n_frames == 51  # one frame per knot
 
 
-def test_point_mass_text(capsys: pytest.CaptureFixture[str]) -> None:
+def test_point_mass_text(run: Run) -> None:
     with importlib.resources.as_file(EXAMPLES / "plan_trajopt_point_mass.yaml") as path:
-        status, out, err = run(capsys, str(path))
+        status, out, err = run(str(path))
     assert status == 0 and err == ""
     assert "status      solved" in out and "objective   16.4867" in out
     assert "re-check    dynamics" in out
@@ -73,18 +77,16 @@ def _write(tmp_path: Path, text: str) -> str:
     ],
 )
 def test_bad_input_is_one_line_and_exit_2(
-    capsys: pytest.CaptureFixture[str], tmp_path: Path, text: str, extra: tuple, needle: str
+    run: Run, tmp_path: Path, text: str, extra: tuple, needle: str
 ) -> None:
-    status, _, err = run(capsys, _write(tmp_path, text), *extra)
+    status, _, err = run(_write(tmp_path, text), *extra)
     assert status == 2 and err.count("\n") == 1 and needle in err
 
 
-def test_unsolvable_plan_reports_its_status(
-    capsys: pytest.CaptureFixture[str], tmp_path: Path
-) -> None:
+def test_unsolvable_plan_reports_its_status(run: Run, tmp_path: Path) -> None:
     """A force limit below mu m g cannot move the mass: a status, exit 0, no plot."""
     text = "problem: trajopt\nmodel: point_mass\nforce_limit: 2\nknots: 10\n"
-    status, out, err = run(capsys, _write(tmp_path, text), "--json")
+    status, out, err = run(_write(tmp_path, text), "--json")
     assert status == 0 and json.loads(out)["success"] is False
-    status, _, err = run(capsys, _write(tmp_path, text), "--plot", str(tmp_path / "x.png"))
+    status, _, err = run(_write(tmp_path, text), "--plot", str(tmp_path / "x.png"))
     assert status == 2 and "no solution to draw" in err

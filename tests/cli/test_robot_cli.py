@@ -6,17 +6,16 @@ tests/cli/test_bad_input.py (which covers the other readers).
 
 from __future__ import annotations
 
-import contextlib
 import csv
-import io
 import json
-import warnings
+from collections.abc import Callable
 from pathlib import Path
 
 import pytest
 from PIL import Image
 
-from contactmech import cli
+#: ``run(*args) -> (status, stdout, stderr)`` (the fixtures of tests/conftest.py).
+Run = Callable[..., tuple[int, str, str]]
 
 ROBOT_SCENE = """timestep: 0.002
 duration: 0.1
@@ -37,24 +36,14 @@ robots:
 """
 
 
-def run(*argv: str) -> tuple[int, str, str]:
-    out, err = io.StringIO(), io.StringIO()
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
-        with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
-            status = cli.main(list(argv))
-    assert not caught, [str(w.message) for w in caught]
-    return status, out.getvalue(), err.getvalue()
-
-
 def write(folder: Path, text: str, name: str = "robots.yaml") -> str:
     path = folder / name
     path.write_text(text)
     return str(path)
 
 
-def test_json_reports_each_robots_final_joint_state(tmp_path: Path) -> None:
-    status, out, err = run("simulate", write(tmp_path, ROBOT_SCENE), "--json")
+def test_json_reports_each_robots_final_joint_state(run_cli_quiet: Run, tmp_path: Path) -> None:
+    status, out, err = run_cli_quiet("simulate", write(tmp_path, ROBOT_SCENE), "--json")
     assert status == 0 and err == ""
     data = json.loads(out)
     arm = data["robots"]["arm"]
@@ -65,10 +54,10 @@ def test_json_reports_each_robots_final_joint_state(tmp_path: Path) -> None:
     assert data["steps"] == 50 and data["lcp_failures"] == 0
 
 
-def test_table_csv_plot_and_animation(tmp_path: Path) -> None:
+def test_table_csv_plot_and_animation(run_cli_quiet: Run, tmp_path: Path) -> None:
     scene = write(tmp_path, ROBOT_SCENE)
     png, gif, table = tmp_path / "r.png", tmp_path / "r.gif", tmp_path / "r.csv"
-    status, out, err = run(
+    status, out, err = run_cli_quiet(
         "simulate", scene, "--plot", str(png), "--animate", str(gif), "--csv", str(table)
     )
     assert status == 0 and err == ""
@@ -80,19 +69,21 @@ def test_table_csv_plot_and_animation(tmp_path: Path) -> None:
     assert header[-4:] == ["arm.q1", "arm.q2", "arm.qd1", "arm.qd2"]
 
 
-def test_shipped_robot_scenes_run(tmp_path: Path) -> None:
+def test_shipped_robot_scenes_run(run_cli_quiet: Run, tmp_path: Path) -> None:
     from importlib import resources
 
     for name in ("scene_pendulum.yaml", "scene_arm_floor.yaml"):
         with resources.as_file(resources.files("contactmech") / "examples" / name) as path:
-            status, out, err = run("simulate", str(path), "--duration", "0.05", "--json")
+            status, out, err = run_cli_quiet("simulate", str(path), "--duration", "0.05", "--json")
         assert status == 0 and err == "", err
         assert json.loads(out)["robots"]
 
 
-def test_explain_names_the_links_of_robot_scenes(tmp_path: Path) -> None:
+def test_explain_names_the_links_of_robot_scenes(run_cli_quiet: Run, tmp_path: Path) -> None:
     text = ROBOT_SCENE.replace("duration: 0.1", "duration: 0.4")
-    status, out, err = run("simulate", write(tmp_path, text), "--explain", "0.4", "--json")
+    status, out, err = run_cli_quiet(
+        "simulate", write(tmp_path, text), "--explain", "0.4", "--json"
+    )
     assert status == 0 and err == ""
     rows = json.loads(out)["explain"]["contacts"]
     assert any(r["a"].startswith("arm.link") or r["b"].startswith("arm.link") for r in rows)
@@ -129,11 +120,11 @@ BAD = [  # (replace this, with that, words the one-line error must hold)
 
 @pytest.mark.parametrize(("old", "new", "needles"), BAD, ids=[b[1][:30] for b in BAD])
 def test_bad_robot_definitions_are_one_line_and_exit_2(
-    tmp_path: Path, old: str, new: str, needles: list[str]
+    run_cli_quiet: Run, tmp_path: Path, old: str, new: str, needles: list[str]
 ) -> None:
     assert old in ROBOT_SCENE
     path = write(tmp_path, ROBOT_SCENE.replace(old, new, 1))
-    status, out, err = run("simulate", path)
+    status, out, err = run_cli_quiet("simulate", path)
     assert status == 2, (out, err)
     lines = err.splitlines()
     assert len(lines) == 1 and ": error: " in lines[0] and "Traceback" not in err, err
@@ -141,7 +132,9 @@ def test_bad_robot_definitions_are_one_line_and_exit_2(
         assert needle in err, (needle, err)
 
 
-def test_robots_must_be_a_list_and_engine_auto_runs_them(tmp_path: Path) -> None:
+def test_robots_must_be_a_list_and_engine_auto_runs_them(
+    run_cli_quiet: Run, tmp_path: Path
+) -> None:
     text = ROBOT_SCENE.split("robots:")[0] + "robots: {name: arm}\n"
-    status, _, err = run("simulate", write(tmp_path, text))
+    status, _, err = run_cli_quiet("simulate", write(tmp_path, text))
     assert status == 2 and "'robots'" in err and "must be a list" in err

@@ -18,7 +18,6 @@ import joblib
 import numpy as np
 import pytest
 
-import contactmech.cli as cli
 from contactmech.errors import InputError
 from contactmech.grasp.dataset import grasp_dataset
 from contactmech.grasp.learned import (
@@ -149,16 +148,6 @@ def test_one_label_and_bad_files(table, tmp_path) -> None:
     with pytest.raises(InputError) as err:
         load_grasp_model(tmp_path / "junk")
     assert err.value.field == "model"
-
-
-@pytest.fixture
-def run_cli(capsys):
-    def run(*args: object) -> tuple[int, str, str]:
-        status = cli.main([str(a) for a in args])
-        out, err = capsys.readouterr()
-        return status, out, err
-
-    return run
 
 
 def test_learn_grasp_then_plan_grasp_ranks_by_the_model(table, run_cli, tmp_path) -> None:

@@ -9,7 +9,6 @@ import shutil
 
 import pytest
 
-from contactmech.cli import main
 from contactmech.errors import InputError
 from contactmech.files.perceive_file import load_scene, parse_scene
 from contactmech.perception.pipeline import perceive
@@ -57,13 +56,12 @@ class Done:
 
 
 @pytest.fixture
-def run_cli(capsys):
-    """``contactmech perceive ARGS`` in this process: (exit status, stdout, stderr)."""
+def run_cli(run_cli):
+    """``contactmech perceive ARGS`` through the shared ``run_cli`` (tests/conftest.py), as
+    a :class:`Done`."""
 
     def run(*args: str) -> Done:
-        code = main(["perceive", *args])
-        captured = capsys.readouterr()
-        return Done(code, captured.out, captured.err)
+        return Done(*run_cli("perceive", *args))
 
     return run
 
