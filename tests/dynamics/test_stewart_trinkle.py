@@ -1,4 +1,6 @@
-"""The Stewart–Trinkle LCP and step (errata §2.4; reference README, "Contact dynamics")."""
+"""The Stewart–Trinkle LCP and step (notes §2.4.2; errata §2.4; Stewart & Trinkle, IJNME 39,
+1996: the point mass on the ground, whose matrix is derived by hand in
+tests/lcp/test_lcp_methods.py)."""
 
 from __future__ import annotations
 

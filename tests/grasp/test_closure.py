@@ -111,7 +111,7 @@ def test_modern_robotics_example_12_7_is_form_closure():
 @given(st.integers(0, 2**32 - 1))
 def test_three_planar_frictionless_contacts_never_form_close(seed):
     """Minimum number of frictionless contacts for planar first-order form closure is 4
-    (reference README; Somov via the notes): G_n is 3 x 3, so a positive null vector would
+    (Somov 1897, quoted in notes §2.2.2): G_n is 3 x 3, so a positive null vector would
     need rank < 3."""
     rng = np.random.default_rng(seed)
     contacts = [
@@ -125,7 +125,7 @@ def test_three_planar_frictionless_contacts_never_form_close(seed):
 @settings(max_examples=30, deadline=None)
 @given(st.integers(0, 2**32 - 1))
 def test_six_spatial_frictionless_contacts_never_form_close(seed):
-    """Minimum number in 3-D is 7 (reference README)."""
+    """Minimum number in 3-D is 7 (Somov 1897, quoted in notes §2.2.2)."""
     rng = np.random.default_rng(seed)
     contacts = [
         Contact(rng.normal(size=3), rng.normal(size=3), model="frictionless") for _ in range(6)
@@ -135,7 +135,8 @@ def test_six_spatial_frictionless_contacts_never_form_close(seed):
 
 @pytest.mark.parametrize("n", [3, 4, 5, 8])
 def test_no_number_of_frictionless_contacts_form_closes_a_disk(n):
-    """Reference README: normals through the centre cannot resist a torque: rank(G_n) = 2.
+    """Normals through the centre cannot resist a torque about it: rank(G_n) = 2 (every
+    normal wrench has zero moment about the centre; notes §2.2.2, rank test).
     LP1 alone would say yes (the normals balance), so the rank test must decide."""
     g = disk(2 * np.pi * np.arange(n) / n + 0.1, mu=0.0, model="frictionless")
     r = form_closure(g)
@@ -148,7 +149,8 @@ def test_no_number_of_frictionless_contacts_form_closes_a_disk(n):
 
 @pytest.mark.parametrize("n", [6, 7, 12])
 def test_no_number_of_frictionless_contacts_form_closes_a_sphere(n):
-    """Reference README: normals through the centre: rank(G_n) = 3 on a sphere."""
+    """Normals through the centre have no moment about it: rank(G_n) = 3 on a sphere (the
+    disk's argument in 3-D; notes §2.2.2, rank test)."""
     rng = np.random.default_rng(n)
     pts = rng.normal(size=(n, 3))
     pts /= np.linalg.norm(pts, axis=1, keepdims=True)
@@ -274,7 +276,7 @@ def test_single_contact_is_never_force_closure():
 @pytest.mark.parametrize("mu", [0.1, 1.0, 10.0])
 @pytest.mark.parametrize("exact", [False, True])
 def test_antipodal_hard_fingers_on_a_sphere_rank_five(mu, exact):
-    """Reference README / errata §2.2: two hard fingers at antipodal points of a sphere:
+    """Errata §2.2: two hard fingers at antipodal points of a sphere:
     rank(G) = 5 (spin about the chord is free) -> not force closure for any mu, although
     the LP alone finds a strictly positive internal force."""
     g = sphere_points([[-1, 0, 0], [1, 0, 0]], mu)
@@ -288,7 +290,8 @@ def test_antipodal_hard_fingers_on_a_sphere_rank_five(mu, exact):
 
 @pytest.mark.parametrize("exact", [False, True])
 def test_antipodal_soft_fingers_on_a_sphere_are_force_closure(exact):
-    """Reference README: with soft fingers the spin is resisted: rank 6, closed."""
+    """With soft fingers the spin about the chord is resisted (notes §2.2.3: two soft fingers
+    suffice in 3-D): rank 6, closed."""
     g = sphere_points([[-1, 0, 0], [1, 0, 0]], 0.5, model="soft")
     r = force_closure(g, exact=exact)
     assert r.closed and r.rank == 6

@@ -43,7 +43,7 @@ def test_mixed_models_stack_their_columns():
 
 
 def test_modern_robotics_12_7_normal_wrenches():
-    """Lynch & Park, Modern Robotics, Example 12.7 (reference README): columns (m_z, f_x,
+    """Lynch & Park, Modern Robotics, Example 12.7: columns (m_z, f_x,
     f_y) F = [[0, 0, -1, 2], [-1, 0, 1, 0], [0, -1, 0, 1]]. Our rows are (f_x, f_y, tau), so
     G_n = F[[1, 2, 0]]; rank 3 and F k = 0 for k = (2, 1, 2, 1)."""
     F = np.array([[0, 0, -1, 2], [-1, 0, 1, 0], [0, -1, 0, 1]], dtype=float)

@@ -16,8 +16,9 @@ from hypothesis.extra import numpy as hnp
 from contactmech import lcp
 from contactmech.lcp import LCPStatus
 
-# Stewart-Trinkle step of a point mass sliding at v = (1, 0) (shared reference README,
-# "Contact dynamics"; matrix from errata §2.4 with m = 1, h = 0.01, mu = 0.5, D = [+x, -x]).
+# Stewart-Trinkle step of a point mass sliding at v = (1, 0) (Stewart & Trinkle 1996; matrix
+# from errata §2.4 with m = 1, h = 0.01, g = 9.81, mu = 0.5, D = [+x, -x]: q_n = -h g,
+# q_t = ±v_x; sliding, c_n = h g and the friction impulse mu c_n = 0.04905 takes v_x to 0.95095).
 ST_M = np.array([[1.0, 0, 0, 0], [0, 1, -1, 1], [0, -1, 1, 1], [0.5, -1, -1, 0]])
 ST_Q_SLIDE = np.array([-0.0981, 1.0, -1.0, 0.0])
 ST_Z_SLIDE = np.array([0.0981, 0.0, 0.04905, 0.95095])

@@ -39,7 +39,7 @@ def test_warm_start_at_the_solution_takes_no_sweep() -> None:
 
 
 def test_zero_diagonal_is_unsuitable() -> None:
-    # Stewart-Trinkle matrix: M[3, 3] = 0 (shared reference README).
+    # Stewart-Trinkle matrix of tests/lcp/test_lcp_methods.py: M[3, 3] = 0 (errata §2.4).
     M = np.array([[1.0, 0, 0, 0], [0, 1, -1, 1], [0, -1, 1, 1], [0.5, -1, -1, 0]])
     r = lcp.solve(M, [-0.0981, 1.0, -1.0, 0.0], "pgs")
     assert r.status is LCPStatus.UNSUITABLE and not r.success and r.iterations == 0

@@ -1,7 +1,7 @@
 """Every Siconos LCP test problem gives its expected answer or the expected failure.
 
 Files: copies in ``tests/data/lcp`` of Siconos ``numerics/src/LCP/test/data/*.dat``
-(Apache-2.0, INRIA); expected answers from the shared reference README (computed there by
+(Apache-2.0, INRIA); expected answers in ``tests/data/lcp/README.md`` (computed by
 enumeration) and re-checked here against ``w = M z + q``. Problems with several solutions
 are checked by the property that characterises their solution set.
 """

@@ -298,7 +298,8 @@ def lcp_matrices(
     ``inv_mass (n,)`` diagonal of ``W``; ``v_star (n,)``; ``jn, jt (K, n)``; ``bias, mu (K,)``.
     Unknowns ``z = (c_n (K), beta (2K) interleaved +t/-t per contact, lambda (K))``.
 
-    Point mass on the ground (reference README: m = 1, h = 0.01, mu = 0.5, v = (1, 0)):
+    Point mass on the ground (m = 1, h = 0.01, mu = 0.5, v = (1, 0); the answer is derived in
+    ``tests/lcp/test_lcp_methods.py``):
 
     >>> a, q = lcp_matrices(np.ones(2), np.array([1.0, -0.0981]), np.array([[0.0, 1.0]]),
     ...                     np.array([[1.0, 0.0]]), np.zeros(1), np.array([0.5]))
