@@ -30,6 +30,8 @@ as lines on stderr).
 Shapes: ``zero_area_polygons`` (collinear, repeated and sliver vertex lists) and
 ``zero_size_boxes`` (a side of zero or of ``1e-300`` against ``1``).
 
+BLAS: one thread unless the caller set ``OPENBLAS_NUM_THREADS`` (or ``OMP_``, ``MKL_``).
+
 Hypothesis profiles: ``ci`` (derandomised, no deadline, failing examples printed as blobs)
 when the environment variable ``CI`` is set (CI runs with ``CI=true``), else ``dev``
 (random examples, no deadline). Neither sets ``max_examples``: each test keeps its own.
@@ -45,11 +47,18 @@ import warnings
 from collections.abc import Callable
 from dataclasses import dataclass
 
-import numpy as np
-import pytest
-from hypothesis import settings
+# One BLAS thread, set before numpy loads its BLAS (and inherited by the notebooks' kernels):
+# the tests' matrices are tiny, so a second thread only adds hand-offs (benchmarks/RESULTS.md:
+# the 5-cube stack's 40 steps, 4.5 s against 1.6 s; tests/dynamics/test_spatial_step.py,
+# 18.5 s of CPU against 15.5 s). A value set by the caller wins.
+for _variable in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_variable, "1")
 
-from contactmech import Contact, Grasp
+import numpy as np  # noqa: E402
+import pytest  # noqa: E402
+from hypothesis import settings  # noqa: E402
+
+from contactmech import Contact, Grasp  # noqa: E402
 
 settings.register_profile("ci", derandomize=True, deadline=None, print_blob=True)
 settings.register_profile("dev", derandomize=False, deadline=None)
