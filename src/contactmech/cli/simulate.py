@@ -5,8 +5,9 @@ stepping, with a progress bar on a terminal. Prints a table of the final states 
 ``--json``, ``time``, ``steps``, ``lcp_failures``, ``max_penetration``, ``bodies`` and more);
 ``--explain T`` shows the contacts, modes and impulses of the step at time ``T``;
 ``--csv`` writes one row per step ``t, <name>.x, <name>.y, <name>.theta, <name>.vx,
-<name>.vy, <name>.omega``; ``--plot`` draws the paths with body snapshots; ``--animate``
-writes a GIF. A bad scene is one line on stderr and exit status 2.
+<name>.vy, <name>.omega`` (then each arm's and sensor's columns); ``--plot`` draws the paths
+with body snapshots; ``--animate`` writes a GIF. A bad scene is one line on stderr and exit
+status 2.
 
 Scenes with robot arms: the table adds each arm's final joint state; ``--json``
 adds ``robots: {name: {joint_angles, joint_velocities, end_effector, contact_force}}`` (and
@@ -17,6 +18,12 @@ adds ``robots: {name: {joint_angles, joint_velocities, end_effector, contact_for
 end-effector path, joint angles and contact force against time
 (:func:`contactmech.viz.robots.plot_robot_panels`); ``--animate`` draws the links.
 ``--explain`` names links ``<arm>.link<i>``.
+
+Scenes with ``sensors`` (:mod:`contactmech.dynamics.sensors`): ``--json`` adds ``sensors:
+{name: {type, target, frame, columns, final, mean, min, max}}``; ``--csv`` adds
+``<sensor>.fx, <sensor>.fy, <sensor>.tau`` (force/torque, N and N m) and ``<sensor>.p1 ..
+<sensor>.p<n>`` (tactile, N per cell), the reading over the step that ends at the row's time
+(``nan`` at ``t = 0``).
 
 ``--sweep SWEEP.yaml --out RESULTS.parquet [--workers N | --scheduler ADDRESS]`` runs the
 scene once per run of the sweep file (:mod:`contactmech.dynamics.sweep`) on Dask and writes
@@ -42,6 +49,7 @@ import argparse
 import sys
 import time
 import warnings
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
@@ -56,6 +64,7 @@ from contactmech.cli._common import (
     warn_user,
 )
 from contactmech.dynamics.explain import explain_step
+from contactmech.dynamics.sensors import Sensor, sensor_columns
 from contactmech.dynamics.simulate import (
     MAX_STEPS,
     OverlapWarning,
@@ -163,15 +172,19 @@ def csv_header(
     return ["t"] + [f"{name}.{f}" for name in names for f in fields] + arms
 
 
-def write_csv(traj: Trajectory, path: str | Path) -> Path:
-    """Write one row per sample (``t = 0`` and after every step)."""
+def write_csv(traj: Trajectory, path: str | Path, sensors: Sequence[Sensor] = ()) -> Path:
+    """Write one row per sample (``t = 0`` and after every step), then the columns of
+    ``sensors`` (:func:`~contactmech.dynamics.sensors.sensor_columns`): row ``i + 1`` holds
+    the reading over step ``i`` (the step that ends at that sample), row 0 ``nan``."""
     p = ensure_parent(path)
     states = np.concatenate([traj.poses, traj.twists], axis=2)  # (T, B, 6) or (T, B, 13)
     arms = [a for rt in traj.robots.values() for a in (rt.q, rt.qd)]
-    table = np.column_stack([traj.times, states.reshape(len(traj.times), -1), *arms])
+    readings = [np.vstack([np.full((1, s.width), np.nan), traj.sensors[s.name]]) for s in sensors]
+    table = np.column_stack([traj.times, states.reshape(len(traj.times), -1), *arms, *readings])
     joints = {name: rt.q.shape[1] for name, rt in traj.robots.items()}
     dimension = 3 if traj.poses.shape[-1] == 7 else 2
-    header = ",".join(csv_header(traj.names, joints, dimension))
+    columns = [c for s in sensors for c in sensor_columns(s)]
+    header = ",".join(csv_header(traj.names, joints, dimension) + columns)
     np.savetxt(p, table, delimiter=",", header=header, comments="", fmt="%.12g")
     return p
 
@@ -305,7 +318,7 @@ def run(args: argparse.Namespace) -> int:
     check_outputs(args.csv, args.plot, args.animate)
     traj = _run_scene(scene, args.duration, args.max_steps)
     if args.csv:
-        write_csv(traj, args.csv)
+        write_csv(traj, args.csv, scene.sensors if isinstance(scene, Scene) else ())
     if isinstance(scene, SpatialScene):
         return _finish_spatial(args, scene, traj)
     if args.plot or args.animate:

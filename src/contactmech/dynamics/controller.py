@@ -14,7 +14,8 @@ builds controllers from files), so ``control`` depends on ``dynamics`` and never
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from collections.abc import Mapping
+from dataclasses import dataclass, field
 from typing import Protocol, runtime_checkable
 
 import numpy as np
@@ -31,7 +32,9 @@ class RobotState:
     ``q``, ``qd``: ``(n,)`` joint angles and rates; ``ee_pose``: ``(3,)`` end-effector
     ``(x, y, phi)``; ``ee_velocity``: ``(3,)`` its rate ``J(q) q_d`` (with ``phi_dot``);
     ``contact_force``: ``(2,)`` world-frame force that contacts applied to the end-effector
-    link over the last step (impulse / h); ``in_contact``: whether any link touches anything.
+    link over the last step (impulse / h); ``in_contact``: whether any link touches anything;
+    ``sensors``: the scene's sensor readings of the last step by sensor name (``(3,)`` or
+    ``(taxels,)``, noise included; :mod:`.sensors`; empty before the first step).
     """
 
     time: float
@@ -41,6 +44,7 @@ class RobotState:
     ee_velocity: np.ndarray
     contact_force: np.ndarray
     in_contact: bool
+    sensors: Mapping[str, np.ndarray] = field(default_factory=dict)
 
     @classmethod
     def measure(
@@ -51,6 +55,7 @@ class RobotState:
         qd: np.ndarray,
         contact_force: np.ndarray | None = None,
         in_contact: bool = False,
+        sensors: Mapping[str, np.ndarray] | None = None,
     ) -> RobotState:
         """The state of ``arm`` at joint state ``(q, qd)`` with the given contact reading."""
         force = np.zeros(2) if contact_force is None else np.asarray(contact_force, float)
@@ -62,6 +67,7 @@ class RobotState:
             ee_velocity=arm.jacobian(q, orientation=True) @ np.asarray(qd, float),
             contact_force=force.copy(),
             in_contact=bool(in_contact),
+            sensors=dict(sensors or {}),
         )
 
 

@@ -8,7 +8,8 @@ controller loop and a :class:`RobotTrajectory`:
 * before step ``i`` (time ``t_i = i h``), each arm whose controller is due (``i`` a multiple
   of its ``period``) is measured (:class:`~.controller.RobotState`: joint angles
   and rates, end-effector pose and velocity, and the contact force on the end-effector link of
-  the previous step, impulse / ``h``) and its controller called; the torques are clipped to
+  the previous step, impulse / ``h``, and the sensor readings of the previous step,
+  :mod:`.sensors`) and its controller called; the torques are clipped to
   ``torque_limits`` and held (zero-order hold) until the next call. Arms without a controller
   get zero torques;
 * the torques enter the step explicitly (``q_d* = q_d + h M^-1 (tau - C q_d - g)``), so a
@@ -44,6 +45,7 @@ from contactmech.dynamics.robot_contacts import (
     link_geometry,
 )
 from contactmech.dynamics.robot_step import step_robots
+from contactmech.dynamics.sensors import scene_sensor_log
 from contactmech.dynamics.simulate import (
     MAX_STEPS,
     OVERLAP_DEPTH,
@@ -147,6 +149,7 @@ def simulate_robots(
     masses = np.array([b.mass for b in scene.bodies])
     gravity = np.asarray(scene.gravity, dtype=float)
     bases: Mapping[IslandKey, np.ndarray] = {}
+    sensors = scene_sensor_log(scene, n_steps)
     for i in range(n_steps):
         for r, robot in enumerate(scene.robots):
             ctrl = robot.controller
@@ -160,6 +163,7 @@ def simulate_robots(
                 qd[r][i],
                 link_forces[r][prev, -1] if i else None,
                 bool(touching[r][prev]) if i else False,
+                sensors.latest(),
             )
             tau = np.asarray(ctrl(state), dtype=float)
             if tau.shape != (robot.arm.n_joints,) or not np.all(np.isfinite(tau)):
@@ -187,6 +191,9 @@ def simulate_robots(
             time=i * h,
         )
         bases = result.bases
+        c = result.contacts
+        links = [a.link_poses(x[i]) for a, x in zip(arms, q, strict=True)]
+        sensors.record(i, c.body_a, c.body_b, c.point, c.normal, result.impulses, poses[i], links)
         poses[i + 1], twists[i + 1] = result.poses, result.twists
         for r in range(len(arms)):
             q[r][i + 1] = result.joint_angles[r]
@@ -236,5 +243,6 @@ def simulate_robots(
         correction_energy=lifted,
         initial_overlaps=tuple(overlaps),
         robots=robots,
+        sensors=sensors.readings(),
         **log.trajectory_fields(),
     )

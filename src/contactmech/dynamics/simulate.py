@@ -43,6 +43,7 @@ from contactmech.constants import SPEED_OF_LIGHT, STANDARD_GRAVITY
 from contactmech.dynamics.bodies import Body, StaticGeometry
 from contactmech.dynamics.detection import detect_contacts
 from contactmech.dynamics.robot_step import Robot, check_robot_scales
+from contactmech.dynamics.sensors import Sensor, check_sensor_targets, scene_sensor_log
 from contactmech.dynamics.settings import (
     BAUMGARTE,
     LCP_MAX_ITERATIONS,
@@ -149,7 +150,8 @@ class Scene(SceneSettings):
     The settings' fields read as attributes of the scene (``scene.timestep``, ...). Every
     value is validated here (``lcp_method="lemkee"`` raises :class:`InputError`).
     ``robots``: planar arms with their controllers (:class:`~.robot_step.Robot`, keyword
-    only; :mod:`.robot_step`), simulated by :mod:`.robot_simulate`.
+    only; :mod:`.robot_step`), simulated by :mod:`.robot_simulate`. ``sensors``: force/torque
+    and tactile sensors on bodies or links (keyword only; :mod:`.sensors`).
     """
 
     bodies: tuple[Body, ...]
@@ -157,6 +159,7 @@ class Scene(SceneSettings):
     duration: float
     settings: StepSettings
     robots: tuple[Robot, ...]
+    sensors: tuple[Sensor, ...]
 
     def __init__(
         self,
@@ -174,6 +177,7 @@ class Scene(SceneSettings):
         lcp_max_iterations: int = LCP_MAX_ITERATIONS,
         settings: StepSettings | None = None,
         robots: Sequence[Robot] = (),
+        sensors: Sequence[Sensor] = (),
     ) -> None:
         set_ = object.__setattr__
         set_(self, "bodies", tuple(bodies))
@@ -201,6 +205,8 @@ class Scene(SceneSettings):
         for name in names:
             if names.count(name) != 1:
                 raise InputError("name", name, "body and robot names must be unique", where="scene")
+        set_(self, "sensors", tuple(sensors))
+        check_sensor_targets(self)
 
 
 @dataclass(frozen=True, eq=False, kw_only=True)
@@ -220,7 +226,9 @@ class Trajectory(SteppingResult):
     relative natural map of :func:`~.nsgs.natural_residual`; 0 where no LCP was solved,
     ``inf`` where one failed) and ``lcp_methods (steps,)`` the :class:`~.nsgs.IslandMethod`
     name that answered its largest island (``trivial``, ``lemke``, ``nsgs``);
-    ``lcp_tolerance`` the tolerance they were held to. The core of
+    ``lcp_tolerance`` the tolerance they were held to; ``sensors``: per sensor name its
+    readings, ``(steps, 3)`` or ``(steps, taxels)`` (row ``i`` over step ``i``;
+    :mod:`.sensors`). The core of
     :mod:`contactmech.result` (``status`` from ``lcp_failures``, ``message``,
     ``iterations`` = ``steps``, ``residual`` the largest of ``lcp_residuals``,
     ``tolerance`` = ``lcp_tolerance``, ``method``) is derived; a step whose residual
@@ -247,6 +255,7 @@ class Trajectory(SteppingResult):
     lcp_methods: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype="<U7"))
     lcp_tolerance: float = DEFAULT_TOLERANCES.island_residual
     verdicts: tuple[tuple[StepStatus, str], ...] = ()
+    sensors: Mapping[str, np.ndarray] = field(default_factory=dict)
 
     @property
     def status(self) -> StepStatus:
@@ -566,11 +575,15 @@ def simulate(
     overlaps = initial_overlaps(scene) if n_bodies else []
     log.warn_overlaps(overlaps, stacklevel=2)
     settings = scene.settings
+    sensors = scene_sensor_log(scene, n_steps)
 
     def advance(
         i: int, pose: np.ndarray, twist: np.ndarray, bases: Mapping[IslandKey, np.ndarray]
     ) -> StepResult:
-        return step(scene.bodies, scene.static, settings, pose, twist, bases, i * scene.timestep)
+        out = step(scene.bodies, scene.static, settings, pose, twist, bases, i * scene.timestep)
+        c = out.contacts
+        sensors.record(i, c.body_a, c.body_b, c.point, c.normal, out.impulses, pose)
+        return out
 
     counts, penetration, lifted = run_steps(scene, advance, poses, twists, log, on_step)
     final = detect_contacts(
@@ -589,6 +602,7 @@ def simulate(
         max_penetration=max(deepest, float(penetration.max(initial=0.0))),
         correction_energy=lifted,
         initial_overlaps=tuple(overlaps),
+        sensors=sensors.readings(),
         **log.trajectory_fields(),
     )
     return _judged(scene, traj)

@@ -5,7 +5,9 @@ checks (step cap, overlap warning), packs the scene once
 (:func:`~.detection_kernels.pack_geometry`), runs :func:`~.step_kernels.run_kernel` over
 preallocated arrays (in chunks only when a progress callback is given) and returns the same
 :class:`~.simulate.Trajectory` as the reference loop.
-:func:`supports_compiled` says which scenes it takes; ``simulate(engine="auto")`` uses it.
+With sensors (:mod:`.sensors`) it steps one step per call and records each step's contacts and
+impulses from the kernel's buffers. :func:`supports_compiled` says which scenes it takes;
+``simulate(engine="auto")`` uses it.
 
 >>> from contactmech.dynamics.bodies import Body, Shape, StaticGeometry
 >>> ground = StaticGeometry.halfplane([0, 0], [0, 1], mu=0.5)
@@ -25,6 +27,7 @@ import numpy as np
 from contactmech.dynamics.detection_kernels import detect_contacts_compiled, pack_geometry
 from contactmech.dynamics.island_kernels import CODE_FAILED_CHECK
 from contactmech.dynamics.nsgs import METHOD_OF_CODE
+from contactmech.dynamics.sensors import scene_sensor_log
 from contactmech.dynamics.simulate import (
     MAX_MESSAGES,
     MAX_STEPS,
@@ -137,6 +140,9 @@ def run_compiled(
     prev_imp = np.zeros((16, 2))
     residuals = np.zeros(n_steps)
     methods = np.zeros(n_steps, dtype=np.int64)
+    sensors = scene_sensor_log(scene, n_steps)
+    if scene.sensors:  # one step per call: the sensors read each step's contacts and impulses
+        chunk = 1
     done = 0
     size = chunk if chunk > 0 else (8 if on_step is not None else n_steps)
     while done < n_steps:
@@ -149,6 +155,10 @@ def run_compiled(
             prev_key, prev_imp, residuals, methods,
         )  # fmt: skip
         elapsed = time.perf_counter() - t0
+        if scene.sensors:
+            k = int(counts[done])
+            sensors.record(done, ci[:k, 0], ci[:k, 1], cf[:k, :2], cf[:k, 2:4], prev_imp[:k],
+                           poses[done])  # fmt: skip
         if on_step is not None:
             for i in range(done, stop):
                 on_step(i)
@@ -179,6 +189,7 @@ def run_compiled(
         lcp_residuals=residuals,
         lcp_methods=np.array([METHOD_OF_CODE[m].value for m in range(3)])[methods],
         lcp_tolerance=scene.settings.lcp_tolerance,
+        sensors=sensors.readings(),
     )
     return traj, stats
 

@@ -2,7 +2,8 @@
 
 :func:`summary` gives the JSON summary of a :class:`~contactmech.dynamics.simulate.Trajectory`
 (final time, steps, LCP failures and sizes, penetration, energy, the bodies' final states and,
-for arms, :func:`robot_summary`); :func:`format_final_states` the text table of each body's
+for arms, :func:`robot_summary`, for sensors
+:func:`~.sensors.sensor_summary`); :func:`format_final_states` the text table of each body's
 and arm's final state (2-D: pose and twist; 3-D: position, quaternion, speed and spin).
 """
 
@@ -12,6 +13,7 @@ from typing import Any
 
 import numpy as np
 
+from contactmech.dynamics.sensors import sensor_summary
 from contactmech.dynamics.simulate import Scene, Trajectory
 from contactmech.dynamics.spatial_simulate import SpatialScene
 
@@ -42,6 +44,11 @@ def summary(scene: Scene | SpatialScene, traj: Trajectory) -> dict[str, Any]:
         **(
             {"robots": _with_modes(scene, robot_summary(traj))}
             if traj.robots and isinstance(scene, Scene)
+            else {}
+        ),
+        **(
+            {"sensors": sensor_summary(scene.sensors, traj.sensors)}
+            if isinstance(scene, Scene) and scene.sensors
             else {}
         ),
     }

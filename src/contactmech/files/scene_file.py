@@ -46,6 +46,10 @@ and ``velocity``, ``angular_velocity``, ``force``, ``force_point`` and ``torque`
     robots:                         # planar arms with controllers: files.robot_file
       - {name: arm, base: [0, 0], links: [{length: 0.5, mass: 1.0}], controller: {...}}
 
+    sensors:                        # force/torque and tactile sensors: files.sensor_file
+      - {type: force_torque, body: box, frame: world, noise: [0.05, 0.001]}
+      - {type: tactile, link: arm.link1, taxels: 8, spacing: 0.01, noise: 0.01}
+
 ``bodies`` may be left out (or empty) when the scene has ``robots``.
 Two surfaces in contact use ``mu = sqrt(mu_a mu_b)`` (so a body on geometry with the same
 ``mu`` sees exactly that ``mu``) and ``restitution = max(e_a, e_b)``. Bodies may overlap at
@@ -72,6 +76,7 @@ from contactmech.dynamics.spatial_simulate import SpatialScene
 from contactmech.dynamics.stewart_trinkle import BAUMGARTE, RESTITUTION_THRESHOLD
 from contactmech.errors import InputError
 from contactmech.files.robot_file import robots_from_list
+from contactmech.files.sensor_file import sensors_from_list
 from contactmech.files.spatial_scene_file import spatial_scene_from_dict
 from contactmech.schema import (
     check_keys,
@@ -101,6 +106,7 @@ _TOP = (
     "lcp_max_iterations",
     "description",
     "robots",
+    "sensors",
 )
 _BODY = (
     "name",
@@ -183,9 +189,10 @@ def scene_from_dict(data: Mapping[str, Any], where: str = "scene") -> Scene | Sp
     try:
         return _scene(data, bodies, static_raw, method, where)
     except InputError as exc:  # the scene's own checks: name the file
-        if exc.where and exc.where != "scene":
+        if exc.where and exc.where != "scene" and not exc.where.startswith("scene: sensor"):
             raise
-        raise InputError(exc.field, exc.value, exc.reason, where) from None
+        place = where + exc.where[len("scene") :] if exc.where else where
+        raise InputError(exc.field, exc.value, exc.reason, place) from None
 
 
 def _scene(
@@ -217,6 +224,7 @@ def _scene(
         lcp_method=method,
         lcp_tolerance=data.get("lcp_tolerance", DEFAULT_TOLERANCES.island_residual),
         lcp_max_iterations=data.get("lcp_max_iterations", LCP_MAX_ITERATIONS),
+        sensors=sensors_from_list(data.get("sensors", []), where),
     )
 
 
