@@ -306,7 +306,8 @@ def bind_sensors(
     """A :class:`SensorLog` for ``sensors`` on a scene with ``bodies`` (names) and link
     elements ``links`` (``(element name, arm index, link index)`` per element, in contact
     numbering after the bodies); an unknown target or a repeated name is an InputError."""
-    elements, sources = [], []
+    elements: list[np.ndarray] = []
+    sources: list[tuple[Any, ...]] = []
     names = [s.name for s in sensors]
     for sensor in sensors:
         if not isinstance(sensor, ForceTorqueSensor | TactileSensor):

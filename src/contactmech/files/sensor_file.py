@@ -27,7 +27,13 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 from typing import Any
 
-from contactmech.dynamics.sensors import ForceTorqueSensor, Sensor, SensorKind, TactileSensor
+from contactmech.dynamics.sensors import (
+    ForceTorqueSensor,
+    Sensor,
+    SensorFrame,
+    SensorKind,
+    TactileSensor,
+)
 from contactmech.errors import InputError
 from contactmech.schema import check_keys, get_choice, get_float, get_int, get_vector
 
@@ -86,7 +92,7 @@ def _sensor(item: Any, index: int, where: str, kinds: Sequence[SensorKind],
     try:
         if kind is SensorKind.FORCE_TORQUE:
             frame = get_choice(item, "frame", at, ["world", "body"], default="world")
-            return ForceTorqueSensor(name, target, frame, noise, seed)
+            return ForceTorqueSensor(name, target, SensorFrame(frame), noise, seed)
         return TactileSensor(
             name,
             target,
