@@ -95,7 +95,8 @@ def test_the_shipped_rolling_ball_rolls_at_five_sevenths(
     ("old", "new", "message"),
     [
         ("dimension: 3", "dimension: 4", "field 'dimension': must be 2 or 3"),
-        ("{model: pyramid, edges: 6}", "{model: cone}", "exact friction cone is not available"),
+        ("{model: pyramid, edges: 6}", "{model: cone, edges: 6}", "field 'edges'"),
+        ("{model: pyramid, edges: 6}", "{model: disc}", "must be one of pyramid, cone"),
         ("{model: pyramid, edges: 6}", "{model: pyramid, edges: 2}", "field 'edges'"),
         ("gravity: [0, 0, -9.81]", "gravity: [0, -9.81]", "field 'gravity': must have 3"),
         ("duration: 0.05", "wobble: 1", "field 'wobble'"),

@@ -35,6 +35,15 @@ zero exactly at a solution, dimensionless and independent of the units. With ``l
 |u_t|`` the last term is the cone violation and the middle ones the friction's failure to
 oppose the slip. ``V = 0`` (nothing moves and nothing pushes) gives ``rho = 0``.
 
+In space the same sweeps solve the exact circular cone: each contact has three rows ``(n,
+t1, t2)``, its ``3 x 3`` block solved exactly by :func:`~.coulomb_cone.local_coulomb_cone`
+(stick, or slide with the friction opposite to the slip), the bodies' coordinates chosen
+so that ``W`` is diagonal (:mod:`.spatial_cone`); each contact's term of ``rho`` is then the
+cone's natural map ``|r/P - P_K(r/P - û/V)|_inf`` with De Saxcé's ``û = (u_n + mu |u_t|,
+u_t)`` (:func:`~.coulomb_cone.cone_natural_map`), at the same scales ``P`` and ``V``. The
+kernels read the number of rows per contact ``m`` (2 or 3) and of coordinates per body
+``dof`` (3 or 6) from their arrays' shapes.
+
 >>> jac = np.zeros((1, 12)); jac[0, :6] = [0, 1, 0, 1, 0, 0]  # one circle on the floor
 >>> slot = np.array([[0, -1]]); w = np.ones((1, 3)); vs = np.array([[0.0, -0.0981, 0.0]])
 >>> r = np.zeros((1, 2)); v = np.zeros((1, 3)); g = np.zeros((1, 3))
@@ -52,6 +61,7 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
+from contactmech.dynamics.coulomb_cone import cone_natural_map, local_coulomb_cone
 from contactmech.dynamics.detection import ContactSet
 from contactmech.dynamics.island_kernels import contact_velocity
 from contactmech.dynamics.stabilization import correction_rhs
@@ -61,6 +71,7 @@ from contactmech.result import SolverResult, TextEnum
 __all__ = [
     "IslandMethod",
     "NSGSResult",
+    "contact_rows_velocity",
     "correct_positions",
     "delassus_blocks",
     "find_previous",
@@ -129,28 +140,71 @@ def local_coulomb(
 
 
 @njit(cache=True)
-def delassus_blocks(jac: np.ndarray, slot: np.ndarray, w: np.ndarray, out: np.ndarray) -> None:
-    """``out (K, 3)``: ``(G_nn, G_nt, G_tt)`` of each contact's block ``G_c = J_c W J_cᵀ``.
+def contact_rows_velocity(
+    jac: np.ndarray, slot: np.ndarray, c: int, v: np.ndarray, u: np.ndarray
+) -> None:
+    """``u (m,) = J_c v``: contact ``c``'s rows against the island's twists ``v (nb, dof)``.
 
-    ``jac (K, 12)`` and ``slot (K, 2)`` as :func:`~.island_kernels.assemble_kernel` reads them
-    (per contact the ``(n, t)`` rows of body ``a`` then body ``b``); ``w (nb, 3)``."""
+    ``jac[c]`` ``(2 m dof,)`` holds row ``i`` of body ``e`` (``0, 1``; island slot
+    ``slot[c, e]``, ``-1`` for static geometry) at ``(e m + i) dof .. + dof``: in the plane
+    ``m = 2`` rows ``(n, t)`` over ``dof = 3``, in space ``m = 3`` rows ``(n, t1, t2)`` over
+    ``dof = 6`` (:func:`~.island_kernels.contact_velocity` is the planar case)."""
+    m = u.shape[0]
+    dof = v.shape[1]
+    for i in range(m):
+        u[i] = 0.0
+    for e in range(2):
+        s = slot[c, e]
+        if s < 0:
+            continue
+        for d in range(dof):
+            vd = v[s, d]
+            for i in range(m):
+                u[i] += jac[c, (e * m + i) * dof + d] * vd
+
+
+@njit(cache=True)
+def _add_impulse(
+    jac: np.ndarray, slot: np.ndarray, w: np.ndarray, c: int, dr: np.ndarray, v: np.ndarray
+) -> None:
+    """``v += W J_cᵀ dr`` for contact ``c``'s impulse change ``dr (m,)``."""
+    m = dr.shape[0]
+    dof = w.shape[1]
+    for e in range(2):
+        s = slot[c, e]
+        if s < 0:
+            continue
+        for d in range(dof):
+            acc = 0.0
+            for i in range(m):
+                acc += jac[c, (e * m + i) * dof + d] * dr[i]
+            v[s, d] += w[s, d] * acc
+
+
+@njit(cache=True)
+def delassus_blocks(jac: np.ndarray, slot: np.ndarray, w: np.ndarray, out: np.ndarray) -> None:
+    """``out (K, m (m + 1) / 2)``: the upper triangle, row by row, of each contact's block
+    ``G_c = J_c W J_cᵀ`` (``(G_nn, G_nt, G_tt)`` in the plane, ``(G_nn, G_n1, G_n2, G_11,
+    G_12, G_22)`` in space).
+
+    ``jac`` and ``slot`` as :func:`contact_rows_velocity`; ``w (nb, dof)`` the diagonal
+    inverse masses."""
+    m = 2 if out.shape[1] == 3 else 3
+    dof = w.shape[1]
     for c in range(jac.shape[0]):
-        nn = 0.0
-        nt = 0.0
-        tt = 0.0
+        for p in range(out.shape[1]):
+            out[c, p] = 0.0
         for e in range(2):
             s = slot[c, e]
             if s < 0:
                 continue
-            for d in range(3):
-                jn = jac[c, 6 * e + d]
-                jt = jac[c, 6 * e + 3 + d]
-                nn += jn * w[s, d] * jn
-                nt += jn * w[s, d] * jt
-                tt += jt * w[s, d] * jt
-        out[c, 0] = nn
-        out[c, 1] = nt
-        out[c, 2] = tt
+            for d in range(dof):
+                p = 0
+                for i in range(m):
+                    ji = jac[c, (e * m + i) * dof + d] * w[s, d]
+                    for j in range(i, m):
+                        out[c, p] += ji * jac[c, (e * m + j) * dof + d]
+                        p += 1
 
 
 @njit(cache=True)
@@ -162,28 +216,29 @@ def velocity_from_impulses(
     r: np.ndarray,
     out: np.ndarray,
 ) -> None:
-    """``out = v* + W Σ_c J_cᵀ r_c`` ``(nb, 3)``, summed afresh from ``r (K, 2)``."""
+    """``out = v* + W Σ_c J_cᵀ r_c`` ``(nb, dof)``, summed afresh from ``r (K, m)``."""
     out[:, :] = v_star
     for c in range(jac.shape[0]):
-        for e in range(2):
-            s = slot[c, e]
-            if s < 0:
-                continue
-            for d in range(3):
-                out[s, d] += w[s, d] * (
-                    jac[c, 6 * e + d] * r[c, 0] + jac[c, 6 * e + 3 + d] * r[c, 1]
-                )
+        _add_impulse(jac, slot, w, c, r[c], out)
 
 
 @njit(cache=True)
 def _velocity_scale(
-    jac: np.ndarray, slot: np.ndarray, v_star: np.ndarray, bias: np.ndarray, floor: float
+    jac: np.ndarray,
+    slot: np.ndarray,
+    v_star: np.ndarray,
+    bias: np.ndarray,
+    floor: float,
+    u: np.ndarray,
 ) -> float:
-    """``V = max(floor, |J v* + b|_inf, |J_t v*|_inf)`` of :func:`natural_residual`."""
+    """``V = max(floor, |J v* + b|_inf, |J_t v*|_inf)`` of :func:`natural_residual` (``u
+    (m,)`` scratch)."""
     vel = floor
     for c in range(jac.shape[0]):
-        un, ut = contact_velocity(jac, slot, c, v_star)
-        vel = max(vel, max(abs(un + bias[c]), abs(ut)))
+        contact_rows_velocity(jac, slot, c, v_star, u)
+        vel = max(vel, abs(u[0] + bias[c]))
+        for i in range(1, u.shape[0]):
+            vel = max(vel, abs(u[i]))
     return vel
 
 
@@ -201,16 +256,18 @@ def natural_residual(
     floor: float = 0.0,
 ) -> float:
     """The relative natural-map residual ``rho`` of the module docstring at impulses ``r
-    (K, 2)``; writes ``v+`` into ``v_out (nb, 3)``. ``g (K, 3)`` the Delassus blocks;
-    ``floor`` a lower bound of the velocity scale ``V`` (the position correction measures
-    its displacements against how far the bodies move in a step)."""
+    (K, m)``; writes ``v+`` into ``v_out (nb, dof)``. ``g`` the Delassus blocks
+    (:func:`delassus_blocks`); ``floor`` a lower bound of the velocity scale ``V`` (the
+    position correction measures its displacements against how far the bodies move in a
+    step). In space (``m = 3``) each contact's term is the cone's natural map
+    (:func:`~.coulomb_cone.cone_natural_map`) at the same scales."""
     k = jac.shape[0]
-    vel = floor
+    m = r.shape[1]
+    u = np.empty(m)
+    vel = _velocity_scale(jac, slot, v_star, bias, floor, u)
     g_max = 0.0
     imp = 0.0
     for c in range(k):
-        un, ut = contact_velocity(jac, slot, c, v_star)
-        vel = max(vel, max(abs(un + bias[c]), abs(ut)))
         g_max = max(g_max, g[c, 0])
         imp = max(imp, abs(r[c, 0]))
     if not vel > 0.0:
@@ -220,18 +277,30 @@ def natural_residual(
     velocity_from_impulses(jac, slot, w, v_star, r, v_out)
     rho = 0.0
     for c in range(k):
-        un, ut = contact_velocity(jac, slot, c, v_out)
-        un += bias[c]
-        cn = r[c, 0] / imp
-        bp = max(r[c, 1], 0.0) / imp
-        bm = max(-r[c, 1], 0.0) / imp
-        lam = abs(ut) / vel
-        ut /= vel
-        m = max(abs(min(cn, un / vel)), abs(min(bp, ut + lam)))
-        m = max(m, abs(min(bm, lam - ut)))
-        m = max(m, abs(min(lam, mu[c] * cn - bp - bm)))
+        contact_rows_velocity(jac, slot, c, v_out, u)
+        un = u[0] + bias[c]
+        if m == 3:
+            e = cone_natural_map(
+                r[c, 0] / imp,
+                r[c, 1] / imp,
+                r[c, 2] / imp,
+                un / vel,
+                u[1] / vel,
+                u[2] / vel,
+                mu[c],
+            )
+        else:
+            ut = u[1]
+            cn = r[c, 0] / imp
+            bp = max(r[c, 1], 0.0) / imp
+            bm = max(-r[c, 1], 0.0) / imp
+            lam = abs(ut) / vel
+            ut /= vel
+            e = max(abs(min(cn, un / vel)), abs(min(bp, ut + lam)))
+            e = max(e, abs(min(bm, lam - ut)))
+            e = max(e, abs(min(lam, mu[c] * cn - bp - bm)))
         # a finite r can still give a NaN u (overflow): report it as infinitely wrong
-        rho = max(rho, m) if m == m else np.inf
+        rho = max(rho, e) if e == e else np.inf
     return rho
 
 
@@ -239,20 +308,21 @@ def natural_residual(
 def _apply(
     jac: np.ndarray, slot: np.ndarray, w: np.ndarray, x: np.ndarray, out: np.ndarray
 ) -> None:
-    """``out = J (W Jᵀ x)`` ``(K, 2)`` for impulses ``x (K, 2)`` (the Delassus operator)."""
+    """``out = J (W Jᵀ x)`` ``(K, m)`` for impulses ``x (K, m)`` (the Delassus operator)."""
     k = jac.shape[0]
-    v = np.zeros((w.shape[0], 3))
+    v = np.zeros(w.shape)
     for c in range(k):
-        for e in range(2):
-            s = slot[c, e]
-            if s < 0:
-                continue
-            for d in range(3):
-                v[s, d] += w[s, d] * (jac[c, 6 * e + d] * x[c, 0] + jac[c, 6 * e + 3 + d] * x[c, 1])
+        _add_impulse(jac, slot, w, c, x[c], v)
     for c in range(k):
-        un, ut = contact_velocity(jac, slot, c, v)
-        out[c, 0] = un
-        out[c, 1] = ut
+        contact_rows_velocity(jac, slot, c, v, out[c])
+
+
+@njit(cache=True)
+def _inside(r: np.ndarray, c: int, mu: float) -> bool:
+    """Contact ``c``'s impulse strictly inside its cone (it sticks)."""
+    if r.shape[1] == 3:
+        return r[c, 0] > 0.0 and math.hypot(r[c, 1], r[c, 2]) < mu * r[c, 0]
+    return r[c, 0] > 0.0 and abs(r[c, 1]) < mu * r[c, 0]
 
 
 @njit(cache=True)
@@ -267,7 +337,7 @@ def polish(
     tol: float,
     scale: float,
 ) -> bool:
-    """Newton polish of an NSGS iterate ``r (K, 2)`` with ``v = v+`` ``(nb, 3)`` at ``r``.
+    """Newton polish of an NSGS iterate ``r (K, m)`` with ``v = v+`` ``(nb, dof)`` at ``r``.
 
     With the modes the sweeps found kept (a contact strictly inside its cone sticks, one
     without normal impulse separates, one on the cone's edge keeps its impulse), the
@@ -277,18 +347,19 @@ def polish(
     system consistent). Kept, with ``v``
     updated, only if every sticking impulse stays in its cone; returns whether it was."""
     k = jac.shape[0]
-    mask = np.zeros((k, 2))
-    res = np.zeros((k, 2))
+    m = r.shape[1]
+    mask = np.zeros((k, m))
+    res = np.zeros((k, m))
     for c in range(k):
-        if r[c, 0] > 0.0 and abs(r[c, 1]) < mu[c] * r[c, 0]:
-            un, ut = contact_velocity(jac, slot, c, v)
-            mask[c, 0] = 1.0
-            mask[c, 1] = 1.0
-            res[c, 0] = -(un + bias[c])
-            res[c, 1] = -ut
-    x = np.zeros((k, 2))
+        if _inside(r, c, mu[c]):
+            contact_rows_velocity(jac, slot, c, v, res[c])
+            res[c, 0] += bias[c]
+            for i in range(m):
+                mask[c, i] = 1.0
+                res[c, i] = -res[c, i]
+    x = np.zeros((k, m))
     p = res.copy()
-    hp = np.zeros((k, 2))
+    hp = np.zeros((k, m))
     rr = (res * res).sum()
     goal = (0.01 * tol * scale) ** 2
     for _ in range(min(4 * k + 20, POLISH_CG_MAX)):
@@ -305,20 +376,22 @@ def polish(
         rr_new = (res * res).sum()
         p = res + (rr_new / rr) * p
         rr = rr_new
+    trial = r + x
     for c in range(k):
-        if mask[c, 0] > 0.0:
-            cn = r[c, 0] + x[c, 0]
-            if not (cn >= 0.0 and abs(r[c, 1] + x[c, 1]) <= mu[c] * cn):
-                return False
+        if mask[c, 0] > 0.0 and not (trial[c, 0] >= 0.0 and _inside_or_edge(trial, c, mu[c])):
+            return False
     r += x
     for c in range(k):
-        for e in range(2):
-            s = slot[c, e]
-            if s < 0:
-                continue
-            for d in range(3):
-                v[s, d] += w[s, d] * (jac[c, 6 * e + d] * x[c, 0] + jac[c, 6 * e + 3 + d] * x[c, 1])
+        _add_impulse(jac, slot, w, c, x[c], v)
     return True
+
+
+@njit(cache=True)
+def _inside_or_edge(r: np.ndarray, c: int, mu: float) -> bool:
+    """Contact ``c``'s impulse in its (closed) cone."""
+    if r.shape[1] == 3:
+        return math.hypot(r[c, 1], r[c, 2]) <= mu * r[c, 0]
+    return abs(r[c, 1]) <= mu * r[c, 0]
 
 
 @njit(cache=True)
@@ -337,11 +410,14 @@ def nsgs_kernel(
     normal_only: bool,
     floor: float = 0.0,
 ) -> tuple[bool, int, float]:
-    """Solve one island by NSGS from the warm start ``r (K, 2)`` (overwritten by the answer).
+    """Solve one island by NSGS from the warm start ``r (K, m)`` (overwritten by the answer).
 
-    ``jac (K, 12)``, ``slot (K, 2)``, ``w, v_star (nb, 3)``, ``bias, mu (K,)`` as
-    :func:`~.island_kernels.assemble_kernel`; ``g (K, 3)`` scratch for the Delassus blocks;
-    ``v_out (nb, 3)`` receives ``v+``. Sweeps until :func:`natural_residual` ``<= tol`` or
+    In the plane ``m = 2``: ``jac (K, 12)``, ``slot (K, 2)``, ``w, v_star (nb, 3)``,
+    ``bias, mu (K,)`` as :func:`~.island_kernels.assemble_kernel`, ``g (K, 3)`` scratch for
+    the Delassus blocks; in space ``m = 3`` (the exact cone, :func:`~.coulomb_cone.
+    local_coulomb_cone` per contact): ``jac (K, 36)`` (:func:`contact_rows_velocity`), ``w,
+    v_star (nb, 6)`` in coordinates where ``W`` is diagonal, ``g (K, 6)``. ``v_out (nb,
+    dof)`` receives ``v+``. Sweeps until :func:`natural_residual` ``<= tol`` or
     ``max_sweeps``; returns ``(converged, sweeps, rho)``. ``normal_only``: frictionless
     (``f_t = 0``; projected Gauss–Seidel on the normal rows, for the position correction);
     ``floor`` as :func:`natural_residual`. Sweeps alternate forwards and backwards through
@@ -349,39 +425,53 @@ def nsgs_kernel(
     at the same speed). A non-finite warm start is replaced by zeros.
     """
     k = jac.shape[0]
+    m = r.shape[1]
+    u = np.empty(m)
+    dr = np.empty(m)
     delassus_blocks(jac, slot, w, g)
     for c in range(k):
-        if not (math.isfinite(r[c, 0]) and math.isfinite(r[c, 1])):
+        finite = True
+        for i in range(m):
+            finite = finite and math.isfinite(r[c, i])
+        if not finite:
             r[:, :] = 0.0
             break
         if normal_only:
-            r[c, 1] = 0.0
+            r[c, 1:] = 0.0
     rho = natural_residual(jac, slot, w, v_star, bias, mu, r, g, v_out, floor)
     if rho <= tol:
         return True, 0, rho
     sweeps = 0
     while sweeps < max_sweeps:
         sweeps += 1
-        for u in range(k):
-            c = u if sweeps % 2 == 1 else k - 1 - u
-            un, ut = contact_velocity(jac, slot, c, v_out)
-            un += bias[c] - g[c, 0] * r[c, 0] - g[c, 1] * r[c, 1]
-            ut -= g[c, 1] * r[c, 0] + g[c, 2] * r[c, 1]
-            if normal_only:
-                cn = max(-un / g[c, 0], 0.0) if g[c, 0] > 0.0 else 0.0
-                ft = 0.0
+        for o in range(k):
+            c = o if sweeps % 2 == 1 else k - 1 - o
+            contact_rows_velocity(jac, slot, c, v_out, u)
+            gc = g[c]
+            if m == 2:
+                un = u[0] + bias[c] - gc[0] * r[c, 0] - gc[1] * r[c, 1]
+                ut = u[1] - (gc[1] * r[c, 0] + gc[2] * r[c, 1])
+                if normal_only:
+                    dr[0] = max(-un / gc[0], 0.0) if gc[0] > 0.0 else 0.0
+                    dr[1] = 0.0
+                else:
+                    dr[0], dr[1] = local_coulomb(gc[0], gc[1], gc[2], un, ut, mu[c])
             else:
-                cn, ft = local_coulomb(g[c, 0], g[c, 1], g[c, 2], un, ut, mu[c])
-            dn = cn - r[c, 0]
-            dt = ft - r[c, 1]
-            r[c, 0] = cn
-            r[c, 1] = ft
-            for e in range(2):
-                s = slot[c, e]
-                if s < 0:
-                    continue
-                for d in range(3):
-                    v_out[s, d] += w[s, d] * (jac[c, 6 * e + d] * dn + jac[c, 6 * e + 3 + d] * dt)
+                un = u[0] + bias[c] - (gc[0] * r[c, 0] + gc[1] * r[c, 1] + gc[2] * r[c, 2])
+                u1 = u[1] - (gc[1] * r[c, 0] + gc[3] * r[c, 1] + gc[4] * r[c, 2])
+                u2 = u[2] - (gc[2] * r[c, 0] + gc[4] * r[c, 1] + gc[5] * r[c, 2])
+                if normal_only:
+                    dr[0] = max(-un / gc[0], 0.0) if gc[0] > 0.0 else 0.0
+                    dr[1] = dr[2] = 0.0
+                else:
+                    dr[0], dr[1], dr[2] = local_coulomb_cone(
+                        gc[0], gc[1], gc[2], gc[3], gc[4], gc[5], un, u1, u2, mu[c]
+                    )
+            for i in range(m):
+                new = dr[i]
+                dr[i] = new - r[c, i]
+                r[c, i] = new
+            _add_impulse(jac, slot, w, c, dr, v_out)
         rho = natural_residual(jac, slot, w, v_star, bias, mu, r, g, v_out, floor)
         if rho <= tol:
             return True, sweeps, rho
@@ -398,7 +488,7 @@ def nsgs_kernel(
                 r,
                 v_out,
                 tol,
-                _velocity_scale(jac, slot, v_star, bias, floor),
+                _velocity_scale(jac, slot, v_star, bias, floor, u),
             ):
                 rho_p = natural_residual(jac, slot, w, v_star, bias, mu, r, g, v_out, floor)
                 if rho_p <= tol:
@@ -466,9 +556,10 @@ METHOD_OF_CODE = tuple(_CODES)
 
 @dataclass(frozen=True, eq=False, kw_only=True)
 class NSGSResult(SolverResult):
-    """An island solved by :func:`solve_nsgs`: ``impulses (K, 2)`` ``(c_n, f_t)``, ``twists
-    (nb, 3)`` ``v+``, ``iterations`` (sweeps), ``residual`` (:func:`natural_residual`) and
-    the ``tolerance`` it was held to; ``status`` ``SOLVED`` or ``ITERATION_LIMIT``."""
+    """An island solved by :func:`solve_nsgs`: ``impulses (K, m)`` ``(c_n, f_t)`` (in space
+    ``(c_n, f_1, f_2)``), ``twists (nb, dof)`` ``v+``, ``iterations`` (sweeps), ``residual``
+    (:func:`natural_residual`) and the ``tolerance`` it was held to; ``status`` ``SOLVED``
+    or ``ITERATION_LIMIT``."""
 
     impulses: np.ndarray
     twists: np.ndarray
@@ -557,15 +648,19 @@ def solve_nsgs(
     tolerance: float = 1e-9,
     max_sweeps: int = 1000,
 ) -> NSGSResult:
-    """Solve one island by NSGS (:func:`nsgs_kernel`) from ``warm (K, 2)`` (default zeros).
+    """Solve one island by NSGS (:func:`nsgs_kernel`) from ``warm (K, m)`` (default zeros).
 
-    ``jac (K, 12)``, ``slot (K, 2)`` from :func:`sparse_rows`; ``inv_mass, v_star (nb, 3)``;
-    ``bias, mu (K,)``. Inputs are the step's checked arrays (no validation here).
+    In the plane ``jac (K, 12)``, ``slot (K, 2)`` from :func:`sparse_rows` and ``inv_mass,
+    v_star (nb, 3)``; in space ``jac (K, 36)`` and ``inv_mass, v_star (nb, 6)``
+    (:func:`~.spatial_cone.cone_rows`); ``bias, mu (K,)``. The number of rows per contact
+    ``m = jac.shape[1] / (2 dof)``. Inputs are the step's checked arrays (no validation
+    here).
     """
     k = jac.shape[0]
-    r = np.zeros((k, 2)) if warm is None else np.array(warm, dtype=float).reshape(k, 2)
+    m = jac.shape[1] // (2 * inv_mass.shape[1])
+    r = np.zeros((k, m)) if warm is None else np.array(warm, dtype=float).reshape(k, m)
     v = np.empty_like(v_star, dtype=float)
-    g = np.empty((k, 3))
+    g = np.empty((k, m * (m + 1) // 2))
     _, sweeps, rho = nsgs_kernel(
         jac, slot, inv_mass, v_star, bias, mu, r, tolerance, max_sweeps, v, g, False
     )

@@ -367,6 +367,8 @@ class StepLog:
     failed_steps: int = 0
     max_lcp_size: int = 0
     messages: list[str] = field(default_factory=list)
+    residuals: list[float | None] = field(default_factory=list)
+    methods: list[str | None] = field(default_factory=list)
 
     def warn_overlaps(self, overlaps: Sequence[tuple[str, str, float]], stacklevel: int) -> None:
         """Record and warn (:class:`OverlapWarning`) about bodies overlapping at the start;
@@ -375,8 +377,19 @@ class StepLog:
             self.messages.append(overlap_message(overlaps))
             warnings.warn(self.messages[0], OverlapWarning, stacklevel=stacklevel + 1)
 
-    def record(self, i: int, lcp_failures: int, lcp_size: int, messages: Sequence[str]) -> None:
-        """Count step ``i``'s failures and LCP size; keep its messages while there is room."""
+    def record(
+        self,
+        i: int,
+        lcp_failures: int,
+        lcp_size: int,
+        messages: Sequence[str],
+        residual: float | None = None,
+        method: str | None = None,
+    ) -> None:
+        """Count step ``i``'s failures and LCP size; keep its messages while there is room,
+        and its certified residual and method where the step reports them."""
+        self.residuals.append(residual)
+        self.methods.append(method)
         self.failures += lcp_failures
         self.failed_steps += lcp_failures > 0
         self.max_lcp_size = max(self.max_lcp_size, lcp_size)
@@ -384,13 +397,18 @@ class StepLog:
             self.messages.extend(f"t = {(i + 1) * self.timestep:.6g} s: {m}" for m in messages)
 
     def trajectory_fields(self) -> dict[str, Any]:
-        """The :class:`Trajectory` fields this log fills."""
-        return {
+        """The :class:`Trajectory` fields this log fills (``lcp_residuals`` and
+        ``lcp_methods`` when every step reported them)."""
+        fields: dict[str, Any] = {
             "lcp_failures": self.failures,
             "failed_steps": self.failed_steps,
             "max_lcp_size": self.max_lcp_size,
             "messages": tuple(self.messages[:MAX_MESSAGES]),
         }
+        if self.residuals and None not in self.residuals and None not in self.methods:
+            fields["lcp_residuals"] = np.array(self.residuals, dtype=float)
+            fields["lcp_methods"] = np.array(self.methods, dtype="<U7")
+        return fields
 
 
 def step_count(
@@ -491,7 +509,14 @@ def run_steps(
         if len(result.contacts):
             penetration[i] = max(0.0, -float(result.contacts.phi.min()))
             lifted[i] = -float(masses @ (result.correction[:, :dim] @ gravity))
-        log.record(i, result.lcp_failures, result.lcp_size, result.messages)
+        log.record(
+            i,
+            result.lcp_failures,
+            result.lcp_size,
+            result.messages,
+            result.lcp_residual,
+            result.lcp_method,
+        )
         if on_step is not None:
             on_step(i)
     return counts, penetration, lifted

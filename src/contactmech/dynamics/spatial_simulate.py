@@ -35,6 +35,7 @@ from contactmech.dynamics.spatial_bodies import SpatialBody, SpatialStatic
 from contactmech.dynamics.spatial_collision import check_pairs
 from contactmech.dynamics.spatial_step import (
     DEFAULT_FRICTION_EDGES,
+    FrictionModel,
     SpatialState,
     detect,
     spatial_step,
@@ -50,11 +51,12 @@ __all__ = ["SpatialScene", "simulate_spatial", "spatial_energy"]
 
 @dataclass(frozen=True, eq=False, init=False)
 class SpatialScene(SceneSettings):
-    """A scene in space: ``bodies``, ``static`` planes, ``duration`` (s), ``settings`` and
-    ``friction_edges`` (the pyramid's ``d``, at least 3).
+    """A scene in space: ``bodies``, ``static`` planes, ``duration`` (s), ``settings``,
+    ``friction_edges`` (the pyramid's ``d``, at least 3) and ``friction_model`` (a
+    :class:`~.spatial_step.FrictionModel`: ``pyramid`` or the exact ``cone``).
 
     Built as ``SpatialScene(bodies, static, timestep=..., duration=..., gravity=(0, 0,
-    -9.81), friction_edges=8, **settings)`` (the other keywords of
+    -9.81), friction_edges=8, friction_model="pyramid", **settings)`` (the other keywords of
     :class:`~.settings.StepSettings`). Pairs of body shapes without a narrow phase are
     refused here (:func:`~.spatial_collision.check_pairs`)."""
 
@@ -63,6 +65,7 @@ class SpatialScene(SceneSettings):
     duration: float
     settings: StepSettings
     friction_edges: int = DEFAULT_FRICTION_EDGES
+    friction_model: FrictionModel = FrictionModel.PYRAMID
     robots: tuple[Any, ...] = field(default=())
 
     def __init__(
@@ -74,6 +77,7 @@ class SpatialScene(SceneSettings):
         duration: float = 1.0,
         gravity: Sequence[float] = (0.0, 0.0, -STANDARD_GRAVITY),
         friction_edges: int = DEFAULT_FRICTION_EDGES,
+        friction_model: FrictionModel | str = FrictionModel.PYRAMID,
         **settings: Any,
     ) -> None:
         set_ = object.__setattr__
@@ -85,6 +89,13 @@ class SpatialScene(SceneSettings):
         set_(self, "settings", StepSettings(timestep, tuple(gravity), **settings))
         check_edges(friction_edges, (ContactModel.HARD,), 3, "scene: friction")
         set_(self, "friction_edges", int(friction_edges))
+        try:
+            set_(self, "friction_model", FrictionModel(friction_model))
+        except ValueError:
+            kinds = ", ".join(m.value for m in FrictionModel)
+            raise InputError(
+                "model", friction_model, f"must be one of {kinds}", "scene: friction"
+            ) from None
         set_(self, "robots", ())
         names = [b.name for b in self.bodies]
         for name in names:
@@ -146,6 +157,7 @@ def simulate_spatial(
             scene.friction_edges,
             bases,
             i * scene.timestep,
+            scene.friction_model,
         )
 
     counts, penetration, lifted = run_steps(scene, advance, poses, twists, log, on_step)

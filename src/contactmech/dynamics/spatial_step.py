@@ -16,9 +16,13 @@ impulses are the same code (:mod:`.velocity_lcp`); only the coordinates differ:
 5. position post-stabilisation of contacts that started penetrating (the correction LCP of
    :mod:`.stabilization`), its rotation part applied by the exponential map.
 
-Friction is the inscribed pyramid of ``friction_edges`` directions (default 8): a slope
-along an edge has the exact stick threshold ``mu``, one halfway between two edges
-``mu cos(pi / d)`` (the polygon's inradius).
+Friction (:class:`FrictionModel`, the scene's choice) is the inscribed pyramid of
+``friction_edges`` directions (default 8), solved with the island LCP: a slope along an edge
+has the exact stick threshold ``mu``, one halfway between two edges ``mu cos(pi / d)`` (the
+polygon's inradius); or the exact circular cone, solved per contact inside the NSGS
+(:mod:`.spatial_cone`, :mod:`.coulomb_cone`), whose threshold is ``mu`` in every direction.
+Either answer is certified and its residual recorded (``StepResult.lcp_residual``): the
+cone's natural map for the cone, the LCP certificate's relative residual for the pyramid.
 
 Impulses are reported per contact as ``(c_n, f_t1, f_t2)`` (N s) in the contact frame
 ``(n, t1, t2)`` of :func:`contactmech.spatial.spatial_tangents`.
@@ -34,9 +38,11 @@ import numpy as np
 from contactmech.dynamics.contact_law import combine_friction, combine_restitution
 from contactmech.dynamics.detection import ContactSet
 from contactmech.dynamics.euler_equations import midpoint_rotation, rotate
+from contactmech.dynamics.nsgs import IslandMethod
 from contactmech.dynamics.settings import StepSettings
 from contactmech.dynamics.spatial_bodies import SpatialBody, SpatialStatic
 from contactmech.dynamics.spatial_collision import Placed3, collide_pair, shape_plane
+from contactmech.dynamics.spatial_cone import principal_frames, solve_island_cone
 from contactmech.dynamics.spatial_kinematic import spatial_path_pose, spatial_path_twist
 from contactmech.dynamics.stabilization import correct_island
 from contactmech.dynamics.stewart_trinkle import (
@@ -50,10 +56,12 @@ from contactmech.dynamics.velocity_lcp import (
     friction_directions,
     solve_island_lcp,
 )
+from contactmech.result import TextEnum
 from contactmech.spatial import quaternion_to_matrix, skew, spatial_tangents
 
 __all__ = [
     "DEFAULT_FRICTION_EDGES",
+    "FrictionModel",
     "SpatialState",
     "contact_rows",
     "detect",
@@ -162,18 +170,19 @@ def detect(
 
 
 def contact_rows(
-    contacts: ContactSet, poses: np.ndarray, slots: np.ndarray, n_dof: int, edges: int
+    contacts: ContactSet, poses: np.ndarray, slots: np.ndarray, n_dof: int, coeffs: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray]:
     """Normal rows ``J_n (K, n_dof)`` and direction rows ``J_d (K, d, n_dof)``.
 
     Body ``i`` occupies entries ``6 slot .. 6 slot + 5`` (``slots (B,)``); body ``a`` of a
-    contact gets ``(u, r_a x u)`` for each axis ``u`` (the normal, then the pyramid's
-    directions ``t_j = cos(2 pi j / d) t1 + sin(2 pi j / d) t2``), body ``b`` ``(-u, r_b x -u)``.
+    contact gets ``(u, r_a x u)`` for each axis ``u`` (the normal, then the directions ``t_j
+    = coeffs[j, 0] t1 + coeffs[j, 1] t2``: the pyramid's :func:`~.velocity_lcp.
+    friction_directions`, or ``(t1, t2)`` themselves for the cone), body ``b`` ``(-u, r_b x
+    -u)``. ``coeffs (d, 2)`` is computed once per step by the caller.
     """
     k = len(contacts)
     n = contacts.normal
     t1, t2 = spatial_tangents(n) if k else (np.zeros((0, 3)), np.zeros((0, 3)))
-    coeffs = friction_directions(3, edges)  # (d, 2)
     dirs = coeffs[None, :, 0, None] * t1[:, None, :] + coeffs[None, :, 1, None] * t2[:, None, :]
     axes = np.concatenate([n[:, None, :], dirs], axis=1)  # (K, 1 + d, 3)
     rows = np.zeros((k, 1 + len(coeffs), n_dof))
@@ -198,10 +207,20 @@ def integrate(poses: np.ndarray, twists: np.ndarray, h: float) -> np.ndarray:
     return out
 
 
-def _net(impulses: np.ndarray, edges: int) -> np.ndarray:
-    """``(c_n, f_t1, f_t2)`` ``(K, 3)`` from ``(c_n, beta_1 .. beta_d)``."""
-    coeffs = friction_directions(3, edges)
-    return np.column_stack([impulses[:, 0], impulses[:, 1:] @ coeffs])
+class FrictionModel(TextEnum):
+    """How a scene in space models Coulomb friction (``friction: {model: ...}``)."""
+
+    PYRAMID = "pyramid"
+    """The inscribed pyramid of ``friction_edges`` directions, in the island LCP (Lemke)."""
+    CONE = "cone"
+    """The exact circular cone, per contact in the NSGS (:mod:`.spatial_cone`)."""
+
+
+#: The friction directions of each model in ``(t1, t2)`` coordinates ``(d, 2)``.
+_DIRECTIONS = {
+    FrictionModel.PYRAMID: lambda edges: friction_directions(3, edges),
+    FrictionModel.CONE: lambda edges: np.eye(2),
+}
 
 
 def spatial_step(
@@ -213,6 +232,7 @@ def spatial_step(
     friction_edges: int = DEFAULT_FRICTION_EDGES,
     warm_start: Mapping[IslandKey, np.ndarray] | None = None,
     time: float = 0.0,
+    friction: FrictionModel | str = FrictionModel.PYRAMID,
 ) -> StepResult:
     """Advance ``poses (B, 7)`` and ``twists (B, 6)`` by one step (module docstring).
 
@@ -220,8 +240,12 @@ def spatial_step(
     :class:`~.stewart_trinkle.StepResult` with spatial arrays (``poses (B, 7)``, ``twists
     (B, 6)``, ``impulses (K, 3)``, ``correction (B, 6)``: translation and rotation vector).
     ``time``: the start of the step (s), where kinematic bodies read their paths.
+    ``friction``: the :class:`FrictionModel` (``friction_edges`` counts for the pyramid
+    only); ``warm_start`` the previous result's ``bases`` (LCP bases for the pyramid, the
+    impulses for the cone).
     """
     h = settings.timestep
+    model = FrictionModel(friction)
     warm = {} if warm_start is None else warm_start
     gravity = np.asarray(settings.gravity, dtype=float)
     state = SpatialState.at(bodies, poses)
@@ -232,6 +256,7 @@ def spatial_step(
     margins = h * (speed + spin * radii)
     contacts = detect(bodies, statics, state, poses, margins, settings.contact_distance)
     islands = contact_islands(len(bodies), contacts)
+    coeffs = _DIRECTIONS[model](friction_edges)
     v_new = v_star.copy()
     correction = np.zeros((len(bodies), 6))
     impulses = np.zeros((len(contacts), 3))
@@ -239,30 +264,66 @@ def spatial_step(
     failures: list[str] = []
     bases: dict[IslandKey, np.ndarray] = {}
     size = iterations = guards = 0
+    residual = 0.0
+    stopped = False
+    method = IslandMethod.TRIVIAL
     for island in islands:
         key = island_key(contacts, island)
         slots = -np.ones(len(bodies), dtype=int)
         slots[island.bodies] = np.arange(len(island.bodies))
         sub = contacts.subset(island.contacts)
-        jn, jd = contact_rows(sub, poses, slots, 6 * len(island.bodies), friction_edges)
+        jn, jd = contact_rows(sub, poses, slots, 6 * len(island.bodies), coeffs)
         w = state.block(island.bodies)
-        vs = v_star[island.bodies].ravel()
-        vn = jn @ twists[island.bodies].ravel()
-        answer = solve_island_lcp(
-            w, vs, vn, jn, jd, sub.phi, sub.mu, sub.restitution, settings, warm.get(key)
-        )
+        if model is FrictionModel.CONE:
+            slot = np.column_stack(
+                [slots[sub.body_a], np.where(sub.body_b >= 0, slots[sub.body_b], -1)]
+            )
+            members = [bodies[i] for i in island.bodies.tolist()]
+            frames, w_diag = principal_frames(members, state.R[island.bodies])
+            answer, certified = solve_island_cone(
+                np.concatenate([jn[:, None], jd], axis=1),
+                slot.astype(np.int64),
+                frames,
+                w_diag,
+                v_star[island.bodies],
+                twists[island.bodies],
+                sub.phi,
+                sub.mu,
+                sub.restitution,
+                settings,
+                sub.point,
+                np.column_stack([sub.body_a, sub.body_b, sub.static]),
+                warm.get(key),
+            )
+            residual = max(residual, certified.residual)
+            method = max(method, IslandMethod.NSGS, key=_code)
+            island_impulses = answer.impulses
+        else:
+            vs = v_star[island.bodies].ravel()
+            vn = jn @ twists[island.bodies].ravel()
+            answer = solve_island_lcp(
+                w, vs, vn, jn, jd, sub.phi, sub.mu, sub.restitution, settings, warm.get(key)
+            )
+            if answer.z is not None and answer.z.any():
+                method = max(method, IslandMethod.LEMKE, key=_code)
+            residual = max(residual, answer.residual)
+            island_impulses = np.column_stack(
+                [answer.impulses[:, 0], answer.impulses[:, 1:] @ coeffs]
+            )
         size = max(size, answer.size)
         iterations += answer.iterations
         guards += answer.energy_guard
-        if answer.z is None:
+        if answer.failure:
             failures.append(answer.failure)
+        if answer.z is None:
+            stopped = True
             v_new[island.bodies] = 0.0
             continue
         if answer.basis is not None:
             bases[key] = answer.basis
         v_island = answer.twists
         v_new[island.bodies] = v_island.reshape(-1, 6)
-        impulses[island.contacts] = _net(answer.impulses, friction_edges)
+        impulses[island.contacts] = island_impulses
         sliding[island.contacts] = answer.sliding
         failure = _stabilize(w, jn, sub.phi, v_island, settings, correction, island.bodies)
         if failure:
@@ -288,7 +349,14 @@ def spatial_step(
         energy_guards=guards,
         correction=correction,
         bases=bases,
+        lcp_residual=np.inf if stopped else residual,
+        lcp_method=method.value,
     )
+
+
+def _code(method: IslandMethod) -> int:
+    """The order of :class:`~.nsgs.IslandMethod` (a step reports its largest)."""
+    return method.code
 
 
 def _stabilize(

@@ -219,7 +219,10 @@ class StepResult(SteppingResult):
     ``energy_guards`` islands re-solved without restitution by the energy guard;
     ``correction (B, 3)`` the pose change of the position post-stabilisation (included in
     ``poses``; :mod:`.stabilization`); ``bases`` the final LCP basis of each island keyed
-    by :func:`island_key`, to pass as ``warm_start`` to the next step. The core of
+    by :func:`island_key`, to pass as ``warm_start`` to the next step; ``lcp_residual`` the
+    largest certified residual of its islands' answers (``inf`` after a failure) and
+    ``lcp_method`` the :class:`~.nsgs.IslandMethod` name of its largest, where the step
+    reports them (the spatial step; None otherwise). The core of
     :mod:`contactmech.result` (``status``, ``message``, ``iterations`` = ``lcp_iterations``,
     ``residual``/``tolerance`` NaN, ``method``) is derived from these fields.
     """
@@ -237,6 +240,8 @@ class StepResult(SteppingResult):
     energy_guards: int = 0
     correction: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
     bases: Mapping[IslandKey, np.ndarray] = field(default_factory=dict)
+    lcp_residual: float | None = None
+    lcp_method: str | None = None
 
     @property
     def iterations(self) -> int:

@@ -174,7 +174,8 @@ def kinetic_energy(inv_mass: np.ndarray, v: np.ndarray) -> float:
 class IslandLCPAnswer:
     """The solved LCP of one island: ``z`` (None after a failure) and ``v+ (n,)``, the
     ``impulses (K, d + 1)``, ``sliding (K,)``, the solver's ``failure`` message, ``size``,
-    ``iterations``, whether the ``energy_guard`` re-solved it, and the final ``basis``."""
+    ``iterations``, whether the ``energy_guard`` re-solved it, the final ``basis`` and the
+    ``residual`` of the answer (the LCP certificate's relative residual; 0 for ``z = 0``)."""
 
     z: np.ndarray | None
     twists: np.ndarray
@@ -185,6 +186,7 @@ class IslandLCPAnswer:
     iterations: int
     energy_guard: bool
     basis: np.ndarray | None
+    residual: float = 0.0
 
 
 def solve_island_lcp(
@@ -210,7 +212,7 @@ def solve_island_lcp(
     slack = contact_law.ENERGY_SLACK if energy_slack is None else energy_slack
     k, d = jd.shape[0], jd.shape[1]
     size = (d + 2) * k
-    z, failure, iterations, scale, basis = _solve(
+    z, failure, iterations, scale, basis, residual = _solve(
         inv_mass, v_star, normal_velocity, jn, jd, phi, mu, restitution, settings, guess
     )
     guarded = False
@@ -219,7 +221,7 @@ def solve_island_lcp(
         before = kinetic_energy(inv_mass, v_star)
         if energy_grew(kinetic_energy(inv_mass, v_try), before, slack):
             guarded = True
-            z, failure, its, scale, basis = _solve(
+            z, failure, its, scale, basis, residual = _solve(
                 inv_mass,
                 v_star,
                 normal_velocity,
@@ -248,7 +250,7 @@ def solve_island_lcp(
     v, impulses = apply_friction_impulses(inv_mass, v_star, jn, jd, z)
     # sliding: lambda above the LCP tolerance relative to max(1, |q|_inf)
     sliding = z[k + d * k :] > DEFAULT_TOLERANCES.lcp * scale
-    return IslandLCPAnswer(z, v, impulses, sliding, "", size, iterations, guarded, basis)
+    return IslandLCPAnswer(z, v, impulses, sliding, "", size, iterations, guarded, basis, residual)
 
 
 def _solve(
@@ -262,18 +264,21 @@ def _solve(
     restitution: np.ndarray,
     settings: StepSettings,
     guess: np.ndarray | None,
-) -> tuple[np.ndarray | None, str, int, float, np.ndarray | None]:
-    """``(z or None, failure message, iterations, max(1, |q|_inf), final basis or None)``."""
+) -> tuple[np.ndarray | None, str, int, float, np.ndarray | None, float]:
+    """``(z or None, failure message, iterations, max(1, |q|_inf), final basis or None,
+    the certificate's relative residual)``."""
     bias = contact_bias(
         phi, normal_velocity, restitution, settings.timestep, settings.restitution_threshold
     )
     a, q = friction_lcp(inv_mass, v_star, jn, jd, bias, mu)
     scale = max(1.0, float(np.abs(q).max()))
     if z_zero_solves(q):  # z = 0 solves it up to the rounding of q
-        return np.zeros(len(q)), "", 0, scale, np.zeros(len(q), dtype=bool)
+        return np.zeros(len(q)), "", 0, scale, np.zeros(len(q), dtype=bool), 0.0
     result = solve_lcp(settings, a, q, guess)
     iterations = int(result.iterations)
     if not result.success:
-        return None, f"{result.status.value}: {result.message}", iterations, scale, None
+        message = f"{result.status.value}: {result.message}"
+        return None, message, iterations, scale, None, np.inf
     basis = getattr(result, "basis", None)
-    return np.asarray(result.z, dtype=float), "", iterations, scale, basis
+    residual = float(getattr(result, "relative_residual", 0.0))
+    return np.asarray(result.z, dtype=float), "", iterations, scale, basis, residual

@@ -8,7 +8,8 @@ keys show their defaults)::
     timestep: 0.001
     duration: 1.0
     gravity: [0, 0, -9.81]
-    friction: {model: pyramid, edges: 8}    # the inscribed pyramid of `edges` directions
+    friction: {model: pyramid, edges: 8}    # the inscribed pyramid of `edges` directions,
+                                            # or {model: cone}: the exact circular cone
     restitution_threshold: 0.05
     contact_distance: 0.0001
     baumgarte: 0.2
@@ -38,8 +39,8 @@ keys show their defaults)::
         path: [[0, -0.2, 0, 0.01, 1, 0, 0, 0], [2, 0, 0, 0.01, 1, 0, 0, 0]]
                                                    # rows [t, x, y, z, qw, qx, qy, qz]
 
-Not yet in 3-D, and refused with a one-line error naming the key: the exact circular
-friction cone (``friction: {model: cone}``) and static boxes and meshes. A mesh must be
+Not yet in 3-D, and refused with a one-line error naming the key: static boxes and meshes.
+``friction: {model: cone}`` takes no ``edges`` (an error beside it). A mesh must be
 convex (``hull: true`` simulates a non-convex mesh's convex hull; no decomposition is made).
 A kinematic body follows its ``path`` (:mod:`contactmech.dynamics.spatial_kinematic`), so
 its ``position``, ``orientation``, velocities, ``force`` and ``torque`` are errors beside one;
@@ -54,7 +55,7 @@ from typing import Any
 
 from contactmech.dynamics.spatial_bodies import SpatialBody, SpatialShape, SpatialStatic
 from contactmech.dynamics.spatial_simulate import SpatialScene
-from contactmech.dynamics.spatial_step import DEFAULT_FRICTION_EDGES
+from contactmech.dynamics.spatial_step import DEFAULT_FRICTION_EDGES, FrictionModel
 from contactmech.dynamics.stewart_trinkle import BAUMGARTE, RESTITUTION_THRESHOLD
 from contactmech.errors import InputError
 from contactmech.schema import check_keys, get_float, get_int, get_mapping, get_vector
@@ -100,8 +101,6 @@ _SHAPES = {
     "cylinder": ("type", "radius", "length"),
     "mesh": ("type", "file", "vertices", "hull"),
 }
-#: Shape, static and friction kinds of the format that this version does not simulate yet.
-_NOT_YET = {"cone": "the exact friction cone"}
 
 
 def spatial_scene_from_dict(data: Mapping[str, Any], where: str = "scene") -> SpatialScene:
@@ -124,6 +123,7 @@ def spatial_scene_from_dict(data: Mapping[str, Any], where: str = "scene") -> Sp
     baumgarte = get_float(data, "baumgarte", where, default=BAUMGARTE, minimum=0.0)
     if baumgarte > 1.0:
         raise InputError("baumgarte", baumgarte, "must be <= 1", where)
+    edges, model = _friction(data, where)
     try:
         return SpatialScene(
             bodies,
@@ -131,7 +131,8 @@ def spatial_scene_from_dict(data: Mapping[str, Any], where: str = "scene") -> Sp
             timestep=get_float(data, "timestep", where, default=0.001, strictly_positive=True),
             duration=get_float(data, "duration", where, default=1.0, minimum=0.0),
             gravity=tuple(get_vector(data, "gravity", where, dims=(3,), default=[0, 0, -9.81])),
-            friction_edges=_friction(data, where),
+            friction_edges=edges,
+            friction_model=model,
             restitution_threshold=get_float(
                 data, "restitution_threshold", where, default=RESTITUTION_THRESHOLD, minimum=0.0
             ),
@@ -151,24 +152,25 @@ def spatial_scene_from_dict(data: Mapping[str, Any], where: str = "scene") -> Sp
         raise InputError(exc.field, exc.value, exc.reason, where) from None
 
 
-def _friction(data: Mapping[str, Any], where: str) -> int:
+def _friction(data: Mapping[str, Any], where: str) -> tuple[int, FrictionModel]:
     if "friction" not in data:
-        return DEFAULT_FRICTION_EDGES
+        return DEFAULT_FRICTION_EDGES, FrictionModel.PYRAMID
     at = f"{where}: friction"
     spec = get_mapping(data, "friction", where)
-    check_keys(spec, ("model", "edges"), at)
     model = spec.get("model", "pyramid")
-    if model in _NOT_YET:
-        raise InputError("model", model, f"{_NOT_YET[model]} is not available in 3-D yet", at)
-    if model != "pyramid":
-        raise InputError("model", model, "must be pyramid", at)
-    return get_int(spec, "edges", at, default=DEFAULT_FRICTION_EDGES, minimum=3)
+    if model not in tuple(m.value for m in FrictionModel):
+        names = ", ".join(m.value for m in FrictionModel)
+        raise InputError("model", model, f"must be one of {names}", at)
+    if model == FrictionModel.CONE.value:
+        check_keys(spec, ("model",), at)
+        return DEFAULT_FRICTION_EDGES, FrictionModel.CONE
+    check_keys(spec, ("model", "edges"), at)
+    edges = get_int(spec, "edges", at, default=DEFAULT_FRICTION_EDGES, minimum=3)
+    return edges, FrictionModel.PYRAMID
 
 
 def _shape(data: Mapping[str, Any], where: str) -> SpatialShape:
     kind = data.get("type")
-    if isinstance(kind, str) and kind in _NOT_YET:
-        raise InputError("type", kind, f"{_NOT_YET[kind]} are not available in 3-D yet", where)
     if kind not in _SHAPES:
         raise InputError("type", kind, f"must be one of {', '.join(_SHAPES)}", where)
     if kind == "mesh":

@@ -1,0 +1,265 @@
+"""The exact Coulomb cone for an island in space: the island's rows for the one NSGS.
+
+With ``friction: {model: cone}`` a spatial island is solved by the NSGS of :mod:`.nsgs`
+(whatever its size), each contact by the exact local solve of :mod:`.coulomb_cone` -- no
+pyramid, so the stick threshold is ``mu`` in every direction and a slide opposes the slip
+exactly (maximal dissipation). NSGS needs a diagonal inverse mass: each body's angular
+coordinates are taken in its principal frame ``F = R Q`` (``I_body = Q diag(I_k) Qᵀ``), where
+``W = diag(1/m, 1/m, 1/m, 1/I_1, 1/I_2, 1/I_3)``; a contact row ``(u, r x u)`` becomes ``(u,
+Fᵀ (r x u))`` and an angular velocity ``omega = F omega'``.
+
+The answer is certified by the residual of :func:`~.nsgs.natural_residual` in space: the
+cone's natural map ``|r - P_K(r - û)|`` (De Saxcé's modified velocity ``û = (u_n + mu
+|u_t|, u_t)``), impulses against the island's impulse scale, velocities against its velocity
+scale, at most ``lcp_tolerance`` (the sweeps aim at :data:`SWEEP_TARGET` of it); an island
+that does not reach it within
+``lcp_max_iterations`` sweeps keeps the last iterate and counts as an LCP failure. The energy
+guard is the pyramid's (:mod:`.velocity_lcp`): an answer whose kinetic energy exceeds that of
+``v*`` is solved again without restitution. Warm start: the previous step's impulses of an
+island with the same contacts (:func:`~.stewart_trinkle.island_key`), matched point by point
+(:func:`warm_impulses`); a cold island starts from its frictionless answer (the normal
+impulses by the same NSGS without friction): from zero, Gauss–Seidel on a stack's redundant
+corner contacts builds self-equalising friction that takes thousands of sweeps to unwind,
+from the frictionless answer a resting stack converges in one.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+
+from contactmech.dynamics import contact_law
+from contactmech.dynamics.contact_law import energy_grew
+from contactmech.dynamics.nsgs import NSGSResult, nsgs_kernel, solve_nsgs
+from contactmech.dynamics.settings import StepSettings
+from contactmech.dynamics.spatial_bodies import SpatialBody
+from contactmech.dynamics.velocity_lcp import IslandLCPAnswer, contact_bias
+from contactmech.tolerances import DEFAULT_TOLERANCES
+
+__all__ = [
+    "SWEEP_TARGET",
+    "cone_rows",
+    "principal_frames",
+    "solve_island_cone",
+    "warm_impulses",
+]
+
+#: The sweeps aim at this fraction of ``lcp_tolerance`` (the answer is accepted at the
+#: tolerance itself): a warm-started stick repeats the previous step's answer, so an answer
+#: just inside the tolerance would slip by its error on every step (``1e-5 h g`` at rest,
+#: ``1e-7`` m/s at ``h = 1`` ms); at ``1e-5`` of it a block on an incline holds to
+#: ``1e-13`` m over 2 s, and a converged island costs no sweep.
+SWEEP_TARGET = 1e-5
+
+
+def principal_frames(
+    bodies: Sequence[SpatialBody], rotations: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """Each body's principal frame ``F = R Q`` ``(b, 3, 3)`` and diagonal inverse mass ``w
+    (b, 6)`` in its coordinates (module docstring; zero for a kinematic body).
+
+    ``rotations (b, 3, 3)`` the bodies' world rotations ``R``.
+
+    >>> from contactmech.dynamics.spatial_bodies import SpatialShape
+    >>> box = SpatialBody("b", SpatialShape.box([0.1, 0.2, 0.3]), mass=12.0)
+    >>> frames, w = principal_frames([box], np.eye(3)[None])
+    >>> w.round(6).tolist()
+    [[0.083333, 0.083333, 0.083333, 7.692308, 10.0, 20.0]]
+    """
+    frames = np.empty((len(bodies), 3, 3))
+    w = np.zeros((len(bodies), 6))
+    for s, (body, rot) in enumerate(zip(bodies, rotations, strict=True)):
+        inertia = body.inertia
+        if np.count_nonzero(inertia - np.diag(np.diag(inertia))):
+            moments, q = np.linalg.eigh(inertia)
+        else:
+            moments, q = np.diag(inertia).copy(), np.eye(3)
+        frames[s] = rot @ q
+        if not body.kinematic:
+            w[s, :3] = 1.0 / body.mass
+            w[s, 3:] = 1.0 / moments
+    return frames, w
+
+
+def cone_rows(rows: np.ndarray, slot: np.ndarray, frames: np.ndarray) -> np.ndarray:
+    """The rows of :func:`~.nsgs.nsgs_kernel` in space, ``jac (K, 36)``, from the world rows
+    ``rows (K, 3, 6 b)`` ``(n, t1, t2)`` of the island's contacts (body ``s`` at columns
+    ``6 s .. 6 s + 5``), their slots ``slot (K, 2)`` and the principal frames ``(b, 3, 3)``.
+
+    Row ``i`` of body ``e`` sits at ``(3 e + i) 6 .. + 6``: its linear part as in the world,
+    its angular part ``Fᵀ (r x u)`` (module docstring)."""
+    k = rows.shape[0]
+    jac = np.zeros((k, 2, 3, 6))
+    for e in range(2):
+        has = slot[:, e] >= 0
+        s = slot[has, e]
+        cols = 6 * s[:, None] + np.arange(6)[None, :]  # (k', 6)
+        block = np.take_along_axis(rows[has], cols[:, None, :], axis=2)  # (k', 3, 6)
+        jac[has, e, :, :3] = block[:, :, :3]
+        jac[has, e, :, 3:] = np.einsum("kij,kjl->kil", block[:, :, 3:], frames[s])
+    return jac.reshape(k, 36)
+
+
+def warm_impulses(previous: np.ndarray, points: np.ndarray, pairs: np.ndarray) -> np.ndarray | None:
+    """Each contact's impulse in the previous step ``(K, 3)``: that of the nearest previous
+    contact of the same pair (``previous (K, 6)``: impulses and points, of an island with the
+    same pairs in the same order; a manifold's points may come in another order), or None
+    if the island changed.
+
+    >>> prev = np.array([[1.0, 0, 0, 0, 0, 0], [2.0, 0, 0, 1, 0, 0]])
+    >>> warm_impulses(prev, np.array([[1.0, 0, 0], [0.0, 0, 0]]), np.zeros((2, 3))).tolist()
+    [[2.0, 0.0, 0.0], [1.0, 0.0, 0.0]]
+    """
+    if previous.shape != (len(points), 6):
+        return None
+    out = np.empty((len(points), 3))
+    for c in range(len(points)):
+        same = np.flatnonzero((pairs == pairs[c]).all(axis=1))
+        near = same[np.argmin(np.linalg.norm(previous[same, 3:] - points[c], axis=1))]
+        out[c] = previous[near, :3]
+    return out
+
+
+def _kinetic(w: np.ndarray, v: np.ndarray) -> float:
+    """``sum v^2 / w / 2`` over the dynamic coordinates (``w > 0``)."""
+    mass = np.divide(1.0, w, out=np.zeros_like(w), where=w > 0.0)
+    return 0.5 * float((v * v * mass).sum())
+
+
+def solve_island_cone(
+    rows: np.ndarray,
+    slot: np.ndarray,
+    frames: np.ndarray,
+    w: np.ndarray,
+    v_star: np.ndarray,
+    twists: np.ndarray,
+    phi: np.ndarray,
+    mu: np.ndarray,
+    restitution: np.ndarray,
+    settings: StepSettings,
+    points: np.ndarray,
+    pairs: np.ndarray,
+    warm: np.ndarray | None = None,
+) -> tuple[IslandLCPAnswer, NSGSResult]:
+    """Solve one island with the exact cone (module docstring).
+
+    ``rows (K, 3, 6 b)`` world rows ``(n, t1, t2)``; ``slot (K, 2)``; ``frames (b, 3, 3)``
+    and ``w (b, 6)`` from :func:`principal_frames`; ``v_star, twists (b, 6)`` the free and
+    pre-step world twists; ``phi, mu, restitution (K,)``; ``points (K, 3)`` and ``pairs (K,
+    3)`` ``(body_a, body_b, static)`` of the contacts; ``warm`` the previous step's ``basis``
+    of the island (same pairs) or None. Returns the island's answer (``impulses (K, 3)``
+    ``(c_n, f_1, f_2)``, ``twists (6 b,)`` in the world, ``basis`` ``(K, 6)``: the impulses
+    and points that warm-start the next step, :func:`warm_impulses`) and the NSGS result that
+    certifies it (``residual``, ``iterations``).
+    """
+    k = rows.shape[0]
+    jac = cone_rows(rows, slot, frames)
+    vs = _to_principal(v_star, frames)
+    normal_velocity = rows[:, 0] @ twists.ravel()
+    start = None if warm is None else warm_impulses(warm, points, pairs)
+
+    def solve(e: np.ndarray, guess: np.ndarray | None) -> NSGSResult:
+        bias = contact_bias(
+            phi, normal_velocity, e, settings.timestep, settings.restitution_threshold
+        )
+        inner = solve_nsgs(
+            jac,
+            slot,
+            w,
+            vs,
+            bias,
+            np.ascontiguousarray(mu, dtype=float),
+            guess,
+            settings.lcp_tolerance * SWEEP_TARGET,
+            settings.lcp_max_iterations,
+        )
+        return NSGSResult(
+            impulses=inner.impulses,
+            twists=inner.twists,
+            iterations=inner.iterations,
+            residual=inner.residual,
+            tolerance=settings.lcp_tolerance,
+        )
+
+    if start is None:  # cold: the frictionless answer first (module docstring)
+        start = _frictionless(jac, slot, w, vs, phi, normal_velocity, restitution, settings)
+    result = solve(restitution, start)
+    guarded = False
+    if np.any(restitution > 0.0) and energy_grew(
+        _kinetic(w, result.twists), _kinetic(w, vs), contact_law.ENERGY_SLACK
+    ):
+        guarded = True
+        again = solve(np.zeros_like(restitution), start)
+        result = NSGSResult(
+            impulses=again.impulses,
+            twists=again.twists,
+            iterations=result.iterations + again.iterations,
+            residual=again.residual,
+            tolerance=again.tolerance,
+        )
+    v_world = _to_world(result.twists, frames)
+    u = np.einsum("kij,j->ki", rows, v_world.ravel())
+    slip = np.hypot(u[:, 1], u[:, 2])
+    scale = max(1.0, float(np.abs(rows @ v_star.ravel()).max(initial=0.0)))  # as the LCP's
+    sliding = (result.impulses[:, 0] > 0.0) & (slip > DEFAULT_TOLERANCES.lcp * scale)
+    failure = "" if result.success else f"exact cone: {result.message}; kept the last iterate"
+    answer = IslandLCPAnswer(
+        result.impulses.ravel(),
+        v_world.ravel(),
+        result.impulses,
+        sliding,
+        failure,
+        3 * k,
+        result.iterations,
+        guarded,
+        np.hstack([result.impulses, points]),
+    )
+    return answer, result
+
+
+def _frictionless(
+    jac: np.ndarray,
+    slot: np.ndarray,
+    w: np.ndarray,
+    vs: np.ndarray,
+    phi: np.ndarray,
+    normal_velocity: np.ndarray,
+    restitution: np.ndarray,
+    settings: StepSettings,
+) -> np.ndarray:
+    """The normal impulses without friction ``(K, 3)`` (tangential zero), the cold start."""
+    bias = contact_bias(
+        phi, normal_velocity, restitution, settings.timestep, settings.restitution_threshold
+    )
+    k = jac.shape[0]
+    r = np.zeros((k, 3))
+    nsgs_kernel(
+        jac,
+        slot,
+        w,
+        vs,
+        bias,
+        np.zeros(k),
+        r,
+        settings.lcp_tolerance * SWEEP_TARGET,
+        settings.lcp_max_iterations,
+        np.empty_like(vs),
+        np.empty((k, 6)),
+        True,
+    )
+    return r
+
+
+def _to_principal(v: np.ndarray, frames: np.ndarray) -> np.ndarray:
+    """World twists ``(b, 6)`` -> principal coordinates ``(v, Fᵀ omega)``."""
+    out = v.copy()
+    out[:, 3:] = np.einsum("bji,bj->bi", frames, v[:, 3:])
+    return out
+
+
+def _to_world(v: np.ndarray, frames: np.ndarray) -> np.ndarray:
+    """Principal coordinates ``(b, 6)`` -> world twists ``(v, F omega')``."""
+    out = v.copy()
+    out[:, 3:] = np.einsum("bij,bj->bi", frames, v[:, 3:])
+    return out
