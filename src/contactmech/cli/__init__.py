@@ -49,6 +49,7 @@ SUBCOMMANDS = (
     "grasp-dataset",
     "learn-grasp",
     "plan-push",
+    "plan-task",
     "push-mpc",
     "identify",
     "perceive",

@@ -15,7 +15,10 @@ providing ``solve(problem)``,
 - ``push``: :mod:`contactmech.cli.plan_push` (a push-plan file with ``problem: push``;
   ``contactmech plan-push FILE`` is the same problem with its own ``--json`` fields);
 - ``grasp``: :mod:`contactmech.cli.plan_grasp` (a grasp-object file with ``problem: grasp``,
-  planned with ``plan-grasp``'s defaults; ``contactmech plan-grasp OBJECT`` takes the flags).
+  planned with ``plan-grasp``'s defaults; ``contactmech plan-grasp OBJECT`` takes the flags);
+- ``push_grasp``: :mod:`contactmech.cli.plan_task` (a push–grasp task: push then grasp, or a
+  push-grasp under pose uncertainty; ``contactmech plan-task FILE`` is the same with
+  ``--strict``).
 
 ``--json`` prints, for every problem, the fields of :data:`JSON_FIELDS` (``null`` where the
 problem has none) and the problem's own. A problem the solver cannot answer prints its
@@ -68,14 +71,15 @@ JSON_FIELDS = (
 def register(subparsers: Any) -> None:
     parser = subparsers.add_parser(
         "plan",
-        help="solve a planning problem (balance, pivot, trajopt, push, grasp) given in a file",
+        help="solve a planning problem (balance, pivot, trajopt, push, grasp, push_grasp) in a file",
         description="Solve the problem of a plan file: problem: balance (the least robot "
         "wrench and contact forces inside their friction cones that hold the object still), "
         "problem: pivot (the forces and wrenches that pivot a block about a sticking "
         "corner, quasi-dynamic) or problem: trajopt (contact-implicit trajectory "
         "optimisation of states, inputs and contact forces, CasADi + IPOPT), problem: push "
         "(a push-plan file: sticking pushes to a goal, as plan-push) or problem: grasp (a "
-        "grasp-object file: grasps sampled and ranked, as plan-grasp with its defaults).",
+        "grasp-object file: grasps sampled and ranked, as plan-grasp with its defaults) or "
+        "problem: push_grasp (push then grasp, or a push-grasp, as plan-task).",
     )
     parser.add_argument("file", help="plan file (.yaml, .yml or .json)")
     parser.add_argument("--json", action="store_true", help="print the solution as JSON")
@@ -86,7 +90,9 @@ def register(subparsers: Any) -> None:
         "and snapshots)",
     )
     parser.add_argument(
-        "--animate", metavar="FILE.gif", help="write a GIF of the motion (pivot, trajopt)"
+        "--animate",
+        metavar="FILE.gif",
+        help="write a GIF of the motion (pivot, trajopt, push_grasp)",
     )
     parser.set_defaults(run=run)
 

@@ -22,7 +22,7 @@ The modules are named by path (imported when used), so this table imports nothin
 readers below the CLI can use it.
 
 >>> sorted(PLAN_PROBLEMS)
-['balance', 'grasp', 'pivot', 'push', 'trajopt']
+['balance', 'grasp', 'pivot', 'push', 'push_grasp', 'trajopt']
 >>> PLAN_PROBLEMS["push"].command
 'plan-push'
 """
@@ -86,6 +86,14 @@ PLAN_PROBLEMS: dict[str, PlanKind] = {
             "contactmech.cli.plan_grasp",
             "object_box.yaml",
             "plan-grasp",
+        ),
+        PlanKind(
+            "push_grasp",
+            "contactmech.files.push_grasp_file",
+            "contactmech.planning.push_grasp.plan.plan_push_grasp",
+            "contactmech.cli.plan_task",
+            "plan_task_wide_box.yaml",
+            "plan-task",
         ),
     )
 }
