@@ -71,7 +71,7 @@ JSON_FIELDS = (
 def register(subparsers: Any) -> None:
     parser = subparsers.add_parser(
         "plan",
-        help="solve a planning problem (balance, pivot, trajopt, push, grasp, push_grasp) in a file",
+        help="solve a planning problem (balance, pivot, trajopt, push, grasp, push_grasp)",
         description="Solve the problem of a plan file: problem: balance (the least robot "
         "wrench and contact forces inside their friction cones that hold the object still), "
         "problem: pivot (the forces and wrenches that pivot a block about a sticking "
