@@ -112,7 +112,7 @@ def hand_polygons(gripper: ParallelJawGripper, opening: float) -> tuple[np.ndarr
     return (rect(-s - w, -s, 0.0, ell), rect(s, s + w, 0.0, ell), rect(-s - w, s + w, -w, 0.0))
 
 
-def to_world(pose: Sequence[float], points: np.ndarray) -> np.ndarray:
+def to_world(pose: Any, points: np.ndarray) -> np.ndarray:
     """Points ``(..., 2)`` of the frame at ``pose`` ``(x, y, φ)`` in the world."""
     c, s = math.cos(pose[2]), math.sin(pose[2])
     p = np.asarray(points, dtype=float)
@@ -121,7 +121,7 @@ def to_world(pose: Sequence[float], points: np.ndarray) -> np.ndarray:
     )
 
 
-def to_hand(hand: Sequence[float], pose: Any) -> np.ndarray:
+def to_hand(hand: Any, pose: Any) -> np.ndarray:
     """World poses ``(..., 3)`` expressed in the frame at ``hand`` ``(x, y, φ)``."""
     q = np.asarray(pose, dtype=float)
     c, s = math.cos(hand[2]), math.sin(hand[2])

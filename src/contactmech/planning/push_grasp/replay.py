@@ -101,6 +101,7 @@ def replay_grasp(scene: Scene, mu: float) -> GraspReplay:
     normals = contacts.normal[on_object] * sign[:, None]
     closure = None
     if len(points):
-        grasp = Grasp([Contact(p, n, mu=mu) for p, n in zip(points, normals)], center=poses[0, :2])
+        contacts_held = tuple(Contact(p, n, mu=mu) for p, n in zip(points, normals))
+        grasp = Grasp(contacts_held, center=poses[0, :2])
         closure = force_closure(grasp)
     return GraspReplay(traj, poses[0].copy(), points, normals, closure)
