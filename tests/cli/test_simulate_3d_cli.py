@@ -57,6 +57,23 @@ def test_a_3d_file_reads_into_a_spatial_scene(tmp_path: Path) -> None:
     assert [b.name for b in scene.bodies] == ["cube", "ball"]
 
 
+def test_static_boxes_and_meshes_read_and_hold_what_rests_on_them(
+    main, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    text = SCENE.replace(
+        "  - {type: plane, point: [0, 0, 0], normal: [0, 0, 1], mu: 0.4}\n",
+        "  - {type: box, size: [0.4, 0.4, 0.1], position: [0, 0, -0.05], mu: 0.4}\n"
+        "  - {type: mesh, vertices: [[0, 0, -0.1], [1, 0, -0.1], [0, 1, -0.1], [0, 0, 0]],"
+        " position: [0.25, 0, 0], orientation: [1, 0, 0, 0]}\n",
+    ).replace("{type: sphere, radius: 0.05}", "{type: capsule, radius: 0.05, length: 0.1}")
+    scene = load_scene(write(tmp_path, text))
+    assert [s.type.value for s in scene.static] == ["box", "mesh"]
+    assert main(["simulate", str(write(tmp_path, text)), "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["lcp_failures"] == 0
+    assert data["bodies"][0]["position"][2] == pytest.approx(0.05, abs=1e-9)  # on the box
+
+
 def test_json_gives_3d_states(main, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["simulate", str(write(tmp_path, SCENE)), "--json"]) == 0
     data = json.loads(capsys.readouterr().out)
@@ -110,7 +127,8 @@ def test_the_shipped_rolling_ball_rolls_at_five_sevenths(
             "is set by the path",
         ),
         ("angular_velocity: [0, 0, 0]", "path: [[0, 0, 0, 0, 1, 0, 0, 0]]", "needs kinematic"),
-        ("{type: plane, point", "{type: box, point", "static boxes"),
+        ("{type: plane, point", "{type: box, point", "field 'point'"),
+        ("{type: plane, point", "{type: cone, point", "must be one of plane, box, mesh"),
     ],
 )
 def test_bad_input_is_one_line_naming_the_field_and_exit_2(
@@ -120,16 +138,6 @@ def test_bad_input_is_one_line_naming_the_field_and_exit_2(
     assert main(["simulate", str(write(tmp_path, SCENE.replace(old, new, 1)))]) == 2
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and message in err and "scene3d.yaml" in err, err
-
-
-def test_unsupported_body_pairs_are_refused(
-    main, tmp_path: Path, capsys: pytest.CaptureFixture[str]
-) -> None:
-    text = SCENE.replace(
-        "{type: sphere, radius: 0.05}", "{type: capsule, radius: 0.05, length: 0.1}"
-    )
-    assert main(["simulate", str(write(tmp_path, text))]) == 2
-    assert "'cube' and 'ball'" in capsys.readouterr().err
 
 
 def test_explain_is_refused_in_3d(main, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:

@@ -12,12 +12,10 @@ from contactmech.dynamics.spatial_bodies import SpatialShape
 from contactmech.dynamics.spatial_collision import (
     Placed3,
     box_box,
-    check_pairs,
     shape_plane,
     sphere_box,
     sphere_sphere,
 )
-from contactmech.errors import InputError
 from contactmech.spatial import quaternion_to_matrix, rotvec_to_quaternion
 
 CUBE = SpatialShape.box([0.1, 0.1, 0.1])
@@ -88,11 +86,6 @@ def test_a_standing_cylinder_rests_on_four_rim_points_and_a_lying_one_on_two() -
     )
     rows = shape_plane(lying, np.zeros(3), np.array([0, 0, 1.0]), reach=1e-6)
     assert len(rows) == 2 and all(abs(phi) < 1e-15 for _, _, phi in rows)
-
-
-def test_pairs_without_a_narrow_phase_are_refused_naming_the_bodies() -> None:
-    with pytest.raises(InputError, match="'can' and 'box'"):
-        check_pairs(["can", "box"], [SpatialShape.cylinder(0.03, 0.1), CUBE])
 
 
 @settings(max_examples=30, deadline=None)

@@ -35,6 +35,7 @@ import numpy as np
 
 from contactmech.dynamics.spatial_kinematic import spatial_path_pose, validate_spatial_path
 from contactmech.errors import InputError
+from contactmech.spatial import quaternion_to_matrix
 from contactmech.tolerances import DEFAULT_TOLERANCES
 from contactmech.validation import nonnegative_float, positive_float, vector
 
@@ -60,7 +61,9 @@ class SpatialShape:
     the diagonal of ``inertia_tensor``), ``bounding_radius`` the radius of the smallest
     sphere about the centre holding it; a mesh's ``vertices (V, 3)`` about its centre of
     mass, its hull's ``edges (E, 2)``, ``inertia_tensor (3, 3)`` over the mass and
-    ``offset (3,)`` where its centre of mass lay in the given coordinates."""
+    ``offset (3,)`` where its centre of mass lay in the given coordinates, and its hull's
+    polygonal faces: outward unit ``face_normals (F, 3)`` and ``faces (F, M)``, each row
+    the face's vertex indices counter-clockwise about its normal, padded with ``-1``."""
 
     type: SpatialShapeType
     radius: float = 0.0
@@ -72,6 +75,8 @@ class SpatialShape:
     edges: np.ndarray = field(default_factory=lambda: np.zeros((0, 2), dtype=int))
     inertia_tensor: np.ndarray | None = None
     offset: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    face_normals: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
+    faces: np.ndarray = field(default_factory=lambda: np.zeros((0, 3), dtype=int))
 
     @classmethod
     def mesh(
@@ -106,7 +111,8 @@ class SpatialShape:
         com = np.asarray(solid.center_mass, dtype=float)
         tensor = np.asarray(solid.moment_inertia, dtype=float) / float(solid.mass)
         local = np.asarray(solid.vertices, dtype=float) - com
-        for arr in (local, tensor, com):
+        normals, faces = _hull_faces(solid, local)
+        for arr in (local, tensor, com, normals, faces):
             arr.setflags(write=False)
         return cls(
             SpatialShapeType.MESH,
@@ -116,6 +122,8 @@ class SpatialShape:
             edges=np.asarray(solid.edges_unique, dtype=int),
             inertia_tensor=tensor,
             offset=com,
+            face_normals=normals,
+            faces=faces,
         )
 
     @classmethod
@@ -253,14 +261,20 @@ class SpatialBody:
 
 @dataclass(frozen=True, eq=False)
 class SpatialStatic:
-    """Immovable geometry in space: the half-space below a plane through ``point`` with unit
-    ``normal`` pointing into free space (``(x - point) . normal <= 0`` is solid)."""
+    """Immovable geometry in space.
+
+    A plane (:meth:`plane`): the half-space below the plane through ``point`` with unit
+    ``normal`` pointing into free space (``(x - point) . normal <= 0`` is solid). A solid
+    (:meth:`box`, :meth:`mesh`): ``shape`` centred on ``point`` (its centre of mass, world
+    frame) and turned by the unit quaternion ``orientation`` (``normal`` is zero)."""
 
     type: SpatialShapeType
     point: np.ndarray
     normal: np.ndarray
     mu: float = 0.5
     restitution: float = 0.0
+    shape: SpatialShape | None = None
+    orientation: np.ndarray = field(default_factory=lambda: _frozen(np.array([1.0, 0, 0, 0])))
 
     @classmethod
     def plane(
@@ -277,11 +291,69 @@ class SpatialStatic:
         length = float(np.linalg.norm(n))
         if length <= DEFAULT_TOLERANCES.zero_length:
             raise InputError("normal", normal, "must be nonzero", where)
-        e = nonnegative_float(restitution, "restitution", where)
-        if e > 1.0:
-            raise InputError("restitution", restitution, "must be <= 1", where)
-        m = nonnegative_float(mu, "mu", where)
+        m, e = _material(mu, restitution, where)
         return cls(SpatialShapeType.PLANE, _frozen(p), _frozen(n / length), m, e)
+
+    @classmethod
+    def solid(
+        cls,
+        shape: SpatialShape,
+        position: Any = (0.0, 0.0, 0.0),
+        orientation: Any = (1.0, 0.0, 0.0, 0.0),
+        mu: Any = 0.5,
+        restitution: Any = 0.0,
+        where: str = "",
+    ) -> SpatialStatic:
+        """A fixed box or convex mesh whose own frame sits at ``position`` turned by
+        ``orientation`` (a mesh's vertices are given in that frame, so its centre of mass
+        lies at ``position + R offset``).
+
+        >>> table = SpatialStatic.solid(SpatialShape.box([1, 1, 0.1]), [0, 0, -0.05])
+        >>> table.type.value, table.point.tolist()
+        ('box', [0.0, 0.0, -0.05])
+        """
+        if shape.type not in (SpatialShapeType.BOX, SpatialShapeType.MESH):
+            raise InputError("type", shape.type.value, "a static solid is a box or a mesh", where)
+        p = vector(position, "position", 3, where)
+        q = vector(orientation, "orientation", 4, where)
+        norm = float(np.linalg.norm(q))
+        if norm <= DEFAULT_TOLERANCES.zero_length:
+            raise InputError("orientation", orientation, "must be a nonzero quaternion", where)
+        q = q / norm
+        center = p + quaternion_to_matrix(q) @ shape.offset
+        m, e = _material(mu, restitution, where)
+        return cls(shape.type, _frozen(center), _frozen(np.zeros(3)), m, e, shape, _frozen(q))
+
+
+def _material(mu: Any, restitution: Any, where: str) -> tuple[float, float]:
+    e = nonnegative_float(restitution, "restitution", where)
+    if e > 1.0:
+        raise InputError("restitution", restitution, "must be <= 1", where)
+    return nonnegative_float(mu, "mu", where), e
+
+
+def _hull_faces(solid: Any, local: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The polygonal faces of a convex hull: trimesh's coplanar facets and its lone
+    triangles, each as its outward normal and its vertices in counter-clockwise order."""
+    in_facet = np.zeros(len(solid.faces), dtype=bool)
+    normals = [np.asarray(n, dtype=float) for n in solid.facets_normal]
+    for group in solid.facets:
+        in_facet[group] = True
+    normals += [np.asarray(n, dtype=float) for n in solid.face_normals[~in_facet]]
+    size = float(np.ptp(local, axis=0).max())
+    rows = []
+    for n in normals:
+        height = local @ n
+        on = np.flatnonzero(height >= height.max() - 1e-9 * size)
+        u = np.cross(n, [1.0, 0.0, 0.0] if abs(n[0]) < 0.9 else [0.0, 1.0, 0.0])
+        v = np.cross(n, u)
+        rel = local[on] - local[on].mean(axis=0)
+        rows.append(on[np.argsort(np.arctan2(rel @ v, rel @ u))])
+    width = max(len(r) for r in rows)
+    faces = np.full((len(rows), width), -1, dtype=int)
+    for k, r in enumerate(rows):
+        faces[k, : len(r)] = r
+    return np.array(normals), faces
 
 
 def _frozen(a: np.ndarray) -> np.ndarray:

@@ -4,8 +4,9 @@ Each function returns rows ``(point (3,), normal (3,), phi)`` for one pair, with
 pointing *into the first body* of the pair (the direction the contact pushes it; design
 notes) and ``phi`` the signed distance along it (``< 0`` penetrating). Only points with
 ``phi < reach`` are returned (``reach`` = contact distance plus the speculative margins).
-:data:`PAIRS` maps a pair of shape types to its function; a pair missing from it is refused
-when the scene is built (:func:`check_pairs`), never skipped silently.
+:data:`PAIRS` maps a pair of shape types to its exact special function; every other pair
+(capsules, cylinders and convex meshes with anything) goes to the general convex method of
+:mod:`.spatial_convex` (GJK, EPA and face clipping), so every pair of body shapes meets.
 
 Manifolds: a box or cylinder resting on a face touches along a polygon; its corners (at most
 four, :func:`reduce_manifold`) are the contacts, so boxes rest flat without rocking.
@@ -28,87 +29,22 @@ from collections.abc import Callable
 
 import numpy as np
 
-from contactmech.dynamics.spatial_bodies import SpatialShape, SpatialShapeType
-from contactmech.errors import InputError
+from contactmech.dynamics.spatial_bodies import SpatialShapeType
+from contactmech.dynamics.spatial_convex import convex_pair
+from contactmech.dynamics.spatial_manifold import (
+    Placed3,
+    Rows,
+    clip_polygon,
+    dedupe_rows,
+    reduce_manifold,
+)
 
-__all__ = ["PAIRS", "Placed3", "check_pairs", "collide_pair", "reduce_manifold", "shape_plane"]
-
-Rows = list[tuple[np.ndarray, np.ndarray, float]]
+__all__ = ["PAIRS", "Placed3", "collide_pair", "reduce_manifold", "shape_plane"]
 
 #: Rim points per cylinder cap tested against a plane (besides the deepest one).
 RIM_POINTS = 4
 #: An edge axis beats the best face axis only when it separates more by this fraction.
 EDGE_PREFERENCE = 0.05
-
-_BOX_CORNERS = np.array(
-    [[sx, sy, sz] for sx in (-1.0, 1.0) for sy in (-1.0, 1.0) for sz in (-1.0, 1.0)]
-)
-
-
-class Placed3:
-    """A shape at a pose: ``center (3,)``, rotation ``R (3, 3)`` (body to world), ``shape``."""
-
-    __slots__ = ("R", "center", "shape")
-
-    def __init__(self, shape: SpatialShape, center: np.ndarray, R: np.ndarray) -> None:
-        self.shape, self.center, self.R = shape, center, R
-
-    def axis(self) -> np.ndarray:
-        """The body ``z`` axis in the world (capsules and cylinders)."""
-        return self.R[:, 2]
-
-    def corners(self) -> np.ndarray:
-        """Box vertices ``(8, 3)`` in the world."""
-        return self.center + (_BOX_CORNERS * (0.5 * self.shape.size)) @ self.R.T
-
-
-def reduce_manifold(rows: Rows, keep: int = 4) -> Rows:
-    """At most ``keep`` rows of one contact patch: the deepest, the farthest from it, then
-    the points that enlarge the polygon the most (area), so the support is kept.
-
-    >>> rows = [(np.array([x, y, 0.0]), np.array([0, 0, 1.0]), -0.001 * (x + y))
-    ...         for x in (0.0, 0.5, 1.0) for y in (0.0, 0.5, 1.0)]
-    >>> sorted((float(p[0]), float(p[1])) for p, _, _ in reduce_manifold(rows))
-    [(0.0, 0.0), (0.0, 1.0), (1.0, 0.0), (1.0, 1.0)]
-    """
-    if len(rows) <= keep:
-        return rows
-    pts = np.array([r[0] for r in rows])
-    phi = np.array([r[2] for r in rows])
-    size = float(np.ptp(pts, axis=0).max())
-    # each choice takes the first candidate within rounding of the best (ties resolve by
-    # order, the same in every frame)
-    chosen = [int(np.flatnonzero(phi <= phi.min() + 1e-12 * max(size, 1e-300))[0])]
-    dist = np.linalg.norm(pts - pts[chosen[0]], axis=1)
-    chosen.append(int(np.flatnonzero(dist >= dist.max() * (1 - 1e-9))[0]))
-    n = rows[chosen[0]][1]
-    while len(chosen) < keep:
-        best, gain = -1, 0.0
-        for i in range(len(rows)):
-            if i in chosen:
-                continue
-            area = _polygon_area(pts[[*chosen, i]], n)
-            if area > gain * (1 + 1e-9) + 1e-300:
-                best, gain = i, area
-        if best < 0:
-            break
-        chosen.append(best)
-    return [rows[i] for i in chosen]
-
-
-def _polygon_area(points: np.ndarray, normal: np.ndarray) -> float:
-    """Area of the convex hull of ``points (m, 3)`` projected on the plane of ``normal``."""
-    u = np.cross(normal, [1.0, 0.0, 0.0])
-    if np.linalg.norm(u) < 0.5:
-        u = np.cross(normal, [0.0, 1.0, 0.0])
-    u /= np.linalg.norm(u)
-    v = np.cross(normal, u)
-    p2 = np.column_stack([points @ u, points @ v])
-    c = p2.mean(axis=0)
-    order = np.argsort(np.arctan2(p2[:, 1] - c[1], p2[:, 0] - c[0]))
-    q = p2[order]
-    x, y = q[:, 0], q[:, 1]
-    return 0.5 * abs(float(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1))))
 
 
 def shape_plane(body: Placed3, point: np.ndarray, normal: np.ndarray, reach: float) -> Rows:
@@ -145,16 +81,7 @@ def shape_plane(body: Placed3, point: np.ndarray, normal: np.ndarray, reach: flo
     else:  # pragma: no cover - PLANE bodies are refused by SpatialBody
         raise AssertionError(kind)
     rows = [(p, normal, phi) for p, phi in cand if phi < reach]
-    return reduce_manifold(_dedupe(rows))
-
-
-def _dedupe(rows: Rows) -> Rows:
-    """Drop rows whose point repeats an earlier one (to rounding)."""
-    out: Rows = []
-    for r in rows:
-        if all(np.abs(r[0] - s[0]).max() > 1e-12 * (1.0 + np.abs(r[0]).max()) for s in out):
-            out.append(r)
-    return out
+    return reduce_manifold(dedupe_rows(rows))
 
 
 def sphere_sphere(a: Placed3, b: Placed3, reach: float) -> Rows:
@@ -269,7 +196,7 @@ def _clip_faces(
             continue
         side = ref.R[:, m]
         for s in (1.0, -1.0):
-            poly = _clip(poly, s * side, float(s * side @ ref.center) + h_ref[m])
+            poly = clip_polygon(poly, s * side, float(s * side @ ref.center) + h_ref[m])
             if not poly:
                 return []
     rows = []
@@ -277,20 +204,7 @@ def _clip_faces(
         phi = float(n_ref @ (p - face_center))
         if phi < reach:
             rows.append((p, n_ref, phi))
-    return reduce_manifold(_dedupe(rows))
-
-
-def _clip(poly: list[np.ndarray], n: np.ndarray, offset: float) -> list[np.ndarray]:
-    """Sutherland–Hodgman: the part of a polygon with ``n . x <= offset``."""
-    out: list[np.ndarray] = []
-    for i, p in enumerate(poly):
-        q = poly[(i + 1) % len(poly)]
-        dp, dq = float(n @ p) - offset, float(n @ q) - offset
-        if dp <= 0:
-            out.append(p)
-        if (dp < 0 < dq) or (dq < 0 < dp):
-            out.append(p + (q - p) * (dp / (dp - dq)))
-    return out
+    return reduce_manifold(dedupe_rows(rows))
 
 
 def _edge_contact(
@@ -344,23 +258,7 @@ PAIRS: dict[
 
 
 def collide_pair(a: Placed3, b: Placed3, reach: float) -> Rows:
-    """Contacts of two placed bodies (normals into ``a``) from :data:`PAIRS`."""
-    return PAIRS[(a.shape.type, b.shape.type)](a, b, reach)
-
-
-def check_pairs(names: list[str], shapes: list[SpatialShape], where: str = "scene") -> None:
-    """Refuse a scene whose dynamic bodies include a pair of shapes without a narrow phase.
-
-    Every shape meets planes; body pairs need an entry of :data:`PAIRS`."""
-    for i in range(len(shapes)):
-        for j in range(i + 1, len(shapes)):
-            pair = (shapes[i].type, shapes[j].type)
-            if pair not in PAIRS:
-                raise InputError(
-                    "shape",
-                    f"{pair[0].value} and {pair[1].value}",
-                    f"bodies '{names[i]}' and '{names[j]}': contact between these shapes is not "
-                    "modelled in 3-D (supported body pairs: sphere-sphere, sphere-box, box-box; "
-                    "every shape meets planes)",
-                    where,
-                )
+    """Contacts of two placed shapes (normals into ``a``): the exact pair of :data:`PAIRS`
+    where there is one, the general convex method (:func:`~.spatial_convex.convex_pair`)
+    for every other pair."""
+    return PAIRS.get((a.shape.type, b.shape.type), convex_pair)(a, b, reach)

@@ -32,7 +32,6 @@ from contactmech.constants import STANDARD_GRAVITY
 from contactmech.dynamics.settings import SceneSettings, StepSettings
 from contactmech.dynamics.simulate import MAX_STEPS, StepLog, Trajectory, run_steps, step_count
 from contactmech.dynamics.spatial_bodies import SpatialBody, SpatialStatic
-from contactmech.dynamics.spatial_collision import check_pairs
 from contactmech.dynamics.spatial_step import (
     DEFAULT_FRICTION_EDGES,
     SpatialState,
@@ -55,8 +54,7 @@ class SpatialScene(SceneSettings):
 
     Built as ``SpatialScene(bodies, static, timestep=..., duration=..., gravity=(0, 0,
     -9.81), friction_edges=8, **settings)`` (the other keywords of
-    :class:`~.settings.StepSettings`). Pairs of body shapes without a narrow phase are
-    refused here (:func:`~.spatial_collision.check_pairs`)."""
+    :class:`~.settings.StepSettings`)."""
 
     bodies: tuple[SpatialBody, ...]
     static: tuple[SpatialStatic, ...]
@@ -90,7 +88,6 @@ class SpatialScene(SceneSettings):
         for name in names:
             if names.count(name) > 1:
                 raise InputError("name", name, "body names must be unique", "scene")
-        check_pairs(names, [b.shape for b in self.bodies])
 
     @property
     def dimension(self) -> int:

@@ -8,7 +8,8 @@ impulses are the same code (:mod:`.velocity_lcp`); only the coordinates differ:
    midpoint rule of Euler's equations (:mod:`.euler_equations`), which keeps a free body's
    energy and ``|L|``; the world inverse inertia ``W = diag(I / m, R I^-1 R^T)`` per body;
 2. :func:`detect`: contacts with a speculative margin ``h (|v| + |omega| r)`` per body
-   (bounding spheres pair the bodies; :mod:`.spatial_collision` gives the manifolds);
+   (bounding spheres pair the bodies, and a body with a static box or mesh;
+   :mod:`.spatial_collision` gives the manifolds);
 3. islands (:func:`~.stewart_trinkle.contact_islands`) and one LCP per island with the
    contact rows ``(n, r x n)`` and, per friction direction ``t_j`` of the pyramid of ``d``
    edges, ``(t_j, r x t_j)`` (:func:`contact_rows`);
@@ -125,11 +126,24 @@ def detect(
 ) -> ContactSet:
     """Every contact at ``poses (B, 7)`` within ``contact_distance`` plus the margins."""
     placed = [Placed3(b.shape, p[:3], r) for b, p, r in zip(bodies, poses, state.R, strict=True)]
+    solids = [_placed_static(geo) for geo in statics]
     rows: list[tuple[int, int, int, np.ndarray, np.ndarray, float, float, float]] = []
     for i, (body, pb) in enumerate(zip(bodies, placed, strict=True)):
         for s, geo in enumerate(statics if not body.kinematic else ()):
             reach = contact_distance + margins[i]
-            for p, n, phi in shape_plane(pb, geo.point, geo.normal, reach):
+            solid = solids[s]
+            if solid is None:
+                found = shape_plane(pb, geo.point, geo.normal, reach)
+            elif (
+                np.linalg.norm(pb.center - solid.center)
+                - body.shape.bounding_radius
+                - solid.shape.bounding_radius
+                >= reach
+            ):
+                continue
+            else:
+                found = collide_pair(pb, solid, reach)
+            for p, n, phi in found:
                 mu = combine_friction(body.mu, geo.mu)
                 e = combine_restitution(body.restitution, geo.restitution)
                 rows.append((i, -1, s, p, n, phi, mu, e))
@@ -159,6 +173,13 @@ def detect(
         np.array(cols[6], dtype=float),
         np.array(cols[7], dtype=float),
     )
+
+
+def _placed_static(geo: SpatialStatic) -> Placed3 | None:
+    """A static solid placed for the narrow phase (``None`` for a plane)."""
+    if geo.shape is None:
+        return None
+    return Placed3(geo.shape, geo.point, quaternion_to_matrix(geo.orientation))
 
 
 def contact_rows(

@@ -16,6 +16,12 @@ keys show their defaults)::
     description: free text
     static:
       - {type: plane, point: [0, 0, 0], normal: [0, 0, 1], mu: 0.5, restitution: 0.0}
+      - {type: box, size: [1, 1, 0.1], position: [0, 0, -0.05], orientation: [1, 0, 0, 0],
+         mu: 0.5, restitution: 0.0}              # a fixed box centred on `position`
+      - {type: mesh, vertices: [[x, y, z], ...], position: [0, 0, 0],
+         orientation: [1, 0, 0, 0], mu: 0.5}     # or file: f.stl (hull: false); the
+                                                 # vertices are in the frame that
+                                                 # position/orientation place
     bodies:
       - name: box                                  # required, unique
         shape: {type: box, size: [0.1, 0.1, 0.1]}  # or {type: sphere, radius: r},
@@ -39,12 +45,13 @@ keys show their defaults)::
                                                    # rows [t, x, y, z, qw, qx, qy, qz]
 
 Not yet in 3-D, and refused with a one-line error naming the key: the exact circular
-friction cone (``friction: {model: cone}``) and static boxes and meshes. A mesh must be
-convex (``hull: true`` simulates a non-convex mesh's convex hull; no decomposition is made).
+friction cone (``friction: {model: cone}``). A mesh must be convex (``hull: true``
+simulates a non-convex mesh's convex hull; no decomposition is made).
 A kinematic body follows its ``path`` (:mod:`contactmech.dynamics.spatial_kinematic`), so
 its ``position``, ``orientation``, velocities, ``force`` and ``torque`` are errors beside one;
-``mass`` is optional for it. Capsules and cylinders meet planes only (a scene where one
-could touch another body is refused). Every error names the file, the body and the field.
+``mass`` is optional for it. Every pair of shapes meets
+(:mod:`contactmech.dynamics.spatial_collision`). Every error names the file, the body and
+the field.
 """
 
 from __future__ import annotations
@@ -99,6 +106,12 @@ _SHAPES = {
     "capsule": ("type", "radius", "length"),
     "cylinder": ("type", "radius", "length"),
     "mesh": ("type", "file", "vertices", "hull"),
+}
+_PLACED = ("type", "position", "orientation", "mu", "restitution")
+_STATICS = {
+    "plane": ("type", "point", "normal", "mu", "restitution"),
+    "box": (*_PLACED, "size"),
+    "mesh": (*_PLACED, "file", "vertices", "hull"),
 }
 #: Shape, static and friction kinds of the format that this version does not simulate yet.
 _NOT_YET = {"cone": "the exact friction cone"}
@@ -261,15 +274,28 @@ def _static(item: Any, index: int, where: str) -> SpatialStatic:
     if not isinstance(item, Mapping):
         raise InputError("static", item, "each static item must be a mapping", at)
     kind = item.get("type")
-    if kind in ("box", "mesh"):
-        raise InputError("type", kind, f"static {kind}es are not available in 3-D yet", at)
-    if kind != "plane":
-        raise InputError("type", kind, "must be plane", at)
-    check_keys(item, ("type", "point", "normal", "mu", "restitution"), at)
-    return SpatialStatic.plane(
-        get_vector(item, "point", at, dims=(3,), default=[0.0, 0.0, 0.0]),
-        get_vector(item, "normal", at, dims=(3,), default=[0.0, 0.0, 1.0]),
-        get_float(item, "mu", at, default=0.5, minimum=0.0),
-        get_float(item, "restitution", at, default=0.0, minimum=0.0),
+    if kind not in _STATICS:
+        raise InputError("type", kind, f"must be one of {', '.join(_STATICS)}", at)
+    check_keys(item, _STATICS[kind], at, required=("type", "size") if kind == "box" else ())
+    mu = get_float(item, "mu", at, default=0.5, minimum=0.0)
+    restitution = get_float(item, "restitution", at, default=0.0, minimum=0.0)
+    if kind == "plane":
+        return SpatialStatic.plane(
+            get_vector(item, "point", at, dims=(3,), default=[0.0, 0.0, 0.0]),
+            get_vector(item, "normal", at, dims=(3,), default=[0.0, 0.0, 1.0]),
+            mu,
+            restitution,
+            at,
+        )
+    if kind == "box":
+        shape = SpatialShape.box(get_vector(item, "size", at, dims=(3,)), at)
+    else:
+        shape = _mesh({k: item[k] for k in ("type", "file", "vertices", "hull") if k in item}, at)
+    return SpatialStatic.solid(
+        shape,
+        get_vector(item, "position", at, dims=(3,), default=[0.0, 0.0, 0.0]),
+        get_vector(item, "orientation", at, dims=(4,), default=[1.0, 0.0, 0.0, 0.0]),
+        mu,
+        restitution,
         at,
     )
