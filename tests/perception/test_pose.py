@@ -105,15 +105,19 @@ def test_adds_is_zero_for_a_symmetry():
 
 
 def test_auto_from_random_rotations_is_right_or_says_so(ell, ell_model):
-    """The L-shape at 12 random rotations (a 320 x 240 view): ``auto`` finds most within
-    5 mm / 2 deg, and every pose it calls a success is one of those (no wrong True)."""
+    """The issue's figure: ``auto`` from random rotations of the L-shape (a 320 x 240 view)
+    finds at least 95 % within 5 mm / 2 deg, and every pose it calls a success is one of those
+    (no wrong True). Statistics: over 100 rotations it finds 99 (seed 3) and 98 (seed 7); on
+    these 24 (seed 3) it misses at most one, which a rate of 98.5 % passes with probability
+    0.95. The global search without the render-and-compare refinement (``perception.refine``)
+    found 91 of the 100 and 22 of these 24 (it fails here)."""
     from contactmech.perception import Camera
     from contactmech.spatial import quaternion_to_matrix
 
     cam = Camera.look_at([0.5, 0.0, 0.45], [0.0, 0.0, 0.0], width=320, height=240, fx=262.5)
     rng = np.random.default_rng(3)
     right = 0
-    for _ in range(12):
+    for _ in range(24):
         truth = rigid(quaternion_to_matrix(rng.standard_normal(4)), [0.0, 0.0, 0.0])
         cloud = depth_to_points(render_depth([(ell, truth)], cam), cam)
         res = estimate_pose(ell_model, cloud, camera=cam)
@@ -121,4 +125,4 @@ def test_auto_from_random_rotations_is_right_or_says_so(ell, ell_model):
         close &= math.degrees(rotation_error(res.pose, truth)) < 2
         assert close or not res.success
         right += close
-    assert right >= 9
+    assert right >= 23  # 95.8 %

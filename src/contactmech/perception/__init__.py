@@ -3,8 +3,8 @@
 Cameras (:mod:`.camera`), depth rendering (:mod:`.render`) and sensor noise (:mod:`.noise`),
 point clouds (:mod:`.cloud`), depth files (:mod:`.depth_io`), RANSAC planes and Euclidean
 clusters (:mod:`.segment`), meshes of the grasp objects (:mod:`.shapes`), ICP (:mod:`.icp`),
-global registration (:mod:`.registration`), render-and-compare (:mod:`.visibility`), pose
-estimation (:mod:`.pose`) and pose errors (:mod:`.metrics`).
+global registration (:mod:`.registration`), render-and-compare (:mod:`.visibility`,
+:mod:`.refine`), pose estimation (:mod:`.pose`) and pose errors (:mod:`.metrics`).
 """
 
 from contactmech.perception.camera import Camera, look_at_pose

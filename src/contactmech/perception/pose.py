@@ -12,7 +12,9 @@ Methods (``method=``), each one row of :data:`METHODS`:
 Candidates are ranked by fitness, then RMS distance; with the sensor's ``camera`` (and its
 depth image) and a mesh model, by fitness minus the free-space violation
 (:func:`~.visibility.free_space_violation`): a partial view that a turned-over pose explains
-almost as well is decided by where the sensor saw through the model.
+almost as well is decided by where the sensor saw through the model. ``global`` and ``auto``
+then also refine each candidate against its rendered view (:func:`~.refine.refine_pose`),
+which frees ICP from the minima where the model slid along a face or turned about it.
 
 The re-check at the final pose: the fraction of observed points within ``distance`` of the
 model surface (``fitness``) must reach ``min_fitness``, their RMS distance (``rmse``) stay
@@ -43,6 +45,7 @@ from contactmech.errors import InputError
 from contactmech.perception.camera import Camera
 from contactmech.perception.cloud import estimate_normals
 from contactmech.perception.icp import MIN_PAIRS, IcpOutcome, icp, pose_model
+from contactmech.perception.refine import good_fit, invert, refine_pose, score
 from contactmech.perception.registration import global_registration
 from contactmech.perception.status import PerceptionMethod, PerceptionStatus
 from contactmech.perception.visibility import free_space_violation, points_depth
@@ -60,14 +63,6 @@ DISTANCE = 0.02
 MIN_FITNESS = 0.8
 #: Largest free-space violation (:mod:`.visibility`) of an accepted pose.
 MAX_VIOLATION = 0.1
-
-
-def invert(T: np.ndarray) -> np.ndarray:
-    """The inverse ``(4, 4)`` of a rigid transform: ``[R^T, -R^T t]``."""
-    out = np.eye(4)
-    out[:3, :3] = T[:3, :3].T
-    out[:3, 3] = -T[:3, :3].T @ T[:3, 3]
-    return out
 
 
 @dataclass(frozen=True, eq=False, kw_only=True)
@@ -252,18 +247,20 @@ def estimate_pose(
             steps += more
     violation = [math.nan] * len(candidates)
     if observed is not None and m.mesh is not None:
-        assert camera is not None
-        violation = [
-            free_space_violation(m.mesh, invert(c.transform), camera, observed, tol)
-            for c in candidates
-        ]
-    k = max(
-        range(len(candidates)),
-        key=lambda i: (
-            round(candidates[i].fitness - np.nan_to_num(violation[i]), 3),
-            -candidates[i].rmse,
-        ),
-    )
+        assert camera is not None and n is not None  # a camera gives the viewpoint
+        # the global methods refine (:mod:`.refine`); once one candidate refines to a good
+        # fit the rest are only scored; the local methods are ICP alone
+        done = chosen not in (PerceptionMethod.GLOBAL, PerceptionMethod.AUTO)
+        for i, c in enumerate(candidates):
+            if done:
+                violation[i] = free_space_violation(
+                    m.mesh, invert(c.transform), camera, observed, tol
+                )
+                continue
+            candidates[i], violation[i], more = refine_pose(m, p, n, c, camera, observed, tol)
+            steps += more
+            done = good_fit(candidates[i], violation[i])
+    k = max(range(len(candidates)), key=lambda i: score(candidates[i], violation[i]))
     best = candidates[k]
     if not best.converged:  # the global search's refinements are short: polish the winner
         best = icp(

@@ -7,7 +7,10 @@ than ``z - distance`` on that ray contradicts the image (the "free-space violati
 render-and-compare pose verification; Hinterstoisser et al. 2012, §4; Wang et al. 2019).
 :func:`free_space_violation` renders the model at a candidate pose with the sensor's camera and
 returns the fraction of its pixels that do so (0: consistent with the image; 1: the model sits
-where the sensor saw through it).
+where the sensor saw through it). :func:`visible_points` gives the points of the rendered
+model the sensor could have seen (those not hidden behind an observed surface): their centroid
+is where a right pose puts the observed cloud's centroid (:mod:`.pose` recentres a pose that
+slid along a face with it).
 
 >>> import trimesh
 >>> from contactmech.perception.render import render_depth
@@ -28,10 +31,11 @@ from typing import Any
 import numpy as np
 
 from contactmech.perception.camera import Camera
+from contactmech.perception.cloud import depth_to_points
 from contactmech.perception.render import render
 from contactmech.validation import finite_array
 
-__all__ = ["free_space_violation", "points_depth"]
+__all__ = ["free_space_violation", "points_depth", "visible_points"]
 
 
 def points_depth(points: Any, camera: Camera) -> np.ndarray:
@@ -61,3 +65,25 @@ def free_space_violation(
         return 0.0
     seen = np.where(observed > 0, observed, np.inf)
     return float(np.mean(model[hit] < seen[hit] - distance))
+
+
+def visible_points(
+    mesh: Any, pose: Any, camera: Camera, observed: np.ndarray, distance: float
+) -> np.ndarray:
+    """The world points ``(K, 3)`` of the pixels of ``mesh`` at ``pose`` (model to world,
+    ``(4, 4)``) seen by ``camera`` that the ``observed`` depth ``(height, width)`` does not hide:
+    the model is no farther than the observed surface plus ``distance`` there (or the ray saw
+    nothing). An occluder in front of the object so removes the model pixels it covers in
+    the image as well.
+
+    >>> import trimesh
+    >>> cam = Camera.look_at([0, 0, 1], [0, 0, 0], up=[0, 1, 0], width=40, height=30, fx=40.0)
+    >>> box = trimesh.creation.box([0.2, 0.2, 0.2])
+    >>> top = visible_points(box, np.eye(4), cam, np.zeros((30, 40)), 0.005)
+    >>> bool(np.allclose(top[:, 2], 0.1))   # only the top face faces the camera
+    True
+    """
+    model = render([(mesh, pose)], camera).depth
+    seen = np.where(observed > 0, observed, np.inf)
+    keep = (model > 0) & (model <= seen + distance)
+    return depth_to_points(np.where(keep, model, 0.0), camera)
