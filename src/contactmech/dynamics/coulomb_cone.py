@@ -17,9 +17,9 @@ impulse lies in ``K``; else sliding ``r = c_n (1, -mu s)`` with ``s = (cos a, si
 slip direction, ``u_n = 0`` and ``u_t = alpha s``, ``alpha >= 0``. With ``c_n = -u0_n / den``,
 ``den = G_nn - mu G_nt s``, the slip condition is the scalar equation ``s x (den u_t) = 0``
 in the angle ``a`` (a trigonometric polynomial of degree 2, so at most four roots): scanned
-at :data:`SCAN` angles from the direction of ``u0_t`` and bisected to rounding, the first root
-with ``den > 0`` and ``alpha >= 0`` is the answer. No regularisation: at a root the law holds
-to rounding.
+at :data:`SCAN` angles (then :data:`SCAN_FINE`) from the direction of ``u0_t`` and bisected
+to rounding, the first root with ``den > 0`` and ``alpha >= 0`` is the answer. No
+regularisation: at a root the law holds to rounding.
 
 :func:`cone_natural_map` is the per-contact term of the island residual in space
 (:func:`~.nsgs.natural_residual`): ``|r - P_K(r - û)|_inf`` with ``r`` scaled by the impulse
@@ -38,12 +38,15 @@ import math
 
 from numba import njit
 
-__all__ = ["SCAN", "cone_natural_map", "local_coulomb_cone", "project_cone"]
+__all__ = ["SCAN", "SCAN_FINE", "cone_natural_map", "local_coulomb_cone", "project_cone"]
 
 #: Angles at which :func:`local_coulomb_cone` samples the slip equation before bisecting
 #: (its at most four roots are separated by more than ``2 pi / SCAN`` but in degenerate
 #: blocks).
 SCAN = 32
+#: The finer scan tried when the first finds no admissible root (two roots closer than
+#: ``2 pi / SCAN``: a strongly coupled block).
+SCAN_FINE = 1024
 #: Bisection steps per root: the bracket shrinks below rounding of the angle long before.
 _BISECT = 60
 #: Smallest determinant of the block relative to the product of its diagonal for the
@@ -73,6 +76,54 @@ def _slip(
     w1 = den * u1 + p * (gn1 - mu * (g11 * c + g12 * s))
     w2 = den * u2 + p * (gn2 - mu * (g12 * c + g22 * s))
     return c * w2 - s * w1, den, c * w1 + s * w2
+
+
+@njit(cache=True)
+def _slide(
+    scan: int,
+    gnn: float,
+    gn1: float,
+    gn2: float,
+    g11: float,
+    g12: float,
+    g22: float,
+    un: float,
+    u1: float,
+    u2: float,
+    mu: float,
+) -> tuple[bool, float, float, float]:
+    """The sliding case: the first admissible root of the slip equation among ``scan``
+    brackets from the direction of ``u0_t``, bisected; ``(found, c_n, f_1, f_2)``."""
+    start = math.atan2(u2, u1)
+    step = 2.0 * math.pi / scan
+    lo = start
+    f_lo, _, _ = _slip(lo, gnn, gn1, gn2, g11, g12, g22, un, u1, u2, mu)
+    for k in range(1, scan + 1):
+        hi = start + k * step
+        f_hi, _, _ = _slip(hi, gnn, gn1, gn2, g11, g12, g22, un, u1, u2, mu)
+        root = lo
+        bracket = f_lo == 0.0 or (f_lo < 0.0) != (f_hi < 0.0)
+        if f_lo != 0.0 and bracket:  # a sign change: bisect
+            a, b, fa = lo, hi, f_lo
+            for _ in range(_BISECT):
+                mid = 0.5 * (a + b)
+                f_mid, _, _ = _slip(mid, gnn, gn1, gn2, g11, g12, g22, un, u1, u2, mu)
+                if f_mid == 0.0:
+                    a = b = mid
+                    break
+                if (fa < 0.0) == (f_mid < 0.0):
+                    a, fa = mid, f_mid
+                else:
+                    b = mid
+            root = 0.5 * (a + b)
+        if bracket:
+            _, den, along = _slip(root, gnn, gn1, gn2, g11, g12, g22, un, u1, u2, mu)
+            if den > 0.0 and along >= 0.0:
+                cn = -un / den
+                f1 = -mu * cn * math.cos(root)
+                return True, cn + 0.0, f1 + 0.0, -mu * cn * math.sin(root) + 0.0
+        lo, f_lo = hi, f_hi
+    return False, 0.0, 0.0, 0.0
 
 
 @njit(cache=True)
@@ -114,36 +165,11 @@ def local_coulomb_cone(
         f2 = -(a02 * un + a12 * u1 + a22 * u2) / det
         if cn >= 0.0 and math.hypot(f1, f2) <= mu * cn:
             return cn + 0.0, f1 + 0.0, f2 + 0.0
-    if mu > 0.0:
-        start = math.atan2(u2, u1)
-        step = 2.0 * math.pi / SCAN
-        lo = start
-        f_lo, _, _ = _slip(lo, gnn, gn1, gn2, g11, g12, g22, un, u1, u2, mu)
-        for k in range(1, SCAN + 1):
-            hi = start + k * step
-            f_hi, _, _ = _slip(hi, gnn, gn1, gn2, g11, g12, g22, un, u1, u2, mu)
-            root = lo
-            bracket = f_lo == 0.0 or (f_lo < 0.0) != (f_hi < 0.0)
-            if f_lo != 0.0 and bracket:  # a sign change: bisect
-                a, b, fa = lo, hi, f_lo
-                for _ in range(_BISECT):
-                    mid = 0.5 * (a + b)
-                    f_mid, _, _ = _slip(mid, gnn, gn1, gn2, g11, g12, g22, un, u1, u2, mu)
-                    if f_mid == 0.0:
-                        a = b = mid
-                        break
-                    if (fa < 0.0) == (f_mid < 0.0):
-                        a, fa = mid, f_mid
-                    else:
-                        b = mid
-                root = 0.5 * (a + b)
-            if bracket:
-                _, den, along = _slip(root, gnn, gn1, gn2, g11, g12, g22, un, u1, u2, mu)
-                if den > 0.0 and along >= 0.0:
-                    cn = -un / den
-                    f1 = -mu * cn * math.cos(root)
-                    return cn + 0.0, f1 + 0.0, -mu * cn * math.sin(root) + 0.0
-            lo, f_lo = hi, f_hi
+    for scan in (SCAN, SCAN_FINE):
+        if mu > 0.0:
+            found, cn, f1, f2 = _slide(scan, gnn, gn1, gn2, g11, g12, g22, un, u1, u2, mu)
+            if found:
+                return cn, f1, f2
     if gnn > 0.0:
         return max(-un / gnn, 0.0), 0.0, 0.0
     return 0.0, 0.0, 0.0
