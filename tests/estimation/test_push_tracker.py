@@ -10,6 +10,7 @@ import pytest
 
 from contactmech.errors import InputError
 from contactmech.estimation import Gaussian
+from contactmech.estimation.consistency import chi2_bounds, nees
 from contactmech.estimation.push_tracker import _forces, pusher_force, track_push
 from contactmech.pushing.limit_surface import limit_surface, limit_surface_wrench
 from contactmech.pushing.pusher_slider import pusher_slider
@@ -81,3 +82,65 @@ def test_bad_logs() -> None:
     with pytest.raises(InputError, match="forces"):
         track_push(MODEL, np.zeros((3, 2)), DT, np.zeros((4, 3)), np.full((3, 2), np.inf),
                    initial=init)  # fmt: skip
+
+
+# Monte Carlo consistency: the truth follows the tracker's own process model (explicit Euler
+# of the pusher-slider plus white noise Q = h diag(σ_q²)) and its sensor models (vision every
+# other step, the pusher force at the state after each step), so a consistent filter's NEES
+# averaged over R runs lies in chi2_{4R}(0.025, 0.975) / R (Bar-Shalom, Li & Kirubarajan
+# §5.4.2; scipy.stats.chi2 through chi2_bounds). Short pushes keep 100 runs within seconds.
+MC_DT, MC_STEPS = 0.05, 10
+MC_PROCESS = np.array([0.004, 0.004, 0.04, 0.004])
+MC_START = np.array([0.002, 0.002, 0.03, 0.005])
+MC_FORCE = 0.1
+MC_U = np.array([0.05, 0.01])
+
+
+def _truths(runs: int, rng: np.random.Generator) -> np.ndarray:
+    """``(runs, T, 4)`` true states, all runs stepped together (one batched model call per
+    mode and step)."""
+    x = np.zeros((runs, MC_STEPS + 1, 4))
+    x[:, 0] = np.array([0.0, 0.0, 0.0, 0.01]) + MC_START * rng.normal(size=(runs, 4))
+    u = np.tile(MC_U, (runs, 1))
+    for k in range(MC_STEPS):
+        modes = [MODEL.mode_of(state, MC_U) for state in x[:, k]]
+        rate = np.zeros((runs, 4))
+        for mode in set(modes):
+            mine = np.array([m is mode for m in modes])
+            rate[mine] = MODEL.dynamics(x[mine, k], u[mine], mode)
+        noise = np.sqrt(MC_DT) * MC_PROCESS * rng.normal(size=(runs, 4))
+        x[:, k + 1] = x[:, k] + MC_DT * rate + noise
+    return x
+
+
+def _mean_push_nees(runs: int, process_scale: float, seed: int) -> np.ndarray:
+    rng = np.random.default_rng(seed)
+    u = np.tile(MC_U, (MC_STEPS, 1))
+    mean = np.array([0.0, 0.0, 0.0, 0.01])
+    total = np.zeros(MC_STEPS + 1)
+    for x in _truths(runs, rng):
+        forces = np.array([pusher_force(MODEL, x[k + 1], u[k]) for k in range(MC_STEPS)])
+        forces += MC_FORCE * rng.normal(size=forces.shape)
+        vision = x[:, :3] + SIGMA * rng.normal(size=(MC_STEPS + 1, 3))
+        vision[1::2] = np.nan
+        track = track_push(
+            MODEL, u, MC_DT, vision, forces, initial=Gaussian(mean, np.diag(MC_START**2)),
+            vision_sigma=SIGMA, force_sigma=MC_FORCE, process_sigma=process_scale * MC_PROCESS,
+        )  # fmt: skip
+        assert track.success
+        error = track.means - x
+        error[:, 2] = (error[:, 2] + np.pi) % (2 * np.pi) - np.pi
+        total += nees(error, track.covariances)
+    return total / runs
+
+
+def test_push_tracker_nees_inside_its_95_percent_chi2_bounds_over_100_runs() -> None:
+    lo, hi = chi2_bounds(4, runs=100)  # [3.46, 4.57]
+    mean = _mean_push_nees(100, 1.0, seed=5)
+    outside = int(np.count_nonzero((mean < lo) | (mean > hi)))
+    # 95 % of the 11 samples expected inside: at most 2 out (binomial, p = 0.98 if consistent)
+    assert outside <= 2, mean.round(2)
+    # a filter that trusts its model far too much (σ_q / 5) leaves the bounds upward
+    _, hi10 = chi2_bounds(4, runs=10)
+    overconfident = _mean_push_nees(10, 0.2, seed=6)
+    assert overconfident[MC_STEPS // 2 :].mean() > hi10, overconfident.round(2)
