@@ -8,7 +8,12 @@ stable-pushing verdict and the stable translation directions, and with a ``durat
 trajectory ``[[t, x, y, θ], ...]`` of the slider frame (``[]`` without a duration). Under
 force control (``pusher.force``) the twist is the slider's unit twist direction, with
 ``applied_force``, ``contact_force``, ``moves`` and ``load_factor``.
-The JSON fields are described in :meth:`~contactmech.pushing.PushReport.to_dict`.
+The JSON fields are described in :meth:`~contactmech.pushing.PushReport.to_dict`; with
+``sensors:`` in the file (force/torque sensors on the pusher) it adds ``sensors: {name: {type,
+target, frame, columns, final, mean, min, max, readings}}`` (``readings`` one ``[f_x, f_y,
+τ]`` per step; :mod:`~contactmech.pushing.pusher_sensing`). ``--csv FILE`` (needs a duration)
+writes one row per step, the columns of :func:`~contactmech.pushing.pusher_sensing.push_log`
+(``identify`` reads its ``force_x, force_y, normal_x, normal_y, slip_speed`` for friction).
 """
 
 from __future__ import annotations
@@ -19,10 +24,13 @@ import sys
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from contactmech.cli._common import dump_json, ensure_parent, use_agg_backend
 from contactmech.errors import InputError
 from contactmech.files.push_file import load_push
 from contactmech.progress import Progress
+from contactmech.pushing.pusher_sensing import push_log
 from contactmech.pushing.report import PushReport, analyze_push
 
 __all__ = ["register", "run"]
@@ -42,6 +50,9 @@ def register(subparsers: Any) -> None:
         "--plot", metavar="FILE.png", help="figure of the push (and <stem>_limit_surface.png)"
     )
     p.add_argument("--animate", metavar="FILE.gif", help="GIF of the trajectory")
+    p.add_argument(
+        "--csv", metavar="FILE", help="one row per trajectory step (pose, forces, sensors)"
+    )
     p.set_defaults(run=run)
 
 
@@ -77,6 +88,9 @@ def _text(report: PushReport) -> list[str]:
 def run(args: argparse.Namespace) -> int:
     """Run ``contactmech push``."""
     setup = load_push(args.file).setup
+    if args.csv and not setup.duration:
+        raise InputError("duration", setup.duration, "--csv needs a duration in the push file",
+                         args.file)  # fmt: skip
     if args.animate and not setup.duration:
         raise InputError(
             "duration", setup.duration, "--animate needs a duration in the push file", args.file
@@ -92,8 +106,21 @@ def run(args: argparse.Namespace) -> int:
         from contactmech.viz.pushing import animate_push
 
         animate_push(setup.slider, report.trajectory, ensure_parent(args.animate))
+    if args.csv:
+        _write_csv(report, Path(args.csv))
     if args.json:
         dump_json(out)
     else:
         print("\n".join(_text(report)))
     return 0
+
+
+def _write_csv(report: PushReport, path: Path) -> None:
+    """``--csv``: :func:`~contactmech.pushing.pusher_sensing.push_log`."""
+    tr = report.trajectory
+    assert tr is not None
+    setup = report.setup
+    header, table = push_log(setup.limit_surface, tr.times, tr.poses, tr.twists, tr.pusher,
+                             setup.normals[0], report.sensors)  # fmt: skip
+    np.savetxt(ensure_parent(path), table, delimiter=",", header=",".join(header),
+               comments="", fmt="%.12g")  # fmt: skip

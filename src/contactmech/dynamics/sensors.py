@@ -128,13 +128,18 @@ class ForceTorqueSensor:
              pose: np.ndarray) -> np.ndarray:  # fmt: skip
         """Noiseless ``(f_x, f_y, τ)`` from the contact ``forces`` ``(K, 2)`` on the target
         at ``points`` ``(K, 2)`` with the target at ``pose`` ``(3,)`` (``normal`` unused)."""
-        total = forces.sum(axis=0)
         arm = points - pose[:2]
         torque = float(np.sum(arm[:, 0] * forces[:, 1] - arm[:, 1] * forces[:, 0]))
+        return self.express(forces.sum(axis=0), torque, float(pose[2]))
+
+    def express(self, force: np.ndarray, torque: float, angle: float) -> np.ndarray:
+        """The reading ``(f_x, f_y, τ)`` of the world force ``force`` ``(2,)`` and moment
+        ``torque`` on a target whose axes are turned by ``angle``: in world axes, or in the
+        target's (``R(angle)ᵀ force``) for ``frame: body``."""
         if self.frame is SensorFrame.BODY:
-            c, s = math.cos(pose[2]), math.sin(pose[2])
-            total = np.array([c * total[0] + s * total[1], -s * total[0] + c * total[1]])
-        return np.array([total[0], total[1], torque])
+            c, s = math.cos(angle), math.sin(angle)
+            force = np.array([c * force[0] + s * force[1], -s * force[0] + c * force[1]])
+        return np.array([force[0], force[1], torque])
 
 
 @dataclass(frozen=True, eq=False)
@@ -278,10 +283,15 @@ class SensorLog:
             forces = np.where(on_a[:, None], force_a, -force_a)[mine]
             src = self.sources[s]
             pose = body_poses[src[1]] if src[0] == "body" else link_poses[src[1]][src[2]]
-            clean = sensor.read(forces, normal[mine], points[mine], np.asarray(pose))
-            noisy = clean + sensor.sigma * self.rngs[s].normal(size=sensor.width)
-            self.values[s][i] = np.where(sensor.sigma > 0, noisy, clean)
-        self.done = i + 1
+            self.store(i, s, sensor.read(forces, normal[mine], points[mine], np.asarray(pose)))
+
+    def store(self, i: int, s: int, clean: np.ndarray) -> None:
+        """Sensor ``s``'s noiseless reading ``clean`` of step ``i``, plus its noise (steps in
+        order: the noise of each sensor is drawn step after step)."""
+        sensor = self.sensors[s]
+        noisy = clean + sensor.sigma * self.rngs[s].normal(size=sensor.width)
+        self.values[s][i] = np.where(sensor.sigma > 0, noisy, clean)
+        self.done = max(self.done, i + 1)
 
     def latest(self) -> dict[str, np.ndarray]:
         """The last recorded readings by sensor name (empty before the first step)."""

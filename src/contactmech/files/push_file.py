@@ -24,6 +24,8 @@ pusher:
                                            # duration to the last time
 duration: 2.0                              # optional: simulate a trajectory (s)
 timestep: 0.01                             # optional (s), default 0.01
+sensors:                                   # optional: force/torque sensors on the pusher
+  - {type: force_torque, frame: world, noise: [0.05, 0.001]}   # (files.sensor_file)
 ```
 
 Box and circle are centred on the slider-frame origin; a polygon's vertices are in the slider
@@ -46,12 +48,15 @@ import numpy as np
 
 from contactmech.constants import STANDARD_GRAVITY
 from contactmech.contact import Contact
+from contactmech.dynamics.sensors import ForceTorqueSensor, SensorKind
 from contactmech.errors import InputError
+from contactmech.files.sensor_file import sensors_from_list
 from contactmech.pushing.limit_surface import (
     LimitSurface,
     LimitSurfaceModel,
     limit_surface,
 )
+from contactmech.pushing.pusher_sensing import PUSHER
 from contactmech.pushing.report import PushSetup
 from contactmech.pushing.support import (
     SupportKind,
@@ -109,6 +114,7 @@ class PushProblem:
     timestep: float
     path: np.ndarray | None = None
     force: np.ndarray | None = None
+    sensors: tuple[ForceTorqueSensor, ...] = ()
 
     @property
     def setup(self) -> PushSetup:
@@ -128,6 +134,7 @@ class PushProblem:
             timestep=self.timestep,
             path=self.path,
             name=self.source,
+            sensors=self.sensors,
         )
 
 
@@ -299,7 +306,7 @@ def parse_push(data: Any, source: str = "push file") -> PushProblem:
     """Validate a push document (a mapping) and build its :class:`PushProblem`."""
     top = check_keys(
         data,
-        ("slider", "limit_surface", "pusher", "duration", "timestep"),
+        ("slider", "limit_surface", "pusher", "duration", "timestep", "sensors"),
         source,
         required=("slider", "pusher"),
     )
@@ -360,7 +367,15 @@ def parse_push(data: Any, source: str = "push file") -> PushProblem:
         timestep=timestep,
         path=path,
         force=force,
+        sensors=pusher_sensors(top, source),
     )
+
+
+def pusher_sensors(top: Mapping[str, Any], source: str) -> tuple[ForceTorqueSensor, ...]:
+    """A push or push-MPC file's ``sensors:``: force/torque sensors on the pusher
+    (:mod:`.sensor_file`, ``body: pusher``, the default)."""
+    found = sensors_from_list(top.get("sensors", []), source, (SensorKind.FORCE_TORQUE,), PUSHER)
+    return tuple(s for s in found if isinstance(s, ForceTorqueSensor))
 
 
 def load_push(path: str | Path) -> PushProblem:

@@ -23,6 +23,7 @@ mpc: {method: fom, horizon: 35, dt: 0.03, Q: [30, 30, 1, 0], Q_N: [6000, 6000, 2
 duration: 10.0                             # s
 noise: [0.0, 0.0, 0.0]                     # optional: std of the measured x, y, theta
 seed: 0                                    # optional: the noise's seed
+sensors: [{type: force_torque, noise: 0.05}] # optional: force/torque sensors on the pusher
 ```
 
 The reader returns a :class:`~contactmech.control.push.task.PushMPCProblem`;
@@ -46,7 +47,7 @@ import numpy as np
 from contactmech.control.push.mpc import MPCMethod, MPCSettings
 from contactmech.control.push.task import PushMPCProblem, control_steps, run_push_mpc
 from contactmech.errors import InputError
-from contactmech.files.push_file import read_slider
+from contactmech.files.push_file import pusher_sensors, read_slider
 from contactmech.pushing.limit_surface import LimitSurfaceModel
 from contactmech.pushing.pusher_slider import pusher_slider
 from contactmech.schema import (
@@ -130,6 +131,7 @@ def parse_push_mpc(data: Any, source: str = "push-mpc file") -> PushMPCProblem:
             "duration",
             "noise",
             "seed",
+            "sensors",
         ),
         source,
         required=("slider", "pusher", "reference", "duration"),
@@ -177,6 +179,7 @@ def parse_push_mpc(data: Any, source: str = "push-mpc file") -> PushMPCProblem:
         duration=duration,
         noise=noise,
         seed=get_int(top, "seed", source, default=0, minimum=0),
+        sensors=pusher_sensors(top, source),
     )
 
 

@@ -30,13 +30,14 @@ trajectory.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
 from contactmech.contact import Contact
+from contactmech.dynamics.sensors import ForceTorqueSensor, sensor_summary
 from contactmech.errors import InputError
 from contactmech.pushing.limit_surface import (
     LimitSurface,
@@ -53,6 +54,7 @@ from contactmech.pushing.motion_cone import (
     motion_cone,
     push_contact_twist,
 )
+from contactmech.pushing.pusher_sensing import pusher_readings
 from contactmech.pushing.stable import (
     StablePushResult,
     StableSet,
@@ -87,7 +89,9 @@ class PushSetup:
     ``(2,)`` (the pusher's translation, slider frame at the start) and ``force`` ``(2,)``
     (N, slider frame, one contact); ``frame``, ``duration`` (None: no trajectory),
     ``timestep`` and ``path`` (waypoints ``(K, 3)`` rows ``(t, x, y)``, world) as in
-    :func:`~contactmech.pushing.simulate_push`; ``name`` labels the report (its ``file``).
+    :func:`~contactmech.pushing.simulate_push`; ``name`` labels the report (its ``file``);
+    ``sensors``: force/torque sensors on the pusher, read along the trajectory
+    (:mod:`~contactmech.pushing.pusher_sensing`).
     """
 
     slider: SupportRegion
@@ -100,6 +104,7 @@ class PushSetup:
     timestep: float = 0.01
     path: np.ndarray | None = None
     name: str = ""
+    sensors: tuple[ForceTorqueSensor, ...] = ()
     mu: float = field(init=False)
 
     def __post_init__(self) -> None:
@@ -149,7 +154,9 @@ class PushReport:
     motion-cone edges ``(2, 2)``; ``stable_set``: stable translation directions (two
     contacts, else None); ``wrench_cone``: (composite) wrench-cone generators ``(2k, 3)``;
     ``contact_force``: the force transmitted under force control ``(2,)``;
-    ``trajectory``: None without a duration.
+    ``trajectory``: None without a duration; ``sensors``: per pusher sensor its readings
+    ``(T - 1, 3)`` along the trajectory (:mod:`~contactmech.pushing.pusher_sensing`; none
+    without a trajectory).
     """
 
     setup: PushSetup
@@ -162,6 +169,7 @@ class PushReport:
     wrench_cone: np.ndarray
     contact_force: np.ndarray | None = None
     trajectory: PushTrajectory | None = None
+    sensors: Mapping[str, np.ndarray] = field(default_factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
         """The JSON of ``contactmech push --json`` (without ``figures``).
@@ -222,6 +230,11 @@ class PushReport:
             out["trajectory_message"] = self.trajectory.message
         else:
             out["trajectory"] = []
+        if self.setup.sensors and self.trajectory is not None:
+            summary = sensor_summary(self.setup.sensors, self.sensors)
+            for name, entry in summary.items():
+                entry["readings"] = self.sensors[name].tolist()
+            out["sensors"] = summary
         return out
 
 
@@ -305,7 +318,15 @@ def analyze_push(
             on_step=on_step,
             tolerances=tolerances,
         )
+    readings: dict[str, np.ndarray] = {}
+    if trajectory is not None and setup.sensors:
+        slider_axes = setup.frame is PusherFrame.SLIDER and setup.path is None
+        steps = len(trajectory.twists)
+        angles = trajectory.poses[:steps, 2] if slider_axes else np.zeros(steps)
+        readings = pusher_readings(setup.sensors, ls, trajectory.poses, trajectory.twists,
+                                   trajectory.pusher, angles)  # fmt: skip
     return PushReport(
+        sensors=readings,
         setup=setup,
         distance=distance,
         push=push,

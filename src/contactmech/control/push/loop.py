@@ -22,8 +22,8 @@ left the pusher point on the face.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
-from dataclasses import dataclass
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -101,7 +101,10 @@ class PushTracking(SolverResult):
     ``inputs`` ``(T-1, 2)`` ``(v_n, v_t)``; ``modes``: the mode each step applied (the
     cheapest QP's first mode); ``plant_modes``: the mode the plant found; ``solve_times``
     ``(T-1,)`` (s); ``pusher`` ``(T, 2)``: the pusher point in the world; ``iterations``: the
-    solver iterations summed; ``fallbacks``: steps where no QP solved.
+    solver iterations summed; ``fallbacks``: steps where no QP solved; ``twists`` ``(T-1, 3)``:
+    the plant's slider twist of each step (centre of friction, slider frame); ``sensors``: per
+    pusher force/torque sensor its readings ``(T-1, 3)``
+    (:mod:`~contactmech.pushing.pusher_sensing`).
     """
 
     times: np.ndarray
@@ -131,11 +134,14 @@ class PushTracking(SolverResult):
 
     position_tolerance: float
     angle_tolerance: float
+    twists: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
+    sensors: Mapping[str, np.ndarray] = field(default_factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
-        """The JSON of ``contactmech push-mpc --json``."""
+        """The JSON of ``contactmech push-mpc --json`` (``sensors``: per pusher sensor its
+        ``readings``, one ``[f_x, f_y, τ]`` per step, when the file has sensors)."""
         st = self.solve_times
-        return {
+        out: dict[str, Any] = {
             "status": self.status.value,
             "success": self.success,
             "message": self.message,
@@ -156,6 +162,9 @@ class PushTracking(SolverResult):
                 "angle_tolerance": self.angle_tolerance,
             },
         }
+        if self.sensors:
+            out["sensors"] = {name: {"readings": v.tolist()} for name, v in self.sensors.items()}
+        return out
 
 
 def tracking_errors(states: np.ndarray, reference: np.ndarray) -> TrackingErrors:
@@ -268,6 +277,7 @@ def track_push(
     rng = np.random.default_rng(seed)
     times, states, inputs, modes, plant_modes, solve_times = [0.0], [state.copy()], [], [], [], []
     iterations, fallbacks = 0, 0
+    twists: list[np.ndarray] = []
     status, message = TrackingStatus.COMPLETED, f"tracked for {duration:g} s"
 
     def pusher_world(x: np.ndarray) -> np.ndarray:
@@ -301,6 +311,7 @@ def track_push(
         inputs.append(u)
         modes.append(step.mode.value)
         plant_modes.append(res.mode)
+        twists.append(res.twist)
         solve_times.append(step.solve_time)
         pushers.append(pusher_world(state))
         if on_step is not None:
@@ -339,4 +350,5 @@ def track_push(
         method=settings.method,
         position_tolerance=pos_tol,
         angle_tolerance=ang_tol,
+        twists=np.array(twists).reshape(-1, 3),
     )

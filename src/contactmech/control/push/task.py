@@ -7,6 +7,7 @@ figure-eight or a push plan) and :func:`run_push_mpc`, which builds the referenc
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -22,8 +23,10 @@ from contactmech.control.push.reference import (
     PushReference,
     SampledReference,
 )
+from contactmech.dynamics.sensors import ForceTorqueSensor
 from contactmech.errors import InputError
 from contactmech.pushing.limit_surface import LimitSurface
+from contactmech.pushing.pusher_sensing import pusher_readings
 from contactmech.pushing.pusher_slider import FACE_NORMALS, PusherSlider
 from contactmech.pushing.support import SupportRegion
 
@@ -37,7 +40,9 @@ class PushMPCProblem:
 
     ``model``: the controller's :class:`~contactmech.pushing.pusher_slider.PusherSlider`
     (ellipsoid); ``plant``: the plant's limit surface; ``reference_spec``: the file's
-    ``reference`` mapping (validated); ``initial_offset`` ``(4,)``; ``noise`` ``(3,)``.
+    ``reference`` mapping (validated); ``initial_offset`` ``(4,)``; ``noise`` ``(3,)``;
+    ``sensors``: force/torque sensors on the pusher, read on the plant
+    (:mod:`~contactmech.pushing.pusher_sensing`).
     """
 
     source: str
@@ -50,6 +55,7 @@ class PushMPCProblem:
     duration: float
     noise: np.ndarray
     seed: int
+    sensors: tuple[ForceTorqueSensor, ...] = ()
 
     def reference(self) -> PushReference:
         """The :class:`~contactmech.control.push.reference.PushReference` of the file."""
@@ -113,6 +119,12 @@ def run_push_mpc(
         seed=problem.seed,
         on_step=on_step,
     )
+    if problem.sensors:  # the pusher moves in face coordinates: its axes are the slider's
+        pushers = run.pusher[:, None, :]
+        steps = len(run.twists)
+        readings = pusher_readings(problem.sensors, problem.plant, run.states[:, :3],
+                                   run.twists, pushers, run.states[:steps, 2])  # fmt: skip
+        run = dataclasses.replace(run, sensors=readings)
     return reference, run
 
 
