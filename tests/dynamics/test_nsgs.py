@@ -17,10 +17,10 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from contactmech.dynamics import Body, Scene, Shape, StaticGeometry
+from contactmech.dynamics.delassus import delassus_blocks
 from contactmech.dynamics.detection import detect_contacts
 from contactmech.dynamics.nsgs import (
     IslandMethod,
-    delassus_blocks,
     local_coulomb,
     natural_residual,
     solve_nsgs,

@@ -62,6 +62,13 @@ import numpy as np
 from numba import njit
 
 from contactmech.dynamics.coulomb_cone import cone_natural_map, local_coulomb_cone
+from contactmech.dynamics.delassus import (
+    add_impulse,
+    contact_rows_velocity,
+    delassus_apply,
+    delassus_blocks,
+    velocity_from_impulses,
+)
 from contactmech.dynamics.detection import ContactSet
 from contactmech.dynamics.island_kernels import contact_velocity
 from contactmech.dynamics.stabilization import correction_rhs
@@ -71,9 +78,7 @@ from contactmech.result import SolverResult, TextEnum
 __all__ = [
     "IslandMethod",
     "NSGSResult",
-    "contact_rows_velocity",
     "correct_positions",
-    "delassus_blocks",
     "find_previous",
     "index_previous",
     "local_coulomb",
@@ -82,7 +87,6 @@ __all__ = [
     "solve_nsgs",
     "sparse_rows",
     "stewart_trinkle_variables",
-    "velocity_from_impulses",
     "warm_impulses",
 ]
 
@@ -140,89 +144,6 @@ def local_coulomb(
 
 
 @njit(cache=True)
-def contact_rows_velocity(
-    jac: np.ndarray, slot: np.ndarray, c: int, v: np.ndarray, u: np.ndarray
-) -> None:
-    """``u (m,) = J_c v``: contact ``c``'s rows against the island's twists ``v (nb, dof)``.
-
-    ``jac[c]`` ``(2 m dof,)`` holds row ``i`` of body ``e`` (``0, 1``; island slot
-    ``slot[c, e]``, ``-1`` for static geometry) at ``(e m + i) dof .. + dof``: in the plane
-    ``m = 2`` rows ``(n, t)`` over ``dof = 3``, in space ``m = 3`` rows ``(n, t1, t2)`` over
-    ``dof = 6`` (:func:`~.island_kernels.contact_velocity` is the planar case)."""
-    m = u.shape[0]
-    dof = v.shape[1]
-    for i in range(m):
-        u[i] = 0.0
-    for e in range(2):
-        s = slot[c, e]
-        if s < 0:
-            continue
-        for d in range(dof):
-            vd = v[s, d]
-            for i in range(m):
-                u[i] += jac[c, (e * m + i) * dof + d] * vd
-
-
-@njit(cache=True)
-def _add_impulse(
-    jac: np.ndarray, slot: np.ndarray, w: np.ndarray, c: int, dr: np.ndarray, v: np.ndarray
-) -> None:
-    """``v += W J_cᵀ dr`` for contact ``c``'s impulse change ``dr (m,)``."""
-    m = dr.shape[0]
-    dof = w.shape[1]
-    for e in range(2):
-        s = slot[c, e]
-        if s < 0:
-            continue
-        for d in range(dof):
-            acc = 0.0
-            for i in range(m):
-                acc += jac[c, (e * m + i) * dof + d] * dr[i]
-            v[s, d] += w[s, d] * acc
-
-
-@njit(cache=True)
-def delassus_blocks(jac: np.ndarray, slot: np.ndarray, w: np.ndarray, out: np.ndarray) -> None:
-    """``out (K, m (m + 1) / 2)``: the upper triangle, row by row, of each contact's block
-    ``G_c = J_c W J_cᵀ`` (``(G_nn, G_nt, G_tt)`` in the plane, ``(G_nn, G_n1, G_n2, G_11,
-    G_12, G_22)`` in space).
-
-    ``jac`` and ``slot`` as :func:`contact_rows_velocity`; ``w (nb, dof)`` the diagonal
-    inverse masses."""
-    m = 2 if out.shape[1] == 3 else 3
-    dof = w.shape[1]
-    for c in range(jac.shape[0]):
-        for p in range(out.shape[1]):
-            out[c, p] = 0.0
-        for e in range(2):
-            s = slot[c, e]
-            if s < 0:
-                continue
-            for d in range(dof):
-                p = 0
-                for i in range(m):
-                    ji = jac[c, (e * m + i) * dof + d] * w[s, d]
-                    for j in range(i, m):
-                        out[c, p] += ji * jac[c, (e * m + j) * dof + d]
-                        p += 1
-
-
-@njit(cache=True)
-def velocity_from_impulses(
-    jac: np.ndarray,
-    slot: np.ndarray,
-    w: np.ndarray,
-    v_star: np.ndarray,
-    r: np.ndarray,
-    out: np.ndarray,
-) -> None:
-    """``out = v* + W Σ_c J_cᵀ r_c`` ``(nb, dof)``, summed afresh from ``r (K, m)``."""
-    out[:, :] = v_star
-    for c in range(jac.shape[0]):
-        _add_impulse(jac, slot, w, c, r[c], out)
-
-
-@njit(cache=True)
 def _velocity_scale(
     jac: np.ndarray,
     slot: np.ndarray,
@@ -257,7 +178,7 @@ def natural_residual(
 ) -> float:
     """The relative natural-map residual ``rho`` of the module docstring at impulses ``r
     (K, m)``; writes ``v+`` into ``v_out (nb, dof)``. ``g`` the Delassus blocks
-    (:func:`delassus_blocks`); ``floor`` a lower bound of the velocity scale ``V`` (the
+    (:func:`~.delassus.delassus_blocks`); ``floor`` a lower bound of the velocity scale ``V`` (the
     position correction measures its displacements against how far the bodies move in a
     step). In space (``m = 3``) each contact's term is the cone's natural map
     (:func:`~.coulomb_cone.cone_natural_map`) at the same scales."""
@@ -302,19 +223,6 @@ def natural_residual(
         # a finite r can still give a NaN u (overflow): report it as infinitely wrong
         rho = max(rho, e) if e == e else np.inf
     return rho
-
-
-@njit(cache=True)
-def _apply(
-    jac: np.ndarray, slot: np.ndarray, w: np.ndarray, x: np.ndarray, out: np.ndarray
-) -> None:
-    """``out = J (W Jᵀ x)`` ``(K, m)`` for impulses ``x (K, m)`` (the Delassus operator)."""
-    k = jac.shape[0]
-    v = np.zeros(w.shape)
-    for c in range(k):
-        _add_impulse(jac, slot, w, c, x[c], v)
-    for c in range(k):
-        contact_rows_velocity(jac, slot, c, v, out[c])
 
 
 @njit(cache=True)
@@ -365,7 +273,7 @@ def polish(
     for _ in range(min(4 * k + 20, POLISH_CG_MAX)):
         if rr <= goal:
             break
-        _apply(jac, slot, w, p, hp)
+        delassus_apply(jac, slot, w, p, hp)
         hp *= mask
         php = (p * hp).sum()
         if not php > 0.0:
@@ -382,7 +290,7 @@ def polish(
             return False
     r += x
     for c in range(k):
-        _add_impulse(jac, slot, w, c, x[c], v)
+        add_impulse(jac, slot, w, c, x[c], v)
     return True
 
 
@@ -415,7 +323,7 @@ def nsgs_kernel(
     In the plane ``m = 2``: ``jac (K, 12)``, ``slot (K, 2)``, ``w, v_star (nb, 3)``,
     ``bias, mu (K,)`` as :func:`~.island_kernels.assemble_kernel`, ``g (K, 3)`` scratch for
     the Delassus blocks; in space ``m = 3`` (the exact cone, :func:`~.coulomb_cone.
-    local_coulomb_cone` per contact): ``jac (K, 36)`` (:func:`contact_rows_velocity`), ``w,
+    local_coulomb_cone` per contact): ``jac (K, 36)`` (:mod:`.delassus`), ``w,
     v_star (nb, 6)`` in coordinates where ``W`` is diagonal, ``g (K, 6)``. ``v_out (nb,
     dof)`` receives ``v+``. Sweeps until :func:`natural_residual` ``<= tol`` or
     ``max_sweeps``; returns ``(converged, sweeps, rho)``. ``normal_only``: frictionless
@@ -471,7 +379,7 @@ def nsgs_kernel(
                 new = dr[i]
                 dr[i] = new - r[c, i]
                 r[c, i] = new
-            _add_impulse(jac, slot, w, c, dr, v_out)
+            add_impulse(jac, slot, w, c, dr, v_out)
         rho = natural_residual(jac, slot, w, v_star, bias, mu, r, g, v_out, floor)
         if rho <= tol:
             return True, sweeps, rho

@@ -38,6 +38,7 @@ from contactmech.dynamics.contact_law import (
     normal_bias,
     z_zero_solves,
 )
+from contactmech.dynamics.delassus import delassus_blocks
 from contactmech.dynamics.detection_kernels import detect_kernel, place_kernel
 from contactmech.dynamics.island_kernels import (
     assemble_kernel,
@@ -49,7 +50,6 @@ from contactmech.dynamics.island_kernels import (
 )
 from contactmech.dynamics.nsgs import (
     correct_positions,
-    delassus_blocks,
     index_previous,
     natural_residual,
     nsgs_kernel,
