@@ -50,6 +50,7 @@ def test_notebooks_exist_in_the_order_of_the_notes() -> None:
         "08_control_through_contact",
         "10_sensing_and_estimation",
         "11_learning_and_task_planning",
+        "12_push_grasp_task_planning",
     ]
 
 

@@ -116,13 +116,14 @@ def test_report_has_one_section_per_capability(demo):
         *("quality", "synthesis", "planning", "pivot", "trajopt_point_mass", "trajopt_push"),
         *("push_planning", "push_mpc", "dmp", "control", "estimation", "perception"),
         "learning",
+        "task_planning",
     ]
     assert list(summary["report"]) == keys
     for key in keys:
         assert f'<section id="{key}">' in page
     # each names the notes; quality, planning, pivot, dmp, control, estimation, perception,
-    # learning and the two trajopt sections do not name §2.
-    assert page.count('<p class="notes">Notes: §2.') == len(keys) - 10
+    # learning, task planning and the two trajopt sections do not name §2.
+    assert page.count('<p class="notes">Notes: §2.') == len(keys) - 11
     assert '<p class="notes">Notes: course outline, part 1' in page  # quality: outline only
     assert '<p class="notes">Notes: Planning Through Contact' in page
     assert '<p class="notes">Notes: course outline, part 4' in page  # DMPs: outline only
@@ -331,6 +332,19 @@ def test_demo_learning_section(demo):
     assert grasp["status"] == "trained" and grasp["roc_auc"] > 0.7
     assert grasp["accuracy"] > grasp["majority_accuracy"]
     assert (folder / "learning.png").is_file()
+
+
+def test_demo_task_planning_section(demo):
+    """The wide box needs a push and ends in force closure; under ±2 cm, ±15° the push-grasp
+    captures >= 99 % of the seeded poses and the direct grasp its closed-form fraction
+    (3.5 binomial standard errors)."""
+    _, _, _, folder, summary = demo
+    task = summary["report"]["task_planning"]
+    assert task["wide_box"]["strategy"] == "push_then_grasp" and task["wide_box"]["force_closure"]
+    cap = task["push_grasp"]
+    assert cap["strategy"] == "push_grasp" and cap["push_grasp_rate"] >= 0.99
+    assert abs(cap["direct_rate"] - cap["predicted_direct"]) <= 3.5 * cap["standard_error"]
+    assert (folder / "plan_task_wide_box.png").is_file()
 
 
 def test_learning_section_without_the_envs_extra_says_how_to_install_it(monkeypatch, tmp_path):

@@ -53,6 +53,7 @@ from contactmech.report.robots import robot_section
 from contactmech.report.scale import scale_section
 from contactmech.report.spatial import spatial_section
 from contactmech.report.synthesis import synthesis_section
+from contactmech.report.task_planning import task_planning_section
 from contactmech.report.trajopt import trajopt_point_mass_section, trajopt_push_section
 
 __all__ = [
@@ -92,6 +93,7 @@ SECTIONS: tuple[SectionBuilder, ...] = (
     estimation_section,
     perception_section,
     learning_section,
+    task_planning_section,
 )
 
 
