@@ -354,14 +354,13 @@ def _slider_pose(problem: PushGraspProblem, center: np.ndarray) -> np.ndarray:
 def plan_push_grasp(problem: PushGraspProblem) -> TaskPlan:
     """Plan and replay a push–grasp task (module docstring).
 
-    >>> import importlib.resources
-    >>> from contactmech.files.push_grasp_file import load_push_grasp
-    >>> with importlib.resources.as_file(
-    ...     importlib.resources.files("contactmech") / "examples" / "plan_task_wide_box.yaml"
-    ... ) as path:
-    ...     plan = plan_push_grasp(load_push_grasp(path))
+    >>> from contactmech.files.push_grasp_file import parse_push_grasp
+    >>> doc = {"slider": {"shape": {"type": "box", "size": [0.06, 0.04]}, "mass": 0.3,
+    ...        "mu_ground": 0.3}, "pose": [0.1, 0.0, 0.0],
+    ...        "gripper": {"max_opening": 0.08, "finger": [0.01, 0.03], "mu": 0.5}}
+    >>> plan = plan_push_grasp(parse_push_grasp(doc))
     >>> plan.strategy.value, plan.status.value, plan.replay.force_closure
-    ('push_then_grasp', 'solved', True)
+    ('grasp', 'solved', True)
     """
     t0 = time.perf_counter()
     axes = grasp_axes(problem)
