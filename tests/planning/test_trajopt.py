@@ -23,6 +23,7 @@ from contactmech.planning import (
     trajopt_point_mass,
     trajopt_push_box,
 )
+from contactmech.planning.complementarity import EPSILONS
 from contactmech.planning.trajopt_models import complementarity_violation
 from contactmech.planning.trajopt_replay import replay_push
 
@@ -46,7 +47,7 @@ def test_point_mass_solution_is_rechecked(point_mass):
     r = point_mass
     assert r.status is TrajoptStatus.SOLVED and r.success
     assert r.dynamics_residual < 1e-6 and r.complementarity < 1e-6
-    assert r.epsilons[-1] == pytest.approx(1e-8)
+    assert r.epsilons[-1] == pytest.approx(EPSILONS[-1])
     x, v = r.states[:, 0], r.states[:, 2]
     assert x[0] == pytest.approx(0, abs=1e-9) and x[-1] == pytest.approx(1, abs=1e-9)
     assert v[0] == pytest.approx(0, abs=1e-9) and v[-1] == pytest.approx(0, abs=1e-9)

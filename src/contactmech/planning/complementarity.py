@@ -10,12 +10,16 @@ which enter the NLP relaxed (Posa et al., eq. 12)::
     a >= 0,   b >= 0,   a b <= eps.
 
 :func:`solve_continuation` solves it for a decreasing sequence of ``eps`` (default
-:data:`EPSILONS`, ``1e-2, 1e-4, 1e-6, 1e-8``), each solve started from the previous answer,
+:data:`EPSILONS`, ``1e-3, 1e-5, 1e-7, 1e-9``), each solve started from the previous answer,
 so the early, smooth programs find the contact schedule and the late ones make it exact.
+A problem that gives its pairs scales (:meth:`ComplementarityNLP.complementary`) makes
+``eps`` dimensionless: the trajopt problems divide gaps by their length scale and forces by
+``m g``, so ``1e-3`` there is about the ``1e-2`` N m of a 1 kg, 1 m problem in SI units.
 The program is not convex: IPOPT finds a local optimum, and the schedule is part of the
-method. Starting at ``eps = 1e-1`` (or 1) ends, for the point mass, in a local optimum that
-sticks through the first interval (cost 70.52 against 69.37 for ``T = 1.2 s``, ``m = 2``);
-starting at ``1e-2`` finds the closed-form optimum in every case tested, in fewer iterations.
+method. Starting ten times looser (``1e-2`` dimensionless, ``0.2`` N m for ``m = 2``) ends,
+for the point mass, in a local optimum that sticks through the first interval (cost 70.52
+against 69.37 for ``T = 1.2 s``, ``m = 2``); starting at ``1e-3`` finds the closed-form
+optimum in every case tested.
 
 CasADi is imported lazily (:func:`require_casadi`): ``import contactmech`` works without it,
 and a call that needs it raises :class:`~contactmech.errors.MissingExtraError` naming the
@@ -46,7 +50,7 @@ __all__ = [
 ]
 
 #: The relaxation schedule: ``a b <= eps`` for each ``eps`` in turn, each solve warm-started.
-EPSILONS = (1e-2, 1e-4, 1e-6, 1e-8)
+EPSILONS = (1e-3, 1e-5, 1e-7, 1e-9)
 
 #: IPOPT options of every solve: tight tolerances (the answer is re-checked to 1e-6).
 IPOPT_OPTIONS = {
@@ -93,6 +97,7 @@ class ComplementarityNLP:
         self.ca = require_casadi()
         self.eps = self.ca.SX.sym("eps")
         self._vars: list[Any] = []
+        self._scales: list[float] = []
         self._lbx: list[np.ndarray] = []
         self._ubx: list[np.ndarray] = []
         self._x0: list[np.ndarray] = []
@@ -109,14 +114,26 @@ class ComplementarityNLP:
         lower: float | np.ndarray = -np.inf,
         upper: float | np.ndarray = np.inf,
         guess: float | np.ndarray = 0.0,
+        scale: float = 1.0,
     ) -> Any:
-        """A new ``(size,)`` decision vector with bounds and an initial guess."""
+        """A new ``(size,)`` decision vector with bounds and an initial guess.
+
+        ``scale`` (> 0) is the variable's magnitude in the problem's units: IPOPT's unknown
+        is ``x / scale`` (bounds and guess divided by it, so it is of order 1 whatever the
+        units), and the returned expression is ``scale`` times that unknown, so constraints
+        are written in the problem's units. :meth:`split` gives values in those units.
+        """
         x = self.ca.SX.sym(name, size)
         self._vars.append(x)
-        self._lbx.append(np.broadcast_to(np.asarray(lower, dtype=float), (size,)).copy())
-        self._ubx.append(np.broadcast_to(np.asarray(upper, dtype=float), (size,)).copy())
-        self._x0.append(np.broadcast_to(np.asarray(guess, dtype=float), (size,)).copy())
-        return x
+        self._scales.append(float(scale))
+
+        def unknown(value: float | np.ndarray) -> np.ndarray:
+            return np.broadcast_to(np.asarray(value, dtype=float) / scale, (size,)).copy()
+
+        self._lbx.append(unknown(lower))
+        self._ubx.append(unknown(upper))
+        self._x0.append(unknown(guess))
+        return x * scale if scale != 1.0 else x
 
     def _add(self, expr: Any, lower: float, upper: float) -> None:
         g = self.ca.vec(self.ca.SX(expr))
@@ -124,23 +141,27 @@ class ComplementarityNLP:
         self._lbg.append(np.full(g.shape[0], lower))
         self._ubg.append(np.full(g.shape[0], upper))
 
-    def equal(self, expr: Any) -> None:
-        """``expr == 0`` (elementwise)."""
-        self._add(expr, 0.0, 0.0)
+    def equal(self, expr: Any, scale: float = 1.0) -> None:
+        """``expr == 0`` (elementwise), entering the program as ``expr / scale``."""
+        self._add(expr / scale, 0.0, 0.0)
 
-    def at_least(self, expr: Any, bound: float = 0.0) -> None:
-        """``expr >= bound`` (elementwise)."""
-        self._add(expr, bound, np.inf)
+    def at_least(self, expr: Any, bound: float = 0.0, scale: float = 1.0) -> None:
+        """``expr >= bound`` (elementwise), entering as ``expr / scale >= bound / scale``."""
+        self._add(expr / scale, bound / scale, np.inf)
 
-    def complementary(self, a: Any, b: Any, a_is_bounded: bool = False) -> None:
-        """``0 <= a ⊥ b >= 0``, relaxed to ``a >= 0, b >= 0, a b <= eps`` (elementwise).
+    def complementary(
+        self, a: Any, b: Any, a_is_bounded: bool = False, scales: tuple[float, float] = (1.0, 1.0)
+    ) -> None:
+        """``0 <= a ⊥ b >= 0``, relaxed to ``a >= 0, b >= 0, â b̂ <= eps`` (elementwise) with
+        ``â = a / scales[0]``, ``b̂ = b / scales[1]``: ``eps`` is dimensionless.
 
         ``b`` must be a variable with lower bound 0 (a force); ``a`` (a gap or a speed) gets
         its constraint ``a >= 0`` here unless ``a_is_bounded``.
         """
+        sa, sb = scales
         if not a_is_bounded:
-            self.at_least(a)
-        self._add(a * b - self.eps, -np.inf, 0.0)
+            self.at_least(a, scale=sa)
+        self._add((a / sa) * (b / sb) - self.eps, -np.inf, 0.0)
         self.pairs.append((a, b))
 
     def functions(self) -> tuple[Any, Any]:
@@ -151,10 +172,11 @@ class ComplementarityNLP:
         return self.ca.Function("pairs_a", [x], [a]), self.ca.Function("pairs_b", [x], [b])
 
     def split(self, x: np.ndarray) -> list[np.ndarray]:
-        """The decision vector ``x`` cut into the variables, in the order they were made."""
+        """IPOPT's decision vector ``x`` cut into the variables, in the order they were made,
+        each times its ``scale`` (the problem's units)."""
         out, start = [], 0
-        for v in self._vars:
-            out.append(np.asarray(x[start : start + v.shape[0]], dtype=float).copy())
+        for v, scale in zip(self._vars, self._scales, strict=True):
+            out.append(np.asarray(x[start : start + v.shape[0]], dtype=float) * scale)
             start += v.shape[0]
         return out
 

@@ -219,7 +219,7 @@ def contact_implicit_trajopt(
         force_names=problem.force_names,
         contact_names=problem.contact_names,
         body_names=problem.body_names,
-        objective=run.objective if run.success else float("nan"),
+        objective=problem.h * float(np.sum(sol.inputs**2)) if run.success else float("nan"),
         status=status,
         message=message,
         iterations=run.iterations,

@@ -26,13 +26,21 @@ build the CasADi constraints and, on the numpy answer, the re-check
 
 **The re-check is relative to the problem's own magnitudes** (:class:`Scales`), so that it
 certifies the same thing at every scale the inputs accept: a length ``L`` (the move, the box),
-a time ``T`` (the duration), a velocity ``V = L / T`` and a force ``F = max(m g, m L / T², f)``
-(``f`` the force limit of problem (a)). Each momentum row is divided by ``max(h F, m V)`` and
+a time ``T`` (the duration), a velocity ``V = L / T`` and a force ``F = max(m g, m L / T²)``.
+Each momentum row is divided by ``max(h F, m V)`` and
 each position row by ``L``; each pair ``(a, b)`` is checked as ``max(-â, -b̂, â b̂)`` with
 ``â = a / s_a``, ``b̂ = b / s_b`` and ``(s_a, s_b)`` its pair's scales (``(L, F)`` for a gap
 and its normal force, ``(V, F)`` for a sliding speed and a friction force). An absolute check
 would pass a 1e-140 kg mass whose state jumps 1e5 m in one knot (its momenta are all tiny),
 or a box of 1e-8 kg floating 3 cm above the table (``y c_n`` is tiny when ``c_n`` is).
+
+**The program itself is posed in the same scales**: every decision variable is its value over
+its magnitude (positions over ``L``, velocities over ``V``, forces over ``F``; problem (b)'s
+finger speed over ``V``), every row is divided by its scale as in the re-check, each relaxed
+pair reads ``â b̂ <= eps`` (``eps`` dimensionless) and the cost ``h sum u²`` is divided by
+``T U²`` (``U`` the input's scale). IPOPT's absolute tolerances then mean the same at every
+mass, length and time: a problem scaled by any factors the inputs accept is the same program,
+and its answer the same up to those factors.
 
 :class:`PointMassProblem` (a): the point mass of notes §2.4.1 pushed by a horizontal force
 ``u`` from rest at ``start`` to rest at ``goal``, minimising ``h sum u_k^2`` (``∫ u² dt``).
@@ -128,12 +136,11 @@ class Scales:
         h: float,
         duration: float,
         length: float,
-        force: float = 0.0,
     ) -> Scales:
         """The scales of a body of ``mass`` moved over ``length`` in ``duration``."""
         length = length if length > 0 else gravity * duration * duration
         velocity = length / duration
-        f = max(mass * gravity, mass * length / duration**2, force)
+        f = max(mass * gravity, mass * length / duration**2)
         return cls(length, velocity, f, max(h * f, mass * velocity))
 
     def ground(self) -> list[tuple[float, float]]:
@@ -188,16 +195,35 @@ def _common(obj: Any, where: str) -> None:
     set_(obj, "gravity", positive_float(obj.gravity, "gravity", where))
 
 
-def _block_vars(nlp: ComplementarityNLP, n: int, guess: dict[str, np.ndarray]) -> dict[str, Any]:
-    """Variables of a body on the ground: knot states and its contact forces."""
-    out = {name: nlp.variable(name, n + 1, guess=guess[name]) for name in ("x", "y", "v", "vy")}
+def _block_vars(
+    nlp: ComplementarityNLP, n: int, guess: dict[str, np.ndarray], sc: Scales
+) -> dict[str, Any]:
+    """Variables of a body on the ground: knot states and its contact forces, each scaled
+    by its magnitude (positions ``L``, velocities ``V``, forces ``F``)."""
+    unit = {"x": sc.length, "y": sc.length, "v": sc.velocity, "vy": sc.velocity}
+    unit.update(cn=sc.force, b1=sc.force, b2=sc.force, gamma=sc.velocity)
+    out = {
+        name: nlp.variable(name, n + 1, guess=guess[name], scale=unit[name])
+        for name in ("x", "y", "v", "vy")
+    }
     for name in ("cn", "b1", "b2", "gamma"):
-        out[name] = nlp.variable(name, n, lower=0.0, guess=guess[name])
+        out[name] = nlp.variable(name, n, lower=0.0, guess=guess[name], scale=unit[name])
     return out
 
 
-def _fix(nlp: ComplementarityNLP, expr: Any, value: float) -> None:
-    nlp.equal(expr - value)
+def _ground_constraints(
+    nlp: ComplementarityNLP, rows: list[Any], pairs: list[tuple[Any, Any]], sc: Scales
+) -> None:
+    """:func:`ground_dynamics`' rows (momentum rows over ``sc.momentum``, position rows over
+    ``L``) and :func:`ground_pairs` (each over its pair's scales), all of order 1."""
+    for r, scale in zip(rows, [sc.momentum] * 2 + [sc.length] * 2, strict=True):
+        nlp.equal(r, scale)
+    for (a, c), scales in zip(pairs, sc.ground(), strict=True):
+        nlp.complementary(a, c, scales=scales)
+
+
+def _fix(nlp: ComplementarityNLP, expr: Any, value: float, scale: float) -> None:
+    nlp.equal(expr - value, scale)
 
 
 @dataclass(frozen=True)
@@ -256,24 +282,26 @@ class PointMassProblem:
             "b2": np.full(n, self.mu * weight if speed > 0 else 0.0),
             "gamma": np.full(n, abs(speed)),
         }
-        b = _block_vars(nlp, n, guess)
-        u = nlp.variable("u", n, -self.force_limit, self.force_limit, self.mu * weight)
-        for r in ground_dynamics(m, h, g, b["x"], b["y"], b["v"], b["vy"], u, b["cn"], _fr(b)):
-            nlp.equal(r)
-        for a, c in ground_pairs(
-            self.mu, b["y"][1:], b["v"][1:], b["cn"], b["b1"], b["b2"], b["gamma"]
+        sc = self.scales()
+        b = _block_vars(nlp, n, guess, sc)
+        limit = self.force_limit
+        u = nlp.variable("u", n, -limit, limit, self.mu * weight, scale=sc.force)
+        _ground_constraints(
+            nlp,
+            ground_dynamics(m, h, g, b["x"], b["y"], b["v"], b["vy"], u, b["cn"], _fr(b)),
+            ground_pairs(self.mu, b["y"][1:], b["v"][1:], b["cn"], b["b1"], b["b2"], b["gamma"]),
+            sc,
+        )
+        for key, k, value, scale in (
+            ("x", 0, self.start, sc.length),
+            ("y", 0, 0.0, sc.length),
+            ("v", 0, 0.0, sc.velocity),
+            ("vy", 0, 0.0, sc.velocity),
+            ("x", n, self.goal, sc.length),
+            ("v", n, 0.0, sc.velocity),
         ):
-            nlp.complementary(a, c)
-        for key, k, value in (
-            ("x", 0, self.start),
-            ("y", 0, 0.0),
-            ("v", 0, 0.0),
-            ("vy", 0, 0.0),
-            ("x", n, self.goal),
-            ("v", n, 0.0),
-        ):
-            _fix(nlp, b[key][k], value)
-        nlp.objective = h * nlp.ca.sumsqr(u)
+            _fix(nlp, b[key][k], value, scale)
+        nlp.objective = h * nlp.ca.sumsqr(u) / (self.duration * sc.force**2)
 
     def solution(self, values: list[np.ndarray]) -> TrajoptSolution:
         """The arrays of the answer and their re-check (numpy, same equations)."""
@@ -296,10 +324,11 @@ class PointMassProblem:
         )
 
     def scales(self) -> Scales:
-        """The re-check's magnitudes: ``L = max(|goal - start|, |start|, |goal|)``, ``T``, the
-        force limit (module docstring)."""
+        """The magnitudes of the program and its re-check: ``L = max(|goal - start|,
+        |start|, |goal|)``, ``T`` (module docstring). Not the force limit: it bounds ``u``
+        and may be far above the forces the move needs (10 N on a 1e-140 kg mass)."""
         length = max(abs(self.goal - self.start), abs(self.start), abs(self.goal))
-        return Scales.of(self.mass, self.gravity, self.h, self.duration, length, self.force_limit)
+        return Scales.of(self.mass, self.gravity, self.h, self.duration, length)
 
     @property
     def sliding_time(self) -> float:
@@ -445,30 +474,32 @@ class PushBoxProblem:
         """Variables, constraints and cost of the problem."""
         n, h, m, g = self.knots, self.h, self.box_mass, self.gravity
         guess = self._guess()
-        b = _block_vars(nlp, n, guess)
-        xf = nlp.variable("xf", n + 1, guess=guess["xf"])
-        u = nlp.variable("u", n, -self.speed_limit, self.speed_limit, guess["u"])
-        lam = nlp.variable("lam", n, lower=0.0, guess=guess["lam"])
-        for r in ground_dynamics(m, h, g, b["x"], b["y"], b["v"], b["vy"], lam, b["cn"], _fr(b)):
-            nlp.equal(r)
-        nlp.equal(xf[1:] - xf[:-1] - h * u)
-        nlp.complementary(self.gap(b["x"][1:], xf[1:]), lam)
-        for a, c in ground_pairs(
-            self.mu, b["y"][1:], b["v"][1:], b["cn"], b["b1"], b["b2"], b["gamma"]
+        sc = self.scales()
+        L, V = sc.length, sc.velocity
+        b = _block_vars(nlp, n, guess, sc)
+        xf = nlp.variable("xf", n + 1, guess=guess["xf"], scale=L)
+        u = nlp.variable("u", n, -self.speed_limit, self.speed_limit, guess["u"], scale=V)
+        lam = nlp.variable("lam", n, lower=0.0, guess=guess["lam"], scale=sc.force)
+        nlp.complementary(self.gap(b["x"][1:], xf[1:]), lam, scales=(L, sc.force))
+        _ground_constraints(
+            nlp,
+            ground_dynamics(m, h, g, b["x"], b["y"], b["v"], b["vy"], lam, b["cn"], _fr(b)),
+            ground_pairs(self.mu, b["y"][1:], b["v"][1:], b["cn"], b["b1"], b["b2"], b["gamma"]),
+            sc,
+        )
+        nlp.equal(xf[1:] - xf[:-1] - h * u, L)
+        for expr, value, scale in (
+            (b["x"][0], 0.0, L),
+            (b["y"][0], 0.0, L),
+            (b["v"][0], 0.0, V),
+            (b["vy"][0], 0.0, V),
+            (xf[0], self.finger_start, L),
+            (b["x"][n], self.goal, L),
+            (b["v"][n], 0.0, V),
         ):
-            nlp.complementary(a, c)
-        for expr, value in (
-            (b["x"][0], 0.0),
-            (b["y"][0], 0.0),
-            (b["v"][0], 0.0),
-            (b["vy"][0], 0.0),
-            (xf[0], self.finger_start),
-            (b["x"][n], self.goal),
-            (b["v"][n], 0.0),
-        ):
-            _fix(nlp, expr, value)
-        nlp.at_least(self.gap(b["x"][n], xf[n]), self.release_gap)
-        nlp.objective = h * nlp.ca.sumsqr(u)
+            _fix(nlp, expr, value, scale)
+        nlp.at_least(self.gap(b["x"][n], xf[n]), self.release_gap, L)
+        nlp.objective = h * nlp.ca.sumsqr(u) / (self.duration * V**2)
 
     def solution(self, values: list[np.ndarray]) -> TrajoptSolution:
         """The arrays of the answer and their re-check (numpy, same equations)."""
