@@ -35,7 +35,7 @@ def test_a_capsule_dropped_on_a_static_box_comes_to_rest_lying_on_it() -> None:
         orientation=[0.75, 0.1, 0.65, 0.0],
         mu=0.6,
     )
-    traj = _rest(rod, TABLE, 0.5)
+    traj = _rest(rod, TABLE, 0.35)
     assert traj.poses[-1, 0, 2] == pytest.approx(0.02, abs=1e-6)
     axis = quaternion_to_matrix(traj.poses[-1, 0, 3:])[:, 2]
     assert abs(axis[2]) < 1e-6  # lying flat: both end spheres carry it
@@ -56,7 +56,7 @@ def test_a_cylinder_dropped_on_a_static_mesh_rests_standing_on_its_cap() -> None
         orientation=[0.999, 0.03, 0.02, 0.0],
         mu=0.6,
     )
-    traj = _rest(can, slab, 0.4)
+    traj = _rest(can, slab, 0.25)
     assert traj.poses[-1, 0, 2] == pytest.approx(0.05, abs=1e-6)
     assert quaternion_to_matrix(traj.poses[-1, 0, 3:])[2, 2] > 1 - 1e-9
     assert np.abs(traj.twists[-1, 0]).max() < 1e-3

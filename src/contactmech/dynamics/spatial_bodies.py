@@ -16,6 +16,10 @@ body-frame inertia is diagonal. Mass properties of uniform solids of mass ``m``:
   / 5 + L^2 / 4 + 3 L r / 8)`` (each hemisphere's centre of mass lies ``3 r / 8`` from its
   flat face; parallel-axis theorem).
 
+A compound (:meth:`SpatialShape.compound`) is a rigid union of convex parts, its mass
+properties summed by the parallel-axis theorem; a mesh's or a compound's inertia tensor need
+not be diagonal.
+
 Materials combine as in the plane (:mod:`.contact_law`: geometric-mean friction, maximum
 restitution).
 
@@ -39,7 +43,7 @@ from contactmech.spatial import quaternion_to_matrix
 from contactmech.tolerances import DEFAULT_TOLERANCES
 from contactmech.validation import nonnegative_float, positive_float, vector
 
-__all__ = ["SpatialBody", "SpatialShape", "SpatialShapeType", "SpatialStatic"]
+__all__ = ["Part", "SpatialBody", "SpatialShape", "SpatialShapeType", "SpatialStatic"]
 
 
 class SpatialShapeType(enum.Enum):
@@ -50,6 +54,7 @@ class SpatialShapeType(enum.Enum):
     CAPSULE = "capsule"
     CYLINDER = "cylinder"
     MESH = "mesh"
+    COMPOUND = "compound"
     PLANE = "plane"
 
 
@@ -63,7 +68,8 @@ class SpatialShape:
     mass, its hull's ``edges (E, 2)``, ``inertia_tensor (3, 3)`` over the mass and
     ``offset (3,)`` where its centre of mass lay in the given coordinates, and its hull's
     polygonal faces: outward unit ``face_normals (F, 3)`` and ``faces (F, M)``, each row
-    the face's vertex indices counter-clockwise about its normal, padded with ``-1``."""
+    the face's vertex indices counter-clockwise about its normal, padded with ``-1``;
+    ``volume`` (m³); a compound's convex ``parts`` (:meth:`compound`)."""
 
     type: SpatialShapeType
     radius: float = 0.0
@@ -77,6 +83,8 @@ class SpatialShape:
     offset: np.ndarray = field(default_factory=lambda: np.zeros(3))
     face_normals: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
     faces: np.ndarray = field(default_factory=lambda: np.zeros((0, 3), dtype=int))
+    volume: float = 0.0
+    parts: tuple[Part, ...] = ()
 
     @classmethod
     def mesh(
@@ -124,6 +132,7 @@ class SpatialShape:
             offset=com,
             face_normals=normals,
             faces=faces,
+            volume=float(solid.volume),
         )
 
     @classmethod
@@ -131,7 +140,13 @@ class SpatialShape:
         """A ball of ``radius > 0``."""
         r = positive_float(radius, "radius", where)
         k = 0.4 * r * r
-        return cls(SpatialShapeType.SPHERE, r, inertia_per_mass=np.full(3, k), bounding_radius=r)
+        return cls(
+            SpatialShapeType.SPHERE,
+            r,
+            inertia_per_mass=np.full(3, k),
+            bounding_radius=r,
+            volume=4.0 / 3.0 * math.pi * r**3,
+        )
 
     @classmethod
     def box(cls, size: Any, where: str = "") -> SpatialShape:
@@ -151,6 +166,7 @@ class SpatialShape:
             size=s,
             inertia_per_mass=moments,
             bounding_radius=0.5 * float(np.linalg.norm(s)),
+            volume=float(np.prod(s)),
         )
 
     @classmethod
@@ -165,6 +181,7 @@ class SpatialShape:
             length=h,
             inertia_per_mass=np.array([side, side, r * r / 2.0]),
             bounding_radius=math.hypot(r, h / 2.0),
+            volume=math.pi * r * r * h,
         )
 
     @classmethod
@@ -182,7 +199,68 @@ class SpatialShape:
             length=h,
             inertia_per_mass=np.array([ixx, ixx, izz]),
             bounding_radius=r + h / 2.0,
+            volume=v_cyl + v_sph,
         )
+
+    @classmethod
+    def compound(cls, parts: Any, where: str = "") -> SpatialShape:
+        """A rigid union of convex shapes: ``parts`` rows ``(shape, position (3,), rotation
+        (3, 3))`` placing each in the given frame. Uniform density: each part's mass is its
+        share of the summed volume (the parts must not overlap), the centre of mass their
+        volume-weighted mean, and the inertia over the mass the sum of the parts' turned
+        tensors moved by the parallel-axis theorem, ``sum_k (V_k / V) (R_k J_k R_k^T +
+        |d_k|^2 1 - d_k d_k^T)`` with ``d_k`` a part's centre from the compound's. The parts
+        are stored about that centre (``offset`` keeps where it lay).
+
+        >>> two = SpatialShape.compound([(SpatialShape.box([1, 1, 1]), [0, 0, 0.5], np.eye(3)),
+        ...                             (SpatialShape.box([1, 1, 1]), [0, 0, -0.5], np.eye(3))])
+        >>> np.diag(two.inertia_tensor).round(12).tolist()  # a 1 x 1 x 2 box's
+        [0.416666666667, 0.416666666667, 0.166666666667]
+        """
+        rows = list(parts)
+        if not rows:
+            raise InputError("parts", parts, "must list at least one shape", where)
+        shapes, offsets, turns = [], [], []
+        for k, row in enumerate(rows):
+            shape, position, rotation = row
+            if shape.type in (SpatialShapeType.COMPOUND, SpatialShapeType.PLANE):
+                raise InputError("parts", shape.type.value, f"part {k} must be convex", where)
+            shapes.append(shape)
+            offsets.append(vector(position, "position", 3, f"{where} part {k}"))
+            turns.append(np.asarray(rotation, dtype=float).reshape(3, 3))
+        volumes = np.array([p.volume for p in shapes])
+        share = volumes / volumes.sum()
+        com = share @ np.array(offsets)
+        tensor = np.zeros((3, 3))
+        placed = []
+        for w, shape, x, R in zip(share, shapes, offsets, turns, strict=True):
+            own = shape.inertia_tensor
+            own = np.diag(shape.inertia_per_mass) if own is None else own
+            d = x - com
+            tensor += w * (R @ own @ R.T + (d @ d) * np.eye(3) - np.outer(d, d))
+            placed.append(Part(shape, _frozen(d), _frozen(R)))
+        reach = max(float(np.linalg.norm(p.position)) + p.shape.bounding_radius for p in placed)
+        for arr in (tensor, com):
+            arr.setflags(write=False)
+        return cls(
+            SpatialShapeType.COMPOUND,
+            inertia_per_mass=np.diag(tensor).copy(),
+            bounding_radius=reach,
+            inertia_tensor=tensor,
+            offset=com,
+            volume=float(volumes.sum()),
+            parts=tuple(placed),
+        )
+
+
+@dataclass(frozen=True, eq=False)
+class Part:
+    """One convex piece of a compound shape: ``shape`` at ``position (3,)`` with
+    ``rotation (3, 3)`` in the compound's frame (about its centre of mass)."""
+
+    shape: SpatialShape
+    position: np.ndarray
+    rotation: np.ndarray
 
 
 @dataclass(frozen=True, eq=False)

@@ -81,7 +81,7 @@ def shape_plane(body: Placed3, point: np.ndarray, normal: np.ndarray, reach: flo
     else:  # pragma: no cover - PLANE bodies are refused by SpatialBody
         raise AssertionError(kind)
     rows = [(p, normal, phi) for p, phi in cand if phi < reach]
-    return reduce_manifold(dedupe_rows(rows))
+    return dedupe_rows(reduce_manifold(rows))
 
 
 def sphere_sphere(a: Placed3, b: Placed3, reach: float) -> Rows:
@@ -204,7 +204,7 @@ def _clip_faces(
         phi = float(n_ref @ (p - face_center))
         if phi < reach:
             rows.append((p, n_ref, phi))
-    return reduce_manifold(dedupe_rows(rows))
+    return dedupe_rows(reduce_manifold(rows))
 
 
 def _edge_contact(

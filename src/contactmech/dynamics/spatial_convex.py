@@ -513,7 +513,7 @@ def convex_pair(a: Placed3, b: Placed3, reach: float) -> Rows:
     scale = ca.size + cb.size
     if not rows or phi < min(r[2] for r in rows) - 1e-6 * scale:
         rows.append(exact)
-    return reduce_manifold(dedupe_rows(rows))
+    return dedupe_rows(reduce_manifold(rows))
 
 
 def _manifold(a: Core, b: Core, n: np.ndarray, reach: float) -> Rows:

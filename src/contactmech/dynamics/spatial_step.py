@@ -38,7 +38,9 @@ from contactmech.dynamics.euler_equations import midpoint_rotation, rotate
 from contactmech.dynamics.settings import StepSettings
 from contactmech.dynamics.spatial_bodies import SpatialBody, SpatialStatic
 from contactmech.dynamics.spatial_collision import Placed3, collide_pair, shape_plane
+from contactmech.dynamics.spatial_convex import Core
 from contactmech.dynamics.spatial_kinematic import spatial_path_pose, spatial_path_twist
+from contactmech.dynamics.spatial_manifold import Rows
 from contactmech.dynamics.stabilization import correct_island
 from contactmech.dynamics.stewart_trinkle import (
     IslandKey,
@@ -132,34 +134,24 @@ def detect(
         for s, geo in enumerate(statics if not body.kinematic else ()):
             reach = contact_distance + margins[i]
             solid = solids[s]
-            if solid is None:
-                found = shape_plane(pb, geo.point, geo.normal, reach)
-            elif (
-                np.linalg.norm(pb.center - solid.center)
-                - body.shape.bounding_radius
-                - solid.shape.bounding_radius
-                >= reach
-            ):
-                continue
-            else:
-                found = collide_pair(pb, solid, reach)
-            for p, n, phi in found:
-                mu = combine_friction(body.mu, geo.mu)
-                e = combine_restitution(body.restitution, geo.restitution)
+            mu = combine_friction(body.mu, geo.mu)
+            e = combine_restitution(body.restitution, geo.restitution)
+            for p, n, phi in _static_contacts(pb, geo, solid, reach):
                 rows.append((i, -1, s, p, n, phi, mu, e))
     for i in range(len(bodies)):
         for j in range(i + 1, len(bodies)):
             if bodies[i].kinematic and bodies[j].kinematic:
                 continue
             reach = contact_distance + margins[i] + margins[j]
-            gap = np.linalg.norm(placed[i].center - placed[j].center)
-            bound = bodies[i].shape.bounding_radius + bodies[j].shape.bounding_radius
-            if gap - bound >= reach:
+            if _apart(placed[i], placed[j], reach):
                 continue
             mu = combine_friction(bodies[i].mu, bodies[j].mu)
             e = combine_restitution(bodies[i].restitution, bodies[j].restitution)
-            for p, n, phi in collide_pair(placed[i], placed[j], reach):
-                rows.append((i, j, -1, p, n, phi, mu, e))
+            for a in placed[i].pieces():
+                for b in placed[j].pieces():
+                    if not _apart(a, b, reach):  # (pieces of compounds)
+                        for p, n, phi in collide_pair(a, b, reach):
+                            rows.append((i, j, -1, p, n, phi, mu, e))
     if not rows:
         return ContactSet.empty(dim=3)
     cols = list(zip(*rows, strict=True))
@@ -173,6 +165,35 @@ def detect(
         np.array(cols[6], dtype=float),
         np.array(cols[7], dtype=float),
     )
+
+
+def _apart(a: Placed3, b: Placed3, reach: float) -> bool:
+    """Whether the bounding spheres of two placed shapes are ``reach`` or more apart."""
+    gap = float(np.linalg.norm(a.center - b.center))
+    return gap - a.shape.bounding_radius - b.shape.bounding_radius >= reach
+
+
+def _static_contacts(
+    body: Placed3, geo: SpatialStatic, solid: Placed3 | None, reach: float
+) -> Rows:
+    """Rows of a placed body (each piece of a compound) with one static. A static solid's
+    face planes bound the distance to it from below (``max_f n_f . x - d_f`` for a convex
+    polytope), so a piece whose bounding sphere lies beyond one of them is skipped."""
+    if solid is None:  # a piece whose bounding sphere clears the plane cannot touch it
+        return [
+            r
+            for piece in body.pieces()
+            if float(geo.normal @ (piece.center - geo.point)) - piece.shape.bounding_radius < reach
+            for r in shape_plane(piece, geo.point, geo.normal, reach)
+        ]
+    core = Core(solid)
+    normals = core.face_normals
+    offsets = np.einsum("fk,fk->f", normals, core.vertices[core.faces[:, 0]])
+    rows: Rows = []
+    for piece in body.pieces():
+        if float((normals @ piece.center - offsets).max()) - piece.shape.bounding_radius < reach:
+            rows += collide_pair(piece, solid, reach)
+    return rows
 
 
 def _placed_static(geo: SpatialStatic) -> Placed3 | None:

@@ -28,7 +28,12 @@ keys show their defaults)::
                                                    # {type: capsule, radius: r, length: l},
                                                    # {type: cylinder, radius: r, length: l},
                                                    # {type: mesh, vertices: [[x, y, z], ...]},
-                                                   # {type: mesh, file: f.stl, hull: false}
+                                                   # {type: mesh, file: f.stl, hull: false},
+                                                   # {type: mug, radius: 0.04, height: 0.1,
+                                                   #  wall: 0.005, segments: 48} (the
+                                                   #  shipped cup, convex pieces),
+                                                   # {type: compound, parts: [{shape: {..},
+                                                   #  position: [..], orientation: [..]}]}
         mass: 1.0                                  # kg; inertia from the shape
         position: [0, 0, 0.05]                     # m, the centre of mass
         orientation: [1, 0, 0, 0]                  # quaternion w, x, y, z (normalised)
@@ -46,7 +51,10 @@ keys show their defaults)::
 
 Not yet in 3-D, and refused with a one-line error naming the key: the exact circular
 friction cone (``friction: {model: cone}``). A mesh must be convex (``hull: true``
-simulates a non-convex mesh's convex hull; no decomposition is made).
+simulates a non-convex mesh's convex hull; no decomposition is made): a non-convex solid
+is a ``compound`` of convex parts (each placed in the body's frame; uniform density, the
+parts must not overlap), as the ``mug`` is (:mod:`contactmech.dynamics.spatial_mug`). A
+compound's or a mug's ``position`` is its centre of mass.
 A kinematic body follows its ``path`` (:mod:`contactmech.dynamics.spatial_kinematic`), so
 its ``position``, ``orientation``, velocities, ``force`` and ``torque`` are errors beside one;
 ``mass`` is optional for it. Every pair of shapes meets
@@ -59,12 +67,16 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import Any
 
+import numpy as np
+
 from contactmech.dynamics.spatial_bodies import SpatialBody, SpatialShape, SpatialStatic
+from contactmech.dynamics.spatial_mug import mug_shape
 from contactmech.dynamics.spatial_simulate import SpatialScene
 from contactmech.dynamics.spatial_step import DEFAULT_FRICTION_EDGES
 from contactmech.dynamics.stewart_trinkle import BAUMGARTE, RESTITUTION_THRESHOLD
 from contactmech.errors import InputError
 from contactmech.schema import check_keys, get_float, get_int, get_mapping, get_vector
+from contactmech.spatial import quaternion_to_matrix
 from contactmech.tolerances import DEFAULT_TOLERANCES
 
 __all__ = ["spatial_scene_from_dict"]
@@ -106,6 +118,8 @@ _SHAPES = {
     "capsule": ("type", "radius", "length"),
     "cylinder": ("type", "radius", "length"),
     "mesh": ("type", "file", "vertices", "hull"),
+    "mug": ("type", "radius", "height", "wall", "segments"),
+    "compound": ("type", "parts"),
 }
 _PLACED = ("type", "position", "orientation", "mu", "restitution")
 _STATICS = {
@@ -186,6 +200,17 @@ def _shape(data: Mapping[str, Any], where: str) -> SpatialShape:
         raise InputError("type", kind, f"must be one of {', '.join(_SHAPES)}", where)
     if kind == "mesh":
         return _mesh(data, where)
+    if kind == "mug":
+        check_keys(data, _SHAPES[kind], where)
+        return mug_shape(
+            get_float(data, "radius", where, default=0.04, strictly_positive=True),
+            get_float(data, "height", where, default=0.1, strictly_positive=True),
+            get_float(data, "wall", where, default=0.005, strictly_positive=True),
+            get_int(data, "segments", where, default=48, minimum=3),
+            where,
+        )
+    if kind == "compound":
+        return _compound(data, where)
     check_keys(data, _SHAPES[kind], where, required=_SHAPES[kind])
     if kind == "sphere":
         return SpatialShape.sphere(get_float(data, "radius", where, strictly_positive=True), where)
@@ -195,6 +220,29 @@ def _shape(data: Mapping[str, Any], where: str) -> SpatialShape:
     length = get_float(data, "length", where, strictly_positive=True)
     build = SpatialShape.capsule if kind == "capsule" else SpatialShape.cylinder
     return build(radius, length, where)
+
+
+def _compound(data: Mapping[str, Any], where: str) -> SpatialShape:
+    """``{type: compound, parts: [{shape, position, orientation}, ...]}``: convex shapes
+    placed in the body's frame (:meth:`SpatialShape.compound`)."""
+    check_keys(data, _SHAPES["compound"], where, required=_SHAPES["compound"])
+    raw = data["parts"]
+    if not isinstance(raw, list) or not raw:
+        raise InputError("parts", raw, "must be a non-empty list", where)
+    parts = []
+    for k, item in enumerate(raw):
+        at = f"{where} part {k}"
+        if not isinstance(item, Mapping):
+            raise InputError("parts", item, "each part must be a mapping", at)
+        check_keys(item, ("shape", "position", "orientation"), at, required=("shape",))
+        shape = _shape(get_mapping(item, "shape", at), at)
+        q = get_vector(item, "orientation", at, dims=(4,), default=[1.0, 0.0, 0.0, 0.0])
+        if float(np.linalg.norm(q)) <= DEFAULT_TOLERANCES.zero_length:
+            raise InputError("orientation", list(q), "must be a nonzero quaternion", at)
+        turn = quaternion_to_matrix(np.asarray(q) / np.linalg.norm(q))
+        position = get_vector(item, "position", at, dims=(3,), default=[0.0, 0.0, 0.0])
+        parts.append((shape, np.asarray(position) + turn @ shape.offset, turn))
+    return SpatialShape.compound(parts, where)
 
 
 def _mesh(data: Mapping[str, Any], where: str) -> SpatialShape:

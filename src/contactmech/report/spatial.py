@@ -1,7 +1,8 @@
 """Report section: contact dynamics in 3-D (the planar step's design with spatial bodies;
 :mod:`contactmech.dynamics.spatial_step`), on the shipped ``scene3d_*.yaml`` examples: a
 stack at rest, a ball that starts rolling at ``t* = 2 v0 / (7 mu g)`` with ``v = 5 v0 / 7``,
-and two fingers that lift a box they squeeze (held iff ``2 mu F >= m (g + a)``)."""
+two fingers that lift a box they squeeze (held iff ``2 mu F >= m (g + a)``), and the
+shipped mug (a compound of convex pieces) dropped on a table, at rest upright."""
 
 from __future__ import annotations
 
@@ -14,6 +15,7 @@ from contactmech.dynamics.simulate import Trajectory, simulate
 from contactmech.dynamics.spatial_simulate import SpatialScene
 from contactmech.files.scene_file import load_scene
 from contactmech.report.page import Figure, ReportContext, Section, Table
+from contactmech.spatial import quaternion_to_matrix
 
 __all__ = ["spatial_section"]
 
@@ -29,7 +31,7 @@ def _run(name: str, duration: float | None = None) -> tuple[SpatialScene, Trajec
 
 
 def spatial_section(ctx: ReportContext) -> Section:
-    """The three 3-D examples against their closed forms, with figures and a GIF."""
+    """The four 3-D examples against their closed forms, with figures and GIFs."""
     from contactmech.viz.spatial import animate_spatial, plot_spatial_panels
 
     stack, ts = _run("scene3d_stack.yaml", STACK_SECONDS)
@@ -53,7 +55,11 @@ def spatial_section(ctx: ReportContext) -> Section:
     )
     risen = float(tl.poses[-1, 0, 2] - tl.poses[0, 0, 2])
     frames = animate_spatial(lift, tl, ctx.out / "spatial_lift.gif", max_frames=40)
-    failures = ts.lcp_failures + tb.lcp_failures + tl.lcp_failures
+    mug, tm = _run("scene3d_mug_drop.yaml")
+    mug_frames = animate_spatial(mug, tm, ctx.out / "spatial_mug.gif", max_frames=30)
+    rest_height = float(mug.bodies[0].shape.offset[2])
+    tilt = float(np.degrees(np.arccos(min(1.0, quaternion_to_matrix(tm.poses[-1, 0, 3:])[2, 2]))))
+    failures = ts.lcp_failures + tb.lcp_failures + tl.lcp_failures + tm.lcp_failures
     print(
         f"3-D: stack drift {drift:.1e} m, sink {sink:.1e} m; ball rolls at t = {t_roll:.3f} s "
         f"(2 v0 / (7 mu g) = {t_star:.3f} s); lifted box slid {slid:.1e} m"
@@ -63,6 +69,8 @@ def spatial_section(ctx: ReportContext) -> Section:
         ("ball: time to roll (s)", f"{t_star:.4f}", f"{t_roll:.4f}"),
         ("ball: rolling speed / v0", f"{5 / 7:.6f}", f"{float(tb.twists[-1, 0, 0]) / v0:.6f}"),
         ("lift: box slip on the fingers (m)", "0 (2 mu F > m (g + a))", f"{slid:.1e}"),
+        ("mug: centre of mass at rest (m)", f"{rest_height:.6f}", f"{tm.poses[-1, 0, 2]:.6f}"),
+        ("mug: tilt at rest (deg)", "0", f"{tilt:.1e}"),
     )
     return Section(
         key="spatial",
@@ -76,12 +84,16 @@ def spatial_section(ctx: ReportContext) -> Section:
             "μ cos(π/d) halfway between two), the same island LCP, energy guard and position "
             "correction as in the plane.",
             f"The lifted box rose {risen:.3f} m with the fingers in {tl.times[-1]:.1f} s. "
-            f"LCP failures over the three runs: {failures}.",
+            "The shipped mug is not convex: it is simulated as the compound of its floor "
+            "prism and 48 convex wall sectors (their union is the mug, their mass properties "
+            "its own); dropped tilted by 10° on a table it lands on its rim and comes to rest "
+            f"upright. LCP failures over the four runs: {failures}.",
         ),
         figures=(
             Figure("spatial_stack.png", "a stack of three cubes at rest"),
             Figure("spatial_rolling.png", "a ball launched sliding starts rolling"),
             Figure("spatial_lift.gif", f"two fingers squeeze and lift a box ({frames} frames)"),
+            Figure("spatial_mug.gif", f"the mug dropped on a table ({mug_frames} frames)"),
         ),
         tables=(Table(("check", "closed form", "simulated"), rows, "h = 1 ms"),),
         numbers={
@@ -90,6 +102,8 @@ def spatial_section(ctx: ReportContext) -> Section:
             "time_to_roll": t_roll,
             "time_to_roll_closed_form": t_star,
             "lift_slip": slid,
+            "mug_rest_height": float(tm.poses[-1, 0, 2]),
+            "mug_rest_tilt_deg": tilt,
             "lcp_failures": failures,
         },
     )

@@ -33,8 +33,13 @@ def _ring(radius: float, z: float) -> np.ndarray:
 def wireframe(shape: SpatialShape, pose: np.ndarray) -> list[np.ndarray]:
     """Polylines ``(k, 3)`` (world) outlining ``shape`` at ``pose (7,)``: a box's 12 edges, a
     sphere's three great circles, a capsule's or cylinder's two rims and four sides, a
-    mesh's hull edges."""
+    mesh's hull edges, each part of a compound."""
     R = quaternion_to_matrix(pose[3:])
+    return [line @ R.T + pose[:3] for line in _outline(shape)]
+
+
+def _outline(shape: SpatialShape) -> list[np.ndarray]:
+    """:func:`wireframe`'s polylines in the body frame."""
     lines: list[np.ndarray] = []
     if shape.type is SpatialShapeType.BOX:
         h = 0.5 * shape.size
@@ -45,6 +50,9 @@ def wireframe(shape: SpatialShape, pose: np.ndarray) -> list[np.ndarray]:
                     lines.append(corners[[i, j]])
     elif shape.type is SpatialShapeType.MESH:
         lines += [shape.vertices[list(edge)] for edge in shape.edges]
+    elif shape.type is SpatialShapeType.COMPOUND:
+        for part in shape.parts:
+            lines += [line @ part.rotation.T + part.position for line in _outline(part.shape)]
     elif shape.type is SpatialShapeType.SPHERE:
         ring = _ring(shape.radius, 0.0)
         lines += [ring, ring[:, [0, 2, 1]], ring[:, [2, 0, 1]]]
@@ -54,7 +62,7 @@ def wireframe(shape: SpatialShape, pose: np.ndarray) -> list[np.ndarray]:
         for a in (0.0, 0.5 * np.pi, np.pi, 1.5 * np.pi):
             x, y = shape.radius * np.cos(a), shape.radius * np.sin(a)
             lines.append(np.array([[x, y, -half], [x, y, half]]))
-    return [line @ R.T + pose[:3] for line in lines]
+    return lines
 
 
 def project(points: np.ndarray, azimuth: float = np.radians(35.0)) -> np.ndarray:

@@ -1,0 +1,55 @@
+"""The shipped mug as a body in space: a compound of convex pieces.
+
+The mug of :func:`contactmech.grasp.mesh.mug_mesh` (a cup: the profile outer wall, rim,
+inner wall and floor revolved about ``z`` in ``segments`` steps) is not convex, and 3-D
+contacts need convex shapes. Its polyhedral solid splits exactly into convex pieces:
+
+* the floor: the prism of the outer ``segments``-gon of ``radius``, ``0 <= z <= wall``;
+* the wall: one piece per segment, the hull of the eight corners of the sector between two
+  consecutive angles, radii ``radius - wall`` to ``radius``, ``wall <= z <= height``.
+
+The pieces meet only along faces, so their union is the mug and the compound's mass
+properties are the mug's (:meth:`~.spatial_bodies.SpatialShape.compound`). The body's
+``position`` is the centre of mass; ``offset`` says where that lies above the base centre.
+
+>>> mug = mug_shape(segments=12)
+>>> len(mug.parts), round(float(mug.offset[2]), 6) > 0.03
+(13, True)
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from contactmech.dynamics.spatial_bodies import SpatialShape
+from contactmech.errors import InputError
+from contactmech.validation import positive_float, positive_int
+
+__all__ = ["mug_shape"]
+
+
+def mug_shape(
+    radius: float = 0.04,
+    height: float = 0.1,
+    wall: float = 0.005,
+    segments: int = 48,
+    where: str = "",
+) -> SpatialShape:
+    """The mug (defaults: the shipped one) as a compound of ``segments + 1`` convex pieces
+    (module docstring)."""
+    r = positive_float(radius, "radius", where)
+    h = positive_float(height, "height", where)
+    w = positive_float(wall, "wall", where)
+    if not (w < r and w < h):
+        raise InputError("wall", wall, "must be thinner than the radius and the height", where)
+    n = positive_int(segments, "segments", low=3, where=where)
+    angles = 2 * math.pi * np.arange(n + 1) / n
+    ring = np.column_stack([np.cos(angles), np.sin(angles)])
+    floor = [[*(r * ring[k]), z] for k in range(n) for z in (0.0, w)]
+    pieces = [SpatialShape.mesh(floor, where=where)]
+    for k in range(n):
+        corners = [[*(rho * ring[m]), z] for m in (k, k + 1) for rho in (r - w, r) for z in (w, h)]
+        pieces.append(SpatialShape.mesh(corners, where=where))
+    return SpatialShape.compound([(p, p.offset, np.eye(3)) for p in pieces], where)
