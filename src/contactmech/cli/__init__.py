@@ -53,6 +53,7 @@ SUBCOMMANDS = (
     "push-mpc",
     "identify",
     "perceive",
+    "track",
 )
 
 
