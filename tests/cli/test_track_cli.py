@@ -74,3 +74,14 @@ def test_bad_track_files_are_one_line_and_exit_2(tmp_path, capsys, changes, fiel
     assert main(["track", _files(tmp_path, **changes)]) == 2
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and f"'{field}'" in err
+
+
+@pytest.mark.parametrize("name", ["track_line.yaml", "track_figure8.yaml"])
+def test_the_shipped_track_files_load(name: str) -> None:
+    from importlib import resources
+
+    from contactmech.files.track_file import load_track
+
+    with resources.as_file(resources.files("contactmech") / "examples" / name) as path:
+        problem = load_track(path)
+    assert problem.force_noise == 0.05 and problem.dropout is not None
