@@ -5,6 +5,7 @@ IJRR 2014, eqs. 7-12; :mod:`contactmech.planning.trajopt_models`): scaling every
 ``a`` and every length (and ``g``) by ``b`` maps a solution to a solution with positions and
 velocities times ``b`` and forces times ``a b``, so a re-check that certifies physics must give
 the same numbers. An absolute one does not: it passed a 1e-8 kg box floating above the table.
+The optimiser is posed in the same scales, so the scaled problem's answer is the scaled answer.
 """
 
 from __future__ import annotations
@@ -17,7 +18,11 @@ from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from contactmech.planning.complementarity import ComplementarityNLP, solve_continuation
-from contactmech.planning.trajopt import TrajoptStatus, trajopt_point_mass
+from contactmech.planning.trajopt import (
+    TrajoptStatus,
+    contact_implicit_trajopt,
+    trajopt_point_mass,
+)
 from contactmech.planning.trajopt_models import PointMassProblem, PushBoxProblem
 
 #: Which unit each variable of the two problems carries, in ``nlp.split`` order.
@@ -90,12 +95,39 @@ def test_a_floating_box_fails_the_recheck_whatever_its_mass():
         assert sol.complementarity > 1e-3  # y c_n / (L F): the table pushes a floating box
 
 
-def test_a_tiny_mass_answer_that_jumps_is_not_solved():
-    """1e-140 kg with a 1e-139 N limit (the default problem scaled): IPOPT's absolute
-    tolerances give an answer that jumps metres per knot; the re-check says so."""
-    r = trajopt_point_mass(duration=1.0, knots=10, mass=1e-140, force_limit=1e-139)
-    jump = float(np.abs(np.diff(r.states[:, 0])).max())
-    if r.status is TrajoptStatus.SOLVED:
-        assert jump < 0.5  # a truthful SOLVED moves 1 m over 10 knots
-    else:
-        assert not r.success and r.residual > r.tolerance
+def test_the_issue_cases_solve_to_the_unit_answer():
+    """mass 1e-140 (with the default 10 N limit: a bound, not a magnitude) and push_box with
+    box_mass 1e-8: before the program was posed in its scales they came out "inaccurate"
+    (the box 3 cm in the air); now solved, states and objective as at 1 kg."""
+    base = trajopt_point_mass(duration=1.0, knots=10)
+    tiny = trajopt_point_mass(duration=1.0, knots=10, mass=1e-140)
+    assert base.status is tiny.status is TrajoptStatus.SOLVED
+    np.testing.assert_allclose(tiny.states, base.states, atol=1e-6)
+    assert tiny.objective / 1e-280 == pytest.approx(base.objective, rel=1e-6)
+    push = contact_implicit_trajopt(PUSH_BOX)
+    light = contact_implicit_trajopt(dataclasses.replace(PUSH_BOX, box_mass=1e-8))
+    assert push.status is light.status is TrajoptStatus.SOLVED
+    np.testing.assert_allclose(light.states, push.states, atol=1e-6)
+    assert float(np.abs(light.states[:, 1]).max()) < 1e-6  # on the table, not floating
+    np.testing.assert_allclose(light.forces / 1e-8, push.forces, rtol=1e-5, atol=1e-5)
+
+
+@pytest.mark.parametrize("problem", [POINT_MASS, PUSH_BOX], ids=lambda p: p.name)
+@given(mass_exp=exponents, length_exp=exponents)
+@settings(max_examples=4, deadline=None)
+def test_the_optimiser_gives_the_same_relative_answer_at_every_scale(problem, mass_exp, length_exp):
+    """The dimensional analysis of the module docstring applied to the optimiser itself:
+    the scaled problem is the same program, so its answer is the unit answer times the
+    factors (positions and velocities b, forces a b, cost (a b)^2 or b^2), with the same
+    status."""
+    assume(abs(mass_exp + length_exp) <= 100)
+    a, b = 10.0**mass_exp, 10.0**length_exp
+    base = contact_implicit_trajopt(problem)
+    scaled, _ = _scaled(problem, a, b)
+    r = contact_implicit_trajopt(scaled)
+    assert r.status is base.status is TrajoptStatus.SOLVED
+    np.testing.assert_allclose(r.states / b, base.states, rtol=1e-6, atol=1e-6)
+    np.testing.assert_allclose(r.forces / (a * b), base.forces, rtol=1e-5, atol=1e-5)
+    cost = (a * b) ** 2 if isinstance(problem, PointMassProblem) else b**2
+    assert r.objective / cost == pytest.approx(base.objective, rel=1e-6)
+    assert r.schedule.tolist() == base.schedule.tolist()
