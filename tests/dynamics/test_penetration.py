@@ -42,6 +42,7 @@ recovered the same way.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import warnings
 
@@ -53,6 +54,7 @@ from hypothesis import strategies as st
 from contactmech.constants import STANDARD_GRAVITY as G
 from contactmech.dynamics import stewart_trinkle
 from contactmech.dynamics.bodies import Body, Shape, StaticGeometry
+from contactmech.dynamics.contact_law import ENERGY_SLACK, energy_grew
 from contactmech.dynamics.simulate import OverlapWarning, Scene, Trajectory, simulate
 
 FLOOR = StaticGeometry.halfplane([0.0, 0.0], [0.0, 1.0], mu=0.5)
@@ -194,6 +196,30 @@ def test_the_bound_fails_without_the_energy_guard(monkeypatch: pytest.MonkeyPatc
     unguarded = quiet(scene, engine="reference")
     assert unguarded.twists[2, 1, 1] > 0.5
     assert (np.diff(unguarded.energy) - energy_allowance(scene, unguarded)).max() > 0.1
+
+
+@pytest.mark.parametrize("engine", ["reference", "compiled"])
+@pytest.mark.parametrize("factor", [1e-6, 1e6])
+def test_the_energy_guard_fires_at_every_mass(engine: str, factor: float) -> None:
+    """Scaling every mass by ``a`` scales every kinetic energy by ``a`` and changes no
+    velocity (the equations of motion are homogeneous in the masses), so the guard must fire
+    as at unit mass: both bodies stop. Its former absolute ``+ 1e-12`` J slack let the
+    circle lift the box once the energies (0.03 a J) fell to its size."""
+    base = circle_in_box(-0.5)
+    scene = dataclasses.replace(
+        base, bodies=tuple(dataclasses.replace(b, mass=b.mass * factor) for b in base.bodies)
+    )
+    traj = quiet(scene, engine=engine)
+    assert traj.status.success and traj.lcp_failures == 0
+    assert np.abs(traj.twists[2:, :, :2]).max() < 1e-12
+    assert np.all(np.diff(traj.energy) <= energy_allowance(scene, traj) + 1e-9 * factor)
+
+
+def test_the_energy_guard_is_relative() -> None:
+    """The test itself at energies far below 1 J (a 1e-20 kg body at 1 m/s)."""
+    assert energy_grew(3e-20, 1e-20, ENERGY_SLACK)
+    assert not energy_grew(1e-20 * (1 + 0.5 * ENERGY_SLACK), 1e-20, ENERGY_SLACK)
+    assert not energy_grew(0.0, 0.0, ENERGY_SLACK)
 
 
 def test_resting_stack_of_ten_neither_sinks_nor_drifts() -> None:

@@ -102,6 +102,11 @@ def z_zero_solves(q: np.ndarray) -> bool:
 
 @njit(cache=True)
 def energy_grew(kinetic_after: float, kinetic_free: float, slack: float) -> bool:
-    """The energy guard's test ``T+ > T* (1 + slack) + slack`` (``slack`` is
-    :data:`ENERGY_SLACK` unless a test changes it)."""
-    return kinetic_after > kinetic_free * (1.0 + slack) + slack
+    """The energy guard's test ``T+ > T* (1 + slack)`` (``slack`` is :data:`ENERGY_SLACK`
+    unless a test changes it): relative only, so it means the same at every mass and speed
+    (an absolute ``+ slack`` J let a 1e-12 kg circle lift its box, whose energies are 1e-14 J).
+
+    >>> energy_grew(1.0 + 1e-13, 1.0, 1e-12), energy_grew(3e-26, 1e-26, 1e-12)
+    (False, True)
+    """
+    return kinetic_after > kinetic_free * (1.0 + slack)

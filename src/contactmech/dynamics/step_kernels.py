@@ -11,7 +11,8 @@ the packed arrays of :mod:`.detection_kernels`:
    :func:`~.island_kernels.solve_kernel`),
    warm-started from the complementary basis the same island had in the previous step (same
    contacts in the same order, as the reference step's ``island_key``), with the energy
-   guard (re-solve with ``e = 0`` if the kinetic energy would grow) and the failure
+   guard (re-solve with ``e = 0`` if the kinetic energy would grow, a relative test:
+   :func:`~.contact_law.energy_grew`) and the failure
    fallback (the island's bodies stop);
 5. **integrate** ``q+ = q + h v+``;
 6. **position post-stabilisation**: per island, for the contacts that penetrated at the
