@@ -4,6 +4,7 @@ Reads a DMP file (:mod:`contactmech.files.dmp_file`), imitates its demonstration
 :class:`~contactmech.control.DMP` and rolls it out with the file's ``start``, ``goal``,
 ``tau`` and ``dt``. ``--json`` prints:
 
+- ``status`` (``completed``, or ``diverged`` when the rollout is not finite) and ``success``;
 - ``file``, ``demonstration``, ``n_dims``, ``n_basis``, ``start``, ``goal``, ``tau``, ``dt``;
 - ``fallback``: per dimension, whether it starts and ends at the same point and is scaled by
   its amplitude instead of ``g − y0``;

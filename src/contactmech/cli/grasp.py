@@ -70,7 +70,16 @@ def run(args: argparse.Namespace) -> int:
     fingers = [finger_closure(e.grasp, e.fingers, e.where) if e.fingers else None for e in entries]
     robust = [robust_quality(e.grasp, **settings) if args.robust else None for e in entries]
     if args.json:
-        dump_json({"grasps": [entry_dict(*row) for row in zip(entries, reports, fingers, robust)]})
+        decided = all(
+            r.success for rep in reports for r in (rep.form_closure, rep.force_closure)
+        ) and all(rep.force_closure_exact.success for rep in reports)
+        dump_json(
+            {
+                "status": "solved" if decided else "solver_failed",
+                "success": decided,
+                "grasps": [entry_dict(*row) for row in zip(entries, reports, fingers, robust)],
+            }
+        )
     else:
         print(format_table(reports))
         extra = format_extras(reports, fingers, robust)

@@ -111,6 +111,8 @@ def run(args: argparse.Namespace) -> int:
     rows = table.num_rows
     closed = sum(table.column("force_closure").to_pylist())
     summary = {
+        "status": "completed",  # the table was written; a failure is an error (exit 1 or 2)
+        "success": True,
         "out": str(out),
         "rows": rows,
         "objects": len(args.objects),

@@ -8,7 +8,9 @@ free-space violation), ``status`` and ``success`` and, where the file gives the 
 ``errors``: ``translation`` (m), ``rotation`` (rad), ``add`` and ``adds`` (m). ``--grasp`` adds
 per object the best parallel-jaw ``grasps`` of the grasp planner on the estimated object, in
 the world frame, each with ``true_force_closure`` (re-checked on the true object, ``null``
-without the truth). ``--json`` also gives ``file``, ``points`` (the cloud's size), ``table``
+without the truth). ``--json`` also gives ``status`` (``solved``; ``not_found`` when a model
+was not found, ``failed`` when a pose estimate failed) and ``success`` for the whole scene,
+``file``, ``points`` (the cloud's size), ``table``
 (the RANSAC plane) and ``clusters`` (their sizes). ``--plot`` draws the depth image, the
 segmentation and the fitted models over the cloud. ``--strict``: exit status 1 unless every
 pose estimate succeeded and every model was found.
@@ -93,7 +95,10 @@ def run(args: argparse.Namespace) -> int:
     check_outputs(args.plot)
     scene = load_scene(args.file)
     out = perceive(scene, grasp=args.grasp)
-    doc = to_json(args.file, out)
+    ok = len(out.objects) == len(scene.objects) and all(o.result.success for o in out.objects)
+    missing = len(out.objects) < len(scene.objects)
+    status = "solved" if ok else "not_found" if missing else "failed"
+    doc = {"status": status, "success": ok, **to_json(args.file, out)}
     if args.plot:
         use_agg_backend()
         import matplotlib.pyplot as plt
@@ -109,5 +114,4 @@ def run(args: argparse.Namespace) -> int:
         dump_json(doc)
     else:
         print("\n".join(_text(args.file, out, len(scene.objects))))
-    ok = len(out.objects) == len(scene.objects) and all(o.result.success for o in out.objects)
     return exit_status(args, ok)

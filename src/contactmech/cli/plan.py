@@ -1,4 +1,5 @@
-"""``contactmech plan FILE [--json] [--plot FILE.png] [--animate FILE.gif]``: solve a plan file.
+"""``contactmech plan FILE [--json] [--plot FILE.png] [--animate FILE.gif] [--strict]``: solve a
+plan file.
 
 FILE is a plan file (:mod:`contactmech.files.plan_file`) naming its ``problem``. Each problem
 has its own module, the ``handler`` of its row of the one registry
@@ -17,12 +18,12 @@ providing ``solve(problem)``,
 - ``grasp``: :mod:`contactmech.cli.plan_grasp` (a grasp-object file with ``problem: grasp``,
   planned with ``plan-grasp``'s defaults; ``contactmech plan-grasp OBJECT`` takes the flags);
 - ``push_grasp``: :mod:`contactmech.cli.plan_task` (a push–grasp task: push then grasp, or a
-  push-grasp under pose uncertainty; ``contactmech plan-task FILE`` is the same with
-  ``--strict``).
+  push-grasp under pose uncertainty; ``contactmech plan-task FILE`` is the same).
 
 ``--json`` prints, for every problem, the fields of :data:`JSON_FIELDS` (``null`` where the
 problem has none) and the problem's own. A problem the solver cannot answer prints its
-status and exits 0 (the solver ran); bad input exits 2 with one line on stderr.
+status and exits 0 (the solver ran), or 1 with ``--strict``; the output paths are checked
+before solving; bad input exits 2 with one line on stderr.
 """
 
 from __future__ import annotations
@@ -33,7 +34,7 @@ from pathlib import Path
 from types import ModuleType
 from typing import Any
 
-from contactmech.cli._common import dump_json
+from contactmech.cli._common import add_strict, check_outputs, dump_json, exit_status
 from contactmech.files.plan_file import load_plan
 from contactmech.files.plan_problems import PLAN_PROBLEMS
 
@@ -94,6 +95,7 @@ def register(subparsers: Any) -> None:
         metavar="FILE.gif",
         help="write a GIF of the motion (pivot, trajopt, push_grasp)",
     )
+    add_strict(parser, "the solver did not solve the problem (success false)")
     parser.set_defaults(run=run)
 
 
@@ -124,6 +126,7 @@ def plan_json(problem: Any, result: Any) -> dict[str, Any]:
 
 
 def run(args: argparse.Namespace) -> int:
+    check_outputs(getattr(args, "plot", None), getattr(args, "animate", None))
     problem = load_plan(args.file)
     module = handler(problem)
     if getattr(args, "animate", None) and not module.ANIMATES:
@@ -139,4 +142,4 @@ def run(args: argparse.Namespace) -> int:
             path = write(problem, result, Path(target))
             if not args.json:
                 print(f"wrote {path}")
-    return 0
+    return exit_status(args, bool(result.success))

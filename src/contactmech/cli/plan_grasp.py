@@ -25,9 +25,11 @@ from pathlib import Path
 from typing import Any
 
 from contactmech.cli._common import (
+    add_strict,
     check_outputs,
     dump_json,
     ensure_parent,
+    exit_status,
     flag_names,
     use_agg_backend,
     warn_user,
@@ -106,6 +108,7 @@ def register(subparsers: Any) -> None:
     parser.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
     parser.add_argument("--json", action="store_true", help="print the plan as JSON")
     parser.add_argument("--plot", metavar="FILE", help="draw the best grasps into FILE (PNG)")
+    add_strict(parser, "no sampled grasp is in force closure (success false)")
     add_robust_arguments(parser, "rank by the robust lower quantile of --metric")
     parser.set_defaults(run=run)
 
@@ -242,7 +245,7 @@ def run(args: argparse.Namespace) -> int:
         plot_grasp_plan(plan, show=args.top).savefig(path, dpi=110)
         if not args.json:
             print(f"wrote {path}")
-    return 0
+    return exit_status(args, plan.success)
 
 
 def _pool(args: argparse.Namespace, learned: bool) -> int:

@@ -18,7 +18,7 @@ import argparse
 from pathlib import Path
 from typing import Any
 
-from contactmech.cli._common import dump_json
+from contactmech.cli._common import add_strict, check_outputs, dump_json, exit_status
 from contactmech.files.push_plan_file import load_push_plan
 from contactmech.planning.outputs.push import (  # re-exported: the plan handler
     ANIMATES,
@@ -58,11 +58,13 @@ def register(subparsers: Any) -> None:
     parser.add_argument(
         "--plot", metavar="FILE.png", help="draw the path, slider snapshots and inputs"
     )
+    add_strict(parser, "no plan reached the goal (success false)")
     parser.set_defaults(run=run)
 
 
 def run(args: argparse.Namespace) -> int:
     """Run ``contactmech plan-push``."""
+    check_outputs(args.plot)
     problem = load_push_plan(args.file)
     plan = plan_pushes(problem)
     if args.json:
@@ -73,4 +75,4 @@ def run(args: argparse.Namespace) -> int:
         path = write_plot(problem, plan, Path(args.plot))
         if not args.json:
             print(f"wrote {path}")
-    return 0
+    return exit_status(args, plan.success)

@@ -355,7 +355,10 @@ class DmpRun:
         rows = list(range(0, len(times), stride))
         if rows[-1] != len(times) - 1:
             rows.append(len(times) - 1)
+        finite = bool(np.all(np.isfinite(pos)) and np.all(np.isfinite(vel)))
         return {
+            "status": "completed" if finite else "diverged",
+            "success": finite,
             "file": p.source,
             "demonstration": p.demonstration,
             "n_dims": p.n_dims,

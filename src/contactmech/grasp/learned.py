@@ -277,6 +277,7 @@ class TrainingResult(SolverResult):
         """JSON summary (no model)."""
         return {
             "status": self.status.value,
+            "success": self.success,
             "message": self.message,
             "roc_auc": self.roc_auc,
             "ferrari_canny_auc": self.ferrari_canny_auc,

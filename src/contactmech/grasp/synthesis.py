@@ -360,6 +360,9 @@ class GraspPlan(SolverResult):
 
     def to_dict(self) -> dict[str, Any]:
         return {
+            "status": self.status.value,
+            "success": self.success,
+            "message": self.message,
             "object": self.object.to_dict(),
             "gripper": {"type": self.gripper, "mu": self.mu, "metric": self.metric},
             "sampled": self.sampled,

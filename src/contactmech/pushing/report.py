@@ -224,6 +224,7 @@ class PushReport:
             }
             out["contact_forces"] = push.forces
         out["status"] = push.status.value
+        out["success"] = bool(push.success)
         if self.trajectory is not None:
             out["trajectory"] = self.trajectory.rows()
             out["trajectory_status"] = self.trajectory.status.value
