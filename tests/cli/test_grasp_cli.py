@@ -34,7 +34,8 @@ def test_json_of_the_issue_example(run_cli):
     status, out, err = run_cli("grasp", DATA / "pinch.yaml", "--json")
     assert status == 0 and err == ""
     data = json.loads(out)
-    assert list(data) == ["grasps"] and len(data["grasps"]) == 1
+    assert list(data) == ["status", "success", "grasps"] and len(data["grasps"]) == 1
+    assert data["status"] == "solved" and data["success"] is True
     g = data["grasps"][0]
     assert ISSUE_KEYS <= set(g)
     assert {"closed", "d_star"} <= set(g["form_closure"])
