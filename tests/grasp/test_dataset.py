@@ -188,7 +188,10 @@ def test_bad_input_names_the_field(kwargs, field):
 
 
 def test_an_unreachable_scheduler_is_an_input_error(monkeypatch):
-    monkeypatch.setattr(ds, "CONNECT_TIMEOUT", 0.5)
+    import contactmech.parallel
+
+    # the module that connects reads its own name (patching the re-export in ds waited 10 s)
+    monkeypatch.setattr(contactmech.parallel, "CONNECT_TIMEOUT", 0.5)
     with pytest.raises(InputError, match="no Dask scheduler"):
         ds.grasp_dataset([BOX], scheduler="tcp://127.0.0.1:9", progress=False)
 
