@@ -307,7 +307,7 @@ def test_new_result_equals_the_dataclass_constructor() -> None:
         fast.success = False  # type: ignore[misc]
 
 
-@numba.njit
+@numba.njit(cache=True)  # cached like the library's kernels: compiling it costs about 4 s
 def _solve_inside_compiled_code(M: np.ndarray, q: np.ndarray) -> tuple[np.ndarray, int, int]:
     n = q.shape[0]
     _, code, pivots, basis = lemke_compiled(M, q, np.ones(n), 100, np.zeros(n, np.bool_))
