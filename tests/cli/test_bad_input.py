@@ -14,6 +14,8 @@ in the owning package's tests, as regression tests.
 from __future__ import annotations
 
 import argparse
+import contextlib
+import io
 import math
 from collections.abc import Callable
 from pathlib import Path
@@ -353,6 +355,23 @@ def test_help_is_plain_text(command: str, capsys: pytest.CaptureFixture[str]) ->
     assert f"usage: contactmech {command}" in text
     for markup in ("``", ":func:", ":class:", ":mod:", ".. "):
         assert markup not in text, (markup, text)
+
+
+@pytest.mark.parametrize("command", cli.SUBCOMMANDS)
+def test_a_subcommand_alone_parses_as_in_the_whole_parser(command: str) -> None:
+    """``main`` registers only the subcommand it is given: the same help and the same usage
+    error as the parser with every subcommand."""
+    whole, alone = cli.build_parser(), cli.build_parser([command])
+
+    def said(parser: argparse.ArgumentParser, *argv: str) -> tuple[object, str, str]:
+        out, err = io.StringIO(), io.StringIO()
+        with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+            with pytest.raises(SystemExit) as stop:
+                parser.parse_args([command, *argv])
+        return stop.value.code, out.getvalue(), err.getvalue()
+
+    for argv in (["--help"], ["--no-such-option"]):
+        assert said(alone, *argv) == said(whole, *argv)
 
 
 # --- found by the fuzz test in modules outside this boundary (see the module docstring) ------

@@ -63,8 +63,9 @@ class _Parser(argparse.ArgumentParser):
         self.exit(2, f"{self.prog}: error: {_one_line(message)} (see {self.prog} --help)\n")
 
 
-def build_parser() -> argparse.ArgumentParser:
-    """The argument parser with every subcommand registered."""
+def build_parser(subcommands: Sequence[str] | None = None) -> argparse.ArgumentParser:
+    """The argument parser with every subcommand of :data:`SUBCOMMANDS` registered, or only
+    those of ``subcommands``."""
     from contactmech import __version__
 
     parser = _Parser(
@@ -73,7 +74,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     parser.add_argument("--version", action="version", version=f"contactmech {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
-    for name in SUBCOMMANDS:
+    for name in SUBCOMMANDS if subcommands is None else subcommands:
         module = importlib.import_module(f"contactmech.cli.{name.replace('-', '_')}")
         module.register(sub)
     return parser
@@ -85,9 +86,16 @@ def _one_line(text: str) -> str:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Entry point of the ``contactmech`` script; returns the exit status."""
-    parser = build_parser()
-    args = parser.parse_args(argv)
+    """Entry point of the ``contactmech`` script; returns the exit status.
+
+    A command line that starts with its subcommand gets a parser with only that one
+    registered: the same parse and messages, without importing and registering the other
+    subcommands (about 15 ms, paid by every run). Anything else (``--help``, ``--version``,
+    an unknown command) gets the whole parser.
+    """
+    argv = sys.argv[1:] if argv is None else list(argv)
+    first = argv[:1] if argv and argv[0] in SUBCOMMANDS else None
+    args = build_parser(first).parse_args(argv)
 
     def fail(message: str, status: int = 2) -> int:
         flush_warnings(print_them=False)  # one line: the error
