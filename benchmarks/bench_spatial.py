@@ -1,5 +1,5 @@
-"""3-D contact dynamics side by side with MuJoCo: fidelity on scenes with known answers, and
-steps per second on resting stacks of cubes.
+"""3-D contact dynamics side by side with MuJoCo and PyBullet: fidelity on scenes with known
+answers, and steps per second on resting stacks of cubes.
 
 Every scene is built twice from the same numbers: once through contactmech's public 3-D API
 (:class:`~contactmech.dynamics.spatial_simulate.SpatialScene`, run by
@@ -13,6 +13,9 @@ every geom (MuJoCo combines two geoms' friction by the maximum: exactly mu) and 
 - ``mujoco (tight)``: tolerance 1e-12, 1000 iterations and 100 no-slip iterations (the
   post-pass MuJoCo offers to remove the slip its soft cone allows), the contact softness
   unchanged.
+
+PyBullet (``pybullet (default)``, Bullet 3's sequential-impulse solver) runs the same scenes
+with its default options at the same timestep (:class:`PyBulletSim3`).
 
 Fidelity (the same run, one column per engine):
 
@@ -50,6 +53,7 @@ from contactmech.dynamics.spatial_simulate import SpatialScene
 __all__ = [
     "ContactmechSim3",
     "MujocoSim3",
+    "PyBulletSim3",
     "Scene3",
     "fidelity",
     "incline",
@@ -206,6 +210,70 @@ class MujocoSim3:
         return out
 
 
+class PyBulletSim3:
+    """A :class:`Scene3` in PyBullet (Bullet's sequential-impulse solver through its Python
+    API, ``DIRECT`` mode, every option at its default but the timestep). Bullet multiplies
+    the two friction coefficients of a pair, so every object gets ``sqrt(mu)``: each pair,
+    body-body or body-plane, then has exactly ``mu``."""
+
+    def __init__(self, scene: Scene3) -> None:
+        pb = self._pb = require("pybullet")
+        self.client = pb.connect(pb.DIRECT)
+        pb.setGravity(0.0, 0.0, -G, physicsClientId=self.client)
+        pb.setTimeStep(H, physicsClientId=self.client)
+        friction = math.sqrt(scene.mu)
+        plane_shape = pb.createCollisionShape(
+            pb.GEOM_PLANE, planeNormal=scene.normal.tolist(), physicsClientId=self.client
+        )
+        plane = pb.createMultiBody(0.0, plane_shape, physicsClientId=self.client)
+        pb.changeDynamics(plane, -1, lateralFriction=friction, physicsClientId=self.client)
+        self.ids = []
+        for kind, size, mass, pose, twist in scene.bodies:
+            if kind == "box":
+                shape = pb.createCollisionShape(
+                    pb.GEOM_BOX, halfExtents=[size / 2] * 3, physicsClientId=self.client
+                )
+            else:
+                shape = pb.createCollisionShape(
+                    pb.GEOM_SPHERE, radius=size, physicsClientId=self.client
+                )
+            w, x, y, z = pose[3:]
+            body = pb.createMultiBody(
+                mass,
+                shape,
+                basePosition=pose[:3].tolist(),
+                baseOrientation=[x, y, z, w],
+                physicsClientId=self.client,
+            )
+            pb.changeDynamics(body, -1, lateralFriction=friction, physicsClientId=self.client)
+            pb.resetBaseVelocity(
+                body, twist[:3].tolist(), twist[3:].tolist(), physicsClientId=self.client
+            )
+            self.ids.append(body)
+        self.history: list[np.ndarray] = []
+
+    def run(self, steps: int, keep: bool = False) -> None:
+        self.history = []
+        for _ in range(steps):
+            self._pb.stepSimulation(physicsClientId=self.client)
+            if keep:
+                self.history.append(self.twists())
+
+    def poses(self) -> np.ndarray:
+        out = []
+        for body in self.ids:
+            p, (x, y, z, w) = self._pb.getBasePositionAndOrientation(
+                body, physicsClientId=self.client
+            )
+            out.append([*p, w, x, y, z])
+        return np.array(out)
+
+    def twists(self) -> np.ndarray:
+        """World-frame ``(B, 6)`` (Bullet reports both velocities in the world)."""
+        rows = [self._pb.getBaseVelocity(b, physicsClientId=self.client) for b in self.ids]
+        return np.array([[*v, *w] for v, w in rows])
+
+
 def _rotation(q: np.ndarray) -> np.ndarray:
     w, x, y, z = q / np.linalg.norm(q)
     return np.array(
@@ -217,11 +285,12 @@ def _rotation(q: np.ndarray) -> np.ndarray:
     )
 
 
-Engine = Callable[[Scene3], "ContactmechSim3 | MujocoSim3"]
+Engine = Callable[[Scene3], "ContactmechSim3 | MujocoSim3 | PyBulletSim3"]
 ENGINES: dict[str, Engine] = {
     "contactmech": ContactmechSim3,
     "mujoco (default)": lambda s: MujocoSim3(s, MUJOCO_OPTIONS["default"]),
     "mujoco (tight)": lambda s: MujocoSim3(s, MUJOCO_OPTIONS["tight"]),
+    "pybullet (default)": PyBulletSim3,
 }
 
 
@@ -304,7 +373,8 @@ def _agree(a: object, b: object) -> bool:
 
 
 def workloads(quick: bool) -> list[Workload]:
-    """Steps per second of the 3-D step against MuJoCo (default options) on cube stacks."""
+    """Steps per second of the 3-D step against MuJoCo (default options) on cube stacks, and
+    against PyBullet on the 10-cube stack."""
     budget = 1.0 if quick else 4.0
     answer = 20 if quick else 100
     rows = []
@@ -324,6 +394,20 @@ def workloads(quick: bool) -> list[Workload]:
                 f"of MuJoCo's after {answer} steps",
             )
         )
+    scene = stack(10)
+    rows.append(
+        Workload(
+            group="spatial",
+            name="simulate 3-D, resting stack of 10 cubes (vs PyBullet)",
+            unit="steps/s",
+            ours=_timed(ContactmechSim3, scene, budget, answer),
+            peer_name="pybullet (default)",
+            peer=_timed(ENGINES["pybullet (default)"], scene, budget, answer),
+            higher_is_better=True,
+            agree=_agree,
+            note=f"the answers agree when every cube is within {AGREE_TOL:g} m of PyBullet's",
+        )
+    )
     return rows
 
 

@@ -47,9 +47,16 @@ def mug_shape(
     n = positive_int(segments, "segments", low=3, where=where)
     angles = 2 * math.pi * np.arange(n + 1) / n
     ring = np.column_stack([np.cos(angles), np.sin(angles)])
-    floor = [[*(r * ring[k]), z] for k in range(n) for z in (0.0, w)]
-    pieces = [SpatialShape.mesh(floor, where=where)]
+    floor = SpatialShape.mesh(
+        [[*(r * ring[k]), z] for k in range(n) for z in (0.0, w)], where=where
+    )
+    # every wall sector is the first one turned about z: one hull, n placements
+    sector = SpatialShape.mesh(
+        [[*(rho * ring[m]), z] for m in (0, 1) for rho in (r - w, r) for z in (w, h)], where=where
+    )
+    parts = [(floor, floor.offset, np.eye(3))]
     for k in range(n):
-        corners = [[*(rho * ring[m]), z] for m in (k, k + 1) for rho in (r - w, r) for z in (w, h)]
-        pieces.append(SpatialShape.mesh(corners, where=where))
-    return SpatialShape.compound([(p, p.offset, np.eye(3)) for p in pieces], where)
+        c, s = math.cos(angles[k]), math.sin(angles[k])
+        turn = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+        parts.append((sector, turn @ sector.offset, turn))
+    return SpatialShape.compound(parts, where)
