@@ -51,6 +51,7 @@ PEERS = {
     "quantecon": "quantecon",
     "pymunk": "pymunk",
     "mujoco": "mujoco",
+    "pybullet": "pybullet",
     "drake": "drake",
     "clarabel": "clarabel",
 }
