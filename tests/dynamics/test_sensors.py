@@ -214,3 +214,33 @@ def test_simulate_json_and_csv_carry_the_readings(tmp_path, capsys) -> None:
     assert header[-5:] == ["ft.fx", "ft.fy", "ft.tau", "box_tactile.p1", "box_tactile.p2"]
     assert lines[1].split(",")[-5:] == ["nan"] * 5 and len(lines) == 7
     assert float(lines[-1].split(",")[-4]) == pytest.approx(2.0 * G)
+
+
+_SLIDE = """timestep: 0.002
+duration: 0.4
+static: [{type: halfplane, point: [0, 0], normal: [0, 1], mu: 0.4}]
+bodies:
+  - {name: box, shape: {type: box, size: [0.2, 0.1]}, mass: 2.0, position: [0, 0.05],
+     velocity: [0.5, 0], force: [10, 0], mu: 0.4}
+sensors:
+  - {type: force_torque, body: box, name: ft, noise: [0.196, 0.0], seed: 2}
+"""
+
+
+def test_simulate_csv_feeds_identify_the_table_friction(tmp_path, capsys) -> None:
+    """A box driven across the floor slides all along (10 N > mu m g = 7.8 N): its F/T
+    sensor (1 % of m g noise) in simulate --csv gives identify mu within 1 % and 3 standard
+    errors (Coulomb's law f_t = mu f_n while sliding)."""
+    (tmp_path / "slide.yaml").write_text(_SLIDE)
+    assert main(["simulate", str(tmp_path / "slide.yaml"), "--csv", str(tmp_path / "s.csv")]) == 0
+    (tmp_path / "id.yaml").write_text("problem: friction\ndata: s.csv\nsensor: ft\nslider: box\n")
+    capsys.readouterr()
+    assert main(["identify", str(tmp_path / "id.yaml"), "--json"]) == 0
+    import json
+
+    out = json.loads(capsys.readouterr().out)
+    assert out["success"] and out["samples"] == 200  # row 0 (no reading yet) skipped
+    assert abs(out["mu"] - 0.4) <= min(0.004, 3 * out["std_error"])
+    (tmp_path / "bad.yaml").write_text("problem: friction\ndata: s.csv\nslider: box\n")
+    assert main(["identify", str(tmp_path / "bad.yaml")]) == 2
+    assert "'slider'" in capsys.readouterr().err

@@ -5,6 +5,9 @@ problem: friction        # friction | limit_surface | inertia | articulation
 data: log.csv            # the log, a CSV with a header row (path relative to this file)
 tolerance: 0.1           # optional (friction, limit_surface, inertia): accepted misfit
 # friction:       slip_threshold: 1e-6   (m/s: slower samples are sticking; default 1e-6)
+#                 sensor: box_ft         (read a force/torque sensor's columns, below)
+#                 normal: [0, 1]         (with sensor: the contact normal into the sensed body)
+#                 slider: box            (with sensor: slip speed from <slider>.vx, .vy)
 # limit_surface:  model: poly4           (ellipsoid | poly4; default poly4)
 # inertia:        robot: {name, links: [{length, mass, ...}], base, base_angle}
 #                 gravity: [0, -9.81]    (a robot as in scene files)
@@ -14,8 +17,12 @@ tolerance: 0.1           # optional (friction, limit_surface, inertia): accepted
 The CSV's columns, by problem (other columns are ignored, so a wider log can be reused):
 
 * friction: ``normal_force``, ``tangential_force`` (N), or a pusher's force ``force_x``,
-  ``force_y`` with the face's inward normal ``normal_x``, ``normal_y``; optional
-  ``slip_speed`` (m/s);
+  ``force_y`` with the face's inward normal ``normal_x``, ``normal_y`` (as ``push --csv``
+  writes them); optional ``slip_speed`` (m/s). With ``sensor: NAME``, a force/torque sensor's
+  ``NAME.fx``, ``NAME.fy`` (as ``simulate --csv`` writes them: the force the sensed body
+  receives, world frame) against the ``normal`` option (into the sensed body, default
+  ``[0, 1]``: a floor), the slip speed from ``<slider>.vx``, ``<slider>.vy`` when ``slider``
+  is given; the rows without a reading yet (``nan``, the run's first row) are skipped;
 * limit_surface: the applied wrench ``fx``, ``fy`` (N), ``tau`` (N m) and the slider's
   twist ``vx``, ``vy`` (m/s), ``omega`` (rad/s), about its centre of friction in its frame;
 * inertia: ``t`` (s) and, for joints ``j = 1..n``, ``q<j>`` (rad), ``tau<j>`` (N m) and
@@ -64,7 +71,7 @@ class IdentifyKind(enum.Enum):
 
 #: Options allowed per problem, besides ``problem`` and ``data``.
 OPTIONS = {
-    IdentifyKind.FRICTION: ("slip_threshold", "tolerance"),
+    IdentifyKind.FRICTION: ("slip_threshold", "tolerance", "sensor", "normal", "slider"),
     IdentifyKind.LIMIT_SURFACE: ("model", "tolerance"),
     IdentifyKind.INERTIA: ("robot", "gravity", "tolerance"),
     IdentifyKind.ARTICULATION: ("position_noise", "angle_noise"),
@@ -126,8 +133,28 @@ def _joint(table: Mapping[str, np.ndarray], arm: str, kind: str, j: int) -> str 
     return None
 
 
+def _sensor_log(table: Mapping[str, np.ndarray], spec: Mapping[str, Any], where: str
+                ) -> dict[str, np.ndarray]:  # fmt: skip
+    """A friction log from a force/torque sensor's columns (module docstring)."""
+    name = spec["sensor"]
+    cols = [f"{name}.fx", f"{name}.fy"]
+    for col in cols:
+        if col not in table:
+            raise InputError("data", col, "column missing from the log", where)
+    read = np.all(np.isfinite(np.column_stack([table[c] for c in cols])), axis=1)
+    rows = {k: v[read] for k, v in table.items()}
+    force = _columns(rows, cols, where)
+    log = {"force": force, "normal": np.tile(spec["normal"], (len(force), 1))}
+    if spec.get("slider") is not None:
+        speed = _columns(rows, [f"{spec['slider']}.vx", f"{spec['slider']}.vy"], where)
+        log["slip_speed"] = np.hypot(speed[:, 0], speed[:, 1])
+    return log
+
+
 def _log(kind: IdentifyKind, table: Mapping[str, np.ndarray], robot: PlanarArm | None,
-         where: str) -> dict[str, np.ndarray]:  # fmt: skip
+         where: str, spec: Mapping[str, Any] | None = None) -> dict[str, np.ndarray]:  # fmt: skip
+    if kind is IdentifyKind.FRICTION and spec is not None and "sensor" in spec:
+        return _sensor_log(table, spec, where)
     if kind is IdentifyKind.FRICTION:
         if "normal_force" in table or "force_x" not in table:
             cols = ["normal_force", "tangential_force"]
@@ -192,7 +219,22 @@ def parse_identify(data: Any, source: str = "identify file", base: Path | None =
         options["gravity"] = gravity
         spec = data["robot"]
         robot = robots_from_list([spec], gravity.tolist(), where)[0].arm
-    log = _log(kind, read_log(csv), robot, str(csv))
+    sensor_spec: dict[str, Any] = {}
+    if kind is IdentifyKind.FRICTION and "sensor" in data:
+        if not isinstance(data["sensor"], str) or not data["sensor"]:
+            raise InputError("sensor", data["sensor"], "must be a sensor name", where)
+        sensor_spec["sensor"] = data["sensor"]
+        sensor_spec["normal"] = get_vector(data, "normal", where, dims=(2,), default=[0.0, 1.0])
+        if not np.hypot(*sensor_spec["normal"]) > 0:
+            raise InputError("normal", data["normal"], "must be a non-zero vector", where)
+        sensor_spec["slider"] = data.get("slider")
+        if sensor_spec["slider"] is not None and not isinstance(sensor_spec["slider"], str):
+            raise InputError("slider", sensor_spec["slider"], "must be a body name", where)
+    elif kind is IdentifyKind.FRICTION:
+        for key in ("normal", "slider"):
+            if key in data:
+                raise InputError(key, data[key], "needs a sensor", where)
+    log = _log(kind, read_log(csv), robot, str(csv), sensor_spec)
     return IdentifyProblem(source=source, kind=kind, data=str(csv), log=log, options=options,
                            robot=robot)  # fmt: skip
 
