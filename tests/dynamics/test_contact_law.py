@@ -10,6 +10,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from contactmech.dynamics.contact_law import (
+    CONTACT_SLOP,
     ENERGY_SLACK,
     combine_friction,
     combine_restitution,
@@ -26,11 +27,21 @@ _finite = st.floats(-10.0, 10.0, allow_nan=False)
 def test_bias_is_the_closed_form(phi: float, vn: float, e: float, h: float, thr: float) -> None:
     approach = -vn
     impact = e > 0.0 and approach > thr and phi <= approach * h
-    expected = -e * approach if impact else max(phi, 0.0) / h
+    expected = -e * approach if impact else (phi / h if phi > CONTACT_SLOP else 0.0)
     assert normal_bias(phi, vn, e, h, thr) == expected + 0.0
     out = np.empty(1)
     normal_biases(np.array([phi]), np.array([vn]), np.array([e]), h, thr, out)
     assert out[0] == expected + 0.0
+
+
+def test_a_gap_within_the_slop_is_touching() -> None:
+    # Box2D's linear slop (Catto 2005): no closing speed for a gap of at most CONTACT_SLOP,
+    # the full phi / h just above it; a penetration is left to the position correction
+    h = 1e-3
+    assert normal_bias(0.5 * CONTACT_SLOP, 0.0, 0.0, h, 0.05) == 0.0
+    assert normal_bias(CONTACT_SLOP, 0.0, 0.0, h, 0.05) == 0.0
+    assert normal_bias(2.0 * CONTACT_SLOP, 0.0, 0.0, h, 0.05) == 2.0 * CONTACT_SLOP / h
+    assert normal_bias(-1e-3, 0.0, 0.0, h, 0.05) == 0.0
 
 
 @given(st.floats(0.0, 2.0), st.floats(0.0, 2.0))

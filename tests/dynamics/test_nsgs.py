@@ -10,6 +10,7 @@ floor (``c_n = m (g h - v_n)``, ``f_t = -mu c_n`` when it slides, ``-m v_t`` whe
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -192,6 +193,42 @@ def test_hex_pile_of_50_circles_stays_at_rest() -> None:
     summary = traj.lcp_summary()
     assert summary["methods"] == {"nsgs": traj.steps}
     assert summary["max_residual"] <= summary["tolerance"]
+
+
+@pytest.mark.parametrize("seed", [0, 1])
+def test_gaps_the_tolerance_leaves_do_not_stall_nsgs(seed: int) -> None:
+    """A pile of 100 circles (281 contacts on 300 degrees of freedom) with the gaps and
+    overlaps of +-2e-10 m a step certified to 1e-5 leaves (``tol V h``): within the contact
+    slop they are touching and NSGS converges in the default sweeps. With each gap closing at
+    its own phi / h the sweeps stalled near 5e-5 (measured), and the benchmark's pile of 100
+    circles failed after a restart (the next test)."""
+    scene = hex_pile(10, 10)
+    rng = np.random.default_rng(seed)
+    jitter = rng.uniform(-2e-10, 2e-10, (len(scene.bodies), 2))
+    bodies = tuple(replace(b, position=b.position + j) for b, j in zip(scene.bodies, jitter))
+    d = _island(bodies, scene.static)
+    res = solve_nsgs(d["jac"], d["slot"], d["w"], d["vs"], d["bias"], d["mu"], tolerance=1e-5)
+    assert res.success, res.message
+    a, q = lcp_matrices(d["w"].ravel(), d["vs"].ravel(), d["jn"], d["jt"], d["bias"], d["mu"])
+    z = stewart_trinkle_variables(d["jac"], d["slot"], res.impulses, res.twists)
+    assert np.abs(np.minimum(z, a @ z + q)).max() <= 1e-5 * np.abs(q).max()
+
+
+def test_a_restart_from_a_compressed_pile_stays_within_tolerance() -> None:
+    """Regression (the benchmark's "pile of 100 circles", which restarts ``simulate`` from
+    the last state, so NSGS starts cold): 12 steps, then 30 steps from there. Every step is
+    answered by NSGS within the tolerance, no LCP fails (before the contact slop, step 19 of
+    the restart missed and the cold Lemke finisher failed after 29,004 pivots)."""
+    scene = hex_pile(10, 10)
+    first, _ = run_compiled(scene, duration=0.012)
+    bodies = tuple(
+        replace(b, position=p[:2], angle=p[2], velocity=v[:2], angular_velocity=v[2])
+        for b, p, v in zip(scene.bodies, first.poses[-1], first.twists[-1])
+    )
+    traj, _ = run_compiled(Scene(bodies, scene.static, timestep=H), duration=0.03)
+    assert first.lcp_failures == 0 and traj.lcp_failures == 0
+    assert set(traj.lcp_methods.tolist()) == {"nsgs"}
+    assert traj.steps_over_tolerance == 0 and traj.success
 
 
 def test_small_islands_keep_lemke_and_record_residuals() -> None:

@@ -11,7 +11,8 @@ the friction model, the restitution rule or the normal-row bias is one edit here
 * normal-row bias (notes §2.4.2 and errata; the module docstring of :mod:`.stewart_trinkle`
   derives it): with the approach speed ``u = -v_n``, ``b = -e u`` at an impact (``e > 0``,
   ``u`` above the restitution threshold and ``phi <= u h``: the gap closes within the step),
-  else ``b = max(phi, 0) / h``;
+  else ``b = phi / h`` for a gap wider than :data:`CONTACT_SLOP`, and ``b = 0`` for a gap
+  within it (touching) or a penetration;
 * the rounding rule: an LCP whose ``q >= -ROUNDING_SLACK max(1, |q|_inf)`` is solved by
   ``z = 0`` without a solver call;
 * the energy guard's test: impulses that raise the kinetic energy above that of the free
@@ -37,6 +38,7 @@ import numpy as np
 from numba import njit
 
 __all__ = [
+    "CONTACT_SLOP",
     "ENERGY_SLACK",
     "ROUNDING_SLACK",
     "combine_friction",
@@ -47,6 +49,19 @@ __all__ = [
     "z_zero_solves",
 ]
 
+#: A gap of at most this many metres counts as touching (normal-row bias 0: it neither
+#: closes nor opens by the velocity step; Box2D's "linear slop", Catto 2005, there 5 mm).
+#: Why: a large island certified to its tolerance (:func:`.nsgs.natural_residual`) leaves
+#: velocity errors up to ``tol V``, which the integration turns into gaps and overlaps of
+#: ``~tol V h`` (``1e-10`` m in a pile at rest, h = 1 ms). Asked to close each such gap at
+#: its own ``phi / h`` (``1e-7`` m/s), the redundant loops of contacts of a statically
+#: indeterminate pile (281 contacts on 300 degrees of freedom) have no common answer near
+#: the previous one: the sweeps stall at a residual ``~1e-5`` and Lemke's method from the
+#: start fails too (measured on the pile of 100 circles of ``benchmarks/bench_simulate``);
+#: with these gaps touching, the sweeps converge. 1 nm is far below any length of the
+#: fidelity figures (creep and drift <= 1e-9 m are displacements, not gaps) and above the
+#: gaps the tolerance leaves. A falling body still lands exactly (its last gap is wider).
+CONTACT_SLOP = 1e-9
 #: Relative slack of the energy guard (kinetic energy may not grow by more than this).
 ENERGY_SLACK = 1e-12
 #: An island LCP with ``q >= -ROUNDING_SLACK max(1, |q|_inf)`` is solved by ``z = 0`` without
@@ -71,12 +86,13 @@ def combine_restitution(e_a: float, e_b: float) -> float:
 @njit(cache=True)
 def normal_bias(phi: float, vn: float, e: float, h: float, threshold: float) -> float:
     """Normal-row bias of one contact: ``-e u`` at an impact (``u = -vn``), else
-    ``max(phi, 0) / h`` (module docstring). ``phi`` signed distance (m), ``vn`` pre-step
-    normal velocity (m/s), ``e`` restitution, ``h`` timestep (s), ``threshold`` (m/s)."""
+    ``phi / h`` for a gap ``phi > CONTACT_SLOP``, else 0 (module docstring). ``phi`` signed
+    distance (m), ``vn`` pre-step normal velocity (m/s), ``e`` restitution, ``h`` timestep
+    (s), ``threshold`` (m/s)."""
     approach = -vn
     if e > 0.0 and approach > threshold and phi <= approach * h:
         return -e * approach + 0.0
-    return max(phi, 0.0) / h + 0.0
+    return phi / h + 0.0 if phi > CONTACT_SLOP else 0.0
 
 
 @njit(cache=True)

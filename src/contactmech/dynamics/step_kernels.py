@@ -504,9 +504,8 @@ def run_kernel(
                     sweeps += sweeps2
                 stats[S_PIVOTS] += sweeps
                 if not ok and kk <= dense_max:
-                    for r in range(kk):  # finish with the dense LCP (Lemke), cold
-                        for b in range(4):
-                            guess[r + b * kk] = False
+                    # finish with the dense LCP: Lemke warm-started from the island's basis
+                    # of the previous step when Lemke answered it (``guess``; else empty)
                     stats[S_NSGS_FINISHED] += 1
                     nsgs_done = False
                 else:

@@ -46,7 +46,8 @@ Normal-row bias ``b`` (per contact, signed distance ``phi``, pre-step normal vel
   0``, so it cannot creep), and ``b = 0`` for ``phi < 0``: the velocity rows only stop the
   approach and never push bodies out of a penetration (a Baumgarte term ``beta phi / h``
   here would turn penetration into kinetic energy: a box started 1 cm inside the floor
-  jumped 0.2 m); the position stage removes penetrations instead;
+  jumped 0.2 m); the position stage removes penetrations instead; a gap within
+  :data:`~.contact_law.CONTACT_SLOP` (1 nm) counts as touching, ``b = 0`` (why: there);
 * impacts (restitution ``e > 0``, ``u`` above the restitution threshold and ``phi <= u h``, so
   the gap closes within the step): ``b = -e u`` (Newton's law ``v+_n >= e u``; the errata's
   ``eps J_n v`` term), also when ``phi < 0``. Restitution is applied only at impacts, never
