@@ -80,8 +80,9 @@ def contact_bias(
 ) -> np.ndarray:
     """Normal-row bias ``b (K,)`` from gaps, pre-step normal velocities and restitution.
 
-    ``b = phi / h`` (0 within the contact slop), or ``-e u`` at an impact (:mod:`.stewart_trinkle`'s docstring;
-    :func:`.contact_law.normal_bias` per contact, as in the compiled step). All arguments
+    ``b = phi / h`` (0 within the contact slop), or ``-e u`` at an impact
+    (:mod:`.stewart_trinkle`'s docstring; :func:`.contact_law.normal_bias` per contact, as
+    in the compiled step). All arguments
     ``(K,)`` except the scalars. A penetration (``phi < 0``) gets ``b = 0``: the velocity
     rows never push bodies apart; :mod:`.stabilization` removes it at the position level.
 
