@@ -112,12 +112,17 @@ def test_a_ball_launched_obliquely_without_spin_rolls_at_5_7_of_v0_from_t_star()
     assert v[-1] == pytest.approx(5 / 7 * launch, rel=1e-9, abs=1e-12)
 
 
-def test_a_stack_of_five_cubes_rests_on_the_cone() -> None:
+@pytest.mark.parametrize(("boxes", "seconds"), [(5, 0.2), (10, 0.05)])
+def test_a_stack_of_cubes_rests_on_the_cone(boxes: int, seconds: float) -> None:
+    # cold start from the frictionless answer, then warm starts: 10 s runs live in the
+    # benchmark (benchmarks/bench_spatial.py), the tests keep to a short rest
     cubes = [
-        SpatialBody(f"c{i}", CUBE, 1.0, position=[0, 0, 0.05 + 0.1 * i], mu=0.5) for i in range(5)
+        SpatialBody(f"c{i}", CUBE, 1.0, position=[0, 0, 0.05 + 0.1 * i], mu=0.5)
+        for i in range(boxes)
     ]
     plane = (SpatialStatic.plane(mu=0.5),)
-    traj = simulate(SpatialScene(cubes, plane, timestep=1e-3, duration=0.2, friction_model="cone"))
+    scene = SpatialScene(cubes, plane, timestep=1e-3, duration=seconds, friction_model="cone")
+    traj = simulate(scene)
     _certified(traj)
     assert np.abs(traj.poses[:, :, :2] - traj.poses[0, :, :2]).max() <= 1e-9
     assert (traj.poses[0, :, 2] - traj.poses[:, :, 2]).max() <= 1e-6

@@ -57,18 +57,14 @@ _SINGULAR = 1e-14
 @njit(cache=True)
 def _slip(
     a: float,
-    gnn: float,
-    gn1: float,
-    gn2: float,
-    g11: float,
-    g12: float,
-    g22: float,
-    un: float,
-    u1: float,
-    u2: float,
+    g: tuple[float, float, float, float, float, float],
+    u: tuple[float, float, float],
     mu: float,
 ) -> tuple[float, float, float]:
-    """``(s x den u_t, den, s . den u_t)`` of the sliding case at slip angle ``a``."""
+    """``(s x den u_t, den, s . den u_t)`` of the sliding case at slip angle ``a``; ``g`` the
+    block's upper triangle, ``u = u0``."""
+    gnn, gn1, gn2, g11, g12, g22 = g
+    un, u1, u2 = u
     c = math.cos(a)
     s = math.sin(a)
     den = gnn - mu * (gn1 * c + gn2 * s)
@@ -81,33 +77,27 @@ def _slip(
 @njit(cache=True)
 def _slide(
     scan: int,
-    gnn: float,
-    gn1: float,
-    gn2: float,
-    g11: float,
-    g12: float,
-    g22: float,
-    un: float,
-    u1: float,
-    u2: float,
+    g: tuple[float, float, float, float, float, float],
+    u: tuple[float, float, float],
     mu: float,
 ) -> tuple[bool, float, float, float]:
     """The sliding case: the first admissible root of the slip equation among ``scan``
     brackets from the direction of ``u0_t``, bisected; ``(found, c_n, f_1, f_2)``."""
+    un, u1, u2 = u
     start = math.atan2(u2, u1)
     step = 2.0 * math.pi / scan
     lo = start
-    f_lo, _, _ = _slip(lo, gnn, gn1, gn2, g11, g12, g22, un, u1, u2, mu)
+    f_lo, _, _ = _slip(lo, g, u, mu)
     for k in range(1, scan + 1):
         hi = start + k * step
-        f_hi, _, _ = _slip(hi, gnn, gn1, gn2, g11, g12, g22, un, u1, u2, mu)
+        f_hi, _, _ = _slip(hi, g, u, mu)
         root = lo
         bracket = f_lo == 0.0 or (f_lo < 0.0) != (f_hi < 0.0)
         if f_lo != 0.0 and bracket:  # a sign change: bisect
             a, b, fa = lo, hi, f_lo
             for _ in range(_BISECT):
                 mid = 0.5 * (a + b)
-                f_mid, _, _ = _slip(mid, gnn, gn1, gn2, g11, g12, g22, un, u1, u2, mu)
+                f_mid, _, _ = _slip(mid, g, u, mu)
                 if f_mid == 0.0:
                     a = b = mid
                     break
@@ -117,7 +107,7 @@ def _slide(
                     b = mid
             root = 0.5 * (a + b)
         if bracket:
-            _, den, along = _slip(root, gnn, gn1, gn2, g11, g12, g22, un, u1, u2, mu)
+            _, den, along = _slip(root, g, u, mu)
             if den > 0.0 and along >= 0.0:
                 cn = -un / den
                 f1 = -mu * cn * math.cos(root)
@@ -167,7 +157,7 @@ def local_coulomb_cone(
             return cn + 0.0, f1 + 0.0, f2 + 0.0
     for scan in (SCAN, SCAN_FINE):
         if mu > 0.0:
-            found, cn, f1, f2 = _slide(scan, gnn, gn1, gn2, g11, g12, g22, un, u1, u2, mu)
+            found, cn, f1, f2 = _slide(scan, (gnn, gn1, gn2, g11, g12, g22), (un, u1, u2), mu)
             if found:
                 return cn, f1, f2
     if gnn > 0.0:

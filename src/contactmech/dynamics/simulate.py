@@ -41,7 +41,7 @@ import numpy as np
 
 from contactmech.constants import SPEED_OF_LIGHT, STANDARD_GRAVITY
 from contactmech.dynamics.bodies import Body, StaticGeometry
-from contactmech.dynamics.detection import detect_contacts
+from contactmech.dynamics.detection import ContactSet, detect_contacts
 from contactmech.dynamics.robot_step import Robot, check_robot_scales
 from contactmech.dynamics.sensors import Sensor, check_sensor_targets, scene_sensor_log
 from contactmech.dynamics.settings import (
@@ -78,6 +78,7 @@ __all__ = [
     "energy",
     "initial_overlaps",
     "run_steps",
+    "run_trajectory",
     "simulate",
     "step_count",
 ]
@@ -531,6 +532,38 @@ def run_steps(
     return counts, penetration, lifted
 
 
+def run_trajectory(
+    scene: Scene | SpatialScene,
+    poses: np.ndarray,
+    twists: np.ndarray,
+    run: tuple[np.ndarray, np.ndarray, np.ndarray],
+    final: ContactSet,
+    energies: np.ndarray,
+    log: StepLog,
+    **extra: Any,
+) -> Trajectory:
+    """The :class:`Trajectory` of a reference run, planar or spatial: the states, ``run`` (the
+    counts, penetrations and correction energies of :func:`run_steps`), the contacts
+    ``final`` at the last state (the deepest penetration counts them too), the ``energies
+    (T,)``, the ``log``'s fields and ``extra`` fields."""
+    counts, penetration, lifted = run
+    deepest = max(0.0, -float(final.phi.min())) if len(final) else 0.0
+    return Trajectory(
+        names=scene.names,
+        times=np.arange(poses.shape[0]) * scene.timestep,
+        poses=poses,
+        twists=twists,
+        energy=energies,
+        contact_counts=counts,
+        penetration=penetration,
+        steps=poses.shape[0] - 1,
+        max_penetration=max(deepest, float(penetration.max(initial=0.0))),
+        correction_energy=lifted,
+        **extra,
+        **log.trajectory_fields(),
+    )
+
+
 def simulate(
     scene: Scene | SpatialScene,
     duration: float | None = None,
@@ -610,25 +643,20 @@ def simulate(
         sensors.record(i, c.body_a, c.body_b, c.point, c.normal, out.impulses, pose)
         return out
 
-    counts, penetration, lifted = run_steps(scene, advance, poses, twists, log, on_step)
+    run = run_steps(scene, advance, poses, twists, log, on_step)
     final = detect_contacts(
         scene.bodies, scene.static, poses[-1], np.zeros(n_bodies), scene.contact_distance
     )
-    deepest = max(0.0, -float(final.phi.min())) if len(final) else 0.0
-    traj = Trajectory(
-        names=scene.names,
-        times=np.arange(n_steps + 1) * scene.timestep,
-        poses=poses,
-        twists=twists,
-        energy=energy(scene.bodies, scene.gravity, poses, twists),
-        contact_counts=counts,
-        penetration=penetration,
-        steps=n_steps,
-        max_penetration=max(deepest, float(penetration.max(initial=0.0))),
-        correction_energy=lifted,
+    traj = run_trajectory(
+        scene,
+        poses,
+        twists,
+        run,
+        final,
+        energy(scene.bodies, scene.gravity, poses, twists),
+        log,
         initial_overlaps=tuple(overlaps),
         sensors=sensors.readings(),
-        **log.trajectory_fields(),
     )
     return _judged(scene, traj)
 

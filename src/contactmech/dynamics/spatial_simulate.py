@@ -30,7 +30,14 @@ import numpy as np
 from contactmech.cone_models import ContactModel
 from contactmech.constants import STANDARD_GRAVITY
 from contactmech.dynamics.settings import SceneSettings, StepSettings
-from contactmech.dynamics.simulate import MAX_STEPS, StepLog, Trajectory, run_steps, step_count
+from contactmech.dynamics.simulate import (
+    MAX_STEPS,
+    StepLog,
+    Trajectory,
+    run_steps,
+    run_trajectory,
+    step_count,
+)
 from contactmech.dynamics.spatial_bodies import SpatialBody, SpatialStatic
 from contactmech.dynamics.spatial_step import (
     DEFAULT_FRICTION_EDGES,
@@ -157,7 +164,7 @@ def simulate_spatial(
             scene.friction_model,
         )
 
-    counts, penetration, lifted = run_steps(scene, advance, poses, twists, log, on_step)
+    run = run_steps(scene, advance, poses, twists, log, on_step)
     final = detect(
         scene.bodies,
         scene.static,
@@ -166,17 +173,5 @@ def simulate_spatial(
         np.zeros(n_bodies),
         scene.contact_distance,
     )
-    deepest = max(0.0, -float(final.phi.min())) if len(final) else 0.0
-    return Trajectory(
-        names=scene.names,
-        times=np.arange(n_steps + 1) * scene.timestep,
-        poses=poses,
-        twists=twists,
-        energy=spatial_energy(scene.bodies, scene.gravity, poses, twists),
-        contact_counts=counts,
-        penetration=penetration,
-        steps=n_steps,
-        max_penetration=max(deepest, float(penetration.max(initial=0.0))),
-        correction_energy=lifted,
-        **log.trajectory_fields(),
-    )
+    energies = spatial_energy(scene.bodies, scene.gravity, poses, twists)
+    return run_trajectory(scene, poses, twists, run, final, energies, log)
