@@ -77,7 +77,7 @@ from contactmech.dynamics.stewart_trinkle import BAUMGARTE, RESTITUTION_THRESHOL
 from contactmech.errors import InputError
 from contactmech.files.robot_file import robots_from_list
 from contactmech.files.sensor_file import sensors_from_list
-from contactmech.files.spatial_scene_file import spatial_scene_from_dict
+from contactmech.files.spatial_scene_file import body_head, spatial_scene_from_dict
 from contactmech.schema import (
     check_keys,
     get_choice,
@@ -236,17 +236,7 @@ def _fraction(data: Mapping[str, Any], key: str, where: str, default: float) -> 
 
 
 def _body(item: Any, index: int, where: str) -> Body:
-    if not isinstance(item, Mapping):
-        raise InputError("bodies", item, "each body must be a mapping", f"{where}: body {index}")
-    name = item.get("name")
-    if not isinstance(name, str) or not name:
-        raise InputError("name", name, "is required (a non-empty text)", f"{where}: body {index}")
-    at = f"{where}: body '{name}'"
-    kinematic = item.get("kinematic", False)
-    if not isinstance(kinematic, bool):
-        raise InputError("kinematic", kinematic, "must be true or false", at)
-    if "path" in item and not kinematic:
-        raise InputError("path", "...", "needs kinematic: true", at)
+    name, at, kinematic = body_head(item, index, where)
     if kinematic and "path" in item:
         required: tuple[str, ...] = ("name", "shape", "path")
         _check_path_pose(item, at)

@@ -67,7 +67,7 @@ from contactmech.errors import InputError
 from contactmech.schema import check_keys, get_float, get_int, get_mapping, get_vector
 from contactmech.tolerances import DEFAULT_TOLERANCES
 
-__all__ = ["spatial_scene_from_dict"]
+__all__ = ["body_head", "spatial_scene_from_dict"]
 
 _TOP = (
     "dimension",
@@ -223,7 +223,15 @@ def _mesh(data: Mapping[str, Any], where: str) -> SpatialShape:
     return SpatialShape.mesh(solid.vertices, solid.faces, hull=hull, where=where)
 
 
-def _body(item: Any, index: int, where: str) -> SpatialBody:
+def body_head(item: Any, index: int, where: str) -> tuple[str, str, bool]:
+    """The keys every scene body starts with, planar (:mod:`.scene_file`) or spatial:
+    ``(name, at, kinematic)`` with ``at`` the body's place for error messages. ``item`` must
+    be a mapping with a non-empty ``name``; ``kinematic`` a boolean (default false); a
+    ``path`` needs it.
+
+    >>> body_head({"name": "box", "kinematic": True, "path": []}, 0, "s.yaml")
+    ('box', "s.yaml: body 'box'", True)
+    """
     if not isinstance(item, Mapping):
         raise InputError("bodies", item, "each body must be a mapping", f"{where}: body {index}")
     name = item.get("name")
@@ -235,6 +243,11 @@ def _body(item: Any, index: int, where: str) -> SpatialBody:
         raise InputError("kinematic", kinematic, "must be true or false", at)
     if "path" in item and not kinematic:
         raise InputError("path", "...", "needs kinematic: true", at)
+    return name, at, kinematic
+
+
+def _body(item: Any, index: int, where: str) -> SpatialBody:
+    name, at, kinematic = body_head(item, index, where)
     required: tuple[str, ...] = ("name", "shape", "mass", "position")
     if kinematic:
         required = ("name", "shape", "path") if "path" in item else ("name", "shape", "position")
