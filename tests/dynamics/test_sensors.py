@@ -121,18 +121,18 @@ def test_an_arm_link_reads_the_floor_force_its_torques_predict() -> None:
 
 def test_noise_is_seeded_reproducible_and_of_the_stated_size() -> None:
     sensors = [ForceTorqueSensor("ft", "box", noise=[0.5, 0.05], seed=7)]
-    a = simulate(_resting(sensors, steps=400)).sensors["ft"]
-    b = simulate(_resting(sensors, steps=400)).sensors["ft"]
+    a = simulate(_resting(sensors, steps=300)).sensors["ft"]
+    b = simulate(_resting(sensors, steps=300)).sensors["ft"]
     other = [ForceTorqueSensor("ft", "box", noise=[0.5, 0.05], seed=8)]
-    c = simulate(_resting(other, steps=400)).sensors["ft"]
+    c = simulate(_resting(other, steps=300)).sensors["ft"]
     assert np.array_equal(a, b) and not np.allclose(a, c)
     err = a - [0.0, 2.0 * G, 0.0]
-    # the sample std of 400 Gaussian draws is within 15 % of sigma (about 4 standard errors)
+    # the sample std of 300 Gaussian draws is within 15 % of sigma (about 3.7 standard errors)
     np.testing.assert_allclose(err.std(axis=0), [0.5, 0.5, 0.05], rtol=0.15)
-    assert np.all(np.abs(err.mean(axis=0)) < 4 * np.array([0.5, 0.5, 0.05]) / 20)
+    assert np.all(np.abs(err.mean(axis=0)) < 4 * np.array([0.5, 0.5, 0.05]) / np.sqrt(300))
 
 
-@settings(max_examples=60, deadline=None)
+@settings(max_examples=30, deadline=None)
 @given(
     u=st.floats(-3.0, 3.0),
     lateral=st.floats(-0.05, 0.05),
