@@ -14,17 +14,19 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from contactmech.files.push_grasp_file import load_push_grasp, parse_push_grasp
+from contactmech.planning.obstacles import footprint
 from contactmech.planning.push_grasp.capture import (
     batch_point_push,
     direct_captures,
     sample_poses,
+    sweep_captures,
 )
 from contactmech.planning.push_grasp.gripper import (
     ParallelJawGripper,
     direct_capture_fraction,
     grasp_depth,
 )
-from contactmech.planning.push_grasp.plan import TaskStrategy, plan_push_grasp
+from contactmech.planning.push_grasp.plan import TaskStrategy, plan_push_grasp, region_samples
 from contactmech.planning.push_grasp.study import capture_study
 from contactmech.pushing import box_support, limit_surface
 from contactmech.pushing.motion_cone import push_twist
@@ -150,6 +152,23 @@ def test_the_push_grasp_captures_the_uncertainty_region(push_grasp) -> None:
     assert study.push_grasp_rate >= 0.99
     assert study.predicted_direct < problem.capture
     assert abs(study.direct_rate - study.predicted_direct) <= 3.5 * study.standard_error
+
+
+def test_the_palm_squares_the_box_up_before_the_sweep_ends(push_grasp) -> None:
+    """Pushed at a corner by the flat palm, the box turns until a face lies on it (Mason's
+    rotation sense; Peshkin & Sanderson 1988 bound the push distance this takes): every seeded
+    pose is seated within the planned sweep, its face within 1 % of the box's size of flat."""
+    problem, plan = push_grasp
+    ls = problem.setup.limit_surface
+    poses = region_samples(plan.hand_start, np.zeros(3), problem.uncertainty, 200, seed=5)
+    result = sweep_captures(problem.gripper, problem.vertices, ls.c, 0.5, poses, plan.sweep)
+    assert np.all(np.isfinite(result.seated_at)) and np.all(result.seated_at < plan.sweep)
+    assert np.all(
+        np.abs(np.remainder(result.poses[:, 2] + np.pi / 4, np.pi / 2) - np.pi / 4) < 0.01
+    )
+    # the box sits on the palm: its lowest point on y = 0
+    feet = footprint(problem.vertices, result.poses)
+    assert np.allclose(feet[..., 1].min(axis=1), 0.0, atol=1e-9)
 
 
 def test_direct_capture_monte_carlo_matches_the_closed_form_when_the_fingers_clip() -> None:

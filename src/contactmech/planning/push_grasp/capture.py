@@ -28,7 +28,9 @@ the pocket, then the jaws close. One step of hand travel ``δ`` for every sample
    ``v = k f_e``, ``ω = k p·f_e / c²`` with ``k = (v_p·n) / (n·A f_e)`` (the normal velocities
    match). :func:`batch_point_push` is this map; the tests check it against
    :func:`~contactmech.pushing.motion_cone.push_twist` with the ellipsoidal surface. The pose
-   moves by the SE(2) exponential of the twist and the hand by ``δ``;
+   moves by the SE(2) exponential of the twist and the hand by ``δ``; a step that turns the
+   object past flat (another vertex of the face becomes the lowest) ends at the angle where
+   the face lies on the palm;
 4. a vertex pushed across a finger's inner face from inside the pocket is put back on it (the
    finger is a wall); a vertex that enters a finger's band through its tip, or a fingertip
    inside the object, is a strike: the sample is lost.
@@ -192,6 +194,17 @@ def sweep_captures(
             move[touch, 2] = omega * dt
         move[flat, 1] = 0.0
         qa = qa + move
+        if np.any(touch):  # a turn past flat: the face lands on the palm (the event, exactly)
+            rows = np.flatnonzero(touch)
+            after = np.argmin(footprint(vertices, qa[rows])[..., 1], axis=1)
+            crossed = after != idx
+            if np.any(crossed):
+                d = vertices[after[crossed]] - vertices[idx[crossed]]
+                flat_angle = np.arctan2(-d[:, 1], d[:, 0])
+                current = qa[rows[crossed], 2]
+                qa[rows[crossed], 2] = (
+                    current + np.remainder(flat_angle - current + np.pi / 2, np.pi) - np.pi / 2
+                )
         feet = footprint(vertices, qa)
         qa[:, 1] += np.maximum(0.0, -feet[..., 1].min(axis=1))  # stays on the palm
         feet = footprint(vertices, qa)

@@ -52,6 +52,7 @@ from contactmech.errors import InputError
 from contactmech.validation import finite_float, nonnegative_float, positive_float
 
 __all__ = [
+    "SHORT",
     "ParallelJawGripper",
     "direct_capture_fraction",
     "grasp_depth",
@@ -59,6 +60,10 @@ __all__ = [
     "to_hand",
     "to_world",
 ]
+
+
+#: Pieces of the capture integral shorter than this (rad) are integrated by the midpoint rule.
+SHORT = 1e-5
 
 
 @dataclass(frozen=True)
@@ -222,5 +227,8 @@ def direct_capture_fraction(
         sloped = a * math.cos(mid) + b * math.sin(mid) - depth > -dy
         if dy > 0 and sloped and 0.0 < g[0] < 1.0:
             g = ((min(dy, upper) + depth) / (2 * dy), -a / (2 * dy), -b / (2 * dy))
-        total += _antiderivative(f, g, hi) - _antiderivative(f, g, lo)
-    return total / big
+        if hi - lo < SHORT:  # the antiderivatives would cancel: the midpoint rule is exact to
+            total += fx(mid) * fy(mid) * (hi - lo)  # (hi - lo)³, far below rounding here
+        else:
+            total += _antiderivative(f, g, hi) - _antiderivative(f, g, lo)
+    return min(1.0, max(0.0, total / big))
