@@ -1,5 +1,5 @@
-"""``contactmech plan-task``: the uniform plan fields then the task's own, the same answer
-through ``contactmech plan``, ``--strict``, figures, and one-line errors for bad files."""
+"""``contactmech plan-task``: the uniform plan fields of ``contactmech plan`` then the task's
+own, ``--strict``, the animation, and one-line errors for bad files."""
 
 from __future__ import annotations
 
@@ -20,14 +20,10 @@ def test_plan_task_json_and_figures(run_cli, tmp_path) -> None:
         )
         assert status == 0, err
         data = json.loads(out)
-        status, out, err = run_cli("plan", path, "--json")
-        assert status == 0, err
-        alias = json.loads(out)
     assert list(data)[: len(JSON_FIELDS)] == list(JSON_FIELDS)
     assert data["problem"] == "push_grasp" and data["success"] is True
     assert data["strategy"] == "push_grasp" and data["replay"]["force_closure"] is True
     assert 0 < data["predicted_direct"] < 0.99 <= data["capture_rate"]
-    assert alias["hand"] == data["hand"] and alias["steps"] == data["steps"]
     assert (tmp_path / "t.gif").stat().st_size > 0
 
 

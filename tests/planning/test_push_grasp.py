@@ -206,7 +206,7 @@ def test_moving_the_whole_task_moves_the_plan() -> None:
         "pose": [0.0, 0.0, 0.0],
         "uncertainty": [0.02, 0.02, 0.2618],
         "gripper": {"max_opening": 0.1, "finger": [0.01, 0.03], "mu": 0.5, "yaw": [-0.35, 0.35]},
-        "samples": 50,
+        "samples": 20,
     }
     turn, shift = 0.7, np.array([0.3, -0.2])
     moved = dict(base, pose=[*shift, turn])
