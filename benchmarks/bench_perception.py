@@ -8,8 +8,11 @@ Two workloads on the same clouds, side by side in one run:
   :func:`contactmech.perception.estimate_pose` (``point_to_plane``) on a prepared model;
   Open3D's is ``registration_icp`` with ``TransformationEstimationPointToPlane`` on the
   same target points and normals (it builds its KD-tree per call, ours once with the model:
-  the model build is timed separately in the note). Time per registration (ms); they agree
-  when both are within 1 mm and 0.5 deg of the truth.
+  the model build is timed separately in the note). Both get the same inputs: the model's
+  points and outward normals and the observed points (no observed normals, which Open3D's
+  point-to-plane does not use and ours would only use to reject pairs across a thin wall).
+  Time per registration (ms); they agree when both are within 1 mm and 0.5 deg of the
+  truth.
 - global registration over the same random poses of the rendered L-shape (a 320 x 240
   camera): ours ``estimate_pose(method="global")`` with render-and-compare; Open3D's FPFH
   features with RANSAC (``registration_ransac_based_on_feature_matching``, Rusu et al. 2009)
@@ -111,9 +114,8 @@ def workloads(quick: bool) -> list[Workload]:
 
         def run() -> np.ndarray:
             res = estimate_pose(
-                case["model"], case["observed"], init=case["init"], method="point_to_plane",
-                viewpoint=None, normals=_normals(case),
-            )  # fmt: skip
+                case["model"], case["observed"], init=case["init"], method="point_to_plane"
+            )
             return res.pose
 
         seconds, pose = _best(run, repeats)
@@ -206,19 +208,6 @@ def workloads(quick: bool) -> list[Workload]:
             note="rendered L-shape, 320 x 240 camera, 3 mm voxels for Open3D",
         ),
     ]
-
-
-def _normals(case: dict[str, Any]) -> np.ndarray:
-    """Normals of the observed samples facing away from the model's centre... estimated from
-    the cloud as a sensor's would be, oriented outwards (the model is a closed solid)."""
-    from contactmech.perception import estimate_normals
-
-    pts = case["observed"]
-    n = estimate_normals(pts)
-    centre = pts.mean(axis=0)
-    flip = np.einsum("ij,ij->i", n, pts - centre) < 0
-    n[flip] *= -1
-    return n
 
 
 def _scenes(poses: int) -> dict[str, Any]:

@@ -20,6 +20,9 @@ surface, has a true partner on the full model), and at each step:
 Point-to-plane ICP starts with point-to-point steps until their update is below
 :data:`COARSE_STEP` (point-to-plane alone slides along the planes of a view that constrains
 them weakly, point-to-point converges slowly but from farther), then finishes point-to-plane.
+The point-to-point start uses about :data:`COARSE_POINTS` of a larger cloud (every k-th
+point: coarse to fine), since it only has to come near and its many slow steps would
+otherwise cost most of the time.
 It stops when the update is below ``1e-10`` (rad, and times the model's size in metres), or
 below ``1e-6`` while the residual no longer changes (:data:`PLATEAU`), and
 reports ``rmse`` (RMS distance of the matched points to the model surface) and ``fitness``
@@ -57,8 +60,10 @@ CONVERGED_STEP = 1e-10
 #: about its axis by ever smaller steps that change nothing).
 PLATEAU = 1e-12
 PLATEAU_STEP = 1e-6
-#: Update size below which point-to-plane ICP switches from its point-to-point start.
+#: Update size below which point-to-plane ICP switches from its point-to-point start, and
+#: the points that start uses (every ``N // COARSE_POINTS``-th of a larger cloud).
 COARSE_STEP = 1e-4
+COARSE_POINTS = 500
 #: Cells per side of a model's nearest-sample lookup grid, and its margin around the model
 #: (relative to the model's size).
 GRID_SIZE = 48
@@ -263,13 +268,17 @@ def icp(
     pairs = 0
     it = 0
     last_cost, plateau = math.inf, False
+    # the point-to-point start runs on every k-th point (it only has to come near)
+    stride = max(1, len(points) // COARSE_POINTS) if coarse and point_to_plane else 1
     for it in range(1, max_iterations + 1):
         R, t = T[:3, :3], T[:3, 3]
-        q = points @ R.T + t
+        use = points[::stride] if coarse else points
+        use_n = None if normals is None else normals[::stride] if coarse else normals
+        q = use @ R.T + t
         d, j = model.tree.query(q, distance_upper_bound=gate)
         ok = np.isfinite(d)
-        if normals is not None:
-            ok[ok] &= _agree(model, normals[ok] @ R.T, j[ok])
+        if use_n is not None:
+            ok[ok] &= _agree(model, use_n[ok] @ R.T, j[ok])
         pairs = int(ok.sum())
         if pairs < MIN_PAIRS:
             break
