@@ -7,10 +7,12 @@ import json
 import math
 import shutil
 
+import numpy as np
 import pytest
 
 from contactmech.errors import InputError
 from contactmech.files.perceive_file import load_scene, parse_scene
+from contactmech.perception.cloud_grasps import clear_of_plane
 from contactmech.perception.pipeline import perceive
 
 from .conftest import EXAMPLES
@@ -48,6 +50,10 @@ def test_pipeline_recovers_every_pose_and_grasps_hold(small_scene):
         else:
             assert e["translation"] < 0.005 and math.degrees(e["rotation"]) < 3
         assert o.grasps and o.grasps[0].true_force_closure is True
+        # the planner respects the table: no finger goes through its plane
+        side = 1.0 if out.table.normal[2] > 0 else -1.0
+        points = np.stack([g.points for g in o.grasps])
+        assert clear_of_plane(points, side * out.table.normal, side * out.table.offset).all()
 
 
 class Done:
@@ -93,6 +99,11 @@ def test_cli_json_and_bad_files(tiny_scene, tmp_path, run_cli):
     for key in ("position", "orientation", "rmse", "fitness", "status", "success", "errors"):
         assert key in first
     assert first["success"] and first["errors"]["translation"] < 0.005
+    # grasps without a model: the L-shape seen from above offers no antipodal pair in its
+    # cloud (no two opposite faces in view), and none is claimed
+    free = run_cli(str(tiny_scene), "--json", "--grasp", "model-free")
+    assert free.returncode == 0, free.stderr
+    assert "grasps" not in json.loads(free.stdout)["objects"][0]
     text = tiny_scene.read_text()
     cases = {
         "unknown.yaml": text.replace("seed: 0", "seed: 0\ncolour: red"),
@@ -106,6 +117,9 @@ def test_cli_json_and_bad_files(tiny_scene, tmp_path, run_cli):
         assert bad.returncode == 2, (name, bad.stdout, bad.stderr)
         assert len(bad.stderr.strip().splitlines()) == 1 and "Traceback" not in bad.stderr
     assert "sees none" in bad.stderr
+    with pytest.raises(SystemExit) as stop:  # an unknown mode is a usage error
+        run_cli(str(tiny_scene), "--grasp", "nonsense")
+    assert stop.value.code == 2
 
 
 def test_scene_reader_names_the_field():

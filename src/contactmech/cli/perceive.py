@@ -1,4 +1,4 @@
-"""``contactmech perceive FILE [--json] [--plot FILE.png] [--grasp] [--strict]``.
+"""``contactmech perceive FILE [--json] [--plot FILE.png] [--grasp [MODE]] [--strict]``.
 
 Reads a scene file (:mod:`contactmech.files.perceive_file`), renders its depth image (or reads
 the recorded one), removes the table, clusters the rest and estimates each object's pose
@@ -8,7 +8,10 @@ free-space violation), ``status`` and ``success`` and, where the file gives the 
 ``errors``: ``translation`` (m), ``rotation`` (rad), ``add`` and ``adds`` (m). ``--grasp`` adds
 per object the best parallel-jaw ``grasps`` of the grasp planner on the estimated object, in
 the world frame, each with ``true_force_closure`` (re-checked on the true object, ``null``
-without the truth). ``--json`` also gives ``file``, ``points`` (the cloud's size), ``table``
+without the truth); ``--grasp model-free`` samples them from the object's cluster of the
+cloud and its normals instead, no model needed (:mod:`contactmech.perception.cloud_grasps`;
+``--grasp`` alone is ``--grasp model``). Grasps whose fingers would go through the table
+plane are dropped. ``--json`` also gives ``file``, ``points`` (the cloud's size), ``table``
 (the RANSAC plane) and ``clusters`` (their sizes). ``--plot`` draws the depth image, the
 segmentation and the fitted models over the cloud. ``--strict``: exit status 1 unless every
 pose estimate succeeded and every model was found.
@@ -30,7 +33,7 @@ from contactmech.cli._common import (
     use_agg_backend,
 )
 from contactmech.files.perceive_file import load_scene
-from contactmech.perception.pipeline import Perception, perceive
+from contactmech.perception.pipeline import GRASP_MODES, Perception, perceive
 
 __all__ = ["register", "run", "to_json"]
 
@@ -46,7 +49,14 @@ def register(subparsers: Any) -> None:
     p.add_argument("file", help="scene file (.yaml/.yml/.json)")
     p.add_argument("--json", action="store_true", help="print the result as JSON")
     p.add_argument("--plot", metavar="FILE.png", help="figure of the depth image and the fits")
-    p.add_argument("--grasp", action="store_true", help="plan grasps on each estimated object")
+    p.add_argument(
+        "--grasp",
+        nargs="?",
+        const="model",
+        choices=GRASP_MODES,
+        help="plan grasps on each estimated object (model, the default) or from its cloud "
+        "(model-free)",
+    )
     add_strict(p, "a pose estimate failed or a model was not found")
     p.set_defaults(run=run)
 
@@ -92,7 +102,7 @@ def run(args: argparse.Namespace) -> int:
     """Run ``contactmech perceive``."""
     check_outputs(args.plot)
     scene = load_scene(args.file)
-    out = perceive(scene, grasp=args.grasp)
+    out = perceive(scene, grasp=args.grasp or False)
     doc = to_json(args.file, out)
     if args.plot:
         use_agg_backend()

@@ -4,7 +4,8 @@ Cameras (:mod:`.camera`), depth rendering (:mod:`.render`) and sensor noise (:mo
 point clouds (:mod:`.cloud`), depth files (:mod:`.depth_io`), RANSAC planes and Euclidean
 clusters (:mod:`.segment`), meshes of the grasp objects (:mod:`.shapes`), ICP (:mod:`.icp`),
 global registration (:mod:`.registration`), render-and-compare (:mod:`.visibility`,
-:mod:`.refine`), pose estimation (:mod:`.pose`) and pose errors (:mod:`.metrics`).
+:mod:`.refine`), pose estimation (:mod:`.pose`), pose errors (:mod:`.metrics`) and grasps
+without a model (:mod:`.cloud_grasps`).
 """
 
 from contactmech.perception.camera import Camera, look_at_pose
@@ -14,6 +15,7 @@ from contactmech.perception.cloud import (
     estimate_normals,
     voxel_downsample,
 )
+from contactmech.perception.cloud_grasps import clear_of_plane, cloud_grasps
 from contactmech.perception.depth_io import read_depth, write_depth_png
 from contactmech.perception.metrics import (
     add_error,
@@ -40,6 +42,8 @@ __all__ = [
     "add_error",
     "adds_error",
     "apply_noise",
+    "clear_of_plane",
+    "cloud_grasps",
     "cluster",
     "depth_pixels",
     "depth_to_points",

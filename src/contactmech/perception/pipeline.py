@@ -13,9 +13,13 @@
    violation), one cluster per model;
 5. where the scene gives the truth, each estimate's translation and rotation errors and its
    ADD and ADD-S (:mod:`.metrics`) are reported;
-6. with ``grasp=True``, grasps are planned on each estimated object with the grasp planner
-   (:func:`~contactmech.grasp.synthesis.plan_grasps`, parallel jaw), carried into the world by
-   the estimated pose and, where the truth is known, re-checked on the true object
+6. with ``grasp="model"`` (or ``True``), grasps are planned on each estimated object with
+   the grasp planner (:func:`~contactmech.grasp.synthesis.plan_grasps`, parallel jaw) and
+   carried into the world by the estimated pose; with ``grasp="model-free"`` they are
+   sampled straight from the object's cluster and its normals, downsampled to :data:`VOXEL`
+   (:func:`~.cloud_grasps.cloud_grasps`), no model needed. Either way grasps whose fingers
+   would go through the table plane are dropped (:func:`~.cloud_grasps.clear_of_plane`) and,
+   where the truth is known, each is re-checked on the true object
    (:func:`true_force_closure`).
 
 >>> from contactmech.perception.status import PerceptionStatus
@@ -38,6 +42,7 @@ from contactmech.files.perceive_file import PerceiveScene, SceneObject
 from contactmech.grasp.mesh import MeshSolid
 from contactmech.grasp.synthesis import PAD_RADIUS, PAD_TORSION, plan_grasps, score_grasps
 from contactmech.perception.cloud import depth_to_points, estimate_normals, voxel_downsample
+from contactmech.perception.cloud_grasps import clear_of_plane, cloud_grasps
 from contactmech.perception.icp import pose_model
 from contactmech.perception.metrics import (
     add_error,
@@ -50,7 +55,17 @@ from contactmech.perception.pose import PoseResult, estimate_pose
 from contactmech.perception.render import render
 from contactmech.perception.segment import PlaneResult, cluster, segment_plane
 
-__all__ = ["ObjectEstimate", "Perception", "WorldGrasp", "perceive", "true_force_closure"]
+__all__ = [
+    "GRASP_MODES",
+    "ObjectEstimate",
+    "Perception",
+    "WorldGrasp",
+    "perceive",
+    "true_force_closure",
+]
+
+#: ``grasp=`` modes of :func:`perceive` (``perceive --grasp MODE``).
+GRASP_MODES = ("model", "model-free")
 
 #: Voxel (m) of the clusters' downsampling before pose estimation.
 VOXEL = 0.003
@@ -59,9 +74,10 @@ VOXEL = 0.003
 SPAN_SLACK = 1.2
 #: Finger friction of the planned grasps.
 GRASP_MU = 0.5
-#: Grasps sampled and kept per object.
+#: Grasps sampled and kept per object, and the jaw's largest opening (m) without a model.
 GRASP_SAMPLES = 400
 GRASP_TOP = 3
+GRASP_WIDTH = 0.1
 
 
 @dataclass(frozen=True)
@@ -164,19 +180,52 @@ def _errors(model: MeshSolid, estimate: np.ndarray, truth: np.ndarray) -> dict[s
     }
 
 
-def _grasps(obj: SceneObject, pose: np.ndarray, seed: int) -> tuple[WorldGrasp, ...]:
-    plan = plan_grasps(obj.mesh, mu=GRASP_MU, top=GRASP_TOP, samples=GRASP_SAMPLES, seed=seed)
-    out = []
-    for g in plan.grasps:
+def _world_grasps(
+    planned: Any, pose: np.ndarray, obj: SceneObject, table: tuple[np.ndarray, float] | None
+) -> tuple[WorldGrasp, ...]:
+    """The planned grasps carried into the world by ``pose``, those clear of the ``table``
+    plane, the first :data:`GRASP_TOP` of them, each re-checked on the true object."""
+    out: list[WorldGrasp] = []
+    for g in planned:
         world = g.points @ pose[:3, :3].T + pose[:3, 3]
+        if table is not None and not clear_of_plane(world[None], table[0], table[1])[0]:
+            continue
         normals = g.normals @ pose[:3, :3].T
         closed = None if obj.pose is None else true_force_closure(world, obj.mesh, obj.pose)
-        out.append(WorldGrasp(g.rank, world, normals, g.width, g.quality["ferrari_canny"], closed))
+        rank = len(out) + 1
+        out.append(WorldGrasp(rank, world, normals, g.width, g.quality["ferrari_canny"], closed))
+        if len(out) == GRASP_TOP:
+            break
     return tuple(out)
 
 
-def perceive(scene: PerceiveScene, grasp: bool = False) -> Perception:
-    """Run the pipeline of the module docstring on ``scene``."""
+def _grasps(
+    mode: str,
+    obj: SceneObject,
+    pose: np.ndarray,
+    points: np.ndarray,
+    normals: np.ndarray,
+    table: tuple[np.ndarray, float] | None,
+    seed: int,
+) -> tuple[WorldGrasp, ...]:
+    """Grasps on one object: planned on its model at the estimated ``pose``, or sampled from
+    its cluster ``points`` ``(N, 3)`` with outward ``normals`` (world frame; module docstring)."""
+    if mode == "model-free":
+        found = cloud_grasps(
+            points, normals, GRASP_MU, GRASP_WIDTH, GRASP_SAMPLES, GRASP_TOP, seed, table
+        )
+        return _world_grasps(found, np.eye(4), obj, None)
+    plan = plan_grasps(obj.mesh, mu=GRASP_MU, top=GRASP_SAMPLES, samples=GRASP_SAMPLES, seed=seed)
+    return _world_grasps(plan.grasps, pose, obj, table)
+
+
+def perceive(scene: PerceiveScene, grasp: bool | str = False) -> Perception:
+    """Run the pipeline of the module docstring on ``scene``; ``grasp``: ``False`` (none),
+    ``True`` or ``"model"`` (the planner on each estimate) or ``"model-free"`` (from the
+    cloud)."""
+    mode = "model" if grasp is True else grasp or None
+    if mode is not None and mode not in GRASP_MODES:
+        raise InputError("grasp", grasp, f"must be one of {', '.join(GRASP_MODES)}")
     cam = scene.camera
     if scene.depth is None:
         items: list[Any] = [] if scene.table is None else [scene.table]
@@ -193,6 +242,7 @@ def perceive(scene: PerceiveScene, grasp: bool = False) -> Perception:
     cloud = depth_to_points(depth, cam)
     seg = scene.segmentation
     table: PlaneResult | None = None
+    support: tuple[np.ndarray, float] | None = None  # the table plane, normal to the camera
     keep = np.ones(len(cloud), dtype=bool)
     if len(cloud) >= 3:
         table = segment_plane(cloud, seg["plane_distance"], seed=scene.seed)
@@ -200,6 +250,7 @@ def perceive(scene: PerceiveScene, grasp: bool = False) -> Perception:
             side = np.sign(table.normal @ cam.center + table.offset)  # the camera's side
             height = side * table.distance(cloud)
             keep = height > seg["plane_distance"]
+            support = (side * table.normal, float(side * table.offset))
     rest = np.flatnonzero(keep)
     groups = cluster(cloud[rest], seg["cluster_distance"], int(seg["min_points"]))
     clusters = tuple(rest[g] for g in groups)
@@ -229,7 +280,13 @@ def perceive(scene: PerceiveScene, grasp: bool = False) -> Perception:
         used_k.add(k)
         obj = scene.objects[k]
         errors = None if obj.pose is None else _errors(obj.mesh, res.pose, obj.pose)
-        grasps = _grasps(obj, res.pose, scene.seed) if grasp and res.success else ()
+        grasps: tuple[WorldGrasp, ...] = ()
+        if mode == "model-free":
+            pts = cloud[clusters[c]]
+            pts, normals = voxel_downsample(pts, VOXEL, estimate_normals(pts, viewpoint=cam.center))
+            grasps = _grasps(mode, obj, res.pose, pts, normals, support, scene.seed)
+        elif mode == "model" and res.success:
+            grasps = _grasps(mode, obj, res.pose, cloud[:0], cloud[:0], support, scene.seed)
         found.append(ObjectEstimate(obj.name, clusters[c], res, errors, grasps))
     found.sort(key=lambda o: [x.name for x in scene.objects].index(o.name))
     return Perception(depth, cloud, table, clusters, tuple(found))
