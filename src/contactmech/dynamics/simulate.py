@@ -41,7 +41,7 @@ import numpy as np
 
 from contactmech.constants import SPEED_OF_LIGHT, STANDARD_GRAVITY
 from contactmech.dynamics.bodies import Body, StaticGeometry
-from contactmech.dynamics.detection import detect_contacts
+from contactmech.dynamics.detection import ContactSet, detect_contacts
 from contactmech.dynamics.robot_step import Robot, check_robot_scales
 from contactmech.dynamics.sensors import Sensor, check_sensor_targets, scene_sensor_log
 from contactmech.dynamics.settings import (
@@ -78,6 +78,7 @@ __all__ = [
     "energy",
     "initial_overlaps",
     "run_steps",
+    "run_trajectory",
     "simulate",
     "step_count",
 ]
@@ -376,6 +377,8 @@ class StepLog:
     failed_steps: int = 0
     max_lcp_size: int = 0
     messages: list[str] = field(default_factory=list)
+    residuals: list[float | None] = field(default_factory=list)
+    methods: list[str | None] = field(default_factory=list)
 
     def warn_overlaps(self, overlaps: Sequence[tuple[str, str, float]], stacklevel: int) -> None:
         """Record and warn (:class:`OverlapWarning`) about bodies overlapping at the start;
@@ -384,8 +387,19 @@ class StepLog:
             self.messages.append(overlap_message(overlaps))
             warnings.warn(self.messages[0], OverlapWarning, stacklevel=stacklevel + 1)
 
-    def record(self, i: int, lcp_failures: int, lcp_size: int, messages: Sequence[str]) -> None:
-        """Count step ``i``'s failures and LCP size; keep its messages while there is room."""
+    def record(
+        self,
+        i: int,
+        lcp_failures: int,
+        lcp_size: int,
+        messages: Sequence[str],
+        residual: float | None = None,
+        method: str | None = None,
+    ) -> None:
+        """Count step ``i``'s failures and LCP size; keep its messages while there is room,
+        and its certified residual and method where the step reports them."""
+        self.residuals.append(residual)
+        self.methods.append(method)
         self.failures += lcp_failures
         self.failed_steps += lcp_failures > 0
         self.max_lcp_size = max(self.max_lcp_size, lcp_size)
@@ -393,13 +407,18 @@ class StepLog:
             self.messages.extend(f"t = {(i + 1) * self.timestep:.6g} s: {m}" for m in messages)
 
     def trajectory_fields(self) -> dict[str, Any]:
-        """The :class:`Trajectory` fields this log fills."""
-        return {
+        """The :class:`Trajectory` fields this log fills (``lcp_residuals`` and
+        ``lcp_methods`` when every step reported them)."""
+        fields: dict[str, Any] = {
             "lcp_failures": self.failures,
             "failed_steps": self.failed_steps,
             "max_lcp_size": self.max_lcp_size,
             "messages": tuple(self.messages[:MAX_MESSAGES]),
         }
+        if self.residuals and None not in self.residuals and None not in self.methods:
+            fields["lcp_residuals"] = np.array(self.residuals, dtype=float)
+            fields["lcp_methods"] = np.array(self.methods, dtype="<U7")
+        return fields
 
 
 def step_count(
@@ -500,10 +519,49 @@ def run_steps(
         if len(result.contacts):
             penetration[i] = max(0.0, -float(result.contacts.phi.min()))
             lifted[i] = -float(masses @ (result.correction[:, :dim] @ gravity))
-        log.record(i, result.lcp_failures, result.lcp_size, result.messages)
+        log.record(
+            i,
+            result.lcp_failures,
+            result.lcp_size,
+            result.messages,
+            result.lcp_residual,
+            result.lcp_method,
+        )
         if on_step is not None:
             on_step(i)
     return counts, penetration, lifted
+
+
+def run_trajectory(
+    scene: Scene | SpatialScene,
+    poses: np.ndarray,
+    twists: np.ndarray,
+    run: tuple[np.ndarray, np.ndarray, np.ndarray],
+    final: ContactSet,
+    energies: np.ndarray,
+    log: StepLog,
+    **extra: Any,
+) -> Trajectory:
+    """The :class:`Trajectory` of a reference run, planar or spatial: the states, ``run`` (the
+    counts, penetrations and correction energies of :func:`run_steps`), the contacts
+    ``final`` at the last state (the deepest penetration counts them too), the ``energies
+    (T,)``, the ``log``'s fields and ``extra`` fields."""
+    counts, penetration, lifted = run
+    deepest = max(0.0, -float(final.phi.min())) if len(final) else 0.0
+    return Trajectory(
+        names=scene.names,
+        times=np.arange(poses.shape[0]) * scene.timestep,
+        poses=poses,
+        twists=twists,
+        energy=energies,
+        contact_counts=counts,
+        penetration=penetration,
+        steps=poses.shape[0] - 1,
+        max_penetration=max(deepest, float(penetration.max(initial=0.0))),
+        correction_energy=lifted,
+        **extra,
+        **log.trajectory_fields(),
+    )
 
 
 def simulate(
@@ -585,25 +643,20 @@ def simulate(
         sensors.record(i, c.body_a, c.body_b, c.point, c.normal, out.impulses, pose)
         return out
 
-    counts, penetration, lifted = run_steps(scene, advance, poses, twists, log, on_step)
+    run = run_steps(scene, advance, poses, twists, log, on_step)
     final = detect_contacts(
         scene.bodies, scene.static, poses[-1], np.zeros(n_bodies), scene.contact_distance
     )
-    deepest = max(0.0, -float(final.phi.min())) if len(final) else 0.0
-    traj = Trajectory(
-        names=scene.names,
-        times=np.arange(n_steps + 1) * scene.timestep,
-        poses=poses,
-        twists=twists,
-        energy=energy(scene.bodies, scene.gravity, poses, twists),
-        contact_counts=counts,
-        penetration=penetration,
-        steps=n_steps,
-        max_penetration=max(deepest, float(penetration.max(initial=0.0))),
-        correction_energy=lifted,
+    traj = run_trajectory(
+        scene,
+        poses,
+        twists,
+        run,
+        final,
+        energy(scene.bodies, scene.gravity, poses, twists),
+        log,
         initial_overlaps=tuple(overlaps),
         sensors=sensors.readings(),
-        **log.trajectory_fields(),
     )
     return _judged(scene, traj)
 

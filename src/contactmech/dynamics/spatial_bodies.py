@@ -16,6 +16,10 @@ body-frame inertia is diagonal. Mass properties of uniform solids of mass ``m``:
   / 5 + L^2 / 4 + 3 L r / 8)`` (each hemisphere's centre of mass lies ``3 r / 8`` from its
   flat face; parallel-axis theorem).
 
+A compound (:meth:`SpatialShape.compound`) is a rigid union of convex parts, its mass
+properties summed by the parallel-axis theorem; a mesh's or a compound's inertia tensor need
+not be diagonal.
+
 Materials combine as in the plane (:mod:`.contact_law`: geometric-mean friction, maximum
 restitution).
 
@@ -35,10 +39,11 @@ import numpy as np
 
 from contactmech.dynamics.spatial_kinematic import spatial_path_pose, validate_spatial_path
 from contactmech.errors import InputError
+from contactmech.spatial import quaternion_to_matrix
 from contactmech.tolerances import DEFAULT_TOLERANCES
 from contactmech.validation import nonnegative_float, positive_float, vector
 
-__all__ = ["SpatialBody", "SpatialShape", "SpatialShapeType", "SpatialStatic"]
+__all__ = ["Part", "SpatialBody", "SpatialShape", "SpatialShapeType", "SpatialStatic"]
 
 
 class SpatialShapeType(enum.Enum):
@@ -49,6 +54,7 @@ class SpatialShapeType(enum.Enum):
     CAPSULE = "capsule"
     CYLINDER = "cylinder"
     MESH = "mesh"
+    COMPOUND = "compound"
     PLANE = "plane"
 
 
@@ -60,7 +66,10 @@ class SpatialShape:
     the diagonal of ``inertia_tensor``), ``bounding_radius`` the radius of the smallest
     sphere about the centre holding it; a mesh's ``vertices (V, 3)`` about its centre of
     mass, its hull's ``edges (E, 2)``, ``inertia_tensor (3, 3)`` over the mass and
-    ``offset (3,)`` where its centre of mass lay in the given coordinates."""
+    ``offset (3,)`` where its centre of mass lay in the given coordinates, and its hull's
+    polygonal faces: outward unit ``face_normals (F, 3)`` and ``faces (F, M)``, each row
+    the face's vertex indices counter-clockwise about its normal, padded with ``-1``;
+    ``volume`` (m³); a compound's convex ``parts`` (:meth:`compound`)."""
 
     type: SpatialShapeType
     radius: float = 0.0
@@ -72,6 +81,10 @@ class SpatialShape:
     edges: np.ndarray = field(default_factory=lambda: np.zeros((0, 2), dtype=int))
     inertia_tensor: np.ndarray | None = None
     offset: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    face_normals: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
+    faces: np.ndarray = field(default_factory=lambda: np.zeros((0, 3), dtype=int))
+    volume: float = 0.0
+    parts: tuple[Part, ...] = ()
 
     @classmethod
     def mesh(
@@ -106,7 +119,8 @@ class SpatialShape:
         com = np.asarray(solid.center_mass, dtype=float)
         tensor = np.asarray(solid.moment_inertia, dtype=float) / float(solid.mass)
         local = np.asarray(solid.vertices, dtype=float) - com
-        for arr in (local, tensor, com):
+        normals, faces = _hull_faces(solid, local)
+        for arr in (local, tensor, com, normals, faces):
             arr.setflags(write=False)
         return cls(
             SpatialShapeType.MESH,
@@ -116,6 +130,9 @@ class SpatialShape:
             edges=np.asarray(solid.edges_unique, dtype=int),
             inertia_tensor=tensor,
             offset=com,
+            face_normals=normals,
+            faces=faces,
+            volume=float(solid.volume),
         )
 
     @classmethod
@@ -123,7 +140,13 @@ class SpatialShape:
         """A ball of ``radius > 0``."""
         r = positive_float(radius, "radius", where)
         k = 0.4 * r * r
-        return cls(SpatialShapeType.SPHERE, r, inertia_per_mass=np.full(3, k), bounding_radius=r)
+        return cls(
+            SpatialShapeType.SPHERE,
+            r,
+            inertia_per_mass=np.full(3, k),
+            bounding_radius=r,
+            volume=4.0 / 3.0 * math.pi * r**3,
+        )
 
     @classmethod
     def box(cls, size: Any, where: str = "") -> SpatialShape:
@@ -143,6 +166,7 @@ class SpatialShape:
             size=s,
             inertia_per_mass=moments,
             bounding_radius=0.5 * float(np.linalg.norm(s)),
+            volume=float(np.prod(s)),
         )
 
     @classmethod
@@ -157,6 +181,7 @@ class SpatialShape:
             length=h,
             inertia_per_mass=np.array([side, side, r * r / 2.0]),
             bounding_radius=math.hypot(r, h / 2.0),
+            volume=math.pi * r * r * h,
         )
 
     @classmethod
@@ -174,7 +199,68 @@ class SpatialShape:
             length=h,
             inertia_per_mass=np.array([ixx, ixx, izz]),
             bounding_radius=r + h / 2.0,
+            volume=v_cyl + v_sph,
         )
+
+    @classmethod
+    def compound(cls, parts: Any, where: str = "") -> SpatialShape:
+        """A rigid union of convex shapes: ``parts`` rows ``(shape, position (3,), rotation
+        (3, 3))`` placing each in the given frame. Uniform density: each part's mass is its
+        share of the summed volume (the parts must not overlap), the centre of mass their
+        volume-weighted mean, and the inertia over the mass the sum of the parts' turned
+        tensors moved by the parallel-axis theorem, ``sum_k (V_k / V) (R_k J_k R_k^T +
+        |d_k|^2 1 - d_k d_k^T)`` with ``d_k`` a part's centre from the compound's. The parts
+        are stored about that centre (``offset`` keeps where it lay).
+
+        >>> two = SpatialShape.compound([(SpatialShape.box([1, 1, 1]), [0, 0, 0.5], np.eye(3)),
+        ...                             (SpatialShape.box([1, 1, 1]), [0, 0, -0.5], np.eye(3))])
+        >>> np.diag(two.inertia_tensor).round(12).tolist()  # a 1 x 1 x 2 box's
+        [0.416666666667, 0.416666666667, 0.166666666667]
+        """
+        rows = list(parts)
+        if not rows:
+            raise InputError("parts", parts, "must list at least one shape", where)
+        shapes, offsets, turns = [], [], []
+        for k, row in enumerate(rows):
+            shape, position, rotation = row
+            if shape.type in (SpatialShapeType.COMPOUND, SpatialShapeType.PLANE):
+                raise InputError("parts", shape.type.value, f"part {k} must be convex", where)
+            shapes.append(shape)
+            offsets.append(vector(position, "position", 3, f"{where} part {k}"))
+            turns.append(np.asarray(rotation, dtype=float).reshape(3, 3))
+        volumes = np.array([p.volume for p in shapes])
+        share = volumes / volumes.sum()
+        com = share @ np.array(offsets)
+        tensor = np.zeros((3, 3))
+        placed = []
+        for w, shape, x, R in zip(share, shapes, offsets, turns, strict=True):
+            own = shape.inertia_tensor
+            own = np.diag(shape.inertia_per_mass) if own is None else own
+            d = x - com
+            tensor += w * (R @ own @ R.T + (d @ d) * np.eye(3) - np.outer(d, d))
+            placed.append(Part(shape, _frozen(d), _frozen(R)))
+        reach = max(float(np.linalg.norm(p.position)) + p.shape.bounding_radius for p in placed)
+        for arr in (tensor, com):
+            arr.setflags(write=False)
+        return cls(
+            SpatialShapeType.COMPOUND,
+            inertia_per_mass=np.diag(tensor).copy(),
+            bounding_radius=reach,
+            inertia_tensor=tensor,
+            offset=com,
+            volume=float(volumes.sum()),
+            parts=tuple(placed),
+        )
+
+
+@dataclass(frozen=True, eq=False)
+class Part:
+    """One convex piece of a compound shape: ``shape`` at ``position (3,)`` with
+    ``rotation (3, 3)`` in the compound's frame (about its centre of mass)."""
+
+    shape: SpatialShape
+    position: np.ndarray
+    rotation: np.ndarray
 
 
 @dataclass(frozen=True, eq=False)
@@ -253,14 +339,20 @@ class SpatialBody:
 
 @dataclass(frozen=True, eq=False)
 class SpatialStatic:
-    """Immovable geometry in space: the half-space below a plane through ``point`` with unit
-    ``normal`` pointing into free space (``(x - point) . normal <= 0`` is solid)."""
+    """Immovable geometry in space.
+
+    A plane (:meth:`plane`): the half-space below the plane through ``point`` with unit
+    ``normal`` pointing into free space (``(x - point) . normal <= 0`` is solid). A solid
+    (:meth:`box`, :meth:`mesh`): ``shape`` centred on ``point`` (its centre of mass, world
+    frame) and turned by the unit quaternion ``orientation`` (``normal`` is zero)."""
 
     type: SpatialShapeType
     point: np.ndarray
     normal: np.ndarray
     mu: float = 0.5
     restitution: float = 0.0
+    shape: SpatialShape | None = None
+    orientation: np.ndarray = field(default_factory=lambda: _frozen(np.array([1.0, 0, 0, 0])))
 
     @classmethod
     def plane(
@@ -277,11 +369,69 @@ class SpatialStatic:
         length = float(np.linalg.norm(n))
         if length <= DEFAULT_TOLERANCES.zero_length:
             raise InputError("normal", normal, "must be nonzero", where)
-        e = nonnegative_float(restitution, "restitution", where)
-        if e > 1.0:
-            raise InputError("restitution", restitution, "must be <= 1", where)
-        m = nonnegative_float(mu, "mu", where)
+        m, e = _material(mu, restitution, where)
         return cls(SpatialShapeType.PLANE, _frozen(p), _frozen(n / length), m, e)
+
+    @classmethod
+    def solid(
+        cls,
+        shape: SpatialShape,
+        position: Any = (0.0, 0.0, 0.0),
+        orientation: Any = (1.0, 0.0, 0.0, 0.0),
+        mu: Any = 0.5,
+        restitution: Any = 0.0,
+        where: str = "",
+    ) -> SpatialStatic:
+        """A fixed box or convex mesh whose own frame sits at ``position`` turned by
+        ``orientation`` (a mesh's vertices are given in that frame, so its centre of mass
+        lies at ``position + R offset``).
+
+        >>> table = SpatialStatic.solid(SpatialShape.box([1, 1, 0.1]), [0, 0, -0.05])
+        >>> table.type.value, table.point.tolist()
+        ('box', [0.0, 0.0, -0.05])
+        """
+        if shape.type not in (SpatialShapeType.BOX, SpatialShapeType.MESH):
+            raise InputError("type", shape.type.value, "a static solid is a box or a mesh", where)
+        p = vector(position, "position", 3, where)
+        q = vector(orientation, "orientation", 4, where)
+        norm = float(np.linalg.norm(q))
+        if norm <= DEFAULT_TOLERANCES.zero_length:
+            raise InputError("orientation", orientation, "must be a nonzero quaternion", where)
+        q = q / norm
+        center = p + quaternion_to_matrix(q) @ shape.offset
+        m, e = _material(mu, restitution, where)
+        return cls(shape.type, _frozen(center), _frozen(np.zeros(3)), m, e, shape, _frozen(q))
+
+
+def _material(mu: Any, restitution: Any, where: str) -> tuple[float, float]:
+    e = nonnegative_float(restitution, "restitution", where)
+    if e > 1.0:
+        raise InputError("restitution", restitution, "must be <= 1", where)
+    return nonnegative_float(mu, "mu", where), e
+
+
+def _hull_faces(solid: Any, local: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The polygonal faces of a convex hull: trimesh's coplanar facets and its lone
+    triangles, each as its outward normal and its vertices in counter-clockwise order."""
+    in_facet = np.zeros(len(solid.faces), dtype=bool)
+    normals = [np.asarray(n, dtype=float) for n in solid.facets_normal]
+    for group in solid.facets:
+        in_facet[group] = True
+    normals += [np.asarray(n, dtype=float) for n in solid.face_normals[~in_facet]]
+    size = float(np.ptp(local, axis=0).max())
+    rows = []
+    for n in normals:
+        height = local @ n
+        on = np.flatnonzero(height >= height.max() - 1e-9 * size)
+        u = np.cross(n, [1.0, 0.0, 0.0] if abs(n[0]) < 0.9 else [0.0, 1.0, 0.0])
+        v = np.cross(n, u)
+        rel = local[on] - local[on].mean(axis=0)
+        rows.append(on[np.argsort(np.arctan2(rel @ v, rel @ u))])
+    width = max(len(r) for r in rows)
+    faces = np.full((len(rows), width), -1, dtype=int)
+    for k, r in enumerate(rows):
+        faces[k, : len(r)] = r
+    return np.array(normals), faces
 
 
 def _frozen(a: np.ndarray) -> np.ndarray:

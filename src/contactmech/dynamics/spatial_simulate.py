@@ -30,11 +30,18 @@ import numpy as np
 from contactmech.cone_models import ContactModel
 from contactmech.constants import STANDARD_GRAVITY
 from contactmech.dynamics.settings import SceneSettings, StepSettings
-from contactmech.dynamics.simulate import MAX_STEPS, StepLog, Trajectory, run_steps, step_count
+from contactmech.dynamics.simulate import (
+    MAX_STEPS,
+    StepLog,
+    Trajectory,
+    run_steps,
+    run_trajectory,
+    step_count,
+)
 from contactmech.dynamics.spatial_bodies import SpatialBody, SpatialStatic
-from contactmech.dynamics.spatial_collision import check_pairs
 from contactmech.dynamics.spatial_step import (
     DEFAULT_FRICTION_EDGES,
+    FrictionModel,
     SpatialState,
     detect,
     spatial_step,
@@ -50,19 +57,20 @@ __all__ = ["SpatialScene", "simulate_spatial", "spatial_energy"]
 
 @dataclass(frozen=True, eq=False, init=False)
 class SpatialScene(SceneSettings):
-    """A scene in space: ``bodies``, ``static`` planes, ``duration`` (s), ``settings`` and
-    ``friction_edges`` (the pyramid's ``d``, at least 3).
+    """A scene in space: ``bodies``, ``static`` planes, ``duration`` (s), ``settings``,
+    ``friction_edges`` (the pyramid's ``d``, at least 3) and ``friction_model`` (a
+    :class:`~.spatial_step.FrictionModel`: ``pyramid`` or the exact ``cone``).
 
     Built as ``SpatialScene(bodies, static, timestep=..., duration=..., gravity=(0, 0,
-    -9.81), friction_edges=8, **settings)`` (the other keywords of
-    :class:`~.settings.StepSettings`). Pairs of body shapes without a narrow phase are
-    refused here (:func:`~.spatial_collision.check_pairs`)."""
+    -9.81), friction_edges=8, friction_model="pyramid", **settings)`` (the other keywords of
+    :class:`~.settings.StepSettings`)."""
 
     bodies: tuple[SpatialBody, ...]
     static: tuple[SpatialStatic, ...]
     duration: float
     settings: StepSettings
     friction_edges: int = DEFAULT_FRICTION_EDGES
+    friction_model: FrictionModel = FrictionModel.PYRAMID
     robots: tuple[Any, ...] = field(default=())
 
     def __init__(
@@ -74,6 +82,7 @@ class SpatialScene(SceneSettings):
         duration: float = 1.0,
         gravity: Sequence[float] = (0.0, 0.0, -STANDARD_GRAVITY),
         friction_edges: int = DEFAULT_FRICTION_EDGES,
+        friction_model: FrictionModel | str = FrictionModel.PYRAMID,
         **settings: Any,
     ) -> None:
         set_ = object.__setattr__
@@ -85,12 +94,18 @@ class SpatialScene(SceneSettings):
         set_(self, "settings", StepSettings(timestep, tuple(gravity), **settings))
         check_edges(friction_edges, (ContactModel.HARD,), 3, "scene: friction")
         set_(self, "friction_edges", int(friction_edges))
+        try:
+            set_(self, "friction_model", FrictionModel(friction_model))
+        except ValueError:
+            kinds = ", ".join(m.value for m in FrictionModel)
+            raise InputError(
+                "model", friction_model, f"must be one of {kinds}", "scene: friction"
+            ) from None
         set_(self, "robots", ())
         names = [b.name for b in self.bodies]
         for name in names:
             if names.count(name) > 1:
                 raise InputError("name", name, "body names must be unique", "scene")
-        check_pairs(names, [b.shape for b in self.bodies])
 
     @property
     def dimension(self) -> int:
@@ -146,9 +161,10 @@ def simulate_spatial(
             scene.friction_edges,
             bases,
             i * scene.timestep,
+            scene.friction_model,
         )
 
-    counts, penetration, lifted = run_steps(scene, advance, poses, twists, log, on_step)
+    run = run_steps(scene, advance, poses, twists, log, on_step)
     final = detect(
         scene.bodies,
         scene.static,
@@ -157,17 +173,5 @@ def simulate_spatial(
         np.zeros(n_bodies),
         scene.contact_distance,
     )
-    deepest = max(0.0, -float(final.phi.min())) if len(final) else 0.0
-    return Trajectory(
-        names=scene.names,
-        times=np.arange(n_steps + 1) * scene.timestep,
-        poses=poses,
-        twists=twists,
-        energy=spatial_energy(scene.bodies, scene.gravity, poses, twists),
-        contact_counts=counts,
-        penetration=penetration,
-        steps=n_steps,
-        max_penetration=max(deepest, float(penetration.max(initial=0.0))),
-        correction_energy=lifted,
-        **log.trajectory_fields(),
-    )
+    energies = spatial_energy(scene.bodies, scene.gravity, poses, twists)
+    return run_trajectory(scene, poses, twists, run, final, energies, log)

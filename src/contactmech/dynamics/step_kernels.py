@@ -38,6 +38,7 @@ from contactmech.dynamics.contact_law import (
     normal_bias,
     z_zero_solves,
 )
+from contactmech.dynamics.delassus import delassus_blocks
 from contactmech.dynamics.detection_kernels import detect_kernel, place_kernel
 from contactmech.dynamics.island_kernels import (
     assemble_kernel,
@@ -49,7 +50,6 @@ from contactmech.dynamics.island_kernels import (
 )
 from contactmech.dynamics.nsgs import (
     correct_positions,
-    delassus_blocks,
     index_previous,
     natural_residual,
     nsgs_kernel,
@@ -504,9 +504,8 @@ def run_kernel(
                     sweeps += sweeps2
                 stats[S_PIVOTS] += sweeps
                 if not ok and kk <= dense_max:
-                    for r in range(kk):  # finish with the dense LCP (Lemke), cold
-                        for b in range(4):
-                            guess[r + b * kk] = False
+                    # finish with the dense LCP: Lemke warm-started from the island's basis
+                    # of the previous step when Lemke answered it (``guess``; else empty)
                     stats[S_NSGS_FINISHED] += 1
                     nsgs_done = False
                 else:

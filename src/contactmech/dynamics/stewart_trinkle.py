@@ -46,7 +46,8 @@ Normal-row bias ``b`` (per contact, signed distance ``phi``, pre-step normal vel
   0``, so it cannot creep), and ``b = 0`` for ``phi < 0``: the velocity rows only stop the
   approach and never push bodies out of a penetration (a Baumgarte term ``beta phi / h``
   here would turn penetration into kinetic energy: a box started 1 cm inside the floor
-  jumped 0.2 m); the position stage removes penetrations instead;
+  jumped 0.2 m); the position stage removes penetrations instead; a gap within
+  :data:`~.contact_law.CONTACT_SLOP` (1 nm) counts as touching, ``b = 0`` (why: there);
 * impacts (restitution ``e > 0``, ``u`` above the restitution threshold and ``phi <= u h``, so
   the gap closes within the step): ``b = -e u`` (Newton's law ``v+_n >= e u``; the errata's
   ``eps J_n v`` term), also when ``phi < 0``. Restitution is applied only at impacts, never
@@ -219,7 +220,10 @@ class StepResult(SteppingResult):
     ``energy_guards`` islands re-solved without restitution by the energy guard;
     ``correction (B, 3)`` the pose change of the position post-stabilisation (included in
     ``poses``; :mod:`.stabilization`); ``bases`` the final LCP basis of each island keyed
-    by :func:`island_key`, to pass as ``warm_start`` to the next step. The core of
+    by :func:`island_key`, to pass as ``warm_start`` to the next step; ``lcp_residual`` the
+    largest certified residual of its islands' answers (``inf`` after a failure) and
+    ``lcp_method`` the :class:`~.nsgs.IslandMethod` name of its largest, where the step
+    reports them (the spatial step; None otherwise). The core of
     :mod:`contactmech.result` (``status``, ``message``, ``iterations`` = ``lcp_iterations``,
     ``residual``/``tolerance`` NaN, ``method``) is derived from these fields.
     """
@@ -237,6 +241,8 @@ class StepResult(SteppingResult):
     energy_guards: int = 0
     correction: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
     bases: Mapping[IslandKey, np.ndarray] = field(default_factory=dict)
+    lcp_residual: float | None = None
+    lcp_method: str | None = None
 
     @property
     def iterations(self) -> int:

@@ -8,7 +8,8 @@ keys show their defaults)::
     timestep: 0.001
     duration: 1.0
     gravity: [0, 0, -9.81]
-    friction: {model: pyramid, edges: 8}    # the inscribed pyramid of `edges` directions
+    friction: {model: pyramid, edges: 8}    # the inscribed pyramid of `edges` directions,
+                                            # or {model: cone}: the exact circular cone
     restitution_threshold: 0.05
     contact_distance: 0.0001
     baumgarte: 0.2
@@ -16,13 +17,24 @@ keys show their defaults)::
     description: free text
     static:
       - {type: plane, point: [0, 0, 0], normal: [0, 0, 1], mu: 0.5, restitution: 0.0}
+      - {type: box, size: [1, 1, 0.1], position: [0, 0, -0.05], orientation: [1, 0, 0, 0],
+         mu: 0.5, restitution: 0.0}              # a fixed box centred on `position`
+      - {type: mesh, vertices: [[x, y, z], ...], position: [0, 0, 0],
+         orientation: [1, 0, 0, 0], mu: 0.5}     # or file: f.stl (hull: false); the
+                                                 # vertices are in the frame that
+                                                 # position/orientation place
     bodies:
       - name: box                                  # required, unique
         shape: {type: box, size: [0.1, 0.1, 0.1]}  # or {type: sphere, radius: r},
                                                    # {type: capsule, radius: r, length: l},
                                                    # {type: cylinder, radius: r, length: l},
                                                    # {type: mesh, vertices: [[x, y, z], ...]},
-                                                   # {type: mesh, file: f.stl, hull: false}
+                                                   # {type: mesh, file: f.stl, hull: false},
+                                                   # {type: mug, radius: 0.04, height: 0.1,
+                                                   #  wall: 0.005, segments: 48} (the
+                                                   #  shipped cup, convex pieces),
+                                                   # {type: compound, parts: [{shape: {..},
+                                                   #  position: [..], orientation: [..]}]}
         mass: 1.0                                  # kg; inertia from the shape
         position: [0, 0, 0.05]                     # m, the centre of mass
         orientation: [1, 0, 0, 0]                  # quaternion w, x, y, z (normalised)
@@ -38,13 +50,17 @@ keys show their defaults)::
         path: [[0, -0.2, 0, 0.01, 1, 0, 0, 0], [2, 0, 0, 0.01, 1, 0, 0, 0]]
                                                    # rows [t, x, y, z, qw, qx, qy, qz]
 
-Not yet in 3-D, and refused with a one-line error naming the key: the exact circular
-friction cone (``friction: {model: cone}``) and static boxes and meshes. A mesh must be
-convex (``hull: true`` simulates a non-convex mesh's convex hull; no decomposition is made).
+``friction: {model: cone}`` takes no ``edges`` (an error beside it). A mesh must be convex
+(``hull: true`` simulates a non-convex mesh's convex hull; no decomposition is made): a
+non-convex solid is a ``compound`` of convex parts (each placed in the body's frame; uniform
+density, the parts must not overlap), as the ``mug`` is
+(:mod:`contactmech.dynamics.spatial_mug`). A compound's or a mug's ``position`` is its
+centre of mass.
 A kinematic body follows its ``path`` (:mod:`contactmech.dynamics.spatial_kinematic`), so
 its ``position``, ``orientation``, velocities, ``force`` and ``torque`` are errors beside one;
-``mass`` is optional for it. Capsules and cylinders meet planes only (a scene where one
-could touch another body is refused). Every error names the file, the body and the field.
+``mass`` is optional for it. Every pair of shapes meets
+(:mod:`contactmech.dynamics.spatial_collision`). Every error names the file, the body and
+the field.
 """
 
 from __future__ import annotations
@@ -52,15 +68,19 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import Any
 
+import numpy as np
+
 from contactmech.dynamics.spatial_bodies import SpatialBody, SpatialShape, SpatialStatic
+from contactmech.dynamics.spatial_mug import mug_shape
 from contactmech.dynamics.spatial_simulate import SpatialScene
-from contactmech.dynamics.spatial_step import DEFAULT_FRICTION_EDGES
+from contactmech.dynamics.spatial_step import DEFAULT_FRICTION_EDGES, FrictionModel
 from contactmech.dynamics.stewart_trinkle import BAUMGARTE, RESTITUTION_THRESHOLD
 from contactmech.errors import InputError
 from contactmech.schema import check_keys, get_float, get_int, get_mapping, get_vector
+from contactmech.spatial import quaternion_to_matrix
 from contactmech.tolerances import DEFAULT_TOLERANCES
 
-__all__ = ["spatial_scene_from_dict"]
+__all__ = ["body_head", "spatial_scene_from_dict"]
 
 _TOP = (
     "dimension",
@@ -99,9 +119,15 @@ _SHAPES = {
     "capsule": ("type", "radius", "length"),
     "cylinder": ("type", "radius", "length"),
     "mesh": ("type", "file", "vertices", "hull"),
+    "mug": ("type", "radius", "height", "wall", "segments"),
+    "compound": ("type", "parts"),
 }
-#: Shape, static and friction kinds of the format that this version does not simulate yet.
-_NOT_YET = {"cone": "the exact friction cone"}
+_PLACED = ("type", "position", "orientation", "mu", "restitution")
+_STATICS = {
+    "plane": ("type", "point", "normal", "mu", "restitution"),
+    "box": (*_PLACED, "size"),
+    "mesh": (*_PLACED, "file", "vertices", "hull"),
+}
 
 
 def spatial_scene_from_dict(data: Mapping[str, Any], where: str = "scene") -> SpatialScene:
@@ -124,6 +150,7 @@ def spatial_scene_from_dict(data: Mapping[str, Any], where: str = "scene") -> Sp
     baumgarte = get_float(data, "baumgarte", where, default=BAUMGARTE, minimum=0.0)
     if baumgarte > 1.0:
         raise InputError("baumgarte", baumgarte, "must be <= 1", where)
+    edges, model = _friction(data, where)
     try:
         return SpatialScene(
             bodies,
@@ -131,7 +158,8 @@ def spatial_scene_from_dict(data: Mapping[str, Any], where: str = "scene") -> Sp
             timestep=get_float(data, "timestep", where, default=0.001, strictly_positive=True),
             duration=get_float(data, "duration", where, default=1.0, minimum=0.0),
             gravity=tuple(get_vector(data, "gravity", where, dims=(3,), default=[0, 0, -9.81])),
-            friction_edges=_friction(data, where),
+            friction_edges=edges,
+            friction_model=model,
             restitution_threshold=get_float(
                 data, "restitution_threshold", where, default=RESTITUTION_THRESHOLD, minimum=0.0
             ),
@@ -151,28 +179,40 @@ def spatial_scene_from_dict(data: Mapping[str, Any], where: str = "scene") -> Sp
         raise InputError(exc.field, exc.value, exc.reason, where) from None
 
 
-def _friction(data: Mapping[str, Any], where: str) -> int:
+def _friction(data: Mapping[str, Any], where: str) -> tuple[int, FrictionModel]:
     if "friction" not in data:
-        return DEFAULT_FRICTION_EDGES
+        return DEFAULT_FRICTION_EDGES, FrictionModel.PYRAMID
     at = f"{where}: friction"
     spec = get_mapping(data, "friction", where)
-    check_keys(spec, ("model", "edges"), at)
     model = spec.get("model", "pyramid")
-    if model in _NOT_YET:
-        raise InputError("model", model, f"{_NOT_YET[model]} is not available in 3-D yet", at)
-    if model != "pyramid":
-        raise InputError("model", model, "must be pyramid", at)
-    return get_int(spec, "edges", at, default=DEFAULT_FRICTION_EDGES, minimum=3)
+    if model not in tuple(m.value for m in FrictionModel):
+        names = ", ".join(m.value for m in FrictionModel)
+        raise InputError("model", model, f"must be one of {names}", at)
+    if model == FrictionModel.CONE.value:
+        check_keys(spec, ("model",), at)
+        return DEFAULT_FRICTION_EDGES, FrictionModel.CONE
+    check_keys(spec, ("model", "edges"), at)
+    edges = get_int(spec, "edges", at, default=DEFAULT_FRICTION_EDGES, minimum=3)
+    return edges, FrictionModel.PYRAMID
 
 
 def _shape(data: Mapping[str, Any], where: str) -> SpatialShape:
     kind = data.get("type")
-    if isinstance(kind, str) and kind in _NOT_YET:
-        raise InputError("type", kind, f"{_NOT_YET[kind]} are not available in 3-D yet", where)
     if kind not in _SHAPES:
         raise InputError("type", kind, f"must be one of {', '.join(_SHAPES)}", where)
     if kind == "mesh":
         return _mesh(data, where)
+    if kind == "mug":
+        check_keys(data, _SHAPES[kind], where)
+        return mug_shape(
+            get_float(data, "radius", where, default=0.04, strictly_positive=True),
+            get_float(data, "height", where, default=0.1, strictly_positive=True),
+            get_float(data, "wall", where, default=0.005, strictly_positive=True),
+            get_int(data, "segments", where, default=48, minimum=3),
+            where,
+        )
+    if kind == "compound":
+        return _compound(data, where)
     check_keys(data, _SHAPES[kind], where, required=_SHAPES[kind])
     if kind == "sphere":
         return SpatialShape.sphere(get_float(data, "radius", where, strictly_positive=True), where)
@@ -182,6 +222,29 @@ def _shape(data: Mapping[str, Any], where: str) -> SpatialShape:
     length = get_float(data, "length", where, strictly_positive=True)
     build = SpatialShape.capsule if kind == "capsule" else SpatialShape.cylinder
     return build(radius, length, where)
+
+
+def _compound(data: Mapping[str, Any], where: str) -> SpatialShape:
+    """``{type: compound, parts: [{shape, position, orientation}, ...]}``: convex shapes
+    placed in the body's frame (:meth:`SpatialShape.compound`)."""
+    check_keys(data, _SHAPES["compound"], where, required=_SHAPES["compound"])
+    raw = data["parts"]
+    if not isinstance(raw, list) or not raw:
+        raise InputError("parts", raw, "must be a non-empty list", where)
+    parts = []
+    for k, item in enumerate(raw):
+        at = f"{where} part {k}"
+        if not isinstance(item, Mapping):
+            raise InputError("parts", item, "each part must be a mapping", at)
+        check_keys(item, ("shape", "position", "orientation"), at, required=("shape",))
+        shape = _shape(get_mapping(item, "shape", at), at)
+        q = get_vector(item, "orientation", at, dims=(4,), default=[1.0, 0.0, 0.0, 0.0])
+        if float(np.linalg.norm(q)) <= DEFAULT_TOLERANCES.zero_length:
+            raise InputError("orientation", list(q), "must be a nonzero quaternion", at)
+        turn = quaternion_to_matrix(np.asarray(q) / np.linalg.norm(q))
+        position = get_vector(item, "position", at, dims=(3,), default=[0.0, 0.0, 0.0])
+        parts.append((shape, np.asarray(position) + turn @ shape.offset, turn))
+    return SpatialShape.compound(parts, where)
 
 
 def _mesh(data: Mapping[str, Any], where: str) -> SpatialShape:
@@ -209,7 +272,15 @@ def _mesh(data: Mapping[str, Any], where: str) -> SpatialShape:
     return SpatialShape.mesh(solid.vertices, solid.faces, hull=hull, where=where)
 
 
-def _body(item: Any, index: int, where: str) -> SpatialBody:
+def body_head(item: Any, index: int, where: str) -> tuple[str, str, bool]:
+    """The keys every scene body starts with, planar (:mod:`.scene_file`) or spatial:
+    ``(name, at, kinematic)`` with ``at`` the body's place for error messages. ``item`` must
+    be a mapping with a non-empty ``name``; ``kinematic`` a boolean (default false); a
+    ``path`` needs it.
+
+    >>> body_head({"name": "box", "kinematic": True, "path": []}, 0, "s.yaml")
+    ('box', "s.yaml: body 'box'", True)
+    """
     if not isinstance(item, Mapping):
         raise InputError("bodies", item, "each body must be a mapping", f"{where}: body {index}")
     name = item.get("name")
@@ -221,6 +292,11 @@ def _body(item: Any, index: int, where: str) -> SpatialBody:
         raise InputError("kinematic", kinematic, "must be true or false", at)
     if "path" in item and not kinematic:
         raise InputError("path", "...", "needs kinematic: true", at)
+    return name, at, kinematic
+
+
+def _body(item: Any, index: int, where: str) -> SpatialBody:
+    name, at, kinematic = body_head(item, index, where)
     required: tuple[str, ...] = ("name", "shape", "mass", "position")
     if kinematic:
         required = ("name", "shape", "path") if "path" in item else ("name", "shape", "position")
@@ -261,15 +337,28 @@ def _static(item: Any, index: int, where: str) -> SpatialStatic:
     if not isinstance(item, Mapping):
         raise InputError("static", item, "each static item must be a mapping", at)
     kind = item.get("type")
-    if kind in ("box", "mesh"):
-        raise InputError("type", kind, f"static {kind}es are not available in 3-D yet", at)
-    if kind != "plane":
-        raise InputError("type", kind, "must be plane", at)
-    check_keys(item, ("type", "point", "normal", "mu", "restitution"), at)
-    return SpatialStatic.plane(
-        get_vector(item, "point", at, dims=(3,), default=[0.0, 0.0, 0.0]),
-        get_vector(item, "normal", at, dims=(3,), default=[0.0, 0.0, 1.0]),
-        get_float(item, "mu", at, default=0.5, minimum=0.0),
-        get_float(item, "restitution", at, default=0.0, minimum=0.0),
+    if kind not in _STATICS:
+        raise InputError("type", kind, f"must be one of {', '.join(_STATICS)}", at)
+    check_keys(item, _STATICS[kind], at, required=("type", "size") if kind == "box" else ())
+    mu = get_float(item, "mu", at, default=0.5, minimum=0.0)
+    restitution = get_float(item, "restitution", at, default=0.0, minimum=0.0)
+    if kind == "plane":
+        return SpatialStatic.plane(
+            get_vector(item, "point", at, dims=(3,), default=[0.0, 0.0, 0.0]),
+            get_vector(item, "normal", at, dims=(3,), default=[0.0, 0.0, 1.0]),
+            mu,
+            restitution,
+            at,
+        )
+    if kind == "box":
+        shape = SpatialShape.box(get_vector(item, "size", at, dims=(3,)), at)
+    else:
+        shape = _mesh({k: item[k] for k in ("type", "file", "vertices", "hull") if k in item}, at)
+    return SpatialStatic.solid(
+        shape,
+        get_vector(item, "position", at, dims=(3,), default=[0.0, 0.0, 0.0]),
+        get_vector(item, "orientation", at, dims=(4,), default=[1.0, 0.0, 0.0, 0.0]),
+        mu,
+        restitution,
         at,
     )
