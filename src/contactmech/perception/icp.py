@@ -63,7 +63,7 @@ PLATEAU_STEP = 1e-6
 #: Update size below which point-to-plane ICP switches from its point-to-point start, and
 #: the points that start uses (every ``N // COARSE_POINTS``-th of a larger cloud).
 COARSE_STEP = 1e-4
-COARSE_POINTS = 500
+COARSE_POINTS = 1000
 #: Cells per side of a model's nearest-sample lookup grid, and its margin around the model
 #: (relative to the model's size).
 GRID_SIZE = 48
