@@ -46,6 +46,7 @@ np.set_printoptions(precision=4, suppress=True)
 from contactmech.dynamics.bodies import Body, Shape, StaticGeometry
 from contactmech.dynamics.sensors import ForceTorqueSensor, TactileSensor
 from contactmech.dynamics.simulate import Scene, simulate
+from contactmech.viz.sensors import plot_sensor_readings
 
 slider = Body("box", Shape.box(0.2, 0.1), mass=1.0, position=[0, 0.05], velocity=[1.0, 0.0],
               mu=0.4)  # fmt: skip
@@ -53,13 +54,7 @@ sensors = [ForceTorqueSensor("ft", "box", noise=[0.1, 0.002]),
            TactileSensor("sole", "box", taxels=8, spacing=0.025, origin=[0, -0.05])]  # fmt: skip
 floor = StaticGeometry.halfplane([0, 0], [0, 1], mu=0.4)
 run = simulate(Scene([slider], [floor], timestep=0.001, duration=0.4, sensors=sensors))
-fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(10, 3.5))
-ax1.plot(run.times[1:], run.sensors["ft"][:, :2], lw=0.8)
-ax1.set(xlabel="t (s)", ylabel="force on the box (N)", title="force/torque sensor")
-ax1.legend(["$f_x$", "$f_y$"])
-ax2.imshow(run.sensors["sole"].T, aspect="auto", origin="lower",
-           extent=[0, run.times[-1], 0.5, 8.5])  # fmt: skip
-ax2.set(xlabel="t (s)", ylabel="cell (back to front)", title="tactile row (N per cell)")
+plot_sensor_readings(run.times, sensors, run.sensors)
 plt.show()
 
 # %% [markdown]

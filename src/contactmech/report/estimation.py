@@ -7,6 +7,9 @@ from importlib import resources
 
 import numpy as np
 
+from contactmech.dynamics.bodies import Body, Shape, StaticGeometry
+from contactmech.dynamics.sensors import ForceTorqueSensor, Sensor, TactileSensor
+from contactmech.dynamics.simulate import Scene, simulate
 from contactmech.estimation import Gaussian, localize_by_touch, sensed_push, track_push
 from contactmech.estimation.identify import run_identify
 from contactmech.estimation.touch import Touch, probe_contact
@@ -50,6 +53,27 @@ def _touch_run() -> tuple[float, float, float, int]:
     return err, float(np.degrees(abs(res.pose[2] - truth[2]))), float(res.ess.min()), len(touches)
 
 
+def _sensed_slide(ctx: ReportContext) -> float:
+    """A box sliding to rest with a force/torque sensor (1 % noise) and a tactile sole: the
+    figure, and the friction ratio ``-f_x / f_y`` its sensor reads while it slides."""
+    import matplotlib.pyplot as plt
+
+    from contactmech.viz.sensors import plot_sensor_readings
+
+    box = Body("box", Shape.box(0.2, 0.1), mass=1.0, position=[0, 0.05], velocity=[1.0, 0.0],
+               mu=0.4)  # fmt: skip
+    sole = TactileSensor("sole", "box", taxels=8, spacing=0.025, origin=[0, -0.05])
+    sensors: list[Sensor] = [ForceTorqueSensor("ft", "box", noise=[0.1, 0.002]), sole]
+    floor = StaticGeometry.halfplane([0, 0], [0, 1], mu=0.4)
+    run = simulate(Scene([box], [floor], timestep=0.001, duration=0.4, sensors=sensors))
+    fig = plot_sensor_readings(run.times, sensors, run.sensors, title="a box sliding to rest")
+    fig.savefig(ctx.out / "estimation_sensors.png", dpi=100)
+    plt.close(fig)
+    sliding = run.twists[1:, 0, 0] > 1e-6
+    ft = run.sensors["ft"][sliding]
+    return float(-ft[:, 0].mean() / ft[:, 1].mean())
+
+
 def estimation_section(ctx: ReportContext) -> Section:
     """Track a sensed push, identify the shipped logs, localise by touch."""
     import matplotlib.pyplot as plt
@@ -76,6 +100,7 @@ def estimation_section(ctx: ReportContext) -> Section:
     fig.savefig(ctx.out / "estimation_track.png", dpi=100)
     plt.close(fig)
 
+    slide_ratio = _sensed_slide(ctx)
     runs = _identify_all()
     problem, ls_fit, ls_out = runs["limit_surface"]
     fig = plot_identification("limit_surface", problem.log, ls_fit, "identify_limit_surface.yaml")
@@ -105,9 +130,15 @@ def estimation_section(ctx: ReportContext) -> Section:
         "track_nis": track.residual, "mu": mu["mu"], "mu_std_error": mu["std_error"],
         "poly4_tau_ratio": ratio, "inertia_consistent": inertia_out["min_eigenvalue"] >= -1e-9,
         "articulation": art["kind"].value, "articulation_axis_error_deg": axis_err,
+        "sensed_friction_ratio": slide_ratio,
         "touch_error_m": touch_mm, "touch_error_deg": touch_deg, "touch_min_ess": touch_ess,
     }  # fmt: skip
     paragraphs = (
+        "The simulator's sensors read each step's contact impulses over the step: a box "
+        "sliding to rest on a floor of μ = 0.4 feels the floor's force, whose ratio −f_x/f_y "
+        f"its force/torque sensor (1 % noise) reads as {slide_ratio:.3f} while it slides; the "
+        "tactile row under its sole carries the weight on the front cells, where friction "
+        "tilts it, until the box sticks.",
         "The pushing tracker is an extended Kalman filter on the pusher-slider model (Hogan & "
         "Rodriguez 2016) corrected by vision (33 Hz, σ = 2 mm, 2°) and by the pusher's "
         "force/torque sensor, whose reading is the ellipsoidal limit surface's wrench of the "
@@ -136,6 +167,7 @@ def estimation_section(ctx: ReportContext) -> Section:
         "system identification",
         paragraphs=paragraphs,
         figures=(
+            Figure("estimation_sensors.png", "force/torque and tactile readings of a slide"),
             Figure("estimation_track.png", "tracked push with 2σ covariance ellipses"),
             Figure("estimation_limit_surface.png", "identified quartic vs the exact surface"),
             Figure("estimation_inertia.png", "the arm's base parameters with error bars"),
@@ -144,6 +176,7 @@ def estimation_section(ctx: ReportContext) -> Section:
             Table(
                 ("check", "value", "target"),
                 (
+                    ("F/T friction ratio while sliding", f"{slide_ratio:.3f}", "μ = 0.4"),
                     ("tracker RMSE / vision RMSE", f"{rmse / raw:.2f}", "≤ 0.5"),
                     ("error through a 1 s dropout", f"{1000 * drop_max:.2g} mm", "< 5 mm"),
                     ("pusher μ", f"{mu['mu']:.4f} ± {mu['std_error']:.1g}", "0.3"),
