@@ -123,25 +123,24 @@ def box_box(a: Placed3, b: Placed3, reach: float) -> Rows:
     ha, hb = 0.5 * a.shape.size, 0.5 * b.shape.size
     t = b.center - a.center
     scale = max(float(ha.max()), float(hb.max()))
-    faces = [
-        (_separation(axis, t, a.R, ha, b.R, hb), k, axis) for k, axis in enumerate([*a.R.T, *b.R.T])
-    ]
+    face_axes = np.concatenate([a.R.T, b.R.T])  # (6, 3)
+    face_seps = _separations(face_axes, t, a.R, ha, b.R, hb).tolist()
     # a's faces unless b's separate more beyond rounding: ties (parallel faces) resolve the
-    # same way in every frame, so the manifold moves with a rigid motion
-    best_a = max(faces[:3], key=lambda f: f[0])
-    best_b = max(faces[3:], key=lambda f: f[0])
-    best_face = best_b if best_b[0] > best_a[0] + 1e-9 * scale else best_a
+    # same way in every frame, so the manifold moves with a rigid motion (argmax: the first)
+    ka = int(np.argmax(face_seps[:3]))
+    kb = 3 + int(np.argmax(face_seps[3:]))
+    k_face = kb if face_seps[kb] > face_seps[ka] + 1e-9 * scale else ka
+    best_face = (face_seps[k_face], k_face, face_axes[k_face])
+    # edge axes a_i x b_j, in the order i then j; nearly parallel edges give no axis
+    crossed = np.cross(a.R.T[:, None, :], b.R.T[None, :, :]).reshape(9, 3)
+    sizes = np.linalg.norm(crossed, axis=1)
     best_edge: tuple[float, int, int, np.ndarray] | None = None
-    for i in range(3):
-        for j in range(3):
-            axis = np.cross(a.R[:, i], b.R[:, j])
-            size = float(np.linalg.norm(axis))
-            if size < 1e-6:
-                continue
-            axis = axis / size
-            sep = _separation(axis, t, a.R, ha, b.R, hb)
-            if best_edge is None or sep > best_edge[0]:
-                best_edge = (sep, i, j, axis)
+    valid = np.flatnonzero(sizes >= 1e-6)
+    if len(valid):
+        axes = crossed[valid] / sizes[valid, None]
+        seps = _separations(axes, t, a.R, ha, b.R, hb)
+        m = int(np.argmax(seps))
+        best_edge = (float(seps[m]), int(valid[m]) // 3, int(valid[m]) % 3, axes[m])
     face_sep = best_face[0]
     if face_sep >= reach:
         return []
@@ -161,11 +160,12 @@ def box_box(a: Placed3, b: Placed3, reach: float) -> Rows:
     return _clip_faces(b, hb, k - 3, n_ref, a, ha, reach)
 
 
-def _separation(
-    axis: np.ndarray, t: np.ndarray, ra: np.ndarray, ha: np.ndarray, rb: np.ndarray, hb: np.ndarray
-) -> float:
-    """Gap of the two boxes' projections on a unit ``axis`` (``< 0`` overlapping)."""
-    return float(abs(axis @ t) - np.abs(axis @ ra) @ ha - np.abs(axis @ rb) @ hb)
+def _separations(
+    axes: np.ndarray, t: np.ndarray, ra: np.ndarray, ha: np.ndarray, rb: np.ndarray, hb: np.ndarray
+) -> np.ndarray:
+    """Gaps ``(N,)`` of the two boxes' projections on unit ``axes (N, 3)`` (``< 0``
+    overlapping): ``|u . t| - sum_i |u . a_i| h_a,i - sum_j |u . b_j| h_b,j``."""
+    return np.abs(axes @ t) - np.abs(axes @ ra) @ ha - np.abs(axes @ rb) @ hb
 
 
 def _clip_faces(
