@@ -126,3 +126,37 @@ def test_auto_from_random_rotations_is_right_or_says_so(ell, ell_model):
         assert close or not res.success
         right += close
     assert right >= 23  # 95.8 %
+
+
+def test_lens_distortion_end_to_end(ell, ell_model):
+    """Rendered through a distorted lens (Brown-Conrady, Kinect-like k1 = 0.2, k2 = -0.5,
+    OpenCV's order) and unprojected with the same model, the cloud gives the pose: ICP within
+    1 mm / 0.5 deg and auto from a flip within 5 mm / 2 deg (the renderer places a depth to
+    half a pixel). Unprojected as if the lens were a pinhole, the same image fails the 0.5 deg
+    bar, with over twice the ADD (0.62 against 0.18 mm): the distortion matters here."""
+    from contactmech.perception import Camera
+
+    dist = [0.2, -0.5, 0.001, -0.001, 0.3]
+    lens = Camera.look_at([0.5, 0.0, 0.45], [0.0, 0.0, 0.0], distortion=dist)
+    off = rigid(np.eye(3), [0.08, 0.06, 0.0])  # away from the optical axis, where it bends
+    truth = off @ TRUTH
+    depth = render_depth([(ell, truth)], lens)
+    cloud = depth_to_points(depth, lens)
+    res = estimate_pose(
+        ell_model, cloud, init=truth @ START_ERROR, method="point_to_plane", camera=lens
+    )
+    assert res.success
+    assert translation_error(res.pose, truth) < 1e-3
+    assert math.degrees(rotation_error(res.pose, truth)) < 0.5
+    flip = truth @ rigid(rotvec_to_matrix([math.pi, 0, 0]), [0, 0, 0])
+    auto = estimate_pose(ell_model, cloud, init=flip, camera=lens)
+    assert auto.success and translation_error(auto.pose, truth) < 5e-3
+    assert math.degrees(rotation_error(auto.pose, truth)) < 2
+    pinhole = Camera.look_at([0.5, 0.0, 0.45], [0.0, 0.0, 0.0])
+    wrong = depth_to_points(depth, pinhole)
+    naive = estimate_pose(
+        ell_model, wrong, init=truth @ START_ERROR, method="point_to_plane", camera=pinhole
+    )
+    assert math.degrees(rotation_error(naive.pose, truth)) > 0.5  # 0.73 deg against 0.30
+    pts = ell_model.points
+    assert add_error(pts, naive.pose, truth) > 2 * add_error(pts, res.pose, truth)
