@@ -17,7 +17,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from contactmech.dynamics import Body, Scene, Shape, StaticGeometry
+from contactmech.dynamics import Body, Scene, Shape, StaticGeometry, simulate
 from contactmech.dynamics.delassus import delassus_blocks
 from contactmech.dynamics.detection import detect_contacts
 from contactmech.dynamics.nsgs import (
@@ -237,6 +237,21 @@ def test_small_islands_keep_lemke_and_record_residuals() -> None:
     traj, _ = run_compiled(Scene(bodies, statics, timestep=H), duration=0.02)
     assert set(traj.lcp_methods.tolist()) == {"lemke"}
     assert traj.lcp_residuals.max() <= 1e-9
+
+
+def test_the_reference_step_records_the_same_residual_measure() -> None:
+    """engine="reference" records per step the natural-map residual and the method, as the
+    compiled step does: a box sliding to rest on the floor (Lemke's answers, residuals at
+    rounding), trivial where it is airborne (no impulse) and the same methods per step."""
+    box = Body("b", Shape.box(0.2, 0.1), 1.0, [0.0, 0.06], velocity=[0.5, 0.0], mu=MU)
+    scene = Scene((box,), (StaticGeometry.halfplane([0, 0], [0, 1], mu=MU),), timestep=0.01)
+    ref = simulate(scene, duration=0.15, engine="reference")
+    fast = simulate(scene, duration=0.15, engine="compiled")
+    assert ref.lcp_residuals.shape == (ref.steps,) and ref.lcp_residuals.max() <= 1e-12
+    assert ref.lcp_methods.tolist() == fast.lcp_methods.tolist()
+    assert ref.lcp_methods[0] == "trivial" and ref.lcp_methods[-1] == "lemke"
+    np.testing.assert_allclose(ref.lcp_residuals, fast.lcp_residuals, atol=1e-12)
+    assert ref.lcp_summary()["max_residual"] <= ref.lcp_tolerance
 
 
 def test_a_missed_tolerance_is_finished_by_lemke() -> None:

@@ -154,13 +154,25 @@ class PlanarArm:
     def _q(self, q: Any) -> np.ndarray:
         return vector(q, "q", self.n_joints, f"robot {self.name!r}")
 
+    # The public methods check their arguments (:mod:`contactmech.validation`); the
+    # simulator's loop checks the joint state once at its boundary and calls the
+    # ``*_checked`` methods, which take float arrays of the right shape as they are.
+
     def link_angles(self, q: Any) -> np.ndarray:
         """Absolute link angles ``phi_i``, shape ``(n,)``."""
-        return self.base_angle + np.cumsum(self._q(q))
+        return self.link_angles_checked(self._q(q))
+
+    def link_angles_checked(self, q: np.ndarray) -> np.ndarray:
+        """:meth:`link_angles` of a checked ``q (n,)`` (float, finite; not re-checked)."""
+        return self.base_angle + np.cumsum(q)
 
     def joint_positions(self, q: Any) -> np.ndarray:
         """Positions of joints ``1..n`` and of the end effector, shape ``(n + 1, 2)``."""
         return self._joints(self.link_angles(q))
+
+    def joint_positions_checked(self, q: np.ndarray) -> np.ndarray:
+        """:meth:`joint_positions` of a checked ``q (n,)``."""
+        return self._joints(self.link_angles_checked(q))
 
     def _joints(self, phi: np.ndarray) -> np.ndarray:
         steps = self.lengths[:, None] * np.column_stack([np.cos(phi), np.sin(phi)])
@@ -168,7 +180,11 @@ class PlanarArm:
 
     def end_effector(self, q: Any) -> np.ndarray:
         """End-effector pose ``(x, y, phi_n)``, shape ``(3,)`` (``q`` checked once)."""
-        phi = self.link_angles(q)
+        return self.end_effector_checked(self._q(q))
+
+    def end_effector_checked(self, q: np.ndarray) -> np.ndarray:
+        """:meth:`end_effector` of a checked ``q (n,)``."""
+        phi = self.link_angles_checked(q)
         p = self._joints(phi)[-1]
         return np.array([p[0], p[1], phi[-1]])
 
@@ -195,7 +211,11 @@ class PlanarArm:
 
     def jacobian(self, q: Any, *, orientation: bool = False) -> np.ndarray:
         """End-effector Jacobian ``(2, n)``; with ``orientation``, ``(3, n)`` of ``(x, y, phi)``."""
-        joints = self.joint_positions(q)  # q checked once; the tip needs no check
+        return self.jacobian_checked(self._q(q), orientation=orientation)
+
+    def jacobian_checked(self, q: np.ndarray, *, orientation: bool = False) -> np.ndarray:
+        """:meth:`jacobian` of a checked ``q (n,)``."""
+        joints = self.joint_positions_checked(q)
         jac = self._point_jacobian(joints, self.n_joints - 1, joints[-1])
         if orientation:
             jac = np.vstack([jac, np.ones(self.n_joints)])
@@ -270,7 +290,13 @@ class PlanarArm:
         (what a simulator step needs; the same values as the three separate methods)."""
         q = self._q(q)
         qd = vector(qd, "qd", self.n_joints, f"robot {self.name!r}")
-        g = vector(gravity, "gravity", 2)
+        return self.dynamics_terms_checked(q, qd, vector(gravity, "gravity", 2))
+
+    def dynamics_terms_checked(
+        self, q: np.ndarray, qd: np.ndarray, gravity: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """:meth:`dynamics_terms` of checked ``q, qd (n,)`` and ``gravity (2,)``."""
+        g = gravity
         jac, djac = self._com_jacobians_at(self.base_angle + np.cumsum(q))
         m = self._mass_matrix_from(jac)
         return m, self._coriolis_from(jac, djac, qd), self._gravity_from(jac, g)

@@ -59,12 +59,14 @@ class RobotState:
     ) -> RobotState:
         """The state of ``arm`` at joint state ``(q, qd)`` with the given contact reading."""
         force = np.zeros(2) if contact_force is None else np.asarray(contact_force, float)
+        q = arm._q(q)  # checked once here; the kinematics below take the checked array
+        qd = np.array(qd, dtype=float)
         return cls(
             time=float(time),
-            q=np.array(q, dtype=float),
-            qd=np.array(qd, dtype=float),
-            ee_pose=arm.end_effector(q),
-            ee_velocity=arm.jacobian(q, orientation=True) @ np.asarray(qd, float),
+            q=q,
+            qd=qd,
+            ee_pose=arm.end_effector_checked(q),
+            ee_velocity=arm.jacobian_checked(q, orientation=True) @ qd,
             contact_force=force.copy(),
             in_contact=bool(in_contact),
             sensors=dict(sensors or {}),

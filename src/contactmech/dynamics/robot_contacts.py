@@ -97,10 +97,11 @@ def link_geometry(arms: Sequence[PlanarArm]) -> LinkGeometry:
 def element_poses(
     geometry: LinkGeometry, arms: Sequence[PlanarArm], q: Sequence[np.ndarray]
 ) -> np.ndarray:
-    """World poses ``(E, 3)`` of the elements for joint angles ``q[r] (n_r,)`` of each arm."""
+    """World poses ``(E, 3)`` of the elements for joint angles ``q[r] (n_r,)`` of each arm
+    (float arrays, not checked again: :meth:`~.arm.PlanarArm.joint_positions_checked`)."""
     out = np.zeros((len(geometry), 3))
-    joints = [arm.joint_positions(qr) for arm, qr in zip(arms, q, strict=True)]
-    angles = [arm.link_angles(qr) for arm, qr in zip(arms, q, strict=True)]
+    joints = [arm.joint_positions_checked(qr) for arm, qr in zip(arms, q, strict=True)]
+    angles = [arm.link_angles_checked(qr) for arm, qr in zip(arms, q, strict=True)]
     for e in range(len(geometry)):
         r, i, end = int(geometry.robot[e]), int(geometry.link[e]), int(geometry.end[e])
         p = joints[r]
@@ -122,7 +123,7 @@ def element_margins(
     ``qd[s][r] (n_r,)`` (pass the pre-step and the free rates: the larger counts)."""
     out = np.zeros(len(geometry))
     for r, arm in enumerate(arms):
-        joints = arm.joint_positions(q[r])
+        joints = arm.joint_positions_checked(q[r])
         mine = geometry.robot == r
         for rates in qd:
             rate = np.asarray(rates[r], dtype=float)

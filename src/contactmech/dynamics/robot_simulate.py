@@ -223,7 +223,7 @@ def simulate_robots(
         robots[arm.name] = RobotTrajectory(
             q=q[r],
             qd=qd[r],
-            ee_pose=np.array([arm.end_effector(a) for a in q[r]]),
+            ee_pose=np.array([arm.end_effector_checked(a) for a in q[r]]),
             tau=taus[r],
             contact_force=link_forces[r][:, -1, :].copy(),
             link_forces=link_forces[r],

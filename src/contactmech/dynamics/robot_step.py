@@ -143,7 +143,7 @@ def arm_free_velocity(
     arm: PlanarArm, q: np.ndarray, qd: np.ndarray, tau: np.ndarray, settings: StepSettings
 ) -> tuple[np.ndarray, np.ndarray]:
     """``M(q)`` ``(n, n)`` and ``q_d* = q_d + h M^-1 (tau - C(q, q_d) q_d - g(q))`` ``(n,)``."""
-    m, coriolis, gravity = arm.dynamics_terms(q, qd, settings.gravity)
+    m, coriolis, gravity = arm.dynamics_terms_checked(q, qd, np.asarray(settings.gravity))
     rhs = tau - coriolis - gravity
     return m, qd + settings.timestep * np.linalg.solve(m, rhs)
 
@@ -209,7 +209,7 @@ def _system(
         offset,
         geometry,
         poses,
-        [arm.joint_positions(qr) for arm, qr in zip(arms, q, strict=True)],
+        [arm.joint_positions_checked(qr) for arm, qr in zip(arms, q, strict=True)],
     )
     return system, qd_star, v_star
 
@@ -413,10 +413,14 @@ def step_robots(
 
     ``geometry``: the arms' :func:`~.robot_contacts.link_geometry` (built here if None);
     ``warm_start``: the previous result's ``bases``; ``time``: the start of the step (s),
-    where kinematic bodies read their paths.
+    where kinematic bodies read their paths. The joint states are taken as float arrays and
+    not validated again (the arms' ``*_checked`` kinematics): the loop's boundary,
+    :func:`~.robot_simulate.simulate_robots`, starts from the arms' checked ``q0, qd0``.
     """
     h = settings.timestep
     warm = {} if warm_start is None else warm_start
+    q = [np.asarray(a, dtype=float) for a in q]
+    qd = [np.asarray(a, dtype=float) for a in qd]
     geo = link_geometry(arms) if geometry is None else geometry
     poses = np.asarray(poses, dtype=float).reshape(-1, 3)
     twists = np.asarray(twists, dtype=float).reshape(-1, 3)

@@ -77,6 +77,12 @@ from contactmech.dynamics import contact_law
 from contactmech.dynamics.bodies import Body, StaticGeometry
 from contactmech.dynamics.detection import ContactSet, detect_contacts
 from contactmech.dynamics.kinematic import inverse_masses, kinematic_twists
+from contactmech.dynamics.nsgs import (
+    IslandMethod,
+    delassus_blocks,
+    natural_residual,
+    sparse_rows,
+)
 from contactmech.dynamics.point_mass import ContactMode
 from contactmech.dynamics.settings import (
     BAUMGARTE,
@@ -111,6 +117,7 @@ __all__ = [
     "free_velocity",
     "integrate",
     "island_key",
+    "island_residual",
     "lcp_matrices",
     "step",
 ]
@@ -137,7 +144,9 @@ class IslandSolution:
     rows ``J_n`` of the island's contacts; ``failure`` the solver's message ("" if solved);
     ``lcp_size`` and ``iterations`` of the LCPs solved; ``energy_guard`` whether the island
     was solved again without restitution; ``basis`` the final complementary basis of its
-    LCP (the warm start of the next step), or None.
+    LCP (the warm start of the next step), or None; ``residual`` the answer's
+    :func:`~.nsgs.natural_residual` (the measure the compiled step records; ``inf`` after a
+    failure) and ``method`` the :class:`~.nsgs.IslandMethod` that answered.
     """
 
     island: Island
@@ -150,6 +159,8 @@ class IslandSolution:
     iterations: int = 0
     energy_guard: bool = False
     basis: np.ndarray | None = None
+    residual: float = 0.0
+    method: IslandMethod = IslandMethod.TRIVIAL
 
 
 class StepStatus(Status):
@@ -223,7 +234,7 @@ class StepResult(SteppingResult):
     by :func:`island_key`, to pass as ``warm_start`` to the next step; ``lcp_residual`` the
     largest certified residual of its islands' answers (``inf`` after a failure) and
     ``lcp_method`` the :class:`~.nsgs.IslandMethod` name of its largest, where the step
-    reports them (the spatial step; None otherwise). The core of
+    reports them (None from a step that does not). The core of
     :mod:`contactmech.result` (``status``, ``message``, ``iterations`` = ``lcp_iterations``,
     ``residual``/``tolerance`` NaN, ``method``) is derived from these fields.
     """
@@ -461,10 +472,19 @@ def _solve_island(
         guess,
         energy_slack=ENERGY_SLACK,
     )
+    impulses = net_planar(answer.impulses)
+    twists_new = answer.twists.reshape(-1, 3)
+    residual, method = np.inf, IslandMethod.LEMKE
+    if answer.z is not None:
+        e = np.zeros_like(sub.restitution) if answer.energy_guard else sub.restitution
+        bias = contact_bias(sub.phi, vn, e, settings.timestep, settings.restitution_threshold)
+        residual, method = island_residual(
+            sub, poses, slots, w.reshape(-1, 3), vs.reshape(-1, 3), bias, impulses
+        )
     return IslandSolution(
         island,
-        answer.twists.reshape(-1, 3),
-        net_planar(answer.impulses),
+        twists_new,
+        impulses,
         answer.sliding,
         jn,
         answer.failure,
@@ -472,7 +492,44 @@ def _solve_island(
         answer.iterations,
         answer.energy_guard,
         answer.basis,
+        residual,
+        method,
     )
+
+
+def island_residual(
+    contacts: ContactSet,
+    poses: np.ndarray,
+    slots: np.ndarray,
+    inv_mass: np.ndarray,
+    v_star: np.ndarray,
+    bias: np.ndarray,
+    impulses: np.ndarray,
+) -> tuple[float, IslandMethod]:
+    """The :func:`~.nsgs.natural_residual` of an island's answer ``impulses (k, 2)`` (net
+    ``(c_n, f_t)``) and the method it counts as, as the compiled step records them: no
+    normal impulse is the trivial answer (residual 0), else Lemke's. ``contacts`` the
+    island's, ``poses (B, 3)``, ``slots (B,)`` each body's place in the island (-1: not in
+    it), ``inv_mass, v_star (b, 3)`` and ``bias (k,)`` of the LCP that was solved."""
+    if not np.any(impulses[:, 0] > 0.0):
+        return 0.0, IslandMethod.TRIVIAL
+    jac, slot = sparse_rows(contacts, poses, slots)
+    w = np.ascontiguousarray(inv_mass, dtype=float)
+    vs = np.ascontiguousarray(v_star, dtype=float)
+    g = np.empty((len(contacts), 3))
+    delassus_blocks(jac, slot, w, g)
+    rho = natural_residual(
+        jac,
+        slot,
+        w,
+        vs,
+        np.ascontiguousarray(bias, dtype=float),
+        np.ascontiguousarray(contacts.mu, dtype=float),
+        np.ascontiguousarray(impulses, dtype=float),
+        g,
+        np.empty_like(vs),
+    )
+    return float(rho), IslandMethod.LEMKE
 
 
 def gather(
@@ -546,4 +603,8 @@ def step(
         energy_guards=sum(s.energy_guard for s in solutions),
         correction=correction,
         bases={key: s.basis for key, s in zip(keys, solutions, strict=True) if s.basis is not None},
+        lcp_residual=max((s.residual for s in solutions), default=0.0),
+        lcp_method=max(
+            (s.method for s in solutions), key=lambda m: m.code, default=IslandMethod.TRIVIAL
+        ).value,
     )
