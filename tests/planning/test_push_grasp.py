@@ -198,6 +198,28 @@ def test_an_object_too_wide_for_every_axis_has_no_plan() -> None:
     assert plan.strategy is TaskStrategy.NONE and "opening 0.08" in plan.message
 
 
+def test_a_box_against_a_wall_is_pushed_away_before_the_grasp() -> None:
+    """5 mm between the box and a wall, 1 cm fingers closing along x only: the finger would
+    land on the wall, so the plan pushes the box clear of it first."""
+    doc = {
+        "problem": "push_grasp",
+        "slider": {"shape": {"type": "box", "size": [0.06, 0.04]}, "mass": 0.3, "mu_ground": 0.3},
+        "pose": [0, 0, 0],
+        "gripper": {"max_opening": 0.08, "finger": [0.01, 0.03], "mu": 0.5, "yaw": [-0.35, 0.35]},
+        "obstacles": [
+            {
+                "type": "polygon",
+                "vertices": [[0.035, -0.3], [0.06, -0.3], [0.06, 0.3], [0.035, 0.3]],
+            }
+        ],
+    }
+    plan = plan_push_grasp(parse_push_grasp(doc))
+    assert plan.strategy is TaskStrategy.PUSH_THEN_GRASP and plan.success
+    assert plan.push is not None and plan.push.goal[0] < 0  # away from the wall
+    right_finger_outer = plan.hand[0] + plan.opening / 2 + doc["gripper"]["finger"][0]
+    assert right_finger_outer < 0.035
+
+
 def test_moving_the_whole_task_moves_the_plan() -> None:
     """A rigid motion of the object, the yaw range and the obstacle moves the push-grasp with it."""
     base = {
