@@ -141,6 +141,23 @@ def test_bad_input_is_one_line_naming_the_field_and_exit_2(
     assert len(err.splitlines()) == 1 and message in err and "scene3d.yaml" in err, err
 
 
-def test_explain_is_refused_in_3d(main, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    assert main(["simulate", str(write(tmp_path, SCENE)), "--explain", "0.01"]) == 2
-    assert "3-D" in capsys.readouterr().err
+def test_explain_shows_a_3d_step_with_the_exact_cone(
+    main, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    # Coulomb: the sliding ball's friction impulse is mu c_n against its slip (-x, which is
+    # +t2 of the normal z), c_n = m g h; the resting cube's corners carry m g h together
+    scene = SCENE.replace("{model: pyramid, edges: 6}", "{model: cone}")
+    assert main(["simulate", str(write(tmp_path, scene)), "--explain", "0.01", "--json"]) == 0
+    explain = json.loads(capsys.readouterr().out)["explain"]
+    assert explain["time"] == pytest.approx(0.01)
+    rows = explain["contacts"]
+    ball = [r for r in rows if r["a"] == "ball"]
+    cube = [r for r in rows if r["a"] == "cube"]
+    assert len(ball) == 1 and ball[0]["mode"] == "sliding"
+    cn = ball[0]["normal_impulse"]
+    assert cn == pytest.approx(0.5 * 9.81 * 0.001, rel=1e-9)
+    mu = (0.5 * 0.4) ** 0.5  # geometric mean of the ball's and the plane's
+    assert ball[0]["friction_impulse"] == pytest.approx([0.0, mu * cn], abs=1e-12)
+    assert sum(r["normal_impulse"] for r in cube) == pytest.approx(9.81 * 0.001, rel=1e-9)
+    assert main(["simulate", str(write(tmp_path, scene)), "--explain", "0.01"]) == 0
+    assert "sliding" in capsys.readouterr().out

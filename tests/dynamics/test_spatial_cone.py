@@ -171,3 +171,13 @@ def test_the_cone_residual_is_zero_only_at_the_law() -> None:
     assert cone_natural_map(1.0, 0.5, 0.0, 0.0, 2.0, 0.0, 0.5) > 0.1
     assert cone_natural_map(1.0, -0.3, 0.0, 0.0, 0.0, 0.0, 0.5) == 0.0  # sticking inside
     assert cone_natural_map(1.0, -0.3, 0.0, 0.0, 0.1, 0.0, 0.5) > 0.01  # slips while inside
+
+
+@pytest.mark.parametrize("angle", [0.0, 0.5 * math.pi, math.pi, -0.5 * math.pi, 0.3])
+def test_an_isotropic_slide_along_any_direction_gets_mu_c_n_against_it(angle: float) -> None:
+    # a ball's block on a plane (diagonal, tangential 7/2 of the normal): the slip along an
+    # axis put the slip equation's root on the scan's first angle
+    slip = np.array([math.cos(angle), math.sin(angle)])
+    cn, f1, f2 = local_coulomb_cone(2.0, 0.0, 0.0, 7.0, 0.0, 7.0, -0.0049, *(0.5 * slip), 0.447)
+    assert cn == pytest.approx(0.00245, rel=1e-12)
+    assert [f1, f2] == pytest.approx(list(-0.447 * cn * slip), abs=1e-15)

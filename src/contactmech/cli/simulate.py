@@ -3,7 +3,8 @@
 Runs a scene file (see :mod:`contactmech.files.scene_file`) with Stewart–Trinkle time
 stepping, with a progress bar on a terminal. Prints a table of the final states (or, with
 ``--json``, ``time``, ``steps``, ``lcp_failures``, ``max_penetration``, ``bodies`` and more);
-``--explain T`` shows the contacts, modes and impulses of the step at time ``T``;
+``--explain T`` shows the contacts, modes and impulses of the step at time ``T`` (in 3-D
+too: the friction impulse's two components along the contact tangents);
 ``--csv`` writes one row per step ``t, <name>.x, <name>.y, <name>.theta, <name>.vx,
 <name>.vy, <name>.omega`` (then each arm's and sensor's columns); ``--plot`` draws the paths
 with body snapshots; ``--animate`` writes a GIF. A bad scene is one line on stderr and exit
@@ -190,19 +191,25 @@ def write_csv(traj: Trajectory, path: str | Path, sensors: Sequence[Sensor] = ()
 
 
 def format_explanation(rows: list[dict[str, Any]]) -> str:
-    """A text table of :func:`explain_step` rows."""
+    """A text table of :func:`explain_step` rows (in 3-D the friction impulse's two
+    components along ``(t1, t2)``)."""
     if not rows:
         return "no contacts: free flight (v+ = v + h M^-1 f_e)"
+    wide = len(rows[0]["point"]) == 3
     lines = [
-        f"{'a':<10} {'b':<10} {'point (m)':>20} {'normal':>16} {'phi (m)':>10} "
-        f"{'mode':<10} {'c_n (N s)':>10} {'c_t (N s)':>10}"
+        f"{'a':<10} {'b':<10} {'point (m)':>{30 if wide else 20}} "
+        f"{'normal':>{23 if wide else 16}} {'phi (m)':>10} "
+        f"{'mode':<10} {'c_n (N s)':>10} {'c_t (N s)':>{21 if wide else 10}}"
     ]
     for r in rows:
-        point = f"({r['point'][0]:.4f}, {r['point'][1]:.4f})"
-        normal = f"({r['normal'][0]:.3f}, {r['normal'][1]:.3f})"
+        point = "(" + ", ".join(f"{x:.4f}" for x in r["point"]) + ")"
+        normal = "(" + ", ".join(f"{x:.3f}" for x in r["normal"]) + ")"
+        ft = r["friction_impulse"]
+        friction = f"{ft[0]:>10.5f} {ft[1]:>10.5f}" if wide else f"{ft:>10.5f}"
         lines.append(
-            f"{r['a']:<10} {r['b']:<10} {point:>20} {normal:>16} {r['phi']:>10.2e} "
-            f"{r['mode']:<10} {r['normal_impulse']:>10.5f} {r['friction_impulse']:>10.5f}"
+            f"{r['a']:<10} {r['b']:<10} {point:>{30 if wide else 20}} "
+            f"{normal:>{23 if wide else 16}} {r['phi']:>10.2e} "
+            f"{r['mode']:<10} {r['normal_impulse']:>10.5f} {friction}"
         )
     return "\n".join(lines)
 
@@ -306,10 +313,8 @@ def run(args: argparse.Namespace) -> int:
         raise InputError("--max-steps", args.max_steps, "must be >= 1")
     scene = load_scene(args.scene)
     if isinstance(scene, SpatialScene):
-        for option in ("explain", "sweep"):
-            if getattr(args, option) is not None:
-                value = getattr(args, option)
-                raise InputError(f"--{option}", value, "is not available for 3-D scenes yet")
+        if args.sweep is not None:
+            raise InputError("--sweep", args.sweep, "is not available for 3-D scenes yet")
     elif args.sweep is not None:
         return run_sweep(args, scene)
     for option in ("out", "workers", "scheduler"):
@@ -334,17 +339,31 @@ def run(args: argparse.Namespace) -> int:
         if args.animate:
             animate_scene(scene, traj, ensure_parent(args.animate))
     report = summary(scene, traj)
+    arms = [(rt.q, rt.qd, rt.tau) for rt in traj.robots.values()]
+    return _report(args, scene, traj, report, arms)
+
+
+def _report(
+    args: argparse.Namespace,
+    scene: Scene | SpatialScene,
+    traj: Trajectory,
+    report: dict[str, Any],
+    arms: list[tuple[np.ndarray, np.ndarray, np.ndarray]],
+) -> int:
+    """``--explain`` (the step at the chosen time, :func:`explain_step`), then the summary
+    as JSON or the final states as text, and the exit status; ``arms`` each arm's ``(q,
+    q_d, tau)`` over the run."""
     rows = None
     if args.explain is not None:
         if not (np.isfinite(args.explain) and 0 <= args.explain <= traj.times[-1]):
             raise InputError("--explain", args.explain, "must be a time within the run")
         i = min(round(args.explain / scene.timestep), traj.steps)
-        arms = [
-            (rt.q[i], rt.qd[i], rt.tau[i] if i < traj.steps else np.zeros(rt.q.shape[1]))
-            for rt in traj.robots.values()
+        states = [
+            (q[i], qd[i], tau[i] if i < traj.steps else np.zeros(q.shape[1])) for q, qd, tau in arms
         ]
-        rows = explain_step(scene, traj.poses[i], traj.twists[i], arms or None)
-        report["explain"] = {"time": float(traj.times[i]), "contacts": rows}
+        time = float(traj.times[i])
+        rows = explain_step(scene, traj.poses[i], traj.twists[i], states or None, time)
+        report["explain"] = {"time": time, "contacts": rows}
     if args.json:
         dump_json(report)
     else:
@@ -356,7 +375,7 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _finish_spatial(args: argparse.Namespace, scene: SpatialScene, traj: Trajectory) -> int:
-    """Figures, summary and exit status of a 3-D run (``--explain`` is refused before it)."""
+    """Figures, summary, ``--explain`` and exit status of a 3-D run."""
     if args.plot or args.animate:
         use_agg_backend()
         from contactmech.viz.spatial import animate_spatial, plot_spatial_panels
@@ -367,8 +386,4 @@ def _finish_spatial(args: argparse.Namespace, scene: SpatialScene, traj: Traject
             animate_spatial(scene, traj, ensure_parent(args.animate))
     report = summary(scene, traj)
     report["dimension"] = 3
-    if args.json:
-        dump_json(report)
-    else:
-        print(format_final_states(traj))
-    return 1 if args.strict and not traj.success else 0
+    return _report(args, scene, traj, report, [])

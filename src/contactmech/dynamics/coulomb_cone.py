@@ -84,8 +84,9 @@ def _slide(
     """The sliding case: the first admissible root of the slip equation among ``scan``
     brackets from the direction of ``u0_t``, bisected; ``(found, c_n, f_1, f_2)``."""
     un, u1, u2 = u
-    start = math.atan2(u2, u1)
     step = 2.0 * math.pi / scan
+    # the slip is often along u0_t (an isotropic block): centre a bracket on it, not an end
+    start = math.atan2(u2, u1) - 0.5 * step
     lo = start
     f_lo, _, _ = _slip(lo, g, u, mu)
     for k in range(1, scan + 1):

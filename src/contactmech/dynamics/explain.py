@@ -25,32 +25,52 @@ import numpy as np
 
 from contactmech.dynamics.robot_step import RobotStepResult, step_robots
 from contactmech.dynamics.simulate import Scene
+from contactmech.dynamics.spatial_simulate import SpatialScene
+from contactmech.dynamics.spatial_step import spatial_step
 from contactmech.dynamics.stewart_trinkle import StepResult, step
 
 __all__ = ["apex_heights", "explain_step"]
 
 
 def explain_step(
-    scene: Scene,
+    scene: Scene | SpatialScene,
     poses: np.ndarray | None = None,
     twists: np.ndarray | None = None,
     robots: Sequence[tuple[np.ndarray, np.ndarray, np.ndarray]] | None = None,
+    time: float = 0.0,
 ) -> list[dict[str, Any]]:
-    """One row per contact of the step from ``poses, twists (B, 3)`` (default: the start).
+    """One row per contact of the step from ``poses, twists (B, 3)`` (default: the start),
+    taken at ``time`` (s; where kinematic bodies read their paths).
 
     Each row: the two bodies (``a`` is pushed along ``normal``), ``point``, ``normal``,
     signed distance ``phi`` (m), pair ``mu`` and ``restitution``, ``mode`` and the impulses
     ``normal_impulse``, ``friction_impulse`` (N s, along ``t = (-n_y, n_x)``). In scenes
     with arms, ``robots`` gives each arm's ``(q, q_d, tau)`` (default: its start, zero
     torques) and links are named ``<arm>.link<i>``
-    (:func:`~contactmech.dynamics.robot_step.step_robots`).
+    (:func:`~contactmech.dynamics.robot_step.step_robots`). A scene in space takes ``poses
+    (B, 7)`` and ``twists (B, 6)`` and runs its own step
+    (:func:`~contactmech.dynamics.spatial_step.spatial_step`, with the scene's friction
+    model, no warm start); its ``friction_impulse`` is ``[f_1, f_2]`` along the tangents
+    ``(t1, t2)`` of :func:`~contactmech.spatial.spatial_tangents` of the normal.
     """
     n = len(scene.bodies)
     q = np.array([b.pose for b in scene.bodies]) if poses is None else np.asarray(poses)
     v = np.array([b.twist for b in scene.bodies]) if twists is None else np.asarray(twists)
-    q, v = q.reshape(n, 3), v.reshape(n, 3)
     names = list(scene.names)
     result: StepResult
+    if isinstance(scene, SpatialScene):
+        result = spatial_step(
+            scene.bodies,
+            scene.static,
+            scene.settings,
+            q.reshape(n, 7),
+            v.reshape(n, 6),
+            scene.friction_edges,
+            time=time,
+            friction=scene.friction_model,
+        )
+        return _rows(result, names)
+    q, v = q.reshape(n, 3), v.reshape(n, 3)
     if scene.robots:
         arms = [r.arm for r in scene.robots]
         states = robots or [
@@ -70,7 +90,12 @@ def explain_step(
         assert isinstance(result, RobotStepResult)
         names += [e.name for e in result.geometry.elements]
     else:
-        result = step(scene.bodies, scene.static, scene.settings, q, v)
+        result = step(scene.bodies, scene.static, scene.settings, q, v, time=time)
+    return _rows(result, names)
+
+
+def _rows(result: StepResult, names: Sequence[str]) -> list[dict[str, Any]]:
+    """The rows of :func:`explain_step` from a step's result."""
     c = result.contacts
     rows = []
     for k in range(len(c)):
@@ -86,7 +111,9 @@ def explain_step(
                 "restitution": float(c.restitution[k]),
                 "mode": result.modes[k].value,
                 "normal_impulse": float(result.impulses[k, 0]),
-                "friction_impulse": float(result.impulses[k, 1]),
+                "friction_impulse": float(result.impulses[k, 1])
+                if result.impulses.shape[1] == 2
+                else result.impulses[k, 1:].tolist(),
             }
         )
     return rows

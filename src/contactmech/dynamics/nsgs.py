@@ -323,7 +323,8 @@ def nsgs_kernel(
     In the plane ``m = 2``: ``jac (K, 12)``, ``slot (K, 2)``, ``w, v_star (nb, 3)``,
     ``bias, mu (K,)`` as :func:`~.island_kernels.assemble_kernel`, ``g (K, 3)`` scratch for
     the Delassus blocks; in space ``m = 3`` (the exact cone, :func:`~.coulomb_cone.
-    local_coulomb_cone` per contact): ``jac (K, 36)`` (:mod:`.delassus`), ``w,
+    local_coulomb_cone` per contact, compiled into this kernel: numba caches it here, so a
+    change there must touch this file too): ``jac (K, 36)`` (:mod:`.delassus`), ``w,
     v_star (nb, 6)`` in coordinates where ``W`` is diagonal, ``g (K, 6)``. ``v_out (nb,
     dof)`` receives ``v+``. Sweeps until :func:`natural_residual` ``<= tol`` or
     ``max_sweeps``; returns ``(converged, sweeps, rho)``. ``normal_only``: frictionless
