@@ -32,7 +32,7 @@ from contactmech.dynamics.bodies import (
 from contactmech.dynamics.broadphase import aabbs, overlaps, sweep_and_prune
 from contactmech.dynamics.collision import Placed, collide, place, place_static
 from contactmech.dynamics.detection import ContactSet, detect_contacts
-from contactmech.dynamics.detection_kernels import detect_contacts_compiled
+from contactmech.dynamics.detection_kernels import detect_contacts_packed
 
 HEXAGON = [[0.06, 0], [0.03, 0.052], [-0.03, 0.052], [-0.06, 0], [-0.03, -0.052], [0.03, -0.052]]
 TRIANGLE = [[0.0, 0.0], [0.12, 0.0], [0.03, 0.09]]
@@ -178,7 +178,7 @@ def test_compiled_detection_equals_reference(scene) -> None:
     assume(np.all(gaps[np.triu_indices(len(bodies), 1)] > 1e-9))
     ref = reference_detect(bodies, statics, poses, margins, 1e-4)
     assert_same(detect_contacts(bodies, statics, poses, margins, 1e-4), ref)
-    assert_same(detect_contacts_compiled(bodies, statics, poses, margins, 1e-4), ref)
+    assert_same(detect_contacts_packed(bodies, statics, poses, margins, 1e-4), ref)
 
 
 @pytest.mark.parametrize(
@@ -214,7 +214,7 @@ def test_broad_phase_of_a_hundred_spread_bodies() -> None:
     poses = np.column_stack([grid + rng.normal(0, 1e-3, grid.shape), np.zeros(100)])
     ref = reference_detect(bodies, [], poses, np.zeros(100), 1e-3)
     assert len(ref) > 60
-    assert_same(detect_contacts_compiled(bodies, [], poses, np.zeros(100), 1e-3), ref)
+    assert_same(detect_contacts_packed(bodies, [], poses, np.zeros(100), 1e-3), ref)
 
 
 def test_kinematic_bodies_and_groups_are_filtered_as_the_oracle_does() -> None:

@@ -22,9 +22,9 @@ from contactmech.constants import STANDARD_GRAVITY as G
 from contactmech.dynamics.bodies import Body, Shape, StaticGeometry
 from contactmech.dynamics.simulate import OverlapWarning, Scene, Trajectory, simulate
 from contactmech.dynamics.simulate_kernels import (
-    run_compiled,
-    simulate_compiled,
-    supports_compiled,
+    is_packable,
+    run_packed,
+    simulate_packed,
 )
 from contactmech.dynamics.step_kernels import P_TOL, S_WARM
 from contactmech.errors import InputError
@@ -42,7 +42,7 @@ FLOOR = StaticGeometry.halfplane([0.0, 0.0], [0.0, 1.0], mu=0.5)
 def both(scene: Scene) -> tuple[Trajectory, Trajectory]:
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", OverlapWarning)
-        return simulate_compiled(scene), simulate(scene, engine="reference")
+        return simulate_packed(scene), simulate(scene, engine="reference")
 
 
 def assert_agree(fast: Trajectory, ref: Trajectory, tol: float = 1e-9) -> None:
@@ -140,7 +140,7 @@ def test_penetrating_starts_agree_with_the_reference() -> None:
     )
     scene = Scene(bodies, (FLOOR,), timestep=0.002, duration=0.5)
     with pytest.warns(OverlapWarning):
-        fast = simulate_compiled(scene)
+        fast = simulate_packed(scene)
     fast, ref = both(scene)
     assert ref.correction_energy.sum() > 0.01  # the correction really ran
     assert_agree(fast, ref)
@@ -150,9 +150,9 @@ def test_penetrating_starts_agree_with_the_reference() -> None:
 def test_chunked_runs_equal_one_call() -> None:
     """Running in chunks (for a progress callback) carries the warm start across chunks."""
     scene = load_scene(EXAMPLES[-1])
-    whole = simulate_compiled(scene)
+    whole = simulate_packed(scene)
     seen: list[int] = []
-    parts = simulate_compiled(scene, on_step=seen.append, chunk=37)
+    parts = simulate_packed(scene, on_step=seen.append, chunk=37)
     np.testing.assert_array_equal(parts.poses, whole.poses)
     np.testing.assert_array_equal(parts.twists, whole.twists)
     assert seen == list(range(whole.steps))
@@ -178,9 +178,9 @@ def test_simulate_dispatches_on_the_engine() -> None:
     scene's LCP method is not ``auto``; a bad engine is an InputError naming it."""
     scene = load_scene(EXAMPLES[0])
     auto = simulate(scene, 0.1)
-    np.testing.assert_array_equal(auto.poses, simulate_compiled(scene, 0.1).poses)
+    np.testing.assert_array_equal(auto.poses, simulate_packed(scene, 0.1).poses)
     lemke = Scene(scene.bodies, scene.static, timestep=scene.timestep, lcp_method="lemke")
-    assert not supports_compiled(lemke)
+    assert not is_packable(lemke)
     np.testing.assert_array_equal(
         simulate(lemke, 0.1).poses, simulate(lemke, 0.1, engine="reference").poses
     )
@@ -193,7 +193,7 @@ def test_simulate_dispatches_on_the_engine() -> None:
 def test_incline_sticks() -> None:
     """tan theta = 0.4 < mu = 0.5: static friction holds; < 1e-9 m in 2 s (MuJoCo's incline
     test)."""
-    traj = simulate_compiled(incline(0.4, 2.0))
+    traj = simulate_packed(incline(0.4, 2.0))
     assert np.abs(traj.poses[:, 0] - traj.poses[0, 0]).max() < 1e-9
     assert traj.lcp_failures == 0
 
@@ -202,7 +202,7 @@ def test_incline_slides_as_the_closed_form() -> None:
     """tan theta = 0.6 > mu = 0.5: ``a = g (sin - mu cos)``; the discrete distance
     ``a h^2 n (n + 1) / 2`` within 0.1 % after 1 s, flat (no tipping)."""
     scene = incline(0.6, 1.0)
-    traj = simulate_compiled(scene)
+    traj = simulate_packed(scene)
     theta = math.atan(0.6)
     a = G * (math.sin(theta) - 0.5 * math.cos(theta))
     n, h = traj.steps, scene.timestep
@@ -217,7 +217,7 @@ def test_ten_box_stack_neither_drifts_nor_sinks_in_ten_seconds() -> None:
         Body(f"b{i}", Shape.box(0.2, 0.2), 1.0, position=[0.0, 0.1 + 0.2 * i], mu=0.5)
         for i in range(10)
     )
-    traj, stats = run_compiled(Scene(boxes, (FLOOR,), timestep=0.001, duration=10.0))
+    traj, stats = run_packed(Scene(boxes, (FLOOR,), timestep=0.001, duration=10.0))
     drift = np.abs(traj.poses[:, :, ::2] - traj.poses[0, :, ::2]).max()  # x and theta
     sink = (traj.poses[0, :, 1] - traj.poses[:, :, 1]).max()
     assert drift <= 1e-9 and sink <= 1e-6
@@ -229,7 +229,7 @@ def test_bounce_apexes_follow_e_to_the_2k() -> None:
     """A ball dropped from H with e = 0.5 rebounds to e^(2k) H (within the step's travel)."""
     e, height, r, h = 0.5, 1.0, 0.05, 0.001
     ball = Body("ball", Shape.circle(r), 1.0, position=[0, height + r], restitution=e)
-    traj = simulate_compiled(Scene((ball,), (FLOOR,), timestep=h, duration=1.6))
+    traj = simulate_packed(Scene((ball,), (FLOOR,), timestep=h, duration=1.6))
     vy = traj.twists[:, 0, 1]
     bounce = np.flatnonzero((vy[:-1] < 0) & (vy[1:] > 0))
     assert len(bounce) >= 4
@@ -256,7 +256,7 @@ def test_failed_lcps_are_counted_and_stop_the_island(monkeypatch) -> None:
     monkeypatch.setattr(cs, "_params", failing)
     box = Body("box", Shape.box(0.2, 0.1), 1.0, position=[0, 0.05], velocity=[1, 0])
     free = Body("free", Shape.circle(0.1), 1.0, position=[5, 5])
-    traj = simulate_compiled(Scene((box, free), (FLOOR,), timestep=0.01, duration=0.05))
+    traj = simulate_packed(Scene((box, free), (FLOOR,), timestep=0.01, duration=0.05))
     assert traj.lcp_failures == 5 and traj.failed_steps == 5
     assert traj.messages[0].startswith("t = 0.01 s: LCP of 8 unknowns failed (failed_check")
     assert traj.messages[0].endswith("island stopped")
@@ -267,6 +267,6 @@ def test_failed_lcps_are_counted_and_stop_the_island(monkeypatch) -> None:
 def test_empty_and_zero_length_runs() -> None:
     """No steps: the reference's one-sample trajectory; no bodies: steps of nothing."""
     scene = load_scene(EXAMPLES[0])
-    assert_agree(simulate_compiled(scene, 0.0), simulate(scene, 0.0, engine="reference"))
-    empty = simulate_compiled(Scene((), (FLOOR,), duration=0.01))
+    assert_agree(simulate_packed(scene, 0.0), simulate(scene, 0.0, engine="reference"))
+    empty = simulate_packed(Scene((), (FLOOR,), duration=0.01))
     assert empty.poses.shape == (11, 0, 3) and empty.lcp_failures == 0

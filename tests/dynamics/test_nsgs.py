@@ -28,7 +28,7 @@ from contactmech.dynamics.nsgs import (
     sparse_rows,
     stewart_trinkle_variables,
 )
-from contactmech.dynamics.simulate_kernels import run_compiled
+from contactmech.dynamics.simulate_kernels import run_packed
 from contactmech.dynamics.stewart_trinkle import contact_bias, contact_rows, lcp_matrices
 from contactmech.lcp import solve
 from contactmech.lcp.policy import NSGS_MIN_CONTACTS
@@ -183,7 +183,7 @@ def test_hex_pile_of_50_circles_stays_at_rest() -> None:
     NSGS answers every step within the tolerance and no circle moves 1e-6 m in 0.1 s
     (pymunk moves them ~1e-4 m: benchmarks/bench_scale.py)."""
     scene = hex_pile(5, 10)
-    traj, _ = run_compiled(scene, duration=0.1)
+    traj, _ = run_packed(scene, duration=0.1)
     assert traj.contact_counts.max() >= NSGS_MIN_CONTACTS
     assert set(traj.lcp_methods.tolist()) == {"nsgs"}
     assert traj.lcp_failures == 0 and traj.steps_over_tolerance == 0
@@ -220,12 +220,12 @@ def test_a_restart_from_a_compressed_pile_stays_within_tolerance() -> None:
     answered by NSGS within the tolerance, no LCP fails (before the contact slop, step 19 of
     the restart missed and the cold Lemke finisher failed after 29,004 pivots)."""
     scene = hex_pile(10, 10)
-    first, _ = run_compiled(scene, duration=0.012)
+    first, _ = run_packed(scene, duration=0.012)
     bodies = tuple(
         replace(b, position=p[:2], angle=p[2], velocity=v[:2], angular_velocity=v[2])
         for b, p, v in zip(scene.bodies, first.poses[-1], first.twists[-1])
     )
-    traj, _ = run_compiled(Scene(bodies, scene.static, timestep=H), duration=0.03)
+    traj, _ = run_packed(Scene(bodies, scene.static, timestep=H), duration=0.03)
     assert first.lcp_failures == 0 and traj.lcp_failures == 0
     assert set(traj.lcp_methods.tolist()) == {"nsgs"}
     assert traj.steps_over_tolerance == 0 and traj.success
@@ -234,7 +234,7 @@ def test_a_restart_from_a_compressed_pile_stays_within_tolerance() -> None:
 def test_small_islands_keep_lemke_and_record_residuals() -> None:
     """A stack of 3 circles is below the NSGS size: Lemke answers, residuals at rounding."""
     bodies, statics = _column(3)
-    traj, _ = run_compiled(Scene(bodies, statics, timestep=H), duration=0.02)
+    traj, _ = run_packed(Scene(bodies, statics, timestep=H), duration=0.02)
     assert set(traj.lcp_methods.tolist()) == {"lemke"}
     assert traj.lcp_residuals.max() <= 1e-9
 
@@ -259,7 +259,7 @@ def test_a_missed_tolerance_is_finished_by_lemke() -> None:
     the island, the step is certified and says which method answered."""
     scene = hex_pile(5, 10)
     tight = Scene(scene.bodies, scene.static, timestep=H, lcp_max_iterations=1)
-    traj, _ = run_compiled(tight, duration=0.003)
+    traj, _ = run_packed(tight, duration=0.003)
     assert traj.lcp_methods[0] == "lemke"
     assert traj.success and traj.steps_over_tolerance == 0
 
@@ -272,7 +272,7 @@ def test_a_missed_tolerance_without_finisher_is_a_failure(monkeypatch) -> None:
     monkeypatch.setattr(cs, "DENSE_MAX_CONTACTS", 0)
     scene = hex_pile(5, 10)
     tight = Scene(scene.bodies, scene.static, timestep=H, lcp_max_iterations=1)
-    traj, _ = run_compiled(tight, duration=0.003)
+    traj, _ = run_packed(tight, duration=0.003)
     assert traj.lcp_methods[0] == "nsgs" and traj.lcp_residuals[0] > traj.lcp_tolerance
     assert not traj.success and traj.lcp_failures >= 1 and traj.steps_over_tolerance >= 1
     assert "NSGS" in traj.failure_messages[0] and "missed the tolerance" in traj.message

@@ -1,4 +1,4 @@
-"""The compiled Lemke (``lemke_compiled``) against the pure-numpy reference ``lemke_kernel``.
+"""The compiled Lemke (``lemke_warm_kernel``) against the pure-numpy reference ``lemke_kernel``.
 
 The compiled kernel keeps only the nonbasic columns of the tableau but performs, pivot for
 pivot, the reference's arithmetic (see :mod:`contactmech.lcp.lemke_kernels`), so the two must
@@ -25,8 +25,8 @@ from hypothesis.extra import numpy as hnp
 from contactmech import lcp
 from contactmech.errors import InputError
 from contactmech.lcp import LCPStatus
-from contactmech.lcp.certificate import certificate_compiled, projection_error, residuals
-from contactmech.lcp.lemke_kernels import lemke_compiled, warm_start
+from contactmech.lcp.certificate import certificate_kernel, projection_error, residuals
+from contactmech.lcp.lemke_kernels import lemke_warm_kernel, warm_start
 from contactmech.lcp.result import CODE_RAY, CODE_SOLVED, LCPAlgorithm, LCPResult, new_result
 
 DATA = Path(__file__).resolve().parent.parent / "data" / "lcp"
@@ -74,7 +74,7 @@ def compare(M: np.ndarray, q: np.ndarray, d: np.ndarray | None = None, limit: in
     n = q.shape[0]
     d = np.ones(n) if d is None else d
     z_ref, code_ref, piv_ref = lcp.lemke_kernel(M, q, d, limit)
-    z, code, pivots, basis = lemke_compiled(M, q, d, limit, np.zeros(n, dtype=np.bool_))
+    z, code, pivots, basis = lemke_warm_kernel(M, q, d, limit, np.zeros(n, dtype=np.bool_))
     assert (code, pivots) == (code_ref, piv_ref)
     scale = max(1.0, float(np.abs(z_ref).max())) if n else 1.0
     np.testing.assert_allclose(z, z_ref, rtol=0.0, atol=1e-12 * scale)
@@ -100,7 +100,7 @@ def test_compiled_on_murty_needs_two_to_the_n_pivots() -> None:
     for n in range(1, 11):
         p = lcp.murty_problem(n)
         assert compare(p.M, p.q) == CODE_SOLVED
-        assert lemke_compiled(p.M, p.q, np.ones(n), 10_000, np.zeros(n, np.bool_))[2] == 2**n
+        assert lemke_warm_kernel(p.M, p.q, np.ones(n), 10_000, np.zeros(n, np.bool_))[2] == 2**n
 
 
 def test_compiled_on_the_pivot_limit_and_covering_vectors() -> None:
@@ -137,7 +137,7 @@ def test_every_compiled_answer_is_complementary(problem: Problem) -> None:
     # compiled kernel agrees with the reference on the code, the pivots and z.
     M, q = problem
     code = compare(M, q)
-    z = lemke_compiled(M, q, np.ones(q.shape[0]), 10_000, np.zeros(q.shape[0], np.bool_))[0]
+    z = lemke_warm_kernel(M, q, np.ones(q.shape[0]), 10_000, np.zeros(q.shape[0], np.bool_))[0]
     if code == CODE_SOLVED:
         _, rho = lcp.lcp_residual(M, q, z)
         assert rho <= 1e-9
@@ -151,7 +151,7 @@ def test_compiled_certificate_equals_the_reference(problem: Problem, z: np.ndarr
     M, q = problem
     z = z[: q.shape[0]].copy()
     w = np.empty_like(q)
-    r, rho, proj = certificate_compiled(M, q, z, w)
+    r, rho, proj = certificate_kernel(M, q, z, w)
     np.testing.assert_allclose(w, M @ z + q, rtol=1e-14, atol=1e-13)
     r_ref, rho_ref = residuals(M, q, z, M @ z + q)
     assert r == pytest.approx(r_ref, rel=1e-12, abs=1e-12)
@@ -310,8 +310,8 @@ def test_new_result_equals_the_dataclass_constructor() -> None:
 @numba.njit(cache=True)  # cached like the library's kernels: compiling it costs about 4 s
 def _solve_inside_compiled_code(M: np.ndarray, q: np.ndarray) -> tuple[np.ndarray, int, int]:
     n = q.shape[0]
-    _, code, pivots, basis = lemke_compiled(M, q, np.ones(n), 100, np.zeros(n, np.bool_))
-    z2, code2, pivots2, _ = lemke_compiled(M, q, np.ones(n), 100, basis)
+    _, code, pivots, basis = lemke_warm_kernel(M, q, np.ones(n), 100, np.zeros(n, np.bool_))
+    z2, code2, pivots2, _ = lemke_warm_kernel(M, q, np.ones(n), 100, basis)
     return z2, code + code2, pivots + 10 * pivots2
 
 

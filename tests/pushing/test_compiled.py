@@ -30,21 +30,21 @@ from contactmech.pushing import (
 )
 from contactmech.pushing.exact_surface import (
     exact_dissipation,
-    exact_load_compiled,
+    exact_load_kernel,
     exact_wrench,
     region_arrays,
 )
 from contactmech.pushing.moments import (
     _gauss_legendre_kernel,
     disk_polar_moments,
-    disk_polar_moments_compiled,
+    disk_polar_moments_kernel,
     gauss_legendre,
     gauss_table,
     polygon_polar_moments,
-    polygon_polar_moments_compiled,
+    polygon_polar_moments_kernel,
 )
 from contactmech.pushing.motion_cone import _sticking_omega_kernel, _sticking_twist
-from contactmech.pushing.support import boundary_projection, polygon_projection_compiled
+from contactmech.pushing.support import boundary_projection, polygon_projection_kernel
 from contactmech.pushing.trajectory import _exact_sticking_step, push_step
 from contactmech.tolerances import DEFAULT_TOLERANCES
 
@@ -73,7 +73,7 @@ def _close(a, b, rel=1e-12):
 def test_polygon_moments_match_the_reference(name, px, py):
     verts = REGIONS[name].vertices
     m_ref, r_ref = polygon_polar_moments(verts, np.array([px, py]), ccw=True)
-    mx, my, r = polygon_polar_moments_compiled(verts, px, py)
+    mx, my, r = polygon_polar_moments_kernel(verts, px, py)
     assert _close([mx, my, r], [*m_ref, r_ref])
 
 
@@ -82,7 +82,7 @@ def test_polygon_moments_at_vertices_and_on_edges(name):
     verts = REGIONS[name].vertices
     for pole in [*verts, 0.5 * (verts[0] + verts[1]), verts.mean(axis=0)]:
         m_ref, r_ref = polygon_polar_moments(verts, pole, ccw=True)
-        assert _close(polygon_polar_moments_compiled(verts, *pole), [*m_ref, r_ref])
+        assert _close(polygon_polar_moments_kernel(verts, *pole), [*m_ref, r_ref])
 
 
 @pytest.mark.parametrize(
@@ -96,7 +96,7 @@ def test_disk_moments_match_the_reference(distance, angle):
     pole = centre + distance * radius * np.array([math.cos(angle), math.sin(angle)])
     m_ref, r_ref = disk_polar_moments(centre, radius, pole)
     nodes, weights = gauss_table()
-    got = disk_polar_moments_compiled(*centre, radius, *pole, 1e-9, nodes, weights)
+    got = disk_polar_moments_kernel(*centre, radius, *pole, 1e-9, nodes, weights)
     assert _close(got, [*m_ref, r_ref], rel=1e-11)
 
 
@@ -123,7 +123,7 @@ def test_exact_load_matches_the_reference(name, vx, vy, omega):
     """Near poles (closed forms), far poles and translations (far-field rule), points."""
     region = REGIONS[name].shifted(-REGIONS[name].centroid)
     v = np.array([vx, vy, omega])
-    load = exact_load_compiled(region_arrays(region), vx, vy, omega)
+    load = exact_load_kernel(region_arrays(region), vx, vy, omega)
     assert _close(load[:3], exact_wrench(region, v), rel=1e-11)
     assert load[3] == pytest.approx(exact_dissipation(region, v), rel=1e-11, abs=1e-15)
 
@@ -133,7 +133,7 @@ def test_exact_load_matches_the_reference(name, vx, vy, omega):
 def test_polygon_projection_matches_the_reference(name, x, y):
     region = REGIONS[name]
     q, n, d = boundary_projection(region, [x, y])
-    qx, qy, nx, ny, dist = polygon_projection_compiled(region.vertices, x, y)
+    qx, qy, nx, ny, dist = polygon_projection_kernel(region.vertices, x, y)
     assert _close([qx, qy, nx, ny, dist], [*q, *n, d], rel=1e-14)
 
 

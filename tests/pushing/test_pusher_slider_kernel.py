@@ -19,7 +19,7 @@ from contactmech.pushing.pusher_slider import pusher_slider
 from contactmech.pushing.pusher_slider_kernels import (
     kernel_params,
     pusher_slider_step,
-    pusher_slider_step_compiled,
+    pusher_slider_step_kernel,
 )
 
 BOX = box_support(0.09, 0.09)
@@ -36,13 +36,13 @@ def test_compiled_matches_reference_on_every_mode() -> None:
     modes = {MODEL.mode_of(s, u).value for s, u in zip(states, inputs)}
     assert modes == {"sticking", "sliding_up", "sliding_down"}
     ref = pusher_slider_step(MODEL, states, inputs, 0.03, 3)
-    out = pusher_slider_step_compiled(PARAMS, states, inputs, 0.03, 3)
+    out = pusher_slider_step_kernel(PARAMS, states, inputs, 0.03, 3)
     np.testing.assert_allclose(out, ref, rtol=0, atol=1e-15)
 
 
 def test_centred_push_translates_exactly() -> None:
     """A push through the centre of friction at p_y = 0 translates the slider along n."""
-    out = pusher_slider_step_compiled(PARAMS, np.zeros((1, 4)), np.array([[0.07, 0.0]]), 0.5, 7)
+    out = pusher_slider_step_kernel(PARAMS, np.zeros((1, 4)), np.array([[0.07, 0.0]]), 0.5, 7)
     np.testing.assert_allclose(out[0], [0.035, 0.0, 0.0, 0.0], atol=1e-16)
 
 
@@ -59,8 +59,8 @@ def test_step_is_invariant_to_rigid_motions(x, y, th, p, vn, vt) -> None:
     start = np.array([[0.0, 0.0, 0.0, p]])
     moved = np.array([[x, y, th, p]])
     u = np.array([[vn, vt]])
-    a = pusher_slider_step_compiled(PARAMS, start, u, 0.03, 3)[0]
-    b = pusher_slider_step_compiled(PARAMS, moved, u, 0.03, 3)[0]
+    a = pusher_slider_step_kernel(PARAMS, start, u, 0.03, 3)[0]
+    b = pusher_slider_step_kernel(PARAMS, moved, u, 0.03, 3)[0]
     c, s = math.cos(th), math.sin(th)
     expected = [x + c * a[0] - s * a[1], y + s * a[0] + c * a[1], th + a[2], a[3]]
     np.testing.assert_allclose(b, expected, rtol=0, atol=1e-13)

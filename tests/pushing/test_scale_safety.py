@@ -30,7 +30,7 @@ from contactmech.pushing import (
     polygon_support,
     twist_from_wrench,
 )
-from contactmech.pushing.exact_surface import exact_load_compiled, exact_wrench, region_arrays
+from contactmech.pushing.exact_surface import exact_load_kernel, exact_wrench, region_arrays
 from contactmech.pushing.limit_surface import LimitSurfaceModel, limit_surface_distance, unit_twist
 from contactmech.pushing.moments import polygon_polar_moments
 from contactmech.pushing.report import analyze_push
@@ -154,7 +154,7 @@ def test_compiled_load_matches_the_reference_at_extreme_scales(name, scale, vx, 
     region = _shapes(scale)[name]
     region = region.shifted(-region.centroid)
     v = np.array([vx, vy, omega / scale])
-    load = exact_load_compiled(region_arrays(region), *v)
+    load = exact_load_kernel(region_arrays(region), *v)
     ref = exact_wrench(region, v) * np.array([1.0, 1.0, 1.0 / scale])
     got = np.array(load[:3]) * np.array([1.0, 1.0, 1.0 / scale])
     assert np.allclose(got, ref, rtol=1e-11, atol=1e-12)

@@ -67,7 +67,7 @@ from typing import Any, Protocol
 
 import numpy as np
 
-from contactmech.control.dmp_kernels import dmp_rollout_compiled
+from contactmech.control.dmp_kernels import dmp_rollout_kernel
 from contactmech.errors import InputError
 from contactmech.validation import finite_array, positive_float, positive_int
 
@@ -276,7 +276,7 @@ class DMP:
         n = max(1, round(ratio) if abs(ratio - round(ratio)) < 1e-9 * ratio else math.ceil(ratio))
         h = dt / tau  # step in phase time s = t / τ: d/ds (y, z) = (z, α_z(β_z(g − y) − z) + f)
         with np.errstate(over="ignore", invalid="ignore"):
-            ys, zs = dmp_rollout_compiled(
+            ys, zs = dmp_rollout_kernel(
                 start,
                 g,
                 self._scale(start, g),

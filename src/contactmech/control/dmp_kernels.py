@@ -1,6 +1,6 @@
 """The compiled rollout of a DMP: RK4 in phase time with the forcing term evaluated in the loop.
 
-:func:`dmp_rollout_compiled` integrates ``d/ds (y, z) = (z, α_z (β_z (g - y) - z) + f(x))``,
+:func:`dmp_rollout_kernel` integrates ``d/ds (y, z) = (z, α_z (β_z (g - y) - z) + f(x))``,
 ``x = exp(-α_x s)``, with ``n`` classical RK4 steps of ``h`` (phase time ``s = t / τ``;
 :meth:`contactmech.control.dmp.DMP.rollout`). The forcing term is the normalised Gaussian
 basis of :meth:`~contactmech.control.dmp.DMP.forcing`,
@@ -15,7 +15,7 @@ float64 and is skipped, which is exact and leaves only the few basis functions n
 
 >>> import numpy as np
 >>> c = np.exp(-25 / 3 * np.linspace(0, 1, 5)); w = 1 / np.append(np.diff(c), np.diff(c)[-1]) ** 2
->>> ys, zs = dmp_rollout_compiled(np.zeros(1), np.ones(1), np.ones(1), np.zeros((1, 5)), c, w,
+>>> ys, zs = dmp_rollout_kernel(np.zeros(1), np.ones(1), np.ones(1), np.zeros((1, 5)), c, w,
 ...                               25 / 3, 25.0, 6.25, 1e-3, 1000)
 >>> round(float(ys[-1, 0]), 6)  # no forcing, critically damped: 1 - (1 + 12.5) e^-12.5 at s = 1
 0.99995
@@ -28,7 +28,7 @@ import math
 import numpy as np
 from numba import njit
 
-__all__ = ["dmp_rollout_compiled"]
+__all__ = ["dmp_rollout_kernel"]
 
 #: ``exp`` of anything below this is exactly 0 in float64.
 _UNDERFLOW = -745.2
@@ -64,7 +64,7 @@ def _forcing(
 
 
 @njit(cache=True)
-def dmp_rollout_compiled(
+def dmp_rollout_kernel(
     start: np.ndarray,
     goal: np.ndarray,
     scale: np.ndarray,
@@ -112,3 +112,7 @@ def dmp_rollout_compiled(
         ys[k + 1], zs[k + 1] = y, z
         f0[:] = f2
     return ys, zs
+
+
+# The names of contactmech 0.1, kept importable (docs/index.md, "Names of compiled code").
+dmp_rollout_compiled = dmp_rollout_kernel

@@ -31,7 +31,7 @@ geometry ``s`` by body), which lets the stepper match a contact with the previou
 >>> from contactmech.dynamics.bodies import Body, Shape, StaticGeometry
 >>> ground = StaticGeometry.halfplane([0, 0], [0, 1])
 >>> box = Body("b", Shape.box(0.2, 0.1), 1.0, position=[0, 0.05])
->>> c = detect_contacts_compiled([box], [ground], np.array([box.pose]), np.zeros(1), 1e-4)
+>>> c = detect_contacts_packed([box], [ground], np.array([box.pose]), np.zeros(1), 1e-4)
 >>> c.point.round(12).tolist(), c.phi.round(12).tolist()
 ([[-0.1, 0.0], [0.1, 0.0]], [0.0, 0.0])
 """
@@ -63,7 +63,7 @@ __all__ = [
     "KIND_HALFPLANE",
     "KIND_POLYGON",
     "PackedGeometry",
-    "detect_contacts_compiled",
+    "detect_contacts_packed",
     "detect_kernel",
     "pack_geometry",
     "place_kernel",
@@ -277,7 +277,7 @@ def detect_kernel(
     return k, ci, cf
 
 
-def detect_contacts_compiled(
+def detect_contacts_packed(
     bodies: Sequence[Body],
     statics: Sequence[StaticGeometry],
     poses: np.ndarray,
@@ -323,3 +323,7 @@ def run_detection(
         mu=cf[:k, 5].copy(),
         restitution=cf[:k, 6].copy(),
     )
+
+
+# The names of contactmech 0.1, kept importable (docs/index.md, "Names of compiled code").
+detect_contacts_compiled = detect_contacts_packed

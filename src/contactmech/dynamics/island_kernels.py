@@ -6,7 +6,7 @@ contacts' Jacobian rows without forming ``J`` (each contact row touches at most 
 so ``J W Jᵀ`` is summed over the bodies two contacts share). :func:`solve_kernel` solves
 ``LCP(A, q)`` by the rows of the ``auto`` policy (:mod:`contactmech.lcp.policy`, which
 ``lcp.solve`` reads too): ``z = 0`` when ``q >= 0``; else
-:func:`~contactmech.lcp.lemke_kernels.lemke_compiled` with the complementary basis
+:func:`~contactmech.lcp.lemke_kernels.lemke_warm_kernel` with the complementary basis
 guessed from the previous step as its warm start (one solve of ``A_BB z_B = -q_B``, kept
 if ``z_B >= 0`` and ``w_N >= 0``) and the covering vector ``e``, then the policy's other
 covering vectors, PGS and enumeration (the same compiled kernels ``lcp.solve`` runs). Every
@@ -29,10 +29,10 @@ import numpy as np
 from numba import njit
 
 from contactmech.dynamics.stabilization import correction_rhs
-from contactmech.lcp.certificate import certificate_compiled
+from contactmech.lcp.certificate import certificate_kernel
 from contactmech.lcp.enumeration import enumerate_kernel
 from contactmech.lcp.lemke import default_max_pivots
-from contactmech.lcp.lemke_kernels import lemke_compiled
+from contactmech.lcp.lemke_kernels import lemke_warm_kernel
 from contactmech.lcp.pgs import PGS_DEFAULT_MAX_ITERATIONS, pgs_kernel
 from contactmech.lcp.policy import (
     ALGO_LEMKE,
@@ -107,7 +107,7 @@ def solve_kernel(
         if algorithm == ALGO_LEMKE:
             covering_vector(AUTO_PLAN[row, PLAN_COVERING], d)
             start = guess if AUTO_PLAN[row, PLAN_WARM] == 1 else no_guess
-            zz, code, its, bb = lemke_compiled(A, q, d, limit, start)
+            zz, code, its, bb = lemke_warm_kernel(A, q, d, limit, start)
             warm = AUTO_PLAN[row, PLAN_WARM] == 1 and its == 0
             pivots += its
         else:
@@ -116,7 +116,7 @@ def solve_kernel(
             else:
                 zz, code, _ = enumerate_kernel(A, q, tol)
             bb = zz > 0.0
-        if code == CODE_SOLVED and certificate_compiled(A, q, zz, w)[1] > tol:
+        if code == CODE_SOLVED and certificate_kernel(A, q, zz, w)[1] > tol:
             code = CODE_FAILED_CHECK
         if first < 0 or code == CODE_SOLVED:
             z[:] = zz

@@ -610,11 +610,11 @@ def simulate(
 
         return _judged(scene, simulate_robots(scene, duration, on_step, max_steps))
     if engine != "reference":
-        from contactmech.dynamics.simulate_kernels import simulate_compiled, supports_compiled
+        from contactmech.dynamics.simulate_kernels import is_packable, simulate_packed
 
         kinematic = [b.name for b in scene.bodies if b.kinematic]
-        if supports_compiled(scene) and not kinematic:
-            return _judged(scene, simulate_compiled(scene, duration, on_step, max_steps))
+        if is_packable(scene) and not kinematic:
+            return _judged(scene, simulate_packed(scene, duration, on_step, max_steps))
         if engine == "compiled":
             reason = (
                 f"the compiled step has no kinematic bodies ({', '.join(kinematic)}); "

@@ -1,18 +1,18 @@
 """``simulate`` through the compiled step: the Python side of :mod:`.step_kernels`.
 
-:func:`simulate_compiled` takes the arguments of :func:`~.simulate.simulate`, makes the same
+:func:`simulate_packed` takes the arguments of :func:`~.simulate.simulate`, makes the same
 checks (step cap, overlap warning), packs the scene once
 (:func:`~.detection_kernels.pack_geometry`), runs :func:`~.step_kernels.run_kernel` over
 preallocated arrays (in chunks only when a progress callback is given) and returns the same
 :class:`~.simulate.Trajectory` as the reference loop.
 With sensors (:mod:`.sensors`) it steps one step per call and records each step's contacts and
-impulses from the kernel's buffers. :func:`supports_compiled` says which scenes it takes;
+impulses from the kernel's buffers. :func:`is_packable` says which scenes it takes;
 ``simulate(engine="auto")`` uses it.
 
 >>> from contactmech.dynamics.bodies import Body, Shape, StaticGeometry
 >>> ground = StaticGeometry.halfplane([0, 0], [0, 1], mu=0.5)
 >>> box = Body("box", Shape.box(0.2, 0.1), mass=1.0, position=[0, 0.05], velocity=[1, 0])
->>> traj = simulate_compiled(Scene((box,), (ground,), timestep=0.01, duration=0.5))
+>>> traj = simulate_packed(Scene((box,), (ground,), timestep=0.01, duration=0.5))
 >>> traj.steps, traj.lcp_failures, round(float(traj.poses[-1, 0, 0]), 3)
 (50, 0, 0.097)
 """
@@ -24,7 +24,7 @@ from collections.abc import Callable
 
 import numpy as np
 
-from contactmech.dynamics.detection_kernels import detect_contacts_compiled, pack_geometry
+from contactmech.dynamics.detection_kernels import detect_contacts_packed, pack_geometry
 from contactmech.dynamics.island_kernels import CODE_FAILED_CHECK
 from contactmech.dynamics.nsgs import METHOD_OF_CODE
 from contactmech.dynamics.sensors import scene_sensor_log
@@ -61,7 +61,7 @@ from contactmech.lcp.policy import DENSE_MAX_CONTACTS, NSGS_MIN_CONTACTS
 from contactmech.lcp.result import STATUS_OF_CODE, LCPStatus
 from contactmech.tolerances import DEFAULT_TOLERANCES
 
-__all__ = ["run_compiled", "simulate_compiled", "supports_compiled"]
+__all__ = ["is_packable", "run_packed", "simulate_packed"]
 
 _STATUS = [status.value for status in STATUS_OF_CODE]
 _STATUS += [LCPStatus.FAILED_CHECK.value] * (CODE_FAILED_CHECK + 1 - len(_STATUS))
@@ -82,14 +82,14 @@ def _params(scene: Scene) -> np.ndarray:
     return p
 
 
-def supports_compiled(scene: Scene) -> bool:
+def is_packable(scene: Scene) -> bool:
     """Whether the compiled step covers ``scene``: it takes every shape and static geometry
     of :mod:`.stewart_trinkle`; the LCP method must be ``auto`` (other methods and callables run the
     reference step); scenes with robot arms run the reference step."""
     return scene.lcp_method is LCPMethod.AUTO and not scene.robots
 
 
-def simulate_compiled(
+def simulate_packed(
     scene: Scene,
     duration: float | None = None,
     on_step: Callable[[int], None] | None = None,
@@ -103,17 +103,17 @@ def simulate_compiled(
     take about 0.25 s) and ``on_step(i)`` is called for each step ``i`` of a chunk once the
     chunk is done; without it the whole run is one compiled call.
     """
-    return run_compiled(scene, duration, on_step, max_steps, chunk)[0]
+    return run_packed(scene, duration, on_step, max_steps, chunk)[0]
 
 
-def run_compiled(
+def run_packed(
     scene: Scene,
     duration: float | None = None,
     on_step: Callable[[int], None] | None = None,
     max_steps: int = MAX_STEPS,
     chunk: int = 0,
 ) -> tuple[Trajectory, np.ndarray]:
-    """:func:`simulate_compiled` and the kernel's ``S_*`` counters ``(9,)``."""
+    """:func:`simulate_packed` and the kernel's ``S_*`` counters ``(9,)``."""
     n_steps = step_count(scene, duration, max_steps)
     n_bodies = len(scene.bodies)
     startup = StepLog(scene.timestep)
@@ -165,7 +165,7 @@ def run_compiled(
             if chunk <= 0:
                 size = max(1, min(100_000, int(size * 0.25 / max(elapsed, 1e-6))))
         done = stop
-    final = detect_contacts_compiled(
+    final = detect_contacts_packed(
         scene.bodies, scene.static, poses[-1], np.zeros(n_bodies), scene.contact_distance, g
     )
     deepest = max(0.0, -float(final.phi.min())) if len(final) else 0.0
@@ -209,3 +209,9 @@ def _failure_message(row: np.ndarray, h: float) -> str:
     else:
         text = f"position-correction LCP of {n} unknowns failed ({why}); island not corrected"
     return f"t = {(step + 1) * h:.6g} s: {text}"
+
+
+# The names of contactmech 0.1, kept importable (docs/index.md, "Names of compiled code").
+simulate_compiled = simulate_packed
+run_compiled = run_packed
+supports_compiled = is_packable

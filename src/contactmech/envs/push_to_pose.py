@@ -4,7 +4,7 @@ Physics: the pusher-slider model (:mod:`~contactmech.pushing.pusher_slider`; Lyn
 & Mason 1992, Hogan & Rodriguez, WAFR 2016): the slider moves quasi-statically on its limit
 surface, the pusher's contact sticks or slides along the face as the motion cone decides. With
 ``plant: ellipsoid`` (the default scene) each step is the compiled step
-:func:`~contactmech.pushing.pusher_slider_kernels.pusher_slider_step_compiled` (``substeps``
+:func:`~contactmech.pushing.pusher_slider_kernels.pusher_slider_step_kernel` (``substeps``
 Euler substeps per control period); with ``plant: exact`` it is the push simulator
 (:func:`contactmech.pushing.simulate_push`) on the exact limit surface
 (:func:`~contactmech.pushing.push_step`, about a hundred times slower).
@@ -41,7 +41,7 @@ from contactmech.control.push.mpc import MPCSettings
 from contactmech.errors import InputError
 from contactmech.files.push_mpc_file import PushMPCProblem, load_push_mpc
 from contactmech.pushing.limit_surface import LimitSurfaceModel
-from contactmech.pushing.pusher_slider_kernels import kernel_params, pusher_slider_step_compiled
+from contactmech.pushing.pusher_slider_kernels import kernel_params, pusher_slider_step_kernel
 from contactmech.pushing.trajectory import push_step
 from contactmech.validation import finite_array, finite_float, positive_int
 
@@ -187,7 +187,7 @@ class PushToPoseEnv(gym.Env[np.ndarray, np.ndarray]):
         if self.exact:
             lost = not self._exact_step(u[0])
         else:
-            self.state = pusher_slider_step_compiled(
+            self.state = pusher_slider_step_kernel(
                 self._params, self.state[None, :], u, self.dt, self.substeps
             )[0]
             lost = not face.low < self.state[3] < face.high

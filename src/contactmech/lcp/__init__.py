@@ -7,7 +7,7 @@
 - :func:`read_siconos` reads the dense ``.dat`` test problems of Siconos (column-major).
 - :func:`murty_problem` builds Murty's example on which Lemke's method needs ``2^n`` pivots.
 - The kernels :func:`lemke_kernel`, :func:`pgs_kernel`, :func:`enumerate_kernel` are pure
-  functions on arrays returning ``(z, code, iterations)``. :func:`lemke_compiled` is the
+  functions on arrays returning ``(z, code, iterations)``. :func:`lemke_warm_kernel` is the
   numba-compiled Lemke that ``solve`` runs (same pivots as the reference ``lemke_kernel``),
   callable from Python and from other compiled code; it returns ``(z, code, pivots, basis)``
   and takes a warm-start basis.
@@ -22,7 +22,8 @@ from __future__ import annotations
 from contactmech.lcp.certificate import lcp_residual, projection_error
 from contactmech.lcp.enumeration import enumerate_kernel
 from contactmech.lcp.lemke import lemke_kernel
-from contactmech.lcp.lemke_kernels import lemke_compiled
+from contactmech.lcp.lemke_kernels import lemke_compiled as lemke_compiled
+from contactmech.lcp.lemke_kernels import lemke_warm_kernel
 from contactmech.lcp.pgs import pgs_kernel
 from contactmech.lcp.problem import LCPProblem, murty_problem
 from contactmech.lcp.result import LCPAlgorithm, LCPResult, LCPStatus
@@ -37,8 +38,8 @@ __all__ = [
     "LCPStatus",
     "enumerate_kernel",
     "lcp_residual",
-    "lemke_compiled",
     "lemke_kernel",
+    "lemke_warm_kernel",
     "murty_problem",
     "pgs_kernel",
     "projection_error",

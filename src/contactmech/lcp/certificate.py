@@ -20,7 +20,7 @@ depend on the units of ``z`` or ``w``. Siconos measures the error of an LCP answ
 natural map instead (:func:`projection_error`).
 
 These are pure functions on float arrays (``M`` of shape ``(n, n)``, ``q``, ``z`` and ``w``
-of shape ``(n,)``). :func:`certificate_compiled` is their numba twin, called by the compiled
+of shape ``(n,)``). :func:`certificate_kernel` is their numba twin, called by the compiled
 solvers so that the re-check costs no Python calls; it computes the same numbers (``w`` summed
 row by row in index order, as numpy's product is for small ``n``; equal to ``1e-15`` relative
 in general).
@@ -42,7 +42,7 @@ import math
 import numba
 import numpy as np
 
-__all__ = ["certificate_compiled", "lcp_residual", "projection_error", "residuals"]
+__all__ = ["certificate_kernel", "lcp_residual", "projection_error", "residuals"]
 
 
 def residuals(M: np.ndarray, q: np.ndarray, z: np.ndarray, w: np.ndarray) -> tuple[float, float]:
@@ -82,7 +82,7 @@ def projection_error(q: np.ndarray, z: np.ndarray, w: np.ndarray) -> float:
 
 
 @numba.njit(cache=True)
-def certificate_compiled(
+def certificate_kernel(
     M: np.ndarray, q: np.ndarray, z: np.ndarray, w: np.ndarray
 ) -> tuple[float, float, float]:
     """``(r, rho, projection_error)`` of a finite ``z``; writes ``w = M z + q`` into ``w``.
@@ -149,3 +149,7 @@ def certificate_compiled(
     r = max(neg_z, max(neg_w, gap))
     rho = max(neg_z / s_z, max(neg_w / s_w, gap / (s_z * s_w)))
     return r, rho, math.sqrt(mm) / max(1.0, math.sqrt(qq))
+
+
+# The names of contactmech 0.1, kept importable (docs/index.md, "Names of compiled code").
+certificate_compiled = certificate_kernel

@@ -27,7 +27,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from contactmech.lcp.certificate import certificate_compiled
+from contactmech.lcp.certificate import certificate_kernel
 from contactmech.lcp.lemke_kernels import lu_solve
 from contactmech.lcp.result import CODE_NO_SOLUTION, CODE_SOLVED
 
@@ -88,6 +88,6 @@ def enumerate_kernel(M: np.ndarray, q: np.ndarray, tol: float) -> tuple[np.ndarr
         z[:] = 0.0
         for r in range(m):
             z[idx[r]] = b[r]
-        if certificate_compiled(M, q, z, w)[1] <= tol:
+        if certificate_kernel(M, q, z, w)[1] <= tol:
             return z, CODE_SOLVED, mask + 1
     return np.zeros(n), CODE_NO_SOLUTION, total

@@ -24,7 +24,7 @@ The tableau ``B^{-1} [I, -M, -d, q]`` is stored densely; a pivot is one rank-one
 lexicographic test reads.
 
 This is the readable reference and the test oracle only: ``solve`` and the compiled
-simulator run :func:`~contactmech.lcp.lemke_kernels.lemke_compiled`, the one implementation
+simulator run :func:`~contactmech.lcp.lemke_kernels.lemke_warm_kernel`, the one implementation
 the library executes, which ``tests/lcp/test_lcp_compiled.py`` checks against this function
 pivot by pivot (same pivots, same answers). The tolerances :data:`LEMKE_PIVOT_TOL`,
 :data:`LEMKE_TIE_TOL` and :func:`default_max_pivots` are defined here once and read by both.

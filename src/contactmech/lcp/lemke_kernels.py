@@ -1,6 +1,6 @@
 """Lemke's method compiled with numba: the same path as :func:`~contactmech.lcp.lemke.lemke_kernel`.
 
-:func:`lemke_compiled` follows exactly the pivots of the pure-numpy reference
+:func:`lemke_warm_kernel` follows exactly the pivots of the pure-numpy reference
 :func:`contactmech.lcp.lemke.lemke_kernel` (Lemke 1965; Cottle, Pang & Stone 1992, §4.4 and
 §4.9 for the lexicographic rule): the same entering variables, the same ratio-test thresholds
 and tie tolerances, the same lexicographic keys, hence the same pivot counts and the same
@@ -29,17 +29,17 @@ pivoting) and returned at once, with ``pivots = 0``, if ``z_B >= 0`` and
 Compile time (numba compiles every function on first use, then caches it) is kept down by
 few functions and no string-formatting code paths (an array slice assignment compiles
 numba's string formatting for its error message); :func:`lemke_certified` goes through
-:func:`lemke_compiled`, so ``solve`` and the compiled simulator share one compiled kernel.
+:func:`lemke_warm_kernel`, so ``solve`` and the compiled simulator share one compiled kernel.
 
 Variables are numbered as in the reference: ``w_i`` is ``i``, ``z_i`` is ``n + i`` and the
 artificial ``z0`` is ``2n``.
 
 >>> import numpy as np
 >>> M = np.array([[2.0, 1.0], [1.0, 2.0]]); q = np.array([-5.0, -6.0])
->>> z, code, pivots, basis = lemke_compiled(M, q, np.ones(2), 100, np.zeros(2, np.bool_))
+>>> z, code, pivots, basis = lemke_warm_kernel(M, q, np.ones(2), 100, np.zeros(2, np.bool_))
 >>> np.round(z * 3, 12).tolist(), int(code), int(pivots), basis.tolist()
 ([4.0, 7.0], 0, 3, [True, True])
->>> z, code, pivots, basis = lemke_compiled(M, q, np.ones(2), 100, basis)
+>>> z, code, pivots, basis = lemke_warm_kernel(M, q, np.ones(2), 100, basis)
 >>> int(pivots)  # the basis of the answer solves it again without pivoting
 0
 """
@@ -51,7 +51,7 @@ import math
 import numba
 import numpy as np
 
-from contactmech.lcp.certificate import certificate_compiled
+from contactmech.lcp.certificate import certificate_kernel
 from contactmech.lcp.lemke import LEMKE_PIVOT_TOL, LEMKE_TIE_TOL
 from contactmech.lcp.result import CODE_ITERATION_LIMIT, CODE_RAY, CODE_SOLVED
 
@@ -64,7 +64,7 @@ __all__ = [
     "FLAG_Z_NOT_FINITE",
     "WARM_START_TOL",
     "lemke_certified",
-    "lemke_compiled",
+    "lemke_warm_kernel",
     "lu_solve",
     "warm_start",
 ]
@@ -414,7 +414,7 @@ def _lemke_pivoting(
 
 
 @numba.njit(cache=True)
-def lemke_compiled(
+def lemke_warm_kernel(
     M: np.ndarray, q: np.ndarray, d: np.ndarray, max_pivots: int, warm_basis: np.ndarray
 ) -> tuple[np.ndarray, int, int, np.ndarray]:
     """Solve ``LCP(M, q)`` by Lemke's method, optionally warm-started; compiled.
@@ -488,13 +488,13 @@ def lemke_certified(
     zw: np.ndarray,
     basis: np.ndarray,
 ) -> tuple[int, int, float, float, float, int]:
-    """Input check, :func:`lemke_compiled` and the certificate, in one compiled call.
+    """Input check, :func:`lemke_warm_kernel` and the certificate, in one compiled call.
 
     ``d`` may be empty (the covering vector ``e``) and ``warm_basis`` empty (no guess). The
     answer is written into ``zw`` (``(2n,)`` float: ``z`` then ``w = M z + q``) and ``basis``
     (``(n,)`` bool), output arrays given by the caller (returning new arrays to Python costs
     more than allocating them there). Returns ``(code, pivots, r, rho, projection_error,
-    flags)``: the certificate of :func:`contactmech.lcp.certificate.certificate_compiled`,
+    flags)``: the certificate of :func:`contactmech.lcp.certificate.certificate_kernel`,
     and ``flags`` a sum of the ``FLAG_*`` constants of this module.
     """
     n = q.shape[0]
@@ -515,7 +515,7 @@ def lemke_certified(
     if d.shape[0] == 0:
         d = np.ones(n)
     # through the public kernel, so that its compiled code is shared with other callers
-    z_out, code, pivots, basis_out = lemke_compiled(M, q, d, max_pivots, warm_basis)
+    z_out, code, pivots, basis_out = lemke_warm_kernel(M, q, d, max_pivots, warm_basis)
     for i in range(n):  # (a loop: slice assignment would compile numba's string formatting)
         z[i] = z_out[i]
         basis[i] = basis_out[i]
@@ -534,5 +534,9 @@ def lemke_certified(
             flags |= FLAG_Z_NOT_FINITE
     if flags & FLAG_Z_NOT_FINITE:
         z[:] = 0.0
-    r, rho, proj = certificate_compiled(M, q, z, w)
+    r, rho, proj = certificate_kernel(M, q, z, w)
     return code, pivots, r, rho, proj, flags
+
+
+# The names of contactmech 0.1, kept importable (docs/index.md, "Names of compiled code").
+lemke_compiled = lemke_warm_kernel

@@ -11,7 +11,7 @@ one exists (Cottle-Pang-Stone Thm. 5.2.4); strict diagonal dominance also suffic
 non-symmetric Stewart-Trinkle matrices are outside this class: use Lemke's method there.
 
 Convergence test: after every sweep the certificate of
-:func:`contactmech.lcp.certificate.certificate_compiled` (relative residual ``<= tol``), the
+:func:`contactmech.lcp.certificate.certificate_kernel` (relative residual ``<= tol``), the
 same test the answer must pass afterwards, so convergence and acceptance never disagree.
 
 :func:`pgs_kernel` is compiled (numba ``njit``): ``solve(method="pgs")``, the ``auto``
@@ -29,7 +29,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from contactmech.lcp.certificate import certificate_compiled
+from contactmech.lcp.certificate import certificate_kernel
 from contactmech.lcp.result import (
     CODE_DIVERGED,
     CODE_ITERATION_LIMIT,
@@ -89,7 +89,7 @@ def pgs_kernel(
     for i in range(n):
         if not M[i, i] > 0.0:
             return z, CODE_UNSUITABLE, 0
-    if certificate_compiled(M, q, z, w)[1] <= tol:
+    if certificate_kernel(M, q, z, w)[1] <= tol:
         return z, CODE_SOLVED, 0
     for sweep in range(1, max_iterations + 1):
         for i in range(n):
@@ -100,6 +100,6 @@ def pgs_kernel(
             if zi > PGS_DIVERGENCE_LIMIT:
                 return z, CODE_DIVERGED, sweep
             z[i] = zi if zi > 0.0 else 0.0
-        if certificate_compiled(M, q, z, w)[1] <= tol:
+        if certificate_kernel(M, q, z, w)[1] <= tol:
             return z, CODE_SOLVED, sweep
     return z, CODE_ITERATION_LIMIT, max_iterations

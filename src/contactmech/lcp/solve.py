@@ -38,7 +38,7 @@ from typing import Any
 import numpy as np
 
 from contactmech.errors import InputError
-from contactmech.lcp.certificate import certificate_compiled
+from contactmech.lcp.certificate import certificate_kernel
 from contactmech.lcp.enumeration import ENUMERATION_MAX_N, enumerate_kernel
 from contactmech.lcp.lemke import default_max_pivots
 from contactmech.lcp.lemke_kernels import (
@@ -397,7 +397,7 @@ def _finish(
     replaced = not np.isfinite(z).all()
     z = np.zeros_like(q) if replaced else z.copy()
     w = np.empty(q.shape[0])
-    r, rho, proj = certificate_compiled(M, q, z, w)
+    r, rho, proj = certificate_kernel(M, q, z, w)
     basis = z > 0.0
     return _result(z, w, basis, code, int(iterations), r, rho, proj, replaced, method, label, tol)
 

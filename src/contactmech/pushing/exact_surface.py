@@ -9,7 +9,7 @@ that a whole root solve or minimisation runs in compiled code.
 
 >>> from contactmech.pushing.support import box_support
 >>> box = box_support(1.0, 1.0)
->>> load = exact_load_compiled(region_arrays(box), 0.0, 0.0, 2.0)
+>>> load = exact_load_kernel(region_arrays(box), 0.0, 0.0, 2.0)
 >>> bool(np.allclose(load[:3], exact_wrench(box, np.array([0.0, 0.0, 2.0])), atol=1e-15))
 True
 """
@@ -22,8 +22,8 @@ import numpy as np
 from numba import njit
 
 from contactmech.pushing.moments import (
-    disk_polar_moments_compiled,
-    polygon_polar_moments_compiled,
+    disk_polar_moments_kernel,
+    polygon_polar_moments_kernel,
 )
 from contactmech.pushing.support import SupportKind, SupportRegion
 from contactmech.spatial import cross2, perp
@@ -31,9 +31,9 @@ from contactmech.tolerances import DEFAULT_TOLERANCES, Tolerances
 
 __all__ = [
     "exact_dissipation",
-    "exact_load_compiled",
+    "exact_load_kernel",
     "exact_wrench",
-    "min_dissipation_compiled",
+    "min_dissipation_kernel",
     "region_arrays",
 ]
 
@@ -133,7 +133,7 @@ def region_arrays(region: SupportRegion, tolerances: Tolerances = DEFAULT_TOLERA
 
 
 @njit(cache=True)
-def exact_load_compiled(
+def exact_load_kernel(
     reg: tuple,
     vx: float,
     vy: float,
@@ -172,9 +172,9 @@ def exact_load_compiled(
         return fx + 0.0, fy + 0.0, tau + 0.0, dis * vscale
     px, py = -vy / om, vx / om
     if kind == 0:
-        mx, my, m_r = polygon_polar_moments_compiled(verts, px / unit, py / unit)
+        mx, my, m_r = polygon_polar_moments_kernel(verts, px / unit, py / unit)
     else:
-        mx, my, m_r = disk_polar_moments_compiled(
+        mx, my, m_r = disk_polar_moments_kernel(
             verts[0, 0], verts[0, 1], radius, px / unit, py / unit, rim, gn, gw
         )
     s = 1.0 if om > 0 else -1.0
@@ -210,7 +210,7 @@ def _plane_point(
     u0 = a[0] + b1[0] * y0 + b2[0] * y1
     u1 = a[1] + b1[1] * y0 + b2[1] * y1
     u2 = a[2] + b1[2] * y0 + b2[2] * y1
-    fx, fy, tau, dis = exact_load_compiled(reg, u0, u1, u2 / c)
+    fx, fy, tau, dis = exact_load_kernel(reg, u0, u1, u2 / c)
     tz = tau / c
     g0 = b1[0] * fx + b1[1] * fy + b1[2] * tz
     g1 = b2[0] * fx + b2[1] * fy + b2[2] * tz
@@ -218,7 +218,7 @@ def _plane_point(
 
 
 @njit(cache=True)
-def min_dissipation_compiled(
+def min_dissipation_kernel(
     reg: tuple,
     ax: float,
     ay: float,
@@ -290,3 +290,8 @@ def min_dissipation_compiled(
     u1 = a[1] + b1[1] * y0 + b2[1] * y1
     u2 = a[2] + b1[2] * y0 + b2[2] * y1
     return u0, u1, u2 / c, iterations, converged
+
+
+# The names of contactmech 0.1, kept importable (docs/index.md, "Names of compiled code").
+exact_load_compiled = exact_load_kernel
+min_dissipation_compiled = min_dissipation_kernel

@@ -51,9 +51,9 @@ from contactmech.errors import InputError
 from contactmech.pushing.exact_surface import (
     _point_velocities,
     exact_dissipation,
-    exact_load_compiled,
+    exact_load_kernel,
     exact_wrench,
-    min_dissipation_compiled,
+    min_dissipation_kernel,
     region_arrays,
 )
 from contactmech.pushing.support import (  # box_support: used by the doctests
@@ -229,7 +229,7 @@ def limit_surface_wrench(ls: LimitSurface, twist: Any) -> np.ndarray:
         d = _norm(u)
         return ls.f_max * (u / d) * np.array([1.0, 1.0, ls.c]) if d > 0 else np.zeros(3)
     if ls.compiled:
-        load = exact_load_compiled(region_arrays(ls.region), v[0], v[1], v[2])
+        load = exact_load_kernel(region_arrays(ls.region), v[0], v[1], v[2])
         return ls.f_max * np.array(load[:3])
     return ls.f_max * exact_wrench(ls.region, v)
 
@@ -240,7 +240,7 @@ def dissipation(ls: LimitSurface, twist: Any) -> float:
     if ls.model is LimitSurfaceModel.ELLIPSOID:
         return ls.f_max * _norm(v * np.array([1.0, 1.0, ls.c]))
     if ls.compiled:
-        return ls.f_max * float(exact_load_compiled(region_arrays(ls.region), v[0], v[1], v[2])[3])
+        return ls.f_max * float(exact_load_kernel(region_arrays(ls.region), v[0], v[1], v[2])[3])
     return ls.f_max * exact_dissipation(ls.region, v)
 
 
@@ -326,7 +326,7 @@ def _exact_inverse(
 ) -> tuple[np.ndarray, int]:
     """Twist ``(3,)`` minimising ``D`` on the plane ``(S w) · u = 1`` and the iterations.
 
-    Compiled damped Newton (:func:`~contactmech.pushing.exact_surface.min_dissipation_compiled`)
+    Compiled damped Newton (:func:`~contactmech.pushing.exact_surface.min_dissipation_kernel`)
     to a normality angle 100 times tighter than the reference's (so that both land within
     1e-9 of the optimum), falling back to the reference when it does not converge.
     """
@@ -336,7 +336,7 @@ def _exact_inverse(
     if ls.compiled:
         ax, ay, az = (float(x) for x in a)
         reg = region_arrays(ls.region, tolerances)
-        v0, v1, v2, iterations, ok = min_dissipation_compiled(
+        v0, v1, v2, iterations, ok = min_dissipation_kernel(
             reg, ax, ay, az, ls.c, 0.01 * angle_tol, 60
         )
         if ok:

@@ -22,7 +22,7 @@ Closed forms used (derived here; sources named in the tests):
   evaluated with a trapezoid (periodic, ``D < R``) or Gauss–Legendre (``D >= R``) rule whose
   order grows as the pole nears the rim.
 
->>> mx, my, r = polygon_polar_moments_compiled(np.array([[0.0, 0], [1, 0], [1, 1], [0, 1]]), 0, 0)
+>>> mx, my, r = polygon_polar_moments_kernel(np.array([[0.0, 0], [1, 0], [1, 1], [0, 1]]), 0, 0)
 >>> round(r, 12)
 0.765195716
 """
@@ -42,11 +42,11 @@ __all__ = [
     "DISK_MAX_GAUSS",
     "DISK_MAX_NODES",
     "disk_polar_moments",
-    "disk_polar_moments_compiled",
+    "disk_polar_moments_kernel",
     "gauss_legendre",
     "gauss_table",
     "polygon_polar_moments",
-    "polygon_polar_moments_compiled",
+    "polygon_polar_moments_kernel",
 ]
 
 #: Rule order cap of the disk quadrature (poles within ~1e-9 R of the rim are put on it).
@@ -108,7 +108,7 @@ def polygon_polar_moments(
 
 
 @njit(cache=True)
-def polygon_polar_moments_compiled(
+def polygon_polar_moments_kernel(
     vertices: np.ndarray, pole_x: float, pole_y: float
 ) -> tuple[float, float, float]:
     """Compiled :func:`polygon_polar_moments`, counter-clockwise ``vertices`` ``(N, 2)``.
@@ -259,7 +259,7 @@ def gauss_table() -> tuple[np.ndarray, np.ndarray]:
 
 
 @njit(cache=True)
-def disk_polar_moments_compiled(
+def disk_polar_moments_kernel(
     cx: float,
     cy: float,
     radius: float,
@@ -315,3 +315,8 @@ def disk_polar_moments_compiled(
             a_cos = dist * cos_psi
             m_r += wg * weight / 3.0 * (3.0 * a_cos + (h * h / a_cos if a_cos > 0 else 0.0))
     return a_e * ex - a_f * ey + 0.0, a_e * ey + a_f * ex + 0.0, m_r
+
+
+# The names of contactmech 0.1, kept importable (docs/index.md, "Names of compiled code").
+polygon_polar_moments_compiled = polygon_polar_moments_kernel
+disk_polar_moments_compiled = disk_polar_moments_kernel

@@ -44,7 +44,7 @@ from scipy import optimize
 
 from contactmech.contact import Contact, ContactModel, planar_jacobian
 from contactmech.friction import cone_generators
-from contactmech.pushing.exact_surface import exact_load_compiled, region_arrays
+from contactmech.pushing.exact_surface import exact_load_kernel, region_arrays
 from contactmech.pushing.kinks import contact_wrench
 from contactmech.pushing.limit_surface import (
     LimitSurface,
@@ -235,7 +235,7 @@ def _sticking_omega_kernel(
     """
 
     def g(om: float) -> float:
-        load = exact_load_compiled(reg, vpx + om * y, vpy - om * x, om)
+        load = exact_load_kernel(reg, vpx + om * y, vpy - om * x, om)
         return load[0] * y - load[1] * x + load[2]
 
     warm = False

@@ -1,6 +1,6 @@
 """A compiled time step of the pusher-slider model, for environments that step it millions of times.
 
-:func:`pusher_slider_step_compiled` advances states ``(B, 4)`` ``(x, y, θ, p_y)`` under
+:func:`pusher_slider_step_kernel` advances states ``(B, 4)`` ``(x, y, θ, p_y)`` under
 constant inputs ``(B, 2)`` ``(v_n, v_t)`` for ``dt`` with ``substeps`` forward-Euler substeps of
 :meth:`~contactmech.pushing.pusher_slider.PusherSlider.dynamics` (Hogan & Rodriguez, WAFR
 2016, eqs. 4-7: the mode of each substep from the motion cone at its ``p_y``). It is the
@@ -13,7 +13,7 @@ The model enters as the tuple :func:`kernel_params` ``(c², ξ, μ, n_x, n_y, c_
 >>> from contactmech.pushing.pusher_slider import pusher_slider
 >>> box = box_support(0.09, 0.09)
 >>> model = pusher_slider(limit_surface(box, 0.35, 10.33), box, "left", 0.3)
->>> x = pusher_slider_step_compiled(kernel_params(model), np.zeros((1, 4)),
+>>> x = pusher_slider_step_kernel(kernel_params(model), np.zeros((1, 4)),
 ...                                 np.array([[0.05, 0.0]]), 0.1, 4)
 >>> x.round(12).tolist()  # a centred push translates the slider: 5 mm in 0.1 s
 [[0.005, 0.0, 0.0, 0.0]]
@@ -28,7 +28,7 @@ from numba import njit
 
 from contactmech.pushing.pusher_slider import PusherSlider, PusherSliderMode
 
-__all__ = ["kernel_params", "pusher_slider_step", "pusher_slider_step_compiled"]
+__all__ = ["kernel_params", "pusher_slider_step", "pusher_slider_step_kernel"]
 
 
 Params = tuple[float, float, float, float, float, float, float]
@@ -76,7 +76,7 @@ def pusher_slider_step(
 
 
 @njit(cache=True)
-def pusher_slider_step_compiled(  # pragma: no cover - compiled; compared with the reference
+def pusher_slider_step_kernel(  # pragma: no cover - compiled; compared with the reference
     params: Params,
     states: np.ndarray,
     inputs: np.ndarray,
@@ -112,3 +112,7 @@ def pusher_slider_step_compiled(  # pragma: no cover - compiled; compared with t
             eta += h * slip
         out[b, 0], out[b, 1], out[b, 2], out[b, 3] = x, y, th, eta
     return out
+
+
+# The names of contactmech 0.1, kept importable (docs/index.md, "Names of compiled code").
+pusher_slider_step_compiled = pusher_slider_step_kernel

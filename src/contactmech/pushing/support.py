@@ -50,7 +50,7 @@ __all__ = [
     "point_support",
     "polygon_area_centroid",
     "polygon_polar_moments",
-    "polygon_projection_compiled",
+    "polygon_projection_kernel",
     "polygon_support",
 ]
 
@@ -468,7 +468,7 @@ def boundary_projection(region: SupportRegion, point: Any) -> tuple[np.ndarray, 
 
 
 @njit(cache=True)
-def polygon_projection_compiled(
+def polygon_projection_kernel(
     vertices: np.ndarray, x: float, y: float
 ) -> tuple[float, float, float, float, float]:
     """Compiled :func:`boundary_projection` for a counter-clockwise polygon ``(N, 2)``.
@@ -495,3 +495,7 @@ def polygon_projection_compiled(
     length = math.hypot(ex, ey)
     signed = -best if crossings % 2 == 1 else best
     return qx + 0.0, qy + 0.0, -ey / length + 0.0, ex / length + 0.0, signed
+
+
+# The names of contactmech 0.1, kept importable (docs/index.md, "Names of compiled code").
+polygon_projection_compiled = polygon_projection_kernel

@@ -40,7 +40,7 @@ from numba import njit
 
 from contactmech.contact import Contact, planar_jacobian
 from contactmech.errors import InputError
-from contactmech.pushing.exact_surface import exact_load_compiled, region_arrays
+from contactmech.pushing.exact_surface import exact_load_kernel, region_arrays
 from contactmech.pushing.limit_surface import LimitSurface, LimitSurfaceModel, SolveStatus
 from contactmech.pushing.motion_cone import (
     _sticking_omega_kernel,
@@ -53,7 +53,7 @@ from contactmech.pushing.support import (
     SupportKind,
     SupportRegion,
     boundary_projection,
-    polygon_projection_compiled,
+    polygon_projection_kernel,
 )
 from contactmech.result import NOT_APPLICABLE, SolverResult, Status
 from contactmech.spatial import perp, rot2
@@ -209,7 +209,7 @@ def _touching(
     touching, normals = [], []
     for j, sj in enumerate(pts):
         if compiled and shape.kind is SupportKind.POLYGON:
-            qx, qy, nx, ny, dist = polygon_projection_compiled(shape.vertices, sj[0], sj[1])
+            qx, qy, nx, ny, dist = polygon_projection_kernel(shape.vertices, sj[0], sj[1])
             q, nrm = np.array([qx, qy]), np.array([nx, ny])
         else:
             q, nrm, dist = boundary_projection(shape, sj)
@@ -267,7 +267,7 @@ def _sticking_step_kernel(
     if not bracketed:
         return fail
     vx, vy = vpx + omega * ry, vpy - omega * rx  # twist about the centre of friction
-    load = exact_load_compiled(reg, vx, vy, omega)
+    load = exact_load_kernel(reg, vx, vy, omega)
     fx, fy, tau = f_max * load[0], f_max * load[1], f_max * load[2]
     fn, ft = fx * nx + fy * ny, fx * tx + fy * ty
     if not (fn > 0 and abs(ft) <= mu * fn * (1 + ratio_tol)):
