@@ -125,9 +125,12 @@ def rolling_sphere(mu: float = 0.3) -> Scene3:
 
 class ContactmechSim3:
     """A :class:`Scene3` through contactmech's public API; ``run(steps)`` is one ``simulate``
-    call from the current state. ``twists()`` are world-frame ``(B, 6)``."""
+    call from the current state. ``twists()`` are world-frame ``(B, 6)``. ``friction_model``
+    the scene's (``pyramid`` of 8 edges, the engine ``contactmech``; or the exact ``cone``,
+    ``contactmech (cone)``)."""
 
-    def __init__(self, scene: Scene3) -> None:
+    def __init__(self, scene: Scene3, friction_model: str = "pyramid") -> None:
+        self.friction_model = friction_model
         self.bodies = []
         for i, (kind, size, mass, pose, _) in enumerate(scene.bodies):
             shape = SpatialShape.box([size] * 3) if kind == "box" else SpatialShape.sphere(size)
@@ -142,7 +145,13 @@ class ContactmechSim3:
             replace(b, position=p[:3], orientation=p[3:], velocity=v[:3], angular_velocity=v[3:])
             for b, p, v in zip(self.bodies, self.pose, self.twist)
         ]
-        scene = SpatialScene(bodies, self.static, timestep=H, gravity=(0.0, 0.0, -G))
+        scene = SpatialScene(
+            bodies,
+            self.static,
+            timestep=H,
+            gravity=(0.0, 0.0, -G),
+            friction_model=self.friction_model,
+        )
         traj = simulate(scene, duration=steps * H)
         if traj.lcp_failures:
             raise RuntimeError(f"{traj.lcp_failures} LCP failures: {traj.messages[:1]}")
@@ -288,6 +297,7 @@ def _rotation(q: np.ndarray) -> np.ndarray:
 Engine = Callable[[Scene3], "ContactmechSim3 | MujocoSim3 | PyBulletSim3"]
 ENGINES: dict[str, Engine] = {
     "contactmech": ContactmechSim3,
+    "contactmech (cone)": lambda s: ContactmechSim3(s, "cone"),
     "mujoco (default)": lambda s: MujocoSim3(s, MUJOCO_OPTIONS["default"]),
     "mujoco (tight)": lambda s: MujocoSim3(s, MUJOCO_OPTIONS["tight"]),
     "pybullet (default)": PyBulletSim3,

@@ -1,8 +1,9 @@
 """Report section: contact dynamics in 3-D (the planar step's design with spatial bodies;
 :mod:`contactmech.dynamics.spatial_step`), on the shipped ``scene3d_*.yaml`` examples: a
 stack at rest, a ball that starts rolling at ``t* = 2 v0 / (7 mu g)`` with ``v = 5 v0 / 7``,
-two fingers that lift a box they squeeze (held iff ``2 mu F >= m (g + a)``), and the
-shipped mug (a compound of convex pieces) dropped on a table, at rest upright."""
+two fingers that lift a box they squeeze (held iff ``2 mu F >= m (g + a)``), the
+shipped mug (a compound of convex pieces) dropped on a table, at rest upright; and a block
+on a slope between two pyramid edges, held by the exact cone where the pyramid slips."""
 
 from __future__ import annotations
 
@@ -21,6 +22,35 @@ __all__ = ["spatial_section"]
 
 #: Simulated seconds of the stack (kept short: the demo's time budget).
 STACK_SECONDS = 0.2
+#: Simulated seconds of the isotropy check (a block on a slope of tan = 0.98 mu).
+SLOPE_SECONDS = 0.1
+
+
+def _slope(model: str) -> float:
+    """How far a block slides in :data:`SLOPE_SECONDS` on a slope of ``tan = 0.98 mu`` halfway
+    between two edges of the 8-edge pyramid (above its ``mu cos(pi / 8) = 0.924 mu``) with
+    the friction ``model``: 0 for the exact cone, which holds up to ``mu`` in every direction."""
+    from contactmech.dynamics.spatial_bodies import SpatialBody, SpatialShape, SpatialStatic
+
+    mu, theta = 0.5, math.atan(0.98 * 0.5)
+    azimuth = math.radians(90.0 + 22.5)  # t1, t2 of the normal z are +y, -x
+    g = 9.81
+    gravity = (
+        g * math.sin(theta) * math.cos(azimuth),
+        g * math.sin(theta) * math.sin(azimuth),
+        -g * math.cos(theta),
+    )
+    block = SpatialBody("block", SpatialShape.box([0.1] * 3), 1.0, position=[0, 0, 0.05], mu=mu)
+    scene = SpatialScene(
+        (block,),
+        (SpatialStatic.plane(mu=mu),),
+        timestep=1e-3,
+        duration=SLOPE_SECONDS,
+        gravity=gravity,
+        friction_model=model,
+    )
+    traj = simulate(scene)
+    return float(np.linalg.norm(traj.poses[-1, 0, :3] - traj.poses[0, 0, :3]))
 
 
 def _run(name: str, duration: float | None = None) -> tuple[SpatialScene, Trajectory]:
@@ -60,6 +90,7 @@ def spatial_section(ctx: ReportContext) -> Section:
     rest_height = float(mug.bodies[0].shape.offset[2])
     tilt = float(np.degrees(np.arccos(min(1.0, quaternion_to_matrix(tm.poses[-1, 0, 3:])[2, 2]))))
     failures = ts.lcp_failures + tb.lcp_failures + tl.lcp_failures + tm.lcp_failures
+    cone_moved, pyramid_moved = _slope("cone"), _slope("pyramid")
     print(
         f"3-D: stack drift {drift:.1e} m, sink {sink:.1e} m; ball rolls at t = {t_roll:.3f} s "
         f"(2 v0 / (7 mu g) = {t_star:.3f} s); lifted box slid {slid:.1e} m"
@@ -71,18 +102,25 @@ def spatial_section(ctx: ReportContext) -> Section:
         ("lift: box slip on the fingers (m)", "0 (2 mu F > m (g + a))", f"{slid:.1e}"),
         ("mug: centre of mass at rest (m)", f"{rest_height:.6f}", f"{tm.poses[-1, 0, 2]:.6f}"),
         ("mug: tilt at rest (deg)", "0", f"{tilt:.1e}"),
+        (
+            f"slope tan = 0.98 mu between pyramid edges: slid in {SLOPE_SECONDS:g} s (m)",
+            "0 (cone) / > 0 (pyramid)",
+            f"{cone_moved:.1e} / {pyramid_moved:.1e}",
+        ),
     )
     return Section(
         key="spatial",
         title="Contact dynamics in 3-D",
         notes="§2.4.2 Extended-Body Contact Mechanics (the Stewart–Trinkle LCP with a friction "
-        "pyramid in space)",
+        "pyramid or the exact cone in space)",
         paragraphs=(
             "The planar step's stages with spatial bodies: Euler's equations by the implicit "
             "midpoint rule (a free body keeps its energy and |L|), face manifolds of up to four "
             "points, the friction pyramid of the scene's edges (exact along an edge, "
-            "μ cos(π/d) halfway between two), the same island LCP, energy guard and position "
-            "correction as in the plane.",
+            "μ cos(π/d) halfway between two) or the exact circular cone (friction: {model: "
+            "cone}: each contact solved exactly inside the NSGS, stick threshold μ in every "
+            "direction, certified by the cone's natural map), the same island LCP, energy "
+            "guard and position correction as in the plane.",
             f"The lifted box rose {risen:.3f} m with the fingers in {tl.times[-1]:.1f} s. "
             "The shipped mug is not convex: it is simulated as the compound of its floor "
             "prism and 48 convex wall sectors (their union is the mug, their mass properties "
@@ -104,6 +142,8 @@ def spatial_section(ctx: ReportContext) -> Section:
             "lift_slip": slid,
             "mug_rest_height": float(tm.poses[-1, 0, 2]),
             "mug_rest_tilt_deg": tilt,
+            "slope_slid_cone": cone_moved,
+            "slope_slid_pyramid": pyramid_moved,
             "lcp_failures": failures,
         },
     )
