@@ -34,6 +34,7 @@ step ``i``); controllers see the last step's readings in
 :attr:`~.controller.RobotState.sensors`.
 
 >>> from contactmech.dynamics.bodies import Body, Shape, StaticGeometry
+>>> from contactmech.dynamics.sensors import ForceTorqueSensor
 >>> from contactmech.dynamics.simulate import Scene, simulate
 >>> box = Body("box", Shape.box(0.2, 0.1), mass=2.0, position=[0, 0.05])
 >>> ft = ForceTorqueSensor("ft", "box")
@@ -320,7 +321,7 @@ def bind_sensors(
     sources: list[tuple[Any, ...]] = []
     names = [s.name for s in sensors]
     for sensor in sensors:
-        if not isinstance(sensor, ForceTorqueSensor | TactileSensor):
+        if not all(hasattr(sensor, a) for a in ("name", "target", "read", "sigma", "width")):
             raise InputError("sensors", sensor, "each must be a sensor", where)
         if names.count(sensor.name) > 1:
             raise InputError("name", sensor.name, "sensor names must be unique", where)
@@ -346,6 +347,8 @@ def bind_sensors(
 def scene_sensor_log(scene: Any, steps: int) -> SensorLog:
     """:func:`bind_sensors` for a :class:`~.simulate.Scene` (its bodies, then its arms'
     link elements in the order of :func:`~.robot_contacts.link_geometry`)."""
+    if not scene.sensors:
+        return SensorLog((), (), (), steps, scene.timestep)
     arms = [r.arm for r in scene.robots]
     geometry = link_geometry(arms)
     links = [
