@@ -65,10 +65,11 @@ class SpatialShape:
     ``z`` axis), ``inertia_per_mass (3,)`` the principal moments over the mass (for a mesh
     the diagonal of ``inertia_tensor``), ``bounding_radius`` the radius of the smallest
     sphere about the centre holding it; a mesh's ``vertices (V, 3)`` about its centre of
-    mass, its hull's ``edges (E, 2)``, ``inertia_tensor (3, 3)`` over the mass and
-    ``offset (3,)`` where its centre of mass lay in the given coordinates, and its hull's
-    polygonal faces: outward unit ``face_normals (F, 3)`` and ``faces (F, M)``, each row
-    the face's vertex indices counter-clockwise about its normal, padded with ``-1``;
+    mass, its hull's ``edges (E, 2)`` (those of its polygonal faces: no triangulation
+    diagonals), ``inertia_tensor (3, 3)`` over the mass and ``offset (3,)`` where its
+    centre of mass lay in the given coordinates, and its hull's polygonal faces: outward
+    unit ``face_normals (F, 3)`` and ``faces (F, M)``, each row the face's vertex indices
+    counter-clockwise about its normal, padded with ``-1``;
     ``volume`` (m³); a compound's convex ``parts`` (:meth:`compound`)."""
 
     type: SpatialShapeType
@@ -127,7 +128,7 @@ class SpatialShape:
             inertia_per_mass=np.diag(tensor).copy(),
             bounding_radius=float(np.linalg.norm(local, axis=1).max()),
             vertices=local,
-            edges=np.asarray(solid.edges_unique, dtype=int),
+            edges=_face_edges(faces),
             inertia_tensor=tensor,
             offset=com,
             face_normals=normals,
@@ -432,6 +433,16 @@ def _hull_faces(solid: Any, local: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     for k, r in enumerate(rows):
         faces[k, : len(r)] = r
     return np.array(normals), faces
+
+
+def _face_edges(faces: np.ndarray) -> np.ndarray:
+    """The distinct vertex pairs ``(E, 2)`` that bound the polygons ``faces (F, M)``."""
+    pairs = set()
+    for row in faces:
+        ring = row[row >= 0].tolist()
+        for i, j in zip(ring, ring[1:] + ring[:1], strict=True):
+            pairs.add((min(i, j), max(i, j)))
+    return np.array(sorted(pairs), dtype=int).reshape(-1, 2)
 
 
 def _frozen(a: np.ndarray) -> np.ndarray:
