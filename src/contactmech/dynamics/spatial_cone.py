@@ -15,17 +15,20 @@ scale, at most ``lcp_tolerance`` (the sweeps aim at :data:`SWEEP_TARGET` of it);
 that does not reach it within
 ``lcp_max_iterations`` sweeps keeps the last iterate and counts as an LCP failure. The energy
 guard is the pyramid's (:mod:`.velocity_lcp`): an answer whose kinetic energy exceeds that of
-``v*`` is solved again without restitution. Warm start: the previous step's impulses of an
-island with the same contacts (:func:`~.stewart_trinkle.island_key`), matched point by point
-(:func:`warm_impulses`); a cold island starts from its frictionless answer (the normal
-impulses by the same NSGS without friction): from zero, Gauss–Seidel on a stack's redundant
+``v*`` is solved again without restitution. Warm start: the previous step's impulse of the
+contact of the same pair nearest to each contact, whatever island it was in
+(:func:`warm_impulses`: a contact that appears or vanishes in a resting stack changes its
+island's key, and a cold restart there would cost thousands of sweeps); a cold island
+starts from its frictionless answer (the normal impulses by the same NSGS without
+friction): from zero, Gauss–Seidel on a stack's redundant
 corner contacts builds self-equalising friction that takes thousands of sweeps to unwind,
 from the frictionless answer a resting stack converges in one.
 """
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
+from typing import Any
 
 import numpy as np
 
@@ -40,6 +43,7 @@ from contactmech.tolerances import DEFAULT_TOLERANCES
 __all__ = [
     "SWEEP_TARGET",
     "cone_rows",
+    "previous_records",
     "principal_frames",
     "solve_island_cone",
     "warm_impulses",
@@ -101,24 +105,46 @@ def cone_rows(rows: np.ndarray, slot: np.ndarray, frames: np.ndarray) -> np.ndar
     return jac.reshape(k, 36)
 
 
-def warm_impulses(previous: np.ndarray, points: np.ndarray, pairs: np.ndarray) -> np.ndarray | None:
-    """Each contact's impulse in the previous step ``(K, 3)``: that of the nearest previous
-    contact of the same pair (``previous (K, 6)``: impulses and points, of an island with the
-    same pairs in the same order; a manifold's points may come in another order), or None
-    if the island changed.
+#: A contact's identity across steps: ``(body_a, body_b, static)``.
+Pair = tuple[int, int, int]
 
-    >>> prev = np.array([[1.0, 0, 0, 0, 0, 0], [2.0, 0, 0, 1, 0, 0]])
-    >>> warm_impulses(prev, np.array([[1.0, 0, 0], [0.0, 0, 0]]), np.zeros((2, 3))).tolist()
-    [[2.0, 0.0, 0.0], [1.0, 0.0, 0.0]]
+
+def previous_records(bases: Mapping[Any, np.ndarray]) -> dict[Pair, np.ndarray]:
+    """The previous step's contact records ``(n, 6)`` (impulses, points) by pair, from the
+    ``bases`` of its islands (keyed by :func:`~.stewart_trinkle.island_key`: one pair per
+    contact, in order)."""
+    rows: dict[Pair, list[np.ndarray]] = {}
+    for key, records in bases.items():
+        if records.ndim == 2 and records.shape == (len(key), 6):
+            for pair, row in zip(key, records, strict=True):
+                rows.setdefault(tuple(pair), []).append(row)
+    return {pair: np.array(r) for pair, r in rows.items()}
+
+
+def warm_impulses(
+    previous: Mapping[Pair, np.ndarray], points: np.ndarray, pairs: np.ndarray
+) -> np.ndarray | None:
+    """Each contact's impulse in the previous step ``(K, 3)``: that of the nearest previous
+    contact of the same pair (:func:`previous_records`; a manifold's points may come in
+    another order, an island may have merged or split), zero for a contact whose pair had
+    none; None when no contact had one (a cold island).
+
+    >>> prev = {(0, -1, 0): np.array([[1.0, 0, 0, 0, 0, 0], [2.0, 0, 0, 1, 0, 0]])}
+    >>> pairs = np.array([[0, -1, 0], [0, -1, 0], [0, 1, -1]])
+    >>> points = np.array([[1.0, 0, 0], [0.0, 0, 0], [0.0, 0, 1]])
+    >>> warm_impulses(prev, points, pairs).tolist()
+    [[2.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 0.0]]
     """
-    if previous.shape != (len(points), 6):
-        return None
-    out = np.empty((len(points), 3))
+    out = np.zeros((len(points), 3))
+    found = False
     for c in range(len(points)):
-        same = np.flatnonzero((pairs == pairs[c]).all(axis=1))
-        near = same[np.argmin(np.linalg.norm(previous[same, 3:] - points[c], axis=1))]
-        out[c] = previous[near, :3]
-    return out
+        records = previous.get(tuple(pairs[c].tolist()))
+        if records is None:
+            continue
+        near = int(np.argmin(np.linalg.norm(records[:, 3:] - points[c], axis=1)))
+        out[c] = records[near, :3]
+        found = True
+    return out if found else None
 
 
 def _kinetic(w: np.ndarray, v: np.ndarray) -> float:
@@ -140,24 +166,25 @@ def solve_island_cone(
     settings: StepSettings,
     points: np.ndarray,
     pairs: np.ndarray,
-    warm: np.ndarray | None = None,
+    previous: Mapping[Pair, np.ndarray] | None = None,
 ) -> tuple[IslandLCPAnswer, NSGSResult]:
     """Solve one island with the exact cone (module docstring).
 
     ``rows (K, 3, 6 b)`` world rows ``(n, t1, t2)``; ``slot (K, 2)``; ``frames (b, 3, 3)``
     and ``w (b, 6)`` from :func:`principal_frames`; ``v_star, twists (b, 6)`` the free and
     pre-step world twists; ``phi, mu, restitution (K,)``; ``points (K, 3)`` and ``pairs (K,
-    3)`` ``(body_a, body_b, static)`` of the contacts; ``warm`` the previous step's ``basis``
-    of the island (same pairs) or None. Returns the island's answer (``impulses (K, 3)``
-    ``(c_n, f_1, f_2)``, ``twists (6 b,)`` in the world, ``basis`` ``(K, 6)``: the impulses
-    and points that warm-start the next step, :func:`warm_impulses`) and the NSGS result that
-    certifies it (``residual``, ``iterations``).
+    3)`` ``(body_a, body_b, static)`` of the contacts; ``previous`` the previous step's
+    records by pair (:func:`previous_records`) or None. Returns the island's answer
+    (``impulses (K, 3)`` ``(c_n, f_1, f_2)``, ``twists (6 b,)`` in the world, ``basis``
+    ``(K, 6)``: the impulses and points that warm-start the next step,
+    :func:`previous_records`) and the NSGS result that certifies it (``residual``,
+    ``iterations``).
     """
     k = rows.shape[0]
     jac = cone_rows(rows, slot, frames)
     vs = _to_principal(v_star, frames)
     normal_velocity = rows[:, 0] @ twists.ravel()
-    start = None if warm is None else warm_impulses(warm, points, pairs)
+    start = None if previous is None else warm_impulses(previous, points, pairs)
 
     def solve(e: np.ndarray, guess: np.ndarray | None) -> NSGSResult:
         bias = contact_bias(

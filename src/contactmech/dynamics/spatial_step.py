@@ -43,7 +43,11 @@ from contactmech.dynamics.nsgs import IslandMethod
 from contactmech.dynamics.settings import StepSettings
 from contactmech.dynamics.spatial_bodies import SpatialBody, SpatialStatic
 from contactmech.dynamics.spatial_collision import Placed3, collide_pair, shape_plane
-from contactmech.dynamics.spatial_cone import principal_frames, solve_island_cone
+from contactmech.dynamics.spatial_cone import (
+    previous_records,
+    principal_frames,
+    solve_island_cone,
+)
 from contactmech.dynamics.spatial_convex import Core
 from contactmech.dynamics.spatial_kinematic import spatial_path_pose, spatial_path_twist
 from contactmech.dynamics.spatial_manifold import Rows
@@ -299,6 +303,7 @@ def spatial_step(
     contacts = detect(bodies, statics, state, poses, margins, settings.contact_distance)
     islands = contact_islands(len(bodies), contacts)
     coeffs = _DIRECTIONS[model](friction_edges)
+    previous = previous_records(warm) if model is FrictionModel.CONE else None
     v_new = v_star.copy()
     correction = np.zeros((len(bodies), 6))
     impulses = np.zeros((len(contacts), 3))
@@ -335,7 +340,7 @@ def spatial_step(
                 settings,
                 sub.point,
                 np.column_stack([sub.body_a, sub.body_b, sub.static]),
-                warm.get(key),
+                previous,
             )
             residual = max(residual, certified.residual)
             method = max(method, IslandMethod.NSGS, key=_code)
