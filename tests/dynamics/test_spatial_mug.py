@@ -67,7 +67,7 @@ def test_the_shipped_mug_dropped_tilted_comes_to_rest_upright_on_the_table() -> 
         resources.files("contactmech") / "examples" / "scene3d_mug_drop.yaml"
     ) as path:
         scene = load_scene(path)
-    traj = simulate(scene, 0.2)
+    traj = simulate(scene)
     mug = scene.bodies[0].shape
     assert traj.lcp_failures == 0
     assert traj.poses[-1, 0, 2] == pytest.approx(mug.offset[2], abs=1e-6)  # floor on the table

@@ -5,7 +5,7 @@
 # its own. It lands on its rim and comes to rest upright on its floor.
 dimension: 3
 timestep: 0.002
-duration: 0.3
+duration: 0.2
 gravity: [0, 0, -9.81]
 friction: {model: pyramid, edges: 8}
 static:
