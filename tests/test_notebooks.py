@@ -80,6 +80,7 @@ def test_notebooks_exist_in_the_order_of_the_notes() -> None:
         "06_planning_through_contact",
         "07_pushing_planning_and_mpc",
         "08_control_through_contact",
+        "09_perception",
         "10_sensing_and_estimation",
         "11_learning_and_task_planning",
         "12_push_grasp_task_planning",
