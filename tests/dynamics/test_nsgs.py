@@ -10,13 +10,14 @@ floor (``c_n = m (g h - v_n)``, ``f_t = -mu c_n`` when it slides, ``-m v_t`` whe
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from contactmech.dynamics import Body, Scene, Shape, StaticGeometry
+from contactmech.dynamics import Body, Scene, Shape, StaticGeometry, simulate
 from contactmech.dynamics.delassus import delassus_blocks
 from contactmech.dynamics.detection import detect_contacts
 from contactmech.dynamics.nsgs import (
@@ -27,7 +28,7 @@ from contactmech.dynamics.nsgs import (
     sparse_rows,
     stewart_trinkle_variables,
 )
-from contactmech.dynamics.simulate_kernels import run_compiled
+from contactmech.dynamics.simulate_kernels import run_packed
 from contactmech.dynamics.stewart_trinkle import contact_bias, contact_rows, lcp_matrices
 from contactmech.lcp import solve
 from contactmech.lcp.policy import NSGS_MIN_CONTACTS
@@ -182,7 +183,7 @@ def test_hex_pile_of_50_circles_stays_at_rest() -> None:
     NSGS answers every step within the tolerance and no circle moves 1e-6 m in 0.1 s
     (pymunk moves them ~1e-4 m: benchmarks/bench_scale.py)."""
     scene = hex_pile(5, 10)
-    traj, _ = run_compiled(scene, duration=0.1)
+    traj, _ = run_packed(scene, duration=0.1)
     assert traj.contact_counts.max() >= NSGS_MIN_CONTACTS
     assert set(traj.lcp_methods.tolist()) == {"nsgs"}
     assert traj.lcp_failures == 0 and traj.steps_over_tolerance == 0
@@ -194,12 +195,63 @@ def test_hex_pile_of_50_circles_stays_at_rest() -> None:
     assert summary["max_residual"] <= summary["tolerance"]
 
 
+@pytest.mark.parametrize("seed", [0, 1])
+def test_gaps_the_tolerance_leaves_do_not_stall_nsgs(seed: int) -> None:
+    """A pile of 100 circles (281 contacts on 300 degrees of freedom) with the gaps and
+    overlaps of +-2e-10 m a step certified to 1e-5 leaves (``tol V h``): within the contact
+    slop they are touching and NSGS converges in the default sweeps. With each gap closing at
+    its own phi / h the sweeps stalled near 5e-5 (measured), and the benchmark's pile of 100
+    circles failed after a restart (the next test)."""
+    scene = hex_pile(10, 10)
+    rng = np.random.default_rng(seed)
+    jitter = rng.uniform(-2e-10, 2e-10, (len(scene.bodies), 2))
+    bodies = tuple(replace(b, position=b.position + j) for b, j in zip(scene.bodies, jitter))
+    d = _island(bodies, scene.static)
+    res = solve_nsgs(d["jac"], d["slot"], d["w"], d["vs"], d["bias"], d["mu"], tolerance=1e-5)
+    assert res.success, res.message
+    a, q = lcp_matrices(d["w"].ravel(), d["vs"].ravel(), d["jn"], d["jt"], d["bias"], d["mu"])
+    z = stewart_trinkle_variables(d["jac"], d["slot"], res.impulses, res.twists)
+    assert np.abs(np.minimum(z, a @ z + q)).max() <= 1e-5 * np.abs(q).max()
+
+
+def test_a_restart_from_a_compressed_pile_stays_within_tolerance() -> None:
+    """Regression (the benchmark's "pile of 100 circles", which restarts ``simulate`` from
+    the last state, so NSGS starts cold): 12 steps, then 30 steps from there. Every step is
+    answered by NSGS within the tolerance, no LCP fails (before the contact slop, step 19 of
+    the restart missed and the cold Lemke finisher failed after 29,004 pivots)."""
+    scene = hex_pile(10, 10)
+    first, _ = run_packed(scene, duration=0.012)
+    bodies = tuple(
+        replace(b, position=p[:2], angle=p[2], velocity=v[:2], angular_velocity=v[2])
+        for b, p, v in zip(scene.bodies, first.poses[-1], first.twists[-1])
+    )
+    traj, _ = run_packed(Scene(bodies, scene.static, timestep=H), duration=0.03)
+    assert first.lcp_failures == 0 and traj.lcp_failures == 0
+    assert set(traj.lcp_methods.tolist()) == {"nsgs"}
+    assert traj.steps_over_tolerance == 0 and traj.success
+
+
 def test_small_islands_keep_lemke_and_record_residuals() -> None:
     """A stack of 3 circles is below the NSGS size: Lemke answers, residuals at rounding."""
     bodies, statics = _column(3)
-    traj, _ = run_compiled(Scene(bodies, statics, timestep=H), duration=0.02)
+    traj, _ = run_packed(Scene(bodies, statics, timestep=H), duration=0.02)
     assert set(traj.lcp_methods.tolist()) == {"lemke"}
     assert traj.lcp_residuals.max() <= 1e-9
+
+
+def test_the_reference_step_records_the_same_residual_measure() -> None:
+    """engine="reference" records per step the natural-map residual and the method, as the
+    compiled step does: a box sliding to rest on the floor (Lemke's answers, residuals at
+    rounding), trivial where it is airborne (no impulse) and the same methods per step."""
+    box = Body("b", Shape.box(0.2, 0.1), 1.0, [0.0, 0.06], velocity=[0.5, 0.0], mu=MU)
+    scene = Scene((box,), (StaticGeometry.halfplane([0, 0], [0, 1], mu=MU),), timestep=0.01)
+    ref = simulate(scene, duration=0.15, engine="reference")
+    fast = simulate(scene, duration=0.15, engine="compiled")
+    assert ref.lcp_residuals.shape == (ref.steps,) and ref.lcp_residuals.max() <= 1e-12
+    assert ref.lcp_methods.tolist() == fast.lcp_methods.tolist()
+    assert ref.lcp_methods[0] == "trivial" and ref.lcp_methods[-1] == "lemke"
+    np.testing.assert_allclose(ref.lcp_residuals, fast.lcp_residuals, atol=1e-12)
+    assert ref.lcp_summary()["max_residual"] <= ref.lcp_tolerance
 
 
 def test_a_missed_tolerance_is_finished_by_lemke() -> None:
@@ -207,7 +259,7 @@ def test_a_missed_tolerance_is_finished_by_lemke() -> None:
     the island, the step is certified and says which method answered."""
     scene = hex_pile(5, 10)
     tight = Scene(scene.bodies, scene.static, timestep=H, lcp_max_iterations=1)
-    traj, _ = run_compiled(tight, duration=0.003)
+    traj, _ = run_packed(tight, duration=0.003)
     assert traj.lcp_methods[0] == "lemke"
     assert traj.success and traj.steps_over_tolerance == 0
 
@@ -220,7 +272,7 @@ def test_a_missed_tolerance_without_finisher_is_a_failure(monkeypatch) -> None:
     monkeypatch.setattr(cs, "DENSE_MAX_CONTACTS", 0)
     scene = hex_pile(5, 10)
     tight = Scene(scene.bodies, scene.static, timestep=H, lcp_max_iterations=1)
-    traj, _ = run_compiled(tight, duration=0.003)
+    traj, _ = run_packed(tight, duration=0.003)
     assert traj.lcp_methods[0] == "nsgs" and traj.lcp_residuals[0] > traj.lcp_tolerance
     assert not traj.success and traj.lcp_failures >= 1 and traj.steps_over_tolerance >= 1
     assert "NSGS" in traj.failure_messages[0] and "missed the tolerance" in traj.message

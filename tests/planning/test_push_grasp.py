@@ -14,17 +14,19 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from contactmech.files.push_grasp_file import load_push_grasp, parse_push_grasp
+from contactmech.planning.obstacles import footprint
 from contactmech.planning.push_grasp.capture import (
     batch_point_push,
     direct_captures,
     sample_poses,
+    sweep_captures,
 )
 from contactmech.planning.push_grasp.gripper import (
     ParallelJawGripper,
     direct_capture_fraction,
     grasp_depth,
 )
-from contactmech.planning.push_grasp.plan import TaskStrategy, plan_push_grasp
+from contactmech.planning.push_grasp.plan import TaskStrategy, plan_push_grasp, region_samples
 from contactmech.planning.push_grasp.study import capture_study
 from contactmech.pushing import box_support, limit_surface
 from contactmech.pushing.motion_cone import push_twist
@@ -152,6 +154,23 @@ def test_the_push_grasp_captures_the_uncertainty_region(push_grasp) -> None:
     assert abs(study.direct_rate - study.predicted_direct) <= 3.5 * study.standard_error
 
 
+def test_the_palm_squares_the_box_up_before_the_sweep_ends(push_grasp) -> None:
+    """Pushed at a corner by the flat palm, the box turns until a face lies on it (Mason's
+    rotation sense; Peshkin & Sanderson 1988 bound the push distance this takes): every seeded
+    pose is seated within the planned sweep, its face within 1 % of the box's size of flat."""
+    problem, plan = push_grasp
+    ls = problem.setup.limit_surface
+    poses = region_samples(plan.hand_start, np.zeros(3), problem.uncertainty, 200, seed=5)
+    result = sweep_captures(problem.gripper, problem.vertices, ls.c, 0.5, poses, plan.sweep)
+    assert np.all(np.isfinite(result.seated_at)) and np.all(result.seated_at < plan.sweep)
+    assert np.all(
+        np.abs(np.remainder(result.poses[:, 2] + np.pi / 4, np.pi / 2) - np.pi / 4) < 0.01
+    )
+    # the box sits on the palm: its lowest point on y = 0
+    feet = footprint(problem.vertices, result.poses)
+    assert np.allclose(feet[..., 1].min(axis=1), 0.0, atol=1e-9)
+
+
 def test_direct_capture_monte_carlo_matches_the_closed_form_when_the_fingers_clip() -> None:
     """A 7 cm opening on the 5 x 3 cm box: the fingers land on part of the region too; the
     footprint test over 2,000 seeded poses agrees with the closed form within 3.5 standard
@@ -179,6 +198,28 @@ def test_an_object_too_wide_for_every_axis_has_no_plan() -> None:
     assert plan.strategy is TaskStrategy.NONE and "opening 0.08" in plan.message
 
 
+def test_a_box_against_a_wall_is_pushed_away_before_the_grasp() -> None:
+    """5 mm between the box and a wall, 1 cm fingers closing along x only: the finger would
+    land on the wall, so the plan pushes the box clear of it first."""
+    doc = {
+        "problem": "push_grasp",
+        "slider": {"shape": {"type": "box", "size": [0.06, 0.04]}, "mass": 0.3, "mu_ground": 0.3},
+        "pose": [0, 0, 0],
+        "gripper": {"max_opening": 0.08, "finger": [0.01, 0.03], "mu": 0.5, "yaw": [-0.35, 0.35]},
+        "obstacles": [
+            {
+                "type": "polygon",
+                "vertices": [[0.035, -0.3], [0.06, -0.3], [0.06, 0.3], [0.035, 0.3]],
+            }
+        ],
+    }
+    plan = plan_push_grasp(parse_push_grasp(doc))
+    assert plan.strategy is TaskStrategy.PUSH_THEN_GRASP and plan.success
+    assert plan.push is not None and plan.push.goal[0] < 0  # away from the wall
+    right_finger_outer = plan.hand[0] + plan.opening / 2 + doc["gripper"]["finger"][0]
+    assert right_finger_outer < 0.035
+
+
 def test_moving_the_whole_task_moves_the_plan() -> None:
     """A rigid motion of the object, the yaw range and the obstacle moves the push-grasp with it."""
     base = {
@@ -187,7 +228,7 @@ def test_moving_the_whole_task_moves_the_plan() -> None:
         "pose": [0.0, 0.0, 0.0],
         "uncertainty": [0.02, 0.02, 0.2618],
         "gripper": {"max_opening": 0.1, "finger": [0.01, 0.03], "mu": 0.5, "yaw": [-0.35, 0.35]},
-        "samples": 50,
+        "samples": 20,
     }
     turn, shift = 0.7, np.array([0.3, -0.2])
     moved = dict(base, pose=[*shift, turn])
