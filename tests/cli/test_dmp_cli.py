@@ -14,8 +14,6 @@ import numpy as np
 import pytest
 
 import contactmech.cli as cli
-from contactmech.report.dmp import dmp_section
-from contactmech.report.page import ReportContext
 
 EXAMPLES = importlib.resources.files("contactmech") / "examples"
 
@@ -74,11 +72,11 @@ def test_bad_file_one_line(run_cli, tmp_path: Path, text: str, needle: str) -> N
     assert len(err.splitlines()) == 1 and needle in err, err
 
 
-def test_report_section(tmp_path: Path) -> None:
-    """The section's numbers against the closed forms it names."""
-    section = dmp_section(ReportContext(tmp_path, {}))
-    n = section.numbers
-    assert section.key == "dmp" and (tmp_path / "dmp_reach.png").exists()
+def test_report_section(demo_run) -> None:
+    """The section's numbers against the closed forms it names (the session's demo run,
+    tests/cli/conftest.py)."""
+    n = demo_run.summary["report"]["dmp"]
+    assert (demo_run.folder / "dmp_reach.png").exists()
     assert n["zero_weight_spring_error"] < 1e-8
     assert n["affine_error"] < 1e-9 and n["time_scaling_error"] < 1e-12
     assert n["imitation_error"] < 1e-3

@@ -102,15 +102,11 @@ def test_missing_file_and_bad_method_exit_2(run: Run) -> None:
     assert status == 2 and "field 'method'" in err and len(err.strip().splitlines()) == 1
 
 
-def test_run_demo_solves_the_shipped_problems(
-    tmp_path: Path, capsys: pytest.CaptureFixture[str]
-) -> None:
-    from contactmech.report.lcps import lcp_summary
-
-    summary = lcp_summary(tmp_path)
+def test_run_demo_solves_the_shipped_problems(demo_run) -> None:
+    """The LCP section (lcp_summary) in the session's demo run (tests/cli/conftest.py)."""
+    summary = demo_run.summary["lcp"]
     assert [p["status"] for p in summary["problems"]] == ["solved", "solved"]
     assert summary["problems"][0]["z"] == pytest.approx([0.0981, 0.0, 0.04905, 0.95095])
-    assert summary["murty_pivots"][10] == 1024
-    assert (tmp_path / summary["figure"]).is_file()
-    json.dumps(summary)
-    assert "Murty" in capsys.readouterr().out
+    assert summary["murty_pivots"]["10"] == 1024
+    assert (demo_run.folder / summary["figure"]).is_file()
+    assert "Murty" in demo_run.stdout

@@ -278,20 +278,18 @@ def test_slider_frame_file_gives_the_closed_form_arc(run_cli, tmp_path):
     assert data["trajectory_status"] == "completed"
 
 
-def test_demo_section_summary(tmp_path, capsys):
-    """push_summary returns one entry per shipped push file (not nested under "push": the
-    section puts it there itself)."""
-    from contactmech.report.pushing import push_summary
-
-    summary = push_summary(tmp_path)
+def test_demo_section_summary(demo_run):
+    """The pushing section's summary (push_summary, in the session's demo run of
+    tests/cli/conftest.py) has one entry per shipped push file, under "push"."""
+    summary = demo_run.summary["push"]
     assert set(summary) == {"push_disk.yaml", "push_line.yaml", "push_square.yaml"}
     square = summary["push_square.yaml"]
     assert square["limit_surface"]["c"] == pytest.approx(SQUARE_C, rel=1e-12)
     assert square["mode"] == "sticking" and summary["push_line.yaml"]["stable"] is True
     assert square["figures"] == ["push_square.png", "push_square_limit_surface.png"]
     for entry in summary.values():
-        assert all((tmp_path / f).is_file() for f in entry["figures"])
-    assert "push_square.yaml" in capsys.readouterr().out
+        assert all((demo_run.folder / f).is_file() for f in entry["figures"])
+    assert "push_square.yaml" in demo_run.stdout
 
 
 def _force_doc(force) -> dict:
