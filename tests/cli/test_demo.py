@@ -180,7 +180,7 @@ def test_report_numbers_match_closed_forms(demo):
     assert quality["disk_mu_0.3"]["isotropy"] == pytest.approx(1.0)
 
 
-def test_report_control_section_matches_issue_14(demo):
+def test_report_control_section_matches_the_control_scenes(demo):
     """The control scenes (tests/control/test_control_scenes.py has the same checks)."""
     _, _, _, folder, summary = demo
     control = summary["report"]["control"]

@@ -366,7 +366,7 @@ def test_links_overlapping_static_geometry_at_the_start_warn_once() -> None:
     assert traj.robots["a"].ee_pose[-1, 1] > -0.01  # pushed out at the position level
 
 
-def test_arm_jacobian_is_part_1s_finger_jacobian() -> None:
+def test_arm_jacobian_is_the_kinematics_finger_jacobian() -> None:
     arm = PlanarArm("a", links=(Link(0.5, 1.0), Link(0.4, 1.0), Link(0.3, 1.0)), base=[1, 2])
     finger = PlanarFinger(lengths=[0.5, 0.4, 0.3], base=[1, 2])
     q = np.array([0.3, -1.2, 2.0])

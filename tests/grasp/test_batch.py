@@ -77,7 +77,7 @@ def assert_same(result, ref, min_closed=0.0):
     ("dim", "n", "model", "batch"),
     [(2, 3, "hard", 700), (2, 4, "frictionless", 300), (3, 4, "hard", 600), (3, 4, "soft", 500)],
 )
-def test_force_closure_agrees_with_part_one(dim, n, model, batch):
+def test_force_closure_agrees_with_the_single_grasp_test(dim, n, model, batch):
     """Random grasps: ``force_closure_batch`` equals ``force_closure`` grasp by grasp."""
     rng = np.random.default_rng(7 + dim + n)
     p, nrm, mu, tor = random_arrays(rng, batch, n, dim)
@@ -89,7 +89,7 @@ def test_force_closure_agrees_with_part_one(dim, n, model, batch):
 
 
 @pytest.mark.parametrize(("dim", "n", "batch"), [(2, 4, 400), (3, 7, 200), (3, 12, 200)])
-def test_form_closure_agrees_with_part_one(dim, n, batch):
+def test_form_closure_agrees_with_the_single_grasp_test(dim, n, batch):
     rng = np.random.default_rng(11 * dim + n)
     p, nrm, mu, _ = random_arrays(rng, batch, n, dim, spread=0.3)
     result = cm.form_closure_batch(p, nrm)
@@ -132,7 +132,7 @@ def degenerate_arrays(rng, dim, batch=40, n=4):
 @pytest.mark.parametrize(
     ("dim", "model"), [(2, "hard"), (2, "frictionless"), (3, "hard"), (3, "soft")]
 )
-def test_degenerate_grasps_agree_with_part_one(dim, model):
+def test_degenerate_grasps_agree_with_the_single_grasp_tests(dim, model):
     """Coincident contacts, parallel normals, mu = 0, rank-deficient G: same status."""
     rng = np.random.default_rng(3 + dim)
     p, nrm, mu, tor = degenerate_arrays(rng, dim)
@@ -147,7 +147,7 @@ def test_degenerate_grasps_agree_with_part_one(dim, model):
 
 
 @pytest.mark.parametrize(("dim", "model"), [(2, "hard"), (3, "hard"), (3, "soft")])
-def test_lattice_grasps_agree_with_part_one(dim, model):
+def test_lattice_grasps_agree_with_the_single_grasp_tests(dim, model):
     """Points on the integer lattice, axis-aligned normals, mu in {0, 0.5, 1, 1e3}: highly
     degenerate LPs (many ties in every ratio test), the case that makes a simplex cycle."""
     rng = np.random.default_rng(dim)
@@ -161,7 +161,7 @@ def test_lattice_grasps_agree_with_part_one(dim, model):
     assert_same(result, reference(p, nrm, mu, model, torsion), min_closed=0.02)
 
 
-def test_unverified_simplex_answers_fall_back_to_part_one():
+def test_unverified_simplex_answers_fall_back_to_the_single_grasp_test():
     """Cones a million times wider than long (mu = 1e6, above the default friction_cap, so
     the cap is raised) defeat the simplex's re-check on some grasps; those get closure's
     answer (method "lp"), so every verdict still matches."""

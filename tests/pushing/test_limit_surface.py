@@ -91,7 +91,7 @@ def test_disk_quadrature_about_off_centre_poles_matches_fine_polygon():
         assert disk.mean_distance(pole) == pytest.approx(poly.mean_distance(pole), rel=1e-7)
 
 
-def test_example_numbers_of_issue_4():
+def test_example_numbers_of_push_square():
     """f_max = μ m g with g = 9.81, τ_max = f_max c, c = 0.3825978582 a, a = 0.09."""
     ls = limit_surface(box_support(0.09, 0.09), 0.35, 1.053 * 9.81)
     assert ls.f_max == pytest.approx(3.6155, abs=5e-5)

@@ -317,7 +317,7 @@ def _run(
             )
             method[start:stop] = np.where(rank[start:stop] < (3 if dim == 2 else 6), 0, 1)
             for k in np.flatnonzero(status[start:stop] == failed_code):
-                r = _part_one(p[k], q[k], mu_c[k], tor_c[k], kind, edges, test, tol)
+                r = _single_grasp_closure(p[k], q[k], mu_c[k], tor_c[k], kind, edges, test, tol)
                 b = start + int(k)
                 d_star[b], rank[b], residual[b] = r.d_star, r.rank, r.residual
                 status[b] = BATCH_STATUSES.index(r.status)
@@ -344,7 +344,7 @@ def _run(
     )
 
 
-def _part_one(
+def _single_grasp_closure(
     points: np.ndarray,
     normals: np.ndarray,
     mu: np.ndarray,
