@@ -20,9 +20,10 @@ contact of the same pair nearest to each contact, whatever island it was in
 (:func:`warm_impulses`: a contact that appears or vanishes in a resting stack changes its
 island's key, and a cold restart there would cost thousands of sweeps); a cold island
 starts from its frictionless answer (the normal impulses by the same NSGS without
-friction): from zero, Gauss–Seidel on a stack's redundant
-corner contacts builds self-equalising friction that takes thousands of sweeps to unwind,
-from the frictionless answer a resting stack converges in one.
+friction), and so does a warm-started island whose sweeps miss the tolerance (a resting
+5-cube stack's warm start at one step in 2000 of the benchmark): from zero, Gauss–Seidel
+on a stack's redundant corner contacts builds self-equalising friction that takes thousands
+of sweeps to unwind, from the frictionless answer a resting stack converges in one.
 """
 
 from __future__ import annotations
@@ -209,9 +210,21 @@ def solve_island_cone(
             tolerance=settings.lcp_tolerance,
         )
 
+    warm = start is not None
     if start is None:  # cold: the frictionless answer first (module docstring)
         start = _frictionless(jac, slot, w, vs, phi, normal_velocity, restitution, settings)
     result = solve(restitution, start)
+    if warm and not result.success:  # a misleading warm start: again from the cold one
+        start = _frictionless(jac, slot, w, vs, phi, normal_velocity, restitution, settings)
+        cold = solve(restitution, start)
+        best = cold if cold.residual <= result.residual else result
+        result = NSGSResult(
+            impulses=best.impulses,
+            twists=best.twists,
+            iterations=result.iterations + cold.iterations,
+            residual=best.residual,
+            tolerance=best.tolerance,
+        )
     guarded = False
     if np.any(restitution > 0.0) and energy_grew(
         _kinetic(w, result.twists), _kinetic(w, vs), contact_law.ENERGY_SLACK
