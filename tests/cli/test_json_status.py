@@ -1,4 +1,6 @@
-"""Every command says whether it worked: each subcommand of ``contactmech.cli.SUBCOMMANDS``
+"""Every command says whether it worked, and refuses an output it cannot write before working.
+
+Each subcommand of ``contactmech.cli.SUBCOMMANDS``
 with ``--json`` prints ``status`` (a string) and ``success`` (a bool) at the top level of its
 document, and the planners take ``--strict`` (exit 1 when the answer is not a success).
 
@@ -11,6 +13,7 @@ or run that did not do what was asked says so in ``--json`` and through ``--stri
 
 from __future__ import annotations
 
+import argparse
 import contextlib
 import io
 import json
@@ -119,11 +122,15 @@ def test_every_subcommand_is_covered() -> None:
 
 @pytest.fixture(scope="module")
 def folder(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    """One folder for the module: learn-grasp reads the table grasp-dataset wrote."""
-    return tmp_path_factory.mktemp("json-status")
+    """One folder for the module, holding the table learn-grasp reads (grasp-dataset's run
+    of :data:`RUNS`, made here so that the tests need no order)."""
+    path = tmp_path_factory.mktemp("json-status")
+    status, _, err = _run([a.replace("{tmp}", str(path)) for a in RUNS["grasp-dataset"]])
+    assert status == 0, err
+    return path
 
 
-@pytest.mark.parametrize("name", list(RUNS))  # in order: grasp-dataset before learn-grasp
+@pytest.mark.parametrize("name", list(RUNS))
 def test_json_has_status_and_success(name: str, folder: Path) -> None:
     argv = [_argument(a, folder) for a in RUNS[name]] + ["--json"]
     status, out, err = _run(argv)
@@ -171,3 +178,35 @@ def test_strict_fails_a_plan_that_did_not_work(tmp_path: Path) -> None:
         assert status == 1, (argv, err)
     ok, _, _ = _run(["plan-grasp", obj, "--samples", "30", "--strict"])
     assert ok == 0
+
+
+#: Output flags of the registry's parsers, each with a file name of its kind.
+OUTPUTS = {"--plot": "x.png", "--animate": "x.gif", "--csv": "x.csv", "--out": "x.out"}
+#: Outputs that are another mode's (refused with their own one-line message).
+OTHER_MODE = {("grasp", "--out"), ("simulate", "--out")}
+
+
+def _output_flags(name: str) -> list[str]:
+    parser = cli.build_parser()
+    sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
+    return [o for a in sub.choices[name]._actions for o in a.option_strings if o in OUTPUTS]
+
+
+@pytest.mark.parametrize("name", list(RUNS))
+def test_an_unwritable_output_is_refused_before_any_work(name: str, folder: Path) -> None:
+    """Every output flag of every command (walking the registry), given a path under a
+    regular file (so no folder can be made, even as root): exit 2, one line on stderr
+    naming the path, nothing printed, nothing written."""
+    blocker = folder / "a-file"
+    blocker.write_text("")
+    for flag in _output_flags(name):
+        if (name, flag) in OTHER_MODE:
+            continue
+        argv = [_argument(a, folder) for a in RUNS[name]]
+        if flag == "--out" and flag in argv:
+            argv = argv[: argv.index(flag)] + argv[argv.index(flag) + 2 :]
+        target = blocker / OUTPUTS[flag]
+        status, out, err = _run([*argv, flag, str(target)])
+        assert status == 2 and out == "", (name, flag, out)
+        assert err.count("\n") == 1 and str(blocker) in err, (name, flag, err)
+        assert not target.exists()

@@ -17,7 +17,7 @@ import argparse
 from pathlib import Path
 from typing import Any
 
-from contactmech.cli._common import dump_json
+from contactmech.cli._common import check_outputs, dump_json
 from contactmech.errors import InputError
 from contactmech.files.grasp_file import GraspEntry, load_grasp_file
 from contactmech.grasp.batch import BatchClosureResult, force_closure_batch
@@ -65,6 +65,8 @@ def run(args: argparse.Namespace) -> int:
     from contactmech.cli.plan_grasp import robust_settings
 
     settings = robust_settings(args, seed=0)
+    if args.plot:  # a folder of figures: it must be creatable and writable before the work
+        check_outputs(Path(args.plot) / "grasp.png")
     entries = load_grasp_file(args.file)
     reports = [analyze_grasp(e.grasp) for e in entries]
     fingers = [finger_closure(e.grasp, e.fingers, e.where) if e.fingers else None for e in entries]
@@ -147,6 +149,7 @@ def run_batch(args: argparse.Namespace) -> int:
     for flag, given in (*flags, ("--robust", args.robust)):
         if given:
             raise InputError(flag, given, "cannot be combined with --batch")
+    check_outputs(args.out)
     batch = load_grasp_batch(args.batch)
     try:
         result = force_closure_batch(

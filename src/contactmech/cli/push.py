@@ -26,7 +26,7 @@ from typing import Any
 
 import numpy as np
 
-from contactmech.cli._common import dump_json, ensure_parent, use_agg_backend
+from contactmech.cli._common import check_outputs, dump_json, ensure_parent, use_agg_backend
 from contactmech.errors import InputError
 from contactmech.files.push_file import load_push
 from contactmech.progress import Progress
@@ -87,6 +87,7 @@ def _text(report: PushReport) -> list[str]:
 
 def run(args: argparse.Namespace) -> int:
     """Run ``contactmech push``."""
+    check_outputs(args.plot, args.animate, args.csv)
     setup = load_push(args.file).setup
     if args.csv and not setup.duration:
         raise InputError("duration", setup.duration, "--csv needs a duration in the push file",
