@@ -28,6 +28,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from contactmech.dynamics.lcp_layout import stewart_trinkle_layout
 from contactmech.dynamics.stabilization import correction_rhs
 from contactmech.lcp.certificate import certificate_kernel
 from contactmech.lcp.enumeration import enumerate_kernel
@@ -165,10 +166,17 @@ def assemble_kernel(
 
     ``jac (K, 12)``: per contact ``(J_n, J_t)`` rows of body ``a`` then body ``b`` (3 each,
     zeros if ``b`` is static); ``slot (K, 2)`` the bodies' positions in the island (``-1``:
-    static); ``w (nb, 3)`` inverse masses; ``v_star (nb, 3)``; ``bias, mu (K,)``.
+    static); ``w (nb, 3)`` inverse masses; ``v_star (nb, 3)``; ``bias, mu (K,)``. The
+    Delassus blocks are summed over the bodies two contacts share (never forming ``J``) and
+    laid out by :func:`~.lcp_layout.stewart_trinkle_layout`, as the Python island solve does.
     """
     k = jac.shape[0]
-    A[:, :] = 0.0
+    g_nn = np.empty((k, k))
+    g_nd = np.empty((k, 2 * k))
+    g_dn = np.empty((2 * k, k))
+    g_dd = np.empty((2 * k, 2 * k))
+    u_n = np.empty(k)
+    u_d = np.empty(2 * k)
     for c1 in range(k):
         for c2 in range(k):
             nn = 0.0
@@ -192,29 +200,22 @@ def assemble_kernel(
                         nt += n1 * jac[c2, o2 + 3 + d]
                         tn += t1 * jac[c2, o2 + d]
                         tt += t1 * jac[c2, o2 + 3 + d]
-            b1 = k + 2 * c1
-            b2 = k + 2 * c2
-            A[c1, c2] = nn
-            A[c1, b2] = nt
-            A[c1, b2 + 1] = -nt
-            A[b1, c2] = tn
-            A[b1 + 1, c2] = -tn
-            A[b1, b2] = tt
-            A[b1, b2 + 1] = -tt
-            A[b1 + 1, b2] = -tt
-            A[b1 + 1, b2 + 1] = tt
+            # the plane's two friction directions are +t and -t
+            g_nn[c1, c2] = nn
+            g_nd[c1, 2 * c2] = nt
+            g_nd[c1, 2 * c2 + 1] = -nt
+            g_dn[2 * c1, c2] = tn
+            g_dn[2 * c1 + 1, c2] = -tn
+            g_dd[2 * c1, 2 * c2] = tt
+            g_dd[2 * c1, 2 * c2 + 1] = -tt
+            g_dd[2 * c1 + 1, 2 * c2] = -tt
+            g_dd[2 * c1 + 1, 2 * c2 + 1] = tt
     for c in range(k):
-        b1 = k + 2 * c
-        A[b1, 3 * k + c] = 1.0
-        A[b1 + 1, 3 * k + c] = 1.0
-        A[3 * k + c, c] = mu[c]
-        A[3 * k + c, b1] = -1.0
-        A[3 * k + c, b1 + 1] = -1.0
         vn, vt = contact_velocity(jac, slot, c, v_star)
-        q[c] = vn + bias[c]
-        q[b1] = vt
-        q[b1 + 1] = -vt
-        q[3 * k + c] = 0.0
+        u_n[c] = vn + bias[c]
+        u_d[2 * c] = vt
+        u_d[2 * c + 1] = -vt
+    stewart_trinkle_layout(g_nn, g_nd, g_dn, g_dd, mu, u_n, u_d, A, q)
 
 
 @njit(cache=True)

@@ -7,7 +7,8 @@ the packed arrays of :mod:`.detection_kernels`:
 2. **detect** contacts with each body's speculative margin
    (:func:`~.detection_kernels.detect_kernel`);
 3. **islands** (union-find over body-body contacts; static geometry does not connect);
-4. **solve** each island's velocity LCP (:func:`~.island_kernels.assemble_kernel`,
+4. **solve** each island's velocity LCP (:func:`~.island_kernels.assemble_kernel`, laid out
+   by :func:`~.lcp_layout.stewart_trinkle_layout` as the Python island's is;
    :func:`~.island_kernels.solve_kernel`),
    warm-started from the complementary basis the same island had in the previous step (same
    contacts in the same order, as the reference step's ``island_key``), with the energy

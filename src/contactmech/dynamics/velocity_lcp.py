@@ -38,6 +38,7 @@ import numpy as np
 from contactmech.cone_models import ContactModel
 from contactmech.dynamics import contact_law
 from contactmech.dynamics.contact_law import energy_grew, z_zero_solves
+from contactmech.dynamics.lcp_layout import stewart_trinkle_layout
 from contactmech.dynamics.settings import RESTITUTION_THRESHOLD, StepSettings, solve_lcp
 from contactmech.friction import cone_generators
 from contactmech.tolerances import DEFAULT_TOLERANCES
@@ -115,7 +116,8 @@ def friction_lcp(
     bias: np.ndarray,
     mu: np.ndarray,
 ) -> tuple[np.ndarray, np.ndarray]:
-    """The LCP ``(A, q)`` of the module docstring, size ``(d + 2) K``.
+    """The LCP ``(A, q)`` of the module docstring, size ``(d + 2) K``, laid out by
+    :func:`~.lcp_layout.stewart_trinkle_layout` from dense Delassus products.
 
     ``inv_mass`` ``(n,)`` or ``(n, n)``; ``v_star (n,)``; ``jn (K, n)``; ``jd (K, d, n)`` the
     friction-direction rows of each contact; ``bias, mu (K,)``. Unknowns ``z = (c_n (K),
@@ -131,21 +133,22 @@ def friction_lcp(
     """
     k, d = jd.shape[0], jd.shape[1]
     dr = jd.reshape(k * d, -1)
-    e = np.zeros((d * k, k))
-    e[np.arange(d * k), np.repeat(np.arange(k), d)] = 1.0
     wn = weighted(inv_mass, jn)
     wd = weighted(inv_mass, dr)
     m = (d + 2) * k
-    a = np.zeros((m, m))
-    f = k + d * k
-    a[:k, :k] = wn @ jn.T
-    a[:k, k:f] = wn @ dr.T
-    a[k:f, :k] = wd @ jn.T
-    a[k:f, k:f] = wd @ dr.T
-    a[k:f, f:] = e
-    a[f:, :k] = np.diag(mu)
-    a[f:, k:f] = -e.T
-    q = np.concatenate([jn @ v_star + bias, dr @ v_star, np.zeros(k)])
+    a = np.empty((m, m))
+    q = np.empty(m)
+    stewart_trinkle_layout(
+        np.ascontiguousarray(wn @ jn.T),
+        np.ascontiguousarray(wn @ dr.T),
+        np.ascontiguousarray(wd @ jn.T),
+        np.ascontiguousarray(wd @ dr.T),
+        np.ascontiguousarray(mu, dtype=float),
+        np.ascontiguousarray(jn @ v_star + bias, dtype=float),
+        np.ascontiguousarray(dr @ v_star, dtype=float),
+        a,
+        q,
+    )
     return a + 0.0, q + 0.0
 
 
