@@ -92,6 +92,21 @@ class ContactSet:
         return Grasp(tuple(self.contacts()), name=self.name)
 
 
+def pytest_configure(config: pytest.Config) -> None:
+    config.addinivalue_line("markers", "xdist_group(name): tests that share one worker")
+
+
+def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
+    """Tests that share an expensive session resource run on one pytest-xdist worker
+    (``--dist loadgroup``, pyproject's addopts): the demo run of ``tests/cli/conftest.py`` and
+    the notebooks' shared kernel; the rest spread over the workers."""
+    for item in items:
+        if "demo_run" in getattr(item, "fixturenames", ()):
+            item.add_marker(pytest.mark.xdist_group("demo"))
+        elif item.path.name == "test_notebooks.py":
+            item.add_marker(pytest.mark.xdist_group("notebooks"))
+
+
 def _set(name: str, points: list, normals: list, mu: float) -> ContactSet:
     return ContactSet(name, np.array(points, dtype=float), np.array(normals, dtype=float), mu)
 
