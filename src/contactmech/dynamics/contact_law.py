@@ -15,6 +15,9 @@ the friction model, the restitution rule or the normal-row bias is one edit here
   within it (touching) or a penetration;
 * the rounding rule: an LCP whose ``q >= -ROUNDING_SLACK max(1, |q|_inf)`` is solved by
   ``z = 0`` without a solver call;
+* the LCP's mass unit: :func:`nondimensionalise` scales the impulse block of an island's
+  LCP to ``O(1)`` (so the solve is the same at every mass; the caller multiplies the
+  impulses back);
 * the energy guard's test: impulses that raise the kinetic energy above that of the free
   velocity by more than :data:`ENERGY_SLACK` (relative) make the island be solved again
   without restitution (Kane and Levinson's example; Stronge, *Impact Mechanics*, §5).
@@ -44,6 +47,7 @@ __all__ = [
     "combine_friction",
     "combine_restitution",
     "energy_grew",
+    "nondimensionalise",
     "normal_bias",
     "normal_biases",
     "z_zero_solves",
@@ -114,6 +118,37 @@ def z_zero_solves(q: np.ndarray) -> bool:
         scale = max(scale, abs(q[i]))
         low = min(low, q[i])
     return low >= -ROUNDING_SLACK * scale
+
+
+@njit(cache=True)
+def nondimensionalise(A: np.ndarray, f: int) -> float:
+    """Scale the impulse block ``A[:f, :f]`` (the Delassus block ``J W Jᵀ``, units of an
+    inverse mass) in place by the mass unit ``m* = 2^-e`` with ``max diag = m 2^e``, ``m``
+    in ``[1/2, 1)``, and return ``m*`` (1 when the block is zero: only kinematic bodies).
+
+    Why: the island LCP ``A z + q ⊥ z`` has the impulses ``z[:f]`` (N s) as unknowns and the
+    rows of the friction polygon (``mu c_n - sum beta``) beside them; substituting
+    ``z[:f] = m* z'`` and dividing those rows by ``m* > 0`` gives the same LCP with
+    ``m* J W Jᵀ`` and the other blocks unchanged, whose entries are ``O(1)`` whatever the
+    masses (the pivoting and the certificate's tolerances are relative to entries of 1, so
+    a 1e-12 kg box had been refused). A power of two makes the scaling exact: masses scaled
+    by ``2^j`` give bit-identical velocities. The caller multiplies ``z[:f]`` by ``m*``.
+
+    >>> A = np.array([[4e12, 1e12, 1.0], [1e12, 4e12, 1.0], [0.5, -1.0, 0.0]])
+    >>> unit = nondimensionalise(A, 2)
+    >>> unit == 2.0**-42, A[:2, :2].max() < 1.0, A[2].tolist()
+    (True, True, [0.5, -1.0, 0.0])
+    """
+    peak = 0.0
+    for i in range(f):
+        peak = max(peak, A[i, i])
+    if not (0.0 < peak < np.inf):
+        return 1.0
+    unit = math.ldexp(1.0, -math.frexp(peak)[1])
+    for i in range(f):
+        for j in range(f):
+            A[i, j] *= unit
+    return unit
 
 
 @njit(cache=True)

@@ -259,6 +259,7 @@ def post_stabilise(
     v_new: np.ndarray,
     phi: np.ndarray,
     A: np.ndarray,
+    unit: float,
     h: float,
     beta: float,
     tol: float,
@@ -266,8 +267,10 @@ def post_stabilise(
 ) -> tuple[int, int, int]:
     """Position correction ``dq (nb, 3)`` of one island (stage 6 of the module docstring;
     :func:`~.stabilization.stabilize_positions`). ``A`` is the island's LCP (its top-left
-    block is ``J_n W J_nᵀ``). Returns ``(code, pivots, p)`` of the correction LCP of ``p``
-    unknowns (``code`` 0 also when nothing needed correcting; on failure ``dq`` is zero)."""
+    block is ``unit J_n W J_nᵀ``, :func:`.contact_law.nondimensionalise`: the correction
+    impulses are multiplied back by ``unit``). Returns ``(code, pivots, p)`` of the
+    correction LCP of ``p`` unknowns (``code`` 0 also when nothing needed correcting; on
+    failure ``dq`` is zero)."""
     dq[:, :] = 0.0
     pen = np.empty(phi.shape[0], dtype=np.int64)
     m = 0
@@ -305,5 +308,5 @@ def post_stabilise(
                 an[s, d] += jac[c, 6 * e + d] * p[r]
     for s in range(w.shape[0]):
         for d in range(3):
-            dq[s, d] = w[s, d] * an[s, d]
+            dq[s, d] = w[s, d] * an[s, d] * unit
     return CODE_SOLVED, its, m

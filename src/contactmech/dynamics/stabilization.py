@@ -42,6 +42,7 @@ from collections.abc import Sequence
 import numpy as np
 from numba import njit
 
+from contactmech.dynamics.contact_law import nondimensionalise
 from contactmech.dynamics.detection import ContactSet
 from contactmech.dynamics.settings import StepSettings, solve_lcp
 from contactmech.dynamics.velocity_lcp import weighted
@@ -95,13 +96,15 @@ def correct_island(
     if not correction_rhs(phi_pen, vn, settings.timestep, settings.baumgarte, q):
         return None, None
     weighted_rows = weighted(inv_mass, rows)  # J_n W
-    result = solve_lcp(settings, weighted_rows @ rows.T + 0.0, q)
+    delassus = weighted_rows @ rows.T + 0.0
+    unit = nondimensionalise(delassus, len(q))  # the same LCP at every mass
+    result = solve_lcp(settings, delassus, q)
     if not result.success:
         return None, (
             f"position-correction LCP of {len(q)} unknowns failed "
             f"({result.status.value}: {result.message}); island not corrected"
         )
-    return weighted_rows.T @ np.asarray(result.z, dtype=float), None
+    return weighted_rows.T @ (unit * np.asarray(result.z, dtype=float)), None
 
 
 def stabilize_positions(

@@ -36,6 +36,7 @@ from contactmech.dynamics.contact_law import (
     ENERGY_SLACK,
     ROUNDING_SLACK,
     energy_grew,
+    nondimensionalise,
     normal_bias,
     z_zero_solves,
 )
@@ -191,15 +192,21 @@ def _island_solve(
     basis: np.ndarray,
     tol: float,
     stats: np.ndarray,
+    unit: float,
 ) -> tuple[int, int]:
     """The island's LCP: ``z = 0`` when ``q`` is nonnegative up to rounding
     (:func:`.contact_law.z_zero_solves`, as the reference step), else
-    :func:`~.island_kernels.solve_kernel`. Returns ``(code, pivots)``."""
+    :func:`~.island_kernels.solve_kernel` on ``A`` whose impulse block
+    :func:`.contact_law.nondimensionalise` scaled by ``unit``; the impulses ``z[:3K]`` are
+    multiplied back by ``unit``. Returns ``(code, pivots)``."""
     if z_zero_solves(q):
         z[:] = 0.0
         basis[:] = False
         return CODE_SOLVED, 0
     code, its, warm = solve_kernel(A, q, guess, z, basis, tol)
+    f = 3 * (q.shape[0] // 4)
+    for i in range(f):
+        z[i] *= unit
     stats[S_PIVOTS] += its
     stats[S_WARM] += 1 if warm else 0
     stats[S_LEMKE] += 1 if its > 0 else 0
@@ -553,9 +560,10 @@ def run_kernel(
             A = abuf[: n * n].reshape((n, n))
             q = lbuf[0, :n]
             assemble_kernel(jac_i, slot, w, vs, bias, mu, A, q)
+            unit = nondimensionalise(A, 3 * kk)
             z = lbuf[1, :n]
             basis = bbuf[1, :n]
-            code, its = _island_solve(A, q, guess, z, basis, tol, stats)
+            code, its = _island_solve(A, q, guess, z, basis, tol, stats, unit)
             if code == CODE_SOLVED and any_e:
                 # energy guard (Kane and Levinson): re-solve inelastically if energy grows
                 impulse_velocity(jac_i, slot, w, vs, z, v_isl)
@@ -565,7 +573,7 @@ def run_kernel(
                         q[r] -= bias[r]
                         bias[r] = normal_bias(phi[r], vn0[r], 0.0, h, threshold)
                         q[r] += bias[r]
-                    code, its2 = _island_solve(A, q, guess, z, basis, tol, stats)
+                    code, its2 = _island_solve(A, q, guess, z, basis, tol, stats, unit)
                     its += its2
             if code != CODE_SOLVED:
                 _log_failure(log, stats, it, n, code, its, 0)
@@ -605,7 +613,7 @@ def run_kernel(
                     v_new[i, d] = v_isl[s, d]
             # 6. post-stabilisation of the penetrations (added after the integration)
             dq = dqb[:nb]
-            code, its, m = post_stabilise(jac_i, slot, w, v_isl, phi, A, h, beta, tol, dq)
+            code, its, m = post_stabilise(jac_i, slot, w, v_isl, phi, A, unit, h, beta, tol, dq)
             stats[S_PIVOTS] += its
             if code != CODE_SOLVED:
                 _log_failure(log, stats, it, m, code, its, 1)

@@ -37,7 +37,7 @@ import numpy as np
 
 from contactmech.cone_models import ContactModel
 from contactmech.dynamics import contact_law
-from contactmech.dynamics.contact_law import energy_grew, z_zero_solves
+from contactmech.dynamics.contact_law import energy_grew, nondimensionalise, z_zero_solves
 from contactmech.dynamics.settings import RESTITUTION_THRESHOLD, StepSettings, solve_lcp
 from contactmech.friction import cone_generators
 from contactmech.tolerances import DEFAULT_TOLERANCES
@@ -275,6 +275,8 @@ def _solve(
     scale = max(1.0, float(np.abs(q).max()))
     if z_zero_solves(q):  # z = 0 solves it up to the rounding of q
         return np.zeros(len(q)), "", 0, scale, np.zeros(len(q), dtype=bool), 0.0
+    f = len(q) - len(mu)  # the impulses c_n, beta
+    unit = nondimensionalise(a, f)  # the same LCP at every mass (its docstring)
     result = solve_lcp(settings, a, q, guess)
     iterations = int(result.iterations)
     if not result.success:
@@ -282,4 +284,6 @@ def _solve(
         return None, message, iterations, scale, None, np.inf
     basis = getattr(result, "basis", None)
     residual = float(getattr(result, "relative_residual", 0.0))
-    return np.asarray(result.z, dtype=float), "", iterations, scale, basis, residual
+    z = np.array(result.z, dtype=float)
+    z[:f] *= unit
+    return z, "", iterations, scale, basis, residual
