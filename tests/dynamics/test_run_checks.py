@@ -163,3 +163,17 @@ def test_rotation_faster_than_half_a_turn_per_step_is_divergence():
     )
     traj = simulate(Scene((wheel,), timestep=H, duration=0.05, gravity=(0, 0)))
     assert traj.status is StepStatus.DIVERGED
+
+
+@pytest.mark.parametrize("mass", [1e-100, 1e100])
+def test_the_off_path_verdict_is_the_same_at_every_mass(mass):
+    """Nothing in the press's failure depends on the box's mass (the floor and the press
+    give way to no force), and the criterion is a fraction of the press's radius: the same
+    verdict at 1e-100 and 1e100 kg as at 1 kg, and no spurious failure of the box alone
+    resting on the floor (the LCP is solved in a mass unit: contact_law.nondimensionalise)."""
+    box = dict(PRESS["bodies"][0], mass=mass)
+    traj = simulate(scene_from_dict(dict(PRESS, bodies=[box, PRESS["bodies"][1]])))
+    assert traj.status is StepStatus.OFF_PATH and not traj.success
+    resting = simulate(scene_from_dict(dict(PRESS, bodies=[box])))
+    assert resting.success and resting.lcp_failures == 0
+    assert np.abs(resting.poses[:, 0, :2] - resting.poses[0, 0, :2]).max() < 1e-9

@@ -10,6 +10,11 @@ circle in its box ended in ``lcp_failed``, as did the same scene at 1e100 kg, an
 box of a sliding scene failed to slide (its Delassus entries, 1e9, were far from the
 friction rows' 1).
 
+Lengths too: scaling every length by ``L`` (shapes, positions, velocities, gravity, and the
+two settings that are lengths or speeds, ``contact_distance`` and ``restitution_threshold``,
+whose defaults are for metre-sized scenes), times fixed, scales the trajectory by ``L``.
+Before, a ``2e-7 x 1e-7`` m box was refused as "zero area" (the test was absolute below 1 m).
+
 The sliding box also has a closed form: it stops after ``v0^2 / (2 mu g)`` whatever its mass
 (Coulomb's law; the scene ``scene_slide_bounce.yaml`` shows the same figure).
 """
@@ -25,7 +30,7 @@ from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from contactmech.constants import STANDARD_GRAVITY as G
-from contactmech.dynamics.bodies import Body, Shape, StaticGeometry
+from contactmech.dynamics.bodies import Body, Shape, ShapeType, StaticGeometry
 from contactmech.dynamics.contact_law import nondimensionalise
 from contactmech.dynamics.simulate import OverlapWarning, Scene, Trajectory, simulate
 
@@ -94,6 +99,49 @@ def test_same_motion_at_every_mass(name: str, engine: str, exponent: int) -> Non
     np.testing.assert_allclose(traj.poses, base.poses, rtol=0.0, atol=1e-9)
     np.testing.assert_allclose(traj.twists, base.twists, rtol=0.0, atol=1e-9)
     np.testing.assert_allclose(traj.energy, base.energy * 10.0**exponent, rtol=1e-9)
+
+
+def with_lengths(scene: Scene, scale: float) -> Scene:
+    def shape(b: Body) -> Shape:
+        if b.shape.type is ShapeType.CIRCLE:
+            return Shape.circle(b.shape.radius * scale)
+        return Shape.polygon(b.shape.vertices * scale)
+
+    bodies = tuple(
+        dataclasses.replace(
+            b,
+            shape=shape(b),
+            position=np.asarray(b.position) * scale,
+            velocity=np.asarray(b.velocity) * scale,
+        )
+        for b in scene.bodies
+    )
+    s = scene.settings
+    return Scene(
+        bodies,
+        (FLOOR,),
+        timestep=scene.timestep,
+        duration=scene.duration,
+        gravity=tuple(np.asarray(s.gravity) * scale),
+        contact_distance=s.contact_distance * scale,
+        restitution_threshold=s.restitution_threshold * scale,
+    )
+
+
+@pytest.mark.parametrize("engine", ["reference", "compiled"])
+@settings(max_examples=3, deadline=None, database=None)
+@given(exponent=st.integers(-6, 6))
+@example(exponent=-6)
+@example(exponent=6)
+def test_same_motion_at_every_length(engine: str, exponent: int) -> None:
+    base = REFERENCE[("sliding_box", engine)]
+    scale = 10.0**exponent
+    traj = run(with_lengths(SCENES["sliding_box"], scale), engine)
+    assert traj.status == base.status and traj.status.success
+    np.testing.assert_array_equal(traj.lcp_methods, base.lcp_methods)
+    np.testing.assert_allclose(traj.poses[..., :2] / scale, base.poses[..., :2], atol=1e-9)
+    np.testing.assert_allclose(traj.poses[..., 2], base.poses[..., 2], atol=1e-9)
+    np.testing.assert_allclose(traj.twists[..., 2], base.twists[..., 2], atol=1e-9)
 
 
 @pytest.mark.parametrize("engine", ["reference", "compiled"])

@@ -138,13 +138,13 @@ def _convex_ccw(vertices: Any, where: str) -> np.ndarray:
         )
     scale = float(np.abs(p).max())
     area2 = float(cross2(p, np.roll(p, -1, axis=0)).sum())
-    if abs(area2) <= DEFAULT_TOLERANCES.zero_length * max(scale, 1.0) ** 2:
+    if abs(area2) <= DEFAULT_TOLERANCES.zero_length * scale**2:  # relative: any unit
         raise InputError("vertices", vertices, "polygon has zero area", where)
     if area2 < 0:
         p = p[::-1].copy()
     edges = np.roll(p, -1, axis=0) - p
     turn = cross2(np.roll(edges, 1, axis=0), edges)  # turn at each vertex
-    eps = 1e-12 * max(scale, 1.0) ** 2
+    eps = DEFAULT_TOLERANCES.zero_length * scale**2  # relative, as the zero-area test
     if np.any(turn < -eps):
         raise InputError("vertices", vertices, "polygon is not convex (or its edges cross)", where)
     keep = turn > eps
@@ -186,8 +186,9 @@ class Shape:
         """A ``width x height`` rectangle; ``I/m = (w^2 + h^2) / 12``."""
         w = positive_float(width, "size", where)
         h = positive_float(height, "size", where)
-        # polygon()'s zero-area test on these vertices (twice the area against max |vertex|)
-        if 2.0 * w * h <= DEFAULT_TOLERANCES.zero_length * max(w / 2, h / 2, 1.0) ** 2:
+        # polygon()'s zero-area test on these vertices (twice the area against max |vertex|
+        # squared: relative, so a 2e-7 x 1e-7 m box is as good as a 0.2 x 0.1 m one)
+        if 2.0 * w * h <= DEFAULT_TOLERANCES.zero_length * max(w / 2, h / 2) ** 2:
             raise InputError(
                 "size", [width, height], "box has zero area relative to its size", where
             )
