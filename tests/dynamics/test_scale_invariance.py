@@ -180,3 +180,26 @@ def test_nondimensionalise_scales_only_the_impulse_block() -> None:
     np.testing.assert_array_equal(a[2:], before[2:])
     np.testing.assert_array_equal(a[:2, 2:], before[:2, 2:])
     assert nondimensionalise(np.zeros((3, 3)), 2) == 1.0
+
+
+def test_nsgs_islands_are_the_same_at_every_mass() -> None:
+    """A pile of 30 circles in a trough is one island of more than
+    :data:`contactmech.lcp.policy.NSGS_MIN_CONTACTS` contacts, answered by NSGS, whose
+    residual is relative to the impulse and velocity scales (:func:`.nsgs.natural_residual`):
+    the same motion at 1e-100 and 1e100 kg."""
+    walls = (
+        FLOOR,
+        StaticGeometry.halfplane([-0.05, 0.0], [1.0, 0.0], mu=0.5),
+        StaticGeometry.halfplane([0.55, 0.0], [-1.0, 0.0], mu=0.5),
+    )
+    circles = tuple(
+        Body(f"c{i}", Shape.circle(0.05), 1.0, position=[0.1 * (i % 6), 0.05 + 0.1 * (i // 6)])
+        for i in range(30)
+    )
+    pile = Scene(circles, walls, timestep=0.01, duration=0.1)
+    base = run(pile, "compiled")
+    assert set(base.lcp_methods) == {"nsgs"}
+    for factor in (1e-100, 1e100):
+        traj = run(with_masses(pile, factor), "compiled")
+        assert traj.status == base.status and traj.status.success
+        np.testing.assert_allclose(traj.poses, base.poses, rtol=0.0, atol=1e-12)
