@@ -136,7 +136,7 @@ def nondimensionalise(A: np.ndarray, f: int) -> float:
 
     >>> A = np.array([[4e12, 1e12, 1.0], [1e12, 4e12, 1.0], [0.5, -1.0, 0.0]])
     >>> unit = nondimensionalise(A, 2)
-    >>> unit == 2.0**-42, A[:2, :2].max() < 1.0, A[2].tolist()
+    >>> unit == 2.0**-42, bool(A[:2, :2].max() < 1.0), A[2].tolist()
     (True, True, [0.5, -1.0, 0.0])
     """
     peak = 0.0
