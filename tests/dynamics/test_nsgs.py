@@ -70,6 +70,20 @@ def test_local_coulomb_satisfies_the_contact_law(
         assert ft == pytest.approx(-math.copysign(mu * cn, vt), abs=scale)
 
 
+def test_sticking_on_the_cone_edge_is_not_lost_to_rounding() -> None:
+    """Hypothesis found it: with ``g_nt = mu g_tt`` the sliding impulse leaves no slip and
+    the sticking one lies on the cone's edge; rounding put the sticking impulse a hair
+    outside the cone and the slip a hair negative, and the frictionless fallback answered
+    with ``f_t = 0`` while the contact slid at 1.6 mm/s."""
+    a = rho = b = mu = 0.1015625
+    un, ut = -0.016022419131981547, -6.01508011318092e-46
+    g_nt = rho * math.sqrt(a * b)
+    cn, ft = local_coulomb(a, g_nt, b, un, ut, mu)
+    assert cn == pytest.approx(-un / (a - mu * g_nt), rel=1e-12)
+    assert ft == pytest.approx(-mu * cn, rel=1e-12)
+    assert abs(ut + g_nt * cn + b * ft) < 1e-15  # no slip: sticking on the edge
+
+
 def _island(bodies: tuple[Body, ...], statics: tuple[StaticGeometry, ...]) -> dict:
     """The compiled step's island data of ``bodies`` at rest under gravity (one step)."""
     poses = np.array([b.pose for b in bodies])

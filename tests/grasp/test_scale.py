@@ -194,7 +194,10 @@ def test_batch_and_quality_verdicts_at_1e100_and_any_mu(seed, n, model, log_scal
         b = force_closure_batch(p * s, nrm, mu, model=model, torsion=torsion and torsion * s)
         assert a.closed.tolist() == b.closed.tolist()
         assert a.status.tolist() == b.status.tolist()
-        np.testing.assert_allclose(b.d_star, a.d_star, atol=1e-8)
+        # d* is an LP optimum; at mu = 1e4 the cone's edges differ by 1e4 in size, so the
+        # solver's answers agree to its tolerance relative to that conditioning (seed 2718612,
+        # soft, 1e-100: 2.5e-7 relative)
+        np.testing.assert_allclose(b.d_star, a.d_star, rtol=1e-6, atol=1e-8)
         qa = ferrari_canny_batch(p, nrm, mu, model=model, torsion=torsion)
         qb = ferrari_canny_batch(p * s, nrm, mu, model=model, torsion=torsion and torsion * s)
         assert qa.status.tolist() == qb.status.tolist()

@@ -100,6 +100,8 @@ POLISH_CG_MAX = 64
 #: Smallest admissible local normal compliance relative to the largest of the island (a
 #: contact between two bodies of zero inverse mass has none and cannot be solved locally).
 _SINGULAR = 1e-14
+#: A slip within this fraction of the contact's free velocity is zero (rounding).
+_ROUNDING = 1e-12
 
 
 @njit(cache=True)
@@ -112,8 +114,9 @@ def local_coulomb(
     g_nt], [g_nt, g_tt]]`` its Delassus block. Cases in order (Acary and Brogliato §13.6):
     separation ``r = 0`` if ``u_n >= 0``; sticking ``G r = -u0`` if inside the cone; sliding
     on the edge opposite to the slip, ``f_t = ∓ mu c_n`` with ``u_n = 0``, whichever gives a
-    slip of the right sign. Without an admissible case (a singular ``G``) it returns the
-    sticking impulse projected on the cone.
+    slip of the right sign (a slip within rounding of zero counts: the sticking impulse on the
+    cone's edge). Without an admissible case it returns the sticking impulse projected on the
+    cone, or for a singular ``G`` the frictionless impulse.
 
     A unit mass pressed down at ``0.0981`` m/s while sliding at 1 m/s, ``mu = 0.5``:
 
@@ -125,18 +128,26 @@ def local_coulomb(
     if u_n >= 0.0:
         return 0.0, 0.0
     det = g_nn * g_tt - g_nt * g_nt
-    if det > _SINGULAR * (g_nn * g_tt + _SINGULAR):
-        c_n = (-g_tt * u_n + g_nt * u_t) / det
-        f_t = (g_nt * u_n - g_nn * u_t) / det
-        if c_n >= 0.0 and abs(f_t) <= mu * c_n:
-            return c_n + 0.0, f_t + 0.0
+    regular = det > _SINGULAR * (g_nn * g_tt + _SINGULAR)
+    stick_n = 0.0
+    stick_t = 0.0
+    if regular:
+        stick_n = (-g_tt * u_n + g_nt * u_t) / det
+        stick_t = (g_nt * u_n - g_nn * u_t) / det
+        if stick_n >= 0.0 and abs(stick_t) <= mu * stick_n:
+            return stick_n + 0.0, stick_t + 0.0
+    # a slip within rounding of zero is the cone's edge reached by sticking (the sticking
+    # impulse lies on the edge and rounding put it a hair outside)
+    zero_slip = _ROUNDING * (abs(u_n) + abs(u_t))
     for sign in (-1.0, 1.0):  # f_t = sign mu c_n: slip u_t must have the sign -sign
         den = g_nn + sign * mu * g_nt
         if den > 0.0:
             c_n = -u_n / den
             slip = u_t + (g_nt + sign * mu * g_tt) * c_n
-            if -sign * slip >= 0.0:
+            if -sign * slip >= -zero_slip:
                 return c_n + 0.0, sign * mu * c_n + 0.0
+    if regular and stick_n > 0.0:
+        return stick_n + 0.0, min(max(stick_t, -mu * stick_n), mu * stick_n) + 0.0
     if g_nn > 0.0:
         c_n = max(-u_n / g_nn, 0.0)
         return c_n, 0.0
