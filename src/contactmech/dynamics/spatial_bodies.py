@@ -345,7 +345,8 @@ class SpatialStatic:
     A plane (:meth:`plane`): the half-space below the plane through ``point`` with unit
     ``normal`` pointing into free space (``(x - point) . normal <= 0`` is solid). A solid
     (:meth:`solid`, of a :meth:`SpatialShape.box` or :meth:`SpatialShape.mesh`): ``shape``
-    centred on ``point`` (its centre of mass, world frame) and turned by the unit quaternion ``orientation`` (``normal`` is zero)."""
+    centred on ``point`` (its centre of mass, world frame) and turned by the unit quaternion
+    ``orientation`` (``normal`` is zero)."""
 
     type: SpatialShapeType
     point: np.ndarray
