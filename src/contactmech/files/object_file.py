@@ -15,7 +15,7 @@ vertices: [[0, 0], [0.1, 0], [0.1, 0.01], [0.01, 0.01], [0.01, 0.08], [0, 0.08]]
 # shape: sphere                # radius; centred on the origin
 # shape: cylinder              # radius and height, axis z, centred
 # shape: mug                   # a cup mesh made in code: radius (0.04), height (0.1), wall
-#                              # (0.005), all optional
+#                              # (0.005), all optional; handle: true adds a handle on +x
 # shape: mesh                  # path: an STL, OBJ or PLY file, relative to this file
 ```
 

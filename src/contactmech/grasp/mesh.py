@@ -204,9 +204,14 @@ def mug_mesh(
     wall: float = 0.005,
     segments: int = 48,
     name: str = "mug",
+    handle: bool = False,
 ) -> MeshSolid:
     """A mug-like cup: the closed profile (outer wall, rim, inner wall, floor) revolved
-    about ``z`` in ``segments`` steps. Vertices on the axis are shared (triangle fans)."""
+    about ``z`` in ``segments`` steps. Vertices on the axis are shared (triangle fans).
+
+    ``handle``: add a C-shaped handle on the ``+x`` side, a closed prism of its own (a
+    1.2 cm wide bar ``0.3 height`` out, ``0.6 height`` tall, with two 1 cm struts into the
+    wall, sunk 2 mm into it): the cup then has no symmetry about ``z``."""
     r = positive_float(radius, "radius")
     h = positive_float(height, "height")
     w = positive_float(wall, "wall")
@@ -214,7 +219,24 @@ def mug_mesh(
         raise InputError("wall", wall, "must be thinner than the radius and the height")
     n = positive_int(segments, "segments", low=3)
     profile = [(0.0, 0.0), (r, 0.0), (r, h), (r - w, h), (r - w, w), (0.0, w)]
-    return revolve(profile, n, name)
+    cup = revolve(profile, n, name)
+    if not handle:
+        return cup
+    from contactmech.perception.shapes import extrude
+
+    x0, x1, bar = r - min(0.002, w / 2), r + 0.3 * h, 0.1 * h
+    z0, z1 = 0.2 * h, 0.8 * h
+    outline = [
+        (x0, z0), (x1, z0), (x1, z1), (x0, z1),
+        (x0, z1 - bar), (x1 - bar, z1 - bar), (x1 - bar, z0 + bar), (x0, z0 + bar),
+    ]  # fmt: skip
+    prism = extrude(np.array(outline), 0.12 * h, "handle")
+    # the outline's plane (x, z) and its extrusion along -y: a rotation (x, y, z) -> (x, -z, y)
+    v = prism.vertices
+    turned = np.column_stack([v[:, 0], -v[:, 2], v[:, 1]])
+    vertices = np.concatenate([cup.vertices, turned])
+    faces = np.concatenate([cup.faces, prism.faces + len(cup.vertices)])
+    return mesh_solid(vertices, faces, name)
 
 
 def revolve(profile: Any, segments: int, name: str = "mesh") -> MeshSolid:

@@ -13,6 +13,7 @@ error names the field and the value, and :mod:`contactmech.grasp` never imports
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from pathlib import Path
 
 from contactmech.errors import InputError
@@ -39,9 +40,16 @@ _KEYS = {
     "disk": ("radius", "center"),
     "sphere": ("radius",),
     "cylinder": ("radius", "height"),
-    "mug": ("radius", "height", "wall"),
+    "mug": ("radius", "height", "wall", "handle"),
     "mesh": ("path",),
 }
+
+
+def _flag(doc: Mapping[str, object], key: str, where: str) -> bool:
+    value = doc.get(key, False)
+    if not isinstance(value, bool):
+        raise InputError(key, value, "must be true or false", where)
+    return value
 
 
 def parse_object(
@@ -50,7 +58,7 @@ def parse_object(
     """The grasp object described by a mapping (the document of an object file); a mesh
     ``path`` is relative to ``base`` (the file's folder) when given."""
     keys = ("problem", "name", "shape", "vertices", "size", "radius", "center", "height")
-    doc = check_keys(data, (*keys, "wall", "path"), where)
+    doc = check_keys(data, (*keys, "wall", "handle", "path"), where)
     if doc.get("problem", "grasp") != "grasp":
         raise InputError("problem", doc["problem"], "must be grasp in a grasp-object file", where)
     shape = get_choice(doc, "shape", where, SHAPES, default="")
@@ -85,6 +93,7 @@ def parse_object(
             get_float(doc, "height", where, default=0.1, strictly_positive=True),
             get_float(doc, "wall", where, default=0.005, strictly_positive=True),
             name=name,
+            handle=_flag(doc, "handle", where),
         )
     radius = get_float(doc, "radius", where, strictly_positive=True)
     if shape == "sphere":

@@ -14,7 +14,10 @@ depth image) and a mesh model, by fitness minus the free-space violation
 (:func:`~.visibility.free_space_violation`): a partial view that a turned-over pose explains
 almost as well is decided by where the sensor saw through the model. ``global`` and ``auto``
 then also refine each candidate against its rendered view (:func:`~.refine.refine_pose`),
-which frees ICP from the minima where the model slid along a face or turned about it.
+which frees ICP from the minima where the model slid along a face or turned about it. A
+model with a near-symmetry axis (a mug: a cup and its handle) then has the turn about that
+axis settled by a 1-D search (:func:`~.axial.axial_search`); when the cloud does not decide
+it (the handle hidden) the status is ``INACCURATE`` and the message says so.
 
 The re-check at the final pose: the fraction of observed points within ``distance`` of the
 model surface (``fitness``) must reach ``min_fitness``, their RMS distance (``rmse``) stay
@@ -42,6 +45,7 @@ from typing import Any
 import numpy as np
 
 from contactmech.errors import InputError
+from contactmech.perception.axial import axial_search, symmetry_axis
 from contactmech.perception.camera import Camera
 from contactmech.perception.cloud import estimate_normals
 from contactmech.perception.icp import MIN_PAIRS, IcpOutcome, icp, pose_model
@@ -120,6 +124,7 @@ def _result(
     min_fitness: float,
     message: str = "",
     violation: float = math.nan,
+    ambiguous: bool = False,
 ) -> PoseResult:
     if out is None:
         return PoseResult(
@@ -139,6 +144,9 @@ def _result(
         status, text = PerceptionStatus.INACCURATE, f"poor fit: {fit} (needs {min_fitness:g})"
     elif violation > MAX_VIOLATION:
         status, text = PerceptionStatus.INACCURATE, f"contradicts the image: {fit}"
+    elif ambiguous:
+        status = PerceptionStatus.INACCURATE
+        text = f"the turn about the model's axis is not seen (its handle hidden?): {fit}"
     elif not out.converged:
         status, text = PerceptionStatus.ITERATION_LIMIT, f"ICP did not converge: {fit}"
     else:
@@ -262,6 +270,18 @@ def estimate_pose(
             done = good_fit(candidates[i], violation[i])
     k = max(range(len(candidates)), key=lambda i: score(candidates[i], violation[i]))
     best = candidates[k]
+    ambiguous = False
+    # a near symmetry (a mug's handle) leaves the turn about its axis to the 1-D search
+    # (:mod:`.axial`); about an exact one (a can) every turn is the same pose
+    searched = chosen in (PerceptionMethod.GLOBAL, PerceptionMethod.AUTO)
+    axis = symmetry_axis(m, tol) if searched and observed is not None else None
+    if axis is not None and not axis.exact:
+        assert camera is not None and n is not None
+        best, violation[k], more, ambiguous = axial_search(
+            m, axis, p, n, best, camera, observed, tol
+        )
+        best, violation[k], more2 = refine_pose(m, p, n, best, camera, observed, tol)
+        steps += more + more2
     if not best.converged:  # the global search's refinements are short: polish the winner
         best = icp(
             m, p, n, best.transform, tol, gate=3 * tol, coarse=False, max_iterations=steps_max
@@ -272,4 +292,4 @@ def estimate_pose(
             violation[k] = free_space_violation(
                 m.mesh, invert(best.transform), camera, observed, tol
             )
-    return _result(best, steps, chosen, tol, least, violation=violation[k])
+    return _result(best, steps, chosen, tol, least, violation=violation[k], ambiguous=ambiguous)

@@ -1,0 +1,232 @@
+"""The turn about a near-symmetry axis: what a handle decides, and when nothing does.
+
+A mug is a surface of revolution plus a handle. Its cup fits the cloud equally well at every
+turn about its axis, so ICP and the global search settle that turn only through the handle's
+few points, and often do not. :func:`axial_search` settles it by a 1-D search: the pose turned
+about the model's axis in :data:`TURNS` steps, each also turned upside down, is scored as the
+candidates of :mod:`.pose` are (fitness minus free-space violation,
+:func:`~.refine.score`) after moving it so that its visible part's centroid lands on the
+cloud's; the best few are polished by point-to-plane ICP. When the handle is hidden the
+turn is unobservable (every turn that keeps the handle out of sight explains the image): the
+best rival at least :data:`APART` away from the winner, or upside down from it, then scores
+as well as the winner after its own polish (within :data:`MARGIN`) and stays at least half
+of :data:`APART` from it, and the search says so.
+
+:func:`symmetry_axis` finds the axis of a model: the eigenvector of the scatter matrix of the
+surface normals ``Σ n nᵀ`` whose eigenvalue stands apart from the other two, equal ones
+(the walls' normals spread evenly about the axis of a surface of revolution), through the
+centre of the circle fitted (Kåsa 1976, trimmed) to the samples whose normals are
+perpendicular to it, at the middle of the model's length along it (the pivot of the upside
+down turn). It is a near-symmetry when the model turned about it by a quarter turn
+keeps at least :data:`NEAR_SYMMETRY` of its samples on its surface, an exact one (a cylinder,
+a cup without handle: a turn changes nothing to be decided) when it keeps
+:data:`EXACT_SYMMETRY`.
+
+>>> from contactmech.grasp.mesh import mug_mesh
+>>> from contactmech.perception.icp import pose_model
+>>> axis = symmetry_axis(pose_model(mug_mesh(handle=True), seed=0))
+>>> bool(abs(axis.direction[2]) > 0.999), bool(np.abs(axis.point[:2]).max() < 2e-3), axis.exact
+(True, True, False)
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from contactmech.perception.camera import Camera
+from contactmech.perception.cloud import depth_to_points
+from contactmech.perception.icp import MIN_PAIRS, IcpOutcome, PoseModel, icp
+from contactmech.perception.metrics import rotation_error
+from contactmech.perception.refine import invert, score
+from contactmech.perception.render import render
+from contactmech.perception.visibility import free_space_violation
+from contactmech.spatial import rotvec_to_matrix
+
+__all__ = ["Axis", "axial_search", "symmetry_axis"]
+
+#: Turns about the axis tried by :func:`axial_search` (each also upside down).
+TURNS = 24
+#: ICP steps of each turned candidate.
+SHORT_STEPS = 8
+#: Candidates polished by ICP, and their ICP steps.
+POLISHED = 2
+POLISH_STEPS = 40
+#: Smallest turn (rad) between the winner and a rival that would make it ambiguous (one
+#: step of the search: the hidden handle leaves a range of turns, all that keep it hidden).
+APART = math.radians(15)
+#: Score difference within which a rival is as good as the winner.
+MARGIN = 0.01
+#: Relative gap of the two equal normal-scatter eigenvalues, and the least of the third.
+EQUAL = 0.05
+DISTINCT = 0.1
+#: Fraction of samples a quarter turn keeps on the surface: near and exact symmetry.
+NEAR_SYMMETRY = 0.8
+EXACT_SYMMETRY = 0.995
+
+
+@dataclass(frozen=True)
+class Axis:
+    """A model's (near-)symmetry axis in its frame: ``point`` ``(3,)``, unit ``direction``
+    ``(3,)``; ``exact``: the model is symmetric about it (module docstring)."""
+
+    point: np.ndarray
+    direction: np.ndarray
+    exact: bool
+
+
+def _turn(axis: Axis, angle: float, flip: bool) -> np.ndarray:
+    """The model-frame motion ``(4, 4)``: turn by ``angle`` about the axis, then (``flip``)
+    half a turn about a perpendicular through ``axis.point``."""
+    a = axis.direction
+    R = rotvec_to_matrix(angle * a)
+    if flip:
+        side = np.cross(a, [1.0, 0.0, 0.0] if abs(a[0]) < 0.9 else [0.0, 1.0, 0.0])
+        R = rotvec_to_matrix(math.pi * side / np.linalg.norm(side)) @ R
+    T = np.eye(4)
+    T[:3, :3], T[:3, 3] = R, axis.point - R @ axis.point
+    return T
+
+
+def _kept(m: PoseModel, T: np.ndarray, distance: float) -> float:
+    q = m.points @ T[:3, :3].T + T[:3, 3]
+    d, _ = m.tree.query(q, distance_upper_bound=distance)
+    return float(np.isfinite(d).mean())
+
+
+def symmetry_axis(m: PoseModel, distance: float | None = None) -> Axis | None:
+    """The near-symmetry axis of a mesh model (module docstring), or ``None``; samples
+    within ``distance`` (default 2 % of the model's size, the default inlier distance) of
+    the surface count as kept."""
+    if not m.oriented:
+        return None
+    tol = 0.02 * m.extent if distance is None else distance
+    values, vectors = np.linalg.eigh(m.normals.T @ m.normals / len(m.normals))
+    gaps = [abs(values[1] - values[0]), abs(values[2] - values[1])]
+    lone = 2 if gaps[0] < gaps[1] else 0  # the eigenvalue apart from the equal pair
+    pair = values[[0, 1]] if lone == 2 else values[[1, 2]]
+    if abs(pair[1] - pair[0]) > EQUAL * pair.max():
+        return None
+    if abs(values[lone] - pair.mean()) < DISTINCT * pair.mean():
+        return None
+    a = vectors[:, lone]
+    u = np.cross(a, [1.0, 0.0, 0.0] if abs(a[0]) < 0.9 else [0.0, 1.0, 0.0])
+    u /= np.linalg.norm(u)
+    v = np.cross(a, u)
+    wall = np.abs(m.normals @ a) < 0.1
+    if wall.sum() < MIN_PAIRS:
+        return None
+    xy = np.column_stack([m.points[wall] @ u, m.points[wall] @ v])
+    keep = np.ones(len(xy), dtype=bool)
+    for _ in range(3):  # Kåsa's fit x² + y² + D x + E y + F = 0, trimmed to its best 80 %
+        A = np.column_stack([xy[keep], np.ones(int(keep.sum()))])
+        coef = np.linalg.lstsq(A, -(xy[keep] ** 2).sum(axis=1), rcond=None)[0]
+        centre = -coef[:2] / 2
+        rho = np.linalg.norm(xy - centre, axis=1)
+        radius = math.sqrt(max(float(centre @ centre - coef[2]), 0.0))
+        keep = np.abs(rho - radius) <= np.quantile(np.abs(rho - radius), 0.8)
+    span = m.points @ a
+    along = float(span.min() + span.max()) / 2  # upside down about the middle
+    axis = Axis(centre[0] * u + centre[1] * v + along * a, a, False)
+    kept = _kept(m, _turn(axis, math.pi / 2, False), tol)
+    if kept < NEAR_SYMMETRY:
+        return None
+    return Axis(axis.point, a, kept >= EXACT_SYMMETRY)
+
+
+def _candidate(
+    m: PoseModel,
+    points: np.ndarray,
+    normals: np.ndarray,
+    pose: np.ndarray,
+    camera: Camera,
+    observed: np.ndarray,
+    distance: float,
+) -> tuple[np.ndarray, tuple[float, float]]:
+    """The model-to-world ``pose`` recentred on the cloud by its visible part, after
+    :data:`SHORT_STEPS` ICP steps, and its score."""
+    assert m.mesh is not None
+    model = render([(m.mesh, pose)], camera).depth
+    seen = np.where(observed > 0, observed, np.inf)
+    keep = (model > 0) & (model <= seen + distance)
+    visible = depth_to_points(np.where(keep, model, 0.0), camera)
+    out = pose.copy()
+    if len(visible) >= MIN_PAIRS:
+        out[:3, 3] += points.mean(axis=0) - visible.mean(axis=0)
+    trial = icp(
+        m,
+        points,
+        normals,
+        invert(out),
+        distance,
+        3 * distance,
+        coarse=False,
+        max_iterations=SHORT_STEPS,
+    )
+    violation = free_space_violation(m.mesh, invert(trial.transform), camera, observed, distance)
+    return invert(trial.transform), score(trial, violation)
+
+
+def axial_search(
+    m: PoseModel,
+    axis: Axis,
+    points: np.ndarray,
+    normals: np.ndarray,
+    out: IcpOutcome,
+    camera: Camera,
+    observed: np.ndarray,
+    distance: float,
+) -> tuple[IcpOutcome, float, int, bool]:
+    """``(outcome, its free-space violation, ICP steps, ambiguous)``: the candidate ``out``
+    of the mesh model ``m`` in ``points`` ``(N, 3)`` with ``normals`` ``(N, 3)`` turned about
+    ``axis`` (module docstring); ``observed`` is the depth image ``(height, width)`` of
+    ``camera``, ``distance`` the inlier distance. ``ambiguous``: the turn about a
+    near-symmetry axis is not decided by the cloud (never for an exact symmetry, where
+    every turn is the same pose)."""
+    pose = invert(out.transform)
+    tried = []
+    for flip in (False, True):
+        for k in range(TURNS):
+            angle = 2 * math.pi * k / TURNS
+            cand, key = _candidate(
+                m, points, normals, pose @ _turn(axis, angle, flip), camera, observed, distance
+            )
+            tried.append((key, angle, flip, cand))
+    tried.sort(key=lambda c: c[0], reverse=True)
+    best_angle, best_flip = tried[0][1], tried[0][2]
+
+    def apart(c: tuple[object, float, bool, np.ndarray]) -> bool:
+        turn = abs((c[1] - best_angle + math.pi) % (2 * math.pi) - math.pi)
+        return c[2] != best_flip or turn >= APART
+
+    chosen = tried[:POLISHED]
+    rival = next((c for c in tried if apart(c)), None)
+    steps = 0
+    polished: list[tuple[IcpOutcome, float]] = []
+    for c in [*chosen, *([rival] if rival is not None and not axis.exact else [])]:
+        trial = icp(
+            m,
+            points,
+            normals,
+            invert(c[3]),
+            distance,
+            3 * distance,
+            coarse=False,
+            max_iterations=POLISH_STEPS,
+        )
+        steps += trial.iterations
+        v = free_space_violation(m.mesh, invert(trial.transform), camera, observed, distance)
+        polished.append((trial, v))
+    violation = free_space_violation(m.mesh, pose, camera, observed, distance)
+    winners = [(out, violation), *polished[:POLISHED]]
+    best, best_v = max(winners, key=lambda w: score(*w))
+    ambiguous = False
+    if rival is not None and not axis.exact:
+        r_out, r_v = polished[-1]
+        # a rival that ICP brought back to the winner is no rival
+        turn = rotation_error(invert(r_out.transform), invert(best.transform))
+        close = score(r_out, r_v)[0] >= score(best, best_v)[0] - MARGIN
+        ambiguous = close and turn >= APART / 2
+    return best, best_v, steps, ambiguous
