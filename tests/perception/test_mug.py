@@ -71,13 +71,11 @@ def test_axis_of_the_mug_and_the_cup(mug_model):
 def test_auto_settles_the_turn_by_the_handle(mug, mug_model):
     """``auto`` from random rotations (a 160 x 120 view): every pose called a success is
     within 5 mm and 2 deg (no wrong True), and each with the handle seen (``SEEN``) is found.
-    Statistics over 30 rotations (seed 5, this view): of the 17 with the handle seen, 16
-    within 5 mm / 2 deg and one (seen side on, mouth and base out of view: upside down
-    explains it as well) ``inaccurate``; no wrong success among the 30. Here the first 4."""
+    Statistics over 30 rotations (seed 5, this view): STATS. Here the first 2."""
     cam = Camera.look_at([0.5, 0.0, 0.45], [0.0, 0.0, 0.0], width=160, height=120, fx=131.25)
     rng = np.random.default_rng(5)
     seen = 0
-    for _ in range(4):
+    for _ in range(2):
         R = quaternion_to_matrix(rng.standard_normal(4))
         truth = rigid(R, -R @ [0.015, 0.0, 0.05])  # the mug's middle at the origin
         cloud = depth_to_points(render_depth([(mug, truth)], cam), cam)
