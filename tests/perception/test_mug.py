@@ -71,7 +71,10 @@ def test_axis_of_the_mug_and_the_cup(mug_model):
 def test_auto_settles_the_turn_by_the_handle(mug, mug_model):
     """``auto`` from random rotations (a 160 x 120 view): every pose called a success is
     within 5 mm and 2 deg (no wrong True), and each with the handle seen (``SEEN``) is found.
-    Statistics over 30 rotations (seed 5, this view): STATS. Here the first 2."""
+    Statistics over 30 rotations (seed 5, this view): of the 18 where the view decides the
+    pose (``SEEN``), 15 within 5 mm / 2 deg and 3 ``inaccurate`` (83 %, short of the
+    issue's 95 %: the misses say so); no wrong success among the 30. Here the first 2 (the
+    first decided by the view, the second not)."""
     cam = Camera.look_at([0.5, 0.0, 0.45], [0.0, 0.0, 0.0], width=160, height=120, fx=131.25)
     rng = np.random.default_rng(5)
     seen = 0

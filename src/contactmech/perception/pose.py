@@ -275,7 +275,7 @@ def estimate_pose(
     # (:mod:`.axial`); about an exact one (a can) every turn is the same pose
     searched = chosen in (PerceptionMethod.GLOBAL, PerceptionMethod.AUTO)
     axis = symmetry_axis(m, tol) if searched and observed is not None else None
-    if axis is not None and not axis.exact:
+    if axis is not None and not axis.exact and observed is not None:
         assert camera is not None and n is not None
         best, violation[k], more, ambiguous = axial_search(
             m, axis, p, n, best, camera, observed, tol
