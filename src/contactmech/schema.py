@@ -32,7 +32,8 @@ from __future__ import annotations
 import json
 import math
 import re
-from collections.abc import Iterable, Mapping
+from collections.abc import Iterable, Iterator, Mapping
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
@@ -52,6 +53,7 @@ __all__ = [
     "get_int",
     "get_mapping",
     "get_vector",
+    "naming_file",
     "read_document",
     "read_text",
 ]
@@ -113,6 +115,31 @@ _NumberLoader.add_implicit_resolver(
     re.compile(r"^[-+]?(?:[0-9][0-9_]*(?:\.[0-9_]*)?|\.[0-9_]+)[eE][-+]?[0-9]+$"),
     list("-+0123456789."),
 )
+
+
+@contextmanager
+def naming_file(path: str | Path) -> Iterator[None]:
+    """Errors about a file's values raised in the block name the file: an
+    :class:`~contactmech.errors.InputError` whose message does not name the file gets its
+    name in front of ``where`` (checks that run after reading, e.g. the simulator's scale
+    guards, know the body, not the file). Errors about command-line options (``--...``) are
+    left alone. The CLI's dispatcher runs every command inside it with the command's file.
+
+    >>> try:
+    ...     with naming_file("scenes/drop.yaml"):
+    ...         raise InputError("mass", -1, "must be positive", "body 'box'")
+    ... except InputError as exc:
+    ...     print(exc)
+    drop.yaml: body 'box': field 'mass': must be positive (got -1)
+    """
+    name = Path(path).name
+    try:
+        yield
+    except InputError as exc:
+        if exc.field.startswith("--") or name in str(exc):
+            raise
+        where = f"{name}: {exc.where}" if exc.where else name
+        raise InputError(exc.field, exc.value, exc.reason, where) from exc
 
 
 def read_document(path: str | Path) -> dict[str, Any]:

@@ -32,6 +32,7 @@ from typing import NoReturn
 
 from contactmech.cli._common import flush_warnings
 from contactmech.errors import ContactMechError
+from contactmech.schema import naming_file
 
 __all__ = ["build_parser", "main"]
 
@@ -107,7 +108,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("error", RuntimeWarning)
-            status = args.run(args)
+            with naming_file(_input_file(args)):
+                status = args.run(args)
         flush_warnings()  # the command's warnings, now that it succeeded
     except ContactMechError as exc:
         return fail(f"error: {_one_line(str(exc))}")
@@ -139,6 +141,16 @@ def main(argv: Sequence[str] | None = None) -> int:
             1,
         )
     return int(status or 0)
+
+
+def _input_file(args: argparse.Namespace) -> str:
+    """The file a command reads (its positional ``file``, ``scene``, ``object`` or
+    ``dataset``), named by :func:`~contactmech.schema.naming_file` in errors; ``""`` if none."""
+    for dest in ("file", "scene", "object", "dataset"):
+        value = getattr(args, dest, None)
+        if isinstance(value, str) and value:
+            return value
+    return ""
 
 
 #: Start of the message of an arithmetic failure caught by :func:`main`.

@@ -28,13 +28,21 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from contactmech.constants import SPEED_OF_LIGHT
 from contactmech.errors import InputError
 from contactmech.validation import MAX_MAGNITUDE
 
 if TYPE_CHECKING:
     from contactmech.dynamics.bodies import Body
 
-__all__ = ["inverse_masses", "kinematic_twists", "path_pose", "path_twist", "validate_path"]
+__all__ = [
+    "check_path_speed",
+    "inverse_masses",
+    "kinematic_twists",
+    "path_pose",
+    "path_twist",
+    "validate_path",
+]
 
 
 def validate_path(value: Any, where: str = "") -> np.ndarray:
@@ -62,8 +70,31 @@ def validate_path(value: Any, where: str = "") -> np.ndarray:
         )
     if not np.all(np.diff(p[:, 0]) > 0):
         raise InputError("path", value, "times (first column) must be strictly increasing", where)
+    check_path_speed(p[:, 0], p[:, 1:3], where)
     p.setflags(write=False)
     return p
+
+
+def check_path_speed(times: np.ndarray, positions: np.ndarray, where: str = "") -> None:
+    """Refuse a path ``times (P,)``, ``positions (P, d)`` whose straight segment into a row is
+    faster than light, ``|x_i - x_{i-1}| / (t_i - t_{i-1}) > c`` (the guard of the simulator
+    on body speeds), naming the row as the file writes it: ``path[i]``.
+
+    >>> try:
+    ...     check_path_speed(np.array([0.0, 1e-9]), np.array([[0.0, 0], [1.0, 0]]), "b")
+    ... except InputError as exc:
+    ...     print(exc)
+    b: field 'path[1]': moves the body faster than light from the row before (got [1e-09, 1.0, 0.0])
+    """
+    with np.errstate(over="ignore"):
+        speeds = np.linalg.norm(np.diff(positions, axis=0), axis=1) / np.diff(times)
+    fast = np.flatnonzero(~(speeds <= SPEED_OF_LIGHT))
+    if fast.size:
+        i = int(fast[0]) + 1
+        row = [float(times[i]), *map(float, positions[i])]
+        raise InputError(
+            f"path[{i}]", row, "moves the body faster than light from the row before", where
+        )
 
 
 def path_pose(path: np.ndarray, t: float) -> np.ndarray:

@@ -121,6 +121,8 @@ def _check_physical_scales(
                     if key in ("velocity", "angular_velocity")
                     else "adds more than the speed of light to the body in one step"
                 )
+                if b.path is not None and key in ("velocity", "angular_velocity"):
+                    key, value = "path", b.path.tolist()  # what the file wrote: the twist is its
                 raise InputError(key, value, reason, where)
     if bodies:
         small = min(bodies, key=lambda b: b.shape.radius)

@@ -19,6 +19,7 @@ from typing import Any
 
 import numpy as np
 
+from contactmech.dynamics.kinematic import check_path_speed
 from contactmech.errors import InputError
 from contactmech.spatial import quaternion_multiply
 from contactmech.validation import MAX_MAGNITUDE
@@ -43,6 +44,7 @@ def validate_spatial_path(value: Any, where: str = "") -> np.ndarray:
         raise InputError("path", value, "must hold finite numbers", where)
     if not (np.diff(path[:, 0]) > 0).all():
         raise InputError("path", value, "times must increase strictly", where)
+    check_path_speed(path[:, 0], path[:, 1:4], where)
     norms = np.linalg.norm(path[:, 4:], axis=1)
     if (norms <= 1e-12).any():
         raise InputError("path", value, "every quaternion must be nonzero", where)
