@@ -329,8 +329,10 @@ def broken_document(draw: st.DrawFn, bases: list[dict[str, Any]]) -> Any:
         if op == "scale" and numeric:
             path = draw(st.sampled_from(numeric))
             factor = 10.0 ** draw(st.integers(-320, 308))
-            with np.errstate(all="ignore"):
-                doc = _set(doc, path, float(np.float64(_get(doc, path)) * factor))
+            base = _number(_get(doc, path))  # None: an int past float's range (10**400)
+            if base is not None:
+                with np.errstate(all="ignore"):
+                    doc = _set(doc, path, float(np.float64(base) * factor))
             continue
         path = draw(st.sampled_from(paths))
         target = _get(doc, path)

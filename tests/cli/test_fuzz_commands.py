@@ -43,7 +43,9 @@ fuzz = importlib.util.module_from_spec(_SPEC)
 _SPEC.loader.exec_module(fuzz)
 
 EXAMPLES = resources.files("contactmech") / "examples"
-EXAMPLES_PER_TARGET = 8
+EXAMPLES_PER_TARGET = 6
+#: Fewer examples for the targets whose valid runs take longest (a render, a plan replay).
+FEWER = {"perceive": 2, "plan-task": 3, "push-mpc": 4, "identify": 4}
 ERROR_LINE = re.compile(r"^contactmech [a-z-]+: error: \S")
 
 
@@ -55,7 +57,7 @@ def _example(name: str, **changes: Any) -> dict[str, Any]:
 
 def _perceive() -> dict[str, Any]:
     doc = _example("perceive_table.yaml")
-    doc["camera"].update(width=32, height=24, fx=26)
+    doc["camera"].update(width=24, height=18, fx=20)
     return doc
 
 
@@ -107,11 +109,13 @@ SWEEPS = [
 ]
 
 
-def targeted() -> settings:
-    """The ``fuzz`` profile with :data:`EXAMPLES_PER_TARGET` examples (by hand: test_fuzz.py's)."""
+def targeted(name: str) -> settings:
+    """The ``fuzz`` profile with :data:`EXAMPLES_PER_TARGET` examples, or :data:`FEWER` (by
+    hand: test_fuzz.py's counts)."""
     if fuzz.LONG or os.environ.get("CONTACTMECH_FUZZ_EXAMPLES"):
         return fuzz.profile("grasp")
-    return settings(settings.get_profile("fuzz"), max_examples=EXAMPLES_PER_TARGET)
+    count = FEWER.get(name, EXAMPLES_PER_TARGET)
+    return settings(settings.get_profile("fuzz"), max_examples=count)
 
 
 @pytest.fixture(scope="module")
@@ -147,7 +151,7 @@ def check(argv: list[str]) -> None:
 def _target(name: str) -> Any:
     command, bases = TARGETS[name]
 
-    @targeted()
+    @targeted(name)
     @given(case=fuzz.broken_file(bases))
     def run(folder: Path, case: tuple[str, bytes, Any]) -> None:
         suffix, raw, _ = case
@@ -168,7 +172,7 @@ test_fuzz_simulate_3d = _target("simulate-3d")
 test_fuzz_simulate_sensors = _target("simulate-sensors")
 
 
-@targeted()
+@targeted("sweep")
 @given(case=fuzz.broken_file(SWEEPS))
 def test_fuzz_sweep(folder: Path, case: tuple[str, bytes, Any]) -> None:
     suffix, raw, _ = case
@@ -178,7 +182,7 @@ def test_fuzz_sweep(folder: Path, case: tuple[str, bytes, Any]) -> None:
     check(["simulate", scene, "--sweep", sweep, "--out", str(out), "--scheduler", "synchronous"])
 
 
-@targeted()
+@targeted("learn-grasp")
 @given(raw=st.binary(max_size=64), suffix=st.sampled_from([".parquet", ".yaml", ""]))
 def test_fuzz_learn_grasp(folder: Path, raw: bytes, suffix: str) -> None:
     dataset = fuzz._write(folder, "dataset", suffix, raw)
