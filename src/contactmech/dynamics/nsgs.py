@@ -61,6 +61,7 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
+from contactmech.dynamics.contact_law import CONTACT_SLOP
 from contactmech.dynamics.coulomb_cone import cone_natural_map, local_coulomb_cone
 from contactmech.dynamics.delassus import (
     add_impulse,
@@ -630,18 +631,26 @@ def correct_positions(
     """The position post-stabilisation of a large island without its dense matrix.
 
     The correction LCP of :func:`~.stabilization.stabilize_positions` over the contacts that
-    penetrate at the start of the step (``phi < 0``), ``J_n W J_nᵀ p + beta min(phi + h J_n
-    v+, 0) >= 0 ⊥ p >= 0``, solved by :func:`nsgs_kernel` without friction; ``dq = W J_nᵀ p``
-    ``(nb, 3)`` (zero when nothing needs correcting or on failure). Its residual is measured
-    against ``h V`` at least, ``V`` the velocity scale of the island's LCP (from ``v_star
-    (nb, 3)``): a correction is exact to ``tol`` of how far the bodies move in a step, not
-    of a rounding-level penetration. Returns ``(solved, sweeps, m)`` with ``m`` the number
-    of penetrating contacts."""
+    penetrate deeper than the contact slop at the start of the step (``phi <
+    -CONTACT_SLOP``), ``J_n W J_nᵀ p + beta min(phi + h J_n v+, 0) >= 0 ⊥ p >= 0``, solved
+    by :func:`nsgs_kernel` without friction; ``dq = W J_nᵀ p`` ``(nb, 3)`` (zero when nothing
+    needs correcting or on failure). Its residual is measured against ``h V`` at least,
+    ``V`` the velocity scale of the island's LCP (from ``v_star (nb, 3)``): a correction is
+    exact to ``tol`` of how far the bodies move in a step. Returns ``(solved, sweeps, m)``
+    with ``m`` the number of corrected contacts.
+
+    The slop (:data:`~.contact_law.CONTACT_SLOP`, 1 nm; Box2D's linear slop, Catto 2005,
+    leaves such overlaps uncorrected too): an overlap within it is touching, as a gap within
+    it is for the bias. A certified island leaves overlaps of ``~tol V h`` (1e-10 m in a pile
+    at rest) at most contacts; correcting them cost the pile of 1,000 circles of
+    ``benchmarks/bench_scale.py`` about 100 sweeps over ~2,500 rows a step, ten times its
+    velocity step. The dense step's correction (:func:`~.island_kernels.post_stabilise`) is
+    exact, leaves no such overlaps and corrects every penetration."""
     dq[:, :] = 0.0
     m = 0
     scale = 0.0
     for c in range(phi.shape[0]):
-        if phi[c] < 0.0:
+        if phi[c] < -CONTACT_SLOP:
             m += 1
         un, ut = contact_velocity(jac, slot, c, v_star)
         scale = max(scale, max(abs(un), abs(ut)))
@@ -654,7 +663,7 @@ def correct_positions(
     vn = np.empty(m)
     u = 0
     for c in range(phi.shape[0]):
-        if phi[c] < 0.0:
+        if phi[c] < -CONTACT_SLOP:
             sub[u] = jac[c]
             sslot[u] = slot[c]
             phi_pen[u] = phi[c]

@@ -17,7 +17,8 @@ the packed arrays of :mod:`.detection_kernels`:
    fallback (the island's bodies stop);
 5. **integrate** ``q+ = q + h v+``;
 6. **position post-stabilisation**: per island, for the contacts that penetrated at the
-   start of the step, ``phi' = phi + h J_n v+`` and the frictionless
+   start of the step (an NSGS island: deeper than the contact slop, :func:`~.nsgs.
+   correct_positions`), ``phi' = phi + h J_n v+`` and the frictionless
    LCP ``J_n W J_nᵀ p + beta min(phi', 0) >= 0 ⊥ p >= 0`` moves the poses by
    ``W J_nᵀ p`` (velocities untouched).
 
