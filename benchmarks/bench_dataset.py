@@ -1,6 +1,6 @@
 """Grasp datasets on 1 and 2 Dask workers: ``python -m benchmarks.bench_dataset [--quick]``.
 
-Issue 10 §3: grasps per second of :func:`contactmech.grasp.dataset.grasp_dataset` on the four
+Grasps per second of :func:`contactmech.grasp.dataset.grasp_dataset` on the four
 shipped objects (box, L-shape, can, mug; parallel jaw, mu = 0.5), on a local cluster of two
 single-threaded worker processes against one, and one worker against Dask's synchronous
 scheduler in this process (the cost of shipping chunks to a worker). The clusters are started

@@ -1,6 +1,6 @@
 """Batched force closure vs a plain HiGHS loop on LP2: ``python -m benchmarks.bench_grasp``.
 
-Issue 7 §1's target: ``force_closure_batch`` at least 100x the throughput of a Python loop
+The target: ``force_closure_batch`` at least 100x the throughput of a Python loop
 that calls ``scipy.optimize.linprog`` (HiGHS) on LP2 for each grasp, for planar 3-contact
 grasps and spatial 4-contact grasps with 8-edge cones, on the same random grasps in the same
 run.
@@ -133,7 +133,7 @@ def _rows(name: str, dim: int, n: int, ours_count: int, peer_count: int) -> Work
 
 
 def workloads(quick: bool) -> list[Workload]:
-    """The two rows of issue 7 §1: planar 3 contacts, spatial 4 contacts x 8 edges."""
+    """The two rows of the target: planar 3 contacts, spatial 4 contacts x 8 edges."""
     ours_count = 20_000 if quick else 200_000
     peer_count = 150 if quick else 1000
     return [

@@ -3,7 +3,7 @@
 Run with ``PYTHONPATH=src:. python -m benchmarks.bench_lcp [--quick]``; the runner of
 ``benchmarks`` imports :func:`workloads`.
 
-Rows (issue 7 §2):
+Rows:
 
 1. random non-symmetric P-matrix problems (positive diagonal plus a skew part, so the
    solution is unique), n = 8, 20, 40, 80, several problems per size, and their geometric

@@ -8,7 +8,7 @@ tolerances). Both are handed the same sequence of (time, state) pairs; the value
 *median* CPU time of one control step (ms, ``time.thread_time``: the machine is shared, and
 wall-clock times under load measure the other jobs too; ``main`` prints the wall-clock
 median beside it), and the two must pick the same mode and a first input within 1e-3 m/s.
-Issue 12 asks for a median under 20 ms on this machine; the ratio is the baseline's time
+The target is a median under 20 ms on this machine; the ratio is the baseline's time
 over ours.
 """
 
@@ -159,13 +159,13 @@ def workloads(quick: bool) -> list[Workload]:
             peer_name="the same QPs through cvxpy + OSQP",
             peer=_peer(peer_pairs),
             agree=_agree,
-            note=f"issue 12 target: median < {TARGET_MS:g} ms per step on this machine",
+            note=f"target: median < {TARGET_MS:g} ms per step on this machine",
         )
     ]
 
 
 def _tracking(kind: str) -> Callable[[], dict[str, float]]:
-    """Issue 12's closed-loop targets on the exact-surface plant (also tests/control)."""
+    """The closed-loop targets on the exact-surface plant (also tests/control)."""
 
     def measure() -> dict[str, float]:
         exact = limit_surface(BOX, 0.35, 1.053 * 9.81, "exact")

@@ -1,6 +1,6 @@
 """Pivot planning vs the same QP modelled in CVXPY: ``python -m benchmarks.bench_planning``.
 
-Issue 11 §2: :func:`contactmech.planning.plan_pivot` (input checks, the arc, the contact
+:func:`contactmech.planning.plan_pivot` (input checks, the arc, the contact
 maps, the sparse block-diagonal QP handed to Clarabel, the re-check) against the same
 fixed-arc program written in CVXPY and solved by CVXPY's Clarabel interface, on the same
 problem in the same run. The peer gets the right-hand sides ``b_t = M Δq_t / h² + g`` and

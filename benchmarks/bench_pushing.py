@@ -3,7 +3,7 @@
 No outside library computes exact limit surfaces, so the "peer" of each workload is
 contactmech's own Python reference path (``LimitSurface.with_compiled(False)``: the code of
 part 3), measured in the same run on the same inputs; ``ratio`` is the compiled path's speed
-over the reference's (issue 7 §4 asks for at least 10x on exact-surface trajectories). Rows:
+over the reference's (the target is at least 10x on exact-surface trajectories). Rows:
 
 1. exact-surface trajectory steps per second, a sticking push and a push that slides
    (point pusher on a 9 x 6 cm box), and a sticking push of a disk;
@@ -85,7 +85,7 @@ def _push_agrees(ours: object, peer: object) -> bool:
 
 
 def workloads(quick: bool) -> list[Workload]:
-    """The pushing rows of the benchmark table (part 4 §4)."""
+    """The pushing rows of the benchmark table ."""
     steps = 30 if quick else 100
     budget = 0.1 if quick else 0.3
     rows = []
@@ -100,7 +100,7 @@ def workloads(quick: bool) -> list[Workload]:
                 name=f"exact-surface trajectory, {label}",
                 unit="steps/s",
                 ours=_trajectory_rate(shape, "exact", True, push, steps),
-                peer_name="reference path (part 3)",
+                peer_name="reference path (plain Python)",
                 peer=_trajectory_rate(shape, "exact", False, push, steps),
                 higher_is_better=True,
                 agree=_poses_agree,
@@ -113,7 +113,7 @@ def workloads(quick: bool) -> list[Workload]:
             name="one exact-surface push with motion cone",
             unit="us/call",
             ours=_one_push(True, budget),
-            peer_name="reference path (part 3)",
+            peer_name="reference path (plain Python)",
             peer=_one_push(False, budget),
             agree=_push_agrees,
             target=10.0,

@@ -1,6 +1,6 @@
 """Batched Ferrari-Canny epsilon vs a per-grasp Qhull loop: ``python -m benchmarks.bench_quality``.
 
-Issue 10 §1: the L1 epsilon of planar grasps computed without Qhull (the compiled facet
+The L1 epsilon of planar grasps computed without Qhull (the compiled facet
 enumeration of :mod:`contactmech.grasp.quality_kernels`) against a Python loop calling
 ``scipy.spatial.ConvexHull`` on each grasp's primitive wrenches, on the same random grasps in
 the same run. The peer is given its wrenches prebuilt (by our own builder) before the clock

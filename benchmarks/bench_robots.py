@@ -1,4 +1,4 @@
-"""Robot arms in the simulator (issue 14): speed and fidelity beside pymunk's pivot joints.
+"""Robot arms in the simulator: speed and fidelity beside pymunk's pivot joints.
 
 Speed (``workloads``): steps per second of ``simulate`` on a free one-link pendulum (a
 1 kg, 1 m link released 0.5 rad from the bottom, h = 1 ms) against pymunk 7 with the same

@@ -204,7 +204,7 @@ def workloads(quick: bool) -> list[Workload]:
             ours=pile,
             higher_is_better=True,
             note="pile of 100 circles: hex-packed at rest, one island of about 280 contacts "
-            "(an LCP of about 1,100 unknowns) per step; issue 7 asks for 10x the pure-Python step",
+            "(an LCP of about 1,100 unknowns) per step; the target is 10x the pure-Python step",
         )
     )
     return rows

@@ -1,4 +1,4 @@
-"""Soak test of the simulator (issue 13 §4), by hand: ``python -m benchmarks.soak_simulate``.
+"""Soak test of the simulator, by hand: ``python -m benchmarks.soak_simulate``.
 
 Random piles of boxes, circles and convex polygons are dropped into a box (floor and two
 walls) and stepped for a long time (default 10^6 steps of h = 2 ms, about 33 simulated
