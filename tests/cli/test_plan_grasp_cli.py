@@ -130,3 +130,42 @@ def test_mug_and_open_mesh_files(run_cli, tmp_path):
     trimesh.Trimesh(m.vertices, m.faces[:-4]).export(path)
     status, out, err = run_cli("plan-grasp", path, "--samples", "50", "--top", "1")
     assert status == 0 and len(err.splitlines()) == 1 and "not watertight" in err
+
+
+def test_simulate_lifts_the_best_grasps_and_reports_them(run_cli, tmp_path):
+    ball = tmp_path / "ball.yaml"
+    ball.write_text("shape: sphere\nradius: 0.03\n")
+    args = ("plan-grasp", ball, "--gripper", "points", "--samples", "100", "--top", "2")
+    status, out, err = run_cli(*args, "--simulate", "--simulate-top", "1", "--json")
+    assert status == 0 and err == ""
+    data = json.loads(out)
+    assert data["status"] == "solved" and data["success"] is True
+    lifted = data["grasps"][0]["simulation"]
+    assert {"status", "success", "message", "held", "lift", "slip", "squeeze"} <= set(lifted)
+    # three point fingers squeezing twice the least force that holds: lifted 2 m/s^2 for 0.25 s
+    assert lifted["status"] == "held" and lifted["held"] is True and lifted["success"] is True
+    assert lifted["lift"] == pytest.approx(0.5 * 2.0 * 0.25 * 0.251, rel=1e-6)
+    assert lifted["slip"] < 1e-9
+    assert "simulation" not in data["grasps"][1]  # only the best --simulate-top
+
+
+def test_simulate_gives_planar_grasps_a_status_and_a_table_row(run_cli):
+    status, out, err = run_cli("plan-grasp", BOX, "--samples", "100", "--top", "2", "--simulate")
+    assert status == 0 and err == ""
+    table = out.split("lift (3-D step")[1].splitlines()
+    assert "held" in table[1] and "slip (mm)" in table[1]
+    assert [row.split()[-1] for row in table[2:]] == ["unsupported", "unsupported"]
+
+
+@pytest.mark.parametrize(
+    "extra, needle",
+    [
+        (["--simulate", "--simulate-top", "0"], "--simulate-top"),
+        (["--simulate-top", "2"], "needs --simulate"),
+        (["--simulate", "--object-mass", "0"], "--object-mass"),
+        (["--simulate", "--squeeze", "-1"], "--squeeze"),
+    ],
+)
+def test_bad_simulate_flags_one_line_exit_2(run_cli, extra, needle):
+    status, out, err = run_cli("plan-grasp", BOX, *extra)
+    assert status == 2 and out == "" and len(err.splitlines()) == 1 and needle in err

@@ -15,14 +15,25 @@ perturbed copies (``--sigma-position``, default 2 % of the grasp's length; ``--s
 learn-grasp`` (:func:`contactmech.grasp.learned.rank_learned`: its predicted probability of
 robust force closure, the ``learned`` quality of each grasp); a joblib model is a pickle:
 load only models you trust. It does not combine with ``--robust``.
+
+``--simulate`` tries the ``--simulate-top K`` (default 3) best grasps in the 3-D step
+(:mod:`contactmech.dynamics.grasp_lift`): free fingers at the contacts, force
+controlled, squeeze the object (``--object-mass``, default 0.1 kg) with ``--squeeze`` N
+(default twice the least that holds) and lift it at 2 m/s² for 0.25 s. The text gains a
+table of the lifts (rank, quality, held, lift, slip, status); ``--json`` gains a
+``"simulation"`` object per simulated grasp (``status``, ``success``, ``message``, ``held``,
+``lift``, ``hand_lift``, ``slip``, ``squeeze``, ``steps``, ``residual``, ``slip_tolerance``).
+A grasp of an object the 3-D step cannot take (a planar object, a non-convex mesh) gets the
+status ``unsupported``.
 """
 
 from __future__ import annotations
 
 import argparse
+import math
 import warnings
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from contactmech.cli._common import (
     add_strict,
@@ -51,16 +62,24 @@ from contactmech.grasp.synthesis import (
     check_grasp_sizes,
     plan_grasps,
 )
+from contactmech.validation import nonnegative_float, positive_float
+
+if TYPE_CHECKING:
+    from contactmech.dynamics.grasp_lift import LiftResult
 
 __all__ = [
     "ANIMATES",
     "COMMAND",
+    "SIMULATE_TOP",
     "add_robust_arguments",
+    "add_simulate_arguments",
+    "format_lifts",
     "format_plan",
     "format_result",
     "register",
     "robust_settings",
     "run",
+    "simulate_settings",
     "solve",
     "to_json",
     "write_animation",
@@ -110,7 +129,61 @@ def register(subparsers: Any) -> None:
     parser.add_argument("--plot", metavar="FILE", help="draw the best grasps into FILE (PNG)")
     add_strict(parser, "no sampled grasp is in force closure (success false)")
     add_robust_arguments(parser, "rank by the robust lower quantile of --metric")
+    add_simulate_arguments(parser)
     parser.set_defaults(run=run)
+
+
+#: Grasps ``--simulate`` lifts unless ``--simulate-top`` says otherwise.
+SIMULATE_TOP = 3
+
+
+def add_simulate_arguments(parser: Any) -> None:
+    """``--simulate`` and its settings."""
+    parser.add_argument(
+        "--simulate", action="store_true", help="lift the best grasps in the 3-D simulator"
+    )
+    parser.add_argument(
+        "--simulate-top",
+        metavar="K",
+        type=int,
+        default=None,
+        help=f"grasps to lift, best first (default {SIMULATE_TOP})",
+    )
+    parser.add_argument(
+        "--object-mass", metavar="KG", type=float, default=None, help="default 0.1 kg"
+    )
+    parser.add_argument(
+        "--squeeze",
+        metavar="N",
+        type=float,
+        default=None,
+        help="mean normal squeeze (default: twice the least that holds)",
+    )
+
+
+def simulate_settings(args: argparse.Namespace) -> dict[str, Any] | None:
+    """The lift's keyword arguments from the flags (``None`` without ``--simulate``); a lift
+    flag without ``--simulate``, or a bad value, is an error naming the flag."""
+    given = {
+        "--simulate-top": args.simulate_top,
+        "--object-mass": args.object_mass,
+        "--squeeze": args.squeeze,
+    }
+    if not args.simulate:
+        for flag, value in given.items():
+            if value is not None:
+                raise InputError(flag, value, "needs --simulate")
+        return None
+    top = SIMULATE_TOP if args.simulate_top is None else args.simulate_top
+    if top < 1:
+        raise InputError("--simulate-top", top, "must be >= 1")
+    settings: dict[str, Any] = {"top": top}
+    with flag_names("object_mass", "squeeze"):
+        if args.object_mass is not None:
+            settings["mass"] = positive_float(args.object_mass, "object_mass")
+        if args.squeeze is not None:
+            settings["squeeze"] = nonnegative_float(args.squeeze, "squeeze")
+    return settings
 
 
 def add_robust_arguments(parser: Any, what: str) -> None:
@@ -209,6 +282,7 @@ def run(args: argparse.Namespace) -> int:
     else:
         contacts = 3 if args.contacts is None else args.contacts
     settings = robust_settings(args, args.seed)
+    lifting = simulate_settings(args)
     check_outputs(args.plot)
     with flag_names("samples", "contacts"):
         check_grasp_sizes(args.samples, contacts, obj.dim)
@@ -228,15 +302,25 @@ def run(args: argparse.Namespace) -> int:
 
         plan = rank_learned(plan, learned, args.top, args.metric)
     robust: tuple[RobustQuality, ...] | None = None
+    doc = None
     if args.robust:
         ranked = rank_robust(plan, args.top, **settings)
         plan, robust = ranked.plan, ranked.robust
-        if args.json:
-            dump_json(ranked.to_dict())
-    elif args.json:
-        dump_json(plan.to_dict())
-    if not args.json:
+        doc = ranked.to_dict()
+    lifts = None
+    if lifting is not None:
+        from contactmech.dynamics.grasp_lift import simulate_plan
+
+        lifts = simulate_plan(plan, **lifting)
+    if args.json:
+        doc = plan.to_dict() if doc is None else doc
+        for row, lifted in zip(doc["grasps"], lifts or ()):
+            row["simulation"] = lifted.to_dict()
+        dump_json(doc)
+    else:
         print(format_plan(plan, robust))
+        if lifts is not None:
+            print(format_lifts(plan, lifts))
     if args.plot:
         use_agg_backend()
         from contactmech.viz.synthesis import plot_grasp_plan
@@ -302,6 +386,27 @@ def write_plot(problem: GraspPlanProblem, plan: GraspPlan, path: Path) -> Path:
 def write_animation(problem: GraspPlanProblem, plan: GraspPlan | None, path: Path) -> Path:
     """Refused: a grasp does not move (one line on stderr, exit status 2)."""
     raise InputError("--animate", str(path), "a grasp does not move: draw it with --plot")
+
+
+def format_lifts(plan: GraspPlan, lifts: tuple[LiftResult, ...]) -> str:
+    """One row per lifted grasp: rank, the ranking metric, held, lift and slip (mm), squeeze
+    (N) and status; a header line says the finger model."""
+    lines = [
+        "lift (3-D step, exact cone; force-controlled fingers):",
+        f"rank  {plan.metric:<13}  held  lift (mm)  slip (mm)  squeeze (N)  status",
+    ]
+    for g, r in zip(plan.grasps, lifts):
+        cells = "  ".join(
+            "-".ljust(w) if not math.isfinite(x) else f"{x:<{w}.4g}"
+            for x, w in ((1e3 * r.lift, 9), (1e3 * r.slip, 9), (r.squeeze, 11))
+        )
+        lines.append(
+            f"{g.rank:<4}  {g.quality[plan.metric]:<13.4g}  {'yes' if r.held else 'no':<4}  "
+            f"{cells}  {r.status.value}"
+        )
+    if not lifts:
+        lines.append("no grasp to lift")
+    return "\n".join(lines)
 
 
 def format_plan(plan: GraspPlan, robust: tuple[RobustQuality, ...] | None = None) -> str:

@@ -1,0 +1,101 @@
+"""Planned grasps lifted in the 3-D step (:mod:`contactmech.dynamics.grasp_lift`).
+
+Closed form (Coulomb friction on two opposed faces; Mason, *Mechanics of Robotic
+Manipulation*, §6, as in ``test_spatial_grasp.py``): a box of mass m squeezed with force F on
+two opposite faces and lifted with acceleration a is held iff 2 mu F >= m (g + a). The least
+squeeze of the finger model is that threshold, and the simulated lift agrees within 2 % on
+both sides. The least squeeze is checked as what it claims to be (every contact force inside
+its exact cone at s*, some outside just below), and grasps the 3-D step cannot take get a
+status, not an exception.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from contactmech.constants import STANDARD_GRAVITY as G
+from contactmech.dynamics.grasp_lift import (
+    LiftStatus,
+    grasp_forces,
+    least_squeeze,
+    simulate_lift,
+)
+from contactmech.grasp.mesh import mug_mesh
+from contactmech.grasp.objects import box_object
+from contactmech.grasp.solids import box_solid
+from contactmech.grasp.synthesis import PlannedGrasp
+
+MU, MASS, ACCEL = 0.5, 0.2, 2.0
+BOX = box_solid([0.06, 0.05, 0.04])
+FACES = (np.array([[-0.03, 0.0, 0.0], [0.03, 0.0, 0.0]]), np.array([[1.0, 0, 0], [-1, 0, 0]]))
+
+
+def _grasp(points: np.ndarray, normals: np.ndarray) -> PlannedGrasp:
+    return PlannedGrasp(1, points, normals, 0.06, {}, True, True)
+
+
+def test_the_least_squeeze_of_two_opposed_fingers_is_the_closed_form() -> None:
+    s = least_squeeze(*FACES, MU, np.zeros(3), [0.0, 0.0, MASS * (G + ACCEL)])
+    assert s == pytest.approx(MASS * (G + ACCEL) / (2 * MU), rel=1e-8)
+
+
+@pytest.mark.parametrize("ratio", [1.02, 0.98])
+def test_a_box_lifts_iff_two_mu_f_covers_its_weight_and_lift(ratio: float) -> None:
+    threshold = MASS * (G + ACCEL) / (2 * MU)
+    r = simulate_lift(
+        BOX,
+        _grasp(*FACES),
+        MU,
+        mass=MASS,
+        squeeze=ratio * threshold,
+        acceleration=ACCEL,
+        duration=0.05,
+        slip_tolerance=1e-6,
+    )
+    assert r.success and r.iterations == 50 and r.residual < 1e-6
+    rise = 0.5 * ACCEL * 0.05 * 0.051  # semi-implicit Euler: a h^2 n (n + 1) / 2, m
+    if ratio > 1:
+        assert r.status is LiftStatus.HELD and r.held and r.slip < 1e-9
+        assert r.lift == pytest.approx(rise, rel=1e-6)
+        assert r.hand_lift == pytest.approx(rise, rel=1e-6)
+    else:  # the box lags by (g + a)(1 - ratio), the unloaded fingers gain m/(2 m_f) of it
+        assert r.status is LiftStatus.SLIPPED and not r.held
+        relative = (G + ACCEL) * (1 - ratio) * (1 + MASS / (2 * 0.02))
+        assert r.slip == pytest.approx(0.5 * relative * 0.05 * 0.051, rel=1e-3)
+
+
+@settings(max_examples=20, deadline=None)
+@given(
+    st.floats(0.2, 1.0),
+    st.lists(st.floats(-1.0, 1.0), min_size=3, max_size=3),
+    st.floats(-0.6, 0.6),
+)
+def test_the_least_squeeze_is_the_edge_of_the_cones(mu, load, angle) -> None:
+    # three contacts on a unit sphere's equator (normals to its centre), one turned by angle
+    turns = np.array([0.0, 2.1 + angle, 4.2])
+    points = np.column_stack([np.cos(turns), np.sin(turns), np.zeros(3)])
+    normals = -points
+    s = least_squeeze(points, normals, mu, np.zeros(3), load)
+    assert np.isfinite(s)
+
+    def margins(scale: float) -> np.ndarray:
+        f = grasp_forces(points, normals, mu, np.zeros(3), load, scale)
+        fn = np.einsum("kd,kd->k", f, normals)
+        return mu * fn - np.linalg.norm(f - fn[:, None] * normals, axis=1)
+
+    assert margins(s).min() >= -1e-9 * (1 + s)
+    if s > 1e-6:
+        assert margins(0.99 * s).min() < 0
+
+
+def test_objects_the_step_cannot_take_get_a_status_not_an_error() -> None:
+    planar = _grasp(np.array([[-0.05, 0.0], [0.05, 0.0]]), np.array([[1.0, 0], [-1, 0]]))
+    flat = simulate_lift(box_object(0.1, 0.06), planar, MU)
+    cup = simulate_lift(mug_mesh(), _grasp(*FACES), MU)
+    for r in (flat, cup):
+        assert r.status is LiftStatus.UNSUPPORTED and not r.success and not r.held
+        assert r.to_dict()["lift"] is None
+    assert "planar" in flat.message and "not convex" in cup.message
