@@ -579,6 +579,10 @@ def simulate(
     steps in numba; same trajectory to rounding) when it supports the scene (LCP method
     ``auto``, no kinematic bodies), else this module's reference loop; ``compiled`` or
     ``reference`` force one (``compiled`` on a scene it does not support is an InputError).
+    Scenes in space run :func:`~.spatial_simulate.simulate_spatial`: ``auto`` and
+    ``compiled`` with the compiled stages of :mod:`.spatial_kernels` (every scene packs; the
+    pairs without a compiled narrow phase run the readable one), ``reference`` the readable
+    step.
     Scenes with robots run :func:`~.robot_simulate.simulate_robots` (the reference step
     with arms) under ``auto`` and ``reference``; ``compiled`` refuses them.
 
@@ -594,11 +598,8 @@ def simulate(
     from contactmech.dynamics.spatial_simulate import SpatialScene, simulate_spatial
 
     if isinstance(scene, SpatialScene):  # the spatial step
-        if engine == "compiled":
-            raise InputError(
-                "engine", engine, "3-D scenes run on the reference step only", "simulate"
-            )
-        return simulate_spatial(scene, duration, on_step, max_steps)
+        compiled = engine != "reference"
+        return simulate_spatial(scene, duration, on_step, max_steps, compiled=compiled)
     if scene.robots:  # arms run on the reference step (robot_step)
         if engine == "compiled":
             raise InputError(

@@ -39,6 +39,7 @@ from contactmech.dynamics.simulate import (
     step_count,
 )
 from contactmech.dynamics.spatial_bodies import SpatialBody, SpatialStatic
+from contactmech.dynamics.spatial_kernels import pack_spatial
 from contactmech.dynamics.spatial_step import (
     DEFAULT_FRICTION_EDGES,
     FrictionModel,
@@ -136,11 +137,13 @@ def simulate_spatial(
     duration: float | None = None,
     on_step: Callable[[int], None] | None = None,
     max_steps: int = MAX_STEPS,
+    compiled: bool = False,
 ) -> Trajectory:
     """Run ``scene`` for ``duration`` (default ``scene.duration``) seconds (module docstring).
 
     ``on_step(i)`` is called after each step; more than ``max_steps`` steps are refused
-    before the run starts."""
+    before the run starts. ``compiled``: run the compiled stages of :mod:`.spatial_kernels`
+    (the same trajectory to rounding), else the readable step."""
     n_steps = step_count(scene, duration, max_steps)
     n_bodies = len(scene.bodies)
     poses = np.zeros((n_steps + 1, n_bodies, 7))
@@ -148,6 +151,7 @@ def simulate_spatial(
     poses[0] = [b.pose for b in scene.bodies]
     twists[0] = [b.twist for b in scene.bodies]
     log = StepLog(scene.timestep)
+    pack = pack_spatial(scene.bodies, scene.static) if compiled else None
 
     def advance(
         i: int, pose: np.ndarray, twist: np.ndarray, bases: Mapping[IslandKey, np.ndarray]
@@ -162,6 +166,7 @@ def simulate_spatial(
             bases,
             i * scene.timestep,
             scene.friction_model,
+            pack,
         )
 
     run = run_steps(scene, advance, poses, twists, log, on_step)

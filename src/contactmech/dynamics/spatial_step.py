@@ -31,7 +31,7 @@ Impulses are reported per contact as ``(c_n, f_t1, f_t2)`` (N s) in the contact 
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -49,6 +49,16 @@ from contactmech.dynamics.spatial_cone import (
     solve_island_cone,
 )
 from contactmech.dynamics.spatial_convex import Core
+from contactmech.dynamics.spatial_kernels import (
+    SpatialPack,
+    contact_rows_kernel,
+    detect_kernel,
+    free_velocity_kernel,
+    integrate_kernel,
+    inverse_mass_kernel,
+    pyramid_lcp_kernel,
+    state_kernel,
+)
 from contactmech.dynamics.spatial_kinematic import spatial_path_pose, spatial_path_twist
 from contactmech.dynamics.spatial_manifold import Rows
 from contactmech.dynamics.stabilization import correct_island
@@ -72,7 +82,9 @@ __all__ = [
     "SpatialState",
     "contact_rows",
     "detect",
+    "detect_packed",
     "free_velocity",
+    "free_velocity_packed",
     "integrate",
     "spatial_step",
 ]
@@ -97,6 +109,14 @@ class SpatialState:
         inv_world = np.array([r @ i @ r.T for r, i in zip(rot, inv_body, strict=True)])
         inv_mass = np.array([0.0 if b.kinematic else 1.0 / b.mass for b in bodies])
         return cls(rot, inv_world.reshape(-1, 3, 3), inv_mass)
+
+    @classmethod
+    def packed(cls, pack: SpatialPack, poses: np.ndarray) -> SpatialState:
+        """:meth:`at` by :func:`~.spatial_kernels.state_kernel`."""
+        n = len(poses)
+        rot, inv_world = np.empty((n, 3, 3)), np.empty((n, 3, 3))
+        state_kernel(poses, pack.inv_inertia, rot, inv_world)
+        return cls(rot, inv_world, np.where(pack.kinematic, 0.0, 1.0 / pack.mass))
 
     def block(self, bodies: np.ndarray) -> np.ndarray:
         """The inverse mass matrix ``W (6 b, 6 b)`` of the listed bodies."""
@@ -130,6 +150,28 @@ def free_velocity(
     return out
 
 
+def free_velocity_packed(
+    pack: SpatialPack,
+    bodies: Sequence[SpatialBody],
+    gravity: np.ndarray,
+    h: float,
+    state: SpatialState,
+    twists: np.ndarray,
+    time: float = 0.0,
+) -> np.ndarray:
+    """:func:`free_velocity` by :func:`~.spatial_kernels.free_velocity_kernel` (the
+    kinematic bodies' paths read here)."""
+    out = np.empty_like(twists)
+    free_velocity_kernel(
+        pack.mass, pack.inertia, pack.force, pack.torque, pack.kinematic, gravity, h, state.R,
+        twists, out,
+    )  # fmt: skip
+    for i in np.flatnonzero(pack.kinematic).tolist():
+        path = bodies[i].path
+        out[i] = 0.0 if path is None else spatial_path_twist(path, time, h)
+    return out
+
+
 def detect(
     bodies: Sequence[SpatialBody],
     statics: Sequence[SpatialStatic],
@@ -159,11 +201,8 @@ def detect(
                 continue
             mu = combine_friction(bodies[i].mu, bodies[j].mu)
             e = combine_restitution(bodies[i].restitution, bodies[j].restitution)
-            for a in placed[i].pieces():
-                for b in placed[j].pieces():
-                    if not _apart(a, b, reach):  # (pieces of compounds)
-                        for p, n, phi in collide_pair(a, b, reach):
-                            rows.append((i, j, -1, p, n, phi, mu, e))
+            for p, n, phi in _pair_contacts(placed[i], placed[j], reach):
+                rows.append((i, j, -1, p, n, phi, mu, e))
     if not rows:
         return ContactSet.empty(dim=3)
     cols = list(zip(*rows, strict=True))
@@ -177,6 +216,78 @@ def detect(
         np.array(cols[6], dtype=float),
         np.array(cols[7], dtype=float),
     )
+
+
+def detect_packed(
+    pack: SpatialPack,
+    bodies: Sequence[SpatialBody],
+    statics: Sequence[SpatialStatic],
+    state: SpatialState,
+    poses: np.ndarray,
+    margins: np.ndarray,
+    contact_distance: float,
+) -> ContactSet:
+    """:func:`detect` by :func:`~.spatial_kernels.detect_kernel`; the pairs it leaves to
+    the readable narrow phase are run here and put in the reference's order."""
+    n, s_count = len(bodies), len(statics)
+    tasks = n * s_count + n * (n - 1) // 2
+    rows = np.empty((4 * tasks, 7))
+    ints = np.empty((4 * tasks, 3), dtype=np.int64)
+    deferred = np.empty((tasks, 2), dtype=np.int64)
+    k, t = detect_kernel(
+        pack.kind, pack.dims, pack.radius, pack.kinematic, pack.plane, pack.point, pack.normal,
+        poses, state.R, margins, float(contact_distance), rows, ints, deferred,
+    )  # fmt: skip
+    rows, ints = rows[:k], ints[:k]
+    if t:
+        extra_rows: list[np.ndarray] = []
+        extra_ints: list[tuple[int, int, int]] = []
+        for i, x in deferred[:t].tolist():
+            placed = Placed3(bodies[i].shape, poses[i, :3], state.R[i])
+            if x < s_count:
+                reach = contact_distance + margins[i]
+                found = _static_contacts(placed, statics[x], _placed_static(statics[x]), reach)
+                task, other = i * s_count + x, -1
+            else:
+                j = x - n
+                reach = contact_distance + margins[i] + margins[j]
+                other_body = Placed3(bodies[j].shape, poses[j, :3], state.R[j])
+                found = _pair_contacts(placed, other_body, reach)
+                task, other = n * s_count + i * n + j, j
+            for p, nrm, phi in found:
+                extra_rows.append(np.concatenate([p, nrm, [phi]]))
+                extra_ints.append((task, i, other))
+        if extra_rows:
+            rows = np.concatenate([rows, np.array(extra_rows)])
+            ints = np.concatenate([ints, np.array(extra_ints, dtype=np.int64)])
+            order = np.argsort(ints[:, 0], kind="stable")
+            rows, ints = rows[order], ints[order]
+    if not len(rows):
+        return ContactSet.empty(dim=3)
+    a, b = ints[:, 1], ints[:, 2]
+    static = np.where(b < 0, ints[:, 0] - a * s_count, -1)
+    col = np.where(b >= 0, b, n + static)
+    return ContactSet(
+        a.astype(int),
+        b.astype(int),
+        static.astype(int),
+        np.ascontiguousarray(rows[:, :3]),
+        np.ascontiguousarray(rows[:, 3:6]),
+        np.ascontiguousarray(rows[:, 6]),
+        pack.mu[a, col],
+        pack.e[a, col],
+    )
+
+
+def _pair_contacts(body_a: Placed3, body_b: Placed3, reach: float) -> Rows:
+    """Rows of two placed bodies (normals into ``a``), piece by piece for compounds."""
+    return [
+        r
+        for a in body_a.pieces()
+        for b in body_b.pieces()
+        if not _apart(a, b, reach)
+        for r in collide_pair(a, b, reach)
+    ]
 
 
 def _apart(a: Placed3, b: Placed3, reach: float) -> bool:
@@ -253,6 +364,21 @@ def integrate(poses: np.ndarray, twists: np.ndarray, h: float) -> np.ndarray:
     return out
 
 
+def _pyramid_lcp(
+    jn: np.ndarray, jd: np.ndarray, ends: np.ndarray, w: np.ndarray, vs: np.ndarray, mu: np.ndarray
+) -> Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]]:
+    """The island LCP ``(A, q)`` for a bias, by :func:`~.spatial_kernels.pyramid_lcp_kernel`
+    (the ``assemble`` of :func:`~.velocity_lcp.solve_island_lcp`)."""
+
+    def assemble(bias: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        m = (jd.shape[1] + 2) * len(jn)
+        a, q = np.empty((m, m)), np.empty(m)
+        pyramid_lcp_kernel(jn, jd, ends, w, vs, bias, np.ascontiguousarray(mu, dtype=float), a, q)
+        return a, q
+
+    return assemble
+
+
 class FrictionModel(TextEnum):
     """How a scene in space models Coulomb friction (``friction: {model: ...}``)."""
 
@@ -279,6 +405,7 @@ def spatial_step(
     warm_start: Mapping[IslandKey, np.ndarray] | None = None,
     time: float = 0.0,
     friction: FrictionModel | str = FrictionModel.PYRAMID,
+    packed: SpatialPack | None = None,
 ) -> StepResult:
     """Advance ``poses (B, 7)`` and ``twists (B, 6)`` by one step (module docstring).
 
@@ -288,19 +415,30 @@ def spatial_step(
     ``time``: the start of the step (s), where kinematic bodies read their paths.
     ``friction``: the :class:`FrictionModel` (``friction_edges`` counts for the pyramid
     only); ``warm_start`` the previous result's ``bases`` (LCP bases for the pyramid, the
-    impulses for the cone).
+    impulses for the cone). ``packed``: the scene's :func:`~.spatial_kernels.pack_spatial`
+    runs the compiled stages of :mod:`.spatial_kernels` (the same step; ``None``, the
+    readable stages of this module).
     """
     h = settings.timestep
     model = FrictionModel(friction)
     warm = {} if warm_start is None else warm_start
     gravity = np.asarray(settings.gravity, dtype=float)
-    state = SpatialState.at(bodies, poses)
-    v_star = free_velocity(bodies, gravity, h, state, twists, time)
+    if packed is None:
+        state = SpatialState.at(bodies, poses)
+        v_star = free_velocity(bodies, gravity, h, state, twists, time)
+    else:
+        state = SpatialState.packed(packed, poses)
+        v_star = free_velocity_packed(packed, bodies, gravity, h, state, twists, time)
     radii = np.array([b.shape.bounding_radius for b in bodies])
     speed = np.maximum(np.linalg.norm(twists[:, :3], axis=1), np.linalg.norm(v_star[:, :3], axis=1))
     spin = np.maximum(np.linalg.norm(twists[:, 3:], axis=1), np.linalg.norm(v_star[:, 3:], axis=1))
     margins = h * (speed + spin * radii)
-    contacts = detect(bodies, statics, state, poses, margins, settings.contact_distance)
+    if packed is None:
+        contacts = detect(bodies, statics, state, poses, margins, settings.contact_distance)
+    else:
+        contacts = detect_packed(
+            packed, bodies, statics, state, poses, margins, settings.contact_distance
+        )
     islands = contact_islands(len(bodies), contacts)
     coeffs = _DIRECTIONS[model](friction_edges)
     previous = previous_records(warm) if model is FrictionModel.CONE else None
@@ -319,8 +457,18 @@ def spatial_step(
         slots = -np.ones(len(bodies), dtype=int)
         slots[island.bodies] = np.arange(len(island.bodies))
         sub = contacts.subset(island.contacts)
-        jn, jd = contact_rows(sub, poses, slots, 6 * len(island.bodies), coeffs)
-        w = state.block(island.bodies)
+        ends = np.empty((len(sub), 2), dtype=np.int64)
+        if packed is None:
+            jn, jd = contact_rows(sub, poses, slots, 6 * len(island.bodies), coeffs)
+            w = state.block(island.bodies)
+        else:
+            jn = np.empty((len(sub), 6 * len(island.bodies)))
+            jd = np.empty((len(sub), len(coeffs), 6 * len(island.bodies)))
+            contact_rows_kernel(
+                sub.body_a, sub.body_b, sub.point, sub.normal, poses, slots, coeffs, jn, jd, ends
+            )
+            w = np.empty((6 * len(island.bodies),) * 2)
+            inverse_mass_kernel(island.bodies, state.inv_mass, state.inv_inertia, w)
         if model is FrictionModel.CONE:
             slot = np.column_stack(
                 [slots[sub.body_a], np.where(sub.body_b >= 0, slots[sub.body_b], -1)]
@@ -349,7 +497,17 @@ def spatial_step(
             vs = v_star[island.bodies].ravel()
             vn = jn @ twists[island.bodies].ravel()
             answer = solve_island_lcp(
-                w, vs, vn, jn, jd, sub.phi, sub.mu, sub.restitution, settings, warm.get(key)
+                w,
+                vs,
+                vn,
+                jn,
+                jd,
+                sub.phi,
+                sub.mu,
+                sub.restitution,
+                settings,
+                warm.get(key),
+                assemble=None if packed is None else _pyramid_lcp(jn, jd, ends, w, vs, sub.mu),
             )
             if answer.z is not None and answer.z.any():
                 method = max(method, IslandMethod.LEMKE, key=_code)
@@ -375,13 +533,18 @@ def spatial_step(
         failure = _stabilize(w, jn, sub.phi, v_island, settings, correction, island.bodies)
         if failure:
             failures.append(failure)
-    new_poses = integrate(poses, v_new, h)
+    if packed is None:
+        new_poses = integrate(poses, v_new, h)
+    else:
+        new_poses = np.empty_like(poses)
+        integrate_kernel(poses, v_new, h, correction, new_poses)
     for i, b in enumerate(bodies):  # kinematic bodies land exactly on their paths
         if b.kinematic and b.path is not None:
             new_poses[i] = spatial_path_pose(b.path, time + h)
-    for i in np.flatnonzero(np.abs(correction).max(axis=1) > 0.0).tolist():
-        new_poses[i, :3] += correction[i, :3]
-        new_poses[i, 3:] = rotate(new_poses[i, 3:], correction[i, 3:], 1.0)
+    if packed is None:
+        for i in np.flatnonzero(np.abs(correction).max(axis=1) > 0.0).tolist():
+            new_poses[i, :3] += correction[i, :3]
+            new_poses[i, 3:] = rotate(new_poses[i, 3:], correction[i, 3:], 1.0)
     return StepResult(
         poses=new_poses,
         twists=v_new,

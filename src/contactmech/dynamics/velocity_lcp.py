@@ -31,6 +31,7 @@ kinetic energy above that of ``v*``, the LCP is solved again with ``e = 0``; wit
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -205,19 +206,23 @@ def solve_island_lcp(
     settings: StepSettings,
     guess: np.ndarray | None = None,
     energy_slack: float | None = None,
+    assemble: Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]] | None = None,
 ) -> IslandLCPAnswer:
     """Build and solve the island's LCP with the energy guard (module docstring).
 
     ``normal_velocity (K,)`` the pre-step ``J_n v`` (for the restitution bias); ``phi, mu,
     restitution (K,)`` per contact; ``guess`` a warm-start basis; ``energy_slack`` the
-    guard's relative slack (default :data:`.contact_law.ENERGY_SLACK`). After a failure ``z``
-    is None and ``twists`` are zero: the caller's fallback stops the island's bodies.
+    guard's relative slack (default :data:`.contact_law.ENERGY_SLACK`); ``assemble(bias)``
+    the LCP ``(A, q)`` of :func:`friction_lcp` built another way (the compiled 3-D step's
+    :func:`~.spatial_kernels.pyramid_lcp_kernel`), default :func:`friction_lcp`. After a
+    failure ``z`` is None and ``twists`` are zero: the caller's fallback stops the island's
+    bodies.
     """
     slack = contact_law.ENERGY_SLACK if energy_slack is None else energy_slack
     k, d = jd.shape[0], jd.shape[1]
     size = (d + 2) * k
     z, failure, iterations, scale, basis, residual = _solve(
-        inv_mass, v_star, normal_velocity, jn, jd, phi, mu, restitution, settings, guess
+        inv_mass, v_star, normal_velocity, jn, jd, phi, mu, restitution, settings, guess, assemble
     )
     guarded = False
     if z is not None and np.any(restitution > 0.0):
@@ -236,6 +241,7 @@ def solve_island_lcp(
                 np.zeros_like(restitution),
                 settings,
                 guess,
+                assemble,
             )
             iterations += its
     if z is None:
@@ -268,13 +274,17 @@ def _solve(
     restitution: np.ndarray,
     settings: StepSettings,
     guess: np.ndarray | None,
+    assemble: Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]] | None = None,
 ) -> tuple[np.ndarray | None, str, int, float, np.ndarray | None, float]:
     """``(z or None, failure message, iterations, max(1, |q|_inf), final basis or None,
     the certificate's relative residual)``."""
     bias = contact_bias(
         phi, normal_velocity, restitution, settings.timestep, settings.restitution_threshold
     )
-    a, q = friction_lcp(inv_mass, v_star, jn, jd, bias, mu)
+    if assemble is None:
+        a, q = friction_lcp(inv_mass, v_star, jn, jd, bias, mu)
+    else:
+        a, q = assemble(bias)
     scale = max(1.0, float(np.abs(q).max()))
     if z_zero_solves(q):  # z = 0 solves it up to the rounding of q
         return np.zeros(len(q)), "", 0, scale, np.zeros(len(q), dtype=bool), 0.0

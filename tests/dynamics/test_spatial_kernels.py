@@ -1,0 +1,208 @@
+"""The compiled stages of the 3-D step (dynamics/spatial_kernels.py,
+spatial_collision_kernels.py) against the readable step they copy (dynamics/spatial_step.py,
+spatial_collision.py): the same contact rows for random placements of every compiled pair,
+the same island LCP, and the same trajectories to 1e-12 on a stack of cubes, the shipped mug
+dropped on a table (its narrow phase readable, the rest compiled) and a sphere launched
+sliding. The closed forms these scenes obey are tested in tests/dynamics/test_spatial_step.py
+and test_spatial_mug.py, which run the compiled stages (``engine="auto"``)."""
+
+from __future__ import annotations
+
+from dataclasses import replace
+from importlib import resources
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from contactmech.dynamics.settings import StepSettings
+from contactmech.dynamics.simulate import simulate
+from contactmech.dynamics.spatial_bodies import SpatialBody, SpatialShape, SpatialStatic
+from contactmech.dynamics.spatial_collision import Placed3, collide_pair, shape_plane
+from contactmech.dynamics.spatial_collision_kernels import pair_kernel, shape_plane_kernel
+from contactmech.dynamics.spatial_kernels import (
+    contact_rows_kernel,
+    inverse_mass_kernel,
+    pack_spatial,
+    pyramid_lcp_kernel,
+)
+from contactmech.dynamics.spatial_simulate import SpatialScene
+from contactmech.dynamics.spatial_step import (
+    SpatialState,
+    contact_rows,
+    detect,
+    detect_packed,
+    spatial_step,
+)
+from contactmech.dynamics.velocity_lcp import contact_bias, friction_directions, friction_lcp
+from contactmech.files.scene_file import load_scene
+from contactmech.spatial import quaternion_to_matrix, rotvec_to_quaternion
+
+SHAPES = {
+    "sphere": SpatialShape.sphere(0.05),
+    "box": SpatialShape.box([0.1, 0.06, 0.04]),
+    "capsule": SpatialShape.capsule(0.03, 0.1),
+    "cylinder": SpatialShape.cylinder(0.04, 0.08),
+}
+#: How far the mug of the shipped drop scene is lowered: its rim lands in the first steps.
+DROP = 0.01
+vectors = st.lists(st.floats(-1.0, 1.0), min_size=3, max_size=3)
+
+
+def _placed(kind: str, center: list[float], turn: list[float]) -> Placed3:
+    R = quaternion_to_matrix(rotvec_to_quaternion(np.array(turn) * np.pi))
+    return Placed3(SHAPES[kind], 0.1 * np.array(center), R)
+
+
+def _pack_of(p: Placed3) -> tuple[int, np.ndarray]:
+    pack = pack_spatial([SpatialBody("b", p.shape, 1.0)], [])
+    return int(pack.kind[0]), pack.dims[0]
+
+
+def _assert_rows(ref: list, out: np.ndarray) -> None:
+    assert len(out) == len(ref)
+    for (p, n, phi), row in zip(ref, out, strict=True):
+        np.testing.assert_allclose(row[:3], p, atol=1e-12, rtol=0)
+        np.testing.assert_allclose(row[3:6], n, atol=1e-12, rtol=0)
+        assert row[6] == pytest.approx(phi, abs=1e-12)
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.sampled_from(sorted(SHAPES)), vectors, vectors, vectors)
+def test_shape_plane_rows_are_the_readable_ones(kind, center, turn, tilt) -> None:
+    body = _placed(kind, center, turn)
+    normal = np.array(tilt) + np.array([0.0, 0.0, 2.0])
+    normal /= np.linalg.norm(normal)
+    point = np.array([0.0, 0.0, 0.02])
+    reach = 0.03
+    code, dims = _pack_of(body)
+    out = np.empty((8, 7))
+    k = shape_plane_kernel(code, dims, body.center, body.R, point, normal, reach, out, 0)
+    _assert_rows(shape_plane(body, point, normal, reach), out[:k])
+
+
+@settings(max_examples=120, deadline=None)
+@given(st.sampled_from(["sphere", "box"]), st.sampled_from(["sphere", "box"]), vectors, vectors)
+def test_pair_rows_are_the_readable_ones(kind_a, kind_b, center, turn) -> None:
+    a = _placed(kind_a, [0.0, 0.0, 0.0], [0.0, 0.0, 0.0])
+    b = _placed(kind_b, center, turn)
+    reach = 0.01
+    (ka, da), (kb, db) = _pack_of(a), _pack_of(b)
+    out = np.empty((8, 7))
+    k = pair_kernel(ka, da, a.center, a.R, kb, db, b.center, b.R, reach, out, 0)
+    _assert_rows(collide_pair(a, b, reach), out[:k])
+
+
+def test_pairs_without_a_compiled_narrow_phase_are_left_to_the_readable_one() -> None:
+    a, b = _placed("capsule", [0, 0, 0], [0, 0, 0]), _placed("box", [0, 0, 0.5], [0, 0, 0])
+    (ka, da), (kb, db) = _pack_of(a), _pack_of(b)
+    assert (
+        pair_kernel(ka, da, a.center, a.R, kb, db, b.center, b.R, 0.01, np.empty((8, 7)), 0) == -1
+    )
+
+
+def _pile() -> tuple[list[SpatialBody], tuple[SpatialStatic, ...]]:
+    """Six bodies of every kind touching each other and the floor (and a static box)."""
+    rng = np.random.default_rng(7)
+    bodies = []
+    for i, kind in enumerate(["box", "sphere", "capsule", "cylinder", "box", "sphere"]):
+        q = rotvec_to_quaternion(rng.uniform(-0.3, 0.3, 3))
+        pos = [0.05 * (i % 3), 0.05 * (i // 3), 0.045 + 0.02 * i]
+        bodies.append(SpatialBody(f"b{i}", SHAPES[kind], 1.0, pos, q, mu=0.3 + 0.1 * i))
+    floor = SpatialStatic.plane(mu=0.6, restitution=0.2)
+    block = SpatialStatic.solid(SpatialShape.box([0.1, 0.1, 0.1]), position=[0.2, 0.0, 0.05])
+    return bodies, (floor, block)
+
+
+def test_detection_finds_the_readable_contacts_in_the_same_order() -> None:
+    bodies, statics = _pile()
+    poses = np.array([b.pose for b in bodies])
+    pack = pack_spatial(bodies, statics)
+    state = SpatialState.packed(pack, poses)
+    margins = np.full(len(bodies), 0.002)
+    ref = detect(bodies, statics, SpatialState.at(bodies, poses), poses, margins, 1e-3)
+    out = detect_packed(pack, bodies, statics, state, poses, margins, 1e-3)
+    assert len(ref) > 6
+    for field in ("body_a", "body_b", "static", "mu", "restitution"):
+        np.testing.assert_array_equal(getattr(out, field), getattr(ref, field))
+    for field in ("point", "normal", "phi"):
+        np.testing.assert_allclose(getattr(out, field), getattr(ref, field), atol=1e-12, rtol=0)
+
+
+def test_the_island_lcp_is_the_dense_one() -> None:
+    bodies, statics = _pile()
+    poses = np.array([b.pose for b in bodies])
+    pack = pack_spatial(bodies, statics)
+    state = SpatialState.packed(pack, poses)
+    contacts = detect(bodies, statics, state, poses, np.full(6, 0.002), 1e-3)
+    slots = np.arange(6)
+    coeffs = friction_directions(3, 6)
+    jn, jd = contact_rows(contacts, poses, slots, 36, coeffs)
+    jn2, jd2 = np.empty_like(jn), np.empty_like(jd)
+    ends = np.empty((len(contacts), 2), dtype=np.int64)
+    contact_rows_kernel(
+        contacts.body_a, contacts.body_b, contacts.point, contacts.normal, poses, slots, coeffs,
+        jn2, jd2, ends,
+    )  # fmt: skip
+    np.testing.assert_allclose(jn2, jn, atol=1e-15, rtol=0)
+    np.testing.assert_allclose(jd2, jd, atol=1e-15, rtol=0)
+    w = np.empty((36, 36))
+    inverse_mass_kernel(slots, state.inv_mass, state.inv_inertia, w)
+    np.testing.assert_array_equal(w, state.block(slots))
+    rng = np.random.default_rng(3)
+    v = rng.normal(size=36)
+    bias = contact_bias(contacts.phi, jn @ v, contacts.restitution, 1e-3)
+    a_ref, q_ref = friction_lcp(w, v, jn, jd, bias, contacts.mu)
+    a, q = np.empty_like(a_ref), np.empty_like(q_ref)
+    pyramid_lcp_kernel(jn, jd, ends, w, v, bias, contacts.mu, a, q)
+    np.testing.assert_allclose(a, a_ref, atol=1e-12, rtol=0)
+    np.testing.assert_allclose(q, q_ref, atol=1e-12, rtol=0)
+
+
+def _both(scene: SpatialScene, duration: float) -> None:
+    ref = simulate(scene, duration, engine="reference")
+    fast = simulate(scene, duration, engine="compiled")
+    assert ref.lcp_failures == fast.lcp_failures == 0
+    assert fast.contact_counts.tolist() == ref.contact_counts.tolist()
+    np.testing.assert_allclose(fast.poses, ref.poses, atol=1e-12, rtol=0)
+    np.testing.assert_allclose(fast.twists, ref.twists, atol=1e-10, rtol=0)
+
+
+@pytest.mark.parametrize("friction", ["pyramid", "cone"])
+def test_a_stack_of_cubes_steps_as_the_reference(friction: str) -> None:
+    cube = SpatialShape.box([0.1, 0.1, 0.1])
+    bodies = [
+        SpatialBody(f"c{i}", cube, 1.0, [0.003 * i, 0.0, 0.05 + 0.1 * i], mu=0.5) for i in range(4)
+    ]
+    scene = SpatialScene(bodies, [SpatialStatic.plane(mu=0.5)], friction_model=friction)
+    _both(scene, 0.01)
+
+
+def test_a_sphere_launched_sliding_steps_as_the_reference() -> None:
+    ball = SpatialBody("ball", SpatialShape.sphere(0.05), 1.0, [0, 0, 0.05], velocity=[1, 0, 0])
+    _both(SpatialScene([ball], [SpatialStatic.plane(mu=0.3)]), 0.02)
+
+
+def test_the_mug_dropped_on_the_table_steps_as_the_reference() -> None:
+    with resources.as_file(
+        resources.files("contactmech") / "examples" / "scene3d_mug_drop.yaml"
+    ) as path:
+        scene = load_scene(path)
+    mug = scene.bodies[0]
+    low = replace(mug, position=np.asarray(mug.position) - [0.0, 0.0, DROP])
+    lowered = SpatialScene(
+        [low], scene.static, timestep=scene.timestep, friction_edges=scene.friction_edges
+    )
+    _both(lowered, 0.01)
+
+
+def test_a_step_with_a_pack_is_the_readable_step() -> None:
+    bodies, statics = _pile()
+    poses = np.array([b.pose for b in bodies])
+    twists = np.zeros((6, 6))
+    s = StepSettings(0.001, (0.0, 0.0, -9.81))
+    ref = spatial_step(bodies, statics, s, poses, twists)
+    fast = spatial_step(bodies, statics, s, poses, twists, packed=pack_spatial(bodies, statics))
+    np.testing.assert_allclose(fast.poses, ref.poses, atol=1e-12, rtol=0)
+    np.testing.assert_allclose(fast.impulses, ref.impulses, atol=1e-9, rtol=0)
