@@ -129,3 +129,12 @@ def test_main_writes_markdown_with_the_machine(monkeypatch, tmp_path) -> None:
         assert expected in text
     assert "| w | 5 us/call | p | not installed |" in text
     assert "| s | m | 1 |" in text and "quick mode" in text
+
+
+def test_bin_example_is_the_generators_output() -> None:
+    from importlib import resources
+
+    from benchmarks.bench_bin import EXAMPLE, bin_document, bin_text
+
+    shipped = (resources.files("contactmech") / "examples" / EXAMPLE).read_text(encoding="utf-8")
+    assert shipped == bin_text(bin_document())

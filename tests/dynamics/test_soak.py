@@ -5,6 +5,11 @@ Checked on every step: no NaN; no LCP failure (none is left unreported either: f
 counted per step); penetration below 5 mm; energy never above the bound of
 test_penetration.py. The long version (10^6 steps) is benchmarks/soak_simulate.py.
 
+And the first two rows (24 bodies) of the shipped bin, examples/scene_bin_200.yaml (boxes and
+polygons of mixed sizes, benchmarks/bench_bin.py runs all 200 against pymunk), for 0.25 s: the
+second row lands on the first; nothing leaves the bin, penetration stays below 1 mm and every
+step's LCP answer is certified within the tolerance.
+
 Where penetration comes from (deepest here 0.9 mm, seed 1): a body struck from above in a
 step is driven into a contact that was beyond its speculative margin (the margin covers the
 body's own motion, ``h |v*|``, not the velocity an impulse gives it in the same step), by at
@@ -16,6 +21,7 @@ correction removes either within a few steps.
 from __future__ import annotations
 
 import math
+from importlib import resources
 
 import numpy as np
 import pytest
@@ -23,6 +29,7 @@ import pytest
 from contactmech.constants import STANDARD_GRAVITY as G
 from contactmech.dynamics.bodies import Body, Shape, StaticGeometry
 from contactmech.dynamics.simulate import Scene, simulate
+from contactmech.files.scene_file import load_scene
 
 MAX_PENETRATION = 5e-3  # m
 
@@ -78,3 +85,25 @@ def test_random_pile_soak(seed: int) -> None:
     assert np.all(traj.correction_energy <= G * masses.sum() * traj.penetration + 1e-12)
     # the pile settles: it ends far below its initial energy
     assert traj.energy[-1] < traj.energy[0]
+
+
+def test_bin_example_drop_stays_in_the_bin_certified() -> None:
+    with resources.as_file(resources.files("contactmech") / "examples" / "scene_bin_200.yaml") as f:
+        full = load_scene(f)
+    assert len(full.bodies) == 200
+    scene = Scene(full.bodies[:24], full.static, duration=0.25, settings=full.settings)
+    traj = simulate(scene)
+    # free fall until the first touch (the lowest gap is 11 mm: 47 ms): semi-implicit Euler
+    # drops a body g h^2 k (k + 1) / 2 after k steps
+    k = 30
+    drop = G * scene.timestep**2 * k * (k + 1) / 2
+    np.testing.assert_allclose(traj.poses[k, :, 1], traj.poses[0, :, 1] - drop, atol=1e-12)
+    wall = float(scene.static[2].point[0])
+    x, y = traj.poses[..., 0], traj.poses[..., 1]
+    assert x.min() > 0.0 and x.max() < wall and y.min() > 0.0  # nothing leaves the bin
+    assert traj.max_penetration <= 1e-3
+    assert traj.lcp_failures == 0 and traj.steps_over_tolerance == 0
+    assert traj.residual <= traj.lcp_tolerance
+    assert set(traj.lcp_methods.tolist()) >= {"lemke"}
+    # the second row has landed on the first: more contacts than bodies on the floor
+    assert traj.contact_counts.max() > 24
