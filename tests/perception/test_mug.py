@@ -21,9 +21,11 @@ from contactmech.perception import (
     rotation_error,
     translation_error,
 )
-from contactmech.perception.axial import symmetry_axis
-from contactmech.perception.icp import pose_model
+from contactmech.perception.axial import _fine_turn, _turn, axial_search, symmetry_axis
+from contactmech.perception.cloud import estimate_normals
+from contactmech.perception.icp import icp, pose_model
 from contactmech.perception.pipeline import perceive
+from contactmech.perception.refine import invert
 from contactmech.spatial import quaternion_to_matrix, rotvec_to_matrix
 
 from .conftest import rigid
@@ -90,6 +92,31 @@ def test_auto_settles_the_turn_by_the_handle(mug, mug_model):
             seen += 1
             assert close and res.success, res.message
     assert seen >= 1
+
+
+@pytest.mark.parametrize("handle_at", [0.0, 45.0, 90.0])
+def test_the_fine_turn_finishes_what_icp_leaves(mug, mug_model, handle_at):
+    """Upright, the handle in view (at ``handle_at`` deg about z from the camera's side),
+    the pose turned 5 deg about the axis: ICP does not turn it back (the cup's points fit at
+    any turn, the handle's few, millimetres off, weigh nothing under the robust loss); the
+    fine turn brings it within 0.2 deg, and the whole axial search from there (its candidates
+    recentred and moved by a few ICP steps first) within 0.5 deg with the turn called seen."""
+    cam = Camera.look_at([0.5, 0.0, 0.3], [0.0, 0.0, 0.05], width=160, height=120, fx=131.25)
+    truth = rigid(rotvec_to_matrix([0, 0, math.radians(handle_at)]), [0.0, 0.0, 0.0])
+    assert _handle_seen(mug, truth, cam)
+    depth = render_depth([(mug, truth)], cam)
+    cloud = depth_to_points(depth, cam)
+    normals = estimate_normals(cloud, viewpoint=cam.center)
+    axis = symmetry_axis(mug_model)
+    tol = 0.02 * mug_model.extent
+    start = truth @ _turn(axis, math.radians(5), False)
+    turned = _fine_turn(mug_model, axis, cloud, start, 3 * tol)
+    assert math.degrees(rotation_error(turned, truth)) < 0.2
+    out = icp(mug_model, cloud, normals, invert(start), tol, 3 * tol, coarse=False)
+    assert math.degrees(rotation_error(invert(out.transform), truth)) > 4
+    best, _, _, ambiguous = axial_search(mug_model, axis, cloud, normals, out, cam, depth, tol)
+    assert math.degrees(rotation_error(invert(best.transform), truth)) < 0.5
+    assert not ambiguous
 
 
 def test_hidden_handle_is_not_a_success(mug, mug_model):

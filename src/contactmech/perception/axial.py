@@ -6,11 +6,17 @@ few points, and often do not. :func:`axial_search` settles it by a 1-D search: t
 about the model's axis in :data:`TURNS` steps, each also turned upside down, is scored as the
 candidates of :mod:`.pose` are (fitness minus free-space violation,
 :func:`~.refine.score`) after moving it so that its visible part's centroid lands on the
-cloud's; the best few are polished by point-to-plane ICP. When the handle is hidden the
-turn is unobservable (every turn that keeps the handle out of sight explains the image): the
-best rival at least :data:`APART` away from the winner, or upside down from it, then scores
-as well as the winner after its own polish (within :data:`MARGIN`) and stays at least half
-of :data:`APART` from it, and the search says so.
+cloud's; the best few are turned to the least truncated squared distance of the cloud to the
+model over a fine grid of angles across one step (:func:`_fine_turn`) and polished by
+point-to-plane ICP. The fine turn is needed because ICP alone does not finish the turn from
+a step away: a handle a few degrees off leaves its points millimetres from the model while
+the cup's fit to a fraction of one, so the robust weights (:func:`~.icp.cauchy_weights`) take
+the handle's points, the only ones that decide the turn, for outliers. When the handle is
+hidden the turn is unobservable (every turn that keeps the handle out of sight explains the
+image): the best turn of the search at least :data:`APART` from the final winner then
+scores as well as the winner after its own polish (ICP alone: the fine turn would let it
+wander across the range the hidden handle leaves open, towards the winner) within
+:data:`MARGIN` and stays at least half of :data:`APART` from it, and the search says so.
 
 :func:`symmetry_axis` finds the axis of a model: the eigenvector of the scatter matrix of the
 surface normals ``Σ n nᵀ`` whose eigenvalue stands apart from the other two, equal ones
@@ -49,6 +55,8 @@ __all__ = ["Axis", "axial_search", "symmetry_axis"]
 
 #: Turns about the axis tried by :func:`axial_search` (each also upside down).
 TURNS = 24
+#: Angles of the fine 1-D search about the axis across one step of :data:`TURNS`.
+FINE_TURNS = 31
 #: ICP steps of each turned candidate.
 SHORT_STEPS = 8
 #: Candidates polished by ICP, and their ICP steps.
@@ -169,6 +177,36 @@ def _candidate(
     return invert(trial.transform), score(trial, violation)
 
 
+def _fine_turn(
+    m: PoseModel, axis: Axis, points: np.ndarray, pose: np.ndarray, gate: float
+) -> np.ndarray:
+    """The model-to-world ``pose`` turned about ``axis`` by the angle, within half a step of
+    the search either way, that minimises the mean squared point-to-plane distance of the
+    ``points`` ``(N, 3)`` to their nearest model samples, each truncated at ``gate``
+    (:data:`FINE_TURNS` angles, then the vertex of the parabola through the least and its
+    neighbours)."""
+    half = math.pi / TURNS
+    angles = np.linspace(-half, half, FINE_TURNS)
+    inside = invert(pose)
+    local = points @ inside[:3, :3].T + inside[:3, 3]  # the points in the model frame
+    cost = np.empty(FINE_TURNS)
+    for i, a in enumerate(angles):
+        back = invert(_turn(axis, float(a), False))  # the model turned by a: points by -a
+        q = local @ back[:3, :3].T + back[:3, 3]
+        d, j = m.tree.query(q, distance_upper_bound=gate)
+        ok = np.isfinite(d)
+        r = np.full(len(q), gate)
+        r[ok] = np.einsum("ij,ij->i", q[ok] - m.points[j[ok]], m.normals[j[ok]])
+        cost[i] = float(np.mean(np.minimum(r * r, gate * gate)))
+    k = int(np.argmin(cost))
+    angle = float(angles[k])
+    if 0 < k < FINE_TURNS - 1:  # the parabola's vertex through k - 1, k, k + 1
+        curve = cost[k - 1] - 2 * cost[k] + cost[k + 1]
+        if curve > 0:
+            angle += 0.5 * (cost[k - 1] - cost[k + 1]) / curve * (angles[1] - angles[0])
+    return np.asarray(pose @ _turn(axis, angle, False))
+
+
 def axial_search(
     m: PoseModel,
     axis: Axis,
@@ -195,22 +233,15 @@ def axial_search(
             )
             tried.append((key, angle, flip, cand))
     tried.sort(key=lambda c: c[0], reverse=True)
-    best_angle, best_flip = tried[0][1], tried[0][2]
-
-    def apart(c: tuple[object, float, bool, np.ndarray]) -> bool:
-        turn = abs((c[1] - best_angle + math.pi) % (2 * math.pi) - math.pi)
-        return c[2] != best_flip or turn >= APART
-
-    chosen = tried[:POLISHED]
-    rival = next((c for c in tried if apart(c)), None)
     steps = 0
-    polished: list[tuple[IcpOutcome, float]] = []
-    for c in [*chosen, *([rival] if rival is not None and not axis.exact else [])]:
+
+    def polish(start: np.ndarray) -> tuple[IcpOutcome, float]:
+        nonlocal steps
         trial = icp(
             m,
             points,
             normals,
-            invert(c[3]),
+            invert(start),
             distance,
             3 * distance,
             coarse=False,
@@ -218,15 +249,26 @@ def axial_search(
         )
         steps += trial.iterations
         v = free_space_violation(m.mesh, invert(trial.transform), camera, observed, distance)
-        polished.append((trial, v))
+        return trial, v
+
+    # the winners are turned finely (:func:`_fine_turn`), then polished
+    polished = [
+        polish(c[3] if axis.exact else _fine_turn(m, axis, points, c[3], 3 * distance))
+        for c in tried[:POLISHED]
+    ]
     violation = free_space_violation(m.mesh, pose, camera, observed, distance)
-    winners = [(out, violation), *polished[:POLISHED]]
-    best, best_v = max(winners, key=lambda w: score(*w))
+    best, best_v = max([(out, violation), *polished], key=lambda w: score(*w))
+    if axis.exact:
+        return best, best_v, steps, False
+    # the rival: the best turn at least APART from the final winner, polished as it is (a fine
+    # turn would let it wander across a range a hidden handle leaves open, to the winner)
+    win = invert(best.transform)
+    rival = next((c for c in tried if rotation_error(c[3], win) >= APART), None)
     ambiguous = False
-    if rival is not None and not axis.exact:
-        r_out, r_v = polished[-1]
+    if rival is not None:
+        r_out, r_v = polish(rival[3])
         # a rival that ICP brought back to the winner is no rival
-        turn = rotation_error(invert(r_out.transform), invert(best.transform))
+        turn = rotation_error(invert(r_out.transform), win)
         close = score(r_out, r_v)[0] >= score(best, best_v)[0] - MARGIN
         ambiguous = close and turn >= APART / 2
     return best, best_v, steps, ambiguous

@@ -20,14 +20,18 @@ surface, has a true partner on the full model), and at each step:
 Point-to-plane ICP starts with point-to-point steps until their update is below
 :data:`COARSE_STEP` (point-to-plane alone slides along the planes of a view that constrains
 them weakly, point-to-point converges slowly but from farther), then finishes point-to-plane.
-The point-to-point start uses about :data:`COARSE_POINTS` of a larger cloud (every k-th
-point: coarse to fine), since it only has to come near and its many slow steps would
-otherwise cost most of the time.
-It stops when the update is below ``1e-10`` (rad, and times the model's size in metres), or
-below ``1e-6`` while the residual no longer changes (:data:`PLATEAU`), and
-reports ``rmse`` (RMS distance of the matched points to the model surface) and ``fitness``
-(the fraction of observed points within ``distance`` of a model sample) at the final pose
-(:func:`evaluate`).
+Coarse to fine: the point-to-point start uses about :data:`COARSE_POINTS` of a larger cloud
+(every k-th point) and matches them through the model's nearest-sample grid
+(:meth:`PoseModel.nearest_approx`, compiled: :func:`~.icp_kernels.coarse_icp_kernel`), since
+it only has to come near and its many slow steps would otherwise cost most of the time; the
+point-to-plane steps run on those points too until their update is below
+:data:`MIDDLE_STEP`, so that the whole cloud's KD-tree queries (most of the time) serve only
+the last few steps. It stops when the update is below ``1e-10`` (rad, and times the model's
+size in metres), or below ``1e-6`` while the residual no longer changes (:data:`PLATEAU`),
+and reports ``rmse`` (RMS distance of the matched points to the model surface) and
+``fitness`` (the fraction of observed points within ``distance`` of a model sample) at the
+final pose (:func:`evaluate`); an update below ``1e-10`` is not applied, so the pairs that
+found it are that re-check.
 
 >>> import trimesh
 >>> model = pose_model(trimesh.creation.box([0.1, 0.06, 0.04]), samples=2000, seed=0)
@@ -46,6 +50,7 @@ from scipy.spatial import cKDTree
 
 from contactmech.errors import InputError
 from contactmech.perception.cloud import estimate_normals
+from contactmech.perception.icp_kernels import TOO_FEW, coarse_icp_kernel
 from contactmech.spatial import rotvec_to_matrix
 from contactmech.validation import finite_array, positive_int
 
@@ -64,6 +69,8 @@ PLATEAU_STEP = 1e-6
 #: the points that start uses (every ``N // COARSE_POINTS``-th of a larger cloud).
 COARSE_STEP = 1e-4
 COARSE_POINTS = 1000
+#: Update size at which the point-to-plane steps on those points hand over to the whole cloud.
+MIDDLE_STEP = 1e-6
 #: Cells per side of a model's nearest-sample lookup grid, and its margin around the model
 #: (relative to the model's size).
 GRID_SIZE = 48
@@ -225,12 +232,63 @@ def evaluate(
     """
     q = points @ T[:3, :3].T + T[:3, 3]
     d, j = model.tree.query(q, distance_upper_bound=distance)
-    ok = np.isfinite(d)
+    return _measure(model, q, d, j, distance)
+
+
+def _measure(
+    model: PoseModel, q: np.ndarray, d: np.ndarray, j: np.ndarray, distance: float
+) -> tuple[float, float]:
+    """``(rmse, fitness)`` (:func:`evaluate`) of the points ``q`` ``(N, 3)`` in the model
+    frame from their nearest samples ``j`` at distances ``d`` (``inf`` beyond a bound of at
+    least ``distance``)."""
+    ok = d < distance
     if not ok.any():
         return math.inf, 0.0
     jj = j[ok]
     plane = np.einsum("ij,ij->i", q[ok] - model.points[jj], model.normals[jj])
     return float(np.sqrt(np.mean(plane**2))), float(ok.mean())
+
+
+def _point_to_point_start(
+    model: PoseModel,
+    points: np.ndarray,
+    normals: np.ndarray | None,
+    T: np.ndarray,
+    gate: float,
+    max_iterations: int,
+) -> tuple[np.ndarray, int, bool]:
+    """The point-to-point start of point-to-plane ICP (module docstring) from ``T``
+    (observed to model): ``(T, steps taken, enough pairs)``; on about :data:`COARSE_POINTS`
+    of the ``points`` ``(N, 3)``, with the fixed ``gate``, at most three quarters of
+    ``max_iterations`` steps, against the model's nearest-sample grid
+    (:func:`~.icp_kernels.coarse_icp_kernel`)."""
+    stride = max(1, len(points) // COARSE_POINTS)
+    sub = np.ascontiguousarray(points[::stride])
+    R = np.ascontiguousarray(T[None, :3, :3])
+    t = np.ascontiguousarray(T[None, :3, 3])
+    _, _, taken, ended = coarse_icp_kernel(
+        sub,
+        sub if normals is None else np.ascontiguousarray(normals[::stride]),
+        normals is not None,
+        model.oriented,
+        NORMAL_AGREEMENT,
+        R,
+        t,
+        model.points,
+        model.normals,
+        model.grid,
+        model.grid_origin,
+        model.grid_cell,
+        gate,
+        gate,  # a fixed gate
+        max(1, 3 * max_iterations // 4),
+        COARSE_STEP,
+        COARSE_STEP * model.extent,
+        MIN_PAIRS,
+    )
+    out = np.eye(4)
+    out[:3, :3], out[:3, 3] = R[0], t[0]
+    return out, int(taken[0]), bool(ended[0] != TOO_FEW)
 
 
 def _stable_step(A: np.ndarray, b: np.ndarray, w: np.ndarray, extent: float) -> np.ndarray:
@@ -249,46 +307,39 @@ def _stable_step(A: np.ndarray, b: np.ndarray, w: np.ndarray, extent: float) -> 
     return np.asarray(y * scale)
 
 
-def icp(
+def _steps(
     model: PoseModel,
     points: np.ndarray,
     normals: np.ndarray | None,
-    init: np.ndarray,
+    T: np.ndarray,
     distance: float,
     gate: float,
-    point_to_plane: bool = True,
-    max_iterations: int = 200,
-    coarse: bool = True,
-) -> IcpOutcome:
-    """ICP from ``init`` (observed-to-model, ``(4, 4)``), gate starting at ``gate`` (module
-    docstring). ``normals`` ``(N, 3)`` of the observed points (facing the sensor) or ``None``;
-    ``coarse``: start point-to-plane ICP with point-to-point steps (module docstring)."""
-    T = np.array(init, dtype=float)
-    converged = False
-    pairs = 0
-    it = 0
-    last_cost, plateau = math.inf, False
-    # the point-to-point start runs on every k-th point (it only has to come near)
-    stride = max(1, len(points) // COARSE_POINTS) if coarse and point_to_plane else 1
-    for it in range(1, max_iterations + 1):
+    point_to_plane: bool,
+    first: int,
+    last: int,
+    stop: float,
+) -> tuple[np.ndarray, int, bool, int, tuple[float, float] | None]:
+    """ICP steps ``first..last`` on ``points`` from ``T`` until the update is below ``stop``
+    (or below :data:`PLATEAU_STEP` on a plateau): ``(T, last step, converged, pairs, (rmse,
+    fitness) measured at ``T`` or None)``."""
+    it, pairs, last_cost = first - 1, 0, math.inf
+    for it in range(first, last + 1):
         R, t = T[:3, :3], T[:3, 3]
-        use = points[::stride] if coarse else points
-        use_n = None if normals is None else normals[::stride] if coarse else normals
-        q = use @ R.T + t
+        q = points @ R.T + t
         d, j = model.tree.query(q, distance_upper_bound=gate)
         ok = np.isfinite(d)
-        if use_n is not None:
-            ok[ok] &= _agree(model, use_n[ok] @ R.T, j[ok])
+        if normals is not None:
+            ok[ok] &= _agree(model, normals[ok] @ R.T, j[ok])
         pairs = int(ok.sum())
         if pairs < MIN_PAIRS:
             break
         qo, m = q[ok], model.points[j[ok]]
-        if point_to_plane and not coarse:
+        plateau = False
+        if point_to_plane:
             n = model.normals[j[ok]]
             A = np.concatenate([np.cross(qo, n), n], axis=1)
             b = np.einsum("ij,ij->i", m - qo, n)
-            w = cauchy_weights(b, model.extent)
-            x = _stable_step(A, b, w, model.extent)
+            x = _stable_step(A, b, cauchy_weights(b, model.extent), model.extent)
             cost = float(np.sqrt(np.mean(b * b)))
             plateau = abs(cost - last_cost) <= PLATEAU * model.extent
             last_cost = cost
@@ -302,12 +353,56 @@ def icp(
                 float(np.linalg.norm(step[:3, :3] - np.eye(3))),
                 float(np.linalg.norm(step[:3, 3])) / model.extent,
             )
+        if size < stop and gate >= distance:
+            # an update this small changes nothing: the pose stays where these pairs were
+            # found, and they are the re-check (:func:`evaluate`) at it
+            return T, it, True, pairs, _measure(model, q, d, j, distance)
         T = step @ T
-        if coarse and point_to_plane and (size < COARSE_STEP or it >= 3 * max_iterations // 4):
-            coarse = False
-            continue
-        if size < CONVERGED_STEP or (plateau and size < PLATEAU_STEP):
-            converged = True
-            break
-    rmse, fitness = evaluate(model, points, T, distance)
+        if size < stop or (plateau and size < PLATEAU_STEP):
+            return T, it, True, pairs, None
+    return T, it, False, pairs, None
+
+
+def icp(
+    model: PoseModel,
+    points: np.ndarray,
+    normals: np.ndarray | None,
+    init: np.ndarray,
+    distance: float,
+    gate: float,
+    point_to_plane: bool = True,
+    max_iterations: int = 200,
+    coarse: bool = True,
+) -> IcpOutcome:
+    """ICP from ``init`` (observed-to-model, ``(4, 4)``), gate starting at ``gate`` (module
+    docstring). ``normals`` ``(N, 3)`` of the observed points (facing the sensor) or ``None``;
+    ``coarse``: start point-to-plane ICP with point-to-point steps and point-to-plane steps
+    on about :data:`COARSE_POINTS` points (module docstring)."""
+    T = np.array(init, dtype=float)
+    it = 0
+    if coarse and point_to_plane:
+        T, it, enough = _point_to_point_start(model, points, normals, T, gate, max_iterations)
+        stride = max(1, len(points) // COARSE_POINTS)
+        if enough and stride > 1 and it < max_iterations:
+            sub = points[::stride]
+            sub_n = None if normals is None else normals[::stride]
+            T, it, _, _, _ = _steps(
+                model, sub, sub_n, T, distance, gate, True, it + 1, max_iterations, MIDDLE_STEP
+            )
+        if not enough:
+            rmse, fitness = evaluate(model, points, T, distance)
+            return IcpOutcome(T, rmse, fitness, it, False, 0)
+    T, it, converged, pairs, measured = _steps(
+        model,
+        points,
+        normals,
+        T,
+        distance,
+        gate,
+        point_to_plane,
+        it + 1,
+        max_iterations,
+        CONVERGED_STEP,
+    )
+    rmse, fitness = evaluate(model, points, T, distance) if measured is None else measured
     return IcpOutcome(T, rmse, fitness, it, converged, pairs)

@@ -10,12 +10,14 @@ on the same 100 poses.
 
 1. the start rotations are the super-Fibonacci spiral (Alexa 2022), ``S`` quaternions spread
    uniformly over the 3-sphere (:func:`fibonacci_rotations`), each with the translation that
-   maps the cloud's centroid onto the centroid of the model samples that face the sensor at
-   that rotation (the model's centroid when the viewpoint is unknown);
+   maps the cloud's centroid onto the centroid of the model samples that the sensor sees at
+   that rotation (facing it and not hidden by nearer ones; the model's centroid when the
+   viewpoint is unknown);
 2. all ``S`` starts run point-to-point ICP together on a subsample of the cloud, with normal
-   agreement and a shrinking gate; each step is one batched SVD and one lookup of the model's
-   nearest-sample grid (:meth:`~.icp.PoseModel.nearest_approx`, exact to a grid cell, ample
-   for the coarse search) instead of a KD-tree query;
+   agreement and a shrinking gate (:func:`~.icp_kernels.coarse_icp_kernel`); each step is one
+   SVD per start and one lookup of the model's nearest-sample grid
+   (:meth:`~.icp.PoseModel.nearest_approx`, exact to a grid cell, ample for the coarse search)
+   instead of a KD-tree query;
 3. the best few (by fitness, then RMS distance) are refined by point-to-plane ICP
    (:func:`~contactmech.perception.icp.icp`) on the whole cloud; the best refined one wins.
 
@@ -29,10 +31,10 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 
-import numba
 import numpy as np
 
 from contactmech.perception.icp import NORMAL_AGREEMENT, IcpOutcome, PoseModel, icp
+from contactmech.perception.icp_kernels import coarse_icp_kernel, visible_centres_kernel
 
 __all__ = ["STARTS", "fibonacci_rotations", "global_registration"]
 
@@ -48,6 +50,10 @@ REFINED = 6
 SCREENED = 24
 #: ICP steps of each refinement (the winner is polished to convergence by the caller).
 REFINE_STEPS = 30
+#: Cell of the z-buffer that finds the model samples seen at a start, relative to the model's
+#: size: about three sample spacings (:data:`~.icp.SPACING`), so that the samples of a surface
+#: seen face on leave no cell empty through which a hidden one would show.
+VISIBLE_CELL = 0.03
 #: Smallest rotation (rad) between two refined starts.
 DISTINCT = math.radians(30)
 
@@ -77,122 +83,20 @@ def _matrices(q: np.ndarray) -> np.ndarray:
     )
 
 
-@numba.njit(cache=True)
-def _coarse_icp(
-    sub: np.ndarray,
-    sub_n: np.ndarray,
-    use_normals: bool,
-    oriented: bool,
-    R: np.ndarray,
-    t: np.ndarray,
-    model_points: np.ndarray,
-    model_normals: np.ndarray,
-    grid: np.ndarray,
-    origin: np.ndarray,
-    cell: float,
-    gate0: float,
-    distance: float,
-    steps: int,
-) -> tuple[np.ndarray, np.ndarray]:  # pragma: no cover - compiled
-    """Point-to-point ICP of ``sub`` ``(n, 3)`` from each start ``R[s], t[s]`` (updated in
-    place) against the model's nearest-sample grid, with normal agreement and the gate
-    shrinking to three times the RMS distance; returns each start's final fitness (within
-    ``distance``) and RMS distance over the matched points."""
-    size = grid.shape[0]
-    n = sub.shape[0]
-    S = R.shape[0]
-    fitness = np.zeros(S)
-    rms_out = np.full(S, np.inf)
-    q = np.empty(3)
-    pairs_src = np.empty((n, 3))
-    pairs_dst = np.empty((n, 3))
-    for s in range(S):
-        gate = gate0
-        for step in range(steps + 1):
-            wsum = 0.0
-            cs = np.zeros(3)
-            cd = np.zeros(3)
-            sq = 0.0
-            hits = 0
-            for i in range(n):
-                for a in range(3):
-                    q[a] = R[s, a, 0] * sub[i, 0] + R[s, a, 1] * sub[i, 1] + R[s, a, 2] * sub[i, 2]
-                    q[a] += t[s, a]
-                c0 = int(np.floor((q[0] - origin[0]) / cell))
-                c1 = int(np.floor((q[1] - origin[1]) / cell))
-                c2 = int(np.floor((q[2] - origin[2]) / cell))
-                if c0 < 0 or c1 < 0 or c2 < 0 or c0 >= size or c1 >= size or c2 >= size:
-                    continue
-                j = grid[c0, c1, c2]
-                d2 = 0.0
-                for a in range(3):
-                    d2 += (q[a] - model_points[j, a]) ** 2
-                d = np.sqrt(d2)
-                if step == steps:  # the final evaluation
-                    if d <= distance:
-                        hits += 1
-                        sq += d2
-                    continue
-                if d > gate:
-                    continue
-                if use_normals:
-                    dot = 0.0
-                    for a in range(3):
-                        rn = R[s, a, 0] * sub_n[i, 0] + R[s, a, 1] * sub_n[i, 1]
-                        dot += (rn + R[s, a, 2] * sub_n[i, 2]) * model_normals[j, a]
-                    if not oriented:
-                        dot = abs(dot)
-                    if dot < NORMAL_AGREEMENT:
-                        continue
-                k = int(wsum)
-                for a in range(3):
-                    pairs_src[k, a] = q[a]
-                    pairs_dst[k, a] = model_points[j, a]
-                    cs[a] += q[a]
-                    cd[a] += model_points[j, a]
-                wsum += 1.0
-                sq += d2
-            if step == steps:
-                fitness[s] = hits / n
-                rms_out[s] = np.sqrt(sq / hits) if hits > 0 else np.inf
-                break
-            k = int(wsum)
-            if k < 3:
-                break
-            cs /= wsum
-            cd /= wsum
-            H = np.zeros((3, 3))
-            for i in range(k):
-                for a in range(3):
-                    for b in range(3):
-                        H[a, b] += (pairs_src[i, a] - cs[a]) * (pairs_dst[i, b] - cd[b])
-            U, _, Vt = np.linalg.svd(H)
-            V = Vt.T
-            D = np.eye(3)
-            if np.linalg.det(V @ U.T) < 0:
-                D[2, 2] = -1.0
-            dR = V @ D @ U.T
-            dt = cd - dR @ cs
-            R[s] = dR @ R[s]
-            t[s] = dR @ t[s] + dt
-            gate = max(distance, min(gate, 3.0 * np.sqrt(sq / wsum)))
-    return fitness, rms_out
-
-
 def _start_centres(
     model: PoseModel, R: np.ndarray, points: np.ndarray, viewpoint: np.ndarray | None
 ) -> np.ndarray:
     """Where the cloud's centroid should land in the model frame for each start rotation
-    ``R`` ``(S, 3, 3)``: the centroid of the model samples facing the viewpoint (a sensor sees
-    only those, so the centroid of a partial view is theirs, not the model's), or the model's
-    centroid without a viewpoint."""
+    ``R`` ``(S, 3, 3)``: the centroid of the model samples seen from the viewpoint
+    (:func:`~.icp_kernels.visible_centres_kernel`; a sensor sees only those, so the centroid
+    of a partial view is theirs, not the model's), or the model's centroid without a
+    viewpoint."""
     if viewpoint is None:
         return np.broadcast_to(model.centroid, (len(R), 3))
     towards = R @ (np.asarray(viewpoint, dtype=float) - points.mean(axis=0))  # (S, 3)
-    facing = (model.normals @ towards.T > 0).T.astype(float)  # (S, M)
-    count = facing.sum(axis=1, keepdims=True)
-    centres = facing @ model.points / np.maximum(count, 1.0)
-    return np.where(count > 0, centres, model.centroid)
+    towards /= np.maximum(np.linalg.norm(towards, axis=1, keepdims=True), 1e-300)
+    cell = VISIBLE_CELL * model.extent
+    return visible_centres_kernel(towards, model.points, model.normals, model.centroid, cell)
 
 
 def _distinct(R: np.ndarray, order: np.ndarray, count: int) -> list[int]:
@@ -230,11 +134,12 @@ def global_registration(
     sub_n = None if normals is None else normals[pick]
     R = np.ascontiguousarray(_matrices(fibonacci_rotations(starts)))
     t = np.ascontiguousarray(_start_centres(model, R, points, viewpoint) - R @ points.mean(axis=0))
-    fitness, rms = _coarse_icp(
+    fitness, rms, _, _ = coarse_icp_kernel(
         np.ascontiguousarray(sub),
         np.ascontiguousarray(sub if sub_n is None else sub_n),
         sub_n is not None,
         model.oriented,
+        NORMAL_AGREEMENT,
         R,
         t,
         model.points,
@@ -245,6 +150,9 @@ def global_registration(
         0.5 * model.extent,
         distance,
         COARSE_STEPS,
+        0.0,
+        0.0,
+        3,
     )
     steps = starts * COARSE_STEPS
     order = _distinct(R, np.lexsort((rms, -fitness)), REFINED if penalty is None else SCREENED)
