@@ -6,6 +6,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from contactmech.control.joint_pd import JointPD
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from contactmech.dynamics.arm import Link, PlanarArm
 from contactmech.dynamics.bodies import Body, Shape, StaticGeometry
@@ -216,8 +218,7 @@ def test_a_controller_returning_nan_is_an_input_error() -> None:
 
 # --- one step against the floor: the LCP's guarantees in generalized coordinates -------------
 
-from hypothesis import assume, given, settings  # noqa: E402
-from hypothesis import strategies as st  # noqa: E402
+from hypothesis import assume  # noqa: E402
 
 from contactmech.dynamics.robot_step import arm_free_velocity  # noqa: E402
 from contactmech.dynamics.settings import StepSettings  # noqa: E402
@@ -412,3 +413,57 @@ def test_double_pendulum_energy_error_is_first_order_in_the_timestep() -> None:
     coarse, fine = deviation(4e-3), deviation(2e-3)
     assert fine < 0.012
     assert 1.8 < coarse / fine < 2.2
+
+
+def test_two_link_dynamics_terms_match_the_textbook_closed_form() -> None:
+    # Spong, Hutchinson and Vidyasagar, Robot Modeling and Control, §7.3 (two-link planar
+    # arm, angles from the x axis, gravity along -y): d11 = m1 lc1² + m2 (l1² + lc2² +
+    # 2 l1 lc2 cos q2) + I1 + I2, d12 = m2 (lc2² + l1 lc2 cos q2) + I2, d22 = m2 lc2² + I2,
+    # h = -m2 l1 lc2 sin q2: C q_d = (h (2 q_d1 q_d2 + q_d2²), -h q_d1²),
+    # g = ((m1 lc1 + m2 l1) g c1 + m2 lc2 g c12, m2 lc2 g c12)
+    l1, l2, m1, m2 = 0.7, 0.45, 1.3, 0.6
+    arm = PlanarArm("two", links=(Link(l1, m1, width=0.06), Link(l2, m2, width=0.04)))
+    i1, i2 = (link.moment for link in arm.links)
+    lc1, lc2 = l1 / 2, l2 / 2
+    q, qd = np.array([0.4, -1.1]), np.array([1.7, -2.3])
+    c2, s2 = np.cos(q[1]), np.sin(q[1])
+    d11 = m1 * lc1**2 + m2 * (l1**2 + lc2**2 + 2 * l1 * lc2 * c2) + i1 + i2
+    d12 = m2 * (lc2**2 + l1 * lc2 * c2) + i2
+    d22 = m2 * lc2**2 + i2
+    h = -m2 * l1 * lc2 * s2
+    coriolis = [h * (2 * qd[0] * qd[1] + qd[1] ** 2), -h * qd[0] ** 2]
+    g = 9.81
+    c1, c12 = np.cos(q[0]), np.cos(q.sum())
+    gravity = [(m1 * lc1 + m2 * l1) * g * c1 + m2 * lc2 * g * c12, m2 * lc2 * g * c12]
+    m, c, grav = arm.dynamics_terms(q, qd, G)
+    np.testing.assert_allclose(m, [[d11, d12], [d12, d22]], rtol=1e-13)
+    np.testing.assert_allclose(c, coriolis, rtol=1e-12)
+    np.testing.assert_allclose(grav, gravity, rtol=1e-13)
+
+
+@settings(max_examples=25, deadline=None)
+@given(
+    n=st.integers(1, 4),
+    seed=st.integers(0, 2**16),
+)
+def test_coriolis_is_lagranges_from_the_mass_matrix(n: int, seed: int) -> None:
+    # C(q, q_d) q_d = M_dot q_d - grad_q (q_d^T M q_d) / 2 (Lagrange), M_dot = sum_m dM/dq_m
+    # q_d_m, with dM/dq by central differences; and M is symmetric positive definite
+    rng = np.random.default_rng(seed)
+    links = tuple(
+        Link(float(rng.uniform(0.2, 1.5)), float(rng.uniform(0.1, 3.0))) for _ in range(n)
+    )
+    arm = PlanarArm("a", links=links, base_angle=float(rng.uniform(-3, 3)))
+    q, qd = rng.uniform(-3, 3, n), rng.uniform(-3, 3, n)
+    step = 1e-6
+    dm = [
+        (arm.mass_matrix(q + step * e) - arm.mass_matrix(q - step * e)) / (2 * step)
+        for e in np.eye(n)
+    ]
+    m_dot = sum(d * r for d, r in zip(dm, qd, strict=True))
+    expected = m_dot @ qd - 0.5 * np.array([qd @ d @ qd for d in dm])
+    scale = float(np.abs(m_dot).max() * np.abs(qd).max()) + 1.0
+    np.testing.assert_allclose(arm.coriolis(q, qd), expected, atol=1e-7 * scale)
+    m = arm.mass_matrix(q)
+    np.testing.assert_allclose(m, m.T, atol=0.0)
+    assert np.linalg.eigvalsh(m).min() > 0.0

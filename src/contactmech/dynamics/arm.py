@@ -18,7 +18,7 @@ Equations of motion (Lagrange; e.g. Lynch & Park, *Modern Robotics*, §8.1):
 * ``M(q) = sum_i m_i J_{c_i}^T J_{c_i} + I_i w_i w_i^T`` with ``w_i = (1, .., 1, 0, .., 0)``
   (``i`` ones: link ``i`` turns at ``q_d_1 + .. + q_d_i``) and ``I_i`` about the link's centre;
 * ``C(q, q_d) q_d = M_dot q_d - (1/2) d/dq (q_d^T M q_d)`` (the Coriolis and centrifugal
-  torques; computed from the analytic derivatives of the centre-of-mass Jacobians);
+  torques; computed as ``sum_i m_i J_{c_i}^T J_dot_{c_i} q_d``, :func:`arm_terms_kernel`);
 * ``g(q) = -sum_i m_i J_{c_i}^T g_vec`` for the gravity vector ``g_vec`` (world, m/s^2).
 
 A link is a capsule (radius ``r``) or a box (width ``w``) around the segment from its joint to
@@ -37,17 +37,19 @@ array([[-1., -1.],
 from __future__ import annotations
 
 import enum
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from functools import cached_property
 from typing import Any
 
 import numpy as np
+from numba import njit
 
 from contactmech.errors import InputError
 from contactmech.validation import finite_array, finite_float, positive_float, vector
 
-__all__ = ["Link", "LinkShape", "PlanarArm"]
+__all__ = ["Link", "LinkShape", "PlanarArm", "arm_terms_kernel"]
 
 
 class LinkShape(enum.Enum):
@@ -190,7 +192,11 @@ class PlanarArm:
 
     def link_poses(self, q: Any) -> np.ndarray:
         """Centre pose ``(x, y, phi_i)`` of every link, shape ``(n, 3)``."""
-        phi = self.link_angles(q)
+        return self.link_poses_checked(self._q(q))
+
+    def link_poses_checked(self, q: np.ndarray) -> np.ndarray:
+        """:meth:`link_poses` of a checked ``q (n,)``."""
+        phi = self.link_angles_checked(q)
         joints = self._joints(phi)
         centres = 0.5 * (joints[:-1] + joints[1:])
         return np.column_stack([centres, phi])
@@ -222,66 +228,27 @@ class PlanarArm:
         return jac
 
     # -- dynamics -----------------------------------------------------------------------------
-    def _com_jacobians(self, q: Any) -> tuple[np.ndarray, np.ndarray]:
-        """Centre-of-mass Jacobians ``(n, 2, n)`` and their derivatives ``(n, 2, n, n)`` in q.
-
-        ``c_i = p_base + sum_{k < i} l_k u_k + (l_i/2) u_i``, so ``dc_i/dq_j = sum_{k >= j}
-        a_ik perp(u_k)`` with ``a_ik = l_k`` (``k < i``), ``l_i / 2`` (``k = i``), and
-        ``d perp(u_k) / dq_m = -u_k`` for ``m <= k``.
-        """
-        return self._com_jacobians_at(self.link_angles(q))
-
-    def _com_jacobians_at(self, phi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        n = self.n_joints
-        u = np.column_stack([np.cos(phi), np.sin(phi)])
-        pu = np.column_stack([-u[:, 1], u[:, 0]])
-        jac = np.zeros((n, 2, n))
-        djac = np.zeros((n, 2, n, n))
-        for i in range(n):
-            for k in range(i + 1):
-                a = self.links[k].length * (0.5 if k == i else 1.0)
-                jac[i, :, : k + 1] += a * pu[k][:, None]
-                djac[i, :, : k + 1, : k + 1] -= a * u[k][:, None, None]
-        return jac, djac
+    @cached_property
+    def moments(self) -> np.ndarray:
+        """Link inertias about their centres ``(n,)`` (kg m^2)."""
+        return np.array([link.moment for link in self.links])
 
     def mass_matrix(self, q: Any) -> np.ndarray:
         """``M(q)``, shape ``(n, n)``, symmetric positive definite."""
-        jac, _ = self._com_jacobians(q)
-        return self._mass_matrix_from(jac)
-
-    def _mass_matrix_from(self, jac: np.ndarray) -> np.ndarray:
-        n = self.n_joints
-        m = np.zeros((n, n))
-        for i, link in enumerate(self.links):
-            w = np.zeros(n)
-            w[: i + 1] = 1.0
-            m += link.mass * jac[i].T @ jac[i] + link.moment * np.outer(w, w)
-        return m
+        return self.dynamics_terms_checked(self._q(q), np.zeros(self.n_joints), np.zeros(2))[0]
 
     def coriolis(self, q: Any, qd: Any) -> np.ndarray:
         """Coriolis and centrifugal torques ``C(q, q_d) q_d``, shape ``(n,)``."""
         qd = vector(qd, "qd", self.n_joints, f"robot {self.name!r}")
-        return self._coriolis_from(*self._com_jacobians(q), qd)
-
-    def _coriolis_from(self, jac: np.ndarray, djac: np.ndarray, qd: np.ndarray) -> np.ndarray:
-        # dM/dq_m = sum_i m_i (dJ_i/dq_m^T J_i + J_i^T dJ_i/dq_m); rotational terms are constant
-        dm = np.zeros((self.n_joints,) * 3)
-        for i, link in enumerate(self.links):
-            for mm in range(self.n_joints):
-                d = djac[i, :, :, mm]
-                dm[mm] += link.mass * (d.T @ jac[i] + jac[i].T @ d)
-        m_dot = np.tensordot(qd, dm, axes=(0, 0))
-        grad = 0.5 * np.array([qd @ dm[mm] @ qd for mm in range(self.n_joints)])
-        return np.asarray(m_dot @ qd - grad)
+        return self.dynamics_terms_checked(self._q(q), qd, np.zeros(2))[1]
 
     def gravity_torques(self, q: Any, gravity: Sequence[float] | np.ndarray) -> np.ndarray:
         """``g(q) = -sum_i m_i J_{c_i}^T g_vec`` for world gravity ``g_vec`` ``(2,)``, ``(n,)``."""
-        g = vector(gravity, "gravity", 2)
-        jac, _ = self._com_jacobians(q)
-        return self._gravity_from(jac, g)
+        return self.gravity_torques_checked(self._q(q), vector(gravity, "gravity", 2))
 
-    def _gravity_from(self, jac: np.ndarray, g: np.ndarray) -> np.ndarray:
-        return np.asarray(-np.einsum("i,ikj,k->j", self.masses, jac, g))
+    def gravity_torques_checked(self, q: np.ndarray, gravity: np.ndarray) -> np.ndarray:
+        """:meth:`gravity_torques` of checked ``q (n,)`` and ``gravity (2,)``."""
+        return self.dynamics_terms_checked(q, np.zeros(self.n_joints), gravity)[2]
 
     def dynamics_terms(
         self, q: Any, qd: Any, gravity: Sequence[float] | np.ndarray
@@ -295,23 +262,79 @@ class PlanarArm:
     def dynamics_terms_checked(
         self, q: np.ndarray, qd: np.ndarray, gravity: np.ndarray
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """:meth:`dynamics_terms` of checked ``q, qd (n,)`` and ``gravity (2,)``."""
-        g = gravity
-        jac, djac = self._com_jacobians_at(self.base_angle + np.cumsum(q))
-        m = self._mass_matrix_from(jac)
-        return m, self._coriolis_from(jac, djac, qd), self._gravity_from(jac, g)
+        """:meth:`dynamics_terms` of checked ``q, qd (n,)`` and ``gravity (2,)``
+        (:func:`arm_terms_kernel`)."""
+        return arm_terms_kernel(
+            self.lengths, self.masses, self.moments, self.base_angle, q, qd, gravity
+        )
 
     def energy(self, q: Any, qd: Any, gravity: Sequence[float] | np.ndarray) -> float:
         """Kinetic plus potential energy ``(1/2) q_d^T M q_d - sum_i m_i g_vec . c_i`` (J)."""
         qd = vector(qd, "qd", self.n_joints)
-        centres = self.link_poses(q)[:, :2]
-        g = vector(gravity, "gravity", 2)
-        return float(0.5 * qd @ self.mass_matrix(q) @ qd - self.masses @ (centres @ g))
+        return self.energy_checked(self._q(q), qd, vector(gravity, "gravity", 2))
+
+    def energy_checked(self, q: np.ndarray, qd: np.ndarray, gravity: np.ndarray) -> float:
+        """:meth:`energy` of checked ``q, qd (n,)`` and ``gravity (2,)``."""
+        centres = self.link_poses_checked(q)[:, :2]
+        m = self.dynamics_terms_checked(q, qd, gravity)[0]
+        return float(0.5 * qd @ m @ qd - self.masses @ (centres @ gravity))
 
     def forward_dynamics(
         self, q: Any, qd: Any, tau: Any, gravity: Sequence[float] | np.ndarray
     ) -> np.ndarray:
         """Joint accelerations ``M^-1 (tau - C q_d - g)`` without contact, shape ``(n,)``."""
         tau = vector(tau, "tau", self.n_joints)
-        rhs = tau - self.coriolis(q, qd) - self.gravity_torques(q, gravity)
-        return np.asarray(np.linalg.solve(self.mass_matrix(q), rhs))
+        m, coriolis, grav = self.dynamics_terms(q, qd, gravity)
+        return np.asarray(np.linalg.solve(m, tau - coriolis - grav))
+
+
+@njit(cache=True)
+def arm_terms_kernel(
+    lengths: np.ndarray,
+    masses: np.ndarray,
+    moments: np.ndarray,
+    base_angle: float,
+    q: np.ndarray,
+    qd: np.ndarray,
+    gravity: np.ndarray,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``M(q) (n, n)``, ``C(q, q_d) q_d (n,)`` and ``g(q) (n,)`` of a planar serial arm (module
+    docstring), link by link from the centre-of-mass Jacobians.
+
+    With ``u_k = (cos phi_k, sin phi_k)``, ``omega_k = q_d_1 + .. + q_d_k`` and ``a_ik = l_k``
+    (``k < i``), ``l_i / 2`` (``k = i``): ``c_i = base + sum_{k <= i} a_ik u_k``, column ``j``
+    of ``J_{c_i}`` is ``sum_{j <= k <= i} a_ik perp(u_k)``, and ``J_dot_{c_i} q_d = -sum_k a_ik
+    omega_k^2 u_k`` (the centre's acceleration at ``q_dd = 0``). Then ``M = sum_i m_i J_i^T J_i
+    + I_i w_i w_i^T``, ``g = -sum_i m_i J_i^T g_vec`` and, the rotational blocks being
+    constant, ``C q_d = sum_i m_i J_i^T J_dot_i q_d`` (Lagrange's equations for ``M = sum_i
+    m_i J_i^T J_i + const``; Spong, Hutchinson and Vidyasagar, *Robot Modeling and Control*,
+    §7.2; tests/dynamics/test_robots.py checks it against ``M_dot q_d - grad(q_d^T M q_d)/2``
+    and the two-link closed form of §7.3).
+    """
+    n = len(q)
+    ux, uy, w2 = np.empty(n), np.empty(n), np.empty(n)
+    phi, omega = base_angle, 0.0
+    for k in range(n):
+        phi += q[k]
+        omega += qd[k]
+        ux[k], uy[k], w2[k] = math.cos(phi), math.sin(phi), omega * omega
+    m = np.zeros((n, n))
+    c = np.zeros(n)
+    g = np.zeros(n)
+    jac = np.zeros((2, n))
+    for i in range(n):
+        sx = sy = ax = ay = 0.0
+        for k in range(i, -1, -1):
+            a = lengths[k] * (0.5 if k == i else 1.0)
+            sx -= a * uy[k]
+            sy += a * ux[k]
+            jac[0, k], jac[1, k] = sx, sy
+            ax -= a * w2[k] * ux[k]
+            ay -= a * w2[k] * uy[k]
+        mi = masses[i]
+        for r in range(i + 1):
+            g[r] -= mi * (jac[0, r] * gravity[0] + jac[1, r] * gravity[1])
+            c[r] += mi * (jac[0, r] * ax + jac[1, r] * ay)
+            for s in range(i + 1):
+                m[r, s] += mi * (jac[0, r] * jac[0, s] + jac[1, r] * jac[1, s]) + moments[i]
+    return m, c, g

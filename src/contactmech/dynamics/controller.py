@@ -57,19 +57,36 @@ class RobotState:
         in_contact: bool = False,
         sensors: Mapping[str, np.ndarray] | None = None,
     ) -> RobotState:
-        """The state of ``arm`` at joint state ``(q, qd)`` with the given contact reading."""
+        """The state of ``arm`` at joint state ``(q, qd)`` with the given contact reading
+        (``q`` and ``qd`` checked here, then :meth:`measure_checked`)."""
         force = np.zeros(2) if contact_force is None else np.asarray(contact_force, float)
-        q = arm._q(q)  # checked once here; the kinematics below take the checked array
-        qd = np.array(qd, dtype=float)
+        qd = arm._q(qd).copy()
+        return cls.measure_checked(
+            arm, time, arm._q(q).copy(), qd, force.copy(), bool(in_contact), sensors
+        )
+
+    @classmethod
+    def measure_checked(
+        cls,
+        arm: PlanarArm,
+        time: float,
+        q: np.ndarray,
+        qd: np.ndarray,
+        contact_force: np.ndarray,
+        in_contact: bool,
+        sensors: Mapping[str, np.ndarray] | None = None,
+    ) -> RobotState:
+        """:meth:`measure` of checked float arrays ``q, qd (n,)`` and ``contact_force (2,)``,
+        kept as they are (the simulator's loop passes rows of its trajectory)."""
         return cls(
-            time=float(time),
+            time=time,
             q=q,
             qd=qd,
             ee_pose=arm.end_effector_checked(q),
             ee_velocity=arm.jacobian_checked(q, orientation=True) @ qd,
-            contact_force=force.copy(),
-            in_contact=bool(in_contact),
-            sensors=dict(sensors or {}),
+            contact_force=contact_force,
+            in_contact=in_contact,
+            sensors=dict(sensors) if sensors else {},
         )
 
 

@@ -38,7 +38,8 @@ import numpy as np
 
 from contactmech.dynamics.arm import LinkShape, PlanarArm
 from contactmech.dynamics.bodies import Body, Shape, StaticGeometry
-from contactmech.dynamics.detection import ContactSet, detect_contacts
+from contactmech.dynamics.detection import ContactSet
+from contactmech.dynamics.detection_kernels import PackedGeometry, pack_geometry, run_detection
 
 __all__ = [
     "DUPLICATE_DISTANCE",
@@ -47,6 +48,7 @@ __all__ = [
     "element_margins",
     "element_poses",
     "link_geometry",
+    "pack_with_robots",
 ]
 
 #: Contacts of one element pair closer than this fraction of the link width are one contact.
@@ -149,23 +151,32 @@ def detect_with_robots(
     margins: np.ndarray,
     link_margins: np.ndarray,
     contact_distance: float,
+    packed: PackedGeometry | None = None,
 ) -> ContactSet:
     """Contacts of bodies ``poses (B, 3)`` and link elements ``link_poses (E, 3)``.
 
     Element ``e`` is body index ``B + e`` in the result (module docstring); contacts between
-    elements of one arm are dropped and a capsule's duplicate contacts merged.
+    elements of one arm are dropped and a capsule's duplicate contacts merged. ``packed``:
+    the scene of :func:`pack_with_robots` (packed here when ``None``; a loop packs it once).
     """
     n_bodies = len(bodies)
-    everything = list(bodies) + list(geometry.elements)
     all_poses = np.vstack([poses.reshape(-1, 3), link_poses.reshape(-1, 3)])
     all_margins = np.concatenate([margins, link_margins])
-    groups = np.concatenate([-np.ones(n_bodies, dtype=int), geometry.robot])
-    found = detect_contacts(
-        everything, statics, all_poses, all_margins, contact_distance, groups=groups
-    )
+    g = pack_with_robots(bodies, statics, geometry) if packed is None else packed
+    found = run_detection(g, all_poses, all_margins, contact_distance)
     if not len(found) or not len(geometry):
         return found
     return found.subset(np.flatnonzero(_not_duplicate(found, geometry, n_bodies)))
+
+
+def pack_with_robots(
+    bodies: Sequence[Body], statics: Sequence[StaticGeometry], geometry: LinkGeometry
+) -> PackedGeometry:
+    """The bodies, then the link elements (one group per arm: its links never collide with
+    each other), and the static geometry packed for :func:`detect_with_robots`
+    (:func:`~.detection_kernels.pack_geometry`)."""
+    groups = np.concatenate([-np.ones(len(bodies), dtype=int), geometry.robot])
+    return pack_geometry(list(bodies) + list(geometry.elements), statics, groups)
 
 
 def _not_duplicate(found: ContactSet, geometry: LinkGeometry, n_bodies: int) -> np.ndarray:

@@ -43,6 +43,7 @@ from contactmech.dynamics.robot_contacts import (
     detect_with_robots,
     element_poses,
     link_geometry,
+    pack_with_robots,
 )
 from contactmech.dynamics.robot_step import step_robots
 from contactmech.dynamics.sensors import scene_sensor_log
@@ -150,18 +151,19 @@ def simulate_robots(
     gravity = np.asarray(scene.gravity, dtype=float)
     bases: Mapping[IslandKey, np.ndarray] = {}
     sensors = scene_sensor_log(scene, n_steps)
+    packed = pack_with_robots(scene.bodies, scene.static, geometry)
     for i in range(n_steps):
         for r, robot in enumerate(scene.robots):
             ctrl = robot.controller
             if ctrl is None or i % max(int(ctrl.period), 1):
                 continue
             prev = i - 1
-            state = RobotState.measure(
+            state = RobotState.measure_checked(
                 robot.arm,
                 i * h,
                 q[r][i],
                 qd[r][i],
-                link_forces[r][prev, -1] if i else None,
+                link_forces[r][prev, -1] if i else np.zeros(2),
                 bool(touching[r][prev]) if i else False,
                 sensors.latest(),
             )
@@ -189,11 +191,14 @@ def simulate_robots(
             geometry,
             bases,
             time=i * h,
+            packed=packed,
         )
         bases = result.bases
         c = result.contacts
-        links = [a.link_poses(x[i]) for a, x in zip(arms, q, strict=True)]
-        sensors.record(i, c.body_a, c.body_b, c.point, c.normal, result.impulses, poses[i], links)
+        if scene.sensors:
+            links = [a.link_poses_checked(x[i]) for a, x in zip(arms, q, strict=True)]
+            impulses = result.impulses
+            sensors.record(i, c.body_a, c.body_b, c.point, c.normal, impulses, poses[i], links)
         poses[i + 1], twists[i + 1] = result.poses, result.twists
         for r in range(len(arms)):
             q[r][i + 1] = result.joint_angles[r]
@@ -218,7 +223,7 @@ def simulate_robots(
     robots = {}
     for r, arm in enumerate(arms):
         total = total + np.array(
-            [arm.energy(a, b, gravity) for a, b in zip(q[r], qd[r], strict=True)]
+            [arm.energy_checked(a, b, gravity) for a, b in zip(q[r], qd[r], strict=True)]
         )
         robots[arm.name] = RobotTrajectory(
             q=q[r],

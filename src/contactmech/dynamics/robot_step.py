@@ -56,6 +56,7 @@ from contactmech.constants import SPEED_OF_LIGHT
 from contactmech.dynamics.arm import PlanarArm
 from contactmech.dynamics.bodies import Body, StaticGeometry
 from contactmech.dynamics.detection import ContactSet
+from contactmech.dynamics.detection_kernels import PackedGeometry
 from contactmech.dynamics.robot_contacts import (
     LinkGeometry,
     detect_with_robots,
@@ -407,15 +408,18 @@ def step_robots(
     geometry: LinkGeometry | None = None,
     warm_start: Mapping[IslandKey, np.ndarray] | None = None,
     time: float = 0.0,
+    packed: PackedGeometry | None = None,
 ) -> RobotStepResult:
     """Advance bodies ``poses, twists (B, 3)`` and arms ``q[r], qd[r] (n_r,)`` under joint
     torques ``tau[r] (n_r,)`` by one step (module docstring).
 
     ``geometry``: the arms' :func:`~.robot_contacts.link_geometry` (built here if None);
     ``warm_start``: the previous result's ``bases``; ``time``: the start of the step (s),
-    where kinematic bodies read their paths. The joint states are taken as float arrays and
-    not validated again (the arms' ``*_checked`` kinematics): the loop's boundary,
-    :func:`~.robot_simulate.simulate_robots`, starts from the arms' checked ``q0, qd0``.
+    where kinematic bodies read their paths; ``packed``: the scene of
+    :func:`~.robot_contacts.pack_with_robots` (packed here when ``None``). The joint states
+    are taken as float arrays and not validated again (the arms' ``*_checked``
+    kinematics): the loop's boundary, :func:`~.robot_simulate.simulate_robots`, starts
+    from the arms' checked ``q0, qd0``.
     """
     h = settings.timestep
     warm = {} if warm_start is None else warm_start
@@ -442,6 +446,7 @@ def step_robots(
             margins,
             link_margins,
             settings.contact_distance,
+            packed,
         )
     else:  # one arm alone: nothing it can touch
         contacts = ContactSet.empty()

@@ -91,7 +91,7 @@ class JointPD:
     def __call__(self, state: RobotState) -> np.ndarray:
         tau = self.kp * (self.target - state.q) - self.kd * state.qd
         if self.gravity_compensation:
-            tau = tau + self.arm.gravity_torques(state.q, self.gravity)
+            tau = tau + self.arm.gravity_torques_checked(state.q, self.gravity)
         return np.asarray(tau + self.feedforward)
 
 
