@@ -5,6 +5,8 @@ Speed (``workloads``): steps per second of ``simulate`` on a free one-link pendu
 link as a body on a ``PivotJoint`` (10 iterations); the answers agree when both angles are
 within :data:`AGREE_TOL` rad after the run. And the two-link arm of
 ``examples/scene_arm_floor.yaml`` (joint PD, pushing a box along the floor), contactmech only.
+Both rates follow a short warm-up run (numba compiles the arm kernel on a fresh cache).
+Targets: the pendulum >= 0.25x pymunk, the arm :data:`ARM_AIM` times :data:`ARM_BEFORE`.
 
 Fidelity (``fidelity``): the pendulum's period against the small-angle closed form
 ``2 pi sqrt(I_pivot / (m g l_c))`` at 0.05 rad and its largest energy deviation over 5 s
@@ -24,10 +26,14 @@ from benchmarks.workload import FidelityCheck, Measurement, PeerMissing, Workloa
 from contactmech.dynamics import Link, PlanarArm, Robot, Scene, simulate
 from contactmech.files.scene_file import load_scene
 
-__all__ = ["AGREE_TOL", "fidelity", "workloads"]
+__all__ = ["AGREE_TOL", "ARM_AIM", "ARM_BEFORE", "fidelity", "workloads"]
 
 #: Pendulum angles (rad) of the two engines agree within this after the run.
 AGREE_TOL = 1e-2
+#: The arm scene's steps/s before the arm dynamics were compiled (RESULTS.md, unloaded), and
+#: the speed-up aimed at (a figure of another run: compare under the same load).
+ARM_BEFORE = 752.0
+ARM_AIM = 20.0
 H = 0.001
 M, L, W = 1.0, 1.0, 0.05
 I_PIVOT = M * (L**2 + W**2) / 12.0 + M * (L / 2) ** 2
@@ -76,6 +82,7 @@ def _pymunk(amplitude: float, duration: float) -> tuple[np.ndarray, np.ndarray, 
 
 def _rate(run, duration: float):  # type: ignore[no-untyped-def]
     def measure() -> Measurement:
+        run(0.5, 0.01)  # compiles on a fresh cache: not part of the rate
         theta, _, elapsed = run(0.5, duration)
         return Measurement(round(duration / H) / elapsed, float(theta[-1]))
 
@@ -87,6 +94,7 @@ def _arm_floor(duration: float):  # type: ignore[no-untyped-def]
         source = resources.files("contactmech") / "examples" / "scene_arm_floor.yaml"
         with resources.as_file(source) as path:
             scene = load_scene(path)
+        simulate(scene, 0.01)  # compiles on a fresh cache: not part of the rate
         start = time.perf_counter()
         traj = simulate(scene, duration)
         return Measurement(traj.steps / (time.perf_counter() - start), traj.lcp_failures)
@@ -107,6 +115,7 @@ def workloads(quick: bool) -> list[Workload]:
             peer=_rate(_pymunk, duration),
             higher_is_better=True,
             agree=lambda a, b: abs(float(a) - float(b)) <= AGREE_TOL,  # type: ignore[arg-type]
+            target=0.25,
             note=f"the angles agree within {AGREE_TOL:g} rad after {duration:g} s",
         ),
         Workload(
@@ -115,7 +124,9 @@ def workloads(quick: bool) -> list[Workload]:
             unit="steps/s",
             ours=_arm_floor(0.3 if quick else 1.5),
             higher_is_better=True,
-            note="examples/scene_arm_floor.yaml; contactmech only (no peer with this arm)",
+            note="examples/scene_arm_floor.yaml; contactmech only (no peer with this arm); "
+            f"the aim is {ARM_AIM:g}x the {ARM_BEFORE:g} steps/s of the step before its "
+            "compiled dynamics (benchmarks/RESULTS.md, the same machine unloaded)",
         ),
     ]
 

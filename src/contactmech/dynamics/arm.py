@@ -49,7 +49,14 @@ from numba import njit
 from contactmech.errors import InputError
 from contactmech.validation import finite_array, finite_float, positive_float, vector
 
-__all__ = ["Link", "LinkShape", "PlanarArm", "arm_terms_kernel"]
+__all__ = [
+    "Link",
+    "LinkShape",
+    "PlanarArm",
+    "arm_free_kernel",
+    "arm_joints_kernel",
+    "arm_terms_kernel",
+]
 
 
 class LinkShape(enum.Enum):
@@ -177,8 +184,7 @@ class PlanarArm:
         return self._joints(self.link_angles_checked(q))
 
     def _joints(self, phi: np.ndarray) -> np.ndarray:
-        steps = self.lengths[:, None] * np.column_stack([np.cos(phi), np.sin(phi)])
-        return np.vstack([self.base, self.base + np.cumsum(steps, axis=0)])
+        return arm_joints_kernel(self.base, self.lengths, phi)
 
     def end_effector(self, q: Any) -> np.ndarray:
         """End-effector pose ``(x, y, phi_n)``, shape ``(3,)`` (``q`` checked once)."""
@@ -286,6 +292,40 @@ class PlanarArm:
         tau = vector(tau, "tau", self.n_joints)
         m, coriolis, grav = self.dynamics_terms(q, qd, gravity)
         return np.asarray(np.linalg.solve(m, tau - coriolis - grav))
+
+
+@njit(cache=True)
+def arm_joints_kernel(base: np.ndarray, lengths: np.ndarray, phi: np.ndarray) -> np.ndarray:
+    """Joint positions ``p_1 = base``, ``p_(i+1) = p_i + l_i u_i`` and the end effector,
+    ``(n + 1, 2)``, for absolute link angles ``phi (n,)`` (module docstring)."""
+    n = len(phi)
+    out = np.empty((n + 1, 2))
+    out[0, 0], out[0, 1] = base[0], base[1]
+    for i in range(n):
+        out[i + 1, 0] = out[i, 0] + lengths[i] * math.cos(phi[i])
+        out[i + 1, 1] = out[i, 1] + lengths[i] * math.sin(phi[i])
+    return out
+
+
+@njit(cache=True)
+def arm_free_kernel(
+    lengths: np.ndarray,
+    masses: np.ndarray,
+    moments: np.ndarray,
+    base_angle: float,
+    q: np.ndarray,
+    qd: np.ndarray,
+    tau: np.ndarray,
+    gravity: np.ndarray,
+    h: float,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """One step's free motion of an arm: ``M(q) (n, n)``, its Cholesky factor ``L`` (``M = L
+    L^T``) and ``L^-1`` (``(n, n)`` each: the step's scaled rates, :mod:`.robot_step`), and
+    ``q_d* = q_d + h M^-1 (tau - C q_d - g) (n,)`` (semi-implicit Euler;
+    :func:`arm_terms_kernel`)."""
+    m, c, g = arm_terms_kernel(lengths, masses, moments, base_angle, q, qd, gravity)
+    lower = np.linalg.cholesky(m)
+    return m, lower, np.linalg.inv(lower), qd + h * np.linalg.solve(m, tau - c - g)
 
 
 @njit(cache=True)

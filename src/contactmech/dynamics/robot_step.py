@@ -53,7 +53,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from contactmech.constants import SPEED_OF_LIGHT
-from contactmech.dynamics.arm import PlanarArm
+from contactmech.dynamics.arm import PlanarArm, arm_free_kernel
 from contactmech.dynamics.bodies import Body, StaticGeometry
 from contactmech.dynamics.detection import ContactSet
 from contactmech.dynamics.detection_kernels import PackedGeometry
@@ -143,10 +143,19 @@ class RobotStepResult(StepResult):
 def arm_free_velocity(
     arm: PlanarArm, q: np.ndarray, qd: np.ndarray, tau: np.ndarray, settings: StepSettings
 ) -> tuple[np.ndarray, np.ndarray]:
-    """``M(q)`` ``(n, n)`` and ``q_d* = q_d + h M^-1 (tau - C(q, q_d) q_d - g(q))`` ``(n,)``."""
-    m, coriolis, gravity = arm.dynamics_terms_checked(q, qd, np.asarray(settings.gravity))
-    rhs = tau - coriolis - gravity
-    return m, qd + settings.timestep * np.linalg.solve(m, rhs)
+    """``M(q)`` ``(n, n)`` and ``q_d* = q_d + h M^-1 (tau - C(q, q_d) q_d - g(q))`` ``(n,)``
+    (:func:`~.arm.arm_free_kernel`)."""
+    m, _, _, qd_star = _free(arm, q, qd, tau, settings)
+    return m, qd_star
+
+
+def _free(
+    arm: PlanarArm, q: np.ndarray, qd: np.ndarray, tau: np.ndarray, settings: StepSettings
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    g = np.asarray(settings.gravity, dtype=float)
+    return arm_free_kernel(
+        arm.lengths, arm.masses, arm.moments, arm.base_angle, q, qd, tau, g, settings.timestep
+    )
 
 
 @dataclass
@@ -190,9 +199,8 @@ def _system(
     l_inv: list[np.ndarray] = []
     qd_star: list[np.ndarray] = []
     for r, arm in enumerate(arms):
-        m, qds = arm_free_velocity(arm, q[r], qd[r], tau[r], settings)
-        lower = np.linalg.cholesky(m)
-        l_inv.append(np.linalg.inv(lower))
+        _, lower, inv, qds = _free(arm, q[r], qd[r], np.asarray(tau[r], dtype=float), settings)
+        l_inv.append(inv)
         w.append(np.ones(arm.n_joints))
         v.append(lower.T @ qd[r])
         vs.append(lower.T @ qds)
