@@ -53,9 +53,10 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from contactmech.constants import SPEED_OF_LIGHT
-from contactmech.dynamics.arm import PlanarArm
+from contactmech.dynamics.arm import PlanarArm, arm_free_kernel
 from contactmech.dynamics.bodies import Body, StaticGeometry
 from contactmech.dynamics.detection import ContactSet
+from contactmech.dynamics.detection_kernels import PackedGeometry
 from contactmech.dynamics.robot_contacts import (
     LinkGeometry,
     detect_with_robots,
@@ -142,10 +143,19 @@ class RobotStepResult(StepResult):
 def arm_free_velocity(
     arm: PlanarArm, q: np.ndarray, qd: np.ndarray, tau: np.ndarray, settings: StepSettings
 ) -> tuple[np.ndarray, np.ndarray]:
-    """``M(q)`` ``(n, n)`` and ``q_d* = q_d + h M^-1 (tau - C(q, q_d) q_d - g(q))`` ``(n,)``."""
-    m, coriolis, gravity = arm.dynamics_terms_checked(q, qd, np.asarray(settings.gravity))
-    rhs = tau - coriolis - gravity
-    return m, qd + settings.timestep * np.linalg.solve(m, rhs)
+    """``M(q)`` ``(n, n)`` and ``q_d* = q_d + h M^-1 (tau - C(q, q_d) q_d - g(q))`` ``(n,)``
+    (:func:`~.arm.arm_free_kernel`)."""
+    m, _, _, qd_star = _free(arm, q, qd, tau, settings)
+    return m, qd_star
+
+
+def _free(
+    arm: PlanarArm, q: np.ndarray, qd: np.ndarray, tau: np.ndarray, settings: StepSettings
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    g = np.asarray(settings.gravity, dtype=float)
+    return arm_free_kernel(
+        arm.lengths, arm.masses, arm.moments, arm.base_angle, q, qd, tau, g, settings.timestep
+    )
 
 
 @dataclass
@@ -189,9 +199,8 @@ def _system(
     l_inv: list[np.ndarray] = []
     qd_star: list[np.ndarray] = []
     for r, arm in enumerate(arms):
-        m, qds = arm_free_velocity(arm, q[r], qd[r], tau[r], settings)
-        lower = np.linalg.cholesky(m)
-        l_inv.append(np.linalg.inv(lower))
+        _, lower, inv, qds = _free(arm, q[r], qd[r], np.asarray(tau[r], dtype=float), settings)
+        l_inv.append(inv)
         w.append(np.ones(arm.n_joints))
         v.append(lower.T @ qd[r])
         vs.append(lower.T @ qds)
@@ -407,15 +416,18 @@ def step_robots(
     geometry: LinkGeometry | None = None,
     warm_start: Mapping[IslandKey, np.ndarray] | None = None,
     time: float = 0.0,
+    packed: PackedGeometry | None = None,
 ) -> RobotStepResult:
     """Advance bodies ``poses, twists (B, 3)`` and arms ``q[r], qd[r] (n_r,)`` under joint
     torques ``tau[r] (n_r,)`` by one step (module docstring).
 
     ``geometry``: the arms' :func:`~.robot_contacts.link_geometry` (built here if None);
     ``warm_start``: the previous result's ``bases``; ``time``: the start of the step (s),
-    where kinematic bodies read their paths. The joint states are taken as float arrays and
-    not validated again (the arms' ``*_checked`` kinematics): the loop's boundary,
-    :func:`~.robot_simulate.simulate_robots`, starts from the arms' checked ``q0, qd0``.
+    where kinematic bodies read their paths; ``packed``: the scene of
+    :func:`~.robot_contacts.pack_with_robots` (packed here when ``None``). The joint states
+    are taken as float arrays and not validated again (the arms' ``*_checked``
+    kinematics): the loop's boundary, :func:`~.robot_simulate.simulate_robots`, starts
+    from the arms' checked ``q0, qd0``.
     """
     h = settings.timestep
     warm = {} if warm_start is None else warm_start
@@ -442,6 +454,7 @@ def step_robots(
             margins,
             link_margins,
             settings.contact_distance,
+            packed,
         )
     else:  # one arm alone: nothing it can touch
         contacts = ContactSet.empty()
