@@ -13,7 +13,13 @@ friction rows' 1).
 Lengths too: scaling every length by ``L`` (shapes, positions, velocities, gravity, and the
 two settings that are lengths or speeds, ``contact_distance`` and ``restitution_threshold``,
 whose defaults are for metre-sized scenes), times fixed, scales the trajectory by ``L``.
-Before, a ``2e-7 x 1e-7`` m box was refused as "zero area" (the test was absolute below 1 m).
+Before, a ``2e-7 x 1e-7`` m box was refused as "zero area" (the test was absolute below 1 m);
+a fixed 1 nm contact slop made the 1e-9-scaled box stop 5 % short, and the LCP certificates'
+floors of 1 m/s made the 1e-12-scaled one stop 9 % short, both reported as solved (now the
+slop is a fraction of the contact distance and the island LCP is solved in a speed unit that
+follows it: :func:`~contactmech.dynamics.contact_law.speed_unit`). From 1e-60 to 1e8 the
+motion is the same; above, the scene is faster than light and refused; far below, the
+moment of inertia underflows float64 and the body is refused, naming its shape.
 
 The sliding box also has a closed form: it stops after ``v0^2 / (2 mu g)`` whatever its mass
 (Coulomb's law; the scene ``scene_slide_bounce.yaml`` shows the same figure).
@@ -33,6 +39,7 @@ from contactmech.constants import STANDARD_GRAVITY as G
 from contactmech.dynamics.bodies import Body, Shape, ShapeType, StaticGeometry
 from contactmech.dynamics.contact_law import nondimensionalise
 from contactmech.dynamics.simulate import OverlapWarning, Scene, Trajectory, simulate
+from contactmech.errors import InputError
 
 FLOOR = StaticGeometry.halfplane([0.0, 0.0], [0.0, 1.0], mu=0.5)
 V0 = 1.0
@@ -130,9 +137,10 @@ def with_lengths(scene: Scene, scale: float) -> Scene:
 
 @pytest.mark.parametrize("engine", ["reference", "compiled"])
 @settings(max_examples=3, deadline=None, database=None)
-@given(exponent=st.integers(-6, 6))
-@example(exponent=-6)
-@example(exponent=6)
+@given(exponent=st.integers(-60, 8))
+@example(exponent=-60)
+@example(exponent=-12)
+@example(exponent=8)
 def test_same_motion_at_every_length(engine: str, exponent: int) -> None:
     base = REFERENCE[("sliding_box", engine)]
     scale = 10.0**exponent
@@ -142,6 +150,11 @@ def test_same_motion_at_every_length(engine: str, exponent: int) -> None:
     np.testing.assert_allclose(traj.poses[..., :2] / scale, base.poses[..., :2], atol=1e-9)
     np.testing.assert_allclose(traj.poses[..., 2], base.poses[..., 2], atol=1e-9)
     np.testing.assert_allclose(traj.twists[..., 2], base.twists[..., 2], atol=1e-9)
+
+
+def test_a_shape_whose_inertia_underflows_is_refused_by_name() -> None:
+    with pytest.raises(InputError, match=r"body 'box': field 'shape'.*moment of inertia"):
+        with_lengths(SCENES["sliding_box"], 1e-100)
 
 
 @pytest.mark.parametrize("engine", ["reference", "compiled"])

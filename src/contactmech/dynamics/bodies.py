@@ -256,7 +256,17 @@ class Body:
         if e > 1.0:
             raise InputError("restitution", self.restitution, "must be <= 1", where)
         set_(self, "restitution", e)
-        set_(self, "inertia", self.mass * self.shape.area_moment)
+        inertia = self.mass * self.shape.area_moment
+        if not 0.0 < inertia < math.inf:
+            # a shape of 1e-80 m has an area moment of 1e-320: it underflows float64
+            raise InputError(
+                "shape",
+                f"{self.shape.type.value} of size {self.shape.radius:.3g} m",
+                f"gives a moment of inertia of {inertia:.3g} kg m^2 with mass {self.mass:.3g} "
+                "(outside float64's range: scale the scene's lengths or masses)",
+                where,
+            )
+        set_(self, "inertia", inertia)
         self._prescribe(where)
 
     def _prescribe(self, where: str) -> None:

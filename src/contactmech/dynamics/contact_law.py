@@ -11,10 +11,17 @@ the friction model, the restitution rule or the normal-row bias is one edit here
 * normal-row bias (notes §2.4.2 and errata; the module docstring of :mod:`.stewart_trinkle`
   derives it): with the approach speed ``u = -v_n``, ``b = -e u`` at an impact (``e > 0``,
   ``u`` above the restitution threshold and ``phi <= u h``: the gap closes within the step),
-  else ``b = phi / h`` for a gap wider than :data:`CONTACT_SLOP`, and ``b = 0`` for a gap
-  within it (touching) or a penetration;
+  else ``b = phi / h`` for a gap wider than the contact slop, and ``b = 0`` for a gap
+  within it (touching) or a penetration; the slop is :data:`SLOP_FRACTION` of the scene's
+  contact distance (:data:`CONTACT_SLOP`, 1 nm, at the default 0.1 mm), so that it scales
+  with the scene's lengths;
 * the rounding rule: an LCP whose ``q >= -ROUNDING_SLACK max(1, |q|_inf)`` is solved by
   ``z = 0`` without a solver call;
+* the LCP's speed unit: :func:`speed_unit` divides an island's right-hand side ``q`` (m/s)
+  by a power of two that follows the scene's lengths (1 at the default contact distance),
+  so that the floors of 1 in the certificates and the rounding rule are 1 length unit per
+  second at every scale (a 1e-12-scaled sliding box had stopped 9 % short: its ``q``,
+  ~1e-13 m/s, sat far below those floors); the caller multiplies ``z`` back;
 * the LCP's mass unit: :func:`nondimensionalise` scales the impulse block of an island's
   LCP to ``O(1)`` (so the solve is the same at every mass; the caller multiplies the
   impulses back);
@@ -27,8 +34,10 @@ Tested in ``tests/dynamics/test_stewart_trinkle.py`` (the bias against its close
 
 >>> combine_friction(0.5, 0.5), combine_friction(0.25, 1.0), combine_restitution(0.2, 0.7)
 (0.5, 0.5, 0.7)
->>> round(normal_bias(0.001, 0.0, 0.0, 0.01, 0.05), 12), normal_bias(0.0, -2.0, 0.5, 0.01, 0.05)
-(0.1, -1.0)
+>>> round(normal_bias(0.001, 0.0, 0.0, 0.01, 0.05, CONTACT_SLOP), 12)
+0.1
+>>> normal_bias(0.0, -2.0, 0.5, 0.01, 0.05, CONTACT_SLOP)
+-1.0
 >>> z_zero_solves(np.array([1.0, -1e-17])), z_zero_solves(np.array([1.0, -1e-3]))
 (True, False)
 """
@@ -44,16 +53,25 @@ __all__ = [
     "CONTACT_SLOP",
     "ENERGY_SLACK",
     "ROUNDING_SLACK",
+    "SLOP_FRACTION",
     "combine_friction",
     "combine_restitution",
+    "contact_slop",
     "energy_grew",
     "nondimensionalise",
     "normal_bias",
     "normal_biases",
+    "speed_unit",
     "z_zero_solves",
 ]
 
-#: A gap of at most this many metres counts as touching (normal-row bias 0: it neither
+#: A gap of at most ``SLOP_FRACTION`` times the contact distance counts as touching. It is a
+#: fraction of a length the scene sets, not a fixed length: a scene scaled by ``L`` (its
+#: shapes, positions, gravity and contact distance) then moves exactly ``L`` times as far; a
+#: fixed 1 nm slop had made a 1e-9-scaled sliding box stop 5 % short while reporting success.
+SLOP_FRACTION = 1e-5
+#: The slop at the default contact distance (0.1 mm): a gap of at most this many metres
+#: counts as touching (normal-row bias 0: it neither
 #: closes nor opens by the velocity step; Box2D's "linear slop", Catto 2005, there 5 mm).
 #: Why: a large island certified to its tolerance (:func:`.nsgs.natural_residual`) leaves
 #: velocity errors up to ``tol V``, which the integration turns into gaps and overlaps of
@@ -66,6 +84,18 @@ __all__ = [
 #: fidelity figures (creep and drift <= 1e-9 m are displacements, not gaps) and above the
 #: gaps the tolerance leaves. A falling body still lands exactly (its last gap is wider).
 CONTACT_SLOP = 1e-9
+
+
+def contact_slop(contact_distance: float) -> float:
+    """The contact slop (m) of a scene whose contact distance is ``contact_distance`` (m):
+    ``SLOP_FRACTION * contact_distance`` (:data:`CONTACT_SLOP` at the default).
+
+    >>> contact_slop(1e-4) == CONTACT_SLOP
+    True
+    """
+    return SLOP_FRACTION * contact_distance
+
+
 #: Relative slack of the energy guard (kinetic energy may not grow by more than this).
 ENERGY_SLACK = 1e-12
 #: An island LCP with ``q >= -ROUNDING_SLACK max(1, |q|_inf)`` is solved by ``z = 0`` without
@@ -73,6 +103,21 @@ ENERGY_SLACK = 1e-12
 #: a contact neither approaches nor slides), and on these degenerate problems Lemke's method
 #: can end on a secondary ray although ``z = 0`` solves them.
 ROUNDING_SLACK = 64 * float(np.finfo(np.float64).eps)
+
+
+@njit(cache=True)
+def speed_unit(contact_distance: float) -> float:
+    """The island LCP's speed unit (m/s): the power of two nearest to
+    ``contact_distance / 1e-4`` (a length unit that scales with the scene, per second; times
+    are not scaled), 1 at the default contact distance and for a zero one. A power of two,
+    so that dividing ``q`` by it and multiplying ``z`` back is exact.
+
+    >>> speed_unit(1e-4), speed_unit(1e-16) == 2.0**-40, speed_unit(0.0)
+    (1.0, True, 1.0)
+    """
+    if not contact_distance > 0.0:
+        return 1.0
+    return 2.0 ** math.floor(math.log2(contact_distance / 1e-4) + 0.5)
 
 
 @njit(cache=True)
@@ -88,24 +133,30 @@ def combine_restitution(e_a: float, e_b: float) -> float:
 
 
 @njit(cache=True)
-def normal_bias(phi: float, vn: float, e: float, h: float, threshold: float) -> float:
+def normal_bias(phi: float, vn: float, e: float, h: float, threshold: float, slop: float) -> float:
     """Normal-row bias of one contact: ``-e u`` at an impact (``u = -vn``), else
-    ``phi / h`` for a gap ``phi > CONTACT_SLOP``, else 0 (module docstring). ``phi`` signed
+    ``phi / h`` for a gap ``phi > slop``, else 0 (module docstring). ``phi`` signed
     distance (m), ``vn`` pre-step normal velocity (m/s), ``e`` restitution, ``h`` timestep
-    (s), ``threshold`` (m/s)."""
+    (s), ``threshold`` (m/s), ``slop`` (m, :func:`contact_slop`)."""
     approach = -vn
     if e > 0.0 and approach > threshold and phi <= approach * h:
         return -e * approach + 0.0
-    return phi / h + 0.0 if phi > CONTACT_SLOP else 0.0
+    return phi / h + 0.0 if phi > slop else 0.0
 
 
 @njit(cache=True)
 def normal_biases(
-    phi: np.ndarray, vn: np.ndarray, e: np.ndarray, h: float, threshold: float, out: np.ndarray
+    phi: np.ndarray,
+    vn: np.ndarray,
+    e: np.ndarray,
+    h: float,
+    threshold: float,
+    slop: float,
+    out: np.ndarray,
 ) -> None:
     """:func:`normal_bias` of ``K`` contacts: ``phi, vn, e, out`` all ``(K,)``."""
     for c in range(phi.shape[0]):
-        out[c] = normal_bias(phi[c], vn[c], e[c], h, threshold)
+        out[c] = normal_bias(phi[c], vn[c], e[c], h, threshold, slop)
 
 
 @njit(cache=True)

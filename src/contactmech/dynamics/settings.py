@@ -30,6 +30,7 @@ from typing import Any
 import numpy as np
 
 from contactmech.constants import STANDARD_GRAVITY
+from contactmech.dynamics.contact_law import contact_slop
 from contactmech.errors import InputError
 from contactmech.lcp import LCPMethod, LCPResult, LCPStatus, solve
 from contactmech.lcp.enumeration import ENUMERATION_MAX_N
@@ -110,6 +111,12 @@ class StepSettings:
             "lcp_max_iterations",
             positive_int(self.lcp_max_iterations, "lcp_max_iterations", _WHERE),
         )
+
+    @property
+    def contact_slop(self) -> float:
+        """The gap (m) within which a contact counts as touching:
+        :func:`.contact_law.contact_slop` of ``contact_distance`` (1 nm at the default)."""
+        return contact_slop(self.contact_distance)
 
 
 def _lcp_method(method: Any) -> LCPMethod | LCPSolver:

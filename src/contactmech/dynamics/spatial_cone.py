@@ -189,7 +189,12 @@ def solve_island_cone(
 
     def solve(e: np.ndarray, guess: np.ndarray | None) -> NSGSResult:
         bias = contact_bias(
-            phi, normal_velocity, e, settings.timestep, settings.restitution_threshold
+            phi,
+            normal_velocity,
+            e,
+            settings.timestep,
+            settings.restitution_threshold,
+            settings.contact_slop,
         )
         inner = solve_nsgs(
             jac,
@@ -270,7 +275,12 @@ def _frictionless(
 ) -> np.ndarray:
     """The normal impulses without friction ``(K, 3)`` (tangential zero), the cold start."""
     bias = contact_bias(
-        phi, normal_velocity, restitution, settings.timestep, settings.restitution_threshold
+        phi,
+        normal_velocity,
+        restitution,
+        settings.timestep,
+        settings.restitution_threshold,
+        settings.contact_slop,
     )
     k = jac.shape[0]
     r = np.zeros((k, 3))

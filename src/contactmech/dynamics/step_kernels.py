@@ -36,9 +36,11 @@ from numba import njit
 from contactmech.dynamics.contact_law import (
     ENERGY_SLACK,
     ROUNDING_SLACK,
+    SLOP_FRACTION,
     energy_grew,
     nondimensionalise,
     normal_bias,
+    speed_unit,
     z_zero_solves,
 )
 from contactmech.dynamics.delassus import delassus_blocks
@@ -194,18 +196,27 @@ def _island_solve(
     tol: float,
     stats: np.ndarray,
     unit: float,
+    speed: float,
 ) -> tuple[int, int]:
-    """The island's LCP: ``z = 0`` when ``q`` is nonnegative up to rounding
-    (:func:`.contact_law.z_zero_solves`, as the reference step), else
-    :func:`~.island_kernels.solve_kernel` on ``A`` whose impulse block
+    """The island's LCP in the speed unit ``speed`` (:func:`.contact_law.speed_unit`: ``q``
+    is divided by it for the solve and restored, ``z`` multiplied by it): ``z = 0`` when
+    ``q`` is nonnegative up to rounding (:func:`.contact_law.z_zero_solves`, as the
+    reference step), else :func:`~.island_kernels.solve_kernel` on ``A`` whose impulse block
     :func:`.contact_law.nondimensionalise` scaled by ``unit``; the impulses ``z[:3K]`` are
     multiplied back by ``unit``. Returns ``(code, pivots)``."""
+    for i in range(q.shape[0]):
+        q[i] /= speed
     if z_zero_solves(q):
+        for i in range(q.shape[0]):
+            q[i] *= speed
         z[:] = 0.0
         basis[:] = False
         return CODE_SOLVED, 0
     code, its, warm = solve_kernel(A, q, guess, z, basis, tol)
     f = 3 * (q.shape[0] // 4)
+    for i in range(q.shape[0]):
+        q[i] *= speed
+        z[i] *= speed
     for i in range(f):
         z[i] *= unit
     stats[S_PIVOTS] += its
@@ -281,6 +292,8 @@ def run_kernel(
     gx, gy = params[P_GX], params[P_GY]
     cdist = params[P_CONTACT_DISTANCE]
     threshold = params[P_THRESHOLD]
+    slop = SLOP_FRACTION * cdist
+    v_unit = speed_unit(cdist)
     beta = params[P_BETA]
     tol = params[P_TOL]
     max_sweeps = int(params[P_MAX_SWEEPS])
@@ -488,7 +501,7 @@ def run_kernel(
             for r in range(kk):
                 acc = contact_velocity(jac_i, slot, r, v0)[0]
                 vn0[r] = acc
-                bias[r] = normal_bias(phi[r], acc, rest[r], h, threshold)
+                bias[r] = normal_bias(phi[r], acc, rest[r], h, threshold, slop)
             stats[S_MAX_SIZE] = max(stats[S_MAX_SIZE], n)
             v_isl = vib[:nb]
             rr = rbuf[:kk]
@@ -506,7 +519,7 @@ def run_kernel(
                 if ok and any_e and grow:
                     stats[S_GUARDS] += 1
                     for r in range(kk):
-                        bias[r] = normal_bias(phi[r], vn0[r], 0.0, h, threshold)
+                        bias[r] = normal_bias(phi[r], vn0[r], 0.0, h, threshold, slop)
                     ok, sweeps2, rho = nsgs_kernel(
                         jac_i, slot, w, vs, bias, mu, rr, nsgs_tol, max_sweeps, v_isl, gg, False
                     )
@@ -564,7 +577,7 @@ def run_kernel(
             unit = nondimensionalise(A, 3 * kk)
             z = lbuf[1, :n]
             basis = bbuf[1, :n]
-            code, its = _island_solve(A, q, guess, z, basis, tol, stats, unit)
+            code, its = _island_solve(A, q, guess, z, basis, tol, stats, unit, v_unit)
             if code == CODE_SOLVED and any_e:
                 # energy guard (Kane and Levinson): re-solve inelastically if energy grows
                 impulse_velocity(jac_i, slot, w, vs, z, v_isl)
@@ -572,9 +585,9 @@ def run_kernel(
                     stats[S_GUARDS] += 1
                     for r in range(kk):
                         q[r] -= bias[r]
-                        bias[r] = normal_bias(phi[r], vn0[r], 0.0, h, threshold)
+                        bias[r] = normal_bias(phi[r], vn0[r], 0.0, h, threshold, slop)
                         q[r] += bias[r]
-                    code, its2 = _island_solve(A, q, guess, z, basis, tol, stats, unit)
+                    code, its2 = _island_solve(A, q, guess, z, basis, tol, stats, unit, v_unit)
                     its += its2
             if code != CODE_SOLVED:
                 _log_failure(log, stats, it, n, code, its, 0)

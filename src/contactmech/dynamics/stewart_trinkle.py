@@ -47,7 +47,8 @@ Normal-row bias ``b`` (per contact, signed distance ``phi``, pre-step normal vel
   approach and never push bodies out of a penetration (a Baumgarte term ``beta phi / h``
   here would turn penetration into kinetic energy: a box started 1 cm inside the floor
   jumped 0.2 m); the position stage removes penetrations instead; a gap within
-  :data:`~.contact_law.CONTACT_SLOP` (1 nm) counts as touching, ``b = 0`` (why: there);
+  :func:`~.contact_law.contact_slop` (1e-5 of the contact distance: 1 nm at the default)
+  counts as touching, ``b = 0`` (why: there);
 * impacts (restitution ``e > 0``, ``u`` above the restitution threshold and ``phi <= u h``, so
   the gap closes within the step): ``b = -e u`` (Newton's law ``v+_n >= e u``; the errata's
   ``eps J_n v`` term), also when ``phi < 0``. Restitution is applied only at impacts, never
@@ -477,7 +478,14 @@ def _solve_island(
     residual, method = np.inf, IslandMethod.LEMKE
     if answer.z is not None:
         e = np.zeros_like(sub.restitution) if answer.energy_guard else sub.restitution
-        bias = contact_bias(sub.phi, vn, e, settings.timestep, settings.restitution_threshold)
+        bias = contact_bias(
+            sub.phi,
+            vn,
+            e,
+            settings.timestep,
+            settings.restitution_threshold,
+            settings.contact_slop,
+        )
         residual, method = island_residual(
             sub, poses, slots, w.reshape(-1, 3), vs.reshape(-1, 3), bias, impulses
         )

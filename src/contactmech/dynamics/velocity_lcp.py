@@ -37,7 +37,12 @@ import numpy as np
 
 from contactmech.cone_models import ContactModel
 from contactmech.dynamics import contact_law
-from contactmech.dynamics.contact_law import energy_grew, nondimensionalise, z_zero_solves
+from contactmech.dynamics.contact_law import (
+    energy_grew,
+    nondimensionalise,
+    speed_unit,
+    z_zero_solves,
+)
 from contactmech.dynamics.lcp_layout import stewart_trinkle_layout
 from contactmech.dynamics.settings import RESTITUTION_THRESHOLD, StepSettings, solve_lcp
 from contactmech.friction import cone_generators
@@ -78,10 +83,12 @@ def contact_bias(
     restitution: np.ndarray,
     h: float,
     threshold: float = RESTITUTION_THRESHOLD,
+    slop: float = contact_law.CONTACT_SLOP,
 ) -> np.ndarray:
     """Normal-row bias ``b (K,)`` from gaps, pre-step normal velocities and restitution.
 
-    ``b = phi / h`` (0 within the contact slop), or ``-e u`` at an impact
+    ``b = phi / h`` (0 within the contact slop ``slop``, m: :attr:`.StepSettings.contact_slop`),
+    or ``-e u`` at an impact
     (:mod:`.stewart_trinkle`'s docstring; :func:`.contact_law.normal_bias` per contact, as
     in the compiled step). All arguments
     ``(K,)`` except the scalars. A penetration (``phi < 0``) gets ``b = 0``: the velocity
@@ -98,6 +105,7 @@ def contact_bias(
         np.ascontiguousarray(restitution, dtype=float),
         float(h),
         float(threshold),
+        float(slop),
         out,
     )
     return out
@@ -269,13 +277,20 @@ def _solve(
     settings: StepSettings,
     guess: np.ndarray | None,
 ) -> tuple[np.ndarray | None, str, int, float, np.ndarray | None, float]:
-    """``(z or None, failure message, iterations, max(1, |q|_inf), final basis or None,
-    the certificate's relative residual)``."""
+    """``(z or None, failure message, iterations, max(1, |q|_inf) in the speed unit (m/s),
+    final basis or None, the certificate's relative residual)``."""
     bias = contact_bias(
-        phi, normal_velocity, restitution, settings.timestep, settings.restitution_threshold
+        phi,
+        normal_velocity,
+        restitution,
+        settings.timestep,
+        settings.restitution_threshold,
+        settings.contact_slop,
     )
     a, q = friction_lcp(inv_mass, v_star, jn, jd, bias, mu)
-    scale = max(1.0, float(np.abs(q).max()))
+    speed = speed_unit(settings.contact_distance)  # the same LCP at every length
+    q = q / speed
+    scale = max(1.0, float(np.abs(q).max())) * speed
     if z_zero_solves(q):  # z = 0 solves it up to the rounding of q
         return np.zeros(len(q)), "", 0, scale, np.zeros(len(q), dtype=bool), 0.0
     f = len(q) - len(mu)  # the impulses c_n, beta
@@ -287,6 +302,6 @@ def _solve(
         return None, message, iterations, scale, None, np.inf
     basis = getattr(result, "basis", None)
     residual = float(getattr(result, "relative_residual", 0.0))
-    z = np.array(result.z, dtype=float)
+    z = np.array(result.z, dtype=float) * speed
     z[:f] *= unit
     return z, "", iterations, scale, basis, residual
