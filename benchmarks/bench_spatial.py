@@ -31,8 +31,14 @@ Fidelity (the same run, one column per engine):
    and the speed afterwards over 5 v0 / 7.
 
 Speed: steps per second on resting stacks of 5 and 10 cubes (the ratio is contactmech's over
-MuJoCo's default). ``--quick`` runs the fidelity scenes for 0.2 s (the sphere for 0.2 s as
-well: t* is 0.097 s) and times shorter runs, because contactmech's 3-D step is pure Python.
+MuJoCo's default; on the 10-cube stack also over PyBullet and over contactmech's own readable
+step, ``engine="reference"``), and on :func:`mixed_pile`: 100 seeded spheres, boxes, capsules
+and cylinders dropped into a bin (floor and four walls), timed after they have started to
+land, against MuJoCo and PyBullet. ``--quick`` runs the fidelity scenes for 0.2 s (the
+sphere for 0.2 s as well: t* is 0.097 s) and times shorter runs: contactmech's 3-D step
+compiles its stages (:mod:`contactmech.dynamics.spatial_kernels`) but keeps its loop over
+steps and islands in Python, and capsules and cylinders meet bodies through the readable
+GJK/EPA narrow phase.
 """
 
 from __future__ import annotations
@@ -57,6 +63,7 @@ __all__ = [
     "Scene3",
     "fidelity",
     "incline",
+    "mixed_pile",
     "mjcf",
     "rolling_sphere",
     "stack",
@@ -79,16 +86,24 @@ MUJOCO_OPTIONS = {
 }
 
 
+Size = float | tuple[float, ...]
+
+
 class Scene3:
-    """Bodies as ``(shape, size, mass, pose (7,), twist (6,))`` on one plane (normal, mu)."""
+    """Bodies as ``(shape, size, mass, pose (7,), twist (6,))`` on one plane through the
+    origin (normal, mu), and optional ``walls``: more static planes ``(point, normal)``.
+    ``size``: a sphere's radius, a cube's edge or a box's ``(x, y, z)``, a capsule's or
+    cylinder's ``(radius, length)`` (along the body ``z`` axis)."""
 
     def __init__(
         self,
-        bodies: list[tuple[str, float, float, np.ndarray, np.ndarray]],
+        bodies: list[tuple[str, Size, float, np.ndarray, np.ndarray]],
         normal: np.ndarray,
         mu: float,
+        walls: tuple[tuple[np.ndarray, np.ndarray], ...] = (),
     ) -> None:
         self.bodies, self.normal, self.mu = bodies, np.asarray(normal, dtype=float), mu
+        self.walls = walls
 
     def initial_poses(self) -> np.ndarray:
         return np.array([b[3] for b in self.bodies])
@@ -123,19 +138,83 @@ def rolling_sphere(mu: float = 0.3) -> Scene3:
     return Scene3([("sphere", RADIUS, 1.0, pose, twist)], np.array([0.0, 0.0, 1.0]), mu)
 
 
+#: The mixed pile: bodies, the bin's inner half width (m) and the seed.
+PILE_BODIES = 100
+PILE_HALF_WIDTH = 0.25
+PILE_SEED = 2026
+
+
+def mixed_pile(n: int = PILE_BODIES, seed: int = PILE_SEED, mu: float = 0.5) -> Scene3:
+    """``n`` seeded spheres, boxes, capsules and cylinders (a quarter each; sizes 2–4 cm,
+    densities of 500–1500 kg/m^3 over their bounding boxes, random orientations) on a jittered
+    grid of 5 x 5 per layer, 8 cm apart and 10 cm between layers from z = 5 cm, at rest, dropped
+    into a bin: the floor and four walls 0.25 m from the centre, all with ``mu``."""
+    rng = np.random.default_rng(seed)
+    kinds = np.array(["sphere", "box", "capsule", "cylinder"] * ((n + 3) // 4))[:n]
+    rng.shuffle(kinds)
+    bodies: list[tuple[str, Size, float, np.ndarray, np.ndarray]] = []
+    for i, kind in enumerate(kinds.tolist()):
+        layer, cell = divmod(i, 25)
+        row, col = divmod(cell, 5)
+        centre = np.array([0.08 * (col - 2), 0.08 * (row - 2), 0.05 + 0.1 * layer])
+        centre[:2] += rng.uniform(-0.01, 0.01, 2)
+        r = float(rng.uniform(0.012, 0.02))
+        size: Size
+        if kind == "sphere":
+            size, box = r, np.full(3, 2 * r)
+        elif kind == "box":
+            size = tuple(float(x) for x in rng.uniform(0.024, 0.04, 3))
+            box = np.array(size)
+        else:
+            size = (r, float(rng.uniform(0.02, 0.04)))
+            box = np.array([2 * r, 2 * r, size[1] + (2 * r if kind == "capsule" else 0.0)])
+        mass = float(rng.uniform(500.0, 1500.0) * np.prod(box))
+        axis = rng.normal(size=3)
+        angle = rng.uniform(0.0, math.pi)
+        q = np.concatenate(
+            [[math.cos(angle / 2)], math.sin(angle / 2) * axis / np.linalg.norm(axis)]
+        )
+        bodies.append((kind, size, mass, np.concatenate([centre, q]), np.zeros(6)))
+    w = PILE_HALF_WIDTH
+    walls = tuple(
+        (np.array(p, dtype=float), np.array(nrm, dtype=float))
+        for p, nrm in (
+            ((-w, 0, 0), (1, 0, 0)),
+            ((w, 0, 0), (-1, 0, 0)),
+            ((0, -w, 0), (0, 1, 0)),
+            ((0, w, 0), (0, -1, 0)),
+        )
+    )
+    return Scene3(bodies, np.array([0.0, 0.0, 1.0]), mu, walls)
+
+
+def _shape(kind: str, size: Size) -> SpatialShape:
+    dims = np.atleast_1d(np.asarray(size, dtype=float))
+    if kind == "sphere":
+        return SpatialShape.sphere(float(dims[0]))
+    if kind == "box":
+        return SpatialShape.box(np.broadcast_to(dims, (3,)))
+    maker = SpatialShape.capsule if kind == "capsule" else SpatialShape.cylinder
+    return maker(float(dims[0]), float(dims[1]))
+
+
 class ContactmechSim3:
     """A :class:`Scene3` through contactmech's public API; ``run(steps)`` is one ``simulate``
     call from the current state. ``twists()`` are world-frame ``(B, 6)``. ``friction_model``
     the scene's (``pyramid`` of 8 edges, the engine ``contactmech``; or the exact ``cone``,
-    ``contactmech (cone)``)."""
+    ``contactmech (cone)``); ``engine`` that of :func:`~contactmech.dynamics.simulate.
+    simulate` (``auto``: the compiled stages; ``reference``: the readable step)."""
 
-    def __init__(self, scene: Scene3, friction_model: str = "pyramid") -> None:
-        self.friction_model = friction_model
+    def __init__(
+        self, scene: Scene3, friction_model: str = "pyramid", engine: str = "auto"
+    ) -> None:
+        self.friction_model, self.engine = friction_model, engine
         self.bodies = []
         for i, (kind, size, mass, pose, _) in enumerate(scene.bodies):
-            shape = SpatialShape.box([size] * 3) if kind == "box" else SpatialShape.sphere(size)
+            shape = _shape(kind, size)
             self.bodies.append(SpatialBody(f"b{i}", shape, mass, pose[:3], pose[3:], mu=scene.mu))
-        self.static = (SpatialStatic.plane((0.0, 0.0, 0.0), scene.normal, mu=scene.mu),)
+        planes = (((0.0, 0.0, 0.0), scene.normal), *scene.walls)
+        self.static = tuple(SpatialStatic.plane(p, n, mu=scene.mu) for p, n in planes)
         self.pose = scene.initial_poses()
         self.twist = np.array([b[4] for b in scene.bodies])
         self.history: list[np.ndarray] = []
@@ -152,7 +231,7 @@ class ContactmechSim3:
             gravity=(0.0, 0.0, -G),
             friction_model=self.friction_model,
         )
-        traj = simulate(scene, duration=steps * H)
+        traj = simulate(scene, duration=steps * H, engine=self.engine)
         if traj.lcp_failures:
             raise RuntimeError(f"{traj.lcp_failures} LCP failures: {traj.messages[:1]}")
         if keep:
@@ -171,10 +250,13 @@ def mjcf(scene: Scene3, options: str) -> str:
     friction = f'friction="{scene.mu:.17g} 0.005 0.0001"'
     n = scene.normal
     tilt = math.atan2(n[0], n[2])
-    geoms = []
+    geoms = [
+        f'<geom type="plane" size="0 0 1" pos="{_join(p)}" zaxis="{_join(nrm)}" {friction}/>'
+        for p, nrm in scene.walls
+    ]
     for i, (kind, size, mass, pose, _) in enumerate(scene.bodies):
-        dims = f"{size / 2:.17g} {size / 2:.17g} {size / 2:.17g}" if kind == "box" else f"{size}"
-        p, q = " ".join(f"{x:.17g}" for x in pose[:3]), " ".join(f"{x:.17g}" for x in pose[3:])
+        dims = _join(_mujoco_size(kind, size))
+        p, q = _join(pose[:3]), _join(pose[3:])
         geoms.append(
             f'<body name="b{i}" pos="{p}" quat="{q}"><freejoint/>'
             f'<geom type="{kind}" size="{dims}" mass="{mass:.17g}" {friction}/></body>'
@@ -185,6 +267,20 @@ def mjcf(scene: Scene3, options: str) -> str:
         + "".join(geoms)
         + "</worldbody></mujoco>"
     )
+
+
+def _join(values: object) -> str:
+    return " ".join(f"{float(x):.17g}" for x in np.ravel(np.asarray(values, dtype=float)))
+
+
+def _mujoco_size(kind: str, size: Size) -> np.ndarray:
+    """MuJoCo's geom ``size``: half sizes of a box, a radius, ``(radius, half length)``."""
+    dims = np.atleast_1d(np.asarray(size, dtype=float))
+    if kind == "box":
+        return np.broadcast_to(dims, (3,)) / 2
+    if kind == "sphere":
+        return dims[:1]
+    return np.array([dims[0], dims[1] / 2])
 
 
 class MujocoSim3:
@@ -236,15 +332,31 @@ class PyBulletSim3:
         )
         plane = pb.createMultiBody(0.0, plane_shape, physicsClientId=self.client)
         pb.changeDynamics(plane, -1, lateralFriction=friction, physicsClientId=self.client)
+        for point, normal in scene.walls:
+            wall_shape = pb.createCollisionShape(
+                pb.GEOM_PLANE, planeNormal=normal.tolist(), physicsClientId=self.client
+            )
+            wall = pb.createMultiBody(
+                0.0, wall_shape, basePosition=point.tolist(), physicsClientId=self.client
+            )
+            pb.changeDynamics(wall, -1, lateralFriction=friction, physicsClientId=self.client)
         self.ids = []
         for kind, size, mass, pose, twist in scene.bodies:
+            dims = _mujoco_size(kind, size)
             if kind == "box":
                 shape = pb.createCollisionShape(
-                    pb.GEOM_BOX, halfExtents=[size / 2] * 3, physicsClientId=self.client
+                    pb.GEOM_BOX, halfExtents=dims.tolist(), physicsClientId=self.client
+                )
+            elif kind == "sphere":
+                shape = pb.createCollisionShape(
+                    pb.GEOM_SPHERE, radius=float(dims[0]), physicsClientId=self.client
                 )
             else:
                 shape = pb.createCollisionShape(
-                    pb.GEOM_SPHERE, radius=size, physicsClientId=self.client
+                    pb.GEOM_CAPSULE if kind == "capsule" else pb.GEOM_CYLINDER,
+                    radius=float(dims[0]),
+                    height=2.0 * float(dims[1]),
+                    physicsClientId=self.client,
                 )
             w, x, y, z = pose[3:]
             body = pb.createMultiBody(
@@ -408,6 +520,19 @@ def workloads(quick: bool) -> list[Workload]:
     rows.append(
         Workload(
             group="spatial",
+            name="simulate 3-D, resting stack of 10 cubes (compiled vs readable step)",
+            unit="steps/s",
+            ours=_timed(ContactmechSim3, scene, budget, answer),
+            peer_name="contactmech (engine=reference)",
+            peer=_timed(lambda s: ContactmechSim3(s, engine="reference"), scene, budget, answer),
+            higher_is_better=True,
+            agree=_agree,
+            note="the same step, its stages compiled or readable: the answers agree to rounding",
+        )
+    )
+    rows.append(
+        Workload(
+            group="spatial",
             name="simulate 3-D, resting stack of 10 cubes (vs PyBullet)",
             unit="steps/s",
             ours=_timed(ContactmechSim3, scene, budget, answer),
@@ -418,7 +543,39 @@ def workloads(quick: bool) -> list[Workload]:
             note=f"the answers agree when every cube is within {AGREE_TOL:g} m of PyBullet's",
         )
     )
+    pile = mixed_pile()
+    settle = 50 if quick else 300
+    for peer_name, peer in (
+        ("mujoco (default, elliptic)", ENGINES["mujoco (default)"]),
+        ("pybullet (default)", ENGINES["pybullet (default)"]),
+    ):
+        rows.append(
+            Workload(
+                group="spatial",
+                name=f"simulate 3-D, {PILE_BODIES} mixed shapes dropped into a bin"
+                + ("" if peer_name.startswith("mujoco") else " (vs PyBullet)"),
+                unit="steps/s",
+                ours=_timed(ContactmechSim3, pile, budget, settle),
+                peer_name=peer_name,
+                peer=_timed(peer, pile, budget, settle),
+                higher_is_better=True,
+                agree=_pile_agree,
+                target=0.25 if peer_name.startswith("mujoco") else None,
+                note=f"seeded spheres, boxes, capsules, cylinders (mixed_pile), timed from "
+                f"step {settle}; the answers agree when both keep every body in the bin and "
+                f"their mean heights are within {AGREE_TOL:g} m",
+            )
+        )
     return rows
+
+
+def _pile_agree(a: object, b: object) -> bool:
+    pa, pb = np.asarray(a)[:, :3], np.asarray(b)[:, :3]
+    inside = all(
+        (np.abs(p[:, :2]) <= PILE_HALF_WIDTH + CUBE).all() and (p[:, 2] > -CUBE / 10).all()
+        for p in (pa, pb)
+    )
+    return bool(inside and abs(pa[:, 2].mean() - pb[:, 2].mean()) <= AGREE_TOL)
 
 
 def _timed(engine: Engine, scene: Scene3, budget: float, answer: int) -> Callable[[], Measurement]:

@@ -20,7 +20,11 @@ from contactmech.dynamics.settings import StepSettings
 from contactmech.dynamics.simulate import simulate
 from contactmech.dynamics.spatial_bodies import SpatialBody, SpatialShape, SpatialStatic
 from contactmech.dynamics.spatial_collision import Placed3, collide_pair, shape_plane
-from contactmech.dynamics.spatial_collision_kernels import pair_kernel, shape_plane_kernel
+from contactmech.dynamics.spatial_collision_kernels import (
+    boxes_apart_kernel,
+    pair_kernel,
+    shape_plane_kernel,
+)
 from contactmech.dynamics.spatial_kernels import (
     contact_rows_kernel,
     inverse_mass_kernel,
@@ -100,6 +104,26 @@ def test_pairs_without_a_compiled_narrow_phase_are_left_to_the_readable_one() ->
     assert (
         pair_kernel(ka, da, a.center, a.R, kb, db, b.center, b.R, 0.01, np.empty((8, 7)), 0) == -1
     )
+
+
+@settings(max_examples=150, deadline=None)
+@given(st.sampled_from(sorted(SHAPES)), st.sampled_from(sorted(SHAPES)), vectors, vectors)
+def test_shapes_whose_boxes_are_apart_have_no_contact(kind_a, kind_b, center, turn) -> None:
+    a = _placed(kind_a, [0.0, 0.0, 0.0], [0.1, 0.2, 0.3])
+    b = _placed(kind_b, center, turn)
+    reach = 0.01
+    (ka, da), (kb, db) = _pack_of(a), _pack_of(b)
+    if boxes_apart_kernel(ka, da, a.center, a.R, kb, db, b.center, b.R, reach):
+        assert collide_pair(a, b, reach) == []
+
+
+def test_two_capsules_side_by_side_have_boxes_apart_within_their_bounding_spheres() -> None:
+    a = _placed("capsule", [0.0, 0.0, 0.0], [0.0, 0.0, 0.0])
+    b = _placed("capsule", [0.8, 0.0, 0.0], [0.0, 0.0, 0.0])  # 8 cm apart, radii 3 cm
+    (ka, da), (kb, db) = _pack_of(a), _pack_of(b)
+    assert 0.08 - 2 * a.shape.bounding_radius < 0.01  # the spheres overlap
+    assert boxes_apart_kernel(ka, da, a.center, a.R, kb, db, b.center, b.R, 0.01)
+    assert not boxes_apart_kernel(ka, da, a.center, a.R, kb, db, b.center, b.R, 0.03)
 
 
 def _pile() -> tuple[list[SpatialBody], tuple[SpatialStatic, ...]]:

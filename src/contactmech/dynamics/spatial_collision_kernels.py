@@ -28,6 +28,7 @@ __all__ = [
     "KIND_CYLINDER",
     "KIND_OTHER",
     "KIND_SPHERE",
+    "boxes_apart_kernel",
     "pair_kernel",
     "shape_plane_kernel",
 ]
@@ -495,3 +496,45 @@ def pair_kernel(
     if kind_a == KIND_BOX and kind_b == KIND_BOX:
         return _box_box(ca, Ra, dims_a, cb, Rb, dims_b, reach, out, k)
     return -1
+
+
+@njit(cache=True)
+def _half_extents(kind: int, dims: np.ndarray) -> np.ndarray:
+    """The half sizes of the smallest box around a shape, in its frame."""
+    if kind == KIND_SPHERE:
+        return np.full(3, dims[0])
+    if kind == KIND_BOX:
+        return dims.copy()
+    tip = 0.5 * dims[1] + (dims[0] if kind == KIND_CAPSULE else 0.0)
+    return np.array([dims[0], dims[0], tip])
+
+
+@njit(cache=True)
+def boxes_apart_kernel(
+    kind_a: int,
+    dims_a: np.ndarray,
+    ca: np.ndarray,
+    Ra: np.ndarray,
+    kind_b: int,
+    dims_b: np.ndarray,
+    cb: np.ndarray,
+    Rb: np.ndarray,
+    reach: float,
+) -> bool:
+    """Whether the boxes around two shapes (not meshes) are ``reach`` or more apart along one
+    of their 15 separating axes (the box–box test). Each shape lies in its box, so the shapes
+    are at least as far apart and have no contact row (every row's ``phi`` is at least their
+    distance): a pair the readable GJK/EPA need not see."""
+    ha, hb = _half_extents(kind_a, dims_a), _half_extents(kind_b, dims_b)
+    t = cb - ca
+    for f in range(6):
+        u = Ra[:, f].copy() if f < 3 else Rb[:, f - 3].copy()
+        if _separation(u, t, Ra, ha, Rb, hb) >= reach:
+            return True
+    for i in range(3):
+        for j in range(3):
+            crossed = _cross(Ra[:, i].copy(), Rb[:, j].copy())
+            size = _norm(crossed)
+            if size >= 1e-6 and _separation(crossed / size, t, Ra, ha, Rb, hb) >= reach:
+                return True
+    return False

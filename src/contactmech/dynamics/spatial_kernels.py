@@ -16,8 +16,9 @@ a stack, a dropped mug and a rolling ball). The equations are the reference's:
 * :func:`detect_kernel`: bounding spheres pair the bodies, each body meets each static
   plane by its bounding sphere, and the exact pairs of :mod:`.spatial_collision_kernels`
   give the rows; every other pair (meshes, capsules or cylinders with a body, static
-  solids) is listed for the readable narrow phase, and the rows keep the reference's order
-  (per body its statics, then the pairs ``i < j``);
+  solids) is listed for the readable narrow phase unless the boxes around the two shapes
+  are apart (:func:`~.spatial_collision_kernels.boxes_apart_kernel`), and the rows keep
+  the reference's order (per body its statics, then the pairs ``i < j``);
 * :func:`contact_rows_kernel`: the rows ``(u, r x u)`` of :func:`~.spatial_step.
   contact_rows`;
 * :func:`pyramid_lcp_kernel`: the Delassus blocks ``J W J^T`` summed over the bodies two
@@ -38,7 +39,6 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
-from contactmech.dynamics.contact_law import combine_friction, combine_restitution
 from contactmech.dynamics.euler_equations import MAX_NEWTON_ITERATIONS
 from contactmech.dynamics.lcp_layout import stewart_trinkle_layout
 from contactmech.dynamics.spatial_bodies import SpatialBody, SpatialShapeType, SpatialStatic
@@ -48,6 +48,7 @@ from contactmech.dynamics.spatial_collision_kernels import (
     KIND_CYLINDER,
     KIND_OTHER,
     KIND_SPHERE,
+    boxes_apart_kernel,
     pair_kernel,
     shape_plane_kernel,
 )
@@ -80,7 +81,8 @@ class SpatialPack:
     3)``, ``radius (B,)`` (bounding sphere), ``kinematic (B,)``, ``mass (B,)``, ``inertia,
     inv_inertia (B, 3, 3)`` (body frame), ``force, torque (B, 3)``; per static: ``plane (S,)``
     (a plane, else a solid for the readable narrow phase), ``point, normal (S, 3)``; the pair
-    materials ``mu, e (B, B + S)`` (body ``j`` in column ``j``, static ``s`` in ``B + s``)."""
+    materials ``mu, e (B, B + S)`` (body ``j`` in column ``j``, static ``s`` in ``B + s``;
+    :func:`~.contact_law.combine_friction`, :func:`~.contact_law.combine_restitution`)."""
 
     kind: np.ndarray
     dims: np.ndarray
@@ -111,13 +113,13 @@ def pack_spatial(bodies: Sequence[SpatialBody], statics: Sequence[SpatialStatic]
             dims[i] = 0.5 * np.asarray(shape.size)
         elif shape.type in (SpatialShapeType.CAPSULE, SpatialShapeType.CYLINDER):
             dims[i, :2] = shape.radius, shape.length
-    mu = np.zeros((n, n + s))
-    e = np.zeros((n, n + s))
-    for i, a in enumerate(bodies):
-        others: list[SpatialBody | SpatialStatic] = [*bodies, *statics]
-        for j, o in enumerate(others):
-            mu[i, j] = combine_friction(a.mu, o.mu)
-            e[i, j] = combine_restitution(a.restitution, o.restitution)
+    # combine_friction and combine_restitution of every pair, as arrays
+    others: list[SpatialBody | SpatialStatic] = [*bodies, *statics]
+    mu_a = np.array([b.mu for b in bodies], dtype=float)[:, None]
+    mu_o = np.array([o.mu for o in others], dtype=float)[None, :]
+    mu = np.where(mu_a == mu_o, mu_a, np.sqrt(mu_a * mu_o))
+    e_a = np.array([b.restitution for b in bodies], dtype=float)[:, None]
+    e = np.maximum(e_a, np.array([o.restitution for o in others], dtype=float)[None, :])
     kin = np.array([b.kinematic for b in bodies], dtype=np.bool_)
     return SpatialPack(
         kind=np.array([_KINDS.get(b.shape.type, KIND_OTHER) for b in bodies], dtype=np.int64),
@@ -277,6 +279,11 @@ def detect_kernel(
                 reach, rows, k,
             )  # fmt: skip
             if k2 < 0:
+                if kind[i] != KIND_OTHER and kind[j] != KIND_OTHER and boxes_apart_kernel(
+                    kind[i], dims[i], poses[i, :3], R[i], kind[j], dims[j], poses[j, :3], R[j],
+                    reach,
+                ):  # fmt: skip
+                    continue
                 deferred[t, 0], deferred[t, 1] = i, n + j
                 t += 1
                 continue
@@ -357,21 +364,23 @@ def pyramid_lcp_kernel(
     share."""
     k, d = jd.shape[0], jd.shape[1]
     m = 1 + d
-    rows = np.empty((k, m, jn.shape[1]))
-    rows[:, 0] = jn
-    rows[:, 1:] = jd
-    # W J^T over each end's columns: wr[c, e, i] (6,)
+    # each row over its end's 6 columns, loc[c, e, i], and W J^T there, wr[c, e, i]
+    loc = np.zeros((k, 2, m, 6))
     wr = np.zeros((k, 2, m, 6))
     for c in range(k):
         for e in range(2):
             s = ends[c, e]
             if s < 0:
                 continue
+            for x in range(6):
+                loc[c, e, 0, x] = jn[c, 6 * s + x]
+                for i in range(d):
+                    loc[c, e, 1 + i, x] = jd[c, i, 6 * s + x]
             for i in range(m):
                 for x in range(6):
                     acc = 0.0
                     for y in range(6):
-                        acc += w[6 * s + x, 6 * s + y] * rows[c, i, 6 * s + y]
+                        acc += w[6 * s + x, 6 * s + y] * loc[c, e, i, y]
                     wr[c, e, i, x] = acc
     # the contacts at each island body, then every pair of them
     nb = w.shape[0] // 6
@@ -391,32 +400,31 @@ def pyramid_lcp_kernel(
             if s >= 0:
                 at[fill[s], 0], at[fill[s], 1] = c, e
                 fill[s] += 1
-    g = np.zeros((k * m, k * m))
+    g_nn = np.zeros((k, k))
+    g_nd = np.zeros((k, d * k))
+    g_dn = np.zeros((d * k, k))
+    g_dd = np.zeros((d * k, d * k))
+    u_n = np.empty(k)
+    u_d = np.empty(d * k)
     for s in range(nb):
         for p1 in range(start[s], start[s + 1]):
-            c1 = at[p1, 0]
+            c1, e1 = at[p1, 0], at[p1, 1]
             for p2 in range(start[s], start[s + 1]):
                 c2, e2 = at[p2, 0], at[p2, 1]
                 for i in range(m):
                     for j in range(m):
                         acc = 0.0
                         for x in range(6):
-                            acc += rows[c1, i, 6 * s + x] * wr[c2, e2, j, x]
-                        g[c1 * m + i, c2 * m + j] += acc
-    g_nn = np.empty((k, k))
-    g_nd = np.empty((k, d * k))
-    g_dn = np.empty((d * k, k))
-    g_dd = np.empty((d * k, d * k))
-    u_n = np.empty(k)
-    u_d = np.empty(d * k)
+                            acc += loc[c1, e1, i, x] * wr[c2, e2, j, x]
+                        if i == 0 and j == 0:
+                            g_nn[c1, c2] += acc
+                        elif i == 0:
+                            g_nd[c1, c2 * d + j - 1] += acc
+                        elif j == 0:
+                            g_dn[c1 * d + i - 1, c2] += acc
+                        else:
+                            g_dd[c1 * d + i - 1, c2 * d + j - 1] += acc
     for c1 in range(k):
-        for c2 in range(k):
-            g_nn[c1, c2] = g[c1 * m, c2 * m]
-            for j in range(d):
-                g_nd[c1, c2 * d + j] = g[c1 * m, c2 * m + 1 + j]
-                g_dn[c1 * d + j, c2] = g[c1 * m + 1 + j, c2 * m]
-                for i in range(d):
-                    g_dd[c1 * d + j, c2 * d + i] = g[c1 * m + 1 + j, c2 * m + 1 + i]
         u = np.zeros(m)
         for e in range(2):
             s = ends[c1, e]
@@ -424,7 +432,7 @@ def pyramid_lcp_kernel(
                 continue
             for i in range(m):
                 for x in range(6):
-                    u[i] += rows[c1, i, 6 * s + x] * v_star[6 * s + x]
+                    u[i] += loc[c1, e, i, x] * v_star[6 * s + x]
         u_n[c1] = u[0] + bias[c1]
         for j in range(d):
             u_d[c1 * d + j] = u[1 + j]

@@ -45,12 +45,12 @@ from contactmech.dynamics.spatial_step import (
     FrictionModel,
     SpatialState,
     detect,
+    detect_packed,
     spatial_step,
 )
 from contactmech.dynamics.stewart_trinkle import IslandKey, StepResult
 from contactmech.errors import InputError
 from contactmech.friction import check_edges
-from contactmech.spatial import quaternion_to_matrix
 from contactmech.validation import nonnegative_float
 
 __all__ = ["SpatialScene", "simulate_spatial", "spatial_energy"]
@@ -121,15 +121,28 @@ def spatial_energy(
     -> ``(T,)`` (module docstring)."""
     g = np.asarray(gravity, dtype=float)
     out = np.zeros(poses.shape[0])
-    for t in range(poses.shape[0]):
-        for i, b in enumerate(bodies):
-            if b.kinematic:  # prescribed from outside: no energy of the system's
-                continue
-            w_body = quaternion_to_matrix(poses[t, i, 3:]).T @ twists[t, i, 3:]
-            v = twists[t, i, :3]
-            spin = w_body @ b.inertia @ w_body
-            out[t] += 0.5 * (b.mass * v @ v + spin) - b.mass * g @ poses[t, i, :3]
+    for i, b in enumerate(bodies):
+        if b.kinematic:  # prescribed from outside: no energy of the system's
+            continue
+        w_body = np.einsum("tji,tj->ti", _rotations(poses[:, i, 3:]), twists[:, i, 3:])
+        v = twists[:, i, :3]
+        spin = np.einsum("ti,ij,tj->t", w_body, b.inertia, w_body)
+        out += 0.5 * (b.mass * np.einsum("ti,ti->t", v, v) + spin) - b.mass * poses[:, i, :3] @ g
     return out
+
+
+def _rotations(q: np.ndarray) -> np.ndarray:
+    """``R (T, 3, 3)`` of quaternions ``q (T, 4)`` (:func:`~contactmech.spatial.
+    quaternion_to_matrix`, normalised first)."""
+    w, x, y, z = (q / np.linalg.norm(q, axis=1, keepdims=True)).T
+    return np.stack(
+        [
+            np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)], -1),
+            np.stack([2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)], -1),
+            np.stack([2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)], -1),
+        ],
+        -2,
+    )
 
 
 def simulate_spatial(
@@ -170,13 +183,12 @@ def simulate_spatial(
         )
 
     run = run_steps(scene, advance, poses, twists, log, on_step)
-    final = detect(
-        scene.bodies,
-        scene.static,
-        SpatialState.at(scene.bodies, poses[-1]),
-        poses[-1],
-        np.zeros(n_bodies),
-        scene.contact_distance,
-    )
+    args = (poses[-1], np.zeros(n_bodies), scene.contact_distance)
+    if pack is None:
+        state = SpatialState.at(scene.bodies, poses[-1])
+        final = detect(scene.bodies, scene.static, state, *args)
+    else:
+        state = SpatialState.packed(pack, poses[-1])
+        final = detect_packed(pack, scene.bodies, scene.static, state, *args)
     energies = spatial_energy(scene.bodies, scene.gravity, poses, twists)
     return run_trajectory(scene, poses, twists, run, final, energies, log)
