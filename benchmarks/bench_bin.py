@@ -50,6 +50,10 @@ MU = 0.5
 EXAMPLE = "scene_bin_200.yaml"
 #: pymunk's penetration is sampled every this many steps.
 SAMPLE = 10
+#: NSGS sweeps allowed per step (the scene file's ``lcp_max_iterations``): once the pile is
+#: one island of 300+ contacts, warm steps need 2,000-10,000 sweeps to reach the default
+#: 1e-5 residual (the default cap of 2,000 left half the steps of the 2 s drop uncertified).
+MAX_SWEEPS = 20000
 
 
 def _shape(rng: np.random.Generator) -> dict[str, Any]:
@@ -93,6 +97,7 @@ def bin_document(n: int = 200, seed: int = 0, duration: float = 2.0) -> dict[str
         "timestep": 0.001,
         "duration": duration,
         "gravity": [0, -9.81],
+        "lcp_max_iterations": MAX_SWEEPS,
         "static": [
             {"type": "halfplane", "point": [0, 0], "normal": [0, 1], "mu": MU},
             {"type": "halfplane", "point": [0, 0], "normal": [1, 0], "mu": MU},

@@ -11,6 +11,7 @@ from hypothesis import strategies as st
 
 from contactmech.dynamics.arm import Link, PlanarArm
 from contactmech.dynamics.bodies import Body, Shape, StaticGeometry
+from contactmech.dynamics.robot_contacts import element_margins, link_geometry
 from contactmech.dynamics.robot_step import Robot, step_robots
 from contactmech.dynamics.simulate import Scene, simulate
 from contactmech.errors import InputError
@@ -467,3 +468,35 @@ def test_coriolis_is_lagranges_from_the_mass_matrix(n: int, seed: int) -> None:
     m = arm.mass_matrix(q)
     np.testing.assert_allclose(m, m.T, atol=0.0)
     assert np.linalg.eigvalsh(m).min() > 0.0
+
+
+@settings(max_examples=25, deadline=None)
+@given(n=st.integers(1, 4), seed=st.integers(0, 2**16))
+def test_link_margins_bound_how_far_any_point_of_a_link_moves_in_a_step(n: int, seed: int) -> None:
+    # the speculative margin of element_margins: a point of link i at offset s along it and
+    # d across it moves at J_p q_d; over a step of h it moves h |J_p q_d| (to first order),
+    # never more than the margin; the bound is attained at a joint or the rim's extreme
+    rng = np.random.default_rng(seed)
+    links = tuple(
+        Link(float(rng.uniform(0.2, 1.0)), 1.0, width=float(rng.uniform(0.01, 0.1)))
+        for _ in range(n)
+    )
+    arm = PlanarArm("a", links=links)
+    geometry = link_geometry([arm])
+    q, qd = rng.uniform(-3, 3, n), rng.uniform(-5, 5, n)
+    h = 1e-3
+    margins = element_margins(geometry, [arm], [q], [[qd]], h)
+    joints = arm.joint_positions(q)
+    phi = arm.link_angles(q)
+    for e in range(len(geometry)):
+        i = int(geometry.link[e])
+        u = np.array([np.cos(phi[i]), np.sin(phi[i])])
+        perp = np.array([-u[1], u[0]])
+        fastest = 0.0
+        for s in np.linspace(0.0, links[i].length, 9):
+            for d in (-links[i].width / 2, 0.0, links[i].width / 2):
+                p = joints[i] + s * u + d * perp
+                fastest = max(fastest, h * float(np.hypot(*(arm.point_jacobian(q, i, p) @ qd))))
+        assert fastest <= margins[e] * (1 + 1e-12)
+        # and the margin is no looser than the rim term over the fastest joint
+        assert margins[e] <= fastest + h * abs(qd[: i + 1].sum()) * links[i].width / 2 + 1e-15

@@ -156,6 +156,11 @@ class PlanarArm:
         return np.array([link.length for link in self.links])
 
     @cached_property
+    def widths(self) -> np.ndarray:
+        """Link widths ``(n,)`` (m: a capsule's diameter, a box's width)."""
+        return np.array([link.width for link in self.links])
+
+    @cached_property
     def masses(self) -> np.ndarray:
         """Link masses ``(n,)`` (kg)."""
         return np.array([link.mass for link in self.links])

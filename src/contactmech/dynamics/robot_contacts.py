@@ -31,10 +31,12 @@ element ``e`` of :class:`LinkGeometry`.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit
 
 from contactmech.dynamics.arm import LinkShape, PlanarArm
 from contactmech.dynamics.bodies import Body, Shape, StaticGeometry
@@ -48,6 +50,7 @@ __all__ = [
     "element_margins",
     "element_poses",
     "link_geometry",
+    "link_margins_kernel",
     "pack_with_robots",
 ]
 
@@ -125,20 +128,40 @@ def element_margins(
     ``qd[s][r] (n_r,)`` (pass the pre-step and the free rates: the larger counts)."""
     out = np.zeros(len(geometry))
     for r, arm in enumerate(arms):
-        joints = arm.joint_positions_checked(q[r])
+        rates = np.array([np.asarray(rate[r], dtype=float) for rate in qd])
+        per_link = link_margins_kernel(
+            arm.joint_positions_checked(q[r]), rates, arm.widths, float(h)
+        )
         mine = geometry.robot == r
-        for rates in qd:
-            rate = np.asarray(rates[r], dtype=float)
-            omega = np.cumsum(rate)  # absolute link rates
-            # velocity of joint k: sum over links j < k of omega_j perp(p_{j+1} - p_j)
-            steps = np.diff(joints, axis=0)
-            vel = np.vstack([np.zeros(2), np.cumsum(omega[:, None] * steps[:, ::-1], axis=0)])
-            vel[:, 0] *= -1.0
-            speed = np.hypot(vel[:, 0], vel[:, 1])
-            for e in np.flatnonzero(mine).tolist():
-                i = int(geometry.link[e])
-                rim = abs(omega[i]) * arm.links[i].width / 2.0
-                out[e] = max(out[e], h * (max(speed[i], speed[i + 1]) + rim))
+        out[mine] = per_link[geometry.link[mine]]
+    return out
+
+
+@njit(cache=True)
+def link_margins_kernel(
+    joints: np.ndarray, rates: np.ndarray, widths: np.ndarray, h: float
+) -> np.ndarray:
+    """Per link ``(n,)``: ``h`` times the largest speed of its points over the rate sets
+    ``rates (S, n)``, for joint positions ``joints (n + 1, 2)`` and link widths ``(n,)``: the
+    larger speed of its two joints plus the rim's ``|phi_dot_i| width_i / 2``, with joint
+    ``k`` moving at ``sum_{j < k} phi_dot_j perp(p_(j+1) - p_j)`` (``phi_dot`` the absolute
+    link rates, cumulative sums of the joint rates)."""
+    n = len(widths)
+    out = np.zeros(n)
+    speed = np.empty(n + 1)
+    for s in range(rates.shape[0]):
+        vx = vy = omega = 0.0
+        speed[0] = 0.0
+        for j in range(n):
+            omega += rates[s, j]
+            vx -= omega * (joints[j + 1, 1] - joints[j, 1])
+            vy += omega * (joints[j + 1, 0] - joints[j, 0])
+            speed[j + 1] = math.hypot(vx, vy)
+        omega = 0.0
+        for i in range(n):
+            omega += rates[s, i]
+            reach = h * (max(speed[i], speed[i + 1]) + abs(omega) * widths[i] / 2.0)
+            out[i] = max(out[i], reach)
     return out
 
 

@@ -3,6 +3,7 @@ description: '200 boxes and convex polygons of mixed sizes (seed 0) dropped into
 timestep: 0.001
 duration: 2.0
 gravity: [0, -9.81]
+lcp_max_iterations: 20000
 static:
   - {type: halfplane, point: [0, 0], normal: [0, 1], mu: 0.5}
   - {type: halfplane, point: [0, 0], normal: [1, 0], mu: 0.5}
