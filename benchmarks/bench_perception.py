@@ -7,12 +7,12 @@ Two workloads on the same clouds, side by side in one run:
   observed one moved by a known pose, both started 10 deg / 2 cm from it. Ours is
   :func:`contactmech.perception.estimate_pose` (``point_to_plane``) on a prepared model;
   Open3D's is ``registration_icp`` with ``TransformationEstimationPointToPlane`` on the
-  same target points and normals (it builds its KD-tree per call, ours once with the model:
-  the model build is timed separately in the note). Both get the same inputs: the model's
-  points and outward normals and the observed points (no observed normals, which Open3D's
-  point-to-plane does not use and ours would only use to reject pairs across a thin wall).
-  Time per registration (ms); they agree when both are within 1 mm and 0.5 deg of the
-  truth.
+  same target points and normals (it builds its KD-tree per call, ours its KD-tree and
+  nearest-sample grid once with the model: the model build is timed separately in the
+  note). Both get the same inputs: the model's points and outward normals and the observed
+  points (no observed normals, which Open3D's point-to-plane does not use and ours would
+  only use to reject pairs across a thin wall). Time per registration (ms); they agree when
+  both are within 1 mm and 0.5 deg of the truth.
 - global registration over the same random poses of the rendered L-shape (a 320 x 240
   camera): ours ``estimate_pose(method="global")`` with render-and-compare; Open3D's FPFH
   features with RANSAC (``registration_ransac_based_on_feature_matching``, Rusu et al. 2009)
