@@ -86,16 +86,39 @@ def test_shape_plane_rows_are_the_readable_ones(kind, center, turn, tilt) -> Non
     _assert_rows(shape_plane(body, point, normal, reach), out[:k])
 
 
-@settings(max_examples=120, deadline=None)
-@given(st.sampled_from(["sphere", "box"]), st.sampled_from(["sphere", "box"]), vectors, vectors)
-def test_pair_rows_are_the_readable_ones(kind_a, kind_b, center, turn) -> None:
-    a = _placed(kind_a, [0.0, 0.0, 0.0], [0.0, 0.0, 0.0])
-    b = _placed(kind_b, center, turn)
+COMPILED_PAIRS = [
+    ("sphere", "sphere"),
+    ("sphere", "box"),
+    ("box", "sphere"),
+    ("box", "box"),
+    ("sphere", "capsule"),
+    ("capsule", "sphere"),
+    ("capsule", "capsule"),
+]
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.sampled_from(COMPILED_PAIRS), vectors, vectors, st.booleans())
+def test_pair_rows_are_the_readable_ones(kinds, center, turn, parallel) -> None:
+    a = _placed(kinds[0], [0.0, 0.0, 0.0], [0.0, 0.0, 0.0])
+    b = _placed(kinds[1], center, [0.0, 0.0, 0.0] if parallel else turn)  # side by side
     reach = 0.01
     (ka, da), (kb, db) = _pack_of(a), _pack_of(b)
     out = np.empty((8, 7))
     k = pair_kernel(ka, da, a.center, a.R, kb, db, b.center, b.R, reach, out, 0)
     _assert_rows(collide_pair(a, b, reach), out[:k])
+
+
+def test_parallel_capsules_touch_along_the_overlap_of_their_axes() -> None:
+    a = _placed("capsule", [0.0, 0.0, 0.0], [0.0, 0.0, 0.0])
+    b = _placed("capsule", [0.6, 0.0, 0.3], [0.0, 0.0, 0.0])  # 6 cm apart, shifted 3 cm
+    (ka, da), (kb, db) = _pack_of(a), _pack_of(b)
+    out = np.empty((8, 7))
+    k = pair_kernel(ka, da, a.center, a.R, kb, db, b.center, b.R, 0.01, out, 0)
+    assert k == 2  # the ends of the 7 cm overlap of the 10 cm segments
+    np.testing.assert_allclose(sorted(out[:k, 2]), [-0.02, 0.05], atol=1e-15)
+    np.testing.assert_allclose(out[:k, 3:6], [[-1.0, 0.0, 0.0]] * 2, atol=1e-15)
+    np.testing.assert_allclose(out[:k, 6], 0.0, atol=1e-15)
 
 
 def test_pairs_without_a_compiled_narrow_phase_are_left_to_the_readable_one() -> None:

@@ -8,7 +8,8 @@ A placed shape is ``(kind, dims (3,), center (3,), R (3, 3))`` with ``kind`` one
 next free row. The algorithms, their tie-breaking and their constants are those of the
 readable module (its docstring: shape–plane support points, closest points of balls and
 boxes, box–box separating axes after Gottschalk, Lin and Manocha 1996 with Sutherland–Hodgman
-face clipping) and of :func:`~.spatial_manifold.reduce_manifold` /
+face clipping; capsules with balls and capsules by the closest points of their segments, as
+:func:`~.spatial_convex.convex_pair` meets them) and of :func:`~.spatial_manifold.reduce_manifold` /
 :func:`~.spatial_manifold.dedupe_rows`; ``tests/dynamics/test_spatial_kernels.py`` compares
 them on random placements.
 """
@@ -471,6 +472,99 @@ def _edge_contact(
 
 
 @njit(cache=True)
+def _segments(
+    pa0: np.ndarray, d1: np.ndarray, pb0: np.ndarray, d2: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """Closest points of the segments ``p + s d`` (``s`` in [0, 1]; ``d = 0`` a point), as
+    ``spatial_convex._segments`` (Ericson, *Real-Time Collision Detection*, §5.1.9)."""
+    r = pa0 - pb0
+    aa, ee, f = _dot(d1, d1), _dot(d2, d2), _dot(d2, r)
+    if aa <= 0 and ee <= 0:
+        return pa0, pb0
+    if aa <= 0:
+        return pa0, pb0 + min(1.0, max(0.0, f / ee)) * d2
+    c = _dot(d1, r)
+    if ee <= 0:
+        return pa0 + min(1.0, max(0.0, -c / aa)) * d1, pb0
+    bb = _dot(d1, d2)
+    den = aa * ee - bb * bb
+    s = min(1.0, max(0.0, (bb * f - c * ee) / den)) if den > 1e-12 * aa * ee else 0.0
+    t = (bb * s + f) / ee
+    if t < 0:
+        t, s = 0.0, min(1.0, max(0.0, -c / aa))
+    elif t > 1:
+        t, s = 1.0, min(1.0, max(0.0, (bb - c) / aa))
+    return pa0 + s * d1, pb0 + t * d2
+
+
+@njit(cache=True)
+def _round_pair(
+    kind_a: int,
+    dims_a: np.ndarray,
+    ca: np.ndarray,
+    Ra: np.ndarray,
+    kind_b: int,
+    dims_b: np.ndarray,
+    cb: np.ndarray,
+    Rb: np.ndarray,
+    reach: float,
+    out: np.ndarray,
+    k: int,
+) -> int:
+    """A sphere or capsule with a capsule, as ``spatial_convex.convex_pair`` meets two point
+    or segment cores: the closest points of the cores, the overlap of parallel segments,
+    the exact contact when it is deeper than both."""
+    ra, rb = dims_a[0], dims_b[0]
+    axis_a, axis_b = Ra[:, 2].copy(), Rb[:, 2].copy()
+    half_a = 0.5 * dims_a[1] if kind_a == KIND_CAPSULE else 0.0
+    half_b = 0.5 * dims_b[1] if kind_b == KIND_CAPSULE else 0.0
+    size = ra + half_a + rb + half_b  # the bounding radii
+    if _norm(ca - cb) - (ra + half_a) - (rb + half_b) >= reach:
+        return k
+    fa0, fb0 = ca - half_a * axis_a, cb - half_b * axis_b
+    d1, d2 = 2 * half_a * axis_a, 2 * half_b * axis_b
+    pa, pb = _segments(
+        fa0 if kind_a == KIND_CAPSULE else ca, d1, fb0 if kind_b == KIND_CAPSULE else cb, d2
+    )
+    d = pa - pb
+    dist = _norm(d)
+    if dist > 1e-12 * size:
+        n, phi_core = d / dist, dist
+    else:
+        n = _cross(axis_a, axis_b)
+        if _norm(n) < 1e-9:
+            other = np.array([1.0, 0.0, 0.0]) if abs(axis_a[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
+            n = _cross(axis_a, other)
+        n = n / _norm(n)
+        if _dot(n, ca - cb) < 0:
+            n = -n
+        phi_core = 0.0
+    phi = phi_core - ra - rb
+    if phi >= reach:
+        return k
+    rows = np.empty((3, 7))
+    m = 0
+    if kind_a == KIND_CAPSULE and kind_b == KIND_CAPSULE:  # parallel segments: their overlap
+        fa1, fb1 = ca + half_a * axis_a, cb + half_b * axis_b
+        da, db = fa1 - fa0, fb1 - fb0
+        la, lb = _norm(da), _norm(db)
+        if la != 0 and lb != 0 and abs(_dot(da, db)) >= (1 - 1e-6) * la * lb:
+            u = da / la
+            s0, s1 = _dot(u, fb0 - fa0), _dot(u, fb1 - fa0)
+            lo, hi = max(0.0, min(s0, s1)), min(la, max(s0, s1))
+            if hi > lo:
+                for t in (lo, hi):
+                    qa = fa0 + t * u
+                    qb = fb0 + (_dot(qa - fb0, db) / (lb * lb)) * db
+                    phi_t = _dot(n, qa - qb) - ra - rb
+                    if phi_t < reach:
+                        m = _row(rows, m, qb + (rb + 0.5 * phi_t) * n, n, phi_t)
+    if m == 0 or phi < rows[:m, 6].min() - 1e-6 * size:
+        m = _row(rows, m, 0.5 * ((pa - ra * n) + (pb + rb * n)), n, phi)
+    return _emit(rows, m, out, k)
+
+
+@njit(cache=True)
 def pair_kernel(
     kind_a: int,
     dims_a: np.ndarray,
@@ -485,8 +579,9 @@ def pair_kernel(
     k: int,
 ) -> int:
     """Rows of two placed bodies (normals into ``a``) for the exact pairs of
-    :data:`~.spatial_collision.PAIRS` (sphere and box); ``-1`` for any other pair, which
-    the caller hands to the readable narrow phase."""
+    :data:`~.spatial_collision.PAIRS` (sphere and box) and the closed-form pairs of
+    :func:`~.spatial_convex.convex_pair` (a sphere or capsule with a capsule); ``-1`` for any
+    other pair, which the caller hands to the readable narrow phase."""
     if kind_a == KIND_SPHERE and kind_b == KIND_SPHERE:
         return _sphere_sphere(dims_a[0], ca, dims_b[0], cb, reach, out, k)
     if kind_a == KIND_SPHERE and kind_b == KIND_BOX:
@@ -495,6 +590,8 @@ def pair_kernel(
         return _sphere_box(dims_b[0], cb, dims_a, ca, Ra, reach, -1.0, out, k)
     if kind_a == KIND_BOX and kind_b == KIND_BOX:
         return _box_box(ca, Ra, dims_a, cb, Rb, dims_b, reach, out, k)
+    if kind_a in (KIND_SPHERE, KIND_CAPSULE) and kind_b in (KIND_SPHERE, KIND_CAPSULE):
+        return _round_pair(kind_a, dims_a, ca, Ra, kind_b, dims_b, cb, Rb, reach, out, k)
     return -1
 
 
