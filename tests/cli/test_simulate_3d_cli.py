@@ -161,3 +161,29 @@ def test_explain_shows_a_3d_step_with_the_exact_cone(
     assert sum(r["normal_impulse"] for r in cube) == pytest.approx(9.81 * 0.001, rel=1e-9)
     assert main(["simulate", str(write(tmp_path, scene)), "--explain", "0.01"]) == 0
     assert "sliding" in capsys.readouterr().out
+
+
+def test_a_3d_sweep_writes_3d_rows(
+    main, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    pq = pytest.importorskip("pyarrow.parquet")
+    short = SCENE.replace("duration: 0.05", "duration: 0.01")
+    sweep = tmp_path / "sweep.yaml"
+    sweep.write_text("vary:\n  ball.angular_velocity: [[0, 0, 0], [0, 0, 3]]\n  cube.mu: [0.2]\n")
+    out = tmp_path / "runs.parquet"
+    args = ["simulate", str(write(tmp_path, short)), "--sweep", str(sweep), "--out", str(out)]
+    assert main([*args, "--scheduler", "synchronous", "--json", "--strict"]) == 0
+    assert json.loads(capsys.readouterr().out)["ok"] == 2
+    rows = pq.read_table(out).to_pylist()
+    assert [r["ball.angular_velocity"] for r in rows] == [[0, 0, 0], [0, 0, 3]]
+    for r in rows:  # (B, 7) poses, (B, 6) twists; a spin about the normal keeps (no torsion)
+        assert [len(p) for p in r["final_poses"]] == [7, 7]
+        assert [len(t) for t in r["final_twists"]] == [6, 6]
+        assert r["final_twists"][1][5] == pytest.approx(r["ball.angular_velocity"][2], abs=1e-12)
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("vary:\n  ball.angle: [0.1]\n")
+    assert (
+        main(["simulate", str(write(tmp_path, short)), "--sweep", str(bad), "--out", str(out)]) == 2
+    )
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "not a field of a 3-D scene" in err

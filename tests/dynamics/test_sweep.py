@@ -2,8 +2,9 @@
 
 References: the closed form of a box sliding to rest on a floor (``v(t) = v0 - mu g t``,
 the deceleration of Coulomb friction, pair mu = sqrt(mu_a mu_b)) for the rows' final
-twists; numpy's ``SeedSequence`` spawn keys for the draws (a run's draws do not depend on
-how many runs there are).
+twists, and in 3-D that of a ball sliding without spin (its spin-up, ``5 mu g t / (2 r)``);
+numpy's ``SeedSequence`` spawn keys for the draws (a run's draws do not depend on how many
+runs there are).
 """
 
 from __future__ import annotations
@@ -15,7 +16,14 @@ import pytest
 
 import contactmech as cm
 from contactmech.dynamics import Body, Scene, Shape, StaticGeometry
-from contactmech.dynamics.sweep import apply_parameters, run_parameters, sweep_spec
+from contactmech.dynamics.spatial_bodies import SpatialBody, SpatialShape, SpatialStatic
+from contactmech.dynamics.spatial_simulate import SpatialScene
+from contactmech.dynamics.sweep import (
+    apply_parameters,
+    check_keys_against,
+    run_parameters,
+    sweep_spec,
+)
 from contactmech.dynamics.sweep_run import FIXED_COLUMNS
 from contactmech.errors import InputError
 
@@ -131,3 +139,69 @@ def test_a_failing_run_is_a_row() -> None:
     ok, bad = t.to_pylist()
     assert ok["status"] == "ok" and bad["status"] == "error"
     assert "mass" in bad["error"] and bad["final_poses"] is None and np.isnan(bad["max_residual"])
+
+
+def ball() -> SpatialScene:
+    """A ball launched sliding without spin on a plane, the exact friction cone."""
+    body = SpatialBody(
+        "ball", SpatialShape.sphere(0.05), 1.0, position=[0, 0, 0.05], velocity=[1, 0, 0], mu=0.5
+    )
+    plane = SpatialStatic.plane(mu=0.5)
+    return SpatialScene((body,), (plane,), timestep=0.01, duration=0.05, friction_model="cone")
+
+
+SWEEP_3D = {
+    "vary": {
+        "ball.mu": [0.2, 0.5],
+        "ball.orientation": [[1, 0, 0, 0], [0, 0, 0, 1]],
+        "ball.velocity[1]": {"uniform": [-0.2, 0.2]},
+    },
+}
+
+
+def test_a_3d_sweep_has_3d_rows_with_the_closed_form(tmp_path) -> None:
+    """Rows of a 3-D scene: (B, 7) poses and (B, 6) twists. A ball sliding without spin
+    (Coulomb friction at the contact point, I = 2 m r^2 / 5) slows at mu g along its slip,
+    whose direction stays the launch direction u, and spins up at 5 mu g / (2 r) about
+    z x u, until it rolls at t* = 2 v0 / (7 mu g) (> 0.05 s here: mu <= 0.5, v0 >= 1)."""
+    table = cm.simulate_many(ball(), SWEEP_3D, scheduler="synchronous", progress=False)
+    assert table.num_rows == 4
+    meta = json.loads(table.schema.metadata[b"contactmech"])
+    assert meta["dimension"] == 3 and meta["bodies"] == ["ball"]
+    g = -ball().gravity[2]
+    for r in table.to_pylist():
+        assert r["status"] == "ok" and r["steps"] == 5
+        pose, twist = r["final_poses"][0], r["final_twists"][0]
+        assert len(pose) == 7 and len(twist) == 6
+        v0 = np.array([1.0, r["ball.velocity[1]"], 0.0])
+        u = v0 / np.linalg.norm(v0)
+        mu = np.sqrt(r["ball.mu"] * 0.5)  # the pair's mu: geometric mean
+        assert twist[:3] == pytest.approx(v0 - mu * g * 0.05 * u, abs=1e-9)
+        spin = 5 * mu * g * 0.05 / (2 * 0.05) * np.cross([0, 0, 1], u)
+        assert twist[3:] == pytest.approx(spin, abs=1e-9)
+    other = cm.simulate_many(
+        ball(), SWEEP_3D, workers=2, out=tmp_path / "b.parquet", progress=False
+    )
+    assert other.drop(["run_time"]).equals(table.drop(["run_time"]))
+
+
+@pytest.mark.parametrize(
+    "scene, key, values, needle",
+    [
+        (ball, "ball.angle", [0.1], "not a field of a 3-D scene"),
+        (ball, "ball.position", [[0, 0]], "vector of 3"),
+        (ball, "ball.orientation[3]", {"uniform": [0, 1]}, None),
+        (ball, "ball.torque", {"normal": [0, 1]}, "by component"),
+        (slider, "box.orientation", [[1, 0, 0, 0]], "not a field of a 2-D scene"),
+        (slider, "box.position[2]", [0.1], "no entry 2"),
+        (slider, "box.angular_velocity", [[0, 0, 1]], "must be a number"),
+    ],
+)
+def test_keys_are_checked_against_the_scenes_dimension(scene, key, values, needle) -> None:
+    spec = sweep_spec({"vary": {key: values}})
+    if needle is None:
+        check_keys_against(scene(), spec)
+        return
+    with pytest.raises(InputError, match=needle) as err:
+        check_keys_against(scene(), spec)
+    assert err.value.field == f"vary.{key}"

@@ -270,7 +270,7 @@ def _warn(message: str) -> None:
     warn_user("simulate", message)
 
 
-def run_sweep(args: argparse.Namespace, scene: Scene) -> int:
+def run_sweep(args: argparse.Namespace, scene: Scene | SpatialScene) -> int:
     """``--sweep``: :func:`~contactmech.dynamics.sweep_run.simulate_many` into ``--out``;
     prints the runs, errors and LCP failures (``--json``: as a mapping). ``--strict``:
     exit 1 when a run failed or one of its steps missed the tolerance."""
@@ -312,10 +312,7 @@ def run(args: argparse.Namespace) -> int:
     if args.max_steps < 1:
         raise InputError("--max-steps", args.max_steps, "must be >= 1")
     scene = load_scene(args.scene)
-    if isinstance(scene, SpatialScene):
-        if args.sweep is not None:
-            raise InputError("--sweep", args.sweep, "is not available for 3-D scenes yet")
-    elif args.sweep is not None:
+    if args.sweep is not None:
         return run_sweep(args, scene)
     for option in ("out", "workers", "scheduler"):
         if getattr(args, option) is not None:

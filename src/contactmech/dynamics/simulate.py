@@ -211,6 +211,23 @@ class Scene(SceneSettings):
         set_(self, "sensors", tuple(sensors))
         check_sensor_targets(self)
 
+    @property
+    def dimension(self) -> int:
+        """2."""
+        return 2
+
+    def replaced(self, bodies: Sequence[Any], duration: float, settings: StepSettings) -> Scene:
+        """This scene with other ``bodies``, ``duration`` and ``settings`` (its static
+        geometry, robots and sensors kept; validated as a new scene)."""
+        return Scene(
+            bodies,
+            self.static,
+            duration=duration,
+            settings=settings,
+            robots=self.robots,
+            sensors=self.sensors,
+        )
+
 
 @dataclass(frozen=True, eq=False, kw_only=True)
 class Trajectory(SteppingResult):

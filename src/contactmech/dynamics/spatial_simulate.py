@@ -22,7 +22,7 @@ inertia ``I_i = R I_body R^T``.
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 from typing import Any
 
 import numpy as np
@@ -112,6 +112,27 @@ class SpatialScene(SceneSettings):
     def dimension(self) -> int:
         """3."""
         return 3
+
+    def replaced(
+        self, bodies: Sequence[Any], duration: float, settings: StepSettings
+    ) -> SpatialScene:
+        """This scene with other ``bodies``, ``duration`` and ``settings`` (its static
+        geometry and friction model kept; validated as a new scene)."""
+        rest = {
+            f.name: getattr(settings, f.name)
+            for f in fields(settings)
+            if f.init and f.name not in ("timestep", "gravity")
+        }
+        return SpatialScene(
+            bodies,
+            self.static,
+            timestep=settings.timestep,
+            duration=duration,
+            gravity=settings.gravity,
+            friction_edges=self.friction_edges,
+            friction_model=self.friction_model,
+            **rest,
+        )
 
 
 def spatial_energy(

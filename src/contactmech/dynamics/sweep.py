@@ -19,10 +19,15 @@ run is therefore a function of the sweep and ``r`` only, whoever computes it.
 
 Keys: the settings ``timestep``, ``duration``, ``gravity``, ``restitution_threshold``,
 ``contact_distance``, ``baumgarte``, ``lcp_tolerance``, ``lcp_max_iterations``; and
-``<body>.<field>`` for a body's ``mass``, ``mu``, ``restitution``, ``position``, ``angle``,
-``velocity``, ``angular_velocity``, ``force``, ``torque``. A vector (``gravity``,
-``position``, ``velocity``, ``force``) varies whole (a list of vectors) or by component,
-``box.position[1]``. Every key is checked against the scene before anything runs.
+``<body>.<field>`` for a body's ``mass``, ``mu``, ``restitution``, ``position``, ``angle``
+(planar), ``orientation`` (3-D: a quaternion ``w, x, y, z``, normalised by the body),
+``velocity``, ``angular_velocity``, ``force``, ``torque``. A vector varies whole (a list of
+vectors) or by component, ``box.position[1]``: in the plane ``gravity``, ``position``,
+``velocity`` and ``force`` (2 entries); in a ``dimension: 3`` scene also ``angular_velocity``
+and ``torque`` (3 entries each, as ``gravity``, ``position``, ``velocity`` and ``force``) and
+``orientation`` (4). One sweep path serves both dimensions: every key is checked against the
+scene (its dimension, its bodies) before anything runs, and a run's scene is rebuilt by the
+scene's own ``replaced``.
 
 >>> spec = sweep_spec({"samples": 2, "vary": {"b.mu": [0.1, 0.2], "b.angle": {"normal": [0, 1]}}})
 >>> spec.runs, [run_parameters(spec, r)["b.mu"] for r in range(spec.runs)]
@@ -39,6 +44,7 @@ from typing import Any
 import numpy as np
 
 from contactmech.dynamics.simulate import Scene
+from contactmech.dynamics.spatial_simulate import SpatialScene
 from contactmech.errors import InputError
 from contactmech.validation import finite_float, positive_int
 
@@ -72,15 +78,31 @@ BODY_FIELDS = (
     "restitution",
     "position",
     "angle",
+    "orientation",
     "velocity",
     "angular_velocity",
     "force",
     "torque",
 )
-_VECTORS = ("gravity", "position", "velocity", "force")
+#: The vector keys of each dimension and their sizes (the others are scalars).
+_VECTORS = {
+    2: {"gravity": 2, "position": 2, "velocity": 2, "force": 2},
+    3: {
+        "gravity": 3,
+        "position": 3,
+        "velocity": 3,
+        "angular_velocity": 3,
+        "force": 3,
+        "torque": 3,
+        "orientation": 4,
+    },
+}
+#: The keys of one dimension only.
+_ONLY = {2: ("orientation",), 3: ("angle",)}
+_INDEXED = set(_VECTORS[2]) | set(_VECTORS[3])
 #: Distribution names and their two parameters.
 DISTRIBUTIONS = {"uniform": ("low", "high"), "normal": ("mean", "std")}
-_KEY = re.compile(r"^(?:(?P<body>.+)\.)?(?P<field>[a-z_]+)(?:\[(?P<index>[01])\])?$")
+_KEY = re.compile(r"^(?:(?P<body>.+)\.)?(?P<field>[a-z_]+)(?:\[(?P<index>[0-3])\])?$")
 _WHERE = "sweep"
 
 
@@ -120,28 +142,29 @@ def _parse_key(key: Any) -> tuple[str | None, str, int | None]:
             f"(settings: {', '.join(SETTING_KEYS)}; fields: {', '.join(BODY_FIELDS)})",
             _WHERE,
         )
-    if index is not None and fld not in _VECTORS:
+    if index is not None and fld not in _INDEXED:
         raise InputError(f"vary.{key}", key, f"{fld} is not a vector", _WHERE)
     return body, fld, None if index is None else int(index)
 
 
-def _values(key: str, rule: Any, vector: bool) -> tuple[Any, ...] | tuple[str, tuple]:
+def _values(key: str, rule: Any) -> tuple[Any, ...] | tuple[str, tuple]:
+    """A key's values (numbers, or vectors as tuples: their sizes are checked against the
+    scene, :func:`check_keys_against`) or ``("draw", (name, (a, b)))``."""
     field = f"vary.{key}"
     if isinstance(rule, list):
         if not rule:
             raise InputError(field, rule, "must list at least one value", _WHERE)
-        if vector:
-            return tuple(
-                tuple(finite_float(x, field, _WHERE) for x in _pair(v, field)) for v in rule
-            )
-        return tuple(finite_float(v, field, _WHERE) for v in rule)
+        return tuple(
+            tuple(finite_float(x, field, _WHERE) for x in v)
+            if isinstance(v, list | tuple)
+            else finite_float(v, field, _WHERE)
+            for v in rule
+        )
     if not isinstance(rule, Mapping) or len(rule) != 1:
         raise InputError(
             field, rule, "must be a list, {range: [start, stop, count]} or a distribution", _WHERE
         )
     ((name, args),) = rule.items()
-    if vector:
-        raise InputError(field, rule, "vary a vector by component ([0], [1]) or list", _WHERE)
     if name == "range":
         if not isinstance(args, list) or len(args) != 3:
             raise InputError(field, args, "range must be [start, stop, count]", _WHERE)
@@ -161,12 +184,6 @@ def _values(key: str, rule: Any, vector: bool) -> tuple[Any, ...] | tuple[str, t
     return ("draw", (name, (a, b)))
 
 
-def _pair(v: Any, field: str) -> list[Any]:
-    if not isinstance(v, list | tuple) or len(v) != 2:
-        raise InputError(field, v, "each value must be a vector [x, y]", _WHERE)
-    return list(v)
-
-
 def sweep_spec(data: Mapping[str, Any], seed: int = 0) -> SweepSpec:
     """Validate a sweep mapping (module docstring); ``seed`` unless it names its own."""
     if not isinstance(data, Mapping):
@@ -180,8 +197,8 @@ def sweep_spec(data: Mapping[str, Any], seed: int = 0) -> SweepSpec:
     grid: list[tuple[str, tuple[Any, ...]]] = []
     draws: list[tuple[str, str, tuple[float, float]]] = []
     for key, rule in vary.items():
-        _, fld, index = _parse_key(key)
-        out = _values(key, rule, fld in _VECTORS and index is None)
+        _parse_key(key)
+        out = _values(key, rule)
         if len(out) == 2 and out[0] == "draw":
             name, params = out[1]
             draws.append((key, name, params))
@@ -211,16 +228,39 @@ def run_parameters(spec: SweepSpec, run: int) -> dict[str, Any]:
     return chosen
 
 
-def check_keys_against(scene: Scene, spec: SweepSpec) -> None:
-    """Every ``<body>.`` key names a body of ``scene`` (InputError otherwise)."""
+def check_keys_against(scene: Scene | SpatialScene, spec: SweepSpec) -> None:
+    """Every key fits ``scene`` (InputError otherwise): a ``<body>.`` key names one of its
+    bodies and a field of its dimension; a vector key varied whole lists vectors of the
+    dimension's size, by component an index within it; a scalar key lists numbers."""
     names = {b.name for b in scene.bodies}
-    for key in spec.keys:
-        body, _, _ = _parse_key(key)
+    dim = scene.dimension
+    rules = [(k, v) for k, v in spec.grid] + [(k, None) for k, _, _ in spec.draws]
+    for key, values in rules:
+        field = f"vary.{key}"
+        body, fld, index = _parse_key(key)
         if body is not None and body not in names:
-            raise InputError(f"vary.{key}", body, "is not a body of the scene", _WHERE)
+            raise InputError(field, body, "is not a body of the scene", _WHERE)
+        if fld in _ONLY[dim]:
+            raise InputError(field, key, f"{fld} is not a field of a {dim}-D scene", _WHERE)
+        size = _VECTORS[dim].get(fld)
+        if index is not None:
+            if size is None or index >= size:
+                raise InputError(field, key, f"{fld} has no entry {index} in {dim}-D", _WHERE)
+            size = None  # a component is a number
+        if values is None:  # a distribution draws numbers
+            if size is not None:
+                raise InputError(field, key, "vary a vector by component ([0]) or list", _WHERE)
+            continue
+        for v in values:
+            if size is None and isinstance(v, tuple):
+                raise InputError(field, list(v), "must be a number", _WHERE)
+            if size is not None and not (isinstance(v, tuple) and len(v) == size):
+                raise InputError(field, v, f"each value must be a vector of {size}", _WHERE)
 
 
-def apply_parameters(scene: Scene, params: Mapping[str, Any]) -> Scene:
+def apply_parameters(
+    scene: Scene | SpatialScene, params: Mapping[str, Any]
+) -> Scene | SpatialScene:
     """``scene`` with the values of ``params`` (keys as :func:`sweep_spec` checks them);
     every value is validated by the scene's own checks (an InputError names it)."""
     settings: dict[str, Any] = {}
@@ -245,10 +285,4 @@ def apply_parameters(scene: Scene, params: Mapping[str, Any]) -> Scene:
     new_bodies = tuple(
         replace(b, **bodies[b.name]) if b.name in bodies else b for b in scene.bodies
     )
-    return Scene(
-        new_bodies,
-        scene.static,
-        duration=duration,
-        settings=replace(scene.settings, **settings),
-        robots=scene.robots,
-    )
+    return scene.replaced(new_bodies, duration, replace(scene.settings, **settings))

@@ -14,11 +14,15 @@ its ``error`` text, not a crash. Progress (runs done) goes to stderr on a termin
 Columns (:data:`FIXED_COLUMNS` after ``run``, then one per varied key, named by the key):
 ``run`` (int), ``status`` (``ok``; ``lcp_failed`` when a step's LCP failed or missed the
 tolerance; ``error``), ``error`` (text or null), ``steps``, ``final_poses`` and
-``final_twists`` (``(B, 3)`` lists per body, in the scene's order; null on error),
+``final_twists`` (one list per body, in the scene's order: ``(B, 3)`` each in the plane, ``x,
+y, theta`` and ``v_x, v_y, omega``; in a 3-D scene ``(B, 7)`` poses ``x, y, z, qw, qx, qy,
+qz`` and ``(B, 6)`` twists ``v, omega`` in the world frame; null on error),
 ``max_penetration`` (m), ``lcp_failures``, ``lcp_failed_steps``, ``max_residual``
 (the largest ``Trajectory.lcp_residuals``, NaN without), ``steps_over_tolerance``,
 ``nsgs_steps`` (steps NSGS answered), ``run_time`` (s, wall clock of the run). The schema
-metadata ``contactmech`` holds the body names, the sweep and the seed (JSON).
+metadata ``contactmech`` holds the body names, the scene's ``dimension``, the sweep and the
+seed (JSON). Planar and 3-D scenes take the same path: the scene rebuilds itself per run
+(``replaced``) and :func:`~contactmech.dynamics.simulate.simulate` runs either.
 """
 
 from __future__ import annotations
@@ -34,6 +38,7 @@ from typing import Any
 import numpy as np
 
 from contactmech.dynamics.simulate import Scene, simulate
+from contactmech.dynamics.spatial_simulate import SpatialScene
 from contactmech.dynamics.sweep import (
     SweepSpec,
     apply_parameters,
@@ -68,7 +73,7 @@ FIXED_COLUMNS = (
 _PURPOSE = "simulation sweeps"
 
 
-def run_row(scene: Scene, run: int, params: dict[str, Any]) -> dict[str, Any]:
+def run_row(scene: Scene | SpatialScene, run: int, params: dict[str, Any]) -> dict[str, Any]:
     """Simulate run ``run`` of a sweep (``scene`` with ``params``) and summarise it as a row
     (the columns of the module docstring). Any exception becomes an ``error`` row."""
     t0 = time.perf_counter()
@@ -99,7 +104,7 @@ def run_row(scene: Scene, run: int, params: dict[str, Any]) -> dict[str, Any]:
     return row
 
 
-def _schema(pa: Any, spec: SweepSpec, names: list[str], seed: int) -> Any:
+def _schema(pa: Any, spec: SweepSpec, names: list[str], seed: int, dimension: int) -> Any:
     nested = pa.list_(pa.list_(pa.float64()))
     fields = [
         ("run", pa.int64()),
@@ -122,6 +127,7 @@ def _schema(pa: Any, spec: SweepSpec, names: list[str], seed: int) -> Any:
     fields += [(key, pa.float64()) for key, _, _ in spec.draws]
     meta = {
         "bodies": names,
+        "dimension": dimension,
         "seed": seed,
         "samples": spec.samples,
         "grid": [[k, list(v)] for k, v in spec.grid],
@@ -145,7 +151,7 @@ def _batch(pa: Any, schema: Any, rows: list[dict[str, Any]]) -> Any:
 
 
 def simulate_many(
-    scene: Scene,
+    scene: Scene | SpatialScene,
     sweep: Any,
     workers: int | None = None,
     scheduler: str | None = None,
@@ -167,15 +173,15 @@ def simulate_many(
     >>> t.column("box.mu").to_pylist(), t.column("status").to_pylist()
     ([0.2, 0.5], ['ok', 'ok'])
     """
-    if not isinstance(scene, Scene):
-        raise InputError("scene", scene, "must be a Scene")
+    if not isinstance(scene, Scene | SpatialScene):
+        raise InputError("scene", scene, "must be a Scene or a SpatialScene")
     spec = sweep if isinstance(sweep, SweepSpec) else sweep_spec(sweep, seed)
     check_keys_against(scene, spec)
     count = check_scheduler(scheduler, workers)
     pa = require("pyarrow", _PURPOSE)
     pq = require("pyarrow.parquet", _PURPOSE)
     require("dask", _PURPOSE)
-    schema = _schema(pa, spec, [b.name for b in scene.bodies], spec.seed)
+    schema = _schema(pa, spec, [b.name for b in scene.bodies], spec.seed, scene.dimension)
     args = [(r, run_parameters(spec, r)) for r in range(spec.runs)]
     writer = pq.ParquetWriter(str(out), schema) if out is not None else None
     batches: list[Any] = []
