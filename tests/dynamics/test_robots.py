@@ -500,3 +500,19 @@ def test_link_margins_bound_how_far_any_point_of_a_link_moves_in_a_step(n: int, 
         assert fastest <= margins[e] * (1 + 1e-12)
         # and the margin is no looser than the rim term over the fastest joint
         assert margins[e] <= fastest + h * abs(qd[: i + 1].sum()) * links[i].width / 2 + 1e-15
+
+
+def test_measure_checks_the_joint_state_once_and_names_the_field() -> None:
+    from contactmech.dynamics.controller import RobotState
+
+    arm = PlanarArm("two", links=(Link(1.0, 1.0), Link(1.0, 1.0)))
+    with pytest.raises(InputError, match="qd"):
+        RobotState.measure(arm, 0.0, [0.0, 0.0], [0.0])
+    with pytest.raises(InputError, match="'q'"):
+        RobotState.measure(arm, 0.0, [0.0, float("nan")], [0.0, 0.0])
+    state = RobotState.measure(arm, 0.0, [0.0, np.pi / 2], [1.0, 0.0])
+    checked = RobotState.measure_checked(
+        arm, 0.0, np.array([0.0, np.pi / 2]), np.array([1.0, 0.0]), np.zeros(2), False
+    )
+    np.testing.assert_allclose(state.ee_velocity, [-1.0, 1.0, 1.0], atol=1e-15)
+    np.testing.assert_array_equal(checked.ee_velocity, state.ee_velocity)

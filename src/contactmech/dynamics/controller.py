@@ -21,6 +21,7 @@ from typing import Protocol, runtime_checkable
 import numpy as np
 
 from contactmech.dynamics.arm import PlanarArm
+from contactmech.validation import vector
 
 __all__ = ["Controller", "RobotState"]
 
@@ -60,7 +61,7 @@ class RobotState:
         """The state of ``arm`` at joint state ``(q, qd)`` with the given contact reading
         (``q`` and ``qd`` checked here, then :meth:`measure_checked`)."""
         force = np.zeros(2) if contact_force is None else np.asarray(contact_force, float)
-        qd = arm._q(qd).copy()
+        qd = vector(qd, "qd", arm.n_joints, f"robot {arm.name!r}").copy()
         return cls.measure_checked(
             arm, time, arm._q(q).copy(), qd, force.copy(), bool(in_contact), sensors
         )
