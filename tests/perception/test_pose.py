@@ -110,8 +110,8 @@ def test_auto_from_random_rotations_is_right_or_says_so(ell, ell_model):
     (no wrong True). Statistics: over 100 rotations it finds 100 (seed 3) and 99 (seed 7;
     99 and 98 while the global search's starts assumed every model sample facing the sensor
     is seen); seed 7's miss, 2.3 deg and 1.6 mm off, is called a success (free-space
-    violation 0.042: the robust weights of a noiseless view dominated by one face take the
-    points of the others, which decide the turn about its normal, for outliers); on these
+    violation 0.042, below the limit; the cloud fits there almost as well as at the truth
+    and ICP and the refinement stay: benchmarks/RESULTS.md); on these
     24 (seed 3) it misses at most one, which a rate of 98.5 % passes with probability 0.95.
     The global search without the render-and-compare refinement (``perception.refine``)
     found 91 of the 100 and 22 of these 24 (it fails here)."""
