@@ -355,6 +355,8 @@ def _resolvable(system: _System, contacts: ContactSet) -> ContactSet:
     move along their normal: ``J_n W J_n^T <= DEGENERATE_ROW (J_n W J_n^T + J_t W J_t^T)``,
     e.g. the circle at an arm's fixed base touching the floor (its normal passes through the
     base joint). Contacts with a free body always have the body's own row."""
+    if not len(contacts):
+        return contacts
     nb = system.n_bodies
     keep = np.ones(len(contacts), dtype=bool)
     for c in range(len(contacts)):
@@ -578,9 +580,10 @@ def _finish(
         angles.append(q[r] + h * rate + system.l_inv[r].T @ dq[s])
         rates.append(rate + 0.0)
         forces.append(np.zeros((arm.n_joints, 2)))
-        mine = limits.robot == r
         per_joint = np.zeros(arm.n_joints)
-        np.add.at(per_joint, limits.joint[mine], limits.sign[mine] * limit_z[mine])
+        if len(limits):
+            mine = limits.robot == r
+            np.add.at(per_joint, limits.joint[mine], limits.sign[mine] * limit_z[mine])
         limit_imp.append(per_joint)
     n = contacts.normal
     t = np.column_stack([-n[:, 1], n[:, 0]])
