@@ -27,6 +27,7 @@ from contactmech.dynamics.spatial_collision_kernels import (
 )
 from contactmech.dynamics.spatial_kernels import (
     contact_rows_kernel,
+    detect_kernel,
     inverse_mass_kernel,
     pack_spatial,
     pyramid_lcp_kernel,
@@ -175,6 +176,28 @@ def test_detection_finds_the_readable_contacts_in_the_same_order() -> None:
         np.testing.assert_array_equal(getattr(out, field), getattr(ref, field))
     for field in ("point", "normal", "phi"):
         np.testing.assert_allclose(getattr(out, field), getattr(ref, field), atol=1e-12, rtol=0)
+
+
+def test_balls_and_capsules_meet_capsules_in_the_kernels() -> None:
+    cap = SHAPES["capsule"]
+    bodies = [
+        SpatialBody("a", cap, 1.0, [0.0, 0.0, 0.0]),
+        SpatialBody("b", cap, 1.0, [0.06, 0.0, 0.0]),
+        SpatialBody("c", SHAPES["sphere"], 1.0, [0.0, 0.0, 0.13]),
+        SpatialBody("d", SHAPES["box"], 1.0, [0.0, 0.2, 0.0]),
+        SpatialBody("e", cap, 1.0, [0.0, 0.25, 0.0]),
+    ]
+    pack = pack_spatial(bodies, [])
+    poses = np.array([b.pose for b in bodies])
+    state = SpatialState.packed(pack, poses)
+    rows, ints = np.empty((40, 7)), np.empty((40, 3), dtype=np.int64)
+    deferred = np.empty((10, 2), dtype=np.int64)
+    k, t = detect_kernel(
+        pack.kind, pack.dims, pack.radius, pack.kinematic, pack.plane, pack.point, pack.normal,
+        poses, state.R, np.zeros(5), 1e-3, rows, ints, deferred,
+    )  # fmt: skip
+    assert k == 3  # a-b along their overlap (2), a-c end to ball (1)
+    assert deferred[:t].tolist() == [[3, 5 + 4]]  # the box and the capsule: readable GJK
 
 
 def test_the_island_lcp_is_the_dense_one() -> None:

@@ -14,11 +14,15 @@ a stack, a dropped mug and a rolling ball). The equations are the reference's:
   Wanner, *Geometric Numerical Integration*, §IV.2), which keeps a free body's energy and
   ``|L|``;
 * :func:`detect_kernel`: bounding spheres pair the bodies, each body meets each static
-  plane by its bounding sphere, and the exact pairs of :mod:`.spatial_collision_kernels`
-  give the rows; every other pair (meshes, capsules or cylinders with a body, static
-  solids) is listed for the readable narrow phase unless the boxes around the two shapes
-  are apart (:func:`~.spatial_collision_kernels.boxes_apart_kernel`), and the rows keep
-  the reference's order (per body its statics, then the pairs ``i < j``);
+  plane by its bounding sphere, and the pairs of :mod:`.spatial_collision_kernels` (every
+  shape with a plane; spheres and boxes with each other; spheres and capsules with
+  capsules) give the rows; every other pair (meshes and compounds, cylinders with a body,
+  capsules with boxes, static solids) is listed for the readable narrow phase unless the
+  boxes around the two shapes are apart (:func:`~.spatial_collision_kernels.
+  boxes_apart_kernel`), and the rows keep the reference's order (per body its statics, then
+  the pairs ``i < j``). numba caches a kernel by its own file: after editing
+  :mod:`.spatial_collision_kernels`, a cached ``detect_kernel`` keeps the old narrow phase
+  until this file changes too (or ``__pycache__/*.nbi`` is cleared);
 * :func:`contact_rows_kernel`: the rows ``(u, r x u)`` of :func:`~.spatial_step.
   contact_rows`;
 * :func:`pyramid_lcp_kernel`: the Delassus blocks ``J W J^T`` summed over the bodies two
