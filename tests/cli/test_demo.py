@@ -168,6 +168,8 @@ def test_report_numbers_match_closed_forms(demo):
     assert slide["predicted"] == pytest.approx(g * (math.sin(th) - mu * math.cos(th)), rel=1e-6)
     assert slide["simulated"] == pytest.approx(slide["predicted"], rel=0.02)
     assert dyn["stack_drift"] < 1e-6
+    spatial = report["spatial"]  # planned can grasps, twice their least squeeze: all hold
+    assert spatial["planned_lifts_held"] == spatial["planned_lifts"] == 2
     batch = report["batch"]
     assert batch["fractions"]["2"][0] == 0.0 and batch["fractions"]["3"][0] == 0.0
     sigma = 0.5 / math.sqrt(batch["batch"])

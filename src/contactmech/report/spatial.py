@@ -2,8 +2,9 @@
 :mod:`contactmech.dynamics.spatial_step`), on the shipped ``scene3d_*.yaml`` examples: a
 stack at rest, a ball that starts rolling at ``t* = 2 v0 / (7 mu g)`` with ``v = 5 v0 / 7``,
 two fingers that lift a box they squeeze (held iff ``2 mu F >= m (g + a)``), the
-shipped mug (a compound of convex pieces) dropped on a table, at rest upright; and a block
-on a slope between two pyramid edges, held by the exact cone where the pyramid slips."""
+shipped mug (a compound of convex pieces) dropped on a table, at rest upright; a block
+on a slope between two pyramid edges, held by the exact cone where the pyramid slips; and the
+best planned grasps of the shipped can lifted (:mod:`contactmech.dynamics.grasp_lift`)."""
 
 from __future__ import annotations
 
@@ -24,6 +25,23 @@ __all__ = ["spatial_section"]
 STACK_SECONDS = 0.2
 #: Simulated seconds of the isotropy check (a block on a slope of tan = 0.98 mu).
 SLOPE_SECONDS = 0.1
+#: Planned grasps of the can lifted, and the seconds of each lift.
+LIFTS, LIFT_SECONDS = 2, 0.1
+
+
+def _lifts() -> tuple[int, int, float]:
+    """Plan parallel-jaw grasps of the shipped can (``plan-grasp``'s defaults, 200 samples)
+    and lift the best :data:`LIFTS`: how many held, how many were lifted, the largest slip."""
+    from contactmech.dynamics.grasp_lift import simulate_plan
+    from contactmech.files.object_file import load_object
+    from contactmech.grasp.synthesis import plan_grasps
+
+    with resources.as_file(
+        resources.files("contactmech") / "examples" / "object_cylinder.yaml"
+    ) as path:
+        can = load_object(path)
+    lifts = simulate_plan(plan_grasps(can, samples=200), LIFTS, duration=LIFT_SECONDS)
+    return sum(r.held for r in lifts), len(lifts), max(r.slip for r in lifts)
 
 
 def _slope(model: str) -> float:
@@ -91,6 +109,7 @@ def spatial_section(ctx: ReportContext) -> Section:
     tilt = float(np.degrees(np.arccos(min(1.0, quaternion_to_matrix(tm.poses[-1, 0, 3:])[2, 2]))))
     failures = ts.lcp_failures + tb.lcp_failures + tl.lcp_failures + tm.lcp_failures
     cone_moved, pyramid_moved = _slope("cone"), _slope("pyramid")
+    held, lifted, grasp_slip = _lifts()
     print(
         f"3-D: stack drift {drift:.1e} m, sink {sink:.1e} m; ball rolls at t = {t_roll:.3f} s "
         f"(2 v0 / (7 mu g) = {t_star:.3f} s); lifted box slid {slid:.1e} m"
@@ -106,6 +125,11 @@ def spatial_section(ctx: ReportContext) -> Section:
             f"slope tan = 0.98 mu between pyramid edges: slid in {SLOPE_SECONDS:g} s (m)",
             "0 (cone) / > 0 (pyramid)",
             f"{cone_moved:.1e} / {pyramid_moved:.1e}",
+        ),
+        (
+            f"can: best planned grasps held in a {LIFT_SECONDS:g} s lift (largest slip, m)",
+            f"{lifted} of {lifted} (force closure, twice the least squeeze)",
+            f"{held} of {lifted} ({grasp_slip:.1e})",
         ),
     )
     return Section(
@@ -145,5 +169,7 @@ def spatial_section(ctx: ReportContext) -> Section:
             "slope_slid_cone": cone_moved,
             "slope_slid_pyramid": pyramid_moved,
             "lcp_failures": failures,
+            "planned_lifts_held": held,
+            "planned_lifts": lifted,
         },
     )
