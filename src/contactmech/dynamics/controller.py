@@ -79,12 +79,16 @@ class RobotState:
     ) -> RobotState:
         """:meth:`measure` of checked float arrays ``q, qd (n,)`` and ``contact_force (2,)``,
         kept as they are (the simulator's loop passes rows of its trajectory)."""
+        phi = arm.link_angles_checked(q)
+        joints = arm._joints(phi)
+        tip = joints[-1]
+        linear = arm._point_jacobian(joints, arm.n_joints - 1, tip) @ qd
         return cls(
             time=time,
             q=q,
             qd=qd,
-            ee_pose=arm.end_effector_checked(q),
-            ee_velocity=arm.jacobian_checked(q, orientation=True) @ qd,
+            ee_pose=np.array([tip[0], tip[1], phi[-1]]),
+            ee_velocity=np.array([linear[0], linear[1], qd.sum()]),
             contact_force=contact_force,
             in_contact=in_contact,
             sensors=dict(sensors) if sensors else {},
