@@ -21,6 +21,7 @@ from typing import Protocol, runtime_checkable
 import numpy as np
 
 from contactmech.dynamics.arm import PlanarArm
+from contactmech.validation import vector
 
 __all__ = ["Controller", "RobotState"]
 
@@ -57,19 +58,40 @@ class RobotState:
         in_contact: bool = False,
         sensors: Mapping[str, np.ndarray] | None = None,
     ) -> RobotState:
-        """The state of ``arm`` at joint state ``(q, qd)`` with the given contact reading."""
+        """The state of ``arm`` at joint state ``(q, qd)`` with the given contact reading
+        (``q`` and ``qd`` checked here, then :meth:`measure_checked`)."""
         force = np.zeros(2) if contact_force is None else np.asarray(contact_force, float)
-        q = arm._q(q)  # checked once here; the kinematics below take the checked array
-        qd = np.array(qd, dtype=float)
+        qd = vector(qd, "qd", arm.n_joints, f"robot {arm.name!r}").copy()
+        return cls.measure_checked(
+            arm, time, arm._q(q).copy(), qd, force.copy(), bool(in_contact), sensors
+        )
+
+    @classmethod
+    def measure_checked(
+        cls,
+        arm: PlanarArm,
+        time: float,
+        q: np.ndarray,
+        qd: np.ndarray,
+        contact_force: np.ndarray,
+        in_contact: bool,
+        sensors: Mapping[str, np.ndarray] | None = None,
+    ) -> RobotState:
+        """:meth:`measure` of checked float arrays ``q, qd (n,)`` and ``contact_force (2,)``,
+        kept as they are (the simulator's loop passes rows of its trajectory)."""
+        phi = arm.link_angles_checked(q)
+        joints = arm._joints(phi)
+        tip = joints[-1]
+        linear = arm._point_jacobian(joints, arm.n_joints - 1, tip) @ qd
         return cls(
-            time=float(time),
+            time=time,
             q=q,
             qd=qd,
-            ee_pose=arm.end_effector_checked(q),
-            ee_velocity=arm.jacobian_checked(q, orientation=True) @ qd,
-            contact_force=force.copy(),
-            in_contact=bool(in_contact),
-            sensors=dict(sensors or {}),
+            ee_pose=np.array([tip[0], tip[1], phi[-1]]),
+            ee_velocity=np.array([linear[0], linear[1], qd.sum()]),
+            contact_force=contact_force,
+            in_contact=in_contact,
+            sensors=dict(sensors) if sensors else {},
         )
 
 

@@ -31,14 +31,17 @@ element ``e`` of :class:`LinkGeometry`.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit
 
 from contactmech.dynamics.arm import LinkShape, PlanarArm
 from contactmech.dynamics.bodies import Body, Shape, StaticGeometry
-from contactmech.dynamics.detection import ContactSet, detect_contacts
+from contactmech.dynamics.detection import ContactSet
+from contactmech.dynamics.detection_kernels import PackedGeometry, pack_geometry, run_detection
 
 __all__ = [
     "DUPLICATE_DISTANCE",
@@ -47,6 +50,8 @@ __all__ = [
     "element_margins",
     "element_poses",
     "link_geometry",
+    "link_margins_kernel",
+    "pack_with_robots",
 ]
 
 #: Contacts of one element pair closer than this fraction of the link width are one contact.
@@ -123,20 +128,40 @@ def element_margins(
     ``qd[s][r] (n_r,)`` (pass the pre-step and the free rates: the larger counts)."""
     out = np.zeros(len(geometry))
     for r, arm in enumerate(arms):
-        joints = arm.joint_positions_checked(q[r])
+        rates = np.array([np.asarray(rate[r], dtype=float) for rate in qd])
+        per_link = link_margins_kernel(
+            arm.joint_positions_checked(q[r]), rates, arm.widths, float(h)
+        )
         mine = geometry.robot == r
-        for rates in qd:
-            rate = np.asarray(rates[r], dtype=float)
-            omega = np.cumsum(rate)  # absolute link rates
-            # velocity of joint k: sum over links j < k of omega_j perp(p_{j+1} - p_j)
-            steps = np.diff(joints, axis=0)
-            vel = np.vstack([np.zeros(2), np.cumsum(omega[:, None] * steps[:, ::-1], axis=0)])
-            vel[:, 0] *= -1.0
-            speed = np.hypot(vel[:, 0], vel[:, 1])
-            for e in np.flatnonzero(mine).tolist():
-                i = int(geometry.link[e])
-                rim = abs(omega[i]) * arm.links[i].width / 2.0
-                out[e] = max(out[e], h * (max(speed[i], speed[i + 1]) + rim))
+        out[mine] = per_link[geometry.link[mine]]
+    return out
+
+
+@njit(cache=True)
+def link_margins_kernel(
+    joints: np.ndarray, rates: np.ndarray, widths: np.ndarray, h: float
+) -> np.ndarray:
+    """Per link ``(n,)``: ``h`` times the largest speed of its points over the rate sets
+    ``rates (S, n)``, for joint positions ``joints (n + 1, 2)`` and link widths ``(n,)``: the
+    larger speed of its two joints plus the rim's ``|phi_dot_i| width_i / 2``, with joint
+    ``k`` moving at ``sum_{j < k} phi_dot_j perp(p_(j+1) - p_j)`` (``phi_dot`` the absolute
+    link rates, cumulative sums of the joint rates)."""
+    n = len(widths)
+    out = np.zeros(n)
+    speed = np.empty(n + 1)
+    for s in range(rates.shape[0]):
+        vx = vy = omega = 0.0
+        speed[0] = 0.0
+        for j in range(n):
+            omega += rates[s, j]
+            vx -= omega * (joints[j + 1, 1] - joints[j, 1])
+            vy += omega * (joints[j + 1, 0] - joints[j, 0])
+            speed[j + 1] = math.hypot(vx, vy)
+        omega = 0.0
+        for i in range(n):
+            omega += rates[s, i]
+            reach = h * (max(speed[i], speed[i + 1]) + abs(omega) * widths[i] / 2.0)
+            out[i] = max(out[i], reach)
     return out
 
 
@@ -149,23 +174,32 @@ def detect_with_robots(
     margins: np.ndarray,
     link_margins: np.ndarray,
     contact_distance: float,
+    packed: PackedGeometry | None = None,
 ) -> ContactSet:
     """Contacts of bodies ``poses (B, 3)`` and link elements ``link_poses (E, 3)``.
 
     Element ``e`` is body index ``B + e`` in the result (module docstring); contacts between
-    elements of one arm are dropped and a capsule's duplicate contacts merged.
+    elements of one arm are dropped and a capsule's duplicate contacts merged. ``packed``:
+    the scene of :func:`pack_with_robots` (packed here when ``None``; a loop packs it once).
     """
     n_bodies = len(bodies)
-    everything = list(bodies) + list(geometry.elements)
     all_poses = np.vstack([poses.reshape(-1, 3), link_poses.reshape(-1, 3)])
     all_margins = np.concatenate([margins, link_margins])
-    groups = np.concatenate([-np.ones(n_bodies, dtype=int), geometry.robot])
-    found = detect_contacts(
-        everything, statics, all_poses, all_margins, contact_distance, groups=groups
-    )
+    g = pack_with_robots(bodies, statics, geometry) if packed is None else packed
+    found = run_detection(g, all_poses, all_margins, contact_distance)
     if not len(found) or not len(geometry):
         return found
     return found.subset(np.flatnonzero(_not_duplicate(found, geometry, n_bodies)))
+
+
+def pack_with_robots(
+    bodies: Sequence[Body], statics: Sequence[StaticGeometry], geometry: LinkGeometry
+) -> PackedGeometry:
+    """The bodies, then the link elements (one group per arm: its links never collide with
+    each other), and the static geometry packed for :func:`detect_with_robots`
+    (:func:`~.detection_kernels.pack_geometry`)."""
+    groups = np.concatenate([-np.ones(len(bodies), dtype=int), geometry.robot])
+    return pack_geometry(list(bodies) + list(geometry.elements), statics, groups)
 
 
 def _not_duplicate(found: ContactSet, geometry: LinkGeometry, n_bodies: int) -> np.ndarray:

@@ -22,7 +22,7 @@ inertia ``I_i = R I_body R^T``.
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 from typing import Any
 
 import numpy as np
@@ -39,17 +39,18 @@ from contactmech.dynamics.simulate import (
     step_count,
 )
 from contactmech.dynamics.spatial_bodies import SpatialBody, SpatialStatic
+from contactmech.dynamics.spatial_kernels import pack_spatial
 from contactmech.dynamics.spatial_step import (
     DEFAULT_FRICTION_EDGES,
     FrictionModel,
     SpatialState,
     detect,
+    detect_packed,
     spatial_step,
 )
 from contactmech.dynamics.stewart_trinkle import IslandKey, StepResult
 from contactmech.errors import InputError
 from contactmech.friction import check_edges
-from contactmech.spatial import quaternion_to_matrix
 from contactmech.validation import nonnegative_float
 
 __all__ = ["SpatialScene", "simulate_spatial", "spatial_energy"]
@@ -112,6 +113,27 @@ class SpatialScene(SceneSettings):
         """3."""
         return 3
 
+    def replaced(
+        self, bodies: Sequence[Any], duration: float, settings: StepSettings
+    ) -> SpatialScene:
+        """This scene with other ``bodies``, ``duration`` and ``settings`` (its static
+        geometry and friction model kept; validated as a new scene)."""
+        rest = {
+            f.name: getattr(settings, f.name)
+            for f in fields(settings)
+            if f.init and f.name not in ("timestep", "gravity")
+        }
+        return SpatialScene(
+            bodies,
+            self.static,
+            timestep=settings.timestep,
+            duration=duration,
+            gravity=settings.gravity,
+            friction_edges=self.friction_edges,
+            friction_model=self.friction_model,
+            **rest,
+        )
+
 
 def spatial_energy(
     bodies: Sequence[SpatialBody], gravity: Any, poses: np.ndarray, twists: np.ndarray
@@ -120,15 +142,28 @@ def spatial_energy(
     -> ``(T,)`` (module docstring)."""
     g = np.asarray(gravity, dtype=float)
     out = np.zeros(poses.shape[0])
-    for t in range(poses.shape[0]):
-        for i, b in enumerate(bodies):
-            if b.kinematic:  # prescribed from outside: no energy of the system's
-                continue
-            w_body = quaternion_to_matrix(poses[t, i, 3:]).T @ twists[t, i, 3:]
-            v = twists[t, i, :3]
-            spin = w_body @ b.inertia @ w_body
-            out[t] += 0.5 * (b.mass * v @ v + spin) - b.mass * g @ poses[t, i, :3]
+    for i, b in enumerate(bodies):
+        if b.kinematic:  # prescribed from outside: no energy of the system's
+            continue
+        w_body = np.einsum("tji,tj->ti", _rotations(poses[:, i, 3:]), twists[:, i, 3:])
+        v = twists[:, i, :3]
+        spin = np.einsum("ti,ij,tj->t", w_body, b.inertia, w_body)
+        out += 0.5 * (b.mass * np.einsum("ti,ti->t", v, v) + spin) - b.mass * poses[:, i, :3] @ g
     return out
+
+
+def _rotations(q: np.ndarray) -> np.ndarray:
+    """``R (T, 3, 3)`` of quaternions ``q (T, 4)`` (:func:`~contactmech.spatial.
+    quaternion_to_matrix`, normalised first)."""
+    w, x, y, z = (q / np.linalg.norm(q, axis=1, keepdims=True)).T
+    return np.stack(
+        [
+            np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)], -1),
+            np.stack([2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)], -1),
+            np.stack([2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)], -1),
+        ],
+        -2,
+    )
 
 
 def simulate_spatial(
@@ -136,11 +171,13 @@ def simulate_spatial(
     duration: float | None = None,
     on_step: Callable[[int], None] | None = None,
     max_steps: int = MAX_STEPS,
+    compiled: bool = False,
 ) -> Trajectory:
     """Run ``scene`` for ``duration`` (default ``scene.duration``) seconds (module docstring).
 
     ``on_step(i)`` is called after each step; more than ``max_steps`` steps are refused
-    before the run starts."""
+    before the run starts. ``compiled``: run the compiled stages of :mod:`.spatial_kernels`
+    (the same trajectory to rounding), else the readable step."""
     n_steps = step_count(scene, duration, max_steps)
     n_bodies = len(scene.bodies)
     poses = np.zeros((n_steps + 1, n_bodies, 7))
@@ -148,6 +185,7 @@ def simulate_spatial(
     poses[0] = [b.pose for b in scene.bodies]
     twists[0] = [b.twist for b in scene.bodies]
     log = StepLog(scene.timestep)
+    pack = pack_spatial(scene.bodies, scene.static) if compiled else None
 
     def advance(
         i: int, pose: np.ndarray, twist: np.ndarray, bases: Mapping[IslandKey, np.ndarray]
@@ -162,16 +200,16 @@ def simulate_spatial(
             bases,
             i * scene.timestep,
             scene.friction_model,
+            pack,
         )
 
     run = run_steps(scene, advance, poses, twists, log, on_step)
-    final = detect(
-        scene.bodies,
-        scene.static,
-        SpatialState.at(scene.bodies, poses[-1]),
-        poses[-1],
-        np.zeros(n_bodies),
-        scene.contact_distance,
-    )
+    args = (poses[-1], np.zeros(n_bodies), scene.contact_distance)
+    if pack is None:
+        state = SpatialState.at(scene.bodies, poses[-1])
+        final = detect(scene.bodies, scene.static, state, *args)
+    else:
+        state = SpatialState.packed(pack, poses[-1])
+        final = detect_packed(pack, scene.bodies, scene.static, state, *args)
     energies = spatial_energy(scene.bodies, scene.gravity, poses, twists)
     return run_trajectory(scene, poses, twists, run, final, energies, log)

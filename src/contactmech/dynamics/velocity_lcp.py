@@ -31,13 +31,19 @@ kinetic energy above that of ``v*``, the LCP is solved again with ``e = 0``; wit
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
 
 from contactmech.cone_models import ContactModel
 from contactmech.dynamics import contact_law
-from contactmech.dynamics.contact_law import energy_grew, nondimensionalise, z_zero_solves
+from contactmech.dynamics.contact_law import (
+    energy_grew,
+    nondimensionalise,
+    speed_unit,
+    z_zero_solves,
+)
 from contactmech.dynamics.lcp_layout import stewart_trinkle_layout
 from contactmech.dynamics.settings import RESTITUTION_THRESHOLD, StepSettings, solve_lcp
 from contactmech.friction import cone_generators
@@ -78,10 +84,12 @@ def contact_bias(
     restitution: np.ndarray,
     h: float,
     threshold: float = RESTITUTION_THRESHOLD,
+    slop: float = contact_law.CONTACT_SLOP,
 ) -> np.ndarray:
     """Normal-row bias ``b (K,)`` from gaps, pre-step normal velocities and restitution.
 
-    ``b = phi / h`` (0 within the contact slop), or ``-e u`` at an impact
+    ``b = phi / h`` (0 within the contact slop ``slop``, m: :attr:`.StepSettings.contact_slop`),
+    or ``-e u`` at an impact
     (:mod:`.stewart_trinkle`'s docstring; :func:`.contact_law.normal_bias` per contact, as
     in the compiled step). All arguments
     ``(K,)`` except the scalars. A penetration (``phi < 0``) gets ``b = 0``: the velocity
@@ -98,6 +106,7 @@ def contact_bias(
         np.ascontiguousarray(restitution, dtype=float),
         float(h),
         float(threshold),
+        float(slop),
         out,
     )
     return out
@@ -205,19 +214,23 @@ def solve_island_lcp(
     settings: StepSettings,
     guess: np.ndarray | None = None,
     energy_slack: float | None = None,
+    assemble: Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]] | None = None,
 ) -> IslandLCPAnswer:
     """Build and solve the island's LCP with the energy guard (module docstring).
 
     ``normal_velocity (K,)`` the pre-step ``J_n v`` (for the restitution bias); ``phi, mu,
     restitution (K,)`` per contact; ``guess`` a warm-start basis; ``energy_slack`` the
-    guard's relative slack (default :data:`.contact_law.ENERGY_SLACK`). After a failure ``z``
-    is None and ``twists`` are zero: the caller's fallback stops the island's bodies.
+    guard's relative slack (default :data:`.contact_law.ENERGY_SLACK`); ``assemble(bias)``
+    the LCP ``(A, q)`` of :func:`friction_lcp` built another way (the compiled 3-D step's
+    :func:`~.spatial_kernels.pyramid_lcp_kernel`), default :func:`friction_lcp`. After a
+    failure ``z`` is None and ``twists`` are zero: the caller's fallback stops the island's
+    bodies.
     """
     slack = contact_law.ENERGY_SLACK if energy_slack is None else energy_slack
     k, d = jd.shape[0], jd.shape[1]
     size = (d + 2) * k
     z, failure, iterations, scale, basis, residual = _solve(
-        inv_mass, v_star, normal_velocity, jn, jd, phi, mu, restitution, settings, guess
+        inv_mass, v_star, normal_velocity, jn, jd, phi, mu, restitution, settings, guess, assemble
     )
     guarded = False
     if z is not None and np.any(restitution > 0.0):
@@ -236,6 +249,7 @@ def solve_island_lcp(
                 np.zeros_like(restitution),
                 settings,
                 guess,
+                assemble,
             )
             iterations += its
     if z is None:
@@ -268,14 +282,25 @@ def _solve(
     restitution: np.ndarray,
     settings: StepSettings,
     guess: np.ndarray | None,
+    assemble: Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]] | None = None,
 ) -> tuple[np.ndarray | None, str, int, float, np.ndarray | None, float]:
-    """``(z or None, failure message, iterations, max(1, |q|_inf), final basis or None,
-    the certificate's relative residual)``."""
+    """``(z or None, failure message, iterations, max(1, |q|_inf) in the speed unit (m/s),
+    final basis or None, the certificate's relative residual)``."""
     bias = contact_bias(
-        phi, normal_velocity, restitution, settings.timestep, settings.restitution_threshold
+        phi,
+        normal_velocity,
+        restitution,
+        settings.timestep,
+        settings.restitution_threshold,
+        settings.contact_slop,
     )
-    a, q = friction_lcp(inv_mass, v_star, jn, jd, bias, mu)
-    scale = max(1.0, float(np.abs(q).max()))
+    if assemble is None:
+        a, q = friction_lcp(inv_mass, v_star, jn, jd, bias, mu)
+    else:
+        a, q = assemble(bias)
+    speed = speed_unit(settings.contact_distance)  # the same LCP at every length
+    q = q / speed
+    scale = max(1.0, float(np.abs(q).max())) * speed
     if z_zero_solves(q):  # z = 0 solves it up to the rounding of q
         return np.zeros(len(q)), "", 0, scale, np.zeros(len(q), dtype=bool), 0.0
     f = len(q) - len(mu)  # the impulses c_n, beta
@@ -287,6 +312,6 @@ def _solve(
         return None, message, iterations, scale, None, np.inf
     basis = getattr(result, "basis", None)
     residual = float(getattr(result, "relative_residual", 0.0))
-    z = np.array(result.z, dtype=float)
+    z = np.array(result.z, dtype=float) * speed
     z[:f] *= unit
     return z, "", iterations, scale, basis, residual
