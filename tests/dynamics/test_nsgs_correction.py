@@ -39,7 +39,7 @@ def test_a_penetration_beyond_the_slop_is_corrected_by_its_closed_form(depth: fl
     phi = np.array([-depth * CONTACT_SLOP])
     dq = np.zeros((1, 3))
     ok, _, m = correct_positions(jac, slot, w, np.zeros((1, 3)), np.zeros((1, 3)), phi, H, BETA,
-                                 1e-5, 1000, dq)  # fmt: skip
+                                 1e-5, 1000, dq, CONTACT_SLOP)  # fmt: skip
     assert ok and m == 1
     assert dq[0, 1] == pytest.approx(BETA * depth * CONTACT_SLOP, rel=1e-5)
     assert dq[0, 0] == 0.0 and dq[0, 2] == 0.0
@@ -51,7 +51,7 @@ def test_an_overlap_within_the_slop_is_touching(depth: float) -> None:
     dq = np.ones((1, 3))
     ok, sweeps, m = correct_positions(jac, slot, w, np.zeros((1, 3)), np.zeros((1, 3)),
                                       np.array([-depth * CONTACT_SLOP]), H, BETA, 1e-5, 1000,
-                                      dq)  # fmt: skip
+                                      dq, CONTACT_SLOP)  # fmt: skip
     assert ok and sweeps == 0 and m == 0 and np.all(dq == 0.0)
 
 

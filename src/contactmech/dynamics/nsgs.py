@@ -627,19 +627,20 @@ def correct_positions(
     tol: float,
     max_sweeps: int,
     dq: np.ndarray,
+    slop: float = CONTACT_SLOP,
 ) -> tuple[bool, int, int]:
     """The position post-stabilisation of a large island without its dense matrix.
 
     The correction LCP of :func:`~.stabilization.stabilize_positions` over the contacts that
-    penetrate deeper than the contact slop at the start of the step (``phi <
-    -CONTACT_SLOP``), ``J_n W J_nᵀ p + beta min(phi + h J_n v+, 0) >= 0 ⊥ p >= 0``, solved
-    by :func:`nsgs_kernel` without friction; ``dq = W J_nᵀ p`` ``(nb, 3)`` (zero when nothing
-    needs correcting or on failure). Its residual is measured against ``h V`` at least,
-    ``V`` the velocity scale of the island's LCP (from ``v_star (nb, 3)``): a correction is
-    exact to ``tol`` of how far the bodies move in a step. Returns ``(solved, sweeps, m)``
-    with ``m`` the number of corrected contacts.
+    penetrate deeper than the contact slop at the start of the step (``phi < -slop``, the
+    scene's :func:`~.contact_law.contact_slop`), ``J_n W J_nᵀ p + beta min(phi + h J_n
+    v+, 0) >= 0 ⊥ p >= 0``, solved by :func:`nsgs_kernel` without friction; ``dq = W J_nᵀ
+    p`` ``(nb, 3)`` (zero when nothing needs correcting or on failure). Its residual is
+    measured against ``h V`` at least, ``V`` the velocity scale of the island's LCP (from
+    ``v_star (nb, 3)``): a correction is exact to ``tol`` of how far the bodies move in a
+    step. Returns ``(solved, sweeps, m)`` with ``m`` the number of corrected contacts.
 
-    The slop (:data:`~.contact_law.CONTACT_SLOP`, 1 nm; Box2D's linear slop, Catto 2005,
+    The slop (1 nm at the default contact distance; Box2D's linear slop, Catto 2005,
     leaves such overlaps uncorrected too): an overlap within it is touching, as a gap within
     it is for the bias. A certified island leaves overlaps of ``~tol V h`` (1e-10 m in a pile
     at rest) at most contacts; correcting them cost the pile of 1,000 circles of
@@ -650,7 +651,7 @@ def correct_positions(
     m = 0
     scale = 0.0
     for c in range(phi.shape[0]):
-        if phi[c] < -CONTACT_SLOP:
+        if phi[c] < -slop:
             m += 1
         un, ut = contact_velocity(jac, slot, c, v_star)
         scale = max(scale, max(abs(un), abs(ut)))
@@ -663,7 +664,7 @@ def correct_positions(
     vn = np.empty(m)
     u = 0
     for c in range(phi.shape[0]):
-        if phi[c] < -CONTACT_SLOP:
+        if phi[c] < -slop:
             sub[u] = jac[c]
             sslot[u] = slot[c]
             phi_pen[u] = phi[c]

@@ -556,7 +556,7 @@ def run_kernel(
                         v_new[i, d] = v_isl[s, d]
                 dq = dqb[:nb]
                 ok, sweeps, m = correct_positions(
-                    jac_i, slot, w, vs, v_isl, phi, h, beta, nsgs_tol, max_sweeps, dq
+                    jac_i, slot, w, vs, v_isl, phi, h, beta, nsgs_tol, max_sweeps, dq, slop
                 )
                 stats[S_PIVOTS] += sweeps
                 if not ok:
