@@ -169,3 +169,8 @@ def test_simulate_gives_planar_grasps_a_status_and_a_table_row(run_cli):
 def test_bad_simulate_flags_one_line_exit_2(run_cli, extra, needle):
     status, out, err = run_cli("plan-grasp", BOX, *extra)
     assert status == 2 and out == "" and len(err.splitlines()) == 1 and needle in err
+
+
+def test_simulate_on_an_unknown_object_is_one_line_exit_2(run_cli, tmp_path):
+    status, out, err = run_cli("plan-grasp", tmp_path / "nothing.yaml", "--simulate")
+    assert status == 2 and out == "" and len(err.splitlines()) == 1 and "no such file" in err
