@@ -59,8 +59,10 @@ __all__ = [
 ]
 
 
-class LinkShape(enum.Enum):
-    """The collision shape of a link around its joint-to-joint segment."""
+class LinkShape(str, enum.Enum):
+    """The collision shape of a link around its joint-to-joint segment. A ``str`` enum,
+    compared with ``==``: pytest's importlib mode may load this module twice, and the
+    members of the two copies are equal as strings though not identical."""
 
     CAPSULE = "capsule"
     BOX = "box"

@@ -87,7 +87,7 @@ def link_geometry(arms: Sequence[PlanarArm]) -> LinkGeometry:
         for i, ln in enumerate(arm.links):
             name = f"{arm.name}.link{i}"
             parts = [(-1, Shape.box(ln.length, ln.width, name))]
-            if ln.shape is LinkShape.CAPSULE:
+            if ln.shape == LinkShape.CAPSULE:
                 cap = Shape.circle(ln.width / 2.0, name)
                 parts += [(0, cap), (1, cap)]
             for e, shape in parts:

@@ -162,7 +162,7 @@ class ArmPushEnv(gym.Env[np.ndarray, np.ndarray]):
         verts = self.box.shape.vertices
         self.half_width = 0.5 * float(verts[:, 0].max() - verts[:, 0].min())
         last = self.arm.links[-1]
-        self.tip_radius = 0.5 * last.width if last.shape is LinkShape.CAPSULE else 0.0
+        self.tip_radius = 0.5 * last.width if last.shape == LinkShape.CAPSULE else 0.0
         self._geometry = link_geometry([self.arm])
         self._gravity = np.asarray(scene.gravity, dtype=float)
         self.pose = self.box.pose.copy()

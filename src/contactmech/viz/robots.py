@@ -42,7 +42,7 @@ def arm_outlines(arm: PlanarArm, q: Any) -> list[np.ndarray]:
         u = np.array([np.cos(phi), np.sin(phi)])
         n = np.array([-u[1], u[0]])
         half = link.width / 2.0
-        if link.shape is LinkShape.BOX:
+        if link.shape == LinkShape.BOX:
             out.append(np.array([a - half * n, b - half * n, b + half * n, a + half * n]))
             continue
         turn = np.linspace(-np.pi / 2, np.pi / 2, _CAP_POINTS)
