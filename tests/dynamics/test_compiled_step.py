@@ -34,6 +34,10 @@ EXAMPLES = sorted(
     p  # scenes with robot arms run on the reference step only (tests/dynamics/test_robots.py)
     for p in (Path(__file__).parents[2] / "src/contactmech/examples").glob("scene_*.yaml")
     if "\nrobots:" not in p.read_text()
+    # the 200-body bin: its 2 s drop takes minutes on the reference step, and its islands are
+    # solved to the LCP tolerance, not to 1e-9 (its first 24 bodies differ by 4e-8 m/s between
+    # the steps within 0.1 s); tests/dynamics/test_soak.py checks its certified drop
+    and p.stem != "scene_bin_200"
 )
 HEXAGON = [[0.06, 0], [0.03, 0.052], [-0.03, 0.052], [-0.06, 0], [-0.03, -0.052], [0.03, -0.052]]
 FLOOR = StaticGeometry.halfplane([0.0, 0.0], [0.0, 1.0], mu=0.5)
