@@ -20,7 +20,7 @@ import numpy as np
 
 from benchmarks.bench_simulate import MU, circle_pile, steps_per_second
 from benchmarks.peers import require
-from benchmarks.peers.pymunk_engine import ITERATIONS
+from benchmarks.peers.pymunk_engine import ITERATIONS, PymunkRun
 from benchmarks.workload import FidelityCheck, Measurement, Workload
 from contactmech.dynamics import Scene, simulate
 
@@ -51,7 +51,7 @@ def _run(scene: Scene, steps: int) -> tuple[float, Any]:
     return time.perf_counter() - t0, traj
 
 
-class PymunkPile:
+class PymunkPile(PymunkRun):
     """The same pile in a ``pymunk.Space``: circles of friction ``sqrt(mu)`` each (Chipmunk
     multiplies them), the floor and walls as static slabs 1 m thick outside the box."""
 
@@ -81,14 +81,6 @@ class PymunkPile:
             space.add(body, shape)
             self.bodies.append(body)
         self.space = space
-
-    def run(self, steps: int) -> None:
-        step, h = self.space.step, self.timestep
-        for _ in range(steps):
-            step(h)
-
-    def poses(self) -> np.ndarray:
-        return np.array([[b.position.x, b.position.y, b.angle] for b in self.bodies])
 
 
 def _agree(a: object, b: object) -> bool:

@@ -27,7 +27,7 @@ import numpy as np
 
 from benchmarks.peers import PlanarScene, require
 
-__all__ = ["ITERATIONS", "PymunkSceneSim", "PymunkSim", "slab"]
+__all__ = ["ITERATIONS", "PymunkRun", "PymunkSceneSim", "PymunkSim", "slab"]
 
 ITERATIONS = 10
 
@@ -50,7 +50,24 @@ def _space(gravity: Any) -> Any:
     return space
 
 
-class PymunkSim:
+class PymunkRun:
+    """What every pymunk peer shares: ``space`` stepped at ``timestep``, and ``bodies``
+    whose poses ``(B, 3)`` are read back as ``(x, y, theta)``."""
+
+    space: Any
+    timestep: float
+    bodies: list[Any]
+
+    def run(self, steps: int) -> None:
+        step, h = self.space.step, self.timestep
+        for _ in range(steps):
+            step(h)
+
+    def poses(self) -> np.ndarray:
+        return np.array([[b.position.x, b.position.y, b.angle] for b in self.bodies])
+
+
+class PymunkSim(PymunkRun):
     """The scene built in a ``pymunk.Space``; ``run(steps)`` calls ``space.step(h)``."""
 
     def __init__(self, scene: PlanarScene) -> None:
@@ -73,16 +90,8 @@ class PymunkSim:
             self.bodies.append(body)
         self.space = space
 
-    def run(self, steps: int) -> None:
-        step, h = self.space.step, self.timestep
-        for _ in range(steps):
-            step(h)
 
-    def poses(self) -> np.ndarray:
-        return np.array([[b.position.x, b.position.y, b.angle] for b in self.bodies])
-
-
-class PymunkSceneSim:
+class PymunkSceneSim(PymunkRun):
     """A contactmech planar ``Scene`` (free bodies of any shape, static half-planes and
     polygons; no kinematic bodies, robots or applied loads) in a ``pymunk.Space``; body
     ``i`` is ``bodies[i]``, centred on its centroid as in contactmech."""
@@ -114,11 +123,3 @@ class PymunkSceneSim:
             space.add(body, shape)
             self.bodies.append(body)
         self.space = space
-
-    def run(self, steps: int) -> None:
-        step, h = self.space.step, self.timestep
-        for _ in range(steps):
-            step(h)
-
-    def poses(self) -> np.ndarray:
-        return np.array([[b.position.x, b.position.y, b.angle] for b in self.bodies])
