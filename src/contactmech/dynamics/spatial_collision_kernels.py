@@ -22,6 +22,7 @@ import numpy as np
 from numba import njit
 
 from contactmech.dynamics.spatial_collision import EDGE_PREFERENCE, RIM_POINTS
+from contactmech.dynamics.spatial_convex import closest_segment_points
 
 __all__ = [
     "KIND_BOX",
@@ -472,32 +473,6 @@ def _edge_contact(
 
 
 @njit(cache=True)
-def _segments(
-    pa0: np.ndarray, d1: np.ndarray, pb0: np.ndarray, d2: np.ndarray
-) -> tuple[np.ndarray, np.ndarray]:
-    """Closest points of the segments ``p + s d`` (``s`` in [0, 1]; ``d = 0`` a point), as
-    ``spatial_convex._segments`` (Ericson, *Real-Time Collision Detection*, §5.1.9)."""
-    r = pa0 - pb0
-    aa, ee, f = _dot(d1, d1), _dot(d2, d2), _dot(d2, r)
-    if aa <= 0 and ee <= 0:
-        return pa0, pb0
-    if aa <= 0:
-        return pa0, pb0 + min(1.0, max(0.0, f / ee)) * d2
-    c = _dot(d1, r)
-    if ee <= 0:
-        return pa0 + min(1.0, max(0.0, -c / aa)) * d1, pb0
-    bb = _dot(d1, d2)
-    den = aa * ee - bb * bb
-    s = min(1.0, max(0.0, (bb * f - c * ee) / den)) if den > 1e-12 * aa * ee else 0.0
-    t = (bb * s + f) / ee
-    if t < 0:
-        t, s = 0.0, min(1.0, max(0.0, -c / aa))
-    elif t > 1:
-        t, s = 1.0, min(1.0, max(0.0, (bb - c) / aa))
-    return pa0 + s * d1, pb0 + t * d2
-
-
-@njit(cache=True)
 def _round_pair(
     kind_a: int,
     dims_a: np.ndarray,
@@ -523,7 +498,7 @@ def _round_pair(
         return k
     fa0, fb0 = ca - half_a * axis_a, cb - half_b * axis_b
     d1, d2 = 2 * half_a * axis_a, 2 * half_b * axis_b
-    pa, pb = _segments(
+    pa, pb = closest_segment_points(
         fa0 if kind_a == KIND_CAPSULE else ca, d1, fb0 if kind_b == KIND_CAPSULE else cb, d2
     )
     d = pa - pb

@@ -46,6 +46,7 @@ from __future__ import annotations
 from typing import Any
 
 import numpy as np
+from numba import njit
 
 from contactmech.dynamics.spatial_bodies import SpatialShapeType
 from contactmech.dynamics.spatial_manifold import (
@@ -56,7 +57,7 @@ from contactmech.dynamics.spatial_manifold import (
     reduce_manifold,
 )
 
-__all__ = ["CAP_POINTS", "Core", "convex_pair", "epa", "gjk"]
+__all__ = ["CAP_POINTS", "Core", "closest_segment_points", "convex_pair", "epa", "gjk"]
 
 #: Rim points of a cylinder's cap in its manifold polygon (on the body's x and y axes, as on
 #: a plane: a standing cylinder rests on four points).
@@ -446,23 +447,42 @@ def _off(pts: list[np.ndarray], w: np.ndarray) -> float:
 
 
 def _segments(a: Core, b: Core) -> tuple[np.ndarray, np.ndarray]:
-    """Closest points of two point or segment cores (Ericson §5.1.9)."""
+    """Closest points of two point or segment cores
+    (:func:`~.spatial_collision_kernels.closest_segment_points`, Ericson §5.1.9)."""
     p1, d1 = a.center - a.half * a.axis, 2 * a.half * a.axis if a.kind == _SEGMENT else np.zeros(3)
     p2, d2 = b.center - b.half * b.axis, 2 * b.half * b.axis if b.kind == _SEGMENT else np.zeros(3)
     if a.kind == _POINT:
         p1 = a.center
     if b.kind == _POINT:
         p2 = b.center
-    r = p1 - p2
-    aa, ee, f = float(d1 @ d1), float(d2 @ d2), float(d2 @ r)
+    as_array = np.ascontiguousarray
+    return closest_segment_points(
+        as_array(p1, float), as_array(d1, float), as_array(p2, float), as_array(d2, float)
+    )
+
+
+@njit(cache=True)
+def _dot3(a: np.ndarray, b: np.ndarray) -> float:
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+
+
+@njit(cache=True)
+def closest_segment_points(
+    pa0: np.ndarray, d1: np.ndarray, pb0: np.ndarray, d2: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """Closest points of the segments ``p + s d`` (``s`` in [0, 1]; ``d = 0`` a point; all
+    ``(3,)`` float arrays), Ericson, *Real-Time Collision Detection*, §5.1.9; the readable
+    convex method and the compiled narrow phase both call it."""
+    r = pa0 - pb0
+    aa, ee, f = _dot3(d1, d1), _dot3(d2, d2), _dot3(d2, r)
     if aa <= 0 and ee <= 0:
-        return p1, p2
+        return pa0, pb0
     if aa <= 0:
-        return p1, p2 + min(1.0, max(0.0, f / ee)) * d2
-    c = float(d1 @ r)
+        return pa0, pb0 + min(1.0, max(0.0, f / ee)) * d2
+    c = _dot3(d1, r)
     if ee <= 0:
-        return p1 + min(1.0, max(0.0, -c / aa)) * d1, p2
-    bb = float(d1 @ d2)
+        return pa0 + min(1.0, max(0.0, -c / aa)) * d1, pb0
+    bb = _dot3(d1, d2)
     den = aa * ee - bb * bb
     s = min(1.0, max(0.0, (bb * f - c * ee) / den)) if den > 1e-12 * aa * ee else 0.0
     t = (bb * s + f) / ee
@@ -470,7 +490,7 @@ def _segments(a: Core, b: Core) -> tuple[np.ndarray, np.ndarray]:
         t, s = 0.0, min(1.0, max(0.0, -c / aa))
     elif t > 1:
         t, s = 1.0, min(1.0, max(0.0, (bb - c) / aa))
-    return p1 + s * d1, p2 + t * d2
+    return pa0 + s * d1, pb0 + t * d2
 
 
 def closest_contact(
