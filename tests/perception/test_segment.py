@@ -93,3 +93,14 @@ def test_cluster_min_points_and_empty():
     pts = np.array([[0, 0, 0], [0.01, 0, 0], [1.0, 0, 0]])
     assert [c.tolist() for c in cluster(pts, 0.05, min_points=2)] == [[0, 1]]
     assert cluster(np.zeros((0, 3)), 0.05) == []
+
+
+def test_seed_is_the_fourth_argument() -> None:
+    # the documented signature segment_plane(points, distance, iterations=None, seed=0):
+    # a positional seed must not land in another parameter
+    rng = np.random.default_rng(4)
+    points = np.column_stack([rng.uniform(-1, 1, (200, 2)), rng.normal(0, 1e-3, 200)])
+    a = segment_plane(points, 0.005, None, 3)
+    b = segment_plane(points, 0.005, seed=3)
+    np.testing.assert_array_equal(a.inliers, b.inliers)
+    assert a.normal.tolist() == b.normal.tolist()

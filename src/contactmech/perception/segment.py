@@ -112,8 +112,9 @@ def segment_plane(
     points: Any,
     distance: float,
     iterations: int | None = None,
-    confidence: float = 0.99,
     seed: int = 0,
+    *,
+    confidence: float = 0.99,
 ) -> PlaneResult:
     """The dominant plane of ``points`` ``(N, 3)`` by RANSAC (module docstring).
 
