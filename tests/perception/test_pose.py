@@ -107,14 +107,15 @@ def test_adds_is_zero_for_a_symmetry():
 def test_auto_from_random_rotations_is_right_or_says_so(ell, ell_model):
     """The issue's figure: ``auto`` from random rotations of the L-shape (a 320 x 240 view)
     finds at least 95 % within 5 mm / 2 deg, and every pose it calls a success is one of those
-    (no wrong True). Statistics: over 100 rotations it finds 100 (seed 3) and 99 (seed 7;
-    99 and 98 while the global search's starts assumed every model sample facing the sensor
-    is seen); seed 7's miss, 2.3 deg and 1.6 mm off, is called a success (free-space
-    violation 0.042, below the limit; the cloud fits there almost as well as at the truth
-    and ICP and the refinement stay: benchmarks/RESULTS.md); on these
-    24 (seed 3) it misses at most one, which a rate of 98.5 % passes with probability 0.95.
-    The global search without the render-and-compare refinement (``perception.refine``)
-    found 91 of the 100 and 22 of these 24 (it fails here)."""
+    (no wrong True). Statistics over 100 rotations: 100 of 100 within 5 mm / 2 deg and
+    ``solved`` for each of seeds 3, 5, 7 and 11, the largest error 0.97 deg. Seed 7's first
+    rotation was a wrong success (2.3 deg and 1.6 mm off: the cloud, almost only one face,
+    leaves the turn about its normal to the outline, and the final fit did not move it)
+    until the image settled what the fit leaves free (``perception.refine.settle_free``;
+    ``test_free_motions.py`` pins that case; benchmarks/RESULTS.md); before, seed 11 had one
+    at 1.8 deg. On these 24 (seed 3) it misses at most one, which a rate of 98.5 % passes
+    with probability 0.95. The global search without the render-and-compare refinement
+    (``perception.refine``) found 91 of the 100 and 22 of these 24 (it fails here)."""
     from contactmech.perception import Camera
     from contactmech.spatial import quaternion_to_matrix
 

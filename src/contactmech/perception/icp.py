@@ -54,7 +54,15 @@ from contactmech.perception.icp_kernels import TOO_FEW, coarse_icp_kernel
 from contactmech.spatial import rotvec_to_matrix
 from contactmech.validation import finite_array, positive_int
 
-__all__ = ["IcpOutcome", "PoseModel", "cauchy_weights", "icp", "kabsch", "pose_model"]
+__all__ = [
+    "IcpOutcome",
+    "PoseModel",
+    "cauchy_weights",
+    "free_directions",
+    "icp",
+    "kabsch",
+    "pose_model",
+]
 
 #: Cosine of the largest angle between matched normals (60°).
 NORMAL_AGREEMENT = 0.5
@@ -291,20 +299,96 @@ def _point_to_point_start(
     return out, int(taken[0]), bool(ended[0] != TOO_FEW)
 
 
+def _normal_equations(
+    A: np.ndarray, w: np.ndarray, extent: float, basis: np.ndarray | None = None
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``(H, eigenvalues, eigenvectors)`` of the weighted point-to-plane normal equations
+    ``H = Sᵀ Aᵀ W A S`` in units of rad and model sizes (``S = diag(1, 1, 1, e, e, e)``, ``e``
+    the model's ``extent``), restricted to the columns of ``basis`` ``(6, k)`` (orthonormal;
+    all six directions by default): ``H`` ``(k, k)``, ascending eigenvalues ``(k,)``, and
+    eigenvectors ``(6, k)`` in those scaled units."""
+    scale = np.array([1.0, 1.0, 1.0, extent, extent, extent])
+    B = np.eye(6) if basis is None else basis
+    As = (A * scale) @ B
+    H = As.T @ (w[:, None] * As)
+    values, vectors = np.linalg.eigh(H)
+    return H, values, B @ vectors
+
+
 def _stable_step(A: np.ndarray, b: np.ndarray, w: np.ndarray, extent: float) -> np.ndarray:
     """The point-to-plane update ``(6,)`` minimising ``Σ w (A x - b)²`` in the directions the
-    matches constrain: the normal equations in units of rad and model sizes, solved through
-    their eigenvectors, dropping those whose eigenvalue is below :data:`UNCONSTRAINED` times
-    the largest (a symmetry of the model: the turn about a cylinder's axis, the slide along a
-    plane; Gelfand et al. 2003). So a symmetric object converges instead of drifting."""
+    matches constrain: the normal equations in units of rad and model sizes
+    (:func:`_normal_equations`), solved through their eigenvectors, dropping those whose
+    eigenvalue is below :data:`UNCONSTRAINED` times the largest (a symmetry of the model: the
+    turn about a cylinder's axis, the slide along a plane; Gelfand et al. 2003). So a
+    symmetric object converges instead of drifting."""
     scale = np.array([1.0, 1.0, 1.0, extent, extent, extent])
-    As = A * scale
-    H = As.T @ (w[:, None] * As)
-    g = As.T @ (w * b)
-    values, vectors = np.linalg.eigh(H)
+    _, values, vectors = _normal_equations(A, w, extent)
+    g = vectors.T @ ((A * scale).T @ (w * b))
     keep = values > UNCONSTRAINED * max(float(values[-1]), 1e-300)
-    y = vectors[:, keep] @ ((vectors[:, keep].T @ g) / values[keep])
+    y = vectors[:, keep] @ (g[keep] / values[keep])
     return np.asarray(y * scale)
+
+
+def _match(
+    model: PoseModel, points: np.ndarray, normals: np.ndarray | None, T: np.ndarray, gate: float
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """The observed ``points`` mapped by ``T`` into the model frame ``q`` ``(N, 3)``, the
+    distance ``(N,)`` and index ``(N,)`` of each one's nearest model sample within ``gate``
+    (``inf`` beyond), and which pairs are kept (within the gate, normals agreeing)."""
+    q = points @ T[:3, :3].T + T[:3, 3]
+    d, j = model.tree.query(q, distance_upper_bound=gate)
+    ok = np.isfinite(d)
+    if normals is not None:
+        ok[ok] &= _agree(model, normals[ok] @ T[:3, :3].T, j[ok])
+    return q, d, j, ok
+
+
+def _plane_rows(
+    model: PoseModel, q: np.ndarray, j: np.ndarray, pivot: np.ndarray | None = None
+) -> tuple[np.ndarray, np.ndarray]:
+    """The linearised point-to-plane system (module docstring) of the points ``q`` ``(K, 3)``
+    (model frame) paired with the samples ``j``: rows ``A = [(q - pivot) × n, n]`` ``(K, 6)``
+    (turns about ``pivot``, the origin by default) and residuals ``b = (m - q) · n``
+    ``(K,)``."""
+    n = model.normals[j]
+    lever = q if pivot is None else q - pivot
+    A = np.concatenate([np.cross(lever, n), n], axis=1)
+    return A, np.einsum("ij,ij->i", model.points[j] - q, n)
+
+
+def free_directions(
+    model: PoseModel,
+    points: np.ndarray,
+    normals: np.ndarray | None,
+    T: np.ndarray,
+    gate: float,
+    exclude: np.ndarray | None = None,
+) -> tuple[np.ndarray, np.ndarray]:
+    """``(motions (k, 6), centre (3,))``: the motions that the point-to-plane fit at ``T``
+    (observed to model) leaves free, rows ``[ω, v]`` (rad and m, in the model frame: a point
+    ``q`` moves by ``ω × (q - centre) + v``) about the centroid ``centre`` of the matched
+    points, each of unit norm in units of rad and model sizes, the least constrained first.
+    They are the eigenvectors of the fit's weighted normal equations that
+    :func:`_stable_step` drops (Gelfand et al. 2003, who centre the points the same way):
+    the pairs within ``gate`` with agreeing normals and the Cauchy weights of their
+    residuals, as a step of :func:`icp` weighs them. ``exclude``: a motion ``(6,)``
+    ``[ω, v]`` about the model's origin left out of the analysis (a symmetry axis's turn,
+    settled elsewhere). Fewer than :data:`MIN_PAIRS` pairs leave every motion free."""
+    q, _, j, ok = _match(model, points, normals, T, gate)
+    centre = q[ok].mean(axis=0) if ok.any() else model.centroid
+    scale = np.array([1.0, 1.0, 1.0, model.extent, model.extent, model.extent])
+    basis = None
+    if exclude is not None:  # about the centre: v + ω × centre
+        e = np.asarray(exclude, dtype=float)
+        e = np.concatenate([e[:3], e[3:] + np.cross(e[:3], centre)]) / scale
+        basis = np.linalg.qr(np.column_stack([e / np.linalg.norm(e), np.eye(6)]))[0][:, 1:6]
+    if ok.sum() < MIN_PAIRS:
+        return (np.eye(6) if basis is None else basis).T * scale, centre
+    A, b = _plane_rows(model, q[ok], j[ok], centre)
+    _, values, vectors = _normal_equations(A, cauchy_weights(b, model.extent), model.extent, basis)
+    free = values <= UNCONSTRAINED * max(float(values[-1]), 1e-300)
+    return np.asarray(vectors[:, free].T * scale), centre
 
 
 def _steps(
@@ -324,21 +408,14 @@ def _steps(
     fitness) measured at ``T`` or None)``."""
     it, pairs, last_cost = first - 1, 0, math.inf
     for it in range(first, last + 1):
-        R, t = T[:3, :3], T[:3, 3]
-        q = points @ R.T + t
-        d, j = model.tree.query(q, distance_upper_bound=gate)
-        ok = np.isfinite(d)
-        if normals is not None:
-            ok[ok] &= _agree(model, normals[ok] @ R.T, j[ok])
+        q, d, j, ok = _match(model, points, normals, T, gate)
         pairs = int(ok.sum())
         if pairs < MIN_PAIRS:
             break
         qo, m = q[ok], model.points[j[ok]]
         plateau = False
         if point_to_plane:
-            n = model.normals[j[ok]]
-            A = np.concatenate([np.cross(qo, n), n], axis=1)
-            b = np.einsum("ij,ij->i", m - qo, n)
+            A, b = _plane_rows(model, qo, j[ok])
             x = _stable_step(A, b, cauchy_weights(b, model.extent), model.extent)
             cost = float(np.sqrt(np.mean(b * b)))
             plateau = abs(cost - last_cost) <= PLATEAU * model.extent

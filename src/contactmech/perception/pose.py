@@ -17,12 +17,19 @@ then also refine each candidate against its rendered view (:func:`~.refine.refin
 which frees ICP from the minima where the model slid along a face or turned about it. A
 model with a near-symmetry axis (a mug: a cup and its handle) then has the turn about that
 axis settled by a 1-D search (:func:`~.axial.axial_search`); when the cloud does not decide
-it (the handle hidden) the status is ``INACCURATE`` and the message says so.
+it (the handle hidden) the status is ``INACCURATE`` and the message says so. Last, the
+motions that the final fit's normal equations leave free (a view that is mostly one flat
+face: the slides along it and the turn about its normal; :func:`~.icp.free_directions`)
+are settled by the image (:func:`~.refine.settle_free`): the pose is probed 2° (or 4 % of
+the model's size) away along each, both ways, and moves to a better probe.
 
 The re-check at the final pose: the fraction of observed points within ``distance`` of the
 model surface (``fitness``) must reach ``min_fitness``, their RMS distance (``rmse``) stay
 below ``distance`` and the free-space violation (with a camera) stay below
-:data:`MAX_VIOLATION`; otherwise the status is ``INACCURATE`` (``success`` False), and
+:data:`MAX_VIOLATION`, and (``global`` and ``auto`` with a camera) no probe of a free motion
+may explain the image as well as the pose (the view does not fix that motion to the
+accuracy a success vouches for; the message names it: a turn about, or a slide along, a
+world direction); otherwise the status is ``INACCURATE`` (``success`` False), and
 ``ITERATION_LIMIT`` when ICP had not converged. ``distance`` defaults to 2 % of the model's size
 (its bounding-box diagonal).
 
@@ -49,7 +56,15 @@ from contactmech.perception.axial import axial_search, symmetry_axis
 from contactmech.perception.camera import Camera
 from contactmech.perception.cloud import estimate_normals
 from contactmech.perception.icp import MIN_PAIRS, IcpOutcome, icp, pose_model
-from contactmech.perception.refine import good_fit, invert, refine_pose, score
+from contactmech.perception.refine import (
+    SETTLE_ANGLE,
+    SETTLE_SHIFT,
+    good_fit,
+    invert,
+    refine_pose,
+    score,
+    settle_free,
+)
 from contactmech.perception.registration import global_registration
 from contactmech.perception.status import PerceptionMethod, PerceptionStatus
 from contactmech.perception.visibility import free_space_violation, points_depth
@@ -125,6 +140,7 @@ def _result(
     message: str = "",
     violation: float = math.nan,
     ambiguous: bool = False,
+    unfixed: str = "",
 ) -> PoseResult:
     if out is None:
         return PoseResult(
@@ -147,6 +163,9 @@ def _result(
     elif ambiguous:
         status = PerceptionStatus.INACCURATE
         text = f"the turn about the model's axis is not seen (its handle hidden?): {fit}"
+    elif unfixed:
+        status = PerceptionStatus.INACCURATE
+        text = f"the view does not fix {unfixed} (the image is explained as well there): {fit}"
     elif not out.converged:
         status, text = PerceptionStatus.ITERATION_LIMIT, f"ICP did not converge: {fit}"
     else:
@@ -292,4 +311,43 @@ def estimate_pose(
             violation[k] = free_space_violation(
                 m.mesh, invert(best.transform), camera, observed, tol
             )
-    return _result(best, steps, chosen, tol, least, violation=violation[k], ambiguous=ambiguous)
+    unfixed = None
+    if searched and observed is not None and m.mesh is not None:
+        assert camera is not None and n is not None
+        # the motions the cloud's fit leaves free are settled by the image (:mod:`.refine`);
+        # the turn about a symmetry axis is the axial search's (or changes nothing)
+        exclude = (
+            None
+            if axis is None
+            else np.concatenate([axis.direction, np.cross(axis.point, axis.direction)])
+        )
+        best, violation[k], more, unfixed = settle_free(
+            m, p, n, best, camera, observed, tol, exclude
+        )
+        steps += more
+    return _result(
+        best,
+        steps,
+        chosen,
+        tol,
+        least,
+        violation=violation[k],
+        ambiguous=ambiguous,
+        unfixed=_unfixed(best, unfixed, m.extent),
+    )
+
+
+def _unfixed(out: IcpOutcome, motion: np.ndarray | None, extent: float) -> str:
+    """How the message names a model-frame ``motion`` ``[ω, v]`` ``(6,)`` of the observed
+    points that the view does not fix, in the world frame of the pose ``out``; ``""``
+    without one."""
+    if motion is None:
+        return ""
+    R = out.transform[:3, :3].T  # model to world
+    turn = float(np.linalg.norm(motion[:3]))
+    if turn / SETTLE_ANGLE >= float(np.linalg.norm(motion[3:])) / (SETTLE_SHIFT * extent):
+        axis = np.round(R @ motion[:3] / turn, 3).tolist()
+        return f"the turn about the world axis {axis} by {math.degrees(turn):.1f} deg"
+    shift = float(np.linalg.norm(motion[3:]))
+    along = np.round(R @ motion[3:] / shift, 3).tolist()
+    return f"the slide along the world direction {along} by {1000 * shift:.1f} mm"

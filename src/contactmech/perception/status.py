@@ -20,7 +20,7 @@ class PerceptionStatus(Status):
     rule of :class:`contactmech.result.Status`: the own ``TOO_FEW_POINTS`` is not success)."""
 
     SOLVED = "solved"  # the answer passed its re-check (inlier distance, fitness)
-    INACCURATE = "inaccurate"  # an answer, but it fails its re-check (rmse or fitness)
+    INACCURATE = "inaccurate"  # an answer, but it fails its re-check (rmse, fitness, ...)
     ITERATION_LIMIT = "iteration_limit"  # the iteration budget ran out before convergence
     DEGENERATE = "degenerate"  # the points do not determine the model (collinear, ...)
     TOO_FEW_POINTS = "too_few_points"  # not enough points (or inliers) for the model
