@@ -1,7 +1,8 @@
 """Large contact islands, side by side with pymunk 7: hex-packed piles of circles at rest.
 
 Piles of 100 (10 rows of 10), 400 (20 x 20) and 1,000 (25 rows of 40) circles (r = 0.05 m,
-0.1 kg, mu = 0.5) in a box (floor and two walls), h = 1 ms, pymunk with 10 iterations: the
+0.1 kg, mu = 0.5) in a box (floor and two walls), h = 1 ms, pymunk with 10 iterations (the
+shared scene peer, ``benchmarks.peers.pymunk_engine.PymunkSceneSim``): the
 steps per second of each engine from the same state (one island of about 2.8 contacts per
 circle: NSGS answers it, ``contactmech.dynamics.nsgs``); the largest displacement of any
 circle after 1 s (the "drift" rows: contactmech's target is 1e-6 m); and the memory
@@ -18,18 +19,16 @@ from typing import Any
 
 import numpy as np
 
-from benchmarks.bench_simulate import MU, circle_pile, steps_per_second
-from benchmarks.peers import require
-from benchmarks.peers.pymunk_engine import ITERATIONS, PymunkRun
+from benchmarks.bench_simulate import circle_pile, steps_per_second
+from benchmarks.peers.pymunk_engine import ITERATIONS, PymunkSceneSim
 from benchmarks.workload import FidelityCheck, Measurement, Workload
 from contactmech.dynamics import Scene, simulate
 
-__all__ = ["PILES", "PymunkPile", "fidelity", "pile", "workloads"]
+__all__ = ["PILES", "fidelity", "pile", "workloads"]
 
 #: Pile sizes as ``(rows, circles per row)``.
 PILES = {100: (10, 10), 400: (20, 20), 1000: (25, 40)}
 R = 0.05
-MASS = 0.1
 
 
 #: NSGS sweeps allowed per step: the first step starts cold (no previous impulses) and a
@@ -49,38 +48,6 @@ def _run(scene: Scene, steps: int) -> tuple[float, Any]:
     t0 = time.perf_counter()
     traj = simulate(scene, duration=steps * scene.timestep)
     return time.perf_counter() - t0, traj
-
-
-class PymunkPile(PymunkRun):
-    """The same pile in a ``pymunk.Space``: circles of friction ``sqrt(mu)`` each (Chipmunk
-    multiplies them), the floor and walls as static slabs 1 m thick outside the box."""
-
-    def __init__(self, scene: Scene) -> None:
-        pymunk = require("pymunk")
-        self.timestep = scene.timestep
-        space = pymunk.Space()
-        space.gravity = tuple(map(float, scene.gravity))
-        space.iterations = ITERATIONS
-        friction = math.sqrt(MU)
-        width = float(scene.static[2].point[0])
-        slabs = (
-            [(-1.0, -1.0), (width + 1.0, -1.0), (width + 1.0, 0.0), (-1.0, 0.0)],
-            [(-1.0, 0.0), (0.0, 0.0), (0.0, 100.0), (-1.0, 100.0)],
-            [(width, 0.0), (width + 1.0, 0.0), (width + 1.0, 100.0), (width, 100.0)],
-        )
-        for slab in slabs:
-            shape = pymunk.Poly(space.static_body, slab)
-            shape.friction = friction
-            space.add(shape)
-        self.bodies: list[Any] = []
-        for b in scene.bodies:
-            body = pymunk.Body(MASS, pymunk.moment_for_circle(MASS, 0.0, R))
-            body.position = (float(b.position[0]), float(b.position[1]))
-            shape = pymunk.Circle(body, R)
-            shape.friction = friction
-            space.add(body, shape)
-            self.bodies.append(body)
-        self.space = space
 
 
 def _agree(a: object, b: object) -> bool:
@@ -105,7 +72,7 @@ def _ours(n: int, budget: float) -> Measurement:
 
 
 def _peer(n: int, budget: float) -> Measurement:
-    return steps_per_second(PymunkPile(pile(n)), budget, 1, first=1)
+    return steps_per_second(PymunkSceneSim(pile(n)), budget, 1, first=1)
 
 
 def workloads(quick: bool) -> list[Workload]:
@@ -140,7 +107,7 @@ def _drift(engine: str, n: int, steps: int) -> dict[str, float]:
             f"pile of {n:,}, steps over the tolerance": float(traj.steps_over_tolerance),
         }
     else:
-        sim = PymunkPile(scene)
+        sim = PymunkSceneSim(scene)
         sim.run(steps)
         end = sim.poses()
         extra = {  # contactmech's own certificate: pymunk has none

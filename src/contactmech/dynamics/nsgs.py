@@ -95,6 +95,14 @@ __all__ = [
 #: twice as many, and so on (8, 16, 32, ...): a hard step costs ``log2`` polishes, not one per
 #: few sweeps.
 POLISH_FIRST = 8
+#: The sweeps check the residual after each of their first ``CHECK_FIRST`` sweeps (a warm
+#: step needs 0-3), then after every ``CHECK_EVERY``-th and the last: on a pile of 400 circles
+#: one check cost 1.5 sweeps (it reads every contact's velocity and ``mu`` and divides), so a
+#: long solve spent more on checks than on sweeps. A check that passes is repeated at ``v+``
+#: summed afresh from the impulses before it certifies.
+CHECK_FIRST = 4
+#: See :data:`CHECK_FIRST` (a power of two: the polishes at 8, 16, ... sweeps see a check).
+CHECK_EVERY = 4
 #: Conjugate-gradient iterations of one polish at most (each costs a sweep's work): on a
 #: pile of 400 circles uncapped polishes (``4 K + 20`` iterations) took most of the step.
 POLISH_CG_MAX = 64
@@ -194,42 +202,72 @@ def natural_residual(
     position correction measures its displacements against how far the bodies move in a
     step). In space (``m = 3``) each contact's term is the cone's natural map
     (:func:`~.coulomb_cone.cone_natural_map`) at the same scales."""
+    u = np.empty(r.shape[1])
+    vel = _velocity_scale(jac, slot, v_star, bias, floor, u)
+    velocity_from_impulses(jac, slot, w, v_star, r, v_out)
+    return _residual_at(jac, slot, bias, mu, r, v_out, vel, _impulse_floor(g, vel))
+
+
+@njit(cache=True)
+def _impulse_floor(g: np.ndarray, vel: float) -> float:
+    """The impulse scale's lower bound ``V / max_c G_nn`` of :func:`natural_residual` (1 when
+    no contact has a normal compliance, 0 when ``V = 0``)."""
+    g_max = 0.0
+    for c in range(g.shape[0]):
+        g_max = max(g_max, g[c, 0])
+    if not vel > 0.0:
+        return 0.0
+    return vel / g_max if g_max > 0.0 else 1.0
+
+
+@njit(cache=True)
+def _residual_at(
+    jac: np.ndarray,
+    slot: np.ndarray,
+    bias: np.ndarray,
+    mu: np.ndarray,
+    r: np.ndarray,
+    v: np.ndarray,
+    vel: float,
+    imp_floor: float,
+) -> float:
+    """:func:`natural_residual` at impulses ``r (K, m)`` given ``v = v+`` ``(nb, dof)`` at
+    ``r``, the velocity scale ``V = vel`` (:func:`_velocity_scale`) and the impulse scale's
+    lower bound ``imp_floor`` (:func:`_impulse_floor`): the scales depend on ``v*`` and
+    ``G`` only, so a solve computes them once and each check costs one pass."""
     k = jac.shape[0]
     m = r.shape[1]
-    u = np.empty(m)
-    vel = _velocity_scale(jac, slot, v_star, bias, floor, u)
-    g_max = 0.0
     imp = 0.0
     for c in range(k):
-        g_max = max(g_max, g[c, 0])
         imp = max(imp, abs(r[c, 0]))
     if not vel > 0.0:
-        velocity_from_impulses(jac, slot, w, v_star, r, v_out)
         return 0.0 if imp == 0.0 else np.inf
-    imp = max(imp, vel / g_max) if g_max > 0.0 else max(imp, 1.0)
-    velocity_from_impulses(jac, slot, w, v_star, r, v_out)
+    imp = max(imp, imp_floor)
+    inv_p = 1.0 / imp
+    inv_v = 1.0 / vel
+    u = np.empty(m)
     rho = 0.0
     for c in range(k):
-        contact_rows_velocity(jac, slot, c, v_out, u)
-        un = u[0] + bias[c]
         if m == 3:
+            contact_rows_velocity(jac, slot, c, v, u)
             e = cone_natural_map(
-                r[c, 0] / imp,
-                r[c, 1] / imp,
-                r[c, 2] / imp,
-                un / vel,
-                u[1] / vel,
-                u[2] / vel,
+                r[c, 0] * inv_p,
+                r[c, 1] * inv_p,
+                r[c, 2] * inv_p,
+                (u[0] + bias[c]) * inv_v,
+                u[1] * inv_v,
+                u[2] * inv_v,
                 mu[c],
             )
         else:
-            ut = u[1]
-            cn = r[c, 0] / imp
-            bp = max(r[c, 1], 0.0) / imp
-            bm = max(-r[c, 1], 0.0) / imp
-            lam = abs(ut) / vel
-            ut /= vel
-            e = max(abs(min(cn, un / vel)), abs(min(bp, ut + lam)))
+            un, ut = contact_velocity(jac, slot, c, v)
+            un = (un + bias[c]) * inv_v
+            ut *= inv_v
+            cn = r[c, 0] * inv_p
+            bp = max(r[c, 1], 0.0) * inv_p
+            bm = max(-r[c, 1], 0.0) * inv_p
+            lam = abs(ut)
+            e = max(abs(min(cn, un)), abs(min(bp, ut + lam)))
             e = max(e, abs(min(bm, lam - ut)))
             e = max(e, abs(min(lam, mu[c] * cn - bp - bm)))
         # a finite r can still give a NaN u (overflow): report it as infinitely wrong
@@ -341,7 +379,9 @@ def nsgs_kernel(
     dof)`` receives ``v+``. Sweeps until :func:`natural_residual` ``<= tol`` or
     ``max_sweeps``; returns ``(converged, sweeps, rho)``. ``normal_only``: frictionless
     (``f_t = 0``; projected Gauss–Seidel on the normal rows, for the position correction);
-    ``floor`` as :func:`natural_residual`. Sweeps alternate forwards and backwards through
+    ``floor`` as :func:`natural_residual`; the residual is checked after the sweeps of
+    :data:`CHECK_FIRST` and :data:`CHECK_EVERY`, and the answer certified at ``v+`` summed
+    afresh. Sweeps alternate forwards and backwards through
     the contacts (symmetric Gauss–Seidel: a load travels through a pile in both directions
     at the same speed). A non-finite warm start is replaced by zeros.
     """
@@ -359,7 +399,10 @@ def nsgs_kernel(
             break
         if normal_only:
             r[c, 1:] = 0.0
-    rho = natural_residual(jac, slot, w, v_star, bias, mu, r, g, v_out, floor)
+    vel = _velocity_scale(jac, slot, v_star, bias, floor, u)
+    imp_floor = _impulse_floor(g, vel)
+    velocity_from_impulses(jac, slot, w, v_star, r, v_out)
+    rho = _residual_at(jac, slot, bias, mu, r, v_out, vel, imp_floor)
     if rho <= tol:
         return True, 0, rho
     sweeps = 0
@@ -367,17 +410,18 @@ def nsgs_kernel(
         sweeps += 1
         for o in range(k):
             c = o if sweeps % 2 == 1 else k - 1 - o
-            contact_rows_velocity(jac, slot, c, v_out, u)
             gc = g[c]
             if m == 2:
-                un = u[0] + bias[c] - gc[0] * r[c, 0] - gc[1] * r[c, 1]
-                ut = u[1] - (gc[1] * r[c, 0] + gc[2] * r[c, 1])
+                un, ut = contact_velocity(jac, slot, c, v_out)
+                un += bias[c] - gc[0] * r[c, 0] - gc[1] * r[c, 1]
+                ut -= gc[1] * r[c, 0] + gc[2] * r[c, 1]
                 if normal_only:
                     dr[0] = max(-un / gc[0], 0.0) if gc[0] > 0.0 else 0.0
                     dr[1] = 0.0
                 else:
                     dr[0], dr[1] = local_coulomb(gc[0], gc[1], gc[2], un, ut, mu[c])
             else:
+                contact_rows_velocity(jac, slot, c, v_out, u)
                 un = u[0] + bias[c] - (gc[0] * r[c, 0] + gc[1] * r[c, 1] + gc[2] * r[c, 2])
                 u1 = u[1] - (gc[1] * r[c, 0] + gc[3] * r[c, 1] + gc[4] * r[c, 2])
                 u2 = u[2] - (gc[2] * r[c, 0] + gc[4] * r[c, 1] + gc[5] * r[c, 2])
@@ -393,30 +437,29 @@ def nsgs_kernel(
                 dr[i] = new - r[c, i]
                 r[c, i] = new
             add_impulse(jac, slot, w, c, dr, v_out)
-        rho = natural_residual(jac, slot, w, v_star, bias, mu, r, g, v_out, floor)
-        if rho <= tol:
-            return True, sweeps, rho
+        last = sweeps == max_sweeps
+        if sweeps > CHECK_FIRST and sweeps % CHECK_EVERY != 0 and not last:
+            continue
+        # the check at the sweeps' own v+ (summed along the way), then the certificate at
+        # v+ summed afresh from r (rounding of the running sum never certifies an answer)
+        rho = _residual_at(jac, slot, bias, mu, r, v_out, vel, imp_floor)
+        if rho <= tol or last:
+            velocity_from_impulses(jac, slot, w, v_star, r, v_out)
+            rho = _residual_at(jac, slot, bias, mu, r, v_out, vel, imp_floor)
+            if rho <= tol:
+                return True, sweeps, rho
         if not rho < np.inf:
             return False, sweeps, rho
         if sweeps >= POLISH_FIRST and sweeps & (sweeps - 1) == 0 and not normal_only:
             saved = r.copy()
-            if polish(
-                jac,
-                slot,
-                w,
-                bias,
-                mu,
-                r,
-                v_out,
-                tol,
-                _velocity_scale(jac, slot, v_star, bias, floor, u),
-            ):
-                rho_p = natural_residual(jac, slot, w, v_star, bias, mu, r, g, v_out, floor)
+            if polish(jac, slot, w, bias, mu, r, v_out, tol, vel):
+                velocity_from_impulses(jac, slot, w, v_star, r, v_out)
+                rho_p = _residual_at(jac, slot, bias, mu, r, v_out, vel, imp_floor)
                 if rho_p <= tol:
                     return True, sweeps, rho_p
                 if not rho_p < rho:
                     r[:, :] = saved
-                    natural_residual(jac, slot, w, v_star, bias, mu, r, g, v_out, floor)
+                    velocity_from_impulses(jac, slot, w, v_star, r, v_out)
     return False, sweeps, rho
 
 
@@ -649,14 +692,15 @@ def correct_positions(
     exact, leaves no such overlaps and corrects every penetration."""
     dq[:, :] = 0.0
     m = 0
-    scale = 0.0
     for c in range(phi.shape[0]):
         if phi[c] < -slop:
             m += 1
-        un, ut = contact_velocity(jac, slot, c, v_star)
-        scale = max(scale, max(abs(un), abs(ut)))
     if m == 0:
         return True, 0, 0
+    scale = 0.0
+    for c in range(phi.shape[0]):
+        un, ut = contact_velocity(jac, slot, c, v_star)
+        scale = max(scale, max(abs(un), abs(ut)))
     sub = np.empty((m, 12))
     sslot = np.empty((m, 2), dtype=np.int64)
     q = np.empty(m)

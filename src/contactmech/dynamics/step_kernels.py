@@ -22,6 +22,10 @@ the packed arrays of :mod:`.detection_kernels`:
    LCP ``J_n W J_nᵀ p + beta min(phi', 0) >= 0 ⊥ p >= 0`` moves the poses by
    ``W J_nᵀ p`` (velocities untouched).
 
+numba's cache keys this file's compiled loop by this file's text only: the kernels it calls
+from :mod:`.nsgs`, :mod:`.delassus` and :mod:`.contact_law` are compiled into it, so a change
+there must change this file too (a note here will do), or a cached loop keeps the old code.
+
 Nothing in the loop calls Python; buffers are allocated once and regrown when a step needs
 more room. :func:`run_kernel` advances a preallocated trajectory from step ``start`` to
 ``stop`` and carries its warm-start state in arrays, so a caller may run it in chunks.
