@@ -24,6 +24,17 @@ friction), and so does a warm-started island whose sweeps miss the tolerance (a 
 5-cube stack's warm start at one step in 2000 of the benchmark): from zero, Gauss–Seidel
 on a stack's redundant corner contacts builds self-equalising friction that takes thousands
 of sweeps to unwind, from the frictionless answer a resting stack converges in one.
+
+Coincident contacts (:func:`coincident_contacts`: one pair, points within the contact
+distance, the same normal; a manifold can report one touching point twice, as a cylinder's
+rim landing on a box face does in the 100-body pile of ``benchmarks/bench_spatial.py``) have
+the same rows but gaps a little apart, ``phi_1 > phi_2``. Only the deeper one can carry
+impulse at a solution (``u_n1 = u_n2 + (phi_1 - phi_2) / h > 0``), but Gauss–Seidel passes
+the shared impulse from one to the other by only ``(phi_1 - phi_2) / (h G_nn)`` per sweep:
+in that pile 1.3e-7 m apart, 15,000 sweeps. So each group is solved as its deepest contact
+(the others without impulse; a warm start gives it the group's summed impulse, which lies
+in the cone), and the answer is then certified on every contact of the island by the same
+residual; where it misses, NSGS runs on all the contacts from it.
 """
 
 from __future__ import annotations
@@ -42,7 +53,9 @@ from contactmech.dynamics.velocity_lcp import IslandLCPAnswer, contact_bias
 from contactmech.tolerances import DEFAULT_TOLERANCES
 
 __all__ = [
+    "SAME_NORMAL",
     "SWEEP_TARGET",
+    "coincident_contacts",
     "cone_rows",
     "previous_records",
     "principal_frames",
@@ -56,6 +69,9 @@ __all__ = [
 #: ``1e-7`` m/s at ``h = 1`` ms); at ``1e-5`` of it a block on an incline holds to
 #: ``1e-13`` m over 2 s, and a converged island costs no sweep.
 SWEEP_TARGET = 1e-5
+#: Normals of two contacts of one pair that differ by at most this (each component) are the
+#: same normal (:func:`coincident_contacts`).
+SAME_NORMAL = 1e-9
 
 
 def principal_frames(
@@ -154,6 +170,54 @@ def _kinetic(w: np.ndarray, v: np.ndarray) -> float:
     return 0.5 * float((v * v * mass).sum())
 
 
+def coincident_contacts(
+    rows: np.ndarray,
+    slot: np.ndarray,
+    points: np.ndarray,
+    pairs: np.ndarray,
+    phi: np.ndarray,
+    distance: float,
+) -> np.ndarray:
+    """Each contact's representative ``(K,)``: the deepest (least ``phi``) contact of its
+    group of coincident ones -- the same pair, points within ``distance`` (m) of one another
+    and the same normal to :data:`SAME_NORMAL` -- itself for a contact that has none.
+
+    ``rows (K, 3, 6 b)``, ``slot (K, 2)`` as :func:`cone_rows`; ``points (K, 3)``, ``pairs
+    (K, 3)`` and ``phi (K,)`` as :func:`solve_island_cone`. Coincident contacts have the same
+    rows to within ``distance`` and their gaps differ: NSGS moves their shared impulse to the
+    deepest one by only ``(phi_i - phi_j) / (h G_nn)`` per sweep (module docstring).
+
+    >>> rows = np.zeros((3, 3, 6)); rows[:, 0, 2] = 1.0
+    >>> slot = np.array([[0, -1]] * 3); pairs = np.array([[0, -1, 0]] * 3)
+    >>> points = np.array([[0.0, 0, 0], [2e-7, 0, 0], [0.01, 0, 0]])
+    >>> coincident_contacts(rows, slot, points, pairs, np.array([3e-5, 2e-5, 0.0]), 1e-4).tolist()
+    [1, 1, 2]
+    """
+    k = len(points)
+    body = np.where(slot[:, 0] >= 0, slot[:, 0], slot[:, 1])
+    cols = 6 * body[:, None] + np.arange(3)[None, :]
+    normals = np.take_along_axis(rows[:, 0], cols, axis=1)  # (K, 3), one sign per pair
+    owner = np.arange(k)
+    groups: dict[tuple[int, ...], list[int]] = {}
+    for c in range(k):
+        groups.setdefault(tuple(pairs[c].tolist()), []).append(c)
+    for members in groups.values():
+        for i, c in enumerate(members):
+            for d in members[:i]:
+                if (
+                    np.linalg.norm(points[c] - points[d]) <= distance
+                    and np.abs(normals[c] - normals[d]).max() <= SAME_NORMAL
+                ):
+                    owner[c] = owner[d]
+                    break
+    deepest: dict[int, int] = {}
+    for c in range(k):
+        best = deepest.get(owner[c])
+        if best is None or phi[c] < phi[best]:
+            deepest[owner[c]] = c
+    return np.array([deepest[owner[c]] for c in range(k)], dtype=np.int64)
+
+
 def solve_island_cone(
     rows: np.ndarray,
     slot: np.ndarray,
@@ -179,30 +243,43 @@ def solve_island_cone(
     (``impulses (K, 3)`` ``(c_n, f_1, f_2)``, ``twists (6 b,)`` in the world, ``basis``
     ``(K, 6)``: the impulses and points that warm-start the next step,
     :func:`previous_records`) and the NSGS result that certifies it (``residual``,
-    ``iterations``).
+    ``iterations``), on every contact of the island.
     """
     k = rows.shape[0]
-    jac = cone_rows(rows, slot, frames)
+    full_jac = cone_rows(rows, slot, frames)
     vs = _to_principal(v_star, frames)
-    normal_velocity = rows[:, 0] @ twists.ravel()
-    start = None if previous is None else warm_impulses(previous, points, pairs)
+    full_normal_velocity = rows[:, 0] @ twists.ravel()
+    owner = coincident_contacts(rows, slot, points, pairs, phi, settings.contact_distance)
+    keep = np.unique(owner)  # the representatives, solved for (module docstring)
+    place = np.searchsorted(keep, owner)  # each contact's representative among them
+    jac = np.ascontiguousarray(full_jac[keep])
+    sub_slot = np.ascontiguousarray(slot[keep])
+    sub_mu = np.ascontiguousarray(mu[keep], dtype=float)
+    normal_velocity = full_normal_velocity[keep]
+    full_start = None if previous is None else warm_impulses(previous, points, pairs)
+    start = None
+    if full_start is not None:  # a group carries its members' summed impulse
+        start = np.zeros((len(keep), 3))
+        np.add.at(start, place, full_start)
 
-    def solve(e: np.ndarray, guess: np.ndarray | None) -> NSGSResult:
-        bias = contact_bias(
-            phi,
-            normal_velocity,
-            e,
+    def bias_of(e: np.ndarray, chosen: np.ndarray) -> np.ndarray:
+        return contact_bias(
+            phi[chosen],
+            full_normal_velocity[chosen],
+            e[chosen],
             settings.timestep,
             settings.restitution_threshold,
             settings.contact_slop,
         )
+
+    def solve(e: np.ndarray, guess: np.ndarray | None) -> NSGSResult:
         inner = solve_nsgs(
             jac,
-            slot,
+            sub_slot,
             w,
             vs,
-            bias,
-            np.ascontiguousarray(mu, dtype=float),
+            bias_of(e, keep),
+            sub_mu,
             guess,
             settings.lcp_tolerance * SWEEP_TARGET,
             settings.lcp_max_iterations,
@@ -215,12 +292,14 @@ def solve_island_cone(
             tolerance=settings.lcp_tolerance,
         )
 
+    sub_restitution = restitution[keep]
+    cold_args = (jac, sub_slot, w, vs, phi[keep], normal_velocity, sub_restitution, settings)
     warm = start is not None
     if start is None:  # cold: the frictionless answer first (module docstring)
-        start = _frictionless(jac, slot, w, vs, phi, normal_velocity, restitution, settings)
+        start = _frictionless(*cold_args)
     result = solve(restitution, start)
     if warm and not result.success:  # a misleading warm start: again from the cold one
-        start = _frictionless(jac, slot, w, vs, phi, normal_velocity, restitution, settings)
+        start = _frictionless(*cold_args)
         cold = solve(restitution, start)
         best = cold if cold.residual <= result.residual else result
         result = NSGSResult(
@@ -231,17 +310,23 @@ def solve_island_cone(
             tolerance=best.tolerance,
         )
     guarded = False
+    used = restitution
     if np.any(restitution > 0.0) and energy_grew(
         _kinetic(w, result.twists), _kinetic(w, vs), contact_law.ENERGY_SLACK
     ):
         guarded = True
-        again = solve(np.zeros_like(restitution), start)
+        used = np.zeros_like(restitution)
+        again = solve(used, start)
         result = NSGSResult(
             impulses=again.impulses,
             twists=again.twists,
             iterations=result.iterations + again.iterations,
             residual=again.residual,
             tolerance=again.tolerance,
+        )
+    if len(keep) < k:
+        result = _certify_all(
+            full_jac, slot, w, vs, bias_of(used, np.arange(k)), mu, settings, keep, result
         )
     v_world = _to_world(result.twists, frames)
     u = np.einsum("kij,j->ki", rows, v_world.ravel())
@@ -261,6 +346,40 @@ def solve_island_cone(
         np.hstack([result.impulses, points]),
     )
     return answer, result
+
+
+def _certify_all(
+    jac: np.ndarray,
+    slot: np.ndarray,
+    w: np.ndarray,
+    vs: np.ndarray,
+    bias: np.ndarray,
+    mu: np.ndarray,
+    settings: StepSettings,
+    keep: np.ndarray,
+    reduced: NSGSResult,
+) -> NSGSResult:
+    """The answer of the representatives ``keep`` (:func:`coincident_contacts`) on every
+    contact of the island (the others without impulse), measured by the island's own
+    residual; if that misses the sweeps' target, NSGS on all the contacts from it, and the
+    better of the two."""
+    impulses = np.zeros((jac.shape[0], 3))
+    impulses[keep] = reduced.impulses
+    target = settings.lcp_tolerance * SWEEP_TARGET
+    args = (jac, slot, w, vs, bias, np.ascontiguousarray(mu, dtype=float), impulses, target)
+    best = solve_nsgs(*args, 0)  # no sweep: the residual of the expanded answer
+    sweeps = 0
+    if best.residual > target:
+        again = solve_nsgs(*args, settings.lcp_max_iterations)
+        sweeps = again.iterations
+        best = again if again.residual < best.residual else best
+    return NSGSResult(
+        impulses=best.impulses,
+        twists=best.twists,
+        iterations=reduced.iterations + sweeps,
+        residual=best.residual,
+        tolerance=settings.lcp_tolerance,
+    )
 
 
 def _frictionless(
