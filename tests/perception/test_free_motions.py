@@ -11,6 +11,8 @@ import re
 import numpy as np
 import pytest
 import trimesh
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from contactmech.perception import (
     Camera,
@@ -30,16 +32,45 @@ from .conftest import rigid
 
 #: The 320 x 240 view of the random-rotation test in ``test_pose.py``.
 VIEW = {"width": 320, "height": 240, "fx": 262.5}
+#: A box, and 400 points on the middle of its top face (z = 0.02) with that face's normal.
+BOX = pose_model(trimesh.creation.box([0.1, 0.08, 0.04]), seed=0)
+_TOP = np.random.default_rng(0).uniform([-0.04, -0.03], [0.04, 0.03], (400, 2))
+TOP = np.column_stack([_TOP, np.full(400, 0.02)])
+
+
+@settings(max_examples=20, deadline=None)
+@given(
+    q=st.lists(st.floats(-1, 1), min_size=4, max_size=4).filter(lambda v: np.linalg.norm(v) > 0.1),
+    t=st.lists(st.floats(-0.5, 0.5), min_size=3, max_size=3),
+)
+def test_one_face_leaves_its_plane_motions_free(q, t):
+    """Points on one face, in any pose: the fit leaves exactly the motions that keep the face
+    in its plane free (Gelfand et al. 2003, a plane's three): the turn about its normal and
+    the slides along it, in the model frame whatever the pose (z: the face normal)."""
+    pose = rigid(quaternion_to_matrix(np.asarray(q)), t)
+    cloud = TOP @ pose[:3, :3].T + pose[:3, 3]
+    normals = np.tile(pose[:3, 2], (len(TOP), 1))
+    free, centre = free_directions(BOX, cloud, normals, invert(pose), 0.005)
+    assert free.shape == (3, 6)
+    assert np.allclose(centre, TOP.mean(axis=0), atol=1e-9)
+    np.testing.assert_allclose(free[:, [0, 1, 5]], 0.0, atol=1e-9)  # no tilt, no lift
+
+
+def _view(ell, seed: int, index: int):
+    """The camera, truth, depth image and cloud of rotation ``index`` (from 0) of ``seed`` in
+    the random-rotation test."""
+    cam = Camera.look_at([0.5, 0.0, 0.45], [0.0, 0.0, 0.0], **VIEW)
+    q = np.random.default_rng(seed).standard_normal((index + 1, 4))[index]
+    truth = rigid(quaternion_to_matrix(q), [0, 0, 0])
+    depth = render_depth([(ell, truth)], cam)
+    return cam, truth, depth, depth_to_points(depth, cam)
 
 
 @pytest.fixture(scope="module")
 def face_on(ell):
     """Seed 7's first rotation of that test: the L-shape seen almost only through its end
     face (356 of 377 points), the rest a few points along edges."""
-    cam = Camera.look_at([0.5, 0.0, 0.45], [0.0, 0.0, 0.0], **VIEW)
-    truth = rigid(quaternion_to_matrix(np.random.default_rng(7).standard_normal(4)), [0, 0, 0])
-    depth = render_depth([(ell, truth)], cam)
-    return cam, truth, depth, depth_to_points(depth, cam)
+    return _view(ell, 7, 0)
 
 
 def test_seed_7_is_no_wrong_success(ell_model, face_on):
@@ -47,6 +78,18 @@ def test_seed_7_is_no_wrong_success(ell_model, face_on):
     called ``solved`` 2.3 deg and 1.6 mm off (the turn about the face's normal that the
     cloud's fit left free; benchmarks/RESULTS.md)."""
     cam, truth, _, cloud = face_on
+    res = estimate_pose(ell_model, cloud, camera=cam)
+    assert res.success, res.message
+    assert math.degrees(rotation_error(res.pose, truth)) < 2
+    assert translation_error(res.pose, truth) < 0.005
+
+
+def test_seed_13_turned_over_is_no_wrong_success(ell, ell_model):
+    """Seed 13's rotation 60: ``solved`` and within 2 deg / 5 mm. The global search's
+    candidate near the truth had been refined to 1.7 deg off, where its free-space violation
+    (0.067) let a turned-over pose 98 mm away (fitness 0.981, violation 0.044) outscore it
+    by 0.004, and that one was called ``solved``; settled before the ranking, it wins."""
+    cam, truth, _, cloud = _view(ell, 13, 60)
     res = estimate_pose(ell_model, cloud, camera=cam)
     assert res.success, res.message
     assert math.degrees(rotation_error(res.pose, truth)) < 2

@@ -108,14 +108,16 @@ def test_auto_from_random_rotations_is_right_or_says_so(ell, ell_model):
     """The issue's figure: ``auto`` from random rotations of the L-shape (a 320 x 240 view)
     finds at least 95 % within 5 mm / 2 deg, and every pose it calls a success is one of those
     (no wrong True). Statistics over 100 rotations: 100 of 100 within 5 mm / 2 deg and
-    ``solved`` for each of seeds 3, 5, 7 and 11, the largest error 0.97 deg. Seed 7's first
-    rotation was a wrong success (2.3 deg and 1.6 mm off: the cloud, almost only one face,
-    leaves the turn about its normal to the outline, and the final fit did not move it)
-    until the image settled what the fit leaves free (``perception.refine.settle_free``;
-    ``test_free_motions.py`` pins that case; benchmarks/RESULTS.md); before, seed 11 had one
-    at 1.8 deg. On these 24 (seed 3) it misses at most one, which a rate of 98.5 % passes
-    with probability 0.95. The global search without the render-and-compare refinement
-    (``perception.refine``) found 91 of the 100 and 22 of these 24 (it fails here)."""
+    ``solved`` for each of seeds 3, 5, 7, 11 and 13, the largest error 0.97 deg. Seed 7's
+    first rotation was a wrong success (2.3 deg and 1.6 mm off: the cloud, almost only one
+    face, leaves the turn about its normal to the outline, and the final fit did not move
+    it), and so were seed 13's rotations 16 (2.7 deg) and 60 (turned over: the candidate
+    near the truth, left 1.7 deg off, lost the ranking), until the image settled what the
+    fit leaves free (``perception.refine.settle_free``; ``test_free_motions.py`` pins the
+    cases; benchmarks/RESULTS.md). On these 24 (seed 3) it misses at most one, which a
+    rate of 98.5 % passes with probability 0.95. The global search without the
+    render-and-compare refinement (``perception.refine``) found 91 of the 100 and 22 of
+    these 24 (it fails here)."""
     from contactmech.perception import Camera
     from contactmech.spatial import quaternion_to_matrix
 

@@ -17,11 +17,13 @@ then also refine each candidate against its rendered view (:func:`~.refine.refin
 which frees ICP from the minima where the model slid along a face or turned about it. A
 model with a near-symmetry axis (a mug: a cup and its handle) then has the turn about that
 axis settled by a 1-D search (:func:`~.axial.axial_search`); when the cloud does not decide
-it (the handle hidden) the status is ``INACCURATE`` and the message says so. Last, the
-motions that the final fit's normal equations leave free (a view that is mostly one flat
-face: the slides along it and the turn about its normal; :func:`~.icp.free_directions`)
-are settled by the image (:func:`~.refine.settle_free`): the pose is probed 2° (or 4 % of
-the model's size) away along each, both ways, and moves to a better probe.
+it (the handle hidden) the status is ``INACCURATE`` and the message says so. The motions
+that a fit's normal equations leave free (a view that is mostly one flat face: the slides
+along it and the turn about its normal; :func:`~.icp.free_directions`) are settled by the
+image (:func:`~.refine.settle_free`), for each refined candidate before they are ranked
+(one left a turn off would lose to a turned-over one) and for the final pose: the pose is
+probed 2° (or 4 % of the model's size) away along each, both ways, and moves to a better
+probe.
 
 The re-check at the final pose: the fraction of observed points within ``distance`` of the
 model surface (``fitness``) must reach ``min_fitness``, their RMS distance (``rmse``) stay
@@ -272,28 +274,39 @@ def estimate_pose(
             found, more = global_registration(m, p, n, tol, rng, viewpoint=view, penalty=penalty)
             candidates.extend(found)
             steps += more
+    # a near symmetry (a mug's handle) leaves the turn about its axis to the 1-D search
+    # (:mod:`.axial`); about an exact one (a can) every turn is the same pose
+    searched = chosen in (PerceptionMethod.GLOBAL, PerceptionMethod.AUTO)
+    axis = symmetry_axis(m, tol) if searched and observed is not None else None
+    # the motions the cloud's fit leaves free are settled by the image (:mod:`.refine`);
+    # the turn about a symmetry axis is the axial search's (or changes nothing)
+    exclude = (
+        None
+        if axis is None
+        else np.concatenate([axis.direction, np.cross(axis.point, axis.direction)])
+    )
     violation = [math.nan] * len(candidates)
     if observed is not None and m.mesh is not None:
         assert camera is not None and n is not None  # a camera gives the viewpoint
-        # the global methods refine (:mod:`.refine`); once one candidate refines to a good
-        # fit the rest are only scored; the local methods are ICP alone
-        done = chosen not in (PerceptionMethod.GLOBAL, PerceptionMethod.AUTO)
+        # the global methods refine (:mod:`.refine`) and settle each candidate (a candidate
+        # left a turn off about a face's normal would lose to a turned-over one); once one
+        # refines to a good fit the rest are only scored; the local methods are ICP alone
+        done = not searched
         for i, c in enumerate(candidates):
             if done:
                 violation[i] = free_space_violation(
                     m.mesh, invert(c.transform), camera, observed, tol
                 )
                 continue
-            candidates[i], violation[i], more = refine_pose(m, p, n, c, camera, observed, tol)
-            steps += more
+            c, _, more = refine_pose(m, p, n, c, camera, observed, tol)
+            candidates[i], violation[i], more2, _ = settle_free(
+                m, p, n, c, camera, observed, tol, exclude
+            )
+            steps += more + more2
             done = good_fit(candidates[i], violation[i])
     k = max(range(len(candidates)), key=lambda i: score(candidates[i], violation[i]))
     best = candidates[k]
     ambiguous = False
-    # a near symmetry (a mug's handle) leaves the turn about its axis to the 1-D search
-    # (:mod:`.axial`); about an exact one (a can) every turn is the same pose
-    searched = chosen in (PerceptionMethod.GLOBAL, PerceptionMethod.AUTO)
-    axis = symmetry_axis(m, tol) if searched and observed is not None else None
     if axis is not None and not axis.exact and observed is not None:
         assert camera is not None and n is not None
         best, violation[k], more, ambiguous = axial_search(
@@ -314,13 +327,6 @@ def estimate_pose(
     unfixed = None
     if searched and observed is not None and m.mesh is not None:
         assert camera is not None and n is not None
-        # the motions the cloud's fit leaves free are settled by the image (:mod:`.refine`);
-        # the turn about a symmetry axis is the axial search's (or changes nothing)
-        exclude = (
-            None
-            if axis is None
-            else np.concatenate([axis.direction, np.cross(axis.point, axis.direction)])
-        )
         best, violation[k], more, unfixed = settle_free(
             m, p, n, best, camera, observed, tol, exclude
         )
