@@ -170,6 +170,9 @@ def test_report_numbers_match_closed_forms(demo):
     assert dyn["stack_drift"] < 1e-6
     spatial = report["spatial"]  # planned can grasps, twice their least squeeze: all hold
     assert spatial["planned_lifts_held"] == spatial["planned_lifts"] == 2
+    mug = spatial["mug_lift"]  # pinched mid-facet: rises with the fingers, a h^2 n (n + 1) / 2
+    assert mug["status"] == "held" and mug["slip"] < 1e-9
+    assert mug["lift"] == pytest.approx(spatial["mug_lift_rise_closed_form"], rel=1e-6)
     batch = report["batch"]
     assert batch["fractions"]["2"][0] == 0.0 and batch["fractions"]["3"][0] == 0.0
     sigma = 0.5 / math.sqrt(batch["batch"])

@@ -6,7 +6,9 @@ two opposite faces and lifted with acceleration a is held iff 2 mu F >= m (g + a
 squeeze of the finger model is that threshold, and the simulated lift agrees within 2 % on
 both sides. The least squeeze is checked as what it claims to be (every contact force inside
 its exact cone at s*, some outside just below), and grasps the 3-D step cannot take get a
-status, not an exception.
+status, not an exception. The shipped mug (a non-convex mesh made by mug_mesh) lifts as the
+compound of its convex pieces; a grasp that holds rises with the fingers as one rigid group,
+``a h^2 n (n + 1) / 2`` after ``n`` semi-implicit Euler steps.
 """
 
 from __future__ import annotations
@@ -21,9 +23,10 @@ from contactmech.dynamics.grasp_lift import (
     LiftStatus,
     grasp_forces,
     least_squeeze,
+    lift_shape,
     simulate_lift,
 )
-from contactmech.grasp.mesh import mug_mesh
+from contactmech.grasp.mesh import mesh_solid, mug_mesh
 from contactmech.grasp.objects import box_object
 from contactmech.grasp.solids import box_solid
 from contactmech.grasp.synthesis import PlannedGrasp
@@ -94,8 +97,30 @@ def test_the_least_squeeze_is_the_edge_of_the_cones(mu, load, angle) -> None:
 def test_objects_the_step_cannot_take_get_a_status_not_an_error() -> None:
     planar = _grasp(np.array([[-0.05, 0.0], [0.05, 0.0]]), np.array([[1.0, 0], [-1, 0]]))
     flat = simulate_lift(box_object(0.1, 0.06), planar, MU)
-    cup = simulate_lift(mug_mesh(), _grasp(*FACES), MU)
+    mug = mug_mesh()
+    cup = simulate_lift(mesh_solid(mug.vertices, mug.faces, "cup"), _grasp(*FACES), MU)
     for r in (flat, cup):
         assert r.status is LiftStatus.UNSUPPORTED and not r.success and not r.held
         assert r.to_dict()["lift"] is None
     assert "planar" in flat.message and "not convex" in cup.message
+
+
+def test_the_mug_lifts_as_its_convex_pieces_pinched_through_its_wall() -> None:
+    # two opposed pads pinch the 5 mm wall mid-facet: the outer one flat on the outer facet,
+    # the inner one tangent to the concave inner wall, backed off to touch at its edges. A
+    # held grasp rises with the fingers as one group: a h^2 n (n + 1) / 2 after n steps.
+    mug = mug_mesh()
+    shape, reason = lift_shape(mug)
+    assert reason == "" and shape is not None and len(shape.parts) == 49
+    turn = np.pi / 48
+    out = np.array([np.cos(turn), np.sin(turn), 0.0])
+    face = np.cos(turn) * out  # the middle of a facet of the 48-gon
+    points = np.array([0.04 * face + [0, 0, 0.05], 0.035 * face + [0, 0, 0.05]])
+    steps = 20
+    r = simulate_lift(mug, _grasp(points, np.array([-out, out])), MU, duration=steps * 1e-3)
+    assert r.status is LiftStatus.HELD and r.held and r.success and r.iterations == steps
+    assert r.residual <= 1e-5 * 1e-5  # certified to the sweeps' target
+    rise = 0.5 * ACCEL * 1e-6 * steps * (steps + 1)
+    assert r.lift == pytest.approx(rise, rel=1e-6)
+    assert r.hand_lift == pytest.approx(rise, rel=1e-6)
+    assert r.slip < 1e-9

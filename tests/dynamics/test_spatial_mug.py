@@ -36,6 +36,33 @@ def test_the_mug_pieces_have_the_mass_properties_of_the_mug_mesh() -> None:
     np.testing.assert_allclose(mug.inertia_tensor, solid.moment_inertia / solid.mass, atol=1e-15)
 
 
+def test_the_mug_with_a_handle_has_the_mass_properties_of_its_grasp_mesh() -> None:
+    # the handle's struts are sunk 2 mm into the wall in both: the same shells, the same sums
+    mesh = mug_mesh(handle=True)
+    solid = trimesh.Trimesh(mesh.vertices, mesh.faces, process=False)
+    mug = (
+        spatial_scene_from_dict(
+            {
+                "dimension": 3,
+                "bodies": [
+                    {
+                        "name": "mug",
+                        "shape": {"type": "mug", "handle": True},
+                        "mass": 0.3,
+                        "position": [0, 0, 0.1],
+                    }
+                ],
+            }
+        )
+        .bodies[0]
+        .shape
+    )
+    assert len(mug.parts) == 52 and mug.offset[0] > 0.004  # the handle on +x
+    assert mug.volume == pytest.approx(float(solid.volume), rel=1e-12)
+    np.testing.assert_allclose(mug.offset, solid.center_mass, atol=1e-15)
+    np.testing.assert_allclose(mug.inertia_tensor, solid.moment_inertia / solid.mass, atol=1e-15)
+
+
 def test_a_compound_of_two_cubes_is_a_long_box_in_a_scene_file() -> None:
     cube = {"type": "box", "size": [0.1, 0.1, 0.1]}
     scene = spatial_scene_from_dict(

@@ -1,8 +1,9 @@
 """Grasps that lift: a planned grasp tried in the 3-D step, squeezing and lifting its object.
 
 The object is the grasp object's solid (a box, sphere or cylinder of :mod:`contactmech.grasp.
-solids`, or a convex mesh) of mass ``mass``, at rest where the grasp was planned (object frame =
-world frame, z up), with no table: the hand holds it from the first step. One finger per
+solids`, the mug as its convex pieces, or a convex mesh: :func:`lift_shape`) of mass
+``mass``, at rest where the grasp was planned (object frame = world frame, z up), with no
+table: the hand holds it from the first step. One finger per
 contact, each a free rigid body of mass ``m_f`` touching the object at the contact point
 ``p_i``:
 
@@ -58,6 +59,8 @@ from contactmech.constants import STANDARD_GRAVITY
 from contactmech.contact import Contact, contact_frame
 from contactmech.dynamics.simulate import simulate
 from contactmech.dynamics.spatial_bodies import SpatialBody, SpatialShape
+from contactmech.dynamics.spatial_collision import Placed3, collide_pair
+from contactmech.dynamics.spatial_mug import mug_shape
 from contactmech.dynamics.spatial_simulate import SpatialScene
 from contactmech.errors import InputError
 from contactmech.grasp.closure import force_closure
@@ -168,18 +171,34 @@ class LiftResult(SolverResult):
 
 def lift_shape(obj: GraspObject | Solid | MeshSolid) -> tuple[SpatialShape | None, str]:
     """The object's shape for the 3-D step about its centre of mass (its ``offset`` the centre
-    in the object's frame), or ``None`` and the reason."""
+    in the object's frame), or ``None`` and the reason: a box, sphere or cylinder solid as
+    that primitive; a mug made by :func:`~contactmech.grasp.mesh.mug_mesh` (``shape: mug``)
+    as the compound of its convex pieces (:func:`~contactmech.dynamics.spatial_mug.
+    mug_shape`, which tile it exactly); any other mesh as a convex mesh body if it is convex
+    (no convex decomposition is made, so a non-convex one is ``None``); a planar object
+    ``None``.
+
+    >>> from contactmech.grasp.mesh import mug_mesh
+    >>> len(lift_shape(mug_mesh())[0].parts)   # floor + 48 wall sectors
+    49
+    """
     if isinstance(obj, BoxSolid):
         return SpatialShape.box(obj.size), ""
     if isinstance(obj, SphereSolid):
         return SpatialShape.sphere(obj.radius), ""
     if isinstance(obj, CylinderSolid):
         return SpatialShape.cylinder(obj.radius, obj.height), ""
+    if isinstance(obj, MeshSolid) and obj.mug is not None:
+        m = obj.mug
+        return mug_shape(m.radius, m.height, m.wall, m.segments, handle=m.handle), ""
     if isinstance(obj, MeshSolid):
         try:
             return SpatialShape.mesh(obj.vertices, obj.faces), ""
         except InputError:
-            return None, f"the mesh '{obj.name}' is not convex: the 3-D step takes convex shapes"
+            return None, (
+                f"the mesh '{obj.name}' is not convex: the 3-D step takes convex shapes and "
+                "makes no convex decomposition (a mug of shape: mug lifts as its convex pieces)"
+            )
     return None, f"'{obj.name}' is planar: a lift needs a 3-D object"
 
 
@@ -361,6 +380,35 @@ def _finger(
     )
 
 
+#: Passes of :func:`_clear` at most (each backs a finger off by its deepest overlap).
+CLEAR_PASSES = 4
+
+
+def _clear(
+    finger: SpatialBody, normal: np.ndarray, contact: np.ndarray, obj: Placed3
+) -> SpatialBody:
+    """``finger`` backed off along ``-normal`` until it does not overlap ``obj`` (to
+    rounding), its torque balancing the ``contact`` force it presses with from there (as
+    :func:`_finger`'s): a flat pad tangent to a concave surface at the contact point (a mug's
+    inner wall) would start with its edges inside the object, and touches at those edges."""
+    back = 0.0
+    rotation = quaternion_to_matrix(finger.orientation)
+    for _ in range(CLEAR_PASSES):
+        pad = Placed3(finger.shape, finger.position - back * normal, rotation)
+        depth = max(
+            (-phi for piece in obj.pieces() for _, _, phi in collide_pair(pad, piece, 0.0)),
+            default=0.0,
+        )
+        if depth <= 0.0:
+            break
+        back += depth
+    return replace(
+        finger,
+        position=finger.position - back * normal,
+        torque=finger.torque + np.cross(back * normal, contact),
+    )
+
+
 def lift_scene(
     shape: SpatialShape,
     mass: float,
@@ -390,8 +438,14 @@ def lift_scene(
     up = np.array([0.0, 0.0, acceleration + STANDARD_GRAVITY])  # a - g
     body = SpatialBody("object", shape, mass, position=com, mu=mu, force=w[:3], torque=w[3:])
     left = _force_matrix(p, com)[3:] @ f.ravel() + w[3:]  # the torque the forces leave
+    placed = Placed3(shape, com, np.eye(3))
     fingers = [
-        _finger(f"finger{k}", gripper, pk, nk, m_f, mu, fk + m_f * up, fk, -left / len(p))
+        _clear(
+            _finger(f"finger{k}", gripper, pk, nk, m_f, mu, fk + m_f * up, fk, -left / len(p)),
+            nk,
+            fk,
+            placed,
+        )
         for k, (pk, nk, fk) in enumerate(zip(p, n, f))
     ]
     return SpatialScene(

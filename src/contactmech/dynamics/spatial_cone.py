@@ -71,7 +71,7 @@ __all__ = [
 SWEEP_TARGET = 1e-5
 #: Normals of two contacts of one pair that differ by at most this (each component) are the
 #: same normal (:func:`coincident_contacts`).
-SAME_NORMAL = 1e-9
+SAME_NORMAL = 1e-6
 
 
 def principal_frames(

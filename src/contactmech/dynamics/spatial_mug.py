@@ -8,8 +8,13 @@ contacts need convex shapes. Its polyhedral solid splits exactly into convex pie
 * the wall: one piece per segment, the hull of the eight corners of the sector between two
   consecutive angles, radii ``radius - wall`` to ``radius``, ``wall <= z <= height``.
 
+* the handle (``handle``): the three boxes of :func:`~contactmech.grasp.mesh.
+  mug_handle_boxes` (two struts and the bar between them).
+
 The pieces meet only along faces, so their union is the mug and the compound's mass
-properties are the mug's (:meth:`~.spatial_bodies.SpatialShape.compound`). The body's
+properties are the mug's (:meth:`~.spatial_bodies.SpatialShape.compound`); the handle's
+struts are sunk 2 mm into the wall, as the grasp mesh's are, and that overlap (about 0.4 %
+of the volume) counts twice in both. The body's
 ``position`` is the centre of mass; ``offset`` says where that lies above the base centre.
 
 >>> mug = mug_shape(segments=12)
@@ -25,6 +30,7 @@ import numpy as np
 
 from contactmech.dynamics.spatial_bodies import SpatialShape
 from contactmech.errors import InputError
+from contactmech.grasp.mesh import mug_handle_boxes
 from contactmech.validation import positive_float, positive_int
 
 __all__ = ["mug_shape"]
@@ -36,9 +42,10 @@ def mug_shape(
     wall: float = 0.005,
     segments: int = 48,
     where: str = "",
+    handle: bool = False,
 ) -> SpatialShape:
-    """The mug (defaults: the shipped one) as a compound of ``segments + 1`` convex pieces
-    (module docstring)."""
+    """The mug (defaults: the shipped one) as a compound of ``segments + 1`` convex pieces,
+    and three more for a ``handle`` (module docstring)."""
     r = positive_float(radius, "radius", where)
     h = positive_float(height, "height", where)
     w = positive_float(wall, "wall", where)
@@ -59,4 +66,7 @@ def mug_shape(
         c, s = math.cos(angles[k]), math.sin(angles[k])
         turn = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
         parts.append((sector, turn @ sector.offset, turn))
+    if handle:
+        for row in mug_handle_boxes(r, h, w):
+            parts.append((SpatialShape.box(row[3:], where), row[:3], np.eye(3)))
     return SpatialShape.compound(parts, where)

@@ -31,8 +31,9 @@ keys show their defaults)::
                                                    # {type: mesh, vertices: [[x, y, z], ...]},
                                                    # {type: mesh, file: f.stl, hull: false},
                                                    # {type: mug, radius: 0.04, height: 0.1,
-                                                   #  wall: 0.005, segments: 48} (the
-                                                   #  shipped cup, convex pieces),
+                                                   #  wall: 0.005, segments: 48,
+                                                   #  handle: false} (the shipped cup,
+                                                   #  convex pieces),
                                                    # {type: compound, parts: [{shape: {..},
                                                    #  position: [..], orientation: [..]}]}
         mass: 1.0                                  # kg; inertia from the shape
@@ -119,7 +120,7 @@ _SHAPES = {
     "capsule": ("type", "radius", "length"),
     "cylinder": ("type", "radius", "length"),
     "mesh": ("type", "file", "vertices", "hull"),
-    "mug": ("type", "radius", "height", "wall", "segments"),
+    "mug": ("type", "radius", "height", "wall", "segments", "handle"),
     "compound": ("type", "parts"),
 }
 _PLACED = ("type", "position", "orientation", "mu", "restitution")
@@ -196,6 +197,13 @@ def _friction(data: Mapping[str, Any], where: str) -> tuple[int, FrictionModel]:
     return edges, FrictionModel.PYRAMID
 
 
+def _flag(data: Mapping[str, Any], key: str, where: str) -> bool:
+    value = data.get(key, False)
+    if not isinstance(value, bool):
+        raise InputError(key, value, "must be true or false", where)
+    return value
+
+
 def _shape(data: Mapping[str, Any], where: str) -> SpatialShape:
     kind = data.get("type")
     if kind not in _SHAPES:
@@ -210,6 +218,7 @@ def _shape(data: Mapping[str, Any], where: str) -> SpatialShape:
             get_float(data, "wall", where, default=0.005, strictly_positive=True),
             get_int(data, "segments", where, default=48, minimum=3),
             where,
+            handle=_flag(data, "handle", where),
         )
     if kind == "compound":
         return _compound(data, where)
@@ -253,9 +262,7 @@ def _mesh(data: Mapping[str, Any], where: str) -> SpatialShape:
     check_keys(data, _SHAPES["mesh"], where)
     if ("file" in data) == ("vertices" in data):
         raise InputError("file", data.get("file"), "give exactly one of file and vertices", where)
-    hull = data.get("hull", False)
-    if not isinstance(hull, bool):
-        raise InputError("hull", hull, "must be true or false", where)
+    hull = _flag(data, "hull", where)
     if "vertices" in data:
         return SpatialShape.mesh(data["vertices"], where=where)
     import trimesh

@@ -22,7 +22,7 @@ from __future__ import annotations
 import itertools
 import math
 import warnings
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -32,22 +32,46 @@ from contactmech.errors import FileFormatError, InputError
 from contactmech.grasp.objects import GEOMETRY_TOLERANCE
 from contactmech.validation import positive_float, positive_int
 
-__all__ = ["MESH_SUFFIXES", "MeshSolid", "load_mesh", "mesh_solid", "mug_mesh", "revolve"]
+__all__ = [
+    "MESH_SUFFIXES",
+    "MeshSolid",
+    "MugParameters",
+    "load_mesh",
+    "mesh_solid",
+    "mug_handle_boxes",
+    "mug_mesh",
+    "revolve",
+]
 
 #: File suffixes read by :func:`load_mesh`.
 MESH_SUFFIXES = (".stl", ".obj", ".ply")
 
 
 @dataclass(frozen=True)
+class MugParameters:
+    """The arguments a mug was made from by :func:`mug_mesh` (m; ``segments`` steps about
+    ``z``, ``handle`` whether it has one), so that other models can rebuild the same mug (the
+    3-D step as convex pieces: :func:`contactmech.dynamics.spatial_mug.mug_shape`)."""
+
+    radius: float
+    height: float
+    wall: float
+    segments: int
+    handle: bool
+
+
+@dataclass(frozen=True)
 class MeshSolid:
     """A triangle mesh: ``vertices`` ``(V, 3)``, ``faces`` ``(F, 3)`` counter-clockwise seen
-    from outside (outward face normals)."""
+    from outside (outward face normals); ``mug`` the :class:`MugParameters` of a mesh made by
+    :func:`mug_mesh` (``None`` for any other mesh)."""
 
     vertices: np.ndarray
     faces: np.ndarray
     watertight: bool
     name: str = "mesh"
     kind: str = field(default="mesh", init=False)
+    mug: MugParameters | None = field(default=None, kw_only=True)
 
     dim = 3
 
@@ -218,25 +242,50 @@ def mug_mesh(
     if not (w < r and w < h):
         raise InputError("wall", wall, "must be thinner than the radius and the height")
     n = positive_int(segments, "segments", low=3)
+    made = MugParameters(r, h, w, n, bool(handle))
     profile = [(0.0, 0.0), (r, 0.0), (r, h), (r - w, h), (r - w, w), (0.0, w)]
     cup = revolve(profile, n, name)
     if not handle:
-        return cup
+        return replace(cup, mug=made)
     from contactmech.perception.shapes import extrude
 
-    x0, x1, bar = r - min(0.002, w / 2), r + 0.3 * h, 0.1 * h
-    z0, z1 = 0.2 * h, 0.8 * h
+    x0, x1, bar, z0, z1, width = _handle(r, h, w)
     outline = [
         (x0, z0), (x1, z0), (x1, z1), (x0, z1),
         (x0, z1 - bar), (x1 - bar, z1 - bar), (x1 - bar, z0 + bar), (x0, z0 + bar),
     ]  # fmt: skip
-    prism = extrude(np.array(outline), 0.12 * h, "handle")
+    prism = extrude(np.array(outline), width, "handle")
     # the outline's plane (x, z) and its extrusion along -y: a rotation (x, y, z) -> (x, -z, y)
     v = prism.vertices
     turned = np.column_stack([v[:, 0], -v[:, 2], v[:, 1]])
     vertices = np.concatenate([cup.vertices, turned])
     faces = np.concatenate([cup.faces, prism.faces + len(cup.vertices)])
-    return mesh_solid(vertices, faces, name)
+    return replace(mesh_solid(vertices, faces, name), mug=made)
+
+
+def _handle(r: float, h: float, w: float) -> tuple[float, float, float, float, float, float]:
+    """The handle of :func:`mug_mesh`: its inner and outer ``x`` (the inner sunk 2 mm into
+    the wall, at most half the wall), the bar's thickness, its lowest and highest ``z`` and
+    its width along ``y``."""
+    return r - min(0.002, w / 2), r + 0.3 * h, 0.1 * h, 0.2 * h, 0.8 * h, 0.12 * h
+
+
+def mug_handle_boxes(radius: float, height: float, wall: float) -> np.ndarray:
+    """The handle of :func:`mug_mesh` as three boxes whose union it is (the lower and upper
+    struts and the bar between them), rows ``(centre (3,), size (3,))`` ``(3, 6)``.
+
+    >>> mug_handle_boxes(0.04, 0.1, 0.005).round(4).tolist()[2]  # the bar, 4 cm tall
+    [0.065, 0.0, 0.05, 0.01, 0.012, 0.04]
+    """
+    x0, x1, bar, z0, z1, width = _handle(radius, height, wall)
+    mid = (x0 + x1) / 2
+    return np.array(
+        [
+            [mid, 0.0, z0 + bar / 2, x1 - x0, width, bar],
+            [mid, 0.0, z1 - bar / 2, x1 - x0, width, bar],
+            [x1 - bar / 2, 0.0, (z0 + z1) / 2, bar, width, z1 - z0 - 2 * bar],
+        ]
+    )
 
 
 def revolve(profile: Any, segments: int, name: str = "mesh") -> MeshSolid:

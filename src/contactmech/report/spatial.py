@@ -3,8 +3,9 @@
 stack at rest, a ball that starts rolling at ``t* = 2 v0 / (7 mu g)`` with ``v = 5 v0 / 7``,
 two fingers that lift a box they squeeze (held iff ``2 mu F >= m (g + a)``), the
 shipped mug (a compound of convex pieces) dropped on a table, at rest upright; a block
-on a slope between two pyramid edges, held by the exact cone where the pyramid slips; and the
-best planned grasps of the shipped can lifted (:mod:`contactmech.dynamics.grasp_lift`)."""
+on a slope between two pyramid edges, held by the exact cone where the pyramid slips; the
+best planned grasps of the shipped can lifted (:mod:`contactmech.dynamics.grasp_lift`); and
+the shipped mug lifted by two pads pinching its wall."""
 
 from __future__ import annotations
 
@@ -13,9 +14,11 @@ from importlib import resources
 
 import numpy as np
 
+from contactmech.dynamics.grasp_lift import LiftResult
 from contactmech.dynamics.simulate import Trajectory, simulate
 from contactmech.dynamics.spatial_simulate import SpatialScene
 from contactmech.files.scene_file import load_scene
+from contactmech.grasp.mesh import MeshSolid
 from contactmech.report.page import Figure, ReportContext, Section, Table
 from contactmech.spatial import quaternion_to_matrix
 
@@ -42,6 +45,28 @@ def _lifts() -> tuple[int, int, float]:
         can = load_object(path)
     lifts = simulate_plan(plan_grasps(can, samples=200), LIFTS, duration=LIFT_SECONDS)
     return sum(r.held for r in lifts), len(lifts), max(r.slip for r in lifts)
+
+
+def _mug_lift() -> LiftResult:
+    """The shipped mug pinched through its 5 mm wall by two opposed pads at mid-height, in the
+    middle of a facet of its 48-gon (a hand-placed grasp), lifted for :data:`LIFT_SECONDS`
+    as the compound of its convex pieces (:func:`~contactmech.dynamics.grasp_lift.
+    lift_shape`)."""
+    from contactmech.dynamics.grasp_lift import simulate_lift
+    from contactmech.files.object_file import load_object
+    from contactmech.grasp.synthesis import PlannedGrasp
+
+    with resources.as_file(resources.files("contactmech") / "examples" / "object_mug.yaml") as path:
+        mug = load_object(path)
+    assert isinstance(mug, MeshSolid) and mug.mug is not None  # the shipped example
+    m = mug.mug
+    turn = math.pi / m.segments
+    out = np.array([math.cos(turn), math.sin(turn), 0.0])
+    face = math.cos(turn) * out  # a facet's middle over the radius
+    mid = np.array([0.0, 0.0, m.height / 2])
+    points = np.array([m.radius * face + mid, (m.radius - m.wall) * face + mid])
+    grasp = PlannedGrasp(1, points, np.array([-out, out]), m.wall, {}, True, True)
+    return simulate_lift(mug, grasp, 0.5, duration=LIFT_SECONDS)
 
 
 def _slope(model: str) -> float:
@@ -110,6 +135,9 @@ def spatial_section(ctx: ReportContext) -> Section:
     failures = ts.lcp_failures + tb.lcp_failures + tl.lcp_failures + tm.lcp_failures
     cone_moved, pyramid_moved = _slope("cone"), _slope("pyramid")
     held, lifted, grasp_slip = _lifts()
+    mug_lift = _mug_lift()
+    steps = mug_lift.iterations
+    mug_rise = 0.5 * 2.0 * 1e-6 * steps * (steps + 1)  # a h^2 n (n + 1) / 2, a = 2 m/s^2
     print(
         f"3-D: stack drift {drift:.1e} m, sink {sink:.1e} m; ball rolls at t = {t_roll:.3f} s "
         f"(2 v0 / (7 mu g) = {t_star:.3f} s); lifted box slid {slid:.1e} m"
@@ -131,6 +159,12 @@ def spatial_section(ctx: ReportContext) -> Section:
             f"{lifted} of {lifted} (force closure, twice the least squeeze)",
             f"{held} of {lifted} ({grasp_slip:.1e})",
         ),
+        (
+            f"mug pinched through its wall mid-facet, lifted {LIFT_SECONDS:g} s: rise (m), "
+            "slip (m)",
+            f"{mug_rise:.6f}, 0 (held)",
+            f"{mug_lift.lift:.6f}, {mug_lift.slip:.1e} ({mug_lift.status.value})",
+        ),
     )
     return Section(
         key="spatial",
@@ -149,7 +183,13 @@ def spatial_section(ctx: ReportContext) -> Section:
             "The shipped mug is not convex: it is simulated as the compound of its floor "
             "prism and 48 convex wall sectors (their union is the mug, their mass properties "
             "its own); dropped tilted by 10° on a table it lands on its rim and comes to rest "
-            f"upright. LCP failures over the four runs: {failures}.",
+            f"upright. LCP failures over the four runs: {failures}. Lifted by two pads "
+            "pinching its wall (force-controlled fingers, twice the least squeeze), the mug "
+            "is the same compound; a pad tangent to its concave inner wall is backed off "
+            "until it touches at its edges. Pinched in the middle of a facet the pads touch "
+            "symmetrically and the mug rises with them; the planner's grasps of the wall "
+            "mostly sit off a facet's middle, where the flat inner pad meets one tilted facet "
+            "along an edge and the grasp slips (plan-grasp --simulate reports it).",
         ),
         figures=(
             Figure("spatial_stack.png", "a stack of three cubes at rest"),
@@ -171,5 +211,7 @@ def spatial_section(ctx: ReportContext) -> Section:
             "lcp_failures": failures,
             "planned_lifts_held": held,
             "planned_lifts": lifted,
+            "mug_lift": mug_lift.to_dict(),
+            "mug_lift_rise_closed_form": mug_rise,
         },
     )
