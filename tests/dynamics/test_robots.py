@@ -188,14 +188,15 @@ def test_controller_period_and_final_state() -> None:
     assert traj.final_state()[-1]["name"] == "p"
 
 
-def test_compiled_engine_refuses_robots_and_auto_runs_the_reference_step() -> None:
+def test_auto_runs_robots_on_the_compiled_step_and_reference_on_request() -> None:
+    # the compiled robot step agrees with this module's reference step
+    # (tests/dynamics/test_robot_kernels.py); auto picks it for a scene it can run
     arm = PlanarArm("p", links=(Link(1.0, 1.0),))
     scene = Scene((), robots=[Robot(arm)], timestep=1e-3, duration=0.01)
-    with pytest.raises(InputError, match="compiled step has no robot arms"):
-        simulate(scene, engine="compiled")
     auto = simulate(scene, engine="auto")
     ref = simulate(scene, engine="reference")
-    np.testing.assert_array_equal(auto.robots["p"].q, ref.robots["p"].q)
+    assert (auto.engine, ref.engine) == ("compiled", "reference")
+    np.testing.assert_allclose(auto.robots["p"].q, ref.robots["p"].q, rtol=0, atol=1e-12)
 
 
 def test_robot_and_body_names_must_be_unique() -> None:

@@ -55,6 +55,7 @@ __all__ = [
     "PlanarArm",
     "arm_free_kernel",
     "arm_joints_kernel",
+    "arm_series_kernel",
     "arm_terms_kernel",
 ]
 
@@ -385,3 +386,41 @@ def arm_terms_kernel(
             for s in range(i + 1):
                 m[r, s] += mi * (jac[0, r] * jac[0, s] + jac[1, r] * jac[1, s]) + moments[i]
     return m, c, g
+
+
+@njit(cache=True)
+def arm_series_kernel(
+    base: np.ndarray,
+    lengths: np.ndarray,
+    masses: np.ndarray,
+    moments: np.ndarray,
+    base_angle: float,
+    q: np.ndarray,
+    qd: np.ndarray,
+    gravity: np.ndarray,
+) -> tuple[np.ndarray, np.ndarray]:
+    """Per sample of a joint trajectory ``q, qd (T, n)``: the energy ``(T,)`` of
+    :meth:`PlanarArm.energy` (``q_d^T M q_d / 2 - sum_i m_i g_vec . c_i``, J) and the
+    end-effector pose ``(T, 3)`` of :meth:`PlanarArm.end_effector` (a simulation's series,
+    computed in one call)."""
+    steps, n = q.shape
+    energy = np.empty(steps)
+    ee = np.empty((steps, 3))
+    for s in range(steps):
+        phi = base_angle + np.cumsum(q[s])
+        joints = arm_joints_kernel(base, lengths, phi)
+        m = arm_terms_kernel(lengths, masses, moments, base_angle, q[s], qd[s], gravity)[0]
+        kinetic = 0.0
+        for i in range(n):
+            row = 0.0
+            for j in range(n):
+                row += m[i, j] * qd[s, j]
+            kinetic += qd[s, i] * row
+        potential = 0.0
+        for i in range(n):
+            cx = 0.5 * (joints[i, 0] + joints[i + 1, 0])
+            cy = 0.5 * (joints[i, 1] + joints[i + 1, 1])
+            potential += masses[i] * (cx * gravity[0] + cy * gravity[1])
+        energy[s] = 0.5 * kinetic - potential
+        ee[s, 0], ee[s, 1], ee[s, 2] = joints[n, 0], joints[n, 1], phi[n - 1]
+    return energy, ee

@@ -97,7 +97,13 @@ class RobotState:
 
 @runtime_checkable
 class Controller(Protocol):
-    """Joint torques from a measured state, run every ``period`` simulator steps."""
+    """Joint torques from a measured state, run every ``period`` simulator steps.
+
+    A controller may also offer ``packed()``, returning the
+    :class:`~contactmech.dynamics.robot_control_kernels.PackedController` whose
+    :func:`~contactmech.dynamics.robot_control_kernels.controller_kernel` torques its
+    ``__call__`` returns: the compiled robot step (:mod:`.robot_packed`) then runs it inside
+    its loop. Any other controller is called from Python on the reference step."""
 
     period: int
 

@@ -32,11 +32,13 @@ controller loop and a :class:`RobotTrajectory`:
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
+from contactmech.dynamics.arm import arm_series_kernel
 from contactmech.dynamics.controller import RobotState
 from contactmech.dynamics.robot_contacts import (
     LinkGeometry,
@@ -59,7 +61,7 @@ from contactmech.dynamics.simulate import (
 from contactmech.dynamics.stewart_trinkle import IslandKey
 from contactmech.errors import InputError
 
-__all__ = ["RobotTrajectory", "simulate_robots"]
+__all__ = ["RobotTrajectory", "robot_trajectory", "simulate_robots"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -85,7 +87,7 @@ class RobotTrajectory:
     controller_calls: np.ndarray
 
 
-def _initial_overlaps(scene: Scene, geometry: LinkGeometry) -> list[tuple[str, str, float]]:
+def initial_robot_overlaps(scene: Scene, geometry: LinkGeometry) -> list[tuple[str, str, float]]:
     """As :func:`~contactmech.dynamics.simulate.initial_overlaps`, with links named
     ``<arm>.link<i>`` (pairs that overlap at ``t = 0`` deeper than ``OVERLAP_DEPTH``)."""
     arms = [r.arm for r in scene.robots]
@@ -145,7 +147,7 @@ def simulate_robots(
     penetration = np.zeros(n_steps)
     lifted = np.zeros(n_steps)
     log = StepLog(h)
-    overlaps = _initial_overlaps(scene, geometry)
+    overlaps = initial_robot_overlaps(scene, geometry)
     log.warn_overlaps(overlaps, stacklevel=3)
     masses = np.array([b.mass for b in scene.bodies])
     gravity = np.asarray(scene.gravity, dtype=float)
@@ -219,35 +221,77 @@ def simulate_robots(
         log.record(i, result.lcp_failures, result.lcp_size, result.messages)
         if on_step is not None:
             on_step(i)
+    return robot_trajectory(
+        scene,
+        poses,
+        twists,
+        q,
+        qd,
+        taus,
+        link_forces,
+        touching,
+        [np.array(c, dtype=int) for c in calls],
+        initial_overlaps=tuple(overlaps),
+        contact_counts=counts,
+        penetration=penetration,
+        max_penetration=float(penetration.max(initial=0.0)),
+        correction_energy=lifted,
+        sensors=sensors.readings(),
+        **log.trajectory_fields(),
+    )
+
+
+def robot_trajectory(
+    scene: Scene,
+    poses: np.ndarray,
+    twists: np.ndarray,
+    q: Sequence[np.ndarray],
+    qd: Sequence[np.ndarray],
+    taus: Sequence[np.ndarray],
+    link_forces: Sequence[np.ndarray],
+    touching: Sequence[np.ndarray],
+    calls: Sequence[np.ndarray],
+    **fields: Any,
+) -> Trajectory:
+    """The :class:`Trajectory` of a robot run (the reference loop and the compiled one,
+    :mod:`.robot_packed`): the bodies' ``poses, twists (T, B, 3)``, per arm ``q, qd (T, n)``,
+    ``taus (T - 1, n)``, ``link_forces (T - 1, n, 2)``, ``touching (T - 1,)`` and the steps
+    its controller ran ``calls``; ``energy`` adds the arms' (module docstring); ``fields``
+    the counters of the run."""
+    arms = [r.arm for r in scene.robots]
+    gravity = np.asarray(scene.gravity, dtype=float)
+    n_steps = poses.shape[0] - 1
     total = energy(scene.bodies, scene.gravity, poses, twists)
     robots = {}
     for r, arm in enumerate(arms):
-        total = total + np.array(
-            [arm.energy_checked(a, b, gravity) for a, b in zip(q[r], qd[r], strict=True)]
+        arm_energy, ee_pose = arm_series_kernel(
+            arm.base,
+            arm.lengths,
+            arm.masses,
+            arm.moments,
+            arm.base_angle,
+            np.ascontiguousarray(q[r]),
+            np.ascontiguousarray(qd[r]),
+            gravity,
         )
+        total = total + arm_energy
         robots[arm.name] = RobotTrajectory(
             q=q[r],
             qd=qd[r],
-            ee_pose=np.array([arm.end_effector_checked(a) for a in q[r]]),
+            ee_pose=ee_pose,
             tau=taus[r],
             contact_force=link_forces[r][:, -1, :].copy(),
             link_forces=link_forces[r],
             in_contact=touching[r],
-            controller_calls=np.array(calls[r], dtype=int),
+            controller_calls=calls[r],
         )
     return Trajectory(
         names=scene.names,
-        times=np.arange(n_steps + 1) * h,
+        times=np.arange(n_steps + 1) * scene.timestep,
         poses=poses,
         twists=twists,
         energy=total,
-        contact_counts=counts,
-        penetration=penetration,
         steps=n_steps,
-        max_penetration=float(penetration.max(initial=0.0)),
-        correction_energy=lifted,
-        initial_overlaps=tuple(overlaps),
         robots=robots,
-        sensors=sensors.readings(),
-        **log.trajectory_fields(),
+        **fields,
     )

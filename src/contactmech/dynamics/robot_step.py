@@ -33,7 +33,7 @@ position level like a penetration.
 
 Contacts that no joint motion can move along their normal are dropped (no impulse can act on
 them): the circle of a capsule at the fixed base touching the floor is one (its normal passes
-through the base joint), :data:`DEGENERATE_ROW`.
+through the base joint), :data:`~.robot_row_kernels.DEGENERATE_ROW`.
 
 >>> from contactmech.dynamics.arm import Link, PlanarArm
 >>> from contactmech.dynamics.settings import StepSettings
@@ -64,6 +64,7 @@ from contactmech.dynamics.robot_contacts import (
     element_poses,
     link_geometry,
 )
+from contactmech.dynamics.robot_row_kernels import DEGENERATE_ROW
 from contactmech.dynamics.settings import StepSettings
 from contactmech.dynamics.stabilization import correct_island
 from contactmech.dynamics.stewart_trinkle import (
@@ -343,11 +344,6 @@ def _rows(
         n_j = system.arms[robot].n_joints
         jn[row, col : col + n_j] = limits.sign[m] * system.l_inv[robot][:, j]
     return jn + 0.0, jt + 0.0, dofs
-
-
-#: A contact whose normal row carries less than this fraction of its row's squared norm (in
-#: the metric ``W``) is one no impulse can act on (module docstring).
-DEGENERATE_ROW = 1e-20
 
 
 def _resolvable(system: _System, contacts: ContactSet) -> ContactSet:

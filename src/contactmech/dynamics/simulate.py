@@ -248,7 +248,9 @@ class Trajectory(SteppingResult):
     name that answered its largest island (``trivial``, ``lemke``, ``nsgs``);
     ``lcp_tolerance`` the tolerance they were held to; ``sensors``: per sensor name its
     readings, ``(steps, 3)`` or ``(steps, taxels)`` (row ``i`` over step ``i``;
-    :mod:`.sensors`). The core of
+    :mod:`.sensors`); ``engine``: in a scene with robots, the step that ran (``compiled``,
+    or ``reference`` with the reason the compiled step could not take the scene,
+    :func:`~.robot_packed.robot_compile_reason`; empty otherwise). The core of
     :mod:`contactmech.result` (``status`` from ``lcp_failures``, ``message``,
     ``iterations`` = ``steps``, ``residual`` the largest of ``lcp_residuals``,
     ``tolerance`` = ``lcp_tolerance``, ``method``) is derived; a step whose residual
@@ -276,6 +278,7 @@ class Trajectory(SteppingResult):
     lcp_tolerance: float = DEFAULT_TOLERANCES.island_residual
     verdicts: tuple[tuple[StepStatus, str], ...] = ()
     sensors: Mapping[str, np.ndarray] = field(default_factory=dict)
+    engine: str = ""
 
     @property
     def status(self) -> StepStatus:
@@ -600,8 +603,11 @@ def simulate(
     ``compiled`` with the compiled stages of :mod:`.spatial_kernels` (every scene packs; the
     pairs without a compiled narrow phase run the readable one), ``reference`` the readable
     step.
-    Scenes with robots run :func:`~.robot_simulate.simulate_robots` (the reference step
-    with arms) under ``auto`` and ``reference``; ``compiled`` refuses them.
+    Scenes with robots run the compiled robot step of :mod:`.robot_kernels` under ``auto``
+    and ``compiled`` when :func:`~.robot_packed.robot_compile_reason` finds nothing against
+    it (controllers: none or ``joint_pd``; arms of up to three joints), else
+    :func:`~.robot_simulate.simulate_robots` (the reference step with arms); ``compiled``
+    refuses such a scene with the reason, ``auto`` records it in ``Trajectory.engine``.
 
     ``on_step(i)`` is called after each step (e.g. a progress bar). More than ``max_steps``
     steps (default :data:`MAX_STEPS`) are refused before the run starts
@@ -617,18 +623,22 @@ def simulate(
     if isinstance(scene, SpatialScene):  # the spatial step
         compiled = engine != "reference"
         return simulate_spatial(scene, duration, on_step, max_steps, compiled=compiled)
-    if scene.robots:  # arms run on the reference step (robot_step)
-        if engine == "compiled":
-            raise InputError(
-                "engine",
-                engine,
-                "the compiled step has no robot arms (generalized coordinates); use "
-                "'auto' or 'reference'",
-                "simulate",
-            )
+    if scene.robots:  # arms: the compiled robot step, or the reference one (robot_step)
+        from contactmech.dynamics.robot_packed import (
+            robot_compile_reason,
+            simulate_robots_packed,
+        )
         from contactmech.dynamics.robot_simulate import simulate_robots
 
-        return _judged(scene, simulate_robots(scene, duration, on_step, max_steps))
+        reason = robot_compile_reason(scene) if engine != "reference" else None
+        if engine != "reference" and reason is None:
+            traj = simulate_robots_packed(scene, duration, on_step, max_steps)
+            return _judged(scene, dataclasses.replace(traj, engine="compiled"))
+        if engine == "compiled":
+            raise InputError("engine", engine, f"{reason}; use 'auto' or 'reference'", "simulate")
+        traj = simulate_robots(scene, duration, on_step, max_steps)
+        note = "reference" if reason is None else f"reference ({reason})"
+        return _judged(scene, dataclasses.replace(traj, engine=note))
     if engine != "reference":
         from contactmech.dynamics.simulate_kernels import is_packable, simulate_packed
 

@@ -84,6 +84,7 @@ __all__ = [
     "S_NSGS_FINISHED",
     "S_PIVOTS",
     "S_WARM",
+    "free_bodies_kernel",
     "run_kernel",
 ]
 
@@ -227,6 +228,40 @@ def _island_solve(
 
 
 @njit(cache=True)
+def free_bodies_kernel(
+    pose: np.ndarray,
+    twist: np.ndarray,
+    body_f: np.ndarray,
+    inv: np.ndarray,
+    gx: float,
+    gy: float,
+    h: float,
+    v_star: np.ndarray,
+    margins: np.ndarray,
+) -> None:
+    """Stage 1 for the bodies ``pose, twist (B, 3)``: ``v* = v + h W f_e`` (gravity
+    ``(gx, gy)``, the packed force, its point and torque of ``body_f``; ``inv (B, 3)`` the
+    inverse masses) into ``v_star``, and each body's speculative margin ``h (|v| + |omega|
+    r)`` over both velocities into ``margins (B,)``."""
+    for i in range(pose.shape[0]):
+        c = math.cos(pose[i, 2])
+        s = math.sin(pose[i, 2])
+        fx, fy = body_f[i, 5], body_f[i, 6]
+        ax = c * body_f[i, 7] + -s * body_f[i, 8]
+        ay = s * body_f[i, 7] + c * body_f[i, 8]
+        m = body_f[i, 1]
+        wx = m * gx + fx
+        wy = m * gy + fy
+        wz = body_f[i, 9] + (ax * fy - ay * fx)
+        v_star[i, 0] = twist[i, 0] + h * inv[i, 0] * wx
+        v_star[i, 1] = twist[i, 1] + h * inv[i, 1] * wy
+        v_star[i, 2] = twist[i, 2] + h * inv[i, 2] * wz
+        speed = max(math.hypot(twist[i, 0], twist[i, 1]), math.hypot(v_star[i, 0], v_star[i, 1]))
+        spin = max(abs(twist[i, 2]), abs(v_star[i, 2]))
+        margins[i] = h * (speed + spin * body_f[i, 0])
+
+
+@njit(cache=True)
 def _log_failure(
     log: np.ndarray, stats: np.ndarray, step: int, n: int, code: int, its: int, kind: int
 ) -> None:
@@ -346,24 +381,7 @@ def run_kernel(
         pose = poses[it]
         twist = twists[it]
         # 1. free velocity
-        for i in range(n_bodies):
-            c = math.cos(pose[i, 2])
-            s = math.sin(pose[i, 2])
-            fx, fy = body_f[i, 5], body_f[i, 6]
-            ax = c * body_f[i, 7] + -s * body_f[i, 8]
-            ay = s * body_f[i, 7] + c * body_f[i, 8]
-            m = body_f[i, 1]
-            wx = m * gx + fx
-            wy = m * gy + fy
-            wz = body_f[i, 9] + (ax * fy - ay * fx)
-            v_star[i, 0] = twist[i, 0] + h * inv[i, 0] * wx
-            v_star[i, 1] = twist[i, 1] + h * inv[i, 1] * wy
-            v_star[i, 2] = twist[i, 2] + h * inv[i, 2] * wz
-            speed = max(
-                math.hypot(twist[i, 0], twist[i, 1]), math.hypot(v_star[i, 0], v_star[i, 1])
-            )
-            spin = max(abs(twist[i, 2]), abs(v_star[i, 2]))
-            margins[i] = h * (speed + spin * body_f[i, 0])
+        free_bodies_kernel(pose, twist, body_f, inv, gx, gy, h, v_star, margins)
         # 2. detect
         place_kernel(pose, body_i, verts, world)
         k, ci, cf = detect_kernel(

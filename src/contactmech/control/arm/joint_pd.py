@@ -28,6 +28,12 @@ from scipy.linalg import eigh
 
 from contactmech.control.arm.base import RobotState, register_controller
 from contactmech.dynamics.arm import PlanarArm
+from contactmech.dynamics.robot_control_kernels import (
+    CTRL_JOINT_PD,
+    N_PAR,
+    PackedController,
+    torques_packed,
+)
 from contactmech.errors import InputError
 from contactmech.schema import check_keys, get_int
 from contactmech.validation import finite_float, vector
@@ -51,7 +57,9 @@ def gains(value: Any, field: str, n: int, where: str = "") -> np.ndarray:
 
 class JointPD:
     """``tau = K_p (q_d - q) - K_d q_dot + g(q) + tau_ff`` (``gravity_compensation`` adds
-    ``g``; ``feedforward`` is ``tau_ff`` ``(n,)``, zero by default)."""
+    ``g``; ``feedforward`` is ``tau_ff`` ``(n,)``, zero by default). The torques are those
+    of :func:`~contactmech.dynamics.robot_control_kernels.controller_kernel`, which the
+    compiled robot step runs from :meth:`packed`."""
 
     def __init__(
         self,
@@ -88,11 +96,19 @@ class JointPD:
             d = max(d, float(eigh(np.diag(self.kd), m, eigvals_only=True).max()))
         return k, d
 
+    def packed(self) -> PackedController:
+        """The parameters :func:`~contactmech.dynamics.robot_control_kernels.controller_kernel`
+        reads (``gains`` the columns ``K_p, K_d, q_d, tau_ff``; ``par[0]`` the compensation
+        flag): the compiled robot step runs this controller from them."""
+        gains = np.column_stack([self.kp, self.kd, self.target, self.feedforward])
+        par = np.zeros(N_PAR)
+        par[0] = float(self.gravity_compensation)
+        return PackedController(
+            CTRL_JOINT_PD, max(self.period, 1), gains, par, np.zeros((1, 7)), self.gravity
+        )
+
     def __call__(self, state: RobotState) -> np.ndarray:
-        tau = self.kp * (self.target - state.q) - self.kd * state.qd
-        if self.gravity_compensation:
-            tau = tau + self.arm.gravity_torques_checked(state.q, self.gravity)
-        return np.asarray(tau + self.feedforward)
+        return torques_packed(self.arm, self.packed(), state)
 
 
 def _from_dict(data: Mapping[str, Any], arm: PlanarArm, gravity: np.ndarray, where: str) -> JointPD:

@@ -41,6 +41,11 @@ from typing import Any
 import numpy as np
 
 from contactmech.dynamics.arm import PlanarArm
+from contactmech.dynamics.robot_control_kernels import (
+    jacobian_dot_qd_kernel,
+    reference_at_kernel,
+    robust_inverse_kernel,
+)
 from contactmech.errors import InputError
 from contactmech.schema import get_array
 from contactmech.validation import finite_array, finite_float, vector
@@ -116,27 +121,23 @@ def unit_direction(value: Any, field: str, where: str = "") -> np.ndarray:
 
 
 def robust_inverse(a: np.ndarray, threshold: float = DEFAULT_THRESHOLD) -> np.ndarray:
-    """The singularity-robust inverse of a symmetric PSD ``a`` ``(k, k)`` (module docstring)."""
-    s, v = np.linalg.eigh(0.5 * (a + a.T))
-    s = np.maximum(s, 0.0)
-    s0 = threshold * float(np.max(s)) if s.size else 0.0
-    s_min = float(np.min(s))
-    eps2 = 0.0 if s_min >= s0 or s0 == 0.0 else (1.0 - (s_min / s0) ** 2) * s0**2
-    denom = s**2 + eps2
-    inv = np.divide(s, denom, out=np.zeros_like(s), where=denom > 0)
-    return np.asarray((v * inv) @ v.T)
+    """The singularity-robust inverse of a symmetric PSD ``a`` ``(k, k)`` (module docstring;
+    :func:`~contactmech.dynamics.robot_control_kernels.robust_inverse_kernel`)."""
+    a = np.asarray(a, dtype=float)
+    if a.size == 0:
+        return a.copy()
+    return robust_inverse_kernel(np.ascontiguousarray(a), float(threshold))
 
 
 def jacobian_dot_qd(arm: PlanarArm, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
-    """``J_dot(q, q_d) q_d`` ``(2,)`` of the end effector: ``-sum_k l_k phi_dot_k^2 u_k``.
+    """``J_dot(q, q_d) q_d`` ``(2,)`` of the end effector: ``-sum_k l_k phi_dot_k^2 u_k``
+    (:func:`~contactmech.dynamics.robot_control_kernels.jacobian_dot_qd_kernel`).
 
     The tip is ``p = base + sum_k l_k u_k`` with ``u_k = (cos phi_k, sin phi_k)`` and
     ``phi_dot_k = q_d_1 + .. + q_d_k``, so ``p_dd = J q_dd - sum_k l_k phi_dot_k^2 u_k``.
     """
-    phi = arm.link_angles(q)
-    rates = np.cumsum(np.asarray(qd, dtype=float))
-    u = np.column_stack([np.cos(phi), np.sin(phi)])
-    return np.asarray(-(arm.lengths * rates**2) @ u)
+    qd = vector(qd, "qd", arm.n_joints)
+    return jacobian_dot_qd_kernel(arm.lengths, arm.link_angles(q), np.ascontiguousarray(qd))
 
 
 class Reference:
@@ -204,15 +205,19 @@ class Reference:
         return cls(t.copy(), p.copy(), v)
 
     def at(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """``(x_d, x_d_dot, x_d_ddot)`` at time ``t``."""
-        if len(self.times) == 1 or t >= self.times[-1]:
-            return self.positions[-1].copy(), np.zeros(2), np.zeros(2)
-        if t <= self.times[0]:
-            return self.positions[0].copy(), np.zeros(2), np.zeros(2)
-        out = []
-        for series in (self.positions, self.velocities, self.accelerations):
-            out.append(np.array([np.interp(t, self.times, series[:, k]) for k in range(2)]))
-        return out[0], out[1], out[2]
+        """``(x_d, x_d_dot, x_d_ddot)`` at time ``t``
+        (:func:`~contactmech.dynamics.robot_control_kernels.reference_at_kernel`)."""
+        out = np.empty(6)
+        reference_at_kernel(self.packed, float(t), out)
+        return out[:2].copy(), out[2:4].copy(), out[4:].copy()
+
+    @property
+    def packed(self) -> np.ndarray:
+        """The samples ``(T, 7)``: rows ``t, x, y, vx, vy, ax, ay`` (what the compiled
+        controllers read)."""
+        return np.column_stack(
+            [self.times, self.positions, self.velocities, self.accelerations]
+        ).astype(float)
 
     @property
     def end(self) -> np.ndarray:

@@ -21,6 +21,7 @@ acceleration gains, scalars, ``(2,)`` or ``(2, 2)`` (:func:`task_gains`).
 damping, relative threshold ``threshold``): exact away from singular configurations, bounded
 at them (the lost direction is then simply not driven).
 
+>>> from contactmech.control.arm.task_frame import jacobian_dot_qd
 >>> from contactmech.dynamics.arm import Link, PlanarArm
 >>> arm = PlanarArm("two", links=(Link(1.0, 1.0), Link(1.0, 1.0)), q0=[0.3, 1.2])
 >>> ctl = TaskSpace(arm, np.array([0.0, -9.81]), kp=25.0, kd=10.0, target=[1.0, 1.0])
@@ -42,12 +43,16 @@ from contactmech.control.arm.base import RobotState, register_controller
 from contactmech.control.arm.task_frame import (
     DEFAULT_THRESHOLD,
     Reference,
-    jacobian_dot_qd,
     reference_from,
-    robust_inverse,
     task_gains,
 )
 from contactmech.dynamics.arm import PlanarArm
+from contactmech.dynamics.robot_control_kernels import (
+    CTRL_TASK_SPACE,
+    N_PAR,
+    PackedController,
+    torques_packed,
+)
 from contactmech.schema import check_keys, get_float, get_int
 from contactmech.validation import finite_float, vector
 
@@ -55,7 +60,9 @@ __all__ = ["TaskSpace"]
 
 
 class TaskSpace:
-    """Operational-space PD control of the end-effector position (module docstring).
+    """Operational-space PD control of the end-effector position (module docstring), its
+    torques those of :func:`~contactmech.dynamics.robot_control_kernels.controller_kernel`
+    (which the compiled robot step runs from :meth:`packed`).
 
     ``target`` ``(2,)`` or ``reference`` (default: hold the initial end-effector position);
     ``null_damping`` (N m s/rad) damps the null-space motion of a redundant arm;
@@ -101,18 +108,22 @@ class TaskSpace:
         e_dot = v_d - state.ee_velocity[:2]
         return np.asarray(a_d + self.kp @ e + self.kd @ e_dot)
 
+    def packed(self) -> PackedController:
+        """The parameters :func:`~contactmech.dynamics.robot_control_kernels.controller_kernel`
+        reads (``par``: ``K_p``, ``K_d`` row-major, ``d_null``, ``threshold``; ``ref`` the
+        reference's samples): the compiled robot step runs this controller from them."""
+        par = np.zeros(N_PAR)
+        par[0:4] = self.kp.ravel()
+        par[4:8] = self.kd.ravel()
+        par[8], par[9] = self.null_damping, self.threshold
+        n = self.arm.n_joints
+        return PackedController(
+            CTRL_TASK_SPACE, max(self.period, 1), np.zeros((n, 4)), par, self.reference.packed,
+            self.gravity,
+        )  # fmt: skip
+
     def __call__(self, state: RobotState) -> np.ndarray:
-        arm, q, qd = self.arm, state.q, state.qd
-        jac = arm.jacobian(q)
-        m_inv = np.linalg.inv(arm.mass_matrix(q))
-        lam = robust_inverse(jac @ m_inv @ jac.T, self.threshold)
-        f = lam @ (self.command(state) - jacobian_dot_qd(arm, q, qd))
-        tau = jac.T @ f + arm.coriolis(q, qd) + arm.gravity_torques(q, self.gravity)
-        if arm.n_joints > 2 and self.null_damping > 0.0:
-            j_bar = m_inv @ jac.T @ lam
-            n_t = np.eye(arm.n_joints) - jac.T @ j_bar.T
-            tau = tau + n_t @ (-self.null_damping * qd)
-        return np.asarray(tau)
+        return torques_packed(self.arm, self.packed(), state)
 
 
 def _from_dict(
