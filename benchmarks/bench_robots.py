@@ -3,10 +3,15 @@
 Speed (``workloads``): steps per second of ``simulate`` on a free one-link pendulum (a
 1 kg, 1 m link released 0.5 rad from the bottom, h = 1 ms) against pymunk 7 with the same
 link as a body on a ``PivotJoint`` (10 iterations); the answers agree when both angles are
-within :data:`AGREE_TOL` rad after the run. And the two-link arm of
-``examples/scene_arm_floor.yaml`` (joint PD, pushing a box along the floor), contactmech only.
-Both rates follow a short warm-up run (numba compiles the arm kernel on a fresh cache).
-Targets: the pendulum >= 0.25x pymunk, the arm :data:`ARM_AIM` times :data:`ARM_BEFORE`.
+within :data:`AGREE_TOL` rad after the run. And the two-link arms of
+``examples/scene_arm_floor.yaml`` (joint PD, pushing a box along the floor) and
+``examples/scene_arm_push.yaml`` (task-space control, tip behind a box): the compiled robot
+step (``engine="auto"``) against the reference robot step (``engine="reference"``, the step
+these scenes ran on before) in the same run; the answers agree when the final joint angles
+are within :data:`ARM_AGREE` rad. Every rate follows a short warm-up run (numba compiles the
+kernels on a fresh cache). Targets: the pendulum >= 0.25x pymunk, the arm scene
+:data:`ARM_AIM` times the reference step (the issue's "20x today"; :data:`ARM_BEFORE` was
+its rate unloaded).
 
 Fidelity (``fidelity``): the pendulum's period against the small-angle closed form
 ``2 pi sqrt(I_pivot / (m g l_c))`` at 0.05 rad and its largest energy deviation over 5 s
@@ -26,7 +31,7 @@ from benchmarks.workload import FidelityCheck, Measurement, PeerMissing, Workloa
 from contactmech.dynamics import Link, PlanarArm, Robot, Scene, simulate
 from contactmech.files.scene_file import load_scene
 
-__all__ = ["AGREE_TOL", "ARM_AIM", "ARM_BEFORE", "fidelity", "workloads"]
+__all__ = ["AGREE_TOL", "ARM_AGREE", "ARM_AIM", "ARM_BEFORE", "fidelity", "workloads"]
 
 #: Pendulum angles (rad) of the two engines agree within this after the run.
 AGREE_TOL = 1e-2
@@ -34,6 +39,8 @@ AGREE_TOL = 1e-2
 #: the speed-up aimed at (a figure of another run: compare under the same load).
 ARM_BEFORE = 752.0
 ARM_AIM = 20.0
+#: The arm scenes' final joint angles (rad) on the two steps agree within this.
+ARM_AGREE = 1e-6
 H = 0.001
 M, L, W = 1.0, 1.0, 0.05
 I_PIVOT = M * (L**2 + W**2) / 12.0 + M * (L / 2) ** 2
@@ -89,22 +96,29 @@ def _rate(run, duration: float):  # type: ignore[no-untyped-def]
     return measure
 
 
-def _arm_floor(duration: float):  # type: ignore[no-untyped-def]
+def _arm(name: str, duration: float, engine: str):  # type: ignore[no-untyped-def]
     def measure() -> Measurement:
-        source = resources.files("contactmech") / "examples" / "scene_arm_floor.yaml"
+        source = resources.files("contactmech") / "examples" / name
         with resources.as_file(source) as path:
             scene = load_scene(path)
-        simulate(scene, 0.01)  # compiles on a fresh cache: not part of the rate
+        simulate(scene, 0.01, engine=engine)  # compiles on a fresh cache: not part of the rate
         start = time.perf_counter()
-        traj = simulate(scene, duration)
-        return Measurement(traj.steps / (time.perf_counter() - start), traj.lcp_failures)
+        traj = simulate(scene, duration, engine=engine)
+        rate = traj.steps / (time.perf_counter() - start)
+        return Measurement(rate, np.concatenate([r.q[-1] for r in traj.robots.values()]))
 
     return measure
 
 
+def _same_angles(a: object, b: object) -> bool:
+    return float(np.abs(np.asarray(a) - np.asarray(b)).max()) <= ARM_AGREE
+
+
 def workloads(quick: bool) -> list[Workload]:
-    """Pendulum steps/s against pymunk, and the arm pushing a box (ours only)."""
+    """Pendulum steps/s against pymunk, and the arm scenes' compiled step against the
+    reference one."""
     duration = 0.5 if quick else 2.0
+    arm_duration = 0.3 if quick else 1.0
     return [
         Workload(
             group="robots",
@@ -118,15 +132,24 @@ def workloads(quick: bool) -> list[Workload]:
             target=0.25,
             note=f"the angles agree within {AGREE_TOL:g} rad after {duration:g} s",
         ),
-        Workload(
-            group="robots",
-            name="simulate, two-link arm pushing a box on the floor",
-            unit="steps/s",
-            ours=_arm_floor(0.3 if quick else 1.5),
-            higher_is_better=True,
-            note="examples/scene_arm_floor.yaml; contactmech only (no peer with this arm); "
-            f"the aim is {ARM_AIM:g}x the {ARM_BEFORE:g} steps/s of the step before its "
-            "compiled dynamics (benchmarks/RESULTS.md, the same machine unloaded)",
+        *(
+            Workload(
+                group="robots",
+                name=f"simulate, {label}",
+                unit="steps/s",
+                ours=_arm(scene, arm_duration, "auto"),
+                peer_name="contactmech reference robot step (same run)",
+                peer=_arm(scene, arm_duration, "reference"),
+                higher_is_better=True,
+                agree=_same_angles,
+                target=ARM_AIM,
+                note=f"examples/{scene}: the compiled robot step against the reference one "
+                f"(the step before it); the final joint angles agree within {ARM_AGREE:g} rad",
+            )
+            for label, scene in (
+                ("two-link arm pushing a box on the floor (joint PD)", "scene_arm_floor.yaml"),
+                ("two-link arm behind a box (task space)", "scene_arm_push.yaml"),
+            )
         ),
     ]
 

@@ -52,6 +52,12 @@ def test_json_reports_each_robots_final_joint_state(run_cli_quiet: Run, tmp_path
     assert set(arm["contact_force"]) == {"final", "max", "steps_in_contact"}
     assert [b["name"] for b in data["bodies"]] == ["box"]
     assert data["steps"] == 50 and data["lcp_failures"] == 0
+    assert data["engine"] == "compiled"  # joint_pd compiles
+    text = ROBOT_SCENE.replace(
+        "type: joint_pd, kp: 20, kd: 2, target: [-0.3, -0.6]", "type: impedance"
+    )
+    status, out, err = run_cli_quiet("simulate", write(tmp_path, text), "--json")
+    assert status == 0 and json.loads(out)["engine"].startswith("reference (the controller of")
 
 
 def test_table_csv_plot_and_animation(run_cli_quiet: Run, tmp_path: Path) -> None:

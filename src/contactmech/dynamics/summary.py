@@ -2,7 +2,7 @@
 
 :func:`summary` gives the JSON summary of a :class:`~contactmech.dynamics.simulate.Trajectory`
 (final time, steps, LCP failures and sizes, penetration, energy, the bodies' final states and,
-for arms, :func:`robot_summary`, for sensors
+for arms, :func:`robot_summary` and the ``engine`` that ran them, for sensors
 :func:`~.sensors.sensor_summary`); :func:`format_final_states` the text table of each body's
 and arm's final state (2-D: pose and twist; 3-D: position, quaternion, speed and spin).
 """
@@ -41,6 +41,7 @@ def summary(scene: Scene | SpatialScene, traj: Trajectory) -> dict[str, Any]:
         "max_contacts": int(traj.contact_counts.max(initial=0)),
         "energy": {"initial": float(traj.energy[0]), "final": float(traj.energy[-1])},
         "bodies": traj.final_state()[: len(traj.names)],
+        **({"engine": traj.engine} if traj.engine else {}),
         **(
             {"robots": _with_modes(scene, robot_summary(traj))}
             if traj.robots and isinstance(scene, Scene)
