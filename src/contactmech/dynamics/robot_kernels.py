@@ -25,6 +25,12 @@ joint limits as unilateral rows):
    the dense LCP, as on the reference robot step;
 5. **integrate**: bodies ``p+ = p + h v+``, arms ``q+ = q + h L^-T u+``, plus the position
    corrections (``L^-T du`` for an arm).
+
+numba's cache keys this file's compiled loop by this file's text only, as for
+:mod:`.step_kernels`: the kernels it calls (:mod:`.island_kernels`, :mod:`.step_kernels`,
+:mod:`.detection_kernels`, :mod:`.contact_law`, :mod:`.robot_row_kernels`,
+:mod:`.robot_control_kernels`, :mod:`.arm`) are compiled into it, so a change there must
+change this file too (a note here will do), or a cached loop keeps the old code.
 """
 
 from __future__ import annotations
