@@ -106,8 +106,8 @@ def test_objects_the_step_cannot_take_get_a_status_not_an_error() -> None:
 
 
 def test_the_mug_lifts_as_its_convex_pieces_pinched_through_its_wall() -> None:
-    # two opposed pads pinch the 5 mm wall mid-facet: the outer one flat on the outer facet,
-    # the inner one tangent to the concave inner wall, backed off to touch at its edges. A
+    # a parallel jaw pinches the 5 mm wall mid-facet: a pad flat on the outer facet, and on
+    # the concave inner wall (where a flat pad would start inside the mug) a point finger. A
     # held grasp rises with the fingers as one group: a h^2 n (n + 1) / 2 after n steps.
     mug = mug_mesh()
     shape, reason = lift_shape(mug)

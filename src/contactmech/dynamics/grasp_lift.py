@@ -9,7 +9,10 @@ contact, each a free rigid body of mass ``m_f`` touching the object at the conta
 
 * parallel jaw: a square pad (side ``2 PAD_RADIUS``, :data:`~contactmech.grasp.synthesis.
   PAD_RADIUS`; :data:`PAD_THICKNESS` thick) whose face is tangent to the object at ``p_i``, so
-  a flat face gives a patch that resists torsion as the planner's soft pad does;
+  a flat face gives a patch that resists torsion as the planner's soft pad does; where that
+  pad would start inside the object (tangent to a concave surface, such as the mug's inner
+  wall: a rigid flat pad cannot sit there, and backed off it would touch one tilted facet
+  along an edge, off ``p_i``), the finger is a point finger instead;
 * points: a sphere of radius :data:`FINGER_RADIUS` touching at ``p_i`` (a hard point contact).
 
 Finger model: force control (the hand as a feed-forward source of force and moment). Finger
@@ -380,32 +383,12 @@ def _finger(
     )
 
 
-#: Passes of :func:`_clear` at most (each backs a finger off by its deepest overlap).
-CLEAR_PASSES = 4
-
-
-def _clear(
-    finger: SpatialBody, normal: np.ndarray, contact: np.ndarray, obj: Placed3
-) -> SpatialBody:
-    """``finger`` backed off along ``-normal`` until it does not overlap ``obj`` (to
-    rounding), its torque balancing the ``contact`` force it presses with from there (as
-    :func:`_finger`'s): a flat pad tangent to a concave surface at the contact point (a mug's
-    inner wall) would start with its edges inside the object, and touches at those edges."""
-    back = 0.0
-    rotation = quaternion_to_matrix(finger.orientation)
-    for _ in range(CLEAR_PASSES):
-        pad = Placed3(finger.shape, finger.position - back * normal, rotation)
-        depth = max(
-            (-phi for piece in obj.pieces() for _, _, phi in collide_pair(pad, piece, 0.0)),
-            default=0.0,
-        )
-        if depth <= 0.0:
-            break
-        back += depth
-    return replace(
-        finger,
-        position=finger.position - back * normal,
-        torque=finger.torque + np.cross(back * normal, contact),
+def _overlap(finger: SpatialBody, obj: Placed3) -> float:
+    """The deepest overlap (m) of ``finger`` with ``obj`` at the start (0 if none)."""
+    pad = Placed3(finger.shape, finger.position, quaternion_to_matrix(finger.orientation))
+    return max(
+        (-phi for piece in obj.pieces() for _, _, phi in collide_pair(pad, piece, 0.0)),
+        default=0.0,
     )
 
 
@@ -439,15 +422,13 @@ def lift_scene(
     body = SpatialBody("object", shape, mass, position=com, mu=mu, force=w[:3], torque=w[3:])
     left = _force_matrix(p, com)[3:] @ f.ravel() + w[3:]  # the torque the forces leave
     placed = Placed3(shape, com, np.eye(3))
-    fingers = [
-        _clear(
-            _finger(f"finger{k}", gripper, pk, nk, m_f, mu, fk + m_f * up, fk, -left / len(p)),
-            nk,
-            fk,
-            placed,
-        )
-        for k, (pk, nk, fk) in enumerate(zip(p, n, f))
-    ]
+    fingers = []
+    for k, (pk, nk, fk) in enumerate(zip(p, n, f)):
+        args = (pk, nk, m_f, mu, fk + m_f * up, fk, -left / len(p))
+        finger = _finger(f"finger{k}", gripper, *args)
+        if gripper == "parallel-jaw" and _overlap(finger, placed) > 0.0:
+            finger = _finger(f"finger{k}", "points", *args)
+        fingers.append(finger)
     return SpatialScene(
         (body, *fingers),
         timestep=positive_float(timestep, "timestep"),

@@ -185,11 +185,9 @@ def spatial_section(ctx: ReportContext) -> Section:
             "its own); dropped tilted by 10° on a table it lands on its rim and comes to rest "
             f"upright. LCP failures over the four runs: {failures}. Lifted by two pads "
             "pinching its wall (force-controlled fingers, twice the least squeeze), the mug "
-            "is the same compound; a pad tangent to its concave inner wall is backed off "
-            "until it touches at its edges. Pinched in the middle of a facet the pads touch "
-            "symmetrically and the mug rises with them; the planner's grasps of the wall "
-            "mostly sit off a facet's middle, where the flat inner pad meets one tilted facet "
-            "along an edge and the grasp slips (plan-grasp --simulate reports it).",
+            "is the same compound; on its concave inner wall, where a rigid flat pad cannot "
+            "sit, the finger is a point finger. Pinched in the middle of a facet the mug "
+            "rises with the fingers as one rigid group.",
         ),
         figures=(
             Figure("spatial_stack.png", "a stack of three cubes at rest"),
