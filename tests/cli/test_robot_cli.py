@@ -53,9 +53,8 @@ def test_json_reports_each_robots_final_joint_state(run_cli_quiet: Run, tmp_path
     assert [b["name"] for b in data["bodies"]] == ["box"]
     assert data["steps"] == 50 and data["lcp_failures"] == 0
     assert data["engine"] == "compiled"  # joint_pd compiles
-    text = ROBOT_SCENE.replace(
-        "type: joint_pd, kp: 20, kd: 2, target: [-0.3, -0.6]", "type: impedance"
-    )
+    force = "type: force, direction: [1, 0], force: 1.0"  # a controller written in Python
+    text = ROBOT_SCENE.replace("type: joint_pd, kp: 20, kd: 2, target: [-0.3, -0.6]", force)
     status, out, err = run_cli_quiet("simulate", write(tmp_path, text), "--json")
     assert status == 0 and json.loads(out)["engine"].startswith("reference (the controller of")
 

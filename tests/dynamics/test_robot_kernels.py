@@ -20,6 +20,7 @@ from contactmech.control.arm.task_frame import Reference
 from contactmech.control.arm.task_space import TaskSpace
 from contactmech.dynamics.arm import Link, LinkShape, PlanarArm
 from contactmech.dynamics.bodies import Body, Shape, StaticGeometry
+from contactmech.dynamics.controller import RobotState
 from contactmech.dynamics.robot_packed import robot_compile_reason
 from contactmech.dynamics.robot_step import Robot
 from contactmech.dynamics.simulate import OverlapWarning, Scene, Trajectory, simulate
@@ -88,7 +89,7 @@ def test_the_compiled_examples_cover_contacts_and_both_controllers() -> None:
     compiled = [load_scene(p) for p in EXAMPLES]
     compiled = [s for s in compiled if robot_compile_reason(s) is None]
     kinds = {type(r.controller).__name__ for s in compiled for r in s.robots}
-    assert {"JointPD", "TaskSpace", "NoneType"} <= kinds
+    assert {"JointPD", "TaskSpace", "Impedance", "NoneType"} <= kinds
     assert any(s.bodies and s.static for s in compiled)
 
 
@@ -136,26 +137,38 @@ def test_two_arms_colliding_and_a_redundant_arm_on_a_path_agree() -> None:
     assert_agree(fast, ref)
 
 
+class Hold:
+    """A controller written in Python: constant torques."""
+
+    period = 1
+
+    def __call__(self, state: RobotState) -> np.ndarray:
+        return np.full(len(state.q), 0.5)
+
+
 def test_python_controllers_keep_the_reference_step_and_compiled_refuses_them() -> None:
     arm = PlanarArm("p", links=(Link(1.0, 1.0), Link(0.5, 0.5)), q0=[-1.0, 0.3])
-    imp = Impedance(arm, G)
-    scene = Scene((), robots=[Robot(arm, imp)], timestep=1e-3, duration=0.01)
+    scene = Scene((), robots=[Robot(arm, Hold())], timestep=1e-3, duration=0.01)
     reason = robot_compile_reason(scene)
-    assert reason is not None and "'p' (Impedance) is Python code" in reason
+    assert reason is not None and "'p' (Hold) is Python code" in reason
     auto = simulate(scene)
     assert auto.engine == f"reference ({reason})"
-    np.testing.assert_array_equal(
-        auto.robots["p"].q, simulate(scene, engine="reference").robots["p"].q
-    )
-    with pytest.raises(InputError, match="Impedance"):
+    ref = simulate(scene, engine="reference")
+    np.testing.assert_array_equal(auto.robots["p"].q, ref.robots["p"].q)
+    with pytest.raises(InputError, match="Hold"):
         simulate(scene, engine="compiled")
 
     class Louder(JointPD):  # a subclass that changes the torques is Python code too
         def __call__(self, state):  # type: ignore[no-untyped-def]
             return 2.0 * super().__call__(state)
 
-    scene = Scene((), robots=[Robot(arm, Louder(arm, G))], timestep=1e-3, duration=0.01)
-    assert "Louder" in str(robot_compile_reason(scene))
+    class Softer(Impedance):  # ... as is one that changes a method the torques use
+        def force(self, x, x_dot, time):  # type: ignore[no-untyped-def]
+            return 0.5 * super().force(x, x_dot, time)
+
+    for ctrl in (Louder(arm, G), Softer(arm, G)):
+        scene = Scene((), robots=[Robot(arm, ctrl)], timestep=1e-3, duration=0.01)
+        assert type(ctrl).__name__ in str(robot_compile_reason(scene))
     four = PlanarArm("four", links=tuple(Link(0.2, 0.2) for _ in range(4)))
     scene = Scene((), robots=[Robot(four)], timestep=1e-3, duration=0.01)
     assert "4 joints" in str(robot_compile_reason(scene))

@@ -29,6 +29,7 @@ from contactmech.dynamics.arm import PlanarArm, arm_joints_kernel, arm_terms_ker
 from contactmech.dynamics.controller import RobotState
 
 __all__ = [
+    "CTRL_IMPEDANCE",
     "CTRL_JOINT_PD",
     "CTRL_NONE",
     "CTRL_TASK_SPACE",
@@ -42,10 +43,10 @@ __all__ = [
 ]
 
 #: Controller codes (:func:`controller_kernel`): none (zero torques), joint-space PD,
-#: operational-space PD.
-CTRL_NONE, CTRL_JOINT_PD, CTRL_TASK_SPACE = 0, 1, 2
+#: operational-space PD, end-effector impedance.
+CTRL_NONE, CTRL_JOINT_PD, CTRL_TASK_SPACE, CTRL_IMPEDANCE = 0, 1, 2, 3
 #: Float parameters per controller (``par`` of :func:`controller_kernel`).
-N_PAR = 10
+N_PAR = 11
 
 
 class PackedController(NamedTuple):
@@ -139,6 +140,10 @@ def controller_kernel(
       ``a* = x_d_ddot + K_p e + K_d e_dot`` (:class:`~contactmech.control.arm.task_space.
       TaskSpace`): ``par`` holds ``K_p, K_d`` (row-major ``2 x 2`` each), ``d_null`` and
       the robust inverse's threshold; ``ref (T, 7)`` the desired path;
+    * ``CTRL_IMPEDANCE``: Hogan's impedance at the end effector, ``tau = J^T (K (x_d - x) +
+      D (x_d_dot - x_dot) + f_ff) + g(q)`` (:class:`~contactmech.control.arm.impedance.
+      Impedance`): ``par`` holds ``K, D`` (row-major ``2 x 2`` each), ``f_ff (2)`` and 1 to
+      add ``g(q)``; ``ref`` the reference path;
     * ``CTRL_NONE``: zeros.
     """
     n = q.shape[0]
@@ -164,6 +169,17 @@ def controller_kernel(
     x_dot = jac @ qd
     target = np.empty(6)
     reference_at_kernel(ref, time, target)
+    if kind == CTRL_IMPEDANCE:
+        f = np.empty(2)
+        for i in range(2):
+            spring = par[2 * i] * (target[0] - joints[n, 0])
+            spring += par[2 * i + 1] * (target[1] - joints[n, 1])
+            damper = par[4 + 2 * i] * (target[2] - x_dot[0])
+            damper += par[4 + 2 * i + 1] * (target[3] - x_dot[1])
+            f[i] = spring + damper + par[8 + i]
+        tau = jac.T @ f
+        out[:] = tau + g if par[10] != 0.0 else tau
+        return
     a_star = np.empty(2)
     for i in range(2):
         e0, e1 = target[0] - joints[n, 0], target[1] - joints[n, 1]

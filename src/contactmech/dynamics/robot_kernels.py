@@ -5,9 +5,10 @@ the reference :func:`~.robot_step.step_robots` (its module docstring has the mod
 generalized coordinates, each arm's Cholesky-scaled rates ``u = L^T q_d`` with unit mass,
 joint limits as unilateral rows):
 
-1. **controllers**: every ``period`` steps the built-in controllers compute their torques
-   from the measured joint state (:func:`~.robot_control_kernels.controller_kernel`), held
-   and clipped to ``torque_limits`` as in :mod:`.robot_simulate`;
+1. **controllers**: every ``period`` steps the built-in controllers (joint PD, task space,
+   impedance) compute their torques from the measured joint state
+   (:func:`~.robot_control_kernels.controller_kernel`), held and clipped to
+   ``torque_limits`` as in :mod:`.robot_simulate`;
 2. **free velocity**: bodies by :func:`~.step_kernels.free_bodies_kernel` (the body
    step's), arms ``q_d* = q_d + h M^-1 (tau - C q_d - g)`` with ``M = L L^T``
    (:func:`~.arm.arm_free_kernel`);

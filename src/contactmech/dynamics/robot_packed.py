@@ -9,13 +9,14 @@ arrays (in chunks only when a progress callback is given) and returns the same
 
 Which controllers compile (:func:`packed_controller`): none (zero torques),
 :class:`~contactmech.control.arm.joint_pd.JointPD` (``type: joint_pd``, joint-space PD with
-gravity compensation and feed-forward) and :class:`~contactmech.control.arm.task_space.
-TaskSpace` (``type: task_space``, operational-space PD on a held target or a sampled path);
-subclasses compile only where they keep these classes' torques. Every other controller
-(impedance, force, hybrid, the DMP controllers, mode schedules, any callable) is Python
-code the kernel cannot call: :func:`robot_compile_reason` says so, ``simulate(engine="auto")``
-then runs the reference step (``Trajectory.engine`` gives the reason) and
-``engine="compiled"`` refuses the scene with it.
+gravity compensation and feed-forward), :class:`~contactmech.control.arm.task_space.
+TaskSpace` (``type: task_space``, operational-space PD on a held target or a sampled path)
+and :class:`~contactmech.control.arm.impedance.Impedance` (``type: impedance``, and
+``dmp_impedance``, an impedance on a DMP's rollout); a subclass compiles only when it adds
+no more than a constructor. Every other controller (force, hybrid, dmp_hybrid, mode
+schedules, any callable) is Python code the kernel cannot call: :func:`robot_compile_reason`
+says so, ``simulate(engine="auto")`` then runs the reference step (``Trajectory.engine``
+gives the reason) and ``engine="compiled"`` refuses the scene with it.
 
 >>> from contactmech.dynamics.arm import Link, PlanarArm
 >>> from contactmech.dynamics.robot_step import Robot
@@ -61,20 +62,32 @@ __all__ = [
 ]
 
 
+#: What a subclass of a compiled controller may define and still compile.
+_CONSTRUCTION = frozenset(
+    {"__init__", "__module__", "__qualname__", "__doc__", "__dict__", "__weakref__",
+     "__annotations__", "__firstlineno__", "__static_attributes__", "__parameters__",
+     "__orig_bases__"}
+)  # fmt: skip
+
+
 def packed_controller(robot: Robot) -> PackedController | None:
     """A robot's controller packed for the kernel (zero torques without one), or ``None``
     when it is Python code the kernel cannot run: a controller compiles when it offers
-    ``packed()`` (:class:`~.controller.Controller`) and its class keeps the torques of the
-    class that defined ``packed`` (a subclass overriding ``__call__`` is Python code)."""
+    ``packed()`` (:class:`~.controller.Controller`) and its class adds nothing but a
+    constructor to the class that defined ``packed`` (a subclass overriding a method may
+    change the torques: it is Python code)."""
     n = robot.arm.n_joints
     ctrl = robot.controller
     if ctrl is None:
         none = np.zeros(N_PAR)
         return PackedController(CTRL_NONE, 1, np.zeros((n, 4)), none, np.zeros((1, 7)), none[:2])
     packer = getattr(ctrl, "packed", None)
-    owner = next((c for c in type(ctrl).__mro__ if "packed" in vars(c)), None)
-    if packer is None or owner is None or type(ctrl).__call__ is not owner.__call__:
+    mro = type(ctrl).__mro__
+    owner = next((i for i, c in enumerate(mro) if "packed" in vars(c)), None)
+    if packer is None or owner is None:
         return None
+    if any(set(vars(c)) - _CONSTRUCTION for c in mro[:owner]):
+        return None  # a subclass that changes a method may change the torques
     packed = packer()
     assert isinstance(packed, PackedController)
     return packed
@@ -102,7 +115,7 @@ def robot_compile_reason(scene: Scene) -> str | None:
             kind = type(robot.controller).__name__
             return (
                 f"the controller of robot '{robot.name}' ({kind}) is Python code; the compiled "
-                "step runs joint_pd, task_space or no controller"
+                "step runs joint_pd, task_space, impedance (and dmp_impedance) or no controller"
             )
     return None
 

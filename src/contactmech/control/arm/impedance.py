@@ -36,6 +36,12 @@ import numpy as np
 from contactmech.control.arm.base import RobotState, register_controller
 from contactmech.control.arm.task_frame import Reference, flag, reference_from, task_gains
 from contactmech.dynamics.arm import PlanarArm
+from contactmech.dynamics.robot_control_kernels import (
+    CTRL_IMPEDANCE,
+    N_PAR,
+    PackedController,
+    torques_packed,
+)
 from contactmech.schema import check_keys, get_int
 from contactmech.validation import vector
 
@@ -43,7 +49,9 @@ __all__ = ["Impedance"]
 
 
 class Impedance:
-    """``tau = J^T (K (x_d - x) + D (x_d_dot - x_dot) + f_ff) + g(q)`` (module docstring).
+    """``tau = J^T (K (x_d - x) + D (x_d_dot - x_dot) + f_ff) + g(q)`` (module docstring),
+    the torques of :func:`~contactmech.dynamics.robot_control_kernels.controller_kernel`
+    (which the compiled robot step runs from :meth:`packed`; :meth:`force` is its ``F``).
 
     ``target`` ``(2,)`` or ``reference`` (a :class:`Reference`; default: hold the initial
     end-effector position); ``force`` ``(2,)`` the feed-forward ``f_ff``.
@@ -77,12 +85,23 @@ class Impedance:
             self.stiffness @ (x_d - x) + self.damping @ (v_d - x_dot) + self.feedforward
         )
 
+    def packed(self) -> PackedController:
+        """The parameters :func:`~contactmech.dynamics.robot_control_kernels.controller_kernel`
+        reads (``par``: ``K``, ``D`` row-major, ``f_ff``, the compensation flag; ``ref`` the
+        reference's samples): the compiled robot step runs this controller from them."""
+        par = np.zeros(N_PAR)
+        par[0:4] = self.stiffness.ravel()
+        par[4:8] = self.damping.ravel()
+        par[8:10] = self.feedforward
+        par[10] = float(self.gravity_compensation)
+        n = self.arm.n_joints
+        return PackedController(
+            CTRL_IMPEDANCE, max(self.period, 1), np.zeros((n, 4)), par, self.reference.packed,
+            self.gravity,
+        )  # fmt: skip
+
     def __call__(self, state: RobotState) -> np.ndarray:
-        f = self.force(state.ee_pose[:2], state.ee_velocity[:2], state.time)
-        tau = self.arm.jacobian(state.q).T @ f
-        if self.gravity_compensation:
-            tau = tau + self.arm.gravity_torques(state.q, self.gravity)
-        return np.asarray(tau)
+        return torques_packed(self.arm, self.packed(), state)
 
 
 #: Keys of an ``impedance`` controller in a scene file.
