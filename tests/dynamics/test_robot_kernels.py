@@ -169,10 +169,6 @@ def test_python_controllers_keep_the_reference_step_and_compiled_refuses_them() 
     for ctrl in (Louder(arm, G), Softer(arm, G)):
         scene = Scene((), robots=[Robot(arm, ctrl)], timestep=1e-3, duration=0.01)
         assert type(ctrl).__name__ in str(robot_compile_reason(scene))
-    four = PlanarArm("four", links=tuple(Link(0.2, 0.2) for _ in range(4)))
-    scene = Scene((), robots=[Robot(four)], timestep=1e-3, duration=0.01)
-    assert "4 joints" in str(robot_compile_reason(scene))
-    assert simulate(scene).engine.startswith("reference (robot 'four' has 4 joints")
 
 
 def test_a_controller_returning_nan_is_an_input_error_on_the_compiled_step() -> None:
@@ -183,3 +179,22 @@ def test_a_controller_returning_nan_is_an_input_error_on_the_compiled_step() -> 
     with pytest.raises(InputError, match="finite torques") as err:
         simulate(scene, engine="compiled")
     assert err.value.field == "tau"
+
+
+def test_a_four_link_arm_sweeping_a_box_agrees() -> None:
+    # more joints than a body has coordinates: every island slot is padded to the arm's four
+    four = PlanarArm(
+        "four",
+        links=(Link(0.3, 1.0), Link(0.25, 0.7), Link(0.2, 0.4), Link(0.15, 0.2, width=0.03)),
+        base=[0.0, 0.6],
+        q0=[-0.6, -0.5, -0.4, -0.3],
+        joint_limits=[[-2.0, 2.0]] * 4,
+    )
+    start = four.end_effector(four.q0)[:2]
+    path = Reference.path([0.0, 0.4], [start, start + np.array([0.05, -0.3])])
+    ctrl = TaskSpace(four, G, kp=60.0, kd=15.0, reference=path, null_damping=0.3)
+    box = Body("box", Shape.box(0.12, 0.08), 0.3, position=[start[0] + 0.15, 0.04], mu=0.4)
+    scene = Scene((box,), (FLOOR,), robots=[Robot(four, ctrl)], timestep=1e-3, gravity=G)
+    fast, ref = both(scene, 0.5)
+    assert ref.contact_counts.max() > 2  # links touched the box or the floor
+    assert_agree(fast, ref)

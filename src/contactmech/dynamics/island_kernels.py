@@ -135,18 +135,21 @@ def solve_kernel(
 def contact_velocity(
     jac: np.ndarray, slot: np.ndarray, c: int, v: np.ndarray
 ) -> tuple[float, float]:
-    """``(J_n v, J_t v)`` of contact ``c``: its rows ``jac[c]`` ``(12,)`` (``6 e + d``: normal,
-    ``6 e + 3 + d``: tangent, for its bodies ``e = 0, 1`` at the island slots ``slot[c]``,
-    ``-1`` for static geometry) against the island's twists ``v`` ``(b, 3)``."""
+    """``(J_n v, J_t v)`` of contact ``c``: its rows ``jac[c]`` ``(4 dof,)`` (``2 dof e + d``:
+    normal, ``2 dof e + dof + d``: tangent, for its bodies ``e = 0, 1`` at the island slots
+    ``slot[c]``, ``-1`` for static geometry) against the island's velocities ``v`` ``(b,
+    dof)``: ``dof = 3`` for bodies' twists; the robot step's slots are longer (an arm's
+    scaled joint rates, :mod:`.robot_kernels`)."""
+    dof = v.shape[1]
     vn = 0.0
     vt = 0.0
     for e in range(2):
         s = slot[c, e]
         if s < 0:
             continue
-        for d in range(3):
-            vn += jac[c, 6 * e + d] * v[s, d]
-            vt += jac[c, 6 * e + 3 + d] * v[s, d]
+        for d in range(dof):
+            vn += jac[c, 2 * dof * e + d] * v[s, d]
+            vt += jac[c, 2 * dof * e + dof + d] * v[s, d]
     return vn, vt
 
 
@@ -164,13 +167,15 @@ def assemble_kernel(
     """The Stewart–Trinkle LCP ``A (4K, 4K)``, ``q (4K,)`` of one island (the matrix of
     :func:`~.stewart_trinkle.lcp_matrices`, unknowns ``(c_n, beta interleaved, lambda)``).
 
-    ``jac (K, 12)``: per contact ``(J_n, J_t)`` rows of body ``a`` then body ``b`` (3 each,
-    zeros if ``b`` is static); ``slot (K, 2)`` the bodies' positions in the island (``-1``:
-    static); ``w (nb, 3)`` inverse masses; ``v_star (nb, 3)``; ``bias, mu (K,)``. The
+    ``jac (K, 4 dof)``: per contact ``(J_n, J_t)`` rows of body ``a`` then body ``b`` (``dof``
+    each, zeros if ``b`` is static; :func:`contact_velocity`); ``slot (K, 2)`` the bodies'
+    positions in the island (``-1``: static); ``w (nb, dof)`` inverse masses; ``v_star (nb,
+    dof)``; ``bias, mu (K,)``. The
     Delassus blocks are summed over the bodies two contacts share (never forming ``J``) and
     laid out by :func:`~.lcp_layout.stewart_trinkle_layout`, as the Python island solve does.
     """
     k = jac.shape[0]
+    dof = w.shape[1]
     g_nn = np.empty((k, k))
     g_nd = np.empty((k, 2 * k))
     g_dn = np.empty((2 * k, k))
@@ -190,16 +195,16 @@ def assemble_kernel(
                 for e2 in range(2):
                     if slot[c2, e2] != s1:
                         continue
-                    o1 = 6 * e1
-                    o2 = 6 * e2
-                    for d in range(3):
+                    o1 = 2 * dof * e1
+                    o2 = 2 * dof * e2
+                    for d in range(dof):
                         wd = w[s1, d]
                         n1 = jac[c1, o1 + d] * wd
-                        t1 = jac[c1, o1 + 3 + d] * wd
+                        t1 = jac[c1, o1 + dof + d] * wd
                         nn += n1 * jac[c2, o2 + d]
-                        nt += n1 * jac[c2, o2 + 3 + d]
+                        nt += n1 * jac[c2, o2 + dof + d]
                         tn += t1 * jac[c2, o2 + d]
-                        tt += t1 * jac[c2, o2 + 3 + d]
+                        tt += t1 * jac[c2, o2 + dof + d]
             # the plane's two friction directions are +t and -t
             g_nn[c1, c2] = nn
             g_nd[c1, 2 * c2] = nt
@@ -224,9 +229,9 @@ def impulse_velocity(
 ) -> None:
     """``v+ = v* + W (J_nᵀ c_n + J_tᵀ (beta_+ - beta_-))`` for one island into ``out``."""
     k = jac.shape[0]
-    nb = vs.shape[0]
-    an = np.zeros((nb, 3))
-    at = np.zeros((nb, 3))
+    nb, dof = vs.shape
+    an = np.zeros((nb, dof))
+    at = np.zeros((nb, dof))
     for c in range(k):
         cn = z[c]
         ft = z[k + 2 * c] - z[k + 2 * c + 1]
@@ -234,20 +239,20 @@ def impulse_velocity(
             s = slot[c, e]
             if s < 0:
                 continue
-            for d in range(3):
-                an[s, d] += jac[c, 6 * e + d] * cn
-                at[s, d] += jac[c, 6 * e + 3 + d] * ft
+            for d in range(dof):
+                an[s, d] += jac[c, 2 * dof * e + d] * cn
+                at[s, d] += jac[c, 2 * dof * e + dof + d] * ft
     for s in range(nb):
-        for d in range(3):
+        for d in range(dof):
             out[s, d] = vs[s, d] + w[s, d] * (an[s, d] + at[s, d])
 
 
 @njit(cache=True)
 def kinetic(w: np.ndarray, v: np.ndarray) -> float:
-    """Kinetic energy ``v^T M v / 2`` of ``v (nb, 3)`` with ``M = 1 / w`` elementwise."""
+    """Kinetic energy ``v^T M v / 2`` of ``v (nb, dof)`` with ``M = 1 / w`` elementwise."""
     total = 0.0
     for s in range(v.shape[0]):
-        for d in range(3):
+        for d in range(v.shape[1]):
             total += v[s, d] * v[s, d] / w[s, d]
     return 0.5 * total
 
@@ -266,7 +271,7 @@ def post_stabilise(
     tol: float,
     dq: np.ndarray,
 ) -> tuple[int, int, int]:
-    """Position correction ``dq (nb, 3)`` of one island (stage 6 of the module docstring;
+    """Position correction ``dq (nb, dof)`` of one island (stage 6 of the module docstring;
     :func:`~.stabilization.stabilize_positions`). ``A`` is the island's LCP (its top-left
     block is ``unit J_n W J_nᵀ``, :func:`.contact_law.nondimensionalise`: the correction
     impulses are multiplied back by ``unit``). Returns ``(code, pivots, p)`` of the
@@ -298,16 +303,17 @@ def post_stabilise(
     code, its, _ = solve_kernel(N, q, np.zeros(m, dtype=np.bool_), p, basis, tol, True)
     if code != CODE_SOLVED:
         return code, its, m
-    an = np.zeros((w.shape[0], 3))
+    nb, dof = w.shape
+    an = np.zeros((nb, dof))
     for r in range(m):
         c = pen[r]
         for e in range(2):
             s = slot[c, e]
             if s < 0:
                 continue
-            for d in range(3):
-                an[s, d] += jac[c, 6 * e + d] * p[r]
-    for s in range(w.shape[0]):
-        for d in range(3):
+            for d in range(dof):
+                an[s, d] += jac[c, 2 * dof * e + d] * p[r]
+    for s in range(nb):
+        for d in range(dof):
             dq[s, d] = w[s, d] * an[s, d] * unit
     return CODE_SOLVED, its, m

@@ -21,9 +21,10 @@ joint limits as unilateral rows):
    pieces as the body step: :func:`~.island_kernels.assemble_kernel`, the warm-started
    certified solve of :mod:`.step_kernels`, the energy guard,
    :func:`~.island_kernels.impulse_velocity` and :func:`~.island_kernels.post_stabilise`.
-   An arm is one island slot of 3 coordinates (its scaled rates, padded with zeros), so arms
-   of up to three joints compile (:data:`MAX_COMPILED_JOINTS`). Robot islands are solved by
-   the dense LCP, as on the reference robot step;
+   Every island slot has ``dof = max(3, n_max)`` coordinates (``n_max`` the most joints of
+   an arm): an arm's scaled rates, or a body's twist, padded with zeros at unit mass (rows
+   and velocities zero there, so nothing changes). Robot islands are solved by the dense
+   LCP, as on the reference robot step;
 5. **integrate**: bodies ``p+ = p + h v+``, arms ``q+ = q + h L^-T u+``, plus the position
    corrections (``L^-T du`` for an arm).
 
@@ -86,11 +87,7 @@ from contactmech.dynamics.step_kernels import (
 )
 from contactmech.lcp.result import CODE_SOLVED
 
-__all__ = ["MAX_COMPILED_JOINTS", "run_robot_kernel"]
-
-#: An arm is one island slot of this many coordinates: arms with more joints run the
-#: reference step.
-MAX_COMPILED_JOINTS = 3
+__all__ = ["run_robot_kernel"]
 
 
 @njit(cache=True)
@@ -117,7 +114,7 @@ def _arms_free(
             phi[r, j] = a_base_angle[r] + acc
             for u in range(n):
                 l_inv[r, j, u] = inv[j, u]
-        for u in range(3):
+        for u in range(u0.shape[1]):
             u0[r, u] = 0.0
             us[r, u] = 0.0
         for u in range(n):
@@ -152,14 +149,19 @@ def _solve_island(
     w = wb[:nb]
     vs = vsb[:nb]
     v0 = v0b[:nb]
+    dof = wb.shape[1]
     for s in range(nb):
         x = border[bstart[g] + s]
         slot_of[x] = s
-        for d in range(3):
-            if x < n_bodies:
+        for d in range(dof):
+            if x < n_bodies and d < 3:
                 w[s, d] = inv[x, d]
                 vs[s, d] = v_star[x, d]
                 v0[s, d] = twist[x, d]
+            elif x < n_bodies:  # a body's padding past its twist: unit mass, at rest
+                w[s, d] = 1.0
+                vs[s, d] = 0.0
+                v0[s, d] = 0.0
             else:
                 w[s, d] = 1.0
                 vs[s, d] = us[x - n_bodies, d]
@@ -176,7 +178,7 @@ def _solve_island(
     src = _find_island(prev_trip, prev_isl, prev_count[1], g, key, order[cstart[g] :, 1], kk)
     for r in range(kk):
         c = order[cstart[g] + r, 1]
-        for u in range(12):
+        for u in range(4 * dof):
             jac_i[r, u] = jac[c, u]
         slot[r, 0] = slot_of[node[c, 0]]
         slot[r, 1] = slot_of[node[c, 1]] if node[c, 1] >= 0 else -1
@@ -237,7 +239,7 @@ def _solve_island(
         cur_isl[g, 1] = kk
     for s in range(nb):
         x = border[bstart[g] + s]
-        for d in range(3):
+        for d in range(dof):
             v_new[x, d] = v_isl[s, d]
     if not failed:  # post-stabilisation of the rows that started penetrating
         dq = dqb[:nb]
@@ -250,7 +252,7 @@ def _solve_island(
             for s in range(nb):
                 x = border[bstart[g] + s]
                 moved[x] = True
-                for d in range(3):
+                for d in range(dof):
                     dq_all[x, d] = dq[s, d]
     for s in range(nb):
         slot_of[border[bstart[g] + s]] = -1
@@ -321,9 +323,10 @@ def run_robot_kernel(
     v_star = np.empty((n_bodies, 3))
     margins = np.empty(n_bodies)
     qd_star = np.empty(a_off[n_arms])
-    l_inv = np.zeros((n_arms, 3, 3))
-    u0 = np.zeros((n_arms, 3))
-    us = np.zeros((n_arms, 3))
+    dof = max(3, n_max)  # an island slot: a body's twist or an arm's scaled rates, padded
+    l_inv = np.zeros((n_arms, dof, dof))
+    u0 = np.zeros((n_arms, dof))
+    us = np.zeros((n_arms, dof))
     joints = np.zeros((n_arms, n_max + 1, 2))
     phi_arm = np.zeros((n_arms, n_max))
     rates = np.zeros((2, n_max))
@@ -331,8 +334,8 @@ def run_robot_kernel(
     lim_phi = np.zeros(2 * a_off[n_arms] + 1)
     torque = np.zeros(n_max)
     # per node (bodies, then arms): the velocities of the step and the corrections
-    v_new = np.zeros((n_nodes, 3))
-    dq_all = np.zeros((n_nodes, 3))
+    v_new = np.zeros((n_nodes, dof))
+    dq_all = np.zeros((n_nodes, dof))
     moved = np.zeros(n_nodes, dtype=np.bool_)
     parent = np.empty(n_nodes, dtype=np.int64)
     island_of_root = np.empty(n_nodes, dtype=np.int64)
@@ -340,17 +343,17 @@ def run_robot_kernel(
     slot_of = -np.ones(n_nodes, dtype=np.int64)
     bstart = np.zeros(n_nodes + 1, dtype=np.int64)
     border = np.zeros(n_nodes, dtype=np.int64)
-    wb = np.empty((n_nodes, 3))
-    vsb = np.empty((n_nodes, 3))
-    v0b = np.empty((n_nodes, 3))
-    vib = np.empty((n_nodes, 3))
-    dqb = np.empty((n_nodes, 3))
-    jac = np.zeros((16, 12))
+    wb = np.empty((n_nodes, dof))
+    vsb = np.empty((n_nodes, dof))
+    v0b = np.empty((n_nodes, dof))
+    vib = np.empty((n_nodes, dof))
+    dqb = np.empty((n_nodes, dof))
+    jac = np.zeros((16, 4 * dof))
     node = np.zeros((16, 2), dtype=np.int64)
     key = np.zeros((16, 3), dtype=np.int64)
     imp = np.zeros((16, 2))
     order = np.zeros((16, 2), dtype=np.int64)
-    jbuf = np.zeros((16, 12))
+    jbuf = np.zeros((16, 4 * dof))
     sbuf = np.zeros((16, 2), dtype=np.int64)
     cbuf = np.zeros((6, 16))
     lbuf = np.zeros((2, 64))
@@ -493,8 +496,11 @@ def run_robot_kernel(
                 border[bfill[g]] = x
                 bfill[g] += 1
         for x in range(n_nodes):
-            for d in range(3):
-                v_new[x, d] = v_star[x, d] if x < n_bodies else us[x - n_bodies, d]
+            for d in range(dof):
+                if x >= n_bodies:
+                    v_new[x, d] = us[x - n_bodies, d]
+                else:
+                    v_new[x, d] = v_star[x, d] if d < 3 else 0.0
         failed_step = False
         k_max = 0
         for g in range(n_isl):

@@ -39,7 +39,7 @@ import numpy as np
 
 from contactmech.dynamics.robot_contacts import link_geometry, pack_with_robots
 from contactmech.dynamics.robot_control_kernels import CTRL_NONE, N_PAR, PackedController
-from contactmech.dynamics.robot_kernels import MAX_COMPILED_JOINTS, run_robot_kernel
+from contactmech.dynamics.robot_kernels import run_robot_kernel
 from contactmech.dynamics.robot_simulate import initial_robot_overlaps, robot_trajectory
 from contactmech.dynamics.robot_step import Robot
 from contactmech.dynamics.simulate import (
@@ -95,9 +95,8 @@ def packed_controller(robot: Robot) -> PackedController | None:
 
 def robot_compile_reason(scene: Scene) -> str | None:
     """Why the compiled step cannot run ``scene`` with robots (``None``: it can): an LCP
-    method other than ``auto``, kinematic bodies, sensors, an arm of more than
-    :data:`~.robot_kernels.MAX_COMPILED_JOINTS` joints, or a controller written in Python
-    (:func:`packed_controller`)."""
+    method other than ``auto``, kinematic bodies, sensors, or a controller written in
+    Python (:func:`packed_controller`)."""
     if scene.lcp_method is not LCPMethod.AUTO:
         return "the compiled step needs lcp_method 'auto'"
     kinematic = [b.name for b in scene.bodies if b.kinematic]
@@ -106,11 +105,6 @@ def robot_compile_reason(scene: Scene) -> str | None:
     if scene.sensors:
         return "the compiled robot step has no sensors"
     for robot in scene.robots:
-        if robot.arm.n_joints > MAX_COMPILED_JOINTS:
-            return (
-                f"robot '{robot.name}' has {robot.arm.n_joints} joints; the compiled step "
-                f"takes arms of at most {MAX_COMPILED_JOINTS}"
-            )
         if packed_controller(robot) is None:
             kind = type(robot.controller).__name__
             return (

@@ -59,12 +59,13 @@ def element_poses_kernel(
 @njit(cache=True)
 def _link_row(
     joints: np.ndarray, link: int, px: float, py: float, dx: float, dy: float, l_inv: np.ndarray,
-    out: np.ndarray, o: int,
+    out: np.ndarray, o: int, dof: int,
 ) -> None:  # fmt: skip
-    """``out[o + k] = (d^T J_p L^-T)_k``: the scaled row of the point ``p`` fixed to ``link``
-    along ``d``; ``J_p`` has column ``j <= link`` ``perp(p - p_j)`` (:mod:`.arm`)."""
+    """``out[o + k] = (d^T J_p L^-T)_k`` (``k < dof``, zero past the arm's ``n`` joints): the
+    scaled row of the point ``p`` fixed to ``link`` along ``d``; ``J_p`` has column ``j <=
+    link`` ``perp(p - p_j)`` (:mod:`.arm`)."""
     n = l_inv.shape[0]
-    for k in range(3):
+    for k in range(dof):
         out[o + k] = 0.0
     for j in range(link + 1):
         col = -(py - joints[j, 1]) * dx + (px - joints[j, 0]) * dy
@@ -93,7 +94,7 @@ def filter_kernel(
     normals parallel to ``1e-9``) keep the deeper (``robot_contacts._not_duplicate``); an
     arm's contact with static geometry or another arm whose normal row carries at most
     :data:`DEGENERATE_ROW` of its rows' squared norm is dropped (``robot_step._resolvable``).
-    ``joints (R, n_max + 1, 2)`` and ``l_inv (R, 3, 3)`` per arm."""
+    ``joints (R, n_max + 1, 2)`` and ``l_inv (R, dof, dof)`` per arm."""
     keep = np.ones(k, dtype=np.bool_)
     lk = np.empty((k, 5), dtype=np.int64)
     for c in range(k):
@@ -127,7 +128,8 @@ def filter_kernel(
                 keep[drop] = False
                 if drop == c:
                     break
-    row = np.zeros(6)
+    dof = l_inv.shape[1]
+    row = np.zeros(2 * dof)
     for c in range(k):
         a, b = ci[c, 0], ci[c, 1]
         if not keep[c] or a < n_bodies or 0 <= b < n_bodies:
@@ -140,11 +142,12 @@ def filter_kernel(
             r = e_robot[x - n_bodies]
             n = a_off[r + 1] - a_off[r]
             li = l_inv[r, :n, :n]
-            _link_row(joints[r], e_link[x - n_bodies], cf[c, 0], cf[c, 1], nx, ny, li, row, 0)
-            _link_row(joints[r], e_link[x - n_bodies], cf[c, 0], cf[c, 1], -ny, nx, li, row, 3)
-            for u in range(3):
+            link = e_link[x - n_bodies]
+            _link_row(joints[r], link, cf[c, 0], cf[c, 1], nx, ny, li, row, 0, dof)
+            _link_row(joints[r], link, cf[c, 0], cf[c, 1], -ny, nx, li, row, dof, dof)
+            for u in range(dof):
                 dn += row[u] * row[u]
-                dt += row[3 + u] * row[3 + u]
+                dt += row[dof + u] * row[dof + u]
         keep[c] = dn > DEGENERATE_ROW * (dn + dt)
     m = 0
     for c in range(k):
@@ -207,20 +210,22 @@ def rows_kernel(
     jac: np.ndarray,
     node: np.ndarray,
 ) -> None:
-    """Rows ``jac (k + L, 12)`` in the layout of :func:`~.island_kernels.assemble_kernel`
-    (side ``e``: normal at ``6 e + d``, tangent at ``6 e + 3 + d``) and each row's nodes
+    """Rows ``jac (k + L, 4 dof)`` in the layout of :func:`~.island_kernels.assemble_kernel`
+    (side ``e``: normal at ``2 dof e + d``, tangent at ``2 dof e + dof + d``; ``dof`` of
+    ``l_inv (R, dof, dof)``, at least 3, a body's rows padded with zeros) and each row's nodes
     ``node (k + L, 2)`` (bodies ``0 .. B-1``, arm ``r`` is ``B + r``, ``-1`` static):
     a body's ``(d, r x d)`` as the body step's, a link point's ``d^T J_p L^-T`` and a limit's
     ``sign e_j^T L^-T`` (frictionless); side ``b`` sees ``-n`` (:mod:`.robot_step`)."""
+    dof = l_inv.shape[1]
     for c in range(k):
         px, py, nx, ny = cf[c, 0], cf[c, 1], cf[c, 2], cf[c, 3]
         for e in range(2):
             x = ci[c, e]
-            o = 6 * e
+            o = 2 * dof * e
+            for u in range(2 * dof):
+                jac[c, o + u] = 0.0
             if x < 0:
                 node[c, e] = -1
-                for u in range(6):
-                    jac[c, o + u] = 0.0
                 continue
             mx, my = (nx, ny) if e == 0 else (-nx, -ny)
             tx, ty = -my + 0.0, mx + 0.0
@@ -231,22 +236,23 @@ def rows_kernel(
                 jac[c, o + 0] = mx + 0.0
                 jac[c, o + 1] = my + 0.0
                 jac[c, o + 2] = (rx * my - ry * mx) + 0.0
-                jac[c, o + 3] = tx
-                jac[c, o + 4] = ty
-                jac[c, o + 5] = (rx * ty - ry * tx) + 0.0
+                jac[c, o + dof] = tx
+                jac[c, o + dof + 1] = ty
+                jac[c, o + dof + 2] = (rx * ty - ry * tx) + 0.0
                 continue
             r = e_robot[x - n_bodies]
             node[c, e] = n_bodies + r
             n = a_off[r + 1] - a_off[r]
             li = l_inv[r, :n, :n]
-            _link_row(joints[r], e_link[x - n_bodies], px, py, mx, my, li, jac[c], o)
-            _link_row(joints[r], e_link[x - n_bodies], px, py, tx, ty, li, jac[c], o + 3)
+            link = e_link[x - n_bodies]
+            _link_row(joints[r], link, px, py, mx, my, li, jac[c], o, dof)
+            _link_row(joints[r], link, px, py, tx, ty, li, jac[c], o + dof, dof)
     for m in range(n_lim):
         c = k + m
         r, j, sign = lim[m, 0], lim[m, 1], lim[m, 2]
         node[c, 0] = n_bodies + r
         node[c, 1] = -1
-        for u in range(12):
+        for u in range(4 * dof):
             jac[c, u] = 0.0
         n = a_off[r + 1] - a_off[r]
         for u in range(n):
