@@ -23,8 +23,10 @@ the packed arrays of :mod:`.detection_kernels`:
    ``W J_nᵀ p`` (velocities untouched).
 
 numba's cache keys this file's compiled loop by this file's text only: the kernels it calls
-from :mod:`.nsgs`, :mod:`.delassus` and :mod:`.contact_law` are compiled into it, so a change
-there must change this file too (a note here will do), or a cached loop keeps the old code.
+from :mod:`.nsgs`, :mod:`.delassus`, :mod:`.contact_law` and :mod:`.island_kernels` are
+compiled into it, so a change there must change this file too (a note here will do), or a
+cached loop keeps the old code. (The island kernels read a slot's coordinates from their
+arrays' shapes since the robot step's slots grew past a body's 3.)
 
 Nothing in the loop calls Python; buffers are allocated once and regrown when a step needs
 more room. :func:`run_kernel` advances a preallocated trajectory from step ``start`` to
