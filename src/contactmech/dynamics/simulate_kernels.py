@@ -85,7 +85,8 @@ def _params(scene: Scene) -> np.ndarray:
 def is_packable(scene: Scene) -> bool:
     """Whether the compiled step covers ``scene``: it takes every shape and static geometry
     of :mod:`.stewart_trinkle`; the LCP method must be ``auto`` (other methods and callables run the
-    reference step); scenes with robot arms run the reference step."""
+    reference step); scenes with robot arms run the compiled robot step of
+    :mod:`.robot_packed` instead (its :func:`~.robot_packed.robot_compile_reason`)."""
     return scene.lcp_method is LCPMethod.AUTO and not scene.robots
 
 
