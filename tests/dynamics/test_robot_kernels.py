@@ -23,6 +23,7 @@ from contactmech.dynamics.bodies import Body, Shape, StaticGeometry
 from contactmech.dynamics.controller import RobotState
 from contactmech.dynamics.robot_packed import robot_compile_reason
 from contactmech.dynamics.robot_step import Robot
+from contactmech.dynamics.sensors import ForceTorqueSensor, TactileSensor
 from contactmech.dynamics.simulate import OverlapWarning, Scene, Trajectory, simulate
 from contactmech.errors import InputError
 from contactmech.files.scene_file import load_scene
@@ -198,3 +199,30 @@ def test_a_four_link_arm_sweeping_a_box_agrees() -> None:
     fast, ref = both(scene, 0.5)
     assert ref.contact_counts.max() > 2  # links touched the box or the floor
     assert_agree(fast, ref)
+
+
+def test_sensors_on_links_and_bodies_read_the_same_on_both_steps() -> None:
+    # the compiled step records each step's contacts and impulses for the sensors, as the
+    # reference loop does (tests/dynamics/test_sensors.py has their closed forms)
+    arm = PlanarArm(
+        "arm",
+        links=(Link(0.5, 1.0, width=0.05), Link(0.4, 0.5, width=0.04)),
+        base=[0.0, 0.35],
+        q0=[0.47, -2.37],
+        torque_limits=[40.0, 20.0],
+    )
+    pd = JointPD(arm, G, kp=[25.0, 12.0], kd=[3.0, 1.5], target=[-0.17, -0.48])
+    box = Body("box", Shape.box(0.15, 0.15), 0.4, position=[0.55, 0.075], mu=0.4)
+    sensors = [
+        ForceTorqueSensor("wrist", "arm.link1", noise=[0.1, 0.01], seed=3),
+        TactileSensor("pad", "arm.link1", taxels=4, spacing=0.1),
+        ForceTorqueSensor("box_ft", "box"),
+    ]
+    scene = Scene(
+        (box,), (FLOOR,), robots=[Robot(arm, pd)], timestep=1e-3, gravity=G, sensors=sensors
+    )
+    fast, ref = both(scene, 0.4)
+    assert np.abs(ref.sensors["pad"]).max() > 0.0  # the link touched something
+    assert_agree(fast, ref)
+    for name, reading in ref.sensors.items():
+        np.testing.assert_allclose(fast.sensors[name], reading, rtol=0, atol=1e-6)

@@ -274,7 +274,8 @@ def run_robot_kernel(
     counts: np.ndarray, penetration: np.ndarray, lifted: np.ndarray, start: int, stop: int,
     ci: np.ndarray, cf: np.ndarray, prev_trip: np.ndarray, prev_isl: np.ndarray,
     prev_count: np.ndarray, stats: np.ndarray, log: np.ndarray, bad: np.ndarray,
-) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:  # fmt: skip
+    imp: np.ndarray,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:  # fmt: skip
     """Steps ``start .. stop - 1`` of a scene with ``B`` bodies and ``R`` arms (module
     docstring), in place: bodies ``poses, twists (T, B, 3)``; joint angles and rates ``q, qd
     (T, J)`` (the arms' joints concatenated, arm ``r`` at ``a_off[r] .. a_off[r + 1]``);
@@ -293,8 +294,9 @@ def run_robot_kernel(
     state, ``stats`` and ``log`` as :func:`~.step_kernels.run_kernel` (velocity LCP
     failures kind 0, corrections kind 1). A controller's non-finite torque stops the run
     before its step: ``bad (3,)`` becomes ``(1, step, arm)`` and ``tau[step]`` holds the
-    arm's unclipped torques. Returns the (possibly regrown) ``ci, cf, prev_trip,
-    prev_isl``.
+    arm's unclipped torques. ``imp (C, 2)``: the impulses ``(c_n, f_t)`` of each row of the
+    last step (its contacts first, ``ci, cf``'s first ``counts[step]`` rows: what the
+    sensors read). Returns the (possibly regrown) ``ci, cf, prev_trip, prev_isl, imp``.
     """
     n_bodies = poses.shape[1]
     n_arms = a_off.shape[0] - 1
@@ -351,7 +353,6 @@ def run_robot_kernel(
     jac = np.zeros((16, 4 * dof))
     node = np.zeros((16, 2), dtype=np.int64)
     key = np.zeros((16, 3), dtype=np.int64)
-    imp = np.zeros((16, 2))
     order = np.zeros((16, 2), dtype=np.int64)
     jbuf = np.zeros((16, 4 * dof))
     sbuf = np.zeros((16, 2), dtype=np.int64)
@@ -380,7 +381,7 @@ def run_robot_kernel(
                     bad[0], bad[1], bad[2] = 1, it, r
                     for u in range(b - a):
                         tau[it, a + u] = out[u]
-                    return ci, cf, prev_trip, prev_isl
+                    return ci, cf, prev_trip, prev_isl, imp
                 held[a + j] = min(max(out[j], -a_tlim[a + j]), a_tlim[a + j])
             called[it, r] = True
         for j in range(a_off[n_arms]):
@@ -561,4 +562,4 @@ def run_robot_kernel(
         prev_isl, cur_isl = cur_isl, prev_isl
         prev_count[0] = rows
         prev_count[1] = n_isl
-    return ci, cf, prev_trip, prev_isl
+    return ci, cf, prev_trip, prev_isl, imp

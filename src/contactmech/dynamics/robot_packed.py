@@ -42,6 +42,7 @@ from contactmech.dynamics.robot_control_kernels import CTRL_NONE, N_PAR, PackedC
 from contactmech.dynamics.robot_kernels import run_robot_kernel
 from contactmech.dynamics.robot_simulate import initial_robot_overlaps, robot_trajectory
 from contactmech.dynamics.robot_step import Robot
+from contactmech.dynamics.sensors import scene_sensor_log
 from contactmech.dynamics.simulate import (
     MAX_MESSAGES,
     MAX_STEPS,
@@ -95,15 +96,13 @@ def packed_controller(robot: Robot) -> PackedController | None:
 
 def robot_compile_reason(scene: Scene) -> str | None:
     """Why the compiled step cannot run ``scene`` with robots (``None``: it can): an LCP
-    method other than ``auto``, kinematic bodies, sensors, or a controller written in
-    Python (:func:`packed_controller`)."""
+    method other than ``auto``, kinematic bodies, or a controller written in Python
+    (:func:`packed_controller`)."""
     if scene.lcp_method is not LCPMethod.AUTO:
         return "the compiled step needs lcp_method 'auto'"
     kinematic = [b.name for b in scene.bodies if b.kinematic]
     if kinematic:
         return f"the compiled step has no kinematic bodies ({', '.join(kinematic)})"
-    if scene.sensors:
-        return "the compiled robot step has no sensors"
     for robot in scene.robots:
         if packed_controller(robot) is None:
             kind = type(robot.controller).__name__
@@ -207,7 +206,13 @@ def simulate_robots_packed(
     stats = np.zeros(9, dtype=np.int64)
     log = np.zeros((MAX_MESSAGES, 5), dtype=np.int64)
     params = _params(scene)
+    off = packed["a_off"]
+    per_arm = [slice(int(off[r]), int(off[r + 1])) for r in range(n_arms)]
     bad = np.zeros(3, dtype=np.int64)
+    imp = np.zeros((16, 2))
+    sensors = scene_sensor_log(scene, n_steps)
+    if scene.sensors:  # one step per call: the sensors read each step's contacts and impulses
+        chunk = 1
     done = 0
     size = chunk if chunk > 0 else (8 if on_step is not None else n_steps)
     while done < n_steps:
@@ -217,12 +222,17 @@ def simulate_robots_packed(
             g.body_i, g.body_f, g.verts, g.static_i, g.static_f, g.static_verts, params, detect,
             *elements, *packed.values(), poses, twists, q, qd, tau, forces, touching, called,
             held, counts, penetration, lifted, done, stop, ci, cf, prev_trip, prev_isl,
-            prev_count, stats, log, bad,
+            prev_count, stats, log, bad, imp,
         )  # fmt: skip
-        ci, cf, prev_trip, prev_isl = run_robot_kernel(*args)
+        ci, cf, prev_trip, prev_isl, imp = run_robot_kernel(*args)
         if bad[0]:
             _refuse_torques(scene, tau, int(bad[1]), int(bad[2]), packed["a_off"])
         elapsed = time.perf_counter() - t0
+        if scene.sensors and not bad[0]:
+            k = int(counts[done])
+            links = [a.link_poses_checked(q[done, s]) for a, s in zip(arms, per_arm, strict=True)]
+            sensors.record(done, ci[:k, 0], ci[:k, 1], cf[:k, :2], cf[:k, 2:4], imp[:k],
+                           poses[done], links)  # fmt: skip
         if on_step is not None:
             for i in range(done, stop):
                 on_step(i)
@@ -231,8 +241,6 @@ def simulate_robots_packed(
         done = stop
     messages = startup.messages
     messages.extend(_failure_message(row, scene.timestep) for row in log[: int(stats[S_LOGGED])])
-    off = packed["a_off"]
-    per_arm = [slice(int(off[r]), int(off[r + 1])) for r in range(n_arms)]
     return robot_trajectory(
         scene,
         poses,
@@ -252,6 +260,7 @@ def simulate_robots_packed(
         failed_steps=int(stats[S_FAILED_STEPS]),
         max_lcp_size=int(stats[S_MAX_SIZE]),
         messages=tuple(messages[:MAX_MESSAGES]),
+        sensors=sensors.readings(),
     )
 
 

@@ -605,7 +605,7 @@ def simulate(
     step.
     Scenes with robots run the compiled robot step of :mod:`.robot_kernels` under ``auto``
     and ``compiled`` when :func:`~.robot_packed.robot_compile_reason` finds nothing against
-    it (controllers: none, ``joint_pd``, ``task_space``, ``impedance``; no sensors), else
+    it (controllers: none, ``joint_pd``, ``task_space``, ``impedance``), else
     :func:`~.robot_simulate.simulate_robots` (the reference step with arms); ``compiled``
     refuses such a scene with the reason, ``auto`` records it in ``Trajectory.engine``.
 
