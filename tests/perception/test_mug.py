@@ -73,14 +73,20 @@ def test_axis_of_the_mug_and_the_cup(mug_model):
 def test_auto_settles_the_turn_by_the_handle(mug, mug_model):
     """``auto`` from random rotations (a 160 x 120 view): every pose called a success is
     within 5 mm and 2 deg (no wrong True), and each with the handle seen (``SEEN``) is found.
-    Statistics over 100 rotations (seed 5, this view): of the 68 where the view decides the
-    pose (``SEEN``), all 68 within 5 mm / 2 deg and ``solved``; of the 32 where it does not,
-    15 ``solved`` (within 5 mm / 2 deg: a few handle points were in view) and 17
+    Statistics over 100 rotations (seed 5, this view, 2026-12-22): of the 68 where the view
+    decides the pose (``SEEN``), all 68 within 5 mm / 2 deg and ``solved``; of the 32 where it
+    does not, 14 ``solved`` (within 5 mm / 2 deg: a few handle points were in view) and 18
     ``inaccurate``, the message saying the turn is not seen; no wrong success among the 100.
     Seed 7: 62 of 62 decided, 17 of the 38 others ``solved`` and 21 ``inaccurate``, no wrong
-    success. Here rotations 1 (not decided by the view) and 15 (decided; the
-    global search's starts missed it while they put the cloud on the centroid of every model
-    sample facing the sensor, the cup's hidden inner wall included)."""
+    success. Seed 11: 53 of 55 decided ``solved``, 2 ``inaccurate`` (turned over, the turn
+    called unseen), 14 of the 45 others ``solved`` and 31 ``inaccurate``, no wrong success
+    (its rotation 10 was one before the plateau test of the axial search, below). Seed 13:
+    59 of 59 decided, 23 of the 41 others ``solved`` and 18 ``inaccurate``, and one wrong
+    success, rotation 19, handle hidden, 2.2 deg off about the axis (the truth scores 1.000,
+    the pose 0.991: the search's best is not the score's best; open). Here rotations 1 (not
+    decided by the view) and 15 (decided; the global search's starts missed it while they
+    put the cloud on the centroid of every model sample facing the sensor, the cup's hidden
+    inner wall included)."""
     cam = Camera.look_at([0.5, 0.0, 0.45], [0.0, 0.0, 0.0], width=160, height=120, fx=131.25)
     rng = np.random.default_rng(5)
     seen = 0
@@ -98,6 +104,24 @@ def test_auto_settles_the_turn_by_the_handle(mug, mug_model):
             seen += 1
             assert close and res.success, res.message
     assert seen >= 1
+
+
+def test_a_plateau_of_hidden_turns_is_not_a_success(mug, mug_model):
+    """Seed 11, rotation 10 of the view above: the handle hidden (``SEEN``), the truth turned
+    about the axis (no ICP, 3 deg steps) scores (fitness minus free-space violation) within
+    0.012 of its own 1.000 from 18 deg one way to 39 deg the other, while the search's steps
+    either side of its winner (23.5 deg off, 1.000) land four pixels of violation below it
+    (0.988, beyond the margin). Not a success, or a right one (5 mm / 2 deg)."""
+    cam = Camera.look_at([0.5, 0.0, 0.45], [0.0, 0.0, 0.0], width=160, height=120, fx=131.25)
+    q = np.random.default_rng(11).standard_normal((11, 4))[10]
+    R = quaternion_to_matrix(q)
+    truth = rigid(R, -R @ [0.015, 0.0, 0.05])
+    assert not _handle_seen(mug, truth, cam)
+    cloud = depth_to_points(render_depth([(mug, truth)], cam), cam)
+    res = estimate_pose(mug_model, cloud, camera=cam)
+    close = translation_error(res.pose, truth) < 0.005
+    close &= math.degrees(rotation_error(res.pose, truth)) < 2
+    assert close or not res.success, res.message
 
 
 @pytest.mark.parametrize("handle_at", [0.0, 90.0])

@@ -16,7 +16,14 @@ hidden the turn is unobservable (every turn that keeps the handle out of sight e
 image): the best turn of the search at least :data:`APART` from the final winner then
 scores as well as the winner after its own polish (ICP alone: the fine turn would let it
 wander across the range the hidden handle leaves open, towards the winner) within
-:data:`MARGIN` and stays at least half of :data:`APART` from it, and the search says so.
+:data:`MARGIN` and stays at least half of :data:`APART` from it, or the winner itself
+turned about the axis by a multiple of 5° at least half of :data:`APART` away
+(:func:`_plateau`) scores as well within :data:`MARGIN`, and the search says so. The second
+test is needed because the range a hidden handle leaves open is a plateau of the score,
+not a flat: its turns differ by a few pixels of free-space violation (0.3 % of the mug's
+pixels each at 160 x 120), so the search's steps either side of a winner on it can both
+fall beyond :data:`MARGIN` (0.988 against 1.000) while the truth, between two steps, scores
+as well as the winner (``tests/perception/test_mug.py``).
 
 :func:`symmetry_axis` finds the axis of a model: the eigenvector of the scatter matrix of the
 surface normals ``Σ n nᵀ`` whose eigenvalue stands apart from the other two, equal ones
@@ -44,7 +51,7 @@ import numpy as np
 
 from contactmech.perception.camera import Camera
 from contactmech.perception.cloud import depth_to_points
-from contactmech.perception.icp import MIN_PAIRS, IcpOutcome, PoseModel, icp
+from contactmech.perception.icp import MIN_PAIRS, IcpOutcome, PoseModel, evaluate, icp
 from contactmech.perception.metrics import rotation_error
 from contactmech.perception.refine import invert, score
 from contactmech.perception.render import render
@@ -67,6 +74,8 @@ POLISH_STEPS = 40
 APART = math.radians(15)
 #: Score difference within which a rival is as good as the winner.
 MARGIN = 0.01
+#: Turns of the winner about the axis that :func:`_plateau` scores (5° apart).
+RIVAL_TURNS = 72
 #: Relative gap of the two equal normal-scatter eigenvalues, and the least of the third.
 EQUAL = 0.05
 DISTINCT = 0.1
@@ -207,6 +216,39 @@ def _fine_turn(
     return np.asarray(pose @ _turn(axis, angle, False))
 
 
+def _plateau(
+    m: PoseModel,
+    axis: Axis,
+    points: np.ndarray,
+    win: np.ndarray,
+    best: IcpOutcome,
+    best_v: float,
+    camera: Camera,
+    observed: np.ndarray,
+    distance: float,
+) -> bool:
+    """Whether the winner ``win`` (model to world ``(4, 4)``, its outcome ``best`` and
+    free-space violation ``best_v``) turned about ``axis`` by some multiple of a
+    :data:`RIVAL_TURNS`-th of a turn at least half of :data:`APART` from it scores (fitness
+    minus free-space violation, :func:`~.refine.score`) as well as the winner within
+    :data:`MARGIN`. A turn about the axis moves the cup onto itself, so the turned winner
+    needs no ICP: only the handle tells it from the winner, and a hidden handle leaves a
+    plateau of turns that the steps of the search can straddle (their short ICP lands
+    beside it, a few pixels of free-space violation below the winner)."""
+    assert m.mesh is not None
+    bar = score(best, best_v)[0] - MARGIN
+    for k in range(1, RIVAL_TURNS):
+        angle = 2 * math.pi * k / RIVAL_TURNS
+        if min(angle, 2 * math.pi - angle) < APART / 2:
+            continue
+        pose = win @ _turn(axis, angle, False)
+        _, fitness = evaluate(m, points, invert(pose), distance)
+        violation = free_space_violation(m.mesh, pose, camera, observed, distance)
+        if fitness - violation >= bar:
+            return True
+    return False
+
+
 def axial_search(
     m: PoseModel,
     axis: Axis,
@@ -271,4 +313,9 @@ def axial_search(
         turn = rotation_error(invert(r_out.transform), win)
         close = score(r_out, r_v)[0] >= score(best, best_v)[0] - MARGIN
         ambiguous = close and turn >= APART / 2
-    return best, best_v, steps, ambiguous
+    return (
+        best,
+        best_v,
+        steps,
+        ambiguous or _plateau(m, axis, points, win, best, best_v, camera, observed, distance),
+    )
