@@ -36,9 +36,9 @@ step, ``engine="reference"``), and on :func:`mixed_pile`: 100 seeded spheres, bo
 and cylinders dropped into a bin (floor and four walls), timed after they have started to
 land, against MuJoCo and PyBullet. ``--quick`` runs the fidelity scenes for 0.2 s (the
 sphere for 0.2 s as well: t* is 0.097 s) and times shorter runs: contactmech's 3-D step
-compiles its stages (:mod:`contactmech.dynamics.spatial_kernels`) but keeps its loop over
-steps and islands in Python, and capsules and cylinders meet bodies through the readable
-GJK/EPA narrow phase.
+compiles its stages (:mod:`contactmech.dynamics.spatial_kernels`, every convex pair's narrow
+phase included: :mod:`contactmech.dynamics.spatial_convex_kernels`) but keeps its loop over
+steps and islands in Python.
 """
 
 from __future__ import annotations

@@ -22,7 +22,7 @@ from hypothesis import strategies as st
 
 from contactmech.dynamics.spatial_bodies import SpatialShape
 from contactmech.dynamics.spatial_collision import box_box, collide_pair
-from contactmech.dynamics.spatial_convex import Core, convex_pair, gjk
+from contactmech.dynamics.spatial_convex import Core, convex_pair, epa, gjk
 from contactmech.dynamics.spatial_manifold import Placed3
 from contactmech.spatial import quaternion_to_matrix, rotvec_to_quaternion
 
@@ -189,3 +189,143 @@ def test_contacts_move_with_a_rigid_motion_and_flip_with_the_order(
     for p, n, _ in swapped:  # on the contact plane (within the patch's spread of depths)
         np.testing.assert_allclose(-n, R @ here[0][1], atol=1e-5)
         assert abs(float(n @ (p - (R @ here[0][0] + t)))) <= depth + 1e-9
+
+
+# Oracles that are not GJK/EPA: the distance of two disjoint convex polytopes is the least
+# distance between a vertex of one and a face of the other or between two edges (their
+# closest points lie on such a pair of features); the penetration depth of two overlapping
+# ones is the least overlap of their projections on the face normals of either and the
+# cross products of an edge of each (the separating axis theorem, Gottschalk, Lin and
+# Manocha 1996).
+POLYTOPES = [
+    SpatialShape.mesh(
+        [[x, y, z] for x in (-0.03, 0.03) for y in (-0.02, 0.02) for z in (-0.025, 0.025)]
+    ),
+    PRISM,
+    SpatialShape.mesh(np.random.default_rng(5).normal(size=(16, 3)) * 0.02),
+]
+
+
+def _world(shape: SpatialShape, c: np.ndarray, R: np.ndarray) -> np.ndarray:
+    return c + shape.vertices @ R.T
+
+
+def _point_segment(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> float:
+    e = b - a
+    t = min(1.0, max(0.0, float((p - a) @ e) / float(e @ e)))
+    return float(np.linalg.norm(p - (a + t * e)))
+
+
+def _segment_segment(p0, p1, q0, q1) -> float:
+    d1, d2, r = p1 - p0, q1 - q0, p0 - q0
+    a, e, b = d1 @ d1, d2 @ d2, d1 @ d2
+    den = a * e - b * b
+    best = min(_point_segment(p0, q0, q1), _point_segment(p1, q0, q1))
+    best = min(best, _point_segment(q0, p0, p1), _point_segment(q1, p0, p1))
+    if den > 1e-14 * a * e:  # the stationary point of |p(s) - q(t)|^2, if inside the square
+        s = (b * (d2 @ r) - e * (d1 @ r)) / den
+        t = (a * (d2 @ r) - b * (d1 @ r)) / den
+        if 0 <= s <= 1 and 0 <= t <= 1:
+            best = min(best, float(np.linalg.norm(p0 + s * d1 - q0 - t * d2)))
+    return best
+
+
+def _point_polygon(p: np.ndarray, poly: np.ndarray, n: np.ndarray) -> float:
+    h = float(n @ (p - poly[0]))
+    foot = p - h * n
+    inside = all(
+        float(np.cross(poly[(i + 1) % len(poly)] - poly[i], foot - poly[i]) @ n) >= 0
+        for i in range(len(poly))
+    )
+    if inside:
+        return abs(h)
+    return min(_point_segment(p, poly[i], poly[(i + 1) % len(poly)]) for i in range(len(poly)))
+
+
+def _feature_distance(sa, va, ra, sb, vb, rb) -> float:
+    best = np.inf
+    for shape, verts, R, other in ((sa, va, ra, vb), (sb, vb, rb, va)):
+        for row, n in zip(shape.faces, shape.face_normals, strict=True):
+            poly = verts[row[row >= 0]]
+            for p in other:
+                best = min(best, _point_polygon(p, poly, R @ n))
+    for i, j in sa.edges:
+        for k, m in sb.edges:
+            best = min(best, _segment_segment(va[i], va[j], vb[k], vb[m]))
+    return best
+
+
+def _sat_depth(sa, va, ra, sb, vb, rb) -> float:
+    axes = [ra @ n for n in sa.face_normals] + [rb @ n for n in sb.face_normals]
+    for i, j in sa.edges:
+        for k, m in sb.edges:
+            u = np.cross(va[j] - va[i], vb[m] - vb[k])
+            if np.linalg.norm(u) > 1e-9:
+                axes.append(u / np.linalg.norm(u))
+    depth = np.inf
+    for u in axes:
+        pa, pb = va @ u, vb @ u
+        depth = min(depth, pa.max() - pb.min(), pb.max() - pa.min())
+    return float(depth)
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    pair=st.tuples(st.integers(0, 2), st.integers(0, 2)),
+    turns=st.lists(st.floats(-3.0, 3.0), min_size=6, max_size=6),
+    direction=st.lists(st.floats(-1.0, 1.0), min_size=3, max_size=3).filter(
+        lambda v: np.linalg.norm(v) > 0.1
+    ),
+    gap=st.floats(-0.004, 0.004),
+)
+def test_gjk_and_epa_agree_with_the_feature_and_axis_oracles(pair, turns, direction, gap) -> None:
+    sa, sb = POLYTOPES[pair[0]], POLYTOPES[pair[1]]
+    ra, rb = _rot(turns[:3]), _rot(turns[3:])
+    u = np.array(direction) / np.linalg.norm(direction)
+    # b along u, moved towards a until their projections on u overlap by -gap
+    va0, vb0 = _world(sa, np.zeros(3), ra), _world(sb, np.zeros(3), rb)
+    shift = float((va0 @ u).max() - (vb0 @ u).min()) + gap
+    cb = shift * u
+    va, vb = va0, vb0 + cb
+    ca_, cb_ = Core(Placed3(sa, np.zeros(3), ra)), Core(Placed3(sb, cb, rb))
+    dist, pa, pb, simplex = gjk(ca_, cb_)
+    if dist > 0:
+        assert dist == pytest.approx(_feature_distance(sa, va, ra, sb, vb, rb), abs=1e-9)
+        assert np.linalg.norm(pa - pb) == pytest.approx(dist, abs=1e-12)
+    else:
+        depth, n, _, _ = epa(ca_, cb_, simplex)
+        assert depth == pytest.approx(_sat_depth(sa, va, ra, sb, vb, rb), abs=1e-9)
+        # moving a by the depth along -n (out of b) leaves them touching, no deeper
+        moved = Core(Placed3(sa, -(depth + 1e-7) * n, ra))
+        assert gjk(moved, cb_)[0] > 0
+
+
+SOLIDS = [CYLINDER, CAPSULE, PRISM, CUBE, SpatialShape.sphere(0.03)]
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    pair=st.tuples(st.integers(0, 4), st.integers(0, 4)),
+    turns=st.lists(st.floats(-3.0, 3.0), min_size=6, max_size=6),
+    direction=st.lists(st.floats(-1.0, 1.0), min_size=3, max_size=3).filter(
+        lambda v: np.linalg.norm(v) > 0.1
+    ),
+    sink=st.floats(2e-5, 2e-3),
+)
+def test_a_pair_pressed_together_reports_a_depth_that_separates_it(pair, turns, direction, sink):
+    # two shapes touching (GJK's closest points), then pressed together by `sink` along the
+    # line of those points: they overlap, by no more than `sink`, and moving the first one
+    # by the reported depth along the reported normal separates them
+    sa, sb = SOLIDS[pair[0]], SOLIDS[pair[1]]
+    ra, rb = _rot(turns[:3]), _rot(turns[3:])
+    u = np.array(direction) / np.linalg.norm(direction)
+    a = Placed3(sa, np.zeros(3), ra)
+    b = Placed3(sb, 0.3 * u, rb)
+    n0, phi0 = min(((n, f) for _, n, f in convex_pair(a, b, 1.0)), key=lambda r: r[1])
+    b = Placed3(sb, b.center + (phi0 + sink) * n0, rb)
+    rows = convex_pair(a, b, 1e-3)
+    depth = -min(f for _, _, f in rows)
+    n = next(nrm for _, nrm, f in rows if -f == depth)
+    assert 0 < depth <= sink * (1 + 1e-6) + 1e-9
+    out = Placed3(sa, (depth + 1e-6) * n, ra)  # the clipped rows: within 1e-6 of the size
+    assert min((f for _, _, f in convex_pair(out, b, 1e-3)), default=1.0) > 0

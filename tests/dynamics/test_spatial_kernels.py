@@ -1,10 +1,12 @@
 """The compiled stages of the 3-D step (dynamics/spatial_kernels.py,
 spatial_collision_kernels.py) against the readable step they copy (dynamics/spatial_step.py,
-spatial_collision.py): the same contact rows for random placements of every compiled pair,
-the same island LCP, and the same trajectories to 1e-12 on a stack of cubes, the shipped mug
-dropped on a table (its narrow phase readable, the rest compiled) and a sphere launched
-sliding. The closed forms these scenes obey are tested in tests/dynamics/test_spatial_step.py
-and test_spatial_mug.py, which run the compiled stages (``engine="auto"``)."""
+spatial_collision.py): the same contact rows for random placements of every exact pair, the
+same island LCP, and the same trajectories to 1e-12 on a stack of cubes, the shipped mug
+dropped on a table (a static solid: its narrow phase in Python) and a sphere launched
+sliding. The general convex pairs run the same GJK/EPA kernels on both paths
+(dynamics/spatial_convex_kernels.py, tested in test_spatial_convex.py). The closed forms
+these scenes obey are tested in tests/dynamics/test_spatial_step.py and test_spatial_mug.py,
+which run the compiled stages (``engine="auto"``)."""
 
 from __future__ import annotations
 
@@ -25,6 +27,7 @@ from contactmech.dynamics.spatial_collision_kernels import (
     pair_kernel,
     shape_plane_kernel,
 )
+from contactmech.dynamics.spatial_convex import Core
 from contactmech.dynamics.spatial_kernels import (
     contact_rows_kernel,
     detect_kernel,
@@ -32,6 +35,7 @@ from contactmech.dynamics.spatial_kernels import (
     pack_spatial,
     pyramid_lcp_kernel,
 )
+from contactmech.dynamics.spatial_manifold_kernels import convex_pair_kernel
 from contactmech.dynamics.spatial_simulate import SpatialScene
 from contactmech.dynamics.spatial_step import (
     SpatialState,
@@ -50,6 +54,14 @@ SHAPES = {
     "capsule": SpatialShape.capsule(0.03, 0.1),
     "cylinder": SpatialShape.cylinder(0.04, 0.08),
 }
+#: A hexagonal prism as a convex mesh (12 vertices, 8 faces).
+MESH = SpatialShape.mesh(
+    [
+        [0.04 * np.cos(a), 0.04 * np.sin(a), z]
+        for a in np.linspace(0, 2 * np.pi, 7)[:-1]
+        for z in (-0.02, 0.02)
+    ]
+)
 #: How far the mug of the shipped drop scene is lowered: its rim lands in the first steps.
 DROP = 0.01
 vectors = st.lists(st.floats(-1.0, 1.0), min_size=3, max_size=3)
@@ -92,9 +104,6 @@ COMPILED_PAIRS = [
     ("sphere", "box"),
     ("box", "sphere"),
     ("box", "box"),
-    ("sphere", "capsule"),
-    ("capsule", "sphere"),
-    ("capsule", "capsule"),
 ]
 
 
@@ -113,16 +122,15 @@ def test_pair_rows_are_the_readable_ones(kinds, center, turn, parallel) -> None:
 def test_parallel_capsules_touch_along_the_overlap_of_their_axes() -> None:
     a = _placed("capsule", [0.0, 0.0, 0.0], [0.0, 0.0, 0.0])
     b = _placed("capsule", [0.6, 0.0, 0.3], [0.0, 0.0, 0.0])  # 6 cm apart, shifted 3 cm
-    (ka, da), (kb, db) = _pack_of(a), _pack_of(b)
     out = np.empty((8, 7))
-    k = pair_kernel(ka, da, a.center, a.R, kb, db, b.center, b.R, 0.01, out, 0)
+    k = convex_pair_kernel(Core(a).packed, Core(b).packed, 0.01, out, 0)
     assert k == 2  # the ends of the 7 cm overlap of the 10 cm segments
     np.testing.assert_allclose(sorted(out[:k, 2]), [-0.02, 0.05], atol=1e-15)
     np.testing.assert_allclose(out[:k, 3:6], [[-1.0, 0.0, 0.0]] * 2, atol=1e-15)
     np.testing.assert_allclose(out[:k, 6], 0.0, atol=1e-15)
 
 
-def test_pairs_without_a_compiled_narrow_phase_are_left_to_the_readable_one() -> None:
+def test_pairs_without_an_exact_narrow_phase_go_to_the_convex_kernels() -> None:
     a, b = _placed("capsule", [0, 0, 0], [0, 0, 0]), _placed("box", [0, 0, 0.5], [0, 0, 0])
     (ka, da), (kb, db) = _pack_of(a), _pack_of(b)
     assert (
@@ -178,7 +186,19 @@ def test_detection_finds_the_readable_contacts_in_the_same_order() -> None:
         np.testing.assert_allclose(getattr(out, field), getattr(ref, field), atol=1e-12, rtol=0)
 
 
-def test_balls_and_capsules_meet_capsules_in_the_kernels() -> None:
+def _detect_kernel(pack, poses, state, margins) -> tuple[np.ndarray, np.ndarray, int]:
+    n = len(poses)
+    rows, ints = np.empty((40, 7)), np.empty((40, 3), dtype=np.int64)
+    deferred = np.empty((n * n, 2), dtype=np.int64)
+    k, t = detect_kernel(
+        pack.kind, pack.dims, pack.radius, pack.kinematic, pack.plane, pack.point, pack.normal,
+        poses, state.R, margins, 1e-3, pack.vertices, pack.face_normals, pack.faces,
+        pack.vertex_start, pack.face_start, rows, ints, deferred,
+    )  # fmt: skip
+    return rows[:k], ints[:k], t
+
+
+def test_every_convex_pair_of_bodies_meets_in_the_kernels() -> None:
     cap = SHAPES["capsule"]
     bodies = [
         SpatialBody("a", cap, 1.0, [0.0, 0.0, 0.0]),
@@ -186,18 +206,26 @@ def test_balls_and_capsules_meet_capsules_in_the_kernels() -> None:
         SpatialBody("c", SHAPES["sphere"], 1.0, [0.0, 0.0, 0.13]),
         SpatialBody("d", SHAPES["box"], 1.0, [0.0, 0.2, 0.0]),
         SpatialBody("e", cap, 1.0, [0.0, 0.25, 0.0]),
+        SpatialBody("f", MESH, 1.0, [0.0, 0.25, 0.1]),
     ]
-    pack = pack_spatial(bodies, [])
+    pack = pack_spatial(bodies, [SpatialStatic.plane(point=[0.0, 0.0, 0.09])])
     poses = np.array([b.pose for b in bodies])
     state = SpatialState.packed(pack, poses)
-    rows, ints = np.empty((40, 7)), np.empty((40, 3), dtype=np.int64)
-    deferred = np.empty((10, 2), dtype=np.int64)
-    k, t = detect_kernel(
-        pack.kind, pack.dims, pack.radius, pack.kinematic, pack.plane, pack.point, pack.normal,
-        poses, state.R, np.zeros(5), 1e-3, rows, ints, deferred,
-    )  # fmt: skip
-    assert k == 3  # a-b along their overlap (2), a-c end to ball (1)
-    assert deferred[:t].tolist() == [[3, 5 + 4]]  # the box and the capsule: readable GJK
+    rows, ints, t = _detect_kernel(pack, poses, state, np.zeros(6))
+    assert t == 0  # nothing left to the Python narrow phase
+    pairs = [tuple(r) for r in ints[:, 1:].tolist()]
+    # a-b along their overlap (2), a-c end to ball (1), the box and a capsule, the mesh on
+    # the plane, the capsule and the mesh
+    assert pairs.count((0, 1)) == 2 and pairs.count((0, 2)) == 1
+    assert (3, 4) in pairs and (5, -1) in pairs and (4, 5) in pairs
+    placed = [Placed3(b.shape, p[:3], r) for b, p, r in zip(bodies, poses, state.R, strict=True)]
+    for i, j in ((3, 4), (4, 5)):
+        _assert_rows(
+            collide_pair(placed[i], placed[j], 1e-3),
+            rows[ints[:, 2] == j][ints[ints[:, 2] == j, 1] == i],
+        )
+    mesh_rows = shape_plane(placed[5], np.array([0.0, 0, 0.09]), np.array([0.0, 0, 1]), 1e-3)
+    _assert_rows(mesh_rows, rows[ints[:, 2] == -1][ints[ints[:, 2] == -1, 1] == 5])
 
 
 def test_the_island_lcp_is_the_dense_one() -> None:

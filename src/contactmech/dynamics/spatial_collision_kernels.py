@@ -1,183 +1,52 @@
 """The narrow phase of :mod:`.spatial_collision` compiled: the exact pairs, written again as
-kernels on plain arrays and tested against the readable functions row for row.
+kernels on plain arrays and tested against the readable functions row for row; every other
+pair goes to the general convex kernel :func:`~.spatial_manifold_kernels.convex_pair_kernel`
+(the readable :func:`~.spatial_convex.convex_pair` is its front: there is one GJK/EPA).
 
 A placed shape is ``(kind, dims (3,), center (3,), R (3, 3))`` with ``kind`` one of
 :data:`KIND_SPHERE` (``dims[0]`` the radius), :data:`KIND_BOX` (``dims`` the half sizes),
-:data:`KIND_CAPSULE` and :data:`KIND_CYLINDER` (``dims = (radius, length, 0)``). Rows go to
-``out (N, 7)`` as ``(point (3), normal (3), phi)`` from row ``k`` on; each kernel returns the
-next free row. The algorithms, their tie-breaking and their constants are those of the
+:data:`KIND_CAPSULE` and :data:`KIND_CYLINDER` (``dims = (radius, length, 0)``) or
+:data:`KIND_MESH` (its vertices beside; :func:`~.spatial_convex_kernels.shape_code`). Rows go
+to ``out (N, 7)`` as ``(point (3), normal (3), phi)`` from row ``k`` on; each kernel returns
+the next free row. The algorithms, their tie-breaking and their constants are those of the
 readable module (its docstring: shape–plane support points, closest points of balls and
 boxes, box–box separating axes after Gottschalk, Lin and Manocha 1996 with Sutherland–Hodgman
-face clipping; capsules with balls and capsules by the closest points of their segments, as
-:func:`~.spatial_convex.convex_pair` meets them) and of :func:`~.spatial_manifold.reduce_manifold` /
+face clipping) and of :func:`~.spatial_manifold.reduce_manifold` /
 :func:`~.spatial_manifold.dedupe_rows`; ``tests/dynamics/test_spatial_kernels.py`` compares
 them on random placements.
 """
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 from numba import njit
 
 from contactmech.dynamics.spatial_collision import EDGE_PREFERENCE, RIM_POINTS
-from contactmech.dynamics.spatial_convex import closest_segment_points
+from contactmech.dynamics.spatial_convex_kernels import (
+    KIND_BOX,
+    KIND_CAPSULE,
+    KIND_CYLINDER,
+    KIND_MESH,
+    KIND_OTHER,
+    KIND_SPHERE,
+    _cross,
+    _dot,
+    _norm,
+)
+from contactmech.dynamics.spatial_manifold_kernels import _clip, _emit, _row
 
 __all__ = [
     "KIND_BOX",
     "KIND_CAPSULE",
     "KIND_CYLINDER",
+    "KIND_MESH",
     "KIND_OTHER",
     "KIND_SPHERE",
     "boxes_apart_kernel",
+    "mesh_plane_kernel",
     "pair_kernel",
     "shape_plane_kernel",
 ]
-
-KIND_SPHERE = 0
-KIND_BOX = 1
-KIND_CAPSULE = 2
-KIND_CYLINDER = 3
-#: Meshes and compounds: the readable narrow phase only.
-KIND_OTHER = 4
-
-
-@njit(cache=True)
-def _dot(a: np.ndarray, b: np.ndarray) -> float:
-    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-
-
-@njit(cache=True)
-def _norm(a: np.ndarray) -> float:
-    return math.sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2])
-
-
-@njit(cache=True)
-def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    return np.array(
-        [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
-    )
-
-
-@njit(cache=True)
-def _in_plane(points: np.ndarray, m: int, normal: np.ndarray) -> np.ndarray:
-    """Coordinates ``(m, 2)`` of the first ``m`` points in the plane of ``normal``."""
-    u = _cross(normal, np.array([1.0, 0.0, 0.0]))
-    if _norm(u) < 0.5:
-        u = _cross(normal, np.array([0.0, 1.0, 0.0]))
-    u = u / _norm(u)
-    v = _cross(normal, u)
-    xy = np.empty((m, 2))
-    for i in range(m):
-        xy[i, 0] = _dot(points[i], u)
-        xy[i, 1] = _dot(points[i], v)
-    return xy
-
-
-@njit(cache=True)
-def _cross2(p0: float, p1: float, q0: float, q1: float) -> float:
-    return p0 * q1 - p1 * q0
-
-
-@njit(cache=True)
-def _shoelace4(xy: np.ndarray, idx: np.ndarray) -> float:
-    total = 0.0
-    for k in range(4):
-        p, q = idx[k], idx[(k + 1) % 4]
-        total = total + _cross2(xy[p, 0], xy[p, 1], xy[q, 0], xy[q, 1])
-    return 0.5 * total
-
-
-@njit(cache=True)
-def _first_at_least(values: np.ndarray, level: float) -> int:
-    for i in range(values.shape[0]):
-        if values[i] >= level:
-            return i
-    return 0
-
-
-@njit(cache=True)
-def _reduce(rows: np.ndarray, m: int) -> np.ndarray:
-    """Indices of at most four of the first ``m`` rows (``(m, 7)``), in the order of
-    :func:`~.spatial_manifold.reduce_manifold`."""
-    if m <= 4:
-        return np.arange(m)
-    pts = rows[:m, :3]
-    phi = rows[:m, 6]
-    size = 0.0
-    for d in range(3):
-        size = max(size, pts[:, d].max() - pts[:, d].min())
-    chosen = np.full(4, -1)
-    low = phi.min() + 1e-12 * max(size, 1e-300)
-    for i in range(m):
-        if phi[i] <= low:
-            chosen[0] = i
-            break
-    dist = np.empty(m)
-    for i in range(m):
-        dist[i] = _norm(pts[i] - pts[chosen[0]])
-    chosen[1] = _first_at_least(dist, dist.max() * (1 - 1e-9))
-    n = rows[chosen[0], 3:6].copy()
-    xy = _in_plane(pts, m, n)
-    a, b = chosen[0], chosen[1]
-    bx, by = xy[b, 0] - xy[a, 0], xy[b, 1] - xy[a, 1]
-    area = np.empty(m)
-    for i in range(m):
-        area[i] = 0.5 * abs(_cross2(bx, by, xy[i, 0] - xy[a, 0], xy[i, 1] - xy[a, 1]))
-    count = 2
-    for _ in range(2):
-        for c in range(count):
-            area[chosen[c]] = -1.0
-        if area.max() <= 1e-300:
-            break
-        chosen[count] = _first_at_least(area, area.max() * (1 - 1e-9))
-        count += 1
-        if count == 3:
-            c = chosen[2]
-            tri = 0.5 * abs(_cross2(bx, by, xy[c, 0] - xy[a, 0], xy[c, 1] - xy[a, 1]))
-            quad = np.empty(4, dtype=np.int64)
-            for i in range(m):
-                best = 0.0
-                for order in range(3):
-                    quad[0] = a
-                    if order == 0:
-                        quad[1], quad[2], quad[3] = b, c, i
-                    elif order == 1:
-                        quad[1], quad[2], quad[3] = b, i, c
-                    else:
-                        quad[1], quad[2], quad[3] = i, b, c
-                    best = max(best, abs(_shoelace4(xy, quad)))
-                area[i] = max(tri, best)
-                if area[i] <= tri * (1 + 1e-9):
-                    area[i] = 0.0
-    return chosen[:count].copy()
-
-
-@njit(cache=True)
-def _emit(rows: np.ndarray, m: int, out: np.ndarray, k: int) -> int:
-    """Reduce the first ``m`` rows to a manifold, drop repeated points, write them at ``k``."""
-    start = k
-    for i in _reduce(rows, m):
-        p = rows[i, :3]
-        scale = 1e-12 * (1.0 + np.abs(p).max())
-        fresh = True
-        for s in range(start, k):
-            if np.abs(p - out[s, :3]).max() <= scale:
-                fresh = False
-                break
-        if fresh:
-            out[k] = rows[i]
-            k += 1
-    return k
-
-
-@njit(cache=True)
-def _row(rows: np.ndarray, m: int, p: np.ndarray, n: np.ndarray, phi: float) -> int:
-    rows[m, :3] = p
-    rows[m, 3:6] = n
-    rows[m, 6] = phi
-    return m + 1
 
 
 @njit(cache=True)
@@ -237,6 +106,32 @@ def shape_plane_kernel(
                 phi = _dot(normal, p - point)
                 if phi < reach:
                     m = _row(rows, m, p, normal, phi)
+    return _emit(rows, m, out, k)
+
+
+@njit(cache=True)
+def mesh_plane_kernel(
+    vertices: np.ndarray,
+    c: np.ndarray,
+    R: np.ndarray,
+    point: np.ndarray,
+    normal: np.ndarray,
+    reach: float,
+    out: np.ndarray,
+    k: int,
+) -> int:
+    """Rows of a convex mesh (body-frame ``vertices (V, 3)``) with the half-space below the
+    plane: its vertices with ``phi < reach``, as :func:`~.spatial_collision.shape_plane`."""
+    rows = np.empty((vertices.shape[0], 7))
+    m = 0
+    for i in range(vertices.shape[0]):
+        x = vertices[i]
+        v = np.empty(3)
+        for d in range(3):
+            v[d] = c[d] + (R[d, 0] * x[0] + R[d, 1] * x[1] + R[d, 2] * x[2])
+        phi = _dot(normal, v - point)
+        if phi < reach:
+            m = _row(rows, m, v, normal, phi)
     return _emit(rows, m, out, k)
 
 
@@ -303,33 +198,6 @@ def _separation(
     for i in range(3):
         sb += abs(u[0] * Rb[0, i] + u[1] * Rb[1, i] + u[2] * Rb[2, i]) * hb[i]
     return abs(_dot(u, t)) - sa - sb
-
-
-@njit(cache=True)
-def _clip(poly: np.ndarray, m: int, n: np.ndarray, offset: float) -> tuple[np.ndarray, int]:
-    """Sutherland–Hodgman as :func:`~.spatial_manifold.clip_polygon` (first ``m`` points)."""
-    d = np.empty(m)
-    for i in range(m):
-        d[i] = _dot(poly[i], n) - offset
-    if d.max() <= 0:
-        return poly, m
-    if d.min() > 0:
-        return poly, 0
-    out = np.empty((2 * m + 1, 3))
-    count = 0
-    for i in range(m if m > 2 else 1):
-        j = (i + 1) % m
-        dp, dq = d[i], d[j]
-        if dp <= 0:
-            out[count] = poly[i]
-            count += 1
-        if (dp < 0 < dq) or (dq < 0 < dp):
-            out[count] = poly[i] + (poly[j] - poly[i]) * (dp / (dp - dq))
-            count += 1
-    if m == 2 and d[1] <= 0:
-        out[count] = poly[1]
-        count += 1
-    return out, count
 
 
 @njit(cache=True)
@@ -473,73 +341,6 @@ def _edge_contact(
 
 
 @njit(cache=True)
-def _round_pair(
-    kind_a: int,
-    dims_a: np.ndarray,
-    ca: np.ndarray,
-    Ra: np.ndarray,
-    kind_b: int,
-    dims_b: np.ndarray,
-    cb: np.ndarray,
-    Rb: np.ndarray,
-    reach: float,
-    out: np.ndarray,
-    k: int,
-) -> int:
-    """A sphere or capsule with a capsule, as ``spatial_convex.convex_pair`` meets two point
-    or segment cores: the closest points of the cores, the overlap of parallel segments,
-    the exact contact when it is deeper than both."""
-    ra, rb = dims_a[0], dims_b[0]
-    axis_a, axis_b = Ra[:, 2].copy(), Rb[:, 2].copy()
-    half_a = 0.5 * dims_a[1] if kind_a == KIND_CAPSULE else 0.0
-    half_b = 0.5 * dims_b[1] if kind_b == KIND_CAPSULE else 0.0
-    size = ra + half_a + rb + half_b  # the bounding radii
-    if _norm(ca - cb) - (ra + half_a) - (rb + half_b) >= reach:
-        return k
-    fa0, fb0 = ca - half_a * axis_a, cb - half_b * axis_b
-    d1, d2 = 2 * half_a * axis_a, 2 * half_b * axis_b
-    pa, pb = closest_segment_points(
-        fa0 if kind_a == KIND_CAPSULE else ca, d1, fb0 if kind_b == KIND_CAPSULE else cb, d2
-    )
-    d = pa - pb
-    dist = _norm(d)
-    if dist > 1e-12 * size:
-        n, phi_core = d / dist, dist
-    else:
-        n = _cross(axis_a, axis_b)
-        if _norm(n) < 1e-9:
-            other = np.array([1.0, 0.0, 0.0]) if abs(axis_a[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
-            n = _cross(axis_a, other)
-        n = n / _norm(n)
-        if _dot(n, ca - cb) < 0:
-            n = -n
-        phi_core = 0.0
-    phi = phi_core - ra - rb
-    if phi >= reach:
-        return k
-    rows = np.empty((3, 7))
-    m = 0
-    if kind_a == KIND_CAPSULE and kind_b == KIND_CAPSULE:  # parallel segments: their overlap
-        fa1, fb1 = ca + half_a * axis_a, cb + half_b * axis_b
-        da, db = fa1 - fa0, fb1 - fb0
-        la, lb = _norm(da), _norm(db)
-        if la != 0 and lb != 0 and abs(_dot(da, db)) >= (1 - 1e-6) * la * lb:
-            u = da / la
-            s0, s1 = _dot(u, fb0 - fa0), _dot(u, fb1 - fa0)
-            lo, hi = max(0.0, min(s0, s1)), min(la, max(s0, s1))
-            if hi > lo:
-                for t in (lo, hi):
-                    qa = fa0 + t * u
-                    qb = fb0 + (_dot(qa - fb0, db) / (lb * lb)) * db
-                    phi_t = _dot(n, qa - qb) - ra - rb
-                    if phi_t < reach:
-                        m = _row(rows, m, qb + (rb + 0.5 * phi_t) * n, n, phi_t)
-    if m == 0 or phi < rows[:m, 6].min() - 1e-6 * size:
-        m = _row(rows, m, 0.5 * ((pa - ra * n) + (pb + rb * n)), n, phi)
-    return _emit(rows, m, out, k)
-
-
-@njit(cache=True)
 def pair_kernel(
     kind_a: int,
     dims_a: np.ndarray,
@@ -554,9 +355,8 @@ def pair_kernel(
     k: int,
 ) -> int:
     """Rows of two placed bodies (normals into ``a``) for the exact pairs of
-    :data:`~.spatial_collision.PAIRS` (sphere and box) and the closed-form pairs of
-    :func:`~.spatial_convex.convex_pair` (a sphere or capsule with a capsule); ``-1`` for any
-    other pair, which the caller hands to the readable narrow phase."""
+    :data:`~.spatial_collision.PAIRS` (sphere and box); ``-1`` for any other pair, which
+    the caller hands to :func:`~.spatial_manifold_kernels.convex_pair_kernel`."""
     if kind_a == KIND_SPHERE and kind_b == KIND_SPHERE:
         return _sphere_sphere(dims_a[0], ca, dims_b[0], cb, reach, out, k)
     if kind_a == KIND_SPHERE and kind_b == KIND_BOX:
@@ -565,8 +365,6 @@ def pair_kernel(
         return _sphere_box(dims_b[0], cb, dims_a, ca, Ra, reach, -1.0, out, k)
     if kind_a == KIND_BOX and kind_b == KIND_BOX:
         return _box_box(ca, Ra, dims_a, cb, Rb, dims_b, reach, out, k)
-    if kind_a in (KIND_SPHERE, KIND_CAPSULE) and kind_b in (KIND_SPHERE, KIND_CAPSULE):
-        return _round_pair(kind_a, dims_a, ca, Ra, kind_b, dims_b, cb, Rb, reach, out, k)
     return -1
 
 
@@ -596,7 +394,7 @@ def boxes_apart_kernel(
     """Whether the boxes around two shapes (not meshes) are ``reach`` or more apart along one
     of their 15 separating axes (the box–box test). Each shape lies in its box, so the shapes
     are at least as far apart and have no contact row (every row's ``phi`` is at least their
-    distance): a pair the readable GJK/EPA need not see."""
+    distance): a pair GJK/EPA need not see."""
     ha, hb = _half_extents(kind_a, dims_a), _half_extents(kind_b, dims_b)
     t = cb - ca
     for f in range(6):

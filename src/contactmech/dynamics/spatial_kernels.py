@@ -15,14 +15,17 @@ a stack, a dropped mug and a rolling ball). The equations are the reference's:
   ``|L|``;
 * :func:`detect_kernel`: bounding spheres pair the bodies, each body meets each static
   plane by its bounding sphere, and the pairs of :mod:`.spatial_collision_kernels` (every
-  shape with a plane; spheres and boxes with each other; spheres and capsules with
-  capsules) give the rows; every other pair (meshes and compounds, cylinders with a body,
-  capsules with boxes, static solids) is listed for the readable narrow phase unless the
-  boxes around the two shapes are apart (:func:`~.spatial_collision_kernels.
-  boxes_apart_kernel`), and the rows keep the reference's order (per body its statics, then
-  the pairs ``i < j``). numba caches a kernel by its own file: after editing
-  :mod:`.spatial_collision_kernels`, a cached ``detect_kernel`` keeps the old narrow phase
-  until this file changes too (or ``__pycache__/*.nbi`` is cleared);
+  shape with a plane; spheres and boxes with each other) give the rows; every other pair of
+  convex bodies (capsules, cylinders and meshes with anything) runs the compiled GJK/EPA of
+  :mod:`.spatial_convex_kernels` and the clipping of :mod:`.spatial_manifold_kernels`
+  unless the boxes around the two shapes are apart
+  (:func:`~.spatial_collision_kernels.boxes_apart_kernel`); compounds and static solids are
+  listed for the Python narrow phase (whose convex pairs call the same kernels), and the
+  rows keep the reference's order (per body its statics, then the pairs ``i < j``). numba
+  caches a kernel by its own file: after editing :mod:`.spatial_collision_kernels`,
+  :mod:`.spatial_convex_kernels` or :mod:`.spatial_manifold_kernels`, a cached
+  ``detect_kernel`` keeps the old narrow phase until this file changes too (or
+  ``__pycache__/*.nbi`` is cleared);
 * :func:`contact_rows_kernel`: the rows ``(u, r x u)`` of :func:`~.spatial_step.
   contact_rows`;
 * :func:`pyramid_lcp_kernel`: the Delassus blocks ``J W J^T`` summed over the bodies two
@@ -39,23 +42,24 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numba import njit
 
 from contactmech.dynamics.euler_equations import MAX_NEWTON_ITERATIONS
 from contactmech.dynamics.lcp_layout import stewart_trinkle_layout
-from contactmech.dynamics.spatial_bodies import SpatialBody, SpatialShapeType, SpatialStatic
+from contactmech.dynamics.spatial_bodies import SpatialBody, SpatialStatic
 from contactmech.dynamics.spatial_collision_kernels import (
-    KIND_BOX,
-    KIND_CAPSULE,
-    KIND_CYLINDER,
+    KIND_MESH,
     KIND_OTHER,
-    KIND_SPHERE,
     boxes_apart_kernel,
+    mesh_plane_kernel,
     pair_kernel,
     shape_plane_kernel,
 )
+from contactmech.dynamics.spatial_convex_kernels import body_core_kernel, shape_code
+from contactmech.dynamics.spatial_manifold_kernels import convex_pair_kernel
 
 __all__ = [
     "SpatialPack",
@@ -69,22 +73,19 @@ __all__ = [
     "state_kernel",
 ]
 
-_KINDS = {
-    SpatialShapeType.SPHERE: KIND_SPHERE,
-    SpatialShapeType.BOX: KIND_BOX,
-    SpatialShapeType.CAPSULE: KIND_CAPSULE,
-    SpatialShapeType.CYLINDER: KIND_CYLINDER,
-}
-
 
 @dataclass(frozen=True, eq=False)
 class SpatialPack:
     """A scene's bodies and statics as arrays, built once (:func:`pack_spatial`).
 
-    Per body: ``kind (B,)`` (the codes of :mod:`.spatial_collision_kernels`), ``dims (B,
-    3)``, ``radius (B,)`` (bounding sphere), ``kinematic (B,)``, ``mass (B,)``, ``inertia,
-    inv_inertia (B, 3, 3)`` (body frame), ``force, torque (B, 3)``; per static: ``plane (S,)``
-    (a plane, else a solid for the readable narrow phase), ``point, normal (S, 3)``; the pair
+    Per body: ``kind (B,)`` and ``dims (B, 3)`` (:func:`~.spatial_convex_kernels.
+    shape_code`), ``radius (B,)`` (bounding sphere), ``kinematic (B,)``, ``mass (B,)``,
+    ``inertia, inv_inertia (B, 3, 3)`` (body frame), ``force, torque (B, 3)``; the convex
+    meshes' body-frame ``vertices (V, 3)``, ``face_normals (F, 3)`` and ``faces (F, M)``
+    (vertex indices within the mesh, padded with ``-1``), body ``i``'s from row
+    ``vertex_start[i]`` and ``face_start[i]`` to the next body's (``(B + 1,)``); per static:
+    ``plane (S,)``
+    (a plane, else a solid for the Python narrow phase), ``point, normal (S, 3)``; the pair
     materials ``mu, e (B, B + S)`` (body ``j`` in column ``j``, static ``s`` in ``B + s``;
     :func:`~.contact_law.combine_friction`, :func:`~.contact_law.combine_restitution`)."""
 
@@ -102,21 +103,30 @@ class SpatialPack:
     normal: np.ndarray
     mu: np.ndarray
     e: np.ndarray
+    vertices: np.ndarray
+    face_normals: np.ndarray
+    faces: np.ndarray
+    vertex_start: np.ndarray
+    face_start: np.ndarray
 
 
 def pack_spatial(bodies: Sequence[SpatialBody], statics: Sequence[SpatialStatic]) -> SpatialPack:
-    """The :class:`SpatialPack` of a scene (meshes and compounds are :data:`~.spatial_
-    collision_kernels.KIND_OTHER`: their pairs run the readable narrow phase)."""
+    """The :class:`SpatialPack` of a scene (compounds are :data:`~.spatial_convex_kernels.
+    KIND_OTHER`: their pieces run the Python narrow phase)."""
     n, s = len(bodies), len(statics)
-    dims = np.zeros((n, 3))
-    for i, b in enumerate(bodies):
-        shape = b.shape
-        if shape.type is SpatialShapeType.SPHERE:
-            dims[i, 0] = shape.radius
-        elif shape.type is SpatialShapeType.BOX:
-            dims[i] = 0.5 * np.asarray(shape.size)
-        elif shape.type in (SpatialShapeType.CAPSULE, SpatialShapeType.CYLINDER):
-            dims[i, :2] = shape.radius, shape.length
+    codes = [shape_code(b.shape) for b in bodies]
+    dims = np.array([d for _, d in codes], dtype=float).reshape(n, 3)
+    meshes = [b.shape if k == KIND_MESH else None for b, (k, _) in zip(bodies, codes, strict=True)]
+    width = max([4] + [m.faces.shape[1] for m in meshes if m is not None])
+    faces = [np.full((0, width), -1, dtype=np.int64)]
+    for m in meshes:
+        if m is not None:
+            block = np.full((len(m.faces), width), -1, dtype=np.int64)
+            block[:, : m.faces.shape[1]] = m.faces
+            faces.append(block)
+    counts = np.array([[0, 0] if m is None else [len(m.vertices), len(m.faces)] for m in meshes])
+    starts = np.zeros((n + 1, 2), dtype=np.int64)
+    starts[1:] = np.cumsum(counts.reshape(n, 2), axis=0)
     # combine_friction and combine_restitution of every pair, as arrays
     others: list[SpatialBody | SpatialStatic] = [*bodies, *statics]
     mu_a = np.array([b.mu for b in bodies], dtype=float)[:, None]
@@ -126,7 +136,7 @@ def pack_spatial(bodies: Sequence[SpatialBody], statics: Sequence[SpatialStatic]
     e = np.maximum(e_a, np.array([o.restitution for o in others], dtype=float)[None, :])
     kin = np.array([b.kinematic for b in bodies], dtype=np.bool_)
     return SpatialPack(
-        kind=np.array([_KINDS.get(b.shape.type, KIND_OTHER) for b in bodies], dtype=np.int64),
+        kind=np.array([k for k, _ in codes], dtype=np.int64),
         dims=dims,
         radius=np.array([b.shape.bounding_radius for b in bodies], dtype=float),
         kinematic=kin,
@@ -142,6 +152,15 @@ def pack_spatial(bodies: Sequence[SpatialBody], statics: Sequence[SpatialStatic]
         normal=np.array([g.normal for g in statics], dtype=float).reshape(s, 3),
         mu=mu,
         e=e,
+        vertices=np.concatenate(
+            [np.zeros((0, 3))] + [m.vertices for m in meshes if m is not None]
+        ).astype(float),
+        face_normals=np.concatenate(
+            [np.zeros((0, 3))] + [m.face_normals for m in meshes if m is not None]
+        ).astype(float),
+        faces=np.ascontiguousarray(np.concatenate(faces)),
+        vertex_start=np.ascontiguousarray(starts[:, 0]),
+        face_start=np.ascontiguousarray(starts[:, 1]),
     )
 
 
@@ -223,6 +242,30 @@ def free_velocity_kernel(
 
 
 @njit(cache=True)
+def _core(
+    i: int,
+    kind: np.ndarray,
+    dims: np.ndarray,
+    radius: np.ndarray,
+    poses: np.ndarray,
+    R: np.ndarray,
+    vertices: np.ndarray,
+    face_normals: np.ndarray,
+    faces: np.ndarray,
+    vertex_start: np.ndarray,
+    face_start: np.ndarray,
+) -> tuple[Any, ...]:
+    """Body ``i``'s core for the convex kernels (:func:`~.spatial_convex_kernels.
+    body_core_kernel`)."""
+    v0, v1 = vertex_start[i], vertex_start[i + 1]
+    f0, f1 = face_start[i], face_start[i + 1]
+    return body_core_kernel(
+        kind[i], dims[i], radius[i], poses[i, :3].copy(), R[i].copy(),
+        vertices[v0:v1].copy(), face_normals[f0:f1].copy(), faces[f0:f1].copy(),
+    )  # fmt: skip
+
+
+@njit(cache=True)
 def detect_kernel(
     kind: np.ndarray,
     dims: np.ndarray,
@@ -235,6 +278,11 @@ def detect_kernel(
     R: np.ndarray,
     margins: np.ndarray,
     contact_distance: float,
+    vertices: np.ndarray,
+    face_normals: np.ndarray,
+    faces: np.ndarray,
+    vertex_start: np.ndarray,
+    face_start: np.ndarray,
     rows: np.ndarray,
     ints: np.ndarray,
     deferred: np.ndarray,
@@ -242,8 +290,9 @@ def detect_kernel(
     """Rows ``(point, normal, phi) (N, 7)`` and ``ints (N, 3)``: ``(task, body a, body b or
     -1)`` where ``task`` orders them as the reference does (body ``i`` with static ``s`` is
     ``i S + s``, the pair ``i < j`` is ``B S + i B + j``); ``deferred (T, 2)`` the tasks for the
-    readable narrow phase ``(i, s)`` or ``(i, B + j)``. Returns the counts of rows and tasks.
-    The buffers hold 4 rows per task, a manifold's most."""
+    Python narrow phase ``(i, s)`` or ``(i, B + j)`` (compounds, static solids). Returns the
+    counts of rows and tasks. The buffers hold 4 rows per task, a manifold's most. The mesh
+    arrays are :class:`SpatialPack`'s."""
     n = kind.shape[0]
     s_count = plane.shape[0]
     k = 0
@@ -264,7 +313,11 @@ def detect_kernel(
             if gap - radius[i] >= reach:
                 continue
             start = k
-            k = shape_plane_kernel(kind[i], dims[i], c, R[i], point[s], nrm, reach, rows, k)
+            if kind[i] == KIND_MESH:
+                local = vertices[vertex_start[i] : vertex_start[i + 1]]
+                k = mesh_plane_kernel(local, c, R[i], point[s], nrm, reach, rows, k)
+            else:
+                k = shape_plane_kernel(kind[i], dims[i], c, R[i], point[s], nrm, reach, rows, k)
             for r in range(start, k):
                 ints[r, 0], ints[r, 1], ints[r, 2] = i * s_count + s, i, -1
     for i in range(n):
@@ -277,20 +330,26 @@ def detect_kernel(
             dz = poses[i, 2] - poses[j, 2]
             if math.sqrt(dx * dx + dy * dy + dz * dz) - radius[i] - radius[j] >= reach:
                 continue
+            if kind[i] == KIND_OTHER or kind[j] == KIND_OTHER:
+                deferred[t, 0], deferred[t, 1] = i, n + j
+                t += 1
+                continue
             start = k
             k2 = pair_kernel(
                 kind[i], dims[i], poses[i, :3], R[i], kind[j], dims[j], poses[j, :3], R[j],
                 reach, rows, k,
             )  # fmt: skip
             if k2 < 0:
-                if kind[i] != KIND_OTHER and kind[j] != KIND_OTHER and boxes_apart_kernel(
+                if kind[i] != KIND_MESH and kind[j] != KIND_MESH and boxes_apart_kernel(
                     kind[i], dims[i], poses[i, :3], R[i], kind[j], dims[j], poses[j, :3], R[j],
                     reach,
                 ):  # fmt: skip
                     continue
-                deferred[t, 0], deferred[t, 1] = i, n + j
-                t += 1
-                continue
+                a = _core(i, kind, dims, radius, poses, R, vertices, face_normals, faces,
+                          vertex_start, face_start)  # fmt: skip
+                b = _core(j, kind, dims, radius, poses, R, vertices, face_normals, faces,
+                          vertex_start, face_start)  # fmt: skip
+                k2 = convex_pair_kernel(a, b, reach, rows, k)
             k = k2
             for r in range(start, k):
                 ints[r, 0], ints[r, 1], ints[r, 2] = n * s_count + i * n + j, i, j

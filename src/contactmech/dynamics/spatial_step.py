@@ -228,7 +228,8 @@ def detect_packed(
     contact_distance: float,
 ) -> ContactSet:
     """:func:`detect` by :func:`~.spatial_kernels.detect_kernel`; the pairs it leaves to
-    the readable narrow phase are run here and put in the reference's order."""
+    the Python narrow phase (compounds, static solids) are run here and put in the
+    reference's order."""
     n, s_count = len(bodies), len(statics)
     tasks = n * s_count + n * (n - 1) // 2
     rows = np.empty((4 * tasks, 7))
@@ -236,7 +237,8 @@ def detect_packed(
     deferred = np.empty((tasks, 2), dtype=np.int64)
     k, t = detect_kernel(
         pack.kind, pack.dims, pack.radius, pack.kinematic, pack.plane, pack.point, pack.normal,
-        poses, state.R, margins, float(contact_distance), rows, ints, deferred,
+        poses, state.R, margins, float(contact_distance), pack.vertices, pack.face_normals,
+        pack.faces, pack.vertex_start, pack.face_start, rows, ints, deferred,
     )  # fmt: skip
     rows, ints = rows[:k], ints[:k]
     if t:
