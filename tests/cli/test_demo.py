@@ -170,7 +170,7 @@ def test_report_numbers_match_closed_forms(demo):
     assert dyn["stack_drift"] < 1e-6
     spatial = report["spatial"]  # planned can grasps, twice their least squeeze: all hold
     assert spatial["planned_lifts_held"] == spatial["planned_lifts"] == 2
-    mug = spatial["mug_lift"]  # pinched mid-facet: rises with the fingers, a h^2 n (n + 1) / 2
+    mug = spatial["mug_lift"]  # its best planned grasp holds: a h^2 n (n + 1) / 2, as the fingers
     assert mug["status"] == "held" and mug["slip"] < 1e-9
     assert mug["lift"] == pytest.approx(spatial["mug_lift_rise_closed_form"], rel=1e-6)
     batch = report["batch"]

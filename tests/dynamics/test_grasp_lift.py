@@ -29,7 +29,7 @@ from contactmech.dynamics.grasp_lift import (
 from contactmech.grasp.mesh import mesh_solid, mug_mesh
 from contactmech.grasp.objects import box_object
 from contactmech.grasp.solids import box_solid
-from contactmech.grasp.synthesis import PlannedGrasp
+from contactmech.grasp.synthesis import PlannedGrasp, plan_grasps
 
 MU, MASS, ACCEL = 0.5, 0.2, 2.0
 BOX = box_solid([0.06, 0.05, 0.04])
@@ -105,19 +105,17 @@ def test_objects_the_step_cannot_take_get_a_status_not_an_error() -> None:
     assert "planar" in flat.message and "not convex" in cup.message
 
 
-def test_the_mug_lifts_as_its_convex_pieces_pinched_through_its_wall() -> None:
-    # a parallel jaw pinches the 5 mm wall mid-facet: a pad flat on the outer facet, and on
-    # the concave inner wall (where a flat pad would start inside the mug) a point finger. A
-    # held grasp rises with the fingers as one group: a h^2 n (n + 1) / 2 after n steps.
+def test_the_best_planned_grasp_of_the_mug_lifts_it_as_its_convex_pieces() -> None:
+    # the planner's parallel jaw pinches the 5 mm wall: a pad flat on an outer facet, and on
+    # the concave inner wall (where a flat pad would start inside the mug) a point finger,
+    # the pad passing the torsion about the chord alone. A held grasp rises with the fingers
+    # as one group: a h^2 n (n + 1) / 2 after n steps.
     mug = mug_mesh()
     shape, reason = lift_shape(mug)
     assert reason == "" and shape is not None and len(shape.parts) == 49
-    turn = np.pi / 48
-    out = np.array([np.cos(turn), np.sin(turn), 0.0])
-    face = np.cos(turn) * out  # the middle of a facet of the 48-gon
-    points = np.array([0.04 * face + [0, 0, 0.05], 0.035 * face + [0, 0, 0.05]])
-    steps = 20
-    r = simulate_lift(mug, _grasp(points, np.array([-out, out])), MU, duration=steps * 1e-3)
+    best = plan_grasps(mug, samples=200, top=1).grasps[0]
+    steps = 50
+    r = simulate_lift(mug, best, MU, duration=steps * 1e-3)
     assert r.status is LiftStatus.HELD and r.held and r.success and r.iterations == steps
     assert r.residual <= 1e-5 * 1e-5  # certified to the sweeps' target
     rise = 0.5 * ACCEL * 1e-6 * steps * (steps + 1)

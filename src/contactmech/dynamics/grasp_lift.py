@@ -12,7 +12,8 @@ contact, each a free rigid body of mass ``m_f`` touching the object at the conta
   a flat face gives a patch that resists torsion as the planner's soft pad does; where that
   pad would start inside the object (tangent to a concave surface, such as the mug's inner
   wall: a rigid flat pad cannot sit there, and backed off it would touch one tilted facet
-  along an edge, off ``p_i``), the finger is a point finger instead;
+  along an edge, off ``p_i``; deeper than the contact slop, :data:`~.contact_law.
+  CONTACT_SLOP`, not an overlap of rounding), the finger is a point finger instead;
 * points: a sphere of radius :data:`FINGER_RADIUS` touching at ``p_i`` (a hard point contact).
 
 Finger model: force control (the hand as a feed-forward source of force and moment). Finger
@@ -21,7 +22,8 @@ constant torque ``d n_i x f_i + M_i``: the first term balances the contact force
 surface (``d`` the depth of its centre behind ``p_i``), so it neither tips nor rolls while the
 contact force is the planned one; ``M_i = -T l / K`` is its share of the moment about the
 object's centre that the forces leave (for two contacts the torque about the chord, which a
-pad's patch passes on as torsion). Its rotational inertia is :data:`WRIST_INERTIA` times its
+pad's patch passes on as torsion; a parallel jaw's point finger passes none, so its pads
+share it, ``K`` their number). Its rotational inertia is :data:`WRIST_INERTIA` times its
 solid's (the wrist that holds it). The contact force it is to press with is
 
     ``f_i = s u_i + l_i``,
@@ -60,6 +62,7 @@ import numpy as np
 
 from contactmech.constants import STANDARD_GRAVITY
 from contactmech.contact import Contact, contact_frame
+from contactmech.dynamics.contact_law import CONTACT_SLOP
 from contactmech.dynamics.simulate import simulate
 from contactmech.dynamics.spatial_bodies import SpatialBody, SpatialShape
 from contactmech.dynamics.spatial_collision import Placed3, collide_pair
@@ -422,13 +425,29 @@ def lift_scene(
     body = SpatialBody("object", shape, mass, position=com, mu=mu, force=w[:3], torque=w[3:])
     left = _force_matrix(p, com)[3:] @ f.ravel() + w[3:]  # the torque the forces leave
     placed = Placed3(shape, com, np.eye(3))
-    fingers = []
-    for k, (pk, nk, fk) in enumerate(zip(p, n, f)):
-        args = (pk, nk, m_f, mu, fk + m_f * up, fk, -left / len(p))
-        finger = _finger(f"finger{k}", gripper, *args)
-        if gripper == "parallel-jaw" and _overlap(finger, placed) > 0.0:
-            finger = _finger(f"finger{k}", "points", *args)
-        fingers.append(finger)
+    kinds = [
+        "points"
+        if gripper == "parallel-jaw"
+        and _overlap(_finger("pad", gripper, pk, nk, m_f, mu, *np.zeros((3, 3))), placed)
+        > CONTACT_SLOP
+        else gripper
+        for pk, nk in zip(p, n)
+    ]
+    pads = kinds.count("parallel-jaw")  # the leftover moment goes to those that pass torsion
+    fingers = [
+        _finger(
+            f"finger{k}",
+            kind,
+            pk,
+            nk,
+            m_f,
+            mu,
+            fk + m_f * up,
+            fk,
+            -left / (pads or len(p)) if kind == gripper else np.zeros(3),
+        )
+        for k, (kind, pk, nk, fk) in enumerate(zip(kinds, p, n, f))
+    ]
     return SpatialScene(
         (body, *fingers),
         timestep=positive_float(timestep, "timestep"),

@@ -5,7 +5,7 @@ two fingers that lift a box they squeeze (held iff ``2 mu F >= m (g + a)``), the
 shipped mug (a compound of convex pieces) dropped on a table, at rest upright; a block
 on a slope between two pyramid edges, held by the exact cone where the pyramid slips; the
 best planned grasps of the shipped can lifted (:mod:`contactmech.dynamics.grasp_lift`); and
-the shipped mug lifted by two pads pinching its wall."""
+the best planned grasp of the shipped mug lifted (a pinch of its wall)."""
 
 from __future__ import annotations
 
@@ -18,7 +18,6 @@ from contactmech.dynamics.grasp_lift import LiftResult
 from contactmech.dynamics.simulate import Trajectory, simulate
 from contactmech.dynamics.spatial_simulate import SpatialScene
 from contactmech.files.scene_file import load_scene
-from contactmech.grasp.mesh import MeshSolid
 from contactmech.report.page import Figure, ReportContext, Section, Table
 from contactmech.spatial import quaternion_to_matrix
 
@@ -48,25 +47,16 @@ def _lifts() -> tuple[int, int, float]:
 
 
 def _mug_lift() -> LiftResult:
-    """The shipped mug pinched through its 5 mm wall by two opposed pads at mid-height, in the
-    middle of a facet of its 48-gon (a hand-placed grasp), lifted for :data:`LIFT_SECONDS`
-    as the compound of its convex pieces (:func:`~contactmech.dynamics.grasp_lift.
-    lift_shape`)."""
-    from contactmech.dynamics.grasp_lift import simulate_lift
+    """Plan parallel-jaw grasps of the shipped mug (``plan-grasp``'s defaults, 200 samples)
+    and lift the best for :data:`LIFT_SECONDS` as the compound of its convex pieces
+    (:func:`~contactmech.dynamics.grasp_lift.lift_shape`)."""
+    from contactmech.dynamics.grasp_lift import simulate_plan
     from contactmech.files.object_file import load_object
-    from contactmech.grasp.synthesis import PlannedGrasp
+    from contactmech.grasp.synthesis import plan_grasps
 
     with resources.as_file(resources.files("contactmech") / "examples" / "object_mug.yaml") as path:
         mug = load_object(path)
-    assert isinstance(mug, MeshSolid) and mug.mug is not None  # the shipped example
-    m = mug.mug
-    turn = math.pi / m.segments
-    out = np.array([math.cos(turn), math.sin(turn), 0.0])
-    face = math.cos(turn) * out  # a facet's middle over the radius
-    mid = np.array([0.0, 0.0, m.height / 2])
-    points = np.array([m.radius * face + mid, (m.radius - m.wall) * face + mid])
-    grasp = PlannedGrasp(1, points, np.array([-out, out]), m.wall, {}, True, True)
-    return simulate_lift(mug, grasp, 0.5, duration=LIFT_SECONDS)
+    return simulate_plan(plan_grasps(mug, samples=200, top=1), 1, duration=LIFT_SECONDS)[0]
 
 
 def _slope(model: str) -> float:
@@ -160,8 +150,7 @@ def spatial_section(ctx: ReportContext) -> Section:
             f"{held} of {lifted} ({grasp_slip:.1e})",
         ),
         (
-            f"mug pinched through its wall mid-facet, lifted {LIFT_SECONDS:g} s: rise (m), "
-            "slip (m)",
+            f"mug: best planned grasp (its wall) lifted {LIFT_SECONDS:g} s: rise (m), slip (m)",
             f"{mug_rise:.6f}, 0 (held)",
             f"{mug_lift.lift:.6f}, {mug_lift.slip:.1e} ({mug_lift.status.value})",
         ),
@@ -186,7 +175,8 @@ def spatial_section(ctx: ReportContext) -> Section:
             f"upright. LCP failures over the four runs: {failures}. Lifted by two pads "
             "pinching its wall (force-controlled fingers, twice the least squeeze), the mug "
             "is the same compound; on its concave inner wall, where a rigid flat pad cannot "
-            "sit, the finger is a point finger. Pinched in the middle of a facet the mug "
+            "sit, the finger is a point finger, and the pad passes the torsion about the "
+            "chord alone. Held by the planner's best grasp, a pinch of its 5 mm wall, the mug "
             "rises with the fingers as one rigid group.",
         ),
         figures=(
