@@ -6,7 +6,9 @@ two opposite faces and lifted with acceleration a is held iff 2 mu F >= m (g + a
 squeeze of the finger model is that threshold, and the simulated lift agrees within 2 % on
 both sides. The least squeeze is checked as what it claims to be (every contact force inside
 its exact cone at s*, some outside just below), and grasps the 3-D step cannot take get a
-status, not an exception.
+status, not an exception. The shipped mug (a non-convex mesh made by mug_mesh) lifts as the
+compound of its convex pieces; a grasp that holds rises with the fingers as one rigid group,
+``a h^2 n (n + 1) / 2`` after ``n`` semi-implicit Euler steps.
 """
 
 from __future__ import annotations
@@ -21,12 +23,13 @@ from contactmech.dynamics.grasp_lift import (
     LiftStatus,
     grasp_forces,
     least_squeeze,
+    lift_shape,
     simulate_lift,
 )
-from contactmech.grasp.mesh import mug_mesh
+from contactmech.grasp.mesh import mesh_solid, mug_mesh
 from contactmech.grasp.objects import box_object
 from contactmech.grasp.solids import box_solid
-from contactmech.grasp.synthesis import PlannedGrasp
+from contactmech.grasp.synthesis import PlannedGrasp, plan_grasps
 
 MU, MASS, ACCEL = 0.5, 0.2, 2.0
 BOX = box_solid([0.06, 0.05, 0.04])
@@ -94,8 +97,28 @@ def test_the_least_squeeze_is_the_edge_of_the_cones(mu, load, angle) -> None:
 def test_objects_the_step_cannot_take_get_a_status_not_an_error() -> None:
     planar = _grasp(np.array([[-0.05, 0.0], [0.05, 0.0]]), np.array([[1.0, 0], [-1, 0]]))
     flat = simulate_lift(box_object(0.1, 0.06), planar, MU)
-    cup = simulate_lift(mug_mesh(), _grasp(*FACES), MU)
+    mug = mug_mesh()
+    cup = simulate_lift(mesh_solid(mug.vertices, mug.faces, "cup"), _grasp(*FACES), MU)
     for r in (flat, cup):
         assert r.status is LiftStatus.UNSUPPORTED and not r.success and not r.held
         assert r.to_dict()["lift"] is None
     assert "planar" in flat.message and "not convex" in cup.message
+
+
+def test_the_best_planned_grasp_of_the_mug_lifts_it_as_its_convex_pieces() -> None:
+    # the planner's parallel jaw pinches the 5 mm wall: a pad flat on an outer facet, and on
+    # the concave inner wall (where a flat pad would start inside the mug) a point finger,
+    # the pad passing the torsion about the chord alone. A held grasp rises with the fingers
+    # as one group: a h^2 n (n + 1) / 2 after n steps.
+    mug = mug_mesh()
+    shape, reason = lift_shape(mug)
+    assert reason == "" and shape is not None and len(shape.parts) == 49
+    best = plan_grasps(mug, samples=200, top=1).grasps[0]
+    steps = 50
+    r = simulate_lift(mug, best, MU, duration=steps * 1e-3)
+    assert r.status is LiftStatus.HELD and r.held and r.success and r.iterations == steps
+    assert r.residual <= 1e-5 * 1e-5  # certified to the sweeps' target
+    rise = 0.5 * ACCEL * 1e-6 * steps * (steps + 1)
+    assert r.lift == pytest.approx(rise, rel=1e-6)
+    assert r.hand_lift == pytest.approx(rise, rel=1e-6)
+    assert r.slip < 1e-9

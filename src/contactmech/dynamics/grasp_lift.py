@@ -1,14 +1,19 @@
 """Grasps that lift: a planned grasp tried in the 3-D step, squeezing and lifting its object.
 
 The object is the grasp object's solid (a box, sphere or cylinder of :mod:`contactmech.grasp.
-solids`, or a convex mesh) of mass ``mass``, at rest where the grasp was planned (object frame =
-world frame, z up), with no table: the hand holds it from the first step. One finger per
+solids`, the mug as its convex pieces, or a convex mesh: :func:`lift_shape`) of mass
+``mass``, at rest where the grasp was planned (object frame = world frame, z up), with no
+table: the hand holds it from the first step. One finger per
 contact, each a free rigid body of mass ``m_f`` touching the object at the contact point
 ``p_i``:
 
 * parallel jaw: a square pad (side ``2 PAD_RADIUS``, :data:`~contactmech.grasp.synthesis.
   PAD_RADIUS`; :data:`PAD_THICKNESS` thick) whose face is tangent to the object at ``p_i``, so
-  a flat face gives a patch that resists torsion as the planner's soft pad does;
+  a flat face gives a patch that resists torsion as the planner's soft pad does; where that
+  pad would start inside the object (tangent to a concave surface, such as the mug's inner
+  wall: a rigid flat pad cannot sit there, and backed off it would touch one tilted facet
+  along an edge, off ``p_i``; deeper than the contact slop, :data:`~.contact_law.
+  CONTACT_SLOP`, not an overlap of rounding), the finger is a point finger instead;
 * points: a sphere of radius :data:`FINGER_RADIUS` touching at ``p_i`` (a hard point contact).
 
 Finger model: force control (the hand as a feed-forward source of force and moment). Finger
@@ -17,7 +22,8 @@ constant torque ``d n_i x f_i + M_i``: the first term balances the contact force
 surface (``d`` the depth of its centre behind ``p_i``), so it neither tips nor rolls while the
 contact force is the planned one; ``M_i = -T l / K`` is its share of the moment about the
 object's centre that the forces leave (for two contacts the torque about the chord, which a
-pad's patch passes on as torsion). Its rotational inertia is :data:`WRIST_INERTIA` times its
+pad's patch passes on as torsion; a parallel jaw's point finger passes none, so its pads
+share it, ``K`` their number). Its rotational inertia is :data:`WRIST_INERTIA` times its
 solid's (the wrist that holds it). The contact force it is to press with is
 
     ``f_i = s u_i + l_i``,
@@ -56,8 +62,11 @@ import numpy as np
 
 from contactmech.constants import STANDARD_GRAVITY
 from contactmech.contact import Contact, contact_frame
+from contactmech.dynamics.contact_law import CONTACT_SLOP
 from contactmech.dynamics.simulate import simulate
 from contactmech.dynamics.spatial_bodies import SpatialBody, SpatialShape
+from contactmech.dynamics.spatial_collision import Placed3, collide_pair
+from contactmech.dynamics.spatial_mug import mug_shape
 from contactmech.dynamics.spatial_simulate import SpatialScene
 from contactmech.errors import InputError
 from contactmech.grasp.closure import force_closure
@@ -168,18 +177,34 @@ class LiftResult(SolverResult):
 
 def lift_shape(obj: GraspObject | Solid | MeshSolid) -> tuple[SpatialShape | None, str]:
     """The object's shape for the 3-D step about its centre of mass (its ``offset`` the centre
-    in the object's frame), or ``None`` and the reason."""
+    in the object's frame), or ``None`` and the reason: a box, sphere or cylinder solid as
+    that primitive; a mug made by :func:`~contactmech.grasp.mesh.mug_mesh` (``shape: mug``)
+    as the compound of its convex pieces (:func:`~contactmech.dynamics.spatial_mug.
+    mug_shape`, which tile it exactly); any other mesh as a convex mesh body if it is convex
+    (no convex decomposition is made, so a non-convex one is ``None``); a planar object
+    ``None``.
+
+    >>> from contactmech.grasp.mesh import mug_mesh
+    >>> len(lift_shape(mug_mesh())[0].parts)   # floor + 48 wall sectors
+    49
+    """
     if isinstance(obj, BoxSolid):
         return SpatialShape.box(obj.size), ""
     if isinstance(obj, SphereSolid):
         return SpatialShape.sphere(obj.radius), ""
     if isinstance(obj, CylinderSolid):
         return SpatialShape.cylinder(obj.radius, obj.height), ""
+    if isinstance(obj, MeshSolid) and obj.mug is not None:
+        m = obj.mug
+        return mug_shape(m.radius, m.height, m.wall, m.segments, handle=m.handle), ""
     if isinstance(obj, MeshSolid):
         try:
             return SpatialShape.mesh(obj.vertices, obj.faces), ""
         except InputError:
-            return None, f"the mesh '{obj.name}' is not convex: the 3-D step takes convex shapes"
+            return None, (
+                f"the mesh '{obj.name}' is not convex: the 3-D step takes convex shapes and "
+                "makes no convex decomposition (a mug of shape: mug lifts as its convex pieces)"
+            )
     return None, f"'{obj.name}' is planar: a lift needs a 3-D object"
 
 
@@ -361,6 +386,15 @@ def _finger(
     )
 
 
+def _overlap(finger: SpatialBody, obj: Placed3) -> float:
+    """The deepest overlap (m) of ``finger`` with ``obj`` at the start (0 if none)."""
+    pad = Placed3(finger.shape, finger.position, quaternion_to_matrix(finger.orientation))
+    return max(
+        (-phi for piece in obj.pieces() for _, _, phi in collide_pair(pad, piece, 0.0)),
+        default=0.0,
+    )
+
+
 def lift_scene(
     shape: SpatialShape,
     mass: float,
@@ -390,9 +424,29 @@ def lift_scene(
     up = np.array([0.0, 0.0, acceleration + STANDARD_GRAVITY])  # a - g
     body = SpatialBody("object", shape, mass, position=com, mu=mu, force=w[:3], torque=w[3:])
     left = _force_matrix(p, com)[3:] @ f.ravel() + w[3:]  # the torque the forces leave
+    placed = Placed3(shape, com, np.eye(3))
+    kinds = [
+        "points"
+        if gripper == "parallel-jaw"
+        and _overlap(_finger("pad", gripper, pk, nk, m_f, mu, *np.zeros((3, 3))), placed)
+        > CONTACT_SLOP
+        else gripper
+        for pk, nk in zip(p, n)
+    ]
+    pads = kinds.count("parallel-jaw")  # the leftover moment goes to those that pass torsion
     fingers = [
-        _finger(f"finger{k}", gripper, pk, nk, m_f, mu, fk + m_f * up, fk, -left / len(p))
-        for k, (pk, nk, fk) in enumerate(zip(p, n, f))
+        _finger(
+            f"finger{k}",
+            kind,
+            pk,
+            nk,
+            m_f,
+            mu,
+            fk + m_f * up,
+            fk,
+            -left / (pads or len(p)) if kind == gripper else np.zeros(3),
+        )
+        for k, (kind, pk, nk, fk) in enumerate(zip(kinds, p, n, f))
     ]
     return SpatialScene(
         (body, *fingers),

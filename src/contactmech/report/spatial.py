@@ -3,8 +3,9 @@
 stack at rest, a ball that starts rolling at ``t* = 2 v0 / (7 mu g)`` with ``v = 5 v0 / 7``,
 two fingers that lift a box they squeeze (held iff ``2 mu F >= m (g + a)``), the
 shipped mug (a compound of convex pieces) dropped on a table, at rest upright; a block
-on a slope between two pyramid edges, held by the exact cone where the pyramid slips; and the
-best planned grasps of the shipped can lifted (:mod:`contactmech.dynamics.grasp_lift`)."""
+on a slope between two pyramid edges, held by the exact cone where the pyramid slips; the
+best planned grasps of the shipped can lifted (:mod:`contactmech.dynamics.grasp_lift`); and
+the best planned grasp of the shipped mug lifted (a pinch of its wall)."""
 
 from __future__ import annotations
 
@@ -13,6 +14,7 @@ from importlib import resources
 
 import numpy as np
 
+from contactmech.dynamics.grasp_lift import LiftResult
 from contactmech.dynamics.simulate import Trajectory, simulate
 from contactmech.dynamics.spatial_simulate import SpatialScene
 from contactmech.files.scene_file import load_scene
@@ -42,6 +44,19 @@ def _lifts() -> tuple[int, int, float]:
         can = load_object(path)
     lifts = simulate_plan(plan_grasps(can, samples=200), LIFTS, duration=LIFT_SECONDS)
     return sum(r.held for r in lifts), len(lifts), max(r.slip for r in lifts)
+
+
+def _mug_lift() -> LiftResult:
+    """Plan parallel-jaw grasps of the shipped mug (``plan-grasp``'s defaults, 200 samples)
+    and lift the best for :data:`LIFT_SECONDS` as the compound of its convex pieces
+    (:func:`~contactmech.dynamics.grasp_lift.lift_shape`)."""
+    from contactmech.dynamics.grasp_lift import simulate_plan
+    from contactmech.files.object_file import load_object
+    from contactmech.grasp.synthesis import plan_grasps
+
+    with resources.as_file(resources.files("contactmech") / "examples" / "object_mug.yaml") as path:
+        mug = load_object(path)
+    return simulate_plan(plan_grasps(mug, samples=200, top=1), 1, duration=LIFT_SECONDS)[0]
 
 
 def _slope(model: str) -> float:
@@ -110,6 +125,9 @@ def spatial_section(ctx: ReportContext) -> Section:
     failures = ts.lcp_failures + tb.lcp_failures + tl.lcp_failures + tm.lcp_failures
     cone_moved, pyramid_moved = _slope("cone"), _slope("pyramid")
     held, lifted, grasp_slip = _lifts()
+    mug_lift = _mug_lift()
+    steps = mug_lift.iterations
+    mug_rise = 0.5 * 2.0 * 1e-6 * steps * (steps + 1)  # a h^2 n (n + 1) / 2, a = 2 m/s^2
     print(
         f"3-D: stack drift {drift:.1e} m, sink {sink:.1e} m; ball rolls at t = {t_roll:.3f} s "
         f"(2 v0 / (7 mu g) = {t_star:.3f} s); lifted box slid {slid:.1e} m"
@@ -131,6 +149,11 @@ def spatial_section(ctx: ReportContext) -> Section:
             f"{lifted} of {lifted} (force closure, twice the least squeeze)",
             f"{held} of {lifted} ({grasp_slip:.1e})",
         ),
+        (
+            f"mug: best planned grasp (its wall) lifted {LIFT_SECONDS:g} s: rise (m), slip (m)",
+            f"{mug_rise:.6f}, 0 (held)",
+            f"{mug_lift.lift:.6f}, {mug_lift.slip:.1e} ({mug_lift.status.value})",
+        ),
     )
     return Section(
         key="spatial",
@@ -149,7 +172,12 @@ def spatial_section(ctx: ReportContext) -> Section:
             "The shipped mug is not convex: it is simulated as the compound of its floor "
             "prism and 48 convex wall sectors (their union is the mug, their mass properties "
             "its own); dropped tilted by 10° on a table it lands on its rim and comes to rest "
-            f"upright. LCP failures over the four runs: {failures}.",
+            f"upright. LCP failures over the four runs: {failures}. Lifted by two pads "
+            "pinching its wall (force-controlled fingers, twice the least squeeze), the mug "
+            "is the same compound; on its concave inner wall, where a rigid flat pad cannot "
+            "sit, the finger is a point finger, and the pad passes the torsion about the "
+            "chord alone. Held by the planner's best grasp, a pinch of its 5 mm wall, the mug "
+            "rises with the fingers as one rigid group.",
         ),
         figures=(
             Figure("spatial_stack.png", "a stack of three cubes at rest"),
@@ -171,5 +199,7 @@ def spatial_section(ctx: ReportContext) -> Section:
             "lcp_failures": failures,
             "planned_lifts_held": held,
             "planned_lifts": lifted,
+            "mug_lift": mug_lift.to_dict(),
+            "mug_lift_rise_closed_form": mug_rise,
         },
     )
