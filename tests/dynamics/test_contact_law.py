@@ -40,7 +40,8 @@ def test_bias_is_the_closed_form(
 ) -> None:
     approach = -vn
     impact = e > 0.0 and approach > thr and phi <= approach * h
-    expected = -e * approach if impact else (phi / h if phi > slop else 0.0)
+    ramp = 2.0 * (phi - slop) / h if phi > slop else 0.0
+    expected = -e * approach if impact else (phi / h if phi > 2.0 * slop else ramp)
     assert normal_bias(phi, vn, e, h, thr, slop) == expected + 0.0
     out = np.empty(1)
     normal_biases(np.array([phi]), np.array([vn]), np.array([e]), h, thr, slop, out)
@@ -49,11 +50,15 @@ def test_bias_is_the_closed_form(
 
 def test_a_gap_within_the_slop_is_touching() -> None:
     # Box2D's linear slop (Catto 2005): no closing speed for a gap of at most CONTACT_SLOP,
-    # the full phi / h just above it; a penetration is left to the position correction
+    # the full phi / h beyond twice the slop and a ramp between (the bias is continuous in
+    # phi: no jump where a gap drifts past the slop); a penetration is left to the position
+    # correction
     h, s = 1e-3, CONTACT_SLOP
     assert normal_bias(0.5 * s, 0.0, 0.0, h, 0.05, s) == 0.0
     assert normal_bias(s, 0.0, 0.0, h, 0.05, s) == 0.0
+    assert normal_bias(1.5 * s, 0.0, 0.0, h, 0.05, s) == 2.0 * (1.5 * s - s) / h
     assert normal_bias(2.0 * s, 0.0, 0.0, h, 0.05, s) == 2.0 * s / h
+    assert normal_bias(3.0 * s, 0.0, 0.0, h, 0.05, s) == 3.0 * s / h
     assert normal_bias(-1e-3, 0.0, 0.0, h, 0.05, s) == 0.0
 
 

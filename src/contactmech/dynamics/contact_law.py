@@ -11,8 +11,11 @@ the friction model, the restitution rule or the normal-row bias is one edit here
 * normal-row bias (notes §2.4.2 and errata; the module docstring of :mod:`.stewart_trinkle`
   derives it): with the approach speed ``u = -v_n``, ``b = -e u`` at an impact (``e > 0``,
   ``u`` above the restitution threshold and ``phi <= u h``: the gap closes within the step),
-  else ``b = phi / h`` for a gap wider than the contact slop, and ``b = 0`` for a gap
-  within it (touching) or a penetration; the slop is :data:`SLOP_FRACTION` of the scene's
+  else ``b = phi / h`` for a gap wider than twice the contact slop (it may close, exactly),
+  ``b = 0`` for a gap within the slop (touching) or a penetration, and between the two the
+  ramp ``b = 2 (phi - slop) / h``, so that ``b`` is continuous in ``phi`` (a gap that drifts
+  past the slop asks for no sudden closing speed; a landing body, whose last gap is wider,
+  still closes it exactly); the slop is :data:`SLOP_FRACTION` of the scene's
   contact distance (:data:`CONTACT_SLOP`, 1 nm, at the default 0.1 mm), so that it scales
   with the scene's lengths;
 * the rounding rule: an LCP whose ``q >= -ROUNDING_SLACK max(1, |q|_inf)`` is solved by
@@ -80,7 +83,12 @@ SLOP_FRACTION = 1e-5
 #: indeterminate pile (281 contacts on 300 degrees of freedom) have no common answer near
 #: the previous one: the sweeps stall at a residual ``~1e-5`` and Lemke's method from the
 #: start fails too (measured on the pile of 100 circles of ``benchmarks/bench_simulate``);
-#: with these gaps touching, the sweeps converge. 1 nm is far below any length of the
+#: with these gaps touching, the sweeps converge. Just beyond the slop the bias ramps up
+#: (``2 (phi - slop) / h`` up to ``2 slop``, then ``phi / h``: continuous): with ``phi / h``
+#: right at the slop (a jump from 0 to 1e-6 m/s) every gap that drifted past 1 nm asked its
+#: contact to close at once, and the pile of 100 circles stalled on such a step about every
+#: 1,000 steps (20,000 sweeps, then Lemke; measured over 8 s, ``benchmarks/bench_scale.py``);
+#: with the ramp, none in 8 s, 0.8 sweeps per step. 1 nm is far below any length of the
 #: fidelity figures (creep and drift <= 1e-9 m are displacements, not gaps) and above the
 #: gaps the tolerance leaves. A falling body still lands exactly (its last gap is wider).
 CONTACT_SLOP = 1e-9
@@ -135,13 +143,16 @@ def combine_restitution(e_a: float, e_b: float) -> float:
 @njit(cache=True)
 def normal_bias(phi: float, vn: float, e: float, h: float, threshold: float, slop: float) -> float:
     """Normal-row bias of one contact: ``-e u`` at an impact (``u = -vn``), else
-    ``phi / h`` for a gap ``phi > slop``, else 0 (module docstring). ``phi`` signed
+    ``phi / h`` for a gap ``phi > 2 slop``, the ramp ``2 (phi - slop) / h`` for ``slop < phi
+    <= 2 slop``, else 0 (module docstring). ``phi`` signed
     distance (m), ``vn`` pre-step normal velocity (m/s), ``e`` restitution, ``h`` timestep
     (s), ``threshold`` (m/s), ``slop`` (m, :func:`contact_slop`)."""
     approach = -vn
     if e > 0.0 and approach > threshold and phi <= approach * h:
         return -e * approach + 0.0
-    return phi / h + 0.0 if phi > slop else 0.0
+    if phi > 2.0 * slop:
+        return phi / h + 0.0
+    return 2.0 * (phi - slop) / h + 0.0 if phi > slop else 0.0
 
 
 @njit(cache=True)

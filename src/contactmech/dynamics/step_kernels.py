@@ -24,7 +24,8 @@ the packed arrays of :mod:`.detection_kernels`:
 
 numba's cache keys this file's compiled loop by this file's text only: the kernels it calls
 from :mod:`.nsgs`, :mod:`.delassus` and :mod:`.contact_law` are compiled into it, so a change
-there must change this file too (a note here will do), or a cached loop keeps the old code.
+there must change this file too (a note here will do), or a cached loop keeps the old code
+(the gap bias's ramp of :func:`~.contact_law.normal_bias` is one such).
 
 Nothing in the loop calls Python; buffers are allocated once and regrown when a step needs
 more room. :func:`run_kernel` advances a preallocated trajectory from step ``start`` to

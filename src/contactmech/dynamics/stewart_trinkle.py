@@ -48,7 +48,8 @@ Normal-row bias ``b`` (per contact, signed distance ``phi``, pre-step normal vel
   here would turn penetration into kinetic energy: a box started 1 cm inside the floor
   jumped 0.2 m); the position stage removes penetrations instead; a gap within
   :func:`~.contact_law.contact_slop` (1e-5 of the contact distance: 1 nm at the default)
-  counts as touching, ``b = 0`` (why: there);
+  counts as touching, ``b = 0`` (why: there), and a gap between one and two slops gets the
+  ramp ``b = 2 (phi - slop) / h`` (the bias is continuous in ``phi``);
 * impacts (restitution ``e > 0``, ``u`` above the restitution threshold and ``phi <= u h``, so
   the gap closes within the step): ``b = -e u`` (Newton's law ``v+_n >= e u``; the errata's
   ``eps J_n v`` term), also when ``phi < 0``. Restitution is applied only at impacts, never

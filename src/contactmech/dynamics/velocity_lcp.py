@@ -88,7 +88,8 @@ def contact_bias(
 ) -> np.ndarray:
     """Normal-row bias ``b (K,)`` from gaps, pre-step normal velocities and restitution.
 
-    ``b = phi / h`` (0 within the contact slop ``slop``, m: :attr:`.StepSettings.contact_slop`),
+    ``b = phi / h`` (0 within the contact slop ``slop``, m:
+    :attr:`.StepSettings.contact_slop`, and the ramp ``2 (phi - slop) / h`` up to ``2 slop``),
     or ``-e u`` at an impact
     (:mod:`.stewart_trinkle`'s docstring; :func:`.contact_law.normal_bias` per contact, as
     in the compiled step). All arguments
