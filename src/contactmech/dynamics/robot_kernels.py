@@ -32,7 +32,8 @@ numba's cache keys this file's compiled loop by this file's text only, as for
 :mod:`.step_kernels`: the kernels it calls (:mod:`.island_kernels`, :mod:`.step_kernels`,
 :mod:`.detection_kernels`, :mod:`.contact_law`, :mod:`.robot_row_kernels`,
 :mod:`.robot_control_kernels`, :mod:`.arm`) are compiled into it, so a change there must
-change this file too (a note here will do), or a cached loop keeps the old code.
+change this file too (a note here will do), or a cached loop keeps the old code (the gap
+bias's ramp of :func:`~.contact_law.normal_bias` is compiled in here too).
 """
 
 from __future__ import annotations
