@@ -26,7 +26,8 @@ numba's cache keys this file's compiled loop by this file's text only: the kerne
 from :mod:`.nsgs`, :mod:`.delassus`, :mod:`.contact_law` and :mod:`.island_kernels` are
 compiled into it, so a change there must change this file too (a note here will do), or a
 cached loop keeps the old code. (The island kernels read a slot's coordinates from their
-arrays' shapes since the robot step's slots grew past a body's 3.)
+arrays' shapes since the robot step's slots grew past a body's 3; the gap bias's ramp of
+:func:`~.contact_law.normal_bias` is in the loop too.)
 
 Nothing in the loop calls Python; buffers are allocated once and regrown when a step needs
 more room. :func:`run_kernel` advances a preallocated trajectory from step ``start`` to
