@@ -22,7 +22,7 @@ from hypothesis import strategies as st
 
 from contactmech.dynamics.spatial_bodies import SpatialShape
 from contactmech.dynamics.spatial_collision import box_box, collide_pair
-from contactmech.dynamics.spatial_convex import Core, convex_pair, gjk
+from contactmech.dynamics.spatial_convex import Core, convex_pair, epa, gjk
 from contactmech.dynamics.spatial_manifold import Placed3
 from contactmech.spatial import quaternion_to_matrix, rotvec_to_quaternion
 
@@ -189,3 +189,143 @@ def test_contacts_move_with_a_rigid_motion_and_flip_with_the_order(
     for p, n, _ in swapped:  # on the contact plane (within the patch's spread of depths)
         np.testing.assert_allclose(-n, R @ here[0][1], atol=1e-5)
         assert abs(float(n @ (p - (R @ here[0][0] + t)))) <= depth + 1e-9
+
+
+# Oracles that are not GJK/EPA: the distance of two disjoint convex polytopes is the least
+# distance between a vertex of one and a face of the other or between two edges (their
+# closest points lie on such a pair of features); the penetration depth of two overlapping
+# ones is the least overlap of their projections on the face normals of either and the
+# cross products of an edge of each (the separating axis theorem, Gottschalk, Lin and
+# Manocha 1996).
+POLYTOPES = [
+    SpatialShape.mesh(
+        [[x, y, z] for x in (-0.03, 0.03) for y in (-0.02, 0.02) for z in (-0.025, 0.025)]
+    ),
+    PRISM,
+    SpatialShape.mesh(np.random.default_rng(5).normal(size=(16, 3)) * 0.02),
+]
+
+
+def _world(shape: SpatialShape, c: np.ndarray, R: np.ndarray) -> np.ndarray:
+    return c + shape.vertices @ R.T
+
+
+def _point_segment(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> float:
+    e = b - a
+    t = min(1.0, max(0.0, float((p - a) @ e) / float(e @ e)))
+    return float(np.linalg.norm(p - (a + t * e)))
+
+
+def _segment_segment(p0, p1, q0, q1) -> float:
+    d1, d2, r = p1 - p0, q1 - q0, p0 - q0
+    a, e, b = d1 @ d1, d2 @ d2, d1 @ d2
+    den = a * e - b * b
+    best = min(_point_segment(p0, q0, q1), _point_segment(p1, q0, q1))
+    best = min(best, _point_segment(q0, p0, p1), _point_segment(q1, p0, p1))
+    if den > 1e-14 * a * e:  # the stationary point of |p(s) - q(t)|^2, if inside the square
+        s = (b * (d2 @ r) - e * (d1 @ r)) / den
+        t = (a * (d2 @ r) - b * (d1 @ r)) / den
+        if 0 <= s <= 1 and 0 <= t <= 1:
+            best = min(best, float(np.linalg.norm(p0 + s * d1 - q0 - t * d2)))
+    return best
+
+
+def _point_polygon(p: np.ndarray, poly: np.ndarray, n: np.ndarray) -> float:
+    h = float(n @ (p - poly[0]))
+    foot = p - h * n
+    inside = all(
+        float(np.cross(poly[(i + 1) % len(poly)] - poly[i], foot - poly[i]) @ n) >= 0
+        for i in range(len(poly))
+    )
+    if inside:
+        return abs(h)
+    return min(_point_segment(p, poly[i], poly[(i + 1) % len(poly)]) for i in range(len(poly)))
+
+
+def _feature_distance(sa, va, ra, sb, vb, rb) -> float:
+    best = np.inf
+    for shape, verts, R, other in ((sa, va, ra, vb), (sb, vb, rb, va)):
+        for row, n in zip(shape.faces, shape.face_normals, strict=True):
+            poly = verts[row[row >= 0]]
+            for p in other:
+                best = min(best, _point_polygon(p, poly, R @ n))
+    for i, j in sa.edges:
+        for k, m in sb.edges:
+            best = min(best, _segment_segment(va[i], va[j], vb[k], vb[m]))
+    return best
+
+
+def _sat_depth(sa, va, ra, sb, vb, rb) -> float:
+    axes = [ra @ n for n in sa.face_normals] + [rb @ n for n in sb.face_normals]
+    for i, j in sa.edges:
+        for k, m in sb.edges:
+            u = np.cross(va[j] - va[i], vb[m] - vb[k])
+            if np.linalg.norm(u) > 1e-9:
+                axes.append(u / np.linalg.norm(u))
+    depth = np.inf
+    for u in axes:
+        pa, pb = va @ u, vb @ u
+        depth = min(depth, pa.max() - pb.min(), pb.max() - pa.min())
+    return float(depth)
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    pair=st.tuples(st.integers(0, 2), st.integers(0, 2)),
+    turns=st.lists(st.floats(-3.0, 3.0), min_size=6, max_size=6),
+    direction=st.lists(st.floats(-1.0, 1.0), min_size=3, max_size=3).filter(
+        lambda v: np.linalg.norm(v) > 0.1
+    ),
+    gap=st.floats(-0.004, 0.004),
+)
+def test_gjk_and_epa_agree_with_the_feature_and_axis_oracles(pair, turns, direction, gap) -> None:
+    sa, sb = POLYTOPES[pair[0]], POLYTOPES[pair[1]]
+    ra, rb = _rot(turns[:3]), _rot(turns[3:])
+    u = np.array(direction) / np.linalg.norm(direction)
+    # b along u, moved towards a until their projections on u overlap by -gap
+    va0, vb0 = _world(sa, np.zeros(3), ra), _world(sb, np.zeros(3), rb)
+    shift = float((va0 @ u).max() - (vb0 @ u).min()) + gap
+    cb = shift * u
+    va, vb = va0, vb0 + cb
+    ca_, cb_ = Core(Placed3(sa, np.zeros(3), ra)), Core(Placed3(sb, cb, rb))
+    dist, pa, pb, simplex = gjk(ca_, cb_)
+    if dist > 0:
+        assert dist == pytest.approx(_feature_distance(sa, va, ra, sb, vb, rb), abs=1e-9)
+        assert np.linalg.norm(pa - pb) == pytest.approx(dist, abs=1e-12)
+    else:
+        depth, n, _, _ = epa(ca_, cb_, simplex)
+        assert depth == pytest.approx(_sat_depth(sa, va, ra, sb, vb, rb), abs=1e-9)
+        # moving a by the depth along -n (out of b) leaves them touching, no deeper
+        moved = Core(Placed3(sa, -(depth + 1e-7) * n, ra))
+        assert gjk(moved, cb_)[0] > 0
+
+
+def test_a_cylinder_pressed_into_a_prism_has_the_depth_it_was_pressed() -> None:
+    # a tilted cylinder and a hexagonal prism placed touching (GJK's closest points) and
+    # then pressed 53.8 um together along that line: the depth is the press (the pair's
+    # closest features are a rim point and a side face, so pressing along the line of their
+    # closest points sinks the one into the other by exactly that much). EPA used to run
+    # out of rounds on the curved rim and answer depth 0 with an arbitrary normal.
+    can = SpatialShape.cylinder(0.025, 0.05)
+    prism = SpatialShape.mesh(
+        [
+            [0.03 * math.cos(a), 0.03 * math.sin(a), z]
+            for a in np.linspace(0, 2 * math.pi, 7)[:-1]
+            for z in (-0.02, 0.02)
+        ]
+    )
+    ra = np.array(
+        [
+            [0.6344611321587326, -0.7066914180446423, -0.3131234763506431],
+            [0.12480924949364214, 0.4934476272215914, -0.860774122769856],
+            [0.7628117218689635, 0.5070470183833389, 0.40127496573780064],
+        ]
+    )
+    c, s = 0.8085350289326644, 0.5884480495242171
+    rb = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+    centre = np.array([0.05540157750635169, 0.03404089418573183, 0.00343509424435627])
+    rows = convex_pair(Placed3(can, np.zeros(3), ra), Placed3(prism, centre, rb), 1e-3)
+    phi = min(f for _, _, f in rows)
+    assert phi == pytest.approx(-5.380158313222916e-05, abs=1e-9)
+    n = next(nrm for _, nrm, f in rows if f == phi)
+    np.testing.assert_allclose(n, [-0.9407, -0.3392, 0.0], atol=1e-3)  # a rim: known to ~1e-4
