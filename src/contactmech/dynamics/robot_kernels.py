@@ -83,8 +83,8 @@ from contactmech.dynamics.step_kernels import (
     _grow_int,
     _island_solve,
     _log_failure,
-    _root,
     free_bodies_kernel,
+    partition_islands_kernel,
 )
 from contactmech.lcp.result import CODE_SOLVED
 
@@ -453,50 +453,10 @@ def run_robot_kernel(
             if c >= k:
                 key[c, 0] = -2 - lim[c - k, 0]
         # 4. islands over the nodes; static geometry and limits connect nothing
-        for x in range(n_nodes):
-            parent[x] = x
-            island_of_root[x] = -1
-            node_island[x] = -1
-        for c in range(rows):
-            if node[c, 1] >= 0:
-                ra = _root(parent, node[c, 0])
-                rb = _root(parent, node[c, 1])
-                if ra != rb:
-                    parent[max(ra, rb)] = min(ra, rb)
-        n_isl = 0
-        for c in range(rows):
-            rt = _root(parent, node[c, 0])
-            if island_of_root[rt] < 0:
-                island_of_root[rt] = n_isl
-                n_isl += 1
-            order[c, 0] = island_of_root[rt]
-        cstart = np.zeros(n_isl + 1, dtype=np.int64)
-        for c in range(rows):
-            cstart[order[c, 0] + 1] += 1
-        for g in range(n_isl):
-            cstart[g + 1] += cstart[g]
-        fill = np.empty(n_isl, dtype=np.int64)
-        fill[:] = cstart[:n_isl]
-        for c in range(rows):
-            order[fill[order[c, 0]], 1] = c
-            fill[order[c, 0]] += 1
-            for e in range(2):
-                if node[c, e] >= 0:
-                    node_island[node[c, e]] = order[c, 0]
+        n_isl, cstart = partition_islands_kernel(
+            node, rows, n_nodes, parent, island_of_root, node_island, order, bstart, border
+        )
         cur_isl = _grow_int(cur_isl, n_isl)
-        bstart[: n_isl + 1] = 0
-        for x in range(n_nodes):
-            if node_island[x] >= 0:
-                bstart[node_island[x] + 1] += 1
-        for g in range(n_isl):
-            bstart[g + 1] += bstart[g]
-        bfill = np.empty(n_isl, dtype=np.int64)
-        bfill[:] = bstart[:n_isl]
-        for x in range(n_nodes):
-            g = node_island[x]
-            if g >= 0:
-                border[bfill[g]] = x
-                bfill[g] += 1
         for x in range(n_nodes):
             for d in range(dof):
                 if x >= n_bodies:

@@ -92,6 +92,7 @@ __all__ = [
     "S_PIVOTS",
     "S_WARM",
     "free_bodies_kernel",
+    "partition_islands_kernel",
     "run_kernel",
 ]
 
@@ -109,6 +110,83 @@ def _root(parent: np.ndarray, i: int) -> int:
         parent[i] = parent[parent[i]]
         i = parent[i]
     return i
+
+
+@njit(cache=True)
+def partition_islands_kernel(
+    node: np.ndarray,
+    rows: int,
+    n_nodes: int,
+    parent: np.ndarray,
+    island_of_root: np.ndarray,
+    node_island: np.ndarray,
+    order: np.ndarray,
+    bstart: np.ndarray,
+    border: np.ndarray,
+) -> tuple[int, np.ndarray]:
+    """Islands of the nodes joined by rows (union--find with path halving), as compressed rows.
+
+    ``node (R, >= 2)`` int64 holds each row's two nodes (``-1``: static geometry or a joint
+    limit, joining nothing); ``rows`` of them count. ``parent``, ``island_of_root`` and
+    ``node_island`` are ``(n_nodes,)`` work arrays (``node_island`` is returned filled: each
+    node's island, ``-1`` for a node without rows). Returns ``(n_isl, cstart (n_isl + 1,))``
+    and fills ``order[:rows, 0]`` with each row's island, ``order[cstart[g]:cstart[g + 1], 1]``
+    with island ``g``'s rows in row order, and ``border[bstart[g]:bstart[g + 1]]`` with its nodes
+    in node order (``bstart (n_isl + 1,)`` at least). Islands are numbered by their first row.
+    The body step and the robot step (:mod:`.robot_kernels`) both partition with it.
+
+    >>> node = np.array([[0, 1], [2, -1], [1, -1]])
+    >>> work = [np.empty(3, dtype=np.int64) for _ in range(3)]
+    >>> order, bstart = np.zeros((3, 2), dtype=np.int64), np.zeros(4, dtype=np.int64)
+    >>> border = np.zeros(3, dtype=np.int64)
+    >>> n, cstart = partition_islands_kernel(node, 3, 3, *work, order, bstart, border)
+    >>> n, cstart.tolist(), order[:, 1].tolist(), bstart[: n + 1].tolist(), border.tolist()
+    (2, [0, 2, 3], [0, 2, 1], [0, 2, 3], [0, 1, 2])
+    """
+    for x in range(n_nodes):
+        parent[x] = x
+        island_of_root[x] = -1
+        node_island[x] = -1
+    for c in range(rows):
+        if node[c, 1] >= 0:
+            ra = _root(parent, node[c, 0])
+            rb = _root(parent, node[c, 1])
+            if ra != rb:
+                parent[max(ra, rb)] = min(ra, rb)
+    n_isl = 0
+    for c in range(rows):
+        rt = _root(parent, node[c, 0])
+        if island_of_root[rt] < 0:
+            island_of_root[rt] = n_isl
+            n_isl += 1
+        order[c, 0] = island_of_root[rt]
+    cstart = np.zeros(n_isl + 1, dtype=np.int64)
+    for c in range(rows):
+        cstart[order[c, 0] + 1] += 1
+    for g in range(n_isl):
+        cstart[g + 1] += cstart[g]
+    fill = np.empty(n_isl, dtype=np.int64)
+    fill[:] = cstart[:n_isl]
+    for c in range(rows):
+        order[fill[order[c, 0]], 1] = c
+        fill[order[c, 0]] += 1
+        for e in range(2):
+            if node[c, e] >= 0:
+                node_island[node[c, e]] = order[c, 0]
+    bstart[: n_isl + 1] = 0
+    for x in range(n_nodes):
+        if node_island[x] >= 0:
+            bstart[node_island[x] + 1] += 1
+    for g in range(n_isl):
+        bstart[g + 1] += bstart[g]
+    bfill = np.empty(n_isl, dtype=np.int64)
+    bfill[:] = bstart[:n_isl]
+    for x in range(n_nodes):
+        g = node_island[x]
+        if g >= 0:
+            border[bfill[g]] = x
+            bfill[g] += 1
+    return n_isl, cstart
 
 
 @njit(cache=True)
@@ -431,51 +509,10 @@ def run_kernel(
         _jacobians(ci, cf, k, pose, jac)
         # 3. islands
         failed_step = False
-        for i in range(n_bodies):
-            parent[i] = i
-            island_of_root[i] = -1
-            body_island[i] = -1
-        for c in range(k):
-            b = ci[c, 1]
-            if b >= 0:
-                ra = _root(parent, ci[c, 0])
-                rb = _root(parent, b)
-                if ra != rb:
-                    parent[max(ra, rb)] = min(ra, rb)
-        n_isl = 0
-        for c in range(k):
-            r = _root(parent, ci[c, 0])
-            if island_of_root[r] < 0:
-                island_of_root[r] = n_isl
-                n_isl += 1
-            order[c, 0] = island_of_root[r]
-        cstart = np.zeros(n_isl + 1, dtype=np.int64)
-        for c in range(k):
-            cstart[order[c, 0] + 1] += 1
-        for g in range(n_isl):
-            cstart[g + 1] += cstart[g]
-        fill = np.empty(n_isl, dtype=np.int64)
-        fill[:] = cstart[:n_isl]
-        for c in range(k):
-            order[fill[order[c, 0]], 1] = c
-            fill[order[c, 0]] += 1
-            body_island[ci[c, 0]] = order[c, 0]
-            if ci[c, 1] >= 0:
-                body_island[ci[c, 1]] = order[c, 0]
+        n_isl, cstart = partition_islands_kernel(
+            ci, k, n_bodies, parent, island_of_root, body_island, order, bstart, border
+        )
         cur_isl = _grow_int(cur_isl, n_isl)
-        bstart[: n_isl + 1] = 0
-        for i in range(n_bodies):
-            if body_island[i] >= 0:
-                bstart[body_island[i] + 1] += 1
-        for g in range(n_isl):
-            bstart[g + 1] += bstart[g]
-        bfill = np.empty(n_isl, dtype=np.int64)
-        bfill[:] = bstart[:n_isl]
-        for i in range(n_bodies):
-            g = body_island[i]
-            if g >= 0:
-                border[bfill[g]] = i
-                bfill[g] += 1
         for i in range(n_bodies):
             v_new[i, 0] = v_star[i, 0]
             v_new[i, 1] = v_star[i, 1]
